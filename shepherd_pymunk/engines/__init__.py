@@ -1,0 +1,1 @@
+"""The two engines behind one call: run these programs on these episode seeds."""

@@ -1,0 +1,95 @@
+"""The batch engine: many episodes in one compiled call, in parallel across cores.
+
+It runs the rules of `rules.py` exactly, the paper's fence reset included. Each episode
+draws from its own seeded stream, so results do not depend on the number of threads.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from numba import prange
+
+from ..compiled import episode, kernel
+
+from ..episodes import EpisodeResults, Trajectories
+from ..geometry import V_DOG, V_SHEEP, World
+from ..program import ProgramBatch, evaluate
+from ..rules import accelerate, capture, dog_features, move, sheep_forces, spawn
+
+
+@episode
+def _episode(c, fences, ops, args, stack_size, seed, n_sheep, n_dogs, n_features, steps,
+             record, sheep_track, dog_track, dog_velocity_track, captured_at):
+    rng_state = np.array([seed], dtype=np.uint64)
+    sheep = np.empty((n_sheep, 2))
+    sheep_velocity = np.empty((n_sheep, 2))
+    dogs = np.empty((n_dogs, 2))
+    dog_velocity = np.empty((n_dogs, 2))
+    spawn(c, rng_state, sheep, sheep_velocity, dogs, dog_velocity)
+    free = np.ones(n_sheep, dtype=np.bool_)
+    all_dogs = np.ones(n_dogs, dtype=np.bool_)
+    features = np.empty(n_features)
+    stack = np.empty(stack_size)
+    dog_force = np.empty((n_dogs, 2))
+    sheep_force = np.empty((n_sheep, 2))
+    captured_at[:] = -1
+    if record:
+        sheep_track[0] = sheep
+        dog_track[0] = dogs
+        dog_velocity_track[0] = dog_velocity
+    n_captured = 0
+    for step in range(steps):
+        for d in range(n_dogs):
+            dog_features(c, d, dogs, sheep, free, features)
+            fx, fy = evaluate(ops, args, features, stack, rng_state)
+            dog_force[d, 0] = fx if np.isfinite(fx) else 0.0
+            dog_force[d, 1] = fy if np.isfinite(fy) else 0.0
+        sheep_forces(c, fences, sheep, free, dogs, sheep_force)
+        accelerate(c, dog_velocity, dog_force, all_dogs, c[V_DOG])
+        move(c, fences, dogs, dog_velocity, all_dogs, rng_state)
+        accelerate(c, sheep_velocity, sheep_force, free, c[V_SHEEP])
+        move(c, fences, sheep, sheep_velocity, free, rng_state)
+        n_captured += capture(c, sheep, sheep_velocity, free, captured_at, step + 1)
+        if record:
+            sheep_track[step + 1] = sheep
+            dog_track[step + 1] = dogs
+            dog_velocity_track[step + 1] = dog_velocity
+    return n_captured
+
+
+@kernel
+def _batch(c, fences, ops, args, starts, stack_size, episode_program, episode_seed, n_sheep, n_dogs,
+           n_features, steps, record, sheep_track, dog_track, dog_velocity_track, captured_at, captured):
+    for e in prange(episode_seed.shape[0]):
+        p = episode_program[e]
+        track = np.int64(e) if record else np.int64(0)
+        captured[e] = _episode(c, fences, ops[starts[p]:starts[p + 1]], args[starts[p]:starts[p + 1]],
+                               stack_size, episode_seed[e], n_sheep, n_dogs, n_features, steps, record,
+                               sheep_track[track], dog_track[track], dog_velocity_track[track], captured_at[e])
+
+
+def run_kernel(world: World, programs: ProgramBatch, episode_program: np.ndarray, episode_seeds: np.ndarray,
+               record: bool = False) -> EpisodeResults:
+    """Run episode e with program `episode_program[e]` from seed `episode_seeds[e]`.
+
+    With `record`, the result carries every frame of every episode (memory grows with
+    episodes x steps x agents: ask for trajectories of a few episodes only).
+    """
+    n = len(episode_seeds)
+    frames = world.steps + 1 if record else 1
+    tracks = n if record else 1
+    sheep_track = np.zeros((tracks, frames, world.sheep, 2))
+    dog_track = np.zeros((tracks, frames, world.dogs, 2))
+    dog_velocity_track = np.zeros((tracks, frames, world.dogs, 2))
+    captured_at = np.empty((n, world.sheep), dtype=np.int64)
+    captured = np.zeros(n, dtype=np.int64)
+    started = time.perf_counter()
+    _batch(world.constants, world.inner_fences, programs.ops, programs.args, programs.starts,
+           programs.stack_size, np.ascontiguousarray(episode_program, dtype=np.int64),
+           np.ascontiguousarray(episode_seeds, dtype=np.uint64), world.sheep, world.dogs, world.feature_count,
+           world.steps, record, sheep_track, dog_track, dog_velocity_track, captured_at, captured)
+    seconds = time.perf_counter() - started
+    trajectories = Trajectories(sheep_track, dog_track, dog_velocity_track, captured_at) if record else None
+    return EpisodeResults(captured, world.sheep, "kernel", seconds, trajectories)

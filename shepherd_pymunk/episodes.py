@@ -1,0 +1,69 @@
+"""What an engine returns: per-episode captured fractions and, on request, whole trajectories."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Trajectories:
+    """Every agent's position at every step of some episodes.
+
+    Frame 0 is the start; frame t is the state after step t. `captured_at[e, s]` is the
+    first frame at which sheep s of episode e is in the pen, or -1 if it never is.
+    """
+
+    sheep: np.ndarray  # float64 (episodes, steps + 1, sheep, 2)
+    dogs: np.ndarray  # float64 (episodes, steps + 1, dogs, 2)
+    dog_velocity: np.ndarray  # float64 (episodes, steps + 1, dogs, 2)
+    captured_at: np.ndarray  # int64 (episodes, sheep)
+
+    @property
+    def frames(self) -> int:
+        """Frames per episode: the start plus one per step."""
+        return self.sheep.shape[1]
+
+    def free(self, episode: int, frame: int) -> np.ndarray:
+        """Which sheep of `episode` are still free at `frame`."""
+        captured_at = self.captured_at[episode]
+        return (captured_at < 0) | (captured_at > frame)
+
+    def captured_count(self, episode: int) -> np.ndarray:
+        """How many sheep of `episode` are captured at each frame."""
+        captured_at = self.captured_at[episode]
+        frames = np.arange(self.frames)
+        return ((captured_at[None, :] >= 0) & (captured_at[None, :] <= frames[:, None])).sum(axis=1)
+
+
+@dataclass(frozen=True)
+class EpisodeResults:
+    """The outcome of a batch of episodes."""
+
+    captured: np.ndarray  # int64 (episodes,): sheep in the pen after the last step
+    sheep: int
+    engine: str
+    seconds: float
+    trajectories: Trajectories | None = None
+
+    @property
+    def fractions(self) -> np.ndarray:
+        """Captured fraction of each episode: the paper's fitness of one episode."""
+        return self.captured / self.sheep
+
+    @property
+    def mean(self) -> float:
+        """Mean captured fraction."""
+        return float(self.fractions.mean())
+
+    @property
+    def sem(self) -> float:
+        """Standard error of the mean captured fraction (0 for a single episode)."""
+        n = len(self.captured)
+        return float(self.fractions.std(ddof=1) / np.sqrt(n)) if n > 1 else 0.0
+
+    @property
+    def none_captured(self) -> float:
+        """Share of episodes in which no sheep was captured."""
+        return float((self.captured == 0).mean())

@@ -1,0 +1,225 @@
+"""The paper's world rules (SPEC.md), each once, compiled.
+
+Every function here works on one episode's arrays and the world constants of
+`geometry.py`. The batch kernel calls them inside its compiled loop; the pymunk engine
+calls the same functions from Python, so the two engines share every rule except fence
+contact, which pymunk resolves with its own solver.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .geometry import (D_D, D_F, D_S, DOG_X0, DT, F_A, F_D, F_F, F_R, FENCE_AT, FENCE_AXIS, FENCE_HIGH,
+                       FENCE_LOW, HEIGHT, JITTER, PEN_SIZE, PEN_X, PEN_Y, SHEEP_X0, STEER_DISTANCE, V_SHEEP,
+                       VERTICAL, WIDTH)
+from .compiled import rule
+from .rng import uniform
+
+
+@rule
+def spawn(c: np.ndarray, rng_state: np.ndarray, sheep: np.ndarray, sheep_velocity: np.ndarray,
+          dogs: np.ndarray, dog_velocity: np.ndarray) -> None:
+    """Draw the episode's start: dogs uniform in their region at rest, then sheep uniform in
+    theirs with velocity components ~ U(-v_s/2, v_s/2)."""
+    for d in range(dogs.shape[0]):
+        dogs[d, 0] = uniform(rng_state, c[DOG_X0], c[DOG_X0 + 1])
+        dogs[d, 1] = uniform(rng_state, c[DOG_X0 + 2], c[DOG_X0 + 3])
+        dog_velocity[d, 0] = 0.0
+        dog_velocity[d, 1] = 0.0
+    half = c[V_SHEEP] / 2.0
+    for s in range(sheep.shape[0]):
+        sheep[s, 0] = uniform(rng_state, c[SHEEP_X0], c[SHEEP_X0 + 1])
+        sheep[s, 1] = uniform(rng_state, c[SHEEP_X0 + 2], c[SHEEP_X0 + 3])
+        sheep_velocity[s, 0] = uniform(rng_state, -half, half)
+        sheep_velocity[s, 1] = uniform(rng_state, -half, half)
+
+
+@rule
+def dog_features(c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, free: np.ndarray,
+                 out: np.ndarray) -> None:
+    """Fill `out` with every feature of dog `dog` in the layout of `all_feature_names`.
+
+    Own position; the other dogs in index order; the nearest free sheep; the free sheep's
+    centre of mass; the steering point, `steering_distance` beyond the nearest free sheep
+    on the ray from the pen's entrance midpoint. With no free sheep, the nearest sheep and
+    the centre of mass read (W, H).
+    """
+    x, y = dogs[dog, 0], dogs[dog, 1]
+    out[0], out[1] = x, y
+    k = 2
+    for other in range(dogs.shape[0]):
+        if other != dog:
+            out[k], out[k + 1] = dogs[other, 0], dogs[other, 1]
+            k += 2
+    nearest_x, nearest_y = c[WIDTH], c[HEIGHT]
+    best = np.inf
+    sum_x = sum_y = 0.0
+    n_free = 0
+    for s in range(sheep.shape[0]):
+        if free[s]:
+            dx, dy = sheep[s, 0] - x, sheep[s, 1] - y
+            distance2 = dx * dx + dy * dy
+            if distance2 < best:
+                best = distance2
+                nearest_x, nearest_y = sheep[s, 0], sheep[s, 1]
+            sum_x += sheep[s, 0]
+            sum_y += sheep[s, 1]
+            n_free += 1
+    out[k], out[k + 1] = nearest_x, nearest_y
+    if n_free:
+        out[k + 2], out[k + 3] = sum_x / n_free, sum_y / n_free
+    else:
+        out[k + 2], out[k + 3] = c[WIDTH], c[HEIGHT]
+    ex, ey = c[PEN_X] + c[PEN_SIZE] / 2.0, c[PEN_Y] + c[PEN_SIZE]
+    rx, ry = nearest_x - ex, nearest_y - ey
+    length = math.sqrt(rx * rx + ry * ry)
+    scale = c[STEER_DISTANCE] / length if length > 0.0 else 0.0
+    out[k + 4], out[k + 5] = nearest_x + scale * rx, nearest_y + scale * ry
+
+
+@rule
+def sheep_forces(c: np.ndarray, fences: np.ndarray, sheep: np.ndarray, free: np.ndarray, dogs: np.ndarray,
+                 out: np.ndarray) -> None:
+    """The force on every sheep (zero on captured ones): clustering, dog avoidance, fences.
+
+    Clustering between free sheep at distance 0 < r < d_s: F_r (d_s^2/r^2 - 1) - F_a along
+    the unit vector from the other sheep; dog avoidance for 0 < r < d_d: F_d (d_d^2/r^2 - 1)
+    away from the dog; fences: linear from 0 at d_f to F_f at the fence, pushing away.
+    """
+    f_a, f_r, f_d, f_f = c[F_A], c[F_R], c[F_D], c[F_F]
+    d_s2, d_d2, d_f = c[D_S] * c[D_S], c[D_D] * c[D_D], c[D_F]
+    width, height = c[WIDTH], c[HEIGHT]
+    n = sheep.shape[0]
+    out[:, :] = 0.0
+    for i in range(n):
+        if not free[i]:
+            continue
+        xi, yi = sheep[i, 0], sheep[i, 1]
+        fx, fy = out[i, 0], out[i, 1]  # what the sheep before i already added
+        for k in range(i + 1, n):  # each pair once: the force on k is the opposite of that on i
+            if not free[k]:
+                continue
+            dx, dy = xi - sheep[k, 0], yi - sheep[k, 1]
+            r2 = dx * dx + dy * dy
+            if 0.0 < r2 < d_s2:
+                inverse_r = 1.0 / math.sqrt(r2)
+                magnitude = (f_r * (d_s2 * inverse_r * inverse_r - 1.0) - f_a) * inverse_r
+                fx += magnitude * dx
+                fy += magnitude * dy
+                out[k, 0] -= magnitude * dx
+                out[k, 1] -= magnitude * dy
+        for d in range(dogs.shape[0]):
+            dx, dy = xi - dogs[d, 0], yi - dogs[d, 1]
+            r2 = dx * dx + dy * dy
+            if 0.0 < r2 < d_d2:
+                inverse_r = 1.0 / math.sqrt(r2)
+                magnitude = f_d * (d_d2 * inverse_r * inverse_r - 1.0) * inverse_r
+                fx += magnitude * dx
+                fy += magnitude * dy
+        out[i, 0], out[i, 1] = fx, fy
+        if xi < d_f:
+            out[i, 0] += f_f * (d_f - xi) / d_f
+        if xi > width - d_f:
+            out[i, 0] -= f_f * (xi - (width - d_f)) / d_f
+        if yi < d_f:
+            out[i, 1] += f_f * (d_f - yi) / d_f
+        if yi > height - d_f:
+            out[i, 1] -= f_f * (yi - (height - d_f)) / d_f
+        for j in range(fences.shape[0]):
+            axis = 0 if fences[j, FENCE_AXIS] == VERTICAL else 1
+            across, along = (xi, yi) if axis == 0 else (yi, xi)
+            at = fences[j, FENCE_AT]
+            if fences[j, FENCE_LOW] <= along < fences[j, FENCE_HIGH] and at - d_f < across < at + d_f:
+                target = at - d_f if across < at else at + d_f
+                out[i, axis] += f_f * (target - across) / d_f
+
+
+@rule
+def accelerate(c: np.ndarray, velocities: np.ndarray, forces: np.ndarray, active: np.ndarray,
+               v_max: float) -> None:
+    """Step 3 for every active agent: v += F dt, then rescale v to length v_max if longer."""
+    dt = c[DT]
+    for agent in range(velocities.shape[0]):
+        if active[agent]:
+            vx = velocities[agent, 0] + forces[agent, 0] * dt
+            vy = velocities[agent, 1] + forces[agent, 1] * dt
+            speed2 = vx * vx + vy * vy
+            if speed2 > v_max * v_max:
+                scale = v_max / math.sqrt(speed2)
+                vx *= scale
+                vy *= scale
+            velocities[agent, 0], velocities[agent, 1] = vx, vy
+
+
+@rule
+def _crosses_fence(old_across: float, new_across: float, old_along: float, new_along: float, at: float,
+                   low: float, high: float) -> bool:
+    """Whether the move crosses the line `across = at` at a point within [low, high)."""
+    if (old_across < at) == (new_across < at):
+        return False
+    crossing = old_along + (at - old_across) / (new_across - old_across) * (new_along - old_along)
+    return low <= crossing < high
+
+
+@rule
+def move(c: np.ndarray, fences: np.ndarray, positions: np.ndarray, velocities: np.ndarray, active: np.ndarray,
+         rng_state: np.ndarray) -> None:
+    """Step 4 for every active agent: p += v dt, then the paper's fence rule.
+
+    A move that crosses an inner (pen) fence within its extent is undone across that
+    fence: the coordinate is reset to the fence minus (or plus) U(0, jitter) on the side
+    the agent came from and that velocity component is zeroed. Then the outer fences: a
+    coordinate past one is reset to U(0, jitter) inside it, with that component zeroed.
+    """
+    dt, jitter = c[DT], c[JITTER]
+    limits = (c[WIDTH], c[HEIGHT])
+    for agent in range(positions.shape[0]):
+        if not active[agent]:
+            continue
+        old_x, old_y = positions[agent, 0], positions[agent, 1]
+        new = (old_x + velocities[agent, 0] * dt, old_y + velocities[agent, 1] * dt)
+        for j in range(fences.shape[0]):
+            at, low, high = fences[j, FENCE_AT], fences[j, FENCE_LOW], fences[j, FENCE_HIGH]
+            axis = 0 if fences[j, FENCE_AXIS] == VERTICAL else 1
+            if axis == 0:
+                hit = _crosses_fence(old_x, new[0], old_y, new[1], at, low, high)
+                before = old_x < at
+            else:
+                hit = _crosses_fence(old_y, new[1], old_x, new[0], at, low, high)
+                before = old_y < at
+            if hit:
+                offset = uniform(rng_state, 0.0, jitter)
+                reset = at - offset if before else at + offset
+                new = (reset, new[1]) if axis == 0 else (new[0], reset)
+                velocities[agent, axis] = 0.0
+        for axis in range(2):
+            value = new[axis]
+            if value < 0.0:
+                value = uniform(rng_state, 0.0, jitter)
+            elif value > limits[axis]:
+                value = limits[axis] - uniform(rng_state, 0.0, jitter)
+            else:
+                continue
+            new = (value, new[1]) if axis == 0 else (new[0], value)
+            velocities[agent, axis] = 0.0
+        positions[agent, 0], positions[agent, 1] = new
+
+
+@rule
+def capture(c: np.ndarray, positions: np.ndarray, velocities: np.ndarray, free: np.ndarray,
+            captured_at: np.ndarray, frame: int) -> int:
+    """Step 5: every free sheep inside the pen is fixed at the pen's corner at rest, no
+    longer free, and `captured_at` records `frame` for it. Returns how many were captured."""
+    newly = 0
+    for s in range(positions.shape[0]):
+        x, y = positions[s, 0], positions[s, 1]
+        if free[s] and c[PEN_X] <= x < c[PEN_X] + c[PEN_SIZE] and c[PEN_Y] <= y < c[PEN_Y] + c[PEN_SIZE]:
+            positions[s, 0], positions[s, 1] = c[PEN_X], c[PEN_Y]
+            velocities[s, 0] = velocities[s, 1] = 0.0
+            free[s] = False
+            captured_at[s] = frame
+            newly += 1
+    return newly

@@ -1,0 +1,350 @@
+"""The scenario schema: one experiment described completely, validated strictly.
+
+This module is the only place where the paper's parameters are written down, as the
+defaults of the schema (see SPEC.md, "Parameters"). Everything else reads them from a
+validated :class:`Scenario`.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+
+FEATURE_GROUPS = ("position", "other_dogs", "nearest_free_sheep", "centre_of_mass", "steering_point")
+FUNCTIONS = ("add", "sub", "mul", "div", "neg", "qif")
+
+
+class ScenarioError(ValueError):
+    """A scenario that cannot be used; the message is one line naming the file and key path."""
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
+
+
+class Interval(_Strict):
+    """A closed interval [low, high] of one coordinate."""
+
+    low: FiniteFloat
+    high: FiniteFloat
+
+    @model_validator(mode="before")
+    @classmethod
+    def _from_pair(cls, value: Any) -> Any:
+        if isinstance(value, (list, tuple)):
+            if len(value) != 2:
+                raise ValueError("must be a pair [low, high]")
+            return {"low": value[0], "high": value[1]}
+        return value
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Interval:
+        if self.high < self.low:
+            raise ValueError("high must be >= low")
+        return self
+
+
+class Region(_Strict):
+    """An axis-aligned rectangle from which agents spawn uniformly at random."""
+
+    x: Interval
+    y: Interval
+
+
+class Field_(_Strict):
+    """The fenced field [0, width] x [0, height]; y points down."""
+
+    width: PositiveFloat = 100.0
+    height: PositiveFloat = 100.0
+
+
+class Pen(_Strict):
+    """The pen [x, x + size] x [y, y + size]; its bottom side (the entrance) is open."""
+
+    x: NonNegativeFloat = 0.0
+    y: NonNegativeFloat = 0.0
+    size: PositiveFloat = 25.0
+
+
+class Sheep(_Strict):
+    """The flock: how many, how fast, where they start (default: the field's right half)."""
+
+    count: Annotated[int, Field(ge=1, le=10_000)] = 20
+    v_max: PositiveFloat = 1.0
+    spawn: Region | None = None
+
+
+class Dogs(_Strict):
+    """The dogs: how many, how fast, where they start (default: inside the pen)."""
+
+    count: Annotated[int, Field(ge=1, le=16)] = 1
+    v_max: PositiveFloat = 3.0
+    spawn: Region | None = None
+
+
+class Forces(_Strict):
+    """The paper's force parameters (section "Initial conditions")."""
+
+    F_a: NonNegativeFloat = 0.1
+    F_r: NonNegativeFloat = 0.05
+    F_d: NonNegativeFloat = 5.0
+    F_f: NonNegativeFloat = 1.0
+    d_s: PositiveFloat = 20.0
+    d_d: PositiveFloat = 30.0
+    d_f: PositiveFloat = 5.0
+
+
+class Simulation(_Strict):
+    """Time stepping and the small random offset a fence reset adds."""
+
+    dt: PositiveFloat = 1.0
+    steps: Annotated[int, Field(gt=0, le=1_000_000)] = 500
+    fence_jitter: NonNegativeFloat = 0.2
+
+
+class Pymunk(_Strict):
+    """Settings of the pymunk engine only: physics substeps per step and fence thickness."""
+
+    substeps: Annotated[int, Field(ge=1, le=100)] = 4
+    fence_radius: PositiveFloat = 0.5
+    agent_radius: PositiveFloat = 0.1
+
+
+class GP(_Strict):
+    """The genetic program (SPEC.md, "Genetic program")."""
+
+    population: Annotated[int, Field(ge=2, le=1_000_000)] = 250
+    generations: Annotated[int, Field(ge=1, le=100_000)] = 220
+    p_mutation: Annotated[float, Field(ge=0, le=1)] = 0.05
+    ramp_depth: Annotated[int, Field(ge=1, le=30)] = 5
+    max_depth: Annotated[int, Field(ge=1, le=30)] = 10
+    grow_leaf_probability: Annotated[float, Field(gt=0, le=1)] = 0.5
+    functions: list[Literal["add", "sub", "mul", "div", "neg", "qif"]] = list(FUNCTIONS)
+    constant_sigma: PositiveFloat = 10.0
+    tournament_size: Annotated[int, Field(ge=1, le=1000)] = 2
+    elites: Annotated[int, Field(ge=0)] = 1
+    hall_of_fame: Annotated[int, Field(ge=1, le=1000)] = 10
+    final_episodes: Annotated[int, Field(ge=1)] = 10_000
+
+    @model_validator(mode="after")
+    def _consistent(self) -> GP:
+        if not self.functions:
+            raise ValueError("functions: must name at least one function")
+        if len(set(self.functions)) != len(self.functions):
+            raise ValueError("functions: must not repeat a function")
+        if self.ramp_depth > self.max_depth:
+            raise ValueError("ramp_depth: must be <= max_depth")
+        if self.elites >= self.population:
+            raise ValueError("elites: must be < population")
+        if self.tournament_size > self.population:
+            raise ValueError("tournament_size: must be <= population")
+        return self
+
+
+class Parallel(_Strict):
+    """Where fitness evaluations run: this machine, or a Dask distributed cluster."""
+
+    backend: Literal["local", "dask"] = "local"
+    address: str | None = None
+
+    @model_validator(mode="after")
+    def _address(self) -> Parallel:
+        if self.backend == "dask" and not self.address:
+            raise ValueError("address: required when backend is dask")
+        return self
+
+
+class Recording(_Strict):
+    """What evolution records: the best-of-generation replay every `every` generations."""
+
+    every: Annotated[int, Field(ge=1)] = 10
+    best_episodes: Annotated[int, Field(ge=1, le=100)] = 3
+
+
+class Scenario(_Strict):
+    """One experiment, completely: world, agents, forces, engine, evaluation and evolution."""
+
+    name: Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z0-9_.-]+$")] = "scenario"
+    seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
+    engine: Literal["kernel", "pymunk"] = "kernel"
+    episodes: Annotated[int, Field(ge=1, le=100_000)] = 10
+    field: Field_ = Field_()
+    pen: Pen = Pen()
+    sheep: Sheep = Sheep()
+    dogs: Dogs = Dogs()
+    forces: Forces = Forces()
+    simulation: Simulation = Simulation()
+    features: list[Literal[FEATURE_GROUPS]] = ["position", "nearest_free_sheep"]  # type: ignore[valid-type]
+    steering_distance: NonNegativeFloat = 10.0
+    pymunk: Pymunk = Pymunk()
+    gp: GP = GP()
+    parallel: Parallel = Parallel()
+    recording: Recording = Recording()
+
+    @model_validator(mode="after")
+    def _geometry(self) -> Scenario:
+        width, height = self.field.width, self.field.height
+        pen = self.pen
+        if pen.x + pen.size > width or pen.y + pen.size > height:
+            raise _KeyError("pen", "must lie inside the field")
+        if pen.y + pen.size >= height:
+            raise _KeyError("pen", "its open bottom side must face the field, not the bottom fence")
+        sheep_spawn, dog_spawn = self.sheep_spawn, self.dog_spawn
+        for key, region in (("sheep.spawn", sheep_spawn), ("dogs.spawn", dog_spawn)):
+            if region.x.low < 0 or region.x.high > width or region.y.low < 0 or region.y.high > height:
+                raise _KeyError(key, "must lie inside the field")
+        if _overlaps_pen(sheep_spawn, pen):
+            raise _KeyError("sheep.spawn", "sheep must not spawn inside the pen")
+        if not self.features:
+            raise _KeyError("features", "must list at least one feature group")
+        if len(set(self.features)) != len(self.features):
+            raise _KeyError("features", "must not repeat a feature group")
+        if "other_dogs" in self.features and self.dogs.count < 2:
+            raise _KeyError("features", "other_dogs needs at least 2 dogs")
+        if self.simulation.fence_jitter >= min(width, height, pen.size) / 2:
+            raise _KeyError("simulation.fence_jitter", "must be smaller than half the pen and field")
+        return self
+
+    @property
+    def sheep_spawn(self) -> Region:
+        """Where sheep start: the scenario's region, else the field's right half (SPEC.md)."""
+        if self.sheep.spawn is not None:
+            return self.sheep.spawn
+        return Region(x=Interval(low=self.field.width / 2, high=self.field.width),
+                      y=Interval(low=0.0, high=self.field.height))
+
+    @property
+    def dog_spawn(self) -> Region:
+        """Where dogs start: the scenario's region, else anywhere inside the pen (SPEC.md)."""
+        if self.dogs.spawn is not None:
+            return self.dogs.spawn
+        pen = self.pen
+        return Region(x=Interval(low=pen.x, high=pen.x + pen.size),
+                      y=Interval(low=pen.y, high=pen.y + pen.size))
+
+    def feature_names(self) -> list[str]:
+        """The terminal names a controller may read, in the order SPEC.md lists them."""
+        names: list[str] = []
+        for group in FEATURE_GROUPS:
+            if group in self.features:
+                names.extend(feature_group_names(group, self.dogs.count))
+        return names
+
+    def resolved(self) -> dict[str, Any]:
+        """Every setting, defaults included, as plain data (what `scenario.yaml` in a run holds)."""
+        data = self.model_dump(mode="json")
+        data["sheep"]["spawn"] = self.sheep_spawn.model_dump(mode="json")
+        data["dogs"]["spawn"] = self.dog_spawn.model_dump(mode="json")
+        for region in (data["sheep"]["spawn"], data["dogs"]["spawn"]):
+            for axis in ("x", "y"):
+                region[axis] = [region[axis]["low"], region[axis]["high"]]
+        return data
+
+    def with_overrides(self, **changes: Any) -> Scenario:
+        """A copy with some top-level or dotted keys changed (`gp.population=10`), re-validated."""
+        data = self.model_dump(mode="python", exclude_none=True)
+        for dotted, value in changes.items():
+            target = data
+            *parents, leaf = dotted.split(".")
+            for part in parents:
+                target = target.setdefault(part, {})
+            target[leaf] = value
+        return parse_scenario(data, source="<overrides>")
+
+
+def all_feature_names(dog_count: int) -> list[str]:
+    """Every terminal the engines compute for a dog, in their fixed order (enabled or not)."""
+    return [name for group in FEATURE_GROUPS for name in feature_group_names(group, dog_count)]
+
+
+def feature_group_names(group: str, dog_count: int) -> list[str]:
+    """The terminal names of one feature group for a world with `dog_count` dogs."""
+    if group == "position":
+        return ["dog_x", "dog_y"]
+    if group == "other_dogs":
+        return [f"other{i}_{axis}" for i in range(1, dog_count) for axis in "xy"]
+    prefix = {"nearest_free_sheep": "nfs", "centre_of_mass": "com", "steering_point": "steer"}[group]
+    return [f"{prefix}_x", f"{prefix}_y"]
+
+
+class _KeyError(ValueError):
+    """A geometry error raised after field validation, carrying its own key path."""
+
+    def __init__(self, key: str, message: str) -> None:
+        super().__init__(f"{key}: {message}")
+
+
+def _overlaps_pen(region: Region, pen: Pen) -> bool:
+    return (region.x.low < pen.x + pen.size and region.x.high > pen.x
+            and region.y.low < pen.y + pen.size and region.y.high > pen.y)
+
+
+_PLAIN_WORDS = (
+    ("Input should be ", "must be "),
+    ("greater than or equal to ", ">= "),
+    ("less than or equal to ", "<= "),
+    ("greater than ", "> "),
+    ("less than ", "< "),
+)
+_KEYED_MESSAGE = re.compile(r"^([A-Za-z_][A-Za-z0-9_.]*): (.*)$")
+
+
+def _describe(error: ValidationError) -> str:
+    """The first validation error as `key.path: message`."""
+    first = error.errors()[0]
+    location = ".".join(str(part) for part in first["loc"])
+    message = "unknown key" if first["type"] == "extra_forbidden" else first["msg"]
+    message = message.removeprefix("Value error, ")
+    for pydantic_words, ours in _PLAIN_WORDS:
+        message = message.replace(pydantic_words, ours)
+    if first["type"].endswith(("_type", "_parsing", "literal_error", "finite_number")):
+        message = f"{message} (got {first['input']!r})"
+    keyed = _KEYED_MESSAGE.match(message)
+    if keyed:  # a model validator named the key inside its own section
+        location = ".".join(part for part in (location, keyed.group(1)) if part)
+        message = keyed.group(2)
+    return f"{location}: {message}" if location else message
+
+
+def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
+    """Validate plain data (as loaded from YAML) into a Scenario; raise ScenarioError if invalid."""
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{source}: the scenario must be a mapping of keys to values")
+    try:
+        return Scenario.model_validate(data)
+    except ValidationError as error:
+        raise ScenarioError(f"{source}: {_describe(error)}") from None
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a YAML scenario file; raise ScenarioError with file, line or key path."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as error:
+        raise ScenarioError(f"{path}: cannot read scenario ({error.strerror})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as error:
+        mark = getattr(error, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(error, "problem", None) or "malformed YAML"
+        raise ScenarioError(f"{path}: malformed YAML{where}: {problem}") from None
+    if isinstance(data, dict) and "name" not in data:
+        data = {**data, "name": path.stem}
+    return parse_scenario(data, source=str(path))
+
+
+def dump_scenario(scenario: Scenario) -> str:
+    """The fully resolved scenario as YAML text, loadable again by load_scenario."""
+    return yaml.safe_dump(scenario.resolved(), sort_keys=False)
