@@ -1,0 +1,120 @@
+"""The generational loop, its state (what a checkpoint holds) and its logbook.
+
+Generation 0 is the initial population; generation g > 0 is the elite clone(s) of
+generation g - 1 followed by offspring bred from it. Every generation, elites included,
+is evaluated on new episodes (fitness.py). All the loop's randomness comes from one
+`random.Random` seeded with the run's seed, whose state the State carries, so that a run
+resumed from any checkpoint continues exactly as it would have without stopping.
+"""
+
+from __future__ import annotations
+
+import random
+import time
+from dataclasses import dataclass, field
+from typing import Callable, Iterable
+
+import numpy as np
+from deap import tools
+
+from shepherd_pymunk.scenario import Scenario
+
+from .fitness import Backend, generation_fitness
+from .operators import Breeding, breed, initial_population
+from .primitives import Individual, Language, encode, language
+
+COLUMNS = ("generation", "max", "mean", "min", "std", "size_mean", "size_max", "depth_mean", "depth_max",
+           "evaluations", "seconds")
+
+
+@dataclass
+class State:
+    """A run after its latest generation: everything needed to continue it exactly."""
+
+    generation: int  # the latest evaluated generation
+    population: list[Individual]
+    rng_state: tuple
+    logbook: tools.Logbook
+    hall_of_fame: tools.HallOfFame
+    breeding: Breeding = field(default_factory=Breeding)  # totals over the run
+    seconds: float = 0.0  # wall time spent in generations, over every session of the run
+
+    @property
+    def row(self) -> dict:
+        """The logbook row of the latest generation."""
+        return self.logbook[-1]
+
+    @property
+    def best(self) -> Individual:
+        """The fittest individual of the latest generation (the first on ties)."""
+        return tools.selBest(self.population, 1)[0]
+
+
+GenerationCallback = Callable[[State], None]
+
+
+class Evolution:
+    """The paper's genetic program for one scenario, evaluating through `backend`.
+
+    The run's seed is `scenario.seed`; the sizes are `scenario.gp`'s.
+    """
+
+    def __init__(self, scenario: Scenario, backend: Backend) -> None:
+        self.scenario = scenario
+        self.settings = scenario.gp
+        self.backend = backend
+        self.language: Language = language(scenario)
+
+    def start(self) -> State:
+        """Generation 0: the initial population, evaluated."""
+        started = time.perf_counter()
+        rng = random.Random(self.scenario.seed)
+        population = initial_population(self.language, self.settings, rng)
+        logbook = tools.Logbook()
+        logbook.header = COLUMNS
+        state = State(0, population, rng.getstate(), logbook, tools.HallOfFame(self.settings.hall_of_fame))
+        self._evaluate(state, started)
+        return state
+
+    def advance(self, state: State) -> None:
+        """Breed and evaluate the next generation, updating `state` in place."""
+        started = time.perf_counter()
+        rng = random.Random()
+        rng.setstate(state.rng_state)
+        elites = [Individual(elite) for elite in tools.selBest(state.population, self.settings.elites)]
+        offspring, report = breed(state.population, self.settings.population - len(elites), self.language,
+                                  self.settings, rng)
+        state.population = elites + offspring
+        state.rng_state = rng.getstate()
+        state.breeding.add(report)
+        state.generation += 1
+        self._evaluate(state, started)
+
+    def run(self, state: State | None = None, on_generation: Iterable[GenerationCallback] = ()) -> State:
+        """Continue from `state` (or start) until `scenario.gp.generations` generations are
+        evaluated, calling every callback after each generation (generation 0 included)."""
+        callbacks = list(on_generation)
+        if state is None:
+            state = self.start()
+            for callback in callbacks:
+                callback(state)
+        while state.generation + 1 < self.settings.generations:
+            self.advance(state)
+            for callback in callbacks:
+                callback(state)
+        return state
+
+    def _evaluate(self, state: State, started: float) -> None:
+        programs = [encode(individual, self.language) for individual in state.population]
+        fitness = generation_fitness(self.backend, self.scenario, programs, self.scenario.seed, state.generation)
+        for individual, value in zip(state.population, fitness):
+            individual.fitness.values = (float(value),)
+        state.hall_of_fame.update(state.population)
+        sizes = np.array([len(individual) for individual in state.population])
+        depths = np.array([individual.height for individual in state.population])
+        seconds = time.perf_counter() - started
+        state.seconds += seconds
+        state.logbook.record(generation=state.generation, max=float(fitness.max()), mean=float(fitness.mean()),
+                             min=float(fitness.min()), std=float(fitness.std()), size_mean=float(sizes.mean()),
+                             size_max=int(sizes.max()), depth_mean=float(depths.mean()), depth_max=int(depths.max()),
+                             evaluations=len(programs), seconds=seconds)

@@ -1,0 +1,108 @@
+"""A run directory: the files an evolution run leaves, under fixed names, written atomically.
+
+`scenario.yaml` (the resolved scenario), `checkpoint.pkl` (the State after the latest
+generation), `logbook.csv` and `logbook.json`, `best.txt` and `halloffame.txt` (program
+text, one program a line), `fitness.png` (max and mean fitness per generation, the
+paper's Figure 2) and `summary.json`.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import pickle
+from pathlib import Path
+from typing import Any
+
+from shepherd_pymunk.atomic import atomic_output, write_text_atomic
+from shepherd_pymunk.scenario import Scenario, ScenarioError, dump_scenario, load_scenario
+
+from .algorithm import COLUMNS, State
+from .cli import UserError
+
+SCENARIO = "scenario.yaml"
+CHECKPOINT = "checkpoint.pkl"
+LOGBOOK_CSV = "logbook.csv"
+LOGBOOK_JSON = "logbook.json"
+BEST = "best.txt"
+HALL_OF_FAME = "halloffame.txt"
+FITNESS_PLOT = "fitness.png"
+SUMMARY = "summary.json"
+
+
+def write_scenario(run: Path, scenario: Scenario) -> None:
+    """Store the fully resolved scenario of the run."""
+    write_text_atomic(run / SCENARIO, dump_scenario(scenario))
+
+
+def read_scenario(run: Path) -> Scenario:
+    """The scenario a run was started with; UserError if `run` holds no run."""
+    if not (run / CHECKPOINT).is_file():
+        raise UserError(f"{run}: no {CHECKPOINT} here, so there is no run to resume")
+    try:
+        return load_scenario(run / SCENARIO)
+    except ScenarioError as error:
+        raise UserError(f"cannot resume: {error}") from None
+
+
+def save_checkpoint(run: Path, state: State) -> None:
+    """Write the state atomically: a kill at any instant leaves the old or the new file."""
+    with atomic_output(run / CHECKPOINT) as temporary:
+        with open(temporary, "wb") as handle:
+            pickle.dump(state, handle, protocol=pickle.HIGHEST_PROTOCOL)
+
+
+def load_checkpoint(run: Path) -> State:
+    """The state saved by save_checkpoint; UserError if the file is unreadable."""
+    try:
+        with open(run / CHECKPOINT, "rb") as handle:
+            state = pickle.load(handle)
+    except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ImportError) as error:
+        raise UserError(f"{run / CHECKPOINT}: cannot read the checkpoint ({error})") from None
+    if not isinstance(state, State):
+        raise UserError(f"{run / CHECKPOINT}: not a checkpoint of this program")
+    return state
+
+
+def write_logbook(run: Path, state: State) -> None:
+    """The logbook as CSV and JSON, one row per generation, columns COLUMNS."""
+    rows = [{column: row[column] for column in COLUMNS} for row in state.logbook]
+    text = io.StringIO()
+    writer = csv.DictWriter(text, fieldnames=COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    write_text_atomic(run / LOGBOOK_CSV, text.getvalue())
+    write_text_atomic(run / LOGBOOK_JSON, json.dumps(rows, indent=1) + "\n")
+
+
+def write_programs(run: Path, state: State) -> None:
+    """best.txt (the hall of fame's first) and halloffame.txt (all of it, best first)."""
+    texts = [str(individual) for individual in state.hall_of_fame]
+    write_text_atomic(run / BEST, texts[0] + "\n")
+    write_text_atomic(run / HALL_OF_FAME, "\n".join(texts) + "\n")
+
+
+def plot_fitness(run: Path, state: State, title: str) -> None:
+    """fitness.png: maximum and mean fitness per generation."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib import pyplot
+
+    generations = [row["generation"] for row in state.logbook]
+    figure, axes = pyplot.subplots(figsize=(6.4, 4.0), dpi=120)
+    axes.plot(generations, [row["max"] for row in state.logbook], label="maximum")
+    axes.plot(generations, [row["mean"] for row in state.logbook], label="mean")
+    axes.set(xlabel="generation", ylabel="fitness (captured fraction)", ylim=(0, 1.02), title=title)
+    axes.legend(loc="lower right")
+    axes.grid(alpha=0.3)
+    figure.tight_layout()
+    with atomic_output(run / FITNESS_PLOT) as temporary:
+        figure.savefig(temporary, format="png")
+    pyplot.close(figure)
+
+
+def write_summary(run: Path, summary: dict[str, Any]) -> None:
+    """summary.json."""
+    write_text_atomic(run / SUMMARY, json.dumps(summary, indent=2) + "\n")
