@@ -100,17 +100,16 @@ def sheep_forces(c: np.ndarray, fences: np.ndarray, sheep: np.ndarray, free: np.
         xi, yi = sheep[i, 0], sheep[i, 1]
         fx, fy = out[i, 0], out[i, 1]  # what the sheep before i already added
         for k in range(i + 1, n):  # each pair once: the force on k is the opposite of that on i
-            if not free[k]:
-                continue
             dx, dy = xi - sheep[k, 0], yi - sheep[k, 1]
             r2 = dx * dx + dy * dy
-            if 0.0 < r2 < d_s2:
-                inverse_r = 1.0 / math.sqrt(r2)
-                magnitude = (f_r * (d_s2 * inverse_r * inverse_r - 1.0) - f_a) * inverse_r
-                fx += magnitude * dx
-                fy += magnitude * dy
-                out[k, 0] -= magnitude * dx
-                out[k, 1] -= magnitude * dy
+            # Branch-free (a mask instead of an if) because the mask is hard to predict.
+            interacts = 1.0 if free[k] and 0.0 < r2 < d_s2 else 0.0
+            inverse_r = 1.0 / math.sqrt(r2 + (1.0 - interacts))
+            magnitude = interacts * (f_r * (d_s2 * inverse_r * inverse_r - 1.0) - f_a) * inverse_r
+            fx += magnitude * dx
+            fy += magnitude * dy
+            out[k, 0] -= magnitude * dx
+            out[k, 1] -= magnitude * dy
         for d in range(dogs.shape[0]):
             dx, dy = xi - dogs[d, 0], yi - dogs[d, 1]
             r2 = dx * dx + dy * dy
@@ -155,13 +154,28 @@ def accelerate(c: np.ndarray, velocities: np.ndarray, forces: np.ndarray, active
 
 
 @rule
-def _crosses_fence(old_across: float, new_across: float, old_along: float, new_along: float, at: float,
-                   low: float, high: float) -> bool:
-    """Whether the move crosses the line `across = at` at a point within [low, high)."""
-    if (old_across < at) == (new_across < at):
-        return False
+def _fence_reset(old_across: float, new_across: float, old_along: float, new_along: float, at: float,
+                 low: float, high: float, jitter: float, rng_state: np.ndarray) -> float:
+    """If the move crosses the line `across = at` within [low, high), the across-coordinate
+    reset to `at` -/+ U(0, jitter) on the side it came from; otherwise NaN (no crossing)."""
+    before = old_across < at
+    if before == (new_across < at):
+        return np.nan
     crossing = old_along + (at - old_across) / (new_across - old_across) * (new_along - old_along)
-    return low <= crossing < high
+    if not low <= crossing < high:
+        return np.nan
+    offset = uniform(rng_state, 0.0, jitter)
+    return at - offset if before else at + offset
+
+
+@rule
+def _outer_reset(value: float, limit: float, jitter: float, rng_state: np.ndarray) -> float:
+    """A coordinate past the outer fence at 0 or `limit`, reset U(0, jitter) inside; else NaN."""
+    if value < 0.0:
+        return uniform(rng_state, 0.0, jitter)
+    if value > limit:
+        return limit - uniform(rng_state, 0.0, jitter)
+    return np.nan
 
 
 @rule
@@ -174,38 +188,32 @@ def move(c: np.ndarray, fences: np.ndarray, positions: np.ndarray, velocities: n
     the agent came from and that velocity component is zeroed. Then the outer fences: a
     coordinate past one is reset to U(0, jitter) inside it, with that component zeroed.
     """
-    dt, jitter = c[DT], c[JITTER]
-    limits = (c[WIDTH], c[HEIGHT])
+    dt, jitter, width, height = c[DT], c[JITTER], c[WIDTH], c[HEIGHT]
     for agent in range(positions.shape[0]):
         if not active[agent]:
             continue
         old_x, old_y = positions[agent, 0], positions[agent, 1]
-        new = (old_x + velocities[agent, 0] * dt, old_y + velocities[agent, 1] * dt)
+        x = old_x + velocities[agent, 0] * dt
+        y = old_y + velocities[agent, 1] * dt
         for j in range(fences.shape[0]):
             at, low, high = fences[j, FENCE_AT], fences[j, FENCE_LOW], fences[j, FENCE_HIGH]
-            axis = 0 if fences[j, FENCE_AXIS] == VERTICAL else 1
-            if axis == 0:
-                hit = _crosses_fence(old_x, new[0], old_y, new[1], at, low, high)
-                before = old_x < at
+            if fences[j, FENCE_AXIS] == VERTICAL:
+                reset = _fence_reset(old_x, x, old_y, y, at, low, high, jitter, rng_state)
+                if reset == reset:  # not NaN: the fence was hit
+                    x = reset
+                    velocities[agent, 0] = 0.0
             else:
-                hit = _crosses_fence(old_y, new[1], old_x, new[0], at, low, high)
-                before = old_y < at
-            if hit:
-                offset = uniform(rng_state, 0.0, jitter)
-                reset = at - offset if before else at + offset
-                new = (reset, new[1]) if axis == 0 else (new[0], reset)
-                velocities[agent, axis] = 0.0
-        for axis in range(2):
-            value = new[axis]
-            if value < 0.0:
-                value = uniform(rng_state, 0.0, jitter)
-            elif value > limits[axis]:
-                value = limits[axis] - uniform(rng_state, 0.0, jitter)
-            else:
-                continue
-            new = (value, new[1]) if axis == 0 else (new[0], value)
-            velocities[agent, axis] = 0.0
-        positions[agent, 0], positions[agent, 1] = new
+                reset = _fence_reset(old_y, y, old_x, x, at, low, high, jitter, rng_state)
+                if reset == reset:
+                    y = reset
+                    velocities[agent, 1] = 0.0
+        if not 0.0 <= x <= width:
+            x = _outer_reset(x, width, jitter, rng_state)
+            velocities[agent, 0] = 0.0
+        if not 0.0 <= y <= height:
+            y = _outer_reset(y, height, jitter, rng_state)
+            velocities[agent, 1] = 0.0
+        positions[agent, 0], positions[agent, 1] = x, y
 
 
 @rule

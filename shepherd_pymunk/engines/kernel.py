@@ -56,6 +56,8 @@ def _episode(c, fences, ops, args, stack_size, seed, n_sheep, n_dogs, n_features
             sheep_track[step + 1] = sheep
             dog_track[step + 1] = dogs
             dog_velocity_track[step + 1] = dog_velocity
+        elif n_captured == n_sheep:
+            break  # nothing left that can change the episode's outcome
     return n_captured
 
 
