@@ -1,0 +1,99 @@
+"""`python -m evolution.replay`: record a saved program or a baseline as a Rerun file.
+
+Runs fresh episodes of the controller and writes them, with each dog's features, to an
+`.rrd` file that `rerun FILE.rrd` opens. `--spawn` also opens the viewer when one can be
+shown here (the `rerun` program and a display); otherwise it says why and prints the command.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shlex
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+from typing import Sequence
+
+from evolution.cli import UserError, run_command
+from shepherd_pymunk.controllers import BASELINES, load_controller
+from shepherd_pymunk.recording import RecordingError, record_episodes
+from shepherd_pymunk.scenario import load_scenario
+from shepherd_pymunk.simulate import run_episodes
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The command line of `python -m evolution.replay`."""
+    parser = argparse.ArgumentParser(
+        prog="python -m evolution.replay",
+        description="Record a saved program or a baseline on fresh episodes as a Rerun recording (.rrd).")
+    parser.add_argument("controller", metavar="PROGRAM_OR_BASELINE",
+                        help=f"a program file, or one of {', '.join(BASELINES)}")
+    parser.add_argument("--scenario", required=True, metavar="FILE.yaml", help="the scenario file")
+    parser.add_argument("--episodes", type=int, metavar="N",
+                        help="episodes to record (default: the scenario's recording.best_episodes)")
+    parser.add_argument("--seed", type=int, metavar="S", help="seed of the episodes' starts (default: the scenario's)")
+    parser.add_argument("--engine", choices=("kernel", "pymunk"), help="engine (default: the scenario's)")
+    parser.add_argument("--out", metavar="FILE.rrd",
+                        help="where to write (default: <controller>-<scenario>.rrd in the current folder)")
+    parser.add_argument("--no-features", action="store_true", help="leave out the dogs' features")
+    parser.add_argument("--spawn", action="store_true", help="open the Rerun viewer on the file when possible")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Record the episodes, print where they are and how to open them; 0 on success."""
+    args = build_parser().parse_args(argv)
+    scenario = load_scenario(args.scenario)
+    episodes = scenario.recording.best_episodes if args.episodes is None else args.episodes
+    if episodes < 1:
+        raise UserError(f"--episodes: must be >= 1 (got {episodes})")
+    seed = scenario.seed if args.seed is None else args.seed
+    if seed < 0:
+        raise UserError(f"--seed: must be >= 0 (got {seed})")
+    out = Path(args.out) if args.out else Path(f"{Path(args.controller).stem}-{scenario.name}.rrd")
+    if out.suffix != ".rrd":
+        raise UserError(f"--out: {out}: a Rerun recording must end in .rrd")
+    program = load_controller(args.controller, scenario)
+    engine = args.engine or scenario.engine
+    results = run_episodes(scenario, program, episodes, seed=seed, engine=engine, trajectories=True)
+    assert results.trajectories is not None
+    title = f"{args.controller} on {scenario.name}: {episodes} episode(s), seed {seed}, {engine} engine"
+    try:
+        record_episodes(scenario, results.trajectories, out, title=title, program_text=program.text,
+                        features=not args.no_features)
+    except (RecordingError, OSError) as error:
+        raise UserError(f"{out}: cannot write the recording ({error})") from None
+    print(f"{title}: captured fraction {results.mean:.3f} +- {results.sem:.3f}")
+    print(f"wrote {out}")
+    if args.spawn:
+        reason = spawn_viewer(out)
+        print("opening the Rerun viewer" if reason is None else f"not opening the viewer: {reason}")
+    print(f"open it with: rerun {shlex.quote(str(out))}")
+    return 0
+
+
+def spawn_viewer(path: Path) -> str | None:
+    """Open the Rerun viewer on `path` in the background; the reason if it cannot be shown here."""
+    viewer = _viewer_program()
+    if viewer is None:
+        return "the rerun program was not found (it ships with rerun-sdk)"
+    if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        return "no display (neither DISPLAY nor WAYLAND_DISPLAY is set)"
+    try:
+        subprocess.Popen([viewer, str(path)], stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL, start_new_session=True)
+    except OSError as error:
+        return f"cannot start {viewer} ({error.strerror})"
+    return None
+
+
+def _viewer_program() -> str | None:
+    """The `rerun` program beside this Python (a virtualenv's), else the one on PATH."""
+    beside = Path(sys.executable).with_name("rerun")
+    return str(beside) if beside.is_file() else shutil.which("rerun")
+
+
+if __name__ == "__main__":
+    run_command(main)

@@ -1,0 +1,179 @@
+"""Rerun recordings, read back with the SDK's own reader and checked by the `rerun` tool."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pyarrow as pa
+import pytest
+from rerun.chunk import RrdReader
+
+from evolution import replay
+from evolution.cli import run_command
+from shepherd_pymunk.controllers import load_controller
+from shepherd_pymunk.recording import CAPTURED_SHEEP, FREE_SHEEP, EvolutionRecording, record_episodes
+from shepherd_pymunk.scenario import Scenario, parse_scenario
+from shepherd_pymunk.simulate import run_episodes
+
+STEPS = 50
+# Sheep start just below the pen's entrance, so that episodes of 50 steps capture some.
+NEAR_PEN = {"name": "near-pen", "simulation": {"steps": STEPS},
+            "sheep": {"count": 6, "spawn": {"x": [3, 22], "y": [27, 33]}},
+            "dogs": {"spawn": {"x": [5, 20], "y": [45, 55]}}}
+ALL_FEATURES = ["position", "other_dogs", "nearest_free_sheep", "centre_of_mass", "steering_point"]
+EPISODE_ENTITIES = ["field/fences", "field/pen", "field/entrance", "sheep", "dogs", "dogs/velocity", "captured"]
+FEATURE_ENTITIES = ["features/nearest_free_sheep", "features/centre_of_mass", "features/steering_point"]
+RERUN = str(Path(sys.executable).with_name("rerun"))
+
+
+def read_rrd(path: Path) -> dict[str, list[pa.RecordBatch]]:
+    """Every chunk of the file's recording, as record batches grouped by entity path."""
+    chunks: dict[str, list[pa.RecordBatch]] = {}
+    for chunk in RrdReader(path).stream().to_chunks():
+        chunks.setdefault(chunk.entity_path, []).append(chunk.to_record_batch())
+    return chunks
+
+
+def temporal(chunks: dict[str, list[pa.RecordBatch]], entity: str, component: str,
+             timeline: str = "step") -> tuple[np.ndarray, list]:
+    """The times and the values of one component on one timeline, in time order."""
+    batches = [b for b in chunks[entity] if timeline in b.schema.names and component in b.schema.names]
+    times = np.concatenate([b.column(timeline).to_numpy() for b in batches])
+    values = [value for b in batches for value in b.column(component).to_pylist()]
+    order = np.argsort(times, kind="stable")
+    return times[order], [values[i] for i in order]
+
+
+def run(scenario: Scenario, spec: str = "simple-dog", episodes: int = 2, seed: int = 1):
+    return run_episodes(scenario, load_controller(spec, scenario), episodes, seed=seed, trajectories=True)
+
+
+def test_episode_recording_reads_back_as_the_trajectories(tmp_path: Path) -> None:
+    scenario = parse_scenario({**NEAR_PEN, "dogs": {**NEAR_PEN["dogs"], "count": 2}, "features": ALL_FEATURES})
+    results = run(scenario, "rand-dog")
+    trajectories = results.trajectories
+    path = record_episodes(scenario, trajectories, tmp_path / "best.rrd", title="test", program_text="pair(1, 2)")
+    chunks = read_rrd(path)
+
+    expected = {"/scenario"} | {f"/episode/{e}/{name}" for e in range(2) for name in EPISODE_ENTITIES + FEATURE_ENTITIES}
+    assert expected <= set(chunks)
+    assert not {p for p in chunks if p.startswith("/episode/")} - expected
+    assert RrdReader(path).blueprints(), "the file carries a default blueprint"
+
+    chosen = 17
+    for episode in range(2):
+        steps, positions = temporal(chunks, f"/episode/{episode}/sheep", "Points2D:positions")
+        assert list(steps) == list(range(STEPS + 1))
+        np.testing.assert_allclose(positions[chosen], trajectories.sheep[episode, chosen], rtol=1e-6, atol=1e-4)
+        _, colours = temporal(chunks, f"/episode/{episode}/sheep", "Points2D:colors")
+        free = trajectories.free(episode, STEPS)
+        packed = [(r << 24) | (g << 16) | (b << 8) | 0xFF for r, g, b in (FREE_SHEEP, CAPTURED_SHEEP)]
+        assert colours[-1] == [packed[0] if f else packed[1] for f in free]
+
+        _, captured = temporal(chunks, f"/episode/{episode}/captured", "Scalars:scalars")
+        assert len(captured) == STEPS + 1
+        assert captured[-1][0] == results.fractions[episode] * scenario.sheep.count == results.captured[episode]
+
+        _, dogs = temporal(chunks, f"/episode/{episode}/dogs", "Points2D:positions")
+        _, strips = temporal(chunks, f"/episode/{episode}/features/nearest_free_sheep", "LineStrips2D:strips")
+        free = trajectories.free(episode, chosen)
+        for dog, (start, end) in zip(dogs[chosen], strips[chosen]):
+            assert start == pytest.approx(dog)
+            distances = np.linalg.norm(trajectories.sheep[episode, chosen][free] - np.array(dog), axis=1)
+            nearest = trajectories.sheep[episode, chosen][free][np.argmin(distances)]
+            np.testing.assert_allclose(end, nearest, atol=1e-4)
+    assert results.captured.sum() > 0, "the scenario must capture sheep for the count check to mean something"
+
+    verified = subprocess.run([RERUN, "rrd", "verify", str(path)], capture_output=True, text=True, timeout=60)
+    assert verified.returncode == 0, verified.stderr
+
+
+def test_features_shown_are_those_the_dog_reads(tmp_path: Path) -> None:
+    scenario = parse_scenario(NEAR_PEN)  # the one-dog features: position and nearest free sheep
+    trajectories = run(scenario, episodes=1).trajectories
+    with_features = read_rrd(record_episodes(scenario, trajectories, tmp_path / "a.rrd", title="a"))
+    assert "/episode/0/features/nearest_free_sheep" in with_features
+    assert not {"/episode/0/features/centre_of_mass", "/episode/0/features/steering_point"} & set(with_features)
+    without = read_rrd(record_episodes(scenario, trajectories, tmp_path / "b.rrd", title="b", features=False))
+    assert not [p for p in without if "/features/" in p]
+
+
+def test_evolution_recording_holds_statistics_and_replays(tmp_path: Path) -> None:
+    scenario = parse_scenario(NEAR_PEN)
+    one = run(scenario, episodes=1).trajectories
+    path = tmp_path / "evolution.rrd"
+    recording = EvolutionRecording(scenario, path)
+    for generation in range(3):
+        recording.log_generation(generation, {"fitness": {"max": 0.5 + generation / 10, "mean": 0.25},
+                                              "size": {"mean": 10.0 + generation}})
+    recording.log_replay(0, "pair(dog_x, 1.0)", one)
+    recording.log_replay(2, "pair(nfs_x, 2.0)", one)
+    with pytest.raises(ValueError):
+        recording.log_replay(1, "pair(1, 2)", run(scenario, episodes=2).trajectories)
+    assert not path.exists(), "nothing appears before close"
+    assert recording.close() == path
+    assert [p.name for p in tmp_path.iterdir()] == ["evolution.rrd"]
+
+    chunks = read_rrd(path)
+    generations, maxima = temporal(chunks, "/evolution/fitness/max", "Scalars:scalars", "generation")
+    assert list(generations) == [0, 1, 2]
+    assert [m[0] for m in maxima] == pytest.approx([0.5, 0.6, 0.7])
+    assert "/evolution/size/mean" in chunks
+    for generation in (0, 2):
+        steps, positions = temporal(chunks, f"/replay/{generation}/sheep", "Points2D:positions")
+        assert len(steps) == STEPS + 1
+        np.testing.assert_allclose(positions[-1], one.sheep[0, -1], atol=1e-4)
+        assert f"/replay/{generation}/program" in chunks
+    verified = subprocess.run([RERUN, "rrd", "verify", str(path)], capture_output=True, text=True, timeout=60)
+    assert verified.returncode == 0, verified.stderr
+
+
+def test_evolution_recording_left_by_an_error_writes_nothing(tmp_path: Path) -> None:
+    with pytest.raises(KeyError):
+        with EvolutionRecording(parse_scenario(NEAR_PEN), tmp_path / "evolution.rrd") as recording:
+            recording.log_generation(0, {"fitness": {"max": 0.1}})
+            raise KeyError("interrupted")
+    assert list(tmp_path.iterdir()) == []
+
+
+def write_scenario(tmp_path: Path, text: str | None = None) -> Path:
+    path = tmp_path / "near-pen.yaml"
+    path.write_text(text if text is not None else
+                    "simulation: {steps: 50}\nsheep: {count: 6, spawn: {x: [3, 22], y: [27, 33]}}\n"
+                    "dogs: {spawn: {x: [5, 20], y: [45, 55]}}\n", encoding="utf-8")
+    return path
+
+
+def run_replay(argv: list[str]) -> int:
+    with pytest.raises(SystemExit) as exit_:
+        run_command(replay.main, argv)
+    return exit_.value.code
+
+
+def test_replay_command_writes_and_says_how_to_open(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                                    monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    out = tmp_path / "replay.rrd"
+    status = run_replay(["simple-dog", "--scenario", str(write_scenario(tmp_path)), "--episodes", "2",
+                         "--out", str(out), "--spawn"])
+    printed = capsys.readouterr().out
+    assert status == 0
+    assert f"rerun {out}" in printed
+    assert "not opening the viewer: no display" in printed
+    assert {f"/episode/{e}/sheep" for e in range(2)} <= set(read_rrd(out))
+
+
+@pytest.mark.parametrize("case", ["missing program", "bad scenario", "not rrd"])
+def test_replay_bad_input_is_one_line_and_exit_2(case: str, tmp_path: Path,
+                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    scenario = write_scenario(tmp_path, "sheep: {count: 0}\n" if case == "bad scenario" else None)
+    program = str(tmp_path / "missing.txt") if case == "missing program" else "simple-dog"
+    out = tmp_path / ("x.txt" if case == "not rrd" else "x.rrd")
+    assert run_replay([program, "--scenario", str(scenario), "--out", str(out)]) == 2
+    error = capsys.readouterr().err
+    assert error.startswith("error: ") and error.count("\n") == 1
+    assert not out.exists()
