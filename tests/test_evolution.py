@@ -1,0 +1,227 @@
+"""The generational loop and the run command: determinism whatever runs the episodes
+(threads, a Dask cluster), the elite carried and re-measured, resume after a kill or a
+Ctrl-C equal to an uninterrupted run, the run directory's files, bad input refused."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from evolution.algorithm import COLUMNS, Evolution, State
+from evolution.cli import EXIT_INTERRUPTED, run_command
+from evolution.fitness import EVOLUTION_STREAM, DaskBackend, LocalBackend, generation_fitness
+from evolution.primitives import encode
+from evolution.run import main
+from shepherd_pymunk.controllers import load_controller, program_from_text
+from shepherd_pymunk.rng import episode_seeds
+from shepherd_pymunk.scenario import Scenario
+from shepherd_pymunk.simulate import simulate
+
+from conftest import make_scenario
+
+SMALL = {"simulation": {"steps": 100}, "episodes": 2, "seed": 7,
+         "gp": {"population": 16, "generations": 4, "final_episodes": 50}}
+# Slow enough per generation (about 0.1 s) that a process can be stopped mid-run.
+STOPPABLE = {"name": "stoppable", "episodes": 4, "seed": 3,
+             "gp": {"population": 30, "generations": 12, "final_episodes": 50}}
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _warm(compiled: None) -> None:
+    """Every test here runs the compiled kernel."""
+
+
+def trace(state: State) -> tuple[list[dict], list[str]]:
+    """What a run computed: its logbook without timings, and its hall of fame."""
+    rows = [{k: v for k, v in row.items() if k != "seconds"} for row in state.logbook]
+    return rows, [str(individual) for individual in state.hall_of_fame]
+
+
+def evolve(scenario: Scenario, backend: object) -> State:
+    """A whole run of `scenario` through `backend`."""
+    return Evolution(scenario, backend).run()  # type: ignore[arg-type]
+
+
+@pytest.fixture(scope="module")
+def small() -> Scenario:
+    return make_scenario(**SMALL)
+
+
+@pytest.fixture(scope="module")
+def reference(small: Scenario) -> State:
+    """The small run on the local backend, all threads."""
+    return evolve(small, LocalBackend(small))
+
+
+def test_runs_do_not_depend_on_the_number_of_threads(small: Scenario, reference: State) -> None:
+    assert trace(evolve(small, LocalBackend(small, threads=1))) == trace(reference)
+    assert len(reference.logbook) == 4 and reference.population[0].fitness.valid
+
+
+def test_a_dask_cluster_gives_the_local_result(small: Scenario, reference: State) -> None:
+    from dask.distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as cluster, \
+            Client(cluster) as client:
+        assert trace(evolve(small, DaskBackend(small, client))) == trace(reference)
+
+
+def test_the_elite_is_carried_and_measured_again(small: Scenario) -> None:
+    evolution = Evolution(small, LocalBackend(small))
+    state = evolution.start()
+    best = str(state.best)
+    evolution.advance(state)
+    elite = state.population[0]
+    assert str(elite) == best
+    programs = [encode(individual, evolution.language) for individual in state.population]
+    assert elite.fitness.values[0] == generation_fitness(evolution.backend, small, programs, small.seed, 1)[0]
+
+
+def test_fitness_is_the_mean_captured_fraction_on_fresh_starts() -> None:
+    scenario = make_scenario(episodes=3, seed=5)
+    programs = [load_controller("simple-dog", scenario), program_from_text("pair(nfs_x, nfs_y)", scenario)]
+    fitness = generation_fitness(LocalBackend(scenario), scenario, programs, scenario.seed, 2)
+    # Episode e runs program e mod 2 from the e-th seed of the generation's own stream.
+    seeds = episode_seeds(scenario.seed, 6, EVOLUTION_STREAM + 2)
+    for index, program in enumerate(programs):
+        alone = simulate(scenario, [program], np.zeros(3, dtype=np.int64), seeds[index::2])
+        assert fitness[index] == alone.mean
+    assert fitness[0] > 0
+
+
+def write_scenario(folder: Path, data: dict) -> Path:
+    path = folder / f"{data.get('name', 'small')}.yaml"
+    path.write_text(yaml.safe_dump(data), encoding="utf-8")
+    return path
+
+
+def test_the_run_directory(tmp_path: Path, capsys: pytest.CaptureFixture[str], reference: State) -> None:
+    scenario = write_scenario(tmp_path, SMALL)
+    run = tmp_path / "run"
+    assert main([str(scenario), "--out", str(run), "--workers", "1"]) == 0
+    names = {"scenario.yaml", "logbook.csv", "logbook.json", "best.txt", "halloffame.txt", "fitness.png",
+             "checkpoint.pkl", "summary.json"}
+    assert names <= {path.name for path in run.iterdir()}
+    with open(run / "logbook.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    assert tuple(rows[0]) == COLUMNS and [int(row["generation"]) for row in rows] == [0, 1, 2, 3]
+    assert [list(row) for row in json.loads((run / "logbook.json").read_text())] == [list(COLUMNS)] * 4
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["seed"] == 7 and summary["best_fitness"]["episodes"] == 50
+    assert summary["best_program"] == (run / "best.txt").read_text().strip() == str(reference.hall_of_fame[0])
+    loaded = make_scenario(**yaml.safe_load((run / "scenario.yaml").read_text()))
+    for line in (run / "halloffame.txt").read_text().splitlines():
+        program_from_text(line, loaded)
+    assert (run / "fitness.png").read_bytes()[:4] == b"\x89PNG"
+    output = capsys.readouterr().out
+    assert "generation 4/4" in output and "best" in output  # plain lines when not a terminal
+
+
+def command(*args: str) -> list[str]:
+    return [sys.executable, "-m", "evolution.run", *args]
+
+
+def stop_midway(arguments: list[str], run: Path, signal_number: int) -> subprocess.CompletedProcess:
+    """Start the command, send `signal_number` once the first checkpoint exists, and wait."""
+    process = subprocess.Popen(command(*arguments), cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True)
+    deadline = time.monotonic() + 120
+    while not (run / "checkpoint.pkl").exists() and process.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.005)
+    process.send_signal(signal_number)
+    stdout, stderr = process.communicate(timeout=120)
+    assert not (run / "summary.json").exists(), "the run finished before it could be stopped"
+    return subprocess.CompletedProcess(process.args, process.returncode, stdout, stderr)
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
+    folder = tmp_path_factory.mktemp("uninterrupted")
+    assert main([str(write_scenario(folder, STOPPABLE)), "--out", str(folder / "run"), "--quiet"]) == 0
+    return folder, json.loads((folder / "run" / "summary.json").read_text())
+
+
+def assert_same_run(run: Path, reference: Path, summary: dict) -> None:
+    for name in ("best.txt", "halloffame.txt"):
+        assert (run / name).read_text() == (reference / name).read_text()
+    rows = [{k: v for k, v in row.items() if k != "seconds"} for row in json.loads((run / "logbook.json").read_text())]
+    expected = [{k: v for k, v in row.items() if k != "seconds"}
+                for row in json.loads((reference / "logbook.json").read_text())]
+    assert rows == expected
+    assert json.loads((run / "summary.json").read_text())["best_fitness"] == summary["best_fitness"]
+
+
+def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path: Path, uninterrupted: tuple[Path, dict]) -> None:
+    run = tmp_path / "run"
+    stop_midway([str(write_scenario(tmp_path, STOPPABLE)), "--out", str(run), "--quiet"], run, signal.SIGKILL)
+    assert main(["--resume", str(run), "--quiet"]) == 0
+    assert_same_run(run, uninterrupted[0] / "run", uninterrupted[1])
+
+
+def test_ctrl_c_saves_and_says_how_to_resume(tmp_path: Path, uninterrupted: tuple[Path, dict]) -> None:
+    run = tmp_path / "run"
+    scenario = write_scenario(tmp_path, STOPPABLE)
+    stopped = stop_midway([str(scenario), "--out", str(run)], run, signal.SIGINT)
+    assert stopped.returncode == EXIT_INTERRUPTED
+    assert f"--resume {run}" in stopped.stderr and "Traceback" not in stopped.stderr
+    assert main([str(scenario), "--out", str(run), "--resume", "--quiet"]) == 0
+    assert_same_run(run, uninterrupted[0] / "run", uninterrupted[1])
+
+
+def test_a_bad_gp_section_is_refused_in_one_line(tmp_path: Path) -> None:
+    scenario = write_scenario(tmp_path, {"name": "bad", "gp": {"population": 1}})
+    result = subprocess.run(command(str(scenario), "--out", str(tmp_path / "run")), cwd=ROOT, capture_output=True,
+                            text=True, timeout=120)
+    assert result.returncode == 2
+    assert result.stderr.count("\n") == 1 and result.stderr.startswith("error: ") and "gp.population" in result.stderr
+    assert not (tmp_path / "run").exists()
+
+
+@pytest.mark.parametrize("data, arguments, words", [
+    ({"gp": {"functions": ["add", "pow"]}}, [], "gp.functions"),
+    ({"gp": {"ramp_depth": 12}}, [], "gp.ramp_depth"),
+    ({"gp": {"p_mutation": 1.5}}, [], "gp.p_mutation"),
+    ({"gp": {"max_depht": 5}}, [], "gp.max_depht: unknown key"),
+    ({}, ["--generations", "0"], "gp.generations"),
+    ({}, ["--workers", "99"], "--workers"),
+    ({}, ["--resume"], "no checkpoint.pkl here"),
+])
+def test_bad_input_is_one_line_and_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str], data: dict,
+                                          arguments: list[str], words: str) -> None:
+    scenario = write_scenario(tmp_path, {"name": "bad", **data})
+    with pytest.raises(SystemExit) as exit_:
+        run_command(main, [str(scenario), "--out", str(tmp_path / "run"), *arguments])
+    error = capsys.readouterr().err
+    assert exit_.value.code == 2 and error.count("\n") == 1 and words in error, error
+
+
+def test_a_run_directory_is_not_overwritten_nor_resumed_with_other_settings(tmp_path: Path,
+                                                                            uninterrupted: tuple[Path, dict],
+                                                                            capsys: pytest.CaptureFixture[str]) -> None:
+    folder = uninterrupted[0]
+    for arguments in ([str(folder / "stoppable.yaml"), "--out", str(folder / "run")],
+                      ["--resume", str(folder / "run"), "--seed", "4"]):
+        with pytest.raises(SystemExit) as exit_:
+            run_command(main, arguments)
+        assert exit_.value.code == 2
+    errors = capsys.readouterr().err.splitlines()
+    assert "already holds a run" in errors[0] and "other settings (seed)" in errors[1]
+
+
+def test_help() -> None:
+    result = subprocess.run(command("--help"), cwd=ROOT, capture_output=True, text=True, timeout=120,
+                            env={**os.environ, "COLUMNS": "120"})
+    for option in ("--out", "--generations", "--population", "--seed", "--engine", "--workers", "--resume",
+                   "--quiet", "--dask"):
+        assert option in result.stdout
