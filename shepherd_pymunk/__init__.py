@@ -1,0 +1,22 @@
+"""shepherd_pymunk: the paper's shepherding world, on pymunk and on a compiled batch engine.
+
+    from shepherd_pymunk import load_scenario, load_controller, run_episodes
+
+    scenario = load_scenario("scenarios/one_dog.yaml")
+    dog = load_controller("simple-dog", scenario)          # or a program file, e.g. best.txt
+    result = run_episodes(scenario, dog, episodes=1000, seed=1)
+    print(result.mean, result.sem)                        # mean captured fraction +- SE
+    result = run_episodes(scenario, dog, episodes=3, engine="pymunk", trajectories=True)
+    result.trajectories.sheep.shape                        # (3, steps + 1, sheep, 2)
+"""
+
+from .controllers import load_controller, program_from_text
+from .episodes import EpisodeResults, Trajectories
+from .program import Program, ProgramError
+from .scenario import Scenario, ScenarioError, load_scenario, parse_scenario
+from .simulate import run_episodes, simulate
+
+__all__ = [
+    "EpisodeResults", "Program", "ProgramError", "Scenario", "ScenarioError", "Trajectories",
+    "load_controller", "load_scenario", "parse_scenario", "program_from_text", "run_episodes", "simulate",
+]

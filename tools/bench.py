@@ -1,0 +1,154 @@
+"""Benchmarks: prints figures, asserts nothing. The machine may be shared and noisy, so
+every figure is the median of several repeats, and ratios are given where they matter.
+
+    python tools/bench.py                 # every section
+    python tools/bench.py kernel pymunk   # some sections
+    python tools/bench.py --repeats 7 kernel
+
+Sections: kernel (ms per episode, 20 sheep, 1 dog, 500 steps, simple-dog and a random
+depth-10 tree, 1 thread and all threads), pymunk (the same on the pymunk engine),
+generation (seconds per generation of the one-dog evolution, population 250 x 10
+episodes, breeding and encoding included), recording (seconds to write best.rrd and the
+overhead of evolution.rrd per generation).
+"""
+
+from __future__ import annotations
+
+import argparse
+import random
+import statistics
+import tempfile
+import time
+from pathlib import Path
+from typing import Callable
+
+import numba
+
+from shepherd_pymunk.controllers import load_controller
+from shepherd_pymunk.program import Program
+from shepherd_pymunk.scenario import Scenario, load_scenario
+from shepherd_pymunk.simulate import run_episodes
+
+ROOT = Path(__file__).resolve().parent.parent
+ONE_DOG = ROOT / "scenarios" / "one_dog.yaml"
+
+
+def median_seconds(action: Callable[[], object], repeats: int) -> float:
+    """Median wall time of `repeats` calls of `action`, after one warm-up call."""
+    action()
+    times = []
+    for _ in range(repeats):
+        started = time.perf_counter()
+        action()
+        times.append(time.perf_counter() - started)
+    return statistics.median(times)
+
+
+def random_deep_tree(scenario: Scenario, depth: int = 10, seed: int = 7) -> Program:
+    """A grown random tree of the evolution's language whose depth is exactly `depth`."""
+    from evolution.operators import grown_tree, node_depths
+    from evolution.primitives import encode, language
+
+    lang = language(scenario)
+    rng = random.Random(seed)
+    while True:
+        tree = grown_tree(lang, rng, depth, scenario.gp.grow_leaf_probability)
+        if max(node_depths(tree)) == depth:
+            return encode(tree, lang)
+
+
+def controllers(scenario: Scenario) -> dict[str, Program]:
+    """The programs every engine section runs."""
+    return {"simple-dog": load_controller("simple-dog", scenario), "random depth-10": random_deep_tree(scenario)}
+
+
+def bench_kernel(scenario: Scenario, repeats: int) -> None:
+    """ms per episode of the batch engine, one thread and every thread."""
+    episodes = 4000
+    threads = numba.config.NUMBA_NUM_THREADS
+    print(f"kernel engine: {episodes} episodes a call, median of {repeats}")
+    for name, program in controllers(scenario).items():
+        row = []
+        for count in sorted({1, threads}):
+            numba.set_num_threads(count)
+            seconds = median_seconds(lambda: run_episodes(scenario, program, episodes, seed=3), repeats)
+            row.append((count, 1000 * seconds / episodes))
+        numba.set_num_threads(threads)
+        figures = ", ".join(f"{ms:.3f} ms/episode on {count} thread{'s' if count > 1 else ''}" for count, ms in row)
+        speedup = f" (x{row[0][1] / row[-1][1]:.2f} with {threads} threads)" if len(row) > 1 else ""
+        print(f"  {name:16s} {figures}{speedup}  [{len(program)} nodes]")
+
+
+def bench_pymunk(scenario: Scenario, repeats: int) -> None:
+    """ms per episode of the pymunk engine, and its ratio to the kernel on one thread."""
+    episodes = 20
+    print(f"pymunk engine: {episodes} episodes a call, median of {repeats}")
+    numba.set_num_threads(1)
+    for name, program in controllers(scenario).items():
+        pymunk_ms = 1000 * median_seconds(
+            lambda: run_episodes(scenario, program, episodes, seed=3, engine="pymunk"), repeats) / episodes
+        kernel_ms = 1000 * median_seconds(lambda: run_episodes(scenario, program, 400, seed=3), repeats) / 400
+        print(f"  {name:16s} {pymunk_ms:.2f} ms/episode (x{pymunk_ms / kernel_ms:.0f} the kernel on one thread)")
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+
+
+def bench_generation(scenario: Scenario, repeats: int) -> None:
+    """Seconds per generation of the one-dog evolution and the share spent simulating."""
+    from evolution.algorithm import Evolution
+    from evolution.fitness import LocalBackend
+
+    generations = 3
+    evolution = Evolution(scenario, LocalBackend(scenario))
+    state = evolution.start()
+    times = []
+    for _ in range(max(repeats, generations)):
+        started = time.perf_counter()
+        evolution.advance(state)
+        times.append(time.perf_counter() - started)
+    per_generation = statistics.median(times)
+    total = per_generation * scenario.gp.generations
+    print(f"generation: population {scenario.gp.population} x {scenario.episodes} episodes, "
+          f"median of {len(times)} generations")
+    print(f"  {per_generation:.2f} s per generation -> {total / 60:.1f} min for {scenario.gp.generations} generations")
+
+
+def bench_recording(scenario: Scenario, repeats: int) -> None:
+    """Seconds to record 3 episodes (best.rrd) and one generation's evolution.rrd entries."""
+    from shepherd_pymunk.recording import EvolutionRecording, record_episodes
+
+    program = load_controller("simple-dog", scenario)
+    result = run_episodes(scenario, program, 3, seed=3, trajectories=True)
+    assert result.trajectories is not None
+    with tempfile.TemporaryDirectory() as folder:
+        best = median_seconds(lambda: record_episodes(scenario, result.trajectories, Path(folder) / "best.rrd",
+                                                      title="bench"), repeats)
+        replay = run_episodes(scenario, program, 1, seed=3, trajectories=True).trajectories
+        recording = EvolutionRecording(scenario, Path(folder) / "evolution.rrd")
+        stats = {"max": 0.5, "mean": 0.2, "size_mean": 40.0}
+        generation = median_seconds(lambda: recording.log_generation(1, stats), repeats)
+        replayed = median_seconds(lambda: recording.log_replay(1, str(program.text), replay), repeats)
+        recording.close()
+    print(f"recording: median of {repeats}")
+    print(f"  best.rrd (3 episodes x {scenario.simulation.steps} steps): {best:.3f} s")
+    print(f"  evolution.rrd: {1000 * generation:.2f} ms per generation's statistics, "
+          f"{1000 * replayed:.1f} ms per replayed episode (every {scenario.recording.every} generations)")
+
+
+SECTIONS = {"kernel": bench_kernel, "pymunk": bench_pymunk, "generation": bench_generation,
+            "recording": bench_recording}
+
+
+def main() -> None:
+    """Run the chosen sections on scenarios/one_dog.yaml."""
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("sections", nargs="*", choices=[*SECTIONS, []], default=list(SECTIONS))
+    parser.add_argument("--repeats", type=int, default=5, help="repeats per figure (median reported)")
+    args = parser.parse_args()
+    scenario = load_scenario(ONE_DOG)
+    print(f"{numba.config.NUMBA_NUM_THREADS} threads available; scenario {ONE_DOG.name}")
+    for section in args.sections or SECTIONS:
+        SECTIONS[section](scenario, args.repeats)
+
+
+if __name__ == "__main__":
+    main()
