@@ -13,14 +13,60 @@ import shlex
 import shutil
 import subprocess
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
 
-from evolution.cli import UserError, run_command
 from shepherd_pymunk.controllers import BASELINES, load_controller
+from shepherd_pymunk.episodes import EpisodeResults, Trajectories
+from shepherd_pymunk.program import Program
 from shepherd_pymunk.recording import RecordingError, record_episodes
-from shepherd_pymunk.scenario import load_scenario
+from shepherd_pymunk.scenario import Scenario, load_scenario
 from shepherd_pymunk.simulate import run_episodes
+
+from .cli import UserError, run_command
+
+
+def add_controller_arguments(parser: argparse.ArgumentParser) -> None:
+    """The arguments replay and render share: the controller, --scenario, --seed and --engine."""
+    parser.add_argument("controller", metavar="PROGRAM_OR_BASELINE",
+                        help=f"a program file (e.g. runs/.../best.txt), or one of {', '.join(BASELINES)}")
+    parser.add_argument("--scenario", required=True, metavar="FILE.yaml", help="the scenario file")
+    parser.add_argument("--seed", type=int, metavar="S", help="seed of the episodes' starts (default: the scenario's)")
+    parser.add_argument("--engine", choices=("kernel", "pymunk"), help="engine (default: the scenario's)")
+
+
+@dataclass(frozen=True)
+class Request:
+    """A controller to run on a scenario, from a seed, with an engine."""
+
+    name: str
+    scenario: Scenario
+    program: Program
+    seed: int
+    engine: str
+
+    @classmethod
+    def from_arguments(cls, args: argparse.Namespace) -> Request:
+        """Read the shared arguments; ScenarioError, ProgramError or UserError if they are wrong."""
+        if args.seed is not None and args.seed < 0:
+            raise UserError(f"--seed: must be >= 0 (got {args.seed})")
+        scenario = load_scenario(args.scenario)
+        program = load_controller(args.controller, scenario)
+        seed = scenario.seed if args.seed is None else args.seed
+        return cls(args.controller, scenario, program, seed, args.engine or scenario.engine)
+
+    def run(self, episodes: int) -> tuple[EpisodeResults, Trajectories]:
+        """Run `episodes` fresh episodes, keeping their trajectories."""
+        results = run_episodes(self.scenario, self.program, episodes, seed=self.seed, engine=self.engine,
+                               trajectories=True)
+        assert results.trajectories is not None
+        return results, results.trajectories
+
+    def title(self, episodes: int) -> str:
+        """One line naming the controller, scenario, episodes, seed and engine."""
+        return (f"{self.name} on {self.scenario.name}: {episodes} episode(s), seed {self.seed}, "
+                f"{self.engine} engine")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -28,13 +74,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="python -m evolution.replay",
         description="Record a saved program or a baseline on fresh episodes as a Rerun recording (.rrd).")
-    parser.add_argument("controller", metavar="PROGRAM_OR_BASELINE",
-                        help=f"a program file, or one of {', '.join(BASELINES)}")
-    parser.add_argument("--scenario", required=True, metavar="FILE.yaml", help="the scenario file")
+    add_controller_arguments(parser)
     parser.add_argument("--episodes", type=int, metavar="N",
                         help="episodes to record (default: the scenario's recording.best_episodes)")
-    parser.add_argument("--seed", type=int, metavar="S", help="seed of the episodes' starts (default: the scenario's)")
-    parser.add_argument("--engine", choices=("kernel", "pymunk"), help="engine (default: the scenario's)")
     parser.add_argument("--out", metavar="FILE.rrd",
                         help="where to write (default: <controller>-<scenario>.rrd in the current folder)")
     parser.add_argument("--no-features", action="store_true", help="leave out the dogs' features")
@@ -45,23 +87,17 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Record the episodes, print where they are and how to open them; 0 on success."""
     args = build_parser().parse_args(argv)
-    scenario = load_scenario(args.scenario)
-    episodes = scenario.recording.best_episodes if args.episodes is None else args.episodes
+    request = Request.from_arguments(args)
+    episodes = request.scenario.recording.best_episodes if args.episodes is None else args.episodes
     if episodes < 1:
         raise UserError(f"--episodes: must be >= 1 (got {episodes})")
-    seed = scenario.seed if args.seed is None else args.seed
-    if seed < 0:
-        raise UserError(f"--seed: must be >= 0 (got {seed})")
-    out = Path(args.out) if args.out else Path(f"{Path(args.controller).stem}-{scenario.name}.rrd")
+    out = Path(args.out) if args.out else Path(f"{Path(args.controller).stem}-{request.scenario.name}.rrd")
     if out.suffix != ".rrd":
         raise UserError(f"--out: {out}: a Rerun recording must end in .rrd")
-    program = load_controller(args.controller, scenario)
-    engine = args.engine or scenario.engine
-    results = run_episodes(scenario, program, episodes, seed=seed, engine=engine, trajectories=True)
-    assert results.trajectories is not None
-    title = f"{args.controller} on {scenario.name}: {episodes} episode(s), seed {seed}, {engine} engine"
+    results, trajectories = request.run(episodes)
+    title = request.title(episodes)
     try:
-        record_episodes(scenario, results.trajectories, out, title=title, program_text=program.text,
+        record_episodes(request.scenario, trajectories, out, title=title, program_text=request.program.text,
                         features=not args.no_features)
     except (RecordingError, OSError) as error:
         raise UserError(f"{out}: cannot write the recording ({error})") from None

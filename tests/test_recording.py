@@ -19,10 +19,10 @@ from shepherd_pymunk.scenario import Scenario, parse_scenario
 from shepherd_pymunk.simulate import run_episodes
 
 STEPS = 50
-# Sheep start just below the pen's entrance, so that episodes of 50 steps capture some.
+# Sheep start below the pen's entrance, so that episodes of 50 steps capture some, not all.
 NEAR_PEN = {"name": "near-pen", "simulation": {"steps": STEPS},
-            "sheep": {"count": 6, "spawn": {"x": [3, 22], "y": [27, 33]}},
-            "dogs": {"spawn": {"x": [5, 20], "y": [45, 55]}}}
+            "sheep": {"count": 8, "spawn": {"x": [3, 50], "y": [27, 50]}},
+            "dogs": {"spawn": {"x": [5, 50], "y": [55, 65]}}}
 ALL_FEATURES = ["position", "other_dogs", "nearest_free_sheep", "centre_of_mass", "steering_point"]
 EPISODE_ENTITIES = ["field/fences", "field/pen", "field/entrance", "sheep", "dogs", "dogs/velocity", "captured"]
 FEATURE_ENTITIES = ["features/nearest_free_sheep", "features/centre_of_mass", "features/steering_point"]
@@ -53,8 +53,11 @@ def run(scenario: Scenario, spec: str = "simple-dog", episodes: int = 2, seed: i
 
 def test_episode_recording_reads_back_as_the_trajectories(tmp_path: Path) -> None:
     scenario = parse_scenario({**NEAR_PEN, "dogs": {**NEAR_PEN["dogs"], "count": 2}, "features": ALL_FEATURES})
-    results = run(scenario, "rand-dog")
+    results = run(scenario, "rand-dog", seed=0)
     trajectories = results.trajectories
+    chosen = 17
+    assert 0 < results.captured.sum() < 2 * scenario.sheep.count, "some sheep captured, some not"
+    assert trajectories.free(1, chosen).sum() < scenario.sheep.count, "a sheep captured by the chosen step"
     path = record_episodes(scenario, trajectories, tmp_path / "best.rrd", title="test", program_text="pair(1, 2)")
     chunks = read_rrd(path)
 
@@ -63,7 +66,6 @@ def test_episode_recording_reads_back_as_the_trajectories(tmp_path: Path) -> Non
     assert not {p for p in chunks if p.startswith("/episode/")} - expected
     assert RrdReader(path).blueprints(), "the file carries a default blueprint"
 
-    chosen = 17
     for episode in range(2):
         steps, positions = temporal(chunks, f"/episode/{episode}/sheep", "Points2D:positions")
         assert list(steps) == list(range(STEPS + 1))
@@ -80,12 +82,12 @@ def test_episode_recording_reads_back_as_the_trajectories(tmp_path: Path) -> Non
         _, dogs = temporal(chunks, f"/episode/{episode}/dogs", "Points2D:positions")
         _, strips = temporal(chunks, f"/episode/{episode}/features/nearest_free_sheep", "LineStrips2D:strips")
         free = trajectories.free(episode, chosen)
+        assert len(strips[chosen]) == scenario.dogs.count
         for dog, (start, end) in zip(dogs[chosen], strips[chosen]):
             assert start == pytest.approx(dog)
             distances = np.linalg.norm(trajectories.sheep[episode, chosen][free] - np.array(dog), axis=1)
             nearest = trajectories.sheep[episode, chosen][free][np.argmin(distances)]
             np.testing.assert_allclose(end, nearest, atol=1e-4)
-    assert results.captured.sum() > 0, "the scenario must capture sheep for the count check to mean something"
 
     verified = subprocess.run([RERUN, "rrd", "verify", str(path)], capture_output=True, text=True, timeout=60)
     assert verified.returncode == 0, verified.stderr
@@ -142,8 +144,8 @@ def test_evolution_recording_left_by_an_error_writes_nothing(tmp_path: Path) -> 
 def write_scenario(tmp_path: Path, text: str | None = None) -> Path:
     path = tmp_path / "near-pen.yaml"
     path.write_text(text if text is not None else
-                    "simulation: {steps: 50}\nsheep: {count: 6, spawn: {x: [3, 22], y: [27, 33]}}\n"
-                    "dogs: {spawn: {x: [5, 20], y: [45, 55]}}\n", encoding="utf-8")
+                    "simulation: {steps: 50}\nsheep: {count: 8, spawn: {x: [3, 50], y: [27, 50]}}\n"
+                    "dogs: {spawn: {x: [5, 50], y: [55, 65]}}\n", encoding="utf-8")
     return path
 
 
