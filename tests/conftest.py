@@ -1,0 +1,73 @@
+"""Shared fixtures of the world's test suite: scenarios, their constant arrays, random
+streams, and one session-wide warm-up of the compiled kernel (numba compile time is the
+largest single cost of the suite, so it is paid once)."""
+
+from __future__ import annotations
+
+from typing import Any, Callable
+
+import numpy as np
+import pytest
+
+from shepherd_pymunk.controllers import load_controller
+from shepherd_pymunk.geometry import inner_fences, world_constants
+from shepherd_pymunk.scenario import Scenario, parse_scenario
+from shepherd_pymunk.simulate import run_episodes
+
+#: A three-dog world with every feature group enabled (the paper's multi-dog experiment).
+MULTI_DOG = {"dogs": {"count": 3}, "features": ["position", "other_dogs", "nearest_free_sheep",
+                                                "centre_of_mass", "steering_point"]}
+
+
+def make_scenario(**data: Any) -> Scenario:
+    """A validated scenario from keyword data (nested dicts), the paper's defaults elsewhere."""
+    return parse_scenario(data, source="<test>")
+
+
+def rng(seed: int) -> np.ndarray:
+    """A fresh one-element SplitMix64 state, as the rule functions take it."""
+    return np.array([seed], dtype=np.uint64)
+
+
+@pytest.fixture(scope="session")
+def compiled() -> None:
+    """Compile (or load from numba's cache) the kernel and every rule it calls, once.
+
+    Both the batch kernel and the rule functions called from Python reuse these
+    compilations, so every test that touches compiled code depends on this fixture.
+    """
+    scenario = Scenario()
+    for name in ("simple-dog", "rand-dog"):
+        run_episodes(scenario, load_controller(name, scenario), 2, seed=0, trajectories=True)
+
+
+@pytest.fixture(scope="session")
+def scenario() -> Scenario:
+    """The paper's one-dog scenario (all defaults)."""
+    return Scenario()
+
+
+@pytest.fixture(scope="session")
+def multi_dog() -> Scenario:
+    """The paper's three-dog scenario with every feature group."""
+    return make_scenario(**MULTI_DOG)
+
+
+@pytest.fixture(scope="session")
+def c(scenario: Scenario, compiled: None) -> np.ndarray:
+    """World constants of the default scenario (the rules' `c`)."""
+    return world_constants(scenario)
+
+
+@pytest.fixture(scope="session")
+def fences(scenario: Scenario) -> np.ndarray:
+    """Inner (pen) fences of the default scenario."""
+    return inner_fences(scenario)
+
+
+@pytest.fixture(scope="session")
+def world_of() -> Callable[[Scenario], tuple[np.ndarray, np.ndarray]]:
+    """A function giving (constants, inner fences) of any scenario."""
+    def world(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
+        return world_constants(scenario), inner_fences(scenario)
+    return world
