@@ -156,10 +156,12 @@ class EvolutionRecording:
         self._stack.__exit__(type(error), error, None)
 
     def __enter__(self) -> EvolutionRecording:
+        """The recording itself; leaving the block closes it, or aborts it on an exception."""
         return self
 
     def __exit__(self, error_type: type[BaseException] | None, error: BaseException | None,
                  traceback: object) -> None:
+        """Close on success, abort on an exception (which goes on)."""
         if error is None:
             self.close()
         else:

@@ -37,6 +37,20 @@ def read_rrd(path: Path) -> dict[str, list[pa.RecordBatch]]:
     return chunks
 
 
+def blueprint_of(path: Path) -> tuple[set[tuple[str, str]], str]:
+    """The default blueprint's views as (kind, origin) pairs, and the time panel's timeline."""
+    reader = RrdReader(path)
+    views, timeline = set(), ""
+    for chunk in reader.stream(store=reader.blueprints()[0]).to_chunks():
+        batch = chunk.to_record_batch()
+        if "ViewBlueprint:class_identifier" in batch.schema.names:
+            kind = batch.column("ViewBlueprint:class_identifier").to_pylist()[-1][0]
+            views.add((kind, batch.column("ViewBlueprint:space_origin").to_pylist()[-1][0]))
+        if "TimePanelBlueprint:timeline" in batch.schema.names:
+            timeline = batch.column("TimePanelBlueprint:timeline").to_pylist()[-1][0]
+    return views, timeline
+
+
 def temporal(chunks: dict[str, list[pa.RecordBatch]], entity: str, component: str,
              timeline: str = "step") -> tuple[np.ndarray, list]:
     """The times and the values of one component on one timeline, in time order."""
@@ -64,7 +78,9 @@ def test_episode_recording_reads_back_as_the_trajectories(tmp_path: Path) -> Non
     expected = {"/scenario"} | {f"/episode/{e}/{name}" for e in range(2) for name in EPISODE_ENTITIES + FEATURE_ENTITIES}
     assert expected <= set(chunks)
     assert not {p for p in chunks if p.startswith("/episode/")} - expected
-    assert RrdReader(path).blueprints(), "the file carries a default blueprint"
+    views, timeline = blueprint_of(path)
+    assert views == {("2D", "/episode/0"), ("2D", "/episode/1"), ("TimeSeries", "/"), ("TextDocument", "/scenario")}
+    assert timeline == "step"
 
     for episode in range(2):
         steps, positions = temporal(chunks, f"/episode/{episode}/sheep", "Points2D:positions")
@@ -124,6 +140,10 @@ def test_evolution_recording_holds_statistics_and_replays(tmp_path: Path) -> Non
     assert list(generations) == [0, 1, 2]
     assert [m[0] for m in maxima] == pytest.approx([0.5, 0.6, 0.7])
     assert "/evolution/size/mean" in chunks
+    views, timeline = blueprint_of(path)
+    assert {("2D", "/replay/0"), ("2D", "/replay/2"), ("TimeSeries", "/evolution/fitness"),
+            ("TimeSeries", "/evolution/size")} <= views
+    assert timeline == "generation"
     for generation in (0, 2):
         steps, positions = temporal(chunks, f"/replay/{generation}/sheep", "Points2D:positions")
         assert len(steps) == STEPS + 1
