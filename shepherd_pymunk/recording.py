@@ -118,26 +118,27 @@ class EvolutionRecording:
                    f"episode (switch the time panel to `{STEP}` to play a replay).")
         _log_text(self._recording, "scenario", _describe(scenario, title, summary, None))
 
-    def log_generation(self, generation: int, stats: Mapping[str, Mapping[str, float]]) -> None:
-        """Record one generation's statistics, grouped: `{"fitness": {"max": .7, "mean": .4},
-        "size": {"mean": 31.0}}` gives `evolution/fitness/max` and so on, one plot per group."""
-        for group, values in stats.items():
-            for name, value in values.items():
-                generations, series = self._series.setdefault((group, name), ([], []))
-                generations.append(int(generation))
-                series.append(float(value))
+    def log_generation(self, generation: int, stats: Mapping[str, float]) -> None:
+        """Record one generation's statistics, named as in the run's logbook: `max`, `mean`
+        (no underscore) are fitness statistics, `size_mean` is `mean` of the group `size`.
+        Each group is one plot; a statistic goes to `evolution/<group>/<name>`."""
+        for key, value in stats.items():
+            group, _, name = key.rpartition("_") if "_" in key else ("fitness", "", key)
+            generations, series = self._series.setdefault((group, name), ([], []))
+            generations.append(int(generation))
+            series.append(float(value))
 
     def log_replay(self, generation: int, program_text: str, trajectories: Trajectories) -> None:
         """Record the best program of `generation` replayed on one episode (`trajectories` must
-        hold exactly one) under `replay/<generation>`, with the program's text."""
+        hold exactly one) under `replay/<generation>`, with the program's text. A generation
+        replayed again shows the latest replay (every step of every entity is logged anew)."""
         if trajectories.sheep.shape[0] != 1:
             raise ValueError(f"a replay is one episode, got {trajectories.sheep.shape[0]}")
-        if generation in self._replays:
-            raise ValueError(f"generation {generation} is already replayed")
         prefix = f"replay/{generation}"
         _log_episode(self._recording, prefix, self.scenario, trajectories, 0, True, f"generation {generation}")
         _log_text(self._recording, f"{prefix}/program", f"```\n{program_text}\n```")
-        self._replays.append(generation)
+        if generation not in self._replays:
+            self._replays.append(generation)
 
     def close(self) -> Path:
         """Send the statistics and the blueprint, and write the file in place; return its path."""

@@ -125,10 +125,11 @@ def test_evolution_recording_holds_statistics_and_replays(tmp_path: Path) -> Non
     path = tmp_path / "evolution.rrd"
     recording = EvolutionRecording(scenario, path)
     for generation in range(3):
-        recording.log_generation(generation, {"fitness": {"max": 0.5 + generation / 10, "mean": 0.25},
-                                              "size": {"mean": 10.0 + generation}})
+        recording.log_generation(generation, {"max": 0.5 + generation / 10, "mean": 0.25,
+                                              "size_mean": 10.0 + generation})
     recording.log_replay(0, "pair(dog_x, 1.0)", one)
-    recording.log_replay(2, "pair(nfs_x, 2.0)", one)
+    recording.log_replay(2, "pair(nfs_x, 2.0)", run(scenario, episodes=1, seed=7).trajectories)
+    recording.log_replay(2, "pair(nfs_x, 2.0)", one)  # replayed again: the latest replay is shown
     with pytest.raises(ValueError):
         recording.log_replay(1, "pair(1, 2)", run(scenario, episodes=2).trajectories)
     assert not path.exists(), "nothing appears before close"
@@ -146,8 +147,9 @@ def test_evolution_recording_holds_statistics_and_replays(tmp_path: Path) -> Non
     assert timeline == "generation"
     for generation in (0, 2):
         steps, positions = temporal(chunks, f"/replay/{generation}/sheep", "Points2D:positions")
-        assert len(steps) == STEPS + 1
-        np.testing.assert_allclose(positions[-1], one.sheep[0, -1], atol=1e-4)
+        latest = dict(zip(steps, positions))  # in logging order, as the viewer resolves a step
+        assert sorted(latest) == list(range(STEPS + 1))
+        np.testing.assert_allclose(latest[STEPS], one.sheep[0, -1], atol=1e-4)
         assert f"/replay/{generation}/program" in chunks
     verified = subprocess.run([RERUN, "rrd", "verify", str(path)], capture_output=True, text=True, timeout=60)
     assert verified.returncode == 0, verified.stderr
@@ -156,7 +158,7 @@ def test_evolution_recording_holds_statistics_and_replays(tmp_path: Path) -> Non
 def test_evolution_recording_left_by_an_error_writes_nothing(tmp_path: Path) -> None:
     with pytest.raises(KeyError):
         with EvolutionRecording(parse_scenario(NEAR_PEN), tmp_path / "evolution.rrd") as recording:
-            recording.log_generation(0, {"fitness": {"max": 0.1}})
+            recording.log_generation(0, {"max": 0.1})
             raise KeyError("interrupted")
     assert list(tmp_path.iterdir()) == []
 
