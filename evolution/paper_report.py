@@ -1,0 +1,198 @@
+"""The reproduction's report and figures, rebuilt from results.json alone.
+
+REPORT.md: a table per experiment with the paper's value, ours (mean +- SE), the
+difference in standard errors, the seed and wall time; the evolved programs; remarks.
+Figures: fig1_field.png (a still of the field), fig2_fitness.png (max and mean fitness
+per generation of the one-dog run), fig3_controllers.png (every controller's fitness with
+error bars), fig4_adaptability.png (simple-dog vs the evolved three-dog controller).
+"""
+
+from __future__ import annotations
+
+import io
+import math
+from pathlib import Path
+from typing import Any, Mapping
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from shepherd_pymunk.atomic import atomic_output, write_text_atomic  # noqa: E402
+from shepherd_pymunk.controllers import load_controller, program_from_text  # noqa: E402
+from shepherd_pymunk.render import render_episode  # noqa: E402
+from shepherd_pymunk.scenario import Scenario  # noqa: E402
+from shepherd_pymunk.simulate import run_episodes  # noqa: E402
+
+CONTROLLERS = ("rand-dog", "simple-dog", "split-dog", "one-dog evolved", "three-dog evolved")
+VARIANTS = ("reference", "five_sheep", "hundred_sheep", "fast_sheep", "weak_clustering", "lower_half_spawn")
+VARIANT_LABELS = {"reference": "unchanged", "five_sheep": "5 sheep", "hundred_sheep": "100 sheep",
+                  "fast_sheep": "v_s = 3", "weak_clustering": "d_s = 5", "lower_half_spawn": "lower-half spawn"}
+FIGURES = ("fig1_field.png", "fig2_fitness.png", "fig3_controllers.png", "fig4_adaptability.png")
+
+
+def _ok(entry: Mapping[str, Any] | None) -> bool:
+    return bool(entry) and entry.get("status") == "ok"
+
+
+def _fmt(mean: float, sem: float) -> str:
+    return f"{mean:.3f} +- {sem:.3f}"
+
+
+def difference_in_se(ours: Mapping[str, float], paper: tuple[float, float]) -> float:
+    """(ours - paper) in units of the combined standard error of the two means."""
+    combined = math.hypot(ours["sem"], paper[1])
+    return (ours["mean"] - paper[0]) / combined if combined > 0 else math.inf
+
+
+def _save_figure(figure: plt.Figure, path: Path) -> None:
+    with atomic_output(path) as temporary:
+        figure.savefig(temporary, format="png", dpi=100)
+    plt.close(figure)
+
+
+def write_figures(out: Path, data: Mapping[str, Any], scenario: Scenario) -> None:
+    """Draw the four figures from the results (a missing experiment leaves its part out)."""
+    experiments = data["experiments"]
+    _field_still(out / FIGURES[0], experiments, scenario)
+    _fitness_growth(out / FIGURES[1], experiments.get("one-dog evolved"))
+    _controllers(out / FIGURES[2], experiments)
+    _adaptability(out / FIGURES[3], experiments)
+
+
+def _field_still(path: Path, experiments: Mapping[str, Any], scenario: Scenario) -> None:
+    evolved = experiments.get("one-dog evolved")
+    if _ok(evolved):
+        program, label = program_from_text(evolved["program"], scenario), "evolved one-dog controller"
+    else:
+        program, label = load_controller("simple-dog", scenario), "simple-dog"
+    result = run_episodes(scenario, program, 1, seed=0, trajectories=True)
+    render_episode(scenario, result.trajectories, path, size=(600, 600), title=label)  # type: ignore[arg-type]
+
+
+def _fitness_growth(path: Path, entry: Mapping[str, Any] | None) -> None:
+    figure, axes = plt.subplots(figsize=(6, 4))
+    if _ok(entry):
+        rows = entry["logbook"]
+        generations = [row["generation"] for row in rows]
+        axes.plot(generations, [row["max"] for row in rows], label="maximum")
+        axes.plot(generations, [row["mean"] for row in rows], label="average")
+        axes.legend()
+    axes.set(xlabel="generation", ylabel="fitness (captured fraction)", ylim=(0, 1),
+             title="Growth of fitness, one dog (paper's Figure 2)")
+    _save_figure(figure, path)
+
+
+def _controllers(path: Path, experiments: Mapping[str, Any]) -> None:
+    from .paper import PAPER
+
+    names = [name for name in CONTROLLERS if _ok(experiments.get(name))]
+    figure, axes = plt.subplots(figsize=(7, 4))
+    positions = range(len(names))
+    axes.bar([p - 0.2 for p in positions], [experiments[n]["mean"] for n in names], width=0.4,
+             yerr=[experiments[n]["sem"] for n in names], capsize=3, label="ours")
+    with_paper = [(p, PAPER[n]) for p, n in zip(positions, names) if n in PAPER]
+    axes.bar([p + 0.2 for p, _ in with_paper], [v[0] for _, v in with_paper], width=0.4,
+             yerr=[v[1] for _, v in with_paper], capsize=3, label="paper")
+    axes.set_xticks(list(positions), names, rotation=15)
+    axes.set(ylabel="mean captured fraction", ylim=(0, 1), title="Evaluated fitness (paper's Figure 3)")
+    axes.legend()
+    figure.tight_layout()
+    _save_figure(figure, path)
+
+
+def _adaptability(path: Path, experiments: Mapping[str, Any]) -> None:
+    variants = [v for v in VARIANTS if _ok(experiments.get(f"adaptability/{v}"))]
+    figure, axes = plt.subplots(figsize=(8, 4))
+    for offset, controller in ((-0.2, "simple-dog"), (0.2, "three-dog evolved")):
+        entries = [experiments[f"adaptability/{v}"][controller] for v in variants]
+        axes.bar([i + offset for i in range(len(variants))], [e["mean"] for e in entries], width=0.4,
+                 yerr=[e["sem"] for e in entries], capsize=3, label=controller)
+    axes.set_xticks(range(len(variants)), [VARIANT_LABELS[v] for v in variants], rotation=15)
+    axes.set(ylabel="mean captured fraction", ylim=(0, 1),
+             title="Changed conditions (paper's Figure 4)")
+    axes.legend()
+    figure.tight_layout()
+    _save_figure(figure, path)
+
+
+def write_report(out: Path, data: Mapping[str, Any], paper: Mapping[str, tuple[float, float]]) -> None:
+    """REPORT.md from the results."""
+    experiments = data["experiments"]
+    text = io.StringIO()
+    mode = "quick run (small sizes: not comparable to the paper)" if data.get("quick") else "full run"
+    text.write(f"# The paper, reproduced\n\n{mode}; seed {data['seed']}; "
+               f"total wall time {data.get('seconds', 0):.0f} s.\n\n")
+    text.write("## Controllers (the paper's Figure 3)\n\n")
+    text.write("| controller | paper | ours | difference (SE) | episodes | seed | wall time (s) |\n")
+    text.write("| --- | --- | --- | --- | --- | --- | --- |\n")
+    for name in CONTROLLERS:
+        entry = experiments.get(name)
+        reported = paper.get(name)
+        paper_text = _fmt(*reported) if reported else "below rand-dog (no number)"
+        if not _ok(entry):
+            text.write(f"| {name} | {paper_text} | failed: {_error(entry)} | | | | |\n")
+            continue
+        difference = f"{difference_in_se(entry, reported):+.1f}" if reported else ""
+        text.write(f"| {name} | {paper_text} | {_fmt(entry['mean'], entry['sem'])} | {difference} | "
+                   f"{entry['episodes']} | {entry['seed']} | {entry['seconds']:.1f} |\n")
+    text.write("\n## Adaptability (the paper's Figure 4)\n\n")
+    text.write("The paper shows these as a figure without numbers; simple-dog runs with one dog, the\n"
+               "evolved three-dog controller with three.\n\n")
+    text.write("| condition | simple-dog | evolved three-dog | episodes | seed | wall time (s) |\n")
+    text.write("| --- | --- | --- | --- | --- | --- |\n")
+    for variant in VARIANTS:
+        entry = experiments.get(f"adaptability/{variant}")
+        if not _ok(entry):
+            text.write(f"| {VARIANT_LABELS[variant]} | failed: {_error(entry)} | | | | |\n")
+            continue
+        simple, evolved = entry["simple-dog"], entry["three-dog evolved"]
+        text.write(f"| {VARIANT_LABELS[variant]} | {_fmt(simple['mean'], simple['sem'])} | "
+                   f"{_fmt(evolved['mean'], evolved['sem'])} | {simple['episodes']} | {entry['seed']} | "
+                   f"{entry['seconds']:.1f} |\n")
+    text.write("\n## Evolved programs\n\n")
+    for name in ("split-dog", "one-dog evolved", "three-dog evolved"):
+        entry = experiments.get(name)
+        if _ok(entry):
+            recording = f" Recording: `{entry['recording']}` (`rerun {entry['recording']}`)." \
+                if entry.get("recording") else ""
+            text.write(f"**{name}** ({entry.get('generations', '?')} generations).{recording}\n\n"
+                       f"```\n{entry['program']}\n```\n\n")
+    text.write("## Remarks\n\n")
+    for remark in _remarks(experiments, paper, bool(data.get("quick"))):
+        text.write(f"- {remark}\n")
+    text.write("\n## Figures\n\n")
+    for figure in FIGURES:
+        text.write(f"![{figure}]({figure})\n\n")
+    write_text_atomic(out / "REPORT.md", text.getvalue())
+
+
+def _error(entry: Mapping[str, Any] | None) -> str:
+    return "not run" if not entry else str(entry.get("error", "unknown error")).replace("|", "/")
+
+
+def _remarks(experiments: Mapping[str, Any], paper: Mapping[str, tuple[float, float]], quick: bool) -> list[str]:
+    """Short honest remarks on where ours differs from the paper."""
+    if quick:
+        return ["A quick run uses tiny populations and few episodes: it checks the pipeline, not the paper."]
+    remarks = []
+    for name, reported in paper.items():
+        entry = experiments.get(name)
+        if not _ok(entry):
+            continue
+        difference = difference_in_se(entry, reported)
+        if abs(difference) <= 3:
+            remarks.append(f"{name}: within 3 standard errors of the paper ({difference:+.1f}).")
+        elif name.endswith("evolved"):
+            better = "above" if difference > 0 else "below"
+            remarks.append(f"{name}: {better} the paper by {entry['mean'] - reported[0]:+.3f}. An evolved result "
+                           "depends on the seed and on one run; the paper reports one run too.")
+        else:
+            remarks.append(f"{name}: differs from the paper by {difference:+.1f} standard errors.")
+    split, rand = experiments.get("split-dog"), experiments.get("rand-dog")
+    if _ok(split) and _ok(rand):
+        relation = "below" if split["mean"] < rand["mean"] else "above"
+        remarks.append(f"split-dog is {relation} rand-dog here ({split['mean']:.3f} vs {rand['mean']:.3f}); "
+                       "the paper found it below.")
+    return remarks
