@@ -69,13 +69,11 @@ def test_clustering_pair(c: np.ndarray, fences: np.ndarray, offset: tuple[float,
     assert out[1] == pytest.approx((-expected[0], -expected[1]), abs=1e-12)  # equal and opposite
 
 
-@pytest.mark.parametrize("factor", [0.5, 0.9, 0.99])
+@pytest.mark.parametrize("factor", [0.6, 0.9, 0.99])
 def test_clustering_repulsive_inside_balance_attractive_beyond(c: np.ndarray, fences: np.ndarray,
                                                                factor: float) -> None:
-    balance = 20.0 / math.sqrt(1.0 + 0.1 / 0.05)
+    balance = 20.0 / math.sqrt(1.0 + 0.1 / 0.05)  # 11.547; balance / 0.6 = 19.2 < d_s
     for r, sign in ((balance * factor, -1.0), (balance / factor, 1.0)):
-        if r >= 20.0:
-            continue
         out = forces_on(c, fences, points((50.0, 50.0), (50.0 + r, 50.0)), points(FAR_DOG))
         assert np.sign(out[0, 0]) == sign  # -x is away from the other sheep at +x
         assert out[0, 0] == pytest.approx(-clustering(r), rel=1e-12)
