@@ -67,7 +67,7 @@ class DaskBackend:
     def captured(self, programs: Sequence[Program], episode_program: np.ndarray, seeds: np.ndarray) -> np.ndarray:
         """See Backend."""
         client = self.client
-        workers = max(1, len(client.scheduler_info()["workers"]))  # type: ignore[attr-defined]
+        workers = max(1, len(client.nthreads()))  # type: ignore[attr-defined]
         chunks = [c for c in np.array_split(np.arange(len(seeds)), workers * self.chunks_per_worker) if len(c)]
         shared = client.scatter(list(programs), hash=False)  # type: ignore[attr-defined]
         futures = [client.submit(_captured, self.scenario, shared, episode_program[c], seeds[c],  # type: ignore[attr-defined]

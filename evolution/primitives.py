@@ -22,8 +22,7 @@ import numpy as np
 from deap import base, gp
 
 from shepherd_pymunk.controllers import feature_index
-from shepherd_pymunk.program import (FUNCTION_OPCODES, OP_CONST, OP_FEATURE, OP_PAIR, ROOT, Program, ProgramError,
-                                     stack_size)
+from shepherd_pymunk.program import FUNCTION_OPCODES, OP_CONST, OP_FEATURE, OP_PAIR, ROOT, Program, ProgramError
 from shepherd_pymunk.scenario import Scenario
 
 
@@ -141,13 +140,19 @@ def constant_node(value: float) -> gp.Terminal:
 
 
 def encode(tree: gp.PrimitiveTree, lang: Language) -> Program:
-    """The engines' Program for `tree`: the same prefix order, node for node.
+    """The engines' Program for `tree`: the same prefix order, node for node, and the same
+    text as `str(tree)`.
 
     Assumes `tree` uses only `lang`'s primitives and features; any other leaf is a constant.
+    One pass right to left, the engines' evaluation order, builds the opcodes, the text
+    and the stack size together: a generation encodes every individual, and DEAP's
+    `str(tree)` alone would cost more than breeding.
     """
     codes = lang.codes
-    ops, args = [], []
-    for node in tree:
+    ops, args, texts = [], [], []
+    deepest = 0
+    for node in reversed(tree):
+        arity = node.arity
         code = codes.get(node.name)
         if code is None:
             ops.append(OP_CONST)
@@ -155,8 +160,14 @@ def encode(tree: gp.PrimitiveTree, lang: Language) -> Program:
         else:
             ops.append(code[0])
             args.append(code[1])
-    ops_array = np.array(ops, dtype=np.int8)
-    return Program(str(tree), ops_array, np.array(args, dtype=np.float64), stack_size(ops_array))
+        if arity:
+            operands = texts[:-arity - 1:-1]
+            del texts[-arity:]
+            texts.append(f"{node.name}({', '.join(operands)})")
+        else:
+            texts.append(node.format())
+            deepest = max(deepest, len(texts))
+    return Program(texts[0], np.array(ops[::-1], dtype=np.int8), np.array(args[::-1], dtype=np.float64), deepest)
 
 
 def tree_from_text(text: str, lang: Language) -> Individual:

@@ -25,6 +25,7 @@ from conftest import MULTI_DOG, make_scenario, rng
 
 ONE_DOG = Scenario()
 THREE_DOGS = make_scenario(**MULTI_DOG)
+LANGUAGES = {id(ONE_DOG): language(ONE_DOG), id(THREE_DOGS): language(THREE_DOGS)}
 SPECIAL = [0.0, -0.0, 1.0, -1.0, 1e308, -1e308, 1e-308, float("inf"), float("-inf"), float("nan")]
 
 
@@ -78,7 +79,7 @@ def engine_output(tree: Individual, lang: Language, scenario: Scenario, values: 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data())
 def test_encoded_tree_computes_what_deap_computes(scenario: Scenario, data: st.DataObject) -> None:
-    lang = language(scenario)
+    lang = LANGUAGES[id(scenario)]
     tree = data.draw(trees(lang))
     values = data.draw(feature_values(len(scenario.feature_names())))
     expected = gp.compile(tree, lang.pset)(*values)
@@ -89,7 +90,7 @@ def test_encoded_tree_computes_what_deap_computes(scenario: Scenario, data: st.D
 @settings(max_examples=100, deadline=None)
 @given(data=st.data())
 def test_text_round_trip(data: st.DataObject) -> None:
-    lang = language(ONE_DOG)
+    lang = LANGUAGES[id(ONE_DOG)]
     tree = data.draw(trees(lang))
     text = str(tree)
     parsed = program_from_text(text, ONE_DOG)
