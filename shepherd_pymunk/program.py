@@ -94,6 +94,10 @@ def parse_program(text: str, feature_index: dict[str, int]) -> Program:
             raise ProgramError("the program ends too early")
         kind, value = tokens[position]
         position += 1
+        if kind == "punct":
+            raise ProgramError(f"unexpected {value!r}")
+        if depth == 0 and value != ROOT:
+            raise ProgramError("the root must be 'pair(force_x, force_y)'")
         if kind == "number":
             number = float(value)
             if not math.isfinite(number):
@@ -101,19 +105,13 @@ def parse_program(text: str, feature_index: dict[str, int]) -> Program:
             ops.append(OP_CONST)
             args.append(number)
             return
-        if kind != "name":
-            raise ProgramError(f"unexpected {value!r}")
         if value == ROOT:
             if depth != 0:
                 raise ProgramError("'pair' may only be the root")
             opcode, arity = OP_PAIR, 2
         elif value in FUNCTION_OPCODES:
-            if depth == 0:
-                raise ProgramError("the root must be 'pair(force_x, force_y)'")
             opcode, arity = FUNCTION_OPCODES[value]
         else:
-            if depth == 0:
-                raise ProgramError("the root must be 'pair(force_x, force_y)'")
             if value == NOISE:
                 ops.append(OP_NOISE)
                 args.append(0.0)
@@ -129,16 +127,19 @@ def parse_program(text: str, feature_index: dict[str, int]) -> Program:
         args.append(0.0)
         expect("(")
         for index in range(arity):
+            if position < len(tokens) and tokens[position] == ("punct", ")"):
+                raise ProgramError(f"{value!r} takes {arity} argument{'s' if arity > 1 else ''}, got {index}")
             if index:
-                if position < len(tokens) and tokens[position] == ("punct", ")"):
-                    raise ProgramError(f"{value!r} takes {arity} arguments, got {index}")
                 expect(",")
             node(depth + 1)
         if position < len(tokens) and tokens[position] == ("punct", ","):
             raise ProgramError(f"{value!r} takes {arity} arguments, got more")
         expect(")")
 
-    node(0)
+    try:
+        node(0)
+    except RecursionError:
+        raise ProgramError("the program is nested too deeply to read") from None
     if position != len(tokens):
         raise ProgramError(f"unexpected {tokens[position][1]!r} after the end of the program")
     ops_array = np.array(ops, dtype=np.int8)

@@ -254,8 +254,12 @@ class Scenario(_Strict):
         for dotted, value in changes.items():
             target = data
             *parents, leaf = dotted.split(".")
-            for part in parents:
+            for depth, part in enumerate(parents):
                 target = target.setdefault(part, {})
+                if not isinstance(target, dict):
+                    key = ".".join(parents[:depth + 1])
+                    raise ScenarioError(f"<overrides>: {key}: is a value, it has no key {parents[depth + 1:] or leaf!r}"
+                                        .replace("['", "'").replace("']", "'"))
             target[leaf] = value
         return parse_scenario(data, source="<overrides>")
 
@@ -326,6 +330,20 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
         raise ScenarioError(f"{source}: {_describe(error)}") from None
 
 
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """YAML's safe loader, refusing a mapping that repeats a key (YAML keeps the last silently)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"key {key!r} appears twice in one mapping", key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
 def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a YAML scenario file; raise ScenarioError with file, line or key path."""
     path = Path(path)
@@ -333,13 +351,17 @@ def load_scenario(path: str | Path) -> Scenario:
         text = path.read_text(encoding="utf-8")
     except OSError as error:
         raise ScenarioError(f"{path}: cannot read scenario ({error.strerror})") from None
+    except UnicodeDecodeError as error:
+        raise ScenarioError(f"{path}: not UTF-8 text (byte {error.start})") from None
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 (a SafeLoader subclass)
     except yaml.YAMLError as error:
         mark = getattr(error, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         problem = getattr(error, "problem", None) or "malformed YAML"
         raise ScenarioError(f"{path}: malformed YAML{where}: {problem}") from None
+    if data is None:
+        data = {}
     if isinstance(data, dict) and "name" not in data:
         data = {**data, "name": path.stem}
     return parse_scenario(data, source=str(path))

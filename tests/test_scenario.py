@@ -218,7 +218,9 @@ def test_dump_round_trips_to_an_equal_scenario(tmp_path: Path, data: dict) -> No
     loaded = load_scenario(path)
     assert loaded.resolved() == scenario.resolved()
     assert (world_constants(loaded) == world_constants(scenario)).all()
-    assert loaded == scenario
+    # Defaults written out (the spawn regions) come back explicit: equal in every setting,
+    # and equal as models once the original's defaults are written out the same way.
+    assert loaded == parse_scenario(scenario.resolved())
 
 
 def test_with_overrides_changes_and_revalidates() -> None:
@@ -244,3 +246,14 @@ def test_with_overrides_rejects_bad_values(changes: dict, expected: str) -> None
         Scenario().with_overrides(**changes)
     assert str(caught.value).startswith(expected), str(caught.value)
     assert "\n" not in str(caught.value)
+
+
+def test_a_repeated_key_is_refused_with_its_line(tmp_path: Path) -> None:
+    path = write(tmp_path, "twice.yaml", "seed: 1\nforces:\n  d_s: 5\n  d_s: 6\n")
+    with pytest.raises(ScenarioError) as caught:
+        load_scenario(path)
+    assert str(caught.value) == f"{path}: malformed YAML at line 4, column 3: key 'd_s' appears twice in one mapping"
+
+
+def test_an_empty_file_is_named_after_the_file(tmp_path: Path) -> None:
+    assert load_scenario(write(tmp_path, "empty.yaml", "")).name == "empty"
