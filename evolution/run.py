@@ -74,13 +74,11 @@ def _requested(base: Scenario, args: argparse.Namespace) -> Scenario:
 
 
 def _prepare(args: argparse.Namespace) -> tuple[Path, Scenario, State | None]:
-    """The run directory, the scenario and, when resuming, the saved state."""
+    """The run directory, the scenario and, when resuming, the saved state; writes nothing."""
     if isinstance(args.resume, str) and args.scenario is None and Path(args.resume).is_file():
         args.scenario, args.resume = args.resume, True  # `--resume SCENARIO --out DIR`
     if args.workers is not None and not 1 <= args.workers <= numba.config.NUMBA_NUM_THREADS:
         raise UserError(f"--workers: must be between 1 and {numba.config.NUMBA_NUM_THREADS}")
-    if args.workers is not None and args.dask:
-        raise UserError("--workers: applies to this machine; a Dask cluster's size is its workers'")
     if args.resume:
         if args.resume is True and not args.out:
             raise UserError("--resume: name the run directory (--resume DIR)")
@@ -99,7 +97,6 @@ def _prepare(args: argparse.Namespace) -> tuple[Path, Scenario, State | None]:
     run = Path(args.out) if args.out else Path("runs") / f"{scenario.name}-{time.strftime('%Y%m%d-%H%M%S')}"
     if (run / CHECKPOINT).exists():
         raise UserError(f"--out: {run} already holds a run; continue it with --resume {run} or choose another")
-    write_scenario(run, scenario)
     return run, scenario, None
 
 
@@ -107,6 +104,8 @@ def _backend(scenario: Scenario, workers: int | None) -> tuple[Backend, Any]:
     """The backend the scenario asks for, and the Dask client to close (or None)."""
     if scenario.parallel.backend == "local":
         return LocalBackend(scenario, workers), None
+    if workers is not None:
+        raise UserError("--workers: applies to this machine; a Dask cluster's size is its workers'")
     from dask.distributed import Client
 
     try:
@@ -125,8 +124,7 @@ def _saver(run: Path) -> GenerationCallback:
     return save
 
 
-def _finish(run: Path, scenario: Scenario, evolution: Evolution, state: State, backend: Backend,
-            workers: int | None) -> dict[str, Any]:
+def _finish(run: Path, scenario: Scenario, evolution: Evolution, state: State, backend: Backend) -> dict[str, Any]:
     """Re-measure the best program on fresh episodes and write the run's remaining files."""
     best = state.hall_of_fame[0]
     started = time.perf_counter()
@@ -136,7 +134,7 @@ def _finish(run: Path, scenario: Scenario, evolution: Evolution, state: State, b
     sem = float(fractions.std(ddof=1) / np.sqrt(len(fractions))) if len(fractions) > 1 else 0.0
     summary = {
         "scenario": scenario.name, "seed": scenario.seed, "engine": scenario.engine,
-        "backend": scenario.parallel.backend, "workers": workers or numba.config.NUMBA_NUM_THREADS,
+        "backend": scenario.parallel.backend,
         "generations": state.generation + 1, "population": scenario.gp.population,
         "best_program": str(best), "best_size": len(best), "best_depth": max(node_depths(best)),
         "best_training_fitness": best.fitness.values[0],
@@ -156,6 +154,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     run, scenario, state = _prepare(args)
     backend, client = _backend(scenario, args.workers)
+    if state is None:
+        write_scenario(run, scenario)
     evolution = Evolution(scenario, backend)
     done = 0 if state is None else state.generation + 1
     saved = [done - 1]
@@ -168,7 +168,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             progress.message(f"{'resuming' if state else 'evolving'} {scenario.name} (seed {scenario.seed}) in {run}")
             state = evolution.run(state, [_saver(run), note, progress])
             progress.message(f"measuring the best program on {scenario.gp.final_episodes} new episodes")
-            summary = _finish(run, scenario, evolution, state, backend, args.workers)
+            summary = _finish(run, scenario, evolution, state, backend)
             fitness = summary["best_fitness"]
             progress.message(f"best: {fitness['mean']:.3f} +- {fitness['sem']:.3f} over {fitness['episodes']} "
                              f"episodes, size {summary['best_size']}; {summary['seconds']:.0f} s; files in {run}")

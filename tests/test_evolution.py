@@ -69,12 +69,17 @@ def test_runs_do_not_depend_on_the_number_of_threads(small: Scenario, reference:
     assert len(reference.logbook) == 4 and reference.population[0].fitness.valid
 
 
-def test_a_dask_cluster_gives_the_local_result(small: Scenario, reference: State) -> None:
+def test_a_dask_cluster_gives_the_local_result(small: Scenario, reference: State, tmp_path: Path) -> None:
     from dask.distributed import Client, LocalCluster
 
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as cluster, \
-            Client(cluster) as client:
-        assert trace(evolve(small, DaskBackend(small, client))) == trace(reference)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+        with Client(cluster) as client:
+            assert trace(evolve(small, DaskBackend(small, client))) == trace(reference)
+        run = tmp_path / "run"
+        assert main([str(write_scenario(tmp_path, SMALL)), "--out", str(run), "--quiet",
+                     "--dask", cluster.scheduler_address]) == 0
+    assert (run / "best.txt").read_text().strip() == str(reference.hall_of_fame[0])
+    assert yaml.safe_load((run / "scenario.yaml").read_text())["parallel"]["backend"] == "dask"
 
 
 def test_the_elite_is_carried_and_measured_again(small: Scenario) -> None:
