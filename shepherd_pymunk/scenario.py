@@ -113,8 +113,8 @@ class Simulation(_Strict):
 class Pymunk(_Strict):
     """Settings of the pymunk engine only: physics substeps per step and fence thickness."""
 
-    substeps: Annotated[int, Field(ge=1, le=100)] = 4
-    fence_radius: PositiveFloat = 0.5
+    substeps: Annotated[int, Field(ge=1, le=100)] = 5
+    fence_radius: PositiveFloat = 0.7
     agent_radius: PositiveFloat = 0.1
 
 

@@ -1,0 +1,283 @@
+"""The pymunk engine: the paper's rules, with fence contact resolved by pymunk's solver.
+
+Each episode gets its own pymunk Space: static segments for the field's fences and the
+pen's inner fences, a sensor over the pen, and one small dynamic circle per dog and sheep.
+Every step calls the compiled rules of `rules.py` from Python (features, the program,
+sheep forces, v += F dt with the speed cap), hands the velocities to pymunk, lets pymunk
+move the bodies in `scenario.pymunk.substeps` substeps and stop them at the fences (zero
+elasticity, zero friction), and reads positions and velocities back. That contact replaces
+the paper's fence reset rule (`rules.move`), the engine's one departure from SPEC.md.
+Sheep touching the pen sensor are the capture candidates; `rules.capture` decides, and a
+captured sheep's body leaves the space. Before the first step pymunk pushes agents that
+spawned inside a fence's thickness out of it.
+
+State goes in and out of the space through `pymunk.batch`, never a loop over bodies.
+Agents only touch fences (and sheep the pen sensor): shape filters keep sheep from
+colliding with each other and with dogs.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Sequence
+
+import numpy as np
+import pymunk
+from pymunk.batch import BodyFields, Buffer, get_space_bodies, set_space_bodies
+
+from ..compiled import rule
+from ..episodes import EpisodeResults, Trajectories
+from ..geometry import V_DOG, V_SHEEP, World, fence_segments
+from ..program import Program, evaluate
+from ..rules import accelerate, capture, dog_features, sheep_forces, spawn
+from ..scenario import Scenario
+
+# Shape-filter categories: fences stop dogs and sheep, the pen sensor sees sheep only.
+_FENCE, _PEN, _DOG, _SHEEP = 1, 2, 4, 8
+_FENCE_FILTER = pymunk.ShapeFilter(categories=_FENCE, mask=_DOG | _SHEEP)
+_PEN_FILTER = pymunk.ShapeFilter(categories=_PEN, mask=_SHEEP)
+_DOG_FILTER = pymunk.ShapeFilter(categories=_DOG, mask=_FENCE)
+_SHEEP_FILTER = pymunk.ShapeFilter(categories=_SHEEP, mask=_FENCE | _PEN)
+_SHEEP_TYPE, _PEN_TYPE = 1, 2
+
+# The overlap pymunk tolerates before pushing an agent out of a fence. Small, because the
+# agents and fences are small; it also enters the tunnelling bound (`check_no_tunnelling`).
+COLLISION_SLOP = 0.01
+
+_STATE = BodyFields.POSITION | BodyFields.VELOCITY
+# Substeps at rest that push agents spawned inside a fence's thickness out of it.
+_SETTLE_SUBSTEPS = 8
+
+
+def check_no_tunnelling(scenario: Scenario) -> None:
+    """Raise ValueError unless no agent can pass through a fence in one physics substep.
+
+    pymunk moves a body before it detects contact, so a body whose centre travels past a
+    fence's centre line within one substep is pushed out on the far side. The centre of
+    a body in contact sits at least (fence_radius + agent_radius - slop) from that line,
+    so the distance one substep covers at the top speed must stay below that.
+    """
+    settings = scenario.pymunk
+    top_speed = max(scenario.dogs.v_max, scenario.sheep.v_max)
+    advance = top_speed * scenario.simulation.dt / settings.substeps
+    clearance = settings.fence_radius + settings.agent_radius - COLLISION_SLOP
+    if advance >= clearance:
+        raise ValueError(f"pymunk: agents move {advance:g} per substep, fences stop them only below "
+                         f"{clearance:g}: raise pymunk.substeps or pymunk.fence_radius")
+
+
+@rule
+def _gather(velocities: np.ndarray, rows: np.ndarray, out: np.ndarray) -> None:
+    """out[i] = velocities[rows[i]]: engine rows into the space's body order."""
+    for i in range(rows.shape[0]):
+        out[i, 0], out[i, 1] = velocities[rows[i], 0], velocities[rows[i], 1]
+
+
+@rule
+def _scatter(state: np.ndarray, rows: np.ndarray, positions: np.ndarray, velocities: np.ndarray) -> None:
+    """Body records [x, y, vx, vy] in the space's order back into the engine's rows."""
+    for i in range(rows.shape[0]):
+        row = rows[i]
+        positions[row, 0], positions[row, 1] = state[i, 0], state[i, 1]
+        velocities[row, 0], velocities[row, 1] = state[i, 2], state[i, 3]
+
+
+class _Space:
+    """One episode's pymunk space and the exchange of agent state with it.
+
+    Agent rows are the engine's: dogs, then sheep. The space iterates its bodies in its
+    own order (removing a body moves the last one into its slot), so `_rows` maps each
+    body record to its agent row; any static body pymunk iterates comes after them.
+    """
+
+    def __init__(self, scenario: Scenario, positions: np.ndarray, n_dogs: int) -> None:
+        """Build the fences, the pen sensor and one body per agent at `positions`."""
+        settings, pen = scenario.pymunk, scenario.pen
+        self.space = space = pymunk.Space()
+        space.collision_slop = COLLISION_SLOP
+        static = space.static_body
+        for a, b in fence_segments(scenario):
+            fence = pymunk.Segment(static, a, b, settings.fence_radius)
+            fence.filter = _FENCE_FILTER
+            space.add(fence)
+        sensor = pymunk.Poly.create_box_bb(static, pymunk.BB(pen.x, pen.y, pen.x + pen.size, pen.y + pen.size))
+        sensor.sensor = True
+        sensor.filter = _PEN_FILTER
+        sensor.collision_type = _PEN_TYPE
+        space.add(sensor)
+
+        self._bodies: list[pymunk.Body] = []
+        self._shapes: list[pymunk.Circle] = []
+        for row, (x, y) in enumerate(positions):
+            body = pymunk.Body(1.0, math.inf)  # infinite moment: bodies never spin
+            body.position = float(x), float(y)
+            shape = pymunk.Circle(body, settings.agent_radius)
+            shape.filter = _DOG_FILTER if row < n_dogs else _SHEEP_FILTER
+            if row >= n_dogs:
+                shape.collision_type = _SHEEP_TYPE
+            space.add(body, shape)
+            self._bodies.append(body)
+            self._shapes.append(shape)
+        self._n_dogs = n_dogs
+        self._row_of_id = {body.id: row for row, body in enumerate(self._bodies)}
+
+        # Sheep in contact with the pen sensor, kept up to date by its callbacks.
+        self.touching: set[int] = set()
+        sheep_of_shape = {shape: row - n_dogs for row, shape in enumerate(self._shapes) if row >= n_dogs}
+
+        def begin(arbiter: pymunk.Arbiter, _space: pymunk.Space, _data: object) -> None:
+            self.touching.add(sheep_of_shape[arbiter.shapes[0]])
+
+        def separate(arbiter: pymunk.Arbiter, _space: pymunk.Space, _data: object) -> None:
+            self.touching.discard(sheep_of_shape[arbiter.shapes[0]])
+
+        space.on_collision(_SHEEP_TYPE, _PEN_TYPE, begin=begin, separate=separate)
+
+        self._state_out = Buffer()  # pymunk's own storage: get_space_bodies appends and may grow it
+        # Reads our own array in place; never used for a get, which could reallocate storage
+        # that numpy owns.
+        self._velocities_in = Buffer()
+        self._index_bodies()
+
+    def _index_bodies(self) -> None:
+        """Read the space's body order and size the velocity records to it."""
+        ids = Buffer()
+        get_space_bodies(self.space, BodyFields.BODY_ID, ids)
+        record_ids = np.frombuffer(ids.int_buf(), dtype=np.uintp).tolist()
+        rows = [self._row_of_id[i] for i in record_ids if i in self._row_of_id]
+        if not all(i in self._row_of_id for i in record_ids[:len(rows)]):
+            raise RuntimeError("pymunk iterates a static body before a dynamic one")
+        self._rows = np.array(rows, dtype=np.intp)
+        # Static bodies read their (zero) velocity records too: the records cover every body.
+        self._velocity_records = np.zeros((len(record_ids), 2))
+        self._agent_velocity_records = self._velocity_records[:len(rows)]
+        self._velocities_in.set_float_buf(self._velocity_records)
+        self._state_out.clear()
+        get_space_bodies(self.space, _STATE, self._state_out)
+        # pymunk moves this storage only to grow it, and the space never gains bodies:
+        # the view stays valid for every later get.
+        self._state = np.frombuffer(self._state_out.float_buf(), dtype=np.float64).reshape(-1, 4)
+
+    def push_velocities(self, velocities: np.ndarray) -> None:
+        """Hand the agents' velocities (engine rows) to their bodies."""
+        _gather(velocities, self._rows, self._agent_velocity_records)
+        set_space_bodies(self.space, BodyFields.VELOCITY, self._velocities_in)
+
+    def pull_state(self, positions: np.ndarray, velocities: np.ndarray) -> None:
+        """Copy the bodies' positions and velocities back into the engine's rows."""
+        self._state_out.clear()
+        get_space_bodies(self.space, _STATE, self._state_out)
+        _scatter(self._state, self._rows, positions, velocities)
+
+    def settle(self, dt: float) -> None:
+        """Let pymunk push the (resting) bodies that overlap a fence out of it.
+
+        Agents spawn anywhere in their regions, some within a fence's thickness; moved
+        from there at full speed, one could end up past the fence's centre line. Only the
+        bodies move: the engine's rows keep the spawn until the first step reads them back.
+        """
+        for _ in range(_SETTLE_SUBSTEPS):
+            self.space.step(dt)
+
+    def remove_sheep(self, sheep: int) -> None:
+        """Take a captured sheep's body out of the space."""
+        row = self._n_dogs + sheep
+        self.space.remove(self._bodies[row], self._shapes[row])  # its sensor `separate` fires here
+        del self._row_of_id[self._bodies[row].id]
+        self._index_bodies()
+
+
+def _episode(scenario: Scenario, world: World, program: Program, seed: np.uint64,
+             captured_at: np.ndarray, tracks: tuple[np.ndarray, np.ndarray, np.ndarray] | None) -> int:
+    """Run one episode from `seed`; fill `captured_at` (and the frames of `tracks`); return
+    how many sheep are captured at the end."""
+    c, fences = world.constants, world.inner_fences
+    n_dogs, n_sheep = world.dogs, world.sheep
+    rng_state = np.array([seed], dtype=np.uint64)
+    # Agent rows: dogs, then sheep; the rules work on contiguous views of them.
+    positions = np.empty((n_dogs + n_sheep, 2))
+    velocities = np.empty((n_dogs + n_sheep, 2))
+    dogs, sheep = positions[:n_dogs], positions[n_dogs:]
+    dog_velocity, sheep_velocity = velocities[:n_dogs], velocities[n_dogs:]
+    spawn(c, rng_state, sheep, sheep_velocity, dogs, dog_velocity)
+    world_space = _Space(scenario, positions, n_dogs)
+    substep_dt = scenario.simulation.dt / scenario.pymunk.substeps
+    world_space.settle(substep_dt)
+    space, touching = world_space.space, world_space.touching
+    push_velocities, pull_state = world_space.push_velocities, world_space.pull_state
+
+    free = np.ones(n_sheep, dtype=np.bool_)
+    candidates = np.zeros(n_sheep, dtype=np.bool_)
+    all_dogs = np.ones(n_dogs, dtype=np.bool_)
+    features = np.empty(world.feature_count)
+    stack = np.empty(program.stack_size)
+    ops, args = program.ops, program.args
+    dog_force = np.empty((n_dogs, 2))
+    sheep_force = np.empty((n_sheep, 2))
+    v_dog, v_sheep = float(c[V_DOG]), float(c[V_SHEEP])
+    substeps = range(scenario.pymunk.substeps)
+    isfinite = math.isfinite
+    captured_at[:] = -1
+    if tracks is not None:
+        sheep_track, dog_track, dog_velocity_track = tracks
+        sheep_track[0], dog_track[0], dog_velocity_track[0] = sheep, dogs, dog_velocity
+    n_captured = 0
+    for step in range(world.steps):
+        for d in range(n_dogs):
+            dog_features(c, d, dogs, sheep, free, features)
+            fx, fy = evaluate(ops, args, features, stack, rng_state)
+            dog_force[d, 0] = fx if isfinite(fx) else 0.0
+            dog_force[d, 1] = fy if isfinite(fy) else 0.0
+        sheep_forces(c, fences, sheep, free, dogs, sheep_force)
+        accelerate(c, dog_velocity, dog_force, all_dogs, v_dog)
+        accelerate(c, sheep_velocity, sheep_force, free, v_sheep)
+        push_velocities(velocities)
+        for _ in substeps:
+            space.step(substep_dt)
+        pull_state(positions, velocities)
+        if touching:
+            touched = list(touching)  # only free sheep have bodies that touch the sensor
+            candidates[:] = False
+            candidates[touched] = True
+            if capture(c, sheep, sheep_velocity, candidates, captured_at, step + 1):
+                for s in touched:
+                    if not candidates[s]:
+                        free[s] = False
+                        world_space.remove_sheep(s)
+                        n_captured += 1
+        if tracks is not None:
+            sheep_track[step + 1], dog_track[step + 1], dog_velocity_track[step + 1] = sheep, dogs, dog_velocity
+        elif n_captured == n_sheep:
+            break  # nothing left that can change the episode's outcome
+    return n_captured
+
+
+def run_pymunk(scenario: Scenario, world: World, programs: Sequence[Program], episode_program: np.ndarray,
+               seeds: np.ndarray, record: bool = False) -> EpisodeResults:
+    """Run episode e with `programs[episode_program[e]]` from seed `seeds[e]` in pymunk.
+
+    `world` must be `build_world(scenario)`. Each episode's start and every draw of the
+    rules come from its seed exactly as in the kernel, so frame 0 is the kernel's frame 0;
+    from the first fence contact on the two engines differ (pymunk's contact instead of
+    the reset rule). With `record`, the result carries every frame of every episode in the
+    kernel's layout. Runs on the calling thread. Raises ValueError if agents could tunnel
+    through a fence (see `check_no_tunnelling`).
+    """
+    check_no_tunnelling(scenario)
+    n = len(seeds)
+    tracked = n if record else 0
+    frames = world.steps + 1
+    sheep_track = np.zeros((tracked, frames, world.sheep, 2))
+    dog_track = np.zeros((tracked, frames, world.dogs, 2))
+    dog_velocity_track = np.zeros((tracked, frames, world.dogs, 2))
+    captured_at = np.empty((n, world.sheep), dtype=np.int64)
+    captured = np.zeros(n, dtype=np.int64)
+    started = time.perf_counter()
+    for e in range(n):
+        tracks = (sheep_track[e], dog_track[e], dog_velocity_track[e]) if record else None
+        captured[e] = _episode(scenario, world, programs[int(episode_program[e])], np.uint64(seeds[e]),
+                               captured_at[e], tracks)
+    seconds = time.perf_counter() - started
+    trajectories = Trajectories(sheep_track, dog_track, dog_velocity_track, captured_at) if record else None
+    return EpisodeResults(captured, world.sheep, "pymunk", seconds, trajectories)
