@@ -10,7 +10,7 @@ from shepherd_pymunk.engines.pymunk_engine import check_no_tunnelling
 from shepherd_pymunk.episodes import EpisodeResults
 from shepherd_pymunk.program import Program
 from shepherd_pymunk.rng import episode_seeds
-from shepherd_pymunk.scenario import Scenario
+from shepherd_pymunk.scenario import Scenario, ScenarioError
 from shepherd_pymunk.simulate import run_episodes, simulate
 
 BASE = Scenario()
@@ -154,9 +154,9 @@ def test_sheep_and_dogs_pass_through_one_another() -> None:
 
 def test_settings_that_would_let_agents_tunnel_are_refused() -> None:
     check_no_tunnelling(BASE)
-    with pytest.raises(ValueError, match="substeps"):
+    with pytest.raises(ScenarioError, match="substeps"):
         check_no_tunnelling(BASE.with_overrides(**{"pymunk.substeps": 1}))
-    with pytest.raises(ValueError, match="substeps"):
+    with pytest.raises(ScenarioError, match="substeps"):
         run_episodes(BASE.with_overrides(**{"dogs.v_max": 30.0}), load_controller("rand-dog", BASE), 1,
                      engine="pymunk")
 

@@ -31,7 +31,7 @@ from ..episodes import EpisodeResults, Trajectories
 from ..geometry import V_DOG, V_SHEEP, World, fence_segments
 from ..program import Program, evaluate
 from ..rules import accelerate, capture, dog_features, sheep_forces, spawn
-from ..scenario import Scenario
+from ..scenario import Scenario, ScenarioError
 
 # Shape-filter categories: fences stop dogs and sheep, the pen sensor sees sheep only.
 _FENCE, _PEN, _DOG, _SHEEP = 1, 2, 4, 8
@@ -51,7 +51,7 @@ _SETTLE_SUBSTEPS = 8
 
 
 def check_no_tunnelling(scenario: Scenario) -> None:
-    """Raise ValueError unless no agent can pass through a fence in one physics substep.
+    """Raise ScenarioError unless no agent can pass through a fence in one physics substep.
 
     pymunk moves a body before it detects contact, so a body whose centre travels past a
     fence's centre line within one substep is pushed out on the far side. The centre of
@@ -63,8 +63,8 @@ def check_no_tunnelling(scenario: Scenario) -> None:
     advance = top_speed * scenario.simulation.dt / settings.substeps
     clearance = settings.fence_radius + settings.agent_radius - COLLISION_SLOP
     if advance >= clearance:
-        raise ValueError(f"pymunk: agents move {advance:g} per substep, fences stop them only below "
-                         f"{clearance:g}: raise pymunk.substeps or pymunk.fence_radius")
+        raise ScenarioError(f"{scenario.name}: pymunk.substeps: agents move {advance:g} per substep, fences stop "
+                            f"them only below {clearance:g}: raise pymunk.substeps or pymunk.fence_radius")
 
 
 @rule
@@ -261,7 +261,7 @@ def run_pymunk(scenario: Scenario, world: World, programs: Sequence[Program], ep
     rules come from its seed exactly as in the kernel, so frame 0 is the kernel's frame 0;
     from the first fence contact on the two engines differ (pymunk's contact instead of
     the reset rule). With `record`, the result carries every frame of every episode in the
-    kernel's layout. Runs on the calling thread. Raises ValueError if agents could tunnel
+    kernel's layout. Runs on the calling thread. Raises ScenarioError if agents could tunnel
     through a fence (see `check_no_tunnelling`).
     """
     check_no_tunnelling(scenario)
