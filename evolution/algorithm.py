@@ -19,7 +19,7 @@ from deap import tools
 
 from shepherd_pymunk.scenario import Scenario
 
-from .fitness import Backend, generation_fitness
+from .fitness import Backend, generation_fitness, validation_fitness
 from .operators import Breeding, breed, initial_population
 from .primitives import Individual, Language, encode, language
 
@@ -103,6 +103,30 @@ class Evolution:
             for callback in callbacks:
                 callback(state)
         return state
+
+    def candidates(self, state: State) -> list[Individual]:
+        """Who may be the run's best: the hall of fame, then the latest generation's fittest
+        (as many as the hall of fame holds), each program once."""
+        pool: dict[str, Individual] = {}
+        for individual in [*state.hall_of_fame, *tools.selBest(state.population, self.settings.hall_of_fame)]:
+            pool.setdefault(str(individual), individual)
+        return list(pool.values())
+
+    def best_of_run(self, state: State) -> tuple[Individual, float | None, int]:
+        """The run's best, its validation fitness and how many candidates it beat.
+
+        With `gp.validation_episodes` 0: the hall of fame's first, no validation fitness.
+        Otherwise the candidate with the highest mean over that many validation episodes
+        (the first on ties).
+        """
+        episodes = self.settings.validation_episodes
+        if episodes == 0:
+            return state.hall_of_fame[0], None, 1
+        pool = self.candidates(state)
+        programs = [encode(individual, self.language) for individual in pool]
+        fitness = validation_fitness(self.backend, self.scenario, programs, episodes, self.scenario.seed)
+        chosen = int(np.argmax(fitness))
+        return pool[chosen], float(fitness[chosen]), len(pool)
 
     def _evaluate(self, state: State, started: float) -> None:
         programs = [encode(individual, self.language) for individual in state.population]

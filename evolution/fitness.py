@@ -7,8 +7,9 @@ Every episode therefore has a fixed seed whoever runs it, and a backend may spli
 episodes any way it likes: the fitnesses come out the same.
 
 Streams: generation g of a run uses stream EVOLUTION_STREAM + g, so every generation
-(the re-evaluated elite included) meets new starts; the final re-measure of the best uses
-FINAL_STREAM, which evolution never uses.
+(the re-evaluated elite included) meets new starts; choosing the run's best among its
+candidates uses VALIDATION_STREAM, and the final re-measure of that best FINAL_STREAM:
+neither meets a start that evolution or the other has seen.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from shepherd_pymunk.simulate import simulate
 
 EVOLUTION_STREAM = 1_000
 FINAL_STREAM = 2**40
+VALIDATION_STREAM = 2**40 + 1
 
 
 class Backend(Protocol):
@@ -89,6 +91,12 @@ def generation_fitness(backend: Backend, scenario: Scenario, programs: Sequence[
     """The paper's fitness of each program in a generation: the mean captured fraction over
     the scenario's episodes."""
     return measure(backend, scenario, programs, scenario.episodes, seed, EVOLUTION_STREAM + generation).mean(axis=1)
+
+
+def validation_fitness(backend: Backend, scenario: Scenario, programs: Sequence[Program], episodes: int,
+                       seed: int) -> np.ndarray:
+    """The mean captured fraction of each program over `episodes` validation starts."""
+    return measure(backend, scenario, programs, episodes, seed, VALIDATION_STREAM).mean(axis=1)
 
 
 def final_fractions(backend: Backend, scenario: Scenario, program: Program, episodes: int, seed: int) -> np.ndarray:

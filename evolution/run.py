@@ -2,8 +2,9 @@
 
 Every generation is checkpointed in the run directory (see rundir.py); `--resume DIR`
 continues an interrupted run and ends exactly where the uninterrupted run would have.
-At the end the best program (the hall of fame's first) is re-measured on
-`gp.final_episodes` episodes that evolution never saw.
+At the end the run's best program is chosen (Evolution.best_of_run: by default the best
+of the hall of fame and the last generation's fittest on `gp.validation_episodes`
+episodes) and re-measured on `gp.final_episodes` episodes that nothing else has seen.
 
 On a cluster: start a scheduler (`dask scheduler`) and workers (`dask worker
 tcp://HOST:8786 --nthreads 1`, each in an environment where this project is installed;
@@ -30,8 +31,8 @@ from .fitness import Backend, DaskBackend, LocalBackend, final_fractions
 from .operators import node_depths
 from .primitives import encode
 from .progress import RunProgress
-from .rundir import (CHECKPOINT, load_checkpoint, plot_fitness, read_scenario, save_checkpoint, write_logbook,
-                     write_programs, write_scenario, write_summary)
+from .rundir import (CHECKPOINT, load_checkpoint, plot_fitness, read_scenario, save_checkpoint, write_best,
+                     write_hall_of_fame, write_logbook, write_scenario, write_summary)
 
 # Sections that say where evaluations run, not what they compute: a run may resume elsewhere.
 _EXECUTION_KEYS = ("parallel",)
@@ -119,30 +120,33 @@ def _saver(run: Path) -> GenerationCallback:
     def save(state: State) -> None:
         save_checkpoint(run, state)
         write_logbook(run, state)
-        write_programs(run, state)
+        write_hall_of_fame(run, state)
 
     return save
 
 
 def _finish(run: Path, scenario: Scenario, evolution: Evolution, state: State, backend: Backend) -> dict[str, Any]:
-    """Re-measure the best program on fresh episodes and write the run's remaining files."""
-    best = state.hall_of_fame[0]
+    """Choose the run's best, re-measure it on fresh episodes, write the remaining files."""
     started = time.perf_counter()
+    best, validation, candidates = evolution.best_of_run(state)
     fractions = final_fractions(backend, scenario, encode(best, evolution.language), scenario.gp.final_episodes,
                                 scenario.seed)
     final_seconds = time.perf_counter() - started
     sem = float(fractions.std(ddof=1) / np.sqrt(len(fractions))) if len(fractions) > 1 else 0.0
     summary = {
         "scenario": scenario.name, "seed": scenario.seed, "engine": scenario.engine,
-        "backend": scenario.parallel.backend,
-        "generations": state.generation + 1, "population": scenario.gp.population,
+        "backend": scenario.parallel.backend, "generations": state.generation + 1,
+        "population": scenario.gp.population,
         "best_program": str(best), "best_size": len(best), "best_depth": max(node_depths(best)),
-        "best_training_fitness": best.fitness.values[0],
         "best_fitness": {"mean": float(fractions.mean()), "sem": sem, "episodes": len(fractions)},
+        "best_training_fitness": best.fitness.values[0],
+        "best_validation": {"mean": validation, "episodes": scenario.gp.validation_episodes,
+                            "candidates": candidates},
         "breeding": vars(state.breeding),
         "seconds": state.seconds + final_seconds, "evolution_seconds": state.seconds, "final_seconds": final_seconds,
     }
-    write_programs(run, state)
+    write_best(run, best)
+    write_hall_of_fame(run, state)
     write_logbook(run, state)
     plot_fitness(run, state, f"{scenario.name}, seed {scenario.seed}")
     write_summary(run, summary)
@@ -167,7 +171,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         with RunProgress(scenario.gp.generations, done, args.quiet) as progress:
             progress.message(f"{'resuming' if state else 'evolving'} {scenario.name} (seed {scenario.seed}) in {run}")
             state = evolution.run(state, [_saver(run), note, progress])
-            progress.message(f"measuring the best program on {scenario.gp.final_episodes} new episodes")
+            progress.message(f"choosing the best program and measuring it on {scenario.gp.final_episodes} "
+                             "new episodes")
             summary = _finish(run, scenario, evolution, state, backend)
             fitness = summary["best_fitness"]
             progress.message(f"best: {fitness['mean']:.3f} +- {fitness['sem']:.3f} over {fitness['episodes']} "

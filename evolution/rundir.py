@@ -20,6 +20,7 @@ from shepherd_pymunk.scenario import Scenario, ScenarioError, dump_scenario, loa
 
 from .algorithm import COLUMNS, State
 from .cli import UserError
+from .primitives import Individual
 
 SCENARIO = "scenario.yaml"
 CHECKPOINT = "checkpoint.pkl"
@@ -76,11 +77,14 @@ def write_logbook(run: Path, state: State) -> None:
     write_text_atomic(run / LOGBOOK_JSON, json.dumps(rows, indent=1) + "\n")
 
 
-def write_programs(run: Path, state: State) -> None:
-    """best.txt (the hall of fame's first) and halloffame.txt (all of it, best first)."""
-    texts = [str(individual) for individual in state.hall_of_fame]
-    write_text_atomic(run / BEST, texts[0] + "\n")
-    write_text_atomic(run / HALL_OF_FAME, "\n".join(texts) + "\n")
+def write_hall_of_fame(run: Path, state: State) -> None:
+    """halloffame.txt: the hall of fame's programs, one a line, the fittest first."""
+    write_text_atomic(run / HALL_OF_FAME, "".join(f"{individual}\n" for individual in state.hall_of_fame))
+
+
+def write_best(run: Path, best: Individual) -> None:
+    """best.txt: the run's best program, a program file."""
+    write_text_atomic(run / BEST, f"{best}\n")
 
 
 def plot_fitness(run: Path, state: State, title: str) -> None:

@@ -133,6 +133,10 @@ class GP(_Strict):
     elites: Annotated[int, Field(ge=0)] = 1
     hall_of_fame: Annotated[int, Field(ge=1, le=1000)] = 10
     final_episodes: Annotated[int, Field(ge=1)] = 10_000
+    # The run's best: the hall of fame and the last generation's fittest, each re-measured on
+    # this many episodes, the best of them; 0: the hall of fame's first (the luckiest
+    # 10-episode fitness, often far from the truest). The paper does not say how it chose.
+    validation_episodes: Annotated[int, Field(ge=0, le=1_000_000)] = 1000
 
     @model_validator(mode="after")
     def _consistent(self) -> GP:

@@ -19,7 +19,7 @@ import yaml
 
 from evolution.algorithm import COLUMNS, Evolution, State
 from evolution.cli import EXIT_INTERRUPTED, run_command
-from evolution.fitness import EVOLUTION_STREAM, DaskBackend, LocalBackend, generation_fitness
+from evolution.fitness import EVOLUTION_STREAM, DaskBackend, LocalBackend, generation_fitness, validation_fitness
 from evolution.primitives import encode
 from evolution.run import main
 from shepherd_pymunk.controllers import load_controller, program_from_text
@@ -30,10 +30,10 @@ from shepherd_pymunk.simulate import simulate
 from conftest import make_scenario
 
 SMALL = {"simulation": {"steps": 100}, "episodes": 2, "seed": 7,
-         "gp": {"population": 16, "generations": 4, "final_episodes": 50}}
+         "gp": {"population": 16, "generations": 4, "final_episodes": 50, "validation_episodes": 20}}
 # Slow enough per generation (about 0.1 s) that a process can be stopped mid-run.
 STOPPABLE = {"name": "stoppable", "episodes": 4, "seed": 3,
-             "gp": {"population": 30, "generations": 12, "final_episodes": 50}}
+             "gp": {"population": 30, "generations": 12, "final_episodes": 50, "validation_episodes": 20}}
 ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -64,12 +64,19 @@ def reference(small: Scenario) -> State:
     return evolve(small, LocalBackend(small))
 
 
+@pytest.fixture(scope="module")
+def reference_best(small: Scenario, reference: State) -> str:
+    """The small run's best program."""
+    return str(Evolution(small, LocalBackend(small)).best_of_run(reference)[0])
+
+
 def test_runs_do_not_depend_on_the_number_of_threads(small: Scenario, reference: State) -> None:
     assert trace(evolve(small, LocalBackend(small, threads=1))) == trace(reference)
     assert len(reference.logbook) == 4 and reference.population[0].fitness.valid
 
 
-def test_a_dask_cluster_gives_the_local_result(small: Scenario, reference: State, tmp_path: Path) -> None:
+def test_a_dask_cluster_gives_the_local_result(small: Scenario, reference: State, reference_best: str,
+                                               tmp_path: Path) -> None:
     from dask.distributed import Client, LocalCluster
 
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
@@ -78,7 +85,7 @@ def test_a_dask_cluster_gives_the_local_result(small: Scenario, reference: State
         run = tmp_path / "run"
         assert main([str(write_scenario(tmp_path, SMALL)), "--out", str(run), "--quiet",
                      "--dask", cluster.scheduler_address]) == 0
-    assert (run / "best.txt").read_text().strip() == str(reference.hall_of_fame[0])
+    assert (run / "best.txt").read_text().strip() == reference_best
     assert yaml.safe_load((run / "scenario.yaml").read_text())["parallel"]["backend"] == "dask"
 
 
@@ -91,6 +98,21 @@ def test_the_elite_is_carried_and_measured_again(small: Scenario) -> None:
     assert str(elite) == best
     programs = [encode(individual, evolution.language) for individual in state.population]
     assert elite.fitness.values[0] == generation_fitness(evolution.backend, small, programs, small.seed, 1)[0]
+
+
+def test_the_best_of_a_run_is_the_best_candidate_on_validation_episodes(small: Scenario, reference: State) -> None:
+    evolution = Evolution(small, LocalBackend(small))
+    pool = evolution.candidates(reference)
+    texts = [str(individual) for individual in pool]
+    assert len(set(texts)) == len(texts)
+    assert {str(individual) for individual in reference.hall_of_fame} <= set(texts)
+    assert str(reference.best) in texts
+    best, validation, candidates = evolution.best_of_run(reference)
+    programs = [encode(individual, evolution.language) for individual in pool]
+    fitness = validation_fitness(evolution.backend, small, programs, small.gp.validation_episodes, small.seed)
+    assert (str(best), validation, candidates) == (texts[int(np.argmax(fitness))], fitness.max(), len(pool))
+    unvalidated = Evolution(small.with_overrides(**{"gp.validation_episodes": 0}), LocalBackend(small))
+    assert unvalidated.best_of_run(reference) == (reference.hall_of_fame[0], None, 1)
 
 
 def test_fitness_is_the_mean_captured_fraction_on_fresh_starts() -> None:
@@ -111,7 +133,7 @@ def write_scenario(folder: Path, data: dict) -> Path:
     return path
 
 
-def test_the_run_directory(tmp_path: Path, capsys: pytest.CaptureFixture[str], reference: State) -> None:
+def test_the_run_directory(tmp_path: Path, capsys: pytest.CaptureFixture[str], reference_best: str) -> None:
     scenario = write_scenario(tmp_path, SMALL)
     run = tmp_path / "run"
     assert main([str(scenario), "--out", str(run), "--workers", "1"]) == 0
@@ -124,7 +146,7 @@ def test_the_run_directory(tmp_path: Path, capsys: pytest.CaptureFixture[str], r
     assert [list(row) for row in json.loads((run / "logbook.json").read_text())] == [list(COLUMNS)] * 4
     summary = json.loads((run / "summary.json").read_text())
     assert summary["seed"] == 7 and summary["best_fitness"]["episodes"] == 50
-    assert summary["best_program"] == (run / "best.txt").read_text().strip() == str(reference.hall_of_fame[0])
+    assert summary["best_program"] == (run / "best.txt").read_text().strip() == reference_best
     loaded = make_scenario(**yaml.safe_load((run / "scenario.yaml").read_text()))
     for line in (run / "halloffame.txt").read_text().splitlines():
         program_from_text(line, loaded)
