@@ -31,6 +31,7 @@ from .fitness import Backend, DaskBackend, LocalBackend, final_fractions
 from .operators import node_depths
 from .primitives import encode
 from .progress import RunProgress
+from .run_recording import RunRecording
 from .rundir import (CHECKPOINT, load_checkpoint, plot_fitness, read_scenario, save_checkpoint, write_best,
                      write_hall_of_fame, write_logbook, write_scenario, write_summary)
 
@@ -125,7 +126,8 @@ def _saver(run: Path) -> GenerationCallback:
     return save
 
 
-def _finish(run: Path, scenario: Scenario, evolution: Evolution, state: State, backend: Backend) -> dict[str, Any]:
+def _finish(run: Path, scenario: Scenario, evolution: Evolution, state: State, backend: Backend,
+            recording: RunRecording) -> dict[str, Any]:
     """Choose the run's best, re-measure it on fresh episodes, write the remaining files."""
     started = time.perf_counter()
     best, validation, candidates = evolution.best_of_run(state)
@@ -146,6 +148,7 @@ def _finish(run: Path, scenario: Scenario, evolution: Evolution, state: State, b
         "seconds": state.seconds + final_seconds, "evolution_seconds": state.seconds, "final_seconds": final_seconds,
     }
     write_best(run, best)
+    recording.finish(best)
     write_hall_of_fame(run, state)
     write_logbook(run, state)
     plot_fitness(run, state, f"{scenario.name}, seed {scenario.seed}")
@@ -161,6 +164,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if state is None:
         write_scenario(run, scenario)
     evolution = Evolution(scenario, backend)
+    recording = RunRecording(run, scenario, evolution.language, state)
     done = 0 if state is None else state.generation + 1
     saved = [done - 1]
 
@@ -170,14 +174,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         with RunProgress(scenario.gp.generations, done, args.quiet) as progress:
             progress.message(f"{'resuming' if state else 'evolving'} {scenario.name} (seed {scenario.seed}) in {run}")
-            state = evolution.run(state, [_saver(run), note, progress])
+            state = evolution.run(state, [_saver(run), recording, note, progress])
             progress.message(f"choosing the best program and measuring it on {scenario.gp.final_episodes} "
                              "new episodes")
-            summary = _finish(run, scenario, evolution, state, backend)
+            summary = _finish(run, scenario, evolution, state, backend, recording)
             fitness = summary["best_fitness"]
             progress.message(f"best: {fitness['mean']:.3f} +- {fitness['sem']:.3f} over {fitness['episodes']} "
                              f"episodes, size {summary['best_size']}; {summary['seconds']:.0f} s; files in {run}")
     except KeyboardInterrupt:
+        recording.close()
         where = f"generation {saved[0]} is saved" if saved[0] >= 0 else "nothing was saved yet"
         print(f"interrupted: {where} in {run}; continue with: python -m evolution.run --resume {run}",
               file=sys.stderr)

@@ -1,0 +1,55 @@
+"""A run's recordings: evolution.rrd follows the logbook, best.rrd replays best.txt."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from test_recording import read_rrd, temporal
+
+from evolution import run
+from evolution.run_recording import REPLAY_STREAM
+from shepherd_pymunk.controllers import load_controller
+from shepherd_pymunk.scenario import load_scenario
+from shepherd_pymunk.simulate import run_episodes
+
+SCENARIO = """\
+name: recorded
+simulation: {steps: 60}
+gp: {population: 12, generations: 4, final_episodes: 50, validation_episodes: 20}
+recording: {every: 2, best_episodes: 2}
+"""
+
+
+@pytest.fixture(scope="module")
+def recorded_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    folder = tmp_path_factory.mktemp("run")
+    (folder / "recorded.yaml").write_text(SCENARIO)
+    assert run.main([str(folder / "recorded.yaml"), "--out", str(folder / "out"), "--quiet", "--seed", "4"]) == 0
+    return folder / "out"
+
+
+def test_evolution_recording_follows_the_logbook(recorded_run: Path) -> None:
+    logbook = json.loads((recorded_run / "logbook.json").read_text())
+    chunks = read_rrd(recorded_run / "evolution.rrd")
+    generations, maxima = temporal(chunks, "/evolution/fitness/max", "Scalars:scalars", "generation")
+    assert list(generations) == [row["generation"] for row in logbook] == [0, 1, 2, 3]
+    assert [m[0] for m in maxima] == pytest.approx([row["max"] for row in logbook])
+    # replays every 2 generations, and of the last one
+    assert {entity.split("/")[2] for entity in chunks if entity.startswith("/replay/")} == {"0", "2", "3"}
+
+
+def test_best_recording_replays_the_best_program(recorded_run: Path) -> None:
+    scenario = load_scenario(recorded_run / "scenario.yaml")
+    best = load_controller(str(recorded_run / "best.txt"), scenario)
+    expected = run_episodes(scenario, best, 2, stream=REPLAY_STREAM, trajectories=True)
+    chunks = read_rrd(recorded_run / "best.rrd")
+    for episode in range(2):
+        steps, positions = temporal(chunks, f"/episode/{episode}/sheep", "Points2D:positions")
+        assert list(steps) == list(range(61))
+        np.testing.assert_allclose(positions[-1], expected.trajectories.sheep[episode, -1], atol=1e-4)
+        _, captured = temporal(chunks, f"/episode/{episode}/captured", "Scalars:scalars")
+        assert captured[-1][0] == expected.captured[episode]
