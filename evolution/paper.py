@@ -54,10 +54,12 @@ class Sizes:
     one_dog: tuple[int, int]  # population, generations
     three_dogs: tuple[int, int]
     split_generations: int
+    validation_episodes: int | None  # choosing a run's best (None: the scenario's)
 
 
-FULL = Sizes(episodes=10_000, one_dog=(250, 220), three_dogs=(250, 100), split_generations=10)
-QUICK = Sizes(episodes=400, one_dog=(40, 6), three_dogs=(30, 4), split_generations=2)
+FULL = Sizes(episodes=10_000, one_dog=(250, 220), three_dogs=(250, 100), split_generations=10,
+             validation_episodes=None)
+QUICK = Sizes(episodes=300, one_dog=(30, 5), three_dogs=(20, 3), split_generations=2, validation_episodes=50)
 
 
 class Results:
@@ -143,8 +145,10 @@ class Paper:
         self.three_dogs = self._sized("three_dogs", sizes.three_dogs[0])
 
     def _sized(self, stem: str, population: int) -> Scenario:
-        return load_scenario(SCENARIOS / f"{stem}.yaml").with_overrides(
-            **{"gp.population": population, "gp.final_episodes": self.sizes.episodes})
+        sizes = {"gp.population": population, "gp.final_episodes": self.sizes.episodes}
+        if self.sizes.validation_episodes is not None:
+            sizes["gp.validation_episodes"] = self.sizes.validation_episodes
+        return load_scenario(SCENARIOS / f"{stem}.yaml").with_overrides(**sizes)
 
     def experiments(self) -> list[tuple[str, Callable[[], dict[str, Any]]]]:
         """(name, function) of every experiment, in the order they run."""
