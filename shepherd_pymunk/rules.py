@@ -100,16 +100,17 @@ def sheep_forces(c: np.ndarray, fences: np.ndarray, sheep: np.ndarray, free: np.
         xi, yi = sheep[i, 0], sheep[i, 1]
         fx, fy = out[i, 0], out[i, 1]  # what the sheep before i already added
         for k in range(i + 1, n):  # each pair once: the force on k is the opposite of that on i
+            if not free[k]:
+                continue
             dx, dy = xi - sheep[k, 0], yi - sheep[k, 1]
             r2 = dx * dx + dy * dy
-            # Branch-free (a mask instead of an if) because the mask is hard to predict.
-            interacts = 1.0 if free[k] and 0.0 < r2 < d_s2 else 0.0
-            inverse_r = 1.0 / math.sqrt(r2 + (1.0 - interacts))
-            magnitude = interacts * (f_r * (d_s2 * inverse_r * inverse_r - 1.0) - f_a) * inverse_r
-            fx += magnitude * dx
-            fy += magnitude * dy
-            out[k, 0] -= magnitude * dx
-            out[k, 1] -= magnitude * dy
+            if 0.0 < r2 < d_s2:
+                inverse_r = 1.0 / math.sqrt(r2)
+                magnitude = (f_r * (d_s2 * inverse_r * inverse_r - 1.0) - f_a) * inverse_r
+                fx += magnitude * dx
+                fy += magnitude * dy
+                out[k, 0] -= magnitude * dx
+                out[k, 1] -= magnitude * dy
         for d in range(dogs.shape[0]):
             dx, dy = xi - dogs[d, 0], yi - dogs[d, 1]
             r2 = dx * dx + dy * dy
