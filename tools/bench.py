@@ -141,9 +141,12 @@ SECTIONS = {"kernel": bench_kernel, "pymunk": bench_pymunk, "generation": bench_
 def main() -> None:
     """Run the chosen sections on scenarios/one_dog.yaml."""
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("sections", nargs="*", choices=[*SECTIONS, []], default=list(SECTIONS))
+    parser.add_argument("sections", nargs="*", metavar="SECTION", help=f"any of {', '.join(SECTIONS)} (default: all)")
     parser.add_argument("--repeats", type=int, default=5, help="repeats per figure (median reported)")
     args = parser.parse_args()
+    unknown = [name for name in args.sections if name not in SECTIONS]
+    if unknown:
+        parser.error(f"unknown section {unknown[0]!r}; choose from {', '.join(SECTIONS)}")
     scenario = load_scenario(ONE_DOG)
     print(f"{numba.config.NUMBA_NUM_THREADS} threads available; scenario {ONE_DOG.name}")
     for section in args.sections or SECTIONS:
