@@ -80,18 +80,14 @@ def run_kernel(world: World, programs: ProgramBatch, episode_program: np.ndarray
     episodes x steps x agents: ask for trajectories of a few episodes only).
     """
     n = len(episode_seeds)
-    frames = world.steps + 1 if record else 1
-    tracks = n if record else 1
-    sheep_track = np.zeros((tracks, frames, world.sheep, 2))
-    dog_track = np.zeros((tracks, frames, world.dogs, 2))
-    dog_velocity_track = np.zeros((tracks, frames, world.dogs, 2))
-    captured_at = np.empty((n, world.sheep), dtype=np.int64)
+    # Not recording, the compiled loop still takes track arrays: one frame of one episode, unused.
+    out = Trajectories.allocate(n, n if record else 1, world.steps + 1 if record else 1, world.sheep, world.dogs)
     captured = np.zeros(n, dtype=np.int64)
     started = time.perf_counter()
     _batch(world.constants, world.inner_fences, programs.ops, programs.args, programs.starts,
            programs.stack_size, np.ascontiguousarray(episode_program, dtype=np.int64),
            np.ascontiguousarray(episode_seeds, dtype=np.uint64), world.sheep, world.dogs, world.feature_count,
-           world.steps, record, sheep_track, dog_track, dog_velocity_track, captured_at, captured)
+           world.steps, record, out.sheep, out.dogs, out.dog_velocity, out.captured_at, captured)
     seconds = time.perf_counter() - started
-    trajectories = Trajectories(sheep_track, dog_track, dog_velocity_track, captured_at) if record else None
+    trajectories = out if record else None
     return EpisodeResults(captured, world.sheep, "kernel", seconds, trajectories)

@@ -266,18 +266,13 @@ def run_pymunk(scenario: Scenario, world: World, programs: Sequence[Program], ep
     """
     check_no_tunnelling(scenario)
     n = len(seeds)
-    tracked = n if record else 0
-    frames = world.steps + 1
-    sheep_track = np.zeros((tracked, frames, world.sheep, 2))
-    dog_track = np.zeros((tracked, frames, world.dogs, 2))
-    dog_velocity_track = np.zeros((tracked, frames, world.dogs, 2))
-    captured_at = np.empty((n, world.sheep), dtype=np.int64)
+    out = Trajectories.allocate(n, n if record else 0, world.steps + 1, world.sheep, world.dogs)
     captured = np.zeros(n, dtype=np.int64)
     started = time.perf_counter()
     for e in range(n):
-        tracks = (sheep_track[e], dog_track[e], dog_velocity_track[e]) if record else None
+        tracks = (out.sheep[e], out.dogs[e], out.dog_velocity[e]) if record else None
         captured[e] = _episode(scenario, world, programs[int(episode_program[e])], np.uint64(seeds[e]),
-                               captured_at[e], tracks)
+                               out.captured_at[e], tracks)
     seconds = time.perf_counter() - started
-    trajectories = Trajectories(sheep_track, dog_track, dog_velocity_track, captured_at) if record else None
+    trajectories = out if record else None
     return EpisodeResults(captured, world.sheep, "pymunk", seconds, trajectories)
