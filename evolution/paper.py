@@ -237,6 +237,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     results = Results(out, args.resume)
     if not args.resume and (out / RESULTS).exists():
         raise UserError(f"--out: {out} already holds a report; use --resume to continue it or choose another folder")
+    stored = {key: results.data[key] for key in ("quick", "seed") if key in results.data}
+    if stored and stored != {"quick": args.quick, "seed": args.seed}:
+        raise UserError(f"--resume: the report in {out} was started with {stored}; resume it with the same "
+                        "--seed and --quick")
     sizes = QUICK if args.quick else FULL
     results.data.update({"quick": args.quick, "seed": args.seed, "sizes": vars(sizes)})
     started = time.perf_counter()

@@ -73,3 +73,10 @@ def test_existing_report_is_not_overwritten(quick_report: Path, capsys) -> None:
         paper.run_command(paper.main, ["--quick", "--out", str(quick_report)])
     assert exit_info.value.code == 2
     assert capsys.readouterr().err.count("\n") == 1
+
+
+def test_resume_with_other_settings_is_refused(quick_report: Path, capsys) -> None:
+    with pytest.raises(SystemExit) as exit_info:
+        paper.run_command(paper.main, ["--quick", "--out", str(quick_report), "--seed", "4", "--resume"])
+    assert exit_info.value.code == 2
+    assert "same --seed and --quick" in capsys.readouterr().err
