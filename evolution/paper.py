@@ -35,7 +35,7 @@ ROOT = Path(__file__).resolve().parent.parent
 SCENARIOS = ROOT / "scenarios"
 ADAPTABILITY = ("five_sheep", "hundred_sheep", "fast_sheep", "weak_clustering", "lower_half_spawn")
 RESULTS = "results.json"
-ONE_DOG_FEATURES = ["position", "nearest_free_sheep"]
+ONE_DOG_FEATURES = Scenario.model_fields["features"].default  # what simple-dog reads
 
 # What the paper reports (mean +- standard error over 10,000 episodes; SPEC.md).
 PAPER = {

@@ -21,8 +21,8 @@ from pathlib import Path
 from typing import Any, Sequence
 
 import numba
-import numpy as np
 
+from shepherd_pymunk.episodes import standard_error
 from shepherd_pymunk.scenario import Scenario, load_scenario
 
 from .algorithm import Evolution, GenerationCallback, State
@@ -134,7 +134,7 @@ def _finish(run: Path, scenario: Scenario, evolution: Evolution, state: State, b
     fractions = final_fractions(backend, scenario, encode(best, evolution.language), scenario.gp.final_episodes,
                                 scenario.seed)
     final_seconds = time.perf_counter() - started
-    sem = float(fractions.std(ddof=1) / np.sqrt(len(fractions))) if len(fractions) > 1 else 0.0
+    sem = standard_error(fractions)
     summary = {
         "scenario": scenario.name, "seed": scenario.seed, "engine": scenario.engine,
         "backend": scenario.parallel.backend, "generations": state.generation + 1,

@@ -7,6 +7,12 @@ from dataclasses import dataclass
 import numpy as np
 
 
+def standard_error(values: np.ndarray) -> float:
+    """Standard error of the mean of `values` (0 for fewer than two)."""
+    n = len(values)
+    return float(values.std(ddof=1) / np.sqrt(n)) if n > 1 else 0.0
+
+
 @dataclass(frozen=True)
 class Trajectories:
     """Every agent's position at every step of some episodes.
@@ -67,8 +73,7 @@ class EpisodeResults:
     @property
     def sem(self) -> float:
         """Standard error of the mean captured fraction (0 for a single episode)."""
-        n = len(self.captured)
-        return float(self.fractions.std(ddof=1) / np.sqrt(n)) if n > 1 else 0.0
+        return standard_error(self.fractions)
 
     @property
     def none_captured(self) -> float:
