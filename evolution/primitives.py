@@ -144,13 +144,11 @@ def encode(tree: gp.PrimitiveTree, lang: Language) -> Program:
     text as `str(tree)`.
 
     Assumes `tree` uses only `lang`'s primitives and features; any other leaf is a constant.
-    One pass right to left, the engines' evaluation order, builds the opcodes, the text
-    and the stack size together: a generation encodes every individual, and DEAP's
-    `str(tree)` alone would cost more than breeding.
+    One pass right to left builds the opcodes and the text together: a generation encodes
+    every individual, and DEAP's `str(tree)` alone would cost more than breeding.
     """
     codes = lang.codes
     ops, args, texts = [], [], []
-    deepest = 0
     for node in reversed(tree):
         arity = node.arity
         code = codes.get(node.name)
@@ -166,8 +164,7 @@ def encode(tree: gp.PrimitiveTree, lang: Language) -> Program:
             texts.append(f"{node.name}({', '.join(operands)})")
         else:
             texts.append(node.format())
-            deepest = max(deepest, len(texts))
-    return Program(texts[0], np.array(ops[::-1], dtype=np.int8), np.array(args[::-1], dtype=np.float64), deepest)
+    return Program.of(texts[0], np.array(ops[::-1], dtype=np.int8), np.array(args[::-1], dtype=np.float64))
 
 
 def tree_from_text(text: str, lang: Language) -> Individual:

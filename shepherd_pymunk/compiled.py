@@ -48,8 +48,9 @@ def _compile(function: F, **options: object) -> F:
 
 
 def rule(function: F) -> F:
-    """Compile `function`, which must not allocate arrays, for the engines."""
-    return _compile(function, _nrt=False)
+    """Compile `function`, which must not allocate arrays, for the engines. Division by zero
+    gives IEEE infinities and NaNs (numpy's rule), which the rules handle, instead of raising."""
+    return _compile(function, _nrt=False, error_model="numpy")
 
 
 def kernel(function: F) -> F:

@@ -1,9 +1,12 @@
-"""A dog controller as the engines see it: a flat prefix array of opcodes and arguments.
+"""A dog controller as the engines see it: flat arrays of opcodes and arguments.
 
 The text form is DEAP's: `pair(add(dog_x, 3.5), qif(dog_y, nfs_y, 1.0, neg(nfs_x)))`.
-Nodes are stored in that same prefix order and evaluated right to left with a small
-stack, so that a DEAP tree maps onto the encoding node by node. The semantics of every
-operator (protected division, qif) live in `evaluate` alone; both engines call it.
+A Program holds the tree in that same prefix order, node for node, so that a DEAP tree
+maps onto it exactly; and the code the engines run, compiled from it: postfix with jumps,
+so that `qif(a, b, c, d)` evaluates a and b and then only the branch it takes (evolved
+controllers are mostly nested qifs, and most of their nodes sit in branches not taken).
+The semantics of every operator (protected division, qif) live in `evaluate` alone; both
+engines call it.
 """
 
 from __future__ import annotations
@@ -20,6 +23,8 @@ from .compiled import rule
 from .rng import uniform
 
 OP_CONST, OP_FEATURE, OP_ADD, OP_SUB, OP_MUL, OP_DIV, OP_NEG, OP_QIF, OP_PAIR, OP_NOISE = range(10)
+# Only in compiled code: pop b and a, and jump to the argument unless a <= b; jump to the argument.
+OP_BRANCH, OP_JUMP = 10, 11
 
 # name -> (opcode, arity) of every function a program may use.
 FUNCTION_OPCODES: dict[str, tuple[int, int]] = {
@@ -27,8 +32,8 @@ FUNCTION_OPCODES: dict[str, tuple[int, int]] = {
     "neg": (OP_NEG, 1), "qif": (OP_QIF, 4),
 }
 ROOT = "pair"
-# A leaf that draws U(-0.5, 0.5) from the episode's stream each time it is read; only the
-# rand-dog baseline uses it, evolution never does.
+# A leaf that draws U(-0.5, 0.5) from the episode's stream each time it is evaluated (not
+# in a qif branch that is not taken); only the rand-dog baseline uses it, evolution never does.
 NOISE = "uniform_noise"
 NOISE_HALF_WIDTH = 0.5
 
@@ -41,12 +46,22 @@ class ProgramError(ValueError):
 
 @dataclass(frozen=True)
 class Program:
-    """An encoded controller: prefix opcodes, their arguments, and the stack it needs."""
+    """An encoded controller: the tree's prefix opcodes and arguments, and the code compiled
+    from them that the engines evaluate, with the stack that code needs."""
 
     text: str
     ops: np.ndarray  # int8, prefix order, ops[0] is OP_PAIR
     args: np.ndarray  # float64: the constant, or the feature's index in the engines' layout
+    code: np.ndarray  # int8, postfix with OP_BRANCH and OP_JUMP; no OP_PAIR
+    code_args: np.ndarray  # float64: as `args`, or a jump's target index in `code`
     stack_size: int
+
+    @classmethod
+    def of(cls, text: str, ops: np.ndarray, args: np.ndarray) -> Program:
+        """The Program of a well-formed prefix tree (as `parse_program` or the evolution
+        builds it), with its code compiled."""
+        code, code_args, stack = compile_code(ops, args)
+        return cls(text, ops, args, code, code_args, stack)
 
     def __len__(self) -> int:
         return len(self.ops)
@@ -142,54 +157,88 @@ def parse_program(text: str, feature_index: dict[str, int]) -> Program:
         raise ProgramError("the program is nested too deeply to read") from None
     if position != len(tokens):
         raise ProgramError(f"unexpected {tokens[position][1]!r} after the end of the program")
-    ops_array = np.array(ops, dtype=np.int8)
-    return Program(text.strip(), ops_array, np.array(args, dtype=np.float64), stack_size(ops_array))
+    return Program.of(text.strip(), np.array(ops, dtype=np.int8), np.array(args, dtype=np.float64))
 
 
-_ARITY = np.zeros(10, dtype=np.int64)
-for _opcode, _arity in FUNCTION_OPCODES.values():
-    _ARITY[_opcode] = _arity
-_ARITY[OP_PAIR] = 2
+_ARITY = {opcode: arity for opcode, arity in FUNCTION_OPCODES.values()} | {OP_PAIR: 2}
 
 
-def stack_size(ops: np.ndarray) -> int:
-    """The deepest the evaluation stack gets when `ops` is evaluated right to left."""
-    depth = deepest = 0
-    for opcode in ops[::-1]:
-        depth += 1 - _ARITY[opcode] if _ARITY[opcode] else 1
-        deepest = max(deepest, depth)
-    return int(deepest)
+def compile_code(ops: np.ndarray, args: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
+    """The evaluable code of the prefix tree (ops, args), and the deepest its stack gets.
+
+    Children come before their function, first child first. `qif(a, b, c, d)` becomes
+    `a b BRANCH(to d) c JUMP(to the end) d`. The root `pair` leaves force x and force y
+    at the bottom of the stack. Assumes a well-formed tree.
+    """
+    code: list[int] = []
+    code_args: list[float] = []
+    position = 0
+
+    def emit(opcode: int, argument: float = 0.0) -> int:
+        code.append(opcode)
+        code_args.append(argument)
+        return len(code) - 1
+
+    def node() -> int:  # emits the subtree at `position`; returns the stack it needs
+        nonlocal position
+        opcode, argument = int(ops[position]), float(args[position])
+        position += 1
+        arity = _ARITY.get(opcode, 0)
+        if not arity:
+            emit(opcode, argument)
+            return 1
+        if opcode == OP_QIF:
+            needs = [node(), 1 + node()]
+            branch = emit(OP_BRANCH)
+            needs.append(node())
+            jump = emit(OP_JUMP)
+            code_args[branch] = len(code)
+            needs.append(node())
+            code_args[jump] = len(code)
+            return max(needs)
+        deepest = max(below + node() for below in range(arity))
+        if opcode != OP_PAIR:
+            emit(opcode)
+        return deepest
+
+    deepest = node()
+    return np.array(code, dtype=np.int8), np.array(code_args, dtype=np.float64), deepest
 
 
 @rule
-def evaluate(ops: np.ndarray, args: np.ndarray, features: np.ndarray, stack: np.ndarray,
+def evaluate(code: np.ndarray, code_args: np.ndarray, features: np.ndarray, stack: np.ndarray,
              rng_state: np.ndarray) -> tuple[float, float]:
-    """The force (fx, fy) the program outputs for `features`.
+    """The force (fx, fy) a program's compiled code outputs for `features`.
 
     `stack` must hold at least the program's stack_size values. Protected division gives 1
-    for a zero divisor; qif(a, b, c, d) is c if a <= b else d. The result may be non-finite:
-    the caller decides what such a force means.
+    for a zero divisor; qif(a, b, c, d) is c if a <= b else d (d when either is NaN). The
+    result may be non-finite: the caller decides what such a force means.
     """
     top = 0
-    for i in range(ops.shape[0] - 1, -1, -1):
-        op = ops[i]
-        if op == OP_CONST:
-            stack[top] = args[i]
+    at = 0
+    while at < code.shape[0]:
+        op = code[at]
+        if op == OP_FEATURE:
+            stack[top] = features[int(code_args[at])]
             top += 1
-        elif op == OP_FEATURE:
-            stack[top] = features[int(args[i])]
+        elif op == OP_CONST:
+            stack[top] = code_args[at]
             top += 1
+        elif op == OP_BRANCH:
+            top -= 2
+            if not stack[top] <= stack[top + 1]:
+                at = int(code_args[at])
+                continue
+        elif op == OP_JUMP:
+            at = int(code_args[at])
+            continue
+        elif op == OP_NEG:
+            stack[top - 1] = -stack[top - 1]
         elif op == OP_NOISE:
             stack[top] = uniform(rng_state, -NOISE_HALF_WIDTH, NOISE_HALF_WIDTH)
             top += 1
-        elif op == OP_NEG:
-            stack[top - 1] = -stack[top - 1]
-        elif op == OP_QIF:
-            a, b, c, d = stack[top - 1], stack[top - 2], stack[top - 3], stack[top - 4]
-            top -= 3
-            stack[top - 1] = c if a <= b else d
-        elif op != OP_PAIR:
-            a, b = stack[top - 1], stack[top - 2]
+        else:
+            a, b = stack[top - 2], stack[top - 1]
             top -= 1
             if op == OP_ADD:
                 stack[top - 1] = a + b
@@ -199,23 +248,25 @@ def evaluate(ops: np.ndarray, args: np.ndarray, features: np.ndarray, stack: np.
                 stack[top - 1] = a * b
             else:
                 stack[top - 1] = a / b if b != 0.0 else 1.0
-    return stack[top - 1], stack[top - 2]
+        at += 1
+    return stack[0], stack[1]
 
 
 @dataclass(frozen=True)
 class ProgramBatch:
-    """Several programs concatenated for one engine call; program i is ops[starts[i]:starts[i+1]]."""
+    """Several programs' code concatenated for one engine call; program i is
+    code[starts[i]:starts[i+1]] (its jump targets count from its own start)."""
 
-    ops: np.ndarray
-    args: np.ndarray
+    code: np.ndarray
+    code_args: np.ndarray
     starts: np.ndarray  # int64 (n + 1,)
     stack_size: int
 
     @classmethod
     def of(cls, programs: Sequence[Program]) -> ProgramBatch:
         """Concatenate `programs` (at least one)."""
-        lengths = [len(p) for p in programs]
+        lengths = [len(p.code) for p in programs]
         starts = np.zeros(len(programs) + 1, dtype=np.int64)
         np.cumsum(lengths, out=starts[1:])
-        return cls(np.concatenate([p.ops for p in programs]), np.concatenate([p.args for p in programs]),
+        return cls(np.concatenate([p.code for p in programs]), np.concatenate([p.code_args for p in programs]),
                    starts, max(p.stack_size for p in programs))

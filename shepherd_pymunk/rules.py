@@ -15,7 +15,7 @@ import numpy as np
 from .geometry import (D_D, D_F, D_S, DOG_X0, DT, F_A, F_D, F_F, F_R, FENCE_AT, FENCE_AXIS, FENCE_HIGH,
                        FENCE_LOW, HEIGHT, JITTER, PEN_SIZE, PEN_X, PEN_Y, SHEEP_X0, STEER_DISTANCE, V_SHEEP,
                        VERTICAL, WIDTH)
-from .compiled import rule
+from .compiled import episode, rule
 from .rng import uniform
 
 
@@ -80,61 +80,84 @@ def dog_features(c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, f
     out[k + 4], out[k + 5] = nearest_x + scale * rx, nearest_y + scale * ry
 
 
+# The pair loop below runs over the free sheep in groups of this many (one SIMD vector of
+# float64), the last group padded with sheep at infinity that feel and exert no force.
+LANES = 4
+
+
+@episode
+def forces_workspace(n_sheep: int) -> np.ndarray:
+    """The scratch array `sheep_forces` needs for `n_sheep` sheep (allocated once per episode)."""
+    return np.empty((5, (n_sheep + LANES - 1) // LANES * LANES))
+
+
 @rule
 def sheep_forces(c: np.ndarray, fences: np.ndarray, sheep: np.ndarray, free: np.ndarray, dogs: np.ndarray,
-                 out: np.ndarray) -> None:
+                 out: np.ndarray, workspace: np.ndarray) -> None:
     """The force on every sheep (zero on captured ones): clustering, dog avoidance, fences.
 
     Clustering between free sheep at distance 0 < r < d_s: F_r (d_s^2/r^2 - 1) - F_a along
     the unit vector from the other sheep; dog avoidance for 0 < r < d_d: F_d (d_d^2/r^2 - 1)
     away from the dog; fences: linear from 0 at d_f to F_f at the fence, pushing away.
+    Each sheep sums its terms in that order, the other sheep by index. `workspace` comes
+    from `forces_workspace(len(sheep))`.
     """
     f_a, f_r, f_d, f_f = c[F_A], c[F_R], c[F_D], c[F_F]
     d_s2, d_d2, d_f = c[D_S] * c[D_S], c[D_D] * c[D_D], c[D_F]
     width, height = c[WIDTH], c[HEIGHT]
-    n = sheep.shape[0]
+    # The free sheep, gathered so that the loops below are branch-free and vectorise.
+    xs, ys, fxs, fys, index = workspace[0], workspace[1], workspace[2], workspace[3], workspace[4]
+    n_free = 0
+    for s in range(sheep.shape[0]):
+        if free[s]:
+            xs[n_free], ys[n_free], index[n_free] = sheep[s, 0], sheep[s, 1], s
+            n_free += 1
+    padded = (n_free + LANES - 1) // LANES * LANES
+    xs[n_free:padded] = np.inf
+    ys[n_free:padded] = np.inf
+    fxs[:padded] = 0.0
+    fys[:padded] = 0.0
+    # Every ordered pair: twice the arithmetic of using F(k on i) = -F(i on k), but without
+    # a sum across a vector, so that it vectorises and each sum keeps its order.
+    for k in range(n_free):
+        xk, yk = xs[k], ys[k]
+        for i in range(padded):
+            dx, dy = xs[i] - xk, ys[i] - yk
+            r2 = dx * dx + dy * dy
+            inverse_r = 1.0 / math.sqrt(r2)
+            magnitude = (f_r * (d_s2 * inverse_r * inverse_r - 1.0) - f_a) * inverse_r
+            inside = 0.0 < r2 < d_s2
+            fxs[i] += magnitude * dx if inside else 0.0
+            fys[i] += magnitude * dy if inside else 0.0
+    for d in range(dogs.shape[0]):
+        xd, yd = dogs[d, 0], dogs[d, 1]
+        for i in range(padded):
+            dx, dy = xs[i] - xd, ys[i] - yd
+            r2 = dx * dx + dy * dy
+            inverse_r = 1.0 / math.sqrt(r2)
+            magnitude = f_d * (d_d2 * inverse_r * inverse_r - 1.0) * inverse_r
+            inside = 0.0 < r2 < d_d2
+            fxs[i] += magnitude * dx if inside else 0.0
+            fys[i] += magnitude * dy if inside else 0.0
+    for i in range(padded):
+        x, y = xs[i], ys[i]
+        fx, fy = fxs[i], fys[i]
+        fx = fx + f_f * (d_f - x) / d_f if x < d_f else fx
+        fx = fx - f_f * (x - (width - d_f)) / d_f if x > width - d_f else fx
+        fy = fy + f_f * (d_f - y) / d_f if y < d_f else fy
+        fy = fy - f_f * (y - (height - d_f)) / d_f if y > height - d_f else fy
+        fxs[i], fys[i] = fx, fy
+    for j in range(fences.shape[0]):
+        at, low, high = fences[j, FENCE_AT], fences[j, FENCE_LOW], fences[j, FENCE_HIGH]
+        across, along, force = (xs, ys, fxs) if fences[j, FENCE_AXIS] == VERTICAL else (ys, xs, fys)
+        for i in range(padded):
+            near = low <= along[i] < high and at - d_f < across[i] < at + d_f
+            target = at - d_f if across[i] < at else at + d_f
+            force[i] = force[i] + f_f * (target - across[i]) / d_f if near else force[i]
     out[:, :] = 0.0
-    for i in range(n):
-        if not free[i]:
-            continue
-        xi, yi = sheep[i, 0], sheep[i, 1]
-        fx, fy = out[i, 0], out[i, 1]  # what the sheep before i already added
-        for k in range(i + 1, n):  # each pair once: the force on k is the opposite of that on i
-            if not free[k]:
-                continue
-            dx, dy = xi - sheep[k, 0], yi - sheep[k, 1]
-            r2 = dx * dx + dy * dy
-            if 0.0 < r2 < d_s2:
-                inverse_r = 1.0 / math.sqrt(r2)
-                magnitude = (f_r * (d_s2 * inverse_r * inverse_r - 1.0) - f_a) * inverse_r
-                fx += magnitude * dx
-                fy += magnitude * dy
-                out[k, 0] -= magnitude * dx
-                out[k, 1] -= magnitude * dy
-        for d in range(dogs.shape[0]):
-            dx, dy = xi - dogs[d, 0], yi - dogs[d, 1]
-            r2 = dx * dx + dy * dy
-            if 0.0 < r2 < d_d2:
-                inverse_r = 1.0 / math.sqrt(r2)
-                magnitude = f_d * (d_d2 * inverse_r * inverse_r - 1.0) * inverse_r
-                fx += magnitude * dx
-                fy += magnitude * dy
-        out[i, 0], out[i, 1] = fx, fy
-        if xi < d_f:
-            out[i, 0] += f_f * (d_f - xi) / d_f
-        if xi > width - d_f:
-            out[i, 0] -= f_f * (xi - (width - d_f)) / d_f
-        if yi < d_f:
-            out[i, 1] += f_f * (d_f - yi) / d_f
-        if yi > height - d_f:
-            out[i, 1] -= f_f * (yi - (height - d_f)) / d_f
-        for j in range(fences.shape[0]):
-            axis = 0 if fences[j, FENCE_AXIS] == VERTICAL else 1
-            across, along = (xi, yi) if axis == 0 else (yi, xi)
-            at = fences[j, FENCE_AT]
-            if fences[j, FENCE_LOW] <= along < fences[j, FENCE_HIGH] and at - d_f < across < at + d_f:
-                target = at - d_f if across < at else at + d_f
-                out[i, axis] += f_f * (target - across) / d_f
+    for i in range(n_free):
+        s = int(index[i])
+        out[s, 0], out[s, 1] = fxs[i], fys[i]
 
 
 @rule

@@ -16,7 +16,7 @@ from shepherd_pymunk.episodes import EpisodeResults
 from shepherd_pymunk.geometry import inner_fences, world_constants
 from shepherd_pymunk.program import Program, evaluate
 from shepherd_pymunk.rng import episode_seeds
-from shepherd_pymunk.rules import accelerate, capture, dog_features, move, sheep_forces, spawn
+from shepherd_pymunk.rules import accelerate, capture, dog_features, forces_workspace, move, sheep_forces, spawn
 from shepherd_pymunk.scenario import Scenario, all_feature_names
 from shepherd_pymunk.simulate import run_episodes, simulate
 
@@ -63,10 +63,10 @@ def reference_episode(scenario: Scenario, program: Program, seed: int, steps: in
         dog_force = np.empty((n_dogs, 2))
         for d in range(n_dogs):  # 1. controllers, on the positions at the start of the step
             dog_features(c, d, dogs, sheep, free, features)
-            force = evaluate(program.ops, program.args, features, stack, state)
+            force = evaluate(program.code, program.code_args, features, stack, state)
             dog_force[d] = [value if math.isfinite(value) else 0.0 for value in force]
         sheep_force = np.empty((n_sheep, 2))
-        sheep_forces(c, fences, sheep, free, dogs, sheep_force)  # 2. dogs have not moved yet
+        sheep_forces(c, fences, sheep, free, dogs, sheep_force, forces_workspace(n_sheep))  # 2. dogs have not moved yet
         accelerate(c, dog_v, dog_force, all_dogs, scenario.dogs.v_max)  # 3. and 4.
         move(c, fences, dogs, dog_v, all_dogs, state)
         accelerate(c, sheep_v, sheep_force, free, scenario.sheep.v_max)

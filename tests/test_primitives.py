@@ -72,7 +72,7 @@ def engine_output(tree: Individual, lang: Language, scenario: Scenario, values: 
     layout = np.zeros(len(all_feature_names(scenario.dogs.count)))
     for name, value in zip(scenario.feature_names(), values):
         layout[feature_index(scenario)[name]] = value
-    return evaluate(program.ops, program.args, layout, np.empty(program.stack_size), rng(1))
+    return evaluate(program.code, program.code_args, layout, np.empty(program.stack_size), rng(1))
 
 
 @pytest.mark.parametrize("scenario", [ONE_DOG, THREE_DOGS], ids=["one-dog", "three-dogs"])

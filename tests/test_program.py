@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 
 from shepherd_pymunk.controllers import feature_index, program_from_text
 from shepherd_pymunk.program import NOISE_HALF_WIDTH, Program, ProgramError, evaluate, parse_program
+from shepherd_pymunk.rng import next_u64
 from shepherd_pymunk.scenario import Scenario, all_feature_names
 
 from conftest import MULTI_DOG, make_scenario, rng
@@ -30,7 +31,7 @@ def run(text: str, features: np.ndarray = FEATURES, index: dict[str, int] = INDE
     """Parse `text` and evaluate it once on `features` with the compiled evaluator."""
     program = parse_program(text, index)
     stack = np.empty(program.stack_size)
-    return evaluate(program.ops, program.args, features, stack, rng(seed))
+    return evaluate(program.code, program.code_args, features, stack, rng(seed))
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -94,7 +95,7 @@ def test_program_from_text_uses_the_scenario_layout() -> None:
     features = np.arange(12, dtype=np.float64)
     layout = all_feature_names(3)
     stack = np.empty(program.stack_size)
-    assert evaluate(program.ops, program.args, features, stack, rng(0)) == (
+    assert evaluate(program.code, program.code_args, features, stack, rng(0)) == (
         layout.index("com_x"), layout.index("steer_y"))
 
 
@@ -145,7 +146,7 @@ def test_deep_nesting_is_a_program_error_not_a_crash() -> None:
         assert "\n" not in str(error)
     else:  # accepting it is fine too, if it evaluates correctly
         stack = np.empty(program.stack_size)
-        assert evaluate(program.ops, program.args, FEATURES, stack, rng(0)) == (1.0, 1.0)
+        assert evaluate(program.code, program.code_args, FEATURES, stack, rng(0)) == (1.0, 1.0)
 
 
 # --- properties: text round-trip and stack size ---
@@ -198,12 +199,15 @@ def reference(tree: Tree, features: np.ndarray) -> float:
 
 
 def deepest_stack(tree: Tree) -> int:
-    """The most values a right-to-left prefix (postfix-from-the-right) evaluation holds at once."""
+    """The most values a postfix evaluation holds at once, qif evaluating only one branch."""
     if not isinstance(tree, tuple):
         return 1
-    _, *children = tree
-    # children are evaluated last to first: child i (from the end) sits on top of i values
-    return max(index + deepest_stack(child) for index, child in enumerate(reversed(children)))
+    name, *children = tree
+    if name == "qif":  # a and b are popped before the branch taken is evaluated
+        a, b, c, d = children
+        return max(deepest_stack(a), 1 + deepest_stack(b), deepest_stack(c), deepest_stack(d))
+    # children are evaluated first to last: child i sits on top of i values
+    return max(index + deepest_stack(child) for index, child in enumerate(children))
 
 
 def same(a: float, b: float) -> bool:
@@ -222,7 +226,7 @@ def test_text_round_trip_evaluates_like_the_reference(tree_x: Tree, tree_y: Tree
     program = parse_program(text, INDEX)
     assert program.ops.shape == program.args.shape
     stack = np.empty(program.stack_size)
-    fx, fy = evaluate(program.ops, program.args, values, stack, rng(0))
+    fx, fy = evaluate(program.code, program.code_args, values, stack, rng(0))
     assert same(fx, reference(tree_x, values)) and same(fy, reference(tree_y, values))
 
 
@@ -232,20 +236,39 @@ def test_stack_size_is_enough(tree_x: Tree, tree_y: Tree) -> None:
     """stack_size covers the deepest the evaluation gets, and evaluate writes nothing beyond it."""
     tree = ("pair", tree_x, tree_y)
     program = parse_program(render(tree, ", "), INDEX)
-    assert program.stack_size >= deepest_stack(tree)
+    assert program.stack_size == deepest_stack(tree)
     sentinel = -1.2345e-300
     buffer = np.full(program.stack_size + 16, sentinel)
-    fx, fy = evaluate(program.ops, program.args, FEATURES, buffer[:program.stack_size], rng(0))
+    fx, fy = evaluate(program.code, program.code_args, FEATURES, buffer[:program.stack_size], rng(0))
     assert (buffer[program.stack_size:] == sentinel).all()
     assert same(fx, reference(tree_x, FEATURES)) and same(fy, reference(tree_y, FEATURES))
 
 
 def test_stack_size_examples() -> None:
     assert parse_program("pair(1.0, 2.0)", INDEX).stack_size == 2
-    # evaluated right to left: 5, 4, 3 are on the stack before the first add
-    assert parse_program("pair(add(1.0, add(2.0, add(3.0, 4.0))), 5.0)", INDEX).stack_size == 3
-    # 5, 4, 3, 2, 1 are all on the stack before the first add
-    assert parse_program("pair(add(add(add(1.0, 2.0), 3.0), 4.0), 5.0)", INDEX).stack_size == 5
+    # first child first: 1, 2, 3, 4 are on the stack before the first add
+    assert parse_program("pair(add(1.0, add(2.0, add(3.0, 4.0))), 5.0)", INDEX).stack_size == 4
+    # each add leaves one value: never more than two
+    assert parse_program("pair(add(add(add(1.0, 2.0), 3.0), 4.0), 5.0)", INDEX).stack_size == 2
+    # qif's condition is popped before its branch: the branch starts from the same height
+    assert parse_program("pair(qif(1.0, 2.0, add(3.0, 4.0), 5.0), 6.0)", INDEX).stack_size == 2
+
+
+@pytest.mark.parametrize(("text", "draws"), [
+    ("pair(qif(1.0, 2.0, 0.0, uniform_noise), 0.0)", 0),  # a <= b: the noise branch is not taken
+    ("pair(qif(2.0, 1.0, 0.0, uniform_noise), 0.0)", 1),
+    ("pair(qif(1.0, 2.0, uniform_noise, add(uniform_noise, uniform_noise)), uniform_noise)", 2),
+    ("pair(qif(2.0, 1.0, uniform_noise, add(uniform_noise, uniform_noise)), uniform_noise)", 3),
+])
+def test_qif_evaluates_only_the_branch_it_takes(text: str, draws: int) -> None:
+    """A branch not taken is not evaluated: its noise leaves draw nothing from the stream."""
+    program = parse_program(text, INDEX)
+    state = rng(5)
+    evaluate(program.code, program.code_args, FEATURES, np.empty(program.stack_size), state)
+    expected = rng(5)
+    for _ in range(draws):
+        next_u64(expected)
+    assert state[0] == expected[0]
 
 
 def test_program_text_is_kept() -> None:

@@ -98,10 +98,19 @@ def test_a_dog_driven_at_a_fence_at_full_speed_stays_on_its_side(
         assert ((tr.dogs[0, :, 0, 0] < P) == (start[0] < P)).all()
 
 
+# Out of the pen downwards, right, up beside it, then left against the pen's fence.
+ROUND_THE_PEN = ("pair(qif(dog_x, 25.0, qif(dog_y, 35.0, 0.0, 3.0), "
+                 "qif(dog_y, 35.0, qif(dog_y, 10.0, -3.0, 0.0), qif(dog_x, 35.0, 3.0, 0.0))), "
+                 "qif(dog_x, 25.0, qif(dog_y, 35.0, 3.0, 0.0), "
+                 "qif(dog_y, 35.0, qif(dog_y, 10.0, 0.0, -3.0), qif(dog_x, 35.0, 0.0, -3.0))))")
+
+
 def random_programs(scenario: Scenario, count: int, rng: np.random.Generator) -> list[Program]:
-    """Bang-bang controllers around random thresholds, chasers of the nearest sheep, rand-dog."""
+    """Bang-bang controllers around random thresholds, a chaser of the nearest sheep,
+    rand-dog, and one that presses the pen's fence from outside."""
     programs = [load_controller("rand-dog", scenario),
-                program_from_text("pair(mul(sub(nfs_x, dog_x), 10.0), mul(sub(nfs_y, dog_y), 10.0))", scenario)]
+                program_from_text("pair(mul(sub(nfs_x, dog_x), 10.0), mul(sub(nfs_y, dog_y), 10.0))", scenario),
+                program_from_text(ROUND_THE_PEN, scenario)]
     while len(programs) < count:
         a, b = rng.uniform(0, W, 2).round(2)
         f = rng.choice([-3.0, -1.0, 1.0, 3.0], 4)

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from shepherd_pymunk.geometry import inner_fences, world_constants
-from shepherd_pymunk.rules import accelerate, capture, dog_features, move, sheep_forces, spawn
+from shepherd_pymunk.rules import accelerate, capture, dog_features, forces_workspace, move, sheep_forces, spawn
 from shepherd_pymunk.scenario import Scenario, all_feature_names
 
 from conftest import MULTI_DOG, make_scenario, rng
@@ -31,7 +31,7 @@ def forces_on(c: np.ndarray, fences: np.ndarray, sheep: np.ndarray, dogs: np.nda
     """sheep_forces of one configuration (all sheep free unless `free` says otherwise)."""
     free = np.ones(len(sheep), dtype=np.bool_) if free is None else np.asarray(free, dtype=np.bool_)
     out = np.full_like(sheep, np.nan)  # the rule must overwrite every entry
-    sheep_forces(c, fences, sheep, free, dogs, out)
+    sheep_forces(c, fences, sheep, free, dogs, out, forces_workspace(len(sheep)))
     return out
 
 

@@ -16,11 +16,11 @@ from ..compiled import episode, kernel
 from ..episodes import EpisodeResults, Trajectories
 from ..geometry import V_DOG, V_SHEEP, World
 from ..program import ProgramBatch, evaluate
-from ..rules import accelerate, capture, dog_features, move, sheep_forces, spawn
+from ..rules import accelerate, capture, dog_features, forces_workspace, move, sheep_forces, spawn
 
 
 @episode
-def _episode(c, fences, ops, args, stack_size, seed, n_sheep, n_dogs, n_features, steps,
+def _episode(c, fences, code, code_args, stack_size, seed, n_sheep, n_dogs, n_features, steps,
              record, sheep_track, dog_track, dog_velocity_track, captured_at):
     rng_state = np.array([seed], dtype=np.uint64)
     sheep = np.empty((n_sheep, 2))
@@ -34,6 +34,7 @@ def _episode(c, fences, ops, args, stack_size, seed, n_sheep, n_dogs, n_features
     stack = np.empty(stack_size)
     dog_force = np.empty((n_dogs, 2))
     sheep_force = np.empty((n_sheep, 2))
+    workspace = forces_workspace(n_sheep)
     captured_at[:] = -1
     if record:
         sheep_track[0] = sheep
@@ -43,10 +44,10 @@ def _episode(c, fences, ops, args, stack_size, seed, n_sheep, n_dogs, n_features
     for step in range(steps):
         for d in range(n_dogs):
             dog_features(c, d, dogs, sheep, free, features)
-            fx, fy = evaluate(ops, args, features, stack, rng_state)
+            fx, fy = evaluate(code, code_args, features, stack, rng_state)
             dog_force[d, 0] = fx if np.isfinite(fx) else 0.0
             dog_force[d, 1] = fy if np.isfinite(fy) else 0.0
-        sheep_forces(c, fences, sheep, free, dogs, sheep_force)
+        sheep_forces(c, fences, sheep, free, dogs, sheep_force, workspace)
         accelerate(c, dog_velocity, dog_force, all_dogs, c[V_DOG])
         move(c, fences, dogs, dog_velocity, all_dogs, rng_state)
         accelerate(c, sheep_velocity, sheep_force, free, c[V_SHEEP])
@@ -62,12 +63,12 @@ def _episode(c, fences, ops, args, stack_size, seed, n_sheep, n_dogs, n_features
 
 
 @kernel
-def _batch(c, fences, ops, args, starts, stack_size, episode_program, episode_seed, n_sheep, n_dogs,
+def _batch(c, fences, code, code_args, starts, stack_size, episode_program, episode_seed, n_sheep, n_dogs,
            n_features, steps, record, sheep_track, dog_track, dog_velocity_track, captured_at, captured):
     for e in prange(episode_seed.shape[0]):
         p = episode_program[e]
         track = np.int64(e) if record else np.int64(0)
-        captured[e] = _episode(c, fences, ops[starts[p]:starts[p + 1]], args[starts[p]:starts[p + 1]],
+        captured[e] = _episode(c, fences, code[starts[p]:starts[p + 1]], code_args[starts[p]:starts[p + 1]],
                                stack_size, episode_seed[e], n_sheep, n_dogs, n_features, steps, record,
                                sheep_track[track], dog_track[track], dog_velocity_track[track], captured_at[e])
 
@@ -84,7 +85,7 @@ def run_kernel(world: World, programs: ProgramBatch, episode_program: np.ndarray
     out = Trajectories.allocate(n, n if record else 1, world.steps + 1 if record else 1, world.sheep, world.dogs)
     captured = np.zeros(n, dtype=np.int64)
     started = time.perf_counter()
-    _batch(world.constants, world.inner_fences, programs.ops, programs.args, programs.starts,
+    _batch(world.constants, world.inner_fences, programs.code, programs.code_args, programs.starts,
            programs.stack_size, np.ascontiguousarray(episode_program, dtype=np.int64),
            np.ascontiguousarray(episode_seeds, dtype=np.uint64), world.sheep, world.dogs, world.feature_count,
            world.steps, record, out.sheep, out.dogs, out.dog_velocity, out.captured_at, captured)

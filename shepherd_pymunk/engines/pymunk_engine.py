@@ -30,7 +30,7 @@ from ..compiled import rule
 from ..episodes import EpisodeResults, Trajectories
 from ..geometry import V_DOG, V_SHEEP, World, fence_segments
 from ..program import Program, evaluate
-from ..rules import accelerate, capture, dog_features, sheep_forces, spawn
+from ..rules import accelerate, capture, dog_features, forces_workspace, sheep_forces, spawn
 from ..scenario import Scenario, ScenarioError
 
 # Shape-filter categories: fences stop dogs and sheep, the pen sensor sees sheep only.
@@ -212,9 +212,10 @@ def _episode(scenario: Scenario, world: World, program: Program, seed: np.uint64
     all_dogs = np.ones(n_dogs, dtype=np.bool_)
     features = np.empty(world.feature_count)
     stack = np.empty(program.stack_size)
-    ops, args = program.ops, program.args
+    code, code_args = program.code, program.code_args
     dog_force = np.empty((n_dogs, 2))
     sheep_force = np.empty((n_sheep, 2))
+    workspace = forces_workspace(n_sheep)
     v_dog, v_sheep = float(c[V_DOG]), float(c[V_SHEEP])
     substeps = range(scenario.pymunk.substeps)
     isfinite = math.isfinite
@@ -226,10 +227,10 @@ def _episode(scenario: Scenario, world: World, program: Program, seed: np.uint64
     for step in range(world.steps):
         for d in range(n_dogs):
             dog_features(c, d, dogs, sheep, free, features)
-            fx, fy = evaluate(ops, args, features, stack, rng_state)
+            fx, fy = evaluate(code, code_args, features, stack, rng_state)
             dog_force[d, 0] = fx if isfinite(fx) else 0.0
             dog_force[d, 1] = fy if isfinite(fy) else 0.0
-        sheep_forces(c, fences, sheep, free, dogs, sheep_force)
+        sheep_forces(c, fences, sheep, free, dogs, sheep_force, workspace)
         accelerate(c, dog_velocity, dog_force, all_dogs, v_dog)
         accelerate(c, sheep_velocity, sheep_force, free, v_sheep)
         push_velocities(velocities)
