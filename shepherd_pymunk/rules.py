@@ -80,55 +80,66 @@ def dog_features(c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, f
     out[k + 4], out[k + 5] = nearest_x + scale * rx, nearest_y + scale * ry
 
 
-# The pair loop below runs over the free sheep in groups of this many (one SIMD vector of
-# float64), the last group padded with sheep at infinity that feel and exert no force.
-LANES = 4
+# The loops below run over the free sheep in groups of this many (one SIMD vector of
+# float32), the last group padded with sheep at infinity that feel and exert no force.
+LANES = 8
 
 
 @episode
-def forces_workspace(n_sheep: int) -> np.ndarray:
-    """The scratch array `sheep_forces` needs for `n_sheep` sheep (allocated once per episode)."""
-    return np.empty((5, (n_sheep + LANES - 1) // LANES * LANES))
+def forces_workspace(n_sheep: int) -> tuple[np.ndarray, np.ndarray]:
+    """The scratch arrays `sheep_forces` needs for `n_sheep` sheep (allocated once per episode)."""
+    capacity = (n_sheep + LANES - 1) // LANES * LANES
+    return np.empty((5, capacity)), np.empty((4, capacity), dtype=np.float32)
 
 
 @rule
 def sheep_forces(c: np.ndarray, fences: np.ndarray, sheep: np.ndarray, free: np.ndarray, dogs: np.ndarray,
-                 out: np.ndarray, workspace: np.ndarray) -> None:
+                 out: np.ndarray, workspace: tuple[np.ndarray, np.ndarray]) -> None:
     """The force on every sheep (zero on captured ones): clustering, dog avoidance, fences.
 
     Clustering between free sheep at distance 0 < r < d_s: F_r (d_s^2/r^2 - 1) - F_a along
     the unit vector from the other sheep; dog avoidance for 0 < r < d_d: F_d (d_d^2/r^2 - 1)
     away from the dog; fences: linear from 0 at d_f to F_f at the fence, pushing away.
-    Each sheep sums its terms in that order, the other sheep by index. `workspace` comes
-    from `forces_workspace(len(sheep))`.
+    Each sheep sums its terms in that order, the other sheep by index. Clustering, the one
+    term that grows with the square of the flock, is computed in single precision (relative
+    error about 1e-6, from positions rounded to float32); everything else in double.
+    `workspace` comes from `forces_workspace(len(sheep))`.
     """
     f_a, f_r, f_d, f_f = c[F_A], c[F_R], c[F_D], c[F_F]
     d_s2, d_d2, d_f = c[D_S] * c[D_S], c[D_D] * c[D_D], c[D_F]
     width, height = c[WIDTH], c[HEIGHT]
     # The free sheep, gathered so that the loops below are branch-free and vectorise.
-    xs, ys, fxs, fys, index = workspace[0], workspace[1], workspace[2], workspace[3], workspace[4]
+    double, single = workspace  # rows by index: unpacking an array would lose their contiguity
+    xs, ys, fxs, fys, index = double[0], double[1], double[2], double[3], double[4]
+    xs32, ys32, fxs32, fys32 = single[0], single[1], single[2], single[3]
     n_free = 0
     for s in range(sheep.shape[0]):
         if free[s]:
-            xs[n_free], ys[n_free], index[n_free] = sheep[s, 0], sheep[s, 1], s
+            x, y = sheep[s, 0], sheep[s, 1]
+            xs[n_free], ys[n_free], xs32[n_free], ys32[n_free], index[n_free] = x, y, x, y, s
             n_free += 1
+        out[s, 0] = out[s, 1] = 0.0
     padded = (n_free + LANES - 1) // LANES * LANES
-    xs[n_free:padded] = np.inf
-    ys[n_free:padded] = np.inf
-    fxs[:padded] = 0.0
-    fys[:padded] = 0.0
+    for i in range(n_free, padded):
+        xs[i] = ys[i] = xs32[i] = ys32[i] = np.inf
+    for i in range(padded):
+        fxs32[i] = fys32[i] = 0.0
     # Every ordered pair: twice the arithmetic of using F(k on i) = -F(i on k), but without
     # a sum across a vector, so that it vectorises and each sum keeps its order.
+    attract, repel, reach2 = np.float32(f_a), np.float32(f_r), np.float32(d_s2)
+    one, zero = np.float32(1.0), np.float32(0.0)
     for k in range(n_free):
-        xk, yk = xs[k], ys[k]
+        xk, yk = xs32[k], ys32[k]
         for i in range(padded):
-            dx, dy = xs[i] - xk, ys[i] - yk
+            dx, dy = xs32[i] - xk, ys32[i] - yk
             r2 = dx * dx + dy * dy
-            inverse_r = 1.0 / math.sqrt(r2)
-            magnitude = (f_r * (d_s2 * inverse_r * inverse_r - 1.0) - f_a) * inverse_r
-            inside = 0.0 < r2 < d_s2
-            fxs[i] += magnitude * dx if inside else 0.0
-            fys[i] += magnitude * dy if inside else 0.0
+            inverse_r = one / math.sqrt(r2)
+            magnitude = (repel * (reach2 * inverse_r * inverse_r - one) - attract) * inverse_r
+            inside = zero < r2 and r2 < reach2
+            fxs32[i] += magnitude * dx if inside else zero
+            fys32[i] += magnitude * dy if inside else zero
+    for i in range(padded):
+        fxs[i], fys[i] = fxs32[i], fys32[i]
     for d in range(dogs.shape[0]):
         xd, yd = dogs[d, 0], dogs[d, 1]
         for i in range(padded):
@@ -139,13 +150,14 @@ def sheep_forces(c: np.ndarray, fences: np.ndarray, sheep: np.ndarray, free: np.
             inside = 0.0 < r2 < d_d2
             fxs[i] += magnitude * dx if inside else 0.0
             fys[i] += magnitude * dy if inside else 0.0
+    slope = f_f / d_f  # a multiplication in the loops: they would compute every division
     for i in range(padded):
         x, y = xs[i], ys[i]
         fx, fy = fxs[i], fys[i]
-        fx = fx + f_f * (d_f - x) / d_f if x < d_f else fx
-        fx = fx - f_f * (x - (width - d_f)) / d_f if x > width - d_f else fx
-        fy = fy + f_f * (d_f - y) / d_f if y < d_f else fy
-        fy = fy - f_f * (y - (height - d_f)) / d_f if y > height - d_f else fy
+        fx = fx + slope * (d_f - x) if x < d_f else fx
+        fx = fx - slope * (x - (width - d_f)) if x > width - d_f else fx
+        fy = fy + slope * (d_f - y) if y < d_f else fy
+        fy = fy - slope * (y - (height - d_f)) if y > height - d_f else fy
         fxs[i], fys[i] = fx, fy
     for j in range(fences.shape[0]):
         at, low, high = fences[j, FENCE_AT], fences[j, FENCE_LOW], fences[j, FENCE_HIGH]
@@ -153,8 +165,7 @@ def sheep_forces(c: np.ndarray, fences: np.ndarray, sheep: np.ndarray, free: np.
         for i in range(padded):
             near = low <= along[i] < high and at - d_f < across[i] < at + d_f
             target = at - d_f if across[i] < at else at + d_f
-            force[i] = force[i] + f_f * (target - across[i]) / d_f if near else force[i]
-    out[:, :] = 0.0
+            force[i] = force[i] + slope * (target - across[i]) if near else force[i]
     for i in range(n_free):
         s = int(index[i])
         out[s, 0], out[s, 1] = fxs[i], fys[i]

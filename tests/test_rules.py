@@ -35,6 +35,10 @@ def forces_on(c: np.ndarray, fences: np.ndarray, sheep: np.ndarray, dogs: np.nda
     return out
 
 
+# Clustering is computed in single precision (rules.sheep_forces): agreement to float32's.
+SINGLE = {"rel": 1e-6, "abs": 1e-7}
+
+
 def clustering(r: float) -> float:
     """SPEC.md's clustering magnitude along u (positive = repulsive) at distance r < d_s."""
     return 0.05 * (20.0 ** 2 / r ** 2 - 1.0) - 0.1
@@ -65,8 +69,8 @@ def test_clustering_pair(c: np.ndarray, fences: np.ndarray, offset: tuple[float,
                          expected: tuple[float, float]) -> None:
     sheep = points((50.0, 50.0), (50.0 + offset[0], 50.0 + offset[1]))
     out = forces_on(c, fences, sheep, points(FAR_DOG))
-    assert out[0] == pytest.approx(expected, abs=1e-12)
-    assert out[1] == pytest.approx((-expected[0], -expected[1]), abs=1e-12)  # equal and opposite
+    assert out[0] == pytest.approx(expected, **SINGLE)
+    assert out[1] == pytest.approx((-expected[0], -expected[1]), **SINGLE)  # equal and opposite
 
 
 @pytest.mark.parametrize("factor", [0.6, 0.9, 0.99])
@@ -76,7 +80,7 @@ def test_clustering_repulsive_inside_balance_attractive_beyond(c: np.ndarray, fe
     for r, sign in ((balance * factor, -1.0), (balance / factor, 1.0)):
         out = forces_on(c, fences, points((50.0, 50.0), (50.0 + r, 50.0)), points(FAR_DOG))
         assert np.sign(out[0, 0]) == sign  # -x is away from the other sheep at +x
-        assert out[0, 0] == pytest.approx(-clustering(r), rel=1e-12)
+        assert out[0, 0] == pytest.approx(-clustering(r), **SINGLE)
 
 
 def test_clustering_superposes(c: np.ndarray, fences: np.ndarray) -> None:
@@ -86,9 +90,9 @@ def test_clustering_superposes(c: np.ndarray, fences: np.ndarray) -> None:
     ac = 0.05 * (400 / 25 - 1) - 0.1  # r = 5: 0.65
     bc = 0.05 * (400 / 125 - 1) - 0.1  # r = sqrt(125): 0.01, along (10, 5)/sqrt(125) from C to B
     ux, uy = 10 / math.sqrt(125), 5 / math.sqrt(125)
-    assert out[0] == pytest.approx((-ab, ac), abs=1e-12)  # B pushes A to -x, C pushes A to +y
-    assert out[1] == pytest.approx((ab + bc * ux, bc * uy), abs=1e-12)
-    assert out[2] == pytest.approx((-bc * ux, -ac - bc * uy), abs=1e-12)
+    assert out[0] == pytest.approx((-ab, ac), **SINGLE)  # B pushes A to -x, C pushes A to +y
+    assert out[1] == pytest.approx((ab + bc * ux, bc * uy), **SINGLE)
+    assert out[2] == pytest.approx((-bc * ux, -ac - bc * uy), **SINGLE)
 
 
 # --- dog avoidance ---
@@ -164,23 +168,30 @@ def test_captured_sheep_neither_feel_nor_exert_force(c: np.ndarray, fences: np.n
     out = forces_on(c, fences, sheep, points((3.0, 50.0)), free=[True, False, True, True, False])
     ac = 0.05 * (400 / 100 - 1) - 0.1  # A and C 10 apart: 0.05, B in between adds nothing
     dog_on_d = 5 * (900 / 49 - 1)  # D is 7 from the dog; E (9 from D) adds nothing
-    assert out[0] == pytest.approx((-ac, 0.0), abs=1e-12)
-    assert out[2] == pytest.approx((ac, 0.0), abs=1e-12)
+    assert out[0] == pytest.approx((-ac, 0.0), **SINGLE)
+    assert out[2] == pytest.approx((ac, 0.0), **SINGLE)
     assert out[3] == pytest.approx((dog_on_d, 0.0), abs=1e-12)
     assert (out[[1, 4]] == 0.0).all()
 
 
-def reference_forces(scenario: Scenario, sheep: np.ndarray, free: np.ndarray, dogs: np.ndarray) -> np.ndarray:
-    """SPEC.md "Forces on a free sheep", term by term, for the paper's pen at the top left."""
+def reference_forces(scenario: Scenario, sheep: np.ndarray, free: np.ndarray, dogs: np.ndarray
+                     ) -> tuple[np.ndarray, np.ndarray]:
+    """SPEC.md "Forces on a free sheep", term by term, for the paper's pen at the top left;
+    and for each sheep a bound on the error of single-precision clustering: each term off by
+    a few float32 roundings, plus what rounding both positions (by up to 4e-6 near x = 100)
+    does to a distance r."""
     f, w, h, p = scenario.forces, scenario.field.width, scenario.field.height, scenario.pen.size
     out = np.zeros_like(sheep)
+    clustering_error = np.zeros(len(sheep))
     for i in np.flatnonzero(free):
         x, y = sheep[i]
         for k in np.flatnonzero(free):
             d = sheep[i] - sheep[k]
             r = math.hypot(*d)
             if 0 < r < f.d_s:
-                out[i] += (f.F_r * (f.d_s ** 2 / r ** 2 - 1) - f.F_a) * d / r
+                term = f.F_r * (f.d_s ** 2 / r ** 2 - 1) - f.F_a
+                out[i] += term * d / r
+                clustering_error[i] += abs(term) * (1e-5 + 1e-4 / r)
         for dog in dogs:
             d = sheep[i] - dog
             r = math.hypot(*d)
@@ -190,7 +201,7 @@ def reference_forces(scenario: Scenario, sheep: np.ndarray, free: np.ndarray, do
         out[i, 1] += f.F_f * (max(f.d_f - y, 0) - max(y - (h - f.d_f), 0)) / f.d_f
         if y < p and p - f.d_f < x < p + f.d_f:
             out[i, 0] += f.F_f * ((p - f.d_f if x < p else p + f.d_f) - x) / f.d_f
-    return out
+    return out, clustering_error
 
 
 @pytest.mark.parametrize("seed", range(4))
@@ -204,7 +215,9 @@ def test_sheep_forces_match_the_spec_on_random_flocks(world_of, seed: int) -> No
     free = generator.random(60) > 0.25
     dogs = generator.uniform(0.0, 100.0, size=(3, 2))
     out = forces_on(c, fences, sheep, dogs, free)
-    assert out == pytest.approx(reference_forces(scenario, sheep, free, dogs), rel=1e-9, abs=1e-12)
+    expected, clustering_error = reference_forces(scenario, sheep, free, dogs)
+    tolerance = clustering_error[:, None] + 1e-9 * np.abs(expected) + 1e-12  # the rest in double
+    assert (np.abs(out - expected) <= tolerance).all()
 
 
 # --- accelerate ---
