@@ -80,8 +80,10 @@ def dog_features(c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, f
     out[k + 4], out[k + 5] = nearest_x + scale * rx, nearest_y + scale * ry
 
 
-# The loops below run over the free sheep in groups of this many (one SIMD vector of
-# float32), the last group padded with sheep at infinity that feel and exert no force.
+# The force loops run over the gathered free sheep in groups of this many (one SIMD vector
+# of float32), the last group padded with sheep at infinity that feel and exert no force.
+# Rows of a workspace are taken by index: unpacking a 2D array loses their contiguity, and
+# the loops stop vectorising.
 LANES = 8
 
 
@@ -93,53 +95,53 @@ def forces_workspace(n_sheep: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 @rule
-def sheep_forces(c: np.ndarray, fences: np.ndarray, sheep: np.ndarray, free: np.ndarray, dogs: np.ndarray,
-                 out: np.ndarray, workspace: tuple[np.ndarray, np.ndarray]) -> None:
-    """The force on every sheep (zero on captured ones): clustering, dog avoidance, fences.
-
-    Clustering between free sheep at distance 0 < r < d_s: F_r (d_s^2/r^2 - 1) - F_a along
-    the unit vector from the other sheep; dog avoidance for 0 < r < d_d: F_d (d_d^2/r^2 - 1)
-    away from the dog; fences: linear from 0 at d_f to F_f at the fence, pushing away.
-    Each sheep sums its terms in that order, the other sheep by index. Clustering, the one
-    term that grows with the square of the flock, is computed in single precision (relative
-    error about 1e-6, from positions rounded to float32); everything else in double.
-    `workspace` comes from `forces_workspace(len(sheep))`.
-    """
-    f_a, f_r, f_d, f_f = c[F_A], c[F_R], c[F_D], c[F_F]
-    d_s2, d_d2, d_f = c[D_S] * c[D_S], c[D_D] * c[D_D], c[D_F]
-    width, height = c[WIDTH], c[HEIGHT]
-    # The free sheep, gathered so that the loops below are branch-free and vectorise.
-    double, single = workspace  # rows by index: unpacking an array would lose their contiguity
-    xs, ys, fxs, fys, index = double[0], double[1], double[2], double[3], double[4]
-    xs32, ys32, fxs32, fys32 = single[0], single[1], single[2], single[3]
+def _gather_free(sheep: np.ndarray, free: np.ndarray, double: np.ndarray, single: np.ndarray) -> tuple[int, int]:
+    """Copy the free sheep's positions, in index order, to rows 0 and 1 of both workspaces
+    (and their indices to double[4]), pad them to a whole number of LANES with sheep at
+    infinity, and zero the force rows. Returns (free sheep, padded count)."""
     n_free = 0
     for s in range(sheep.shape[0]):
         if free[s]:
             x, y = sheep[s, 0], sheep[s, 1]
-            xs[n_free], ys[n_free], xs32[n_free], ys32[n_free], index[n_free] = x, y, x, y, s
+            double[0, n_free], double[1, n_free], double[4, n_free] = x, y, s
+            single[0, n_free], single[1, n_free] = x, y
             n_free += 1
-        out[s, 0] = out[s, 1] = 0.0
     padded = (n_free + LANES - 1) // LANES * LANES
-    for i in range(n_free, padded):
-        xs[i] = ys[i] = xs32[i] = ys32[i] = np.inf
     for i in range(padded):
-        fxs32[i] = fys32[i] = 0.0
-    # Every ordered pair: twice the arithmetic of using F(k on i) = -F(i on k), but without
-    # a sum across a vector, so that it vectorises and each sum keeps its order.
-    attract, repel, reach2 = np.float32(f_a), np.float32(f_r), np.float32(d_s2)
-    one, zero = np.float32(1.0), np.float32(0.0)
+        if i >= n_free:
+            double[0, i] = double[1, i] = single[0, i] = single[1, i] = np.inf
+        double[2, i] = double[3, i] = single[2, i] = single[3, i] = 0.0
+    return n_free, padded
+
+
+@rule
+def _clustering(c: np.ndarray, n_free: int, padded: int, single: np.ndarray) -> None:
+    """Add to single[2], single[3] the clustering force of every gathered sheep on every
+    other, in float32.
+
+    Every ordered pair: twice the arithmetic of using F(k on i) = -F(i on k), but without a
+    sum across a vector, so that the loop vectorises and each sum keeps its order.
+    """
+    xs, ys, fxs, fys = single[0], single[1], single[2], single[3]
+    attract, repel = np.float32(c[F_A]), np.float32(c[F_R])
+    reach2, one, zero = np.float32(c[D_S] * c[D_S]), np.float32(1.0), np.float32(0.0)
     for k in range(n_free):
-        xk, yk = xs32[k], ys32[k]
+        xk, yk = xs[k], ys[k]
         for i in range(padded):
-            dx, dy = xs32[i] - xk, ys32[i] - yk
+            dx, dy = xs[i] - xk, ys[i] - yk
             r2 = dx * dx + dy * dy
             inverse_r = one / math.sqrt(r2)
             magnitude = (repel * (reach2 * inverse_r * inverse_r - one) - attract) * inverse_r
             inside = zero < r2 and r2 < reach2
-            fxs32[i] += magnitude * dx if inside else zero
-            fys32[i] += magnitude * dy if inside else zero
-    for i in range(padded):
-        fxs[i], fys[i] = fxs32[i], fys32[i]
+            fxs[i] += magnitude * dx if inside else zero
+            fys[i] += magnitude * dy if inside else zero
+
+
+@rule
+def _dog_avoidance(c: np.ndarray, dogs: np.ndarray, padded: int, double: np.ndarray) -> None:
+    """Add to double[2], double[3] every dog's push on every gathered sheep."""
+    xs, ys, fxs, fys = double[0], double[1], double[2], double[3]
+    f_d, d_d2 = c[F_D], c[D_D] * c[D_D]
     for d in range(dogs.shape[0]):
         xd, yd = dogs[d, 0], dogs[d, 1]
         for i in range(padded):
@@ -150,7 +152,14 @@ def sheep_forces(c: np.ndarray, fences: np.ndarray, sheep: np.ndarray, free: np.
             inside = 0.0 < r2 < d_d2
             fxs[i] += magnitude * dx if inside else 0.0
             fys[i] += magnitude * dy if inside else 0.0
-    slope = f_f / d_f  # a multiplication in the loops: they would compute every division
+
+
+@rule
+def _fence_avoidance(c: np.ndarray, fences: np.ndarray, padded: int, double: np.ndarray) -> None:
+    """Add to double[2], double[3] the push of the field's fences, then of the inner ones."""
+    xs, ys, fxs, fys = double[0], double[1], double[2], double[3]
+    d_f, width, height = c[D_F], c[WIDTH], c[HEIGHT]
+    slope = c[F_F] / d_f  # a multiplication in the loops: they compute every branch
     for i in range(padded):
         x, y = xs[i], ys[i]
         fx, fy = fxs[i], fys[i]
@@ -166,9 +175,32 @@ def sheep_forces(c: np.ndarray, fences: np.ndarray, sheep: np.ndarray, free: np.
             near = low <= along[i] < high and at - d_f < across[i] < at + d_f
             target = at - d_f if across[i] < at else at + d_f
             force[i] = force[i] + slope * (target - across[i]) if near else force[i]
+
+
+@rule
+def sheep_forces(c: np.ndarray, fences: np.ndarray, sheep: np.ndarray, free: np.ndarray, dogs: np.ndarray,
+                 out: np.ndarray, workspace: tuple[np.ndarray, np.ndarray]) -> None:
+    """The force on every sheep (zero on captured ones): clustering, dog avoidance, fences.
+
+    Clustering between free sheep at distance 0 < r < d_s: F_r (d_s^2/r^2 - 1) - F_a along
+    the unit vector from the other sheep; dog avoidance for 0 < r < d_d: F_d (d_d^2/r^2 - 1)
+    away from the dog; fences: linear from 0 at d_f to F_f at the fence, pushing away.
+    Each sheep sums its terms in that order, the other sheep by index. Clustering, the one
+    term that grows with the square of the flock, is computed in single precision (relative
+    error about 1e-6, from positions rounded to float32); everything else in double.
+    `workspace` comes from `forces_workspace(len(sheep))`.
+    """
+    double, single = workspace
+    n_free, padded = _gather_free(sheep, free, double, single)
+    _clustering(c, n_free, padded, single)
+    for i in range(padded):
+        double[2, i], double[3, i] = single[2, i], single[3, i]
+    _dog_avoidance(c, dogs, padded, double)
+    _fence_avoidance(c, fences, padded, double)
+    out[:, :] = 0.0
     for i in range(n_free):
-        s = int(index[i])
-        out[s, 0], out[s, 1] = fxs[i], fys[i]
+        s = int(double[4, i])
+        out[s, 0], out[s, 1] = double[2, i], double[3, i]
 
 
 @rule

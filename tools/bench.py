@@ -5,7 +5,7 @@ every figure is the median of several repeats, and ratios are given where they m
     python tools/bench.py kernel pymunk   # some sections
     python tools/bench.py --repeats 7 kernel
 
-Sections: kernel (ms per episode, 20 sheep, 1 dog, 500 steps, simple-dog and a random
+Sections: kernel (ms per episode, wall and CPU, 20 sheep, 1 dog, 500 steps, simple-dog and a random
 depth-10 tree, 1 thread and all threads), pymunk (the same on the pymunk engine),
 generation (seconds per generation of the one-dog evolution, population 250 x 10
 episodes, breeding and encoding included), recording (seconds to write best.rrd and the
@@ -33,15 +33,22 @@ ROOT = Path(__file__).resolve().parent.parent
 ONE_DOG = ROOT / "scenarios" / "one_dog.yaml"
 
 
+def median_times(action: Callable[[], object], repeats: int) -> tuple[float, float]:
+    """Median wall time and median process CPU time of `repeats` calls of `action`, after
+    one warm-up call. CPU time leaves out what a virtual machine's host steals."""
+    action()
+    walls, cpus = [], []
+    for _ in range(repeats):
+        wall, cpu = time.perf_counter(), time.process_time()
+        action()
+        walls.append(time.perf_counter() - wall)
+        cpus.append(time.process_time() - cpu)
+    return statistics.median(walls), statistics.median(cpus)
+
+
 def median_seconds(action: Callable[[], object], repeats: int) -> float:
     """Median wall time of `repeats` calls of `action`, after one warm-up call."""
-    action()
-    times = []
-    for _ in range(repeats):
-        started = time.perf_counter()
-        action()
-        times.append(time.perf_counter() - started)
-    return statistics.median(times)
+    return median_times(action, repeats)[0]
 
 
 def random_deep_tree(scenario: Scenario, depth: int = 10, seed: int = 7) -> Program:
@@ -63,18 +70,20 @@ def controllers(scenario: Scenario) -> dict[str, Program]:
 
 
 def bench_kernel(scenario: Scenario, repeats: int) -> None:
-    """ms per episode of the batch engine, one thread and every thread."""
+    """ms per episode of the batch engine, one thread and every thread, in wall time and in
+    CPU time per thread."""
     episodes = 4000
     threads = numba.config.NUMBA_NUM_THREADS
-    print(f"kernel engine: {episodes} episodes a call, median of {repeats}")
+    print(f"kernel engine: {episodes} episodes a call, median of {repeats}; wall (CPU per thread)")
     for name, program in controllers(scenario).items():
         row = []
         for count in sorted({1, threads}):
             numba.set_num_threads(count)
-            seconds = median_seconds(lambda: run_episodes(scenario, program, episodes, seed=3), repeats)
-            row.append((count, 1000 * seconds / episodes))
+            wall, cpu = median_times(lambda: run_episodes(scenario, program, episodes, seed=3), repeats)
+            row.append((count, 1000 * wall / episodes, 1000 * cpu / count / episodes))
         numba.set_num_threads(threads)
-        figures = ", ".join(f"{ms:.3f} ms/episode on {count} thread{'s' if count > 1 else ''}" for count, ms in row)
+        figures = ", ".join(f"{ms:.3f} ({cpu_ms:.3f}) ms/episode on {count} thread{'s' if count > 1 else ''}"
+                            for count, ms, cpu_ms in row)
         speedup = f" (x{row[0][1] / row[-1][1]:.2f} with {threads} threads)" if len(row) > 1 else ""
         print(f"  {name:16s} {figures}{speedup}  [{len(program)} nodes]")
 
