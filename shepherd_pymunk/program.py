@@ -153,11 +153,11 @@ def parse_program(text: str, feature_index: dict[str, int]) -> Program:
 
     try:
         node(0)
-    except RecursionError:
+        if position != len(tokens):
+            raise ProgramError(f"unexpected {tokens[position][1]!r} after the end of the program")
+        return Program.of(text.strip(), np.array(ops, dtype=np.int8), np.array(args, dtype=np.float64))
+    except RecursionError:  # reading or compiling it
         raise ProgramError("the program is nested too deeply to read") from None
-    if position != len(tokens):
-        raise ProgramError(f"unexpected {tokens[position][1]!r} after the end of the program")
-    return Program.of(text.strip(), np.array(ops, dtype=np.int8), np.array(args, dtype=np.float64))
 
 
 _ARITY = {opcode: arity for opcode, arity in FUNCTION_OPCODES.values()} | {OP_PAIR: 2}
@@ -196,7 +196,9 @@ def compile_code(ops: np.ndarray, args: np.ndarray) -> tuple[np.ndarray, np.ndar
             needs.append(node())
             code_args[jump] = len(code)
             return max(needs)
-        deepest = max(below + node() for below in range(arity))
+        deepest = 0
+        for below in range(arity):
+            deepest = max(deepest, below + node())
         if opcode != OP_PAIR:
             emit(opcode)
         return deepest

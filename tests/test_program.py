@@ -136,17 +136,19 @@ def test_parser_errors(text: str, fragment: str) -> None:
     assert "\n" not in message and message.strip() == message
 
 
-def test_deep_nesting_is_a_program_error_not_a_crash() -> None:
+@pytest.mark.parametrize("depth", [450, 700, 5000])  # too deep to compile, then too deep to read
+@pytest.mark.parametrize("function", ["neg(", "add(1.0, "])
+def test_deep_nesting_is_a_program_error_not_a_crash(depth: int, function: str) -> None:
     """A program file nested far deeper than any evolved tree is bad input, not a RecursionError."""
-    depth = 5000
-    text = "pair(" + "neg(" * depth + "1.0" + ")" * depth + ", 1.0)"
+    text = "pair(" + function * depth + "1.0" + ")" * depth + ", 1.0)"
+    expected = (-1.0 if depth % 2 else 1.0) if function == "neg(" else 1.0 + depth
     try:
         program = parse_program(text, INDEX)
     except ProgramError as error:
         assert "\n" not in str(error)
     else:  # accepting it is fine too, if it evaluates correctly
         stack = np.empty(program.stack_size)
-        assert evaluate(program.code, program.code_args, FEATURES, stack, rng(0)) == (1.0, 1.0)
+        assert evaluate(program.code, program.code_args, FEATURES, stack, rng(0)) == (expected, 1.0)
 
 
 # --- properties: text round-trip and stack size ---
