@@ -98,7 +98,8 @@ def forces_workspace(n_sheep: int) -> tuple[np.ndarray, np.ndarray]:
 def _gather_free(sheep: np.ndarray, free: np.ndarray, double: np.ndarray, single: np.ndarray) -> tuple[int, int]:
     """Copy the free sheep's positions, in index order, to rows 0 and 1 of both workspaces
     (and their indices to double[4]), pad them to a whole number of LANES with sheep at
-    infinity, and zero the force rows. Returns (free sheep, padded count)."""
+    infinity, and zero the float32 force rows that clustering adds to (the float64 ones
+    start as their copy). Returns (free sheep, padded count)."""
     n_free = 0
     for s in range(sheep.shape[0]):
         if free[s]:
@@ -110,7 +111,7 @@ def _gather_free(sheep: np.ndarray, free: np.ndarray, double: np.ndarray, single
     for i in range(padded):
         if i >= n_free:
             double[0, i] = double[1, i] = single[0, i] = single[1, i] = np.inf
-        double[2, i] = double[3, i] = single[2, i] = single[3, i] = 0.0
+        single[2, i] = single[3, i] = 0.0
     return n_free, padded
 
 

@@ -34,8 +34,7 @@ def _episode(c, fences, code, code_args, stack_size, seed, n_sheep, n_dogs, n_fe
     stack = np.empty(stack_size)
     dog_force = np.empty((n_dogs, 2))
     sheep_force = np.empty((n_sheep, 2))
-    workspace = forces_workspace(n_sheep)
-    captured_at[:] = -1
+    workspace = forces_workspace(n_sheep)  # captured_at comes from Trajectories.allocate: all -1
     if record:
         sheep_track[0] = sheep
         dog_track[0] = dogs

@@ -218,8 +218,7 @@ def _episode(scenario: Scenario, world: World, program: Program, seed: np.uint64
     workspace = forces_workspace(n_sheep)
     v_dog, v_sheep = float(c[V_DOG]), float(c[V_SHEEP])
     substeps = range(scenario.pymunk.substeps)
-    isfinite = math.isfinite
-    captured_at[:] = -1
+    isfinite = math.isfinite  # captured_at comes from Trajectories.allocate: all -1
     if tracks is not None:
         sheep_track, dog_track, dog_velocity_track = tracks
         sheep_track[0], dog_track[0], dog_velocity_track[0] = sheep, dogs, dog_velocity
