@@ -20,9 +20,10 @@ import statistics
 import tempfile
 import time
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Sequence
 
 import numba
+import numpy as np
 
 from shepherd_pymunk.controllers import load_controller
 from shepherd_pymunk.program import Program
@@ -101,24 +102,44 @@ def bench_pymunk(scenario: Scenario, repeats: int) -> None:
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
 
 
+class _TimedBackend:
+    """The local backend, adding up the wall time spent inside the engine."""
+
+    def __init__(self, scenario: Scenario) -> None:
+        from evolution.fitness import LocalBackend
+
+        self.backend = LocalBackend(scenario)
+        self.seconds = 0.0
+
+    def captured(self, programs: Sequence[Program], episode_program: np.ndarray, seeds: np.ndarray) -> np.ndarray:
+        """LocalBackend.captured, timed."""
+        started = time.perf_counter()
+        try:
+            return self.backend.captured(programs, episode_program, seeds)
+        finally:
+            self.seconds += time.perf_counter() - started
+
+
 def bench_generation(scenario: Scenario, repeats: int) -> None:
     """Seconds per generation of the one-dog evolution and the share spent simulating."""
     from evolution.algorithm import Evolution
-    from evolution.fitness import LocalBackend
 
     generations = 3
-    evolution = Evolution(scenario, LocalBackend(scenario))
+    backend = _TimedBackend(scenario)
+    evolution = Evolution(scenario, backend)
     state = evolution.start()
-    times = []
+    times, engine_shares = [], []
     for _ in range(max(repeats, generations)):
-        started = time.perf_counter()
+        started, in_engine = time.perf_counter(), backend.seconds
         evolution.advance(state)
         times.append(time.perf_counter() - started)
+        engine_shares.append((backend.seconds - in_engine) / times[-1])
     per_generation = statistics.median(times)
     total = per_generation * scenario.gp.generations
     print(f"generation: population {scenario.gp.population} x {scenario.episodes} episodes, "
-          f"median of {len(times)} generations")
-    print(f"  {per_generation:.2f} s per generation -> {total / 60:.1f} min for {scenario.gp.generations} generations")
+          f"median of {len(times)} generations (1 to {len(times)})")
+    print(f"  {per_generation:.2f} s per generation -> {total / 60:.1f} min for {scenario.gp.generations} generations; "
+          f"{100 * statistics.median(engine_shares):.0f}% of it in the engine, the rest breeding and encoding")
 
 
 def bench_recording(scenario: Scenario, repeats: int) -> None:
