@@ -91,26 +91,25 @@ LANES = 8
 def forces_workspace(n_sheep: int) -> tuple[np.ndarray, np.ndarray]:
     """The scratch arrays `sheep_forces` needs for `n_sheep` sheep (allocated once per episode)."""
     capacity = (n_sheep + LANES - 1) // LANES * LANES
-    return np.empty((5, capacity)), np.empty((4, capacity), dtype=np.float32)
+    return np.empty((4, capacity)), np.empty((4, capacity), dtype=np.float32)
 
 
 @rule
 def _gather_free(sheep: np.ndarray, free: np.ndarray, double: np.ndarray, single: np.ndarray) -> tuple[int, int]:
-    """Copy the free sheep's positions, in index order, to rows 0 and 1 of both workspaces
-    (and their indices to double[4]), pad them to a whole number of LANES with sheep at
-    infinity, and zero the float32 force rows that clustering adds to (the float64 ones
-    start as their copy). Returns (free sheep, padded count)."""
+    """Copy the free sheep's positions, in index order, to rows 0 and 1 of both workspaces,
+    pad them to a whole number of LANES with sheep at infinity, and zero the float32 force
+    rows that clustering adds to (the float64 ones start as their copy). Returns (free
+    sheep, padded count)."""
     n_free = 0
-    for s in range(sheep.shape[0]):
-        if free[s]:
-            x, y = sheep[s, 0], sheep[s, 1]
-            double[0, n_free], double[1, n_free], double[4, n_free] = x, y, s
-            single[0, n_free], single[1, n_free] = x, y
-            n_free += 1
+    for s in range(sheep.shape[0]):  # every sheep is written; a captured one is overwritten
+        x, y = sheep[s, 0], sheep[s, 1]
+        double[0, n_free], double[1, n_free] = x, y
+        single[0, n_free], single[1, n_free] = x, y
+        n_free += free[s]
     padded = (n_free + LANES - 1) // LANES * LANES
+    for i in range(n_free, padded):
+        double[0, i] = double[1, i] = single[0, i] = single[1, i] = np.inf
     for i in range(padded):
-        if i >= n_free:
-            double[0, i] = double[1, i] = single[0, i] = single[1, i] = np.inf
         single[2, i] = single[3, i] = 0.0
     return n_free, padded
 
@@ -198,10 +197,13 @@ def sheep_forces(c: np.ndarray, fences: np.ndarray, sheep: np.ndarray, free: np.
         double[2, i], double[3, i] = single[2, i], single[3, i]
     _dog_avoidance(c, dogs, padded, double)
     _fence_avoidance(c, fences, padded, double)
-    out[:, :] = 0.0
-    for i in range(n_free):
-        s = int(double[4, i])
-        out[s, 0], out[s, 1] = double[2, i], double[3, i]
+    i = 0
+    for s in range(out.shape[0]):
+        if free[s]:
+            out[s, 0], out[s, 1] = double[2, i], double[3, i]
+            i += 1
+        else:
+            out[s, 0] = out[s, 1] = 0.0
 
 
 @rule
