@@ -37,13 +37,20 @@ ADAPTABILITY = ("five_sheep", "hundred_sheep", "fast_sheep", "weak_clustering", 
 RESULTS = "results.json"
 ONE_DOG_FEATURES = Scenario.model_fields["features"].default  # what simple-dog reads
 
-# What the paper reports (mean +- standard error over 10,000 episodes; SPEC.md).
+# What the paper reports (mean +- standard error over 10,000 episodes; SPEC.md). Each
+# evolution runs twice: with the paper's six functions (the scenarios' default) and with
+# the four of the authors' final runs (add, sub, mul, qif), which produced those numbers.
+FOUR_FUNCTIONS = ", four functions"
 PAPER = {
     "rand-dog": (0.054, 0.001),
     "simple-dog": (0.640, 0.002),
     "one-dog evolved": (0.743, 0.003),
     "three-dog evolved": (0.780, 0.003),
+    "one-dog evolved" + FOUR_FUNCTIONS: (0.743, 0.003),
+    "three-dog evolved" + FOUR_FUNCTIONS: (0.780, 0.003),
 }
+# The controller the adaptability study runs: like the paper's, from a final-runs evolution.
+ADAPTABILITY_CONTROLLER = "three-dog evolved" + FOUR_FUNCTIONS
 
 
 @dataclass(frozen=True)
@@ -143,6 +150,8 @@ class Paper:
         self.out, self.sizes, self.seed, self.results = out, sizes, seed, results
         self.one_dog = self._sized("one_dog", sizes.one_dog[0])
         self.three_dogs = self._sized("three_dogs", sizes.three_dogs[0])
+        self.one_dog_four = self._sized("four_functions/one_dog", sizes.one_dog[0])
+        self.three_dogs_four = self._sized("four_functions/three_dogs", sizes.three_dogs[0])
 
     def _sized(self, stem: str, population: int) -> Scenario:
         sizes = {"gp.population": population, "gp.final_episodes": self.sizes.episodes}
@@ -158,6 +167,9 @@ class Paper:
             ("one-dog evolved", lambda: self.evolved(self.one_dog, self.sizes.one_dog[1])),
             ("split-dog", self.split_dog),
             ("three-dog evolved", lambda: self.evolved(self.three_dogs, self.sizes.three_dogs[1])),
+            ("one-dog evolved" + FOUR_FUNCTIONS, lambda: self.evolved(self.one_dog_four, self.sizes.one_dog[1])),
+            ("three-dog evolved" + FOUR_FUNCTIONS,
+             lambda: self.evolved(self.three_dogs_four, self.sizes.three_dogs[1])),
         ]
         for variant in ("reference", *ADAPTABILITY):
             steps.append((f"adaptability/{variant}", lambda variant=variant: self.adaptability(variant)))
@@ -185,18 +197,19 @@ class Paper:
                                                      "recording": _recording(Path(summary["run"]), self.out)}
 
     def adaptability(self, variant: str) -> dict[str, Any]:
-        """simple-dog (one dog) and the evolved three-dog controller on one variant."""
-        three = self.results.experiments.get("three-dog evolved", {})
+        """simple-dog (one dog) and the evolved three-dog controller (ADAPTABILITY_CONTROLLER)
+        on one variant."""
+        three = self.results.experiments.get(ADAPTABILITY_CONTROLLER, {})
         if three.get("status") != "ok":
-            raise RuntimeError("needs the three-dog evolution, which did not finish")
+            raise RuntimeError(f"needs the {ADAPTABILITY_CONTROLLER} evolution, which did not finish")
         scenario = self.three_dogs if variant == "reference" else load_scenario(
             SCENARIOS / "adaptability" / f"{variant}.yaml")
         started = time.perf_counter()
         evolved = measure(scenario, program_from_text(three["program"], scenario), self.sizes.episodes, self.seed)
         single = one_dog_version(scenario)
         simple = measure(single, load_controller("simple-dog", single), self.sizes.episodes, self.seed)
-        return {"simple-dog": simple, "three-dog evolved": evolved, "seed": self.seed,
-                "seconds": time.perf_counter() - started}
+        return {"simple-dog": simple, "three-dog evolved": evolved, "controller": ADAPTABILITY_CONTROLLER,
+                "seed": self.seed, "seconds": time.perf_counter() - started}
 
     def run(self) -> list[str]:
         """Run every experiment not done yet; the names of those that failed."""

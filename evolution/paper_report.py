@@ -25,7 +25,9 @@ from shepherd_pymunk.render import render_episode  # noqa: E402
 from shepherd_pymunk.scenario import Scenario  # noqa: E402
 from shepherd_pymunk.simulate import run_episodes  # noqa: E402
 
-CONTROLLERS = ("rand-dog", "simple-dog", "split-dog", "one-dog evolved", "three-dog evolved")
+EVOLVED = ("one-dog evolved", "three-dog evolved", "one-dog evolved, four functions",
+           "three-dog evolved, four functions")
+CONTROLLERS = ("rand-dog", "simple-dog", "split-dog", *EVOLVED)
 VARIANTS = ("reference", "five_sheep", "hundred_sheep", "fast_sheep", "weak_clustering", "lower_half_spawn")
 VARIANT_LABELS = {"reference": "unchanged", "five_sheep": "5 sheep", "hundred_sheep": "100 sheep",
                   "fast_sheep": "v_s = 3", "weak_clustering": "d_s = 5", "lower_half_spawn": "lower-half spawn"}
@@ -88,14 +90,14 @@ def _controllers(path: Path, experiments: Mapping[str, Any]) -> None:
     from .paper import PAPER
 
     names = [name for name in CONTROLLERS if _ok(experiments.get(name))]
-    figure, axes = plt.subplots(figsize=(7, 4))
+    figure, axes = plt.subplots(figsize=(9, 4.5))
     positions = range(len(names))
     axes.bar([p - 0.2 for p in positions], [experiments[n]["mean"] for n in names], width=0.4,
              yerr=[experiments[n]["sem"] for n in names], capsize=3, label="ours")
     with_paper = [(p, PAPER[n]) for p, n in zip(positions, names) if n in PAPER]
     axes.bar([p + 0.2 for p, _ in with_paper], [v[0] for _, v in with_paper], width=0.4,
              yerr=[v[1] for _, v in with_paper], capsize=3, label="paper")
-    axes.set_xticks(list(positions), names, rotation=15)
+    axes.set_xticks(list(positions), [name.replace(", ", ",\n") for name in names], rotation=15)
     axes.set(ylabel="mean captured fraction", ylim=(0, 1), title="Evaluated fitness (paper's Figure 3)")
     axes.legend()
     figure.tight_layout()
@@ -139,7 +141,8 @@ def write_report(out: Path, data: Mapping[str, Any], paper: Mapping[str, tuple[f
                    f"{entry['episodes']} | {entry['seed']} | {entry['seconds']:.1f} |\n")
     text.write("\n## Adaptability (the paper's Figure 4)\n\n")
     text.write("The paper shows these as a figure without numbers; simple-dog runs with one dog, the\n"
-               "evolved three-dog controller with three.\n\n")
+               "evolved three-dog controller (of the four-function run, as the paper's came from its\n"
+               "final runs) with three.\n\n")
     text.write("| condition | simple-dog | evolved three-dog | episodes | seed | wall time (s) |\n")
     text.write("| --- | --- | --- | --- | --- | --- |\n")
     for variant in VARIANTS:
@@ -152,7 +155,7 @@ def write_report(out: Path, data: Mapping[str, Any], paper: Mapping[str, tuple[f
                    f"{_fmt(evolved['mean'], evolved['sem'])} | {simple['episodes']} | {entry['seed']} | "
                    f"{entry['seconds']:.1f} |\n")
     text.write("\n## Evolved programs\n\n")
-    for name in ("split-dog", "one-dog evolved", "three-dog evolved"):
+    for name in ("split-dog", *EVOLVED):
         entry = experiments.get(name)
         if _ok(entry):
             recording = f" Recording: `{entry['recording']}` (`rerun {entry['recording']}`)." \

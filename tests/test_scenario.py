@@ -257,3 +257,21 @@ def test_a_repeated_key_is_refused_with_its_line(tmp_path: Path) -> None:
 
 def test_an_empty_file_is_named_after_the_file(tmp_path: Path) -> None:
     assert load_scenario(write(tmp_path, "empty.yaml", "")).name == "empty"
+
+
+# --- the shipped scenarios ---
+
+SHIPPED = Path(__file__).resolve().parent.parent / "scenarios"
+
+
+@pytest.mark.parametrize("path", sorted(SHIPPED.rglob("*.yaml")), ids=lambda p: str(p.relative_to(SHIPPED)))
+def test_every_shipped_scenario_is_valid(path: Path) -> None:
+    assert load_scenario(path).name
+
+
+@pytest.mark.parametrize("stem", ["one_dog", "three_dogs"])
+def test_four_function_scenarios_change_only_the_function_set(stem: str) -> None:
+    base = load_scenario(SHIPPED / f"{stem}.yaml")
+    variant = load_scenario(SHIPPED / "four_functions" / f"{stem}.yaml")
+    assert variant.gp.functions == ["add", "sub", "mul", "qif"]
+    assert variant.with_overrides(**{"name": base.name, "gp.functions": base.gp.functions}) == base
