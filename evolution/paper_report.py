@@ -187,7 +187,7 @@ def _remarks(experiments: Mapping[str, Any], paper: Mapping[str, tuple[float, fl
         difference = difference_in_se(entry, reported)
         if abs(difference) <= 3:
             remarks.append(f"{name}: within 3 standard errors of the paper ({difference:+.1f}).")
-        elif name.endswith("evolved"):
+        elif name in EVOLVED:
             better = "above" if difference > 0 else "below"
             remarks.append(f"{name}: {better} the paper by {entry['mean'] - reported[0]:+.3f}. An evolved result "
                            "depends on the seed and on one run; the paper reports one run too.")
