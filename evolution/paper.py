@@ -29,7 +29,7 @@ from shepherd_pymunk.simulate import run_episodes
 
 from . import run as run_module
 from .cli import UserError, run_command
-from .paper_report import write_figures, write_report
+from .paper_report import FOUR_FUNCTIONS, write_figures, write_report
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIOS = ROOT / "scenarios"
@@ -37,10 +37,8 @@ ADAPTABILITY = ("five_sheep", "hundred_sheep", "fast_sheep", "weak_clustering", 
 RESULTS = "results.json"
 ONE_DOG_FEATURES = Scenario.model_fields["features"].default  # what simple-dog reads
 
-# What the paper reports (mean +- standard error over 10,000 episodes; SPEC.md). Each
-# evolution runs twice: with the paper's six functions (the scenarios' default) and with
-# the four of the authors' final runs (add, sub, mul, qif), which produced those numbers.
-FOUR_FUNCTIONS = ", four functions"
+# What the paper reports (mean +- standard error over 10,000 episodes; SPEC.md). Its
+# numbers come from the authors' final runs, which used the four functions.
 PAPER = {
     "rand-dog": (0.054, 0.001),
     "simple-dog": (0.640, 0.002),

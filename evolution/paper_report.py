@@ -25,8 +25,10 @@ from shepherd_pymunk.render import render_episode  # noqa: E402
 from shepherd_pymunk.scenario import Scenario  # noqa: E402
 from shepherd_pymunk.simulate import run_episodes  # noqa: E402
 
-EVOLVED = ("one-dog evolved", "three-dog evolved", "one-dog evolved, four functions",
-           "three-dog evolved, four functions")
+# Each evolution runs with the paper's six functions and with the four of the authors' final runs.
+FOUR_FUNCTIONS = ", four functions"
+EVOLVED = ("one-dog evolved", "three-dog evolved", "one-dog evolved" + FOUR_FUNCTIONS,
+           "three-dog evolved" + FOUR_FUNCTIONS)
 CONTROLLERS = ("rand-dog", "simple-dog", "split-dog", *EVOLVED)
 VARIANTS = ("reference", "five_sheep", "hundred_sheep", "fast_sheep", "weak_clustering", "lower_half_spawn")
 VARIANT_LABELS = {"reference": "unchanged", "five_sheep": "5 sheep", "hundred_sheep": "100 sheep",
@@ -140,9 +142,9 @@ def write_report(out: Path, data: Mapping[str, Any], paper: Mapping[str, tuple[f
         text.write(f"| {name} | {paper_text} | {_fmt(entry['mean'], entry['sem'])} | {difference} | "
                    f"{entry['episodes']} | {entry['seed']} | {entry['seconds']:.1f} |\n")
     text.write("\n## Adaptability (the paper's Figure 4)\n\n")
+    controller = experiments.get("adaptability/reference", {}).get("controller", "three-dog evolved")
     text.write("The paper shows these as a figure without numbers; simple-dog runs with one dog, the\n"
-               "evolved three-dog controller (of the four-function run, as the paper's came from its\n"
-               "final runs) with three.\n\n")
+               f"evolved three-dog controller (`{controller}`) with three.\n\n")
     text.write("| condition | simple-dog | evolved three-dog | episodes | seed | wall time (s) |\n")
     text.write("| --- | --- | --- | --- | --- | --- |\n")
     for variant in VARIANTS:

@@ -87,10 +87,16 @@ def dog_features(c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, f
 LANES = 8
 
 
+@rule
+def _whole_lanes(n: int) -> int:
+    """`n` rounded up to a whole number of LANES."""
+    return (n + LANES - 1) // LANES * LANES
+
+
 @episode
 def forces_workspace(n_sheep: int) -> tuple[np.ndarray, np.ndarray]:
     """The scratch arrays `sheep_forces` needs for `n_sheep` sheep (allocated once per episode)."""
-    capacity = (n_sheep + LANES - 1) // LANES * LANES
+    capacity = _whole_lanes(n_sheep)
     return np.empty((4, capacity)), np.empty((4, capacity), dtype=np.float32)
 
 
@@ -106,7 +112,7 @@ def _gather_free(sheep: np.ndarray, free: np.ndarray, double: np.ndarray, single
         double[0, n_free], double[1, n_free] = x, y
         single[0, n_free], single[1, n_free] = x, y
         n_free += free[s]
-    padded = (n_free + LANES - 1) // LANES * LANES
+    padded = _whole_lanes(n_free)
     for i in range(n_free, padded):
         double[0, i] = double[1, i] = single[0, i] = single[1, i] = np.inf
     for i in range(padded):

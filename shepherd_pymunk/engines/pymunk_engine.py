@@ -215,10 +215,10 @@ def _episode(scenario: Scenario, world: World, program: Program, seed: np.uint64
     code, code_args = program.code, program.code_args
     dog_force = np.empty((n_dogs, 2))
     sheep_force = np.empty((n_sheep, 2))
-    workspace = forces_workspace(n_sheep)
+    workspace = forces_workspace(n_sheep)  # captured_at comes from Trajectories.allocate: all -1
     v_dog, v_sheep = float(c[V_DOG]), float(c[V_SHEEP])
     substeps = range(scenario.pymunk.substeps)
-    isfinite = math.isfinite  # captured_at comes from Trajectories.allocate: all -1
+    isfinite = math.isfinite
     if tracks is not None:
         sheep_track, dog_track, dog_velocity_track = tracks
         sheep_track[0], dog_track[0], dog_velocity_track[0] = sheep, dogs, dog_velocity
