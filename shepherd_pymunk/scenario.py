@@ -7,6 +7,7 @@ validated :class:`Scenario`.
 
 from __future__ import annotations
 
+import os
 import re
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -14,12 +15,15 @@ from typing import Annotated, Any, Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
+from .program import FUNCTION_OPCODES
+
 PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
 
 FEATURE_GROUPS = ("position", "other_dogs", "nearest_free_sheep", "centre_of_mass", "steering_point")
-FUNCTIONS = ("add", "sub", "mul", "div", "neg", "qif")
+#: The paper's function set, the default of `gp.functions` (any of FUNCTION_OPCODES may be named).
+PAPER_FUNCTIONS = ("add", "sub", "mul", "div", "neg", "qif")
 
 
 class ScenarioError(ValueError):
@@ -59,7 +63,7 @@ class Region(_Strict):
     y: Interval
 
 
-class Field_(_Strict):
+class FieldSize(_Strict):
     """The fenced field [0, width] x [0, height]; y points down."""
 
     width: PositiveFloat = 100.0
@@ -127,7 +131,7 @@ class GP(_Strict):
     ramp_depth: Annotated[int, Field(ge=1, le=30)] = 5
     max_depth: Annotated[int, Field(ge=1, le=30)] = 10
     grow_leaf_probability: Annotated[float, Field(gt=0, le=1)] = 0.5
-    functions: list[Literal["add", "sub", "mul", "div", "neg", "qif"]] = list(FUNCTIONS)
+    functions: list[Literal[tuple(FUNCTION_OPCODES)]] = list(PAPER_FUNCTIONS)  # type: ignore[valid-type]
     constant_sigma: PositiveFloat = 10.0
     tournament_size: Annotated[int, Field(ge=1, le=1000)] = 2
     elites: Annotated[int, Field(ge=0)] = 1
@@ -180,7 +184,7 @@ class Scenario(_Strict):
     seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
     engine: Literal["kernel", "pymunk"] = "kernel"
     episodes: Annotated[int, Field(ge=1, le=100_000)] = 10
-    field: Field_ = Field_()
+    field: FieldSize = FieldSize()
     pen: Pen = Pen()
     sheep: Sheep = Sheep()
     dogs: Dogs = Dogs()
@@ -198,23 +202,23 @@ class Scenario(_Strict):
         width, height = self.field.width, self.field.height
         pen = self.pen
         if pen.x + pen.size > width or pen.y + pen.size > height:
-            raise _KeyError("pen", "must lie inside the field")
+            raise _KeyedValueError("pen", "must lie inside the field")
         if pen.y + pen.size >= height:
-            raise _KeyError("pen", "its open bottom side must face the field, not the bottom fence")
+            raise _KeyedValueError("pen", "its open bottom side must face the field, not the bottom fence")
         sheep_spawn, dog_spawn = self.sheep_spawn, self.dog_spawn
         for key, region in (("sheep.spawn", sheep_spawn), ("dogs.spawn", dog_spawn)):
             if region.x.low < 0 or region.x.high > width or region.y.low < 0 or region.y.high > height:
-                raise _KeyError(key, "must lie inside the field")
+                raise _KeyedValueError(key, "must lie inside the field")
         if _overlaps_pen(sheep_spawn, pen):
-            raise _KeyError("sheep.spawn", "sheep must not spawn inside the pen")
+            raise _KeyedValueError("sheep.spawn", "sheep must not spawn inside the pen")
         if not self.features:
-            raise _KeyError("features", "must list at least one feature group")
+            raise _KeyedValueError("features", "must list at least one feature group")
         if len(set(self.features)) != len(self.features):
-            raise _KeyError("features", "must not repeat a feature group")
+            raise _KeyedValueError("features", "must not repeat a feature group")
         if "other_dogs" in self.features and self.dogs.count < 2:
-            raise _KeyError("features", "other_dogs needs at least 2 dogs")
+            raise _KeyedValueError("features", "other_dogs needs at least 2 dogs")
         if self.simulation.fence_jitter >= min(width, height, pen.size) / 2:
-            raise _KeyError("simulation.fence_jitter", "must be smaller than half the pen and field")
+            raise _KeyedValueError("simulation.fence_jitter", "must be smaller than half the pen and field")
         return self
 
     @property
@@ -283,7 +287,7 @@ def feature_group_names(group: str, dog_count: int) -> list[str]:
     return [f"{prefix}_x", f"{prefix}_y"]
 
 
-class _KeyError(ValueError):
+class _KeyedValueError(ValueError):
     """A geometry error raised after field validation, carrying its own key path."""
 
     def __init__(self, key: str, message: str) -> None:
@@ -322,12 +326,21 @@ def _describe(error: ValidationError) -> str:
     return f"{location}: {message}" if location else message
 
 
+_NOT_A_MAPPING = "the scenario must be a mapping of keys to values"
+
+
 def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
-    """Validate plain data (as loaded from YAML) into a Scenario; raise ScenarioError if invalid."""
+    """Validate plain data (as loaded from YAML) into a Scenario; raise ScenarioError if invalid.
+
+    `extends` is refused here: it names a file relative to the file that says it, so only
+    load_scenario resolves it.
+    """
     if data is None:
         data = {}
     if not isinstance(data, dict):
-        raise ScenarioError(f"{source}: the scenario must be a mapping of keys to values")
+        raise ScenarioError(f"{source}: {_NOT_A_MAPPING}")
+    if "extends" in data:
+        raise ScenarioError(f"{source}: extends: only allowed in a scenario file (read it with load_scenario)")
     try:
         return Scenario.model_validate(data)
     except ValidationError as error:
@@ -349,26 +362,67 @@ class _UniqueKeyLoader(yaml.SafeLoader):
 
 
 def load_scenario(path: str | Path) -> Scenario:
-    """Read and validate a YAML scenario file; raise ScenarioError with file, line or key path."""
+    """Read and validate a YAML scenario file; raise ScenarioError with file, line or key path.
+
+    A file may say `extends: PATH` (relative to itself): its keys are then laid over the
+    base scenario's, mappings merged key by key, lists and values replaced. Bases may
+    extend further bases; each must be a valid scenario itself. `name` is never inherited.
+    An error in a base names the chain, `variant.yaml -> base.yaml: message`.
+    """
     path = Path(path)
+    return parse_scenario(_scenario_data((path,)), source=str(path))
+
+
+def _scenario_data(chain: tuple[Path, ...]) -> dict[str, Any]:
+    """The data of the last file of `chain` (the files that extend it before it), its bases
+    merged beneath it, named after the file unless it names itself."""
+    path, where = chain[-1], " -> ".join(str(link) for link in chain)
+    if any(path.resolve() == earlier.resolve() for earlier in chain[:-1]):
+        raise ScenarioError(f"{where}: extends forms a cycle")
+    data = _read_mapping(path, where)
+    if "extends" in data:
+        reference = data.pop("extends")
+        if not isinstance(reference, str):
+            raise ScenarioError(f"{where}: extends: must be the path of a scenario file, relative to "
+                                f"this one (got {reference!r})")
+        base = _scenario_data((*chain, Path(os.path.normpath(path.parent / reference))))
+        del base["name"]
+        data = _merged(base, data)
+    data.setdefault("name", path.stem)
+    if len(chain) > 1:  # a base is a scenario by itself; load_scenario validates the file it loads
+        parse_scenario(data, source=where)
+    return data
+
+
+def _read_mapping(path: Path, where: str) -> dict[str, Any]:
+    """The YAML mapping in one file (an empty file is an empty mapping); errors name `where`."""
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as error:
-        raise ScenarioError(f"{path}: cannot read scenario ({error.strerror})") from None
+        raise ScenarioError(f"{where}: cannot read scenario ({error.strerror})") from None
     except UnicodeDecodeError as error:
-        raise ScenarioError(f"{path}: not UTF-8 text (byte {error.start})") from None
+        raise ScenarioError(f"{where}: not UTF-8 text (byte {error.start})") from None
     try:
         data = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 (a SafeLoader subclass)
     except yaml.YAMLError as error:
         mark = getattr(error, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         problem = getattr(error, "problem", None) or "malformed YAML"
-        raise ScenarioError(f"{path}: malformed YAML{where}: {problem}") from None
+        raise ScenarioError(f"{where}: malformed YAML{at}: {problem}") from None
     if data is None:
-        data = {}
-    if isinstance(data, dict) and "name" not in data:
-        data = {**data, "name": path.stem}
-    return parse_scenario(data, source=str(path))
+        return {}
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{where}: {_NOT_A_MAPPING}")
+    return data
+
+
+def _merged(base: dict[str, Any], top: dict[str, Any]) -> dict[str, Any]:
+    """`top` laid over `base`: mappings in both merge key by key, anything else from `top` replaces."""
+    merged = dict(base)
+    for key, value in top.items():
+        below = merged.get(key)
+        merged[key] = _merged(below, value) if isinstance(below, dict) and isinstance(value, dict) else value
+    return merged
 
 
 def dump_scenario(scenario: Scenario) -> str:

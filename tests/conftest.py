@@ -1,32 +1,20 @@
-"""Shared fixtures of the world's test suite: scenarios, their constant arrays, random
-streams, and one session-wide warm-up of the compiled kernel (numba compile time is the
-largest single cost of the suite, so it is paid once)."""
+"""Shared fixtures of the world's test suite: scenarios, their constant arrays, and one
+session-wide warm-up of the compiled kernel (numba compile time is the largest single
+cost of the suite, so it is paid once). Helpers that are not fixtures live in helpers.py."""
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from typing import Callable
 
 import numpy as np
 import pytest
 
 from shepherd_pymunk.controllers import load_controller
 from shepherd_pymunk.geometry import inner_fences, world_constants
-from shepherd_pymunk.scenario import Scenario, parse_scenario
+from shepherd_pymunk.scenario import Scenario, load_scenario
 from shepherd_pymunk.simulate import run_episodes
 
-#: A three-dog world with every feature group enabled (the paper's multi-dog experiment).
-MULTI_DOG = {"dogs": {"count": 3}, "features": ["position", "other_dogs", "nearest_free_sheep",
-                                                "centre_of_mass", "steering_point"]}
-
-
-def make_scenario(**data: Any) -> Scenario:
-    """A validated scenario from keyword data (nested dicts), the paper's defaults elsewhere."""
-    return parse_scenario(data, source="<test>")
-
-
-def rng(seed: int) -> np.ndarray:
-    """A fresh one-element SplitMix64 state, as the rule functions take it."""
-    return np.array([seed], dtype=np.uint64)
+from helpers import SCENARIOS
 
 
 @pytest.fixture(scope="session")
@@ -49,8 +37,8 @@ def scenario() -> Scenario:
 
 @pytest.fixture(scope="session")
 def multi_dog() -> Scenario:
-    """The paper's three-dog scenario with every feature group."""
-    return make_scenario(**MULTI_DOG)
+    """The paper's three-dog scenario with every feature group (scenarios/three_dogs.yaml)."""
+    return load_scenario(SCENARIOS / "three_dogs.yaml")
 
 
 @pytest.fixture(scope="session")

@@ -27,7 +27,7 @@ from shepherd_pymunk.rng import episode_seeds
 from shepherd_pymunk.scenario import Scenario
 from shepherd_pymunk.simulate import simulate
 
-from conftest import make_scenario
+from helpers import make_scenario
 
 SMALL = {"simulation": {"steps": 100}, "episodes": 2, "seed": 7,
          "gp": {"population": 16, "generations": 4, "final_episodes": 50, "validation_episodes": 20}}

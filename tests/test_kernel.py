@@ -20,7 +20,7 @@ from shepherd_pymunk.rules import accelerate, capture, dog_features, forces_work
 from shepherd_pymunk.scenario import Scenario, all_feature_names
 from shepherd_pymunk.simulate import run_episodes, simulate
 
-from conftest import MULTI_DOG, make_scenario, rng
+from helpers import MULTI_DOG, make_scenario, rng
 
 #: Drives each dog toward its steering point, pushed apart from the next dog: reads every group.
 MULTI_DOG_PROGRAM = ("pair(add(sub(steer_x, dog_x), mul(0.05, sub(dog_x, other1_x))), "

@@ -13,7 +13,7 @@ from evolution.operators import (breed, crossover, full_tree, grown_tree, initia
 from evolution.primitives import Individual, language
 from shepherd_pymunk.scenario import GP
 
-from conftest import make_scenario
+from helpers import make_scenario
 
 SETTINGS = GP(max_depth=6, ramp_depth=3, population=20)
 LANG = language(make_scenario(gp=SETTINGS.model_dump()))

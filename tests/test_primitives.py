@@ -21,7 +21,7 @@ from shepherd_pymunk.controllers import feature_index, program_from_text
 from shepherd_pymunk.program import ProgramError, evaluate
 from shepherd_pymunk.scenario import Scenario, all_feature_names
 
-from conftest import MULTI_DOG, make_scenario, rng
+from helpers import MULTI_DOG, make_scenario, rng
 
 ONE_DOG = Scenario()
 THREE_DOGS = make_scenario(**MULTI_DOG)

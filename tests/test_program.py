@@ -16,7 +16,7 @@ from shepherd_pymunk.program import NOISE_HALF_WIDTH, Program, ProgramError, eva
 from shepherd_pymunk.rng import next_u64
 from shepherd_pymunk.scenario import Scenario, all_feature_names
 
-from conftest import MULTI_DOG, make_scenario, rng
+from helpers import MULTI_DOG, make_scenario, rng
 
 #: The one-dog layout (all groups are computed; the default scenario enables four).
 LAYOUT = all_feature_names(1)  # dog_x, dog_y, nfs_x, nfs_y, com_x, com_y, steer_x, steer_y

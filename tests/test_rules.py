@@ -16,7 +16,7 @@ from shepherd_pymunk.geometry import inner_fences, world_constants
 from shepherd_pymunk.rules import accelerate, capture, dog_features, forces_workspace, move, sheep_forces, spawn
 from shepherd_pymunk.scenario import Scenario, all_feature_names
 
-from conftest import MULTI_DOG, make_scenario, rng
+from helpers import MULTI_DOG, make_scenario, rng
 
 FAR_DOG = (5.0, 95.0)  # more than d_d = 30 from every sheep the clustering tests place
 

@@ -1,5 +1,5 @@
 """The scenario schema: the paper's defaults, strict validation with `file: key.path: message`
-errors for every class of bad input, YAML loading, dumping and overrides."""
+errors for every class of bad input, YAML loading (with `extends`), dumping and overrides."""
 
 from __future__ import annotations
 
@@ -8,11 +8,15 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+import yaml
 
+from evolution.cli import EXIT_USAGE, run_command
+from evolution.evaluate import main as evaluate_main
+from evolution.rundir import SCENARIO, write_scenario
 from shepherd_pymunk.geometry import world_constants
 from shepherd_pymunk.scenario import Scenario, ScenarioError, dump_scenario, load_scenario, parse_scenario
 
-from conftest import MULTI_DOG
+from helpers import MULTI_DOG, SCENARIOS
 
 
 def rejection(data: Any, source: str = "<scenario>") -> str:
@@ -259,19 +263,130 @@ def test_an_empty_file_is_named_after_the_file(tmp_path: Path) -> None:
     assert load_scenario(write(tmp_path, "empty.yaml", "")).name == "empty"
 
 
+# --- extends ---
+
+def test_extends_lays_the_file_over_its_base(tmp_path: Path) -> None:
+    """Mappings merge key by key (gp.generations survives a change of gp.functions), a list
+    replaces, and the name is the file's own."""
+    write(tmp_path, "base.yaml", "name: base\nseed: 4\nfeatures: [position, centre_of_mass]\n"
+                                 "gp:\n  generations: 7\n  population: 30\n")
+    variant = load_scenario(write(tmp_path, "variant.yaml", "extends: base.yaml\nfeatures: [position]\n"
+                                                            "gp:\n  functions: [add, qif]\n"))
+    assert (variant.name, variant.seed, variant.features) == ("variant", 4, ["position"])
+    assert (variant.gp.functions, variant.gp.generations, variant.gp.population) == (["add", "qif"], 7, 30)
+
+
+def test_extends_chains_of_two_levels(tmp_path: Path) -> None:
+    write(tmp_path, "world.yaml", "name: world\nseed: 1\nsheep:\n  count: 8\n  v_max: 2.0\n")
+    (tmp_path / "studies").mkdir()
+    write(tmp_path, "studies/base.yaml", "extends: ../world.yaml\nsheep:\n  count: 9\n")
+    variant = load_scenario(write(tmp_path, "studies/fast.yaml", "extends: base.yaml\nname: quick\n"
+                                                                 "sheep:\n  v_max: 4.0\n"))
+    assert (variant.name, variant.seed, variant.sheep.count, variant.sheep.v_max) == ("quick", 1, 9, 4.0)
+    assert load_scenario(tmp_path / "studies" / "base.yaml").name == "base"  # not the world's name
+
+
+def test_a_run_directory_stores_the_resolved_variant(tmp_path: Path) -> None:
+    variant = load_scenario(SCENARIOS / "adaptability" / "five_sheep.yaml")
+    write_scenario(tmp_path, variant)
+    stored = yaml.safe_load((tmp_path / SCENARIO).read_text(encoding="utf-8"))
+    assert "extends" not in stored and stored == variant.resolved()
+    assert load_scenario(tmp_path / SCENARIO).resolved() == variant.resolved()
+
+
+@pytest.mark.parametrize("data", [{"extends": "one_dog.yaml"}, {"extends": None, "seed": 1}])
+def test_extends_is_only_for_files(data: dict) -> None:
+    assert rejection(data).startswith("<scenario>: extends: only allowed in a scenario file")
+    with pytest.raises(ScenarioError, match="^<overrides>: extends: only allowed in a scenario file"):
+        Scenario().with_overrides(extends="one_dog.yaml")
+
+
+#: (files by stem, the error loading a.yaml gives; {stem} stands for the file's path)
+EXTENDS_ERRORS = {
+    "missing base": ({"a": "extends: b.yaml\n"}, "{a} -> {b}: cannot read scenario (No such file or directory)"),
+    "missing base of a base": ({"a": "extends: b.yaml\n", "b": "extends: c.yaml\n"},
+                               "{a} -> {b} -> {c}: cannot read scenario (No such file or directory)"),
+    "cycle": ({"a": "extends: b.yaml\n", "b": "seed: 1\nextends: a.yaml\n"}, "{a} -> {b} -> {a}: extends forms a cycle"),
+    "extends itself": ({"a": "extends: ./a.yaml\n"}, "{a} -> {a}: extends forms a cycle"),
+    "malformed base": ({"a": "extends: b.yaml\n", "b": "seed: 1\nsheep: [1, 2\n"}, "{a} -> {b}: malformed YAML at line 3"),
+    "base not a mapping": ({"a": "extends: b.yaml\n", "b": "- 1\n- 2\n"},
+                           "{a} -> {b}: the scenario must be a mapping of keys to values"),
+    "base with a bad key": ({"a": "extends: b.yaml\n", "b": "sheeep: {}\n"}, "{a} -> {b}: sheeep: unknown key"),
+    "base with a bad value": ({"a": "extends: b.yaml\nsheep:\n  count: 5\n", "b": "sheep:\n  count: 0\n"},
+                              "{a} -> {b}: sheep.count: must be >= 1"),
+    "extends a list": ({"a": "extends: [b.yaml]\n", "b": ""},
+                       "{a}: extends: must be the path of a scenario file, relative to this one (got ['b.yaml'])"),
+    "extends nothing": ({"a": "extends:\n"}, "{a}: extends: must be the path of a scenario file"),
+    "merged key unknown": ({"a": "extends: b.yaml\nsheep:\n  speed: 2\n", "b": "seed: 1\n"},
+                           "{a}: sheep.speed: unknown key"),
+    "merged world impossible": ({"a": "extends: b.yaml\ndogs:\n  count: 1\n",
+                                 "b": "dogs:\n  count: 2\nfeatures: [position, other_dogs]\n"},
+                                "{a}: features: other_dogs needs at least 2 dogs"),
+}
+
+
+def extends_error(tmp_path: Path, case: str) -> tuple[Path, str]:
+    """Write one EXTENDS_ERRORS case into tmp_path: the file to load and the error's start."""
+    files, expected = EXTENDS_ERRORS[case]
+    for stem, content in files.items():
+        write(tmp_path, f"{stem}.yaml", content)
+    return tmp_path / "a.yaml", expected.format(**{stem: tmp_path / f"{stem}.yaml" for stem in "abc"})
+
+
+@pytest.mark.parametrize("case", EXTENDS_ERRORS)
+def test_extends_errors_are_one_line_naming_the_chain(tmp_path: Path, case: str) -> None:
+    path, expected = extends_error(tmp_path, case)
+    with pytest.raises(ScenarioError) as caught:
+        load_scenario(path)
+    message = str(caught.value)
+    assert message.startswith(expected) and "\n" not in message, message
+
+
+@pytest.mark.parametrize("case", EXTENDS_ERRORS)
+def test_extends_errors_end_a_command_with_status_2(tmp_path: Path, case: str,
+                                                    capsys: pytest.CaptureFixture[str]) -> None:
+    path, expected = extends_error(tmp_path, case)
+    with pytest.raises(SystemExit) as caught:
+        run_command(evaluate_main, [str(path), "--controller", "simple-dog", "--episodes", "1"])
+    assert caught.value.code == EXIT_USAGE
+    err = capsys.readouterr().err
+    assert err.startswith(f"error: {expected}") and err.count("\n") == 1, err
+
+
 # --- the shipped scenarios ---
 
-SHIPPED = Path(__file__).resolve().parent.parent / "scenarios"
+SHIPPED_VARIANTS = sorted(SCENARIOS.glob("*/*.yaml"))
+_CHANGES = re.compile(r"^# changes: (.+)$", re.MULTILINE)
 
 
-@pytest.mark.parametrize("path", sorted(SHIPPED.rglob("*.yaml")), ids=lambda p: str(p.relative_to(SHIPPED)))
+def differing_keys(first: dict[str, Any], second: dict[str, Any], prefix: str = "") -> set[str]:
+    """The dotted keys of the values (lists included) in which two resolved scenarios differ."""
+    keys = set()
+    for key in first.keys() | second.keys():
+        one, other = first.get(key), second.get(key)
+        if isinstance(one, dict) and isinstance(other, dict):
+            keys |= differing_keys(one, other, f"{prefix}{key}.")
+        elif one != other:
+            keys.add(f"{prefix}{key}")
+    return keys
+
+
+@pytest.mark.parametrize("path", sorted(SCENARIOS.rglob("*.yaml")), ids=lambda p: str(p.relative_to(SCENARIOS)))
 def test_every_shipped_scenario_is_valid(path: Path) -> None:
     assert load_scenario(path).name
 
 
-@pytest.mark.parametrize("stem", ["one_dog", "three_dogs"])
-def test_four_function_scenarios_change_only_the_function_set(stem: str) -> None:
-    base = load_scenario(SHIPPED / f"{stem}.yaml")
-    variant = load_scenario(SHIPPED / "four_functions" / f"{stem}.yaml")
+@pytest.mark.parametrize("path", SHIPPED_VARIANTS, ids=lambda p: str(p.relative_to(SCENARIOS)))
+def test_each_variant_changes_what_its_comment_lists(path: Path) -> None:
+    text = path.read_text(encoding="utf-8")
+    listed = _CHANGES.findall(text)
+    assert len(listed) == 1, f"{path}: needs one '# changes: a.b, c' line"
+    base = load_scenario(path.parent / yaml.safe_load(text)["extends"]).resolved()
+    changed = differing_keys(load_scenario(path).resolved(), base) - {"name"}
+    assert changed == {key.strip() for key in listed[0].split(",")}
+
+
+def test_the_four_function_variant_keeps_the_rest_of_its_base() -> None:
+    variant = load_scenario(SCENARIOS / "four_functions" / "three_dogs.yaml")
     assert variant.gp.functions == ["add", "sub", "mul", "qif"]
-    assert variant.with_overrides(**{"name": base.name, "gp.functions": base.gp.functions}) == base
+    assert (variant.gp.generations, variant.dogs.count) == (100, 3)  # three_dogs.yaml's, not the defaults

@@ -1,9 +1,7 @@
 # Adaptability study (the paper's Figure 4): 100 sheep instead of 20.
 # The three-dog world of scenarios/three_dogs.yaml with one change; simple-dog is run on
 # it with one dog (evolution.paper overrides dogs.count and features).
-name: hundred_sheep
-dogs:
-  count: 3
-features: [position, other_dogs, nearest_free_sheep, centre_of_mass, steering_point]
+# changes: sheep.count
+extends: ../three_dogs.yaml
 sheep:
   count: 100

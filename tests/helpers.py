@@ -1,0 +1,28 @@
+"""Helpers the test files share (imported as `from helpers import ...`; fixtures live in
+conftest.py): scenarios from keyword data, the three-dog world, random streams."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from shepherd_pymunk.scenario import Scenario, load_scenario, parse_scenario
+
+#: The shipped scenario files.
+SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
+
+#: The paper's three-dog world (scenarios/three_dogs.yaml: 3 dogs, every feature group), as
+#: the keyword data in which it differs from the defaults.
+MULTI_DOG: dict[str, Any] = load_scenario(SCENARIOS / "three_dogs.yaml").model_dump(mode="json", exclude_defaults=True)
+
+
+def make_scenario(**data: Any) -> Scenario:
+    """A validated scenario from keyword data (nested dicts), the paper's defaults elsewhere."""
+    return parse_scenario(data, source="<test>")
+
+
+def rng(seed: int) -> np.ndarray:
+    """A fresh one-element SplitMix64 state, as the rule functions take it."""
+    return np.array([seed], dtype=np.uint64)
