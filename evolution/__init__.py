@@ -1,0 +1,23 @@
+"""evolution: the paper's genetic program on DEAP, and the commands around it.
+
+    from shepherd_pymunk import load_scenario
+    from evolution import evolve
+
+    scenario = load_scenario("scenarios/one_dog.yaml").with_overrides(**{"gp.generations": 20})
+    result = evolve(scenario, "runs/mine")          # or evolve(scenario): runs/<name>-<timestamp>
+    print(result.best_text, result.fitness.mean, result.fitness.sem)
+    result.logbook[-1]["max"]                       # the logbook, one row per generation
+
+The commands (`python -m evolution.run`, `evaluate`, `replay`, `render`, `paper`) are thin
+layers over these functions and over `shepherd_pymunk`.
+"""
+
+from .algorithm import COLUMNS, Evolution, State
+from .errors import RunError
+from .fitness import Backend, DaskBackend, LocalBackend
+from .runner import Measurement, RunInterrupted, RunResult, RunSummary, Validation, evolve
+
+__all__ = [
+    "COLUMNS", "Backend", "DaskBackend", "Evolution", "LocalBackend", "Measurement", "RunError", "RunInterrupted",
+    "RunResult", "RunSummary", "State", "Validation", "evolve",
+]

@@ -1,30 +1,73 @@
-"""What every command shares: user errors as one line and exit status 2, and Ctrl-C."""
+"""What every command shares: its common arguments, user errors as one line and exit
+status 2, and Ctrl-C."""
 
 from __future__ import annotations
 
+import argparse
 import sys
 from typing import Callable, NoReturn, Sequence
 
+from shepherd_pymunk.atomic import OutputError
+from shepherd_pymunk.controllers import BASELINES
 from shepherd_pymunk.program import ProgramError
 from shepherd_pymunk.scenario import ScenarioError
 
+from .errors import RunError
+
 EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130
+ENGINES = ("kernel", "pymunk")
 
 
 class UserError(Exception):
     """A mistake in what the user asked for; its message is one line that says what and where."""
 
 
+# Everything a user can get wrong: a command prints these as one line and exits 2.
+USER_ERRORS = (ScenarioError, ProgramError, UserError, RunError, OutputError)
+
+
+def add_scenario_argument(parser: argparse.ArgumentParser, *, optional: bool = False, extra: str = "") -> None:
+    """The positional SCENARIO (a scenario YAML file)."""
+    parser.add_argument("scenario", nargs="?" if optional else None, metavar="SCENARIO",
+                        help=f"scenario YAML file{extra}")
+
+
+def add_engine_argument(parser: argparse.ArgumentParser, purpose: str = "engine") -> None:
+    """--engine kernel|pymunk (default: the scenario's)."""
+    parser.add_argument("--engine", choices=ENGINES, help=f"{purpose} (default: the scenario's)")
+
+
+def add_seed_argument(parser: argparse.ArgumentParser, help_text: str) -> None:
+    """--seed S, checked by `checked_seed`."""
+    parser.add_argument("--seed", type=int, metavar="S", help=help_text)
+
+
+def checked_seed(seed: int | None) -> int | None:
+    """`seed` if absent or >= 0; UserError otherwise."""
+    if seed is not None and seed < 0:
+        raise UserError(f"--seed: must be >= 0 (got {seed})")
+    return seed
+
+
+def add_controller_arguments(parser: argparse.ArgumentParser) -> None:
+    """SCENARIO --controller X [--seed S] [--engine E]: what evaluate, replay and render run."""
+    add_scenario_argument(parser)
+    parser.add_argument("--controller", required=True, metavar="PROGRAM_OR_BASELINE",
+                        help=f"a program file (e.g. runs/.../best.txt), or one of {', '.join(BASELINES)}")
+    add_seed_argument(parser, "seed of the episodes' starts (default: the scenario's)")
+    add_engine_argument(parser)
+
+
 def run_command(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None = None) -> NoReturn:
     """Run a command's `main(argv)` and exit with its status.
 
-    A ScenarioError, ProgramError or UserError prints `error: <message>` on stderr and
-    exits 2 with no traceback; Ctrl-C exits 130.
+    Any of USER_ERRORS prints `error: <message>` on stderr and exits 2 with no traceback;
+    Ctrl-C exits 130.
     """
     try:
         status = main(argv)
-    except (ScenarioError, ProgramError, UserError) as error:
+    except USER_ERRORS as error:
         print(f"error: {error}", file=sys.stderr)
         sys.exit(EXIT_USAGE)
     except KeyboardInterrupt:

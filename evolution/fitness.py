@@ -6,10 +6,7 @@ small programs evenly) from the e-th seed of `episode_seeds(seed, n * episodes, 
 Every episode therefore has a fixed seed whoever runs it, and a backend may split the
 episodes any way it likes: the fitnesses come out the same.
 
-Streams: generation g of a run uses stream EVOLUTION_STREAM + g, so every generation
-(the re-evaluated elite included) meets new starts; choosing the run's best among its
-candidates uses VALIDATION_STREAM, and the final re-measure of that best FINAL_STREAM:
-neither meets a start that evolution or the other has seen.
+Which stream each measurement draws its starts from is `streams.py`'s business.
 """
 
 from __future__ import annotations
@@ -24,9 +21,7 @@ from shepherd_pymunk.rng import episode_seeds
 from shepherd_pymunk.scenario import Scenario
 from shepherd_pymunk.simulate import simulate
 
-EVOLUTION_STREAM = 1_000
-FINAL_STREAM = 2**40
-VALIDATION_STREAM = 2**40 + 1
+from .streams import FINAL_STREAM, VALIDATION_STREAM, generation_stream
 
 
 class Backend(Protocol):
@@ -77,8 +72,8 @@ class DaskBackend:
         return np.concatenate(client.gather(futures))  # type: ignore[attr-defined]
 
 
-def measure(backend: Backend, scenario: Scenario, programs: Sequence[Program], episodes: int, seed: int,
-            stream: int) -> np.ndarray:
+def captured_fractions(backend: Backend, scenario: Scenario, programs: Sequence[Program], episodes: int,
+                       seed: int, stream: int) -> np.ndarray:
     """Captured fractions, shape (len(programs), episodes), of every program on fresh starts."""
     n = len(programs)
     plan = np.tile(np.arange(n, dtype=np.int64), episodes)
@@ -90,15 +85,16 @@ def generation_fitness(backend: Backend, scenario: Scenario, programs: Sequence[
                        generation: int) -> np.ndarray:
     """The paper's fitness of each program in a generation: the mean captured fraction over
     the scenario's episodes."""
-    return measure(backend, scenario, programs, scenario.episodes, seed, EVOLUTION_STREAM + generation).mean(axis=1)
+    fractions = captured_fractions(backend, scenario, programs, scenario.episodes, seed, generation_stream(generation))
+    return fractions.mean(axis=1)
 
 
 def validation_fitness(backend: Backend, scenario: Scenario, programs: Sequence[Program], episodes: int,
                        seed: int) -> np.ndarray:
     """The mean captured fraction of each program over `episodes` validation starts."""
-    return measure(backend, scenario, programs, episodes, seed, VALIDATION_STREAM).mean(axis=1)
+    return captured_fractions(backend, scenario, programs, episodes, seed, VALIDATION_STREAM).mean(axis=1)
 
 
 def final_fractions(backend: Backend, scenario: Scenario, program: Program, episodes: int, seed: int) -> np.ndarray:
     """The captured fractions of `program` over `episodes` starts that evolution never saw."""
-    return measure(backend, scenario, [program], episodes, seed, FINAL_STREAM)[0]
+    return captured_fractions(backend, scenario, [program], episodes, seed, FINAL_STREAM)[0]

@@ -14,25 +14,21 @@ import math
 from pathlib import Path
 from typing import Any, Mapping
 
-import matplotlib
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+from shepherd_pymunk.atomic import write_text_atomic
+from shepherd_pymunk.controllers import load_controller, program_from_text
+from shepherd_pymunk.render import render_episode
+from shepherd_pymunk.scenario import Scenario
+from shepherd_pymunk.simulate import run_episodes
 
-from shepherd_pymunk.atomic import atomic_output, write_text_atomic  # noqa: E402
-from shepherd_pymunk.controllers import load_controller, program_from_text  # noqa: E402
-from shepherd_pymunk.render import render_episode  # noqa: E402
-from shepherd_pymunk.scenario import Scenario  # noqa: E402
-from shepherd_pymunk.simulate import run_episodes  # noqa: E402
+from .experiments import BY_NAME, ONE_DOG_RUN, of_kind, variant_label
+from .figures import fitness_figure, save_figure
 
-# Each evolution runs with the paper's six functions and with the four of the authors' final runs.
-FOUR_FUNCTIONS = ", four functions"
-EVOLVED = ("one-dog evolved", "three-dog evolved", "one-dog evolved" + FOUR_FUNCTIONS,
-           "three-dog evolved" + FOUR_FUNCTIONS)
-CONTROLLERS = ("rand-dog", "simple-dog", "split-dog", *EVOLVED)
-VARIANTS = ("reference", "five_sheep", "hundred_sheep", "fast_sheep", "weak_clustering", "lower_half_spawn")
-VARIANT_LABELS = {"reference": "unchanged", "five_sheep": "5 sheep", "hundred_sheep": "100 sheep",
-                  "fast_sheep": "v_s = 3", "weak_clustering": "d_s = 5", "lower_half_spawn": "lower-half spawn"}
+# The controllers' table and Figure 3: baselines and evolutions; Figure 4: the variants.
+CONTROLLERS = tuple(experiment.name for experiment in of_kind("baseline", "split", "evolution"))
+EVOLVED = tuple(experiment.name for experiment in of_kind("evolution"))
+VARIANTS = tuple(of_kind("adaptability"))
 FIGURES = ("fig1_field.png", "fig2_fitness.png", "fig3_controllers.png", "fig4_adaptability.png")
 
 
@@ -50,23 +46,17 @@ def difference_in_se(ours: Mapping[str, float], paper: tuple[float, float]) -> f
     return (ours["mean"] - paper[0]) / combined if combined > 0 else math.inf
 
 
-def _save_figure(figure: plt.Figure, path: Path) -> None:
-    with atomic_output(path) as temporary:
-        figure.savefig(temporary, format="png", dpi=100)
-    plt.close(figure)
-
-
 def write_figures(out: Path, data: Mapping[str, Any], scenario: Scenario) -> None:
     """Draw the four figures from the results (a missing experiment leaves its part out)."""
     experiments = data["experiments"]
     _field_still(out / FIGURES[0], experiments, scenario)
-    _fitness_growth(out / FIGURES[1], experiments.get("one-dog evolved"))
+    _fitness_growth(out / FIGURES[1], experiments.get(ONE_DOG_RUN))
     _controllers(out / FIGURES[2], experiments)
     _adaptability(out / FIGURES[3], experiments)
 
 
 def _field_still(path: Path, experiments: Mapping[str, Any], scenario: Scenario) -> None:
-    evolved = experiments.get("one-dog evolved")
+    evolved = experiments.get(ONE_DOG_RUN)
     if _ok(evolved):
         program, label = program_from_text(evolved["program"], scenario), "evolved one-dog controller"
     else:
@@ -76,52 +66,44 @@ def _field_still(path: Path, experiments: Mapping[str, Any], scenario: Scenario)
 
 
 def _fitness_growth(path: Path, entry: Mapping[str, Any] | None) -> None:
-    figure, axes = plt.subplots(figsize=(6, 4))
-    if _ok(entry):
-        rows = entry["logbook"]
-        generations = [row["generation"] for row in rows]
-        axes.plot(generations, [row["max"] for row in rows], label="maximum")
-        axes.plot(generations, [row["mean"] for row in rows], label="average")
-        axes.legend()
-    axes.set(xlabel="generation", ylabel="fitness (captured fraction)", ylim=(0, 1),
-             title="Growth of fitness, one dog (paper's Figure 2)")
-    _save_figure(figure, path)
+    rows = entry["logbook"] if _ok(entry) else []
+    save_figure(fitness_figure(rows, "Growth of fitness, one dog (paper's Figure 2)"), path, dpi=100)
 
 
 def _controllers(path: Path, experiments: Mapping[str, Any]) -> None:
-    from .paper import PAPER
-
     names = [name for name in CONTROLLERS if _ok(experiments.get(name))]
-    figure, axes = plt.subplots(figsize=(9, 4.5))
+    figure = Figure(figsize=(9, 4.5))
+    axes = figure.add_subplot()
     positions = range(len(names))
     axes.bar([p - 0.2 for p in positions], [experiments[n]["mean"] for n in names], width=0.4,
              yerr=[experiments[n]["sem"] for n in names], capsize=3, label="ours")
-    with_paper = [(p, PAPER[n]) for p, n in zip(positions, names) if n in PAPER]
+    with_paper = [(p, paper) for p, n in zip(positions, names) if (paper := BY_NAME[n].paper)]
     axes.bar([p + 0.2 for p, _ in with_paper], [v[0] for _, v in with_paper], width=0.4,
              yerr=[v[1] for _, v in with_paper], capsize=3, label="paper")
     axes.set_xticks(list(positions), [name.replace(", ", ",\n") for name in names], rotation=15)
     axes.set(ylabel="mean captured fraction", ylim=(0, 1), title="Evaluated fitness (paper's Figure 3)")
     axes.legend()
     figure.tight_layout()
-    _save_figure(figure, path)
+    save_figure(figure, path, dpi=100)
 
 
 def _adaptability(path: Path, experiments: Mapping[str, Any]) -> None:
-    variants = [v for v in VARIANTS if _ok(experiments.get(f"adaptability/{v}"))]
-    figure, axes = plt.subplots(figsize=(8, 4))
+    variants = [v for v in VARIANTS if _ok(experiments.get(v.name))]
+    figure = Figure(figsize=(8, 4))
+    axes = figure.add_subplot()
     for offset, controller in ((-0.2, "simple-dog"), (0.2, "three-dog evolved")):
-        entries = [experiments[f"adaptability/{v}"][controller] for v in variants]
+        entries = [experiments[v.name][controller] for v in variants]
         axes.bar([i + offset for i in range(len(variants))], [e["mean"] for e in entries], width=0.4,
                  yerr=[e["sem"] for e in entries], capsize=3, label=controller)
-    axes.set_xticks(range(len(variants)), [VARIANT_LABELS[v] for v in variants], rotation=15)
+    axes.set_xticks(range(len(variants)), [variant_label(v) for v in variants], rotation=15)
     axes.set(ylabel="mean captured fraction", ylim=(0, 1),
              title="Changed conditions (paper's Figure 4)")
     axes.legend()
     figure.tight_layout()
-    _save_figure(figure, path)
+    save_figure(figure, path, dpi=100)
 
 
-def write_report(out: Path, data: Mapping[str, Any], paper: Mapping[str, tuple[float, float]]) -> None:
+def write_report(out: Path, data: Mapping[str, Any]) -> None:
     """REPORT.md from the results."""
     experiments = data["experiments"]
     text = io.StringIO()
@@ -133,8 +115,8 @@ def write_report(out: Path, data: Mapping[str, Any], paper: Mapping[str, tuple[f
     text.write("| --- | --- | --- | --- | --- | --- | --- |\n")
     for name in CONTROLLERS:
         entry = experiments.get(name)
-        reported = paper.get(name)
-        paper_text = _fmt(*reported) if reported else "below rand-dog (no number)"
+        reported = BY_NAME[name].paper
+        paper_text = _fmt(*reported) if reported else BY_NAME[name].compared_with
         if not _ok(entry):
             text.write(f"| {name} | {paper_text} | failed: {_error(entry)} | | | | |\n")
             continue
@@ -148,12 +130,13 @@ def write_report(out: Path, data: Mapping[str, Any], paper: Mapping[str, tuple[f
     text.write("| condition | simple-dog | evolved three-dog | episodes | seed | wall time (s) |\n")
     text.write("| --- | --- | --- | --- | --- | --- |\n")
     for variant in VARIANTS:
-        entry = experiments.get(f"adaptability/{variant}")
+        entry = experiments.get(variant.name)
+        label = variant_label(variant)
         if not _ok(entry):
-            text.write(f"| {VARIANT_LABELS[variant]} | failed: {_error(entry)} | | | | |\n")
+            text.write(f"| {label} | failed: {_error(entry)} | | | | |\n")
             continue
         simple, evolved = entry["simple-dog"], entry["three-dog evolved"]
-        text.write(f"| {VARIANT_LABELS[variant]} | {_fmt(simple['mean'], simple['sem'])} | "
+        text.write(f"| {label} | {_fmt(simple['mean'], simple['sem'])} | "
                    f"{_fmt(evolved['mean'], evolved['sem'])} | {simple['episodes']} | {entry['seed']} | "
                    f"{entry['seconds']:.1f} |\n")
     text.write("\n## Evolved programs\n\n")
@@ -165,7 +148,7 @@ def write_report(out: Path, data: Mapping[str, Any], paper: Mapping[str, tuple[f
             text.write(f"**{name}** ({entry.get('generations', '?')} generations).{recording}\n\n"
                        f"```\n{entry['program']}\n```\n\n")
     text.write("## Remarks\n\n")
-    for remark in _remarks(experiments, paper, bool(data.get("quick"))):
+    for remark in _remarks(experiments, bool(data.get("quick"))):
         text.write(f"- {remark}\n")
     text.write("\n## Figures\n\n")
     for figure in FIGURES:
@@ -177,14 +160,14 @@ def _error(entry: Mapping[str, Any] | None) -> str:
     return "not run" if not entry else str(entry.get("error", "unknown error")).replace("|", "/")
 
 
-def _remarks(experiments: Mapping[str, Any], paper: Mapping[str, tuple[float, float]], quick: bool) -> list[str]:
+def _remarks(experiments: Mapping[str, Any], quick: bool) -> list[str]:
     """Short honest remarks on where ours differs from the paper."""
     if quick:
         return ["A quick run uses tiny populations and few episodes: it checks the pipeline, not the paper."]
     remarks = []
-    for name, reported in paper.items():
-        entry = experiments.get(name)
-        if not _ok(entry):
+    for experiment in of_kind("baseline", "evolution"):
+        name, reported, entry = experiment.name, experiment.paper, experiments.get(experiment.name)
+        if not _ok(entry) or reported is None:
             continue
         difference = difference_in_se(entry, reported)
         if abs(difference) <= 3:

@@ -2,8 +2,8 @@
 generation replayed every `recording.every` generations) and `best.rrd` (the run's best
 program on `recording.best_episodes` episodes).
 
-Replays run on the scenario's engine from fixed seeds (REPLAY_STREAM), so the replays of
-different generations show different programs on the same starts.
+Replays run on the scenario's engine from fixed seeds (streams.REPLAY_STREAM), so the
+replays of different generations show different programs on the same starts.
 """
 
 from __future__ import annotations
@@ -16,10 +16,10 @@ from shepherd_pymunk.simulate import run_episodes
 
 from .algorithm import State
 from .primitives import Individual, Language, encode
+from .streams import REPLAY_STREAM
 
 EVOLUTION_RECORDING = "evolution.rrd"
 BEST_RECORDING = "best.rrd"
-REPLAY_STREAM = 2**40 + 2
 STATISTICS = ("max", "mean", "size_mean", "size_max")
 
 

@@ -15,11 +15,12 @@ import pickle
 from pathlib import Path
 from typing import Any
 
-from shepherd_pymunk.atomic import atomic_output, write_text_atomic
+from shepherd_pymunk.atomic import OutputError, atomic_output, write_text_atomic
 from shepherd_pymunk.scenario import Scenario, ScenarioError, dump_scenario, load_scenario
 
 from .algorithm import COLUMNS, State
-from .cli import UserError
+from .errors import RunError
+from .figures import fitness_figure, save_figure
 from .primitives import Individual
 
 SCENARIO = "scenario.yaml"
@@ -32,19 +33,36 @@ FITNESS_PLOT = "fitness.png"
 SUMMARY = "summary.json"
 
 
+def holds_run(run: Path) -> bool:
+    """Whether `run` holds a run (finished or not) that `--resume` can continue."""
+    return (run / CHECKPOINT).is_file()
+
+
+def check_new_run(run: Path) -> None:
+    """Refuse, before anything is written, a run directory that cannot take a new run:
+    one that is a file, lies under a file, or already holds a run."""
+    if run.exists() and not run.is_dir():
+        raise OutputError(f"{run}: is a file, not a folder for a run")
+    below = next((parent for parent in run.parents if parent.exists()), None)
+    if below is not None and not below.is_dir():
+        raise OutputError(f"{run}: cannot create the folder, {below} is a file")
+    if holds_run(run):
+        raise RunError(f"{run}: already holds a run; continue it with --resume {run} or choose another")
+
+
 def write_scenario(run: Path, scenario: Scenario) -> None:
     """Store the fully resolved scenario of the run."""
     write_text_atomic(run / SCENARIO, dump_scenario(scenario))
 
 
 def read_scenario(run: Path) -> Scenario:
-    """The scenario a run was started with; UserError if `run` holds no run."""
-    if not (run / CHECKPOINT).is_file():
-        raise UserError(f"{run}: no {CHECKPOINT} here, so there is no run to resume")
+    """The scenario a run was started with; RunError if `run` holds no run."""
+    if not holds_run(run):
+        raise RunError(f"{run}: no {CHECKPOINT} here, so there is no run to resume")
     try:
         return load_scenario(run / SCENARIO)
     except ScenarioError as error:
-        raise UserError(f"cannot resume: {error}") from None
+        raise RunError(f"cannot resume: {error}") from None
 
 
 def save_checkpoint(run: Path, state: State) -> None:
@@ -55,14 +73,14 @@ def save_checkpoint(run: Path, state: State) -> None:
 
 
 def load_checkpoint(run: Path) -> State:
-    """The state saved by save_checkpoint; UserError if the file is unreadable."""
+    """The state saved by save_checkpoint; RunError if the file is unreadable."""
     try:
         with open(run / CHECKPOINT, "rb") as handle:
             state = pickle.load(handle)
     except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ImportError) as error:
-        raise UserError(f"{run / CHECKPOINT}: cannot read the checkpoint ({error})") from None
+        raise RunError(f"{run / CHECKPOINT}: cannot read the checkpoint ({error})") from None
     if not isinstance(state, State):
-        raise UserError(f"{run / CHECKPOINT}: not a checkpoint of this program")
+        raise RunError(f"{run / CHECKPOINT}: not a checkpoint of this program")
     return state
 
 
@@ -89,22 +107,7 @@ def write_best(run: Path, best: Individual) -> None:
 
 def plot_fitness(run: Path, state: State, title: str) -> None:
     """fitness.png: maximum and mean fitness per generation."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib import pyplot
-
-    generations = [row["generation"] for row in state.logbook]
-    figure, axes = pyplot.subplots(figsize=(6.4, 4.0), dpi=120)
-    axes.plot(generations, [row["max"] for row in state.logbook], label="maximum")
-    axes.plot(generations, [row["mean"] for row in state.logbook], label="mean")
-    axes.set(xlabel="generation", ylabel="fitness (captured fraction)", ylim=(0, 1.02), title=title)
-    axes.legend(loc="lower right")
-    axes.grid(alpha=0.3)
-    figure.tight_layout()
-    with atomic_output(run / FITNESS_PLOT) as temporary:
-        figure.savefig(temporary, format="png")
-    pyplot.close(figure)
+    save_figure(fitness_figure(state.logbook, title), run / FITNESS_PLOT)
 
 
 def write_summary(run: Path, summary: dict[str, Any]) -> None:

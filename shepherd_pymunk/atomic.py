@@ -9,23 +9,59 @@ from pathlib import Path
 from typing import Iterator
 
 
+class OutputError(OSError):
+    """An output that cannot be written; the message is one line naming the path and why."""
+
+
+def describe_os_error(error: OSError) -> str:
+    """An OSError's reason in words (`No space left on device`), without its paths."""
+    return error.strerror or str(error)
+
+
+def prepare_folder(path: str | Path) -> Path:
+    """Create the folder `path` (and its parents) unless it exists; OutputError, naming the
+    path, if it is a file, lies under a file, or cannot be created."""
+    folder = Path(path)
+    if folder.exists() and not folder.is_dir():
+        raise OutputError(f"{folder}: is a file, not a folder")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        below = next((parent for parent in folder.parents if parent.exists()), None)
+        if below is not None and not below.is_dir():
+            raise OutputError(f"{folder}: cannot create the folder, {below} is a file") from None
+        raise OutputError(f"{folder}: cannot create the folder ({describe_os_error(error)})") from None
+    return folder
+
+
 @contextmanager
 def atomic_output(path: str | Path) -> Iterator[Path]:
     """Yield a temporary path beside `path`; when the block succeeds, it replaces `path`.
 
-    If the block raises, the temporary file is removed and `path` is left as it was.
-    The parent folder is created if missing.
+    If the block raises, the temporary file is removed and `path` is left as it was. The
+    parent folder is created if missing. An OSError while creating, writing or replacing
+    the file (a full disk, a folder that cannot be written) becomes an OutputError naming
+    `path`.
     """
     target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
-    os.close(handle)
-    os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes 0600; give what open() would
+    if target.is_dir():
+        raise OutputError(f"{target}: is a folder, not a file")
+    prepare_folder(target.parent)
     try:
+        handle, temporary = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+    except OSError as error:
+        raise OutputError(f"{target}: cannot write ({describe_os_error(error)})") from None
+    os.close(handle)
+    try:
+        os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes 0600; give what open() would
         yield Path(temporary)
         with open(temporary, "rb+") as written:
             os.fsync(written.fileno())
         os.replace(temporary, target)
+    except OutputError:
+        raise
+    except OSError as error:
+        raise OutputError(f"{target}: cannot write ({describe_os_error(error)})") from None
     finally:
         if os.path.exists(temporary):
             os.unlink(temporary)

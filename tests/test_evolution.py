@@ -19,7 +19,8 @@ import yaml
 
 from evolution.algorithm import COLUMNS, Evolution, State
 from evolution.cli import EXIT_INTERRUPTED, run_command
-from evolution.fitness import EVOLUTION_STREAM, DaskBackend, LocalBackend, generation_fitness, validation_fitness
+from evolution.fitness import DaskBackend, LocalBackend, generation_fitness, validation_fitness
+from evolution.streams import generation_stream
 from evolution.primitives import encode
 from evolution.run import main
 from shepherd_pymunk.controllers import load_controller, program_from_text
@@ -120,7 +121,7 @@ def test_fitness_is_the_mean_captured_fraction_on_fresh_starts() -> None:
     programs = [load_controller("simple-dog", scenario), program_from_text("pair(nfs_x, nfs_y)", scenario)]
     fitness = generation_fitness(LocalBackend(scenario), scenario, programs, scenario.seed, 2)
     # Episode e runs program e mod 2 from the e-th seed of the generation's own stream.
-    seeds = episode_seeds(scenario.seed, 6, EVOLUTION_STREAM + 2)
+    seeds = episode_seeds(scenario.seed, 6, generation_stream(2))
     for index, program in enumerate(programs):
         alone = simulate(scenario, [program], np.zeros(3, dtype=np.int64), seeds[index::2])
         assert fitness[index] == alone.mean
@@ -221,7 +222,7 @@ def test_a_bad_gp_section_is_refused_in_one_line(tmp_path: Path) -> None:
     ({"gp": {"p_mutation": 1.5}}, [], "gp.p_mutation"),
     ({"gp": {"max_depht": 5}}, [], "gp.max_depht: unknown key"),
     ({}, ["--generations", "0"], "gp.generations"),
-    ({}, ["--workers", "99"], "--workers"),
+    ({}, ["--workers", "99"], "workers: must be between 1 and"),
     ({}, ["--resume"], "no checkpoint.pkl here"),
 ])
 def test_bad_input_is_one_line_and_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str], data: dict,

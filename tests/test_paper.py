@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from evolution import paper
+from evolution.experiments import Experiment
 from evolution.paper_report import CONTROLLERS, FIGURES, VARIANTS
 
 
@@ -40,13 +41,13 @@ def test_every_table_is_filled(quick_report: Path) -> None:
             continue
         assert re.search(r"\d\.\d{3} \+- \d\.\d{3}", row), row
     results = json.loads((quick_report / "results.json").read_text())
-    assert all(results["experiments"][f"adaptability/{v}"]["status"] == "ok" for v in VARIANTS)
+    assert all(results["experiments"][v.name]["status"] == "ok" for v in VARIANTS)
 
 
 def test_results_are_reproducible_and_resume_skips_finished(quick_report: Path, monkeypatch) -> None:
     before = json.loads((quick_report / "results.json").read_text())
     ran = []
-    monkeypatch.setattr(paper.Paper, "baseline", lambda self, name: ran.append(name) or {})
+    monkeypatch.setattr(paper.Paper, "baseline", lambda self, experiment: ran.append(experiment) or {})
     assert paper.main(["--quick", "--out", str(quick_report), "--seed", "3", "--resume"]) == 0
     assert ran == []
     after = json.loads((quick_report / "results.json").read_text())
@@ -54,8 +55,8 @@ def test_results_are_reproducible_and_resume_skips_finished(quick_report: Path, 
 
 
 def test_one_failure_keeps_the_others(tmp_path: Path, monkeypatch) -> None:
-    def broken(self, name: str) -> dict:
-        raise RuntimeError(f"{name} broke")
+    def broken(self, experiment: Experiment) -> dict:
+        raise RuntimeError(f"{experiment.name} broke")
 
     monkeypatch.setattr(paper.Paper, "baseline", broken)
     monkeypatch.setattr(paper, "QUICK", paper.Sizes(episodes=20, one_dog=(6, 2), three_dogs=(6, 1),

@@ -11,7 +11,7 @@ import pytest
 from test_recording import read_rrd, temporal
 
 from evolution import run
-from evolution.run_recording import REPLAY_STREAM
+from evolution.streams import REPLAY_STREAM
 from shepherd_pymunk.controllers import load_controller
 from shepherd_pymunk.scenario import load_scenario
 from shepherd_pymunk.simulate import run_episodes

@@ -1,0 +1,239 @@
+"""One evolution run, start to finish, as a function: `evolve(scenario, out)`.
+
+`python -m evolution.run` and `python -m evolution.paper` both call `evolve`, and so can a
+notebook. A run evaluates through a backend (this machine's threads, or a Dask cluster),
+saves a checkpoint and the logbook after every generation in its run directory
+(rundir.py), records evolution.rrd as it goes, and at the end chooses the run's best
+(`Evolution.best_of_run`: by default the best of the hall of fame and the last
+generation's fittest on `gp.validation_episodes` episodes), re-measures it on
+`gp.final_episodes` episodes that nothing else has seen, and writes the remaining files.
+`resume=True` continues the run in `out` and ends exactly where an uninterrupted run does.
+"""
+
+from __future__ import annotations
+
+import time
+from contextlib import ExitStack
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any, Iterable
+
+import numba
+
+from shepherd_pymunk.episodes import standard_error
+from shepherd_pymunk.scenario import Scenario
+
+from .algorithm import Evolution, GenerationCallback, State
+from .errors import RunError
+from .fitness import Backend, DaskBackend, LocalBackend, final_fractions
+from .operators import Breeding, node_depths
+from .primitives import Individual, encode
+from .progress import RunProgress
+from .run_recording import RunRecording
+from .rundir import (check_new_run, load_checkpoint, plot_fitness, read_scenario,
+                     save_checkpoint, write_best, write_hall_of_fame, write_logbook, write_scenario,
+                     write_summary)
+
+# Sections that say where evaluations run, not what they compute: a run may resume elsewhere.
+EXECUTION_KEYS = ("parallel",)
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """A mean captured fraction over some episodes, with its standard error."""
+
+    mean: float
+    sem: float
+    episodes: int
+
+
+@dataclass(frozen=True)
+class Validation:
+    """How the run's best was chosen: its mean over `episodes` validation episodes (None
+    when `gp.validation_episodes` is 0: the hall of fame's first), among `candidates`."""
+
+    mean: float | None
+    episodes: int
+    candidates: int
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    """What `summary.json` holds: the run's settings, its best program and its measures."""
+
+    scenario: str
+    seed: int
+    engine: str
+    backend: str
+    generations: int
+    population: int
+    best_program: str
+    best_size: int
+    best_depth: int
+    best_fitness: Measurement  # over gp.final_episodes fresh episodes
+    best_training_fitness: float  # its fitness in its generation (scenario.episodes episodes)
+    best_validation: Validation
+    breeding: Breeding  # totals over the run
+    seconds: float  # evolution and final measure, over every session of the run
+    evolution_seconds: float
+    final_seconds: float
+
+    def to_json(self) -> dict[str, Any]:
+        """The summary as plain data, as summary.json stores it."""
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """A finished run: where it is, its summary, its best program and its logbook."""
+
+    run: Path
+    summary: RunSummary
+    best: Individual  # the best program as a DEAP tree
+    logbook: list[dict[str, Any]]  # one row per generation, columns algorithm.COLUMNS
+
+    @property
+    def best_text(self) -> str:
+        """The best program as program text (what best.txt holds)."""
+        return self.summary.best_program
+
+    @property
+    def fitness(self) -> Measurement:
+        """The best program's fitness over gp.final_episodes fresh episodes."""
+        return self.summary.best_fitness
+
+
+class RunInterrupted(KeyboardInterrupt):
+    """A run stopped by Ctrl-C after saving what it had: `generation` is the latest saved
+    generation (-1 if none), and `run` can be resumed."""
+
+    def __init__(self, run: Path, generation: int) -> None:
+        super().__init__(f"interrupted: {run}")
+        self.run = run
+        self.generation = generation
+
+
+def default_run_directory(scenario: Scenario) -> Path:
+    """`runs/<scenario name>-<timestamp>`."""
+    return Path("runs") / f"{scenario.name}-{time.strftime('%Y%m%d-%H%M%S')}"
+
+
+def evolve(scenario: Scenario, out: str | Path | None = None, *, workers: int | None = None,
+           backend: Backend | None = None, resume: bool = False, quiet: bool = True,
+           on_generation: Iterable[GenerationCallback] = ()) -> RunResult:
+    """Evolve a dog for `scenario` in the run directory `out`; the finished run.
+
+    `out` defaults to `runs/<name>-<timestamp>`. `workers` is the number of threads of the
+    batch engine on this machine (default: all); `backend` replaces the backend the
+    scenario's `parallel` section asks for (e.g. a `DaskBackend` on your own client).
+    Neither changes the result. `resume=True` continues the run saved in `out`, whose
+    scenario must equal `scenario` but for `parallel`. `quiet=False` shows progress on
+    stdout. Every callback of `on_generation` is called with the State after each
+    generation. Raises RunError (or OutputError) for a run directory that cannot
+    be used as asked, before anything is written, and RunInterrupted on Ctrl-C, after
+    saving the latest generation.
+    """
+    if workers is not None and not 1 <= workers <= numba.config.NUMBA_NUM_THREADS:
+        raise RunError(f"workers: must be between 1 and {numba.config.NUMBA_NUM_THREADS} (got {workers})")
+    if resume and out is None:
+        raise RunError("resume: name the run directory to continue")
+    run = Path(out) if out is not None else default_run_directory(scenario)
+    state = _resumed_state(run, scenario) if resume else None
+    if state is None:
+        check_new_run(run)
+    with ExitStack() as cleanup:
+        if backend is None:
+            backend = _scenario_backend(scenario, workers, cleanup)
+        if state is None:
+            write_scenario(run, scenario)
+        return _Run(run, scenario, backend, state, quiet).execute(on_generation)
+
+
+def _resumed_state(run: Path, scenario: Scenario) -> State:
+    """The saved state of the run in `run`, after checking it was started with `scenario`."""
+    stored = read_scenario(run).resolved()
+    changed = [key for key, value in scenario.resolved().items()
+               if key not in EXECUTION_KEYS and value != stored[key]]
+    if changed:
+        raise RunError(f"{run}: the run there was started with other settings ({', '.join(changed)}); "
+                                "resume it without changing them")
+    return load_checkpoint(run)
+
+
+def _scenario_backend(scenario: Scenario, workers: int | None, cleanup: ExitStack) -> Backend:
+    """The backend the scenario's `parallel` section asks for; a Dask client is closed by `cleanup`."""
+    if scenario.parallel.backend == "local":
+        return LocalBackend(scenario, workers)
+    if workers is not None:
+        raise RunError("workers: applies to this machine; a Dask cluster's size is its workers'")
+    from dask.distributed import Client
+
+    try:
+        client = Client(scenario.parallel.address, timeout="10s")
+    except (OSError, TimeoutError) as error:
+        raise RunError(f"cannot reach the Dask scheduler at {scenario.parallel.address}: {error}") from None
+    cleanup.callback(client.close)
+    return DaskBackend(scenario, client)
+
+
+class _Run:
+    """One session of a run: evolve from the saved state (or from scratch) to the end."""
+
+    def __init__(self, run: Path, scenario: Scenario, backend: Backend, state: State | None, quiet: bool) -> None:
+        self.run, self.scenario, self.backend, self.state, self.quiet = run, scenario, backend, state, quiet
+        self.evolution = Evolution(scenario, backend)
+        self.saved = -1 if state is None else state.generation
+
+    def _save(self, state: State) -> None:
+        save_checkpoint(self.run, state)
+        write_logbook(self.run, state)
+        write_hall_of_fame(self.run, state)
+        self.saved = state.generation
+
+    def execute(self, on_generation: Iterable[GenerationCallback]) -> RunResult:
+        """Run the remaining generations and finish; RunInterrupted on Ctrl-C."""
+        scenario, state = self.scenario, self.state
+        recording = RunRecording(self.run, scenario, self.evolution.language, state)
+        done = 0 if state is None else state.generation + 1
+        try:
+            with RunProgress(scenario.gp.generations, done, self.quiet) as progress:
+                progress.message(f"{'resuming' if state else 'evolving'} {scenario.name} (seed {scenario.seed}) "
+                                 f"in {self.run}")
+                state = self.evolution.run(state, [self._save, recording, *on_generation, progress])
+                progress.message(f"choosing the best program and measuring it on {scenario.gp.final_episodes} "
+                                 "new episodes")
+                result = self._finish(state, recording)
+                fitness = result.fitness
+                progress.message(f"best: {fitness.mean:.3f} +- {fitness.sem:.3f} over {fitness.episodes} episodes, "
+                                 f"size {result.summary.best_size}; {result.summary.seconds:.0f} s; "
+                                 f"files in {self.run}")
+        except KeyboardInterrupt:
+            recording.close()
+            raise RunInterrupted(self.run, self.saved) from None
+        return result
+
+    def _finish(self, state: State, recording: RunRecording) -> RunResult:
+        """Choose the run's best, re-measure it on fresh episodes, write the remaining files."""
+        scenario, evolution = self.scenario, self.evolution
+        started = time.perf_counter()
+        best, validation, candidates = evolution.best_of_run(state)
+        fractions = final_fractions(self.backend, scenario, encode(best, evolution.language),
+                                    scenario.gp.final_episodes, scenario.seed)
+        final_seconds = time.perf_counter() - started
+        summary = RunSummary(
+            scenario=scenario.name, seed=scenario.seed, engine=scenario.engine, backend=scenario.parallel.backend,
+            generations=state.generation + 1, population=scenario.gp.population,
+            best_program=str(best), best_size=len(best), best_depth=max(node_depths(best)),
+            best_fitness=Measurement(float(fractions.mean()), standard_error(fractions), len(fractions)),
+            best_training_fitness=best.fitness.values[0],
+            best_validation=Validation(validation, scenario.gp.validation_episodes, candidates),
+            breeding=state.breeding, seconds=state.seconds + final_seconds, evolution_seconds=state.seconds,
+            final_seconds=final_seconds)
+        write_best(self.run, best)
+        recording.finish(best)
+        write_hall_of_fame(self.run, state)
+        write_logbook(self.run, state)
+        plot_fitness(self.run, state, f"{scenario.name}, seed {scenario.seed}")
+        write_summary(self.run, summary.to_json())
+        logbook = [dict(row) for row in state.logbook]
+        return RunResult(self.run, summary, best, logbook)

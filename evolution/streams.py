@@ -1,0 +1,21 @@
+"""The random streams of a run: which episode starts each kind of measurement meets.
+
+Every episode's seed is drawn from (the run's seed, a stream number) by
+`shepherd_pymunk.rng.episode_seeds`. Generation g of a run uses stream
+`generation_stream(g)`, so every generation (the re-evaluated elite included) meets new
+starts; choosing the run's best among its candidates uses VALIDATION_STREAM, its final
+re-measure FINAL_STREAM, and the replays in a run's recordings REPLAY_STREAM: none meets a
+start that evolution or another of them has seen (docs/world.md#fitness).
+"""
+
+from __future__ import annotations
+
+EVOLUTION_STREAM = 1_000
+FINAL_STREAM = 2**40
+VALIDATION_STREAM = 2**40 + 1
+REPLAY_STREAM = 2**40 + 2
+
+
+def generation_stream(generation: int) -> int:
+    """The stream of generation `generation`'s fitness episodes."""
+    return EVOLUTION_STREAM + generation
