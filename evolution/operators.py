@@ -1,4 +1,4 @@
-"""The paper's initialisation, selection and variation (SPEC.md, "Genetic program").
+"""The paper's initialisation, selection and variation (docs/world.md#genetic-program).
 
 Where the paper differs from DEAP's operators, these are small functions on DEAP's trees:
 - growth: each node below the root is a leaf with probability `grow_leaf_probability`

@@ -54,7 +54,7 @@ def pair(force_x: float, force_y: float) -> tuple[float, float]:
 
 
 def div(a: float, b: float) -> float:
-    """Protected division: 1 when the divisor is 0 (SPEC.md)."""
+    """Protected division: 1 when the divisor is 0 (docs/world.md#genetic-program)."""
     return a / b if b != 0.0 else 1.0
 
 
@@ -93,7 +93,7 @@ class Language:
     """A scenario's primitive set with what the operators and the encoder need of it.
 
     `functions` are the primitives allowed below the root; `leaves` are the feature
-    terminals followed by the constant's ephemeral class, drawn uniformly (SPEC.md: each
+    terminals followed by the constant's ephemeral class, drawn uniformly (docs/world.md#genetic-program: each
     feature and "a constant" equally likely).
     """
 

@@ -1,7 +1,8 @@
 """Controllers by name or file: the two baselines, and saved programs.
 
-simple-dog is written as a tree of the same primitives the evolved dogs use (SPEC.md,
-"Baselines"); its thresholds are the pen's far corner (25 in the paper) and 5 beyond it.
+simple-dog is written as a tree of the same primitives the evolved dogs use
+(docs/world.md#simple-dog); its thresholds are the pen's far corner (25 in the paper) and 5
+beyond it.
 rand-dog pushes with a force whose components are each U(-0.5, 0.5), fresh every step.
 """
 

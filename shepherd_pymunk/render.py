@@ -95,7 +95,7 @@ class _Scene:
         top = 1.0 - 2.2 * font / 72 * DPI / size[1]
         axes = self.figure.add_axes((0.0, 0.0, 1.0, top))
         axes.set_xlim(-MARGIN, width + MARGIN)
-        axes.set_ylim(height + MARGIN, -MARGIN)  # y down, as in SPEC.md
+        axes.set_ylim(height + MARGIN, -MARGIN)  # y down, as in docs/world.md#coordinates
         axes.set_aspect("equal")
         axes.axis("off")
         axes.add_patch(Rectangle((0, 0), width, height, facecolor=GRASS, edgecolor="none", zorder=0))

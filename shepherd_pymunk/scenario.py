@@ -1,7 +1,7 @@
 """The scenario schema: one experiment described completely, validated strictly.
 
 This module is the only place where the paper's parameters are written down, as the
-defaults of the schema (see SPEC.md, "Parameters"). Everything else reads them from a
+defaults of the schema (see docs/world.md#parameters). Everything else reads them from a
 validated :class:`Scenario`.
 """
 
@@ -123,7 +123,7 @@ class Pymunk(_Strict):
 
 
 class GP(_Strict):
-    """The genetic program (SPEC.md, "Genetic program")."""
+    """The genetic program (docs/world.md#genetic-program)."""
 
     population: Annotated[int, Field(ge=2, le=1_000_000)] = 250
     generations: Annotated[int, Field(ge=1, le=100_000)] = 220
@@ -223,7 +223,7 @@ class Scenario(_Strict):
 
     @property
     def sheep_spawn(self) -> Region:
-        """Where sheep start: the scenario's region, else the field's right half (SPEC.md)."""
+        """Where sheep start: the scenario's region, else the field's right half (docs/world.md#spawn)."""
         if self.sheep.spawn is not None:
             return self.sheep.spawn
         return Region(x=Interval(low=self.field.width / 2, high=self.field.width),
@@ -231,7 +231,7 @@ class Scenario(_Strict):
 
     @property
     def dog_spawn(self) -> Region:
-        """Where dogs start: the scenario's region, else anywhere inside the pen (SPEC.md)."""
+        """Where dogs start: the scenario's region, else anywhere inside the pen (docs/world.md#spawn)."""
         if self.dogs.spawn is not None:
             return self.dogs.spawn
         pen = self.pen
@@ -239,7 +239,7 @@ class Scenario(_Strict):
                       y=Interval(low=pen.y, high=pen.y + pen.size))
 
     def feature_names(self) -> list[str]:
-        """The terminal names a controller may read, in the order SPEC.md lists them."""
+        """The terminal names a controller may read, in the order docs/world.md#dog-features lists them."""
         names: list[str] = []
         for group in FEATURE_GROUPS:
             if group in self.features:

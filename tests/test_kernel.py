@@ -1,4 +1,4 @@
-"""The batch kernel: it composes the rules in SPEC.md's order, treats non-finite controller
+"""The batch kernel: it composes the rules in the order of docs/world.md#step-order, treats non-finite controller
 output as no force, keeps trajectories consistent, is reproducible and thread-count
 independent, and reproduces the baselines' captured fractions within statistical tolerance."""
 
@@ -41,11 +41,11 @@ def run(scenario: Scenario, program: Program | str, episodes: int, seed: int = 1
     return run_episodes(scenario, program, episodes, seed=seed, engine="kernel", trajectories=trajectories)
 
 
-# --- the kernel is SPEC.md's step, rule by rule ---
+# --- the kernel is docs/world.md#step-order, rule by rule ---
 
 def reference_episode(scenario: Scenario, program: Program, seed: int, steps: int
                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """SPEC.md "One step, in this order", composed in Python from the public rules.
+    """docs/world.md#step-order, composed in Python from the public rules.
 
     Returns the sheep and dog positions of every frame and each sheep's capture frame.
     """

@@ -178,7 +178,7 @@ def render(tree: Tree, comma: str) -> str:
 
 
 def reference(tree: Tree, features: np.ndarray) -> float:
-    """SPEC.md's semantics in plain Python: protected div, qif = c if a <= b else d."""
+    """The semantics of docs/world.md#genetic-program in plain Python: protected div, qif = c if a <= b else d."""
     if isinstance(tree, float):
         return tree
     if isinstance(tree, str):

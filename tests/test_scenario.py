@@ -39,7 +39,7 @@ def write(tmp_path: Path, name: str, content: str | bytes) -> Path:
     return path
 
 
-# --- the paper's parameters are the defaults (SPEC.md "Parameters", "Geometry", "Agents") ---
+# --- the paper's parameters are the defaults (docs/world.md#parameters) ---
 
 def test_defaults_are_the_papers_parameters() -> None:
     s = Scenario()

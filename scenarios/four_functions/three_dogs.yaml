@@ -1,6 +1,6 @@
 # The three-dog experiment with the function set of the authors' final runs: add, sub, mul
-# and qif (the paper lists div and neg too, which is the default; SPEC.md, "Genetic
-# program"). Everything else as scenarios/three_dogs.yaml.
+# and qif (the paper lists div and neg too, which is the default;
+# see docs/world.md#genetic-program). Everything else as scenarios/three_dogs.yaml.
 # changes: gp.functions
 extends: ../three_dogs.yaml
 name: three_dogs_four_functions
