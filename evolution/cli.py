@@ -5,12 +5,15 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import dataclass
 from typing import Callable, NoReturn, Sequence
 
 from shepherd_pymunk.atomic import OutputError
-from shepherd_pymunk.controllers import BASELINES
-from shepherd_pymunk.program import ProgramError
-from shepherd_pymunk.scenario import ScenarioError
+from shepherd_pymunk.controllers import BASELINES, load_controller
+from shepherd_pymunk.episodes import EpisodeResults, Trajectories
+from shepherd_pymunk.program import Program, ProgramError
+from shepherd_pymunk.scenario import Scenario, ScenarioError, load_scenario
+from shepherd_pymunk.simulate import run_episodes
 
 from .errors import RunError
 
@@ -57,6 +60,43 @@ def add_controller_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"a program file (e.g. runs/.../best.txt), or one of {', '.join(BASELINES)}")
     add_seed_argument(parser, "seed of the episodes' starts (default: the scenario's)")
     add_engine_argument(parser)
+
+
+@dataclass(frozen=True)
+class ControllerRequest:
+    """A controller to run on a scenario, from a seed, with an engine: what the arguments
+    of `add_controller_arguments` ask for."""
+
+    name: str
+    scenario: Scenario
+    program: Program
+    seed: int
+    engine: str
+
+    @classmethod
+    def from_arguments(cls, args: argparse.Namespace) -> ControllerRequest:
+        """Read the shared arguments; ScenarioError, ProgramError or UserError if they are wrong."""
+        seed = checked_seed(args.seed)
+        scenario = load_scenario(args.scenario)
+        program = load_controller(args.controller, scenario)
+        return cls(args.controller, scenario, program, scenario.seed if seed is None else seed,
+                   args.engine or scenario.engine)
+
+    def run(self, episodes: int, trajectories: bool = False) -> EpisodeResults:
+        """Run `episodes` fresh episodes (keeping their trajectories if asked)."""
+        return run_episodes(self.scenario, self.program, episodes, seed=self.seed, engine=self.engine,
+                            trajectories=trajectories)
+
+    def run_recorded(self, episodes: int) -> tuple[EpisodeResults, Trajectories]:
+        """Run `episodes` fresh episodes, keeping their trajectories."""
+        results = self.run(episodes, trajectories=True)
+        assert results.trajectories is not None
+        return results, results.trajectories
+
+    def title(self, episodes: int) -> str:
+        """One line naming the controller, scenario, episodes, seed and engine."""
+        return (f"{self.name} on {self.scenario.name}: {episodes} episode(s), seed {self.seed}, "
+                f"{self.engine} engine")
 
 
 def run_command(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None = None) -> NoReturn:

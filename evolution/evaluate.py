@@ -9,11 +9,7 @@ import argparse
 import json
 from typing import Sequence
 
-from shepherd_pymunk.controllers import BASELINES, load_controller
-from shepherd_pymunk.scenario import load_scenario
-from shepherd_pymunk.simulate import run_episodes
-
-from .cli import UserError, run_command
+from .cli import ControllerRequest, UserError, add_controller_arguments, run_command
 
 DEFAULT_EPISODES = 10_000
 
@@ -23,13 +19,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="python -m evolution.evaluate",
         description="Run a controller for many episodes and report its mean captured fraction.")
-    parser.add_argument("scenario", help="scenario YAML file")
-    parser.add_argument("--controller", required=True,
-                        help=f"{' or '.join(BASELINES)}, or a program file (e.g. runs/.../best.txt)")
+    add_controller_arguments(parser)
     parser.add_argument("--episodes", type=int, default=DEFAULT_EPISODES,
                         help=f"episodes to run (default {DEFAULT_EPISODES})")
-    parser.add_argument("--seed", type=int, help="seed of the episodes' starts (default: the scenario's)")
-    parser.add_argument("--engine", choices=("kernel", "pymunk"), help="engine (default: the scenario's)")
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     return parser
 
@@ -39,13 +31,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     if args.episodes < 1:
         raise UserError(f"--episodes: must be >= 1 (got {args.episodes})")
-    if args.seed is not None and args.seed < 0:
-        raise UserError(f"--seed: must be >= 0 (got {args.seed})")
-    scenario = load_scenario(args.scenario)
-    program = load_controller(args.controller, scenario)
-    engine = args.engine or scenario.engine
-    seed = scenario.seed if args.seed is None else args.seed
-    result = run_episodes(scenario, program, args.episodes, seed=seed, engine=engine)
+    request = ControllerRequest.from_arguments(args)
+    scenario, engine, seed = request.scenario, request.engine, request.seed
+    result = request.run(args.episodes)
     report = {
         "scenario": scenario.name, "controller": args.controller, "engine": engine,
         "episodes": args.episodes, "seed": seed, "mean": result.mean, "sem": result.sem,

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
-from shepherd_pymunk.scenario import Scenario, load_scenario
+from shepherd_pymunk.scenario import Scenario, changed_settings, load_scenario
 
 REPOSITORY = Path(__file__).resolve().parent.parent
 SCENARIOS = REPOSITORY / "scenarios"
@@ -79,21 +79,6 @@ def of_kind(*kinds: Kind) -> list[Experiment]:
 def one_dog_version(scenario: Scenario) -> Scenario:
     """The scenario with a single dog that sees only what simple-dog needs."""
     return scenario.with_overrides(**{"dogs.count": 1, "features": ONE_DOG_FEATURES})
-
-
-def changed_settings(variant: Scenario, base: Scenario) -> dict[str, Any]:
-    """The dotted keys (and the variant's values) where two scenarios differ, `name` aside."""
-    def flat(data: dict[str, Any], prefix: str = "") -> dict[str, Any]:
-        items: dict[str, Any] = {}
-        for key, value in data.items():
-            if isinstance(value, dict):
-                items.update(flat(value, f"{prefix}{key}."))
-            else:
-                items[f"{prefix}{key}"] = value
-        return items
-
-    mine, theirs = flat(variant.resolved()), flat(base.resolved())
-    return {key: value for key, value in mine.items() if key != "name" and theirs.get(key) != value}
 
 
 def variant_label(experiment: Experiment) -> str:

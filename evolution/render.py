@@ -1,6 +1,6 @@
 """`python -m evolution.render`: a picture of one episode of a saved program or a baseline.
 
-    python -m evolution.render simple-dog --scenario scenarios/one_dog.yaml --out simple-dog.gif
+    python -m evolution.render scenarios/one_dog.yaml --controller simple-dog --out simple-dog.gif
 
 `.png` is a still of the last frame with the whole episode's trails (like the paper's
 Figure 1); `.gif` and `.mp4` animate the episode (MP4 needs ffmpeg on PATH).
@@ -13,10 +13,10 @@ import re
 from pathlib import Path
 from typing import Sequence
 
+from shepherd_pymunk.atomic import check_writable
 from shepherd_pymunk.render import FORMATS, RenderError, check_output, render_episode
 
-from .cli import UserError, run_command
-from .replay import Request, add_controller_arguments
+from .cli import ControllerRequest, UserError, add_controller_arguments, run_command
 
 DEFAULT_SIZE = "600x600"
 MAX_SIDE = 4096
@@ -54,14 +54,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise UserError(f"--fps and --stride: must be >= 1 (got {args.fps} and {args.stride})")
     try:
         check_output(args.out, size)
-        request = Request.from_arguments(args)
-        results, trajectories = request.run(1)
+        check_writable(args.out)
+        request = ControllerRequest.from_arguments(args)
+        results, trajectories = request.run_recorded(1)
         path = render_episode(request.scenario, trajectories, Path(args.out), size=size, fps=args.fps,
                               stride=args.stride, title=f"{request.name} · {request.scenario.name} · seed {request.seed}")
     except RenderError as error:
         raise UserError(str(error)) from None
-    except OSError as error:
-        raise UserError(f"{args.out}: cannot write the picture ({error.strerror})") from None
     print(f"{request.title(1)}: captured {int(results.captured[0])}/{request.scenario.sheep.count}")
     print(f"wrote {path}")
     return 0

@@ -13,60 +13,13 @@ import shlex
 import shutil
 import subprocess
 import sys
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
 
-from shepherd_pymunk.controllers import BASELINES, load_controller
-from shepherd_pymunk.episodes import EpisodeResults, Trajectories
-from shepherd_pymunk.program import Program
+from shepherd_pymunk.atomic import check_writable
 from shepherd_pymunk.recording import RecordingError, record_episodes
-from shepherd_pymunk.scenario import Scenario, load_scenario
-from shepherd_pymunk.simulate import run_episodes
 
-from .cli import UserError, run_command
-
-
-def add_controller_arguments(parser: argparse.ArgumentParser) -> None:
-    """The arguments replay and render share: the controller, --scenario, --seed and --engine."""
-    parser.add_argument("controller", metavar="PROGRAM_OR_BASELINE",
-                        help=f"a program file (e.g. runs/.../best.txt), or one of {', '.join(BASELINES)}")
-    parser.add_argument("--scenario", required=True, metavar="FILE.yaml", help="the scenario file")
-    parser.add_argument("--seed", type=int, metavar="S", help="seed of the episodes' starts (default: the scenario's)")
-    parser.add_argument("--engine", choices=("kernel", "pymunk"), help="engine (default: the scenario's)")
-
-
-@dataclass(frozen=True)
-class Request:
-    """A controller to run on a scenario, from a seed, with an engine."""
-
-    name: str
-    scenario: Scenario
-    program: Program
-    seed: int
-    engine: str
-
-    @classmethod
-    def from_arguments(cls, args: argparse.Namespace) -> Request:
-        """Read the shared arguments; ScenarioError, ProgramError or UserError if they are wrong."""
-        if args.seed is not None and args.seed < 0:
-            raise UserError(f"--seed: must be >= 0 (got {args.seed})")
-        scenario = load_scenario(args.scenario)
-        program = load_controller(args.controller, scenario)
-        seed = scenario.seed if args.seed is None else args.seed
-        return cls(args.controller, scenario, program, seed, args.engine or scenario.engine)
-
-    def run(self, episodes: int) -> tuple[EpisodeResults, Trajectories]:
-        """Run `episodes` fresh episodes, keeping their trajectories."""
-        results = run_episodes(self.scenario, self.program, episodes, seed=self.seed, engine=self.engine,
-                               trajectories=True)
-        assert results.trajectories is not None
-        return results, results.trajectories
-
-    def title(self, episodes: int) -> str:
-        """One line naming the controller, scenario, episodes, seed and engine."""
-        return (f"{self.name} on {self.scenario.name}: {episodes} episode(s), seed {self.seed}, "
-                f"{self.engine} engine")
+from .cli import ControllerRequest, UserError, add_controller_arguments, run_command
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -87,19 +40,20 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Record the episodes, print where they are and how to open them; 0 on success."""
     args = build_parser().parse_args(argv)
-    request = Request.from_arguments(args)
+    request = ControllerRequest.from_arguments(args)
     episodes = request.scenario.recording.best_episodes if args.episodes is None else args.episodes
     if episodes < 1:
         raise UserError(f"--episodes: must be >= 1 (got {episodes})")
     out = Path(args.out) if args.out else Path(f"{Path(args.controller).stem}-{request.scenario.name}.rrd")
     if out.suffix != ".rrd":
         raise UserError(f"--out: {out}: a Rerun recording must end in .rrd")
-    results, trajectories = request.run(episodes)
+    check_writable(out)
+    results, trajectories = request.run_recorded(episodes)
     title = request.title(episodes)
     try:
         record_episodes(request.scenario, trajectories, out, title=title, program_text=request.program.text,
                         features=not args.no_features)
-    except (RecordingError, OSError) as error:
+    except RecordingError as error:
         raise UserError(f"{out}: cannot write the recording ({error})") from None
     print(f"{title}: captured fraction {results.mean:.3f} +- {results.sem:.3f}")
     print(f"wrote {out}")

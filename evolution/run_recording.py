@@ -56,3 +56,7 @@ class RunRecording:
     def close(self) -> None:
         """Write evolution.rrd as far as the run got (after an interruption)."""
         self.evolution.close()
+
+    def abort(self) -> None:
+        """Discard evolution.rrd's new recording (after a failure): the file stays as it was."""
+        self.evolution.abort()

@@ -15,7 +15,7 @@ import pickle
 from pathlib import Path
 from typing import Any
 
-from shepherd_pymunk.atomic import OutputError, atomic_output, write_text_atomic
+from shepherd_pymunk.atomic import atomic_output, check_writable, write_text_atomic
 from shepherd_pymunk.scenario import Scenario, ScenarioError, dump_scenario, load_scenario
 
 from .algorithm import COLUMNS, State
@@ -40,12 +40,8 @@ def holds_run(run: Path) -> bool:
 
 def check_new_run(run: Path) -> None:
     """Refuse, before anything is written, a run directory that cannot take a new run:
-    one that is a file, lies under a file, or already holds a run."""
-    if run.exists() and not run.is_dir():
-        raise OutputError(f"{run}: is a file, not a folder for a run")
-    below = next((parent for parent in run.parents if parent.exists()), None)
-    if below is not None and not below.is_dir():
-        raise OutputError(f"{run}: cannot create the folder, {below} is a file")
+    one that cannot be written (see `check_writable`) or already holds a run."""
+    check_writable(run, folder=True)
     if holds_run(run):
         raise RunError(f"{run}: already holds a run; continue it with --resume {run} or choose another")
 

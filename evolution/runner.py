@@ -21,7 +21,7 @@ from typing import Any, Iterable
 import numba
 
 from shepherd_pymunk.episodes import standard_error
-from shepherd_pymunk.scenario import Scenario
+from shepherd_pymunk.scenario import Scenario, changed_settings
 
 from .algorithm import Evolution, GenerationCallback, State
 from .errors import RunError
@@ -34,8 +34,9 @@ from .rundir import (check_new_run, load_checkpoint, plot_fitness, read_scenario
                      save_checkpoint, write_best, write_hall_of_fame, write_logbook, write_scenario,
                      write_summary)
 
-# Sections that say where evaluations run, not what they compute: a run may resume elsewhere.
-EXECUTION_KEYS = ("parallel",)
+# Settings a resumed run may change: where evaluations run (a run may resume elsewhere),
+# and how many generations it runs (the loop never reads it, so a run can be extended).
+RESUMABLE_CHANGES = ("parallel.", "gp.generations")
 
 
 @dataclass(frozen=True)
@@ -127,7 +128,8 @@ def evolve(scenario: Scenario, out: str | Path | None = None, *, workers: int | 
     batch engine on this machine (default: all); `backend` replaces the backend the
     scenario's `parallel` section asks for (e.g. a `DaskBackend` on your own client).
     Neither changes the result. `resume=True` continues the run saved in `out`, whose
-    scenario must equal `scenario` but for `parallel`. `quiet=False` shows progress on
+    scenario must equal `scenario` but for `parallel` and `gp.generations` (more
+    generations extend the run; the first ones stay what they were). `quiet=False` shows progress on
     stdout. Every callback of `on_generation` is called with the State after each
     generation. Raises RunError (or OutputError) for a run directory that cannot
     be used as asked, before anything is written, and RunInterrupted on Ctrl-C, after
@@ -144,20 +146,24 @@ def evolve(scenario: Scenario, out: str | Path | None = None, *, workers: int | 
     with ExitStack() as cleanup:
         if backend is None:
             backend = _scenario_backend(scenario, workers, cleanup)
-        if state is None:
-            write_scenario(run, scenario)
+        write_scenario(run, scenario)  # a resumed run's too: it may have changed RESUMABLE_CHANGES
         return _Run(run, scenario, backend, state, quiet).execute(on_generation)
 
 
 def _resumed_state(run: Path, scenario: Scenario) -> State:
-    """The saved state of the run in `run`, after checking it was started with `scenario`."""
-    stored = read_scenario(run).resolved()
-    changed = [key for key, value in scenario.resolved().items()
-               if key not in EXECUTION_KEYS and value != stored[key]]
-    if changed:
-        raise RunError(f"{run}: the run there was started with other settings ({', '.join(changed)}); "
-                                "resume it without changing them")
-    return load_checkpoint(run)
+    """The saved state of the run in `run`, after checking it was started with `scenario`
+    (but for RESUMABLE_CHANGES)."""
+    stored = read_scenario(run)
+    changes = changed_settings(scenario, stored)
+    refused = [key for key in changes if not key.startswith(RESUMABLE_CHANGES)]
+    if refused:
+        raise RunError(f"{run}: the run there was started with other settings ({', '.join(refused)}); "
+                       "resume it without changing them")
+    state = load_checkpoint(run)
+    if scenario.gp.generations <= state.generation:
+        raise RunError(f"{run}: the run there has {state.generation + 1} generations already; "
+                       f"gp.generations must be at least that (got {scenario.gp.generations})")
+    return state
 
 
 def _scenario_backend(scenario: Scenario, workers: int | None, cleanup: ExitStack) -> Backend:
@@ -210,6 +216,9 @@ class _Run:
         except KeyboardInterrupt:
             recording.close()
             raise RunInterrupted(self.run, self.saved) from None
+        except BaseException:
+            recording.abort()
+            raise
         return result
 
     def _finish(self, state: State, recording: RunRecording) -> RunResult:

@@ -18,6 +18,22 @@ def describe_os_error(error: OSError) -> str:
     return error.strerror or str(error)
 
 
+def check_writable(path: str | Path, *, folder: bool = False) -> Path:
+    """Refuse, before anything is written, an output that cannot be made at `path` (a file,
+    or a folder if `folder`): OutputError, naming the path, if it exists as the other kind,
+    would lie under a file, or under a folder this process may not write."""
+    target = Path(path)
+    wanted, other = ("folder", "file") if folder else ("file", "folder")
+    if target.exists() and target.is_dir() != folder:
+        raise OutputError(f"{target}: is a {other}, not a {wanted}")
+    below = next(parent for parent in target.absolute().parents if parent.exists())
+    if not below.is_dir():
+        raise OutputError(f"{target}: cannot be created, {below} is a file")
+    if not os.access(below, os.W_OK | os.X_OK):
+        raise OutputError(f"{target}: cannot be written, {below} is not writable")
+    return target
+
+
 def prepare_folder(path: str | Path) -> Path:
     """Create the folder `path` (and its parents) unless it exists; OutputError, naming the
     path, if it is a file, lies under a file, or cannot be created."""
@@ -46,7 +62,10 @@ def atomic_output(path: str | Path) -> Iterator[Path]:
     target = Path(path)
     if target.is_dir():
         raise OutputError(f"{target}: is a folder, not a file")
-    prepare_folder(target.parent)
+    try:
+        prepare_folder(target.parent)
+    except OutputError as error:
+        raise OutputError(f"{target}: cannot create the folder for it ({error})") from None
     try:
         handle, temporary = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
     except OSError as error:

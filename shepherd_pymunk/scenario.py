@@ -425,6 +425,22 @@ def _merged(base: dict[str, Any], top: dict[str, Any]) -> dict[str, Any]:
     return merged
 
 
+def changed_settings(scenario: Scenario, base: Scenario) -> dict[str, Any]:
+    """The dotted keys in which `scenario`'s resolved settings differ from `base`'s (a list
+    counts as one value), mapped to `scenario`'s values; `name` aside."""
+    def flat(data: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+        items: dict[str, Any] = {}
+        for key, value in data.items():
+            if isinstance(value, dict):
+                items.update(flat(value, f"{prefix}{key}."))
+            else:
+                items[f"{prefix}{key}"] = value
+        return items
+
+    mine, theirs = flat(scenario.resolved()), flat(base.resolved())
+    return {key: value for key, value in mine.items() if key != "name" and theirs.get(key, object()) != value}
+
+
 def dump_scenario(scenario: Scenario) -> str:
     """The fully resolved scenario as YAML text, loadable again by load_scenario."""
     return yaml.safe_dump(scenario.resolved(), sort_keys=False)

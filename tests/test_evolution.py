@@ -22,7 +22,11 @@ from evolution.cli import EXIT_INTERRUPTED, run_command
 from evolution.fitness import DaskBackend, LocalBackend, generation_fitness, validation_fitness
 from evolution.streams import generation_stream
 from evolution.primitives import encode
+from evolution.errors import RunError
 from evolution.run import main
+from evolution.rundir import load_checkpoint
+from evolution.runner import RunInterrupted
+from evolution.runner import evolve as evolve_run
 from shepherd_pymunk.controllers import load_controller, program_from_text
 from shepherd_pymunk.rng import episode_seeds
 from shepherd_pymunk.scenario import Scenario
@@ -32,9 +36,11 @@ from helpers import make_scenario
 
 SMALL = {"simulation": {"steps": 100}, "episodes": 2, "seed": 7,
          "gp": {"population": 16, "generations": 4, "final_episodes": 50, "validation_episodes": 20}}
-# Slow enough per generation (about 0.1 s) that a process can be stopped mid-run.
-STOPPABLE = {"name": "stoppable", "episodes": 4, "seed": 3,
-             "gp": {"population": 30, "generations": 12, "final_episodes": 50, "validation_episodes": 20}}
+# A run that cannot finish before it is stopped (about 0.1 s a generation); a stopped one is
+# resumed for a few generations more than it saved and compared with an uninterrupted run
+# of that length, so the tests do not depend on when the signal lands.
+ENDLESS = {"name": "endless", "episodes": 4, "seed": 3,
+           "gp": {"population": 30, "generations": 100_000, "final_episodes": 50, "validation_episodes": 20}}
 ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -160,51 +166,80 @@ def command(*args: str) -> list[str]:
     return [sys.executable, "-m", "evolution.run", *args]
 
 
-def stop_midway(arguments: list[str], run: Path, signal_number: int) -> subprocess.CompletedProcess:
-    """Start the command, send `signal_number` once the first checkpoint exists, and wait."""
+def stop_midway(arguments: list[str], run: Path, signal_number: int) -> tuple[subprocess.CompletedProcess, int]:
+    """Start the command on an endless run, send `signal_number` once a checkpoint exists,
+    wait, and return the process and the latest generation its checkpoint holds."""
     process = subprocess.Popen(command(*arguments), cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                text=True)
-    deadline = time.monotonic() + 120
-    while not (run / "checkpoint.pkl").exists() and process.poll() is None and time.monotonic() < deadline:
+    while not (run / "checkpoint.pkl").exists():
+        assert process.poll() is None, process.communicate()
         time.sleep(0.005)
     process.send_signal(signal_number)
-    stdout, stderr = process.communicate(timeout=120)
-    assert not (run / "summary.json").exists(), "the run finished before it could be stopped"
-    return subprocess.CompletedProcess(process.args, process.returncode, stdout, stderr)
+    stdout, stderr = process.communicate(timeout=300)
+    assert not (run / "summary.json").exists()
+    return subprocess.CompletedProcess(process.args, process.returncode, stdout, stderr), \
+        load_checkpoint(run).generation
 
 
-@pytest.fixture(scope="module")
-def uninterrupted(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
-    folder = tmp_path_factory.mktemp("uninterrupted")
-    assert main([str(write_scenario(folder, STOPPABLE)), "--out", str(folder / "run"), "--quiet"]) == 0
-    return folder, json.loads((folder / "run" / "summary.json").read_text())
+def uninterrupted(folder: Path, generations: int) -> Path:
+    """The endless run's first `generations` generations, run without a stop, in `folder`."""
+    scenario = make_scenario(**ENDLESS).with_overrides(**{"gp.generations": generations})
+    return evolve_run(scenario, folder / f"uninterrupted-{generations}").run
 
 
-def assert_same_run(run: Path, reference: Path, summary: dict) -> None:
+def assert_same_run(run: Path, reference: Path) -> None:
     for name in ("best.txt", "halloffame.txt"):
         assert (run / name).read_text() == (reference / name).read_text()
     rows = [{k: v for k, v in row.items() if k != "seconds"} for row in json.loads((run / "logbook.json").read_text())]
     expected = [{k: v for k, v in row.items() if k != "seconds"}
                 for row in json.loads((reference / "logbook.json").read_text())]
     assert rows == expected
-    assert json.loads((run / "summary.json").read_text())["best_fitness"] == summary["best_fitness"]
+    summary, reference_summary = (json.loads((path / "summary.json").read_text()) for path in (run, reference))
+    assert summary["best_fitness"] == reference_summary["best_fitness"]
 
 
-def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path: Path, uninterrupted: tuple[Path, dict]) -> None:
+def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path: Path) -> None:
     run = tmp_path / "run"
-    stop_midway([str(write_scenario(tmp_path, STOPPABLE)), "--out", str(run), "--quiet"], run, signal.SIGKILL)
-    assert main(["--resume", str(run), "--quiet"]) == 0
-    assert_same_run(run, uninterrupted[0] / "run", uninterrupted[1])
+    _, saved = stop_midway([str(write_scenario(tmp_path, ENDLESS)), "--out", str(run), "--quiet"], run,
+                           signal.SIGKILL)
+    generations = saved + 3
+    assert main(["--resume", str(run), "--generations", str(generations), "--quiet"]) == 0
+    assert_same_run(run, uninterrupted(tmp_path, generations))
 
 
-def test_ctrl_c_saves_and_says_how_to_resume(tmp_path: Path, uninterrupted: tuple[Path, dict]) -> None:
+def test_ctrl_c_saves_and_says_how_to_resume(tmp_path: Path) -> None:
     run = tmp_path / "run"
-    scenario = write_scenario(tmp_path, STOPPABLE)
-    stopped = stop_midway([str(scenario), "--out", str(run)], run, signal.SIGINT)
+    scenario = write_scenario(tmp_path, ENDLESS)
+    stopped, saved = stop_midway([str(scenario), "--out", str(run)], run, signal.SIGINT)
     assert stopped.returncode == EXIT_INTERRUPTED
     assert f"--resume {run}" in stopped.stderr and "Traceback" not in stopped.stderr
-    assert main([str(scenario), "--out", str(run), "--resume", "--quiet"]) == 0
-    assert_same_run(run, uninterrupted[0] / "run", uninterrupted[1])
+    generations = saved + 2
+    assert main([str(scenario), "--out", str(run), "--resume", "--generations", str(generations), "--quiet"]) == 0
+    assert_same_run(run, uninterrupted(tmp_path, generations))
+
+
+def test_an_interrupted_run_keeps_what_it_saved(tmp_path: Path) -> None:
+    """Ctrl-C inside a generation's callbacks: RunInterrupted names the saved generation."""
+    def interrupt_at_two(state: State) -> None:
+        if state.generation == 2:
+            raise KeyboardInterrupt
+
+    scenario = make_scenario(**ENDLESS)
+    with pytest.raises(RunInterrupted) as stopped:
+        evolve_run(scenario, tmp_path / "run", on_generation=[interrupt_at_two])
+    assert (stopped.value.generation, stopped.value.run) == (2, tmp_path / "run")
+    assert load_checkpoint(tmp_path / "run").generation == 2 and not (tmp_path / "run" / "summary.json").exists()
+
+
+def test_a_finished_run_can_be_extended(tmp_path: Path) -> None:
+    run = tmp_path / "run"
+    short = make_scenario(**ENDLESS).with_overrides(**{"gp.generations": 3})
+    evolve_run(short, run)
+    extended = evolve_run(short.with_overrides(**{"gp.generations": 5}), run, resume=True)
+    assert len(extended.logbook) == 5 and extended.summary.generations == 5
+    assert_same_run(run, uninterrupted(tmp_path, 5))
+    with pytest.raises(RunError, match="has 5 generations already"):
+        evolve_run(short, run, resume=True)
 
 
 def test_a_bad_gp_section_is_refused_in_one_line(tmp_path: Path) -> None:
@@ -235,11 +270,11 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path: Path, capsys: pytest.Capture
 
 
 def test_a_run_directory_is_not_overwritten_nor_resumed_with_other_settings(tmp_path: Path,
-                                                                            uninterrupted: tuple[Path, dict],
                                                                             capsys: pytest.CaptureFixture[str]) -> None:
-    folder = uninterrupted[0]
-    for arguments in ([str(folder / "stoppable.yaml"), "--out", str(folder / "run")],
-                      ["--resume", str(folder / "run"), "--seed", "4"]):
+    scenario = write_scenario(tmp_path, SMALL)
+    assert main([str(scenario), "--out", str(tmp_path / "run"), "--quiet"]) == 0
+    for arguments in ([str(scenario), "--out", str(tmp_path / "run")],
+                      ["--resume", str(tmp_path / "run"), "--seed", "4"]):
         with pytest.raises(SystemExit) as exit_:
             run_command(main, arguments)
         assert exit_.value.code == 2

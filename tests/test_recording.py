@@ -182,7 +182,7 @@ def test_replay_command_writes_and_says_how_to_open(tmp_path: Path, capsys: pyte
     monkeypatch.delenv("DISPLAY", raising=False)
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
     out = tmp_path / "replay.rrd"
-    status = run_replay(["simple-dog", "--scenario", str(write_scenario(tmp_path)), "--episodes", "2",
+    status = run_replay([str(write_scenario(tmp_path)), "--controller", "simple-dog", "--episodes", "2",
                          "--out", str(out), "--spawn"])
     printed = capsys.readouterr().out
     assert status == 0
@@ -197,7 +197,7 @@ def test_replay_bad_input_is_one_line_and_exit_2(case: str, tmp_path: Path,
     scenario = write_scenario(tmp_path, "sheep: {count: 0}\n" if case == "bad scenario" else None)
     program = str(tmp_path / "missing.txt") if case == "missing program" else "simple-dog"
     out = tmp_path / ("x.txt" if case == "not rrd" else "x.rrd")
-    assert run_replay([program, "--scenario", str(scenario), "--out", str(out)]) == 2
+    assert run_replay([str(scenario), "--controller", program, "--out", str(out)]) == 2
     error = capsys.readouterr().err
     assert error.startswith("error: ") and error.count("\n") == 1
     assert not out.exists()

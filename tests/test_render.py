@@ -63,7 +63,7 @@ def test_render_command_writes_a_still(tmp_path: Path, capsys: pytest.CaptureFix
     scenario = tmp_path / "short.yaml"
     scenario.write_text(SCENARIO_YAML, encoding="utf-8")
     out = tmp_path / "still.png"
-    assert run_render(["rand-dog", "--scenario", str(scenario), "--size", "120x90", "--out", str(out)]) == 0
+    assert run_render([str(scenario), "--controller", "rand-dog", "--size", "120x90", "--out", str(out)]) == 0
     assert f"wrote {out}" in capsys.readouterr().out
     with Image.open(out) as image:
         assert image.size == (120, 90)
@@ -77,7 +77,7 @@ def test_render_bad_input_is_one_line_and_exit_2(case: str, tmp_path: Path,
     program = str(tmp_path / "missing.txt") if case == "missing program" else "simple-dog"
     out = tmp_path / ("x.bmp" if case == "unknown extension" else "x.png")
     size = "0x100" if case == "bad size" else "100x100"
-    assert run_render([program, "--scenario", str(scenario), "--size", size, "--out", str(out)]) == 2
+    assert run_render([str(scenario), "--controller", program, "--size", size, "--out", str(out)]) == 2
     error = capsys.readouterr().err
     assert error.startswith("error: ") and error.count("\n") == 1
     assert not out.exists()

@@ -14,7 +14,8 @@ from evolution.cli import EXIT_USAGE, run_command
 from evolution.evaluate import main as evaluate_main
 from evolution.rundir import SCENARIO, write_scenario
 from shepherd_pymunk.geometry import world_constants
-from shepherd_pymunk.scenario import Scenario, ScenarioError, dump_scenario, load_scenario, parse_scenario
+from shepherd_pymunk.scenario import (Scenario, ScenarioError, changed_settings, dump_scenario, load_scenario,
+                                     parse_scenario)
 
 from helpers import MULTI_DOG, SCENARIOS
 
@@ -359,18 +360,6 @@ SHIPPED_VARIANTS = sorted(SCENARIOS.glob("*/*.yaml"))
 _CHANGES = re.compile(r"^# changes: (.+)$", re.MULTILINE)
 
 
-def differing_keys(first: dict[str, Any], second: dict[str, Any], prefix: str = "") -> set[str]:
-    """The dotted keys of the values (lists included) in which two resolved scenarios differ."""
-    keys = set()
-    for key in first.keys() | second.keys():
-        one, other = first.get(key), second.get(key)
-        if isinstance(one, dict) and isinstance(other, dict):
-            keys |= differing_keys(one, other, f"{prefix}{key}.")
-        elif one != other:
-            keys.add(f"{prefix}{key}")
-    return keys
-
-
 @pytest.mark.parametrize("path", sorted(SCENARIOS.rglob("*.yaml")), ids=lambda p: str(p.relative_to(SCENARIOS)))
 def test_every_shipped_scenario_is_valid(path: Path) -> None:
     assert load_scenario(path).name
@@ -381,8 +370,8 @@ def test_each_variant_changes_what_its_comment_lists(path: Path) -> None:
     text = path.read_text(encoding="utf-8")
     listed = _CHANGES.findall(text)
     assert len(listed) == 1, f"{path}: needs one '# changes: a.b, c' line"
-    base = load_scenario(path.parent / yaml.safe_load(text)["extends"]).resolved()
-    changed = differing_keys(load_scenario(path).resolved(), base) - {"name"}
+    base = load_scenario(path.parent / yaml.safe_load(text)["extends"])
+    changed = set(changed_settings(load_scenario(path), base))
     assert changed == {key.strip() for key in listed[0].split(",")}
 
 
