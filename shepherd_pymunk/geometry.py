@@ -12,15 +12,26 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .scenario import Scenario, all_feature_names
+from .scenario import FEATURE_GROUPS, Scenario, all_feature_names, feature_group_names
 
-# Indices into the world-constants array.
-WIDTH, HEIGHT, PEN_X, PEN_Y, PEN_SIZE = 0, 1, 2, 3, 4
-F_A, F_R, F_D, F_F, D_S, D_D, D_F = 5, 6, 7, 8, 9, 10, 11
-V_SHEEP, V_DOG, DT, JITTER, STEER_DISTANCE = 12, 13, 14, 15, 16
-SHEEP_X0, SHEEP_X1, SHEEP_Y0, SHEEP_Y1 = 17, 18, 19, 20
-DOG_X0, DOG_X1, DOG_Y0, DOG_Y1 = 21, 22, 23, 24
-N_CONSTANTS = 25
+
+def _offset_name(group: str) -> str:
+    """The world constant holding where feature group `group` starts in a dog's features."""
+    return f"{group.upper()}_AT"
+
+
+#: The world-constants array, entry by entry. Each name is also a module-level int, its
+#: index: plain ints, which numba reads as compile-time constants.
+CONSTANTS = (
+    "WIDTH", "HEIGHT", "PEN_X", "PEN_Y", "PEN_SIZE",
+    "F_A", "F_R", "F_D", "F_F", "D_S", "D_D", "D_F",
+    "V_SHEEP", "V_DOG", "DT", "JITTER", "STEER_DISTANCE",
+    "SHEEP_X0", "SHEEP_X1", "SHEEP_Y0", "SHEEP_Y1",
+    "DOG_X0", "DOG_X1", "DOG_Y0", "DOG_Y1",
+    *(_offset_name(group) for group in FEATURE_GROUPS),  # POSITION_AT, ..., STEERING_POINT_AT
+)
+globals().update({name: index for index, name in enumerate(CONSTANTS)})
+N_CONSTANTS = len(CONSTANTS)
 
 # Columns of the inner-fence array: orientation (0: vertical x = at, 1: horizontal y = at),
 # the fence's coordinate, and the extent [low, high) along the fence.
@@ -44,8 +55,18 @@ class World:
         return len(all_feature_names(self.dogs))
 
 
+def feature_offsets(dog_count: int) -> dict[str, int]:
+    """Where each feature group starts in the features of a dog among `dog_count`: the
+    layout of `all_feature_names`, group by group (an empty group starts where the next does)."""
+    offsets, at = {}, 0
+    for group in FEATURE_GROUPS:
+        offsets[group] = at
+        at += len(feature_group_names(group, dog_count))
+    return offsets
+
+
 def world_constants(scenario: Scenario) -> np.ndarray:
-    """Every number the rules read, packed in the index order defined above."""
+    """Every number the rules read, packed in the order of CONSTANTS."""
     c = np.zeros(N_CONSTANTS)
     f, pen, forces, sim = scenario.field, scenario.pen, scenario.forces, scenario.simulation
     c[[WIDTH, HEIGHT, PEN_X, PEN_Y, PEN_SIZE]] = f.width, f.height, pen.x, pen.y, pen.size
@@ -55,6 +76,8 @@ def world_constants(scenario: Scenario) -> np.ndarray:
     c[STEER_DISTANCE] = scenario.steering_distance
     for first, region in ((SHEEP_X0, scenario.sheep_spawn), (DOG_X0, scenario.dog_spawn)):
         c[first:first + 4] = region.x.low, region.x.high, region.y.low, region.y.high
+    for group, offset in feature_offsets(scenario.dogs.count).items():
+        c[CONSTANTS.index(_offset_name(group))] = offset
     return c
 
 
@@ -62,7 +85,7 @@ def inner_fences(scenario: Scenario) -> np.ndarray:
     """The pen's fenced sides that the field's fence does not already provide.
 
     The pen's bottom side is its open entrance. A side that ends on the field's fence
-    extends to infinity there, so that nothing slips round its end (SPEC.md: the paper's
+    extends to infinity there, so that nothing slips round its end (docs/world.md#field-and-pen: the paper's
     right pen fence acts for every y < P).
     """
     pen, width = scenario.pen, scenario.field.width

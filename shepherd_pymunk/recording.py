@@ -5,7 +5,8 @@ measured), never from a re-simulation. Every per-step quantity goes out as whole
 one `send_columns` call per entity, so the cost grows with the data and not with calls.
 Files are written atomically: the `.rrd` appears complete or not at all.
 
-Entity paths (field units; origin top-left, y down, as in SPEC.md and Rerun's 2D views):
+Entity paths (field units; origin top-left, y down, as in docs/world.md#coordinates and
+Rerun's 2D views):
 
     scenario                                  TextDocument: title, legend, program, scenario
     episode/<i>/field/fences                  LineStrips2D, static: every fence
@@ -40,9 +41,9 @@ import rerun.blueprint as rrb
 
 from .atomic import atomic_output
 from .episodes import Trajectories
-from .geometry import build_world, fence_segments
+from .geometry import build_world, feature_offsets, fence_segments
 from .rules import dog_features
-from .scenario import Scenario, all_feature_names, dump_scenario
+from .scenario import Scenario, dump_scenario
 
 STEP = "step"
 GENERATION = "generation"
@@ -269,28 +270,28 @@ def _log_features(recording: rr.RecordingStream, prefix: str, scenario: Scenario
     n_dogs = dogs.shape[1]
     track = _feature_track(scenario, trajectories, episode, free)
     shown = free.any(axis=1)
-    index = {name: i for i, name in enumerate(all_feature_names(n_dogs))}
+    offsets = feature_offsets(n_dogs)
     per_dog = np.where(shown, n_dogs, 0)
 
-    def at(name: str) -> np.ndarray:
-        """The feature pair starting at `name`, at the shown frames: (shown frames, dogs, 2)."""
-        return track[shown][:, :, index[name]:index[name] + 2]
+    def at(group: str) -> np.ndarray:
+        """The point feature `group`, at the shown frames: (shown frames, dogs, 2)."""
+        return track[shown][:, :, offsets[group]:offsets[group] + 2]
 
     if "nearest_free_sheep" in scenario.features:
-        strips = np.stack([dogs[shown], at("nfs_x")], axis=2).reshape(-1, 2, 2)
+        strips = np.stack([dogs[shown], at("nearest_free_sheep")], axis=2).reshape(-1, 2, 2)
         entity = f"{prefix}/features/nearest_free_sheep"
         recording.log(entity, rr.LineStrips2D.from_fields(colors=NEAREST_FREE_SHEEP, radii=LINE_RADIUS), static=True)
         recording.send_columns(entity, steps, rr.LineStrips2D.columns(strips=strips).partition(per_dog))
     if "centre_of_mass" in scenario.features:  # the same for every dog: one point
         entity = f"{prefix}/features/centre_of_mass"
         recording.log(entity, rr.Points2D.from_fields(colors=CENTRE_OF_MASS, radii=MARK_RADIUS), static=True)
-        recording.send_columns(entity, steps,
-                               rr.Points2D.columns(positions=at("com_x")[:, 0]).partition(shown.astype(np.int64)))
+        centres = rr.Points2D.columns(positions=at("centre_of_mass")[:, 0])
+        recording.send_columns(entity, steps, centres.partition(shown.astype(np.int64)))
     if "steering_point" in scenario.features:
         entity = f"{prefix}/features/steering_point"
         recording.log(entity, rr.Points2D.from_fields(colors=STEERING_POINT, radii=MARK_RADIUS), static=True)
         recording.send_columns(entity, steps,
-                               rr.Points2D.columns(positions=at("steer_x").reshape(-1, 2)).partition(per_dog))
+                               rr.Points2D.columns(positions=at("steering_point").reshape(-1, 2)).partition(per_dog))
 
 
 def _feature_track(scenario: Scenario, trajectories: Trajectories, episode: int, free: np.ndarray) -> np.ndarray:

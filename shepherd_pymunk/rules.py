@@ -1,4 +1,4 @@
-"""The paper's world rules (SPEC.md), each once, compiled.
+"""The paper's world rules (docs/world.md#spawn to #capture), each once, compiled.
 
 Every function here works on one episode's arrays and the world constants of
 `geometry.py`. The batch kernel calls them inside its compiled loop; the pymunk engine
@@ -12,10 +12,11 @@ import math
 
 import numpy as np
 
-from .geometry import (D_D, D_F, D_S, DOG_X0, DT, F_A, F_D, F_F, F_R, FENCE_AT, FENCE_AXIS, FENCE_HIGH,
-                       FENCE_LOW, HEIGHT, JITTER, PEN_SIZE, PEN_X, PEN_Y, SHEEP_X0, STEER_DISTANCE, V_SHEEP,
-                       VERTICAL, WIDTH)
 from .compiled import episode, rule
+from .geometry import (CENTRE_OF_MASS_AT, D_D, D_F, D_S, DOG_X0, DT, F_A, F_D, F_F, F_R, FENCE_AT, FENCE_AXIS,
+                       FENCE_HIGH, FENCE_LOW, HEIGHT, JITTER, NEAREST_FREE_SHEEP_AT, OTHER_DOGS_AT, PEN_SIZE, PEN_X,
+                       PEN_Y, POSITION_AT, SHEEP_X0, STEER_DISTANCE, STEERING_POINT_AT, V_SHEEP, VERTICAL, WIDTH)
+from .program import evaluate
 from .rng import uniform
 
 
@@ -40,7 +41,8 @@ def spawn(c: np.ndarray, rng_state: np.ndarray, sheep: np.ndarray, sheep_velocit
 @rule
 def dog_features(c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, free: np.ndarray,
                  out: np.ndarray) -> None:
-    """Fill `out` with every feature of dog `dog` in the layout of `all_feature_names`.
+    """Fill `out` with every feature of dog `dog`, each group where the world constants
+    place it (`geometry.feature_offsets`, the layout of `all_feature_names`).
 
     Own position; the other dogs in index order; the nearest free sheep; the free sheep's
     centre of mass; the steering point, `steering_distance` beyond the nearest free sheep
@@ -48,12 +50,13 @@ def dog_features(c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, f
     the centre of mass read (W, H).
     """
     x, y = dogs[dog, 0], dogs[dog, 1]
-    out[0], out[1] = x, y
-    k = 2
+    at = int(c[POSITION_AT])
+    out[at], out[at + 1] = x, y
+    at = int(c[OTHER_DOGS_AT])
     for other in range(dogs.shape[0]):
         if other != dog:
-            out[k], out[k + 1] = dogs[other, 0], dogs[other, 1]
-            k += 2
+            out[at], out[at + 1] = dogs[other, 0], dogs[other, 1]
+            at += 2
     nearest_x, nearest_y = c[WIDTH], c[HEIGHT]
     best = np.inf
     sum_x = sum_y = 0.0
@@ -68,16 +71,42 @@ def dog_features(c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, f
             sum_x += sheep[s, 0]
             sum_y += sheep[s, 1]
             n_free += 1
-    out[k], out[k + 1] = nearest_x, nearest_y
+    at = int(c[NEAREST_FREE_SHEEP_AT])
+    out[at], out[at + 1] = nearest_x, nearest_y
+    at = int(c[CENTRE_OF_MASS_AT])
     if n_free:
-        out[k + 2], out[k + 3] = sum_x / n_free, sum_y / n_free
+        out[at], out[at + 1] = sum_x / n_free, sum_y / n_free
     else:
-        out[k + 2], out[k + 3] = c[WIDTH], c[HEIGHT]
+        out[at], out[at + 1] = c[WIDTH], c[HEIGHT]
     ex, ey = c[PEN_X] + c[PEN_SIZE] / 2.0, c[PEN_Y] + c[PEN_SIZE]
     rx, ry = nearest_x - ex, nearest_y - ey
     length = math.sqrt(rx * rx + ry * ry)
     scale = c[STEER_DISTANCE] / length if length > 0.0 else 0.0
-    out[k + 4], out[k + 5] = nearest_x + scale * rx, nearest_y + scale * ry
+    at = int(c[STEERING_POINT_AT])
+    out[at], out[at + 1] = nearest_x + scale * rx, nearest_y + scale * ry
+
+
+@episode
+def controls_workspace(n_features: int, stack_size: int) -> tuple[np.ndarray, np.ndarray]:
+    """The scratch arrays `dog_forces` needs: one dog's features and the program's stack."""
+    return np.empty(n_features), np.empty(stack_size)
+
+
+@rule
+def dog_forces(c: np.ndarray, code: np.ndarray, code_args: np.ndarray, dogs: np.ndarray, sheep: np.ndarray,
+               free: np.ndarray, rng_state: np.ndarray, out: np.ndarray,
+               workspace: tuple[np.ndarray, np.ndarray]) -> None:
+    """Step 1: every dog's force, in dog order, from the program (compiled code) reading
+    that dog's features; a non-finite component is no force (0). A program's noise leaves
+    draw from `rng_state`. `workspace` comes from `controls_workspace(feature count, the
+    program's stack size)`.
+    """
+    features, stack = workspace
+    for d in range(dogs.shape[0]):
+        dog_features(c, d, dogs, sheep, free, features)
+        fx, fy = evaluate(code, code_args, features, stack, rng_state)
+        out[d, 0] = fx if np.isfinite(fx) else 0.0
+        out[d, 1] = fy if np.isfinite(fy) else 0.0
 
 
 # The force loops run over the gathered free sheep in groups of this many (one SIMD vector
@@ -293,17 +322,39 @@ def move(c: np.ndarray, fences: np.ndarray, positions: np.ndarray, velocities: n
 
 
 @rule
+def _capture_one(c: np.ndarray, positions: np.ndarray, velocities: np.ndarray, free: np.ndarray,
+                 captured_at: np.ndarray, frame: int, s: int) -> bool:
+    """Step 5 for sheep `s`: if free and inside the pen, fix it at the pen's corner at rest,
+    no longer free, with `captured_at` `frame`. Returns whether it was captured."""
+    x, y = positions[s, 0], positions[s, 1]
+    if not (free[s] and c[PEN_X] <= x < c[PEN_X] + c[PEN_SIZE] and c[PEN_Y] <= y < c[PEN_Y] + c[PEN_SIZE]):
+        return False
+    positions[s, 0], positions[s, 1] = c[PEN_X], c[PEN_Y]
+    velocities[s, 0] = velocities[s, 1] = 0.0
+    free[s] = False
+    captured_at[s] = frame
+    return True
+
+
+@rule
 def capture(c: np.ndarray, positions: np.ndarray, velocities: np.ndarray, free: np.ndarray,
             captured_at: np.ndarray, frame: int) -> int:
     """Step 5: every free sheep inside the pen is fixed at the pen's corner at rest, no
     longer free, and `captured_at` records `frame` for it. Returns how many were captured."""
     newly = 0
     for s in range(positions.shape[0]):
-        x, y = positions[s, 0], positions[s, 1]
-        if free[s] and c[PEN_X] <= x < c[PEN_X] + c[PEN_SIZE] and c[PEN_Y] <= y < c[PEN_Y] + c[PEN_SIZE]:
-            positions[s, 0], positions[s, 1] = c[PEN_X], c[PEN_Y]
-            velocities[s, 0] = velocities[s, 1] = 0.0
-            free[s] = False
-            captured_at[s] = frame
+        newly += _capture_one(c, positions, velocities, free, captured_at, frame, s)
+    return newly
+
+
+@rule
+def capture_among(c: np.ndarray, positions: np.ndarray, velocities: np.ndarray, free: np.ndarray,
+                  captured_at: np.ndarray, frame: int, candidates: np.ndarray, captured: np.ndarray) -> int:
+    """`capture` of the sheep `candidates` lists only (any other sheep stays as it is), in
+    that order. Writes the ones captured to the start of `captured` and returns how many."""
+    newly = 0
+    for s in candidates:
+        if _capture_one(c, positions, velocities, free, captured_at, frame, s):
+            captured[newly] = s
             newly += 1
     return newly

@@ -22,13 +22,13 @@ def simulate(scenario: Scenario, programs: Sequence[Program], episode_program: n
     frame of every episode comes back too.
     """
     engine = engine or scenario.engine
-    world = build_world(scenario)
     if engine == "kernel":
-        return run_kernel(world, ProgramBatch.of(programs), episode_program, seeds, record=trajectories)
+        return run_kernel(build_world(scenario), ProgramBatch.of(programs), episode_program, seeds,
+                          record=trajectories)
     if engine == "pymunk":
         from .engines.pymunk_engine import run_pymunk
 
-        return run_pymunk(scenario, world, programs, episode_program, seeds, record=trajectories)
+        return run_pymunk(scenario, programs, episode_program, seeds, record=trajectories)
     raise ValueError(f"unknown engine {engine!r}")
 
 

@@ -14,9 +14,10 @@ import pytest
 from shepherd_pymunk.controllers import load_controller, program_from_text
 from shepherd_pymunk.episodes import EpisodeResults
 from shepherd_pymunk.geometry import inner_fences, world_constants
-from shepherd_pymunk.program import Program, evaluate
+from shepherd_pymunk.program import Program
 from shepherd_pymunk.rng import episode_seeds
-from shepherd_pymunk.rules import accelerate, capture, dog_features, forces_workspace, move, sheep_forces, spawn
+from shepherd_pymunk.rules import (accelerate, capture, controls_workspace, dog_forces, forces_workspace, move,
+                                   sheep_forces, spawn)
 from shepherd_pymunk.scenario import Scenario, all_feature_names
 from shepherd_pymunk.simulate import run_episodes, simulate
 
@@ -57,14 +58,11 @@ def reference_episode(scenario: Scenario, program: Program, seed: int, steps: in
     spawn(c, state, sheep, sheep_v, dogs, dog_v)
     free, all_dogs = np.ones(n_sheep, dtype=np.bool_), np.ones(n_dogs, dtype=np.bool_)
     captured_at = np.full(n_sheep, -1, dtype=np.int64)
-    features, stack = np.empty(len(all_feature_names(n_dogs))), np.empty(program.stack_size)
+    controls = controls_workspace(len(all_feature_names(n_dogs)), program.stack_size)
     sheep_track, dog_track = [sheep.copy()], [dogs.copy()]
     for step in range(steps):
-        dog_force = np.empty((n_dogs, 2))
-        for d in range(n_dogs):  # 1. controllers, on the positions at the start of the step
-            dog_features(c, d, dogs, sheep, free, features)
-            force = evaluate(program.code, program.code_args, features, stack, state)
-            dog_force[d] = [value if math.isfinite(value) else 0.0 for value in force]
+        dog_force = np.empty((n_dogs, 2))  # 1. controllers, on the positions at the start of the step
+        dog_forces(c, program.code, program.code_args, dogs, sheep, free, state, dog_force, controls)
         sheep_force = np.empty((n_sheep, 2))
         sheep_forces(c, fences, sheep, free, dogs, sheep_force, forces_workspace(n_sheep))  # 2. dogs have not moved yet
         accelerate(c, dog_v, dog_force, all_dogs, scenario.dogs.v_max)  # 3. and 4.

@@ -1,4 +1,4 @@
-"""The world's rules (SPEC.md), each against numbers computed by hand.
+"""The world's rules (docs/world.md#spawn to #capture), each against numbers computed by hand.
 
 Default parameters throughout unless a test says otherwise: F_a = 0.1, F_r = 0.05,
 F_d = 5, F_f = 1, d_s = 20, d_d = 30, d_f = 5, W = H = 100, P = 25, v_s = 1, v_d = 3,
@@ -12,9 +12,13 @@ import math
 import numpy as np
 import pytest
 
-from shepherd_pymunk.geometry import inner_fences, world_constants
-from shepherd_pymunk.rules import accelerate, capture, dog_features, forces_workspace, move, sheep_forces, spawn
-from shepherd_pymunk.scenario import Scenario, all_feature_names
+from shepherd_pymunk import geometry
+from shepherd_pymunk.controllers import program_from_text
+from shepherd_pymunk.geometry import CONSTANTS, N_CONSTANTS, feature_offsets, inner_fences, world_constants
+from shepherd_pymunk.rng import uniform
+from shepherd_pymunk.rules import (accelerate, capture, capture_among, controls_workspace, dog_features, dog_forces,
+                                   forces_workspace, move, sheep_forces, spawn)
+from shepherd_pymunk.scenario import FEATURE_GROUPS, Scenario, all_feature_names, feature_group_names
 
 from helpers import MULTI_DOG, make_scenario, rng
 
@@ -40,7 +44,7 @@ SINGLE = {"rel": 1e-6, "abs": 1e-7}
 
 
 def clustering(r: float) -> float:
-    """SPEC.md's clustering magnitude along u (positive = repulsive) at distance r < d_s."""
+    """The clustering magnitude of docs/world.md#clustering along u (positive = repulsive) at distance r < d_s."""
     return 0.05 * (20.0 ** 2 / r ** 2 - 1.0) - 0.1
 
 
@@ -176,7 +180,7 @@ def test_captured_sheep_neither_feel_nor_exert_force(c: np.ndarray, fences: np.n
 
 def reference_forces(scenario: Scenario, sheep: np.ndarray, free: np.ndarray, dogs: np.ndarray
                      ) -> tuple[np.ndarray, np.ndarray]:
-    """SPEC.md "Forces on a free sheep", term by term, for the paper's pen at the top left;
+    """docs/world.md#sheep-forces, term by term, for the paper's pen at the top left;
     and for each sheep a bound on the error of single-precision clustering: each term off by
     a few float32 roundings, plus what rounding both positions (by up to 4e-6 near x = 100)
     does to a distance r."""
@@ -338,6 +342,20 @@ def test_capture(world_of, pen: dict, inside: list, outside: list) -> None:
     assert capture(c, positions, velocities, free, captured_at, 43) == 0
 
 
+def test_capture_among_only_the_candidates_in_their_order(c: np.ndarray) -> None:
+    # 0 and 3 inside the pen (0, 0, 25), 1 outside, 2 inside but no candidate, 4 captured earlier
+    positions = points((10.0, 10.0), (50.0, 50.0), (5.0, 5.0), (20.0, 3.0), (0.0, 0.0))
+    velocities = np.full((5, 2), 0.5)
+    free = np.array([True, True, True, True, False])
+    captured_at = np.array([-1, -1, -1, -1, 7])
+    captured = np.full(5, -1, dtype=np.intp)
+    newly = capture_among(c, positions, velocities, free, captured_at, 42, np.array([3, 1, 0, 4]), captured)
+    assert newly == 2 and list(captured[:newly]) == [3, 0]
+    assert (positions[[0, 3]] == 0.0).all() and (velocities[[0, 3]] == 0.0).all()
+    assert list(free) == [False, True, True, False, False] and list(captured_at) == [42, -1, -1, 42, 7]
+    assert (positions[2] == 5.0).all() and (velocities[[1, 2]] == 0.5).all()
+
+
 # --- dog features ---
 
 def feature(out: np.ndarray, dogs: int, name: str) -> float:
@@ -398,6 +416,73 @@ def test_steering_point(world_of, overrides: dict, sheep: tuple, steer: tuple) -
     c, _ = world_of(make_scenario(**overrides))
     out = features_of(c, 0, points((80.0, 80.0)), points(sheep), [True])
     assert (feature(out, 1, "steer_x"), feature(out, 1, "steer_y")) == pytest.approx(steer, rel=1e-12)
+
+
+def test_world_constants_are_plain_ints_in_order() -> None:
+    assert [getattr(geometry, name) for name in CONSTANTS] == list(range(N_CONSTANTS))
+    assert all(type(getattr(geometry, name)) is int for name in CONSTANTS)  # numba folds ints only
+
+
+@pytest.mark.parametrize("n_dogs", [1, 2, 3])
+def test_feature_offsets_are_where_the_names_put_each_group(n_dogs: int) -> None:
+    names, offsets = all_feature_names(n_dogs), feature_offsets(n_dogs)
+    for group in FEATURE_GROUPS:
+        group_names = feature_group_names(group, n_dogs)
+        assert names[offsets[group]:offsets[group] + len(group_names)] == group_names
+
+
+@pytest.mark.parametrize("n_dogs", [1, 2, 3])
+def test_features_land_under_their_names(world_of, n_dogs: int) -> None:
+    c, _ = world_of(make_scenario(dogs={"count": n_dogs}))
+    dogs = points(*[(10.0 + 7 * d, 40.0 - 3 * d) for d in range(n_dogs)])
+    sheep = points((60.0, 30.0), (80.0, 70.0))  # the first is the nearest to every dog
+    # from the entrance midpoint (12.5, 25) to the nearest sheep: (47.5, 5); 10 further
+    length = math.hypot(47.5, 5.0)
+    steer = {"steer_x": 60.0 + 10 * 47.5 / length, "steer_y": 30.0 + 10 * 5.0 / length}
+    for dog in range(n_dogs):
+        expected = {"dog_x": dogs[dog, 0], "dog_y": dogs[dog, 1], "nfs_x": 60.0, "nfs_y": 30.0,
+                    "com_x": 70.0, "com_y": 50.0, **steer}
+        for i, other in enumerate([d for d in range(n_dogs) if d != dog], start=1):
+            expected[f"other{i}_x"], expected[f"other{i}_y"] = dogs[other]
+        out = features_of(c, dog, dogs, sheep, [True, True])
+        assert dict(zip(all_feature_names(n_dogs), out)) == pytest.approx(expected, rel=1e-12)
+
+
+# --- dog forces ---
+
+TWO_DOGS = make_scenario(dogs={"count": 2}, features=["position", "other_dogs", "nearest_free_sheep"])
+
+
+def dog_forces_of(text: str, state: np.ndarray) -> np.ndarray:
+    """dog_forces of the program `text` in TWO_DOGS: dogs at (10, 40) and (30, 20), the sheep
+    at (60, 30) captured, the one at (80, 70) free."""
+    program = program_from_text(text, TWO_DOGS)
+    out = np.full((2, 2), np.nan)
+    workspace = controls_workspace(len(all_feature_names(2)), program.stack_size)
+    dog_forces(world_constants(TWO_DOGS), program.code, program.code_args, points((10.0, 40.0), (30.0, 20.0)),
+               points((60.0, 30.0), (80.0, 70.0)), np.array([False, True]), state, out, workspace)
+    return out
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("pair(nfs_x, other1_y)", [[80.0, 20.0], [80.0, 40.0]]),  # each dog reads its own features
+    ("pair(div(dog_x, 0.0), sub(dog_x, other1_x))", [[1.0, -20.0], [1.0, 20.0]]),  # protected division
+    ("pair(mul(1e308, 1e308), dog_y)", [[0.0, 40.0], [0.0, 20.0]]),  # inf: no force along x
+    ("pair(sub(mul(1e308, 1e308), mul(1e308, 1e308)), neg(mul(1e308, 1e308)))", [[0.0, 0.0], [0.0, 0.0]]),
+    ("pair(qif(dog_x, 20.0, mul(1e308, 1e308), 2.0), dog_x)", [[0.0, 10.0], [2.0, 30.0]]),  # for one dog
+])
+def test_dog_forces(text: str, expected: list) -> None:
+    state = rng(5)
+    assert dog_forces_of(text, state).tolist() == expected
+    assert state[0] == 5  # no noise, no draw
+
+
+def test_dog_forces_draw_noise_dog_by_dog() -> None:
+    state, reference = rng(9), rng(9)
+    out = dog_forces_of("pair(uniform_noise, add(dog_x, uniform_noise))", state)
+    draws = [uniform(reference, -0.5, 0.5) for _ in range(4)]
+    assert out.tolist() == [[draws[0], 10.0 + draws[1]], [draws[2], 30.0 + draws[3]]]
+    assert state[0] == reference[0]
 
 
 # --- spawn ---

@@ -15,8 +15,8 @@ from ..compiled import episode, kernel
 
 from ..episodes import EpisodeResults, Trajectories
 from ..geometry import V_DOG, V_SHEEP, World
-from ..program import ProgramBatch, evaluate
-from ..rules import accelerate, capture, dog_features, forces_workspace, move, sheep_forces, spawn
+from ..program import ProgramBatch
+from ..rules import accelerate, capture, controls_workspace, dog_forces, forces_workspace, move, sheep_forces, spawn
 
 
 @episode
@@ -30,8 +30,7 @@ def _episode(c, fences, code, code_args, stack_size, seed, n_sheep, n_dogs, n_fe
     spawn(c, rng_state, sheep, sheep_velocity, dogs, dog_velocity)
     free = np.ones(n_sheep, dtype=np.bool_)
     all_dogs = np.ones(n_dogs, dtype=np.bool_)
-    features = np.empty(n_features)
-    stack = np.empty(stack_size)
+    controls = controls_workspace(n_features, stack_size)
     dog_force = np.empty((n_dogs, 2))
     sheep_force = np.empty((n_sheep, 2))
     workspace = forces_workspace(n_sheep)  # captured_at comes from Trajectories.allocate: all -1
@@ -41,11 +40,7 @@ def _episode(c, fences, code, code_args, stack_size, seed, n_sheep, n_dogs, n_fe
         dog_velocity_track[0] = dog_velocity
     n_captured = 0
     for step in range(steps):
-        for d in range(n_dogs):
-            dog_features(c, d, dogs, sheep, free, features)
-            fx, fy = evaluate(code, code_args, features, stack, rng_state)
-            dog_force[d, 0] = fx if np.isfinite(fx) else 0.0
-            dog_force[d, 1] = fy if np.isfinite(fy) else 0.0
+        dog_forces(c, code, code_args, dogs, sheep, free, rng_state, dog_force, controls)
         sheep_forces(c, fences, sheep, free, dogs, sheep_force, workspace)
         accelerate(c, dog_velocity, dog_force, all_dogs, c[V_DOG])
         move(c, fences, dogs, dog_velocity, all_dogs, rng_state)

@@ -2,14 +2,14 @@
 
 Each episode gets its own pymunk Space: static segments for the field's fences and the
 pen's inner fences, a sensor over the pen, and one small dynamic circle per dog and sheep.
-Every step calls the compiled rules of `rules.py` from Python (features, the program,
-sheep forces, v += F dt with the speed cap), hands the velocities to pymunk, lets pymunk
-move the bodies in `scenario.pymunk.substeps` substeps and stop them at the fences (zero
-elasticity, zero friction), and reads positions and velocities back. That contact replaces
-the paper's fence reset rule (`rules.move`), the engine's one departure from SPEC.md.
-Sheep touching the pen sensor are the capture candidates; `rules.capture` decides, and a
-captured sheep's body leaves the space. Before the first step pymunk pushes agents that
-spawned inside a fence's thickness out of it.
+Every step calls the compiled rules of `rules.py` from Python (the dogs' forces from their
+program, sheep forces, v += F dt with the speed cap), hands the velocities to pymunk, lets
+pymunk move the bodies in `scenario.pymunk.substeps` substeps and stop them at the fences
+(zero elasticity, zero friction), and reads positions and velocities back. That contact
+replaces the paper's fence reset rule (`rules.move`), the engine's one departure
+(docs/world.md#the-pymunk-engine). Sheep touching the pen sensor are the capture
+candidates; `rules.capture_among` decides, and a captured sheep's body leaves the space.
+Before the first step pymunk pushes agents that spawned inside a fence's thickness out of it.
 
 State goes in and out of the space through `pymunk.batch`, never a loop over bodies.
 Agents only touch fences (and sheep the pen sensor): shape filters keep sheep from
@@ -28,9 +28,10 @@ from pymunk.batch import BodyFields, Buffer, get_space_bodies, set_space_bodies
 
 from ..compiled import rule
 from ..episodes import EpisodeResults, Trajectories
-from ..geometry import V_DOG, V_SHEEP, World, fence_segments
-from ..program import Program, evaluate
-from ..rules import accelerate, capture, dog_features, forces_workspace, sheep_forces, spawn
+from ..geometry import V_DOG, V_SHEEP, World, build_world, fence_segments
+from ..program import Program
+from ..rules import (accelerate, capture_among, controls_workspace, dog_forces, forces_workspace, sheep_forces,
+                     spawn)
 from ..scenario import Scenario, ScenarioError
 
 # Shape-filter categories: fences stop dogs and sheep, the pen sensor sees sheep only.
@@ -208,27 +209,21 @@ def _episode(scenario: Scenario, world: World, program: Program, seed: np.uint64
     push_velocities, pull_state = world_space.push_velocities, world_space.pull_state
 
     free = np.ones(n_sheep, dtype=np.bool_)
-    candidates = np.zeros(n_sheep, dtype=np.bool_)
+    captured = np.empty(n_sheep, dtype=np.intp)
     all_dogs = np.ones(n_dogs, dtype=np.bool_)
-    features = np.empty(world.feature_count)
-    stack = np.empty(program.stack_size)
+    controls = controls_workspace(world.feature_count, program.stack_size)
     code, code_args = program.code, program.code_args
     dog_force = np.empty((n_dogs, 2))
     sheep_force = np.empty((n_sheep, 2))
     workspace = forces_workspace(n_sheep)  # captured_at comes from Trajectories.allocate: all -1
     v_dog, v_sheep = float(c[V_DOG]), float(c[V_SHEEP])
     substeps = range(scenario.pymunk.substeps)
-    isfinite = math.isfinite
     if tracks is not None:
         sheep_track, dog_track, dog_velocity_track = tracks
         sheep_track[0], dog_track[0], dog_velocity_track[0] = sheep, dogs, dog_velocity
     n_captured = 0
     for step in range(world.steps):
-        for d in range(n_dogs):
-            dog_features(c, d, dogs, sheep, free, features)
-            fx, fy = evaluate(code, code_args, features, stack, rng_state)
-            dog_force[d, 0] = fx if isfinite(fx) else 0.0
-            dog_force[d, 1] = fy if isfinite(fy) else 0.0
+        dog_forces(c, code, code_args, dogs, sheep, free, rng_state, dog_force, controls)
         sheep_forces(c, fences, sheep, free, dogs, sheep_force, workspace)
         accelerate(c, dog_velocity, dog_force, all_dogs, v_dog)
         accelerate(c, sheep_velocity, sheep_force, free, v_sheep)
@@ -237,15 +232,11 @@ def _episode(scenario: Scenario, world: World, program: Program, seed: np.uint64
             space.step(substep_dt)
         pull_state(positions, velocities)
         if touching:
-            touched = list(touching)  # only free sheep have bodies that touch the sensor
-            candidates[:] = False
-            candidates[touched] = True
-            if capture(c, sheep, sheep_velocity, candidates, captured_at, step + 1):
-                for s in touched:
-                    if not candidates[s]:
-                        free[s] = False
-                        world_space.remove_sheep(s)
-                        n_captured += 1
+            candidates = np.fromiter(touching, dtype=np.intp, count=len(touching))
+            newly = capture_among(c, sheep, sheep_velocity, free, captured_at, step + 1, candidates, captured)
+            for s in captured[:newly].tolist():
+                world_space.remove_sheep(s)
+            n_captured += newly
         if tracks is not None:
             sheep_track[step + 1], dog_track[step + 1], dog_velocity_track[step + 1] = sheep, dogs, dog_velocity
         elif n_captured == n_sheep:
@@ -253,18 +244,20 @@ def _episode(scenario: Scenario, world: World, program: Program, seed: np.uint64
     return n_captured
 
 
-def run_pymunk(scenario: Scenario, world: World, programs: Sequence[Program], episode_program: np.ndarray,
-               seeds: np.ndarray, record: bool = False) -> EpisodeResults:
-    """Run episode e with `programs[episode_program[e]]` from seed `seeds[e]` in pymunk.
+def run_pymunk(scenario: Scenario, programs: Sequence[Program], episode_program: np.ndarray, seeds: np.ndarray,
+               record: bool = False) -> EpisodeResults:
+    """Run episode e of `scenario` with `programs[episode_program[e]]` from seed `seeds[e]`
+    in pymunk.
 
-    `world` must be `build_world(scenario)`. Each episode's start and every draw of the
-    rules come from its seed exactly as in the kernel, so frame 0 is the kernel's frame 0;
-    from the first fence contact on the two engines differ (pymunk's contact instead of
-    the reset rule). With `record`, the result carries every frame of every episode in the
-    kernel's layout. Runs on the calling thread. Raises ScenarioError if agents could tunnel
-    through a fence (see `check_no_tunnelling`).
+    Each episode's start and every draw of the rules come from its seed exactly as in the
+    kernel, so frame 0 is the kernel's frame 0; from the first fence contact on the two
+    engines differ (pymunk's contact instead of the reset rule). With `record`, the result
+    carries every frame of every episode in the kernel's layout. Runs on the calling
+    thread. Raises ScenarioError if agents could tunnel through a fence (see
+    `check_no_tunnelling`).
     """
     check_no_tunnelling(scenario)
+    world = build_world(scenario)
     n = len(seeds)
     out = Trajectories.allocate(n, n if record else 0, world.steps + 1, world.sheep, world.dogs)
     captured = np.zeros(n, dtype=np.int64)
