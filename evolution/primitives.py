@@ -64,8 +64,8 @@ def qif(a: float, b: float, c: float, d: float) -> float:
 
 
 # name -> the Python function DEAP compiles a tree with (the engines use program.evaluate).
-FUNCTIONS = {"add": operator.add, "sub": operator.sub, "mul": operator.mul, "div": div,
-             "neg": operator.neg, "qif": qif}
+PYTHON_FUNCTIONS = {"add": operator.add, "sub": operator.sub, "mul": operator.mul, "div": div,
+                    "neg": operator.neg, "qif": qif}
 CONSTANT = "constant"
 
 
@@ -123,7 +123,7 @@ def language(scenario: Scenario) -> Language:
     pset.addPrimitive(pair, [float, float], Pair, name=ROOT)
     for name in scenario.gp.functions:
         _, arity = FUNCTION_OPCODES[name]
-        pset.addPrimitive(FUNCTIONS[name], [float] * arity, float, name=name)
+        pset.addPrimitive(PYTHON_FUNCTIONS[name], [float] * arity, float, name=name)
     constant = NormalConstant(scenario.gp.constant_sigma)
     pset.addEphemeralConstant(CONSTANT, constant, float)
     features = tuple(pset.mapping[name] for name in names)

@@ -41,7 +41,7 @@ SMALL = {"simulation": {"steps": 100}, "episodes": 2, "seed": 7,
 # of that length, so the tests do not depend on when the signal lands.
 ENDLESS = {"name": "endless", "episodes": 4, "seed": 3,
            "gp": {"population": 30, "generations": 100_000, "final_episodes": 50, "validation_episodes": 20}}
-ROOT = Path(__file__).resolve().parent.parent
+REPOSITORY = Path(__file__).resolve().parent.parent
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -169,7 +169,7 @@ def command(*args: str) -> list[str]:
 def stop_midway(arguments: list[str], run: Path, signal_number: int) -> tuple[subprocess.CompletedProcess, int]:
     """Start the command on an endless run, send `signal_number` once a checkpoint exists,
     wait, and return the process and the latest generation its checkpoint holds."""
-    process = subprocess.Popen(command(*arguments), cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    process = subprocess.Popen(command(*arguments), cwd=REPOSITORY, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                text=True)
     while not (run / "checkpoint.pkl").exists():
         assert process.poll() is None, process.communicate()
@@ -244,7 +244,7 @@ def test_a_finished_run_can_be_extended(tmp_path: Path) -> None:
 
 def test_a_bad_gp_section_is_refused_in_one_line(tmp_path: Path) -> None:
     scenario = write_scenario(tmp_path, {"name": "bad", "gp": {"population": 1}})
-    result = subprocess.run(command(str(scenario), "--out", str(tmp_path / "run")), cwd=ROOT, capture_output=True,
+    result = subprocess.run(command(str(scenario), "--out", str(tmp_path / "run")), cwd=REPOSITORY, capture_output=True,
                             text=True, timeout=120)
     assert result.returncode == 2
     assert result.stderr.count("\n") == 1 and result.stderr.startswith("error: ") and "gp.population" in result.stderr
@@ -283,7 +283,7 @@ def test_a_run_directory_is_not_overwritten_nor_resumed_with_other_settings(tmp_
 
 
 def test_help() -> None:
-    result = subprocess.run(command("--help"), cwd=ROOT, capture_output=True, text=True, timeout=120,
+    result = subprocess.run(command("--help"), cwd=REPOSITORY, capture_output=True, text=True, timeout=120,
                             env={**os.environ, "COLUMNS": "120"})
     for option in ("--out", "--generations", "--population", "--seed", "--engine", "--workers", "--resume",
                    "--quiet", "--dask"):

@@ -12,7 +12,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from shepherd_pymunk.controllers import feature_index, program_from_text
-from shepherd_pymunk.program import NOISE_HALF_WIDTH, Program, ProgramError, evaluate, parse_program
+from shepherd_pymunk.program import (FUNCTION_OPCODES, NOISE_HALF_WIDTH, Program, ProgramError, evaluate,
+                                     parse_program)
 from shepherd_pymunk.rng import next_u64
 from shepherd_pymunk.scenario import Scenario, all_feature_names
 
@@ -153,15 +154,15 @@ def test_deep_nesting_is_a_program_error_not_a_crash(depth: int, function: str) 
 
 # --- properties: text round-trip and stack size ---
 
-FUNCTIONS = {"add": 2, "sub": 2, "mul": 2, "div": 2, "neg": 1, "qif": 4}
+ARITY = {name: arity for name, (_, arity) in FUNCTION_OPCODES.items()}
 constants = st.floats(allow_nan=False, allow_infinity=False) | st.sampled_from([0.0, -0.0, 1.0, -1.0])
 leaves = constants | st.sampled_from(sorted(INDEX))
 
 
 def extend(children: st.SearchStrategy) -> st.SearchStrategy:
     """One function node over `children` subtrees."""
-    return st.sampled_from(sorted(FUNCTIONS)).flatmap(
-        lambda name: st.tuples(st.just(name), *[children] * FUNCTIONS[name]))
+    return st.sampled_from(sorted(ARITY)).flatmap(
+        lambda name: st.tuples(st.just(name), *[children] * ARITY[name]))
 
 
 subtrees = st.recursive(leaves, extend, max_leaves=40)

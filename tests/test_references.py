@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parent.parent
+REPOSITORY = Path(__file__).resolve().parent.parent
 SCANNED_SUFFIXES = (".py", ".md", ".yaml", ".toml")
 # Generated reports are rewritten by `evolution.paper`, not by hand.
 EXCLUDED_PREFIXES = ("docs/reproduction/",)
@@ -95,18 +95,18 @@ def reference_problems(name: str, text: str, root: Path) -> list[str]:
 def scanned_files() -> list[str]:
     """The repository's tracked text files that may hold references."""
     try:
-        listing = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True)
+        listing = subprocess.run(["git", "ls-files"], cwd=REPOSITORY, capture_output=True, text=True, check=True)
     except (OSError, subprocess.CalledProcessError):
         pytest.skip("not a git checkout")
     return [name for name in listing.stdout.splitlines()
             if name.endswith(SCANNED_SUFFIXES) and not name.startswith(EXCLUDED_PREFIXES)
-            and name != THIS_FILE and (ROOT / name).is_file()]
+            and name != THIS_FILE and (REPOSITORY / name).is_file()]
 
 
 def test_every_reference_names_an_existing_file_and_heading() -> None:
     """No tracked file cites a missing document, a missing heading, or SPEC.md."""
     problems = [problem for name in scanned_files()
-                for problem in reference_problems(name, (ROOT / name).read_text(encoding="utf-8"), ROOT)]
+                for problem in reference_problems(name, (REPOSITORY / name).read_text(encoding="utf-8"), REPOSITORY)]
     assert not problems, "broken references:\n" + "\n".join(problems)
 
 

@@ -30,8 +30,8 @@ from shepherd_pymunk.program import Program
 from shepherd_pymunk.scenario import Scenario, load_scenario
 from shepherd_pymunk.simulate import run_episodes
 
-ROOT = Path(__file__).resolve().parent.parent
-ONE_DOG = ROOT / "scenarios" / "one_dog.yaml"
+REPOSITORY = Path(__file__).resolve().parent.parent
+ONE_DOG = REPOSITORY / "scenarios" / "one_dog.yaml"
 
 
 def median_times(action: Callable[[], object], repeats: int) -> tuple[float, float]:
