@@ -82,6 +82,7 @@ def test_runs_do_not_depend_on_the_number_of_threads(small: Scenario, reference:
     assert len(reference.logbook) == 4 and reference.population[0].fitness.valid
 
 
+@pytest.mark.slow
 def test_a_dask_cluster_gives_the_local_result(small: Scenario, reference: State, reference_best: str,
                                                tmp_path: Path) -> None:
     from dask.distributed import Client, LocalCluster
@@ -198,6 +199,7 @@ def assert_same_run(run: Path, reference: Path) -> None:
     assert summary["best_fitness"] == reference_summary["best_fitness"]
 
 
+@pytest.mark.slow
 def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path: Path) -> None:
     run = tmp_path / "run"
     _, saved = stop_midway([str(write_scenario(tmp_path, ENDLESS)), "--out", str(run), "--quiet"], run,
@@ -207,6 +209,7 @@ def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path: Path) -> None
     assert_same_run(run, uninterrupted(tmp_path, generations))
 
 
+@pytest.mark.slow
 def test_ctrl_c_saves_and_says_how_to_resume(tmp_path: Path) -> None:
     run = tmp_path / "run"
     scenario = write_scenario(tmp_path, ENDLESS)

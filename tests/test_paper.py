@@ -13,6 +13,9 @@ from evolution.experiments import Experiment
 from evolution.paper_report import CONTROLLERS, FIGURES, VARIANTS
 
 
+pytestmark = pytest.mark.slow  # every test here runs the reproduction end to end
+
+
 @pytest.fixture(scope="module")
 def quick_report(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """One quick reproduction, shared by the tests of this module."""

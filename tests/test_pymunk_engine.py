@@ -261,6 +261,7 @@ def test_the_start_is_the_kernels_start(dogs: int) -> None:
         np.testing.assert_array_equal(track[:, 0], kernel_track[:, 0])
 
 
+@pytest.mark.slow
 def test_simple_dog_captures_as_many_sheep_as_in_the_kernel() -> None:
     # The one documented departure: pymunk's fence contact instead of the paper's reset rule
     # costs simple-dog about 0.02 of captured fraction (README). The issue bounds the
