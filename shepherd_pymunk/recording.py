@@ -42,6 +42,7 @@ import rerun.blueprint as rrb
 from .atomic import atomic_output
 from .episodes import Trajectories
 from .geometry import build_world, feature_offsets, fence_segments
+from .palette import CAPTURED_SHEEP, CENTRE_OF_MASS, DOG_COLOURS, FREE_SHEEP, NEAREST_FREE_SHEEP, STEERING_POINT
 from .rules import dog_features
 from .scenario import Scenario, dump_scenario
 
@@ -49,14 +50,8 @@ STEP = "step"
 GENERATION = "generation"
 APPLICATION_ID = "shepherd-gp"
 
-FREE_SHEEP = (225, 225, 225)
-CAPTURED_SHEEP = (80, 200, 120)
-DOG_COLOURS = ((255, 140, 0), (235, 70, 70), (90, 160, 255), (200, 100, 255))
 FENCE = (190, 140, 80)
 ENTRANCE = (80, 200, 120)
-NEAREST_FREE_SHEEP = (255, 220, 0)
-CENTRE_OF_MASS = (0, 210, 255)
-STEERING_POINT = (255, 0, 200)
 SHEEP_RADIUS, DOG_RADIUS, MARK_RADIUS, LINE_RADIUS = 0.8, 1.6, 0.7, 0.2
 # A velocity arrow reaches where the dog would be 3 steps on: one step is too short to see.
 VELOCITY_ARROW_STEPS = 3.0

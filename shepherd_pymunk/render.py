@@ -15,6 +15,7 @@ from typing import Callable
 
 import numpy as np
 from matplotlib.animation import FFMpegWriter
+from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
@@ -24,7 +25,7 @@ from PIL import Image
 from .atomic import atomic_output
 from .episodes import Trajectories
 from .geometry import fence_segments
-from .recording import CAPTURED_SHEEP, DOG_COLOURS
+from .palette import CAPTURED_SHEEP, dog_colour, rgb
 from .scenario import Scenario
 
 FORMATS = (".png", ".gif", ".mp4")
@@ -79,6 +80,23 @@ def render_episode(scenario: Scenario, trajectories: Trajectories, path: str | P
     return Path(path)
 
 
+def draw_field(axes: Axes, scenario: Scenario) -> None:
+    """Draw the scenario's field on `axes`: grass, the pen, the fences and the pen's open
+    entrance (dashed), in field units with y down (docs/world.md#coordinates) and MARGIN
+    round the fences, without axis lines or ticks."""
+    width, height = scenario.field.width, scenario.field.height
+    axes.set_xlim(-MARGIN, width + MARGIN)
+    axes.set_ylim(height + MARGIN, -MARGIN)
+    axes.set_aspect("equal")
+    axes.axis("off")
+    axes.add_patch(Rectangle((0, 0), width, height, facecolor=GRASS, edgecolor="none", zorder=0))
+    pen = scenario.pen
+    axes.add_patch(Rectangle((pen.x, pen.y), pen.size, pen.size, facecolor=PEN, edgecolor="none", zorder=1))
+    axes.add_collection(LineCollection(fence_segments(scenario), colors=FENCE, linewidths=2.0, zorder=5))
+    axes.plot([pen.x, pen.x + pen.size], [pen.y + pen.size] * 2, linestyle=(0, (4, 3)), color=FENCE,
+              linewidth=1.0, zorder=5)
+
+
 class _Scene:
     """The field drawn once, with the agents' artists that `show` moves to a frame."""
 
@@ -94,16 +112,8 @@ class _Scene:
         self.heading = self.figure.text(0.5, 0.99, "", ha="center", va="top", fontsize=font)
         top = 1.0 - 2.2 * font / 72 * DPI / size[1]
         axes = self.figure.add_axes((0.0, 0.0, 1.0, top))
-        axes.set_xlim(-MARGIN, width + MARGIN)
-        axes.set_ylim(height + MARGIN, -MARGIN)  # y down, as in docs/world.md#coordinates
-        axes.set_aspect("equal")
-        axes.axis("off")
-        axes.add_patch(Rectangle((0, 0), width, height, facecolor=GRASS, edgecolor="none", zorder=0))
+        draw_field(axes, scenario)
         pen = scenario.pen
-        axes.add_patch(Rectangle((pen.x, pen.y), pen.size, pen.size, facecolor=PEN, edgecolor="none", zorder=1))
-        axes.add_collection(LineCollection(fence_segments(scenario), colors=FENCE, linewidths=2.0, zorder=5))
-        axes.plot([pen.x, pen.x + pen.size], [pen.y + pen.size] * 2, linestyle=(0, (4, 3)), color=FENCE,
-                  linewidth=1.0, zorder=5)  # the open entrance
         # Captured sheep all sit at the pen's corner: the pen shows how many there are.
         self.pen_count = axes.text(pen.x + pen.size / 2, pen.y + pen.size / 2, "", ha="center", va="center",
                                    fontsize=2 * font, color=PEN_TEXT, zorder=4)
@@ -115,12 +125,13 @@ class _Scene:
             return max(2.0, 2 * radius * axes_pixels * 72 / DPI) ** 2
 
         dogs = trajectories.dogs.shape[2]
-        self.dog_colours = np.array([DOG_COLOURS[d % len(DOG_COLOURS)] for d in range(dogs)]) / 255
+        self.dog_colours = np.array([rgb(dog_colour(d)) for d in range(dogs)])
         self.sheep_trails = axes.add_collection(LineCollection([], colors=SHEEP_TRAIL, linewidths=0.6, zorder=2))
         self.dog_trails = axes.add_collection(LineCollection([], colors=self.dog_colours, linewidths=1.2, zorder=3))
         self.sheep = axes.scatter([], [], s=area(SHEEP_RADIUS), edgecolors=SHEEP_EDGE, linewidths=0.5, zorder=6)
-        self.dogs = axes.scatter([], [], s=area(DOG_RADIUS), c=self.dog_colours, edgecolors="black",
-                                 linewidths=0.8, zorder=7)
+        start = trajectories.dogs[episode, 0]  # `show` moves them; one colour per point from the start
+        self.dogs = axes.scatter(start[:, 0], start[:, 1], s=area(DOG_RADIUS), c=self.dog_colours,
+                                 edgecolors="black", linewidths=0.8, zorder=7)
 
     def show(self, frame: int, trail: int | None) -> None:
         """Move every artist to `frame`; trails cover the last `trail` frames (None: all)."""
@@ -134,7 +145,7 @@ class _Scene:
         self.sheep_trails.set_segments([sheep[first:end + 1, s] for s, end in enumerate(ends) if end > first])
         self.dog_trails.set_segments([dogs[first:frame + 1, d] for d in range(dogs.shape[1])])
         self.sheep.set_offsets(sheep[frame])
-        self.sheep.set_facecolors(np.where(free[:, None], 1.0, np.array(CAPTURED_SHEEP) / 255))
+        self.sheep.set_facecolors(np.where(free[:, None], 1.0, np.array(rgb(CAPTURED_SHEEP))))
         self.dogs.set_offsets(dogs[frame])
         captured = self.sheep_count - int(free.sum())
         self.pen_count.set_text(str(captured) if captured else "")
