@@ -19,7 +19,7 @@ from deap import tools
 
 from shepherd_pymunk.scenario import Scenario
 
-from .fitness import Backend, generation_fitness, validation_fitness
+from .fitness import Backend, generation_fractions, validation_fitness
 from .operators import Breeding, breed, initial_population
 from .primitives import Individual, Language, encode, language
 
@@ -77,18 +77,38 @@ class Evolution:
         return state
 
     def advance(self, state: State) -> None:
-        """Breed and evaluate the next generation, updating `state` in place."""
+        """Breed and evaluate the next generation, updating `state` in place.
+
+        With `gp.islands` > 1 the population is that many islands of equal size (contiguous
+        slices of it), each bred from itself; every `gp.migration_interval` generations
+        each island's `gp.migrants` fittest replace the least fit of the next island in a
+        ring (DEAP's migRing with selBest and selWorst), before breeding.
+        """
         started = time.perf_counter()
         rng = random.Random()
         rng.setstate(state.rng_state)
-        elites = [Individual(elite) for elite in tools.selBest(state.population, self.settings.elites)]
-        offspring, report = breed(state.population, self.settings.population - len(elites), self.language,
-                                  self.settings, rng)
-        state.population = elites + offspring
+        islands = self._islands(state.population)
+        self.migrate(islands, state.generation)
+        population = []
+        for island in islands:
+            elites = [Individual(elite) for elite in tools.selBest(island, self.settings.elites)]
+            offspring, report = breed(island, len(island) - len(elites), self.language, self.settings, rng)
+            population += elites + offspring
+            state.breeding.add(report)
+        state.population = population
         state.rng_state = rng.getstate()
-        state.breeding.add(report)
         state.generation += 1
         self._evaluate(state, started)
+
+    def _islands(self, population: list[Individual]) -> list[list[Individual]]:
+        size = len(population) // self.settings.islands
+        return [population[start:start + size] for start in range(0, len(population), size)]
+
+    def migrate(self, islands: list[list[Individual]], generation: int) -> None:
+        """In place, after `generation` is evaluated: when it is a migration generation, each
+        island's `gp.migrants` fittest replace the next island's least fit, in a ring."""
+        if len(islands) > 1 and generation % self.settings.migration_interval == 0:
+            tools.migRing(islands, self.settings.migrants, tools.selBest, replacement=tools.selWorst)
 
     def run(self, state: State | None = None, on_generation: Iterable[GenerationCallback] = ()) -> State:
         """Continue from `state` (or start) until `scenario.gp.generations` generations are
@@ -129,10 +149,26 @@ class Evolution:
         return pool[chosen], float(fitness[chosen]), len(pool)
 
     def _evaluate(self, state: State, started: float) -> None:
+        """Evaluate the generation on its episodes. With shared episodes, every distinct
+        program runs once (identical programs would score identically) and each individual
+        keeps its per-episode fractions as `cases` for lexicase."""
         programs = [encode(individual, self.language) for individual in state.population]
-        fitness = generation_fitness(self.backend, self.scenario, programs, self.scenario.seed, state.generation)
-        for individual, value in zip(state.population, fitness):
+        if self.settings.shared_episodes:
+            distinct = {program.text: index for index, program in reversed(list(enumerate(programs)))}
+            order = sorted(distinct.values())
+            fractions = generation_fractions(self.backend, self.scenario, [programs[i] for i in order],
+                                             self.scenario.seed, state.generation)
+            row_of = {programs[i].text: row for row, i in enumerate(order)}
+            cases = fractions[[row_of[program.text] for program in programs]]
+            evaluations = len(order)
+        else:
+            cases = generation_fractions(self.backend, self.scenario, programs, self.scenario.seed, state.generation)
+            evaluations = len(programs)
+        fitness = cases.mean(axis=1)
+        for individual, value, row in zip(state.population, fitness, cases):
             individual.fitness.values = (float(value),)
+            if self.settings.shared_episodes:
+                individual.cases = row
         state.hall_of_fame.update(state.population)
         sizes = np.array([len(individual) for individual in state.population])
         depths = np.array([individual.height for individual in state.population])
@@ -141,4 +177,4 @@ class Evolution:
         state.logbook.record(generation=state.generation, max=float(fitness.max()), mean=float(fitness.mean()),
                              min=float(fitness.min()), std=float(fitness.std()), size_mean=float(sizes.mean()),
                              size_max=int(sizes.max()), depth_mean=float(depths.mean()), depth_max=int(depths.max()),
-                             evaluations=len(programs), seconds=seconds)
+                             evaluations=evaluations, seconds=seconds)

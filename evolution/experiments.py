@@ -45,12 +45,12 @@ class Experiment:
 # The paper's evolved numbers come from the authors' final runs, which used four functions;
 # each evolution runs with the paper's six functions and with those four.
 EXPERIMENTS = (
-    Experiment("rand-dog", "baseline", "one_dog.yaml", (0.054, 0.001), "a random force each step", "Figure 3"),
-    Experiment("simple-dog", "baseline", "one_dog.yaml", (0.640, 0.002), "the hand-written dog", "Figure 3"),
-    Experiment("one-dog evolved", "evolution", "one_dog.yaml", (0.743, 0.003),
+    Experiment("rand-dog", "baseline", "paper/one_dog.yaml", (0.054, 0.001), "a random force each step", "Figure 3"),
+    Experiment("simple-dog", "baseline", "paper/one_dog.yaml", (0.640, 0.002), "the hand-written dog", "Figure 3"),
+    Experiment("one-dog evolved", "evolution", "paper/one_dog.yaml", (0.743, 0.003),
                "above simple-dog", "Figures 2 and 3"),
-    Experiment("split-dog", "split", "one_dog.yaml", None, "below rand-dog (no number)", "Figure 3"),
-    Experiment("three-dog evolved", "evolution", "three_dogs.yaml", (0.780, 0.003),
+    Experiment("split-dog", "split", "paper/one_dog.yaml", None, "below rand-dog (no number)", "Figure 3"),
+    Experiment("three-dog evolved", "evolution", "paper/three_dogs.yaml", (0.780, 0.003),
                "above the one-dog controller", "Figure 3"),
     Experiment("one-dog evolved, four functions", "evolution", "four_functions/one_dog.yaml", (0.743, 0.003),
                "above simple-dog", "Figure 3"),
@@ -59,7 +59,7 @@ EXPERIMENTS = (
     *(Experiment(f"adaptability/{variant}", "adaptability", scenario, None,
                  "the evolved three-dog controller against simple-dog", "Figure 4")
       for variant, scenario in (
-          ("reference", "three_dogs.yaml"), ("five_sheep", "adaptability/five_sheep.yaml"),
+          ("reference", "paper/three_dogs.yaml"), ("five_sheep", "adaptability/five_sheep.yaml"),
           ("hundred_sheep", "adaptability/hundred_sheep.yaml"), ("fast_sheep", "adaptability/fast_sheep.yaml"),
           ("weak_clustering", "adaptability/weak_clustering.yaml"),
           ("lower_half_spawn", "adaptability/lower_half_spawn.yaml"))),

@@ -2,8 +2,9 @@
 
 A measurement runs every program on `episodes` fresh starts. Episode e of a measurement
 runs program e mod n (programs interleaved, so that the engine's threads share big and
-small programs evenly) from the e-th seed of `episode_seeds(seed, n * episodes, stream)`.
-Every episode therefore has a fixed seed whoever runs it, and a backend may split the
+small programs evenly) from the e-th seed of `episode_seeds(seed, n * episodes, stream)`;
+with shared starts (`gp.shared_episodes`), from the (e // n)-th of `episode_seeds(seed,
+episodes, stream)`, so every program meets the same starts. Every episode therefore has a fixed seed whoever runs it, and a backend may split the
 episodes any way it likes: the fitnesses come out the same.
 
 Which stream each measurement draws its starts from is `streams.py`'s business.
@@ -73,20 +74,33 @@ class DaskBackend:
 
 
 def captured_fractions(backend: Backend, scenario: Scenario, programs: Sequence[Program], episodes: int,
-                       seed: int, stream: int) -> np.ndarray:
-    """Captured fractions, shape (len(programs), episodes), of every program on fresh starts."""
+                       seed: int, stream: int, shared: bool = False) -> np.ndarray:
+    """Captured fractions, shape (len(programs), episodes), of every program on fresh starts:
+    its own starts, or with `shared` the same starts for every program."""
     n = len(programs)
     plan = np.tile(np.arange(n, dtype=np.int64), episodes)
-    captured = backend.captured(programs, plan, episode_seeds(seed, n * episodes, stream))
+    if shared:
+        seeds = np.repeat(episode_seeds(seed, episodes, stream), n)
+    else:
+        seeds = episode_seeds(seed, n * episodes, stream)
+    captured = backend.captured(programs, plan, seeds)
     return (captured / scenario.sheep.count).reshape(episodes, n).T
+
+
+def generation_fractions(backend: Backend, scenario: Scenario, programs: Sequence[Program], seed: int,
+                         generation: int) -> np.ndarray:
+    """The captured fraction of each program of a generation in each of its scenario.episodes
+    episodes, shape (programs, episodes): new starts every generation, the same for every
+    program with `gp.shared_episodes`."""
+    return captured_fractions(backend, scenario, programs, scenario.episodes, seed, generation_stream(generation),
+                              shared=scenario.gp.shared_episodes)
 
 
 def generation_fitness(backend: Backend, scenario: Scenario, programs: Sequence[Program], seed: int,
                        generation: int) -> np.ndarray:
     """The paper's fitness of each program in a generation: the mean captured fraction over
     the scenario's episodes."""
-    fractions = captured_fractions(backend, scenario, programs, scenario.episodes, seed, generation_stream(generation))
-    return fractions.mean(axis=1)
+    return generation_fractions(backend, scenario, programs, seed, generation).mean(axis=1)
 
 
 def validation_fitness(backend: Backend, scenario: Scenario, programs: Sequence[Program], episodes: int,

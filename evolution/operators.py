@@ -8,17 +8,16 @@ Where the paper differs from DEAP's operators, these are small functions on DEAP
   and has no depth limit);
 - crossover: a child deeper than `max_depth` is discarded and its sibling kept, and the
   discards are counted (DEAP's staticLimit substitutes a parent instead).
-Tournament selection and the subtree swap do what DEAP's selTournament and cxOnePoint do,
-but draw from a private `random.Random`: DEAP's draw from the global generator, which
-another thread (an in-process Dask scheduler, say) may also draw from at any time, and
-that would make a run depend on timing. Depths count the root `pair` as depth 0, as DEAP's `height` does.
+The subtree swap does what DEAP's cxOnePoint does, and the selections of selection.py what
+DEAP's selectors do, but they draw from a private `random.Random`: DEAP's draw from the
+global generator, which another thread (an in-process Dask scheduler, say) may also draw
+from at any time, and that would make a run depend on timing. Depths count the root `pair` as depth 0, as DEAP's `height` does.
 """
 
 from __future__ import annotations
 
 import random
 from dataclasses import dataclass
-from operator import attrgetter
 from typing import Callable, Sequence
 
 from deap import gp
@@ -26,8 +25,7 @@ from deap import gp
 from shepherd_pymunk.scenario import GP
 
 from .primitives import Individual, Language, constant_node
-
-_FITNESS = attrgetter("fitness")
+from .selection import selector
 
 
 @dataclass
@@ -37,12 +35,14 @@ class Breeding:
     mutations: int = 0
     crossovers: int = 0
     discarded: int = 0  # crossover children deeper than max_depth
+    constant_mutations: int = 0
 
     def add(self, other: Breeding) -> None:
         """Accumulate `other` into this count."""
         self.mutations += other.mutations
         self.crossovers += other.crossovers
         self.discarded += other.discarded
+        self.constant_mutations += other.constant_mutations
 
 
 def node_depths(tree: Sequence) -> list[int]:
@@ -110,6 +110,16 @@ def mutate(individual: Individual, lang: Language, settings: GP, rng: random.Ran
     return individual
 
 
+def mutate_constant(individual: Individual, lang: Language, rng: random.Random) -> Individual:
+    """Replace, in place, one uniformly chosen constant with a fresh draw from normal(0,
+    sigma), as DEAP's mutEphemeral does in mode "one"; a tree without constants is left as
+    it is."""
+    constants = [index for index, node in enumerate(individual) if lang.is_constant(node)]
+    if constants:
+        individual[rng.choice(constants)] = constant_node(lang.constant.draw(rng))
+    return individual
+
+
 def crossover(first: Individual, second: Individual, max_depth: int,
               rng: random.Random) -> tuple[list[Individual], int]:
     """Swap uniformly chosen subtrees below the roots of two parents.
@@ -130,25 +140,25 @@ def crossover(first: Individual, second: Individual, max_depth: int,
     return kept, 2 - len(kept)
 
 
-def tournament(population: Sequence[Individual], size: int, rng: random.Random) -> Individual:
-    """The fittest of `size` individuals drawn uniformly with replacement (the first on ties)."""
-    return max((rng.choice(population) for _ in range(size)), key=_FITNESS)
-
-
 def breed(population: Sequence[Individual], count: int, lang: Language, settings: GP,
           rng: random.Random) -> tuple[list[Individual], Breeding]:
-    """`count` offspring of an evaluated population, each from a mutation (probability
-    `p_mutation`) or a crossover of tournament winners; the offspring's fitness is unset."""
+    """`count` offspring of an evaluated population, each from a subtree mutation
+    (probability `p_mutation`), a constant mutation (`p_constant_mutation`) or a crossover
+    of parents chosen by `gp.selection`; the offspring's fitness is unset."""
+    select = selector(population, settings, rng)
     offspring: list[Individual] = []
     report = Breeding()
     while len(offspring) < count:
-        if rng.random() < settings.p_mutation:
-            parent = tournament(population, settings.tournament_size, rng)
-            offspring.append(mutate(Individual(parent), lang, settings, rng))
+        draw = rng.random()
+        if draw < settings.p_mutation:
+            offspring.append(mutate(Individual(select()), lang, settings, rng))
             report.mutations += 1
+        elif draw < settings.p_mutation + settings.p_constant_mutation:
+            offspring.append(mutate_constant(Individual(select()), lang, rng))
+            report.constant_mutations += 1
         else:
-            first = tournament(population, settings.tournament_size, rng)
-            second = tournament(population, settings.tournament_size, rng)
+            first = select()
+            second = select()
             children, discarded = crossover(first, second, settings.max_depth, rng)
             offspring.extend(children[:count - len(offspring)])
             report.crossovers += 1

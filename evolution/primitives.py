@@ -46,6 +46,7 @@ class Individual(gp.PrimitiveTree):
     def __init__(self, content: list) -> None:
         super().__init__(content)
         self.fitness = Fitness()
+        self.cases: np.ndarray | None = None  # per-episode fractions, with shared episodes
 
 
 def pair(force_x: float, force_y: float) -> tuple[float, float]:
@@ -107,6 +108,10 @@ class Language:
     def is_constant_leaf(self, leaf: object) -> bool:
         """Whether `leaf`, drawn from `leaves`, stands for a fresh constant."""
         return leaf is self.leaves[-1]
+
+    def is_constant(self, node: gp.Primitive | gp.Terminal) -> bool:
+        """Whether a node of a tree is a constant (what `encode` writes as OP_CONST)."""
+        return node.arity == 0 and node.name not in self.codes
 
 
 def language(scenario: Scenario) -> Language:

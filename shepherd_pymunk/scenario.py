@@ -141,6 +141,15 @@ class GP(_Strict):
     # this many episodes, the best of them; 0: the hall of fame's first (the luckiest
     # 10-episode fitness, often far from the truest). The paper does not say how it chose.
     validation_episodes: Annotated[int, Field(ge=0, le=1_000_000)] = 1000
+    # Search options beyond the paper's algorithm (docs/world.md#search-options); each
+    # default is the paper's behaviour.
+    shared_episodes: bool = False
+    selection: Literal["tournament", "lexicase", "double_tournament"] = "tournament"
+    parsimony_size: Annotated[float, Field(ge=1, le=2)] = 1.4
+    p_constant_mutation: Annotated[float, Field(ge=0, le=1)] = 0.0
+    islands: Annotated[int, Field(ge=1, le=1000)] = 1
+    migration_interval: Annotated[int, Field(ge=1)] = 10
+    migrants: Annotated[int, Field(ge=0)] = 5
 
     @model_validator(mode="after")
     def _consistent(self) -> GP:
@@ -152,8 +161,18 @@ class GP(_Strict):
             raise ValueError("ramp_depth: must be <= max_depth")
         if self.elites >= self.population:
             raise ValueError("elites: must be < population")
-        if self.tournament_size > self.population:
-            raise ValueError("tournament_size: must be <= population")
+        if self.tournament_size > self.population // self.islands:
+            raise ValueError("tournament_size: must be <= the population of an island")
+        if self.p_mutation + self.p_constant_mutation > 1:
+            raise ValueError("p_constant_mutation: p_mutation + p_constant_mutation must be <= 1")
+        if self.selection == "lexicase" and not self.shared_episodes:
+            raise ValueError("selection: lexicase compares episodes, so it needs shared_episodes: true")
+        if self.population % self.islands:
+            raise ValueError(f"islands: must divide the population ({self.population})")
+        if self.elites >= self.population // self.islands:
+            raise ValueError("elites: must be < the population of an island")
+        if self.migrants >= self.population // self.islands:
+            raise ValueError("migrants: must be < the population of an island")
         return self
 
 

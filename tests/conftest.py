@@ -37,8 +37,8 @@ def scenario() -> Scenario:
 
 @pytest.fixture(scope="session")
 def multi_dog() -> Scenario:
-    """The paper's three-dog scenario with every feature group (scenarios/three_dogs.yaml)."""
-    return load_scenario(SCENARIOS / "three_dogs.yaml")
+    """The paper's three-dog scenario with every feature group (scenarios/paper/three_dogs.yaml)."""
+    return load_scenario(SCENARIOS / "paper" / "three_dogs.yaml")
 
 
 @pytest.fixture(scope="session")

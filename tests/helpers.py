@@ -13,9 +13,10 @@ from shepherd_pymunk.scenario import Scenario, load_scenario, parse_scenario
 #: The shipped scenario files.
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 
-#: The paper's three-dog world (scenarios/three_dogs.yaml: 3 dogs, every feature group), as
+#: The paper's three-dog world (scenarios/paper/three_dogs.yaml: 3 dogs, every feature group), as
 #: the keyword data in which it differs from the defaults.
-MULTI_DOG: dict[str, Any] = load_scenario(SCENARIOS / "three_dogs.yaml").model_dump(mode="json", exclude_defaults=True)
+MULTI_DOG: dict[str, Any] = load_scenario(SCENARIOS / "paper" / "three_dogs.yaml").model_dump(
+    mode="json", exclude_defaults=True)
 
 
 def make_scenario(**data: Any) -> Scenario:

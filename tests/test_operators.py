@@ -8,9 +8,9 @@ import random
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from evolution.operators import (breed, crossover, full_tree, grown_tree, initial_population, mutate, node_depths,
-                                 tournament)
+from evolution.operators import breed, crossover, full_tree, grown_tree, initial_population, mutate, node_depths
 from evolution.primitives import Individual, language
+from evolution.selection import tournament
 from shepherd_pymunk.scenario import GP
 
 from helpers import make_scenario

@@ -128,7 +128,7 @@ BAD = [
     ({"gp": {"functions": []}}, "gp.functions: must name at least one function"),
     ({"gp": {"functions": ["add", "add"]}}, "gp.functions: must not repeat"),
     ({"gp": {"population": 4, "elites": 4}}, "gp.elites: must be < population"),
-    ({"gp": {"population": 4, "tournament_size": 5}}, "gp.tournament_size: must be <= population"),
+    ({"gp": {"population": 4, "tournament_size": 5}}, "gp.tournament_size: must be <= the population of an island"),
     ({"parallel": {"backend": "dask"}}, "parallel.address: required when backend is dask"),
     ({"simulation": {"fence_jitter": 20.0}}, "simulation.fence_jitter: must be smaller"),
 ]
@@ -356,7 +356,8 @@ def test_extends_errors_end_a_command_with_status_2(tmp_path: Path, case: str,
 
 # --- the shipped scenarios ---
 
-SHIPPED_VARIANTS = sorted(SCENARIOS.glob("*/*.yaml"))
+SHIPPED_VARIANTS = sorted(path for path in SCENARIOS.rglob("*.yaml")
+                          if "extends" in yaml.safe_load(path.read_text(encoding="utf-8")))
 _CHANGES = re.compile(r"^# changes: (.+)$", re.MULTILINE)
 
 

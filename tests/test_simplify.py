@@ -217,6 +217,7 @@ def test_evolved_programs_shrink() -> None:
     assert statistics.median(ratios) < 0.9
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", NAMES)
 def test_evolved_programs_verify_on_ten_thousand_episodes(name: str, compiled: None) -> None:
     scenario, text = reproduction(name)

@@ -1,7 +1,7 @@
 # Adaptability study (the paper's Figure 4): 100 sheep instead of 20.
-# The three-dog world of scenarios/three_dogs.yaml with one change; simple-dog is run on
+# The three-dog world of scenarios/paper/three_dogs.yaml with one change; simple-dog is run on
 # it with one dog (evolution.paper overrides dogs.count and features).
 # changes: sheep.count
-extends: ../three_dogs.yaml
+extends: ../paper/three_dogs.yaml
 sheep:
   count: 100

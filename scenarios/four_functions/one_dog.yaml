@@ -1,8 +1,8 @@
 # The one-dog experiment with the function set of the authors' final runs: add, sub, mul
 # and qif (the paper lists div and neg too, which is the default;
-# see docs/world.md#genetic-program). Everything else as scenarios/one_dog.yaml.
+# see docs/world.md#genetic-program). Everything else as scenarios/paper/one_dog.yaml.
 # changes: gp.functions
-extends: ../one_dog.yaml
+extends: ../paper/one_dog.yaml
 name: one_dog_four_functions
 gp:
   functions: [add, sub, mul, qif]

@@ -1,0 +1,109 @@
+"""`python -m evolution.explain`: an evolved program made readable, and checked.
+
+    python -m evolution.explain scenarios/one_dog.yaml --controller runs/.../best.txt
+
+Simplifies the program exactly (shepherd_pymunk.simplify), checks the simplified program
+against the original on the same episodes (10,000 by default), prints both sizes, the
+verdict and a readable form (nested `if a <= b:` blocks, the force as arithmetic,
+constants rounded for reading), and writes into --out (default `explain-<program stem>/`):
+`simplified.txt` (the exact simplified program), `explain.md` (all of the above), and the
+pictures `policy.png` (the dog's force over its position, coloured by case) and
+`behaviour.png` (where the dogs spend their time, and the flock's centre of mass).
+Exit status 0 if the check passed, 1 if it did not.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Sequence
+
+from shepherd_pymunk.atomic import check_writable, prepare_folder, write_text_atomic
+from shepherd_pymunk.controllers import program_from_text
+from shepherd_pymunk.expression import Forest
+from shepherd_pymunk.policy_render import draw_behaviour, draw_policy, representative_others
+from shepherd_pymunk.readable import decision_tree, render
+from shepherd_pymunk.simplify import Simplified, Verification, simplify, verify
+from shepherd_pymunk.simulate import run_episodes
+
+from .cli import ControllerRequest, UserError, add_controller_arguments, run_command
+
+VERIFY_EPISODES = 10_000
+BEHAVIOUR_EPISODES = 200
+NOTES = ("Constants are rounded for reading; simplified.txt holds the exact program. "
+         "`/` is protected division (x / 0 is 1); `a <= b` is false when either side is NaN; "
+         "a non-finite force component counts as 0.")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The command line of `python -m evolution.explain`."""
+    parser = argparse.ArgumentParser(
+        prog="python -m evolution.explain",
+        description="Simplify a program exactly, check it on episodes, and write a readable form and pictures.")
+    add_controller_arguments(parser)
+    parser.add_argument("--episodes", type=int, default=VERIFY_EPISODES, metavar="N",
+                        help=f"episodes of the check (default {VERIFY_EPISODES:,}); the behaviour picture "
+                             f"records the first {BEHAVIOUR_EPISODES} of them")
+    parser.add_argument("--out", metavar="DIR", help="where to write (default: explain-<program stem>/)")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Explain the program; 0 if the simplified program verified, 1 if not."""
+    args = build_parser().parse_args(argv)
+    if args.episodes < 1:
+        raise UserError(f"--episodes: must be >= 1 (got {args.episodes})")
+    request = ControllerRequest.from_arguments(args)
+    out = check_writable(Path(args.out or f"explain-{Path(args.controller).stem}"), folder=True)
+    scenario = request.scenario
+    result = simplify(request.program.text, scenario)
+    check = verify(scenario, result.original, result.text, episodes=args.episodes, seed=request.seed,
+                   engine=request.engine)
+    forest = Forest()
+    tree = decision_tree(forest.parse(result.text, scenario), forest)
+    readable = "\n".join(render(tree))
+    program = program_from_text(result.text, scenario)
+    recorded = run_episodes(scenario, program, min(BEHAVIOUR_EPISODES, args.episodes), seed=request.seed,
+                            engine=request.engine, trajectories=True).trajectories
+    assert recorded is not None
+    summary = [f"{request.name} on {scenario.name}: {result.size_before} nodes -> {result.size_after} nodes",
+               f"simplified: {result.text}", f"verification: {check.describe()}",
+               f"reads: {', '.join(result.features_read) or '(nothing)'}; "
+               f"never reads: {', '.join(result.features_unread) or '(nothing)'}"]
+    print("\n".join(summary), readable, sep="\n\n")
+
+    prepare_folder(out)
+    write_text_atomic(out / "simplified.txt", result.text + "\n")
+    name = f"{Path(request.name).stem} on {scenario.name}"
+    draw_policy(scenario, program, tree, representative_others(recorded), out / "policy.png", f"{name}: the dog's force (direction) by case")
+    draw_behaviour(scenario, recorded, out / "behaviour.png",
+                   f"{name}: where the dogs are over {recorded.sheep.shape[0]} episodes")
+    write_text_atomic(out / "explain.md", explanation(name, result, check, readable))
+    print(f"\nwrote {out}/: simplified.txt, explain.md, policy.png, behaviour.png")
+    return 0 if check.identical else 1
+
+
+def explanation(name: str, result: Simplified, check: Verification, readable: str) -> str:
+    """The Markdown of `explain.md`."""
+    never = ", ".join(f"`{n}`" for n in result.features_unread) or "none: every feature matters"
+    return "\n".join([
+        f"# {name}", "",
+        f"Simplified exactly from {result.size_before} to {result.size_after} nodes: the same force, bit for "
+        "bit, for every input the world can produce (docs/world.md#feature-ranges).", "",
+        f"Verification: {check.describe()}. Both programs ran the same episodes; captures and every "
+        "position and velocity at every step were compared bit for bit.", "",
+        f"Features read: {', '.join(f'`{n}`' for n in result.features_read) or 'none'}. Never read: {never}.", "",
+        "## Readable form", "", "```python", readable, "```", "", NOTES, "",
+        "## Simplified program (exact)", "", "```", result.text, "```", "",
+        "## Pictures", "",
+        "![policy](policy.png)", "",
+        "`policy.png`: the dog's force direction at each of its positions, for four positions of the nearest "
+        "sheep (white; the only sheep, so also the centre of mass), other dogs (if any) where they are on average; "
+        "colours are the cases above, dots a zero force.", "",
+        "![behaviour](behaviour.png)", "",
+        "`behaviour.png`: where the dogs spend their time over the recorded episodes (square-root colour scale), and the free "
+        "flock's centre of mass in the first few (cyan, a dot at the start).", ""])
+
+
+if __name__ == "__main__":
+    run_command(main)

@@ -1,0 +1,216 @@
+"""The search options beyond the paper's algorithm (docs/world.md#search-options): what each
+does, that the paper's configuration stays exactly the paper's, and that every option
+keeps runs deterministic whatever the number of threads, and resumable exactly."""
+
+from __future__ import annotations
+
+import random
+from pathlib import Path
+
+import numpy as np
+import pytest
+from deap import tools
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from evolution import Evolution, LocalBackend, evolve
+from evolution.fitness import generation_fractions
+from evolution.operators import breed, full_tree, mutate_constant
+from evolution.primitives import Individual, constant_node, language, tree_from_text
+from evolution.selection import EpsilonLexicase, double_tournament
+from shepherd_pymunk.controllers import load_controller, program_from_text
+from shepherd_pymunk.scenario import GP, ScenarioError, load_scenario
+
+from helpers import SCENARIOS, make_scenario
+
+# Every option at once, small.
+SEARCH = {"episodes": 4, "seed": 11, "simulation": {"steps": 120},
+          "gp": {"population": 24, "generations": 5, "final_episodes": 40, "validation_episodes": 20,
+                 "shared_episodes": True, "selection": "lexicase", "p_constant_mutation": 0.2,
+                 "islands": 3, "migration_interval": 2, "migrants": 2, "tournament_size": 3}}
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _warm(compiled: None) -> None:
+    """Every test here runs the compiled kernel."""
+
+
+def trace(state) -> tuple[list[dict], list[str]]:
+    """What a run computed: its logbook without timings, and its hall of fame."""
+    rows = [{k: v for k, v in row.items() if k != "seconds"} for row in state.logbook]
+    return rows, [str(individual) for individual in state.hall_of_fame]
+
+
+# --- the paper's configuration is today's, bit for bit ---
+
+def test_the_paper_scenarios_give_the_paper_algorithms_logbooks() -> None:
+    """Short runs of scenarios/paper/, against logbooks recorded before the search options
+    existed (same seeds, same sizes)."""
+    expected = {
+        "one_dog.yaml": ({"gp.population": 20, "gp.generations": 3, "seed": 5},
+                         [(0.05499999999999999, 0.007250000000000001, 58.75), (0.085, 0.015000000000000003, 65.7),
+                          (0.035, 0.00575, 67.45)]),
+        "three_dogs.yaml": ({"gp.population": 12, "gp.generations": 2, "seed": 6},
+                            [(0.06000000000000001, 0.014583333333333335, 43.0),
+                             (0.05500000000000001, 0.011250000000000001, 23.166666666666668)]),
+    }
+    for name, (overrides, rows) in expected.items():
+        scenario = load_scenario(SCENARIOS / "paper" / name).with_overrides(**overrides)
+        state = Evolution(scenario, LocalBackend(scenario)).run()
+        assert [(row["max"], row["mean"], row["size_mean"]) for row in state.logbook] == rows, name
+        assert [row["evaluations"] for row in state.logbook] == [scenario.gp.population] * len(rows)
+
+
+def test_the_paper_scenarios_use_the_paper_settings() -> None:
+    for name in ("one_dog.yaml", "three_dogs.yaml"):
+        gp = load_scenario(SCENARIOS / "paper" / name).gp
+        paper = GP(generations=gp.generations)
+        assert gp == paper and gp.tournament_size == 2 and not gp.shared_episodes and gp.islands == 1
+
+
+# --- shared episodes and the cache ---
+
+def test_shared_episodes_give_every_program_the_same_starts() -> None:
+    scenario = make_scenario(episodes=5, seed=2, gp={"shared_episodes": True})
+    simple = load_controller("simple-dog", scenario)
+    other = program_from_text("pair(nfs_x, nfs_y)", scenario)
+    fractions = generation_fractions(LocalBackend(scenario), scenario, [simple, other, simple], scenario.seed, 4)
+    np.testing.assert_array_equal(fractions[0], fractions[2])  # same program, same starts: same fractions
+    alone = generation_fractions(LocalBackend(scenario), scenario, [simple], scenario.seed, 4)
+    np.testing.assert_array_equal(alone[0], fractions[0])  # the starts do not depend on who else runs
+    independent = generation_fractions(LocalBackend(scenario), make_scenario(episodes=5, seed=2),
+                                       [simple, simple], scenario.seed, 4)
+    assert not np.array_equal(independent[0], independent[1])  # the paper's way: starts of its own
+
+
+def test_identical_programs_are_evaluated_once() -> None:
+    scenario = make_scenario(**SEARCH)
+    evolution = Evolution(scenario, LocalBackend(scenario))
+    state = evolution.start()
+    state.population[5] = Individual(state.population[0])  # a clone, as crossover often makes
+    evolution._evaluate(state, 0.0)
+    distinct = {str(individual) for individual in state.population}
+    assert state.logbook[-1]["evaluations"] == len(distinct) < len(state.population)
+    assert state.population[5].fitness.values == state.population[0].fitness.values
+    np.testing.assert_array_equal(state.population[5].cases, state.population[0].cases)
+
+
+# --- selection ---
+
+def population_with_cases(cases: list[list[float]]) -> list[Individual]:
+    lang = language(make_scenario())
+    population = []
+    for row in cases:
+        individual = full_tree(lang, random.Random(len(population)), 1)
+        individual.cases = np.array(row)
+        individual.fitness.values = (float(np.mean(row)),)
+        population.append(individual)
+    return population
+
+
+def test_lexicase_picks_specialists_a_mean_would_not() -> None:
+    # Individual 3 has the best mean but is best on no episode; 0, 1 and 2 are each best on
+    # one. Most of the population captures nothing, so every epsilon is 0.
+    population = population_with_cases([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.7], [0.6, 0.6, 0.6],
+                                        *[[0.0, 0.0, 0.0]] * 3])
+    select = EpsilonLexicase(population, random.Random(0))
+    assert not select.epsilon.any()
+    chosen = {id(select()) for _ in range(300)}
+    assert chosen == {id(population[0]), id(population[1]), id(population[2])}
+
+
+def test_lexicase_epsilon_is_the_median_absolute_deviation() -> None:
+    population = population_with_cases([[0.0, 1.0], [0.5, 1.0], [1.0, 1.0], [0.8, 0.2]])
+    select = EpsilonLexicase(population, random.Random(0))
+    np.testing.assert_allclose(select.epsilon, [0.25, 0.0])
+
+
+@settings(max_examples=50, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1))
+def test_double_tournament_prefers_the_smaller_winner(seed: int) -> None:
+    lang = language(make_scenario())
+    small, large = full_tree(lang, random.Random(1), 1), full_tree(lang, random.Random(2), 3)
+    for individual in (small, large):
+        individual.fitness.values = (0.5,)
+    rng, replay = random.Random(seed), random.Random(seed)
+    for _ in range(20):
+        # Equal fitness: each fitness tournament returns its first draw. With parsimony_size
+        # 2 the smaller of the two winners always wins.
+        winners = [replay.choice([small, large]) for _ in range(4)][::2]
+        replay.random()
+        expected = small if small in winners else large
+        assert double_tournament([small, large], 2, 2.0, rng) is expected
+
+
+def test_constant_mutation_redraws_one_constant() -> None:
+    scenario = make_scenario()
+    lang = language(scenario)
+    tree = tree_from_text("pair(add(dog_x, 3.5), mul(nfs_y, -2.0))", lang)
+    mutated = mutate_constant(Individual(tree), lang, random.Random(4))
+    changed = [i for i, (a, b) in enumerate(zip(tree, mutated)) if a.name != b.name]
+    assert len(mutated) == len(tree) and len(changed) == 1 and lang.is_constant(mutated[changed[0]])
+    no_constants = tree_from_text("pair(dog_x, nfs_y)", lang)
+    assert str(mutate_constant(Individual(no_constants), lang, random.Random(4))) == str(no_constants)
+    assert lang.is_constant(constant_node(1.0)) and not lang.is_constant(tree[2])
+
+
+def test_breeding_counts_constant_mutations() -> None:
+    scenario = make_scenario(gp={"p_mutation": 0.0, "p_constant_mutation": 1.0})
+    lang = language(scenario)
+    population = [full_tree(lang, random.Random(i), 2) for i in range(6)]
+    for individual in population:
+        individual.fitness.values = (0.1,)
+    offspring, report = breed(population, 6, lang, scenario.gp, random.Random(0))
+    assert (report.constant_mutations, report.mutations, report.crossovers) == (6, 0, 0)
+    sizes = {len(parent) for parent in population}
+    assert all(len(child) in sizes for child in offspring)  # a constant changed, nothing grown
+
+
+# --- islands ---
+
+def test_islands_migrate_their_best_in_a_ring() -> None:
+    scenario = make_scenario(**SEARCH)
+    evolution = Evolution(scenario, LocalBackend(scenario))
+    state = evolution.start()
+    islands = evolution._islands(state.population)
+    assert [len(island) for island in islands] == [8, 8, 8]
+    best = [tools.selBest(island, 2) for island in islands]
+    worst = [tools.selWorst(island, 2) for island in islands]
+    evolution.migrate(islands, 0)
+    for source, target in ((0, 1), (1, 2), (2, 0)):
+        ids = [id(individual) for individual in islands[target]]
+        assert all(id(migrant) in ids for migrant in best[source])  # the fittest of the island before
+        assert len(islands[target]) == 8
+        assert sum(id(gone) in ids for gone in worst[target]) <= sum(gone in best[source] for gone in worst[target])
+    unchanged = evolution._islands(state.population)
+    evolution.migrate(unchanged, 1)  # not a migration generation
+    assert [list(map(id, island)) for island in unchanged] == [list(map(id, island))
+                                                                for island in evolution._islands(state.population)]
+
+
+def test_island_settings_are_checked() -> None:
+    for gp, words in (({"population": 10, "islands": 3}, "gp.islands: must divide the population"),
+                      ({"population": 12, "islands": 4, "migrants": 3}, "gp.migrants: must be <"),
+                      ({"selection": "lexicase"}, "gp.selection: lexicase compares episodes"),
+                      ({"p_mutation": 0.6, "p_constant_mutation": 0.5}, "gp.p_constant_mutation")):
+        with pytest.raises(ScenarioError, match=words):
+            make_scenario(gp=gp)
+
+
+# --- every option keeps the project's guarantees ---
+
+def test_every_option_is_deterministic_whatever_the_threads() -> None:
+    scenario = make_scenario(**SEARCH)
+    one = Evolution(scenario, LocalBackend(scenario, threads=1)).run()
+    every = Evolution(scenario, LocalBackend(scenario)).run()
+    assert trace(one) == trace(every)
+    assert any(row["evaluations"] < scenario.gp.population for row in one.logbook)  # the cache hits
+
+
+def test_every_option_resumes_exactly(tmp_path: Path) -> None:
+    scenario = make_scenario(**SEARCH)
+    whole = evolve(scenario, tmp_path / "whole")
+    evolve(scenario.with_overrides(**{"gp.generations": 2}), tmp_path / "parts")
+    resumed = evolve(scenario, tmp_path / "parts", resume=True)
+    assert resumed.logbook == [row | {"seconds": resumed.logbook[i]["seconds"]} for i, row in enumerate(whole.logbook)]
+    assert resumed.best_text == whole.best_text and resumed.fitness == whole.fitness
