@@ -22,7 +22,7 @@ from shepherd_pymunk.atomic import check_writable, prepare_folder, write_text_at
 from shepherd_pymunk.controllers import program_from_text
 from shepherd_pymunk.expression import Forest
 from shepherd_pymunk.policy_render import draw_behaviour, draw_policy, representative_others
-from shepherd_pymunk.readable import decision_tree, render
+from shepherd_pymunk.readable import Tree, decision_tree, render
 from shepherd_pymunk.simplify import Simplified, Verification, simplify, verify
 from shepherd_pymunk.simulate import run_episodes
 
@@ -62,25 +62,28 @@ def main(argv: Sequence[str] | None = None) -> int:
     forest = Forest()
     tree = decision_tree(forest.parse(result.text, scenario), forest)
     readable = "\n".join(render(tree))
-    program = program_from_text(result.text, scenario)
-    recorded = run_episodes(scenario, program, min(BEHAVIOUR_EPISODES, args.episodes), seed=request.seed,
-                            engine=request.engine, trajectories=True).trajectories
-    assert recorded is not None
-    summary = [f"{request.name} on {scenario.name}: {result.size_before} nodes -> {result.size_after} nodes",
-               f"simplified: {result.text}", f"verification: {check.describe()}",
-               f"reads: {', '.join(result.features_read) or '(nothing)'}; "
-               f"never reads: {', '.join(result.features_unread) or '(nothing)'}"]
-    print("\n".join(summary), readable, sep="\n\n")
-
-    prepare_folder(out)
-    write_text_atomic(out / "simplified.txt", result.text + "\n")
+    print(f"{request.name} on {scenario.name}: {result.size_before} nodes -> {result.size_after} nodes",
+          f"simplified: {result.text}", f"verification: {check.describe()}",
+          f"reads: {', '.join(result.features_read) or '(nothing)'}; "
+          f"never reads: {', '.join(result.features_unread) or '(nothing)'}", "", readable, sep="\n")
     name = f"{Path(request.name).stem} on {scenario.name}"
-    draw_policy(scenario, program, tree, representative_others(recorded), out / "policy.png", f"{name}: the dog's force (direction) by case")
-    draw_behaviour(scenario, recorded, out / "behaviour.png",
-                   f"{name}: where the dogs are over {recorded.sheep.shape[0]} episodes")
+    write_pictures(request, result.text, tree, min(BEHAVIOUR_EPISODES, args.episodes), prepare_folder(out), name)
+    write_text_atomic(out / "simplified.txt", result.text + "\n")
     write_text_atomic(out / "explain.md", explanation(name, result, check, readable))
     print(f"\nwrote {out}/: simplified.txt, explain.md, policy.png, behaviour.png")
     return 0 if check.identical else 1
+
+
+def write_pictures(request: ControllerRequest, text: str, tree: Tree, episodes: int, out: Path, name: str) -> None:
+    """Record `episodes` episodes of the program `text` and draw policy.png and behaviour.png into `out`."""
+    scenario = request.scenario
+    program = program_from_text(text, scenario)
+    recorded = run_episodes(scenario, program, episodes, seed=request.seed, engine=request.engine,
+                            trajectories=True).trajectories
+    assert recorded is not None
+    draw_policy(scenario, program, tree, representative_others(recorded), out / "policy.png",
+                f"{name}: the dog's force (direction) by case")
+    draw_behaviour(scenario, recorded, out / "behaviour.png", f"{name}: where the dogs are over {episodes} episodes")
 
 
 def explanation(name: str, result: Simplified, check: Verification, readable: str) -> str:

@@ -113,9 +113,15 @@ def feature_ranges(scenario: Scenario) -> dict[str, Range]:
 
     Positions (own, other dogs', the nearest free sheep's, the free sheep's centre of mass)
     lie in [0, W] x [0, H]; the steering point, steering_distance s beyond the nearest free
-    sheep, in [-s, W + s] x [-s, H + s]; all finite (docs/world.md#feature-ranges). None is
-    -0.0: every position is a sum that starts from a draw lo + (hi - lo) u, u >= 0, or a
-    fence's coordinate and U[0, jitter) offsets, and a sum is -0.0 only if both terms are.
+    sheep, in [-s, W + s] x [-s, H + s]; all finite (docs/world.md#feature-ranges, which
+    also says by how little rounding can pass those bounds: each is widened by SLACK).
+    No feature is -0.0. A float sum is -0.0 only if both its terms are, and every
+    coordinate of the batch engine comes from a sum or a draw that is not: a spawn draw
+    lo + (hi - lo) u with u >= 0, a move p + v dt, a fence reset at - U[0, j) or at + U[0, j)
+    with `at` > 0, an outer reset U[0, j) or W - U[0, j); the nearest sheep is such a
+    position or (W, H), the centre of mass a sum of them over a count, the steering point
+    the nearest sheep plus an offset. In the pymunk engine positions stay strictly inside
+    the field. Captured sheep, which sit at the pen's corner, are no feature.
     """
     width, height, s = scenario.field.width, scenario.field.height, scenario.steering_distance
     pad = SLACK * (max(width, height) + s)

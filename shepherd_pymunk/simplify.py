@@ -15,8 +15,9 @@ and
 
 - folds constant subexpressions with the evaluator itself (`program.evaluate`);
 - replaces a subexpression whose range is one finite value by that constant;
-- drops every qif branch no reachable input takes (the comparison's ranges, or a
-  comparison already decided on the path), and a qif whose branches are equal;
+- drops every qif branch no reachable input takes: by the comparison's ranges, by a
+  comparison already decided on the path, or by monotonicity (x <= x + y when y >= 0,
+  so that, say, (x + y) - y >= 0), and a qif whose branches are equal;
 - applies identities only where they hold bit for bit: neg(neg(x)) is x; x - x is +0.0
   only for finite x; x + 0.0 is x only if x is never -0.0 (-0.0 + 0.0 is +0.0); x / x
   is 1.0 only if x is never infinite or NaN (the protected 0 / 0 is 1); qif(a, a, c, d)

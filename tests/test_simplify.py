@@ -4,7 +4,6 @@ episodes run with the original and the simplified program."""
 from __future__ import annotations
 
 import math
-import statistics
 from pathlib import Path
 
 import numpy as np
@@ -207,14 +206,17 @@ def reproduction(name: str) -> tuple[Scenario, str]:
 NAMES = ["one_dog", "one_dog_four_functions", "three_dogs", "three_dogs_four_functions"]
 
 
-def test_evolved_programs_shrink() -> None:
-    ratios = []
-    for name in NAMES:
-        scenario, text = reproduction(name)
-        result = simplify(text, scenario)
-        assert result.size_after < result.size_before
-        ratios.append(result.size_after / result.size_before)
-    assert statistics.median(ratios) < 0.9
+# Nodes before and after, as measured when the simplifier was written: none may grow.
+EVOLVED_SIZES = {"one_dog": (184, 139), "one_dog_four_functions": (103, 55), "three_dogs": (52, 51),
+                 "three_dogs_four_functions": (325, 321)}
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_evolved_programs_shrink(name: str) -> None:
+    scenario, text = reproduction(name)
+    result = simplify(text, scenario)
+    before, after = EVOLVED_SIZES[name]
+    assert result.size_before == before and result.size_after <= after
 
 
 @pytest.mark.slow
