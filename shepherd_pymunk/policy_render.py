@@ -51,14 +51,7 @@ def draw_policy(scenario: Scenario, program: Program, tree: Tree, others: np.nda
     """Draw the force of dog 0 over its position, one panel per `panel_sheep` position (the
     only sheep, so also the centre of mass), the other dogs at `others` (dogs - 1, 2); the
     arrows' colours are the cases of `tree`. Returns the path."""
-    world = build_world(scenario)
-    c = world.constants
-    workspace = controls_workspace(world.feature_count, program.stack_size)
-    features, force = np.zeros(world.feature_count), np.zeros((world.dogs, 2))
-    rng_state = np.zeros(1, dtype=np.uint64)
     width, height = scenario.field.width, scenario.field.height
-    xs = (np.arange(GRID) + 0.5) * width / GRID
-    ys = (np.arange(GRID) + 0.5) * height / GRID
     figure = Figure(figsize=(10, 10.8), dpi=DPI, facecolor="white")
     FigureCanvasAgg(figure)
     figure.suptitle(title, fontsize=11)
@@ -66,17 +59,9 @@ def draw_policy(scenario: Scenario, program: Program, tree: Tree, others: np.nda
     for panel, sheep_at in enumerate(panel_sheep(scenario)):
         axes = figure.add_subplot(2, 2, panel + 1)
         draw_field(axes, scenario)
-        sheep = np.array([sheep_at])
-        free = np.ones(1, dtype=np.bool_)
-        arrows = []
-        for x in xs:
-            for y in ys:
-                dogs = np.vstack([[x, y], others])
-                dog_forces(c, program.code, program.code_args, dogs, sheep, free, rng_state, force, workspace)
-                dog_features(c, 0, dogs, sheep, free, features)
-                arrows.append((x, y, force[0, 0], force[0, 1], case_of(tree, features, scenario)))
-        seen |= {int(a[4]) for a in arrows}
-        _quiver(axes, np.array(arrows), min(width, height) / GRID)
+        arrows = policy_arrows(scenario, program, tree, sheep_at, others)
+        seen |= set(arrows[:, 4].astype(int))
+        _quiver(axes, arrows, min(width, height) / GRID)
         axes.scatter([sheep_at[0]], [sheep_at[1]], s=120, c="white", edgecolors=SHEEP_EDGE, linewidths=1.5, zorder=8)
         for d, (ox, oy) in enumerate(others, start=1):
             axes.scatter([ox], [oy], s=90, color=rgb(dog_colour(d)), edgecolors="black", zorder=8)
@@ -88,17 +73,37 @@ def draw_policy(scenario: Scenario, program: Program, tree: Tree, others: np.nda
     return _save(figure, path)
 
 
+def policy_arrows(scenario: Scenario, program: Program, tree: Tree, sheep_at: tuple[float, float],
+                  others: np.ndarray) -> np.ndarray:
+    """Rows (x, y, fx, fy, case) for dog 0 at the centre of each of GRID x GRID cells of the
+    field, one sheep at `sheep_at`, the other dogs at `others`: the force as the engines'
+    rule computes it (`rules.dog_forces`), and the case the dog's features reach."""
+    world = build_world(scenario)
+    workspace = controls_workspace(world.feature_count, program.stack_size)
+    features, force = np.zeros(world.feature_count), np.zeros((world.dogs, 2))
+    rng_state = np.zeros(1, dtype=np.uint64)
+    sheep, free = np.array([sheep_at]), np.ones(1, dtype=np.bool_)
+    rows = []
+    for x in (np.arange(GRID) + 0.5) * scenario.field.width / GRID:
+        for y in (np.arange(GRID) + 0.5) * scenario.field.height / GRID:
+            dogs = np.vstack([[x, y], others])
+            dog_forces(world.constants, program.code, program.code_args, dogs, sheep, free, rng_state, force,
+                       workspace)
+            dog_features(world.constants, 0, dogs, sheep, free, features)
+            rows.append((x, y, force[0, 0], force[0, 1], case_of(tree, features, scenario)))
+    return np.array(rows)
+
+
 def _quiver(axes: Axes, arrows: np.ndarray, cell: float) -> None:
-    """Unit arrows (x, y, fx, fy, case) half a cell long; a zero force is a dot."""
+    """Arrows (x, y, fx, fy, case) of one length, 0.8 cell: the direction only; a zero force is a dot."""
     x, y, fx, fy, case = arrows.T
     length = np.hypot(fx, fy)
     moving = length > 0
-    colours = [_case_colour(int(k)) for k in case]
-    scale = np.where(moving, 0.8 * cell / np.where(moving, length, 1.0), 0.0)
-    axes.quiver(x[moving], y[moving], (fx * scale)[moving], (fy * scale)[moving],
-                color=[c for c, m in zip(colours, moving) if m], angles="xy", scale_units="xy", scale=1.0,
-                width=0.004, zorder=6)
-    axes.scatter(x[~moving], y[~moving], s=6, color=[c for c, m in zip(colours, moving) if not m], zorder=6)
+    colours = np.array([_case_colour(int(k)) for k in case])
+    scale = 0.8 * cell / np.where(moving, length, 1.0)
+    axes.quiver(x[moving], y[moving], (fx * scale)[moving], (fy * scale)[moving], color=colours[moving],
+                angles="xy", scale_units="xy", scale=1.0, width=0.004, zorder=6)
+    axes.scatter(x[~moving], y[~moving], s=6, color=colours[~moving], zorder=6)
 
 
 def _case_colour(case: int) -> tuple[float, float, float, float]:

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -51,6 +53,20 @@ def test_mp4_without_ffmpeg_says_so(tmp_path: Path, trajectories: Trajectories) 
     with pytest.raises(RenderError, match="ffmpeg"):
         render_episode(SCENARIO, trajectories, tmp_path / "episode.mp4")
     assert not list(tmp_path.iterdir())
+
+
+def test_drawing_does_not_import_rerun() -> None:
+    code = "import sys, shepherd_pymunk.render, shepherd_pymunk.policy_render; print('rerun' in sys.modules)"
+    assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout == "False\n"
+
+
+def test_a_still_of_several_dogs(tmp_path: Path) -> None:
+    scenario = parse_scenario({"name": "three", "simulation": {"steps": 20}, "dogs": {"count": 3}})
+    results = run_episodes(scenario, load_controller("simple-dog", scenario), 1, seed=1, trajectories=True)
+    assert results.trajectories is not None
+    path = render_episode(scenario, results.trajectories, tmp_path / "three.png", size=(200, 200))
+    with Image.open(path) as image:
+        assert image.size == (200, 200)
 
 
 def run_render(argv: list[str]) -> int:
