@@ -28,6 +28,7 @@ CONSTANTS = (
     "V_SHEEP", "V_DOG", "DT", "JITTER", "STEER_DISTANCE",
     "SHEEP_X0", "SHEEP_X1", "SHEEP_Y0", "SHEEP_Y1",
     "DOG_X0", "DOG_X1", "DOG_Y0", "DOG_Y1",
+    "STEER_ANCHOR_X", "STEER_ANCHOR_Y", "MASS_OF_ALL_SHEEP",
     *(_offset_name(group) for group in FEATURE_GROUPS),  # POSITION_AT, ..., STEERING_POINT_AT
 )
 globals().update({name: index for index, name in enumerate(CONSTANTS)})
@@ -65,6 +66,14 @@ def feature_offsets(dog_count: int) -> dict[str, int]:
     return offsets
 
 
+def steering_anchor(scenario: Scenario) -> tuple[float, float]:
+    """The point the steering ray starts from (`steering_anchor`): the pen entrance's
+    midpoint, or the pen's centre."""
+    pen = scenario.pen
+    y = pen.y + pen.size if scenario.steering_anchor == "entrance" else pen.y + pen.size / 2.0
+    return pen.x + pen.size / 2.0, y
+
+
 def world_constants(scenario: Scenario) -> np.ndarray:
     """Every number the rules read, packed in the order of CONSTANTS."""
     c = np.zeros(N_CONSTANTS)
@@ -74,6 +83,8 @@ def world_constants(scenario: Scenario) -> np.ndarray:
     c[[D_S, D_D, D_F]] = forces.d_s, forces.d_d, forces.d_f
     c[[V_SHEEP, V_DOG, DT, JITTER]] = scenario.sheep.v_max, scenario.dogs.v_max, sim.dt, sim.fence_jitter
     c[STEER_DISTANCE] = scenario.steering_distance
+    c[[STEER_ANCHOR_X, STEER_ANCHOR_Y]] = steering_anchor(scenario)
+    c[MASS_OF_ALL_SHEEP] = scenario.centre_of_mass_over == "all"
     for first, region in ((SHEEP_X0, scenario.sheep_spawn), (DOG_X0, scenario.dog_spawn)):
         c[first:first + 4] = region.x.low, region.x.high, region.y.low, region.y.high
     for group, offset in feature_offsets(scenario.dogs.count).items():

@@ -16,6 +16,7 @@ from .compiled import episode, rule
 from .geometry import (CENTRE_OF_MASS_AT, D_D, D_F, D_S, DOG_X0, DT, F_A, F_D, F_F, F_R, FENCE_AT, FENCE_AXIS,
                        FENCE_HIGH, FENCE_LOW, HEIGHT, JITTER, NEAREST_FREE_SHEEP_AT, OTHER_DOGS_AT, PEN_SIZE, PEN_X,
                        PEN_Y, POSITION_AT, SHEEP_X0, STEER_DISTANCE, STEERING_POINT_AT, V_SHEEP, VERTICAL, WIDTH)
+from .geometry import MASS_OF_ALL_SHEEP, STEER_ANCHOR_X, STEER_ANCHOR_Y
 from .program import evaluate
 from .rng import uniform
 
@@ -45,9 +46,11 @@ def dog_features(c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, f
     place it (`geometry.feature_offsets`, the layout of `all_feature_names`).
 
     Own position; the other dogs in index order; the nearest free sheep; the free sheep's
-    centre of mass; the steering point, `steering_distance` beyond the nearest free sheep
-    on the ray from the pen's entrance midpoint. With no free sheep, the nearest sheep and
-    the centre of mass read (W, H).
+    centre of mass (or every sheep's, captured ones at the pen's corner, with
+    `centre_of_mass_over: all`); the steering point, `steering_distance` beyond the nearest free
+    sheep on the ray from the steering anchor (the pen entrance's midpoint, or the pen's
+    centre). With no free sheep, the nearest sheep and the free sheep's centre of mass read
+    (W, H).
     """
     x, y = dogs[dog, 0], dogs[dog, 1]
     at = int(c[POSITION_AT])
@@ -74,12 +77,17 @@ def dog_features(c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, f
     at = int(c[NEAREST_FREE_SHEEP_AT])
     out[at], out[at + 1] = nearest_x, nearest_y
     at = int(c[CENTRE_OF_MASS_AT])
-    if n_free:
+    if c[MASS_OF_ALL_SHEEP]:
+        all_x = all_y = 0.0
+        for s in range(sheep.shape[0]):
+            all_x += sheep[s, 0]
+            all_y += sheep[s, 1]
+        out[at], out[at + 1] = all_x / sheep.shape[0], all_y / sheep.shape[0]
+    elif n_free:
         out[at], out[at + 1] = sum_x / n_free, sum_y / n_free
     else:
         out[at], out[at + 1] = c[WIDTH], c[HEIGHT]
-    ex, ey = c[PEN_X] + c[PEN_SIZE] / 2.0, c[PEN_Y] + c[PEN_SIZE]
-    rx, ry = nearest_x - ex, nearest_y - ey
+    rx, ry = nearest_x - c[STEER_ANCHOR_X], nearest_y - c[STEER_ANCHOR_Y]
     length = math.sqrt(rx * rx + ry * ry)
     scale = c[STEER_DISTANCE] / length if length > 0.0 else 0.0
     at = int(c[STEERING_POINT_AT])

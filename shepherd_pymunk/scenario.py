@@ -211,6 +211,10 @@ class Scenario(_Strict):
     simulation: Simulation = Simulation()
     features: list[Literal[FEATURE_GROUPS]] = ["position", "nearest_free_sheep"]  # type: ignore[valid-type]
     steering_distance: NonNegativeFloat = 10.0
+    # Two definitions the paper leaves open (docs/world.md#several-dogs): where the steering
+    # ray starts, and which sheep the centre of mass averages.
+    steering_anchor: Literal["entrance", "pen_centre"] = "entrance"
+    centre_of_mass_over: Literal["free", "all"] = "free"
     pymunk: Pymunk = Pymunk()
     gp: GP = GP()
     parallel: Parallel = Parallel()

@@ -1,0 +1,49 @@
+"""The two feature definitions the paper leaves open, as scenario options
+(docs/world.md#several-dogs): the steering point's anchor and the sheep the centre of mass
+averages. Hand-computed values; the defaults are the paper's."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from shepherd_pymunk.geometry import build_world
+from shepherd_pymunk.rules import dog_features
+from shepherd_pymunk.scenario import all_feature_names
+
+from helpers import MULTI_DOG, make_scenario
+
+DOGS = np.array([[10.0, 40.0], [20.0, 30.0], [90.0, 90.0]])
+SHEEP = np.array([[50.0, 60.0], [0.0, 0.0], [70.0, 80.0]])  # sheep 1 is captured, at the pen's corner
+FREE = np.array([True, False, True])
+
+
+def features(compiled: None, **options: str) -> dict[str, float]:
+    scenario = make_scenario(**MULTI_DOG, **options)
+    world = build_world(scenario)
+    out = np.empty(world.feature_count)
+    dog_features(world.constants, 0, DOGS, SHEEP, FREE, out)
+    return dict(zip(all_feature_names(3), out))
+
+
+def test_the_defaults_are_the_papers(compiled: None) -> None:
+    values = features(compiled)
+    assert (values["com_x"], values["com_y"]) == (60.0, 70.0)  # the free sheep only
+    rx, ry = 50.0 - 12.5, 60.0 - 25.0  # from the entrance's midpoint (12.5, 25) to the nearest free sheep
+    length = math.sqrt(rx * rx + ry * ry)
+    assert (values["steer_x"], values["steer_y"]) == (50.0 + 10.0 / length * rx, 60.0 + 10.0 / length * ry)
+
+
+def test_the_steering_ray_from_the_pens_centre(compiled: None) -> None:
+    values = features(compiled, steering_anchor="pen_centre")
+    rx, ry = 50.0 - 12.5, 60.0 - 12.5
+    length = math.sqrt(rx * rx + ry * ry)
+    assert (values["steer_x"], values["steer_y"]) == (50.0 + 10.0 / length * rx, 60.0 + 10.0 / length * ry)
+    assert (values["com_x"], values["com_y"]) == (60.0, 70.0)
+
+
+def test_the_centre_of_mass_of_every_sheep(compiled: None) -> None:
+    values = features(compiled, centre_of_mass_over="all")
+    assert (values["com_x"], values["com_y"]) == ((50.0 + 0.0 + 70.0) / 3, (60.0 + 0.0 + 80.0) / 3)
+    assert (values["nfs_x"], values["nfs_y"]) == (50.0, 60.0)  # the nearest sheep is still a free one
