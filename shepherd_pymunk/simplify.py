@@ -52,7 +52,7 @@ _TRANSFER: dict[str, Callable[..., Range]] = {"add": R.add, "sub": R.sub, "mul":
 class Simplified:
     """A program and its simplified form, which gives the same force for every reachable input."""
 
-    original: str
+    original: str  # the program as parsed, written out again (constants by `repr`)
     text: str  # the simplified program, parseable by `program_from_text`
     size_before: int  # nodes, `pair` included (len of the parsed Program)
     size_after: int
@@ -61,7 +61,8 @@ class Simplified:
 
 
 def simplify(text: str, scenario: Scenario) -> Simplified:
-    """Simplify program text for `scenario`; ProgramError if the text is not a controller for it."""
+    """Simplify program text for `scenario`: the result gives the same force for every input
+    the scenario's world can produce. ProgramError if the text is not a program for it."""
     forest = Forest()
     root = forest.parse(text, scenario)
     simplified = _Simplifier(forest, R.feature_ranges(scenario)).root(root)
