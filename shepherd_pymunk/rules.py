@@ -16,7 +16,7 @@ from .compiled import episode, rule
 from .geometry import (CENTRE_OF_MASS_AT, D_D, D_F, D_S, DOG_X0, DT, F_A, F_D, F_F, F_R, FENCE_AT, FENCE_AXIS,
                        FENCE_HIGH, FENCE_LOW, HEIGHT, JITTER, NEAREST_FREE_SHEEP_AT, OTHER_DOGS_AT, PEN_SIZE, PEN_X,
                        PEN_Y, POSITION_AT, SHEEP_X0, STEER_DISTANCE, STEERING_POINT_AT, V_SHEEP, VERTICAL, WIDTH)
-from .geometry import MASS_OF_ALL_SHEEP, STEER_ANCHOR_X, STEER_ANCHOR_Y
+from .geometry import MASS_OF_ALL_SHEEP, RANK_AT, STEER_ANCHOR_X, STEER_ANCHOR_Y
 from .program import evaluate
 from .rng import uniform
 
@@ -49,8 +49,8 @@ def dog_features(c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, f
     centre of mass (or every sheep's, captured ones at the pen's corner, with
     `centre_of_mass_over: all`); the steering point, `steering_distance` beyond the nearest free
     sheep on the ray from the steering anchor (the pen entrance's midpoint, or the pen's
-    centre). With no free sheep, the nearest sheep and the free sheep's centre of mass read
-    (W, H).
+    centre); the dog's rank, its index among the dogs. With no free sheep, the nearest sheep
+    and the free sheep's centre of mass read (W, H).
     """
     x, y = dogs[dog, 0], dogs[dog, 1]
     at = int(c[POSITION_AT])
@@ -92,6 +92,7 @@ def dog_features(c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, f
     scale = c[STEER_DISTANCE] / length if length > 0.0 else 0.0
     at = int(c[STEERING_POINT_AT])
     out[at], out[at + 1] = nearest_x + scale * rx, nearest_y + scale * ry
+    out[int(c[RANK_AT])] = dog
 
 
 @episode

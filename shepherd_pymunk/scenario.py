@@ -21,7 +21,7 @@ PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
 
-FEATURE_GROUPS = ("position", "other_dogs", "nearest_free_sheep", "centre_of_mass", "steering_point")
+FEATURE_GROUPS = ("position", "other_dogs", "nearest_free_sheep", "centre_of_mass", "steering_point", "rank")
 #: The paper's function set, the default of `gp.functions` (any of FUNCTION_OPCODES may be named).
 PAPER_FUNCTIONS = ("add", "sub", "mul", "div", "neg", "qif")
 
@@ -306,6 +306,8 @@ def feature_group_names(group: str, dog_count: int) -> list[str]:
         return ["dog_x", "dog_y"]
     if group == "other_dogs":
         return [f"other{i}_{axis}" for i in range(1, dog_count) for axis in "xy"]
+    if group == "rank":
+        return ["dog_rank"]
     prefix = {"nearest_free_sheep": "nfs", "centre_of_mass": "com", "steering_point": "steer"}[group]
     return [f"{prefix}_x", f"{prefix}_y"]
 

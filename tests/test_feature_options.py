@@ -47,3 +47,13 @@ def test_the_centre_of_mass_of_every_sheep(compiled: None) -> None:
     values = features(compiled, centre_of_mass_over="all")
     assert (values["com_x"], values["com_y"]) == ((50.0 + 0.0 + 70.0) / 3, (60.0 + 0.0 + 80.0) / 3)
     assert (values["nfs_x"], values["nfs_y"]) == (50.0, 60.0)  # the nearest sheep is still a free one
+
+
+def test_the_rank_is_the_dogs_index(compiled: None) -> None:
+    scenario = make_scenario(**{**MULTI_DOG, "features": [*MULTI_DOG["features"], "rank"]})
+    world = build_world(scenario)
+    out = np.empty(world.feature_count)
+    for dog in range(3):
+        dog_features(world.constants, dog, DOGS, SHEEP, FREE, out)
+        assert dict(zip(all_feature_names(3), out))["dog_rank"] == dog
+    assert scenario.feature_names()[-1] == "dog_rank"

@@ -385,6 +385,7 @@ def test_multi_dog_features(multi_dog: Scenario, world_of) -> None:
         "com_x": (90.0 + 36.5 + 70.0) / 3, "com_y": (90.0 + 57.0 + 20.0) / 3,
         # from the entrance midpoint (12.5, 25) to the sheep: (24, 32), length 40; 10 further
         "steer_x": 36.5 + 10 * 24 / 40, "steer_y": 57.0 + 10 * 32 / 40,
+        "dog_rank": 1.0,  # its index among the dogs
     }
     assert dict(zip(names, out)) == pytest.approx(expected, rel=1e-12)
     out = features_of(c, 2, dogs, sheep, [True, False, True, True])
@@ -441,7 +442,7 @@ def test_features_land_under_their_names(world_of, n_dogs: int) -> None:
     steer = {"steer_x": 60.0 + 10 * 47.5 / length, "steer_y": 30.0 + 10 * 5.0 / length}
     for dog in range(n_dogs):
         expected = {"dog_x": dogs[dog, 0], "dog_y": dogs[dog, 1], "nfs_x": 60.0, "nfs_y": 30.0,
-                    "com_x": 70.0, "com_y": 50.0, **steer}
+                    "com_x": 70.0, "com_y": 50.0, **steer, "dog_rank": dog}
         for i, other in enumerate([d for d in range(n_dogs) if d != dog], start=1):
             expected[f"other{i}_x"], expected[f"other{i}_y"] = dogs[other]
         out = features_of(c, dog, dogs, sheep, [True, True])
