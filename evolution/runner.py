@@ -129,11 +129,11 @@ def evolve(scenario: Scenario, out: str | Path | None = None, *, workers: int | 
     scenario's `parallel` section asks for (e.g. a `DaskBackend` on your own client).
     Neither changes the result. `resume=True` continues the run saved in `out`, whose
     scenario must equal `scenario` but for `parallel` and `gp.generations` (more
-    generations extend the run; the first ones stay what they were). `quiet=False` shows progress on
-    stdout. Every callback of `on_generation` is called with the State after each
-    generation. Raises RunError (or OutputError) for a run directory that cannot
-    be used as asked, before anything is written, and RunInterrupted on Ctrl-C, after
-    saving the latest generation.
+    generations extend the run; the first ones stay what they were). `quiet=False` shows
+    progress on stdout. Every callback of `on_generation` is called with the State after
+    each generation. Raises RunError (or OutputError) for a run directory that cannot be
+    used as asked, before anything is written, and RunInterrupted on Ctrl-C, after saving
+    the latest generation.
     """
     if workers is not None and not 1 <= workers <= numba.config.NUMBA_NUM_THREADS:
         raise RunError(f"workers: must be between 1 and {numba.config.NUMBA_NUM_THREADS} (got {workers})")
