@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import yaml
 
 from shepherd_pymunk.scenario import Scenario, load_scenario, parse_scenario
 
@@ -27,3 +28,10 @@ def make_scenario(**data: Any) -> Scenario:
 def rng(seed: int) -> np.ndarray:
     """A fresh one-element SplitMix64 state, as the rule functions take it."""
     return np.array([seed], dtype=np.uint64)
+
+
+def write_scenario(folder: Path, data: dict[str, Any]) -> Path:
+    """`data` as the scenario file `<folder>/<data's name>.yaml` (default name `small`)."""
+    path = folder / f"{data.get('name', 'small')}.yaml"
+    path.write_text(yaml.safe_dump(data), encoding="utf-8")
+    return path

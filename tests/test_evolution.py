@@ -32,7 +32,7 @@ from shepherd_pymunk.rng import episode_seeds
 from shepherd_pymunk.scenario import Scenario
 from shepherd_pymunk.simulate import simulate
 
-from helpers import make_scenario
+from helpers import make_scenario, write_scenario
 
 SMALL = {"simulation": {"steps": 100}, "episodes": 2, "seed": 7,
          "gp": {"population": 16, "generations": 4, "final_episodes": 50, "validation_episodes": 20}}
@@ -133,12 +133,6 @@ def test_fitness_is_the_mean_captured_fraction_on_fresh_starts() -> None:
         alone = simulate(scenario, [program], np.zeros(3, dtype=np.int64), seeds[index::2])
         assert fitness[index] == alone.mean
     assert fitness[0] > 0
-
-
-def write_scenario(folder: Path, data: dict) -> Path:
-    path = folder / f"{data.get('name', 'small')}.yaml"
-    path.write_text(yaml.safe_dump(data), encoding="utf-8")
-    return path
 
 
 def test_the_run_directory(tmp_path: Path, capsys: pytest.CaptureFixture[str], reference_best: str) -> None:

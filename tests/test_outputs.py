@@ -9,11 +9,12 @@ from pathlib import Path
 from typing import Callable, Sequence
 
 import pytest
-import yaml
 
 from evolution import paper, render, replay, run
 from evolution.cli import run_command
 from shepherd_pymunk import atomic
+
+from helpers import write_scenario
 
 SMALL = {"name": "small", "simulation": {"steps": 50}, "episodes": 2,
          "gp": {"population": 8, "generations": 2, "final_episodes": 20, "validation_episodes": 10}}
@@ -28,9 +29,7 @@ def _warm(compiled: None) -> None:
 
 @pytest.fixture
 def scenario(tmp_path: Path) -> Path:
-    path = tmp_path / "small.yaml"
-    path.write_text(yaml.safe_dump(SMALL), encoding="utf-8")
-    return path
+    return write_scenario(tmp_path, SMALL)
 
 
 def failure(main: Callable[[Sequence[str] | None], int], argv: list[str],

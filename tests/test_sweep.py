@@ -8,13 +8,12 @@ import statistics
 from pathlib import Path
 
 import pytest
-import yaml
 
 from evolution import evolve, sweep
 from evolution.cli import run_command
 from evolution.sweep import parse_seeds
 
-from helpers import make_scenario
+from helpers import make_scenario, write_scenario
 
 TINY = {"name": "tiny", "simulation": {"steps": 60}, "episodes": 2,
         "gp": {"population": 8, "generations": 3, "final_episodes": 30, "validation_episodes": 10,
@@ -28,9 +27,7 @@ def _warm(compiled: None) -> None:
 
 @pytest.fixture
 def scenario(tmp_path: Path) -> Path:
-    path = tmp_path / "tiny.yaml"
-    path.write_text(yaml.safe_dump(TINY), encoding="utf-8")
-    return path
+    return write_scenario(tmp_path, TINY)
 
 
 @pytest.mark.parametrize("text, seeds", [("0-3", [0, 1, 2, 3]), ("5", [5]), ("0,2, 7-8", [0, 2, 7, 8])])
