@@ -154,17 +154,21 @@ class Paper:
         return _run_entry(result, self.out, self.seed)
 
     def adaptability(self, experiment: Experiment) -> dict[str, Any]:
-        """simple-dog (one dog) and the evolved three-dog controller (ADAPTABILITY_CONTROLLER)
-        on one variant."""
+        """simple-dog (one dog), the evolved three-dog controller (ADAPTABILITY_CONTROLLER) and
+        strombom with three dogs on one variant."""
         three = self.results.experiments.get(ADAPTABILITY_CONTROLLER, {})
         if three.get("status") != "ok":
             raise RuntimeError(f"needs the {ADAPTABILITY_CONTROLLER} evolution, which did not finish")
-        scenario = self.sized(experiment)
+        # The variant's world, with what the controller's dogs see.
+        seen = BY_NAME[ADAPTABILITY_CONTROLLER].load().features
+        scenario = self.sized(experiment).with_overrides(features=seen)
         started = time.perf_counter()
         evolved = measured(scenario, program_from_text(three["program"], scenario), self.sizes.episodes, self.seed)
         single = one_dog_version(scenario)
         simple = measured(single, load_controller("simple-dog", single), self.sizes.episodes, self.seed)
-        return {"simple-dog": simple, "three-dog evolved": evolved, "controller": ADAPTABILITY_CONTROLLER,
+        strombom = measured(scenario, load_controller("strombom", scenario), self.sizes.episodes, self.seed)
+        return {"simple-dog": simple, "three-dog evolved": evolved, "three-dog strombom": strombom,
+                "controller": ADAPTABILITY_CONTROLLER,
                 "seed": self.seed, "seconds": time.perf_counter() - started}
 
     def run(self) -> list[str]:

@@ -4,12 +4,14 @@ REPORT.md: a table per experiment with the paper's value, ours (mean +- SE), the
 difference in standard errors, the seed and wall time; the evolved programs; remarks.
 Figures: fig1_field.png (a still of the field), fig2_fitness.png (max and mean fitness
 per generation of the one-dog run), fig3_controllers.png (every controller's fitness with
-error bars), fig4_adaptability.png (simple-dog vs the evolved three-dog controller).
+error bars), fig4_adaptability.png (simple-dog vs the evolved three-dog controller, and
+three strombom dogs where the results hold them).
 """
 
 from __future__ import annotations
 
 import io
+import json
 import math
 from pathlib import Path
 from typing import Any, Mapping
@@ -22,13 +24,15 @@ from shepherd_pymunk.render import render_episode
 from shepherd_pymunk.scenario import Scenario
 from shepherd_pymunk.simulate import run_episodes
 
-from .experiments import BY_NAME, ONE_DOG_RUN, of_kind, variant_label
+from .experiments import BY_NAME, ONE_DOG_RUN, SWEEP_FOLDER, SWEEPS, of_kind, variant_label
 from .figures import fitness_figure, save_figure
 
 # The controllers' table and Figure 3: baselines and evolutions; Figure 4: the variants.
 CONTROLLERS = tuple(experiment.name for experiment in of_kind("baseline", "split", "evolution"))
 EVOLVED = tuple(experiment.name for experiment in of_kind("evolution"))
 VARIANTS = tuple(of_kind("adaptability"))
+# The adaptability study's controllers, as results.json names them (older results lack strombom).
+ADAPTABILITY_COLUMNS = ("simple-dog", "three-dog evolved", "three-dog strombom")
 FIGURES = ("fig1_field.png", "fig2_fitness.png", "fig3_controllers.png", "fig4_adaptability.png")
 
 
@@ -91,9 +95,12 @@ def _adaptability(path: Path, experiments: Mapping[str, Any]) -> None:
     variants = [v for v in VARIANTS if _ok(experiments.get(v.name))]
     figure = Figure(figsize=(8, 4))
     axes = figure.add_subplot()
-    for offset, controller in ((-0.2, "simple-dog"), (0.2, "three-dog evolved")):
+    controllers = [c for c in ADAPTABILITY_COLUMNS if all(c in experiments[v.name] for v in variants)]
+    width = 0.8 / max(1, len(controllers))
+    for index, controller in enumerate(controllers):
         entries = [experiments[v.name][controller] for v in variants]
-        axes.bar([i + offset for i in range(len(variants))], [e["mean"] for e in entries], width=0.4,
+        offset = (index - (len(controllers) - 1) / 2) * width
+        axes.bar([i + offset for i in range(len(variants))], [e["mean"] for e in entries], width=width,
                  yerr=[e["sem"] for e in entries], capsize=3, label=controller)
     axes.set_xticks(range(len(variants)), [variant_label(v) for v in variants], rotation=15)
     axes.set(ylabel="mean captured fraction", ylim=(0, 1),
@@ -123,22 +130,24 @@ def write_report(out: Path, data: Mapping[str, Any]) -> None:
         difference = f"{difference_in_se(entry, reported):+.1f}" if reported else ""
         text.write(f"| {name} | {paper_text} | {_fmt(entry['mean'], entry['sem'])} | {difference} | "
                    f"{entry['episodes']} | {entry['seed']} | {entry['seconds']:.1f} |\n")
+    _seed_spread(text)
     text.write("\n## Adaptability (the paper's Figure 4)\n\n")
     controller = experiments.get("adaptability/reference", {}).get("controller", "three-dog evolved")
     text.write("The paper shows these as a figure without numbers; simple-dog runs with one dog, the\n"
-               f"evolved three-dog controller (`{controller}`) with three.\n\n")
-    text.write("| condition | simple-dog | evolved three-dog | episodes | seed | wall time (s) |\n")
-    text.write("| --- | --- | --- | --- | --- | --- |\n")
+               f"evolved three-dog controller (`{controller}`) and strombom (not in the paper) with three.\n\n")
+    text.write("| condition | simple-dog | evolved three-dog | three strombom dogs | episodes | seed | "
+               "wall time (s) |\n")
+    text.write("| --- | --- | --- | --- | --- | --- | --- |\n")
     for variant in VARIANTS:
         entry = experiments.get(variant.name)
         label = variant_label(variant)
         if not _ok(entry):
-            text.write(f"| {label} | failed: {_error(entry)} | | | | |\n")
+            text.write(f"| {label} | failed: {_error(entry)} | | | | | |\n")
             continue
-        simple, evolved = entry["simple-dog"], entry["three-dog evolved"]
-        text.write(f"| {label} | {_fmt(simple['mean'], simple['sem'])} | "
-                   f"{_fmt(evolved['mean'], evolved['sem'])} | {simple['episodes']} | {entry['seed']} | "
-                   f"{entry['seconds']:.1f} |\n")
+        simple = entry["simple-dog"]
+        cells = " | ".join(_fmt(entry[c]["mean"], entry[c]["sem"]) if c in entry else "not run"
+                           for c in ADAPTABILITY_COLUMNS)
+        text.write(f"| {label} | {cells} | {simple['episodes']} | {entry['seed']} | {entry['seconds']:.1f} |\n")
     text.write("\n## Evolved programs\n\n")
     for name in ("split-dog", *EVOLVED):
         entry = experiments.get(name)
@@ -154,6 +163,26 @@ def write_report(out: Path, data: Mapping[str, Any]) -> None:
     for figure in FIGURES:
         text.write(f"![{figure}]({figure})\n\n")
     write_text_atomic(out / "REPORT.md", text.getvalue())
+
+
+def _seed_spread(text: io.StringIO) -> None:
+    """The seed-spread table of the committed sweeps (experiments.SWEEPS), those that exist."""
+    rows = []
+    for label, folder in SWEEPS:
+        path = SWEEP_FOLDER / folder / "sweep.json"
+        if path.is_file():
+            summary = json.loads(path.read_text(encoding="utf-8"))["summary"]
+            seeds = summary["seeds"]
+            rows.append(f"| {label} | {seeds[0]}-{seeds[-1]} | {summary['median']:.3f} | {summary['minimum']:.3f} | "
+                        f"{summary['maximum']:.3f} | {summary['beat_simple_dog']}/{len(seeds)} | "
+                        f"{summary['beat_paper']}/{len(seeds)} (paper {summary['paper']:.3f}) | `docs/sweeps/{folder}` |")
+    if not rows:
+        return
+    text.write("\n## Seeds (the committed sweeps, `python -m evolution.sweep`)\n\n"
+               "Each seed's best re-measured on 10,000 fresh episodes; one run above is one of these seeds.\n\n"
+               "| search | seeds | median | minimum | maximum | beat simple-dog | reach the paper | outputs |\n"
+               "| --- | --- | --- | --- | --- | --- | --- | --- |\n")
+    text.write("".join(f"{row}\n" for row in rows))
 
 
 def _error(entry: Mapping[str, Any] | None) -> str:

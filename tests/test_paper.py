@@ -29,7 +29,7 @@ def test_quick_run_writes_every_file(quick_report: Path) -> None:
         path = quick_report / name
         assert path.is_file() and path.stat().st_size > 0, name
     recordings = list((quick_report / "runs").rglob("best.rrd"))
-    assert len(recordings) == 5  # split-dog; one dog and three dogs, with six and with four functions
+    assert len(recordings) == 7  # split-dog; one dog and three dogs: six functions, four, the improved search
 
 
 def test_every_table_is_filled(quick_report: Path) -> None:
