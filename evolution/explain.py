@@ -60,7 +60,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     check = verify(scenario, result.original, result.text, episodes=args.episodes, seed=request.seed,
                    engine=request.engine)
     forest = Forest()
-    tree = decision_tree(forest.parse(result.text, scenario), forest)
+    tree = decision_tree(forest.parse(result.text, scenario), forest, scenario)
     readable = "\n".join(render(tree))
     print(f"{request.name} on {scenario.name}: {result.size_before} nodes -> {result.size_after} nodes",
           f"simplified: {result.text}", f"verification: {check.describe()}",

@@ -90,7 +90,7 @@ def policy_arrows(scenario: Scenario, program: Program, tree: Tree, sheep_at: tu
             dog_forces(world.constants, program.code, program.code_args, dogs, sheep, free, rng_state, force,
                        workspace)
             dog_features(world.constants, 0, dogs, sheep, free, features)
-            rows.append((x, y, force[0, 0], force[0, 1], case_of(tree, features, scenario)))
+            rows.append((x, y, force[0, 0], force[0, 1], case_of(tree, features)))
     return np.array(rows)
 
 

@@ -10,7 +10,7 @@ reading; the exact program is the program text.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -41,28 +41,26 @@ class Branch:
     b: Node
     then: Case | Branch
     otherwise: Case | Branch
-    _program: list[Program] = field(default_factory=list, compare=False)  # `pair(a, b)`, compiled once
+    comparison: Program  # `pair(a, b)`, compiled
 
-    def holds(self, features: np.ndarray, scenario: Scenario) -> bool:
+    def holds(self, features: np.ndarray) -> bool:
         """Whether a <= b for these feature values (in the engines' layout), as the evaluator says."""
-        if not self._program:
-            self._program.append(to_program(Forest().apply(ROOT, self.a, self.b), scenario))
-        program = self._program[0]
-        a, b = evaluate(program.code, program.code_args, features, np.zeros(program.stack_size),
-                        np.zeros(1, dtype=np.uint64))
+        code, code_args, stack = self.comparison.code, self.comparison.code_args, self.comparison.stack_size
+        a, b = evaluate(code, code_args, features, np.zeros(stack), np.zeros(1, dtype=np.uint64))
         return bool(a <= b)
 
 
 Tree = Case | Branch
 
 
-def decision_tree(root: Node, forest: Forest) -> Tree:
-    """The decision tree of the program `root` (a `pair`): as many qifs lifted along each
-    path as keeps it within MAX_CASES cases."""
-    best: Tree = _build(forest, root.children, 0, [0])
+def decision_tree(root: Node, forest: Forest, scenario: Scenario) -> Tree:
+    """The decision tree of the program `root` (a `pair` for `scenario`): as many qifs lifted
+    along each path as keeps it within MAX_CASES cases."""
+    build = _Builder(forest, scenario)
+    best: Tree = build(root.children, 0, [0])
     for lifts in range(1, _MAX_LIFTS + 1):
         counter = [0]
-        tree = _build(forest, root.children, lifts, counter)
+        tree = build(root.children, lifts, counter)
         if counter[0] > MAX_CASES:
             break
         best = tree
@@ -76,10 +74,10 @@ def cases(tree: Tree) -> list[Case]:
     return [tree] if isinstance(tree, Case) else cases(tree.then) + cases(tree.otherwise)
 
 
-def case_of(tree: Tree, features: np.ndarray, scenario: Scenario) -> int:
+def case_of(tree: Tree, features: np.ndarray) -> int:
     """The number of the case these feature values reach."""
     while isinstance(tree, Branch):
-        tree = tree.then if tree.holds(features, scenario) else tree.otherwise
+        tree = tree.then if tree.holds(features) else tree.otherwise
     return tree.number
 
 
@@ -143,15 +141,23 @@ def _operand(node: Node, precedence: int, right: bool) -> str:
     return f"({text})" if inner < precedence or (right and inner == precedence) else text
 
 
-def _build(forest: Forest, force: tuple[Node, ...], lifts: int, counter: list[int]) -> Tree:
-    qif = _first_liftable(force) if lifts else None
-    if qif is None:
-        counter[0] += 1
-        return Case(counter[0], (force[0], force[1]))
-    a, b = qif.children[:2]
-    then = _build(forest, tuple(_resolve(forest, n, a, b, True) for n in force), lifts - 1, counter)
-    otherwise = _build(forest, tuple(_resolve(forest, n, a, b, False) for n in force), lifts - 1, counter)
-    return Branch(a, b, then, otherwise)
+class _Builder:
+    """Builds decision trees of one scenario's programs."""
+
+    def __init__(self, forest: Forest, scenario: Scenario) -> None:
+        self.forest, self.scenario = forest, scenario
+
+    def __call__(self, force: tuple[Node, ...], lifts: int, counter: list[int]) -> Tree:
+        """The tree of `force` with at most `lifts` qifs lifted along each path; `counter`
+        counts the cases made."""
+        qif = _first_liftable(force) if lifts else None
+        if qif is None:
+            counter[0] += 1
+            return Case(counter[0], (force[0], force[1]))
+        a, b = qif.children[:2]
+        then = self(tuple(_resolve(self.forest, n, a, b, True) for n in force), lifts - 1, counter)
+        otherwise = self(tuple(_resolve(self.forest, n, a, b, False) for n in force), lifts - 1, counter)
+        return Branch(a, b, then, otherwise, to_program(self.forest.apply(ROOT, a, b), self.scenario))
 
 
 def _first_liftable(force: tuple[Node, ...]) -> Node | None:

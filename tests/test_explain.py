@@ -26,7 +26,7 @@ SHORT_YAML = "simulation: {steps: 60}\n"
 
 def readable(text: str, scenario: Scenario = ONE_DOG) -> list[str]:
     forest = Forest()
-    return render(decision_tree(forest.parse(text, scenario), forest))
+    return render(decision_tree(forest.parse(text, scenario), forest, scenario))
 
 
 def test_qifs_become_nested_ifs_over_plain_arithmetic() -> None:
@@ -66,7 +66,7 @@ def test_expressions_read_as_arithmetic(text: str, shown: str) -> None:
 def test_a_case_is_found_as_the_evaluator_decides() -> None:
     forest = Forest()
     tree = decision_tree(forest.parse("pair(qif(dog_x, 25.0, 1.0, qif(nfs_y, dog_y, 2.0, 3.0)), 0.0)", ONE_DOG),
-                         forest)
+                         forest, ONE_DOG)
     assert [case.number for case in cases(tree)] == [1, 2, 3]
     layout = feature_index(ONE_DOG)
 
@@ -76,16 +76,16 @@ def test_a_case_is_found_as_the_evaluator_decides() -> None:
             out[layout[name]] = value
         return out
 
-    assert case_of(tree, features(dog_x=25.0, dog_y=1.0, nfs_y=2.0), ONE_DOG) == 1
-    assert case_of(tree, features(dog_x=26.0, dog_y=5.0, nfs_y=2.0), ONE_DOG) == 2
-    assert case_of(tree, features(dog_x=26.0, dog_y=1.0, nfs_y=2.0), ONE_DOG) == 3
+    assert case_of(tree, features(dog_x=25.0, dog_y=1.0, nfs_y=2.0)) == 1
+    assert case_of(tree, features(dog_x=26.0, dog_y=5.0, nfs_y=2.0)) == 2
+    assert case_of(tree, features(dog_x=26.0, dog_y=1.0, nfs_y=2.0)) == 3
 
 
 def test_many_qifs_stay_within_the_case_limit() -> None:
     text = (REPRODUCTION / "three_dogs_four_functions_best.txt").read_text(encoding="utf-8")
     scenario = load_scenario(SCENARIOS / "three_dogs.yaml")
     forest = Forest()
-    tree = decision_tree(forest.parse(simplify(text, scenario).text, scenario), forest)
+    tree = decision_tree(forest.parse(simplify(text, scenario).text, scenario), forest, scenario)
     assert 2 <= len(cases(tree)) <= 24
 
 
