@@ -52,7 +52,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     title = request.title(episodes)
     try:
         record_episodes(request.scenario, trajectories, out, title=title, program_text=request.program.text,
-                        features=not args.no_features)
+                        features=not args.no_features, controller=request.program)
     except RecordingError as error:
         raise UserError(f"{out}: cannot write the recording ({error})") from None
     print(f"{title}: captured fraction {results.mean:.3f} +- {results.sem:.3f}")

@@ -8,13 +8,19 @@
     print(result.mean, result.sem)                        # mean captured fraction +- SE
     result = run_episodes(scenario, dog, episodes=3, engine="pymunk", trajectories=True)
     result.trajectories.sheep.shape                        # (3, steps + 1, sheep, 2)
+
+With Gymnasium installed (the `rl` extra), importing the package registers the environment
+`shepherd_pymunk/Herding-v0` (`shepherd_pymunk.env`).
 """
 
 from .controllers import load_controller, program_from_text
 from .episodes import EpisodeResults, Trajectories
 from .program import Program, ProgramError
+from .registration import register_environments
 from .scenario import Scenario, ScenarioError, load_scenario, parse_scenario
 from .simulate import run_episodes, simulate
+
+register_environments()
 
 __all__ = [
     "EpisodeResults", "Program", "ProgramError", "Scenario", "ScenarioError", "Trajectories",

@@ -23,7 +23,8 @@ from numba import config, njit
 F = TypeVar("F", bound=Callable)
 
 _PACKAGE = Path(__file__).resolve().parent
-_COMPILED_SOURCES = ("compiled.py", "geometry.py", "rng.py", "program.py", "rules.py", "engines/kernel.py")
+_COMPILED_SOURCES = ("compiled.py", "geometry.py", "rng.py", "program.py", "rules.py", "strombom.py",
+                     "engines/kernel.py", "engines/batch.py")
 
 
 def _cache_dir() -> str:

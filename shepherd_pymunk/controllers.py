@@ -1,9 +1,11 @@
-"""Controllers by name or file: the two baselines, and saved programs.
+"""Controllers by name or file: the two baselines, Strömbom's heuristic, and saved programs.
 
 simple-dog is written as a tree of the same primitives the evolved dogs use
 (docs/world.md#simple-dog); its thresholds are the pen's far corner (25 in the paper) and 5
 beyond it.
 rand-dog pushes with a force whose components are each U(-0.5, 0.5), fresh every step.
+strombom is the reference heuristic of the herding literature, a compiled rule rather than
+a program (`strombom.py`).
 """
 
 from __future__ import annotations
@@ -12,8 +14,9 @@ from pathlib import Path
 
 from .program import NOISE, Program, ProgramError, parse_program
 from .scenario import Scenario, all_feature_names
+from .strombom import strombom_program
 
-BASELINES = ("simple-dog", "rand-dog")
+BASELINES = ("simple-dog", "rand-dog", "strombom")
 
 
 def simple_dog_text(scenario: Scenario) -> str:
@@ -63,7 +66,7 @@ def program_from_text(text: str, scenario: Scenario) -> Program:
 
 
 def load_controller(spec: str, scenario: Scenario) -> Program:
-    """A controller by baseline name (`simple-dog`, `rand-dog`) or by program-file path.
+    """A controller by baseline name (`simple-dog`, `rand-dog`, `strombom`) or by program-file path.
 
     Raises ProgramError, naming the file, if the file is missing or its program malformed.
     """
@@ -71,6 +74,8 @@ def load_controller(spec: str, scenario: Scenario) -> Program:
         return program_from_text(simple_dog_text(scenario), scenario)
     if spec == "rand-dog":
         return parse_program(rand_dog_text(), {})
+    if spec == "strombom":
+        return strombom_program(scenario)
     path = Path(spec)
     try:
         text = path.read_text(encoding="utf-8")

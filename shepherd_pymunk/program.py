@@ -25,6 +25,9 @@ from .rng import uniform
 OP_CONST, OP_FEATURE, OP_ADD, OP_SUB, OP_MUL, OP_DIV, OP_NEG, OP_QIF, OP_PAIR, OP_NOISE = range(10)
 # Only in compiled code: pop b and a, and jump to the argument unless a <= b; jump to the argument.
 OP_BRANCH, OP_JUMP = 10, 11
+# The whole code of a controller that is not a program: Strömbom's heuristic, its arguments
+# the heuristic's parameters (`strombom.py`; `rules.controller_forces` dispatches it).
+OP_STROMBOM = 12
 
 # name -> (opcode, arity) of every function a program may use.
 FUNCTION_OPCODES: dict[str, tuple[int, int]] = {

@@ -18,11 +18,14 @@ Rerun's 2D views):
     episode/<i>/features/nearest_free_sheep   LineStrips2D on `step`: each dog to its nearest free sheep
     episode/<i>/features/centre_of_mass       Points2D on `step`
     episode/<i>/features/steering_point       Points2D on `step`, one per dog
+    episode/<i>/strombom/target               Points2D on `step`, one per dog: a `strombom` dog's target,
+                                              coloured and labelled by its mode (collect, drive, idle)
     episode/<i>/captured                      Scalars on `step`: how many sheep are captured
 
 Step t of the `step` timeline is trajectory frame t: 0 is the start, t the state after step
 t. Features are drawn only for the feature groups the scenario enables (what the dog
-reads), and only while some sheep is free. An evolution recording holds `scenario`, the
+reads), and only while some sheep is free; a `strombom` controller's decisions likewise come
+from its own compiled rule on the recorded positions. An evolution recording holds `scenario`, the
 statistics `evolution/<group>/<name>` on the `generation` timeline, and each replay as an
 episode subtree at `replay/<generation>/...` with its program text at
 `replay/<generation>/program`.
@@ -43,8 +46,10 @@ from .atomic import atomic_output
 from .episodes import Trajectories
 from .geometry import build_world, feature_offsets, fence_segments
 from .palette import CAPTURED_SHEEP, CENTRE_OF_MASS, DOG_COLOURS, FREE_SHEEP, NEAREST_FREE_SHEEP, STEERING_POINT
+from .program import OP_STROMBOM, Program
 from .rules import dog_features
 from .scenario import Scenario, dump_scenario
+from .strombom import MODES, strombom_target
 
 STEP = "step"
 GENERATION = "generation"
@@ -53,6 +58,7 @@ APPLICATION_ID = "shepherd-gp"
 FENCE = (190, 140, 80)
 ENTRANCE = (80, 200, 120)
 SHEEP_RADIUS, DOG_RADIUS, MARK_RADIUS, LINE_RADIUS = 0.8, 1.6, 0.7, 0.2
+MODE_COLOURS = ((150, 150, 150), (255, 80, 80), (60, 120, 255))  # strombom: idle, collect, drive
 # A velocity arrow reaches where the dog would be 3 steps on: one step is too short to see.
 VELOCITY_ARROW_STEPS = 3.0
 FIELD_MARGIN = 3.0
@@ -68,13 +74,15 @@ class RecordingError(RuntimeError):
 
 
 def record_episodes(scenario: Scenario, trajectories: Trajectories, path: str | Path, *, title: str,
-                    program_text: str | None = None, features: bool = True) -> Path:
+                    program_text: str | None = None, features: bool = True,
+                    controller: Program | None = None) -> Path:
     """Write every episode of `trajectories` to the Rerun file `path`, atomically; return the path.
 
     Assumes the trajectories come from `scenario` (same sheep, dogs and steps). Episode i
     goes under `episode/<i>`; the default blueprint shows one 2D view per episode with the
     captured-count plot and the scenario text beside them. `features` adds each dog's
-    features, computed by the world's own rule from the recorded positions.
+    features, computed by the world's own rule from the recorded positions; a `strombom`
+    `controller` adds its mode and target, from its own rule likewise.
     """
     prefixes = [f"episode/{episode}" for episode in range(trajectories.sheep.shape[0])]
     captured = [int(trajectories.captured_count(episode)[-1]) for episode in range(len(prefixes))]
@@ -84,6 +92,8 @@ def record_episodes(scenario: Scenario, trajectories: Trajectories, path: str | 
         _log_text(recording, "scenario", _describe(scenario, title, summary, program_text))
         for episode, prefix in enumerate(prefixes):
             _log_episode(recording, prefix, scenario, trajectories, episode, features, f"episode {episode}")
+            if controller is not None and controller.code[0] == OP_STROMBOM:
+                _log_strombom(recording, prefix, scenario, controller, trajectories, episode)
         views = [_field_view(prefix, f"episode {i}", scenario) for i, prefix in enumerate(prefixes)]
         recording.send_blueprint(rrb.Blueprint(
             rrb.Horizontal(rrb.Grid(*views), rrb.Vertical(_captured_plot(scenario, prefixes), _text_view("scenario")),
@@ -299,6 +309,33 @@ def _feature_track(scenario: Scenario, trajectories: Trajectories, episode: int,
         for dog in range(dogs.shape[1]):
             dog_features(world.constants, dog, dogs[frame], sheep[frame], free[frame], track[frame, dog])
     return track
+
+
+def strombom_track(scenario: Scenario, controller: Program, trajectories: Trajectories,
+                   episode: int) -> tuple[np.ndarray, np.ndarray]:
+    """Every dog's strombom mode and target at every frame, int64 (frames, dogs) and float64
+    (frames, dogs, 2): what `strombom_target` decides from that frame's positions."""
+    c = build_world(scenario).constants
+    dogs, sheep = trajectories.dogs[episode], trajectories.sheep[episode]
+    free = _free_track(trajectories, episode)
+    modes = np.empty(dogs.shape[:2], dtype=np.int64)
+    targets = np.empty(dogs.shape)
+    for frame in range(trajectories.frames):
+        for dog in range(dogs.shape[1]):
+            modes[frame, dog] = strombom_target(c, controller.code_args, dog, dogs[frame], sheep[frame], free[frame],
+                                                targets[frame, dog])
+    return modes, targets
+
+
+def _log_strombom(recording: rr.RecordingStream, prefix: str, scenario: Scenario, controller: Program,
+                  trajectories: Trajectories, episode: int) -> None:
+    modes, targets = strombom_track(scenario, controller, trajectories, episode)
+    frames, n_dogs = modes.shape
+    entity = f"{prefix}/strombom/target"
+    recording.log(entity, rr.Points2D.from_fields(radii=MARK_RADIUS), static=True)
+    recording.send_columns(entity, [rr.TimeColumn(STEP, sequence=np.arange(frames))], rr.Points2D.columns(
+        positions=targets.reshape(-1, 2), colors=np.array(MODE_COLOURS, dtype=np.uint8)[modes.ravel()],
+        labels=[MODES[mode] for mode in modes.ravel()]).partition(np.full(frames, n_dogs)))
 
 
 def _field_view(prefix: str, name: str, scenario: Scenario) -> rrb.Spatial2DView:

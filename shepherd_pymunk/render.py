@@ -80,6 +80,16 @@ def render_episode(scenario: Scenario, trajectories: Trajectories, path: str | P
     return Path(path)
 
 
+def frame_image(scenario: Scenario, trajectories: Trajectories, *, episode: int = 0, frame: int = -1,
+                size: tuple[int, int] = (600, 600), title: str = "") -> np.ndarray:
+    """Frame `frame` (default the last) of `episode` as an animation draws it, with trails
+    of the last TRAIL_FRAMES frames: uint8 RGB (height, width, 3)."""
+    scene = _Scene(scenario, trajectories, episode, size, title)
+    scene.show(frame % trajectories.frames, TRAIL_FRAMES)
+    scene.figure.canvas.draw()
+    return np.asarray(scene.figure.canvas.buffer_rgba())[..., :3].copy()
+
+
 def draw_field(axes: Axes, scenario: Scenario) -> None:
     """Draw the scenario's field on `axes`: grass, the pen, the fences and the pen's open
     entrance (dashed), in field units with y down (docs/world.md#coordinates) and MARGIN

@@ -33,7 +33,21 @@ def uniform(state: np.ndarray, low: float, high: float) -> float:
     return low + (high - low) * (float(next_u64(state) >> np.uint64(11)) * _TO_UNIT)
 
 
+class EpisodeSeeds:
+    """The episode seeds of (seed, stream), handed out in order: the first `count` it gives,
+    however many at a time, are `episode_seeds(seed, count, stream)`."""
+
+    def __init__(self, seed: int, stream: int = 0) -> None:
+        """Start at the first seed of (seed, stream)."""
+        self._generator = np.random.default_rng([seed, stream])
+
+    def next(self, count: int | None = None) -> np.ndarray:
+        """The next `count` seeds (uint64), or with no count the next one as a np.uint64."""
+        seeds = self._generator.integers(0, np.iinfo(np.uint64).max, size=1 if count is None else count,
+                                         dtype=np.uint64, endpoint=True)
+        return seeds[0] if count is None else seeds
+
+
 def episode_seeds(seed: int, count: int, stream: int = 0) -> np.ndarray:
     """`count` 64-bit episode seeds drawn from (seed, stream); the same arguments, the same seeds."""
-    generator = np.random.default_rng([seed, stream])
-    return generator.integers(0, np.iinfo(np.uint64).max, size=count, dtype=np.uint64, endpoint=True)
+    return EpisodeSeeds(seed, stream).next(count)

@@ -15,10 +15,12 @@ import numpy as np
 from .compiled import episode, rule
 from .geometry import (CENTRE_OF_MASS_AT, D_D, D_F, D_S, DOG_X0, DT, F_A, F_D, F_F, F_R, FENCE_AT, FENCE_AXIS,
                        FENCE_HIGH, FENCE_LOW, HEIGHT, JITTER, NEAREST_FREE_SHEEP_AT, OTHER_DOGS_AT, PEN_SIZE, PEN_X,
-                       PEN_Y, POSITION_AT, SHEEP_X0, STEER_DISTANCE, STEERING_POINT_AT, V_SHEEP, VERTICAL, WIDTH)
+                       PEN_Y, POSITION_AT, SHEEP_X0, STEER_DISTANCE, STEERING_POINT_AT, V_DOG, V_SHEEP, VERTICAL,
+                       WIDTH)
 from .geometry import MASS_OF_ALL_SHEEP, RANK_AT, STEER_ANCHOR_X, STEER_ANCHOR_Y
-from .program import evaluate
+from .program import OP_STROMBOM, evaluate
 from .rng import uniform
+from .strombom import strombom_force
 
 
 @rule
@@ -116,6 +118,21 @@ def dog_forces(c: np.ndarray, code: np.ndarray, code_args: np.ndarray, dogs: np.
         fx, fy = evaluate(code, code_args, features, stack, rng_state)
         out[d, 0] = fx if np.isfinite(fx) else 0.0
         out[d, 1] = fy if np.isfinite(fy) else 0.0
+
+
+@rule
+def controller_forces(c: np.ndarray, code: np.ndarray, code_args: np.ndarray, dogs: np.ndarray,
+                      dog_velocity: np.ndarray, sheep: np.ndarray, free: np.ndarray, rng_state: np.ndarray,
+                      out: np.ndarray, workspace: tuple[np.ndarray, np.ndarray]) -> None:
+    """Step 1 for any controller: `dog_forces` of a program, or, for code that is the single
+    opcode OP_STROMBOM, every dog's `strombom_force` (its parameters the code's arguments;
+    the program stack of `workspace` holds its target)."""
+    if code[0] != OP_STROMBOM:
+        dog_forces(c, code, code_args, dogs, sheep, free, rng_state, out, workspace)
+        return
+    target = workspace[1]
+    for d in range(dogs.shape[0]):
+        out[d, 0], out[d, 1] = strombom_force(c, code_args, d, dogs, dog_velocity, sheep, free, target)
 
 
 # The force loops run over the gathered free sheep in groups of this many (one SIMD vector
@@ -328,6 +345,23 @@ def move(c: np.ndarray, fences: np.ndarray, positions: np.ndarray, velocities: n
             y = _outer_reset(y, height, jitter, rng_state)
             velocities[agent, 1] = 0.0
         positions[agent, 0], positions[agent, 1] = x, y
+
+
+@rule
+def world_step(c: np.ndarray, fences: np.ndarray, dogs: np.ndarray, dog_velocity: np.ndarray, dog_force: np.ndarray,
+               sheep: np.ndarray, sheep_velocity: np.ndarray, free: np.ndarray, all_dogs: np.ndarray,
+               sheep_force: np.ndarray, workspace: tuple[np.ndarray, np.ndarray], rng_state: np.ndarray,
+               captured_at: np.ndarray, frame: int) -> int:
+    """Steps 3 to 6 of the batch engine, given the dogs' forces: sheep forces, then each
+    kind of agent accelerated and moved (dogs first), then capture with `captured_at`
+    `frame`. Returns how many sheep were captured. `all_dogs` is all True;
+    `sheep_force` scratch; `workspace` from `forces_workspace`."""
+    sheep_forces(c, fences, sheep, free, dogs, sheep_force, workspace)
+    accelerate(c, dog_velocity, dog_force, all_dogs, c[V_DOG])
+    move(c, fences, dogs, dog_velocity, all_dogs, rng_state)
+    accelerate(c, sheep_velocity, sheep_force, free, c[V_SHEEP])
+    move(c, fences, sheep, sheep_velocity, free, rng_state)
+    return capture(c, sheep, sheep_velocity, free, captured_at, frame)
 
 
 @rule

@@ -122,6 +122,39 @@ class Pymunk(_Strict):
     agent_radius: PositiveFloat = 0.1
 
 
+#: The `strombom` controller's parameters as tuned for one dog and for several
+#: (tools/tune_strombom.py, docs/world.md#strombom): a key the scenario leaves out takes
+#: the value for its number of dogs.
+STROMBOM_TUNED = {
+    "one dog": {"cohesion": 1.1, "drive_distance": 0.75, "collect_distance": 2.0, "slow_radius": 3.0,
+                "slow_speed": 0.6, "gain": 0.2, "damping": 0.5, "entrance_depth": 10.0, "funnel": 0.4},
+    "several dogs": {"cohesion": 1.5, "drive_distance": 1.0, "collect_distance": 2.0, "slow_radius": 0.0,
+                     "slow_speed": 0.6, "gain": 0.05, "damping": 0.0, "entrance_depth": 5.0, "funnel": 0.3},
+}
+
+
+class Strombom(_Strict):
+    """The parameters of the `strombom` controller (docs/world.md#strombom). Each left out
+    (None) takes its tuned value for the scenario's number of dogs (STROMBOM_TUNED);
+    `spacing` (Strömbom's r_a) left out is where clustering balances."""
+
+    spacing: PositiveFloat | None = None
+    cohesion: PositiveFloat | None = None
+    drive_distance: NonNegativeFloat | None = None
+    collect_distance: NonNegativeFloat | None = None
+    slow_radius: NonNegativeFloat | None = None
+    slow_speed: Annotated[float, Field(gt=0, le=1)] | None = None
+    gain: PositiveFloat | None = None
+    damping: NonNegativeFloat | None = None
+    entrance_depth: NonNegativeFloat | None = None
+    funnel: Annotated[float, Field(gt=0, le=1)] | None = None
+
+    def tuned(self, dogs: int) -> dict[str, float]:
+        """Every parameter but `spacing`: the scenario's, else the value tuned for `dogs` dogs."""
+        table = STROMBOM_TUNED["one dog" if dogs == 1 else "several dogs"]
+        return {key: default if getattr(self, key) is None else getattr(self, key) for key, default in table.items()}
+
+
 class GP(_Strict):
     """The genetic program (docs/world.md#genetic-program)."""
 
@@ -216,6 +249,7 @@ class Scenario(_Strict):
     steering_anchor: Literal["entrance", "pen_centre"] = "entrance"
     centre_of_mass_over: Literal["free", "all"] = "free"
     pymunk: Pymunk = Pymunk()
+    strombom: Strombom = Strombom()
     gp: GP = GP()
     parallel: Parallel = Parallel()
     recording: Recording = Recording()

@@ -9,7 +9,9 @@ Sections: kernel (ms per episode, wall and CPU, 20 sheep, 1 dog, 500 steps, simp
 depth-10 tree, 1 thread and all threads), pymunk (the same on the pymunk engine),
 generation (seconds per generation of the one-dog evolution, population 250 x 10
 episodes, breeding and encoding included), recording (seconds to write best.rrd and the
-overhead of evolution.rrd per generation).
+overhead of evolution.rrd per generation), env (steps per second of the Gymnasium
+environment, one episode, and of the vector environment, 256 episodes a step, on 1 thread
+and all threads; the dog at rest, so no episode ends early).
 """
 
 from __future__ import annotations
@@ -164,8 +166,45 @@ def bench_recording(scenario: Scenario, repeats: int) -> None:
           f"{1000 * replayed:.1f} ms per replayed episode (every {scenario.recording.every} generations)")
 
 
+def bench_env(scenario: Scenario, repeats: int) -> None:
+    """Steps per second of the environments: one episode (`gymnasium.make`, its wrappers
+    included), and 256 episodes stepped by one compiled call (`gymnasium.make_vec`)."""
+    import gymnasium
+
+    from shepherd_pymunk.registration import ENV_ID
+
+    steps = scenario.simulation.steps
+    env = gymnasium.make(ENV_ID, scenario=scenario)
+    rest = np.zeros(env.action_space.shape)
+
+    def episode() -> None:
+        env.reset(seed=3)
+        for _ in range(steps):
+            env.step(rest)
+
+    wall = median_seconds(episode, repeats)
+    print(f"env: median of {repeats}; a dog at rest, {steps} steps an episode")
+    print(f"  one environment   {steps / wall:,.0f} steps/s")
+    count = 256
+    envs = gymnasium.make_vec(ENV_ID, num_envs=count, vectorization_mode="vector_entry_point", scenario=scenario)
+    rests = np.zeros(envs.action_space.shape)
+
+    def vector_episode() -> None:
+        envs.reset(seed=3)
+        for _ in range(steps):
+            envs.step(rests)
+
+    threads = numba.config.NUMBA_NUM_THREADS
+    for count_threads in sorted({1, threads}):
+        numba.set_num_threads(count_threads)
+        wall, cpu = median_times(vector_episode, repeats)
+        print(f"  vector, {count} episodes, {count_threads} thread{'s' if count_threads > 1 else ''}: "
+              f"{count * steps / wall:,.0f} episode-steps/s (CPU {cpu / wall:.2f} cores)")
+    numba.set_num_threads(threads)
+
+
 SECTIONS = {"kernel": bench_kernel, "pymunk": bench_pymunk, "generation": bench_generation,
-            "recording": bench_recording}
+            "recording": bench_recording, "env": bench_env}
 
 
 def main() -> None:

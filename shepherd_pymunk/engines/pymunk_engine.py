@@ -30,7 +30,7 @@ from ..compiled import rule
 from ..episodes import EpisodeResults, Trajectories
 from ..geometry import V_DOG, V_SHEEP, World, build_world, fence_segments
 from ..program import Program
-from ..rules import (accelerate, capture_among, controls_workspace, dog_forces, forces_workspace, sheep_forces,
+from ..rules import (accelerate, capture_among, controller_forces, controls_workspace, forces_workspace, sheep_forces,
                      spawn)
 from ..scenario import Scenario, ScenarioError
 
@@ -189,57 +189,77 @@ class _Space:
         self._index_bodies()
 
 
+class PymunkEpisode:
+    """One episode in its own pymunk space, stepped with the dogs' forces from outside.
+
+    The state is in the engine's rows (`dogs`, `sheep` and their velocities are views of
+    `positions`, `velocities`: dogs, then sheep); `step` is the engine's step after the
+    controller: sheep forces, the speed caps, pymunk's move, capture.
+    """
+
+    def __init__(self, scenario: Scenario, world: World, seed: np.uint64, captured_at: np.ndarray) -> None:
+        """Spawn from `seed` (as the kernel does) and settle the space; `captured_at` (all -1)
+        receives each capture's frame."""
+        self.world, self.captured_at = world, captured_at
+        n_dogs, n_sheep = world.dogs, world.sheep
+        self.rng_state = np.array([seed], dtype=np.uint64)
+        self.positions = np.empty((n_dogs + n_sheep, 2))
+        self.velocities = np.empty((n_dogs + n_sheep, 2))
+        self.dogs, self.sheep = self.positions[:n_dogs], self.positions[n_dogs:]
+        self.dog_velocity, self.sheep_velocity = self.velocities[:n_dogs], self.velocities[n_dogs:]
+        spawn(world.constants, self.rng_state, self.sheep, self.sheep_velocity, self.dogs, self.dog_velocity)
+        self._space = _Space(scenario, self.positions, n_dogs)
+        self._substep_dt = scenario.simulation.dt / scenario.pymunk.substeps
+        self._space.settle(self._substep_dt)
+        self._substeps = range(scenario.pymunk.substeps)
+        self.free = np.ones(n_sheep, dtype=np.bool_)
+        self._captured = np.empty(n_sheep, dtype=np.intp)
+        self._all_dogs = np.ones(n_dogs, dtype=np.bool_)
+        self._sheep_force = np.empty((n_sheep, 2))
+        self._workspace = forces_workspace(n_sheep)
+        self.frame = 0
+
+    def step(self, dog_force: np.ndarray) -> int:
+        """One step with dog d pushed by `dog_force[d]`; returns how many sheep it captured."""
+        c, space = self.world.constants, self._space
+        sheep_forces(c, self.world.inner_fences, self.sheep, self.free, self.dogs, self._sheep_force, self._workspace)
+        accelerate(c, self.dog_velocity, dog_force, self._all_dogs, c[V_DOG])
+        accelerate(c, self.sheep_velocity, self._sheep_force, self.free, c[V_SHEEP])
+        space.push_velocities(self.velocities)
+        for _ in self._substeps:
+            space.space.step(self._substep_dt)
+        space.pull_state(self.positions, self.velocities)
+        self.frame += 1
+        if not space.touching:
+            return 0
+        candidates = np.fromiter(space.touching, dtype=np.intp, count=len(space.touching))
+        newly = capture_among(c, self.sheep, self.sheep_velocity, self.free, self.captured_at, self.frame, candidates,
+                              self._captured)
+        for s in self._captured[:newly].tolist():
+            space.remove_sheep(s)
+        return newly
+
+
 def _episode(scenario: Scenario, world: World, program: Program, seed: np.uint64,
              captured_at: np.ndarray, tracks: tuple[np.ndarray, np.ndarray, np.ndarray] | None) -> int:
     """Run one episode from `seed`; fill `captured_at` (and the frames of `tracks`); return
     how many sheep are captured at the end."""
-    c, fences = world.constants, world.inner_fences
-    n_dogs, n_sheep = world.dogs, world.sheep
-    rng_state = np.array([seed], dtype=np.uint64)
-    # Agent rows: dogs, then sheep; the rules work on contiguous views of them.
-    positions = np.empty((n_dogs + n_sheep, 2))
-    velocities = np.empty((n_dogs + n_sheep, 2))
-    dogs, sheep = positions[:n_dogs], positions[n_dogs:]
-    dog_velocity, sheep_velocity = velocities[:n_dogs], velocities[n_dogs:]
-    spawn(c, rng_state, sheep, sheep_velocity, dogs, dog_velocity)
-    world_space = _Space(scenario, positions, n_dogs)
-    substep_dt = scenario.simulation.dt / scenario.pymunk.substeps
-    world_space.settle(substep_dt)
-    space, touching = world_space.space, world_space.touching
-    push_velocities, pull_state = world_space.push_velocities, world_space.pull_state
-
-    free = np.ones(n_sheep, dtype=np.bool_)
-    captured = np.empty(n_sheep, dtype=np.intp)
-    all_dogs = np.ones(n_dogs, dtype=np.bool_)
+    run = PymunkEpisode(scenario, world, seed, captured_at)
+    c = world.constants
+    dogs, sheep, dog_velocity, free, rng_state = run.dogs, run.sheep, run.dog_velocity, run.free, run.rng_state
     controls = controls_workspace(world.feature_count, program.stack_size)
     code, code_args = program.code, program.code_args
-    dog_force = np.empty((n_dogs, 2))
-    sheep_force = np.empty((n_sheep, 2))
-    workspace = forces_workspace(n_sheep)  # captured_at comes from Trajectories.allocate: all -1
-    v_dog, v_sheep = float(c[V_DOG]), float(c[V_SHEEP])
-    substeps = range(scenario.pymunk.substeps)
+    dog_force = np.empty((world.dogs, 2))
     if tracks is not None:
         sheep_track, dog_track, dog_velocity_track = tracks
         sheep_track[0], dog_track[0], dog_velocity_track[0] = sheep, dogs, dog_velocity
     n_captured = 0
     for step in range(world.steps):
-        dog_forces(c, code, code_args, dogs, sheep, free, rng_state, dog_force, controls)
-        sheep_forces(c, fences, sheep, free, dogs, sheep_force, workspace)
-        accelerate(c, dog_velocity, dog_force, all_dogs, v_dog)
-        accelerate(c, sheep_velocity, sheep_force, free, v_sheep)
-        push_velocities(velocities)
-        for _ in substeps:
-            space.step(substep_dt)
-        pull_state(positions, velocities)
-        if touching:
-            candidates = np.fromiter(touching, dtype=np.intp, count=len(touching))
-            newly = capture_among(c, sheep, sheep_velocity, free, captured_at, step + 1, candidates, captured)
-            for s in captured[:newly].tolist():
-                world_space.remove_sheep(s)
-            n_captured += newly
+        controller_forces(c, code, code_args, dogs, dog_velocity, sheep, free, rng_state, dog_force, controls)
+        n_captured += run.step(dog_force)
         if tracks is not None:
             sheep_track[step + 1], dog_track[step + 1], dog_velocity_track[step + 1] = sheep, dogs, dog_velocity
-        elif n_captured == n_sheep:
+        elif n_captured == world.sheep:
             break  # nothing left that can change the episode's outcome
     return n_captured
 

@@ -1,0 +1,191 @@
+"""The environments: Gymnasium's checker and PettingZoo's API test pass, a program driven
+through them step by step gives the engines' captured counts on the same seeds, and bad
+arguments fail with one clear error."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+from pettingzoo.test import parallel_api_test
+
+from shepherd_pymunk.controllers import load_controller
+from shepherd_pymunk.env import HerdingEnv, HerdingEnvError, parallel_env
+from shepherd_pymunk.program import Program, evaluate
+from shepherd_pymunk.registration import ENV_ID
+from shepherd_pymunk.rng import episode_seeds
+from shepherd_pymunk.scenario import ScenarioError
+from shepherd_pymunk.simulate import run_episodes
+
+from helpers import SCENARIOS, make_scenario
+
+ONE_DOG, THREE_DOGS = SCENARIOS / "one_dog.yaml", SCENARIOS / "three_dogs.yaml"
+
+
+class ProgramPolicy:
+    """A program's force for each dog from that dog's observed features (in one_dog.yaml and
+    three_dogs.yaml these are every feature, in the engines' layout)."""
+
+    def __init__(self, program: Program) -> None:
+        self.program, self.stack, self.rng = program, np.empty(program.stack_size), np.zeros(1, dtype=np.uint64)
+
+    def __call__(self, features: np.ndarray) -> np.ndarray:
+        return np.array([evaluate(self.program.code, self.program.code_args, row, self.stack, self.rng)
+                         for row in features])
+
+
+def play(env: gym.Env, policy: ProgramPolicy, seed: int, episodes: int) -> tuple[list[int], list[float]]:
+    """Captured count and return of `episodes` episodes, the first reset seeded with `seed`."""
+    captured, returns = [], []
+    for episode in range(episodes):
+        observation, info = env.reset(seed=seed if episode == 0 else None)
+        total, done = 0.0, False
+        while not done:
+            observation, reward, terminated, truncated, info = env.step(policy(observation))
+            total += reward
+            done = terminated or truncated
+        captured.append(info["captured"])
+        returns.append(total)
+    return captured, returns
+
+
+@pytest.mark.parametrize("observation", ["features", "state"])
+@pytest.mark.parametrize("engine", ["kernel", "pymunk"])
+def test_gymnasium_checker_passes(observation: str, engine: str, tmp_path, monkeypatch) -> None:
+    monkeypatch.chdir(tmp_path)  # render_mode rerun writes its recording here
+    env = gym.make(ENV_ID, scenario=make_scenario(simulation={"steps": 20}), observation=observation, engine=engine)
+    check_env(env.unwrapped)
+
+
+@pytest.mark.parametrize(("engine", "episodes"), [("kernel", 4), ("pymunk", 2)])
+def test_simple_dog_through_the_environment_is_the_engine(engine: str, episodes: int) -> None:
+    env = gym.make(ENV_ID, scenario=ONE_DOG, engine=engine)
+    scenario = env.unwrapped.scenario
+    program = load_controller("simple-dog", scenario)
+    captured, returns = play(env, ProgramPolicy(program), 3, episodes)
+    expected = run_episodes(scenario, program, episodes, seed=3, engine=engine).captured.tolist()
+    assert captured == expected
+    assert returns == pytest.approx([n / scenario.sheep.count for n in expected], abs=1e-12)
+
+
+def test_the_vector_environment_is_the_engine() -> None:
+    n = 6
+    envs = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="vector_entry_point", scenario=THREE_DOGS)
+    scenario = envs.unwrapped.scenario
+    program = load_controller("simple-dog", scenario)
+    policy = ProgramPolicy(program)
+    observation, _ = envs.reset(seed=3)
+    first: dict[int, int] = {}
+    for _ in range(scenario.simulation.steps):
+        observation, reward, terminated, truncated, infos = envs.step(np.stack([policy(o) for o in observation]))
+        for e in np.flatnonzero(terminated | truncated):
+            first.setdefault(int(e), int(infos["captured"][e]))
+    assert [first[e] for e in range(n)] == run_episodes(scenario, program, n, seed=3).captured.tolist()
+
+
+def test_the_vector_environment_restarts_an_ended_episode_with_the_next_seed() -> None:
+    steps = 3
+    envs = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode="vector_entry_point",
+                        scenario=make_scenario(simulation={"steps": steps}), observation="state")
+    envs.reset(seed=8)
+    for step in range(steps):
+        observation, _, terminated, truncated, infos = envs.step(np.zeros((2, 1, 2)))
+    assert truncated.tolist() == [True, True] and not terminated.any()
+    assert infos["_final_obs"].tolist() == [True, True]
+    single = HerdingEnv(make_scenario(simulation={"steps": steps}), observation="state")
+    start, _ = single.reset(options={"episode_seed": episode_seeds(8, 4)[2]})
+    assert np.array_equal(observation["sheep"][0], start["sheep"])
+
+
+def test_an_episode_seed_starts_that_episode() -> None:
+    env = HerdingEnv(ONE_DOG)
+    by_seed, _ = env.reset(seed=11)
+    by_episode_seed, info = env.reset(options={"episode_seed": episode_seeds(11, 1)[0]})
+    assert np.array_equal(by_seed, by_episode_seed)
+    assert info["episode_seed"] == int(episode_seeds(11, 1)[0])
+
+
+def test_all_sheep_captured_terminates_and_the_step_limit_truncates() -> None:
+    one_sheep = make_scenario(sheep={"count": 1, "spawn": {"x": [10, 12], "y": [26, 27]}, "v_max": 1.0},
+                              dogs={"spawn": {"x": [10, 12], "y": [40, 41]}}, simulation={"steps": 50})
+    env = HerdingEnv(one_sheep)
+    env.reset(seed=0)
+    up = np.array([[0.0, -6.0]])
+    for step in range(50):
+        _, reward, terminated, truncated, info = env.step(up)
+        if terminated:
+            break
+    assert terminated and not truncated and reward == 1.0 and info["captured"] == 1
+    env = HerdingEnv(make_scenario(simulation={"steps": 50}))  # sheep far from the pen, a dog at rest
+    env.reset(seed=0)
+    results = [env.step(np.zeros((1, 2)))[2:4] for _ in range(50)]
+    assert results[-1] == (False, True) and all(r == (False, False) for r in results[:-1])
+
+
+def test_pettingzoo_api_test_passes() -> None:
+    parallel_api_test(parallel_env(scenario=make_scenario(dogs={"count": 3}, simulation={"steps": 30})),
+                      num_cycles=40)
+
+
+def test_three_simple_dogs_through_pettingzoo_are_the_engine() -> None:
+    env = parallel_env(scenario=THREE_DOGS)
+    scenario = env.env.scenario
+    program = load_controller("simple-dog", scenario)
+    policy = ProgramPolicy(program)
+    captured = []
+    for episode in range(2):
+        observations, _ = env.reset(seed=5 if episode == 0 else None)
+        while env.agents:
+            forces = policy(np.stack([observations[agent] for agent in env.agents]))
+            observations, rewards, _, _, infos = env.step(dict(zip(env.agents, forces)))
+        captured.append(infos["dog_0"]["captured"])
+    assert captured == run_episodes(scenario, program, 2, seed=5).captured.tolist()
+
+
+@pytest.mark.parametrize(("arguments", "error", "message"), [
+    ({"scenario": {"sheep": {"cout": 3}}}, ScenarioError, r"sheep\.cout: unknown key"),
+    ({"observation": "pixels"}, HerdingEnvError, r"observation: must be one of features, state \(got 'pixels'\)"),
+    ({"engine": "box2d"}, HerdingEnvError, r"engine: must be one of kernel, pymunk"),
+    ({"render_mode": "ansi"}, HerdingEnvError, r"render_mode: must be one of rgb_array, rerun"),
+])
+def test_bad_arguments_raise_one_clear_error(arguments: dict, error: type, message: str) -> None:
+    with pytest.raises(error, match=message):
+        gym.make(ENV_ID, **arguments)
+
+
+@pytest.mark.parametrize(("action", "message"), [
+    (np.zeros(2), r"action: must have shape \(1, 2\) \(a force \(fx, fy\) per dog\), got \(2,\)"),
+    (np.array([[np.nan, 0.0]]), "action: every force component must be finite"),
+    ([["a", 1]], "action: must be an array of numbers"),
+])
+def test_bad_actions_raise_one_clear_error(action: object, message: str) -> None:
+    env = HerdingEnv(ONE_DOG)
+    env.reset(seed=0)
+    with pytest.raises(HerdingEnvError, match=message):
+        env.step(action)
+
+
+def test_rgb_array_renders_a_frame_and_rerun_writes_the_episodes(tmp_path) -> None:
+    short = make_scenario(simulation={"steps": 5})
+    frame_env = HerdingEnv(short, render_mode="rgb_array")
+    frame_env.reset(seed=0)
+    frame_env.step(np.zeros((1, 2)))
+    frame = frame_env.render()
+    assert frame.shape == (600, 600, 3) and frame.dtype == np.uint8 and frame.std() > 0
+    path = tmp_path / "env.rrd"
+    rerun_env = HerdingEnv(short, render_mode="rerun", recording=path)
+    for episode in range(2):
+        rerun_env.reset(seed=0 if episode == 0 else None)
+        for _ in range(3):
+            rerun_env.step(np.zeros((1, 2)))
+    rerun_env.close()
+    assert path.stat().st_size > 0
+
+
+def test_the_package_imports_without_gymnasium() -> None:
+    code = "import sys; sys.modules['gymnasium'] = None; import shepherd_pymunk; print('ok')"
+    assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout == "ok\n"

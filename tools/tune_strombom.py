@@ -1,0 +1,74 @@
+"""Tune the `strombom` controller's parameters by coordinate search on tuning episodes.
+
+    python tools/tune_strombom.py scenarios/one_dog.yaml --episodes 500 --rounds 3
+
+Every candidate is measured on the same episodes of TUNING_STREAM (never the episodes a
+report measures on); each round tries, parameter by parameter, every value of its grid
+with the others at their best so far, and keeps a value only if it raises the mean.
+Prints each improvement and, at the end, the `strombom:` section to paste into a scenario.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from evolution.streams import TUNING_STREAM
+from shepherd_pymunk.controllers import load_controller
+from shepherd_pymunk.scenario import Scenario, load_scenario
+from shepherd_pymunk.simulate import run_episodes
+
+GRID: dict[str, list[float]] = {
+    "cohesion": [0.6, 0.8, 1.0, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0, 2.5],
+    "drive_distance": [0.6, 0.7, 0.75, 0.8, 0.85, 0.9, 1.0, 1.1, 1.2, 1.4],
+    "collect_distance": [0.5, 1.0, 1.5, 2.0, 2.5, 3.0],
+    "slow_radius": [0.0, 1.0, 2.0, 3.0],
+    "slow_speed": [0.3, 0.6, 0.8],
+    "gain": [0.02, 0.03, 0.05, 0.075, 0.1, 0.2, 0.5],
+    "damping": [0.0, 0.05, 0.1, 0.25, 0.5],
+    "entrance_depth": [0.0, 2.5, 5.0, 7.5, 10.0, 15.0],
+    "funnel": [0.1, 0.2, 0.3, 0.4, 0.6, 0.8],
+}
+
+
+def score(scenario: Scenario, settings: dict[str, Any], episodes: int) -> float:
+    """Mean captured fraction of strombom with `settings` over the tuning episodes."""
+    tuned = scenario.with_overrides(**{f"strombom.{key}": value for key, value in settings.items()})
+    return run_episodes(tuned, load_controller("strombom", tuned), episodes, stream=TUNING_STREAM).mean
+
+
+def coordinate_search(scenario: Scenario, episodes: int, rounds: int) -> tuple[dict[str, Any], float]:
+    """The best settings found and their tuning mean, starting from the scenario's."""
+    best = scenario.strombom.tuned(scenario.dogs.count)
+    best_score = score(scenario, best, episodes)
+    print(f"start {best_score:.4f} {best}")
+    for round_ in range(rounds):
+        improved = False
+        for key, values in GRID.items():
+            for value in values:
+                if value == best[key]:
+                    continue
+                candidate = best | {key: value}
+                mean = score(scenario, candidate, episodes)
+                if mean > best_score:
+                    best, best_score, improved = candidate, mean, True
+                    print(f"round {round_}: {key} = {value} -> {mean:.4f}", flush=True)
+        if not improved:
+            break
+    return best, best_score
+
+
+def main() -> None:
+    """Tune and print the result."""
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("scenario")
+    parser.add_argument("--episodes", type=int, default=500)
+    parser.add_argument("--rounds", type=int, default=3)
+    args = parser.parse_args()
+    best, best_score = coordinate_search(load_scenario(args.scenario), args.episodes, args.rounds)
+    print(f"best {best_score:.4f} on {args.episodes} tuning episodes")
+    print("strombom:\n" + "".join(f"  {key}: {value}\n" for key, value in best.items()))
+
+
+if __name__ == "__main__":
+    main()
