@@ -156,6 +156,9 @@ def write_report(out: Path, data: Mapping[str, Any]) -> None:
                 if entry.get("recording") else ""
             text.write(f"**{name}** ({entry.get('generations', '?')} generations).{recording}\n\n"
                        f"```\n{entry['program']}\n```\n\n")
+            if entry.get("simplified"):
+                text.write(f"Simplified exactly ({entry['size']} nodes to {entry['simplified_size']}; "
+                           f"`python -m evolution.explain` reads it):\n\n```\n{entry['simplified']}\n```\n\n")
     text.write("## Remarks\n\n")
     for remark in _remarks(experiments, bool(data.get("quick"))):
         text.write(f"- {remark}\n")

@@ -2,8 +2,9 @@
 
 `scenario.yaml` (the resolved scenario), `checkpoint.pkl` (the State after the latest
 generation), `logbook.csv` and `logbook.json`, `best.txt` and `halloffame.txt` (program
-text, one program a line), `fitness.png` (max and mean fitness per generation, the
-paper's Figure 2) and `summary.json`.
+text, one program a line), `best_simplified.txt` (the best, simplified exactly),
+`fitness.png` (max and mean fitness per generation, the paper's Figure 2) and
+`summary.json`.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ CHECKPOINT = "checkpoint.pkl"
 LOGBOOK_CSV = "logbook.csv"
 LOGBOOK_JSON = "logbook.json"
 BEST = "best.txt"
+BEST_SIMPLIFIED = "best_simplified.txt"
 HALL_OF_FAME = "halloffame.txt"
 FITNESS_PLOT = "fitness.png"
 SUMMARY = "summary.json"
@@ -99,6 +101,11 @@ def write_hall_of_fame(run: Path, state: State) -> None:
 def write_best(run: Path, best: Individual) -> None:
     """best.txt: the run's best program, a program file."""
     write_text_atomic(run / BEST, f"{best}\n")
+
+
+def write_best_simplified(run: Path, text: str) -> None:
+    """best_simplified.txt: the best program simplified exactly (shepherd_pymunk.simplify)."""
+    write_text_atomic(run / BEST_SIMPLIFIED, f"{text}\n")
 
 
 def plot_fitness(run: Path, state: State, title: str) -> None:

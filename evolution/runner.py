@@ -22,6 +22,7 @@ import numba
 
 from shepherd_pymunk.episodes import standard_error
 from shepherd_pymunk.scenario import Scenario, changed_settings
+from shepherd_pymunk.simplify import Simplified, simplify, verify
 
 from .algorithm import Evolution, GenerationCallback, State
 from .errors import RunError
@@ -30,10 +31,11 @@ from .operators import Breeding, node_depths
 from .primitives import Individual, encode
 from .progress import RunProgress
 from .run_recording import RunRecording
-from .rundir import (check_new_run, load_checkpoint, plot_fitness, read_scenario,
-                     save_checkpoint, write_best, write_hall_of_fame, write_logbook, write_scenario,
-                     write_summary)
+from .rundir import (check_new_run, load_checkpoint, plot_fitness, read_scenario, save_checkpoint, write_best,
+                     write_best_simplified, write_hall_of_fame, write_logbook, write_scenario, write_summary)
 
+# Episodes on which the simplified best program is checked against the best, bit for bit.
+SIMPLIFICATION_EPISODES = 1_000
 # Settings a resumed run may change: where evaluations run (a run may resume elsewhere),
 # and how many generations it runs (the loop never reads it, so a run can be extended).
 RESUMABLE_CHANGES = ("parallel.", "gp.generations")
@@ -71,6 +73,9 @@ class RunSummary:
     best_program: str
     best_size: int
     best_depth: int
+    best_simplified_program: str  # best_simplified.txt: the best, simplified exactly
+    best_simplified_size: int
+    best_simplified_verified: int  # episodes on which it ran bit for bit like the best (0: not simplified)
     best_fitness: Measurement  # over gp.final_episodes fresh episodes
     best_training_fitness: float  # its fitness in its generation (scenario.episodes episodes)
     best_validation: Validation
@@ -221,6 +226,14 @@ class _Run:
             raise
         return result
 
+    def _simplified(self, best: Individual) -> tuple[Simplified, int]:
+        """The best program simplified, and on how many episodes it ran bit for bit like the
+        best (0: it did not, so the run keeps the best as it is: the simplifier has a bug)."""
+        simplified = simplify(str(best), self.scenario)
+        check = verify(self.scenario, simplified.original, simplified.text, SIMPLIFICATION_EPISODES,
+                       self.scenario.seed)
+        return simplified, check.episodes if check.identical else 0
+
     def _finish(self, state: State, recording: RunRecording) -> RunResult:
         """Choose the run's best, re-measure it on fresh episodes, write the remaining files."""
         scenario, evolution = self.scenario, self.evolution
@@ -228,17 +241,22 @@ class _Run:
         best, validation, candidates = evolution.best_of_run(state)
         fractions = final_fractions(self.backend, scenario, encode(best, evolution.language),
                                     scenario.gp.final_episodes, scenario.seed)
+        simplified, verified = self._simplified(best)
         final_seconds = time.perf_counter() - started
         summary = RunSummary(
             scenario=scenario.name, seed=scenario.seed, engine=scenario.engine, backend=scenario.parallel.backend,
             generations=state.generation + 1, population=scenario.gp.population,
             best_program=str(best), best_size=len(best), best_depth=max(node_depths(best)),
+            best_simplified_program=simplified.text if verified else str(best),
+            best_simplified_size=simplified.size_after if verified else len(best),
+            best_simplified_verified=verified,
             best_fitness=Measurement(float(fractions.mean()), standard_error(fractions), len(fractions)),
             best_training_fitness=best.fitness.values[0],
             best_validation=Validation(validation, scenario.gp.validation_episodes, candidates),
             breeding=state.breeding, seconds=state.seconds + final_seconds, evolution_seconds=state.seconds,
             final_seconds=final_seconds)
         write_best(self.run, best)
+        write_best_simplified(self.run, summary.best_simplified_program)
         recording.finish(best)
         write_hall_of_fame(self.run, state)
         write_logbook(self.run, state)

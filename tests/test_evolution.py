@@ -139,8 +139,8 @@ def test_the_run_directory(tmp_path: Path, capsys: pytest.CaptureFixture[str], r
     scenario = write_scenario(tmp_path, SMALL)
     run = tmp_path / "run"
     assert main([str(scenario), "--out", str(run), "--workers", "1"]) == 0
-    names = {"scenario.yaml", "logbook.csv", "logbook.json", "best.txt", "halloffame.txt", "fitness.png",
-             "checkpoint.pkl", "summary.json"}
+    names = {"scenario.yaml", "logbook.csv", "logbook.json", "best.txt", "best_simplified.txt", "halloffame.txt",
+             "fitness.png", "checkpoint.pkl", "summary.json"}
     assert names <= {path.name for path in run.iterdir()}
     with open(run / "logbook.csv", newline="") as handle:
         rows = list(csv.DictReader(handle))
@@ -148,13 +148,22 @@ def test_the_run_directory(tmp_path: Path, capsys: pytest.CaptureFixture[str], r
     assert [list(row) for row in json.loads((run / "logbook.json").read_text())] == [list(COLUMNS)] * 4
     summary = json.loads((run / "summary.json").read_text())
     assert summary["seed"] == 7 and summary["best_fitness"]["episodes"] == 50
+    simplified = (run / "best_simplified.txt").read_text().strip()
+    assert summary["best_simplified_program"] == simplified and summary["best_simplified_verified"] == 1000
+    assert summary["best_simplified_size"] == len(program_from_text(simplified, loaded_scenario(run)))
+    assert summary["best_simplified_size"] <= summary["best_size"]
     assert summary["best_program"] == (run / "best.txt").read_text().strip() == reference_best
-    loaded = make_scenario(**yaml.safe_load((run / "scenario.yaml").read_text()))
+    loaded = loaded_scenario(run)
     for line in (run / "halloffame.txt").read_text().splitlines():
         program_from_text(line, loaded)
     assert (run / "fitness.png").read_bytes()[:4] == b"\x89PNG"
     output = capsys.readouterr().out
     assert "generation 4/4" in output and "best" in output  # plain lines when not a terminal
+
+
+def loaded_scenario(run: Path) -> Scenario:
+    """The scenario a run directory holds."""
+    return make_scenario(**yaml.safe_load((run / "scenario.yaml").read_text()))
 
 
 def command(*args: str) -> list[str]:
