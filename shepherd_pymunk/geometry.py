@@ -28,7 +28,7 @@ CONSTANTS = (
     "V_SHEEP", "V_DOG", "DT", "JITTER", "STEER_DISTANCE",
     "SHEEP_X0", "SHEEP_X1", "SHEEP_Y0", "SHEEP_Y1",
     "DOG_X0", "DOG_X1", "DOG_Y0", "DOG_Y1",
-    "STEER_ANCHOR_X", "STEER_ANCHOR_Y", "MASS_OF_ALL_SHEEP",
+    "STEER_ANCHOR_X", "STEER_ANCHOR_Y", "MASS_OF_ALL_SHEEP", "RELATIVE_FRAME",
     *(_offset_name(group) for group in FEATURE_GROUPS),  # POSITION_AT, ..., STEERING_POINT_AT
 )
 globals().update({name: index for index, name in enumerate(CONSTANTS)})
@@ -85,6 +85,7 @@ def world_constants(scenario: Scenario) -> np.ndarray:
     c[STEER_DISTANCE] = scenario.steering_distance
     c[[STEER_ANCHOR_X, STEER_ANCHOR_Y]] = steering_anchor(scenario)
     c[MASS_OF_ALL_SHEEP] = scenario.centre_of_mass_over == "all"
+    c[RELATIVE_FRAME] = scenario.feature_frame == "relative"
     for first, region in ((SHEEP_X0, scenario.sheep_spawn), (DOG_X0, scenario.dog_spawn)):
         c[first:first + 4] = region.x.low, region.x.high, region.y.low, region.y.high
     for group, offset in feature_offsets(scenario.dogs.count).items():

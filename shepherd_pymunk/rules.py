@@ -17,7 +17,7 @@ from .geometry import (CENTRE_OF_MASS_AT, D_D, D_F, D_S, DOG_X0, DT, F_A, F_D, F
                        FENCE_HIGH, FENCE_LOW, HEIGHT, JITTER, NEAREST_FREE_SHEEP_AT, OTHER_DOGS_AT, PEN_SIZE, PEN_X,
                        PEN_Y, POSITION_AT, SHEEP_X0, STEER_DISTANCE, STEERING_POINT_AT, V_DOG, V_SHEEP, VERTICAL,
                        WIDTH)
-from .geometry import MASS_OF_ALL_SHEEP, RANK_AT, STEER_ANCHOR_X, STEER_ANCHOR_Y
+from .geometry import MASS_OF_ALL_SHEEP, RANK_AT, RELATIVE_FRAME, STEER_ANCHOR_X, STEER_ANCHOR_Y
 from .program import OP_STROMBOM, evaluate
 from .rng import uniform
 from .strombom import strombom_force
@@ -52,7 +52,8 @@ def dog_features(c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, f
     `centre_of_mass_over: all`); the steering point, `steering_distance` beyond the nearest free
     sheep on the ray from the steering anchor (the pen entrance's midpoint, or the pen's
     centre); the dog's rank, its index among the dogs. With no free sheep, the nearest sheep
-    and the free sheep's centre of mass read (W, H).
+    and the free sheep's centre of mass read (W, H). With `feature_frame: relative` every
+    point but the dog's own position is given relative to the dog (point - own position).
     """
     x, y = dogs[dog, 0], dogs[dog, 1]
     at = int(c[POSITION_AT])
@@ -95,6 +96,10 @@ def dog_features(c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, f
     at = int(c[STEERING_POINT_AT])
     out[at], out[at + 1] = nearest_x + scale * rx, nearest_y + scale * ry
     out[int(c[RANK_AT])] = dog
+    if c[RELATIVE_FRAME]:  # every point between the own position and the rank, from the dog
+        for at in range(int(c[OTHER_DOGS_AT]), int(c[RANK_AT]), 2):
+            out[at] -= x
+            out[at + 1] -= y
 
 
 @episode

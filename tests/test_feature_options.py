@@ -57,3 +57,13 @@ def test_the_rank_is_the_dogs_index(compiled: None) -> None:
         dog_features(world.constants, dog, DOGS, SHEEP, FREE, out)
         assert dict(zip(all_feature_names(3), out))["dog_rank"] == dog
     assert scenario.feature_names()[-1] == "dog_rank"
+
+
+def test_the_relative_frame_gives_every_point_from_the_dog(compiled: None) -> None:
+    absolute, relative = features(compiled), features(compiled, feature_frame="relative")
+    x, y = DOGS[0]
+    for name, value in absolute.items():
+        if name in ("dog_x", "dog_y", "dog_rank"):
+            assert relative[name] == value
+        else:
+            assert relative[name] == value - (x if name.endswith("_x") else y), name
