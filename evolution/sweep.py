@@ -119,7 +119,8 @@ def run_seed(scenario: Scenario, seed: int, out: Path, workers: int | None) -> S
     notes.save_cpu()
     backend: Backend = LocalBackend(scenario, workers)
     programs = [program_from_text(text, scenario) for text in notes.bests]
-    curve = validation_fitness(backend, scenario, programs, CURVE_EPISODES, seed).tolist()
+    # A run evolved elsewhere (`evolution.run`) into the sweep's folder has no notes: no curve.
+    curve = validation_fitness(backend, scenario, programs, CURVE_EPISODES, seed).tolist() if programs else []
     simple = validation_fitness(backend, scenario, [load_controller("simple-dog", scenario)], CURVE_EPISODES,
                                 seed)[0]
     fitness = result.fitness
