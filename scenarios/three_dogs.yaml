@@ -1,9 +1,13 @@
-# The paper's multi-dog experiment: 20 sheep, three dogs that see their own position, the
-# other dogs, the nearest free sheep, the flock's centre of mass and the steering point;
-# population 250, 100 generations.
+# The paper's three-dog experiment (scenarios/paper/three_dogs.yaml) with the search that
+# works better (README, "Beyond the paper's search"; docs/sweeps/three_dogs/): every dog
+# also sees its rank among the dogs, so the one program they share can give them different
+# roles; every individual of a generation meets the same episodes (identical programs run
+# once); tournaments of 7; the four functions of the authors' final runs.
+# changes: features, gp.shared_episodes, gp.tournament_size, gp.functions
+extends: paper/three_dogs.yaml
 name: three_dogs
-dogs:
-  count: 3
-features: [position, other_dogs, nearest_free_sheep, centre_of_mass, steering_point]
+features: [position, other_dogs, nearest_free_sheep, centre_of_mass, steering_point, rank]
 gp:
-  generations: 100
+  shared_episodes: true
+  tournament_size: 7
+  functions: [add, sub, mul, qif]
