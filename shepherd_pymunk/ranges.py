@@ -121,17 +121,23 @@ def feature_ranges(scenario: Scenario) -> dict[str, Range]:
     with `at` > 0, an outer reset U[0, j) or W - U[0, j); the nearest sheep is such a
     position or (W, H), the centre of mass a sum of them over a count, the steering point
     the nearest sheep plus an offset. In the pymunk engine positions stay strictly inside
-    the field. Captured sheep, which sit at the pen's corner, are no feature.
+    the field. Captured sheep, which sit at the pen's corner, are no feature. The rank is
+    0 to dogs - 1. With `feature_frame: relative` a point is its position p minus the dog's
+    d, in [lo - extent, hi]; p - d is -0.0 only if p is -0.0, which it never is.
     """
     width, height, s = scenario.field.width, scenario.field.height, scenario.steering_distance
     pad = SLACK * (max(width, height) + s)
+    relative = scenario.feature_frame == "relative"
     ranges: dict[str, Range] = {}
     for name in scenario.feature_names():
         extent = width if name.endswith("_x") else height
-        if name.startswith("steer_"):
-            ranges[name] = between(-s - pad, extent + s + pad)
-        else:
-            ranges[name] = between(0.0, extent + pad)
+        if name == "dog_rank":
+            ranges[name] = between(0.0, scenario.dogs.count - 1.0)
+            continue
+        low, high = (-s, extent + s) if name.startswith("steer_") else (0.0, extent)
+        if relative and not name.startswith("dog_"):  # a point minus the dog's own position
+            low -= extent
+        ranges[name] = between(low - pad if low else low, high + pad)
     return ranges
 
 
