@@ -119,11 +119,11 @@ def feature_ranges(scenario: Scenario) -> dict[str, Range]:
     coordinate of the batch engine comes from a sum or a draw that is not: a spawn draw
     lo + (hi - lo) u with u >= 0, a move p + v dt, a fence reset at - U[0, j) or at + U[0, j)
     with `at` > 0, an outer reset U[0, j) or W - U[0, j); the nearest sheep is such a
-    position or (W, H), the centre of mass a sum of them over a count, the steering point
-    the nearest sheep plus an offset. In the pymunk engine positions stay strictly inside
-    the field. Captured sheep, which sit at the pen's corner, are no feature. The rank is
-    0 to dogs - 1. With `feature_frame: relative` a point is its position p minus the dog's
-    d, in [lo - extent, hi]; p - d is -0.0 only if p is -0.0, which it never is.
+    position or (W, H), the centre of mass a sum started at +0.0 over a count, the steering
+    point the nearest sheep plus an offset. In the pymunk engine positions stay strictly
+    inside the field. The rank is 0 to dogs - 1. With `feature_frame: relative` a point is
+    its position p minus the dog's d, in [lo - extent, hi]; p - d is -0.0 only if p is
+    -0.0, which it never is.
     """
     width, height, s = scenario.field.width, scenario.field.height, scenario.steering_distance
     pad = SLACK * (max(width, height) + s)
