@@ -17,10 +17,10 @@ from shepherd_pymunk.ranges import feature_ranges
 from shepherd_pymunk.scenario import Scenario, load_scenario
 from shepherd_pymunk.simplify import simplify, verify
 
-from helpers import SCENARIOS
+from helpers import SCENARIOS, make_scenario
 
 ONE_DOG = Scenario()
-THREE_DOGS = load_scenario(SCENARIOS / "three_dogs.yaml")
+THREE_DOGS = load_scenario(SCENARIOS / "paper" / "three_dogs.yaml")
 REPRODUCTION = Path(__file__).resolve().parent.parent / "docs" / "reproduction"
 
 
@@ -254,3 +254,16 @@ def test_random_trees_verify_on_episodes(scenario: Scenario, compiled: None) -> 
         assert result.identical, (text, result.describe())
 
     check()
+
+
+def test_feature_ranges_of_the_rank_and_the_relative_frame() -> None:
+    """The simplifier's bounds cover what the features can be with these options."""
+    scenario = make_scenario(dogs={"count": 3}, features=["position", "other_dogs", "nearest_free_sheep",
+                                                          "steering_point", "rank"], feature_frame="relative")
+    ranges = feature_ranges(scenario)
+    assert (ranges["dog_rank"].lo, ranges["dog_rank"].hi) == (0.0, 2.0)
+    assert ranges["nfs_x"].lo <= -100.0 and ranges["nfs_x"].hi >= 100.0 and ranges["dog_x"].lo == 0.0
+    assert ranges["steer_y"].lo <= -110.0 and ranges["steer_y"].hi >= 110.0
+    # a branch taken only when the sheep is left of the dog must survive in the relative frame
+    kept = simplify("pair(qif(nfs_x, 0.0, 1.0, 2.0), 0.0)", scenario)
+    assert kept.text == "pair(qif(nfs_x, 0.0, 1.0, 2.0), 0.0)"
