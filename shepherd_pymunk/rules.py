@@ -132,12 +132,19 @@ def controller_forces(c: np.ndarray, code: np.ndarray, code_args: np.ndarray, do
     """Step 1 for any controller: `dog_forces` of a program, or, for code that is the single
     opcode OP_STROMBOM, every dog's `strombom_force` (its parameters the code's arguments;
     the program stack of `workspace` holds its target)."""
-    if code[0] != OP_STROMBOM:
+    if code[0] == OP_STROMBOM:
+        strombom_forces(c, code_args, dogs, dog_velocity, sheep, free, out, workspace[1])
+    else:
         dog_forces(c, code, code_args, dogs, sheep, free, rng_state, out, workspace)
-        return
-    target = workspace[1]
+
+
+@rule
+def strombom_forces(c: np.ndarray, parameters: np.ndarray, dogs: np.ndarray, dog_velocity: np.ndarray,
+                    sheep: np.ndarray, free: np.ndarray, out: np.ndarray, target: np.ndarray) -> None:
+    """Every dog's `strombom_force` in dog order, its parameters those of the strombom
+    program; `target` (2 values) is scratch."""
     for d in range(dogs.shape[0]):
-        out[d, 0], out[d, 1] = strombom_force(c, code_args, d, dogs, dog_velocity, sheep, free, target)
+        out[d, 0], out[d, 1] = strombom_force(c, parameters, d, dogs, dog_velocity, sheep, free, target)
 
 
 # The force loops run over the gathered free sheep in groups of this many (one SIMD vector
@@ -360,7 +367,9 @@ def world_step(c: np.ndarray, fences: np.ndarray, dogs: np.ndarray, dog_velocity
     """Steps 3 to 6 of the batch engine, given the dogs' forces: sheep forces, then each
     kind of agent accelerated and moved (dogs first), then capture with `captured_at`
     `frame`. Returns how many sheep were captured. `all_dogs` is all True;
-    `sheep_force` scratch; `workspace` from `forces_workspace`."""
+    `sheep_force` scratch; `workspace` from `forces_workspace`. The kernel's episode loop
+    calls these same rules in this order itself (a call costs there); the tests check that
+    the two give the same episodes."""
     sheep_forces(c, fences, sheep, free, dogs, sheep_force, workspace)
     accelerate(c, dog_velocity, dog_force, all_dogs, c[V_DOG])
     move(c, fences, dogs, dog_velocity, all_dogs, rng_state)

@@ -14,9 +14,10 @@ from numba import prange
 from ..compiled import episode, kernel
 
 from ..episodes import EpisodeResults, Trajectories
-from ..geometry import World
-from ..program import ProgramBatch
-from ..rules import controller_forces, controls_workspace, forces_workspace, spawn, world_step
+from ..geometry import V_DOG, V_SHEEP, World
+from ..program import OP_STROMBOM, ProgramBatch
+from ..rules import (accelerate, capture, controls_workspace, dog_forces, forces_workspace, move, sheep_forces, spawn,
+                     strombom_forces)
 
 
 @episode
@@ -39,10 +40,20 @@ def _episode(c, fences, code, code_args, stack_size, seed, n_sheep, n_dogs, n_fe
         dog_track[0] = dogs
         dog_velocity_track[0] = dog_velocity
     n_captured = 0
+    heuristic = code[0] == OP_STROMBOM
     for step in range(steps):
-        controller_forces(c, code, code_args, dogs, dog_velocity, sheep, free, rng_state, dog_force, controls)
-        n_captured += world_step(c, fences, dogs, dog_velocity, dog_force, sheep, sheep_velocity, free, all_dogs,
-                                 sheep_force, workspace, rng_state, captured_at, step + 1)
+        # The controller, then rules.world_step's rules written out: calling world_step or a
+        # dispatching rule from here costs 3-8% of an episode (measured), inlining it more.
+        if heuristic:
+            strombom_forces(c, code_args, dogs, dog_velocity, sheep, free, dog_force, controls[1])
+        else:
+            dog_forces(c, code, code_args, dogs, sheep, free, rng_state, dog_force, controls)
+        sheep_forces(c, fences, sheep, free, dogs, sheep_force, workspace)
+        accelerate(c, dog_velocity, dog_force, all_dogs, c[V_DOG])
+        move(c, fences, dogs, dog_velocity, all_dogs, rng_state)
+        accelerate(c, sheep_velocity, sheep_force, free, c[V_SHEEP])
+        move(c, fences, sheep, sheep_velocity, free, rng_state)
+        n_captured += capture(c, sheep, sheep_velocity, free, captured_at, step + 1)
         if record:
             sheep_track[step + 1] = sheep
             dog_track[step + 1] = dogs
