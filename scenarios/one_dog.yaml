@@ -1,4 +1,13 @@
-# The paper's one-dog experiment: 20 sheep, one dog that sees its own position and the
-# nearest free sheep; population 250, 220 generations, 10 episodes per fitness.
-# Every setting not written here is the paper's default (see shepherd_pymunk/scenario.py).
+# The paper's one-dog experiment (scenarios/paper/one_dog.yaml) with the search that works
+# better (README, "Beyond the paper's search"; docs/sweeps/one_dog/): the dog also sees the
+# flock's centre of mass and the steering point, and sees every point relative to itself
+# (so "go to the steering point" is pair(steer_x, steer_y)); every individual of a
+# generation meets the same episodes (identical programs run once); tournaments of 7.
+# changes: features, feature_frame, gp.shared_episodes, gp.tournament_size
+extends: paper/one_dog.yaml
 name: one_dog
+features: [position, nearest_free_sheep, centre_of_mass, steering_point]
+feature_frame: relative
+gp:
+  shared_episodes: true
+  tournament_size: 7
