@@ -22,6 +22,7 @@ from shepherd_pymunk.atomic import check_writable, prepare_folder, write_text_at
 from shepherd_pymunk.controllers import program_from_text
 from shepherd_pymunk.expression import Forest
 from shepherd_pymunk.policy_render import draw_behaviour, draw_policy, representative_others
+from shepherd_pymunk.program import ProgramError
 from shepherd_pymunk.readable import Tree, decision_tree, render
 from shepherd_pymunk.simplify import Simplified, Verification, simplify, verify
 from shepherd_pymunk.simulate import run_episodes
@@ -56,7 +57,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     request = ControllerRequest.from_arguments(args)
     out = check_writable(Path(args.out or f"explain-{Path(args.controller).stem}"), folder=True)
     scenario = request.scenario
-    result = simplify(request.program.text, scenario)
+    try:
+        result = simplify(request.program.text, scenario)
+    except ProgramError as error:  # a controller that is a compiled rule, such as strombom
+        raise UserError(f"{request.name}: not a program tree, nothing to explain ({error})") from None
     check = verify(scenario, result.original, result.text, episodes=args.episodes, seed=request.seed,
                    engine=request.engine)
     forest = Forest()

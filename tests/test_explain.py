@@ -145,7 +145,7 @@ def test_a_failed_verification_exits_1_and_says_so(tmp_path: Path, short_scenari
 
 
 @pytest.mark.parametrize("case", ["unknown scenario key", "missing program", "malformed program", "out is a file",
-                                  "out under a file", "no episodes", "negative seed"])
+                                  "out under a file", "no episodes", "negative seed", "not a program tree"])
 def test_explain_bad_input_is_one_line_and_exit_2(case: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     scenario = tmp_path / "short.yaml"
     scenario.write_text("sheep: {colour: white}\n" if case == "unknown scenario key" else SHORT_YAML, encoding="utf-8")
@@ -154,7 +154,8 @@ def test_explain_bad_input_is_one_line_and_exit_2(case: str, tmp_path: Path, cap
     a_file = tmp_path / "a-file"
     a_file.write_text("", encoding="utf-8")
     out = {"out is a file": a_file, "out under a file": a_file / "out"}.get(case, tmp_path / "out")
-    argv = [str(scenario), "--controller", str(tmp_path / "missing.txt") if case == "missing program" else str(program),
+    controller = {"missing program": str(tmp_path / "missing.txt"), "not a program tree": "strombom"}.get(case, str(program))
+    argv = [str(scenario), "--controller", controller,
             "--out", str(out), "--episodes", "0" if case == "no episodes" else "5"]
     if case == "negative seed":
         argv += ["--seed", "-1"]
