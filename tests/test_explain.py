@@ -83,7 +83,7 @@ def test_a_case_is_found_as_the_evaluator_decides() -> None:
 
 def test_many_qifs_stay_within_the_case_limit() -> None:
     text = (REPRODUCTION / "three_dogs_four_functions_best.txt").read_text(encoding="utf-8")
-    scenario = load_scenario(SCENARIOS / "three_dogs.yaml")
+    scenario = load_scenario(SCENARIOS / "paper" / "three_dogs.yaml")
     forest = Forest()
     tree = decision_tree(forest.parse(simplify(text, scenario).text, scenario), forest, scenario)
     assert 2 <= len(cases(tree)) <= 24

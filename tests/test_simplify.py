@@ -199,7 +199,8 @@ def test_random_trees_give_the_same_force_bit_for_bit(scenario: Scenario, noise:
 
 
 def reproduction(name: str) -> tuple[Scenario, str]:
-    scenario = THREE_DOGS if name.startswith("three_dogs") else load_scenario(SCENARIOS / "one_dog.yaml")
+    # The programs were evolved in the paper's worlds (scenarios/paper/), not the improved search's.
+    scenario = THREE_DOGS if name.startswith("three_dogs") else load_scenario(SCENARIOS / "paper" / "one_dog.yaml")
     return scenario, (REPRODUCTION / f"{name}_best.txt").read_text(encoding="utf-8")
 
 
