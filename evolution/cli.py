@@ -53,6 +53,18 @@ def checked_seed(seed: int | None) -> int | None:
     return seed
 
 
+def add_episodes_argument(parser: argparse.ArgumentParser, default: int | None, help_text: str) -> None:
+    """--episodes N, checked by `checked_episodes`."""
+    parser.add_argument("--episodes", type=int, default=default, metavar="N", help=help_text)
+
+
+def checked_episodes(episodes: int) -> int:
+    """`episodes` if >= 1; UserError otherwise."""
+    if episodes < 1:
+        raise UserError(f"--episodes: must be >= 1 (got {episodes})")
+    return episodes
+
+
 def add_controller_arguments(parser: argparse.ArgumentParser) -> None:
     """SCENARIO --controller X [--seed S] [--engine E]: what evaluate, replay and render run."""
     add_scenario_argument(parser)

@@ -9,7 +9,7 @@ import argparse
 import json
 from typing import Sequence
 
-from .cli import ControllerRequest, UserError, add_controller_arguments, run_command
+from .cli import ControllerRequest, add_controller_arguments, add_episodes_argument, checked_episodes, run_command
 
 DEFAULT_EPISODES = 10_000
 
@@ -20,8 +20,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="python -m evolution.evaluate",
         description="Run a controller for many episodes and report its mean captured fraction.")
     add_controller_arguments(parser)
-    parser.add_argument("--episodes", type=int, default=DEFAULT_EPISODES,
-                        help=f"episodes to run (default {DEFAULT_EPISODES})")
+    add_episodes_argument(parser, DEFAULT_EPISODES, f"episodes to run (default {DEFAULT_EPISODES})")
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     return parser
 
@@ -29,11 +28,10 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Evaluate the controller and print the mean, its standard error and the wall time."""
     args = build_parser().parse_args(argv)
-    if args.episodes < 1:
-        raise UserError(f"--episodes: must be >= 1 (got {args.episodes})")
+    episodes = checked_episodes(args.episodes)
     request = ControllerRequest.from_arguments(args)
     scenario, engine, seed = request.scenario, request.engine, request.seed
-    result = request.run(args.episodes)
+    result = request.run(episodes)
     report = {
         "scenario": scenario.name, "controller": args.controller, "engine": engine,
         "episodes": args.episodes, "seed": seed, "mean": result.mean, "sem": result.sem,

@@ -27,7 +27,8 @@ from shepherd_pymunk.readable import Tree, decision_tree, render
 from shepherd_pymunk.simplify import Simplified, Verification, simplify, verify
 from shepherd_pymunk.simulate import run_episodes
 
-from .cli import ControllerRequest, UserError, add_controller_arguments, run_command
+from .cli import (ControllerRequest, UserError, add_controller_arguments, add_episodes_argument, checked_episodes,
+                  run_command)
 
 VERIFY_EPISODES = 10_000
 BEHAVIOUR_EPISODES = 200
@@ -42,9 +43,8 @@ def build_parser() -> argparse.ArgumentParser:
         prog="python -m evolution.explain",
         description="Simplify a program exactly, check it on episodes, and write a readable form and pictures.")
     add_controller_arguments(parser)
-    parser.add_argument("--episodes", type=int, default=VERIFY_EPISODES, metavar="N",
-                        help=f"episodes of the check (default {VERIFY_EPISODES:,}); the behaviour picture "
-                             f"records the first {BEHAVIOUR_EPISODES} of them")
+    add_episodes_argument(parser, VERIFY_EPISODES, f"episodes of the check (default {VERIFY_EPISODES:,}); the "
+                          f"behaviour picture records the first {BEHAVIOUR_EPISODES} of them")
     parser.add_argument("--out", metavar="DIR", help="where to write (default: explain-<program stem>/)")
     return parser
 
@@ -52,8 +52,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Explain the program; 0 if the simplified program verified, 1 if not."""
     args = build_parser().parse_args(argv)
-    if args.episodes < 1:
-        raise UserError(f"--episodes: must be >= 1 (got {args.episodes})")
+    checked_episodes(args.episodes)
     request = ControllerRequest.from_arguments(args)
     out = check_writable(Path(args.out or f"explain-{Path(args.controller).stem}"), folder=True)
     scenario = request.scenario

@@ -4,8 +4,9 @@ A measurement runs every program on `episodes` fresh starts. Episode e of a meas
 runs program e mod n (programs interleaved, so that the engine's threads share big and
 small programs evenly) from the e-th seed of `episode_seeds(seed, n * episodes, stream)`;
 with shared starts (`gp.shared_episodes`), from the (e // n)-th of `episode_seeds(seed,
-episodes, stream)`, so every program meets the same starts. Every episode therefore has a fixed seed whoever runs it, and a backend may split the
-episodes any way it likes: the fitnesses come out the same.
+episodes, stream)`, so every program meets the same starts. Every episode therefore has a
+fixed seed whoever runs it, and a backend may split the episodes any way it likes: the
+fitnesses come out the same.
 
 Which stream each measurement draws its starts from is `streams.py`'s business.
 """

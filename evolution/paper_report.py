@@ -178,7 +178,8 @@ def _seed_spread(text: io.StringIO) -> None:
             seeds = summary["seeds"]
             rows.append(f"| {label} | {seeds[0]}-{seeds[-1]} | {summary['median']:.3f} | {summary['minimum']:.3f} | "
                         f"{summary['maximum']:.3f} | {summary['beat_simple_dog']}/{len(seeds)} | "
-                        f"{summary['beat_paper']}/{len(seeds)} (paper {summary['paper']:.3f}) | `docs/sweeps/{folder}` |")
+                        f"{summary['beat_paper']}/{len(seeds)} (paper {summary['paper']:.3f}) | "
+                        f"`docs/sweeps/{folder}` |")
     if not rows:
         return
     text.write("\n## Seeds (the committed sweeps, `python -m evolution.sweep`)\n\n"

@@ -83,7 +83,9 @@ def parse_seeds(text: str) -> list[int]:
 
 def paper_target(scenario: Scenario) -> float:
     """What the paper reports for an evolved controller with this many dogs."""
-    return BY_NAME["one-dog evolved" if scenario.dogs.count == 1 else "three-dog evolved"].paper[0]  # type: ignore[index]
+    paper = BY_NAME["one-dog evolved" if scenario.dogs.count == 1 else "three-dog evolved"].paper
+    assert paper is not None
+    return paper[0]
 
 
 class _Notes:
@@ -146,7 +148,8 @@ def write_outputs(out: Path, scenario: Scenario, results: list[SeedResult], simp
     summary = {"scenario": scenario.name, "seeds": [result.seed for result in results],
                "median": statistics.median(ok) if ok else None, "minimum": min(ok) if ok else None,
                "maximum": max(ok) if ok else None, "simple_dog": simple_dog, "paper": paper,
-               "beat_simple_dog": sum(value > simple_dog for value in ok), "beat_paper": sum(value >= paper for value in ok),
+               "beat_simple_dog": sum(value > simple_dog for value in ok),
+               "beat_paper": sum(value >= paper for value in ok),
                "failed": [result.seed for result in results if result.status != "ok"]}
     write_text_atomic(out / "sweep.json", json.dumps({"summary": summary, "seeds": rows}, indent=1) + "\n")
     save_figure(sweep_figure(scenario, results, simple_dog, paper), out / "sweep.png")
