@@ -4,6 +4,8 @@ arguments fail with one clear error."""
 
 from __future__ import annotations
 
+import re
+import shutil
 import subprocess
 import sys
 
@@ -19,7 +21,7 @@ from shepherd_pymunk.program import Program, evaluate
 from shepherd_pymunk.registration import ENV_ID
 from shepherd_pymunk.rng import episode_seeds
 from shepherd_pymunk.scenario import ScenarioError
-from shepherd_pymunk.simulate import run_episodes
+from shepherd_pymunk.simulate import run_episodes, simulate
 
 from helpers import SCENARIOS, make_scenario
 
@@ -99,6 +101,21 @@ def test_the_vector_environment_restarts_an_ended_episode_with_the_next_seed() -
     single = HerdingEnv(make_scenario(simulation={"steps": steps}), observation="state")
     start, _ = single.reset(options={"episode_seed": episode_seeds(8, 4)[2]})
     assert np.array_equal(observation["sheep"][0], start["sheep"])
+
+
+def test_engine_episode_seeds_given_directly_play_the_engine_s_episodes() -> None:
+    env = HerdingEnv(ONE_DOG)
+    program = load_controller("simple-dog", env.scenario)
+    policy, seeds = ProgramPolicy(program), episode_seeds(7, 3, stream=5)
+    captured = []
+    for seed in seeds:
+        observation, _ = env.reset(options={"episode_seed": int(seed)})
+        done = False
+        while not done:
+            observation, _, terminated, truncated, info = env.step(policy(observation))
+            done = terminated or truncated
+        captured.append(info["captured"])
+    assert captured == simulate(env.scenario, [program], np.zeros(3, dtype=np.int64), seeds).captured.tolist()
 
 
 def test_an_episode_seed_starts_that_episode() -> None:
@@ -189,3 +206,16 @@ def test_rgb_array_renders_a_frame_and_rerun_writes_the_episodes(tmp_path) -> No
 def test_the_package_imports_without_gymnasium() -> None:
     code = "import sys; sys.modules['gymnasium'] = None; import shepherd_pymunk; print('ok')"
     assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout == "ok\n"
+
+
+def test_the_readme_environment_examples_run(tmp_path, monkeypatch) -> None:
+    text = (SCENARIOS.parent / "README.md").read_text(encoding="utf-8")
+    section = text[text.index("## Environments"):text.index("### A learned dog")]
+    examples = re.findall(r"```python\n(.*?)```", section, flags=re.DOTALL)
+    assert len(examples) == 3
+    shutil.copytree(SCENARIOS, tmp_path / "scenarios")
+    monkeypatch.chdir(tmp_path)
+    namespace: dict = {}
+    for example in examples:  # each goes on from the one before, as a reader would
+        exec(compile(example, "README.md environments", "exec"), namespace)  # noqa: S102
+    assert namespace["observations"]["dog_0"].shape == (len(namespace["dogs"].env.layout.feature_names),)
