@@ -34,6 +34,7 @@ from pettingzoo import ParallelEnv
 from .engines.batch import EpisodeBatch, all_features, reset, step
 from .episodes import Trajectories
 from .geometry import build_world
+from .ranges import feature_ranges
 from .rng import EpisodeSeeds
 from .scenario import Scenario, ScenarioError, load_scenario, parse_scenario
 
@@ -69,7 +70,7 @@ def _choice(name: str, value: str, allowed: tuple[str, ...]) -> str:
 
 def _widened(low: np.ndarray, high: np.ndarray) -> spaces.Box:
     """A float64 Box a little wider than [low, high], for bounds that hold in real arithmetic
-    and may be passed by rounding (docs/world.md#feature-ranges)."""
+    and that rounding may pass by a unit in the last place (a velocity after the speed cap)."""
     slack = 1e-9 * np.maximum(1.0, np.maximum(np.abs(low), np.abs(high)))
     return spaces.Box(low - slack, high + slack, dtype=np.float64)
 
@@ -91,18 +92,15 @@ class Layout:
         v_dog = scenario.dogs.v_max
         self.action_space = spaces.Box(-2 * v_dog, 2 * v_dog, shape=(dogs, 2), dtype=np.float64)
         if self.mode == "features":
-            low, high = zip(*(self._feature_range(name) for name in self.feature_names))
-            self.observation_space: spaces.Space = _widened(np.tile(low, (dogs, 1)), np.tile(high, (dogs, 1)))
+            ranges = feature_ranges(scenario)  # what every feature can be (docs/world.md#feature-ranges)
+            low, high = (np.tile([getattr(ranges[name], end) for name in self.feature_names], (dogs, 1))
+                         for end in ("lo", "hi"))
+            self.observation_space: spaces.Space = spaces.Box(low, high, dtype=np.float64)
         else:
             self.observation_space = spaces.Dict({
                 "dogs": self._positions(dogs), "dog_velocity": self._velocities(dogs, v_dog),
                 "sheep": self._positions(sheep), "sheep_velocity": self._velocities(sheep, scenario.sheep.v_max),
                 "captured": spaces.MultiBinary(sheep)})
-
-    def _feature_range(self, name: str) -> tuple[float, float]:
-        width, height, s = self.scenario.field.width, self.scenario.field.height, self.scenario.steering_distance
-        extent = width if name.endswith("_x") else height
-        return (-s, extent + s) if name.startswith("steer_") else (0.0, extent)
 
     def _positions(self, count: int) -> spaces.Box:
         field = self.scenario.field
@@ -299,10 +297,12 @@ class HerdingVectorEnv(VectorEnv):
     metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": []}
 
     def __init__(self, num_envs: int, scenario: ScenarioLike = None,
-                 observation: str = "features") -> None:
+                 observation: str = "features", engine: str = "kernel") -> None:
         """The kernel engine only: pymunk steps one episode at a time."""
         if not isinstance(num_envs, int) or num_envs < 1:
             raise HerdingEnvError(f"num_envs: must be a positive integer (got {num_envs!r})")
+        if engine != "kernel":
+            raise HerdingEnvError(f"engine: the vector environment runs on the kernel engine only (got {engine!r})")
         self.scenario = as_scenario(scenario)
         self.layout = Layout(self.scenario, observation)
         self.num_envs = num_envs

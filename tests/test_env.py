@@ -63,6 +63,14 @@ def test_gymnasium_checker_passes(observation: str, engine: str, tmp_path, monke
     check_env(env.unwrapped)
 
 
+@pytest.mark.parametrize("scenario", [
+    {"feature_frame": "relative", "features": ["position", "nearest_free_sheep", "centre_of_mass", "steering_point"]},
+    {"dogs": {"count": 2}, "features": ["position", "other_dogs", "rank"], "feature_frame": "relative"},
+])
+def test_the_observation_space_holds_every_feature_option(scenario: dict) -> None:
+    check_env(HerdingEnv(make_scenario(simulation={"steps": 200}, **scenario)), skip_render_check=True)
+
+
 @pytest.mark.parametrize(("engine", "episodes"), [("kernel", 4), ("pymunk", 2)])
 def test_simple_dog_through_the_environment_is_the_engine(engine: str, episodes: int) -> None:
     env = gym.make(ENV_ID, scenario=ONE_DOG, engine=engine)
@@ -172,6 +180,15 @@ def test_three_simple_dogs_through_pettingzoo_are_the_engine() -> None:
 def test_bad_arguments_raise_one_clear_error(arguments: dict, error: type, message: str) -> None:
     with pytest.raises(error, match=message):
         gym.make(ENV_ID, **arguments)
+
+
+@pytest.mark.parametrize(("arguments", "message"), [
+    ({"num_envs": 0}, r"num_envs: must be a positive integer \(got 0\)"),
+    ({"num_envs": 2, "engine": "pymunk"}, "engine: the vector environment runs on the kernel engine only"),
+])
+def test_bad_vector_arguments_raise_one_clear_error(arguments: dict, message: str) -> None:
+    with pytest.raises(HerdingEnvError, match=message):
+        gym.make_vec(ENV_ID, vectorization_mode="vector_entry_point", **arguments)
 
 
 @pytest.mark.parametrize(("action", "message"), [
