@@ -66,7 +66,8 @@ FIELD_MARGIN = 3.0
 LEGEND = (f"Sheep: grey while free, green once captured (captured sheep sit at the pen's corner). "
           f"Dogs: large points, each its own colour; arrows: velocity, drawn {VELOCITY_ARROW_STEPS:g} steps long. "
           "Features (the groups the scenario enables): yellow line to the nearest free sheep, "
-          "cyan centre of mass, magenta steering point. Green line: the pen's open entrance.")
+          "cyan centre of mass, magenta steering point. Green line: the pen's open entrance. "
+          "A strombom dog's target: red while it collects a straggler, blue while it drives the flock.")
 
 
 class RecordingError(RuntimeError):
