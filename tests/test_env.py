@@ -16,11 +16,12 @@ from gymnasium.utils.env_checker import check_env
 from pettingzoo.test import parallel_api_test
 
 from shepherd_pymunk.controllers import load_controller
-from shepherd_pymunk.env import HerdingEnv, HerdingEnvError, parallel_env
+from shepherd_pymunk.env import HerdingEnv, HerdingEnvError, Layout, parallel_env
+from shepherd_pymunk.geometry import build_world
 from shepherd_pymunk.program import Program, evaluate
 from shepherd_pymunk.registration import ENV_ID
 from shepherd_pymunk.rng import episode_seeds
-from shepherd_pymunk.scenario import ScenarioError
+from shepherd_pymunk.scenario import Scenario, ScenarioError
 from shepherd_pymunk.simulate import run_episodes, simulate
 
 from helpers import SCENARIOS, make_scenario
@@ -29,15 +30,20 @@ ONE_DOG, THREE_DOGS = SCENARIOS / "one_dog.yaml", SCENARIOS / "three_dogs.yaml"
 
 
 class ProgramPolicy:
-    """A program's force for each dog from that dog's observed features (in one_dog.yaml and
-    three_dogs.yaml these are every feature, in the engines' layout)."""
+    """A program's force for each dog from that dog's observed features, laid out where the
+    program reads them (the engines' layout of every feature)."""
 
-    def __init__(self, program: Program) -> None:
+    def __init__(self, program: Program, scenario: Scenario) -> None:
         self.program, self.stack, self.rng = program, np.empty(program.stack_size), np.zeros(1, dtype=np.uint64)
+        self.selected = Layout(scenario, "features").selected
+        self.features = np.zeros(build_world(scenario).feature_count)
 
-    def __call__(self, features: np.ndarray) -> np.ndarray:
-        return np.array([evaluate(self.program.code, self.program.code_args, row, self.stack, self.rng)
-                         for row in features])
+    def __call__(self, observation: np.ndarray) -> np.ndarray:
+        forces = []
+        for row in observation:
+            self.features[self.selected] = row
+            forces.append(evaluate(self.program.code, self.program.code_args, self.features, self.stack, self.rng))
+        return np.array(forces)
 
 
 def play(env: gym.Env, policy: ProgramPolicy, seed: int, episodes: int) -> tuple[list[int], list[float]]:
@@ -76,7 +82,7 @@ def test_simple_dog_through_the_environment_is_the_engine(engine: str, episodes:
     env = gym.make(ENV_ID, scenario=ONE_DOG, engine=engine)
     scenario = env.unwrapped.scenario
     program = load_controller("simple-dog", scenario)
-    captured, returns = play(env, ProgramPolicy(program), 3, episodes)
+    captured, returns = play(env, ProgramPolicy(program, scenario), 3, episodes)
     expected = run_episodes(scenario, program, episodes, seed=3, engine=engine).captured.tolist()
     assert captured == expected
     assert returns == pytest.approx([n / scenario.sheep.count for n in expected], abs=1e-12)
@@ -87,7 +93,7 @@ def test_the_vector_environment_is_the_engine() -> None:
     envs = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="vector_entry_point", scenario=THREE_DOGS)
     scenario = envs.unwrapped.scenario
     program = load_controller("simple-dog", scenario)
-    policy = ProgramPolicy(program)
+    policy = ProgramPolicy(program, scenario)
     observation, _ = envs.reset(seed=3)
     first: dict[int, int] = {}
     for _ in range(scenario.simulation.steps):
@@ -114,7 +120,7 @@ def test_the_vector_environment_restarts_an_ended_episode_with_the_next_seed() -
 def test_engine_episode_seeds_given_directly_play_the_engine_s_episodes() -> None:
     env = HerdingEnv(ONE_DOG)
     program = load_controller("simple-dog", env.scenario)
-    policy, seeds = ProgramPolicy(program), episode_seeds(7, 3, stream=5)
+    policy, seeds = ProgramPolicy(program, env.scenario), episode_seeds(7, 3, stream=5)
     captured = []
     for seed in seeds:
         observation, _ = env.reset(options={"episode_seed": int(seed)})
@@ -160,7 +166,7 @@ def test_three_simple_dogs_through_pettingzoo_are_the_engine() -> None:
     env = parallel_env(scenario=THREE_DOGS)
     scenario = env.env.scenario
     program = load_controller("simple-dog", scenario)
-    policy = ProgramPolicy(program)
+    policy = ProgramPolicy(program, scenario)
     captured = []
     for episode in range(2):
         observations, _ = env.reset(seed=5 if episode == 0 else None)
