@@ -89,8 +89,17 @@ def of_kind(*kinds: Kind) -> list[Experiment]:
 
 
 def one_dog_version(scenario: Scenario) -> Scenario:
-    """The scenario with a single dog that sees only what simple-dog needs."""
-    return scenario.with_overrides(**{"dogs.count": 1, "features": ONE_DOG_FEATURES})
+    """The scenario with a single dog that sees only what simple-dog needs, as the paper's does."""
+    return scenario.with_overrides(**{"dogs.count": 1, "features": ONE_DOG_FEATURES, "feature_frame": "absolute"})
+
+
+# The settings that say what a dog sees and how: a program means the same only with the same.
+VIEW_KEYS = ("features", "feature_frame", "steering_anchor", "centre_of_mass_over", "steering_distance")
+
+
+def dog_view(scenario: Scenario) -> dict[str, Any]:
+    """What the dogs of `scenario` see, as overrides for another scenario."""
+    return {key: getattr(scenario, key) for key in VIEW_KEYS}
 
 
 def variant_label(experiment: Experiment) -> str:

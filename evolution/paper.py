@@ -26,7 +26,8 @@ from shepherd_pymunk.scenario import Scenario
 from shepherd_pymunk.simulate import run_episodes
 
 from .cli import UserError, add_seed_argument, checked_seed, run_command
-from .experiments import ADAPTABILITY_CONTROLLER, BY_NAME, EXPERIMENTS, ONE_DOG_RUN, Experiment, one_dog_version
+from .experiments import (ADAPTABILITY_CONTROLLER, BY_NAME, EXPERIMENTS, ONE_DOG_RUN, Experiment, dog_view,
+                          one_dog_version)
 from .paper_report import write_figures, write_report
 from .rundir import holds_run
 from .runner import RunResult, evolve
@@ -161,9 +162,8 @@ class Paper:
         three = self.results.experiments.get(ADAPTABILITY_CONTROLLER, {})
         if three.get("status") != "ok":
             raise RuntimeError(f"needs the {ADAPTABILITY_CONTROLLER} evolution, which did not finish")
-        # The variant's world, with what the controller's dogs see.
-        seen = BY_NAME[ADAPTABILITY_CONTROLLER].load().features
-        scenario = self.sized(experiment).with_overrides(features=seen)
+        # The variant's world, with what the controller's dogs see and how.
+        scenario = self.sized(experiment).with_overrides(**dog_view(BY_NAME[ADAPTABILITY_CONTROLLER].load()))
         started = time.perf_counter()
         evolved = measured(scenario, program_from_text(three["program"], scenario), self.sizes.episodes, self.seed)
         single = one_dog_version(scenario)

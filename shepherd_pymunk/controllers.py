@@ -20,27 +20,31 @@ BASELINES = ("simple-dog", "rand-dog", "strombom")
 
 
 def simple_dog_text(scenario: Scenario) -> str:
-    """The simple-dog program for the scenario's pen, as program text."""
+    """The simple-dog program for the scenario's pen, as program text. It reads the nearest
+    free sheep where it is: with `feature_frame: relative` as the feature plus the dog's
+    own position."""
     px = _number(scenario.pen.x + scenario.pen.size)
     py = _number(scenario.pen.y + scenario.pen.size)
     px5 = _number(scenario.pen.x + scenario.pen.size + 5)
+    relative = scenario.feature_frame == "relative"
+    sx, sy = ("add(nfs_x, dog_x)", "add(nfs_y, dog_y)") if relative else ("nfs_x", "nfs_y")
 
-    def sheep_ahead(offset: float, lo: float, hi: float, sheep: str = "nfs_x", dog: str = "dog_x") -> str:
+    def sheep_ahead(offset: float, lo: float, hi: float, sheep: str = sx, dog: str = "dog_x") -> str:
         """lo if the sheep, shifted by offset, is at or before the dog, else hi."""
         return f"qif(add({sheep}, {_number(offset)}), {dog}, {_number(lo)}, {_number(hi)})"
 
     force_x = (
         f"qif(dog_x, {px}, "
-        f"qif(dog_y, {py}, 0.0, qif(nfs_x, {px}, qif(nfs_y, {py}, 0.6, 0.0), {sheep_ahead(15, -0.6, 0.6)})), "
-        f"qif(nfs_x, {px}, qif(nfs_y, {py}, 0.6, {sheep_ahead(15, -0.4, 0.4)}), {sheep_ahead(15, -1, 1)}))"
+        f"qif(dog_y, {py}, 0.0, qif({sx}, {px}, qif({sy}, {py}, 0.6, 0.0), {sheep_ahead(15, -0.6, 0.6)})), "
+        f"qif({sx}, {px}, qif({sy}, {py}, 0.6, {sheep_ahead(15, -0.4, 0.4)}), {sheep_ahead(15, -1, 1)}))"
     )
-    near_pen_y = f"qif(nfs_y, {py}, -3.0, 0.0)"
+    near_pen_y = f"qif({sy}, {py}, -3.0, 0.0)"
     force_y = (
         f"qif(dog_x, {px}, "
-        f"qif(dog_y, {py}, 2.0, qif(nfs_x, {px}, qif(nfs_y, {py}, 0.6, {sheep_ahead(10, -0.6, 0.6, 'nfs_y', 'dog_y')}), "
-        f"qif(nfs_x, {px5}, {near_pen_y}, 1.0))), "
-        f"qif(nfs_x, {px}, qif(nfs_y, {py}, 0.6, {sheep_ahead(15, -1, 1, 'nfs_y', 'dog_y')}), "
-        f"qif(nfs_x, {px5}, {near_pen_y}, {sheep_ahead(15, -1, 1, 'nfs_y', 'dog_y')})))"
+        f"qif(dog_y, {py}, 2.0, qif({sx}, {px}, qif({sy}, {py}, 0.6, {sheep_ahead(10, -0.6, 0.6, sy, 'dog_y')}), "
+        f"qif({sx}, {px5}, {near_pen_y}, 1.0))), "
+        f"qif({sx}, {px}, qif({sy}, {py}, 0.6, {sheep_ahead(15, -1, 1, sy, 'dog_y')}), "
+        f"qif({sx}, {px5}, {near_pen_y}, {sheep_ahead(15, -1, 1, sy, 'dog_y')})))"
     )
     return f"pair({force_x}, {force_y})"
 

@@ -8,9 +8,11 @@ import math
 
 import numpy as np
 
+from shepherd_pymunk.controllers import load_controller
 from shepherd_pymunk.geometry import build_world
 from shepherd_pymunk.rules import dog_features
 from shepherd_pymunk.scenario import all_feature_names
+from shepherd_pymunk.simulate import run_episodes
 
 from helpers import MULTI_DOG, make_scenario
 
@@ -67,3 +69,14 @@ def test_the_relative_frame_gives_every_point_from_the_dog(compiled: None) -> No
             assert relative[name] == value
         else:
             assert relative[name] == value - (x if name.endswith("_x") else y), name
+
+
+def test_simple_dog_reads_the_relative_frame_back(compiled: None) -> None:
+    """simple-dog is the same rule whichever frame the features are in."""
+    for data in ({}, MULTI_DOG):
+        absolute = make_scenario(**data)
+        relative = make_scenario(**data, feature_frame="relative")
+        assert "add(nfs_x, dog_x)" in load_controller("simple-dog", relative).text
+        results = [run_episodes(scenario, load_controller("simple-dog", scenario), 300, seed=4).captured
+                   for scenario in (absolute, relative)]
+        np.testing.assert_array_equal(*results)
