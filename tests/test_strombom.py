@@ -38,20 +38,18 @@ def test_spacing_is_where_clustering_balances() -> None:
     assert sheep_spacing(ONE_DOG) == pytest.approx(R_A, rel=1e-15)
 
 
-def test_a_tight_flock_is_driven_towards_a_point_below_the_entrance() -> None:
-    mode, target = target_of([[80.0, 80.0]], [[60.0, 50.0], [62.0, 50.0]])
-    # G = (61, 50); goal (12.5, 25 + 10); the dog 0.75 r_a sqrt(2) behind G.
-    away = np.array([61.0 - 12.5, 50.0 - 35.0])
-    expected = np.array([61.0, 50.0]) + 0.75 * R_A * math.sqrt(2) * away / np.linalg.norm(away)
-    assert mode == DRIVE
-    assert target == pytest.approx(expected, rel=1e-12)
-
-
-def test_a_flock_under_the_entrance_is_driven_into_the_pen() -> None:
-    mode, target = target_of([[80.0, 80.0]], [[12.0, 50.0], [14.0, 50.0]])
+@pytest.mark.parametrize("sheep, goal", [
+    # G = (61, 50): driven towards the goal below the entrance, (12.5, 25 + 10).
+    ([[60.0, 50.0], [62.0, 50.0]], (12.5, 35.0)),
     # G = (13, 50) is within 0.4 * 25 / 2 of the entrance's middle: the goal is the pen's centre.
-    away = np.array([13.0 - 12.5, 50.0 - 12.5])
-    expected = np.array([13.0, 50.0]) + 0.75 * R_A * math.sqrt(2) * away / np.linalg.norm(away)
+    ([[12.0, 50.0], [14.0, 50.0]], (12.5, 12.5)),
+], ids=["towards the entrance", "into the pen"])
+def test_a_tight_flock_is_driven(sheep: list[list[float]], goal: tuple[float, float]) -> None:
+    mode, target = target_of([[80.0, 80.0]], sheep)
+    centre = np.mean(sheep, axis=0)
+    away = centre - np.array(goal)
+    # the dog 0.75 r_a sqrt(2) behind G, on the line from the goal through G
+    expected = centre + 0.75 * R_A * math.sqrt(2) * away / np.linalg.norm(away)
     assert mode == DRIVE
     assert target == pytest.approx(expected, rel=1e-12)
 
