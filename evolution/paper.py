@@ -95,9 +95,7 @@ def _run_entry(result: RunResult, out: Path, seed: int) -> dict[str, Any]:
     fitness, summary = result.fitness, result.summary
     recording = result.run / "best.rrd"
     return {"mean": fitness.mean, "sem": fitness.sem, "episodes": fitness.episodes, "seed": seed,
-            "seconds": summary.seconds, "program": result.best_text, "size": summary.best_size,
-            "simplified": summary.best_simplified_program, "simplified_size": summary.best_simplified_size,
-            "generations": summary.generations,
+            "seconds": summary.seconds, "program": result.best_text, "generations": summary.generations,
             "run": str(result.run.relative_to(out)),
             "recording": str(recording.relative_to(out)) if recording.exists() else None}
 

@@ -22,6 +22,7 @@ from shepherd_pymunk.atomic import write_text_atomic
 from shepherd_pymunk.controllers import load_controller, program_from_text
 from shepherd_pymunk.render import render_episode
 from shepherd_pymunk.scenario import Scenario
+from shepherd_pymunk.simplify import simplify, verify
 from shepherd_pymunk.simulate import run_episodes
 
 from .experiments import BY_NAME, ONE_DOG_RUN, SWEEP_FOLDER, SWEEPS, of_kind, variant_label
@@ -156,9 +157,7 @@ def write_report(out: Path, data: Mapping[str, Any]) -> None:
                 if entry.get("recording") else ""
             text.write(f"**{name}** ({entry.get('generations', '?')} generations).{recording}\n\n"
                        f"```\n{entry['program']}\n```\n\n")
-            if entry.get("simplified"):
-                text.write(f"Simplified exactly ({entry['size']} nodes to {entry['simplified_size']}; "
-                           f"`python -m evolution.explain` reads it):\n\n```\n{entry['simplified']}\n```\n\n")
+            text.write(_simplified(entry["program"], BY_NAME[name].load(), entry["episodes"], entry["seed"]))
     text.write("## Remarks\n\n")
     for remark in _remarks(experiments, bool(data.get("quick"))):
         text.write(f"- {remark}\n")
@@ -166,6 +165,14 @@ def write_report(out: Path, data: Mapping[str, Any]) -> None:
     for figure in FIGURES:
         text.write(f"![{figure}]({figure})\n\n")
     write_text_atomic(out / "REPORT.md", text.getvalue())
+
+
+def _simplified(program: str, scenario: Scenario, episodes: int, seed: int) -> str:
+    """The program simplified exactly, its sizes, and both run on `episodes` episodes."""
+    simplified = simplify(program, scenario)
+    check = verify(scenario, simplified.original, simplified.text, episodes, seed)
+    return (f"Simplified exactly: {simplified.size_before} nodes to {simplified.size_after}; the two programs on "
+            f"the same episodes: {check.describe()}.\n\n```\n{simplified.text}\n```\n\n")
 
 
 def _seed_spread(text: io.StringIO) -> None:

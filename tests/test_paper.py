@@ -34,7 +34,9 @@ def test_quick_run_writes_every_file(quick_report: Path) -> None:
 
 def test_every_table_is_filled(quick_report: Path) -> None:
     report = (quick_report / "REPORT.md").read_text()
-    assert "failed" not in report
+    assert "failed" not in report and "FAILED" not in report
+    # every evolved program is shown simplified, checked on the report's episodes
+    assert report.count("Simplified exactly") == report.count("the two programs on the same episodes: passed") == 7
     rows = [line for line in report.splitlines() if line.startswith("| ") and not line.startswith("| ---")]
     names = {row.split("|")[1].strip() for row in rows}
     assert set(CONTROLLERS) <= names
