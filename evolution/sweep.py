@@ -40,7 +40,7 @@ from .cli import EXIT_INTERRUPTED, UserError, add_scenario_argument, run_command
 from .experiments import BY_NAME
 from .figures import save_figure
 from .fitness import Backend, LocalBackend, validation_fitness
-from .rundir import holds_run
+from .rundir import SUMMARY, holds_run
 from .runner import RunInterrupted, evolve
 
 CURVE_EPISODES = 200
@@ -117,8 +117,10 @@ def run_seed(scenario: Scenario, seed: int, out: Path, workers: int | None) -> S
     scenario = scenario.with_overrides(seed=seed)
     run = out / f"seed-{seed}"
     notes = _Notes(run)
+    finished = (run / SUMMARY).is_file()  # re-finishing a run costs no CPU of the run's own
     result = evolve(scenario, run, workers=workers, resume=holds_run(run), on_generation=[notes])
-    notes.save_cpu()
+    if not finished:
+        notes.save_cpu()
     backend: Backend = LocalBackend(scenario, workers)
     programs = [program_from_text(text, scenario) for text in notes.bests]
     # A run evolved elsewhere (`evolution.run`) into the sweep's folder has no notes: no curve.
