@@ -42,7 +42,10 @@ def test_every_table_is_filled(quick_report: Path) -> None:
     assert set(CONTROLLERS) <= names
     for row in rows[1:]:
         cells = [cell.strip() for cell in row.strip("|").split("|")]
-        if cells[0] in ("controller", "condition"):
+        if cells[0] in ("controller", "condition", "search"):
+            continue
+        if "`docs/sweeps/" in row:  # the seed-spread table of the committed sweeps: median, min, max
+            assert all(re.fullmatch(r"\d\.\d{3}", cell) for cell in cells[2:5]), row
             continue
         assert re.search(r"\d\.\d{3} \+- \d\.\d{3}", row), row
     results = json.loads((quick_report / "results.json").read_text())
