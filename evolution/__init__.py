@@ -8,8 +8,8 @@
     print(result.best_text, result.fitness.mean, result.fitness.sem)
     result.logbook[-1]["max"]                       # the logbook, one row per generation
 
-The commands (`python -m evolution.run`, `evaluate`, `replay`, `render`, `paper`) are thin
-layers over these functions and over `shepherd_pymunk`.
+The commands (`python -m evolution.run`, `sweep`, `evaluate`, `replay`, `render`, `explain`,
+`paper`) are thin layers over these functions and over `shepherd_pymunk`.
 """
 
 from .algorithm import COLUMNS, Evolution, State
