@@ -42,6 +42,11 @@ class Experiment:
         return load_scenario(SCENARIOS / self.scenario)
 
 
+# What the paper reports for its evolved dogs (mean, SE over 10,000 episodes;
+# docs/world.md#the-papers-numbers): every evolution is compared with one of these.
+PAPER_ONE_DOG = (0.743, 0.003)
+PAPER_THREE_DOGS = (0.780, 0.003)
+
 # The paper's evolved numbers come from the authors' final runs, which used four functions;
 # each evolution runs with the paper's six functions and with those four.
 EXPERIMENTS = (
@@ -49,19 +54,19 @@ EXPERIMENTS = (
     Experiment("simple-dog", "baseline", "paper/one_dog.yaml", (0.640, 0.002), "the hand-written dog", "Figure 3"),
     Experiment("strombom", "baseline", "paper/one_dog.yaml", None,
                "not in the paper: the reference heuristic (Strömbom et al. 2014)", "Figure 3"),
-    Experiment("one-dog evolved", "evolution", "paper/one_dog.yaml", (0.743, 0.003),
+    Experiment("one-dog evolved", "evolution", "paper/one_dog.yaml", PAPER_ONE_DOG,
                "above simple-dog", "Figures 2 and 3"),
     Experiment("split-dog", "split", "paper/one_dog.yaml", None, "below rand-dog (no number)", "Figure 3"),
-    Experiment("three-dog evolved", "evolution", "paper/three_dogs.yaml", (0.780, 0.003),
+    Experiment("three-dog evolved", "evolution", "paper/three_dogs.yaml", PAPER_THREE_DOGS,
                "above the one-dog controller", "Figure 3"),
-    Experiment("one-dog evolved, four functions", "evolution", "four_functions/one_dog.yaml", (0.743, 0.003),
+    Experiment("one-dog evolved, four functions", "evolution", "four_functions/one_dog.yaml", PAPER_ONE_DOG,
                "above simple-dog", "Figure 3"),
-    Experiment("three-dog evolved, four functions", "evolution", "four_functions/three_dogs.yaml", (0.780, 0.003),
+    Experiment("three-dog evolved, four functions", "evolution", "four_functions/three_dogs.yaml", PAPER_THREE_DOGS,
                "above the one-dog controller", "Figure 3"),
     # Beyond the paper: the shipped scenarios' search (docs/world.md#search-options), same seed.
-    Experiment("one-dog evolved, improved search", "evolution", "one_dog.yaml", (0.743, 0.003),
+    Experiment("one-dog evolved, improved search", "evolution", "one_dog.yaml", PAPER_ONE_DOG,
                "the paper's one-dog result", "Figure 3"),
-    Experiment("three-dog evolved, improved search", "evolution", "three_dogs.yaml", (0.780, 0.003),
+    Experiment("three-dog evolved, improved search", "evolution", "three_dogs.yaml", PAPER_THREE_DOGS,
                "the paper's three-dog result", "Figure 3"),
     *(Experiment(f"adaptability/{variant}", "adaptability", scenario, None,
                  "the evolved three-dog controller against simple-dog", "Figure 4")

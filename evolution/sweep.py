@@ -37,7 +37,7 @@ from shepherd_pymunk.scenario import Scenario, load_scenario
 
 from .algorithm import State
 from .cli import EXIT_INTERRUPTED, UserError, add_scenario_argument, run_command
-from .experiments import BY_NAME
+from .experiments import PAPER_ONE_DOG, PAPER_THREE_DOGS
 from .figures import save_figure
 from .fitness import Backend, LocalBackend, validation_fitness
 from .rundir import SUMMARY, holds_run
@@ -83,9 +83,7 @@ def parse_seeds(text: str) -> list[int]:
 
 def paper_target(scenario: Scenario) -> float:
     """What the paper reports for an evolved controller with this many dogs."""
-    paper = BY_NAME["one-dog evolved" if scenario.dogs.count == 1 else "three-dog evolved"].paper
-    assert paper is not None
-    return paper[0]
+    return (PAPER_ONE_DOG if scenario.dogs.count == 1 else PAPER_THREE_DOGS)[0]
 
 
 class _Notes:
