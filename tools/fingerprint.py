@@ -1,0 +1,101 @@
+"""Fingerprints of the world: a hash of every trajectory of a fixed set of configurations.
+
+A refactor that claims bit-identical results runs this before and after and compares:
+
+    python tools/fingerprint.py > before.txt
+    ...change...
+    python tools/fingerprint.py | diff before.txt -
+
+Each line hashes the positions, dog velocities and capture frames of a few recorded episodes,
+plus the captured counts of many unrecorded ones (the kernel's fast path, which stops an
+episode once every sheep is penned), for one scenario, controller and engine. Evolved programs
+are read from the reproduction's committed results, so the lines cover the paper's worlds, the
+shipped scenarios, Strömbom, three dogs and the pymunk engine; short evolution runs cover the
+GP library, hashing their logbooks (times left out) and best programs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from evolution import evolve
+from shepherd_pymunk import load_controller, load_scenario, run_episodes
+
+REPOSITORY = Path(__file__).resolve().parent.parent
+REPRODUCTION = REPOSITORY / "docs" / "reproduction"
+
+#: (scenario, controller, engine): a controller is a baseline's name or a program file.
+CONFIGURATIONS = (
+    ("scenarios/paper/one_dog.yaml", "simple-dog", "kernel"),
+    ("scenarios/paper/one_dog.yaml", "rand-dog", "kernel"),
+    ("scenarios/paper/one_dog.yaml", "strombom", "kernel"),
+    ("scenarios/paper/one_dog.yaml", "docs/reproduction/one_dog_best.txt", "kernel"),
+    ("scenarios/paper/three_dogs.yaml", "simple-dog", "kernel"),
+    ("scenarios/paper/three_dogs.yaml", "strombom", "kernel"),
+    ("scenarios/paper/three_dogs.yaml", "docs/reproduction/three_dogs_best.txt", "kernel"),
+    ("scenarios/one_dog.yaml", "docs/reproduction/one_dog_improved_best.txt", "kernel"),
+    ("scenarios/three_dogs.yaml", "docs/reproduction/three_dogs_improved_best.txt", "kernel"),
+    ("scenarios/four_functions/one_dog.yaml", "docs/reproduction/one_dog_four_functions_best.txt", "kernel"),
+    ("scenarios/adaptability/hundred_sheep.yaml", "simple-dog", "kernel"),
+    ("scenarios/paper/one_dog.yaml", "simple-dog", "pymunk"),
+    ("scenarios/paper/one_dog.yaml", "strombom", "pymunk"),
+    ("scenarios/paper/three_dogs.yaml", "docs/reproduction/three_dogs_best.txt", "pymunk"),
+)
+
+
+def fingerprint(scenario_path: str, controller: str, engine: str, recorded: int, counted: int) -> str:
+    """The hash of `recorded` recorded episodes and `counted` counted ones of one configuration."""
+    scenario = load_scenario(REPOSITORY / scenario_path)
+    spec = str(REPOSITORY / controller) if controller.endswith(".txt") else controller
+    program = load_controller(spec, scenario)
+    digest = hashlib.sha256()
+    result = run_episodes(scenario, program, recorded, seed=11, engine=engine, trajectories=True)
+    tracks = result.trajectories
+    for array in (tracks.sheep, tracks.dogs, tracks.dog_velocity, tracks.captured_at, result.captured):
+        digest.update(np.ascontiguousarray(array).tobytes())
+    if engine == "kernel":
+        digest.update(run_episodes(scenario, program, counted, seed=12, engine=engine).captured.tobytes())
+    return digest.hexdigest()[:24]
+
+
+#: (scenario, generations, population): short evolution runs, whose logbook and best program are hashed.
+EVOLUTIONS = (
+    ("scenarios/paper/one_dog.yaml", 3, 40),
+    ("scenarios/one_dog.yaml", 3, 40),
+    ("scenarios/three_dogs.yaml", 2, 30),
+)
+
+
+def evolution_fingerprint(scenario_path: str, generations: int, population: int, out: Path) -> str:
+    """The hash of a short run's logbook and best program (its timings left out)."""
+    scenario = load_scenario(REPOSITORY / scenario_path).with_overrides(
+        **{"gp.generations": generations, "gp.population": population})
+    result = evolve(scenario, out)
+    digest = hashlib.sha256(result.best_text.encode())
+    for row in result.logbook:
+        digest.update(repr(sorted((key, value) for key, value in row.items() if "second" not in key)).encode())
+    digest.update(repr((result.fitness.mean, result.fitness.sem)).encode())
+    return digest.hexdigest()[:24]
+
+
+def main() -> None:
+    """Print one line per configuration: its hash, scenario, controller and engine."""
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--recorded", type=int, default=3, help="recorded episodes per configuration (default 3)")
+    parser.add_argument("--counted", type=int, default=500, help="counted kernel episodes (default 500)")
+    args = parser.parse_args()
+    for scenario, controller, engine in CONFIGURATIONS:
+        print(fingerprint(scenario, controller, engine, args.recorded, args.counted), scenario, controller, engine)
+    with tempfile.TemporaryDirectory() as folder:
+        for index, (scenario, generations, population) in enumerate(EVOLUTIONS):
+            digest = evolution_fingerprint(scenario, generations, population, Path(folder) / str(index))
+            print(digest, scenario, f"evolve {generations} generations of {population}")
+
+
+if __name__ == "__main__":
+    main()
