@@ -12,10 +12,10 @@ The commands (`python -m evolution.run`, `sweep`, `evaluate`, `replay`, `render`
 `paper`) are thin layers over these functions and over `shepherd_pymunk`.
 """
 
-from .algorithm import COLUMNS, Evolution, State
-from .errors import RunError
-from .fitness import Backend, DaskBackend, LocalBackend
-from .runner import Measurement, RunInterrupted, RunResult, RunSummary, Validation, evolve
+from .gp.algorithm import COLUMNS, Evolution, State
+from .runs.errors import RunError
+from .gp.fitness import Backend, DaskBackend, LocalBackend
+from .runs.runner import Measurement, RunInterrupted, RunResult, RunSummary, Validation, evolve
 
 __all__ = [
     "COLUMNS", "Backend", "DaskBackend", "Evolution", "LocalBackend", "Measurement", "RunError", "RunInterrupted",

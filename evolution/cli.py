@@ -8,14 +8,14 @@ import sys
 from dataclasses import dataclass
 from typing import Callable, NoReturn, Sequence
 
-from shepherd_pymunk.atomic import OutputError
-from shepherd_pymunk.controllers import BASELINES, load_controller
-from shepherd_pymunk.episodes import EpisodeResults, Trajectories
-from shepherd_pymunk.program import Program, ProgramError
-from shepherd_pymunk.scenario import Scenario, ScenarioError, load_scenario
-from shepherd_pymunk.simulate import run_episodes
+from shepherd_pymunk.outputs.atomic import OutputError
+from shepherd_pymunk.controllers.loading import BASELINES, load_controller
+from shepherd_pymunk.engines.episodes import EpisodeResults, Trajectories
+from shepherd_pymunk.controllers.program import Program, ProgramError
+from shepherd_pymunk.scenario.schema import Scenario, ScenarioError, load_scenario
+from shepherd_pymunk.engines.simulate import run_episodes
 
-from .errors import RunError
+from .runs.errors import RunError
 
 EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130

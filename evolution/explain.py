@@ -2,7 +2,7 @@
 
     python -m evolution.explain scenarios/one_dog.yaml --controller runs/.../best.txt
 
-Simplifies the program exactly (shepherd_pymunk.simplify), checks the simplified program
+Simplifies the program exactly (shepherd_pymunk.analysis.simplify), checks the simplified program
 against the original on the same episodes (10,000 by default), prints both sizes, the
 verdict and a readable form (nested `if a <= b:` blocks, the force as arithmetic,
 constants rounded for reading), and writes into --out (default `explain-<program stem>/`):
@@ -18,14 +18,14 @@ import argparse
 from pathlib import Path
 from typing import Sequence
 
-from shepherd_pymunk.atomic import check_writable, prepare_folder, write_text_atomic
-from shepherd_pymunk.controllers import program_from_text
-from shepherd_pymunk.expression import Forest
-from shepherd_pymunk.policy_render import draw_behaviour, draw_policy, representative_others
-from shepherd_pymunk.program import ProgramError
-from shepherd_pymunk.readable import Tree, decision_tree, render
-from shepherd_pymunk.simplify import Simplified, Verification, simplify, verify
-from shepherd_pymunk.simulate import run_episodes
+from shepherd_pymunk.outputs.atomic import check_writable, prepare_folder, write_text_atomic
+from shepherd_pymunk.controllers.loading import program_from_text
+from shepherd_pymunk.analysis.expression import Forest
+from shepherd_pymunk.pictures.policy import draw_behaviour, draw_policy, representative_others
+from shepherd_pymunk.controllers.program import ProgramError
+from shepherd_pymunk.analysis.readable import Tree, decision_tree, render
+from shepherd_pymunk.analysis.simplify import Simplified, Verification, simplify, verify
+from shepherd_pymunk.engines.simulate import run_episodes
 
 from .cli import (ControllerRequest, UserError, add_controller_arguments, add_episodes_argument, checked_episodes,
                   run_command)

@@ -19,18 +19,18 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
-from shepherd_pymunk.atomic import prepare_folder, write_text_atomic
-from shepherd_pymunk.controllers import load_controller, program_from_text
-from shepherd_pymunk.program import Program
-from shepherd_pymunk.scenario import Scenario
-from shepherd_pymunk.simulate import run_episodes
+from shepherd_pymunk.outputs.atomic import prepare_folder, write_text_atomic
+from shepherd_pymunk.controllers.loading import load_controller, program_from_text
+from shepherd_pymunk.controllers.program import Program
+from shepherd_pymunk.scenario.schema import Scenario
+from shepherd_pymunk.engines.simulate import run_episodes
 
 from .cli import UserError, add_seed_argument, checked_seed, run_command
-from .experiments import (ADAPTABILITY_CONTROLLER, BY_NAME, EXPERIMENTS, ONE_DOG_RUN, Experiment, dog_view,
+from .studies.experiments import (ADAPTABILITY_CONTROLLER, BY_NAME, EXPERIMENTS, ONE_DOG_RUN, Experiment, dog_view,
                           one_dog_version)
-from .paper_report import write_figures, write_report
-from .rundir import holds_run
-from .runner import RunResult, evolve
+from .studies.report import write_figures, write_report
+from .runs.rundir import holds_run
+from .runs.runner import RunResult, evolve
 
 RESULTS = "results.json"
 

@@ -13,8 +13,8 @@ import re
 from pathlib import Path
 from typing import Sequence
 
-from shepherd_pymunk.atomic import check_writable
-from shepherd_pymunk.render import FORMATS, RenderError, check_output, render_episode
+from shepherd_pymunk.outputs.atomic import check_writable
+from shepherd_pymunk.pictures.render import FORMATS, RenderError, check_output, render_episode
 
 from .cli import ControllerRequest, UserError, add_controller_arguments, run_command
 

@@ -16,8 +16,8 @@ import sys
 from pathlib import Path
 from typing import Sequence
 
-from shepherd_pymunk.atomic import check_writable
-from shepherd_pymunk.recording import RecordingError, record_episodes
+from shepherd_pymunk.outputs.atomic import check_writable
+from shepherd_pymunk.pictures.recording import RecordingError, record_episodes
 
 from .cli import ControllerRequest, UserError, add_controller_arguments, run_command
 

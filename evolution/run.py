@@ -19,11 +19,11 @@ from typing import Any, Sequence
 
 import numba
 
-from shepherd_pymunk.scenario import Scenario, load_scenario
+from shepherd_pymunk.scenario.schema import Scenario, load_scenario
 
 from .cli import EXIT_INTERRUPTED, UserError, add_engine_argument, add_scenario_argument, checked_seed, run_command
-from .rundir import read_scenario
-from .runner import RunInterrupted, evolve
+from .runs.rundir import read_scenario
+from .runs.runner import RunInterrupted, evolve
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -31,17 +31,17 @@ from typing import Any, Sequence
 
 from matplotlib.figure import Figure
 
-from shepherd_pymunk.atomic import check_writable, prepare_folder, write_text_atomic
-from shepherd_pymunk.controllers import load_controller, program_from_text
-from shepherd_pymunk.scenario import Scenario, load_scenario
+from shepherd_pymunk.outputs.atomic import check_writable, prepare_folder, write_text_atomic
+from shepherd_pymunk.controllers.loading import load_controller, program_from_text
+from shepherd_pymunk.scenario.schema import Scenario, load_scenario
 
-from .algorithm import State
+from .gp.algorithm import State
 from .cli import EXIT_INTERRUPTED, UserError, add_scenario_argument, run_command
-from .experiments import PAPER_ONE_DOG, PAPER_THREE_DOGS
-from .figures import save_figure
-from .fitness import Backend, LocalBackend, validation_fitness
-from .rundir import SUMMARY, holds_run
-from .runner import RunInterrupted, evolve
+from .studies.experiments import PAPER_ONE_DOG, PAPER_THREE_DOGS
+from .runs.figures import save_figure
+from .gp.fitness import Backend, LocalBackend, validation_fitness
+from .runs.rundir import SUMMARY, holds_run
+from .runs.runner import RunInterrupted, evolve
 
 CURVE_EPISODES = 200
 BESTS = "generation_bests.txt"  # in each run folder: the best program of every generation

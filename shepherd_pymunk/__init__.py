@@ -10,15 +10,15 @@
     result.trajectories.sheep.shape                        # (3, steps + 1, sheep, 2)
 
 With Gymnasium installed (the `rl` extra), importing the package registers the environment
-`shepherd_pymunk/Herding-v0` (`shepherd_pymunk.env`).
+`shepherd_pymunk/Herding-v0` (`shepherd_pymunk.learning.env`).
 """
 
-from .controllers import load_controller, program_from_text
-from .episodes import EpisodeResults, Trajectories
-from .program import Program, ProgramError
-from .registration import register_environments
-from .scenario import Scenario, ScenarioError, load_scenario, parse_scenario
-from .simulate import run_episodes, simulate
+from .controllers.loading import load_controller, program_from_text
+from .engines.episodes import EpisodeResults, Trajectories
+from .controllers.program import Program, ProgramError
+from .learning.registration import register_environments
+from .scenario.schema import Scenario, ScenarioError, load_scenario, parse_scenario
+from .engines.simulate import run_episodes, simulate
 
 register_environments()
 

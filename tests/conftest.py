@@ -9,10 +9,10 @@ from typing import Callable
 import numpy as np
 import pytest
 
-from shepherd_pymunk.controllers import load_controller
-from shepherd_pymunk.geometry import inner_fences, world_constants
-from shepherd_pymunk.scenario import Scenario, load_scenario
-from shepherd_pymunk.simulate import run_episodes
+from shepherd_pymunk.controllers.loading import load_controller
+from shepherd_pymunk.world.geometry import inner_fences, world_constants
+from shepherd_pymunk.scenario.schema import Scenario, load_scenario
+from shepherd_pymunk.engines.simulate import run_episodes
 
 from helpers import SCENARIOS
 

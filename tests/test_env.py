@@ -15,14 +15,14 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 from pettingzoo.test import parallel_api_test
 
-from shepherd_pymunk.controllers import load_controller
-from shepherd_pymunk.env import HerdingEnv, HerdingEnvError, Layout, parallel_env
-from shepherd_pymunk.geometry import build_world
-from shepherd_pymunk.program import Program, evaluate
-from shepherd_pymunk.registration import ENV_ID
-from shepherd_pymunk.rng import episode_seeds
-from shepherd_pymunk.scenario import Scenario, ScenarioError
-from shepherd_pymunk.simulate import run_episodes, simulate
+from shepherd_pymunk.controllers.loading import load_controller
+from shepherd_pymunk.learning.env import HerdingEnv, HerdingEnvError, Layout, parallel_env
+from shepherd_pymunk.world.geometry import build_world
+from shepherd_pymunk.controllers.program import Program, evaluate
+from shepherd_pymunk.learning.registration import ENV_ID
+from shepherd_pymunk.world.rng import episode_seeds
+from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
+from shepherd_pymunk.engines.simulate import run_episodes, simulate
 
 from helpers import SCENARIOS, make_scenario
 

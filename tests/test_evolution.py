@@ -17,20 +17,20 @@ import numpy as np
 import pytest
 import yaml
 
-from evolution.algorithm import COLUMNS, Evolution, State
+from evolution.gp.algorithm import COLUMNS, Evolution, State
 from evolution.cli import EXIT_INTERRUPTED, run_command
-from evolution.fitness import DaskBackend, LocalBackend, generation_fitness, validation_fitness
-from evolution.streams import generation_stream
-from evolution.primitives import encode
-from evolution.errors import RunError
+from evolution.gp.fitness import DaskBackend, LocalBackend, generation_fitness, validation_fitness
+from evolution.gp.streams import generation_stream
+from evolution.gp.primitives import encode
+from evolution.runs.errors import RunError
 from evolution.run import main
-from evolution.rundir import load_checkpoint
-from evolution.runner import RunInterrupted
-from evolution.runner import evolve as evolve_run
-from shepherd_pymunk.controllers import load_controller, program_from_text
-from shepherd_pymunk.rng import episode_seeds
-from shepherd_pymunk.scenario import Scenario
-from shepherd_pymunk.simulate import simulate
+from evolution.runs.rundir import load_checkpoint
+from evolution.runs.runner import RunInterrupted
+from evolution.runs.runner import evolve as evolve_run
+from shepherd_pymunk.controllers.loading import load_controller, program_from_text
+from shepherd_pymunk.world.rng import episode_seeds
+from shepherd_pymunk.scenario.schema import Scenario
+from shepherd_pymunk.engines.simulate import simulate
 
 from helpers import make_scenario, write_scenario
 

@@ -10,12 +10,12 @@ from PIL import Image
 
 from evolution import explain
 from evolution.cli import run_command
-from shepherd_pymunk.controllers import feature_index
-from shepherd_pymunk.expression import Forest
-from shepherd_pymunk.program import NOISE
-from shepherd_pymunk.readable import case_of, cases, decision_tree, expression, render
-from shepherd_pymunk.scenario import Scenario, load_scenario
-from shepherd_pymunk.simplify import Simplified, simplify
+from shepherd_pymunk.controllers.loading import feature_index
+from shepherd_pymunk.analysis.expression import Forest
+from shepherd_pymunk.controllers.program import NOISE
+from shepherd_pymunk.analysis.readable import case_of, cases, decision_tree, expression, render
+from shepherd_pymunk.scenario.schema import Scenario, load_scenario
+from shepherd_pymunk.analysis.simplify import Simplified, simplify
 
 from helpers import SCENARIOS
 

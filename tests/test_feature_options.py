@@ -8,11 +8,11 @@ import math
 
 import numpy as np
 
-from shepherd_pymunk.controllers import load_controller
-from shepherd_pymunk.geometry import build_world
-from shepherd_pymunk.rules import dog_features
-from shepherd_pymunk.scenario import all_feature_names
-from shepherd_pymunk.simulate import run_episodes
+from shepherd_pymunk.controllers.loading import load_controller
+from shepherd_pymunk.world.geometry import build_world
+from shepherd_pymunk.world.rules import dog_features
+from shepherd_pymunk.scenario.schema import all_feature_names
+from shepherd_pymunk.engines.simulate import run_episodes
 
 from helpers import MULTI_DOG, make_scenario
 

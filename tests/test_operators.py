@@ -8,10 +8,10 @@ import random
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from evolution.operators import breed, crossover, full_tree, grown_tree, initial_population, mutate, node_depths
-from evolution.primitives import Individual, language
-from evolution.selection import tournament
-from shepherd_pymunk.scenario import GP
+from evolution.gp.operators import breed, crossover, full_tree, grown_tree, initial_population, mutate, node_depths
+from evolution.gp.primitives import Individual, language
+from evolution.gp.selection import tournament
+from shepherd_pymunk.scenario.schema import GP
 
 from helpers import make_scenario
 

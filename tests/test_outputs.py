@@ -12,7 +12,7 @@ import pytest
 
 from evolution import paper, render, replay, run
 from evolution.cli import run_command
-from shepherd_pymunk import atomic
+from shepherd_pymunk.outputs import atomic
 
 from helpers import write_scenario
 

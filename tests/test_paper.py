@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from evolution import paper
-from evolution.experiments import Experiment
-from evolution.paper_report import CONTROLLERS, FIGURES, VARIANTS
+from evolution.studies.experiments import Experiment
+from evolution.studies.report import CONTROLLERS, FIGURES, VARIANTS
 
 
 pytestmark = pytest.mark.slow  # every test here runs the reproduction end to end

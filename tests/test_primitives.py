@@ -16,10 +16,10 @@ from deap import gp
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from evolution.primitives import Individual, Language, constant_node, encode, language, tree_from_text
-from shepherd_pymunk.controllers import feature_index, program_from_text
-from shepherd_pymunk.program import ProgramError, evaluate
-from shepherd_pymunk.scenario import Scenario, all_feature_names
+from evolution.gp.primitives import Individual, Language, constant_node, encode, language, tree_from_text
+from shepherd_pymunk.controllers.loading import feature_index, program_from_text
+from shepherd_pymunk.controllers.program import ProgramError, evaluate
+from shepherd_pymunk.scenario.schema import Scenario, all_feature_names
 
 from helpers import MULTI_DOG, make_scenario, rng
 
@@ -148,8 +148,8 @@ def test_individuals_unpickle_in_another_process(tmp_path: Path) -> None:
     path.write_bytes(pickle.dumps([tree, Individual(tree)]))
     script = (
         "import json, pickle, sys\n"
-        "from evolution.primitives import encode, language\n"
-        "from shepherd_pymunk.scenario import Scenario\n"
+        "from evolution.gp.primitives import encode, language\n"
+        "from shepherd_pymunk.scenario.schema import Scenario\n"
         "trees = pickle.load(open(sys.argv[1], 'rb'))\n"
         "program = encode(trees[0], language(Scenario()))\n"
         "print(json.dumps([str(trees[0]), trees[0].fitness.values[0], trees[1].fitness.valid,\n"

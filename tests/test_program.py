@@ -11,11 +11,11 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from shepherd_pymunk.controllers import feature_index, program_from_text
-from shepherd_pymunk.program import (FUNCTION_OPCODES, NOISE_HALF_WIDTH, Program, ProgramError, evaluate,
+from shepherd_pymunk.controllers.loading import feature_index, program_from_text
+from shepherd_pymunk.controllers.program import (FUNCTION_OPCODES, NOISE_HALF_WIDTH, Program, ProgramError, evaluate,
                                      parse_program)
-from shepherd_pymunk.rng import next_u64
-from shepherd_pymunk.scenario import Scenario, all_feature_names
+from shepherd_pymunk.world.rng import next_u64
+from shepherd_pymunk.scenario.schema import Scenario, all_feature_names
 
 from helpers import MULTI_DOG, make_scenario, rng
 

@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from shepherd_pymunk.controllers import load_controller, program_from_text
+from shepherd_pymunk.controllers.loading import load_controller, program_from_text
 from shepherd_pymunk.engines.pymunk_engine import check_no_tunnelling
-from shepherd_pymunk.episodes import EpisodeResults
-from shepherd_pymunk.program import Program
-from shepherd_pymunk.rng import episode_seeds
-from shepherd_pymunk.scenario import Scenario, ScenarioError
-from shepherd_pymunk.simulate import run_episodes, simulate
+from shepherd_pymunk.engines.episodes import EpisodeResults
+from shepherd_pymunk.controllers.program import Program
+from shepherd_pymunk.world.rng import episode_seeds
+from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
+from shepherd_pymunk.engines.simulate import run_episodes, simulate
 
 BASE = Scenario()
 W, H = BASE.field.width, BASE.field.height

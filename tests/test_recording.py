@@ -13,10 +13,10 @@ from rerun.chunk import RrdReader
 
 from evolution import replay
 from evolution.cli import run_command
-from shepherd_pymunk.controllers import load_controller
-from shepherd_pymunk.recording import CAPTURED_SHEEP, FREE_SHEEP, EvolutionRecording, record_episodes
-from shepherd_pymunk.scenario import Scenario, parse_scenario
-from shepherd_pymunk.simulate import run_episodes
+from shepherd_pymunk.controllers.loading import load_controller
+from shepherd_pymunk.pictures.recording import CAPTURED_SHEEP, FREE_SHEEP, EvolutionRecording, record_episodes
+from shepherd_pymunk.scenario.schema import Scenario, parse_scenario
+from shepherd_pymunk.engines.simulate import run_episodes
 
 STEPS = 50
 # Sheep start below the pen's entrance, so that episodes of 50 steps capture some, not all.

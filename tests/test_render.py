@@ -13,11 +13,11 @@ from PIL import Image
 
 from evolution import render
 from evolution.cli import run_command
-from shepherd_pymunk.controllers import load_controller
-from shepherd_pymunk.episodes import Trajectories
-from shepherd_pymunk.render import RenderError, render_episode
-from shepherd_pymunk.scenario import parse_scenario
-from shepherd_pymunk.simulate import run_episodes
+from shepherd_pymunk.controllers.loading import load_controller
+from shepherd_pymunk.engines.episodes import Trajectories
+from shepherd_pymunk.pictures.render import RenderError, render_episode
+from shepherd_pymunk.scenario.schema import parse_scenario
+from shepherd_pymunk.engines.simulate import run_episodes
 
 SCENARIO_YAML = ("simulation: {steps: 50}\nsheep: {count: 8, spawn: {x: [3, 50], y: [27, 50]}}\n"
                  "dogs: {spawn: {x: [5, 50], y: [55, 65]}}\n")
@@ -56,7 +56,7 @@ def test_mp4_without_ffmpeg_says_so(tmp_path: Path, trajectories: Trajectories) 
 
 
 def test_drawing_does_not_import_rerun() -> None:
-    code = "import sys, shepherd_pymunk.render, shepherd_pymunk.policy_render; print('rerun' in sys.modules)"
+    code = "import sys, shepherd_pymunk.pictures.render, shepherd_pymunk.pictures.policy; print('rerun' in sys.modules)"
     assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout == "False\n"
 
 

@@ -12,13 +12,13 @@ import math
 import numpy as np
 import pytest
 
-from shepherd_pymunk import geometry
-from shepherd_pymunk.controllers import program_from_text
-from shepherd_pymunk.geometry import CONSTANTS, N_CONSTANTS, feature_offsets, inner_fences, world_constants
-from shepherd_pymunk.rng import uniform
-from shepherd_pymunk.rules import (accelerate, capture, capture_among, controls_workspace, dog_features, dog_forces,
+from shepherd_pymunk.world import geometry
+from shepherd_pymunk.controllers.loading import program_from_text
+from shepherd_pymunk.world.geometry import CONSTANTS, N_CONSTANTS, feature_offsets, inner_fences, world_constants
+from shepherd_pymunk.world.rng import uniform
+from shepherd_pymunk.world.rules import (accelerate, capture, capture_among, controls_workspace, dog_features, dog_forces,
                                    forces_workspace, move, sheep_forces, spawn)
-from shepherd_pymunk.scenario import FEATURE_GROUPS, Scenario, all_feature_names, feature_group_names
+from shepherd_pymunk.scenario.schema import FEATURE_GROUPS, Scenario, all_feature_names, feature_group_names
 
 from helpers import MULTI_DOG, make_scenario, rng
 

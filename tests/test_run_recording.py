@@ -11,10 +11,10 @@ import pytest
 from test_recording import read_rrd, temporal
 
 from evolution import run
-from evolution.streams import REPLAY_STREAM
-from shepherd_pymunk.controllers import load_controller
-from shepherd_pymunk.scenario import load_scenario
-from shepherd_pymunk.simulate import run_episodes
+from evolution.gp.streams import REPLAY_STREAM
+from shepherd_pymunk.controllers.loading import load_controller
+from shepherd_pymunk.scenario.schema import load_scenario
+from shepherd_pymunk.engines.simulate import run_episodes
 
 SCENARIO = """\
 name: recorded

@@ -12,9 +12,9 @@ import yaml
 
 from evolution.cli import EXIT_USAGE, run_command
 from evolution.evaluate import main as evaluate_main
-from evolution.rundir import SCENARIO, write_scenario
-from shepherd_pymunk.geometry import world_constants
-from shepherd_pymunk.scenario import (Scenario, ScenarioError, changed_settings, dump_scenario, load_scenario,
+from evolution.runs.rundir import SCENARIO, write_scenario
+from shepherd_pymunk.world.geometry import world_constants
+from shepherd_pymunk.scenario.schema import (Scenario, ScenarioError, changed_settings, dump_scenario, load_scenario,
                                      parse_scenario)
 
 from helpers import MULTI_DOG, SCENARIOS

@@ -14,12 +14,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from evolution import Evolution, LocalBackend, evolve
-from evolution.fitness import generation_fractions
-from evolution.operators import breed, full_tree, mutate_constant
-from evolution.primitives import Individual, constant_node, language, tree_from_text
-from evolution.selection import EpsilonLexicase, double_tournament
-from shepherd_pymunk.controllers import load_controller, program_from_text
-from shepherd_pymunk.scenario import GP, ScenarioError, load_scenario
+from evolution.gp.fitness import generation_fractions
+from evolution.gp.operators import breed, full_tree, mutate_constant
+from evolution.gp.primitives import Individual, constant_node, language, tree_from_text
+from evolution.gp.selection import EpsilonLexicase, double_tournament
+from shepherd_pymunk.controllers.loading import load_controller, program_from_text
+from shepherd_pymunk.scenario.schema import GP, ScenarioError, load_scenario
 
 from helpers import SCENARIOS, make_scenario
 

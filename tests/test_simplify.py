@@ -11,11 +11,11 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from shepherd_pymunk.controllers import feature_index, program_from_text, rand_dog_text, simple_dog_text
-from shepherd_pymunk.program import NOISE, evaluate
-from shepherd_pymunk.ranges import feature_ranges
-from shepherd_pymunk.scenario import Scenario, load_scenario
-from shepherd_pymunk.simplify import simplify, verify
+from shepherd_pymunk.controllers.loading import feature_index, program_from_text, rand_dog_text, simple_dog_text
+from shepherd_pymunk.controllers.program import NOISE, evaluate
+from shepherd_pymunk.analysis.ranges import feature_ranges
+from shepherd_pymunk.scenario.schema import Scenario, load_scenario
+from shepherd_pymunk.analysis.simplify import simplify, verify
 
 from helpers import SCENARIOS, make_scenario
 

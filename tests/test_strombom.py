@@ -10,11 +10,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from shepherd_pymunk.controllers import load_controller
-from shepherd_pymunk.geometry import world_constants
-from shepherd_pymunk.scenario import STROMBOM_TUNED, ScenarioError
-from shepherd_pymunk.simulate import run_episodes
-from shepherd_pymunk.strombom import COLLECT, DRIVE, IDLE, sheep_spacing, strombom_force, strombom_target
+from shepherd_pymunk.controllers.loading import load_controller
+from shepherd_pymunk.world.geometry import world_constants
+from shepherd_pymunk.scenario.schema import STROMBOM_TUNED, ScenarioError
+from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.controllers.strombom import COLLECT, DRIVE, IDLE, sheep_spacing, strombom_force, strombom_target
 
 from helpers import make_scenario
 
@@ -146,7 +146,7 @@ def test_it_beats_simple_dog() -> None:
 def test_its_recording_shows_each_dog_s_mode_and_target(tmp_path) -> None:
     from test_recording import read_rrd, temporal
 
-    from shepherd_pymunk.recording import record_episodes, strombom_track
+    from shepherd_pymunk.pictures.recording import record_episodes, strombom_track
 
     strombom = load_controller("strombom", ONE_DOG)
     trajectories = run_episodes(ONE_DOG.with_overrides(**{"simulation.steps": 40}), strombom, 1, seed=1,

@@ -27,10 +27,10 @@ from typing import Callable, Sequence
 import numba
 import numpy as np
 
-from shepherd_pymunk.controllers import load_controller
-from shepherd_pymunk.program import Program
-from shepherd_pymunk.scenario import Scenario, load_scenario
-from shepherd_pymunk.simulate import run_episodes
+from shepherd_pymunk.controllers.loading import load_controller
+from shepherd_pymunk.controllers.program import Program
+from shepherd_pymunk.scenario.schema import Scenario, load_scenario
+from shepherd_pymunk.engines.simulate import run_episodes
 
 REPOSITORY = Path(__file__).resolve().parent.parent
 ONE_DOG = REPOSITORY / "scenarios" / "one_dog.yaml"
@@ -56,8 +56,8 @@ def median_seconds(action: Callable[[], object], repeats: int) -> float:
 
 def random_deep_tree(scenario: Scenario, depth: int = 10, seed: int = 7) -> Program:
     """A grown random tree of the evolution's language whose depth is exactly `depth`."""
-    from evolution.operators import grown_tree, node_depths
-    from evolution.primitives import encode, language
+    from evolution.gp.operators import grown_tree, node_depths
+    from evolution.gp.primitives import encode, language
 
     lang = language(scenario)
     rng = random.Random(seed)
@@ -108,7 +108,7 @@ class _TimedBackend:
     """The local backend, adding up the wall time spent inside the engine."""
 
     def __init__(self, scenario: Scenario) -> None:
-        from evolution.fitness import LocalBackend
+        from evolution.gp.fitness import LocalBackend
 
         self.backend = LocalBackend(scenario)
         self.seconds = 0.0
@@ -124,7 +124,7 @@ class _TimedBackend:
 
 def bench_generation(scenario: Scenario, repeats: int) -> None:
     """Seconds per generation of the one-dog evolution and the share spent simulating."""
-    from evolution.algorithm import Evolution
+    from evolution.gp.algorithm import Evolution
 
     generations = 3
     backend = _TimedBackend(scenario)
@@ -146,7 +146,7 @@ def bench_generation(scenario: Scenario, repeats: int) -> None:
 
 def bench_recording(scenario: Scenario, repeats: int) -> None:
     """Seconds to record 3 episodes (best.rrd) and one generation's evolution.rrd entries."""
-    from shepherd_pymunk.recording import EvolutionRecording, record_episodes
+    from shepherd_pymunk.pictures.recording import EvolutionRecording, record_episodes
 
     program = load_controller("simple-dog", scenario)
     result = run_episodes(scenario, program, 3, seed=3, trajectories=True)
@@ -171,7 +171,7 @@ def bench_env(scenario: Scenario, repeats: int) -> None:
     included), and 256 episodes stepped by one compiled call (`gymnasium.make_vec`)."""
     import gymnasium
 
-    from shepherd_pymunk.registration import ENV_ID
+    from shepherd_pymunk.learning.registration import ENV_ID
 
     steps = scenario.simulation.steps
     env = gymnasium.make(ENV_ID, scenario=scenario)

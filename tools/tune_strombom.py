@@ -13,10 +13,10 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from evolution.streams import TUNING_STREAM
-from shepherd_pymunk.controllers import load_controller
-from shepherd_pymunk.scenario import Scenario, load_scenario
-from shepherd_pymunk.simulate import run_episodes
+from evolution.gp.streams import TUNING_STREAM
+from shepherd_pymunk.controllers.loading import load_controller
+from shepherd_pymunk.scenario.schema import Scenario, load_scenario
+from shepherd_pymunk.engines.simulate import run_episodes
 
 GRID: dict[str, list[float]] = {
     "cohesion": [0.6, 0.8, 1.0, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0, 2.5],

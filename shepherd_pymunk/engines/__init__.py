@@ -1,1 +1,1 @@
-"""The two engines behind one call: run these programs on these episode seeds."""
+"""The engines that run episodes: the step order, the batch kernel, episodes stepped from outside, and the pymunk world. Imports `scenario`, `world` and `controllers`."""

@@ -14,9 +14,9 @@ from dataclasses import dataclass, fields
 import numpy as np
 from numba import prange
 
-from ..compiled import episode, kernel, rule
-from ..geometry import World
-from ..rules import dog_features, forces_workspace, spawn, world_step
+from ..world.compiled import episode, kernel, rule
+from ..world.geometry import World
+from ..world.rules import dog_features, forces_workspace, spawn, world_step
 
 
 @rule

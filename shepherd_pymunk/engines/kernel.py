@@ -11,12 +11,12 @@ import time
 import numpy as np
 from numba import prange
 
-from ..compiled import episode, kernel
+from ..world.compiled import episode, kernel
 
-from ..episodes import EpisodeResults, Trajectories
-from ..geometry import V_DOG, V_SHEEP, World
-from ..program import OP_STROMBOM, ProgramBatch
-from ..rules import (accelerate, capture, controls_workspace, dog_forces, forces_workspace, move, sheep_forces, spawn,
+from .episodes import EpisodeResults, Trajectories
+from ..world.geometry import V_DOG, V_SHEEP, World
+from ..controllers.program import OP_STROMBOM, ProgramBatch
+from ..world.rules import (accelerate, capture, controls_workspace, dog_forces, forces_workspace, move, sheep_forces, spawn,
                      strombom_forces)
 
 

@@ -26,13 +26,13 @@ import numpy as np
 import pymunk
 from pymunk.batch import BodyFields, Buffer, get_space_bodies, set_space_bodies
 
-from ..compiled import rule
-from ..episodes import EpisodeResults, Trajectories
-from ..geometry import V_DOG, V_SHEEP, World, build_world, fence_segments
-from ..program import Program
-from ..rules import (accelerate, capture_among, controller_forces, controls_workspace, forces_workspace, sheep_forces,
+from ..world.compiled import rule
+from .episodes import EpisodeResults, Trajectories
+from ..world.geometry import V_DOG, V_SHEEP, World, build_world, fence_segments
+from ..controllers.program import Program
+from ..world.rules import (accelerate, capture_among, controller_forces, controls_workspace, forces_workspace, sheep_forces,
                      spawn)
-from ..scenario import Scenario, ScenarioError
+from ..scenario.schema import Scenario, ScenarioError
 
 # Shape-filter categories: fences stop dogs and sheep, the pen sensor sees sheep only.
 _FENCE, _PEN, _DOG, _SHEEP = 1, 2, 4, 8

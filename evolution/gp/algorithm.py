@@ -1,0 +1,180 @@
+"""The generational loop, its state (what a checkpoint holds) and its logbook.
+
+Generation 0 is the initial population; generation g > 0 is the elite clone(s) of
+generation g - 1 followed by offspring bred from it. Every generation, elites included,
+is evaluated on new episodes (fitness.py). All the loop's randomness comes from one
+`random.Random` seeded with the run's seed, whose state the State carries, so that a run
+resumed from any checkpoint continues exactly as it would have without stopping.
+"""
+
+from __future__ import annotations
+
+import random
+import time
+from dataclasses import dataclass, field
+from typing import Callable, Iterable
+
+import numpy as np
+from deap import tools
+
+from shepherd_pymunk.scenario.schema import Scenario
+
+from .fitness import Backend, generation_fractions, validation_fitness
+from .operators import Breeding, breed, initial_population
+from .primitives import Individual, Language, encode, language
+
+COLUMNS = ("generation", "max", "mean", "min", "std", "size_mean", "size_max", "depth_mean", "depth_max",
+           "evaluations", "seconds")
+
+
+@dataclass
+class State:
+    """A run after its latest generation: everything needed to continue it exactly."""
+
+    generation: int  # the latest evaluated generation
+    population: list[Individual]
+    rng_state: tuple
+    logbook: tools.Logbook
+    hall_of_fame: tools.HallOfFame
+    breeding: Breeding = field(default_factory=Breeding)  # totals over the run
+    seconds: float = 0.0  # wall time spent in generations, over every session of the run
+
+    @property
+    def row(self) -> dict:
+        """The logbook row of the latest generation."""
+        return self.logbook[-1]
+
+    @property
+    def best(self) -> Individual:
+        """The fittest individual of the latest generation (the first on ties)."""
+        return tools.selBest(self.population, 1)[0]
+
+
+GenerationCallback = Callable[[State], None]
+
+
+class Evolution:
+    """The paper's genetic program for one scenario, evaluating through `backend`.
+
+    The run's seed is `scenario.seed`; the sizes are `scenario.gp`'s.
+    """
+
+    def __init__(self, scenario: Scenario, backend: Backend) -> None:
+        self.scenario = scenario
+        self.settings = scenario.gp
+        self.backend = backend
+        self.language: Language = language(scenario)
+
+    def start(self) -> State:
+        """Generation 0: the initial population, evaluated."""
+        started = time.perf_counter()
+        rng = random.Random(self.scenario.seed)
+        population = initial_population(self.language, self.settings, rng)
+        logbook = tools.Logbook()
+        logbook.header = COLUMNS
+        state = State(0, population, rng.getstate(), logbook, tools.HallOfFame(self.settings.hall_of_fame))
+        self._evaluate(state, started)
+        return state
+
+    def advance(self, state: State) -> None:
+        """Breed and evaluate the next generation, updating `state` in place.
+
+        With `gp.islands` > 1 the population is that many islands of equal size (contiguous
+        slices of it), each bred from itself; every `gp.migration_interval` generations
+        each island's `gp.migrants` fittest replace the least fit of the next island in a
+        ring (DEAP's migRing with selBest and selWorst), before breeding.
+        """
+        started = time.perf_counter()
+        rng = random.Random()
+        rng.setstate(state.rng_state)
+        islands = self._islands(state.population)
+        self.migrate(islands, state.generation)
+        population = []
+        for island in islands:
+            elites = [Individual(elite) for elite in tools.selBest(island, self.settings.elites)]
+            offspring, report = breed(island, len(island) - len(elites), self.language, self.settings, rng)
+            population += elites + offspring
+            state.breeding.add(report)
+        state.population = population
+        state.rng_state = rng.getstate()
+        state.generation += 1
+        self._evaluate(state, started)
+
+    def _islands(self, population: list[Individual]) -> list[list[Individual]]:
+        size = len(population) // self.settings.islands
+        return [population[start:start + size] for start in range(0, len(population), size)]
+
+    def migrate(self, islands: list[list[Individual]], generation: int) -> None:
+        """In place, after `generation` is evaluated: when it is a migration generation, each
+        island's `gp.migrants` fittest replace the next island's least fit, in a ring."""
+        if len(islands) > 1 and generation % self.settings.migration_interval == 0:
+            tools.migRing(islands, self.settings.migrants, tools.selBest, replacement=tools.selWorst)
+
+    def run(self, state: State | None = None, on_generation: Iterable[GenerationCallback] = ()) -> State:
+        """Continue from `state` (or start) until `scenario.gp.generations` generations are
+        evaluated, calling every callback after each generation (generation 0 included)."""
+        callbacks = list(on_generation)
+        if state is None:
+            state = self.start()
+            for callback in callbacks:
+                callback(state)
+        while state.generation + 1 < self.settings.generations:
+            self.advance(state)
+            for callback in callbacks:
+                callback(state)
+        return state
+
+    def candidates(self, state: State) -> list[Individual]:
+        """Who may be the run's best: the hall of fame, then the latest generation's fittest
+        (as many as the hall of fame holds), each program once."""
+        pool: dict[str, Individual] = {}
+        for individual in [*state.hall_of_fame, *tools.selBest(state.population, self.settings.hall_of_fame)]:
+            pool.setdefault(str(individual), individual)
+        return list(pool.values())
+
+    def best_of_run(self, state: State) -> tuple[Individual, float | None, int]:
+        """The run's best, its validation fitness and how many candidates it beat.
+
+        With `gp.validation_episodes` 0: the hall of fame's first, no validation fitness.
+        Otherwise the candidate with the highest mean over that many validation episodes
+        (the first on ties).
+        """
+        episodes = self.settings.validation_episodes
+        if episodes == 0:
+            return state.hall_of_fame[0], None, 1
+        pool = self.candidates(state)
+        programs = [encode(individual, self.language) for individual in pool]
+        fitness = validation_fitness(self.backend, self.scenario, programs, episodes, self.scenario.seed)
+        chosen = int(np.argmax(fitness))
+        return pool[chosen], float(fitness[chosen]), len(pool)
+
+    def _evaluate(self, state: State, started: float) -> None:
+        """Evaluate the generation on its episodes. With shared episodes, every distinct
+        program runs once (identical programs would score identically) and each individual
+        keeps its per-episode fractions as `cases` for lexicase."""
+        programs = [encode(individual, self.language) for individual in state.population]
+        if self.settings.shared_episodes:
+            distinct = {program.text: index for index, program in reversed(list(enumerate(programs)))}
+            order = sorted(distinct.values())
+            fractions = generation_fractions(self.backend, self.scenario, [programs[i] for i in order],
+                                             self.scenario.seed, state.generation)
+            row_of = {programs[i].text: row for row, i in enumerate(order)}
+            cases = fractions[[row_of[program.text] for program in programs]]
+            evaluations = len(order)
+        else:
+            cases = generation_fractions(self.backend, self.scenario, programs, self.scenario.seed, state.generation)
+            evaluations = len(programs)
+        fitness = cases.mean(axis=1)
+        for individual, value, row in zip(state.population, fitness, cases):
+            individual.fitness.values = (float(value),)
+            if self.settings.shared_episodes:
+                individual.cases = row
+        state.hall_of_fame.update(state.population)
+        sizes = np.array([len(individual) for individual in state.population])
+        depths = np.array([individual.height for individual in state.population])
+        seconds = time.perf_counter() - started
+        state.seconds += seconds
+        state.logbook.record(generation=state.generation, max=float(fitness.max()), mean=float(fitness.mean()),
+                             min=float(fitness.min()), std=float(fitness.std()), size_mean=float(sizes.mean()),
+                             size_max=int(sizes.max()), depth_mean=float(depths.mean()), depth_max=int(depths.max()),
+                             evaluations=evaluations, seconds=seconds)

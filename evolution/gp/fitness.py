@@ -1,0 +1,115 @@
+"""Programs to fitnesses: many episodes in one engine call, on this machine or on Dask.
+
+A measurement runs every program on `episodes` fresh starts. Episode e of a measurement
+runs program e mod n (programs interleaved, so that the engine's threads share big and
+small programs evenly) from the e-th seed of `episode_seeds(seed, n * episodes, stream)`;
+with shared starts (`gp.shared_episodes`), from the (e // n)-th of `episode_seeds(seed,
+episodes, stream)`, so every program meets the same starts. Every episode therefore has a
+fixed seed whoever runs it, and a backend may split the episodes any way it likes: the
+fitnesses come out the same.
+
+Which stream each measurement draws its starts from is `streams.py`'s business.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol, Sequence
+
+import numba
+import numpy as np
+
+from shepherd_pymunk.controllers.program import Program
+from shepherd_pymunk.world.rng import episode_seeds
+from shepherd_pymunk.scenario.schema import Scenario
+from shepherd_pymunk.engines.simulate import simulate
+
+from .streams import FINAL_STREAM, VALIDATION_STREAM, generation_stream
+
+
+class Backend(Protocol):
+    """Runs episodes: `captured(programs, episode_program, seeds)` -> sheep captured per episode."""
+
+    def captured(self, programs: Sequence[Program], episode_program: np.ndarray, seeds: np.ndarray) -> np.ndarray:
+        """Episode e runs `programs[episode_program[e]]` from `seeds[e]`; its captured count."""
+        ...
+
+
+def _captured(scenario: Scenario, programs: Sequence[Program], episode_program: np.ndarray,
+              seeds: np.ndarray) -> np.ndarray:
+    return simulate(scenario, programs, episode_program, seeds).captured
+
+
+class LocalBackend:
+    """This machine: one engine call, the batch engine on `threads` numba threads."""
+
+    def __init__(self, scenario: Scenario, threads: int | None = None) -> None:
+        self.scenario = scenario
+        self.threads = threads
+
+    def captured(self, programs: Sequence[Program], episode_program: np.ndarray, seeds: np.ndarray) -> np.ndarray:
+        """See Backend."""
+        if self.threads is not None:
+            numba.set_num_threads(self.threads)  # per calling thread, so set it where the engine runs
+        return _captured(self.scenario, programs, episode_program, seeds)
+
+
+class DaskBackend:
+    """A Dask distributed cluster: the episodes split into `chunks_per_worker` chunks per
+    worker, each chunk one engine call on a worker. The workers must be able to import
+    shepherd_pymunk (install this project in their environment)."""
+
+    def __init__(self, scenario: Scenario, client: object, chunks_per_worker: int = 2) -> None:
+        self.scenario = scenario
+        self.client = client
+        self.chunks_per_worker = chunks_per_worker
+
+    def captured(self, programs: Sequence[Program], episode_program: np.ndarray, seeds: np.ndarray) -> np.ndarray:
+        """See Backend."""
+        client = self.client
+        workers = max(1, len(client.nthreads()))  # type: ignore[attr-defined]
+        chunks = [c for c in np.array_split(np.arange(len(seeds)), workers * self.chunks_per_worker) if len(c)]
+        shared = client.scatter(list(programs), hash=False)  # type: ignore[attr-defined]
+        futures = [client.submit(_captured, self.scenario, shared, episode_program[c], seeds[c],  # type: ignore[attr-defined]
+                                 pure=False) for c in chunks]
+        return np.concatenate(client.gather(futures))  # type: ignore[attr-defined]
+
+
+def captured_fractions(backend: Backend, scenario: Scenario, programs: Sequence[Program], episodes: int,
+                       seed: int, stream: int, shared: bool = False) -> np.ndarray:
+    """Captured fractions, shape (len(programs), episodes), of every program on fresh starts:
+    its own starts, or with `shared` the same starts for every program."""
+    n = len(programs)
+    plan = np.tile(np.arange(n, dtype=np.int64), episodes)
+    if shared:
+        seeds = np.repeat(episode_seeds(seed, episodes, stream), n)
+    else:
+        seeds = episode_seeds(seed, n * episodes, stream)
+    captured = backend.captured(programs, plan, seeds)
+    return (captured / scenario.sheep.count).reshape(episodes, n).T
+
+
+def generation_fractions(backend: Backend, scenario: Scenario, programs: Sequence[Program], seed: int,
+                         generation: int) -> np.ndarray:
+    """The captured fraction of each program of a generation in each of its scenario.episodes
+    episodes, shape (programs, episodes): new starts every generation, the same for every
+    program with `gp.shared_episodes`."""
+    return captured_fractions(backend, scenario, programs, scenario.episodes, seed, generation_stream(generation),
+                              shared=scenario.gp.shared_episodes)
+
+
+def generation_fitness(backend: Backend, scenario: Scenario, programs: Sequence[Program], seed: int,
+                       generation: int) -> np.ndarray:
+    """The paper's fitness of each program in a generation: the mean captured fraction over
+    the scenario's episodes."""
+    return generation_fractions(backend, scenario, programs, seed, generation).mean(axis=1)
+
+
+def validation_fitness(backend: Backend, scenario: Scenario, programs: Sequence[Program], episodes: int,
+                       seed: int) -> np.ndarray:
+    """The mean captured fraction of each program over `episodes` validation starts."""
+    return captured_fractions(backend, scenario, programs, episodes, seed, VALIDATION_STREAM).mean(axis=1)
+
+
+def final_fractions(backend: Backend, scenario: Scenario, program: Program, episodes: int, seed: int) -> np.ndarray:
+    """The captured fractions of `program` over `episodes` starts that evolution never saw."""
+    return captured_fractions(backend, scenario, [program], episodes, seed, FINAL_STREAM)[0]

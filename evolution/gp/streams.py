@@ -1,0 +1,24 @@
+"""The random streams of a run: which episode starts each kind of measurement meets.
+
+Every episode's seed is drawn from (the run's seed, a stream number) by
+`shepherd_pymunk.world.rng.episode_seeds`. Generation g of a run uses stream
+`generation_stream(g)`, so every generation (the re-evaluated elite included) meets new
+starts; choosing the run's best among its candidates uses VALIDATION_STREAM, its final
+re-measure FINAL_STREAM, and the replays in a run's recordings REPLAY_STREAM: none meets a
+start that evolution or another of them has seen (docs/world.md#fitness). Tuning a
+hand-designed controller's parameters (tools/tune_strombom.py) uses TUNING_STREAM, so that
+the 10,000 episodes it is then measured on are not the ones it was tuned on.
+"""
+
+from __future__ import annotations
+
+EVOLUTION_STREAM = 1_000
+FINAL_STREAM = 2**40
+VALIDATION_STREAM = 2**40 + 1
+REPLAY_STREAM = 2**40 + 2
+TUNING_STREAM = 2**40 + 3
+
+
+def generation_stream(generation: int) -> int:
+    """The stream of generation `generation`'s fitness episodes."""
+    return EVOLUTION_STREAM + generation

@@ -1,0 +1,266 @@
+"""One evolution run, start to finish, as a function: `evolve(scenario, out)`.
+
+`python -m evolution.run` and `python -m evolution.paper` both call `evolve`, and so can a
+notebook. A run evaluates through a backend (this machine's threads, or a Dask cluster),
+saves a checkpoint and the logbook after every generation in its run directory
+(rundir.py), records evolution.rrd as it goes, and at the end chooses the run's best
+(`Evolution.best_of_run`: by default the best of the hall of fame and the last
+generation's fittest on `gp.validation_episodes` episodes), re-measures it on
+`gp.final_episodes` episodes that nothing else has seen, and writes the remaining files.
+`resume=True` continues the run in `out` and ends exactly where an uninterrupted run does.
+"""
+
+from __future__ import annotations
+
+import time
+from contextlib import ExitStack
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any, Iterable
+
+import numba
+
+from shepherd_pymunk.engines.episodes import standard_error
+from shepherd_pymunk.scenario.schema import Scenario, changed_settings
+from shepherd_pymunk.analysis.simplify import Simplified, simplify, verify
+
+from ..gp.algorithm import Evolution, GenerationCallback, State
+from .errors import RunError
+from ..gp.fitness import Backend, DaskBackend, LocalBackend, final_fractions
+from ..gp.operators import Breeding, node_depths
+from ..gp.primitives import Individual, encode
+from .progress import RunProgress
+from .recording import RunRecording
+from .rundir import (check_new_run, load_checkpoint, plot_fitness, read_scenario, save_checkpoint, write_best,
+                     write_best_simplified, write_hall_of_fame, write_logbook, write_scenario, write_summary)
+
+# Episodes on which the simplified best program is checked against the best, bit for bit.
+SIMPLIFICATION_EPISODES = 1_000
+# Settings a resumed run may change: where evaluations run (a run may resume elsewhere),
+# and how many generations it runs (the loop never reads it, so a run can be extended).
+RESUMABLE_CHANGES = ("parallel.", "gp.generations")
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """A mean captured fraction over some episodes, with its standard error."""
+
+    mean: float
+    sem: float
+    episodes: int
+
+
+@dataclass(frozen=True)
+class Validation:
+    """How the run's best was chosen: its mean over `episodes` validation episodes (None
+    when `gp.validation_episodes` is 0: the hall of fame's first), among `candidates`."""
+
+    mean: float | None
+    episodes: int
+    candidates: int
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    """What `summary.json` holds: the run's settings, its best program and its measures."""
+
+    scenario: str
+    seed: int
+    engine: str
+    backend: str
+    generations: int
+    population: int
+    best_program: str
+    best_size: int
+    best_depth: int
+    best_simplified_program: str  # best_simplified.txt: the best, simplified exactly
+    best_simplified_size: int
+    best_simplified_verified: int  # episodes on which it ran bit for bit like the best (0: not simplified)
+    best_fitness: Measurement  # over gp.final_episodes fresh episodes
+    best_training_fitness: float  # its fitness in its generation (scenario.episodes episodes)
+    best_validation: Validation
+    breeding: Breeding  # totals over the run
+    seconds: float  # evolution and final measure, over every session of the run
+    evolution_seconds: float
+    final_seconds: float
+
+    def to_json(self) -> dict[str, Any]:
+        """The summary as plain data, as summary.json stores it."""
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """A finished run: where it is, its summary, its best program and its logbook."""
+
+    run: Path
+    summary: RunSummary
+    best: Individual  # the best program as a DEAP tree
+    logbook: list[dict[str, Any]]  # one row per generation, columns algorithm.COLUMNS
+
+    @property
+    def best_text(self) -> str:
+        """The best program as program text (what best.txt holds)."""
+        return self.summary.best_program
+
+    @property
+    def fitness(self) -> Measurement:
+        """The best program's fitness over gp.final_episodes fresh episodes."""
+        return self.summary.best_fitness
+
+
+class RunInterrupted(KeyboardInterrupt):
+    """A run stopped by Ctrl-C after saving what it had: `generation` is the latest saved
+    generation (-1 if none), and `run` can be resumed."""
+
+    def __init__(self, run: Path, generation: int) -> None:
+        super().__init__(f"interrupted: {run}")
+        self.run = run
+        self.generation = generation
+
+
+def default_run_directory(scenario: Scenario) -> Path:
+    """`runs/<scenario name>-<timestamp>`."""
+    return Path("runs") / f"{scenario.name}-{time.strftime('%Y%m%d-%H%M%S')}"
+
+
+def evolve(scenario: Scenario, out: str | Path | None = None, *, workers: int | None = None,
+           backend: Backend | None = None, resume: bool = False, quiet: bool = True,
+           on_generation: Iterable[GenerationCallback] = ()) -> RunResult:
+    """Evolve a dog for `scenario` in the run directory `out`; the finished run.
+
+    `out` defaults to `runs/<name>-<timestamp>`. `workers` is the number of threads of the
+    batch engine on this machine (default: all); `backend` replaces the backend the
+    scenario's `parallel` section asks for (e.g. a `DaskBackend` on your own client).
+    Neither changes the result. `resume=True` continues the run saved in `out`, whose
+    scenario must equal `scenario` but for `parallel` and `gp.generations` (more
+    generations extend the run; the first ones stay what they were). `quiet=False` shows
+    progress on stdout. Every callback of `on_generation` is called with the State after
+    each generation. Raises RunError (or OutputError) for a run directory that cannot be
+    used as asked, before anything is written, and RunInterrupted on Ctrl-C, after saving
+    the latest generation.
+    """
+    if workers is not None and not 1 <= workers <= numba.config.NUMBA_NUM_THREADS:
+        raise RunError(f"workers: must be between 1 and {numba.config.NUMBA_NUM_THREADS} (got {workers})")
+    if resume and out is None:
+        raise RunError("resume: name the run directory to continue")
+    run = Path(out) if out is not None else default_run_directory(scenario)
+    state = _resumed_state(run, scenario) if resume else None
+    if state is None:
+        check_new_run(run)
+    with ExitStack() as cleanup:
+        if backend is None:
+            backend = _scenario_backend(scenario, workers, cleanup)
+        write_scenario(run, scenario)  # a resumed run's too: it may have changed RESUMABLE_CHANGES
+        return _Run(run, scenario, backend, state, quiet).execute(on_generation)
+
+
+def _resumed_state(run: Path, scenario: Scenario) -> State:
+    """The saved state of the run in `run`, after checking it was started with `scenario`
+    (but for RESUMABLE_CHANGES)."""
+    stored = read_scenario(run)
+    changes = changed_settings(scenario, stored)
+    refused = [key for key in changes if not key.startswith(RESUMABLE_CHANGES)]
+    if refused:
+        raise RunError(f"{run}: the run there was started with other settings ({', '.join(refused)}); "
+                       "resume it without changing them")
+    state = load_checkpoint(run)
+    if scenario.gp.generations <= state.generation:
+        raise RunError(f"{run}: the run there has {state.generation + 1} generations already; "
+                       f"gp.generations must be at least that (got {scenario.gp.generations})")
+    return state
+
+
+def _scenario_backend(scenario: Scenario, workers: int | None, cleanup: ExitStack) -> Backend:
+    """The backend the scenario's `parallel` section asks for; a Dask client is closed by `cleanup`."""
+    if scenario.parallel.backend == "local":
+        return LocalBackend(scenario, workers)
+    if workers is not None:
+        raise RunError("workers: applies to this machine; a Dask cluster's size is its workers'")
+    from dask.distributed import Client
+
+    try:
+        client = Client(scenario.parallel.address, timeout="10s")
+    except (OSError, TimeoutError) as error:
+        raise RunError(f"cannot reach the Dask scheduler at {scenario.parallel.address}: {error}") from None
+    cleanup.callback(client.close)
+    return DaskBackend(scenario, client)
+
+
+class _Run:
+    """One session of a run: evolve from the saved state (or from scratch) to the end."""
+
+    def __init__(self, run: Path, scenario: Scenario, backend: Backend, state: State | None, quiet: bool) -> None:
+        self.run, self.scenario, self.backend, self.state, self.quiet = run, scenario, backend, state, quiet
+        self.evolution = Evolution(scenario, backend)
+        self.saved = -1 if state is None else state.generation
+
+    def _save(self, state: State) -> None:
+        save_checkpoint(self.run, state)
+        write_logbook(self.run, state)
+        write_hall_of_fame(self.run, state)
+        self.saved = state.generation
+
+    def execute(self, on_generation: Iterable[GenerationCallback]) -> RunResult:
+        """Run the remaining generations and finish; RunInterrupted on Ctrl-C."""
+        scenario, state = self.scenario, self.state
+        recording = RunRecording(self.run, scenario, self.evolution.language, state)
+        done = 0 if state is None else state.generation + 1
+        try:
+            with RunProgress(scenario.gp.generations, done, self.quiet) as progress:
+                progress.message(f"{'resuming' if state else 'evolving'} {scenario.name} (seed {scenario.seed}) "
+                                 f"in {self.run}")
+                state = self.evolution.run(state, [self._save, recording, *on_generation, progress])
+                progress.message(f"choosing the best program and measuring it on {scenario.gp.final_episodes} "
+                                 "new episodes")
+                result = self._finish(state, recording)
+                fitness = result.fitness
+                progress.message(f"best: {fitness.mean:.3f} +- {fitness.sem:.3f} over {fitness.episodes} episodes, "
+                                 f"size {result.summary.best_size}; {result.summary.seconds:.0f} s; "
+                                 f"files in {self.run}")
+        except KeyboardInterrupt:
+            recording.close()
+            raise RunInterrupted(self.run, self.saved) from None
+        except BaseException:
+            recording.abort()
+            raise
+        return result
+
+    def _simplified(self, best: Individual) -> tuple[Simplified, int]:
+        """The best program simplified, and on how many episodes it ran bit for bit like the
+        best (0: it did not, so the run keeps the best as it is: the simplifier has a bug)."""
+        simplified = simplify(str(best), self.scenario)
+        check = verify(self.scenario, simplified.original, simplified.text, SIMPLIFICATION_EPISODES,
+                       self.scenario.seed)
+        return simplified, check.episodes if check.identical else 0
+
+    def _finish(self, state: State, recording: RunRecording) -> RunResult:
+        """Choose the run's best, re-measure it on fresh episodes, write the remaining files."""
+        scenario, evolution = self.scenario, self.evolution
+        started = time.perf_counter()
+        best, validation, candidates = evolution.best_of_run(state)
+        fractions = final_fractions(self.backend, scenario, encode(best, evolution.language),
+                                    scenario.gp.final_episodes, scenario.seed)
+        simplified, verified = self._simplified(best)
+        final_seconds = time.perf_counter() - started
+        summary = RunSummary(
+            scenario=scenario.name, seed=scenario.seed, engine=scenario.engine, backend=scenario.parallel.backend,
+            generations=state.generation + 1, population=scenario.gp.population,
+            best_program=str(best), best_size=len(best), best_depth=max(node_depths(best)),
+            best_simplified_program=simplified.text if verified else str(best),
+            best_simplified_size=simplified.size_after if verified else len(best),
+            best_simplified_verified=verified,
+            best_fitness=Measurement(float(fractions.mean()), standard_error(fractions), len(fractions)),
+            best_training_fitness=best.fitness.values[0],
+            best_validation=Validation(validation, scenario.gp.validation_episodes, candidates),
+            breeding=state.breeding, seconds=state.seconds + final_seconds, evolution_seconds=state.seconds,
+            final_seconds=final_seconds)
+        write_best(self.run, best)
+        write_best_simplified(self.run, summary.best_simplified_program)
+        recording.finish(best)
+        write_hall_of_fame(self.run, state)
+        write_logbook(self.run, state)
+        plot_fitness(self.run, state, f"{scenario.name}, seed {scenario.seed}")
+        write_summary(self.run, summary.to_json())
+        logbook = [dict(row) for row in state.logbook]
+        return RunResult(self.run, summary, best, logbook)

@@ -1,0 +1,277 @@
+"""A dog controller as the engines see it: flat arrays of opcodes and arguments.
+
+The text form is DEAP's: `pair(add(dog_x, 3.5), qif(dog_y, nfs_y, 1.0, neg(nfs_x)))`.
+A Program holds the tree in that same prefix order, node for node, so that a DEAP tree
+maps onto it exactly; and the code the engines run, compiled from it: postfix with jumps,
+so that `qif(a, b, c, d)` evaluates a and b and then only the branch it takes (evolved
+controllers are mostly nested qifs, and most of their nodes sit in branches not taken).
+The semantics of every operator (protected division, qif) live in `evaluate` alone; both
+engines call it.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from ..world.compiled import rule
+
+from ..world.rng import uniform
+
+OP_CONST, OP_FEATURE, OP_ADD, OP_SUB, OP_MUL, OP_DIV, OP_NEG, OP_QIF, OP_PAIR, OP_NOISE = range(10)
+# Only in compiled code: pop b and a, and jump to the argument unless a <= b; jump to the argument.
+OP_BRANCH, OP_JUMP = 10, 11
+# The whole code of a controller that is not a program: Strömbom's heuristic, its arguments
+# the heuristic's parameters (`strombom.py`; `rules.controller_forces` dispatches it).
+OP_STROMBOM = 12
+
+# name -> (opcode, arity) of every function a program may use.
+FUNCTION_OPCODES: dict[str, tuple[int, int]] = {
+    "add": (OP_ADD, 2), "sub": (OP_SUB, 2), "mul": (OP_MUL, 2), "div": (OP_DIV, 2),
+    "neg": (OP_NEG, 1), "qif": (OP_QIF, 4),
+}
+ROOT = "pair"
+# A leaf that draws U(-0.5, 0.5) from the episode's stream each time it is evaluated (not
+# in a qif branch that is not taken); only the rand-dog baseline uses it, evolution never does.
+NOISE = "uniform_noise"
+NOISE_HALF_WIDTH = 0.5
+
+_TOKEN = re.compile(r"\s*(?:(?P<name>[A-Za-z_][A-Za-z0-9_]*)|(?P<number>[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)|(?P<punct>[(),]))")
+
+
+class ProgramError(ValueError):
+    """A program text that cannot be a controller for the scenario; one line, with the reason."""
+
+
+@dataclass(frozen=True)
+class Program:
+    """An encoded controller: the tree's prefix opcodes and arguments, and the code compiled
+    from them that the engines evaluate, with the stack that code needs."""
+
+    text: str
+    ops: np.ndarray  # int8, prefix order, ops[0] is OP_PAIR
+    args: np.ndarray  # float64: the constant, or the feature's index in the engines' layout
+    code: np.ndarray  # int8, postfix with OP_BRANCH and OP_JUMP; no OP_PAIR
+    code_args: np.ndarray  # float64: as `args`, or a jump's target index in `code`
+    stack_size: int
+
+    @classmethod
+    def of(cls, text: str, ops: np.ndarray, args: np.ndarray) -> Program:
+        """The Program of a well-formed prefix tree (as `parse_program` or the evolution
+        builds it), with its code compiled."""
+        code, code_args, stack = compile_code(ops, args)
+        return cls(text, ops, args, code, code_args, stack)
+
+    def __len__(self) -> int:
+        return len(self.ops)
+
+
+def _tokens(text: str) -> list[tuple[str, str]]:
+    tokens, position = [], 0
+    text = text.strip()
+    while position < len(text):
+        match = _TOKEN.match(text, position)
+        if not match or match.end() == position:
+            raise ProgramError(f"unexpected character {text[position:position + 1]!r} at offset {position}")
+        kind = match.lastgroup or ""
+        tokens.append((kind, match.group(kind)))
+        position = match.end()
+        while position < len(text) and text[position].isspace():
+            position += 1
+    return tokens
+
+
+def parse_program(text: str, feature_index: dict[str, int]) -> Program:
+    """Parse DEAP-style program text into a Program.
+
+    `feature_index` maps each terminal name the scenario allows to its index in the
+    engines' feature layout. Raises ProgramError on an unknown name, a wrong number of
+    arguments, a malformed number, or a root other than `pair`.
+    """
+    tokens = _tokens(text)
+    if not tokens:
+        raise ProgramError("the program is empty")
+    ops: list[int] = []
+    args: list[float] = []
+    position = 0
+
+    def expect(punct: str) -> None:
+        nonlocal position
+        if position >= len(tokens) or tokens[position] != ("punct", punct):
+            found = tokens[position][1] if position < len(tokens) else "the end"
+            raise ProgramError(f"expected {punct!r} but found {found!r}")
+        position += 1
+
+    def node(depth: int) -> None:
+        nonlocal position
+        if position >= len(tokens):
+            raise ProgramError("the program ends too early")
+        kind, value = tokens[position]
+        position += 1
+        if kind == "punct":
+            raise ProgramError(f"unexpected {value!r}")
+        if depth == 0 and value != ROOT:
+            raise ProgramError("the root must be 'pair(force_x, force_y)'")
+        if kind == "number":
+            number = float(value)
+            if not math.isfinite(number):
+                raise ProgramError(f"constant {value!r} is not finite")
+            ops.append(OP_CONST)
+            args.append(number)
+            return
+        if value == ROOT:
+            if depth != 0:
+                raise ProgramError("'pair' may only be the root")
+            opcode, arity = OP_PAIR, 2
+        elif value in FUNCTION_OPCODES:
+            opcode, arity = FUNCTION_OPCODES[value]
+        else:
+            if value == NOISE:
+                ops.append(OP_NOISE)
+                args.append(0.0)
+            elif value in feature_index:
+                ops.append(OP_FEATURE)
+                args.append(float(feature_index[value]))
+            else:
+                allowed = ", ".join(sorted(feature_index))
+                raise ProgramError(f"unknown name {value!r} (functions: {', '.join(FUNCTION_OPCODES)}; "
+                                   f"features in this scenario: {allowed})")
+            return
+        ops.append(opcode)
+        args.append(0.0)
+        expect("(")
+        for index in range(arity):
+            if position < len(tokens) and tokens[position] == ("punct", ")"):
+                raise ProgramError(f"{value!r} takes {arity} argument{'s' if arity > 1 else ''}, got {index}")
+            if index:
+                expect(",")
+            node(depth + 1)
+        if position < len(tokens) and tokens[position] == ("punct", ","):
+            raise ProgramError(f"{value!r} takes {arity} arguments, got more")
+        expect(")")
+
+    try:
+        node(0)
+        if position != len(tokens):
+            raise ProgramError(f"unexpected {tokens[position][1]!r} after the end of the program")
+        return Program.of(text.strip(), np.array(ops, dtype=np.int8), np.array(args, dtype=np.float64))
+    except RecursionError:  # reading or compiling it
+        raise ProgramError("the program is nested too deeply to read") from None
+
+
+_ARITY = {opcode: arity for opcode, arity in FUNCTION_OPCODES.values()} | {OP_PAIR: 2}
+
+
+def compile_code(ops: np.ndarray, args: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
+    """The evaluable code of the prefix tree (ops, args), and the deepest its stack gets.
+
+    Children come before their function, first child first. `qif(a, b, c, d)` becomes
+    `a b BRANCH(to d) c JUMP(to the end) d`. The root `pair` leaves force x and force y
+    at the bottom of the stack. Assumes a well-formed tree.
+    """
+    code: list[int] = []
+    code_args: list[float] = []
+    position = 0
+
+    def emit(opcode: int, argument: float = 0.0) -> int:
+        code.append(opcode)
+        code_args.append(argument)
+        return len(code) - 1
+
+    def node() -> int:  # emits the subtree at `position`; returns the stack it needs
+        nonlocal position
+        opcode, argument = int(ops[position]), float(args[position])
+        position += 1
+        arity = _ARITY.get(opcode, 0)
+        if not arity:
+            emit(opcode, argument)
+            return 1
+        if opcode == OP_QIF:
+            needs = [node(), 1 + node()]
+            branch = emit(OP_BRANCH)
+            needs.append(node())
+            jump = emit(OP_JUMP)
+            code_args[branch] = len(code)
+            needs.append(node())
+            code_args[jump] = len(code)
+            return max(needs)
+        deepest = 0
+        for below in range(arity):
+            deepest = max(deepest, below + node())
+        if opcode != OP_PAIR:
+            emit(opcode)
+        return deepest
+
+    deepest = node()
+    return np.array(code, dtype=np.int8), np.array(code_args, dtype=np.float64), deepest
+
+
+@rule
+def evaluate(code: np.ndarray, code_args: np.ndarray, features: np.ndarray, stack: np.ndarray,
+             rng_state: np.ndarray) -> tuple[float, float]:
+    """The force (fx, fy) a program's compiled code outputs for `features`.
+
+    `stack` must hold at least the program's stack_size values. Protected division gives 1
+    for a zero divisor; qif(a, b, c, d) is c if a <= b else d (d when either is NaN). The
+    result may be non-finite: the caller decides what such a force means.
+    """
+    top = 0
+    at = 0
+    while at < code.shape[0]:
+        op = code[at]
+        if op == OP_FEATURE:
+            stack[top] = features[int(code_args[at])]
+            top += 1
+        elif op == OP_CONST:
+            stack[top] = code_args[at]
+            top += 1
+        elif op == OP_BRANCH:
+            top -= 2
+            if not stack[top] <= stack[top + 1]:
+                at = int(code_args[at])
+                continue
+        elif op == OP_JUMP:
+            at = int(code_args[at])
+            continue
+        elif op == OP_NEG:
+            stack[top - 1] = -stack[top - 1]
+        elif op == OP_NOISE:
+            stack[top] = uniform(rng_state, -NOISE_HALF_WIDTH, NOISE_HALF_WIDTH)
+            top += 1
+        else:
+            a, b = stack[top - 2], stack[top - 1]
+            top -= 1
+            if op == OP_ADD:
+                stack[top - 1] = a + b
+            elif op == OP_SUB:
+                stack[top - 1] = a - b
+            elif op == OP_MUL:
+                stack[top - 1] = a * b
+            else:
+                stack[top - 1] = a / b if b != 0.0 else 1.0
+        at += 1
+    return stack[0], stack[1]
+
+
+@dataclass(frozen=True)
+class ProgramBatch:
+    """Several programs' code concatenated for one engine call; program i is
+    code[starts[i]:starts[i+1]] (its jump targets count from its own start)."""
+
+    code: np.ndarray
+    code_args: np.ndarray
+    starts: np.ndarray  # int64 (n + 1,)
+    stack_size: int
+
+    @classmethod
+    def of(cls, programs: Sequence[Program]) -> ProgramBatch:
+        """Concatenate `programs` (at least one)."""
+        lengths = [len(p.code) for p in programs]
+        starts = np.zeros(len(programs) + 1, dtype=np.int64)
+        np.cumsum(lengths, out=starts[1:])
+        return cls(np.concatenate([p.code for p in programs]), np.concatenate([p.code_args for p in programs]),
+                   starts, max(p.stack_size for p in programs))

@@ -1,0 +1,163 @@
+"""Strömbom et al.'s herding heuristic (J. R. Soc. Interface 11: 20140719, 2014), adapted to
+this world: a controller that is not a program (docs/world.md#strombom).
+
+The engines take it as a Program whose code is the single opcode OP_STROMBOM and whose
+arguments are the parameters below, so every engine, command and environment that runs a
+program runs it too; `rules.controller_forces` dispatches it to `strombom_force`.
+
+Each dog herds the free sheep nearer to it than to any other dog (all free sheep if it is
+nearest to none). With G their centre and N their number: if one of them is further than
+f_N = cohesion r_a N^(2/3) from G, the dog *collects* it (goes collect_distance r_a beyond it,
+away from G); otherwise it *drives* (goes drive_distance r_a sqrt(N) behind G, away from
+the goal). The goal is a point entrance_depth below the pen's entrance until G lies within
+the entrance's width (scaled by `funnel`), then the pen's centre: the flock goes in from
+below, not against the pen's side fence. The dog turns the target P into a force
+F = gain (P - x) - damping v, its speed held to slow_speed v_d within slow_radius r_a of a
+free sheep.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..world.compiled import rule
+from ..world.geometry import DT, HEIGHT, PEN_SIZE, PEN_X, PEN_Y, V_DOG, WIDTH
+from .program import OP_STROMBOM, Program
+from ..scenario.schema import Scenario
+
+#: The parameter array's entries (the program's code_args), in the order of the
+#: `strombom:` scenario section; each name is also a module-level int, its index.
+PARAMETERS = ("spacing", "cohesion", "drive_distance", "collect_distance", "slow_radius", "slow_speed",
+              "gain", "damping", "entrance_depth", "funnel")
+globals().update({name.upper(): index for index, name in enumerate(PARAMETERS)})
+
+#: The decision `strombom_target` reports.
+IDLE, COLLECT, DRIVE = 0, 1, 2
+MODES = ("idle", "collect", "drive")
+# How far inside the field's fences a target is kept, and below the entrance a dog leaving
+# the pen aims (field units).
+MARGIN = 1.0
+
+
+def sheep_spacing(scenario: Scenario) -> float:
+    """The distance at which two sheep's clustering balances, d_s / sqrt(1 + F_a / F_r)
+    (docs/world.md#clustering): this world's r_a."""
+    forces = scenario.forces
+    return forces.d_s / math.sqrt(1.0 + forces.F_a / forces.F_r) if forces.F_r > 0 else forces.d_s
+
+
+def strombom_program(scenario: Scenario) -> Program:
+    """The heuristic with the scenario's `strombom:` parameters, as the engines run it."""
+    settings = scenario.strombom
+    spacing = sheep_spacing(scenario) if settings.spacing is None else settings.spacing
+    tuned = settings.tuned(scenario.dogs.count)
+    values = [spacing, *(tuned[name] for name in PARAMETERS[1:])]
+    code = np.array([OP_STROMBOM], dtype=np.int8)
+    arguments = np.array(values, dtype=np.float64)
+    return Program("strombom", code, arguments, code, arguments, stack_size=2)
+
+
+@rule
+def _nearest_dog(dogs: np.ndarray, x: float, y: float) -> int:
+    """The dog nearest to (x, y), the lowest index on a tie."""
+    best, nearest = np.inf, 0
+    for d in range(dogs.shape[0]):
+        dx, dy = dogs[d, 0] - x, dogs[d, 1] - y
+        distance2 = dx * dx + dy * dy
+        if distance2 < best:
+            best, nearest = distance2, d
+    return nearest
+
+
+@rule
+def _herded(dogs: np.ndarray, dog: int, sheep: np.ndarray, free: np.ndarray, s: int, own: bool) -> bool:
+    """Whether free sheep `s` is among those dog `dog` herds (with `own`: its nearest dog is `dog`)."""
+    return free[s] and (not own or _nearest_dog(dogs, sheep[s, 0], sheep[s, 1]) == dog)
+
+
+@rule
+def _clamp(value: float, low: float, high: float) -> float:
+    return min(max(value, low), high)
+
+
+@rule
+def strombom_target(c: np.ndarray, p: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, free: np.ndarray,
+                    out: np.ndarray) -> int:
+    """Write to `out` the point dog `dog` heads for and return its mode (COLLECT, DRIVE, or
+    IDLE with no free sheep, the target then the dog's own position)."""
+    x, y = dogs[dog, 0], dogs[dog, 1]
+    own = False
+    for s in range(sheep.shape[0]):
+        if _herded(dogs, dog, sheep, free, s, True):
+            own = True
+            break
+    n = 0
+    gx = gy = 0.0
+    for s in range(sheep.shape[0]):
+        if _herded(dogs, dog, sheep, free, s, own):
+            gx += sheep[s, 0]
+            gy += sheep[s, 1]
+            n += 1
+    if n == 0:
+        out[0], out[1] = x, y
+        return IDLE
+    gx, gy = gx / n, gy / n
+    furthest, fx, fy = -1.0, gx, gy
+    for s in range(sheep.shape[0]):
+        if _herded(dogs, dog, sheep, free, s, own):
+            dx, dy = sheep[s, 0] - gx, sheep[s, 1] - gy
+            if dx * dx + dy * dy > furthest:
+                furthest, fx, fy = dx * dx + dy * dy, sheep[s, 0], sheep[s, 1]
+    r_a = p[SPACING]
+    f_n = p[COHESION] * r_a * n ** (2.0 / 3.0)
+    pen_x, pen_y, size = c[PEN_X], c[PEN_Y], c[PEN_SIZE]
+    if furthest > f_n * f_n:
+        mode, ax, ay, distance = COLLECT, fx, fy, p[COLLECT_DISTANCE] * r_a
+        ux, uy = fx - gx, fy - gy
+    else:
+        mode, ax, ay, distance = DRIVE, gx, gy, p[DRIVE_DISTANCE] * r_a * math.sqrt(n)
+        goal_x = pen_x + size / 2.0
+        under_entrance = abs(gx - goal_x) <= p[FUNNEL] * size / 2.0
+        goal_y = pen_y + size / 2.0 if under_entrance else pen_y + size + p[ENTRANCE_DEPTH]
+        ux, uy = gx - goal_x, gy - goal_y
+    length = math.sqrt(ux * ux + uy * uy)
+    scale = distance / length if length > 0.0 else 0.0
+    tx = _clamp(ax + scale * ux, MARGIN, c[WIDTH] - MARGIN)
+    ty = _clamp(ay + scale * uy, MARGIN, c[HEIGHT] - MARGIN)
+    entrance = pen_y + size
+    dog_in_pen = pen_x <= x <= pen_x + size and y < entrance
+    target_in_pen = pen_x <= tx <= pen_x + size and ty < entrance
+    if dog_in_pen != target_in_pen:  # the pen's fences are in the way: through the entrance
+        tx, ty = _clamp(tx, pen_x + MARGIN, pen_x + size - MARGIN), entrance + MARGIN
+    out[0], out[1] = tx, ty
+    return mode
+
+
+@rule
+def strombom_force(c: np.ndarray, p: np.ndarray, dog: int, dogs: np.ndarray, dog_velocity: np.ndarray,
+                   sheep: np.ndarray, free: np.ndarray, target: np.ndarray) -> tuple[float, float]:
+    """Dog `dog`'s force towards its `strombom_target` (written to `target`):
+    gain (P - x) - damping v, held so that the new velocity v + F dt is at most v_d, or
+    slow_speed v_d within slow_radius r_a of a free sheep."""
+    strombom_target(c, p, dog, dogs, sheep, free, target)
+    x, y = dogs[dog, 0], dogs[dog, 1]
+    vx, vy = dog_velocity[dog, 0], dog_velocity[dog, 1]
+    dt = c[DT]
+    fx = p[GAIN] * (target[0] - x) - p[DAMPING] * vx
+    fy = p[GAIN] * (target[1] - y) - p[DAMPING] * vy
+    slow = p[SLOW_RADIUS] * p[SPACING]
+    speed = c[V_DOG]
+    for s in range(sheep.shape[0]):
+        if free[s]:
+            dx, dy = sheep[s, 0] - x, sheep[s, 1] - y
+            if dx * dx + dy * dy < slow * slow:
+                speed = p[SLOW_SPEED] * c[V_DOG]
+                break
+    nx, ny = vx + fx * dt, vy + fy * dt
+    speed2 = nx * nx + ny * ny
+    if speed2 > speed * speed:
+        scale = speed / math.sqrt(speed2)
+        fx, fy = (nx * scale - vx) / dt, (ny * scale - vy) / dt
+    return fx, fy

@@ -1,0 +1,1 @@
+"""Writing files atomically: each output whole or untouched. Imports nothing of the package."""

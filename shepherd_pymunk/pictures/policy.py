@@ -1,0 +1,158 @@
+"""Pictures of what a controller does, drawn on the field as `render` draws it.
+
+`draw_policy`: the force a dog's program gives (its direction, as the engines take it: a
+non-finite component is 0) over the dog's own position, for a few nearest-sheep positions,
+each arrow coloured by the case of the readable form (`readable.py`) that decides it.
+`draw_behaviour`: over many recorded episodes, where the dogs spend their time, and the
+path of the free flock's centre of mass in a few of them. matplotlib's object API; files
+written atomically.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from matplotlib import colormaps
+from matplotlib.axes import Axes
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.colors import LinearSegmentedColormap, PowerNorm
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+
+from ..outputs.atomic import atomic_output
+from ..engines.episodes import Trajectories
+from ..world.geometry import build_world
+from .palette import CENTRE_OF_MASS, dog_colour, rgb
+from ..controllers.program import Program
+from ..analysis.readable import Tree, case_of
+from .render import DPI, SHEEP_EDGE, draw_field
+from ..world.rules import controls_workspace, dog_features, dog_forces
+from ..scenario.schema import Scenario
+
+GRID = 21  # arrows along each side of a panel
+HEAT_BINS = 50
+PATHS = 5  # centre-of-mass paths drawn
+# Cases by colour: tab20's ten strong colours, then its ten light ones.
+CASE_COLOURS = [colormaps["tab20"](i) for i in (*range(0, 20, 2), *range(1, 20, 2))]
+
+
+def panel_sheep(scenario: Scenario) -> list[tuple[float, float]]:
+    """The nearest-sheep positions of the policy panels: two in the flock's half, one in
+    the other half, one just below the pen's entrance (all outside the pen)."""
+    width, height, pen = scenario.field.width, scenario.field.height, scenario.pen
+    below_pen = min(height, pen.y + pen.size + 0.15 * height)
+    return [(0.75 * width, 0.25 * height), (0.75 * width, 0.75 * height), (0.35 * width, 0.75 * height),
+            (pen.x + pen.size / 2, below_pen)]
+
+
+def draw_policy(scenario: Scenario, program: Program, tree: Tree, others: np.ndarray, path: str | Path,
+                title: str) -> Path:
+    """Draw the force of dog 0 over its position, one panel per `panel_sheep` position (the
+    only sheep, so also the centre of mass), the other dogs at `others` (dogs - 1, 2); the
+    arrows' colours are the cases of `tree`. Returns the path."""
+    width, height = scenario.field.width, scenario.field.height
+    figure = Figure(figsize=(10, 10.8), dpi=DPI, facecolor="white")
+    FigureCanvasAgg(figure)
+    figure.suptitle(title, fontsize=11)
+    seen: set[int] = set()
+    for panel, sheep_at in enumerate(panel_sheep(scenario)):
+        axes = figure.add_subplot(2, 2, panel + 1)
+        draw_field(axes, scenario)
+        arrows = policy_arrows(scenario, program, tree, sheep_at, others)
+        seen |= set(arrows[:, 4].astype(int))
+        _quiver(axes, arrows, min(width, height) / GRID)
+        axes.scatter([sheep_at[0]], [sheep_at[1]], s=120, c="white", edgecolors=SHEEP_EDGE, linewidths=1.5, zorder=8)
+        for d, (ox, oy) in enumerate(others, start=1):
+            axes.scatter([ox], [oy], s=90, color=rgb(dog_colour(d)), edgecolors="black", zorder=8)
+        axes.set_title(f"nearest sheep at ({sheep_at[0]:.4g}, {sheep_at[1]:.4g})", fontsize=9)
+    handles = [Line2D([], [], marker=">", linestyle="", color=_case_colour(case), label=f"case {case}")
+               for case in sorted(seen)]
+    figure.legend(handles=handles, loc="lower center", ncols=min(8, len(handles)), fontsize=8, frameon=False)
+    figure.subplots_adjust(left=0.02, right=0.98, top=0.93, bottom=0.08, wspace=0.05, hspace=0.12)
+    return _save(figure, path)
+
+
+def policy_arrows(scenario: Scenario, program: Program, tree: Tree, sheep_at: tuple[float, float],
+                  others: np.ndarray) -> np.ndarray:
+    """Rows (x, y, fx, fy, case) for dog 0 at the centre of each of GRID x GRID cells of the
+    field, one sheep at `sheep_at`, the other dogs at `others`: the force as the engines'
+    rule computes it (`rules.dog_forces`), and the case the dog's features reach."""
+    world = build_world(scenario)
+    workspace = controls_workspace(world.feature_count, program.stack_size)
+    features, force = np.zeros(world.feature_count), np.zeros((world.dogs, 2))
+    rng_state = np.zeros(1, dtype=np.uint64)
+    sheep, free = np.array([sheep_at]), np.ones(1, dtype=np.bool_)
+    rows = []
+    for x in (np.arange(GRID) + 0.5) * scenario.field.width / GRID:
+        for y in (np.arange(GRID) + 0.5) * scenario.field.height / GRID:
+            dogs = np.vstack([[x, y], others])
+            dog_forces(world.constants, program.code, program.code_args, dogs, sheep, free, rng_state, force,
+                       workspace)
+            dog_features(world.constants, 0, dogs, sheep, free, features)
+            rows.append((x, y, force[0, 0], force[0, 1], case_of(tree, features)))
+    return np.array(rows)
+
+
+def _quiver(axes: Axes, arrows: np.ndarray, cell: float) -> None:
+    """Arrows (x, y, fx, fy, case) of one length, 0.8 cell: the direction only; a zero force is a dot."""
+    x, y, fx, fy, case = arrows.T
+    length = np.hypot(fx, fy)
+    moving = length > 0
+    colours = np.array([_case_colour(int(k)) for k in case])
+    scale = 0.8 * cell / np.where(moving, length, 1.0)
+    axes.quiver(x[moving], y[moving], (fx * scale)[moving], (fy * scale)[moving], color=colours[moving],
+                angles="xy", scale_units="xy", scale=1.0, width=0.004, zorder=6)
+    axes.scatter(x[~moving], y[~moving], s=6, color=colours[~moving], zorder=6)
+
+
+def _case_colour(case: int) -> tuple[float, float, float, float]:
+    return CASE_COLOURS[(case - 1) % len(CASE_COLOURS)]
+
+
+def representative_others(trajectories: Trajectories) -> np.ndarray:
+    """Where dogs 1, 2, ... are on average over the recorded episodes: (dogs - 1, 2)."""
+    return trajectories.dogs[:, :, 1:].mean(axis=(0, 1))
+
+
+def draw_behaviour(scenario: Scenario, trajectories: Trajectories, path: str | Path, title: str) -> Path:
+    """Draw where the dogs are over every frame of every recorded episode (a heat map, square
+    root scale) and the free flock's centre of mass in the first PATHS episodes. Returns the path."""
+    width, height = scenario.field.width, scenario.field.height
+    figure = Figure(figsize=(7.5, 6.6), dpi=DPI, facecolor="white")
+    FigureCanvasAgg(figure)
+    axes = figure.add_axes((0.02, 0.02, 0.8, 0.9))
+    draw_field(axes, scenario)
+    dogs = trajectories.dogs.reshape(-1, 2)
+    counts, _, _ = np.histogram2d(dogs[:, 0], dogs[:, 1], bins=HEAT_BINS, range=[[0, width], [0, height]])
+    share = np.ma.masked_equal(counts.T / counts.sum(), 0.0)
+    red, green, blue = rgb(dog_colour(0))
+    heat = LinearSegmentedColormap.from_list("dog", [(red, green, blue, 0.0), (red, green, blue, 0.8),
+                                                     (red * 0.4, green * 0.4, blue * 0.4, 1.0)])
+    image = axes.imshow(share, extent=(0, width, height, 0), origin="upper", cmap=heat, norm=PowerNorm(0.5),
+                        zorder=2, interpolation="nearest")
+    bar = figure.colorbar(image, cax=figure.add_axes((0.85, 0.1, 0.03, 0.75)))
+    bar.set_label("share of dog-steps in the cell")
+    for episode in range(min(PATHS, trajectories.sheep.shape[0])):
+        com = centre_of_mass_path(trajectories, episode)
+        axes.plot(com[:, 0], com[:, 1], color=rgb(CENTRE_OF_MASS), linewidth=1.2, zorder=4)
+        axes.scatter(com[:1, 0], com[:1, 1], s=25, color=rgb(CENTRE_OF_MASS), edgecolors="black", zorder=5)
+    axes.set_title(title, fontsize=10)
+    return _save(figure, path)
+
+
+def centre_of_mass_path(trajectories: Trajectories, episode: int) -> np.ndarray:
+    """The free sheep's centre of mass at each frame of `episode` (NaN once none is free)."""
+    captured_at = trajectories.captured_at[episode]
+    frames = np.arange(trajectories.frames)[:, None]
+    free = (captured_at[None, :] < 0) | (captured_at[None, :] > frames)
+    count = free.sum(axis=1)
+    total = (trajectories.sheep[episode] * free[:, :, None]).sum(axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(count[:, None] > 0, total / count[:, None], np.nan)
+
+
+def _save(figure: Figure, path: str | Path) -> Path:
+    with atomic_output(path) as temporary:
+        figure.savefig(temporary, format="png", dpi=DPI)
+    return Path(path)

@@ -1,0 +1,507 @@
+"""The scenario schema: one experiment described completely, validated strictly.
+
+This module is the only place where the paper's parameters are written down, as the
+defaults of the schema (see docs/world.md#parameters). Everything else reads them from a
+validated :class:`Scenario`.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from ..controllers.program import FUNCTION_OPCODES
+
+PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+
+FEATURE_GROUPS = ("position", "other_dogs", "nearest_free_sheep", "centre_of_mass", "steering_point", "rank")
+#: The paper's function set, the default of `gp.functions` (any of FUNCTION_OPCODES may be named).
+PAPER_FUNCTIONS = ("add", "sub", "mul", "div", "neg", "qif")
+
+
+class ScenarioError(ValueError):
+    """A scenario that cannot be used; the message is one line naming the file and key path."""
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
+
+
+class Interval(_Strict):
+    """A closed interval [low, high] of one coordinate."""
+
+    low: FiniteFloat
+    high: FiniteFloat
+
+    @model_validator(mode="before")
+    @classmethod
+    def _from_pair(cls, value: Any) -> Any:
+        if isinstance(value, (list, tuple)):
+            if len(value) != 2:
+                raise ValueError("must be a pair [low, high]")
+            return {"low": value[0], "high": value[1]}
+        return value
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Interval:
+        if self.high < self.low:
+            raise ValueError("high must be >= low")
+        return self
+
+
+class Region(_Strict):
+    """An axis-aligned rectangle from which agents spawn uniformly at random."""
+
+    x: Interval
+    y: Interval
+
+
+class FieldSize(_Strict):
+    """The fenced field [0, width] x [0, height]; y points down."""
+
+    width: PositiveFloat = 100.0
+    height: PositiveFloat = 100.0
+
+
+class Pen(_Strict):
+    """The pen [x, x + size] x [y, y + size]; its bottom side (the entrance) is open."""
+
+    x: NonNegativeFloat = 0.0
+    y: NonNegativeFloat = 0.0
+    size: PositiveFloat = 25.0
+
+
+class Sheep(_Strict):
+    """The flock: how many, how fast, where they start (default: the field's right half)."""
+
+    count: Annotated[int, Field(ge=1, le=10_000)] = 20
+    v_max: PositiveFloat = 1.0
+    spawn: Region | None = None
+
+
+class Dogs(_Strict):
+    """The dogs: how many, how fast, where they start (default: inside the pen)."""
+
+    count: Annotated[int, Field(ge=1, le=16)] = 1
+    v_max: PositiveFloat = 3.0
+    spawn: Region | None = None
+
+
+class Forces(_Strict):
+    """The paper's force parameters (section "Initial conditions")."""
+
+    F_a: NonNegativeFloat = 0.1
+    F_r: NonNegativeFloat = 0.05
+    F_d: NonNegativeFloat = 5.0
+    F_f: NonNegativeFloat = 1.0
+    d_s: PositiveFloat = 20.0
+    d_d: PositiveFloat = 30.0
+    d_f: PositiveFloat = 5.0
+
+
+class Simulation(_Strict):
+    """Time stepping and the small random offset a fence reset adds."""
+
+    dt: PositiveFloat = 1.0
+    steps: Annotated[int, Field(gt=0, le=1_000_000)] = 500
+    fence_jitter: NonNegativeFloat = 0.2
+
+
+class Pymunk(_Strict):
+    """Settings of the pymunk engine only: physics substeps per step and fence thickness."""
+
+    substeps: Annotated[int, Field(ge=1, le=100)] = 5
+    fence_radius: PositiveFloat = 0.7
+    agent_radius: PositiveFloat = 0.1
+
+
+#: The `strombom` controller's parameters as tuned for one dog and for several
+#: (tools/tune_strombom.py, docs/world.md#strombom): a key the scenario leaves out takes
+#: the value for its number of dogs.
+STROMBOM_TUNED = {
+    "one dog": {"cohesion": 1.1, "drive_distance": 0.75, "collect_distance": 2.0, "slow_radius": 3.0,
+                "slow_speed": 0.6, "gain": 0.2, "damping": 0.5, "entrance_depth": 10.0, "funnel": 0.4},
+    "several dogs": {"cohesion": 1.5, "drive_distance": 1.0, "collect_distance": 2.0, "slow_radius": 0.0,
+                     "slow_speed": 0.6, "gain": 0.05, "damping": 0.0, "entrance_depth": 5.0, "funnel": 0.3},
+}
+
+
+class Strombom(_Strict):
+    """The parameters of the `strombom` controller (docs/world.md#strombom). Each left out
+    (None) takes its tuned value for the scenario's number of dogs (STROMBOM_TUNED);
+    `spacing` (Strömbom's r_a) left out is where clustering balances."""
+
+    spacing: PositiveFloat | None = None
+    cohesion: PositiveFloat | None = None
+    drive_distance: NonNegativeFloat | None = None
+    collect_distance: NonNegativeFloat | None = None
+    slow_radius: NonNegativeFloat | None = None
+    slow_speed: Annotated[float, Field(gt=0, le=1)] | None = None
+    gain: PositiveFloat | None = None
+    damping: NonNegativeFloat | None = None
+    entrance_depth: NonNegativeFloat | None = None
+    funnel: Annotated[float, Field(gt=0, le=1)] | None = None
+
+    def tuned(self, dogs: int) -> dict[str, float]:
+        """Every parameter but `spacing`: the scenario's, else the value tuned for `dogs` dogs."""
+        table = STROMBOM_TUNED["one dog" if dogs == 1 else "several dogs"]
+        return {key: default if getattr(self, key) is None else getattr(self, key) for key, default in table.items()}
+
+
+class GP(_Strict):
+    """The genetic program (docs/world.md#genetic-program)."""
+
+    population: Annotated[int, Field(ge=2, le=1_000_000)] = 250
+    generations: Annotated[int, Field(ge=1, le=100_000)] = 220
+    p_mutation: Annotated[float, Field(ge=0, le=1)] = 0.05
+    ramp_depth: Annotated[int, Field(ge=1, le=30)] = 5
+    max_depth: Annotated[int, Field(ge=1, le=30)] = 10
+    grow_leaf_probability: Annotated[float, Field(gt=0, le=1)] = 0.5
+    functions: list[Literal[tuple(FUNCTION_OPCODES)]] = list(PAPER_FUNCTIONS)  # type: ignore[valid-type]
+    constant_sigma: PositiveFloat = 10.0
+    tournament_size: Annotated[int, Field(ge=1, le=1000)] = 2
+    elites: Annotated[int, Field(ge=0)] = 1
+    hall_of_fame: Annotated[int, Field(ge=1, le=1000)] = 10
+    final_episodes: Annotated[int, Field(ge=1)] = 10_000
+    # The run's best: the hall of fame and the last generation's fittest, each re-measured on
+    # this many episodes, the best of them; 0: the hall of fame's first (the luckiest
+    # 10-episode fitness, often far from the truest). The paper does not say how it chose.
+    validation_episodes: Annotated[int, Field(ge=0, le=1_000_000)] = 1000
+    # Search options beyond the paper's algorithm (docs/world.md#search-options); each
+    # default is the paper's behaviour.
+    shared_episodes: bool = False
+    selection: Literal["tournament", "lexicase", "double_tournament"] = "tournament"
+    parsimony_size: Annotated[float, Field(ge=1, le=2)] = 1.4
+    p_constant_mutation: Annotated[float, Field(ge=0, le=1)] = 0.0
+    islands: Annotated[int, Field(ge=1, le=1000)] = 1
+    migration_interval: Annotated[int, Field(ge=1)] = 10
+    migrants: Annotated[int, Field(ge=0)] = 5
+
+    @model_validator(mode="after")
+    def _consistent(self) -> GP:
+        if not self.functions:
+            raise ValueError("functions: must name at least one function")
+        if len(set(self.functions)) != len(self.functions):
+            raise ValueError("functions: must not repeat a function")
+        if self.ramp_depth > self.max_depth:
+            raise ValueError("ramp_depth: must be <= max_depth")
+        if self.elites >= self.population:
+            raise ValueError("elites: must be < population")
+        if self.tournament_size > self.population // self.islands:
+            raise ValueError("tournament_size: must be <= the population of an island")
+        if self.p_mutation + self.p_constant_mutation > 1:
+            raise ValueError("p_constant_mutation: p_mutation + p_constant_mutation must be <= 1")
+        if self.selection == "lexicase" and not self.shared_episodes:
+            raise ValueError("selection: lexicase compares episodes, so it needs shared_episodes: true")
+        if self.population % self.islands:
+            raise ValueError(f"islands: must divide the population ({self.population})")
+        if self.elites >= self.population // self.islands:
+            raise ValueError("elites: must be < the population of an island")
+        if self.migrants >= self.population // self.islands:
+            raise ValueError("migrants: must be < the population of an island")
+        return self
+
+
+class Parallel(_Strict):
+    """Where fitness evaluations run: this machine, or a Dask distributed cluster."""
+
+    backend: Literal["local", "dask"] = "local"
+    address: str | None = None
+
+    @model_validator(mode="after")
+    def _address(self) -> Parallel:
+        if self.backend == "dask" and not self.address:
+            raise ValueError("address: required when backend is dask")
+        return self
+
+
+class Recording(_Strict):
+    """What evolution records: the best-of-generation replay every `every` generations."""
+
+    every: Annotated[int, Field(ge=1)] = 10
+    best_episodes: Annotated[int, Field(ge=1, le=100)] = 3
+
+
+class Scenario(_Strict):
+    """One experiment, completely: world, agents, forces, engine, evaluation and evolution."""
+
+    name: Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z0-9_.-]+$")] = "scenario"
+    seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
+    engine: Literal["kernel", "pymunk"] = "kernel"
+    episodes: Annotated[int, Field(ge=1, le=100_000)] = 10
+    field: FieldSize = FieldSize()
+    pen: Pen = Pen()
+    sheep: Sheep = Sheep()
+    dogs: Dogs = Dogs()
+    forces: Forces = Forces()
+    simulation: Simulation = Simulation()
+    features: list[Literal[FEATURE_GROUPS]] = ["position", "nearest_free_sheep"]  # type: ignore[valid-type]
+    steering_distance: NonNegativeFloat = 10.0
+    # Two definitions the paper leaves open (docs/world.md#several-dogs): where the steering
+    # ray starts, and which sheep the centre of mass averages.
+    steering_anchor: Literal["entrance", "pen_centre"] = "entrance"
+    centre_of_mass_over: Literal["free", "all"] = "free"
+    # The points a dog sees as they are (the paper's), or relative to the dog itself.
+    feature_frame: Literal["absolute", "relative"] = "absolute"
+    pymunk: Pymunk = Pymunk()
+    strombom: Strombom = Strombom()
+    gp: GP = GP()
+    parallel: Parallel = Parallel()
+    recording: Recording = Recording()
+
+    @model_validator(mode="after")
+    def _geometry(self) -> Scenario:
+        width, height = self.field.width, self.field.height
+        pen = self.pen
+        if pen.x + pen.size > width or pen.y + pen.size > height:
+            raise _KeyedValueError("pen", "must lie inside the field")
+        if pen.y + pen.size >= height:
+            raise _KeyedValueError("pen", "its open bottom side must face the field, not the bottom fence")
+        sheep_spawn, dog_spawn = self.sheep_spawn, self.dog_spawn
+        for key, region in (("sheep.spawn", sheep_spawn), ("dogs.spawn", dog_spawn)):
+            if region.x.low < 0 or region.x.high > width or region.y.low < 0 or region.y.high > height:
+                raise _KeyedValueError(key, "must lie inside the field")
+        if _overlaps_pen(sheep_spawn, pen):
+            raise _KeyedValueError("sheep.spawn", "sheep must not spawn inside the pen")
+        if not self.features:
+            raise _KeyedValueError("features", "must list at least one feature group")
+        if len(set(self.features)) != len(self.features):
+            raise _KeyedValueError("features", "must not repeat a feature group")
+        if "other_dogs" in self.features and self.dogs.count < 2:
+            raise _KeyedValueError("features", "other_dogs needs at least 2 dogs")
+        if self.simulation.fence_jitter >= min(width, height, pen.size) / 2:
+            raise _KeyedValueError("simulation.fence_jitter", "must be smaller than half the pen and field")
+        return self
+
+    @property
+    def sheep_spawn(self) -> Region:
+        """Where sheep start: the scenario's region, else the field's right half (docs/world.md#spawn)."""
+        if self.sheep.spawn is not None:
+            return self.sheep.spawn
+        return Region(x=Interval(low=self.field.width / 2, high=self.field.width),
+                      y=Interval(low=0.0, high=self.field.height))
+
+    @property
+    def dog_spawn(self) -> Region:
+        """Where dogs start: the scenario's region, else anywhere inside the pen (docs/world.md#spawn)."""
+        if self.dogs.spawn is not None:
+            return self.dogs.spawn
+        pen = self.pen
+        return Region(x=Interval(low=pen.x, high=pen.x + pen.size),
+                      y=Interval(low=pen.y, high=pen.y + pen.size))
+
+    def feature_names(self) -> list[str]:
+        """The terminal names a controller may read, in the order docs/world.md#dog-features lists them."""
+        names: list[str] = []
+        for group in FEATURE_GROUPS:
+            if group in self.features:
+                names.extend(feature_group_names(group, self.dogs.count))
+        return names
+
+    def resolved(self) -> dict[str, Any]:
+        """Every setting, defaults included, as plain data (what `scenario.yaml` in a run holds)."""
+        data = self.model_dump(mode="json")
+        data["sheep"]["spawn"] = self.sheep_spawn.model_dump(mode="json")
+        data["dogs"]["spawn"] = self.dog_spawn.model_dump(mode="json")
+        for region in (data["sheep"]["spawn"], data["dogs"]["spawn"]):
+            for axis in ("x", "y"):
+                region[axis] = [region[axis]["low"], region[axis]["high"]]
+        return data
+
+    def with_overrides(self, **changes: Any) -> Scenario:
+        """A copy with some top-level or dotted keys changed (`gp.population=10`), re-validated."""
+        data = self.model_dump(mode="python", exclude_none=True)
+        for dotted, value in changes.items():
+            target = data
+            *parents, leaf = dotted.split(".")
+            for depth, part in enumerate(parents):
+                target = target.setdefault(part, {})
+                if not isinstance(target, dict):
+                    key = ".".join(parents[:depth + 1])
+                    raise ScenarioError(f"<overrides>: {key}: is a value, it has no key {parents[depth + 1:] or leaf!r}"
+                                        .replace("['", "'").replace("']", "'"))
+            target[leaf] = value
+        return parse_scenario(data, source="<overrides>")
+
+
+def all_feature_names(dog_count: int) -> list[str]:
+    """Every terminal the engines compute for a dog, in their fixed order (enabled or not)."""
+    return [name for group in FEATURE_GROUPS for name in feature_group_names(group, dog_count)]
+
+
+def feature_group_names(group: str, dog_count: int) -> list[str]:
+    """The terminal names of one feature group for a world with `dog_count` dogs."""
+    if group == "position":
+        return ["dog_x", "dog_y"]
+    if group == "other_dogs":
+        return [f"other{i}_{axis}" for i in range(1, dog_count) for axis in "xy"]
+    if group == "rank":
+        return ["dog_rank"]
+    prefix = {"nearest_free_sheep": "nfs", "centre_of_mass": "com", "steering_point": "steer"}[group]
+    return [f"{prefix}_x", f"{prefix}_y"]
+
+
+class _KeyedValueError(ValueError):
+    """A geometry error raised after field validation, carrying its own key path."""
+
+    def __init__(self, key: str, message: str) -> None:
+        super().__init__(f"{key}: {message}")
+
+
+def _overlaps_pen(region: Region, pen: Pen) -> bool:
+    return (region.x.low < pen.x + pen.size and region.x.high > pen.x
+            and region.y.low < pen.y + pen.size and region.y.high > pen.y)
+
+
+_PLAIN_WORDS = (
+    ("Input should be ", "must be "),
+    ("greater than or equal to ", ">= "),
+    ("less than or equal to ", "<= "),
+    ("greater than ", "> "),
+    ("less than ", "< "),
+)
+_KEYED_MESSAGE = re.compile(r"^([A-Za-z_][A-Za-z0-9_.]*): (.*)$")
+
+
+def _describe(error: ValidationError) -> str:
+    """The first validation error as `key.path: message`."""
+    first = error.errors()[0]
+    location = ".".join(str(part) for part in first["loc"])
+    message = "unknown key" if first["type"] == "extra_forbidden" else first["msg"]
+    message = message.removeprefix("Value error, ")
+    for pydantic_words, ours in _PLAIN_WORDS:
+        message = message.replace(pydantic_words, ours)
+    if first["type"].endswith(("_type", "_parsing", "literal_error", "finite_number")):
+        message = f"{message} (got {first['input']!r})"
+    keyed = _KEYED_MESSAGE.match(message)
+    if keyed:  # a model validator named the key inside its own section
+        location = ".".join(part for part in (location, keyed.group(1)) if part)
+        message = keyed.group(2)
+    return f"{location}: {message}" if location else message
+
+
+_NOT_A_MAPPING = "the scenario must be a mapping of keys to values"
+
+
+def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
+    """Validate plain data (as loaded from YAML) into a Scenario; raise ScenarioError if invalid.
+
+    `extends` is refused here: it names a file relative to the file that says it, so only
+    load_scenario resolves it.
+    """
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{source}: {_NOT_A_MAPPING}")
+    if "extends" in data:
+        raise ScenarioError(f"{source}: extends: only allowed in a scenario file (read it with load_scenario)")
+    try:
+        return Scenario.model_validate(data)
+    except ValidationError as error:
+        raise ScenarioError(f"{source}: {_describe(error)}") from None
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """YAML's safe loader, refusing a mapping that repeats a key (YAML keeps the last silently)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"key {key!r} appears twice in one mapping", key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a YAML scenario file; raise ScenarioError with file, line or key path.
+
+    A file may say `extends: PATH` (relative to itself): its keys are then laid over the
+    base scenario's, mappings merged key by key, lists and values replaced. Bases may
+    extend further bases; each must be a valid scenario itself. `name` is never inherited.
+    An error in a base names the chain, `variant.yaml -> base.yaml: message`.
+    """
+    path = Path(path)
+    return parse_scenario(_scenario_data((path,)), source=str(path))
+
+
+def _scenario_data(chain: tuple[Path, ...]) -> dict[str, Any]:
+    """The data of the last file of `chain` (the files that extend it before it), its bases
+    merged beneath it, named after the file unless it names itself."""
+    path, where = chain[-1], " -> ".join(str(link) for link in chain)
+    if any(path.resolve() == earlier.resolve() for earlier in chain[:-1]):
+        raise ScenarioError(f"{where}: extends forms a cycle")
+    data = _read_mapping(path, where)
+    if "extends" in data:
+        reference = data.pop("extends")
+        if not isinstance(reference, str):
+            raise ScenarioError(f"{where}: extends: must be the path of a scenario file, relative to "
+                                f"this one (got {reference!r})")
+        base = _scenario_data((*chain, Path(os.path.normpath(path.parent / reference))))
+        del base["name"]
+        data = _merged(base, data)
+    data.setdefault("name", path.stem)
+    if len(chain) > 1:  # a base is a scenario by itself; load_scenario validates the file it loads
+        parse_scenario(data, source=where)
+    return data
+
+
+def _read_mapping(path: Path, where: str) -> dict[str, Any]:
+    """The YAML mapping in one file (an empty file is an empty mapping); errors name `where`."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as error:
+        raise ScenarioError(f"{where}: cannot read scenario ({error.strerror})") from None
+    except UnicodeDecodeError as error:
+        raise ScenarioError(f"{where}: not UTF-8 text (byte {error.start})") from None
+    try:
+        data = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 (a SafeLoader subclass)
+    except yaml.YAMLError as error:
+        mark = getattr(error, "problem_mark", None)
+        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(error, "problem", None) or "malformed YAML"
+        raise ScenarioError(f"{where}: malformed YAML{at}: {problem}") from None
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{where}: {_NOT_A_MAPPING}")
+    return data
+
+
+def _merged(base: dict[str, Any], top: dict[str, Any]) -> dict[str, Any]:
+    """`top` laid over `base`: mappings in both merge key by key, anything else from `top` replaces."""
+    merged = dict(base)
+    for key, value in top.items():
+        below = merged.get(key)
+        merged[key] = _merged(below, value) if isinstance(below, dict) and isinstance(value, dict) else value
+    return merged
+
+
+def changed_settings(scenario: Scenario, base: Scenario) -> dict[str, Any]:
+    """The dotted keys in which `scenario`'s resolved settings differ from `base`'s (a list
+    counts as one value), mapped to `scenario`'s values; `name` aside."""
+    def flat(data: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+        items: dict[str, Any] = {}
+        for key, value in data.items():
+            if isinstance(value, dict):
+                items.update(flat(value, f"{prefix}{key}."))
+            else:
+                items[f"{prefix}{key}"] = value
+        return items
+
+    mine, theirs = flat(scenario.resolved()), flat(base.resolved())
+    return {key: value for key, value in mine.items() if key != "name" and theirs.get(key, object()) != value}
+
+
+def dump_scenario(scenario: Scenario) -> str:
+    """The fully resolved scenario as YAML text, loadable again by load_scenario."""
+    return yaml.safe_dump(scenario.resolved(), sort_keys=False)

@@ -1,0 +1,131 @@
+"""The world's geometry and constants, derived from a Scenario, in the flat form the
+compiled rules read.
+
+`world_constants` packs every number a rule needs into one float64 array; the index
+names below are the only way the rules address it. `inner_fences` lists the pen's fence
+segments that are not part of the field's own fence (for the paper's pen: its right side).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..scenario.schema import FEATURE_GROUPS, Scenario, all_feature_names, feature_group_names
+
+
+def _offset_name(group: str) -> str:
+    """The world constant holding where feature group `group` starts in a dog's features."""
+    return f"{group.upper()}_AT"
+
+
+#: The world-constants array, entry by entry. Each name is also a module-level int, its
+#: index: plain ints, which numba reads as compile-time constants.
+CONSTANTS = (
+    "WIDTH", "HEIGHT", "PEN_X", "PEN_Y", "PEN_SIZE",
+    "F_A", "F_R", "F_D", "F_F", "D_S", "D_D", "D_F",
+    "V_SHEEP", "V_DOG", "DT", "JITTER", "STEER_DISTANCE",
+    "SHEEP_X0", "SHEEP_X1", "SHEEP_Y0", "SHEEP_Y1",
+    "DOG_X0", "DOG_X1", "DOG_Y0", "DOG_Y1",
+    "STEER_ANCHOR_X", "STEER_ANCHOR_Y", "MASS_OF_ALL_SHEEP", "RELATIVE_FRAME",
+    *(_offset_name(group) for group in FEATURE_GROUPS),  # POSITION_AT, ..., STEERING_POINT_AT
+)
+globals().update({name: index for index, name in enumerate(CONSTANTS)})
+N_CONSTANTS = len(CONSTANTS)
+
+# Columns of the inner-fence array: orientation (0: vertical x = at, 1: horizontal y = at),
+# the fence's coordinate, and the extent [low, high) along the fence.
+FENCE_AXIS, FENCE_AT, FENCE_LOW, FENCE_HIGH = 0, 1, 2, 3
+VERTICAL, HORIZONTAL = 0.0, 1.0
+
+
+@dataclass(frozen=True)
+class World:
+    """What the engines need to know of a scenario, in arrays."""
+
+    constants: np.ndarray  # float64 (N_CONSTANTS,)
+    inner_fences: np.ndarray  # float64 (n, 4)
+    sheep: int
+    dogs: int
+    steps: int
+
+    @property
+    def feature_count(self) -> int:
+        """How many feature values the engines compute per dog (all groups)."""
+        return len(all_feature_names(self.dogs))
+
+
+def feature_offsets(dog_count: int) -> dict[str, int]:
+    """Where each feature group starts in the features of a dog among `dog_count`: the
+    layout of `all_feature_names`, group by group (an empty group starts where the next does)."""
+    offsets, at = {}, 0
+    for group in FEATURE_GROUPS:
+        offsets[group] = at
+        at += len(feature_group_names(group, dog_count))
+    return offsets
+
+
+def steering_anchor(scenario: Scenario) -> tuple[float, float]:
+    """The point the steering ray starts from (`steering_anchor`): the pen entrance's
+    midpoint, or the pen's centre."""
+    pen = scenario.pen
+    y = pen.y + pen.size if scenario.steering_anchor == "entrance" else pen.y + pen.size / 2.0
+    return pen.x + pen.size / 2.0, y
+
+
+def world_constants(scenario: Scenario) -> np.ndarray:
+    """Every number the rules read, packed in the order of CONSTANTS."""
+    c = np.zeros(N_CONSTANTS)
+    f, pen, forces, sim = scenario.field, scenario.pen, scenario.forces, scenario.simulation
+    c[[WIDTH, HEIGHT, PEN_X, PEN_Y, PEN_SIZE]] = f.width, f.height, pen.x, pen.y, pen.size
+    c[[F_A, F_R, F_D, F_F]] = forces.F_a, forces.F_r, forces.F_d, forces.F_f
+    c[[D_S, D_D, D_F]] = forces.d_s, forces.d_d, forces.d_f
+    c[[V_SHEEP, V_DOG, DT, JITTER]] = scenario.sheep.v_max, scenario.dogs.v_max, sim.dt, sim.fence_jitter
+    c[STEER_DISTANCE] = scenario.steering_distance
+    c[[STEER_ANCHOR_X, STEER_ANCHOR_Y]] = steering_anchor(scenario)
+    c[MASS_OF_ALL_SHEEP] = scenario.centre_of_mass_over == "all"
+    c[RELATIVE_FRAME] = scenario.feature_frame == "relative"
+    for first, region in ((SHEEP_X0, scenario.sheep_spawn), (DOG_X0, scenario.dog_spawn)):
+        c[first:first + 4] = region.x.low, region.x.high, region.y.low, region.y.high
+    for group, offset in feature_offsets(scenario.dogs.count).items():
+        c[CONSTANTS.index(_offset_name(group))] = offset
+    return c
+
+
+def inner_fences(scenario: Scenario) -> np.ndarray:
+    """The pen's fenced sides that the field's fence does not already provide.
+
+    The pen's bottom side is its open entrance. A side that ends on the field's fence
+    extends to infinity there, so that nothing slips round its end (docs/world.md#field-and-pen: the paper's
+    right pen fence acts for every y < P).
+    """
+    pen, width = scenario.pen, scenario.field.width
+    x0, y0, x1, y1 = pen.x, pen.y, pen.x + pen.size, pen.y + pen.size
+    top_low = -np.inf if y0 == 0 else y0
+    segments = []
+    if x1 < width:
+        segments.append((VERTICAL, x1, top_low, y1))
+    if x0 > 0:
+        segments.append((VERTICAL, x0, top_low, y1))
+    if y0 > 0:
+        segments.append((HORIZONTAL, y0, -np.inf if x0 == 0 else x0, np.inf if x1 == width else x1))
+    return np.array(segments, dtype=np.float64).reshape(-1, 4)
+
+
+def fence_segments(scenario: Scenario) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+    """Every fence as a finite line segment ((x0, y0), (x1, y1)): the field's four, then the pen's."""
+    w, h = scenario.field.width, scenario.field.height
+    segments = [((0.0, 0.0), (w, 0.0)), ((w, 0.0), (w, h)), ((w, h), (0.0, h)), ((0.0, h), (0.0, 0.0))]
+    for axis, at, low, high in inner_fences(scenario):
+        if axis == VERTICAL:
+            segments.append(((at, max(low, 0.0)), (at, min(high, h))))
+        else:
+            segments.append(((max(low, 0.0), at), (min(high, w), at)))
+    return segments
+
+
+def build_world(scenario: Scenario) -> World:
+    """The arrays both engines run on."""
+    return World(world_constants(scenario), inner_fences(scenario), scenario.sheep.count,
+                 scenario.dogs.count, scenario.simulation.steps)

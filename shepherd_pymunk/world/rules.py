@@ -1,0 +1,417 @@
+"""The paper's world rules (docs/world.md#spawn to #capture), each once, compiled.
+
+Every function here works on one episode's arrays and the world constants of
+`geometry.py`. The batch kernel calls them inside its compiled loop; the pymunk engine
+calls the same functions from Python, so the two engines share every rule except fence
+contact, which pymunk resolves with its own solver.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .compiled import episode, rule
+from .geometry import (CENTRE_OF_MASS_AT, D_D, D_F, D_S, DOG_X0, DT, F_A, F_D, F_F, F_R, FENCE_AT, FENCE_AXIS,
+                       FENCE_HIGH, FENCE_LOW, HEIGHT, JITTER, NEAREST_FREE_SHEEP_AT, OTHER_DOGS_AT, PEN_SIZE, PEN_X,
+                       PEN_Y, POSITION_AT, SHEEP_X0, STEER_DISTANCE, STEERING_POINT_AT, V_DOG, V_SHEEP, VERTICAL,
+                       WIDTH)
+from .geometry import MASS_OF_ALL_SHEEP, RANK_AT, RELATIVE_FRAME, STEER_ANCHOR_X, STEER_ANCHOR_Y
+from ..controllers.program import OP_STROMBOM, evaluate
+from .rng import uniform
+from ..controllers.strombom import strombom_force
+
+
+@rule
+def spawn(c: np.ndarray, rng_state: np.ndarray, sheep: np.ndarray, sheep_velocity: np.ndarray,
+          dogs: np.ndarray, dog_velocity: np.ndarray) -> None:
+    """Draw the episode's start: dogs uniform in their region at rest, then sheep uniform in
+    theirs with velocity components ~ U(-v_s/2, v_s/2)."""
+    for d in range(dogs.shape[0]):
+        dogs[d, 0] = uniform(rng_state, c[DOG_X0], c[DOG_X0 + 1])
+        dogs[d, 1] = uniform(rng_state, c[DOG_X0 + 2], c[DOG_X0 + 3])
+        dog_velocity[d, 0] = 0.0
+        dog_velocity[d, 1] = 0.0
+    half = c[V_SHEEP] / 2.0
+    for s in range(sheep.shape[0]):
+        sheep[s, 0] = uniform(rng_state, c[SHEEP_X0], c[SHEEP_X0 + 1])
+        sheep[s, 1] = uniform(rng_state, c[SHEEP_X0 + 2], c[SHEEP_X0 + 3])
+        sheep_velocity[s, 0] = uniform(rng_state, -half, half)
+        sheep_velocity[s, 1] = uniform(rng_state, -half, half)
+
+
+@rule
+def dog_features(c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, free: np.ndarray,
+                 out: np.ndarray) -> None:
+    """Fill `out` with every feature of dog `dog`, each group where the world constants
+    place it (`geometry.feature_offsets`, the layout of `all_feature_names`).
+
+    Own position; the other dogs in index order; the nearest free sheep; the free sheep's
+    centre of mass (or every sheep's, captured ones at the pen's corner, with
+    `centre_of_mass_over: all`); the steering point, `steering_distance` beyond the nearest free
+    sheep on the ray from the steering anchor (the pen entrance's midpoint, or the pen's
+    centre); the dog's rank, its index among the dogs. With no free sheep, the nearest sheep
+    and the free sheep's centre of mass read (W, H). With `feature_frame: relative` every
+    point but the dog's own position is given relative to the dog (point - own position).
+    """
+    x, y = dogs[dog, 0], dogs[dog, 1]
+    at = int(c[POSITION_AT])
+    out[at], out[at + 1] = x, y
+    at = int(c[OTHER_DOGS_AT])
+    for other in range(dogs.shape[0]):
+        if other != dog:
+            out[at], out[at + 1] = dogs[other, 0], dogs[other, 1]
+            at += 2
+    nearest_x, nearest_y = c[WIDTH], c[HEIGHT]
+    best = np.inf
+    sum_x = sum_y = 0.0
+    n_free = 0
+    for s in range(sheep.shape[0]):
+        if free[s]:
+            dx, dy = sheep[s, 0] - x, sheep[s, 1] - y
+            distance2 = dx * dx + dy * dy
+            if distance2 < best:
+                best = distance2
+                nearest_x, nearest_y = sheep[s, 0], sheep[s, 1]
+            sum_x += sheep[s, 0]
+            sum_y += sheep[s, 1]
+            n_free += 1
+    at = int(c[NEAREST_FREE_SHEEP_AT])
+    out[at], out[at + 1] = nearest_x, nearest_y
+    at = int(c[CENTRE_OF_MASS_AT])
+    if c[MASS_OF_ALL_SHEEP]:
+        all_x = all_y = 0.0
+        for s in range(sheep.shape[0]):
+            all_x += sheep[s, 0]
+            all_y += sheep[s, 1]
+        out[at], out[at + 1] = all_x / sheep.shape[0], all_y / sheep.shape[0]
+    elif n_free:
+        out[at], out[at + 1] = sum_x / n_free, sum_y / n_free
+    else:
+        out[at], out[at + 1] = c[WIDTH], c[HEIGHT]
+    rx, ry = nearest_x - c[STEER_ANCHOR_X], nearest_y - c[STEER_ANCHOR_Y]
+    length = math.sqrt(rx * rx + ry * ry)
+    scale = c[STEER_DISTANCE] / length if length > 0.0 else 0.0
+    at = int(c[STEERING_POINT_AT])
+    out[at], out[at + 1] = nearest_x + scale * rx, nearest_y + scale * ry
+    out[int(c[RANK_AT])] = dog
+    if c[RELATIVE_FRAME]:  # every point between the own position and the rank, from the dog
+        for at in range(int(c[OTHER_DOGS_AT]), int(c[RANK_AT]), 2):
+            out[at] -= x
+            out[at + 1] -= y
+
+
+@episode
+def controls_workspace(n_features: int, stack_size: int) -> tuple[np.ndarray, np.ndarray]:
+    """The scratch arrays `dog_forces` needs: one dog's features and the program's stack."""
+    return np.empty(n_features), np.empty(stack_size)
+
+
+@rule
+def dog_forces(c: np.ndarray, code: np.ndarray, code_args: np.ndarray, dogs: np.ndarray, sheep: np.ndarray,
+               free: np.ndarray, rng_state: np.ndarray, out: np.ndarray,
+               workspace: tuple[np.ndarray, np.ndarray]) -> None:
+    """Step 1: every dog's force, in dog order, from the program (compiled code) reading
+    that dog's features; a non-finite component is no force (0). A program's noise leaves
+    draw from `rng_state`. `workspace` comes from `controls_workspace(feature count, the
+    program's stack size)`.
+    """
+    features, stack = workspace
+    for d in range(dogs.shape[0]):
+        dog_features(c, d, dogs, sheep, free, features)
+        fx, fy = evaluate(code, code_args, features, stack, rng_state)
+        out[d, 0] = fx if np.isfinite(fx) else 0.0
+        out[d, 1] = fy if np.isfinite(fy) else 0.0
+
+
+@rule
+def controller_forces(c: np.ndarray, code: np.ndarray, code_args: np.ndarray, dogs: np.ndarray,
+                      dog_velocity: np.ndarray, sheep: np.ndarray, free: np.ndarray, rng_state: np.ndarray,
+                      out: np.ndarray, workspace: tuple[np.ndarray, np.ndarray]) -> None:
+    """Step 1 for any controller: `dog_forces` of a program, or, for code that is the single
+    opcode OP_STROMBOM, every dog's `strombom_force` (its parameters the code's arguments;
+    the program stack of `workspace` holds its target)."""
+    if code[0] == OP_STROMBOM:
+        strombom_forces(c, code_args, dogs, dog_velocity, sheep, free, out, workspace[1])
+    else:
+        dog_forces(c, code, code_args, dogs, sheep, free, rng_state, out, workspace)
+
+
+@rule
+def strombom_forces(c: np.ndarray, parameters: np.ndarray, dogs: np.ndarray, dog_velocity: np.ndarray,
+                    sheep: np.ndarray, free: np.ndarray, out: np.ndarray, target: np.ndarray) -> None:
+    """Every dog's `strombom_force` in dog order, its parameters those of the strombom
+    program; `target` (2 values) is scratch."""
+    for d in range(dogs.shape[0]):
+        out[d, 0], out[d, 1] = strombom_force(c, parameters, d, dogs, dog_velocity, sheep, free, target)
+
+
+# The force loops run over the gathered free sheep in groups of this many (one SIMD vector
+# of float32), the last group padded with sheep at infinity that feel and exert no force.
+# Rows of a workspace are taken by index: unpacking a 2D array loses their contiguity, and
+# the loops stop vectorising.
+LANES = 8
+
+
+@rule
+def _whole_lanes(n: int) -> int:
+    """`n` rounded up to a whole number of LANES."""
+    return (n + LANES - 1) // LANES * LANES
+
+
+@episode
+def forces_workspace(n_sheep: int) -> tuple[np.ndarray, np.ndarray]:
+    """The scratch arrays `sheep_forces` needs for `n_sheep` sheep (allocated once per episode)."""
+    capacity = _whole_lanes(n_sheep)
+    return np.empty((4, capacity)), np.empty((4, capacity), dtype=np.float32)
+
+
+@rule
+def _gather_free(sheep: np.ndarray, free: np.ndarray, double: np.ndarray, single: np.ndarray) -> tuple[int, int]:
+    """Copy the free sheep's positions, in index order, to rows 0 and 1 of both workspaces,
+    pad them to a whole number of LANES with sheep at infinity, and zero the float32 force
+    rows that clustering adds to (the float64 ones start as their copy). Returns (free
+    sheep, padded count)."""
+    n_free = 0
+    for s in range(sheep.shape[0]):  # every sheep is written; a captured one is overwritten
+        x, y = sheep[s, 0], sheep[s, 1]
+        double[0, n_free], double[1, n_free] = x, y
+        single[0, n_free], single[1, n_free] = x, y
+        n_free += free[s]
+    padded = _whole_lanes(n_free)
+    for i in range(n_free, padded):
+        double[0, i] = double[1, i] = single[0, i] = single[1, i] = np.inf
+    for i in range(padded):
+        single[2, i] = single[3, i] = 0.0
+    return n_free, padded
+
+
+@rule
+def _clustering(c: np.ndarray, n_free: int, padded: int, single: np.ndarray) -> None:
+    """Add to single[2], single[3] the clustering force of every gathered sheep on every
+    other, in float32.
+
+    Every ordered pair: twice the arithmetic of using F(k on i) = -F(i on k), but without a
+    sum across a vector, so that the loop vectorises and each sum keeps its order.
+    """
+    xs, ys, fxs, fys = single[0], single[1], single[2], single[3]
+    attract, repel = np.float32(c[F_A]), np.float32(c[F_R])
+    reach2, one, zero = np.float32(c[D_S] * c[D_S]), np.float32(1.0), np.float32(0.0)
+    for k in range(n_free):
+        xk, yk = xs[k], ys[k]
+        for i in range(padded):
+            dx, dy = xs[i] - xk, ys[i] - yk
+            r2 = dx * dx + dy * dy
+            inverse_r = one / math.sqrt(r2)
+            magnitude = (repel * (reach2 * inverse_r * inverse_r - one) - attract) * inverse_r
+            inside = zero < r2 and r2 < reach2
+            fxs[i] += magnitude * dx if inside else zero
+            fys[i] += magnitude * dy if inside else zero
+
+
+@rule
+def _dog_avoidance(c: np.ndarray, dogs: np.ndarray, padded: int, double: np.ndarray) -> None:
+    """Add to double[2], double[3] every dog's push on every gathered sheep."""
+    xs, ys, fxs, fys = double[0], double[1], double[2], double[3]
+    f_d, d_d2 = c[F_D], c[D_D] * c[D_D]
+    for d in range(dogs.shape[0]):
+        xd, yd = dogs[d, 0], dogs[d, 1]
+        for i in range(padded):
+            dx, dy = xs[i] - xd, ys[i] - yd
+            r2 = dx * dx + dy * dy
+            inverse_r = 1.0 / math.sqrt(r2)
+            magnitude = f_d * (d_d2 * inverse_r * inverse_r - 1.0) * inverse_r
+            inside = 0.0 < r2 < d_d2
+            fxs[i] += magnitude * dx if inside else 0.0
+            fys[i] += magnitude * dy if inside else 0.0
+
+
+@rule
+def _fence_avoidance(c: np.ndarray, fences: np.ndarray, padded: int, double: np.ndarray) -> None:
+    """Add to double[2], double[3] the push of the field's fences, then of the inner ones."""
+    xs, ys, fxs, fys = double[0], double[1], double[2], double[3]
+    d_f, width, height = c[D_F], c[WIDTH], c[HEIGHT]
+    slope = c[F_F] / d_f  # a multiplication in the loops: they compute every branch
+    for i in range(padded):
+        x, y = xs[i], ys[i]
+        fx, fy = fxs[i], fys[i]
+        fx = fx + slope * (d_f - x) if x < d_f else fx
+        fx = fx - slope * (x - (width - d_f)) if x > width - d_f else fx
+        fy = fy + slope * (d_f - y) if y < d_f else fy
+        fy = fy - slope * (y - (height - d_f)) if y > height - d_f else fy
+        fxs[i], fys[i] = fx, fy
+    for j in range(fences.shape[0]):
+        at, low, high = fences[j, FENCE_AT], fences[j, FENCE_LOW], fences[j, FENCE_HIGH]
+        across, along, force = (xs, ys, fxs) if fences[j, FENCE_AXIS] == VERTICAL else (ys, xs, fys)
+        for i in range(padded):
+            near = low <= along[i] < high and at - d_f < across[i] < at + d_f
+            target = at - d_f if across[i] < at else at + d_f
+            force[i] = force[i] + slope * (target - across[i]) if near else force[i]
+
+
+@rule
+def sheep_forces(c: np.ndarray, fences: np.ndarray, sheep: np.ndarray, free: np.ndarray, dogs: np.ndarray,
+                 out: np.ndarray, workspace: tuple[np.ndarray, np.ndarray]) -> None:
+    """The force on every sheep (zero on captured ones): clustering, dog avoidance, fences.
+
+    Clustering between free sheep at distance 0 < r < d_s: F_r (d_s^2/r^2 - 1) - F_a along
+    the unit vector from the other sheep; dog avoidance for 0 < r < d_d: F_d (d_d^2/r^2 - 1)
+    away from the dog; fences: linear from 0 at d_f to F_f at the fence, pushing away.
+    Each sheep sums its terms in that order, the other sheep by index. Clustering, the one
+    term that grows with the square of the flock, is computed in single precision (relative
+    error about 1e-6, from positions rounded to float32); everything else in double.
+    `workspace` comes from `forces_workspace(len(sheep))`.
+    """
+    double, single = workspace
+    n_free, padded = _gather_free(sheep, free, double, single)
+    _clustering(c, n_free, padded, single)
+    for i in range(padded):
+        double[2, i], double[3, i] = single[2, i], single[3, i]
+    _dog_avoidance(c, dogs, padded, double)
+    _fence_avoidance(c, fences, padded, double)
+    i = 0
+    for s in range(out.shape[0]):
+        if free[s]:
+            out[s, 0], out[s, 1] = double[2, i], double[3, i]
+            i += 1
+        else:
+            out[s, 0] = out[s, 1] = 0.0
+
+
+@rule
+def accelerate(c: np.ndarray, velocities: np.ndarray, forces: np.ndarray, active: np.ndarray,
+               v_max: float) -> None:
+    """Step 3 for every active agent: v += F dt, then rescale v to length v_max if longer."""
+    dt = c[DT]
+    for agent in range(velocities.shape[0]):
+        if active[agent]:
+            vx = velocities[agent, 0] + forces[agent, 0] * dt
+            vy = velocities[agent, 1] + forces[agent, 1] * dt
+            speed2 = vx * vx + vy * vy
+            if speed2 > v_max * v_max:
+                scale = v_max / math.sqrt(speed2)
+                vx *= scale
+                vy *= scale
+            velocities[agent, 0], velocities[agent, 1] = vx, vy
+
+
+@rule
+def _fence_reset(old_across: float, new_across: float, old_along: float, new_along: float, at: float,
+                 low: float, high: float, jitter: float, rng_state: np.ndarray) -> float:
+    """If the move crosses the line `across = at` within [low, high), the across-coordinate
+    reset to `at` -/+ U(0, jitter) on the side it came from; otherwise NaN (no crossing)."""
+    before = old_across < at
+    if before == (new_across < at):
+        return np.nan
+    crossing = old_along + (at - old_across) / (new_across - old_across) * (new_along - old_along)
+    if not low <= crossing < high:
+        return np.nan
+    offset = uniform(rng_state, 0.0, jitter)
+    return at - offset if before else at + offset
+
+
+@rule
+def _outer_reset(value: float, limit: float, jitter: float, rng_state: np.ndarray) -> float:
+    """A coordinate past the outer fence at 0 or `limit`, reset U(0, jitter) inside; else NaN."""
+    if value < 0.0:
+        return uniform(rng_state, 0.0, jitter)
+    if value > limit:
+        return limit - uniform(rng_state, 0.0, jitter)
+    return np.nan
+
+
+@rule
+def move(c: np.ndarray, fences: np.ndarray, positions: np.ndarray, velocities: np.ndarray, active: np.ndarray,
+         rng_state: np.ndarray) -> None:
+    """Step 4 for every active agent: p += v dt, then the paper's fence rule.
+
+    A move that crosses an inner (pen) fence within its extent is undone across that
+    fence: the coordinate is reset to the fence minus (or plus) U(0, jitter) on the side
+    the agent came from and that velocity component is zeroed. Then the outer fences: a
+    coordinate past one is reset to U(0, jitter) inside it, with that component zeroed.
+    """
+    dt, jitter, width, height = c[DT], c[JITTER], c[WIDTH], c[HEIGHT]
+    for agent in range(positions.shape[0]):
+        if not active[agent]:
+            continue
+        old_x, old_y = positions[agent, 0], positions[agent, 1]
+        x = old_x + velocities[agent, 0] * dt
+        y = old_y + velocities[agent, 1] * dt
+        for j in range(fences.shape[0]):
+            at, low, high = fences[j, FENCE_AT], fences[j, FENCE_LOW], fences[j, FENCE_HIGH]
+            if fences[j, FENCE_AXIS] == VERTICAL:
+                reset = _fence_reset(old_x, x, old_y, y, at, low, high, jitter, rng_state)
+                if reset == reset:  # not NaN: the fence was hit
+                    x = reset
+                    velocities[agent, 0] = 0.0
+            else:
+                reset = _fence_reset(old_y, y, old_x, x, at, low, high, jitter, rng_state)
+                if reset == reset:
+                    y = reset
+                    velocities[agent, 1] = 0.0
+        if not 0.0 <= x <= width:
+            x = _outer_reset(x, width, jitter, rng_state)
+            velocities[agent, 0] = 0.0
+        if not 0.0 <= y <= height:
+            y = _outer_reset(y, height, jitter, rng_state)
+            velocities[agent, 1] = 0.0
+        positions[agent, 0], positions[agent, 1] = x, y
+
+
+@rule
+def world_step(c: np.ndarray, fences: np.ndarray, dogs: np.ndarray, dog_velocity: np.ndarray, dog_force: np.ndarray,
+               sheep: np.ndarray, sheep_velocity: np.ndarray, free: np.ndarray, all_dogs: np.ndarray,
+               sheep_force: np.ndarray, workspace: tuple[np.ndarray, np.ndarray], rng_state: np.ndarray,
+               captured_at: np.ndarray, frame: int) -> int:
+    """Steps 3 to 6 of the batch engine, given the dogs' forces: sheep forces, then each
+    kind of agent accelerated and moved (dogs first), then capture with `captured_at`
+    `frame`. Returns how many sheep were captured. `all_dogs` is all True;
+    `sheep_force` scratch; `workspace` from `forces_workspace`. The kernel's episode loop
+    calls these same rules in this order itself (a call costs there); the tests check that
+    the two give the same episodes."""
+    sheep_forces(c, fences, sheep, free, dogs, sheep_force, workspace)
+    accelerate(c, dog_velocity, dog_force, all_dogs, c[V_DOG])
+    move(c, fences, dogs, dog_velocity, all_dogs, rng_state)
+    accelerate(c, sheep_velocity, sheep_force, free, c[V_SHEEP])
+    move(c, fences, sheep, sheep_velocity, free, rng_state)
+    return capture(c, sheep, sheep_velocity, free, captured_at, frame)
+
+
+@rule
+def _capture_one(c: np.ndarray, positions: np.ndarray, velocities: np.ndarray, free: np.ndarray,
+                 captured_at: np.ndarray, frame: int, s: int) -> bool:
+    """Step 5 for sheep `s`: if free and inside the pen, fix it at the pen's corner at rest,
+    no longer free, with `captured_at` `frame`. Returns whether it was captured."""
+    x, y = positions[s, 0], positions[s, 1]
+    if not (free[s] and c[PEN_X] <= x < c[PEN_X] + c[PEN_SIZE] and c[PEN_Y] <= y < c[PEN_Y] + c[PEN_SIZE]):
+        return False
+    positions[s, 0], positions[s, 1] = c[PEN_X], c[PEN_Y]
+    velocities[s, 0] = velocities[s, 1] = 0.0
+    free[s] = False
+    captured_at[s] = frame
+    return True
+
+
+@rule
+def capture(c: np.ndarray, positions: np.ndarray, velocities: np.ndarray, free: np.ndarray,
+            captured_at: np.ndarray, frame: int) -> int:
+    """Step 5: every free sheep inside the pen is fixed at the pen's corner at rest, no
+    longer free, and `captured_at` records `frame` for it. Returns how many were captured."""
+    newly = 0
+    for s in range(positions.shape[0]):
+        newly += _capture_one(c, positions, velocities, free, captured_at, frame, s)
+    return newly
+
+
+@rule
+def capture_among(c: np.ndarray, positions: np.ndarray, velocities: np.ndarray, free: np.ndarray,
+                  captured_at: np.ndarray, frame: int, candidates: np.ndarray, captured: np.ndarray) -> int:
+    """`capture` of the sheep `candidates` lists only (any other sheep stays as it is), in
+    that order. Writes the ones captured to the start of `captured` and returns how many."""
+    newly = 0
+    for s in candidates:
+        if _capture_one(c, positions, velocities, free, captured_at, frame, s):
+            captured[newly] = s
+            newly += 1
+    return newly
