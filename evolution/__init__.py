@@ -13,11 +13,22 @@ The commands (`python -m evolution.run`, `sweep`, `evaluate`, `replay`, `render`
 """
 
 from .gp.algorithm import COLUMNS, Evolution, State
-from .runs.errors import RunError
 from .gp.fitness import Backend, DaskBackend, LocalBackend
+from .runs.errors import RunError
 from .runs.runner import Measurement, RunInterrupted, RunResult, RunSummary, Validation, evolve
 
 __all__ = [
-    "COLUMNS", "Backend", "DaskBackend", "Evolution", "LocalBackend", "Measurement", "RunError", "RunInterrupted",
-    "RunResult", "RunSummary", "State", "Validation", "evolve",
+    "COLUMNS",
+    "Backend",
+    "DaskBackend",
+    "Evolution",
+    "LocalBackend",
+    "Measurement",
+    "RunError",
+    "RunInterrupted",
+    "RunResult",
+    "RunSummary",
+    "State",
+    "Validation",
+    "evolve",
 ]

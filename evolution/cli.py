@@ -5,15 +5,16 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Callable, NoReturn, Sequence
+from typing import NoReturn
 
-from shepherd_pymunk.outputs.atomic import OutputError
 from shepherd_pymunk.controllers.loading import BASELINES, load_controller
-from shepherd_pymunk.engines.episodes import EpisodeResults, Trajectories
 from shepherd_pymunk.controllers.program import Program, ProgramError
-from shepherd_pymunk.scenario.schema import Scenario, ScenarioError, load_scenario
+from shepherd_pymunk.engines.episodes import EpisodeResults, Trajectories
 from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.outputs.atomic import OutputError
+from shepherd_pymunk.scenario.schema import Scenario, ScenarioError, load_scenario
 
 from .runs.errors import RunError
 
@@ -32,8 +33,9 @@ USER_ERRORS = (ScenarioError, ProgramError, UserError, RunError, OutputError)
 
 def add_scenario_argument(parser: argparse.ArgumentParser, *, optional: bool = False, extra: str = "") -> None:
     """The positional SCENARIO (a scenario YAML file)."""
-    parser.add_argument("scenario", nargs="?" if optional else None, metavar="SCENARIO",
-                        help=f"scenario YAML file{extra}")
+    parser.add_argument(
+        "scenario", nargs="?" if optional else None, metavar="SCENARIO", help=f"scenario YAML file{extra}"
+    )
 
 
 def add_engine_argument(parser: argparse.ArgumentParser, purpose: str = "engine") -> None:
@@ -68,8 +70,12 @@ def checked_episodes(episodes: int) -> int:
 def add_controller_arguments(parser: argparse.ArgumentParser) -> None:
     """SCENARIO --controller X [--seed S] [--engine E]: what evaluate, replay and render run."""
     add_scenario_argument(parser)
-    parser.add_argument("--controller", required=True, metavar="PROGRAM_OR_BASELINE",
-                        help=f"a program file (e.g. runs/.../best.txt), or one of {', '.join(BASELINES)}")
+    parser.add_argument(
+        "--controller",
+        required=True,
+        metavar="PROGRAM_OR_BASELINE",
+        help=f"a program file (e.g. runs/.../best.txt), or one of {', '.join(BASELINES)}",
+    )
     add_seed_argument(parser, "seed of the episodes' starts (default: the scenario's)")
     add_engine_argument(parser)
 
@@ -91,13 +97,15 @@ class ControllerRequest:
         seed = checked_seed(args.seed)
         scenario = load_scenario(args.scenario)
         program = load_controller(args.controller, scenario)
-        return cls(args.controller, scenario, program, scenario.seed if seed is None else seed,
-                   args.engine or scenario.engine)
+        return cls(
+            args.controller, scenario, program, scenario.seed if seed is None else seed, args.engine or scenario.engine
+        )
 
     def run(self, episodes: int, trajectories: bool = False) -> EpisodeResults:
         """Run `episodes` fresh episodes (keeping their trajectories if asked)."""
-        return run_episodes(self.scenario, self.program, episodes, seed=self.seed, engine=self.engine,
-                            trajectories=trajectories)
+        return run_episodes(
+            self.scenario, self.program, episodes, seed=self.seed, engine=self.engine, trajectories=trajectories
+        )
 
     def run_recorded(self, episodes: int) -> tuple[EpisodeResults, Trajectories]:
         """Run `episodes` fresh episodes, keeping their trajectories."""
@@ -107,8 +115,7 @@ class ControllerRequest:
 
     def title(self, episodes: int) -> str:
         """One line naming the controller, scenario, episodes, seed and engine."""
-        return (f"{self.name} on {self.scenario.name}: {episodes} episode(s), seed {self.seed}, "
-                f"{self.engine} engine")
+        return f"{self.name} on {self.scenario.name}: {episodes} episode(s), seed {self.seed}, {self.engine} engine"
 
 
 def run_command(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None = None) -> NoReturn:

@@ -1,13 +1,13 @@
 """`python -m evolution.evaluate`: measure a controller's captured fraction over many episodes.
 
-    python -m evolution.evaluate scenarios/one_dog.yaml --controller simple-dog --episodes 10000
+python -m evolution.evaluate scenarios/one_dog.yaml --controller simple-dog --episodes 10000
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-from typing import Sequence
+from collections.abc import Sequence
 
 from .cli import ControllerRequest, add_controller_arguments, add_episodes_argument, checked_episodes, run_command
 
@@ -18,7 +18,8 @@ def build_parser() -> argparse.ArgumentParser:
     """The command's arguments."""
     parser = argparse.ArgumentParser(
         prog="python -m evolution.evaluate",
-        description="Run a controller for many episodes and report its mean captured fraction.")
+        description="Run a controller for many episodes and report its mean captured fraction.",
+    )
     add_controller_arguments(parser)
     add_episodes_argument(parser, DEFAULT_EPISODES, f"episodes to run (default {DEFAULT_EPISODES})")
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of text")
@@ -33,9 +34,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     scenario, engine, seed = request.scenario, request.engine, request.seed
     result = request.run(episodes)
     report = {
-        "scenario": scenario.name, "controller": args.controller, "engine": engine,
-        "episodes": args.episodes, "seed": seed, "mean": result.mean, "sem": result.sem,
-        "none_captured": result.none_captured, "seconds": result.seconds,
+        "scenario": scenario.name,
+        "controller": args.controller,
+        "engine": engine,
+        "episodes": args.episodes,
+        "seed": seed,
+        "mean": result.mean,
+        "sem": result.sem,
+        "none_captured": result.none_captured,
+        "seconds": result.seconds,
     }
     if args.json:
         print(json.dumps(report))

@@ -15,36 +15,49 @@ Exit status 0 if the check passed, 1 if it did not.
 from __future__ import annotations
 
 import argparse
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
-from shepherd_pymunk.outputs.atomic import check_writable, prepare_folder, write_text_atomic
-from shepherd_pymunk.controllers.loading import program_from_text
 from shepherd_pymunk.analysis.expression import Forest
-from shepherd_pymunk.pictures.policy import draw_behaviour, draw_policy, representative_others
-from shepherd_pymunk.controllers.program import ProgramError
 from shepherd_pymunk.analysis.readable import Tree, decision_tree, render
 from shepherd_pymunk.analysis.simplify import Simplified, Verification, simplify, verify
+from shepherd_pymunk.controllers.loading import program_from_text
+from shepherd_pymunk.controllers.program import ProgramError
 from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.outputs.atomic import check_writable, prepare_folder, write_text_atomic
+from shepherd_pymunk.pictures.policy import draw_behaviour, draw_policy, representative_others
 
-from .cli import (ControllerRequest, UserError, add_controller_arguments, add_episodes_argument, checked_episodes,
-                  run_command)
+from .cli import (
+    ControllerRequest,
+    UserError,
+    add_controller_arguments,
+    add_episodes_argument,
+    checked_episodes,
+    run_command,
+)
 
 VERIFY_EPISODES = 10_000
 BEHAVIOUR_EPISODES = 200
-NOTES = ("Constants are rounded for reading; simplified.txt holds the exact program. "
-         "`/` is protected division (x / 0 is 1); `a <= b` is false when either side is NaN; "
-         "a non-finite force component counts as 0.")
+NOTES = (
+    "Constants are rounded for reading; simplified.txt holds the exact program. "
+    "`/` is protected division (x / 0 is 1); `a <= b` is false when either side is NaN; "
+    "a non-finite force component counts as 0."
+)
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The command line of `python -m evolution.explain`."""
     parser = argparse.ArgumentParser(
         prog="python -m evolution.explain",
-        description="Simplify a program exactly, check it on episodes, and write a readable form and pictures.")
+        description="Simplify a program exactly, check it on episodes, and write a readable form and pictures.",
+    )
     add_controller_arguments(parser)
-    add_episodes_argument(parser, VERIFY_EPISODES, f"episodes of the check (default {VERIFY_EPISODES:,}); the "
-                          f"behaviour picture records the first {BEHAVIOUR_EPISODES} of them")
+    add_episodes_argument(
+        parser,
+        VERIFY_EPISODES,
+        f"episodes of the check (default {VERIFY_EPISODES:,}); the "
+        f"behaviour picture records the first {BEHAVIOUR_EPISODES} of them",
+    )
     parser.add_argument("--out", metavar="DIR", help="where to write (default: explain-<program stem>/)")
     return parser
 
@@ -60,15 +73,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         result = simplify(request.program.text, scenario)
     except ProgramError as error:  # a controller that is a compiled rule, such as strombom
         raise UserError(f"{request.name}: not a program tree, nothing to explain ({error})") from None
-    check = verify(scenario, result.original, result.text, episodes=args.episodes, seed=request.seed,
-                   engine=request.engine)
+    check = verify(
+        scenario, result.original, result.text, episodes=args.episodes, seed=request.seed, engine=request.engine
+    )
     forest = Forest()
     tree = decision_tree(forest.parse(result.text, scenario), forest, scenario)
     readable = "\n".join(render(tree))
-    print(f"{request.name} on {scenario.name}: {result.size_before} nodes -> {result.size_after} nodes",
-          f"simplified: {result.text}", f"verification: {check.describe()}",
-          f"reads: {', '.join(result.features_read) or '(nothing)'}; "
-          f"never reads: {', '.join(result.features_unread) or '(nothing)'}", "", readable, sep="\n")
+    print(
+        f"{request.name} on {scenario.name}: {result.size_before} nodes -> {result.size_after} nodes",
+        f"simplified: {result.text}",
+        f"verification: {check.describe()}",
+        f"reads: {', '.join(result.features_read) or '(nothing)'}; "
+        f"never reads: {', '.join(result.features_unread) or '(nothing)'}",
+        "",
+        readable,
+        sep="\n",
+    )
     name = f"{Path(request.name).stem} on {scenario.name}"
     write_pictures(request, result.text, tree, min(BEHAVIOUR_EPISODES, args.episodes), prepare_folder(out), name)
     write_text_atomic(out / "simplified.txt", result.text + "\n")
@@ -81,34 +101,65 @@ def write_pictures(request: ControllerRequest, text: str, tree: Tree, episodes: 
     """Record `episodes` episodes of the program `text` and draw policy.png and behaviour.png into `out`."""
     scenario = request.scenario
     program = program_from_text(text, scenario)
-    recorded = run_episodes(scenario, program, episodes, seed=request.seed, engine=request.engine,
-                            trajectories=True).trajectories
+    recorded = run_episodes(
+        scenario, program, episodes, seed=request.seed, engine=request.engine, trajectories=True
+    ).trajectories
     assert recorded is not None
-    draw_policy(scenario, program, tree, representative_others(recorded), out / "policy.png",
-                f"{name}: the dog's force (direction) by case")
+    draw_policy(
+        scenario,
+        program,
+        tree,
+        representative_others(recorded),
+        out / "policy.png",
+        f"{name}: the dog's force (direction) by case",
+    )
     draw_behaviour(scenario, recorded, out / "behaviour.png", f"{name}: where the dogs are over {episodes} episodes")
 
 
 def explanation(name: str, result: Simplified, check: Verification, readable: str) -> str:
     """The Markdown of `explain.md`."""
     never = ", ".join(f"`{n}`" for n in result.features_unread) or "none: every feature matters"
-    return "\n".join([
-        f"# {name}", "",
-        f"Simplified exactly from {result.size_before} to {result.size_after} nodes: the same force, bit for "
-        "bit, for every input the world can produce (docs/world.md#feature-ranges).", "",
-        f"Verification: {check.describe()}. Both programs ran the same episodes; captures and every "
-        "position and velocity at every step were compared bit for bit.", "",
-        f"Features read: {', '.join(f'`{n}`' for n in result.features_read) or 'none'}. Never read: {never}.", "",
-        "## Readable form", "", "```python", readable, "```", "", NOTES, "",
-        "## Simplified program (exact)", "", "```", result.text, "```", "",
-        "## Pictures", "",
-        "![policy](policy.png)", "",
-        "`policy.png`: the dog's force direction at each of its positions, for four positions of the nearest "
-        "sheep (white; the only sheep, so also the centre of mass), other dogs (if any) where they are on average; "
-        "colours are the cases above, dots a zero force.", "",
-        "![behaviour](behaviour.png)", "",
-        "`behaviour.png`: where the dogs spend their time over the recorded episodes (square-root colour scale), and the free "
-        "flock's centre of mass in the first few (cyan, a dot at the start).", ""])
+    return "\n".join(
+        [
+            f"# {name}",
+            "",
+            f"Simplified exactly from {result.size_before} to {result.size_after} nodes: the same force, bit for "
+            "bit, for every input the world can produce (docs/world.md#feature-ranges).",
+            "",
+            f"Verification: {check.describe()}. Both programs ran the same episodes; captures and every "
+            "position and velocity at every step were compared bit for bit.",
+            "",
+            f"Features read: {', '.join(f'`{n}`' for n in result.features_read) or 'none'}. Never read: {never}.",
+            "",
+            "## Readable form",
+            "",
+            "```python",
+            readable,
+            "```",
+            "",
+            NOTES,
+            "",
+            "## Simplified program (exact)",
+            "",
+            "```",
+            result.text,
+            "```",
+            "",
+            "## Pictures",
+            "",
+            "![policy](policy.png)",
+            "",
+            "`policy.png`: the dog's force direction at each of its positions, for four positions of the nearest "
+            "sheep (white; the only sheep, so also the centre of mass), other dogs (if any) where they are on average; "
+            "colours are the cases above, dots a zero force.",
+            "",
+            "![behaviour](behaviour.png)",
+            "",
+            "`behaviour.png`: where the dogs spend their time over the recorded episodes (square-root colour scale), "
+            "and the free flock's centre of mass in the first few (cyan, a dot at the start).",
+            "",
+        ]
+    )
 
 
 if __name__ == "__main__":

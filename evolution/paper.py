@@ -15,22 +15,30 @@ import argparse
 import json
 import time
 import traceback
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import Any
 
-from shepherd_pymunk.outputs.atomic import prepare_folder, write_text_atomic
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
 from shepherd_pymunk.controllers.program import Program
-from shepherd_pymunk.scenario.schema import Scenario
 from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.outputs.atomic import prepare_folder, write_text_atomic
+from shepherd_pymunk.scenario.schema import Scenario
 
 from .cli import UserError, add_seed_argument, checked_seed, run_command
-from .studies.experiments import (ADAPTABILITY_CONTROLLER, BY_NAME, EXPERIMENTS, ONE_DOG_RUN, Experiment, dog_view,
-                          one_dog_version)
-from .studies.report import write_figures, write_report
 from .runs.rundir import holds_run
 from .runs.runner import RunResult, evolve
+from .studies.experiments import (
+    ADAPTABILITY_CONTROLLER,
+    BY_NAME,
+    EXPERIMENTS,
+    ONE_DOG_RUN,
+    Experiment,
+    dog_view,
+    one_dog_version,
+)
+from .studies.report import write_figures, write_report
 
 RESULTS = "results.json"
 
@@ -46,8 +54,7 @@ class Sizes:
     validation_episodes: int | None  # choosing a run's best (None: the scenario's)
 
 
-FULL = Sizes(episodes=10_000, one_dog=(250, 220), three_dogs=(250, 100), split_generations=10,
-             validation_episodes=None)
+FULL = Sizes(episodes=10_000, one_dog=(250, 220), three_dogs=(250, 100), split_generations=10, validation_episodes=None)
 QUICK = Sizes(episodes=300, one_dog=(30, 5), three_dogs=(20, 3), split_generations=2, validation_episodes=50)
 
 
@@ -61,7 +68,9 @@ class Results:
             try:
                 self.data = json.loads(self.path.read_text(encoding="utf-8"))
             except json.JSONDecodeError as error:
-                raise UserError(f"{self.path}: not readable results ({error}); remove it or run without --resume")
+                raise UserError(
+                    f"{self.path}: not readable results ({error}); remove it or run without --resume"
+                ) from None
 
     @property
     def experiments(self) -> dict[str, Any]:
@@ -86,18 +95,24 @@ def measured(scenario: Scenario, program: Program, episodes: int, seed: int) -> 
     """The entry of `program` measured over `episodes` fresh episodes from `seed`: mean,
     standard error, episodes, seed and wall time."""
     result = run_episodes(scenario, program, episodes, seed=seed)
-    return {"mean": result.mean, "sem": result.sem, "episodes": episodes, "seed": seed,
-            "seconds": result.seconds}
+    return {"mean": result.mean, "sem": result.sem, "episodes": episodes, "seed": seed, "seconds": result.seconds}
 
 
 def _run_entry(result: RunResult, out: Path, seed: int) -> dict[str, Any]:
     """The entry of an evolution: its best's final measure, program, run folder and recording."""
     fitness, summary = result.fitness, result.summary
     recording = result.run / "best.rrd"
-    return {"mean": fitness.mean, "sem": fitness.sem, "episodes": fitness.episodes, "seed": seed,
-            "seconds": summary.seconds, "program": result.best_text, "generations": summary.generations,
-            "run": str(result.run.relative_to(out)),
-            "recording": str(recording.relative_to(out)) if recording.exists() else None}
+    return {
+        "mean": fitness.mean,
+        "sem": fitness.sem,
+        "episodes": fitness.episodes,
+        "seed": seed,
+        "seconds": summary.seconds,
+        "program": result.best_text,
+        "generations": summary.generations,
+        "run": str(result.run.relative_to(out)),
+        "recording": str(recording.relative_to(out)) if recording.exists() else None,
+    }
 
 
 class Paper:
@@ -122,10 +137,15 @@ class Paper:
     def experiments(self) -> list[tuple[str, Callable[[], dict[str, Any]]]]:
         """(name, function) of every experiment, in the order they run."""
         actions: dict[str, Callable[[Experiment], dict[str, Any]]] = {
-            "baseline": self.baseline, "evolution": self.evolved, "split": self.split_dog,
-            "adaptability": self.adaptability}
-        return [(experiment.name, lambda experiment=experiment: actions[experiment.kind](experiment))
-                for experiment in EXPERIMENTS]
+            "baseline": self.baseline,
+            "evolution": self.evolved,
+            "split": self.split_dog,
+            "adaptability": self.adaptability,
+        }
+        return [
+            (experiment.name, lambda experiment=experiment: actions[experiment.kind](experiment))
+            for experiment in EXPERIMENTS
+        ]
 
     def evolution(self, scenario: Scenario, generations: int) -> RunResult:
         """Run (or finish) the evolution of `scenario` for `generations` generations from the
@@ -145,8 +165,10 @@ class Paper:
         scenario = self.sized(experiment)
         generations = self.generations(scenario)
         result = self.evolution(scenario, generations)
-        return _run_entry(result, self.out, self.seed) | {"population": scenario.gp.population,
-                                                          "logbook": result.logbook}
+        return _run_entry(result, self.out, self.seed) | {
+            "population": scenario.gp.population,
+            "logbook": result.logbook,
+        }
 
     def split_dog(self, experiment: Experiment) -> dict[str, Any]:
         """The best program after the first generations of the same seeded one-dog run
@@ -167,9 +189,14 @@ class Paper:
         single = one_dog_version(scenario)
         simple = measured(single, load_controller("simple-dog", single), self.sizes.episodes, self.seed)
         strombom = measured(scenario, load_controller("strombom", scenario), self.sizes.episodes, self.seed)
-        return {"simple-dog": simple, "three-dog evolved": evolved, "three-dog strombom": strombom,
-                "controller": ADAPTABILITY_CONTROLLER,
-                "seed": self.seed, "seconds": time.perf_counter() - started}
+        return {
+            "simple-dog": simple,
+            "three-dog evolved": evolved,
+            "three-dog strombom": strombom,
+            "controller": ADAPTABILITY_CONTROLLER,
+            "seed": self.seed,
+            "seconds": time.perf_counter() - started,
+        }
 
     def run(self) -> list[str]:
         """Run every experiment not done yet; the names of those that failed."""
@@ -181,8 +208,11 @@ class Paper:
             try:
                 entry = experiment() | {"status": "ok"}
             except Exception as error:  # one experiment's failure must not lose the others
-                entry = {"status": "failed", "error": f"{type(error).__name__}: {error}",
-                         "traceback": traceback.format_exc(limit=5)}
+                entry = {
+                    "status": "failed",
+                    "error": f"{type(error).__name__}: {error}",
+                    "traceback": traceback.format_exc(limit=5),
+                }
                 failed.append(name)
             entry.setdefault("seconds", time.perf_counter() - started)
             self.results.store(name, entry)
@@ -191,11 +221,15 @@ class Paper:
 
 def build_parser() -> argparse.ArgumentParser:
     """The command's arguments."""
-    parser = argparse.ArgumentParser(prog="python -m evolution.paper",
-                                     description="Reproduce the paper's experiments and write a report.")
+    parser = argparse.ArgumentParser(
+        prog="python -m evolution.paper", description="Reproduce the paper's experiments and write a report."
+    )
     parser.add_argument("--out", default="paper-report", help="report folder (default: paper-report)")
-    parser.add_argument("--quick", action="store_true",
-                        help="small populations, few generations and episodes: the same code path in ~2 minutes")
+    parser.add_argument(
+        "--quick",
+        action="store_true",
+        help="small populations, few generations and episodes: the same code path in ~2 minutes",
+    )
     add_seed_argument(parser, "seed of every experiment (default 1)")
     parser.add_argument("--resume", action="store_true", help="keep finished experiments in --out and run the rest")
     return parser
@@ -212,8 +246,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise UserError(f"--out: {out} already holds a report; use --resume to continue it or choose another folder")
     stored = {key: results.data[key] for key in ("quick", "seed") if key in results.data}
     if stored and stored != {"quick": args.quick, "seed": seed}:
-        raise UserError(f"--resume: the report in {out} was started with {stored}; resume it with the same "
-                        "--seed and --quick")
+        raise UserError(
+            f"--resume: the report in {out} was started with {stored}; resume it with the same --seed and --quick"
+        )
     prepare_folder(out)
     sizes = QUICK if args.quick else FULL
     results.data.update({"quick": args.quick, "seed": seed, "sizes": vars(sizes)})

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import argparse
 import re
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 from shepherd_pymunk.outputs.atomic import check_writable
 from shepherd_pymunk.pictures.render import FORMATS, RenderError, check_output, render_episode
@@ -27,12 +27,14 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="python -m evolution.render",
         description="Draw one episode of a saved program or a baseline: a still (.png) or an animation "
-                    "(.gif, .mp4 with ffmpeg).")
+        "(.gif, .mp4 with ffmpeg).",
+    )
     add_controller_arguments(parser)
     parser.add_argument("--size", default=DEFAULT_SIZE, metavar="WxH", help=f"pixels (default {DEFAULT_SIZE})")
     parser.add_argument("--fps", type=int, default=25, metavar="N", help="animation frames a second (default 25)")
-    parser.add_argument("--stride", type=int, default=1, metavar="K",
-                        help="animate every K-th step (default 1: every step)")
+    parser.add_argument(
+        "--stride", type=int, default=1, metavar="K", help="animate every K-th step (default 1: every step)"
+    )
     parser.add_argument("--out", required=True, metavar="FILE", help=f"the picture: {', '.join(FORMATS)}")
     return parser
 
@@ -57,8 +59,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         check_writable(args.out)
         request = ControllerRequest.from_arguments(args)
         results, trajectories = request.run_recorded(1)
-        path = render_episode(request.scenario, trajectories, Path(args.out), size=size, fps=args.fps,
-                              stride=args.stride, title=f"{request.name} · {request.scenario.name} · seed {request.seed}")
+        path = render_episode(
+            request.scenario,
+            trajectories,
+            Path(args.out),
+            size=size,
+            fps=args.fps,
+            stride=args.stride,
+            title=f"{request.name} · {request.scenario.name} · seed {request.seed}",
+        )
     except RenderError as error:
         raise UserError(str(error)) from None
     print(f"{request.title(1)}: captured {int(results.captured[0])}/{request.scenario.sheep.count}")

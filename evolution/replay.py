@@ -13,8 +13,8 @@ import shlex
 import shutil
 import subprocess
 import sys
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 from shepherd_pymunk.outputs.atomic import check_writable
 from shepherd_pymunk.pictures.recording import RecordingError, record_episodes
@@ -26,12 +26,15 @@ def build_parser() -> argparse.ArgumentParser:
     """The command line of `python -m evolution.replay`."""
     parser = argparse.ArgumentParser(
         prog="python -m evolution.replay",
-        description="Record a saved program or a baseline on fresh episodes as a Rerun recording (.rrd).")
+        description="Record a saved program or a baseline on fresh episodes as a Rerun recording (.rrd).",
+    )
     add_controller_arguments(parser)
-    parser.add_argument("--episodes", type=int, metavar="N",
-                        help="episodes to record (default: the scenario's recording.best_episodes)")
-    parser.add_argument("--out", metavar="FILE.rrd",
-                        help="where to write (default: <controller>-<scenario>.rrd in the current folder)")
+    parser.add_argument(
+        "--episodes", type=int, metavar="N", help="episodes to record (default: the scenario's recording.best_episodes)"
+    )
+    parser.add_argument(
+        "--out", metavar="FILE.rrd", help="where to write (default: <controller>-<scenario>.rrd in the current folder)"
+    )
     parser.add_argument("--no-features", action="store_true", help="leave out the dogs' features")
     parser.add_argument("--spawn", action="store_true", help="open the Rerun viewer on the file when possible")
     return parser
@@ -51,8 +54,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     results, trajectories = request.run_recorded(episodes)
     title = request.title(episodes)
     try:
-        record_episodes(request.scenario, trajectories, out, title=title, program_text=request.program.text,
-                        features=not args.no_features, controller=request.program)
+        record_episodes(
+            request.scenario,
+            trajectories,
+            out,
+            title=title,
+            program_text=request.program.text,
+            features=not args.no_features,
+            controller=request.program,
+        )
     except RecordingError as error:
         raise UserError(f"{out}: cannot write the recording ({error})") from None
     print(f"{title}: captured fraction {results.mean:.3f} +- {results.sem:.3f}")
@@ -72,8 +82,13 @@ def spawn_viewer(path: Path) -> str | None:
     if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         return "no display (neither DISPLAY nor WAYLAND_DISPLAY is set)"
     try:
-        subprocess.Popen([viewer, str(path)], stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                         stderr=subprocess.DEVNULL, start_new_session=True)
+        subprocess.Popen(
+            [viewer, str(path)],
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            start_new_session=True,
+        )
     except OSError as error:
         return f"cannot start {viewer} ({error.strerror})"
     return None

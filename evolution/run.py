@@ -14,8 +14,9 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import numba
 
@@ -30,26 +31,36 @@ def build_parser() -> argparse.ArgumentParser:
     """The command's arguments."""
     parser = argparse.ArgumentParser(
         prog="python -m evolution.run",
-        description="Evolve a sheep-herding dog with the paper's genetic program. Defaults come from the scenario.")
+        description="Evolve a sheep-herding dog with the paper's genetic program. Defaults come from the scenario.",
+    )
     add_scenario_argument(parser, optional=True, extra=" (optional with --resume: the run's own scenario.yaml)")
     parser.add_argument("--out", metavar="DIR", help="run directory (default: runs/<scenario-name>-<timestamp>)")
     parser.add_argument("--generations", type=int, metavar="G", help="generations, the initial one included")
     parser.add_argument("--population", type=int, metavar="P", help="population size")
     parser.add_argument("--seed", type=int, metavar="S", help="the run's seed")
     add_engine_argument(parser, "the engine that evaluates fitness")
-    parser.add_argument("--workers", type=int, metavar="N",
-                        help=f"threads of the batch engine on this machine (1 to {numba.config.NUMBA_NUM_THREADS}; "
-                             "default: all); results do not depend on it")
+    parser.add_argument(
+        "--workers",
+        type=int,
+        metavar="N",
+        help=f"threads of the batch engine on this machine (1 to {numba.config.NUMBA_NUM_THREADS}; "
+        "default: all); results do not depend on it",
+    )
     parser.add_argument("--dask", metavar="ADDRESS", help="evaluate on the Dask scheduler at ADDRESS (tcp://host:8786)")
-    parser.add_argument("--resume", nargs="?", const=True, metavar="DIR",
-                        help="continue the interrupted run in DIR (or in --out)")
+    parser.add_argument(
+        "--resume", nargs="?", const=True, metavar="DIR", help="continue the interrupted run in DIR (or in --out)"
+    )
     parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
     return parser
 
 
 def _overrides(args: argparse.Namespace) -> dict[str, Any]:
-    named = {"gp.generations": args.generations, "gp.population": args.population, "seed": checked_seed(args.seed),
-             "engine": args.engine}
+    named = {
+        "gp.generations": args.generations,
+        "gp.population": args.population,
+        "seed": checked_seed(args.seed),
+        "engine": args.engine,
+    }
     overrides = {key: value for key, value in named.items() if value is not None}
     if args.dask:
         overrides.update({"parallel.backend": "dask", "parallel.address": args.dask})
@@ -88,8 +99,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         evolve(scenario, run, workers=args.workers, resume=resume, quiet=args.quiet)
     except RunInterrupted as stopped:
         saved = f"generation {stopped.generation} is saved" if stopped.generation >= 0 else "nothing was saved yet"
-        print(f"interrupted: {saved} in {stopped.run}; continue with: python -m evolution.run --resume {stopped.run}",
-              file=sys.stderr)
+        print(
+            f"interrupted: {saved} in {stopped.run}; continue with: python -m evolution.run --resume {stopped.run}",
+            file=sys.stderr,
+        )
         return EXIT_INTERRUPTED
     return 0
 

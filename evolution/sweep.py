@@ -25,29 +25,40 @@ import statistics
 import sys
 import time
 import traceback
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Sequence
 
 from matplotlib.figure import Figure
 
-from shepherd_pymunk.outputs.atomic import check_writable, prepare_folder, write_text_atomic
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
+from shepherd_pymunk.outputs.atomic import check_writable, prepare_folder, write_text_atomic
 from shepherd_pymunk.scenario.schema import Scenario, load_scenario
 
-from .gp.algorithm import State
 from .cli import EXIT_INTERRUPTED, UserError, add_scenario_argument, run_command
-from .studies.experiments import PAPER_ONE_DOG, PAPER_THREE_DOGS
-from .runs.figures import save_figure
+from .gp.algorithm import State
 from .gp.fitness import Backend, LocalBackend, validation_fitness
+from .runs.figures import save_figure
 from .runs.rundir import SUMMARY, holds_run
 from .runs.runner import RunInterrupted, evolve
+from .studies.experiments import PAPER_ONE_DOG, PAPER_THREE_DOGS
 
 CURVE_EPISODES = 200
 BESTS = "generation_bests.txt"  # in each run folder: the best program of every generation
 CPU = "cpu_seconds.json"  # in each run folder: the CPU time the run has taken so far
-COLUMNS = ("seed", "status", "mean", "sem", "episodes", "beat_simple_dog", "beat_paper", "wall_seconds",
-           "cpu_seconds", "best_size", "best_program")
+COLUMNS = (
+    "seed",
+    "status",
+    "mean",
+    "sem",
+    "episodes",
+    "beat_simple_dog",
+    "beat_paper",
+    "wall_seconds",
+    "cpu_seconds",
+    "best_size",
+    "best_program",
+)
 
 
 @dataclass
@@ -97,7 +108,7 @@ class _Notes:
         self.clock = time.process_time()
 
     def __call__(self, state: State) -> None:
-        del self.bests[state.generation:]  # generations a killed run is about to redo
+        del self.bests[state.generation :]  # generations a killed run is about to redo
         self.bests.append(str(state.best))
         write_text_atomic(self.bests_path, "".join(f"{text}\n" for text in self.bests))
         self.save_cpu()
@@ -123,16 +134,26 @@ def run_seed(scenario: Scenario, seed: int, out: Path, workers: int | None) -> S
     programs = [program_from_text(text, scenario) for text in notes.bests]
     # A run evolved elsewhere (`evolution.run`) into the sweep's folder has no notes: no curve.
     curve = validation_fitness(backend, scenario, programs, CURVE_EPISODES, seed).tolist() if programs else []
-    simple = validation_fitness(backend, scenario, [load_controller("simple-dog", scenario)], CURVE_EPISODES,
-                                seed)[0]
+    simple = validation_fitness(backend, scenario, [load_controller("simple-dog", scenario)], CURVE_EPISODES, seed)[0]
     fitness = result.fitness
 
     def first_above(level: float) -> int | None:
         return next((generation for generation, value in enumerate(curve) if value > level), None)
 
-    return SeedResult(seed, "ok", fitness.mean, fitness.sem, fitness.episodes, first_above(simple),
-                      first_above(paper_target(scenario)), result.summary.seconds, notes.cpu,
-                      result.summary.best_size, result.best_text, curve)
+    return SeedResult(
+        seed,
+        "ok",
+        fitness.mean,
+        fitness.sem,
+        fitness.episodes,
+        first_above(simple),
+        first_above(paper_target(scenario)),
+        result.summary.seconds,
+        notes.cpu,
+        result.summary.best_size,
+        result.best_text,
+        curve,
+    )
 
 
 def write_outputs(out: Path, scenario: Scenario, results: list[SeedResult], simple_dog: float) -> str:
@@ -145,20 +166,28 @@ def write_outputs(out: Path, scenario: Scenario, results: list[SeedResult], simp
     write_text_atomic(out / "sweep.csv", text.getvalue())
     ok = [result.mean for result in results if result.mean is not None]
     paper = paper_target(scenario)
-    summary = {"scenario": scenario.name, "seeds": [result.seed for result in results],
-               "median": statistics.median(ok) if ok else None, "minimum": min(ok) if ok else None,
-               "maximum": max(ok) if ok else None, "simple_dog": simple_dog, "paper": paper,
-               "beat_simple_dog": sum(value > simple_dog for value in ok),
-               "beat_paper": sum(value >= paper for value in ok),
-               "failed": [result.seed for result in results if result.status != "ok"]}
+    summary = {
+        "scenario": scenario.name,
+        "seeds": [result.seed for result in results],
+        "median": statistics.median(ok) if ok else None,
+        "minimum": min(ok) if ok else None,
+        "maximum": max(ok) if ok else None,
+        "simple_dog": simple_dog,
+        "paper": paper,
+        "beat_simple_dog": sum(value > simple_dog for value in ok),
+        "beat_paper": sum(value >= paper for value in ok),
+        "failed": [result.seed for result in results if result.status != "ok"],
+    }
     write_text_atomic(out / "sweep.json", json.dumps({"summary": summary, "seeds": rows}, indent=1) + "\n")
     save_figure(sweep_figure(scenario, results, simple_dog, paper), out / "sweep.png")
     if not ok:
         return f"{scenario.name}: no seed finished"
-    return (f"{scenario.name}, seeds {summary['seeds'][0]}-{summary['seeds'][-1]}: median {summary['median']:.3f}, "
-            f"minimum {summary['minimum']:.3f}, maximum {summary['maximum']:.3f}; "
-            f"{summary['beat_simple_dog']}/{len(ok)} beat simple-dog ({simple_dog:.3f}), "
-            f"{summary['beat_paper']}/{len(ok)} reach the paper ({paper:.3f})")
+    return (
+        f"{scenario.name}, seeds {summary['seeds'][0]}-{summary['seeds'][-1]}: median {summary['median']:.3f}, "
+        f"minimum {summary['minimum']:.3f}, maximum {summary['maximum']:.3f}; "
+        f"{summary['beat_simple_dog']}/{len(ok)} beat simple-dog ({simple_dog:.3f}), "
+        f"{summary['beat_paper']}/{len(ok)} reach the paper ({paper:.3f})"
+    )
 
 
 def sweep_figure(scenario: Scenario, results: list[SeedResult], simple_dog: float, paper: float) -> Figure:
@@ -168,26 +197,37 @@ def sweep_figure(scenario: Scenario, results: list[SeedResult], simple_dog: floa
     curves, finals = figure.subplots(1, 2, gridspec_kw={"width_ratios": [3, 1]}, sharey=True)
     ok = [result for result in results if result.mean is not None]
     for place, result in enumerate(ok):
-        line, = curves.plot(range(len(result.curve or [])), result.curve or [], linewidth=0.9,
-                            label=f"seed {result.seed}")
+        (line,) = curves.plot(
+            range(len(result.curve or [])), result.curve or [], linewidth=0.9, label=f"seed {result.seed}"
+        )
         finals.errorbar([place], [result.mean], yerr=[result.sem], fmt="o", color=line.get_color())
     for axes in (curves, finals):
         axes.axhline(paper, color="black", linestyle="--", linewidth=0.8, label=f"paper {paper:.3f}")
         axes.axhline(simple_dog, color="grey", linestyle=":", linewidth=0.8, label=f"simple-dog {simple_dog:.3f}")
         axes.grid(alpha=0.3)
-    curves.set(xlabel="generation", ylabel=f"best of generation ({CURVE_EPISODES} episodes)", ylim=(0, 1),
-               title=f"{scenario.name}: {len(results)} seeds")
+    curves.set(
+        xlabel="generation",
+        ylabel=f"best of generation ({CURVE_EPISODES} episodes)",
+        ylim=(0, 1),
+        title=f"{scenario.name}: {len(results)} seeds",
+    )
     curves.legend(fontsize=7, ncol=2, loc="lower right")
-    finals.set(xticks=range(len(ok)), xticklabels=[str(result.seed) for result in ok], xlabel="seed",
-               xlim=(-0.5, max(len(ok), 1) - 0.5), title=f"final ({ok[0].episodes if ok else 0} episodes)")
+    finals.set(
+        xticks=range(len(ok)),
+        xticklabels=[str(result.seed) for result in ok],
+        xlabel="seed",
+        xlim=(-0.5, max(len(ok), 1) - 0.5),
+        title=f"final ({ok[0].episodes if ok else 0} episodes)",
+    )
     figure.tight_layout()
     return figure
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The command's arguments."""
-    parser = argparse.ArgumentParser(prog="python -m evolution.sweep",
-                                     description="Evolve once per seed and report how the results spread.")
+    parser = argparse.ArgumentParser(
+        prog="python -m evolution.sweep", description="Evolve once per seed and report how the results spread."
+    )
     add_scenario_argument(parser)
     parser.add_argument("--seeds", default="0-7", help="seeds, e.g. 0-7 or 0,2,5 (default 0-7)")
     parser.add_argument("--out", metavar="DIR", help="sweep folder (default: sweeps/<scenario-name>)")
@@ -203,8 +243,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the sweep; 0 if every seed finished, 1 if any failed."""
     args = build_parser().parse_args(argv)
     seeds = parse_seeds(args.seeds)
-    overrides = {key: value for key, value in (("gp.generations", args.generations),
-                                               ("gp.population", args.population)) if value is not None}
+    overrides = {
+        key: value
+        for key, value in (("gp.generations", args.generations), ("gp.population", args.population))
+        if value is not None
+    }
     scenario = load_scenario(args.scenario)
     scenario = scenario.with_overrides(**overrides) if overrides else scenario
     out = Path(args.out) if args.out else Path("sweeps") / scenario.name
@@ -217,25 +260,35 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         results = _run_all(scenario, seeds, out, args.workers, args.dask)
     except RunInterrupted:
-        print(f"interrupted; continue with: python -m evolution.sweep {args.scenario} --seeds {args.seeds} "
-              f"--out {out} --resume", file=sys.stderr)
+        print(
+            f"interrupted; continue with: python -m evolution.sweep {args.scenario} --seeds {args.seeds} "
+            f"--out {out} --resume",
+            file=sys.stderr,
+        )
         return EXIT_INTERRUPTED
     backend = LocalBackend(scenario, args.workers)
-    simple_dog = float(validation_fitness(backend, scenario, [load_controller("simple-dog", scenario)],
-                                          scenario.gp.final_episodes, scenario.seed)[0])
+    simple_dog = float(
+        validation_fitness(
+            backend, scenario, [load_controller("simple-dog", scenario)], scenario.gp.final_episodes, scenario.seed
+        )[0]
+    )
     print(write_outputs(out, scenario, results, simple_dog))
     return 0 if all(result.status == "ok" for result in results) else 1
 
 
-def _run_all(scenario: Scenario, seeds: list[int], out: Path, workers: int | None,
-             dask: str | None) -> list[SeedResult]:
+def _run_all(
+    scenario: Scenario, seeds: list[int], out: Path, workers: int | None, dask: str | None
+) -> list[SeedResult]:
     if dask is None:
         results = []
         for seed in seeds:
             results.append(_guarded(scenario, seed, out, workers))
             result = results[-1]
-            print(f"seed {seed}: " + (f"{result.mean:.3f} +- {result.sem:.3f}" if result.status == "ok"
-                                      else result.status), flush=True)
+            print(
+                f"seed {seed}: "
+                + (f"{result.mean:.3f} +- {result.sem:.3f}" if result.status == "ok" else result.status),
+                flush=True,
+            )
         return results
     from dask.distributed import Client
 

@@ -14,15 +14,25 @@ With Gymnasium installed (the `rl` extra), importing the package registers the e
 """
 
 from .controllers.loading import load_controller, program_from_text
-from .engines.episodes import EpisodeResults, Trajectories
 from .controllers.program import Program, ProgramError
+from .engines.episodes import EpisodeResults, Trajectories
+from .engines.simulate import run_episodes, simulate
 from .learning.registration import register_environments
 from .scenario.schema import Scenario, ScenarioError, load_scenario, parse_scenario
-from .engines.simulate import run_episodes, simulate
 
 register_environments()
 
 __all__ = [
-    "EpisodeResults", "Program", "ProgramError", "Scenario", "ScenarioError", "Trajectories",
-    "load_controller", "load_scenario", "parse_scenario", "program_from_text", "run_episodes", "simulate",
+    "EpisodeResults",
+    "Program",
+    "ProgramError",
+    "Scenario",
+    "ScenarioError",
+    "Trajectories",
+    "load_controller",
+    "load_scenario",
+    "parse_scenario",
+    "program_from_text",
+    "run_episodes",
+    "simulate",
 ]

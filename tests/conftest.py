@@ -4,17 +4,16 @@ cost of the suite, so it is paid once). Helpers that are not fixtures live in he
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 import pytest
+from helpers import SCENARIOS
 
 from shepherd_pymunk.controllers.loading import load_controller
-from shepherd_pymunk.world.geometry import inner_fences, world_constants
-from shepherd_pymunk.scenario.schema import Scenario, load_scenario
 from shepherd_pymunk.engines.simulate import run_episodes
-
-from helpers import SCENARIOS
+from shepherd_pymunk.scenario.schema import Scenario, load_scenario
+from shepherd_pymunk.world.geometry import inner_fences, world_constants
 
 
 @pytest.fixture(scope="session")
@@ -56,6 +55,8 @@ def fences(scenario: Scenario) -> np.ndarray:
 @pytest.fixture(scope="session")
 def world_of() -> Callable[[Scenario], tuple[np.ndarray, np.ndarray]]:
     """A function giving (constants, inner fences) of any scenario."""
+
     def world(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
         return world_constants(scenario), inner_fences(scenario)
+
     return world

@@ -17,7 +17,8 @@ SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 #: The paper's three-dog world (scenarios/paper/three_dogs.yaml: 3 dogs, every feature group), as
 #: the keyword data in which it differs from the defaults.
 MULTI_DOG: dict[str, Any] = load_scenario(SCENARIOS / "paper" / "three_dogs.yaml").model_dump(
-    mode="json", exclude_defaults=True)
+    mode="json", exclude_defaults=True
+)
 
 
 def make_scenario(**data: Any) -> Scenario:

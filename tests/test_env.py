@@ -13,18 +13,17 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
+from helpers import SCENARIOS, make_scenario
 from pettingzoo.test import parallel_api_test
 
 from shepherd_pymunk.controllers.loading import load_controller
-from shepherd_pymunk.learning.env import HerdingEnv, HerdingEnvError, Layout, parallel_env
-from shepherd_pymunk.world.geometry import build_world
 from shepherd_pymunk.controllers.program import Program, evaluate
-from shepherd_pymunk.learning.registration import ENV_ID
-from shepherd_pymunk.world.rng import episode_seeds
-from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
 from shepherd_pymunk.engines.simulate import run_episodes, simulate
-
-from helpers import SCENARIOS, make_scenario
+from shepherd_pymunk.learning.env import HerdingEnv, HerdingEnvError, Layout, parallel_env
+from shepherd_pymunk.learning.registration import ENV_ID
+from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
+from shepherd_pymunk.world.geometry import build_world
+from shepherd_pymunk.world.rng import episode_seeds
 
 ONE_DOG, THREE_DOGS = SCENARIOS / "one_dog.yaml", SCENARIOS / "three_dogs.yaml"
 
@@ -69,10 +68,16 @@ def test_gymnasium_checker_passes(observation: str, engine: str, tmp_path, monke
     check_env(env.unwrapped)
 
 
-@pytest.mark.parametrize("scenario", [
-    {"feature_frame": "relative", "features": ["position", "nearest_free_sheep", "centre_of_mass", "steering_point"]},
-    {"dogs": {"count": 2}, "features": ["position", "other_dogs", "rank"], "feature_frame": "relative"},
-])
+@pytest.mark.parametrize(
+    "scenario",
+    [
+        {
+            "feature_frame": "relative",
+            "features": ["position", "nearest_free_sheep", "centre_of_mass", "steering_point"],
+        },
+        {"dogs": {"count": 2}, "features": ["position", "other_dogs", "rank"], "feature_frame": "relative"},
+    ],
+)
 def test_the_observation_space_holds_every_feature_option(scenario: dict) -> None:
     check_env(HerdingEnv(make_scenario(simulation={"steps": 200}, **scenario)), skip_render_check=True)
 
@@ -97,7 +102,7 @@ def test_the_vector_environment_is_the_engine() -> None:
     observation, _ = envs.reset(seed=3)
     first: dict[int, int] = {}
     for _ in range(scenario.simulation.steps):
-        observation, reward, terminated, truncated, infos = envs.step(np.stack([policy(o) for o in observation]))
+        observation, _reward, terminated, truncated, infos = envs.step(np.stack([policy(o) for o in observation]))
         for e in np.flatnonzero(terminated | truncated):
             first.setdefault(int(e), int(infos["captured"][e]))
     assert [first[e] for e in range(n)] == run_episodes(scenario, program, n, seed=3).captured.tolist()
@@ -105,10 +110,15 @@ def test_the_vector_environment_is_the_engine() -> None:
 
 def test_the_vector_environment_restarts_an_ended_episode_with_the_next_seed() -> None:
     steps = 3
-    envs = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode="vector_entry_point",
-                        scenario=make_scenario(simulation={"steps": steps}), observation="state")
+    envs = gym.make_vec(
+        ENV_ID,
+        num_envs=2,
+        vectorization_mode="vector_entry_point",
+        scenario=make_scenario(simulation={"steps": steps}),
+        observation="state",
+    )
     envs.reset(seed=8)
-    for step in range(steps):
+    for _step in range(steps):
         observation, _, terminated, truncated, infos = envs.step(np.zeros((2, 1, 2)))
     assert truncated.tolist() == [True, True] and not terminated.any()
     assert infos["_final_obs"].tolist() == [True, True]
@@ -141,12 +151,15 @@ def test_an_episode_seed_starts_that_episode() -> None:
 
 
 def test_all_sheep_captured_terminates_and_the_step_limit_truncates() -> None:
-    one_sheep = make_scenario(sheep={"count": 1, "spawn": {"x": [10, 12], "y": [26, 27]}, "v_max": 1.0},
-                              dogs={"spawn": {"x": [10, 12], "y": [40, 41]}}, simulation={"steps": 50})
+    one_sheep = make_scenario(
+        sheep={"count": 1, "spawn": {"x": [10, 12], "y": [26, 27]}, "v_max": 1.0},
+        dogs={"spawn": {"x": [10, 12], "y": [40, 41]}},
+        simulation={"steps": 50},
+    )
     env = HerdingEnv(one_sheep)
     env.reset(seed=0)
     up = np.array([[0.0, -6.0]])
-    for step in range(50):
+    for _step in range(50):
         _, reward, terminated, truncated, info = env.step(up)
         if terminated:
             break
@@ -158,8 +171,7 @@ def test_all_sheep_captured_terminates_and_the_step_limit_truncates() -> None:
 
 
 def test_pettingzoo_api_test_passes() -> None:
-    parallel_api_test(parallel_env(scenario=make_scenario(dogs={"count": 3}, simulation={"steps": 30})),
-                      num_cycles=40)
+    parallel_api_test(parallel_env(scenario=make_scenario(dogs={"count": 3}, simulation={"steps": 30})), num_cycles=40)
 
 
 def test_three_simple_dogs_through_pettingzoo_are_the_engine() -> None:
@@ -172,36 +184,45 @@ def test_three_simple_dogs_through_pettingzoo_are_the_engine() -> None:
         observations, _ = env.reset(seed=5 if episode == 0 else None)
         while env.agents:
             forces = policy(np.stack([observations[agent] for agent in env.agents]))
-            observations, rewards, _, _, infos = env.step(dict(zip(env.agents, forces)))
+            observations, _rewards, _, _, infos = env.step(dict(zip(env.agents, forces)))
         captured.append(infos["dog_0"]["captured"])
     assert captured == run_episodes(scenario, program, 2, seed=5).captured.tolist()
 
 
-@pytest.mark.parametrize(("arguments", "error", "message"), [
-    ({"scenario": {"sheep": {"cout": 3}}}, ScenarioError, r"sheep\.cout: unknown key"),
-    ({"observation": "pixels"}, HerdingEnvError, r"observation: must be one of features, state \(got 'pixels'\)"),
-    ({"engine": "box2d"}, HerdingEnvError, r"engine: must be one of kernel, pymunk"),
-    ({"render_mode": "ansi"}, HerdingEnvError, r"render_mode: must be one of rgb_array, rerun"),
-])
+@pytest.mark.parametrize(
+    ("arguments", "error", "message"),
+    [
+        ({"scenario": {"sheep": {"cout": 3}}}, ScenarioError, r"sheep\.cout: unknown key"),
+        ({"observation": "pixels"}, HerdingEnvError, r"observation: must be one of features, state \(got 'pixels'\)"),
+        ({"engine": "box2d"}, HerdingEnvError, r"engine: must be one of kernel, pymunk"),
+        ({"render_mode": "ansi"}, HerdingEnvError, r"render_mode: must be one of rgb_array, rerun"),
+    ],
+)
 def test_bad_arguments_raise_one_clear_error(arguments: dict, error: type, message: str) -> None:
     with pytest.raises(error, match=message):
         gym.make(ENV_ID, **arguments)
 
 
-@pytest.mark.parametrize(("arguments", "message"), [
-    ({"num_envs": 0}, r"num_envs: must be a positive integer \(got 0\)"),
-    ({"num_envs": 2, "engine": "pymunk"}, "engine: the vector environment runs on the kernel engine only"),
-])
+@pytest.mark.parametrize(
+    ("arguments", "message"),
+    [
+        ({"num_envs": 0}, r"num_envs: must be a positive integer \(got 0\)"),
+        ({"num_envs": 2, "engine": "pymunk"}, "engine: the vector environment runs on the kernel engine only"),
+    ],
+)
 def test_bad_vector_arguments_raise_one_clear_error(arguments: dict, message: str) -> None:
     with pytest.raises(HerdingEnvError, match=message):
         gym.make_vec(ENV_ID, vectorization_mode="vector_entry_point", **arguments)
 
 
-@pytest.mark.parametrize(("action", "message"), [
-    (np.zeros(2), r"action: must have shape \(1, 2\) \(a force \(fx, fy\) per dog\), got \(2,\)"),
-    (np.array([[np.nan, 0.0]]), "action: every force component must be finite"),
-    ([["a", 1]], "action: must be an array of numbers"),
-])
+@pytest.mark.parametrize(
+    ("action", "message"),
+    [
+        (np.zeros(2), r"action: must have shape \(1, 2\) \(a force \(fx, fy\) per dog\), got \(2,\)"),
+        (np.array([[np.nan, 0.0]]), "action: every force component must be finite"),
+        ([["a", 1]], "action: must be an array of numbers"),
+    ],
+)
 def test_bad_actions_raise_one_clear_error(action: object, message: str) -> None:
     env = HerdingEnv(ONE_DOG)
     env.reset(seed=0)
@@ -233,12 +254,12 @@ def test_the_package_imports_without_gymnasium() -> None:
 
 def test_the_readme_environment_examples_run(tmp_path, monkeypatch) -> None:
     text = (SCENARIOS.parent / "README.md").read_text(encoding="utf-8")
-    section = text[text.index("## Environments"):text.index("### A learned dog")]
+    section = text[text.index("## Environments") : text.index("### A learned dog")]
     examples = re.findall(r"```python\n(.*?)```", section, flags=re.DOTALL)
     assert len(examples) == 3
     shutil.copytree(SCENARIOS, tmp_path / "scenarios")
     monkeypatch.chdir(tmp_path)
     namespace: dict = {}
     for example in examples:  # each goes on from the one before, as a reader would
-        exec(compile(example, "README.md environments", "exec"), namespace)  # noqa: S102
+        exec(compile(example, "README.md environments", "exec"), namespace)
     assert namespace["observations"]["dog_0"].shape == (len(namespace["dogs"].env.layout.feature_names),)

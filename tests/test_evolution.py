@@ -16,31 +16,38 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from helpers import make_scenario, write_scenario
 
-from evolution.gp.algorithm import COLUMNS, Evolution, State
 from evolution.cli import EXIT_INTERRUPTED, run_command
+from evolution.gp.algorithm import COLUMNS, Evolution, State
 from evolution.gp.fitness import DaskBackend, LocalBackend, generation_fitness, validation_fitness
-from evolution.gp.streams import generation_stream
 from evolution.gp.primitives import encode
-from evolution.runs.errors import RunError
+from evolution.gp.streams import generation_stream
 from evolution.run import main
+from evolution.runs.errors import RunError
 from evolution.runs.rundir import load_checkpoint
 from evolution.runs.runner import RunInterrupted
 from evolution.runs.runner import evolve as evolve_run
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
-from shepherd_pymunk.world.rng import episode_seeds
-from shepherd_pymunk.scenario.schema import Scenario
 from shepherd_pymunk.engines.simulate import simulate
+from shepherd_pymunk.scenario.schema import Scenario
+from shepherd_pymunk.world.rng import episode_seeds
 
-from helpers import make_scenario, write_scenario
-
-SMALL = {"simulation": {"steps": 100}, "episodes": 2, "seed": 7,
-         "gp": {"population": 16, "generations": 4, "final_episodes": 50, "validation_episodes": 20}}
+SMALL = {
+    "simulation": {"steps": 100},
+    "episodes": 2,
+    "seed": 7,
+    "gp": {"population": 16, "generations": 4, "final_episodes": 50, "validation_episodes": 20},
+}
 # A run that cannot finish before it is stopped (about 0.1 s a generation); a stopped one is
 # resumed for a few generations more than it saved and compared with an uninterrupted run
 # of that length, so the tests do not depend on when the signal lands.
-ENDLESS = {"name": "endless", "episodes": 4, "seed": 3,
-           "gp": {"population": 30, "generations": 100_000, "final_episodes": 50, "validation_episodes": 20}}
+ENDLESS = {
+    "name": "endless",
+    "episodes": 4,
+    "seed": 3,
+    "gp": {"population": 30, "generations": 100_000, "final_episodes": 50, "validation_episodes": 20},
+}
 REPOSITORY = Path(__file__).resolve().parent.parent
 
 
@@ -83,16 +90,28 @@ def test_runs_do_not_depend_on_the_number_of_threads(small: Scenario, reference:
 
 
 @pytest.mark.slow
-def test_a_dask_cluster_gives_the_local_result(small: Scenario, reference: State, reference_best: str,
-                                               tmp_path: Path) -> None:
+def test_a_dask_cluster_gives_the_local_result(
+    small: Scenario, reference: State, reference_best: str, tmp_path: Path
+) -> None:
     from dask.distributed import Client, LocalCluster
 
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
         with Client(cluster) as client:
             assert trace(evolve(small, DaskBackend(small, client))) == trace(reference)
         run = tmp_path / "run"
-        assert main([str(write_scenario(tmp_path, SMALL)), "--out", str(run), "--quiet",
-                     "--dask", cluster.scheduler_address]) == 0
+        assert (
+            main(
+                [
+                    str(write_scenario(tmp_path, SMALL)),
+                    "--out",
+                    str(run),
+                    "--quiet",
+                    "--dask",
+                    cluster.scheduler_address,
+                ]
+            )
+            == 0
+        )
     assert (run / "best.txt").read_text().strip() == reference_best
     assert yaml.safe_load((run / "scenario.yaml").read_text())["parallel"]["backend"] == "dask"
 
@@ -139,8 +158,17 @@ def test_the_run_directory(tmp_path: Path, capsys: pytest.CaptureFixture[str], r
     scenario = write_scenario(tmp_path, SMALL)
     run = tmp_path / "run"
     assert main([str(scenario), "--out", str(run), "--workers", "1"]) == 0
-    names = {"scenario.yaml", "logbook.csv", "logbook.json", "best.txt", "best_simplified.txt", "halloffame.txt",
-             "fitness.png", "checkpoint.pkl", "summary.json"}
+    names = {
+        "scenario.yaml",
+        "logbook.csv",
+        "logbook.json",
+        "best.txt",
+        "best_simplified.txt",
+        "halloffame.txt",
+        "fitness.png",
+        "checkpoint.pkl",
+        "summary.json",
+    }
     assert names <= {path.name for path in run.iterdir()}
     with open(run / "logbook.csv", newline="") as handle:
         rows = list(csv.DictReader(handle))
@@ -173,16 +201,18 @@ def command(*args: str) -> list[str]:
 def stop_midway(arguments: list[str], run: Path, signal_number: int) -> tuple[subprocess.CompletedProcess, int]:
     """Start the command on an endless run, send `signal_number` once a checkpoint exists,
     wait, and return the process and the latest generation its checkpoint holds."""
-    process = subprocess.Popen(command(*arguments), cwd=REPOSITORY, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                               text=True)
+    process = subprocess.Popen(
+        command(*arguments), cwd=REPOSITORY, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
     while not (run / "checkpoint.pkl").exists():
         assert process.poll() is None, process.communicate()
         time.sleep(0.005)
     process.send_signal(signal_number)
     stdout, stderr = process.communicate(timeout=300)
     assert not (run / "summary.json").exists()
-    return subprocess.CompletedProcess(process.args, process.returncode, stdout, stderr), \
-        load_checkpoint(run).generation
+    return subprocess.CompletedProcess(process.args, process.returncode, stdout, stderr), load_checkpoint(
+        run
+    ).generation
 
 
 def uninterrupted(folder: Path, generations: int) -> Path:
@@ -195,8 +225,9 @@ def assert_same_run(run: Path, reference: Path) -> None:
     for name in ("best.txt", "halloffame.txt"):
         assert (run / name).read_text() == (reference / name).read_text()
     rows = [{k: v for k, v in row.items() if k != "seconds"} for row in json.loads((run / "logbook.json").read_text())]
-    expected = [{k: v for k, v in row.items() if k != "seconds"}
-                for row in json.loads((reference / "logbook.json").read_text())]
+    expected = [
+        {k: v for k, v in row.items() if k != "seconds"} for row in json.loads((reference / "logbook.json").read_text())
+    ]
     assert rows == expected
     summary, reference_summary = (json.loads((path / "summary.json").read_text()) for path in (run, reference))
     assert summary["best_fitness"] == reference_summary["best_fitness"]
@@ -205,8 +236,7 @@ def assert_same_run(run: Path, reference: Path) -> None:
 @pytest.mark.slow
 def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path: Path) -> None:
     run = tmp_path / "run"
-    _, saved = stop_midway([str(write_scenario(tmp_path, ENDLESS)), "--out", str(run), "--quiet"], run,
-                           signal.SIGKILL)
+    _, saved = stop_midway([str(write_scenario(tmp_path, ENDLESS)), "--out", str(run), "--quiet"], run, signal.SIGKILL)
     generations = saved + 3
     assert main(["--resume", str(run), "--generations", str(generations), "--quiet"]) == 0
     assert_same_run(run, uninterrupted(tmp_path, generations))
@@ -226,6 +256,7 @@ def test_ctrl_c_saves_and_says_how_to_resume(tmp_path: Path) -> None:
 
 def test_an_interrupted_run_keeps_what_it_saved(tmp_path: Path) -> None:
     """Ctrl-C inside a generation's callbacks: RunInterrupted names the saved generation."""
+
     def interrupt_at_two(state: State) -> None:
         if state.generation == 2:
             raise KeyboardInterrupt
@@ -250,24 +281,33 @@ def test_a_finished_run_can_be_extended(tmp_path: Path) -> None:
 
 def test_a_bad_gp_section_is_refused_in_one_line(tmp_path: Path) -> None:
     scenario = write_scenario(tmp_path, {"name": "bad", "gp": {"population": 1}})
-    result = subprocess.run(command(str(scenario), "--out", str(tmp_path / "run")), cwd=REPOSITORY, capture_output=True,
-                            text=True, timeout=120)
+    result = subprocess.run(
+        command(str(scenario), "--out", str(tmp_path / "run")),
+        cwd=REPOSITORY,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert result.returncode == 2
     assert result.stderr.count("\n") == 1 and result.stderr.startswith("error: ") and "gp.population" in result.stderr
     assert not (tmp_path / "run").exists()
 
 
-@pytest.mark.parametrize("data, arguments, words", [
-    ({"gp": {"functions": ["add", "pow"]}}, [], "gp.functions"),
-    ({"gp": {"ramp_depth": 12}}, [], "gp.ramp_depth"),
-    ({"gp": {"p_mutation": 1.5}}, [], "gp.p_mutation"),
-    ({"gp": {"max_depht": 5}}, [], "gp.max_depht: unknown key"),
-    ({}, ["--generations", "0"], "gp.generations"),
-    ({}, ["--workers", "99"], "workers: must be between 1 and"),
-    ({}, ["--resume"], "no checkpoint.pkl here"),
-])
-def test_bad_input_is_one_line_and_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str], data: dict,
-                                          arguments: list[str], words: str) -> None:
+@pytest.mark.parametrize(
+    "data, arguments, words",
+    [
+        ({"gp": {"functions": ["add", "pow"]}}, [], "gp.functions"),
+        ({"gp": {"ramp_depth": 12}}, [], "gp.ramp_depth"),
+        ({"gp": {"p_mutation": 1.5}}, [], "gp.p_mutation"),
+        ({"gp": {"max_depht": 5}}, [], "gp.max_depht: unknown key"),
+        ({}, ["--generations", "0"], "gp.generations"),
+        ({}, ["--workers", "99"], "workers: must be between 1 and"),
+        ({}, ["--resume"], "no checkpoint.pkl here"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], data: dict, arguments: list[str], words: str
+) -> None:
     scenario = write_scenario(tmp_path, {"name": "bad", **data})
     with pytest.raises(SystemExit) as exit_:
         run_command(main, [str(scenario), "--out", str(tmp_path / "run"), *arguments])
@@ -275,12 +315,15 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path: Path, capsys: pytest.Capture
     assert exit_.value.code == 2 and error.count("\n") == 1 and words in error, error
 
 
-def test_a_run_directory_is_not_overwritten_nor_resumed_with_other_settings(tmp_path: Path,
-                                                                            capsys: pytest.CaptureFixture[str]) -> None:
+def test_a_run_directory_is_not_overwritten_nor_resumed_with_other_settings(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     scenario = write_scenario(tmp_path, SMALL)
     assert main([str(scenario), "--out", str(tmp_path / "run"), "--quiet"]) == 0
-    for arguments in ([str(scenario), "--out", str(tmp_path / "run")],
-                      ["--resume", str(tmp_path / "run"), "--seed", "4"]):
+    for arguments in (
+        [str(scenario), "--out", str(tmp_path / "run")],
+        ["--resume", str(tmp_path / "run"), "--seed", "4"],
+    ):
         with pytest.raises(SystemExit) as exit_:
             run_command(main, arguments)
         assert exit_.value.code == 2
@@ -289,8 +332,23 @@ def test_a_run_directory_is_not_overwritten_nor_resumed_with_other_settings(tmp_
 
 
 def test_help() -> None:
-    result = subprocess.run(command("--help"), cwd=REPOSITORY, capture_output=True, text=True, timeout=120,
-                            env={**os.environ, "COLUMNS": "120"})
-    for option in ("--out", "--generations", "--population", "--seed", "--engine", "--workers", "--resume",
-                   "--quiet", "--dask"):
+    result = subprocess.run(
+        command("--help"),
+        cwd=REPOSITORY,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env={**os.environ, "COLUMNS": "120"},
+    )
+    for option in (
+        "--out",
+        "--generations",
+        "--population",
+        "--seed",
+        "--engine",
+        "--workers",
+        "--resume",
+        "--quiet",
+        "--dask",
+    ):
         assert option in result.stdout

@@ -7,14 +7,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from helpers import MULTI_DOG, make_scenario
 
 from shepherd_pymunk.controllers.loading import load_controller
+from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.scenario.schema import all_feature_names
 from shepherd_pymunk.world.geometry import build_world
 from shepherd_pymunk.world.rules import dog_features
-from shepherd_pymunk.scenario.schema import all_feature_names
-from shepherd_pymunk.engines.simulate import run_episodes
-
-from helpers import MULTI_DOG, make_scenario
 
 DOGS = np.array([[10.0, 40.0], [20.0, 30.0], [90.0, 90.0]])
 SHEEP = np.array([[50.0, 60.0], [0.0, 0.0], [70.0, 80.0]])  # sheep 1 is captured, at the pen's corner
@@ -77,6 +76,8 @@ def test_simple_dog_reads_the_relative_frame_back(compiled: None) -> None:
         absolute = make_scenario(**data)
         relative = make_scenario(**data, feature_frame="relative")
         assert "add(nfs_x, dog_x)" in load_controller("simple-dog", relative).text
-        results = [run_episodes(scenario, load_controller("simple-dog", scenario), 300, seed=4).captured
-                   for scenario in (absolute, relative)]
+        results = [
+            run_episodes(scenario, load_controller("simple-dog", scenario), 300, seed=4).captured
+            for scenario in (absolute, relative)
+        ]
         np.testing.assert_array_equal(*results)

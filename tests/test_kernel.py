@@ -5,27 +5,36 @@ independent, and reproduces the baselines' captured fractions within statistical
 from __future__ import annotations
 
 import math
-from typing import Iterator
+from collections.abc import Iterator
 
 import numba
 import numpy as np
 import pytest
-
-from shepherd_pymunk.controllers.loading import load_controller, program_from_text
-from shepherd_pymunk.engines.episodes import EpisodeResults
-from shepherd_pymunk.world.geometry import inner_fences, world_constants
-from shepherd_pymunk.controllers.program import Program
-from shepherd_pymunk.world.rng import episode_seeds
-from shepherd_pymunk.world.rules import (accelerate, capture, controls_workspace, dog_forces, forces_workspace, move,
-                                   sheep_forces, spawn)
-from shepherd_pymunk.scenario.schema import Scenario, all_feature_names
-from shepherd_pymunk.engines.simulate import run_episodes, simulate
-
 from helpers import MULTI_DOG, make_scenario, rng
 
+from shepherd_pymunk.controllers.loading import load_controller, program_from_text
+from shepherd_pymunk.controllers.program import Program
+from shepherd_pymunk.engines.episodes import EpisodeResults
+from shepherd_pymunk.engines.simulate import run_episodes, simulate
+from shepherd_pymunk.scenario.schema import Scenario, all_feature_names
+from shepherd_pymunk.world.geometry import inner_fences, world_constants
+from shepherd_pymunk.world.rng import episode_seeds
+from shepherd_pymunk.world.rules import (
+    accelerate,
+    capture,
+    controls_workspace,
+    dog_forces,
+    forces_workspace,
+    move,
+    sheep_forces,
+    spawn,
+)
+
 #: Drives each dog toward its steering point, pushed apart from the next dog: reads every group.
-MULTI_DOG_PROGRAM = ("pair(add(sub(steer_x, dog_x), mul(0.05, sub(dog_x, other1_x))), "
-                     "qif(com_y, dog_y, sub(steer_y, dog_y), sub(nfs_y, other2_y)))")
+MULTI_DOG_PROGRAM = (
+    "pair(add(sub(steer_x, dog_x), mul(0.05, sub(dog_x, other1_x))), "
+    "qif(com_y, dog_y, sub(steer_y, dog_y), sub(nfs_y, other2_y)))"
+)
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -33,19 +42,25 @@ def _warm(compiled: None) -> None:
     """Every test here runs the compiled kernel."""
 
 
-def run(scenario: Scenario, program: Program | str, episodes: int, seed: int = 1,
-        trajectories: bool = False) -> EpisodeResults:
+def run(
+    scenario: Scenario, program: Program | str, episodes: int, seed: int = 1, trajectories: bool = False
+) -> EpisodeResults:
     """run_episodes on the kernel, with a baseline name or program text for `program`."""
     if isinstance(program, str):
-        program = load_controller(program, scenario) if program in ("simple-dog", "rand-dog") \
+        program = (
+            load_controller(program, scenario)
+            if program in ("simple-dog", "rand-dog")
             else program_from_text(program, scenario)
+        )
     return run_episodes(scenario, program, episodes, seed=seed, engine="kernel", trajectories=trajectories)
 
 
 # --- the kernel is docs/world.md#step-order, rule by rule ---
 
-def reference_episode(scenario: Scenario, program: Program, seed: int, steps: int
-                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+
+def reference_episode(
+    scenario: Scenario, program: Program, seed: int, steps: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """docs/world.md#step-order, composed in Python from the public rules.
 
     Returns the sheep and dog positions of every frame and each sheep's capture frame.
@@ -75,18 +90,22 @@ def reference_episode(scenario: Scenario, program: Program, seed: int, steps: in
     return np.array(sheep_track), np.array(dog_track), captured_at
 
 
-@pytest.mark.parametrize(("overrides", "controller"), [
-    ({}, "simple-dog"),
-    (MULTI_DOG, MULTI_DOG_PROGRAM),
-    ({"sheep": {"count": 30, "spawn": {"x": [2, 40], "y": [26, 45]}}}, "simple-dog"),  # at the entrance
-])
+@pytest.mark.parametrize(
+    ("overrides", "controller"),
+    [
+        ({}, "simple-dog"),
+        (MULTI_DOG, MULTI_DOG_PROGRAM),
+        ({"sheep": {"count": 30, "spawn": {"x": [2, 40], "y": [26, 45]}}}, "simple-dog"),  # at the entrance
+    ],
+)
 def test_kernel_composes_the_rules_in_spec_order(overrides: dict, controller: str) -> None:
     # Zero jitter makes every fence reset deterministic, so that the comparison does not
     # depend on the order in which the kernel draws its fence offsets.
     steps = 200
     scenario = make_scenario(**overrides, simulation={"steps": steps, "fence_jitter": 0.0})
-    program = load_controller(controller, scenario) if controller == "simple-dog" \
-        else program_from_text(controller, scenario)
+    program = (
+        load_controller(controller, scenario) if controller == "simple-dog" else program_from_text(controller, scenario)
+    )
     result = run(scenario, program, 3, seed=5, trajectories=True)
     for episode, seed in enumerate(episode_seeds(5, 3)):
         sheep, dogs, captured_at = reference_episode(scenario, program, int(seed), steps)
@@ -99,13 +118,20 @@ def test_kernel_composes_the_rules_in_spec_order(overrides: dict, controller: st
 
 # --- non-finite controller output is no force ---
 
-@pytest.mark.parametrize(("wild", "tame"), [
-    ("pair(mul(1e308, 1e308), sub(mul(1e308, 1e308), mul(1e308, 1e308)))", "pair(0.0, 0.0)"),  # inf, nan
-    ("pair(div(1.0, 0.0), mul(1e308, 1e308))", "pair(1.0, 0.0)"),  # protected 1, inf
-    ("pair(neg(mul(1e308, 1e308)), 2.0)", "pair(0.0, 2.0)"),  # -inf
-    ("pair(qif(dog_x, 50.0, mul(1e308, 1e308), -1.0), qif(nfs_y, dog_y, 1.0, div(mul(1e308, 1e308), "
-     "mul(1e308, 1e308))))", "pair(qif(dog_x, 50.0, 0.0, -1.0), qif(nfs_y, dog_y, 1.0, 0.0))"),  # sometimes
-])
+
+@pytest.mark.parametrize(
+    ("wild", "tame"),
+    [
+        ("pair(mul(1e308, 1e308), sub(mul(1e308, 1e308), mul(1e308, 1e308)))", "pair(0.0, 0.0)"),  # inf, nan
+        ("pair(div(1.0, 0.0), mul(1e308, 1e308))", "pair(1.0, 0.0)"),  # protected 1, inf
+        ("pair(neg(mul(1e308, 1e308)), 2.0)", "pair(0.0, 2.0)"),  # -inf
+        (
+            "pair(qif(dog_x, 50.0, mul(1e308, 1e308), -1.0), qif(nfs_y, dog_y, 1.0, div(mul(1e308, 1e308), "
+            "mul(1e308, 1e308))))",
+            "pair(qif(dog_x, 50.0, 0.0, -1.0), qif(nfs_y, dog_y, 1.0, 0.0))",
+        ),  # sometimes
+    ],
+)
 def test_non_finite_output_counts_as_zero_force(scenario: Scenario, wild: str, tame: str) -> None:
     wild_run = run(scenario, wild, 10, trajectories=True)
     tame_run = run(scenario, tame, 10, trajectories=True)
@@ -118,11 +144,15 @@ def test_non_finite_output_counts_as_zero_force(scenario: Scenario, wild: str, t
 
 # --- trajectories are consistent ---
 
-@pytest.mark.parametrize(("overrides", "controller"), [
-    ({}, "simple-dog"),
-    ({}, "rand-dog"),
-    (MULTI_DOG, MULTI_DOG_PROGRAM),
-])
+
+@pytest.mark.parametrize(
+    ("overrides", "controller"),
+    [
+        ({}, "simple-dog"),
+        ({}, "rand-dog"),
+        (MULTI_DOG, MULTI_DOG_PROGRAM),
+    ],
+)
 def test_trajectories_are_consistent(overrides: dict, controller: str) -> None:
     scenario = make_scenario(**overrides)
     result = run(scenario, controller, 12, seed=3, trajectories=True)
@@ -156,10 +186,11 @@ def test_trajectories_are_consistent(overrides: dict, controller: str) -> None:
             moving = np.flatnonzero(free_frames[1:]) + 1  # frames it is still free after its step
             steps = np.hypot(*(path[moving] - path[moving - 1]).T)
             assert (steps <= v_s + 2 * jitter).all()
-    assert 0 <= result.captured.min() and result.captured.max() <= scenario.sheep.count
+    assert result.captured.min() >= 0 and result.captured.max() <= scenario.sheep.count
 
 
 # --- reproducibility ---
+
 
 def test_same_seed_same_result(scenario: Scenario) -> None:
     first = run(scenario, "rand-dog", 30, seed=11, trajectories=True)
@@ -229,7 +260,8 @@ def test_baselines_match_the_original_implementation(scenario: Scenario, control
     expected = ORIGINAL[controller][0]
     assert abs(result.mean - expected) <= tolerance(result, controller), (
         f"{controller}: {result.mean:.4f} +- {result.sem:.4f}, original {expected} "
-        f"(tolerance {tolerance(result, controller):.4f})")
+        f"(tolerance {tolerance(result, controller):.4f})"
+    )
 
 
 @pytest.mark.parametrize("controller", ["simple-dog", "rand-dog"])

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import random
 
+from helpers import make_scenario
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -12,8 +13,6 @@ from evolution.gp.operators import breed, crossover, full_tree, grown_tree, init
 from evolution.gp.primitives import Individual, language
 from evolution.gp.selection import tournament
 from shepherd_pymunk.scenario.schema import GP
-
-from helpers import make_scenario
 
 SETTINGS = GP(max_depth=6, ramp_depth=3, population=20)
 LANG = language(make_scenario(gp=SETTINGS.model_dump()))
@@ -75,7 +74,7 @@ def test_mutation_keeps_the_root_the_types_and_the_depth_limit(seed: int) -> Non
     # Exactly the subtree at a node below the root changed.
     replaced = parent.searchSubtree(index)
     grown = len(child) - (len(parent) - (replaced.stop - index))
-    assert child[:index] == parent[:index] and child[index + grown:] == parent[replaced.stop:]
+    assert child[:index] == parent[:index] and child[index + grown :] == parent[replaced.stop :]
     assert child.searchSubtree(index).stop == index + grown
 
 
@@ -90,8 +89,10 @@ def test_crossover_discards_and_counts_children_deeper_than_max_depth(seed: int)
     replay.setstate(rng.getstate())
     i, j = replay.randrange(1, len(first)), replay.randrange(1, len(second))
     a, b = first.searchSubtree(i), second.searchSubtree(j)
-    naive = [Individual(first[:a.start] + second[b] + first[a.stop:]),
-             Individual(second[:b.start] + first[a] + second[b.stop:])]
+    naive = [
+        Individual(first[: a.start] + second[b] + first[a.stop :]),
+        Individual(second[: b.start] + first[a] + second[b.stop :]),
+    ]
     kept, discarded = crossover(first, second, SETTINGS.max_depth, rng)
     assert [str(c) for c in kept] == [str(c) for c in naive if c.height <= SETTINGS.max_depth]
     assert discarded == sum(c.height > SETTINGS.max_depth for c in naive) == 2 - len(kept)

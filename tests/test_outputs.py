@@ -5,19 +5,22 @@ from __future__ import annotations
 
 import errno
 import os
+from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Callable, Sequence
 
 import pytest
+from helpers import write_scenario
 
 from evolution import paper, render, replay, run
 from evolution.cli import run_command
 from shepherd_pymunk.outputs import atomic
 
-from helpers import write_scenario
-
-SMALL = {"name": "small", "simulation": {"steps": 50}, "episodes": 2,
-         "gp": {"population": 8, "generations": 2, "final_episodes": 20, "validation_episodes": 10}}
+SMALL = {
+    "name": "small",
+    "simulation": {"steps": 50},
+    "episodes": 2,
+    "gp": {"population": 8, "generations": 2, "final_episodes": 20, "validation_episodes": 10},
+}
 # A folder nobody may create anything in, not even root.
 UNWRITABLE = Path("/sys/shepherd-gp-test")
 
@@ -32,8 +35,7 @@ def scenario(tmp_path: Path) -> Path:
     return write_scenario(tmp_path, SMALL)
 
 
-def failure(main: Callable[[Sequence[str] | None], int], argv: list[str],
-            capsys: pytest.CaptureFixture[str]) -> str:
+def failure(main: Callable[[Sequence[str] | None], int], argv: list[str], capsys: pytest.CaptureFixture[str]) -> str:
     """The one error line a command prints as it exits with status 2."""
     with pytest.raises(SystemExit) as exit_:
         run_command(main, argv)
@@ -51,14 +53,17 @@ def outputs(tmp_path: Path) -> dict[str, tuple[Path, str]]:
     """Each class of bad output path, with the words its error must contain."""
     a_file = tmp_path / "a-file"
     a_file.write_text("not a folder\n", encoding="utf-8")
-    return {"existing file": (a_file, "is a file, not a folder"),
-            "under a file": (a_file / "inside", "a-file is a file"),
-            "unwritable folder": (UNWRITABLE / "inside", "cannot create the folder")}
+    return {
+        "existing file": (a_file, "is a file, not a folder"),
+        "under a file": (a_file / "inside", "a-file is a file"),
+        "unwritable folder": (UNWRITABLE / "inside", "cannot create the folder"),
+    }
 
 
 @pytest.mark.parametrize("case", ["existing file", "under a file", "unwritable folder"])
-def test_a_run_folder_that_cannot_be_written(case: str, tmp_path: Path, scenario: Path,
-                                             capsys: pytest.CaptureFixture[str]) -> None:
+def test_a_run_folder_that_cannot_be_written(
+    case: str, tmp_path: Path, scenario: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     out, words = outputs(tmp_path)[case]
     before = files_below(tmp_path)
     error = failure(run.main, [str(scenario), "--out", str(out), "--quiet"], capsys)
@@ -76,8 +81,13 @@ def test_a_run_folder_holding_another_run(tmp_path: Path, scenario: Path, capsys
 
 
 @pytest.mark.parametrize("failing_write", [1, 4])
-def test_a_full_disk(failing_write: int, tmp_path: Path, scenario: Path, capsys: pytest.CaptureFixture[str],
-                     monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_full_disk(
+    failing_write: int,
+    tmp_path: Path,
+    scenario: Path,
+    capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
     """The disk fills up at the first write, or in the middle of the run: the error names the
     file, and what is on disk is whole (an earlier checkpoint, never part of one)."""
     writes = []
@@ -101,15 +111,18 @@ def test_a_full_disk(failing_write: int, tmp_path: Path, scenario: Path, capsys:
 
 @pytest.mark.parametrize("case", ["existing folder", "under a file", "unwritable folder"])
 @pytest.mark.parametrize("command", ["replay", "render"])
-def test_a_recording_or_picture_that_cannot_be_written(command: str, case: str, tmp_path: Path, scenario: Path,
-                                                        capsys: pytest.CaptureFixture[str]) -> None:
+def test_a_recording_or_picture_that_cannot_be_written(
+    command: str, case: str, tmp_path: Path, scenario: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     suffix = ".rrd" if command == "replay" else ".png"
     a_file = tmp_path / "a-file"
     a_file.write_text("x\n", encoding="utf-8")
     (tmp_path / f"folder{suffix}").mkdir()
-    out, words = {"existing folder": (tmp_path / f"folder{suffix}", "is a folder, not a file"),
-                  "under a file": (a_file / f"x{suffix}", "a-file is a file"),
-                  "unwritable folder": (UNWRITABLE / f"x{suffix}", "cannot create the folder")}[case]
+    out, words = {
+        "existing folder": (tmp_path / f"folder{suffix}", "is a folder, not a file"),
+        "under a file": (a_file / f"x{suffix}", "a-file is a file"),
+        "unwritable folder": (UNWRITABLE / f"x{suffix}", "cannot create the folder"),
+    }[case]
     main = replay.main if command == "replay" else render.main
     before = files_below(tmp_path)
     error = failure(main, [str(scenario), "--controller", "simple-dog", "--out", str(out)], capsys)
@@ -118,8 +131,7 @@ def test_a_recording_or_picture_that_cannot_be_written(command: str, case: str, 
 
 
 @pytest.mark.parametrize("case", ["existing file", "under a file", "unwritable folder"])
-def test_a_report_folder_that_cannot_be_written(case: str, tmp_path: Path,
-                                                capsys: pytest.CaptureFixture[str]) -> None:
+def test_a_report_folder_that_cannot_be_written(case: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out, words = outputs(tmp_path)[case]
     before = files_below(tmp_path)
     error = failure(paper.main, ["--quick", "--out", str(out)], capsys)

@@ -12,7 +12,6 @@ from evolution import paper
 from evolution.studies.experiments import Experiment
 from evolution.studies.report import CONTROLLERS, FIGURES, VARIANTS
 
-
 pytestmark = pytest.mark.slow  # every test here runs the reproduction end to end
 
 
@@ -67,8 +66,11 @@ def test_one_failure_keeps_the_others(tmp_path: Path, monkeypatch) -> None:
         raise RuntimeError(f"{experiment.name} broke")
 
     monkeypatch.setattr(paper.Paper, "baseline", broken)
-    monkeypatch.setattr(paper, "QUICK", paper.Sizes(episodes=20, one_dog=(6, 2), three_dogs=(6, 1),
-                                                   split_generations=1, validation_episodes=5))
+    monkeypatch.setattr(
+        paper,
+        "QUICK",
+        paper.Sizes(episodes=20, one_dog=(6, 2), three_dogs=(6, 1), split_generations=1, validation_episodes=5),
+    )
     out = tmp_path / "report"
     assert paper.main(["--quick", "--out", str(out)]) == 1
     results = json.loads((out / "results.json").read_text())["experiments"]

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from deap import gp
+from helpers import MULTI_DOG, make_scenario, rng
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -20,8 +21,6 @@ from evolution.gp.primitives import Individual, Language, constant_node, encode,
 from shepherd_pymunk.controllers.loading import feature_index, program_from_text
 from shepherd_pymunk.controllers.program import ProgramError, evaluate
 from shepherd_pymunk.scenario.schema import Scenario, all_feature_names
-
-from helpers import MULTI_DOG, make_scenario, rng
 
 ONE_DOG = Scenario()
 THREE_DOGS = make_scenario(**MULTI_DOG)
@@ -40,8 +39,9 @@ def subtrees(draw: st.DrawFn, lang: Language, depth: int) -> list:
     if depth == 0 or draw(st.booleans()):
         if draw(st.booleans()):
             return [draw(st.sampled_from(lang.leaves[:-1]))]
-        value = draw(st.one_of(st.sampled_from([0.0, -0.0, 1.0, 1e300]), st.floats(allow_nan=False,
-                                                                                allow_infinity=False)))
+        value = draw(
+            st.one_of(st.sampled_from([0.0, -0.0, 1.0, 1e300]), st.floats(allow_nan=False, allow_infinity=False))
+        )
         return [constant_node(value)]
     function = draw(st.sampled_from(lang.functions))
     nodes = [function]
@@ -135,7 +135,7 @@ def test_text_with_unknown_names_is_refused() -> None:
 
 def test_constants_print_in_a_form_the_parser_reads() -> None:
     lang = language(ONE_DOG)
-    for value in (0.1, -3.0, 1e-7, -2.5e+200, 123456789.123):
+    for value in (0.1, -3.0, 1e-7, -2.5e200, 123456789.123):
         tree = Individual([lang.root, constant_node(value), lang.leaves[0]])
         assert program_from_text(str(tree), ONE_DOG).args[1] == value
 

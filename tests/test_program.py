@@ -4,31 +4,39 @@ property tests of parse-then-evaluate against a plain-Python reference evaluator
 from __future__ import annotations
 
 import math
-from typing import Union
 
 import numpy as np
 import pytest
+from helpers import MULTI_DOG, make_scenario, rng
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from shepherd_pymunk.controllers.loading import feature_index, program_from_text
-from shepherd_pymunk.controllers.program import (FUNCTION_OPCODES, NOISE_HALF_WIDTH, Program, ProgramError, evaluate,
-                                     parse_program)
-from shepherd_pymunk.world.rng import next_u64
+from shepherd_pymunk.controllers.program import (
+    FUNCTION_OPCODES,
+    NOISE_HALF_WIDTH,
+    Program,
+    ProgramError,
+    evaluate,
+    parse_program,
+)
 from shepherd_pymunk.scenario.schema import Scenario, all_feature_names
-
-from helpers import MULTI_DOG, make_scenario, rng
+from shepherd_pymunk.world.rng import next_u64
 
 #: The one-dog layout (all groups are computed; the default scenario enables four).
 LAYOUT = all_feature_names(1)  # dog_x, dog_y, nfs_x, nfs_y, com_x, com_y, steer_x, steer_y
 INDEX = feature_index(Scenario())
 FEATURES = np.array([1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0])
 
-Tree = Union[float, str, tuple]
+Tree = float | str | tuple
 
 
-def run(text: str, features: np.ndarray = FEATURES, index: dict[str, int] = INDEX, seed: int = 1,
-        ) -> tuple[float, float]:
+def run(
+    text: str,
+    features: np.ndarray = FEATURES,
+    index: dict[str, int] = INDEX,
+    seed: int = 1,
+) -> tuple[float, float]:
     """Parse `text` and evaluate it once on `features` with the compiled evaluator."""
     program = parse_program(text, index)
     stack = np.empty(program.stack_size)
@@ -42,28 +50,35 @@ def _warm(compiled: None) -> None:
 
 # --- operator semantics, by hand ---
 
-@pytest.mark.parametrize(("text", "expected"), [
-    ("pair(add(2.5, 4.0), mul(3.0, -2.0))", (6.5, -6.0)),
-    ("pair(sub(5.0, 3.0), neg(4.0))", (2.0, -4.0)),  # sub(a, b) = a - b, not b - a
-    ("pair(sub(dog_x, nfs_x), sub(nfs_y, dog_y))", (1.0 - 3.0, 4.0 - 2.0)),
-    ("pair(neg(neg(-7.0)), neg(sub(1.0, 9.0)))", (-7.0, 8.0)),
-    ("pair(div(6.0, 3.0), div(3.0, 6.0))", (2.0, 0.5)),  # div(a, b) = a / b
-    ("pair(div(3.0, 0.0), div(0.0, 0.0))", (1.0, 1.0)),  # protected: divisor 0 gives 1
-    ("pair(div(5.0, -0.0), div(dog_x, sub(nfs_x, 3.0)))", (1.0, 1.0)),  # -0.0 and a computed 0
-    ("pair(qif(1.0, 2.0, 10.0, 20.0), qif(2.0, 1.0, 10.0, 20.0))", (10.0, 20.0)),  # c if a <= b else d
-    ("pair(qif(2.0, 2.0, 10.0, 20.0), qif(dog_y, dog_x, 10.0, 20.0))", (10.0, 20.0)),  # equal: c
-    ("pair(nfs_x, dog_y)", (3.0, 2.0)),  # features read by index, output order (x, y)
-    ("pair(nfs_y, dog_x)", (4.0, 1.0)),
-    ("pair(  add( dog_x ,nfs_y ) ,\n 1e1 )", (5.0, 10.0)),  # whitespace and exponents
-])
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("pair(add(2.5, 4.0), mul(3.0, -2.0))", (6.5, -6.0)),
+        ("pair(sub(5.0, 3.0), neg(4.0))", (2.0, -4.0)),  # sub(a, b) = a - b, not b - a
+        ("pair(sub(dog_x, nfs_x), sub(nfs_y, dog_y))", (1.0 - 3.0, 4.0 - 2.0)),
+        ("pair(neg(neg(-7.0)), neg(sub(1.0, 9.0)))", (-7.0, 8.0)),
+        ("pair(div(6.0, 3.0), div(3.0, 6.0))", (2.0, 0.5)),  # div(a, b) = a / b
+        ("pair(div(3.0, 0.0), div(0.0, 0.0))", (1.0, 1.0)),  # protected: divisor 0 gives 1
+        ("pair(div(5.0, -0.0), div(dog_x, sub(nfs_x, 3.0)))", (1.0, 1.0)),  # -0.0 and a computed 0
+        ("pair(qif(1.0, 2.0, 10.0, 20.0), qif(2.0, 1.0, 10.0, 20.0))", (10.0, 20.0)),  # c if a <= b else d
+        ("pair(qif(2.0, 2.0, 10.0, 20.0), qif(dog_y, dog_x, 10.0, 20.0))", (10.0, 20.0)),  # equal: c
+        ("pair(nfs_x, dog_y)", (3.0, 2.0)),  # features read by index, output order (x, y)
+        ("pair(nfs_y, dog_x)", (4.0, 1.0)),
+        ("pair(  add( dog_x ,nfs_y ) ,\n 1e1 )", (5.0, 10.0)),  # whitespace and exponents
+    ],
+)
 def test_operators(text: str, expected: tuple[float, float]) -> None:
     assert run(text) == pytest.approx(expected, rel=1e-15)
 
 
-@pytest.mark.parametrize("features", [
-    np.array([math.nan, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]),  # a <= b with a NaN
-    np.array([1.0, math.nan, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]),  # a <= b with b NaN
-])
+@pytest.mark.parametrize(
+    "features",
+    [
+        np.array([math.nan, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]),  # a <= b with a NaN
+        np.array([1.0, math.nan, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]),  # a <= b with b NaN
+    ],
+)
 def test_qif_with_nan_takes_the_else_branch(features: np.ndarray) -> None:
     fx, fy = run("pair(qif(dog_x, dog_y, 10.0, 20.0), qif(dog_y, dog_x, 10.0, 20.0))", features)
     assert (fx, fy) == (20.0, 20.0)
@@ -97,38 +112,44 @@ def test_program_from_text_uses_the_scenario_layout() -> None:
     layout = all_feature_names(3)
     stack = np.empty(program.stack_size)
     assert evaluate(program.code, program.code_args, features, stack, rng(0)) == (
-        layout.index("com_x"), layout.index("steer_y"))
+        layout.index("com_x"),
+        layout.index("steer_y"),
+    )
 
 
 # --- parser errors: each a ProgramError with one line ---
 
-@pytest.mark.parametrize(("text", "fragment"), [
-    ("pair(smell, 1.0)", "unknown name 'smell'"),
-    ("pair(com_x, 1.0)", "unknown name 'com_x'"),  # a feature this scenario does not enable
-    ("pair(other1_x, 1.0)", "unknown name 'other1_x'"),
-    ("pair(add(1.0), 2.0)", "'add' takes 2 arguments, got 1"),
-    ("pair(add(1.0, 2.0, 3.0), 2.0)", "'add' takes 2 arguments, got more"),
-    ("pair(qif(1.0, 2.0, 3.0), 2.0)", "'qif' takes 4 arguments, got 3"),
-    ("pair(1.0)", "'pair' takes 2 arguments, got 1"),
-    ("pair(1.0, 2.0, 3.0)", "'pair' takes 2 arguments, got more"),
-    ("pair(neg(1.0, 2.0), 2.0)", "'neg' takes 1 argument"),
-    ("pair(neg(), 2.0)", "'neg' takes 1 argument"),  # zero arguments name the function too
-    ("pair(add(), 2.0)", "'add' takes 2 arguments"),
-    ("pair(1e999, 1.0)", "not finite"),
-    ("pair(1.2.3, 1.0)", "'.3'"),
-    ("pair(1.0, $)", "unexpected character '$'"),
-    ("add(1.0, 2.0)", "the root must be 'pair(force_x, force_y)'"),
-    ("dog_x", "the root must be 'pair(force_x, force_y)'"),
-    ("1.5", "the root must be 'pair(force_x, force_y)'"),  # a bare constant is no controller
-    ("(1.0, 2.0)", "unexpected '('"),
-    ("pair(pair(1.0, 2.0), 1.0)", "'pair' may only be the root"),
-    ("pair(1.0, 2.0) 3.0", "unexpected '3.0' after the end of the program"),
-    ("pair(1.0, 2.0))", "unexpected ')' after the end"),
-    ("pair(1.0, 2.0", "expected ')'"),
-    ("pair 1.0, 2.0", "expected '('"),
-    ("", "the program is empty"),
-    ("  \n\t ", "the program is empty"),
-])
+
+@pytest.mark.parametrize(
+    ("text", "fragment"),
+    [
+        ("pair(smell, 1.0)", "unknown name 'smell'"),
+        ("pair(com_x, 1.0)", "unknown name 'com_x'"),  # a feature this scenario does not enable
+        ("pair(other1_x, 1.0)", "unknown name 'other1_x'"),
+        ("pair(add(1.0), 2.0)", "'add' takes 2 arguments, got 1"),
+        ("pair(add(1.0, 2.0, 3.0), 2.0)", "'add' takes 2 arguments, got more"),
+        ("pair(qif(1.0, 2.0, 3.0), 2.0)", "'qif' takes 4 arguments, got 3"),
+        ("pair(1.0)", "'pair' takes 2 arguments, got 1"),
+        ("pair(1.0, 2.0, 3.0)", "'pair' takes 2 arguments, got more"),
+        ("pair(neg(1.0, 2.0), 2.0)", "'neg' takes 1 argument"),
+        ("pair(neg(), 2.0)", "'neg' takes 1 argument"),  # zero arguments name the function too
+        ("pair(add(), 2.0)", "'add' takes 2 arguments"),
+        ("pair(1e999, 1.0)", "not finite"),
+        ("pair(1.2.3, 1.0)", "'.3'"),
+        ("pair(1.0, $)", "unexpected character '$'"),
+        ("add(1.0, 2.0)", "the root must be 'pair(force_x, force_y)'"),
+        ("dog_x", "the root must be 'pair(force_x, force_y)'"),
+        ("1.5", "the root must be 'pair(force_x, force_y)'"),  # a bare constant is no controller
+        ("(1.0, 2.0)", "unexpected '('"),
+        ("pair(pair(1.0, 2.0), 1.0)", "'pair' may only be the root"),
+        ("pair(1.0, 2.0) 3.0", "unexpected '3.0' after the end of the program"),
+        ("pair(1.0, 2.0))", "unexpected ')' after the end"),
+        ("pair(1.0, 2.0", "expected ')'"),
+        ("pair 1.0, 2.0", "expected '('"),
+        ("", "the program is empty"),
+        ("  \n\t ", "the program is empty"),
+    ],
+)
 def test_parser_errors(text: str, fragment: str) -> None:
     with pytest.raises(ProgramError) as caught:
         parse_program(text, INDEX)
@@ -161,8 +182,7 @@ leaves = constants | st.sampled_from(sorted(INDEX))
 
 def extend(children: st.SearchStrategy) -> st.SearchStrategy:
     """One function node over `children` subtrees."""
-    return st.sampled_from(sorted(ARITY)).flatmap(
-        lambda name: st.tuples(st.just(name), *[children] * ARITY[name]))
+    return st.sampled_from(sorted(ARITY)).flatmap(lambda name: st.tuples(st.just(name), *[children] * ARITY[name]))
 
 
 subtrees = st.recursive(leaves, extend, max_leaves=40)
@@ -219,11 +239,15 @@ def same(a: float, b: float) -> bool:
 
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(tree_x=subtrees, tree_y=subtrees, comma=st.sampled_from([",", ", ", " ,\n  "]),
-       features=st.lists(st.floats(allow_infinity=False) | st.sampled_from([0.0, 1.0]),
-                         min_size=8, max_size=8))
-def test_text_round_trip_evaluates_like_the_reference(tree_x: Tree, tree_y: Tree, comma: str,
-                                                      features: list[float]) -> None:
+@given(
+    tree_x=subtrees,
+    tree_y=subtrees,
+    comma=st.sampled_from([",", ", ", " ,\n  "]),
+    features=st.lists(st.floats(allow_infinity=False) | st.sampled_from([0.0, 1.0]), min_size=8, max_size=8),
+)
+def test_text_round_trip_evaluates_like_the_reference(
+    tree_x: Tree, tree_y: Tree, comma: str, features: list[float]
+) -> None:
     values = np.array(features)
     text = render(("pair", tree_x, tree_y), comma)
     program = parse_program(text, INDEX)
@@ -242,8 +266,8 @@ def test_stack_size_is_enough(tree_x: Tree, tree_y: Tree) -> None:
     assert program.stack_size == deepest_stack(tree)
     sentinel = -1.2345e-300
     buffer = np.full(program.stack_size + 16, sentinel)
-    fx, fy = evaluate(program.code, program.code_args, FEATURES, buffer[:program.stack_size], rng(0))
-    assert (buffer[program.stack_size:] == sentinel).all()
+    fx, fy = evaluate(program.code, program.code_args, FEATURES, buffer[: program.stack_size], rng(0))
+    assert (buffer[program.stack_size :] == sentinel).all()
     assert same(fx, reference(tree_x, FEATURES)) and same(fy, reference(tree_y, FEATURES))
 
 
@@ -257,12 +281,15 @@ def test_stack_size_examples() -> None:
     assert parse_program("pair(qif(1.0, 2.0, add(3.0, 4.0), 5.0), 6.0)", INDEX).stack_size == 2
 
 
-@pytest.mark.parametrize(("text", "draws"), [
-    ("pair(qif(1.0, 2.0, 0.0, uniform_noise), 0.0)", 0),  # a <= b: the noise branch is not taken
-    ("pair(qif(2.0, 1.0, 0.0, uniform_noise), 0.0)", 1),
-    ("pair(qif(1.0, 2.0, uniform_noise, add(uniform_noise, uniform_noise)), uniform_noise)", 2),
-    ("pair(qif(2.0, 1.0, uniform_noise, add(uniform_noise, uniform_noise)), uniform_noise)", 3),
-])
+@pytest.mark.parametrize(
+    ("text", "draws"),
+    [
+        ("pair(qif(1.0, 2.0, 0.0, uniform_noise), 0.0)", 0),  # a <= b: the noise branch is not taken
+        ("pair(qif(2.0, 1.0, 0.0, uniform_noise), 0.0)", 1),
+        ("pair(qif(1.0, 2.0, uniform_noise, add(uniform_noise, uniform_noise)), uniform_noise)", 2),
+        ("pair(qif(2.0, 1.0, uniform_noise, add(uniform_noise, uniform_noise)), uniform_noise)", 3),
+    ],
+)
 def test_qif_evaluates_only_the_branch_it_takes(text: str, draws: int) -> None:
     """A branch not taken is not evaluated: its noise leaves draw nothing from the stream."""
     program = parse_program(text, INDEX)

@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
-from shepherd_pymunk.engines.pymunk_engine import check_no_tunnelling
-from shepherd_pymunk.engines.episodes import EpisodeResults
 from shepherd_pymunk.controllers.program import Program
-from shepherd_pymunk.world.rng import episode_seeds
-from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
+from shepherd_pymunk.engines.episodes import EpisodeResults
+from shepherd_pymunk.engines.pymunk_engine import check_no_tunnelling
 from shepherd_pymunk.engines.simulate import run_episodes, simulate
+from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
+from shepherd_pymunk.world.rng import episode_seeds
 
 BASE = Scenario()
 W, H = BASE.field.width, BASE.field.height
@@ -24,8 +24,9 @@ def at(x: float, y: float) -> dict[str, list[float]]:
     return {"x": [x, x], "y": [y, y]}
 
 
-def run(scenario: Scenario, programs: list[Program], episodes: int, seed: int = 0,
-        engine: str = "pymunk") -> EpisodeResults:
+def run(
+    scenario: Scenario, programs: list[Program], episodes: int, seed: int = 0, engine: str = "pymunk"
+) -> EpisodeResults:
     """`episodes` recorded episodes, the programs taking turns."""
     episode_program = np.arange(episodes) % len(programs)
     return simulate(scenario, programs, episode_program, episode_seeds(seed, episodes), engine, trajectories=True)
@@ -79,7 +80,8 @@ DRIVES = [
 
 @pytest.mark.parametrize("start, force, fence", DRIVES)
 def test_a_dog_driven_at_a_fence_at_full_speed_stays_on_its_side(
-        start: tuple[float, float], force: tuple[float, float], fence: tuple[int, float] | None) -> None:
+    start: tuple[float, float], force: tuple[float, float], fence: tuple[int, float] | None
+) -> None:
     scenario = BASE.with_overrides(**{"dogs.spawn": at(*start), "sheep.count": 1, "simulation.steps": 150})
     program = program_from_text(f"pair({force[0]!r}, {force[1]!r})", scenario)
     result = run(scenario, [program], 1)
@@ -99,23 +101,28 @@ def test_a_dog_driven_at_a_fence_at_full_speed_stays_on_its_side(
 
 
 # Out of the pen downwards, right, up beside it, then left against the pen's fence.
-ROUND_THE_PEN = ("pair(qif(dog_x, 25.0, qif(dog_y, 35.0, 0.0, 3.0), "
-                 "qif(dog_y, 35.0, qif(dog_y, 10.0, -3.0, 0.0), qif(dog_x, 35.0, 3.0, 0.0))), "
-                 "qif(dog_x, 25.0, qif(dog_y, 35.0, 3.0, 0.0), "
-                 "qif(dog_y, 35.0, qif(dog_y, 10.0, 0.0, -3.0), qif(dog_x, 35.0, 0.0, -3.0))))")
+ROUND_THE_PEN = (
+    "pair(qif(dog_x, 25.0, qif(dog_y, 35.0, 0.0, 3.0), "
+    "qif(dog_y, 35.0, qif(dog_y, 10.0, -3.0, 0.0), qif(dog_x, 35.0, 3.0, 0.0))), "
+    "qif(dog_x, 25.0, qif(dog_y, 35.0, 3.0, 0.0), "
+    "qif(dog_y, 35.0, qif(dog_y, 10.0, 0.0, -3.0), qif(dog_x, 35.0, 0.0, -3.0))))"
+)
 
 
 def random_programs(scenario: Scenario, count: int, rng: np.random.Generator) -> list[Program]:
     """Bang-bang controllers around random thresholds, a chaser of the nearest sheep,
     rand-dog, and one that presses the pen's fence from outside."""
-    programs = [load_controller("rand-dog", scenario),
-                program_from_text("pair(mul(sub(nfs_x, dog_x), 10.0), mul(sub(nfs_y, dog_y), 10.0))", scenario),
-                program_from_text(ROUND_THE_PEN, scenario)]
+    programs = [
+        load_controller("rand-dog", scenario),
+        program_from_text("pair(mul(sub(nfs_x, dog_x), 10.0), mul(sub(nfs_y, dog_y), 10.0))", scenario),
+        program_from_text(ROUND_THE_PEN, scenario),
+    ]
     while len(programs) < count:
         a, b = rng.uniform(0, W, 2).round(2)
         f = rng.choice([-3.0, -1.0, 1.0, 3.0], 4)
-        programs.append(program_from_text(
-            f"pair(qif(dog_x, {a}, {f[0]}, {f[1]}), qif(dog_y, {b}, {f[2]}, {f[3]}))", scenario))
+        programs.append(
+            program_from_text(f"pair(qif(dog_x, {a}, {f[0]}, {f[1]}), qif(dog_y, {b}, {f[2]}, {f[3]}))", scenario)
+        )
     return programs
 
 
@@ -129,8 +136,14 @@ def test_random_controllers_never_leave_the_field_nor_cross_the_pen_fence() -> N
     assert tr is not None
     x, y = tr.dogs[:, 1:, :, 0], tr.dogs[:, 1:, :, 1]
     beside_pen = y < P
-    closest = [x.min(), W - x.max(), y.min(), H - y.max(),
-               (P - x[beside_pen & (x < P)]).min(), (x[beside_pen & (x >= P)] - P).min()]
+    closest = [
+        x.min(),
+        W - x.max(),
+        y.min(),
+        H - y.max(),
+        (P - x[beside_pen & (x < P)]).min(),
+        (x[beside_pen & (x >= P)] - P).min(),
+    ]
     assert max(closest) < CONTACT
     sheep = tr.sheep[:, 1:][tr.captured_at[:, None, :].repeat(tr.frames - 1, axis=1) < 0]
     assert np.minimum.reduce([sheep[:, 0], W - sheep[:, 0], sheep[:, 1], H - sheep[:, 1]]).min() < CONTACT
@@ -142,9 +155,14 @@ def test_agents_spawned_inside_a_fence_are_pushed_back_to_their_side() -> None:
     # Sheep spawn within 0.05 of the right fence's line, deep inside its thickness, drifting
     # at up to 0.5 a step; dogs within 0.05 left of the pen's fence, driven at it at full
     # speed: none may come out on the far side.
-    scenario = BASE.with_overrides(**{"sheep.spawn": {"x": [W - 0.05, W], "y": [10.0, 90.0]},
-                                      "dogs.spawn": {"x": [P - 0.05, P], "y": [5.0, 20.0]},
-                                      "dogs.count": 3, "simulation.steps": 20})
+    scenario = BASE.with_overrides(
+        **{
+            "sheep.spawn": {"x": [W - 0.05, W], "y": [10.0, 90.0]},
+            "dogs.spawn": {"x": [P - 0.05, P], "y": [5.0, 20.0]},
+            "dogs.count": 3,
+            "simulation.steps": 20,
+        }
+    )
     result = run(scenario, [program_from_text("pair(3.0, 0.0)", scenario)], 6)
     assert_fences_hold(result)
     assert result.trajectories is not None
@@ -154,8 +172,9 @@ def test_agents_spawned_inside_a_fence_are_pushed_back_to_their_side() -> None:
 def test_sheep_and_dogs_pass_through_one_another() -> None:
     # Twenty sheep and a dog on one point, nearly still: no force acts at distance 0, so
     # only a collision between their circles (radius 0.1) could move them apart.
-    scenario = BASE.with_overrides(**{"sheep.v_max": 1e-4, "sheep.spawn": at(60.0, 60.0),
-                                      "dogs.spawn": at(60.0, 60.0), "simulation.steps": 10})
+    scenario = BASE.with_overrides(
+        **{"sheep.v_max": 1e-4, "sheep.spawn": at(60.0, 60.0), "dogs.spawn": at(60.0, 60.0), "simulation.steps": 10}
+    )
     tr = run(scenario, [program_from_text("pair(0.0, 0.0)", scenario)], 1).trajectories
     assert tr is not None
     assert np.abs(tr.sheep - 60.0).max() < 1e-3 and np.abs(tr.dogs - 60.0).max() < 1e-12
@@ -166,15 +185,21 @@ def test_settings_that_would_let_agents_tunnel_are_refused() -> None:
     with pytest.raises(ScenarioError, match="substeps"):
         check_no_tunnelling(BASE.with_overrides(**{"pymunk.substeps": 1}))
     with pytest.raises(ScenarioError, match="substeps"):
-        run_episodes(BASE.with_overrides(**{"dogs.v_max": 30.0}), load_controller("rand-dog", BASE), 1,
-                     engine="pymunk")
+        run_episodes(BASE.with_overrides(**{"dogs.v_max": 30.0}), load_controller("rand-dog", BASE), 1, engine="pymunk")
 
 
 def herding(sheep_y: float, v_sheep: float, dog_y: float) -> Scenario:
     """One sheep at (12.5, sheep_y) below the pen's entrance, a dog that never moves at
     (12.5, dog_y); both more than d_f from every fence, so only the dog pushes the sheep."""
-    return BASE.with_overrides(**{"sheep.count": 1, "sheep.v_max": v_sheep, "sheep.spawn": at(12.5, sheep_y),
-                                  "dogs.spawn": at(12.5, dog_y), "simulation.steps": 40})
+    return BASE.with_overrides(
+        **{
+            "sheep.count": 1,
+            "sheep.v_max": v_sheep,
+            "sheep.spawn": at(12.5, sheep_y),
+            "dogs.spawn": at(12.5, dog_y),
+            "simulation.steps": 40,
+        }
+    )
 
 
 def test_a_sheep_pushed_into_the_pen_is_captured_at_the_frame_its_centre_enters() -> None:
@@ -221,8 +246,12 @@ def test_trajectories_have_the_kernels_shapes_and_agree_with_the_counts() -> Non
     tr, ktr = result.trajectories, kernel.trajectories
     assert tr is not None and ktr is not None
     assert result.engine == "pymunk" and result.sheep == BASE.sheep.count
-    for ours, theirs in ((tr.sheep, ktr.sheep), (tr.dogs, ktr.dogs), (tr.dog_velocity, ktr.dog_velocity),
-                         (tr.captured_at, ktr.captured_at)):
+    for ours, theirs in (
+        (tr.sheep, ktr.sheep),
+        (tr.dogs, ktr.dogs),
+        (tr.dog_velocity, ktr.dog_velocity),
+        (tr.captured_at, ktr.captured_at),
+    ):
         assert ours.shape == theirs.shape and ours.dtype == theirs.dtype
     assert tr.frames == BASE.simulation.steps + 1
     assert result.captured.sum() > 0
@@ -230,7 +259,7 @@ def test_trajectories_have_the_kernels_shapes_and_agree_with_the_counts() -> Non
         assert tr.captured_count(e)[-1] == result.captured[e]
         assert tr.captured_count(e)[0] == 0
         for s in np.flatnonzero(tr.captured_at[e] >= 0):
-            assert (tr.sheep[e, tr.captured_at[e, s]:, s] == 0.0).all()  # the pen's corner
+            assert (tr.sheep[e, tr.captured_at[e, s] :, s] == 0.0).all()  # the pen's corner
             assert not (tr.sheep[e, tr.captured_at[e, s] - 1, s] < P).all()  # outside the frame before
     unrecorded = run_episodes(BASE, program, 4, seed=2, engine="pymunk")
     assert unrecorded.trajectories is None
@@ -253,11 +282,16 @@ def test_the_same_seed_gives_the_same_episode() -> None:
 def test_the_start_is_the_kernels_start(dogs: int) -> None:
     scenario = BASE.with_overrides(**{"dogs.count": dogs, "simulation.steps": 5})
     program = load_controller("rand-dog", scenario)
-    ours, kernel = run(scenario, [program], 6, seed=4).trajectories, run(scenario, [program], 6, seed=4,
-                                                                            engine="kernel").trajectories
+    ours, kernel = (
+        run(scenario, [program], 6, seed=4).trajectories,
+        run(scenario, [program], 6, seed=4, engine="kernel").trajectories,
+    )
     assert ours is not None and kernel is not None
-    for track, kernel_track in ((ours.sheep, kernel.sheep), (ours.dogs, kernel.dogs),
-                                (ours.dog_velocity, kernel.dog_velocity)):
+    for track, kernel_track in (
+        (ours.sheep, kernel.sheep),
+        (ours.dogs, kernel.dogs),
+        (ours.dog_velocity, kernel.dog_velocity),
+    ):
         np.testing.assert_array_equal(track[:, 0], kernel_track[:, 0])
 
 

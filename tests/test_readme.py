@@ -15,8 +15,8 @@ README = REPOSITORY / "README.md"
 def python_examples() -> list[str]:
     """The ```python blocks of the README's "Python API" section."""
     text = README.read_text(encoding="utf-8")
-    section = text[text.index("## Python API"):]
-    section = section[:section.index("\n## ", 1)]
+    section = text[text.index("## Python API") :]
+    section = section[: section.index("\n## ", 1)]
     return re.findall(r"```python\n(.*?)```", section, flags=re.DOTALL)
 
 
@@ -26,12 +26,11 @@ def test_the_readme_has_python_examples() -> None:
 
 @pytest.mark.slow
 @pytest.mark.parametrize("index", range(len(python_examples())))
-def test_a_readme_example_runs(index: int, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
-                               compiled: None) -> None:
+def test_a_readme_example_runs(index: int, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, compiled: None) -> None:
     shutil.copytree(REPOSITORY / "scenarios", tmp_path / "scenarios")
     monkeypatch.chdir(tmp_path)  # the examples name paths relative to the repository
     namespace: dict = {}
-    exec(compile(python_examples()[index], f"README.md example {index}", "exec"), namespace)  # noqa: S102
+    exec(compile(python_examples()[index], f"README.md example {index}", "exec"), namespace)
     if "run" in namespace:  # the evolution example: its run folder holds the run
         assert (tmp_path / "runs" / "from-python" / "summary.json").is_file()
         assert namespace["run"].best_text == (tmp_path / "runs" / "from-python" / "best.txt").read_text().strip()

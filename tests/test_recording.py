@@ -14,15 +14,18 @@ from rerun.chunk import RrdReader
 from evolution import replay
 from evolution.cli import run_command
 from shepherd_pymunk.controllers.loading import load_controller
+from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.pictures.recording import CAPTURED_SHEEP, FREE_SHEEP, EvolutionRecording, record_episodes
 from shepherd_pymunk.scenario.schema import Scenario, parse_scenario
-from shepherd_pymunk.engines.simulate import run_episodes
 
 STEPS = 50
 # Sheep start below the pen's entrance, so that episodes of 50 steps capture some, not all.
-NEAR_PEN = {"name": "near-pen", "simulation": {"steps": STEPS},
-            "sheep": {"count": 8, "spawn": {"x": [3, 50], "y": [27, 50]}},
-            "dogs": {"spawn": {"x": [5, 50], "y": [55, 65]}}}
+NEAR_PEN = {
+    "name": "near-pen",
+    "simulation": {"steps": STEPS},
+    "sheep": {"count": 8, "spawn": {"x": [3, 50], "y": [27, 50]}},
+    "dogs": {"spawn": {"x": [5, 50], "y": [55, 65]}},
+}
 ALL_FEATURES = ["position", "other_dogs", "nearest_free_sheep", "centre_of_mass", "steering_point"]
 EPISODE_ENTITIES = ["field/fences", "field/pen", "field/entrance", "sheep", "dogs", "dogs/velocity", "captured"]
 FEATURE_ENTITIES = ["features/nearest_free_sheep", "features/centre_of_mass", "features/steering_point"]
@@ -51,8 +54,9 @@ def blueprint_of(path: Path) -> tuple[set[tuple[str, str]], str]:
     return views, timeline
 
 
-def temporal(chunks: dict[str, list[pa.RecordBatch]], entity: str, component: str,
-             timeline: str = "step") -> tuple[np.ndarray, list]:
+def temporal(
+    chunks: dict[str, list[pa.RecordBatch]], entity: str, component: str, timeline: str = "step"
+) -> tuple[np.ndarray, list]:
     """The times and the values of one component on one timeline, in time order."""
     batches = [b for b in chunks[entity] if timeline in b.schema.names and component in b.schema.names]
     times = np.concatenate([b.column(timeline).to_numpy() for b in batches])
@@ -75,7 +79,9 @@ def test_episode_recording_reads_back_as_the_trajectories(tmp_path: Path) -> Non
     path = record_episodes(scenario, trajectories, tmp_path / "best.rrd", title="test", program_text="pair(1, 2)")
     chunks = read_rrd(path)
 
-    expected = {"/scenario"} | {f"/episode/{e}/{name}" for e in range(2) for name in EPISODE_ENTITIES + FEATURE_ENTITIES}
+    expected = {"/scenario"} | {
+        f"/episode/{e}/{name}" for e in range(2) for name in EPISODE_ENTITIES + FEATURE_ENTITIES
+    }
     assert expected <= set(chunks)
     assert not {p for p in chunks if p.startswith("/episode/")} - expected
     views, timeline = blueprint_of(path)
@@ -125,8 +131,9 @@ def test_evolution_recording_holds_statistics_and_replays(tmp_path: Path) -> Non
     path = tmp_path / "evolution.rrd"
     recording = EvolutionRecording(scenario, path)
     for generation in range(3):
-        recording.log_generation(generation, {"max": 0.5 + generation / 10, "mean": 0.25,
-                                              "size_mean": 10.0 + generation})
+        recording.log_generation(
+            generation, {"max": 0.5 + generation / 10, "mean": 0.25, "size_mean": 10.0 + generation}
+        )
     recording.log_replay(0, "pair(dog_x, 1.0)", one)
     recording.log_replay(2, "pair(nfs_x, 2.0)", run(scenario, episodes=1, seed=7).trajectories)
     recording.log_replay(2, "pair(nfs_x, 2.0)", one)  # replayed again: the latest replay is shown
@@ -142,8 +149,12 @@ def test_evolution_recording_holds_statistics_and_replays(tmp_path: Path) -> Non
     assert [m[0] for m in maxima] == pytest.approx([0.5, 0.6, 0.7])
     assert "/evolution/size/mean" in chunks
     views, timeline = blueprint_of(path)
-    assert {("2D", "/replay/0"), ("2D", "/replay/2"), ("TimeSeries", "/evolution/fitness"),
-            ("TimeSeries", "/evolution/size")} <= views
+    assert {
+        ("2D", "/replay/0"),
+        ("2D", "/replay/2"),
+        ("TimeSeries", "/evolution/fitness"),
+        ("TimeSeries", "/evolution/size"),
+    } <= views
     assert timeline == "generation"
     for generation in (0, 2):
         steps, positions = temporal(chunks, f"/replay/{generation}/sheep", "Points2D:positions")
@@ -156,18 +167,24 @@ def test_evolution_recording_holds_statistics_and_replays(tmp_path: Path) -> Non
 
 
 def test_evolution_recording_left_by_an_error_writes_nothing(tmp_path: Path) -> None:
-    with pytest.raises(KeyError):
-        with EvolutionRecording(parse_scenario(NEAR_PEN), tmp_path / "evolution.rrd") as recording:
-            recording.log_generation(0, {"max": 0.1})
-            raise KeyError("interrupted")
+    with (
+        pytest.raises(KeyError),
+        EvolutionRecording(parse_scenario(NEAR_PEN), tmp_path / "evolution.rrd") as recording,
+    ):
+        recording.log_generation(0, {"max": 0.1})
+        raise KeyError("interrupted")
     assert list(tmp_path.iterdir()) == []
 
 
 def write_scenario(tmp_path: Path, text: str | None = None) -> Path:
     path = tmp_path / "near-pen.yaml"
-    path.write_text(text if text is not None else
-                    "simulation: {steps: 50}\nsheep: {count: 8, spawn: {x: [3, 50], y: [27, 50]}}\n"
-                    "dogs: {spawn: {x: [5, 50], y: [55, 65]}}\n", encoding="utf-8")
+    path.write_text(
+        text
+        if text is not None
+        else "simulation: {steps: 50}\nsheep: {count: 8, spawn: {x: [3, 50], y: [27, 50]}}\n"
+        "dogs: {spawn: {x: [5, 50], y: [55, 65]}}\n",
+        encoding="utf-8",
+    )
     return path
 
 
@@ -177,13 +194,15 @@ def run_replay(argv: list[str]) -> int:
     return exit_.value.code
 
 
-def test_replay_command_writes_and_says_how_to_open(tmp_path: Path, capsys: pytest.CaptureFixture[str],
-                                                    monkeypatch: pytest.MonkeyPatch) -> None:
+def test_replay_command_writes_and_says_how_to_open(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
     monkeypatch.delenv("DISPLAY", raising=False)
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
     out = tmp_path / "replay.rrd"
-    status = run_replay([str(write_scenario(tmp_path)), "--controller", "simple-dog", "--episodes", "2",
-                         "--out", str(out), "--spawn"])
+    status = run_replay(
+        [str(write_scenario(tmp_path)), "--controller", "simple-dog", "--episodes", "2", "--out", str(out), "--spawn"]
+    )
     printed = capsys.readouterr().out
     assert status == 0
     assert f"rerun {out}" in printed
@@ -192,8 +211,7 @@ def test_replay_command_writes_and_says_how_to_open(tmp_path: Path, capsys: pyte
 
 
 @pytest.mark.parametrize("case", ["missing program", "bad scenario", "not rrd"])
-def test_replay_bad_input_is_one_line_and_exit_2(case: str, tmp_path: Path,
-                                                 capsys: pytest.CaptureFixture[str]) -> None:
+def test_replay_bad_input_is_one_line_and_exit_2(case: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     scenario = write_scenario(tmp_path, "sheep: {count: 0}\n" if case == "bad scenario" else None)
     program = str(tmp_path / "missing.txt") if case == "missing program" else "simple-dog"
     out = tmp_path / ("x.txt" if case == "not rrd" else "x.rrd")

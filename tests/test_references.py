@@ -98,15 +98,23 @@ def scanned_files() -> list[str]:
         listing = subprocess.run(["git", "ls-files"], cwd=REPOSITORY, capture_output=True, text=True, check=True)
     except (OSError, subprocess.CalledProcessError):
         pytest.skip("not a git checkout")
-    return [name for name in listing.stdout.splitlines()
-            if name.endswith(SCANNED_SUFFIXES) and not name.startswith(EXCLUDED_PREFIXES)
-            and name != THIS_FILE and (REPOSITORY / name).is_file()]
+    return [
+        name
+        for name in listing.stdout.splitlines()
+        if name.endswith(SCANNED_SUFFIXES)
+        and not name.startswith(EXCLUDED_PREFIXES)
+        and name != THIS_FILE
+        and (REPOSITORY / name).is_file()
+    ]
 
 
 def test_every_reference_names_an_existing_file_and_heading() -> None:
     """No tracked file cites a missing document, a missing heading, or SPEC.md."""
-    problems = [problem for name in scanned_files()
-                for problem in reference_problems(name, (REPOSITORY / name).read_text(encoding="utf-8"), REPOSITORY)]
+    problems = [
+        problem
+        for name in scanned_files()
+        for problem in reference_problems(name, (REPOSITORY / name).read_text(encoding="utf-8"), REPOSITORY)
+    ]
     assert not problems, "broken references:\n" + "\n".join(problems)
 
 
@@ -115,11 +123,14 @@ def test_the_checker_catches_a_wrong_anchor_a_missing_file_and_the_retired_name(
     (a repeated heading's -1 included) and names each bad one with file and line."""
     (tmp_path / "docs").mkdir()
     (tmp_path / "docs" / "guide.md").write_text(
-        "# The guide\n\n## Fence rule\n\n```\n# not a heading\n```\n\n## Fence rule\n\n[back](#the-guide)\n")
-    text = ("see docs/guide.md#fence-rule and docs/guide.md#fence-rule-1, or docs/guide.md itself\n"
-            "see docs/guide.md#not-a-heading\n"
-            "see docs/missing.md and notes.md#anything\n"
-            "as SPEC.md said\n")
+        "# The guide\n\n## Fence rule\n\n```\n# not a heading\n```\n\n## Fence rule\n\n[back](#the-guide)\n"
+    )
+    text = (
+        "see docs/guide.md#fence-rule and docs/guide.md#fence-rule-1, or docs/guide.md itself\n"
+        "see docs/guide.md#not-a-heading\n"
+        "see docs/missing.md and notes.md#anything\n"
+        "as SPEC.md said\n"
+    )
     assert reference_problems("src/module.py", text, tmp_path) == [
         "src/module.py:2: docs/guide.md#not-a-heading: docs/guide.md has no heading with that anchor",
         "src/module.py:3: notes.md#anything: no such file",
@@ -128,6 +139,7 @@ def test_the_checker_catches_a_wrong_anchor_a_missing_file_and_the_retired_name(
     ]
     page = "# Page\n\n[ok](#page) and [bad](#elsewhere)\n"
     assert reference_problems("docs/page.md", page, tmp_path) == [
-        "docs/page.md:3: #elsewhere: no heading with that anchor in this page"]
+        "docs/page.md:3: #elsewhere: no heading with that anchor in this page"
+    ]
     guide = (tmp_path / "docs" / "guide.md").read_text()
     assert heading_anchors(guide) == {"the-guide", "fence-rule", "fence-rule-1"}

@@ -15,12 +15,14 @@ from evolution import render
 from evolution.cli import run_command
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.engines.episodes import Trajectories
+from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.pictures.render import RenderError, render_episode
 from shepherd_pymunk.scenario.schema import parse_scenario
-from shepherd_pymunk.engines.simulate import run_episodes
 
-SCENARIO_YAML = ("simulation: {steps: 50}\nsheep: {count: 8, spawn: {x: [3, 50], y: [27, 50]}}\n"
-                 "dogs: {spawn: {x: [5, 50], y: [55, 65]}}\n")
+SCENARIO_YAML = (
+    "simulation: {steps: 50}\nsheep: {count: 8, spawn: {x: [3, 50], y: [27, 50]}}\n"
+    "dogs: {spawn: {x: [5, 50], y: [55, 65]}}\n"
+)
 SCENARIO = parse_scenario({"name": "short", "simulation": {"steps": 50}})
 
 
@@ -86,8 +88,7 @@ def test_render_command_writes_a_still(tmp_path: Path, capsys: pytest.CaptureFix
 
 
 @pytest.mark.parametrize("case", ["missing program", "bad scenario", "unknown extension", "bad size"])
-def test_render_bad_input_is_one_line_and_exit_2(case: str, tmp_path: Path,
-                                                 capsys: pytest.CaptureFixture[str]) -> None:
+def test_render_bad_input_is_one_line_and_exit_2(case: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     scenario = tmp_path / "short.yaml"
     scenario.write_text("dogs: {count: 0}\n" if case == "bad scenario" else SCENARIO_YAML, encoding="utf-8")
     program = str(tmp_path / "missing.txt") if case == "missing program" else "simple-dog"

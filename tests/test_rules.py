@@ -11,16 +11,25 @@ import math
 
 import numpy as np
 import pytest
-
-from shepherd_pymunk.world import geometry
-from shepherd_pymunk.controllers.loading import program_from_text
-from shepherd_pymunk.world.geometry import CONSTANTS, N_CONSTANTS, feature_offsets, inner_fences, world_constants
-from shepherd_pymunk.world.rng import uniform
-from shepherd_pymunk.world.rules import (accelerate, capture, capture_among, controls_workspace, dog_features, dog_forces,
-                                   forces_workspace, move, sheep_forces, spawn)
-from shepherd_pymunk.scenario.schema import FEATURE_GROUPS, Scenario, all_feature_names, feature_group_names
-
 from helpers import MULTI_DOG, make_scenario, rng
+
+from shepherd_pymunk.controllers.loading import program_from_text
+from shepherd_pymunk.scenario.schema import FEATURE_GROUPS, Scenario, all_feature_names, feature_group_names
+from shepherd_pymunk.world import geometry
+from shepherd_pymunk.world.geometry import CONSTANTS, N_CONSTANTS, feature_offsets, world_constants
+from shepherd_pymunk.world.rng import uniform
+from shepherd_pymunk.world.rules import (
+    accelerate,
+    capture,
+    capture_among,
+    controls_workspace,
+    dog_features,
+    dog_forces,
+    forces_workspace,
+    move,
+    sheep_forces,
+    spawn,
+)
 
 FAR_DOG = (5.0, 95.0)  # more than d_d = 30 from every sheep the clustering tests place
 
@@ -30,8 +39,9 @@ def points(*xy: tuple[float, float]) -> np.ndarray:
     return np.array(xy, dtype=np.float64).reshape(-1, 2)
 
 
-def forces_on(c: np.ndarray, fences: np.ndarray, sheep: np.ndarray, dogs: np.ndarray,
-              free: np.ndarray | None = None) -> np.ndarray:
+def forces_on(
+    c: np.ndarray, fences: np.ndarray, sheep: np.ndarray, dogs: np.ndarray, free: np.ndarray | None = None
+) -> np.ndarray:
     """sheep_forces of one configuration (all sheep free unless `free` says otherwise)."""
     free = np.ones(len(sheep), dtype=np.bool_) if free is None else np.asarray(free, dtype=np.bool_)
     out = np.full_like(sheep, np.nan)  # the rule must overwrite every entry
@@ -45,32 +55,37 @@ SINGLE = {"rel": 1e-6, "abs": 1e-7}
 
 def clustering(r: float) -> float:
     """The clustering magnitude of docs/world.md#clustering along u (positive = repulsive) at distance r < d_s."""
-    return 0.05 * (20.0 ** 2 / r ** 2 - 1.0) - 0.1
+    return 0.05 * (20.0**2 / r**2 - 1.0) - 0.1
 
 
 # --- clustering ---
 
-@pytest.mark.parametrize(("offset", "expected"), [
-    # other sheep at +10 in x: 0.05 * (400/100 - 1) - 0.1 = 0.05, pushing this one to -x
-    ((10.0, 0.0), (-0.05, 0.0)),
-    # 6-8-10 triangle: 0.05 along u = (-0.6, -0.8)
-    ((6.0, 8.0), (-0.03, -0.04)),
-    # other at (-4, 3), r = 5: 0.05 * (16 - 1) - 0.1 = 0.65 along u = (4, -3)/5 = (0.8, -0.6)
-    ((-4.0, 3.0), (0.65 * 0.8, 0.65 * -0.6)),
-    # r = 15: 0.05 * (400/225 - 1) - 0.1 = -0.0611..., attraction toward the other (at +y)
-    ((0.0, 15.0), (0.0, -(0.05 * (400 / 225 - 1) - 0.1))),
-    # just inside d_s: almost the constant pull F_a = 0.1 toward the other
-    ((19.9, 0.0), (-(0.05 * (400 / 19.9 ** 2 - 1) - 0.1), 0.0)),
-    # balance distance d_s / sqrt(1 + F_a/F_r) = 20 / sqrt(3): no force
-    ((20.0 / math.sqrt(3.0), 0.0), (0.0, 0.0)),
-    # r = d_s exactly (12-16-20) and beyond: no force
-    ((12.0, 16.0), (0.0, 0.0)),
-    ((15.0, 20.0), (0.0, 0.0)),
-    # the same place: no direction, no force
-    ((0.0, 0.0), (0.0, 0.0)),
-])
-def test_clustering_pair(c: np.ndarray, fences: np.ndarray, offset: tuple[float, float],
-                         expected: tuple[float, float]) -> None:
+
+@pytest.mark.parametrize(
+    ("offset", "expected"),
+    [
+        # other sheep at +10 in x: 0.05 * (400/100 - 1) - 0.1 = 0.05, pushing this one to -x
+        ((10.0, 0.0), (-0.05, 0.0)),
+        # 6-8-10 triangle: 0.05 along u = (-0.6, -0.8)
+        ((6.0, 8.0), (-0.03, -0.04)),
+        # other at (-4, 3), r = 5: 0.05 * (16 - 1) - 0.1 = 0.65 along u = (4, -3)/5 = (0.8, -0.6)
+        ((-4.0, 3.0), (0.65 * 0.8, 0.65 * -0.6)),
+        # r = 15: 0.05 * (400/225 - 1) - 0.1 = -0.0611..., attraction toward the other (at +y)
+        ((0.0, 15.0), (0.0, -(0.05 * (400 / 225 - 1) - 0.1))),
+        # just inside d_s: almost the constant pull F_a = 0.1 toward the other
+        ((19.9, 0.0), (-(0.05 * (400 / 19.9**2 - 1) - 0.1), 0.0)),
+        # balance distance d_s / sqrt(1 + F_a/F_r) = 20 / sqrt(3): no force
+        ((20.0 / math.sqrt(3.0), 0.0), (0.0, 0.0)),
+        # r = d_s exactly (12-16-20) and beyond: no force
+        ((12.0, 16.0), (0.0, 0.0)),
+        ((15.0, 20.0), (0.0, 0.0)),
+        # the same place: no direction, no force
+        ((0.0, 0.0), (0.0, 0.0)),
+    ],
+)
+def test_clustering_pair(
+    c: np.ndarray, fences: np.ndarray, offset: tuple[float, float], expected: tuple[float, float]
+) -> None:
     sheep = points((50.0, 50.0), (50.0 + offset[0], 50.0 + offset[1]))
     out = forces_on(c, fences, sheep, points(FAR_DOG))
     assert out[0] == pytest.approx(expected, **SINGLE)
@@ -78,8 +93,9 @@ def test_clustering_pair(c: np.ndarray, fences: np.ndarray, offset: tuple[float,
 
 
 @pytest.mark.parametrize("factor", [0.6, 0.9, 0.99])
-def test_clustering_repulsive_inside_balance_attractive_beyond(c: np.ndarray, fences: np.ndarray,
-                                                               factor: float) -> None:
+def test_clustering_repulsive_inside_balance_attractive_beyond(
+    c: np.ndarray, fences: np.ndarray, factor: float
+) -> None:
     balance = 20.0 / math.sqrt(1.0 + 0.1 / 0.05)  # 11.547; balance / 0.6 = 19.2 < d_s
     for r, sign in ((balance * factor, -1.0), (balance / factor, 1.0)):
         out = forces_on(c, fences, points((50.0, 50.0), (50.0 + r, 50.0)), points(FAR_DOG))
@@ -101,20 +117,24 @@ def test_clustering_superposes(c: np.ndarray, fences: np.ndarray) -> None:
 
 # --- dog avoidance ---
 
-@pytest.mark.parametrize(("dogs", "expected"), [
-    # r = 10: 5 * (900/100 - 1) = 40 along +x
-    (((50.0, 50.0),), (40.0, 0.0)),
-    # r = 20 (12-16-20): 5 * (900/400 - 1) = 6.25 along (0.6, 0.8)
-    (((48.0, 34.0),), (6.25 * 0.6, 6.25 * 0.8)),
-    # r = 25 below the sheep: 5 * (900/625 - 1) = 2.2 along -y
-    (((60.0, 75.0),), (0.0, -2.2)),
-    # r = d_d exactly (18-24-30), beyond it, and on top of the sheep: nothing
-    (((42.0, 26.0),), (0.0, 0.0)),
-    (((91.0, 50.0),), (0.0, 0.0)),
-    (((60.0, 50.0),), (0.0, 0.0)),
-    # two dogs add up: 40 along +x and 2.2 along -y
-    (((50.0, 50.0), (60.0, 75.0)), (40.0, -2.2)),
-])
+
+@pytest.mark.parametrize(
+    ("dogs", "expected"),
+    [
+        # r = 10: 5 * (900/100 - 1) = 40 along +x
+        (((50.0, 50.0),), (40.0, 0.0)),
+        # r = 20 (12-16-20): 5 * (900/400 - 1) = 6.25 along (0.6, 0.8)
+        (((48.0, 34.0),), (6.25 * 0.6, 6.25 * 0.8)),
+        # r = 25 below the sheep: 5 * (900/625 - 1) = 2.2 along -y
+        (((60.0, 75.0),), (0.0, -2.2)),
+        # r = d_d exactly (18-24-30), beyond it, and on top of the sheep: nothing
+        (((42.0, 26.0),), (0.0, 0.0)),
+        (((91.0, 50.0),), (0.0, 0.0)),
+        (((60.0, 50.0),), (0.0, 0.0)),
+        # two dogs add up: 40 along +x and 2.2 along -y
+        (((50.0, 50.0), (60.0, 75.0)), (40.0, -2.2)),
+    ],
+)
 def test_dog_avoidance(c: np.ndarray, fences: np.ndarray, dogs: tuple, expected: tuple[float, float]) -> None:
     out = forces_on(c, fences, points((60.0, 50.0)), points(*dogs))
     assert out[0] == pytest.approx(expected, abs=1e-12)
@@ -122,48 +142,56 @@ def test_dog_avoidance(c: np.ndarray, fences: np.ndarray, dogs: tuple, expected:
 
 # --- fences ---
 
-@pytest.mark.parametrize(("position", "expected"), [
-    ((2.0, 50.0), (0.6, 0.0)),  # left: 1 * (5 - 2) / 5
-    ((0.0, 50.0), (1.0, 0.0)),  # at the fence: F_f
-    ((5.0, 50.0), (0.0, 0.0)),  # at d_f: 0
-    ((99.0, 50.0), (-0.8, 0.0)),  # right: -(99 - 95) / 5
-    ((60.0, 1.0), (0.0, 0.8)),  # top: (5 - 1) / 5
-    ((60.0, 97.0), (0.0, -0.4)),  # bottom: -(97 - 95) / 5
-    ((2.0, 97.0), (0.6, -0.4)),  # a corner: both
-    ((23.0, 10.0), (-0.6, 0.0)),  # pen's right fence from inside: (20 - 23) / 5
-    ((27.0, 10.0), (0.6, 0.0)),  # from outside: (30 - 27) / 5
-    ((25.0, 10.0), (1.0, 0.0)),  # on the fence, x < P false: t = P + d_f
-    ((24.0, 24.9), (-0.8, 0.0)),  # still y < P
-    ((27.0, 3.0), (0.6, 0.4)),  # pen fence and top fence
-    ((20.0, 10.0), (0.0, 0.0)),  # x = P - d_f
-    ((30.0, 10.0), (0.0, 0.0)),  # x = P + d_f
-    ((23.0, 25.0), (0.0, 0.0)),  # y = P: the entrance, no fence
-    ((27.0, 30.0), (0.0, 0.0)),  # below the pen
-    ((23.0, 40.0), (0.0, 0.0)),
-])
-def test_fence_forces(c: np.ndarray, fences: np.ndarray, position: tuple[float, float],
-                      expected: tuple[float, float]) -> None:
+
+@pytest.mark.parametrize(
+    ("position", "expected"),
+    [
+        ((2.0, 50.0), (0.6, 0.0)),  # left: 1 * (5 - 2) / 5
+        ((0.0, 50.0), (1.0, 0.0)),  # at the fence: F_f
+        ((5.0, 50.0), (0.0, 0.0)),  # at d_f: 0
+        ((99.0, 50.0), (-0.8, 0.0)),  # right: -(99 - 95) / 5
+        ((60.0, 1.0), (0.0, 0.8)),  # top: (5 - 1) / 5
+        ((60.0, 97.0), (0.0, -0.4)),  # bottom: -(97 - 95) / 5
+        ((2.0, 97.0), (0.6, -0.4)),  # a corner: both
+        ((23.0, 10.0), (-0.6, 0.0)),  # pen's right fence from inside: (20 - 23) / 5
+        ((27.0, 10.0), (0.6, 0.0)),  # from outside: (30 - 27) / 5
+        ((25.0, 10.0), (1.0, 0.0)),  # on the fence, x < P false: t = P + d_f
+        ((24.0, 24.9), (-0.8, 0.0)),  # still y < P
+        ((27.0, 3.0), (0.6, 0.4)),  # pen fence and top fence
+        ((20.0, 10.0), (0.0, 0.0)),  # x = P - d_f
+        ((30.0, 10.0), (0.0, 0.0)),  # x = P + d_f
+        ((23.0, 25.0), (0.0, 0.0)),  # y = P: the entrance, no fence
+        ((27.0, 30.0), (0.0, 0.0)),  # below the pen
+        ((23.0, 40.0), (0.0, 0.0)),
+    ],
+)
+def test_fence_forces(
+    c: np.ndarray, fences: np.ndarray, position: tuple[float, float], expected: tuple[float, float]
+) -> None:
     out = forces_on(c, fences, points(position), points((60.0, 50.0)))  # dog > d_d from all of these
     assert out[0] == pytest.approx(expected, abs=1e-12)
 
 
-@pytest.mark.parametrize(("position", "expected"), [
-    ((1.0, 50.0), (1.5, 0.0)),  # 2 * (4 - 1) / 4
-    ((97.0, 50.0), (-0.5, 0.0)),  # -2 * (97 - 96) / 4
-    ((60.0, 99.0), (0.0, -1.5)),  # -2 * (99 - 96) / 4
-    ((23.0, 10.0), (-1.0, 0.0)),  # 2 * (21 - 23) / 4
-    ((26.0, 10.0), (1.5, 0.0)),  # 2 * (29 - 26) / 4
-    ((21.5, 10.0), (2 * (21 - 21.5) / 4, 0.0)),  # inside the pen, 21 < x < 25
-    ((20.5, 10.0), (0.0, 0.0)),  # x < P - d_f = 21
-])
-def test_fence_forces_read_the_scenario(world_of, position: tuple[float, float],
-                                        expected: tuple[float, float]) -> None:
+@pytest.mark.parametrize(
+    ("position", "expected"),
+    [
+        ((1.0, 50.0), (1.5, 0.0)),  # 2 * (4 - 1) / 4
+        ((97.0, 50.0), (-0.5, 0.0)),  # -2 * (97 - 96) / 4
+        ((60.0, 99.0), (0.0, -1.5)),  # -2 * (99 - 96) / 4
+        ((23.0, 10.0), (-1.0, 0.0)),  # 2 * (21 - 23) / 4
+        ((26.0, 10.0), (1.5, 0.0)),  # 2 * (29 - 26) / 4
+        ((21.5, 10.0), (2 * (21 - 21.5) / 4, 0.0)),  # inside the pen, 21 < x < 25
+        ((20.5, 10.0), (0.0, 0.0)),  # x < P - d_f = 21
+    ],
+)
+def test_fence_forces_read_the_scenario(world_of, position: tuple[float, float], expected: tuple[float, float]) -> None:
     c, fences = world_of(make_scenario(forces={"F_f": 2.0, "d_f": 4.0}))
     out = forces_on(c, fences, points(position), points((60.0, 50.0)))
     assert out[0] == pytest.approx(expected, abs=1e-12)
 
 
 # --- captured sheep ---
+
 
 def test_captured_sheep_neither_feel_nor_exert_force(c: np.ndarray, fences: np.ndarray) -> None:
     # A (50, 50) free, B (55, 50) captured, C (60, 50) free; D (10, 50) free, E (1, 50)
@@ -178,8 +206,9 @@ def test_captured_sheep_neither_feel_nor_exert_force(c: np.ndarray, fences: np.n
     assert (out[[1, 4]] == 0.0).all()
 
 
-def reference_forces(scenario: Scenario, sheep: np.ndarray, free: np.ndarray, dogs: np.ndarray
-                     ) -> tuple[np.ndarray, np.ndarray]:
+def reference_forces(
+    scenario: Scenario, sheep: np.ndarray, free: np.ndarray, dogs: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """docs/world.md#sheep-forces, term by term, for the paper's pen at the top left;
     and for each sheep a bound on the error of single-precision clustering: each term off by
     a few float32 roundings, plus what rounding both positions (by up to 4e-6 near x = 100)
@@ -193,14 +222,14 @@ def reference_forces(scenario: Scenario, sheep: np.ndarray, free: np.ndarray, do
             d = sheep[i] - sheep[k]
             r = math.hypot(*d)
             if 0 < r < f.d_s:
-                term = f.F_r * (f.d_s ** 2 / r ** 2 - 1) - f.F_a
+                term = f.F_r * (f.d_s**2 / r**2 - 1) - f.F_a
                 out[i] += term * d / r
                 clustering_error[i] += abs(term) * (1e-5 + 1e-4 / r)
         for dog in dogs:
             d = sheep[i] - dog
             r = math.hypot(*d)
             if 0 < r < f.d_d:
-                out[i] += f.F_d * (f.d_d ** 2 / r ** 2 - 1) * d / r
+                out[i] += f.F_d * (f.d_d**2 / r**2 - 1) * d / r
         out[i, 0] += f.F_f * (max(f.d_f - x, 0) - max(x - (w - f.d_f), 0)) / f.d_f
         out[i, 1] += f.F_f * (max(f.d_f - y, 0) - max(y - (h - f.d_f), 0)) / f.d_f
         if y < p and p - f.d_f < x < p + f.d_f:
@@ -226,13 +255,17 @@ def test_sheep_forces_match_the_spec_on_random_flocks(world_of, seed: int) -> No
 
 # --- accelerate ---
 
-@pytest.mark.parametrize(("velocity", "force", "v_max", "expected"), [
-    ((0.5, 0.0), (0.3, 0.4), 1.0, (0.8, 0.4)),  # |v| = 0.894 < 1: v + F dt unchanged
-    ((0.0, 0.0), (3.0, 4.0), 1.0, (0.6, 0.8)),  # |v| = 5: rescaled to 1, direction (3, 4)/5
-    ((2.0, 0.0), (2.0, 2.0), 3.0, (3 * 4 / math.sqrt(20), 3 * 2 / math.sqrt(20))),  # dog: (4, 2) to length 3
-    ((-1.0, 1.0), (0.0, -1.0), 1.0, (-1.0, 0.0)),  # exactly v_max: kept
-    ((0.1, -0.2), (-40.0, 30.0), 1.0, (-39.9 / math.hypot(39.9, 29.8), 29.8 / math.hypot(39.9, 29.8))),
-])
+
+@pytest.mark.parametrize(
+    ("velocity", "force", "v_max", "expected"),
+    [
+        ((0.5, 0.0), (0.3, 0.4), 1.0, (0.8, 0.4)),  # |v| = 0.894 < 1: v + F dt unchanged
+        ((0.0, 0.0), (3.0, 4.0), 1.0, (0.6, 0.8)),  # |v| = 5: rescaled to 1, direction (3, 4)/5
+        ((2.0, 0.0), (2.0, 2.0), 3.0, (3 * 4 / math.sqrt(20), 3 * 2 / math.sqrt(20))),  # dog: (4, 2) to length 3
+        ((-1.0, 1.0), (0.0, -1.0), 1.0, (-1.0, 0.0)),  # exactly v_max: kept
+        ((0.1, -0.2), (-40.0, 30.0), 1.0, (-39.9 / math.hypot(39.9, 29.8), 29.8 / math.hypot(39.9, 29.8))),
+    ],
+)
 def test_accelerate(c: np.ndarray, velocity: tuple, force: tuple, v_max: float, expected: tuple) -> None:
     velocities, forces = points(velocity), points(force)
     accelerate(c, velocities, forces, np.ones(1, dtype=np.bool_), v_max)
@@ -252,8 +285,10 @@ def test_accelerate_uses_dt_and_skips_inactive(world_of) -> None:
 
 # --- move and the fence rule ---
 
-def moved(c: np.ndarray, fences: np.ndarray, position: tuple, velocity: tuple, seed: int = 0
-          ) -> tuple[np.ndarray, np.ndarray]:
+
+def moved(
+    c: np.ndarray, fences: np.ndarray, position: tuple, velocity: tuple, seed: int = 0
+) -> tuple[np.ndarray, np.ndarray]:
     """One agent's (position, velocity) after `move`."""
     positions, velocities = points(position), points(velocity)
     move(c, fences, positions, velocities, np.ones(1, dtype=np.bool_), rng(seed))
@@ -288,16 +323,20 @@ def test_fence_resets(c: np.ndarray, fences: np.ndarray, case: tuple) -> None:
     assert offsets.min() < 0.02 and offsets.max() > 0.18  # and spread over that range
 
 
-@pytest.mark.parametrize(("position", "velocity", "expected"), [
-    ((24.5, 30.0), (1.0, 0.0), (25.5, 30.0)),  # crossing x = P below the pen: no fence
-    ((25.5, 40.0), (-1.0, 0.5), (24.5, 40.5)),
-    ((25.5, 25.6), (-1.0, -1.0), (24.5, 24.6)),  # crosses x = P at y = 25.1 >= P: enters the pen
-    ((60.0, 60.0), (0.3, -0.4), (60.3, 59.6)),
-    ((10.0, 10.0), (1.0, 1.0), (11.0, 11.0)),  # inside the pen
-    ((99.0, 1.0), (1.0, -1.0), (100.0, 0.0)),  # landing exactly on the fences is inside
-])
-def test_moves_without_reset(c: np.ndarray, fences: np.ndarray, position: tuple, velocity: tuple,
-                             expected: tuple) -> None:
+@pytest.mark.parametrize(
+    ("position", "velocity", "expected"),
+    [
+        ((24.5, 30.0), (1.0, 0.0), (25.5, 30.0)),  # crossing x = P below the pen: no fence
+        ((25.5, 40.0), (-1.0, 0.5), (24.5, 40.5)),
+        ((25.5, 25.6), (-1.0, -1.0), (24.5, 24.6)),  # crosses x = P at y = 25.1 >= P: enters the pen
+        ((60.0, 60.0), (0.3, -0.4), (60.3, 59.6)),
+        ((10.0, 10.0), (1.0, 1.0), (11.0, 11.0)),  # inside the pen
+        ((99.0, 1.0), (1.0, -1.0), (100.0, 0.0)),  # landing exactly on the fences is inside
+    ],
+)
+def test_moves_without_reset(
+    c: np.ndarray, fences: np.ndarray, position: tuple, velocity: tuple, expected: tuple
+) -> None:
     new, v = moved(c, fences, position, velocity)
     assert new == pytest.approx(expected, abs=1e-12)
     assert (v == velocity).all()
@@ -316,10 +355,14 @@ def test_move_corner_dt_inactive_and_zero_jitter(world_of) -> None:
 
 # --- capture ---
 
-@pytest.mark.parametrize(("pen", "inside", "outside"), [
-    ({}, [(10.0, 10.0), (24.999, 24.999), (0.0, 24.9)], [(25.0, 10.0), (10.0, 25.0), (50.0, 50.0)]),
-    ({"x": 10.0, "y": 10.0, "size": 20.0}, [(15.0, 15.0), (10.0, 29.9)], [(5.0, 5.0), (30.0, 15.0), (15.0, 30.0)]),
-])
+
+@pytest.mark.parametrize(
+    ("pen", "inside", "outside"),
+    [
+        ({}, [(10.0, 10.0), (24.999, 24.999), (0.0, 24.9)], [(25.0, 10.0), (10.0, 25.0), (50.0, 50.0)]),
+        ({"x": 10.0, "y": 10.0, "size": 20.0}, [(15.0, 15.0), (10.0, 29.9)], [(5.0, 5.0), (30.0, 15.0), (15.0, 30.0)]),
+    ],
+)
 def test_capture(world_of, pen: dict, inside: list, outside: list) -> None:
     scenario = make_scenario(pen=pen)
     c, _ = world_of(scenario)
@@ -358,6 +401,7 @@ def test_capture_among_only_the_candidates_in_their_order(c: np.ndarray) -> None
 
 # --- dog features ---
 
+
 def feature(out: np.ndarray, dogs: int, name: str) -> float:
     """One named entry of dog_features' output, by the engines' layout."""
     return float(out[all_feature_names(dogs).index(name)])
@@ -378,19 +422,31 @@ def test_multi_dog_features(multi_dog: Scenario, world_of) -> None:
     out = features_of(c, 1, dogs, sheep, [True, False, True, True])
     names = all_feature_names(3)
     expected = {
-        "dog_x": 10.0, "dog_y": 20.0,
-        "other1_x": 5.0, "other1_y": 5.0, "other2_x": 15.0, "other2_y": 3.0,  # dogs 0 and 2, in order
+        "dog_x": 10.0,
+        "dog_y": 20.0,
+        "other1_x": 5.0,
+        "other1_y": 5.0,
+        "other2_x": 15.0,
+        "other2_y": 3.0,  # dogs 0 and 2, in order
         # distances^2 from (10, 20): (90, 90) 11300, (36.5, 57) 2071.25, (70, 20) 3600
-        "nfs_x": 36.5, "nfs_y": 57.0,
-        "com_x": (90.0 + 36.5 + 70.0) / 3, "com_y": (90.0 + 57.0 + 20.0) / 3,
+        "nfs_x": 36.5,
+        "nfs_y": 57.0,
+        "com_x": (90.0 + 36.5 + 70.0) / 3,
+        "com_y": (90.0 + 57.0 + 20.0) / 3,
         # from the entrance midpoint (12.5, 25) to the sheep: (24, 32), length 40; 10 further
-        "steer_x": 36.5 + 10 * 24 / 40, "steer_y": 57.0 + 10 * 32 / 40,
+        "steer_x": 36.5 + 10 * 24 / 40,
+        "steer_y": 57.0 + 10 * 32 / 40,
         "dog_rank": 1.0,  # its index among the dogs
     }
     assert dict(zip(names, out)) == pytest.approx(expected, rel=1e-12)
     out = features_of(c, 2, dogs, sheep, [True, False, True, True])
     assert [feature(out, 3, n) for n in ("dog_x", "other1_x", "other1_y", "other2_x", "other2_y")] == [
-        15.0, 5.0, 5.0, 10.0, 20.0]
+        15.0,
+        5.0,
+        5.0,
+        10.0,
+        20.0,
+    ]
 
 
 def test_one_dog_features_and_nearest(c: np.ndarray) -> None:
@@ -406,13 +462,16 @@ def test_features_with_no_free_sheep_read_the_field_size(world_of) -> None:
     assert [feature(out, 1, n) for n in ("nfs_x", "nfs_y", "com_x", "com_y")] == [120.0, 80.0, 120.0, 80.0]
 
 
-@pytest.mark.parametrize(("overrides", "sheep", "steer"), [
-    ({"steering_distance": 5.0}, (36.5, 57.0), (36.5 + 5 * 0.6, 57.0 + 5 * 0.8)),
-    # pen (10, 10, 20): entrance midpoint (20, 30); sheep at (44, 62) is (24, 32) from it
-    ({"pen": {"x": 10.0, "y": 10.0, "size": 20.0}}, (44.0, 62.0), (44.0 + 6.0, 62.0 + 8.0)),
-    # straight below the default entrance midpoint (12.5, 25)
-    ({}, (12.5, 45.0), (12.5, 55.0)),
-])
+@pytest.mark.parametrize(
+    ("overrides", "sheep", "steer"),
+    [
+        ({"steering_distance": 5.0}, (36.5, 57.0), (36.5 + 5 * 0.6, 57.0 + 5 * 0.8)),
+        # pen (10, 10, 20): entrance midpoint (20, 30); sheep at (44, 62) is (24, 32) from it
+        ({"pen": {"x": 10.0, "y": 10.0, "size": 20.0}}, (44.0, 62.0), (44.0 + 6.0, 62.0 + 8.0)),
+        # straight below the default entrance midpoint (12.5, 25)
+        ({}, (12.5, 45.0), (12.5, 55.0)),
+    ],
+)
 def test_steering_point(world_of, overrides: dict, sheep: tuple, steer: tuple) -> None:
     c, _ = world_of(make_scenario(**overrides))
     out = features_of(c, 0, points((80.0, 80.0)), points(sheep), [True])
@@ -429,7 +488,7 @@ def test_feature_offsets_are_where_the_names_put_each_group(n_dogs: int) -> None
     names, offsets = all_feature_names(n_dogs), feature_offsets(n_dogs)
     for group in FEATURE_GROUPS:
         group_names = feature_group_names(group, n_dogs)
-        assert names[offsets[group]:offsets[group] + len(group_names)] == group_names
+        assert names[offsets[group] : offsets[group] + len(group_names)] == group_names
 
 
 @pytest.mark.parametrize("n_dogs", [1, 2, 3])
@@ -441,8 +500,16 @@ def test_features_land_under_their_names(world_of, n_dogs: int) -> None:
     length = math.hypot(47.5, 5.0)
     steer = {"steer_x": 60.0 + 10 * 47.5 / length, "steer_y": 30.0 + 10 * 5.0 / length}
     for dog in range(n_dogs):
-        expected = {"dog_x": dogs[dog, 0], "dog_y": dogs[dog, 1], "nfs_x": 60.0, "nfs_y": 30.0,
-                    "com_x": 70.0, "com_y": 50.0, **steer, "dog_rank": dog}
+        expected = {
+            "dog_x": dogs[dog, 0],
+            "dog_y": dogs[dog, 1],
+            "nfs_x": 60.0,
+            "nfs_y": 30.0,
+            "com_x": 70.0,
+            "com_y": 50.0,
+            **steer,
+            "dog_rank": dog,
+        }
         for i, other in enumerate([d for d in range(n_dogs) if d != dog], start=1):
             expected[f"other{i}_x"], expected[f"other{i}_y"] = dogs[other]
         out = features_of(c, dog, dogs, sheep, [True, True])
@@ -460,18 +527,30 @@ def dog_forces_of(text: str, state: np.ndarray) -> np.ndarray:
     program = program_from_text(text, TWO_DOGS)
     out = np.full((2, 2), np.nan)
     workspace = controls_workspace(len(all_feature_names(2)), program.stack_size)
-    dog_forces(world_constants(TWO_DOGS), program.code, program.code_args, points((10.0, 40.0), (30.0, 20.0)),
-               points((60.0, 30.0), (80.0, 70.0)), np.array([False, True]), state, out, workspace)
+    dog_forces(
+        world_constants(TWO_DOGS),
+        program.code,
+        program.code_args,
+        points((10.0, 40.0), (30.0, 20.0)),
+        points((60.0, 30.0), (80.0, 70.0)),
+        np.array([False, True]),
+        state,
+        out,
+        workspace,
+    )
     return out
 
 
-@pytest.mark.parametrize(("text", "expected"), [
-    ("pair(nfs_x, other1_y)", [[80.0, 20.0], [80.0, 40.0]]),  # each dog reads its own features
-    ("pair(div(dog_x, 0.0), sub(dog_x, other1_x))", [[1.0, -20.0], [1.0, 20.0]]),  # protected division
-    ("pair(mul(1e308, 1e308), dog_y)", [[0.0, 40.0], [0.0, 20.0]]),  # inf: no force along x
-    ("pair(sub(mul(1e308, 1e308), mul(1e308, 1e308)), neg(mul(1e308, 1e308)))", [[0.0, 0.0], [0.0, 0.0]]),
-    ("pair(qif(dog_x, 20.0, mul(1e308, 1e308), 2.0), dog_x)", [[0.0, 10.0], [2.0, 30.0]]),  # for one dog
-])
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("pair(nfs_x, other1_y)", [[80.0, 20.0], [80.0, 40.0]]),  # each dog reads its own features
+        ("pair(div(dog_x, 0.0), sub(dog_x, other1_x))", [[1.0, -20.0], [1.0, 20.0]]),  # protected division
+        ("pair(mul(1e308, 1e308), dog_y)", [[0.0, 40.0], [0.0, 20.0]]),  # inf: no force along x
+        ("pair(sub(mul(1e308, 1e308), mul(1e308, 1e308)), neg(mul(1e308, 1e308)))", [[0.0, 0.0], [0.0, 0.0]]),
+        ("pair(qif(dog_x, 20.0, mul(1e308, 1e308), 2.0), dog_x)", [[0.0, 10.0], [2.0, 30.0]]),  # for one dog
+    ],
+)
 def test_dog_forces(text: str, expected: list) -> None:
     state = rng(5)
     assert dog_forces_of(text, state).tolist() == expected
@@ -488,11 +567,22 @@ def test_dog_forces_draw_noise_dog_by_dog() -> None:
 
 # --- spawn ---
 
-@pytest.mark.parametrize(("overrides", "sheep_box", "dog_box", "v_s"), [
-    ({}, (50, 100, 0, 100), (0, 25, 0, 25), 1.0),
-    ({"sheep": {"v_max": 3.0, "spawn": {"x": [0, 100], "y": [50, 100]}},
-      "dogs": {"count": 3, "spawn": {"x": [40, 60], "y": [30, 45]}}}, (0, 100, 50, 100), (40, 60, 30, 45), 3.0),
-])
+
+@pytest.mark.parametrize(
+    ("overrides", "sheep_box", "dog_box", "v_s"),
+    [
+        ({}, (50, 100, 0, 100), (0, 25, 0, 25), 1.0),
+        (
+            {
+                "sheep": {"v_max": 3.0, "spawn": {"x": [0, 100], "y": [50, 100]}},
+                "dogs": {"count": 3, "spawn": {"x": [40, 60], "y": [30, 45]}},
+            },
+            (0, 100, 50, 100),
+            (40, 60, 30, 45),
+            3.0,
+        ),
+    ],
+)
 def test_spawn(world_of, overrides: dict, sheep_box: tuple, dog_box: tuple, v_s: float) -> None:
     scenario = make_scenario(**overrides)
     c, _ = world_of(scenario)

@@ -7,14 +7,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from test_recording import read_rrd, temporal
 
 from evolution import run
 from evolution.gp.streams import REPLAY_STREAM
 from shepherd_pymunk.controllers.loading import load_controller
-from shepherd_pymunk.scenario.schema import load_scenario
 from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.scenario.schema import load_scenario
 
 SCENARIO = """\
 name: recorded

@@ -9,15 +9,20 @@ from typing import Any
 
 import pytest
 import yaml
+from helpers import MULTI_DOG, SCENARIOS
 
 from evolution.cli import EXIT_USAGE, run_command
 from evolution.evaluate import main as evaluate_main
 from evolution.runs.rundir import SCENARIO, write_scenario
+from shepherd_pymunk.scenario.schema import (
+    Scenario,
+    ScenarioError,
+    changed_settings,
+    dump_scenario,
+    load_scenario,
+    parse_scenario,
+)
 from shepherd_pymunk.world.geometry import world_constants
-from shepherd_pymunk.scenario.schema import (Scenario, ScenarioError, changed_settings, dump_scenario, load_scenario,
-                                     parse_scenario)
-
-from helpers import MULTI_DOG, SCENARIOS
 
 
 def rejection(data: Any, source: str = "<scenario>") -> str:
@@ -41,6 +46,7 @@ def write(tmp_path: Path, name: str, content: str | bytes) -> Path:
 
 
 # --- the paper's parameters are the defaults (docs/world.md#parameters) ---
+
 
 def test_defaults_are_the_papers_parameters() -> None:
     s = Scenario()
@@ -71,8 +77,20 @@ def test_gp_defaults_are_the_papers() -> None:
 
 def test_multi_dog_feature_names_in_spec_order() -> None:
     names = parse_scenario(MULTI_DOG).feature_names()
-    assert names == ["dog_x", "dog_y", "other1_x", "other1_y", "other2_x", "other2_y",
-                     "nfs_x", "nfs_y", "com_x", "com_y", "steer_x", "steer_y"]
+    assert names == [
+        "dog_x",
+        "dog_y",
+        "other1_x",
+        "other1_y",
+        "other2_x",
+        "other2_y",
+        "nfs_x",
+        "nfs_y",
+        "com_x",
+        "com_y",
+        "steer_x",
+        "steer_y",
+    ]
 
 
 # --- every class of bad input, each naming its key path ---
@@ -134,8 +152,9 @@ BAD = [
 ]
 
 
-@pytest.mark.parametrize(("data", "expected"), BAD, ids=[expected.split(":")[0] + "-" + str(i)
-                                                         for i, (_, expected) in enumerate(BAD)])
+@pytest.mark.parametrize(
+    ("data", "expected"), BAD, ids=[expected.split(":")[0] + "-" + str(i) for i, (_, expected) in enumerate(BAD)]
+)
 def test_bad_input_names_its_key_path(data: dict, expected: str) -> None:
     message = rejection(data)
     assert message.startswith(f"<scenario>: {expected}"), message
@@ -147,21 +166,30 @@ def test_non_mapping_document(document: Any) -> None:
 
 
 def test_valid_combinations_pass() -> None:
-    s = parse_scenario({"dogs": {"count": 3}, "features": ["position", "other_dogs"],
-                        "parallel": {"backend": "dask", "address": "tcp://localhost:8786"},
-                        "gp": {"ramp_depth": 10, "max_depth": 10},
-                        "sheep": {"spawn": {"x": [0, 100], "y": [50, 100]}}})
+    s = parse_scenario(
+        {
+            "dogs": {"count": 3},
+            "features": ["position", "other_dogs"],
+            "parallel": {"backend": "dask", "address": "tcp://localhost:8786"},
+            "gp": {"ramp_depth": 10, "max_depth": 10},
+            "sheep": {"spawn": {"x": [0, 100], "y": [50, 100]}},
+        }
+    )
     assert s.dogs.count == 3 and s.parallel.address == "tcp://localhost:8786"
     assert s.sheep_spawn.y.low == 50.0
 
 
 # --- files ---
 
-@pytest.mark.parametrize(("content", "line"), [
-    ("seed: 1\nsheep:\n count: 2\n  v_max: 3\n", 4),  # mapping values not allowed here
-    ("seed: 1\nname: ok\nsheep: [1, 2\n", 4),  # unclosed flow sequence, found at the end
-    ("seed: 1\n\tname: x\n", 2),  # a tab where indentation is expected
-])
+
+@pytest.mark.parametrize(
+    ("content", "line"),
+    [
+        ("seed: 1\nsheep:\n count: 2\n  v_max: 3\n", 4),  # mapping values not allowed here
+        ("seed: 1\nname: ok\nsheep: [1, 2\n", 4),  # unclosed flow sequence, found at the end
+        ("seed: 1\n\tname: x\n", 2),  # a tab where indentation is expected
+    ],
+)
 def test_malformed_yaml_gives_the_line(tmp_path: Path, content: str, line: int) -> None:
     path = write(tmp_path, "bad.yaml", content)
     with pytest.raises(ScenarioError) as caught:
@@ -209,9 +237,12 @@ def test_name_defaults_to_the_file_stem(tmp_path: Path) -> None:
 ROUND_TRIP = [
     {},
     {**MULTI_DOG, "seed": 12345, "steering_distance": 7.5, "forces": {"d_d": 15.0, "F_a": 0.125}},
-    {"sheep": {"count": 100, "v_max": 3.0, "spawn": {"x": [0, 100], "y": [50, 100]}},
-     "pen": {"x": 10.0, "y": 5.0, "size": 20.0}, "gp": {"functions": ["add", "sub", "mul", "qif"]},
-     "parallel": {"backend": "dask", "address": "tcp://10.0.0.1:8786"}},
+    {
+        "sheep": {"count": 100, "v_max": 3.0, "spawn": {"x": [0, 100], "y": [50, 100]}},
+        "pen": {"x": 10.0, "y": 5.0, "size": 20.0},
+        "gp": {"functions": ["add", "sub", "mul", "qif"]},
+        "parallel": {"backend": "dask", "address": "tcp://10.0.0.1:8786"},
+    },
     {"sheep": {"spawn": {"x": [0, 100], "y": [50, 100]}}, "dogs": {"spawn": {"x": [0, 10], "y": [0, 10]}}},
 ]
 
@@ -236,16 +267,19 @@ def test_with_overrides_changes_and_revalidates() -> None:
     assert changed.forces.d_d == base.forces.d_d
 
 
-@pytest.mark.parametrize(("changes", "expected"), [
-    ({"sheep.count": 0}, "<overrides>: sheep.count: must be >= 1"),
-    ({"sheep.speed": 1.0}, "<overrides>: sheep.speed: unknown key"),
-    ({"features": ["position", "other_dogs"]}, "<overrides>: features: other_dogs needs at least 2 dogs"),
-    ({"gp.ramp_depth": 12}, "<overrides>: gp.ramp_depth: must be <= max_depth"),
-    ({"pen.x": 90.0}, "<overrides>: pen: must lie inside the field"),
-    # a dotted key through a plain value is a bad key, not a crash
-    ({"sheep.count.low": 1}, "<overrides>: sheep.count"),
-    ({"seed.value": 1}, "<overrides>: seed"),
-])
+@pytest.mark.parametrize(
+    ("changes", "expected"),
+    [
+        ({"sheep.count": 0}, "<overrides>: sheep.count: must be >= 1"),
+        ({"sheep.speed": 1.0}, "<overrides>: sheep.speed: unknown key"),
+        ({"features": ["position", "other_dogs"]}, "<overrides>: features: other_dogs needs at least 2 dogs"),
+        ({"gp.ramp_depth": 12}, "<overrides>: gp.ramp_depth: must be <= max_depth"),
+        ({"pen.x": 90.0}, "<overrides>: pen: must lie inside the field"),
+        # a dotted key through a plain value is a bad key, not a crash
+        ({"sheep.count.low": 1}, "<overrides>: sheep.count"),
+        ({"seed.value": 1}, "<overrides>: seed"),
+    ],
+)
 def test_with_overrides_rejects_bad_values(changes: dict, expected: str) -> None:
     with pytest.raises(ScenarioError) as caught:
         Scenario().with_overrides(**changes)
@@ -266,13 +300,18 @@ def test_an_empty_file_is_named_after_the_file(tmp_path: Path) -> None:
 
 # --- extends ---
 
+
 def test_extends_lays_the_file_over_its_base(tmp_path: Path) -> None:
     """Mappings merge key by key (gp.generations survives a change of gp.functions), a list
     replaces, and the name is the file's own."""
-    write(tmp_path, "base.yaml", "name: base\nseed: 4\nfeatures: [position, centre_of_mass]\n"
-                                 "gp:\n  generations: 7\n  population: 30\n")
-    variant = load_scenario(write(tmp_path, "variant.yaml", "extends: base.yaml\nfeatures: [position]\n"
-                                                            "gp:\n  functions: [add, qif]\n"))
+    write(
+        tmp_path,
+        "base.yaml",
+        "name: base\nseed: 4\nfeatures: [position, centre_of_mass]\ngp:\n  generations: 7\n  population: 30\n",
+    )
+    variant = load_scenario(
+        write(tmp_path, "variant.yaml", "extends: base.yaml\nfeatures: [position]\ngp:\n  functions: [add, qif]\n")
+    )
     assert (variant.name, variant.seed, variant.features) == ("variant", 4, ["position"])
     assert (variant.gp.functions, variant.gp.generations, variant.gp.population) == (["add", "qif"], 7, 30)
 
@@ -281,8 +320,9 @@ def test_extends_chains_of_two_levels(tmp_path: Path) -> None:
     write(tmp_path, "world.yaml", "name: world\nseed: 1\nsheep:\n  count: 8\n  v_max: 2.0\n")
     (tmp_path / "studies").mkdir()
     write(tmp_path, "studies/base.yaml", "extends: ../world.yaml\nsheep:\n  count: 9\n")
-    variant = load_scenario(write(tmp_path, "studies/fast.yaml", "extends: base.yaml\nname: quick\n"
-                                                                 "sheep:\n  v_max: 4.0\n"))
+    variant = load_scenario(
+        write(tmp_path, "studies/fast.yaml", "extends: base.yaml\nname: quick\nsheep:\n  v_max: 4.0\n")
+    )
     assert (variant.name, variant.seed, variant.sheep.count, variant.sheep.v_max) == ("quick", 1, 9, 4.0)
     assert load_scenario(tmp_path / "studies" / "base.yaml").name == "base"  # not the world's name
 
@@ -298,31 +338,48 @@ def test_a_run_directory_stores_the_resolved_variant(tmp_path: Path) -> None:
 @pytest.mark.parametrize("data", [{"extends": "one_dog.yaml"}, {"extends": None, "seed": 1}])
 def test_extends_is_only_for_files(data: dict) -> None:
     assert rejection(data).startswith("<scenario>: extends: only allowed in a scenario file")
-    with pytest.raises(ScenarioError, match="^<overrides>: extends: only allowed in a scenario file"):
+    with pytest.raises(ScenarioError, match=r"^<overrides>: extends: only allowed in a scenario file"):
         Scenario().with_overrides(extends="one_dog.yaml")
 
 
 #: (files by stem, the error loading a.yaml gives; {stem} stands for the file's path)
 EXTENDS_ERRORS = {
     "missing base": ({"a": "extends: b.yaml\n"}, "{a} -> {b}: cannot read scenario (No such file or directory)"),
-    "missing base of a base": ({"a": "extends: b.yaml\n", "b": "extends: c.yaml\n"},
-                               "{a} -> {b} -> {c}: cannot read scenario (No such file or directory)"),
-    "cycle": ({"a": "extends: b.yaml\n", "b": "seed: 1\nextends: a.yaml\n"}, "{a} -> {b} -> {a}: extends forms a cycle"),
+    "missing base of a base": (
+        {"a": "extends: b.yaml\n", "b": "extends: c.yaml\n"},
+        "{a} -> {b} -> {c}: cannot read scenario (No such file or directory)",
+    ),
+    "cycle": (
+        {"a": "extends: b.yaml\n", "b": "seed: 1\nextends: a.yaml\n"},
+        "{a} -> {b} -> {a}: extends forms a cycle",
+    ),
     "extends itself": ({"a": "extends: ./a.yaml\n"}, "{a} -> {a}: extends forms a cycle"),
-    "malformed base": ({"a": "extends: b.yaml\n", "b": "seed: 1\nsheep: [1, 2\n"}, "{a} -> {b}: malformed YAML at line 3"),
-    "base not a mapping": ({"a": "extends: b.yaml\n", "b": "- 1\n- 2\n"},
-                           "{a} -> {b}: the scenario must be a mapping of keys to values"),
+    "malformed base": (
+        {"a": "extends: b.yaml\n", "b": "seed: 1\nsheep: [1, 2\n"},
+        "{a} -> {b}: malformed YAML at line 3",
+    ),
+    "base not a mapping": (
+        {"a": "extends: b.yaml\n", "b": "- 1\n- 2\n"},
+        "{a} -> {b}: the scenario must be a mapping of keys to values",
+    ),
     "base with a bad key": ({"a": "extends: b.yaml\n", "b": "sheeep: {}\n"}, "{a} -> {b}: sheeep: unknown key"),
-    "base with a bad value": ({"a": "extends: b.yaml\nsheep:\n  count: 5\n", "b": "sheep:\n  count: 0\n"},
-                              "{a} -> {b}: sheep.count: must be >= 1"),
-    "extends a list": ({"a": "extends: [b.yaml]\n", "b": ""},
-                       "{a}: extends: must be the path of a scenario file, relative to this one (got ['b.yaml'])"),
+    "base with a bad value": (
+        {"a": "extends: b.yaml\nsheep:\n  count: 5\n", "b": "sheep:\n  count: 0\n"},
+        "{a} -> {b}: sheep.count: must be >= 1",
+    ),
+    "extends a list": (
+        {"a": "extends: [b.yaml]\n", "b": ""},
+        "{a}: extends: must be the path of a scenario file, relative to this one (got ['b.yaml'])",
+    ),
     "extends nothing": ({"a": "extends:\n"}, "{a}: extends: must be the path of a scenario file"),
-    "merged key unknown": ({"a": "extends: b.yaml\nsheep:\n  speed: 2\n", "b": "seed: 1\n"},
-                           "{a}: sheep.speed: unknown key"),
-    "merged world impossible": ({"a": "extends: b.yaml\ndogs:\n  count: 1\n",
-                                 "b": "dogs:\n  count: 2\nfeatures: [position, other_dogs]\n"},
-                                "{a}: features: other_dogs needs at least 2 dogs"),
+    "merged key unknown": (
+        {"a": "extends: b.yaml\nsheep:\n  speed: 2\n", "b": "seed: 1\n"},
+        "{a}: sheep.speed: unknown key",
+    ),
+    "merged world impossible": (
+        {"a": "extends: b.yaml\ndogs:\n  count: 1\n", "b": "dogs:\n  count: 2\nfeatures: [position, other_dogs]\n"},
+        "{a}: features: other_dogs needs at least 2 dogs",
+    ),
 }
 
 
@@ -344,8 +401,9 @@ def test_extends_errors_are_one_line_naming_the_chain(tmp_path: Path, case: str)
 
 
 @pytest.mark.parametrize("case", EXTENDS_ERRORS)
-def test_extends_errors_end_a_command_with_status_2(tmp_path: Path, case: str,
-                                                    capsys: pytest.CaptureFixture[str]) -> None:
+def test_extends_errors_end_a_command_with_status_2(
+    tmp_path: Path, case: str, capsys: pytest.CaptureFixture[str]
+) -> None:
     path, expected = extends_error(tmp_path, case)
     with pytest.raises(SystemExit) as caught:
         run_command(evaluate_main, [str(path), "--controller", "simple-dog", "--episodes", "1"])
@@ -356,8 +414,9 @@ def test_extends_errors_end_a_command_with_status_2(tmp_path: Path, case: str,
 
 # --- the shipped scenarios ---
 
-SHIPPED_VARIANTS = sorted(path for path in SCENARIOS.rglob("*.yaml")
-                          if "extends" in yaml.safe_load(path.read_text(encoding="utf-8")))
+SHIPPED_VARIANTS = sorted(
+    path for path in SCENARIOS.rglob("*.yaml") if "extends" in yaml.safe_load(path.read_text(encoding="utf-8"))
+)
 _CHANGES = re.compile(r"^# changes: (.+)$", re.MULTILINE)
 
 

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from deap import tools
+from helpers import SCENARIOS, make_scenario
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -21,13 +22,25 @@ from evolution.gp.selection import EpsilonLexicase, double_tournament
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
 from shepherd_pymunk.scenario.schema import GP, ScenarioError, load_scenario
 
-from helpers import SCENARIOS, make_scenario
-
 # Every option at once, small.
-SEARCH = {"episodes": 4, "seed": 11, "simulation": {"steps": 120},
-          "gp": {"population": 24, "generations": 5, "final_episodes": 40, "validation_episodes": 20,
-                 "shared_episodes": True, "selection": "lexicase", "p_constant_mutation": 0.2,
-                 "islands": 3, "migration_interval": 2, "migrants": 2, "tournament_size": 3}}
+SEARCH = {
+    "episodes": 4,
+    "seed": 11,
+    "simulation": {"steps": 120},
+    "gp": {
+        "population": 24,
+        "generations": 5,
+        "final_episodes": 40,
+        "validation_episodes": 20,
+        "shared_episodes": True,
+        "selection": "lexicase",
+        "p_constant_mutation": 0.2,
+        "islands": 3,
+        "migration_interval": 2,
+        "migrants": 2,
+        "tournament_size": 3,
+    },
+}
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -43,16 +56,26 @@ def trace(state) -> tuple[list[dict], list[str]]:
 
 # --- the paper's configuration is today's, bit for bit ---
 
+
 def test_the_paper_scenarios_give_the_paper_algorithms_logbooks() -> None:
     """Short runs of scenarios/paper/, against logbooks recorded before the search options
     existed (same seeds, same sizes)."""
     expected = {
-        "one_dog.yaml": ({"gp.population": 20, "gp.generations": 3, "seed": 5},
-                         [(0.05499999999999999, 0.007250000000000001, 58.75), (0.085, 0.015000000000000003, 65.7),
-                          (0.035, 0.00575, 67.45)]),
-        "three_dogs.yaml": ({"gp.population": 12, "gp.generations": 2, "seed": 6},
-                            [(0.06000000000000001, 0.014583333333333335, 43.0),
-                             (0.05500000000000001, 0.011250000000000001, 23.166666666666668)]),
+        "one_dog.yaml": (
+            {"gp.population": 20, "gp.generations": 3, "seed": 5},
+            [
+                (0.05499999999999999, 0.007250000000000001, 58.75),
+                (0.085, 0.015000000000000003, 65.7),
+                (0.035, 0.00575, 67.45),
+            ],
+        ),
+        "three_dogs.yaml": (
+            {"gp.population": 12, "gp.generations": 2, "seed": 6},
+            [
+                (0.06000000000000001, 0.014583333333333335, 43.0),
+                (0.05500000000000001, 0.011250000000000001, 23.166666666666668),
+            ],
+        ),
     }
     for name, (overrides, rows) in expected.items():
         scenario = load_scenario(SCENARIOS / "paper" / name).with_overrides(**overrides)
@@ -70,6 +93,7 @@ def test_the_paper_scenarios_use_the_paper_settings() -> None:
 
 # --- shared episodes and the cache ---
 
+
 def test_shared_episodes_give_every_program_the_same_starts() -> None:
     scenario = make_scenario(episodes=5, seed=2, gp={"shared_episodes": True})
     simple = load_controller("simple-dog", scenario)
@@ -78,8 +102,9 @@ def test_shared_episodes_give_every_program_the_same_starts() -> None:
     np.testing.assert_array_equal(fractions[0], fractions[2])  # same program, same starts: same fractions
     alone = generation_fractions(LocalBackend(scenario), scenario, [simple], scenario.seed, 4)
     np.testing.assert_array_equal(alone[0], fractions[0])  # the starts do not depend on who else runs
-    independent = generation_fractions(LocalBackend(scenario), make_scenario(episodes=5, seed=2),
-                                       [simple, simple], scenario.seed, 4)
+    independent = generation_fractions(
+        LocalBackend(scenario), make_scenario(episodes=5, seed=2), [simple, simple], scenario.seed, 4
+    )
     assert not np.array_equal(independent[0], independent[1])  # the paper's way: starts of its own
 
 
@@ -97,6 +122,7 @@ def test_identical_programs_are_evaluated_once() -> None:
 
 # --- selection ---
 
+
 def population_with_cases(cases: list[list[float]]) -> list[Individual]:
     lang = language(make_scenario())
     population = []
@@ -111,8 +137,9 @@ def population_with_cases(cases: list[list[float]]) -> list[Individual]:
 def test_lexicase_picks_specialists_a_mean_would_not() -> None:
     # Individual 3 has the best mean but is best on no episode; 0, 1 and 2 are each best on
     # one. Most of the population captures nothing, so every epsilon is 0.
-    population = population_with_cases([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.7], [0.6, 0.6, 0.6],
-                                        *[[0.0, 0.0, 0.0]] * 3])
+    population = population_with_cases(
+        [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.7], [0.6, 0.6, 0.6], *[[0.0, 0.0, 0.0]] * 3]
+    )
     select = EpsilonLexicase(population, random.Random(0))
     assert not select.epsilon.any()
     chosen = {id(select()) for _ in range(300)}
@@ -168,6 +195,7 @@ def test_breeding_counts_constant_mutations() -> None:
 
 # --- islands ---
 
+
 def test_islands_migrate_their_best_in_a_ring() -> None:
     scenario = make_scenario(**SEARCH)
     evolution = Evolution(scenario, LocalBackend(scenario))
@@ -184,20 +212,24 @@ def test_islands_migrate_their_best_in_a_ring() -> None:
         assert sum(id(gone) in ids for gone in worst[target]) <= sum(gone in best[source] for gone in worst[target])
     unchanged = evolution._islands(state.population)
     evolution.migrate(unchanged, 1)  # not a migration generation
-    assert [list(map(id, island)) for island in unchanged] == [list(map(id, island))
-                                                                for island in evolution._islands(state.population)]
+    assert [list(map(id, island)) for island in unchanged] == [
+        list(map(id, island)) for island in evolution._islands(state.population)
+    ]
 
 
 def test_island_settings_are_checked() -> None:
-    for gp, words in (({"population": 10, "islands": 3}, "gp.islands: must divide the population"),
-                      ({"population": 12, "islands": 4, "migrants": 3}, "gp.migrants: must be <"),
-                      ({"selection": "lexicase"}, "gp.selection: lexicase compares episodes"),
-                      ({"p_mutation": 0.6, "p_constant_mutation": 0.5}, "gp.p_constant_mutation")):
+    for gp, words in (
+        ({"population": 10, "islands": 3}, "gp.islands: must divide the population"),
+        ({"population": 12, "islands": 4, "migrants": 3}, "gp.migrants: must be <"),
+        ({"selection": "lexicase"}, "gp.selection: lexicase compares episodes"),
+        ({"p_mutation": 0.6, "p_constant_mutation": 0.5}, "gp.p_constant_mutation"),
+    ):
         with pytest.raises(ScenarioError, match=words):
             make_scenario(gp=gp)
 
 
 # --- every option keeps the project's guarantees ---
+
 
 def test_every_option_is_deterministic_whatever_the_threads() -> None:
     scenario = make_scenario(**SEARCH)

@@ -8,16 +8,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import SCENARIOS, make_scenario
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from shepherd_pymunk.analysis.ranges import feature_ranges
+from shepherd_pymunk.analysis.simplify import simplify, verify
 from shepherd_pymunk.controllers.loading import feature_index, program_from_text, rand_dog_text, simple_dog_text
 from shepherd_pymunk.controllers.program import NOISE, evaluate
-from shepherd_pymunk.analysis.ranges import feature_ranges
 from shepherd_pymunk.scenario.schema import Scenario, load_scenario
-from shepherd_pymunk.analysis.simplify import simplify, verify
-
-from helpers import SCENARIOS, make_scenario
 
 ONE_DOG = Scenario()
 THREE_DOGS = load_scenario(SCENARIOS / "paper" / "three_dogs.yaml")
@@ -28,75 +27,84 @@ def simplified_x(force_x: str, scenario: Scenario = ONE_DOG) -> str:
     """The simplified force x of `pair(force_x, dog_y)`."""
     text = simplify(f"pair({force_x}, dog_y)", scenario).text
     assert text.startswith("pair(") and text.endswith(", dog_y)")
-    return text[len("pair("):-len(", dog_y)")]
+    return text[len("pair(") : -len(", dog_y)")]
 
 
 INF_X = "mul(dog_x, 1e+308)"  # finite for dog_x <= 1, +inf beyond: may be infinite
 NAN_X = f"sub({INF_X}, {INF_X})"  # inf - inf: may be NaN
 
 
-@pytest.mark.parametrize("original, expected", [
-    # constant folding with the evaluator's arithmetic
-    ("add(1.5, 2.25)", "3.75"),
-    ("div(3.0, 0.0)", "1.0"),  # protected division
-    ("div(0.0, 0.0)", "1.0"),
-    ("div(0.0, -0.0)", "1.0"),
-    ("neg(0.0)", "-0.0"),
-    ("add(-0.0, -0.0)", "-0.0"),
-    ("add(-0.0, 0.0)", "0.0"),
-    ("mul(-1.0, 0.0)", "-0.0"),
-    ("qif(dog_x, 50.0, mul(1e+200, 1e+200), nfs_x)", "qif(dog_x, 50.0, mul(1e+200, 1e+200), nfs_x)"),  # no +inf constant
-    ("qif(mul(1e+200, 1e+200), dog_x, nfs_x, nfs_y)", "nfs_y"),
-    ("qif(sub(mul(1e+200, 1e+200), mul(1e+200, 1e+200)), 1.0, nfs_x, nfs_y)", "nfs_y"),  # NaN: d
-    # identities
-    ("neg(neg(dog_x))", "dog_x"),
-    ("sub(dog_x, dog_x)", "0.0"),
-    ("add(neg(dog_y), dog_y)", "0.0"),
-    ("mul(dog_x, 1.0)", "dog_x"),
-    ("mul(-1.0, dog_x)", "neg(dog_x)"),
-    ("div(dog_x, 1.0)", "dog_x"),
-    ("div(dog_x, -1.0)", "neg(dog_x)"),
-    ("div(nfs_y, nfs_y)", "1.0"),  # 0 / 0 is 1 too
-    ("add(dog_x, 0.0)", "dog_x"),  # features are never -0.0
-    ("add(neg(dog_x), -0.0)", "neg(dog_x)"),
-    ("sub(dog_x, 0.0)", "dog_x"),
-    ("sub(-0.0, dog_x)", "neg(dog_x)"),
-    ("add(dog_x, neg(nfs_x))", "sub(dog_x, nfs_x)"),
-    ("sub(dog_x, neg(nfs_x))", "add(dog_x, nfs_x)"),
-    ("mul(neg(dog_x), neg(nfs_x))", "mul(dog_x, nfs_x)"),
-    ("neg(mul(2.5, dog_x))", "mul(-2.5, dog_x)"),
-    ("mul(dog_x, 0.0)", "0.0"),  # dog_x >= +0.0 and finite
-    ("mul(neg(dog_x), 0.0)", "-0.0"),  # -dog_x has its sign bit set
-    ("add(neg(dog_x), 0.0)", "sub(0.0, dog_x)"),  # -x + y is y - x; not neg(dog_x), which may be -0.0
-    ("qif(dog_x, dog_x, nfs_x, nfs_y)", "nfs_x"),
-    ("qif(dog_y, nfs_y, nfs_x, nfs_x)", "nfs_x"),
-    # branches no reachable input takes
-    ("qif(dog_x, -5.0, nfs_x, nfs_y)", "nfs_y"),
-    ("qif(dog_x, 100.5, nfs_x, nfs_y)", "nfs_x"),
-    ("qif(dog_x, 25.0, qif(dog_x, 30.0, nfs_x, nfs_y), dog_y)", "qif(dog_x, 25.0, nfs_x, dog_y)"),
-    ("qif(dog_x, 25.0, dog_y, qif(dog_x, 25.0, nfs_x, nfs_y))", "qif(dog_x, 25.0, dog_y, nfs_y)"),
-    ("qif(dog_x, 25.0, dog_y, qif(dog_x, 20.0, nfs_x, nfs_y))", "qif(dog_x, 25.0, dog_y, nfs_y)"),
-    ("qif(dog_x, nfs_x, qif(dog_x, nfs_x, dog_y, nfs_y), 1.0)", "qif(dog_x, nfs_x, dog_y, 1.0)"),
-    ("qif(dog_x, nfs_x, 1.0, qif(nfs_x, dog_x, dog_y, nfs_y))", "qif(dog_x, nfs_x, 1.0, dog_y)"),
-    ("qif(div(dog_x, sub(add(nfs_x, nfs_y), nfs_y)), -5.0, nfs_x, nfs_y)", "nfs_y"),  # x + y - y >= 0
-])
+@pytest.mark.parametrize(
+    "original, expected",
+    [
+        # constant folding with the evaluator's arithmetic
+        ("add(1.5, 2.25)", "3.75"),
+        ("div(3.0, 0.0)", "1.0"),  # protected division
+        ("div(0.0, 0.0)", "1.0"),
+        ("div(0.0, -0.0)", "1.0"),
+        ("neg(0.0)", "-0.0"),
+        ("add(-0.0, -0.0)", "-0.0"),
+        ("add(-0.0, 0.0)", "0.0"),
+        ("mul(-1.0, 0.0)", "-0.0"),
+        (
+            "qif(dog_x, 50.0, mul(1e+200, 1e+200), nfs_x)",
+            "qif(dog_x, 50.0, mul(1e+200, 1e+200), nfs_x)",
+        ),  # no +inf constant
+        ("qif(mul(1e+200, 1e+200), dog_x, nfs_x, nfs_y)", "nfs_y"),
+        ("qif(sub(mul(1e+200, 1e+200), mul(1e+200, 1e+200)), 1.0, nfs_x, nfs_y)", "nfs_y"),  # NaN: d
+        # identities
+        ("neg(neg(dog_x))", "dog_x"),
+        ("sub(dog_x, dog_x)", "0.0"),
+        ("add(neg(dog_y), dog_y)", "0.0"),
+        ("mul(dog_x, 1.0)", "dog_x"),
+        ("mul(-1.0, dog_x)", "neg(dog_x)"),
+        ("div(dog_x, 1.0)", "dog_x"),
+        ("div(dog_x, -1.0)", "neg(dog_x)"),
+        ("div(nfs_y, nfs_y)", "1.0"),  # 0 / 0 is 1 too
+        ("add(dog_x, 0.0)", "dog_x"),  # features are never -0.0
+        ("add(neg(dog_x), -0.0)", "neg(dog_x)"),
+        ("sub(dog_x, 0.0)", "dog_x"),
+        ("sub(-0.0, dog_x)", "neg(dog_x)"),
+        ("add(dog_x, neg(nfs_x))", "sub(dog_x, nfs_x)"),
+        ("sub(dog_x, neg(nfs_x))", "add(dog_x, nfs_x)"),
+        ("mul(neg(dog_x), neg(nfs_x))", "mul(dog_x, nfs_x)"),
+        ("neg(mul(2.5, dog_x))", "mul(-2.5, dog_x)"),
+        ("mul(dog_x, 0.0)", "0.0"),  # dog_x >= +0.0 and finite
+        ("mul(neg(dog_x), 0.0)", "-0.0"),  # -dog_x has its sign bit set
+        ("add(neg(dog_x), 0.0)", "sub(0.0, dog_x)"),  # -x + y is y - x; not neg(dog_x), which may be -0.0
+        ("qif(dog_x, dog_x, nfs_x, nfs_y)", "nfs_x"),
+        ("qif(dog_y, nfs_y, nfs_x, nfs_x)", "nfs_x"),
+        # branches no reachable input takes
+        ("qif(dog_x, -5.0, nfs_x, nfs_y)", "nfs_y"),
+        ("qif(dog_x, 100.5, nfs_x, nfs_y)", "nfs_x"),
+        ("qif(dog_x, 25.0, qif(dog_x, 30.0, nfs_x, nfs_y), dog_y)", "qif(dog_x, 25.0, nfs_x, dog_y)"),
+        ("qif(dog_x, 25.0, dog_y, qif(dog_x, 25.0, nfs_x, nfs_y))", "qif(dog_x, 25.0, dog_y, nfs_y)"),
+        ("qif(dog_x, 25.0, dog_y, qif(dog_x, 20.0, nfs_x, nfs_y))", "qif(dog_x, 25.0, dog_y, nfs_y)"),
+        ("qif(dog_x, nfs_x, qif(dog_x, nfs_x, dog_y, nfs_y), 1.0)", "qif(dog_x, nfs_x, dog_y, 1.0)"),
+        ("qif(dog_x, nfs_x, 1.0, qif(nfs_x, dog_x, dog_y, nfs_y))", "qif(dog_x, nfs_x, 1.0, dog_y)"),
+        ("qif(div(dog_x, sub(add(nfs_x, nfs_y), nfs_y)), -5.0, nfs_x, nfs_y)", "nfs_y"),  # x + y - y >= 0
+    ],
+)
 def test_rule(original: str, expected: str) -> None:
     assert simplified_x(original) == expected
 
 
-@pytest.mark.parametrize("trap, naive", [
-    ("add(mul(dog_x, -2.0), 0.0)", "mul(dog_x, -2.0)"),  # -0.0 + 0.0 is +0.0, not -0.0
-    ("sub(0.0, dog_x)", "neg(dog_x)"),  # 0.0 - 0.0 is +0.0, neg(0.0) is -0.0
-    ("sub(neg(dog_x), -0.0)", "neg(dog_x)"),  # -0.0 - -0.0 is +0.0
-    (f"sub({INF_X}, {INF_X})", "0.0"),  # inf - inf is NaN
-    (f"div({INF_X}, {INF_X})", "1.0"),  # inf / inf is NaN
-    (f"qif({NAN_X}, {NAN_X}, nfs_x, nfs_y)", "nfs_x"),  # NaN <= NaN is false
-    ("mul(sub(dog_x, nfs_x), 0.0)", "0.0"),  # -0.0 or +0.0: either sign
-    (f"mul({INF_X}, 0.0)", "0.0"),  # inf * 0 is NaN
-    ("neg(sub(dog_x, nfs_x))", "sub(nfs_x, dog_x)"),  # -(0.0) is -0.0 but nfs_x - dog_x is +0.0
-    ("qif(dog_x, 100.0, nfs_x, nfs_y)", "nfs_x"),  # a spawn draw may round a few ulps past the field
-    (f"add(1.0, {NAN_X})", "1.0"),
-])
+@pytest.mark.parametrize(
+    "trap, naive",
+    [
+        ("add(mul(dog_x, -2.0), 0.0)", "mul(dog_x, -2.0)"),  # -0.0 + 0.0 is +0.0, not -0.0
+        ("sub(0.0, dog_x)", "neg(dog_x)"),  # 0.0 - 0.0 is +0.0, neg(0.0) is -0.0
+        ("sub(neg(dog_x), -0.0)", "neg(dog_x)"),  # -0.0 - -0.0 is +0.0
+        (f"sub({INF_X}, {INF_X})", "0.0"),  # inf - inf is NaN
+        (f"div({INF_X}, {INF_X})", "1.0"),  # inf / inf is NaN
+        (f"qif({NAN_X}, {NAN_X}, nfs_x, nfs_y)", "nfs_x"),  # NaN <= NaN is false
+        ("mul(sub(dog_x, nfs_x), 0.0)", "0.0"),  # -0.0 or +0.0: either sign
+        (f"mul({INF_X}, 0.0)", "0.0"),  # inf * 0 is NaN
+        ("neg(sub(dog_x, nfs_x))", "sub(nfs_x, dog_x)"),  # -(0.0) is -0.0 but nfs_x - dog_x is +0.0
+        ("qif(dog_x, 100.0, nfs_x, nfs_y)", "nfs_x"),  # a spawn draw may round a few ulps past the field
+        (f"add(1.0, {NAN_X})", "1.0"),
+    ],
+)
 def test_trap_is_left_alone(trap: str, naive: str) -> None:
     result = simplified_x(trap)
     assert result != naive
@@ -106,18 +114,23 @@ def test_trap_is_left_alone(trap: str, naive: str) -> None:
 
 
 def test_a_force_that_is_never_finite_is_zero() -> None:
-    assert simplify("pair(mul(1e+200, 1e+200), sub(mul(1e+200, 1e+200), mul(1e+200, 1e+200)))",
-                    ONE_DOG).text == "pair(0.0, 0.0)"
+    assert (
+        simplify("pair(mul(1e+200, 1e+200), sub(mul(1e+200, 1e+200), mul(1e+200, 1e+200)))", ONE_DOG).text
+        == "pair(0.0, 0.0)"
+    )
 
 
-@pytest.mark.parametrize("original, expected", [
-    (f"sub({NOISE}, {NOISE})", f"sub({NOISE}, {NOISE})"),  # two draws, not one value
-    (f"qif({NOISE}, {NOISE}, dog_x, dog_y)", f"qif({NOISE}, {NOISE}, dog_x, dog_y)"),
-    (f"mul({NOISE}, 0.0)", f"mul({NOISE}, 0.0)"),  # the draw must still happen
-    (f"qif({NOISE}, 5.0, dog_x, {NOISE})", f"qif({NOISE}, 5.0, dog_x, 0.0)"),  # d is never evaluated
-    (f"qif(dog_x, -1.0, {NOISE}, neg(neg({NOISE})))", NOISE),
-    (f"add(neg({NOISE}), {NOISE})", f"add(neg({NOISE}), {NOISE})"),  # not reordered past a draw
-])
+@pytest.mark.parametrize(
+    "original, expected",
+    [
+        (f"sub({NOISE}, {NOISE})", f"sub({NOISE}, {NOISE})"),  # two draws, not one value
+        (f"qif({NOISE}, {NOISE}, dog_x, dog_y)", f"qif({NOISE}, {NOISE}, dog_x, dog_y)"),
+        (f"mul({NOISE}, 0.0)", f"mul({NOISE}, 0.0)"),  # the draw must still happen
+        (f"qif({NOISE}, 5.0, dog_x, {NOISE})", f"qif({NOISE}, 5.0, dog_x, 0.0)"),  # d is never evaluated
+        (f"qif(dog_x, -1.0, {NOISE}, neg(neg({NOISE})))", NOISE),
+        (f"add(neg({NOISE}), {NOISE})", f"add(neg({NOISE}), {NOISE})"),  # not reordered past a draw
+    ],
+)
 def test_noise_is_never_dropped_duplicated_or_reordered(original: str, expected: str) -> None:
     assert simplified_x(original) == expected
 
@@ -136,8 +149,10 @@ def test_features_read_and_never_read() -> None:
 
 
 # Random trees over all six functions, with the constants where naive rules go wrong.
-CONSTANTS = st.one_of(st.sampled_from([0.0, -0.0, 1.0, -1.0, 0.5, 25.0, 100.0, 1e308, -1e308, 1e-308, 5e-324]),
-                      st.floats(allow_nan=False, allow_infinity=False))
+CONSTANTS = st.one_of(
+    st.sampled_from([0.0, -0.0, 1.0, -1.0, 0.5, 25.0, 100.0, 1e308, -1e308, 1e-308, 5e-324]),
+    st.floats(allow_nan=False, allow_infinity=False),
+)
 
 
 def trees(features: list[str], noise: bool) -> st.SearchStrategy[str]:
@@ -145,11 +160,14 @@ def trees(features: list[str], noise: bool) -> st.SearchStrategy[str]:
 
     def functions(inner: st.SearchStrategy[str]) -> st.SearchStrategy[str]:
         return st.one_of(
-            st.tuples(st.sampled_from(["add", "sub", "mul", "div"]), inner, inner).map(lambda t: f"{t[0]}({t[1]}, {t[2]})"),
+            st.tuples(st.sampled_from(["add", "sub", "mul", "div"]), inner, inner).map(
+                lambda t: f"{t[0]}({t[1]}, {t[2]})"
+            ),
             inner.map(lambda a: f"neg({a})"),
             st.tuples(inner, inner, inner, inner).map(lambda t: f"qif({', '.join(t)})"),
             inner.map(lambda a: f"sub({a}, {a})"),  # the same subtree twice: the identities' food
-            st.tuples(inner, inner).map(lambda t: f"qif({t[0]}, {t[0]}, {t[1]}, {t[0]})"))
+            st.tuples(inner, inner).map(lambda t: f"qif({t[0]}, {t[0]}, {t[1]}, {t[0]})"),
+        )
 
     return st.recursive(leaves, functions, max_leaves=40)
 
@@ -165,8 +183,9 @@ def inputs(scenario: Scenario) -> st.SearchStrategy[dict[str, float]]:
     for name, found in feature_ranges(scenario).items():
         lo, hi = max(found.lo, -1e9), found.hi
         exact = [lo, hi, 0.0, 1.0, 25.0, 100.0] if lo <= 0.0 else [lo, hi]
-        values[name] = st.one_of(st.sampled_from([v for v in exact if lo <= v <= hi]),
-                                 st.floats(lo, hi)).map(lambda v: v + 0.0)  # -0.0 + 0.0 is +0.0
+        values[name] = st.one_of(st.sampled_from([v for v in exact if lo <= v <= hi]), st.floats(lo, hi)).map(
+            lambda v: v + 0.0
+        )  # -0.0 + 0.0 is +0.0
     return st.fixed_dictionaries(values)
 
 
@@ -182,12 +201,18 @@ def force(text: str, scenario: Scenario, features: dict[str, float], seed: int) 
     return as_engine[0], as_engine[1], int(state[0])
 
 
-@pytest.mark.parametrize("scenario, noise", [(ONE_DOG, False), (THREE_DOGS, False), (ONE_DOG, True)],
-                         ids=["one dog", "three dogs", "with noise"])
+@pytest.mark.parametrize(
+    "scenario, noise",
+    [(ONE_DOG, False), (THREE_DOGS, False), (ONE_DOG, True)],
+    ids=["one dog", "three dogs", "with noise"],
+)
 def test_random_trees_give_the_same_force_bit_for_bit(scenario: Scenario, noise: bool) -> None:
     @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-    @given(text=programs(scenario, noise), points=st.lists(inputs(scenario), min_size=1, max_size=8),
-           seed=st.integers(0, 2**63))
+    @given(
+        text=programs(scenario, noise),
+        points=st.lists(inputs(scenario), min_size=1, max_size=8),
+        seed=st.integers(0, 2**63),
+    )
     def check(text: str, points: list[dict[str, float]], seed: int) -> None:
         result = simplify(text, scenario)
         assert result.size_after <= result.size_before
@@ -208,8 +233,12 @@ NAMES = ["one_dog", "one_dog_four_functions", "three_dogs", "three_dogs_four_fun
 
 
 # Nodes before and after, as measured when the simplifier was written: none may grow.
-EVOLVED_SIZES = {"one_dog": (184, 139), "one_dog_four_functions": (103, 55), "three_dogs": (52, 51),
-                 "three_dogs_four_functions": (325, 321)}
+EVOLVED_SIZES = {
+    "one_dog": (184, 139),
+    "one_dog_four_functions": (103, 55),
+    "three_dogs": (52, 51),
+    "three_dogs_four_functions": (325, 321),
+}
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -259,8 +288,11 @@ def test_random_trees_verify_on_episodes(scenario: Scenario, compiled: None) -> 
 
 def test_feature_ranges_of_the_rank_and_the_relative_frame() -> None:
     """The simplifier's bounds cover what the features can be with these options."""
-    scenario = make_scenario(dogs={"count": 3}, features=["position", "other_dogs", "nearest_free_sheep",
-                                                          "steering_point", "rank"], feature_frame="relative")
+    scenario = make_scenario(
+        dogs={"count": 3},
+        features=["position", "other_dogs", "nearest_free_sheep", "steering_point", "rank"],
+        feature_frame="relative",
+    )
     ranges = feature_ranges(scenario)
     assert (ranges["dog_rank"].lo, ranges["dog_rank"].hi) == (0.0, 2.0)
     assert ranges["nfs_x"].lo <= -100.0 and ranges["nfs_x"].hi >= 100.0 and ranges["dog_x"].lo == 0.0

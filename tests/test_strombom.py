@@ -7,16 +7,15 @@ import math
 
 import numpy as np
 import pytest
+from helpers import make_scenario
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from shepherd_pymunk.controllers.loading import load_controller
-from shepherd_pymunk.world.geometry import world_constants
-from shepherd_pymunk.scenario.schema import STROMBOM_TUNED, ScenarioError
-from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.controllers.strombom import COLLECT, DRIVE, IDLE, sheep_spacing, strombom_force, strombom_target
-
-from helpers import make_scenario
+from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.scenario.schema import STROMBOM_TUNED, ScenarioError
+from shepherd_pymunk.world.geometry import world_constants
 
 ONE_DOG = make_scenario()
 # Two dogs with the one-dog parameters, to compare their targets with one dog's.
@@ -29,8 +28,15 @@ def target_of(dogs: list, sheep: list, free: list | None = None, scenario=ONE_DO
     program = load_controller("strombom", scenario)
     out = np.full(2, np.nan)
     free_array = np.ones(len(sheep), dtype=np.bool_) if free is None else np.array(free)
-    mode = strombom_target(world_constants(scenario), program.code_args, 0, np.array(dogs, dtype=float),
-                           np.array(sheep, dtype=float), free_array, out)
+    mode = strombom_target(
+        world_constants(scenario),
+        program.code_args,
+        0,
+        np.array(dogs, dtype=float),
+        np.array(sheep, dtype=float),
+        free_array,
+        out,
+    )
     return mode, out
 
 
@@ -38,12 +44,16 @@ def test_spacing_is_where_clustering_balances() -> None:
     assert sheep_spacing(ONE_DOG) == pytest.approx(R_A, rel=1e-15)
 
 
-@pytest.mark.parametrize("sheep, goal", [
-    # G = (61, 50): driven towards the goal below the entrance, (12.5, 25 + 10).
-    ([[60.0, 50.0], [62.0, 50.0]], (12.5, 35.0)),
-    # G = (13, 50) is within 0.4 * 25 / 2 of the entrance's middle: the goal is the pen's centre.
-    ([[12.0, 50.0], [14.0, 50.0]], (12.5, 12.5)),
-], ids=["towards the entrance", "into the pen"])
+@pytest.mark.parametrize(
+    "sheep, goal",
+    [
+        # G = (61, 50): driven towards the goal below the entrance, (12.5, 25 + 10).
+        ([[60.0, 50.0], [62.0, 50.0]], (12.5, 35.0)),
+        # G = (13, 50) is within 0.4 * 25 / 2 of the entrance's middle: the goal is the pen's centre.
+        ([[12.0, 50.0], [14.0, 50.0]], (12.5, 12.5)),
+    ],
+    ids=["towards the entrance", "into the pen"],
+)
 def test_a_tight_flock_is_driven(sheep: list[list[float]], goal: tuple[float, float]) -> None:
     mode, target = target_of([[80.0, 80.0]], sheep)
     centre = np.mean(sheep, axis=0)
@@ -98,8 +108,11 @@ velocity = st.floats(-3.0, 3.0)
 
 
 @settings(max_examples=200, deadline=None)
-@given(dog=st.tuples(coordinate, coordinate), v=st.tuples(velocity, velocity),
-       sheep=st.lists(st.tuples(coordinate, coordinate), min_size=1, max_size=6))
+@given(
+    dog=st.tuples(coordinate, coordinate),
+    v=st.tuples(velocity, velocity),
+    sheep=st.lists(st.tuples(coordinate, coordinate), min_size=1, max_size=6),
+)
 def test_the_new_velocity_keeps_to_the_speed_limits(dog: tuple, v: tuple, sheep: list) -> None:
     program = load_controller("strombom", ONE_DOG)
     c, p = world_constants(ONE_DOG), program.code_args
@@ -149,8 +162,9 @@ def test_its_recording_shows_each_dog_s_mode_and_target(tmp_path) -> None:
     from shepherd_pymunk.pictures.recording import record_episodes, strombom_track
 
     strombom = load_controller("strombom", ONE_DOG)
-    trajectories = run_episodes(ONE_DOG.with_overrides(**{"simulation.steps": 40}), strombom, 1, seed=1,
-                                trajectories=True).trajectories
+    trajectories = run_episodes(
+        ONE_DOG.with_overrides(**{"simulation.steps": 40}), strombom, 1, seed=1, trajectories=True
+    ).trajectories
     modes, targets = strombom_track(ONE_DOG, strombom, trajectories, 0)
     assert set(modes[:, 0].tolist()) <= {COLLECT, DRIVE}
     chunks = read_rrd(record_episodes(ONE_DOG, trajectories, tmp_path / "s.rrd", title="s", controller=strombom))

@@ -8,16 +8,25 @@ import statistics
 from pathlib import Path
 
 import pytest
+from helpers import make_scenario, write_scenario
 
 from evolution import evolve, sweep
 from evolution.cli import run_command
 from evolution.sweep import parse_seeds
 
-from helpers import make_scenario, write_scenario
-
-TINY = {"name": "tiny", "simulation": {"steps": 60}, "episodes": 2,
-        "gp": {"population": 8, "generations": 3, "final_episodes": 30, "validation_episodes": 10,
-               "shared_episodes": True, "tournament_size": 3}}
+TINY = {
+    "name": "tiny",
+    "simulation": {"steps": 60},
+    "episodes": 2,
+    "gp": {
+        "population": 8,
+        "generations": 3,
+        "final_episodes": 30,
+        "validation_episodes": 10,
+        "shared_episodes": True,
+        "tournament_size": 3,
+    },
+}
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -62,11 +71,12 @@ def test_a_sweep_is_each_seeds_run(scenario: Path, tmp_path: Path, capsys: pytes
 
 
 def test_resume_finishes_what_is_missing_and_a_failed_seed_keeps_the_others(
-        scenario: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    scenario: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     out = tmp_path / "sweep"
     real = sweep.run_seed
 
-    def broken(scenario_, seed, out_, workers):  # noqa: ANN001, ANN202
+    def broken(scenario_, seed, out_, workers):
         if seed == 4:
             raise RuntimeError("seed 4 broke")
         return real(scenario_, seed, out_, workers)

@@ -21,16 +21,16 @@ import random
 import statistics
 import tempfile
 import time
+from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Callable, Sequence
 
 import numba
 import numpy as np
 
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.controllers.program import Program
-from shepherd_pymunk.scenario.schema import Scenario, load_scenario
 from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.scenario.schema import Scenario, load_scenario
 
 REPOSITORY = Path(__file__).resolve().parent.parent
 ONE_DOG = REPOSITORY / "scenarios" / "one_dog.yaml"
@@ -85,8 +85,10 @@ def bench_kernel(scenario: Scenario, repeats: int) -> None:
             wall, cpu = median_times(lambda: run_episodes(scenario, program, episodes, seed=3), repeats)
             row.append((count, 1000 * wall / episodes, 1000 * cpu / count / episodes))
         numba.set_num_threads(threads)
-        figures = ", ".join(f"{ms:.3f} ({cpu_ms:.3f}) ms/episode on {count} thread{'s' if count > 1 else ''}"
-                            for count, ms, cpu_ms in row)
+        figures = ", ".join(
+            f"{ms:.3f} ({cpu_ms:.3f}) ms/episode on {count} thread{'s' if count > 1 else ''}"
+            for count, ms, cpu_ms in row
+        )
         speedup = f" (x{row[0][1] / row[-1][1]:.2f} with {threads} threads)" if len(row) > 1 else ""
         print(f"  {name:16s} {figures}{speedup}  [{len(program)} nodes]")
 
@@ -97,8 +99,11 @@ def bench_pymunk(scenario: Scenario, repeats: int) -> None:
     print(f"pymunk engine: {episodes} episodes a call, median of {repeats}")
     numba.set_num_threads(1)
     for name, program in controllers(scenario).items():
-        pymunk_ms = 1000 * median_seconds(
-            lambda: run_episodes(scenario, program, episodes, seed=3, engine="pymunk"), repeats) / episodes
+        pymunk_ms = (
+            1000
+            * median_seconds(lambda: run_episodes(scenario, program, episodes, seed=3, engine="pymunk"), repeats)
+            / episodes
+        )
         kernel_ms = 1000 * median_seconds(lambda: run_episodes(scenario, program, 400, seed=3), repeats) / 400
         print(f"  {name:16s} {pymunk_ms:.2f} ms/episode (x{pymunk_ms / kernel_ms:.0f} the kernel on one thread)")
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
@@ -138,10 +143,14 @@ def bench_generation(scenario: Scenario, repeats: int) -> None:
         engine_shares.append((backend.seconds - in_engine) / times[-1])
     per_generation = statistics.median(times)
     total = per_generation * scenario.gp.generations
-    print(f"generation: population {scenario.gp.population} x {scenario.episodes} episodes, "
-          f"median of {len(times)} generations (1 to {len(times)})")
-    print(f"  {per_generation:.2f} s per generation -> {total / 60:.1f} min for {scenario.gp.generations} generations; "
-          f"{100 * statistics.median(engine_shares):.0f}% of it in the engine, the rest breeding and encoding")
+    print(
+        f"generation: population {scenario.gp.population} x {scenario.episodes} episodes, "
+        f"median of {len(times)} generations (1 to {len(times)})"
+    )
+    print(
+        f"  {per_generation:.2f} s per generation -> {total / 60:.1f} min for {scenario.gp.generations} generations; "
+        f"{100 * statistics.median(engine_shares):.0f}% of it in the engine, the rest breeding and encoding"
+    )
 
 
 def bench_recording(scenario: Scenario, repeats: int) -> None:
@@ -152,8 +161,9 @@ def bench_recording(scenario: Scenario, repeats: int) -> None:
     result = run_episodes(scenario, program, 3, seed=3, trajectories=True)
     assert result.trajectories is not None
     with tempfile.TemporaryDirectory() as folder:
-        best = median_seconds(lambda: record_episodes(scenario, result.trajectories, Path(folder) / "best.rrd",
-                                                      title="bench"), repeats)
+        best = median_seconds(
+            lambda: record_episodes(scenario, result.trajectories, Path(folder) / "best.rrd", title="bench"), repeats
+        )
         replay = run_episodes(scenario, program, 1, seed=3, trajectories=True).trajectories
         recording = EvolutionRecording(scenario, Path(folder) / "evolution.rrd")
         stats = {"max": 0.5, "mean": 0.2, "size_mean": 40.0}
@@ -162,8 +172,10 @@ def bench_recording(scenario: Scenario, repeats: int) -> None:
         recording.close()
     print(f"recording: median of {repeats}")
     print(f"  best.rrd (3 episodes x {scenario.simulation.steps} steps): {best:.3f} s")
-    print(f"  evolution.rrd: {1000 * generation:.2f} ms per generation's statistics, "
-          f"{1000 * replayed:.1f} ms per replayed episode (every {scenario.recording.every} generations)")
+    print(
+        f"  evolution.rrd: {1000 * generation:.2f} ms per generation's statistics, "
+        f"{1000 * replayed:.1f} ms per replayed episode (every {scenario.recording.every} generations)"
+    )
 
 
 def bench_env(scenario: Scenario, repeats: int) -> None:
@@ -198,13 +210,20 @@ def bench_env(scenario: Scenario, repeats: int) -> None:
     for count_threads in sorted({1, threads}):
         numba.set_num_threads(count_threads)
         wall, cpu = median_times(vector_episode, repeats)
-        print(f"  vector, {count} episodes, {count_threads} thread{'s' if count_threads > 1 else ''}: "
-              f"{count * steps / wall:,.0f} episode-steps/s (CPU {cpu / wall:.2f} cores)")
+        print(
+            f"  vector, {count} episodes, {count_threads} thread{'s' if count_threads > 1 else ''}: "
+            f"{count * steps / wall:,.0f} episode-steps/s (CPU {cpu / wall:.2f} cores)"
+        )
     numba.set_num_threads(threads)
 
 
-SECTIONS = {"kernel": bench_kernel, "pymunk": bench_pymunk, "generation": bench_generation,
-            "recording": bench_recording, "env": bench_env}
+SECTIONS = {
+    "kernel": bench_kernel,
+    "pymunk": bench_pymunk,
+    "generation": bench_generation,
+    "recording": bench_recording,
+    "env": bench_env,
+}
 
 
 def main() -> None:

@@ -74,7 +74,8 @@ EVOLUTIONS = (
 def evolution_fingerprint(scenario_path: str, generations: int, population: int, out: Path) -> str:
     """The hash of a short run's logbook and best program (its timings left out)."""
     scenario = load_scenario(REPOSITORY / scenario_path).with_overrides(
-        **{"gp.generations": generations, "gp.population": population})
+        **{"gp.generations": generations, "gp.population": population}
+    )
     result = evolve(scenario, out)
     digest = hashlib.sha256(result.best_text.encode())
     for row in result.logbook:

@@ -60,16 +60,17 @@ def main() -> None:
     args = parser.parse_args()
     scenario = load_scenario(args.scenario)
     envs = HerdingSB3VecEnv(scenario, args.envs, seed=TRAINING_SEED)
-    model = PPO("MlpPolicy", envs, n_steps=256, batch_size=1024, gamma=0.995, learning_rate=3e-4, seed=0,
-                verbose=0)
+    model = PPO("MlpPolicy", envs, n_steps=256, batch_size=1024, gamma=0.995, learning_rate=3e-4, seed=0, verbose=0)
     started = time.perf_counter()
     model.learn(total_timesteps=10**12, callback=_WallClock(60 * args.minutes))
     trained = time.perf_counter() - started
     model.save(args.out)
     fractions = measure(model, scenario, args.episodes)
-    print(f"PPO on {scenario.name}: {model.num_timesteps:,} steps in {trained / 60:.1f} min; "
-          f"captured fraction {fractions.mean():.4f} +- {standard_error(fractions):.4f} over {len(fractions)} "
-          f"fresh episodes; saved {args.out}")
+    print(
+        f"PPO on {scenario.name}: {model.num_timesteps:,} steps in {trained / 60:.1f} min; "
+        f"captured fraction {fractions.mean():.4f} +- {standard_error(fractions):.4f} over {len(fractions)} "
+        f"fresh episodes; saved {args.out}"
+    )
 
 
 if __name__ == "__main__":

@@ -15,8 +15,8 @@ from typing import Any
 
 from evolution.gp.streams import TUNING_STREAM
 from shepherd_pymunk.controllers.loading import load_controller
-from shepherd_pymunk.scenario.schema import Scenario, load_scenario
 from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.scenario.schema import Scenario, load_scenario
 
 GRID: dict[str, list[float]] = {
     "cohesion": [0.6, 0.8, 1.0, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0, 2.5],

@@ -1,1 +1,4 @@
-"""The genetic-programming library on DEAP: the language, breeding, selection, the generation loop and fitness backends. Imports only `shepherd_pymunk`."""
+"""The genetic-programming library on DEAP: the language, breeding, selection, the generation loop and fitness backends.
+
+Imports only `shepherd_pymunk`.
+"""

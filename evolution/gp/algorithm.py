@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import random
 import time
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
-from typing import Callable, Iterable
 
 import numpy as np
 from deap import tools
@@ -23,8 +23,19 @@ from .fitness import Backend, generation_fractions, validation_fitness
 from .operators import Breeding, breed, initial_population
 from .primitives import Individual, Language, encode, language
 
-COLUMNS = ("generation", "max", "mean", "min", "std", "size_mean", "size_max", "depth_mean", "depth_max",
-           "evaluations", "seconds")
+COLUMNS = (
+    "generation",
+    "max",
+    "mean",
+    "min",
+    "std",
+    "size_mean",
+    "size_max",
+    "depth_mean",
+    "depth_max",
+    "evaluations",
+    "seconds",
+)
 
 
 @dataclass
@@ -102,7 +113,7 @@ class Evolution:
 
     def _islands(self, population: list[Individual]) -> list[list[Individual]]:
         size = len(population) // self.settings.islands
-        return [population[start:start + size] for start in range(0, len(population), size)]
+        return [population[start : start + size] for start in range(0, len(population), size)]
 
     def migrate(self, islands: list[list[Individual]], generation: int) -> None:
         """In place, after `generation` is evaluated: when it is a migration generation, each
@@ -156,8 +167,9 @@ class Evolution:
         if self.settings.shared_episodes:
             distinct = {program.text: index for index, program in reversed(list(enumerate(programs)))}
             order = sorted(distinct.values())
-            fractions = generation_fractions(self.backend, self.scenario, [programs[i] for i in order],
-                                             self.scenario.seed, state.generation)
+            fractions = generation_fractions(
+                self.backend, self.scenario, [programs[i] for i in order], self.scenario.seed, state.generation
+            )
             row_of = {programs[i].text: row for row, i in enumerate(order)}
             cases = fractions[[row_of[program.text] for program in programs]]
             evaluations = len(order)
@@ -174,7 +186,16 @@ class Evolution:
         depths = np.array([individual.height for individual in state.population])
         seconds = time.perf_counter() - started
         state.seconds += seconds
-        state.logbook.record(generation=state.generation, max=float(fitness.max()), mean=float(fitness.mean()),
-                             min=float(fitness.min()), std=float(fitness.std()), size_mean=float(sizes.mean()),
-                             size_max=int(sizes.max()), depth_mean=float(depths.mean()), depth_max=int(depths.max()),
-                             evaluations=evaluations, seconds=seconds)
+        state.logbook.record(
+            generation=state.generation,
+            max=float(fitness.max()),
+            mean=float(fitness.mean()),
+            min=float(fitness.min()),
+            std=float(fitness.std()),
+            size_mean=float(sizes.mean()),
+            size_max=int(sizes.max()),
+            depth_mean=float(depths.mean()),
+            depth_max=int(depths.max()),
+            evaluations=evaluations,
+            seconds=seconds,
+        )

@@ -13,15 +13,16 @@ Which stream each measurement draws its starts from is `streams.py`'s business.
 
 from __future__ import annotations
 
-from typing import Protocol, Sequence
+from collections.abc import Sequence
+from typing import Protocol
 
 import numba
 import numpy as np
 
 from shepherd_pymunk.controllers.program import Program
-from shepherd_pymunk.world.rng import episode_seeds
-from shepherd_pymunk.scenario.schema import Scenario
 from shepherd_pymunk.engines.simulate import simulate
+from shepherd_pymunk.scenario.schema import Scenario
+from shepherd_pymunk.world.rng import episode_seeds
 
 from .streams import FINAL_STREAM, VALIDATION_STREAM, generation_stream
 
@@ -34,8 +35,9 @@ class Backend(Protocol):
         ...
 
 
-def _captured(scenario: Scenario, programs: Sequence[Program], episode_program: np.ndarray,
-              seeds: np.ndarray) -> np.ndarray:
+def _captured(
+    scenario: Scenario, programs: Sequence[Program], episode_program: np.ndarray, seeds: np.ndarray
+) -> np.ndarray:
     return simulate(scenario, programs, episode_program, seeds).captured
 
 
@@ -69,43 +71,66 @@ class DaskBackend:
         workers = max(1, len(client.nthreads()))  # type: ignore[attr-defined]
         chunks = [c for c in np.array_split(np.arange(len(seeds)), workers * self.chunks_per_worker) if len(c)]
         shared = client.scatter(list(programs), hash=False)  # type: ignore[attr-defined]
-        futures = [client.submit(_captured, self.scenario, shared, episode_program[c], seeds[c],  # type: ignore[attr-defined]
-                                 pure=False) for c in chunks]
+        futures = [
+            client.submit(
+                _captured,
+                self.scenario,
+                shared,
+                episode_program[c],
+                seeds[c],  # type: ignore[attr-defined]
+                pure=False,
+            )
+            for c in chunks
+        ]
         return np.concatenate(client.gather(futures))  # type: ignore[attr-defined]
 
 
-def captured_fractions(backend: Backend, scenario: Scenario, programs: Sequence[Program], episodes: int,
-                       seed: int, stream: int, shared: bool = False) -> np.ndarray:
+def captured_fractions(
+    backend: Backend,
+    scenario: Scenario,
+    programs: Sequence[Program],
+    episodes: int,
+    seed: int,
+    stream: int,
+    shared: bool = False,
+) -> np.ndarray:
     """Captured fractions, shape (len(programs), episodes), of every program on fresh starts:
     its own starts, or with `shared` the same starts for every program."""
     n = len(programs)
     plan = np.tile(np.arange(n, dtype=np.int64), episodes)
-    if shared:
-        seeds = np.repeat(episode_seeds(seed, episodes, stream), n)
-    else:
-        seeds = episode_seeds(seed, n * episodes, stream)
+    seeds = np.repeat(episode_seeds(seed, episodes, stream), n) if shared else episode_seeds(seed, n * episodes, stream)
     captured = backend.captured(programs, plan, seeds)
     return (captured / scenario.sheep.count).reshape(episodes, n).T
 
 
-def generation_fractions(backend: Backend, scenario: Scenario, programs: Sequence[Program], seed: int,
-                         generation: int) -> np.ndarray:
+def generation_fractions(
+    backend: Backend, scenario: Scenario, programs: Sequence[Program], seed: int, generation: int
+) -> np.ndarray:
     """The captured fraction of each program of a generation in each of its scenario.episodes
     episodes, shape (programs, episodes): new starts every generation, the same for every
     program with `gp.shared_episodes`."""
-    return captured_fractions(backend, scenario, programs, scenario.episodes, seed, generation_stream(generation),
-                              shared=scenario.gp.shared_episodes)
+    return captured_fractions(
+        backend,
+        scenario,
+        programs,
+        scenario.episodes,
+        seed,
+        generation_stream(generation),
+        shared=scenario.gp.shared_episodes,
+    )
 
 
-def generation_fitness(backend: Backend, scenario: Scenario, programs: Sequence[Program], seed: int,
-                       generation: int) -> np.ndarray:
+def generation_fitness(
+    backend: Backend, scenario: Scenario, programs: Sequence[Program], seed: int, generation: int
+) -> np.ndarray:
     """The paper's fitness of each program in a generation: the mean captured fraction over
     the scenario's episodes."""
     return generation_fractions(backend, scenario, programs, seed, generation).mean(axis=1)
 
 
-def validation_fitness(backend: Backend, scenario: Scenario, programs: Sequence[Program], episodes: int,
-                       seed: int) -> np.ndarray:
+def validation_fitness(
+    backend: Backend, scenario: Scenario, programs: Sequence[Program], episodes: int, seed: int
+) -> np.ndarray:
     """The mean captured fraction of each program over `episodes` validation starts."""
     return captured_fractions(backend, scenario, programs, episodes, seed, VALIDATION_STREAM).mean(axis=1)
 

@@ -11,16 +11,15 @@ Where the paper differs from DEAP's operators, these are small functions on DEAP
 The subtree swap does what DEAP's cxOnePoint does, and the selections of selection.py what
 DEAP's selectors do, but they draw from a private `random.Random`: DEAP's draw from the
 global generator, which another thread (an in-process Dask scheduler, say) may also draw
-from at any time, and that would make a run depend on timing. Depths count the root `pair` as depth 0, as DEAP's `height` does.
+from at any time, and that would make a run depend on timing. Depths count the root `pair` as
+depth 0, as DEAP's `height` does.
 """
 
 from __future__ import annotations
 
 import random
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Callable, Sequence
-
-from deap import gp
 
 from shepherd_pymunk.scenario.schema import GP
 
@@ -70,8 +69,7 @@ def _subtree(lang: Language, rng: random.Random, depth: int, is_leaf: Callable[[
     return nodes
 
 
-def grown_subtree(lang: Language, rng: random.Random, depth: int, max_depth: int,
-                  leaf_probability: float) -> list:
+def grown_subtree(lang: Language, rng: random.Random, depth: int, max_depth: int, leaf_probability: float) -> list:
     """A grown subtree rooted at `depth`: each node a leaf with `leaf_probability`, always
     a leaf at `max_depth`."""
     return _subtree(lang, rng, depth, lambda d: d >= max_depth or rng.random() < leaf_probability)
@@ -79,6 +77,7 @@ def grown_subtree(lang: Language, rng: random.Random, depth: int, max_depth: int
 
 def full_tree(lang: Language, rng: random.Random, depth: int) -> Individual:
     """`pair(x, y)` with every leaf at exactly `depth`."""
+
     def is_leaf(d: int) -> bool:
         return d >= depth
 
@@ -87,24 +86,30 @@ def full_tree(lang: Language, rng: random.Random, depth: int) -> Individual:
 
 def grown_tree(lang: Language, rng: random.Random, max_depth: int, leaf_probability: float) -> Individual:
     """`pair(x, y)` with both subtrees grown from depth 1 (see grown_subtree)."""
-    return Individual([lang.root, *grown_subtree(lang, rng, 1, max_depth, leaf_probability),
-                       *grown_subtree(lang, rng, 1, max_depth, leaf_probability)])
+    return Individual(
+        [
+            lang.root,
+            *grown_subtree(lang, rng, 1, max_depth, leaf_probability),
+            *grown_subtree(lang, rng, 1, max_depth, leaf_probability),
+        ]
+    )
 
 
 def initial_population(lang: Language, settings: GP, rng: random.Random) -> list[Individual]:
     """The paper's ramped half-and-half: the first half full trees of depth `ramp_depth`,
     the rest grown up to `max_depth`."""
     full = settings.population // 2
-    return ([full_tree(lang, rng, settings.ramp_depth) for _ in range(full)]
-            + [grown_tree(lang, rng, settings.max_depth, settings.grow_leaf_probability)
-               for _ in range(settings.population - full)])
+    return [full_tree(lang, rng, settings.ramp_depth) for _ in range(full)] + [
+        grown_tree(lang, rng, settings.max_depth, settings.grow_leaf_probability)
+        for _ in range(settings.population - full)
+    ]
 
 
 def mutate(individual: Individual, lang: Language, settings: GP, rng: random.Random) -> Individual:
     """Replace, in place, a uniformly chosen subtree below the root with a grown one that
     keeps the tree within `max_depth`."""
     index = rng.randrange(1, len(individual))
-    depth = node_depths(individual[:index + 1])[index]
+    depth = node_depths(individual[: index + 1])[index]
     replaced = individual.searchSubtree(index)
     individual[replaced] = grown_subtree(lang, rng, depth, settings.max_depth, settings.grow_leaf_probability)
     return individual
@@ -120,8 +125,9 @@ def mutate_constant(individual: Individual, lang: Language, rng: random.Random) 
     return individual
 
 
-def crossover(first: Individual, second: Individual, max_depth: int,
-              rng: random.Random) -> tuple[list[Individual], int]:
+def crossover(
+    first: Individual, second: Individual, max_depth: int, rng: random.Random
+) -> tuple[list[Individual], int]:
     """Swap uniformly chosen subtrees below the roots of two parents.
 
     Returns the children no deeper than `max_depth` (new trees; the parents are untouched)
@@ -133,15 +139,16 @@ def crossover(first: Individual, second: Individual, max_depth: int,
     kept = []
     for me, other in ((0, 1), (1, 0)):
         tree, mine, theirs = (first, second)[me], spans[me], spans[other]
-        outside = max(max(depths[me][:mine.start]), max(depths[me][mine.stop:], default=0))
+        outside = max(max(depths[me][: mine.start]), max(depths[me][mine.stop :], default=0))
         inserted = depths[me][points[me]] + max(depths[other][theirs]) - depths[other][points[other]]
         if max(outside, inserted) <= max_depth:
-            kept.append(Individual(tree[:mine.start] + (first, second)[other][theirs] + tree[mine.stop:]))
+            kept.append(Individual(tree[: mine.start] + (first, second)[other][theirs] + tree[mine.stop :]))
     return kept, 2 - len(kept)
 
 
-def breed(population: Sequence[Individual], count: int, lang: Language, settings: GP,
-          rng: random.Random) -> tuple[list[Individual], Breeding]:
+def breed(
+    population: Sequence[Individual], count: int, lang: Language, settings: GP, rng: random.Random
+) -> tuple[list[Individual], Breeding]:
     """`count` offspring of an evaluated population, each from a subtree mutation
     (probability `p_mutation`), a constant mutation (`p_constant_mutation`) or a crossover
     of parents chosen by `gp.selection`; the offspring's fitness is unset."""
@@ -160,7 +167,7 @@ def breed(population: Sequence[Individual], count: int, lang: Language, settings
             first = select()
             second = select()
             children, discarded = crossover(first, second, settings.max_depth, rng)
-            offspring.extend(children[:count - len(offspring)])
+            offspring.extend(children[: count - len(offspring)])
             report.crossovers += 1
             report.discarded += discarded
     return offspring, report

@@ -22,7 +22,15 @@ import numpy as np
 from deap import base, gp
 
 from shepherd_pymunk.controllers.loading import feature_index
-from shepherd_pymunk.controllers.program import FUNCTION_OPCODES, OP_CONST, OP_FEATURE, OP_PAIR, ROOT, Program, ProgramError
+from shepherd_pymunk.controllers.program import (
+    FUNCTION_OPCODES,
+    OP_CONST,
+    OP_FEATURE,
+    OP_PAIR,
+    ROOT,
+    Program,
+    ProgramError,
+)
 from shepherd_pymunk.scenario.schema import Scenario
 
 
@@ -65,8 +73,14 @@ def qif(a: float, b: float, c: float, d: float) -> float:
 
 
 # name -> the Python function DEAP compiles a tree with (the engines use program.evaluate).
-PYTHON_FUNCTIONS = {"add": operator.add, "sub": operator.sub, "mul": operator.mul, "div": div,
-                    "neg": operator.neg, "qif": qif}
+PYTHON_FUNCTIONS = {
+    "add": operator.add,
+    "sub": operator.sub,
+    "mul": operator.mul,
+    "div": div,
+    "neg": operator.neg,
+    "qif": qif,
+}
 CONSTANT = "constant"
 
 
@@ -135,8 +149,14 @@ def language(scenario: Scenario) -> Language:
     codes: dict[str, tuple[int, float]] = {ROOT: (OP_PAIR, 0.0)}
     codes.update({name: (FUNCTION_OPCODES[name][0], 0.0) for name in scenario.gp.functions})
     codes.update({name: (OP_FEATURE, float(index)) for name, index in feature_index(scenario).items()})
-    return Language(pset, pset.mapping[ROOT], tuple(pset.mapping[name] for name in scenario.gp.functions),
-                    (*features, pset.mapping[CONSTANT]), constant, codes)
+    return Language(
+        pset,
+        pset.mapping[ROOT],
+        tuple(pset.mapping[name] for name in scenario.gp.functions),
+        (*features, pset.mapping[CONSTANT]),
+        constant,
+        codes,
+    )
 
 
 def constant_node(value: float) -> gp.Terminal:
@@ -164,7 +184,7 @@ def encode(tree: gp.PrimitiveTree, lang: Language) -> Program:
             ops.append(code[0])
             args.append(code[1])
         if arity:
-            operands = texts[:-arity - 1:-1]
+            operands = texts[: -arity - 1 : -1]
             del texts[-arity:]
             texts.append(f"{node.name}({', '.join(operands)})")
         else:

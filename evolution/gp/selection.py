@@ -11,8 +11,8 @@ which evolution sets beside the mean fitness when episodes are shared.
 from __future__ import annotations
 
 import random
+from collections.abc import Callable, Sequence
 from operator import attrgetter
-from typing import Callable, Sequence
 
 import numpy as np
 
@@ -30,8 +30,9 @@ def tournament(population: Sequence[Individual], size: int, rng: random.Random) 
     return max((rng.choice(population) for _ in range(size)), key=_FITNESS)
 
 
-def double_tournament(population: Sequence[Individual], size: int, parsimony_size: float,
-                      rng: random.Random) -> Individual:
+def double_tournament(
+    population: Sequence[Individual], size: int, parsimony_size: float, rng: random.Random
+) -> Individual:
     """Two tournament winners on fitness, then the smaller of the two with probability
     parsimony_size / 2 (a half when they are the same size), as DEAP's selDoubleTournament
     with fitness_first."""

@@ -32,16 +32,30 @@ class RunProgress:
     def __enter__(self) -> RunProgress:
         if not self.quiet and self.console.is_terminal:
             self._bar = Progress(
-                TextColumn("generation {task.fields[done]}/{task.fields[of]}"), BarColumn(),
+                TextColumn("generation {task.fields[done]}/{task.fields[of]}"),
+                BarColumn(),
                 TextColumn("best {task.fields[best]:.3f}  mean {task.fields[mean]:.3f}  size {task.fields[size]}"),
-                TimeElapsedColumn(), TextColumn("left"), TimeRemainingColumn(), console=self.console)
+                TimeElapsedColumn(),
+                TextColumn("left"),
+                TimeRemainingColumn(),
+                console=self.console,
+            )
             self._bar.start()
-            self._task = self._bar.add_task("evolution", total=self.generations, completed=self.done,
-                                            done=self.done, of=self.generations, best=0.0, mean=0.0, size=0)
+            self._task = self._bar.add_task(
+                "evolution",
+                total=self.generations,
+                completed=self.done,
+                done=self.done,
+                of=self.generations,
+                best=0.0,
+                mean=0.0,
+                size=0,
+            )
         return self
 
-    def __exit__(self, kind: type[BaseException] | None, error: BaseException | None,
-                 traceback: TracebackType | None) -> None:
+    def __exit__(
+        self, kind: type[BaseException] | None, error: BaseException | None, traceback: TracebackType | None
+    ) -> None:
         if self._bar is not None:
             self._bar.stop()
 
@@ -49,15 +63,23 @@ class RunProgress:
         """Show that `state.generation` is done (a callback for Evolution.run)."""
         row, size = state.row, len(state.best)
         if self._bar is not None:
-            self._bar.update(self._task, completed=state.generation + 1,
-                             done=state.generation + 1, best=row["max"], mean=row["mean"],
-                             size=size)
+            self._bar.update(
+                self._task,
+                completed=state.generation + 1,
+                done=state.generation + 1,
+                best=row["max"],
+                mean=row["mean"],
+                size=size,
+            )
         elif not self.quiet:
             elapsed = time.perf_counter() - self.started
             finished = state.generation + 1 - self.done
             left = elapsed / finished * (self.generations - state.generation - 1) if finished else 0.0
-            print(f"generation {state.generation + 1}/{self.generations}  best {row['max']:.3f}  "
-                  f"mean {row['mean']:.3f}  size {size}  elapsed {elapsed:.0f} s  left {left:.0f} s", flush=True)
+            print(
+                f"generation {state.generation + 1}/{self.generations}  best {row['max']:.3f}  "
+                f"mean {row['mean']:.3f}  size {size}  elapsed {elapsed:.0f} s  left {left:.0f} s",
+                flush=True,
+            )
 
     def message(self, text: str) -> None:
         """Print a line above the bar (or plainly), unless quiet."""

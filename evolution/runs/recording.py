@@ -10,9 +10,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.pictures.recording import EvolutionRecording, record_episodes
 from shepherd_pymunk.scenario.schema import Scenario
-from shepherd_pymunk.engines.simulate import run_episodes
 
 from ..gp.algorithm import State
 from ..gp.primitives import Individual, Language, encode
@@ -47,10 +47,14 @@ class RunRecording:
     def finish(self, best: Individual) -> None:
         """Write best.rrd for the run's best and close evolution.rrd."""
         episodes = self.scenario.recording.best_episodes
-        result = run_episodes(self.scenario, encode(best, self.lang), episodes, stream=REPLAY_STREAM,
-                              trajectories=True)
-        record_episodes(self.scenario, result.trajectories, self.run / BEST_RECORDING,  # type: ignore[arg-type]
-                        title=f"{self.scenario.name}: best program", program_text=str(best))
+        result = run_episodes(self.scenario, encode(best, self.lang), episodes, stream=REPLAY_STREAM, trajectories=True)
+        record_episodes(
+            self.scenario,
+            result.trajectories,
+            self.run / BEST_RECORDING,  # type: ignore[arg-type]
+            title=f"{self.scenario.name}: best program",
+            program_text=str(best),
+        )
         self.evolution.close()
 
     def close(self) -> None:

@@ -20,9 +20,9 @@ from shepherd_pymunk.outputs.atomic import atomic_output, check_writable, write_
 from shepherd_pymunk.scenario.schema import Scenario, ScenarioError, dump_scenario, load_scenario
 
 from ..gp.algorithm import COLUMNS, State
+from ..gp.primitives import Individual
 from .errors import RunError
 from .figures import fitness_figure, save_figure
-from ..gp.primitives import Individual
 
 SCENARIO = "scenario.yaml"
 CHECKPOINT = "checkpoint.pkl"
@@ -65,9 +65,8 @@ def read_scenario(run: Path) -> Scenario:
 
 def save_checkpoint(run: Path, state: State) -> None:
     """Write the state atomically: a kill at any instant leaves the old or the new file."""
-    with atomic_output(run / CHECKPOINT) as temporary:
-        with open(temporary, "wb") as handle:
-            pickle.dump(state, handle, protocol=pickle.HIGHEST_PROTOCOL)
+    with atomic_output(run / CHECKPOINT) as temporary, open(temporary, "wb") as handle:
+        pickle.dump(state, handle, protocol=pickle.HIGHEST_PROTOCOL)
 
 
 def load_checkpoint(run: Path) -> State:

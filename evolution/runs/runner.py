@@ -13,26 +13,38 @@ generation's fittest on `gp.validation_episodes` episodes), re-measures it on
 from __future__ import annotations
 
 import time
+from collections.abc import Iterable
 from contextlib import ExitStack
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any
 
 import numba
 
+from shepherd_pymunk.analysis.simplify import Simplified, simplify, verify
 from shepherd_pymunk.engines.episodes import standard_error
 from shepherd_pymunk.scenario.schema import Scenario, changed_settings
-from shepherd_pymunk.analysis.simplify import Simplified, simplify, verify
 
 from ..gp.algorithm import Evolution, GenerationCallback, State
-from .errors import RunError
 from ..gp.fitness import Backend, DaskBackend, LocalBackend, final_fractions
 from ..gp.operators import Breeding, node_depths
 from ..gp.primitives import Individual, encode
+from .errors import RunError
 from .progress import RunProgress
 from .recording import RunRecording
-from .rundir import (check_new_run, load_checkpoint, plot_fitness, read_scenario, save_checkpoint, write_best,
-                     write_best_simplified, write_hall_of_fame, write_logbook, write_scenario, write_summary)
+from .rundir import (
+    check_new_run,
+    load_checkpoint,
+    plot_fitness,
+    read_scenario,
+    save_checkpoint,
+    write_best,
+    write_best_simplified,
+    write_hall_of_fame,
+    write_logbook,
+    write_scenario,
+    write_summary,
+)
 
 # Episodes on which the simplified best program is checked against the best, bit for bit.
 SIMPLIFICATION_EPISODES = 1_000
@@ -124,9 +136,16 @@ def default_run_directory(scenario: Scenario) -> Path:
     return Path("runs") / f"{scenario.name}-{time.strftime('%Y%m%d-%H%M%S')}"
 
 
-def evolve(scenario: Scenario, out: str | Path | None = None, *, workers: int | None = None,
-           backend: Backend | None = None, resume: bool = False, quiet: bool = True,
-           on_generation: Iterable[GenerationCallback] = ()) -> RunResult:
+def evolve(
+    scenario: Scenario,
+    out: str | Path | None = None,
+    *,
+    workers: int | None = None,
+    backend: Backend | None = None,
+    resume: bool = False,
+    quiet: bool = True,
+    on_generation: Iterable[GenerationCallback] = (),
+) -> RunResult:
     """Evolve a dog for `scenario` in the run directory `out`; the finished run.
 
     `out` defaults to `runs/<name>-<timestamp>`. `workers` is the number of threads of the
@@ -162,12 +181,16 @@ def _resumed_state(run: Path, scenario: Scenario) -> State:
     changes = changed_settings(scenario, stored)
     refused = [key for key in changes if not key.startswith(RESUMABLE_CHANGES)]
     if refused:
-        raise RunError(f"{run}: the run there was started with other settings ({', '.join(refused)}); "
-                       "resume it without changing them")
+        raise RunError(
+            f"{run}: the run there was started with other settings ({', '.join(refused)}); "
+            "resume it without changing them"
+        )
     state = load_checkpoint(run)
     if scenario.gp.generations <= state.generation:
-        raise RunError(f"{run}: the run there has {state.generation + 1} generations already; "
-                       f"gp.generations must be at least that (got {scenario.gp.generations})")
+        raise RunError(
+            f"{run}: the run there has {state.generation + 1} generations already; "
+            f"gp.generations must be at least that (got {scenario.gp.generations})"
+        )
     return state
 
 
@@ -208,16 +231,20 @@ class _Run:
         done = 0 if state is None else state.generation + 1
         try:
             with RunProgress(scenario.gp.generations, done, self.quiet) as progress:
-                progress.message(f"{'resuming' if state else 'evolving'} {scenario.name} (seed {scenario.seed}) "
-                                 f"in {self.run}")
+                progress.message(
+                    f"{'resuming' if state else 'evolving'} {scenario.name} (seed {scenario.seed}) in {self.run}"
+                )
                 state = self.evolution.run(state, [self._save, recording, *on_generation, progress])
-                progress.message(f"choosing the best program and measuring it on {scenario.gp.final_episodes} "
-                                 "new episodes")
+                progress.message(
+                    f"choosing the best program and measuring it on {scenario.gp.final_episodes} new episodes"
+                )
                 result = self._finish(state, recording)
                 fitness = result.fitness
-                progress.message(f"best: {fitness.mean:.3f} +- {fitness.sem:.3f} over {fitness.episodes} episodes, "
-                                 f"size {result.summary.best_size}; {result.summary.seconds:.0f} s; "
-                                 f"files in {self.run}")
+                progress.message(
+                    f"best: {fitness.mean:.3f} +- {fitness.sem:.3f} over {fitness.episodes} episodes, "
+                    f"size {result.summary.best_size}; {result.summary.seconds:.0f} s; "
+                    f"files in {self.run}"
+                )
         except KeyboardInterrupt:
             recording.close()
             raise RunInterrupted(self.run, self.saved) from None
@@ -230,8 +257,7 @@ class _Run:
         """The best program simplified, and on how many episodes it ran bit for bit like the
         best (0: it did not, so the run keeps the best as it is: the simplifier has a bug)."""
         simplified = simplify(str(best), self.scenario)
-        check = verify(self.scenario, simplified.original, simplified.text, SIMPLIFICATION_EPISODES,
-                       self.scenario.seed)
+        check = verify(self.scenario, simplified.original, simplified.text, SIMPLIFICATION_EPISODES, self.scenario.seed)
         return simplified, check.episodes if check.identical else 0
 
     def _finish(self, state: State, recording: RunRecording) -> RunResult:
@@ -239,22 +265,32 @@ class _Run:
         scenario, evolution = self.scenario, self.evolution
         started = time.perf_counter()
         best, validation, candidates = evolution.best_of_run(state)
-        fractions = final_fractions(self.backend, scenario, encode(best, evolution.language),
-                                    scenario.gp.final_episodes, scenario.seed)
+        fractions = final_fractions(
+            self.backend, scenario, encode(best, evolution.language), scenario.gp.final_episodes, scenario.seed
+        )
         simplified, verified = self._simplified(best)
         final_seconds = time.perf_counter() - started
         summary = RunSummary(
-            scenario=scenario.name, seed=scenario.seed, engine=scenario.engine, backend=scenario.parallel.backend,
-            generations=state.generation + 1, population=scenario.gp.population,
-            best_program=str(best), best_size=len(best), best_depth=max(node_depths(best)),
+            scenario=scenario.name,
+            seed=scenario.seed,
+            engine=scenario.engine,
+            backend=scenario.parallel.backend,
+            generations=state.generation + 1,
+            population=scenario.gp.population,
+            best_program=str(best),
+            best_size=len(best),
+            best_depth=max(node_depths(best)),
             best_simplified_program=simplified.text if verified else str(best),
             best_simplified_size=simplified.size_after if verified else len(best),
             best_simplified_verified=verified,
             best_fitness=Measurement(float(fractions.mean()), standard_error(fractions), len(fractions)),
             best_training_fitness=best.fitness.values[0],
             best_validation=Validation(validation, scenario.gp.validation_episodes, candidates),
-            breeding=state.breeding, seconds=state.seconds + final_seconds, evolution_seconds=state.seconds,
-            final_seconds=final_seconds)
+            breeding=state.breeding,
+            seconds=state.seconds + final_seconds,
+            evolution_seconds=state.seconds,
+            final_seconds=final_seconds,
+        )
         write_best(self.run, best)
         write_best_simplified(self.run, summary.best_simplified_program)
         recording.finish(best)

@@ -52,29 +52,77 @@ PAPER_THREE_DOGS = (0.780, 0.003)
 EXPERIMENTS = (
     Experiment("rand-dog", "baseline", "paper/one_dog.yaml", (0.054, 0.001), "a random force each step", "Figure 3"),
     Experiment("simple-dog", "baseline", "paper/one_dog.yaml", (0.640, 0.002), "the hand-written dog", "Figure 3"),
-    Experiment("strombom", "baseline", "paper/one_dog.yaml", None,
-               "not in the paper: the reference heuristic (Strömbom et al. 2014)", "Figure 3"),
-    Experiment("one-dog evolved", "evolution", "paper/one_dog.yaml", PAPER_ONE_DOG,
-               "above simple-dog", "Figures 2 and 3"),
+    Experiment(
+        "strombom",
+        "baseline",
+        "paper/one_dog.yaml",
+        None,
+        "not in the paper: the reference heuristic (Strömbom et al. 2014)",
+        "Figure 3",
+    ),
+    Experiment(
+        "one-dog evolved", "evolution", "paper/one_dog.yaml", PAPER_ONE_DOG, "above simple-dog", "Figures 2 and 3"
+    ),
     Experiment("split-dog", "split", "paper/one_dog.yaml", None, "below rand-dog (no number)", "Figure 3"),
-    Experiment("three-dog evolved", "evolution", "paper/three_dogs.yaml", PAPER_THREE_DOGS,
-               "above the one-dog controller", "Figure 3"),
-    Experiment("one-dog evolved, four functions", "evolution", "four_functions/one_dog.yaml", PAPER_ONE_DOG,
-               "above simple-dog", "Figure 3"),
-    Experiment("three-dog evolved, four functions", "evolution", "four_functions/three_dogs.yaml", PAPER_THREE_DOGS,
-               "above the one-dog controller", "Figure 3"),
+    Experiment(
+        "three-dog evolved",
+        "evolution",
+        "paper/three_dogs.yaml",
+        PAPER_THREE_DOGS,
+        "above the one-dog controller",
+        "Figure 3",
+    ),
+    Experiment(
+        "one-dog evolved, four functions",
+        "evolution",
+        "four_functions/one_dog.yaml",
+        PAPER_ONE_DOG,
+        "above simple-dog",
+        "Figure 3",
+    ),
+    Experiment(
+        "three-dog evolved, four functions",
+        "evolution",
+        "four_functions/three_dogs.yaml",
+        PAPER_THREE_DOGS,
+        "above the one-dog controller",
+        "Figure 3",
+    ),
     # Beyond the paper: the shipped scenarios' search (docs/world.md#search-options), same seed.
-    Experiment("one-dog evolved, improved search", "evolution", "one_dog.yaml", PAPER_ONE_DOG,
-               "the paper's one-dog result", "Figure 3"),
-    Experiment("three-dog evolved, improved search", "evolution", "three_dogs.yaml", PAPER_THREE_DOGS,
-               "the paper's three-dog result", "Figure 3"),
-    *(Experiment(f"adaptability/{variant}", "adaptability", scenario, None,
-                 "the evolved three-dog controller against simple-dog", "Figure 4")
-      for variant, scenario in (
-          ("reference", "paper/three_dogs.yaml"), ("five_sheep", "adaptability/five_sheep.yaml"),
-          ("hundred_sheep", "adaptability/hundred_sheep.yaml"), ("fast_sheep", "adaptability/fast_sheep.yaml"),
-          ("weak_clustering", "adaptability/weak_clustering.yaml"),
-          ("lower_half_spawn", "adaptability/lower_half_spawn.yaml"))),
+    Experiment(
+        "one-dog evolved, improved search",
+        "evolution",
+        "one_dog.yaml",
+        PAPER_ONE_DOG,
+        "the paper's one-dog result",
+        "Figure 3",
+    ),
+    Experiment(
+        "three-dog evolved, improved search",
+        "evolution",
+        "three_dogs.yaml",
+        PAPER_THREE_DOGS,
+        "the paper's three-dog result",
+        "Figure 3",
+    ),
+    *(
+        Experiment(
+            f"adaptability/{variant}",
+            "adaptability",
+            scenario,
+            None,
+            "the evolved three-dog controller against simple-dog",
+            "Figure 4",
+        )
+        for variant, scenario in (
+            ("reference", "paper/three_dogs.yaml"),
+            ("five_sheep", "adaptability/five_sheep.yaml"),
+            ("hundred_sheep", "adaptability/hundred_sheep.yaml"),
+            ("fast_sheep", "adaptability/fast_sheep.yaml"),
+            ("weak_clustering", "adaptability/weak_clustering.yaml"),
+            ("lower_half_spawn", "adaptability/lower_half_spawn.yaml"),
+        )
+    ),
 )
 BY_NAME = {experiment.name: experiment for experiment in EXPERIMENTS}
 # The controller the adaptability study runs: the best three-dog controller found.
@@ -83,8 +131,12 @@ ADAPTABILITY_CONTROLLER = "three-dog evolved, improved search"
 ONE_DOG_RUN = "one-dog evolved"
 # The committed seed studies (`python -m evolution.sweep`) the report's seed-spread table shows:
 # (label, folder under docs/sweeps/).
-SWEEPS = (("one dog, the paper's search", "paper_one_dog"), ("one dog, improved search", "one_dog"),
-          ("three dogs, the paper's search", "paper_three_dogs"), ("three dogs, improved search", "three_dogs"))
+SWEEPS = (
+    ("one dog, the paper's search", "paper_one_dog"),
+    ("one dog, improved search", "one_dog"),
+    ("three dogs, the paper's search", "paper_three_dogs"),
+    ("three dogs, improved search", "three_dogs"),
+)
 SWEEP_FOLDER = REPOSITORY / "docs" / "sweeps"
 
 

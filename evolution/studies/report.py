@@ -13,20 +13,21 @@ from __future__ import annotations
 import io
 import json
 import math
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from matplotlib.figure import Figure
 
-from shepherd_pymunk.outputs.atomic import write_text_atomic
+from shepherd_pymunk.analysis.simplify import simplify, verify
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
+from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.outputs.atomic import write_text_atomic
 from shepherd_pymunk.pictures.render import render_episode
 from shepherd_pymunk.scenario.schema import Scenario
-from shepherd_pymunk.analysis.simplify import simplify, verify
-from shepherd_pymunk.engines.simulate import run_episodes
 
-from .experiments import BY_NAME, ONE_DOG_RUN, SWEEP_FOLDER, SWEEPS, of_kind, variant_label
 from ..runs.figures import fitness_figure, save_figure
+from .experiments import BY_NAME, ONE_DOG_RUN, SWEEP_FOLDER, SWEEPS, of_kind, variant_label
 
 # The controllers' table and Figure 3: baselines and evolutions; Figure 4: the variants.
 CONTROLLERS = tuple(experiment.name for experiment in of_kind("baseline", "split", "evolution"))
@@ -80,11 +81,23 @@ def _controllers(path: Path, experiments: Mapping[str, Any]) -> None:
     figure = Figure(figsize=(9, 4.5))
     axes = figure.add_subplot()
     positions = range(len(names))
-    axes.bar([p - 0.2 for p in positions], [experiments[n]["mean"] for n in names], width=0.4,
-             yerr=[experiments[n]["sem"] for n in names], capsize=3, label="ours")
+    axes.bar(
+        [p - 0.2 for p in positions],
+        [experiments[n]["mean"] for n in names],
+        width=0.4,
+        yerr=[experiments[n]["sem"] for n in names],
+        capsize=3,
+        label="ours",
+    )
     with_paper = [(p, paper) for p, n in zip(positions, names) if (paper := BY_NAME[n].paper)]
-    axes.bar([p + 0.2 for p, _ in with_paper], [v[0] for _, v in with_paper], width=0.4,
-             yerr=[v[1] for _, v in with_paper], capsize=3, label="paper")
+    axes.bar(
+        [p + 0.2 for p, _ in with_paper],
+        [v[0] for _, v in with_paper],
+        width=0.4,
+        yerr=[v[1] for _, v in with_paper],
+        capsize=3,
+        label="paper",
+    )
     axes.set_xticks(list(positions), [name.replace(", ", ",\n") for name in names], rotation=15)
     axes.set(ylabel="mean captured fraction", ylim=(0, 1), title="Evaluated fitness (paper's Figure 3)")
     axes.legend()
@@ -101,11 +114,16 @@ def _adaptability(path: Path, experiments: Mapping[str, Any]) -> None:
     for index, controller in enumerate(controllers):
         entries = [experiments[v.name][controller] for v in variants]
         offset = (index - (len(controllers) - 1) / 2) * width
-        axes.bar([i + offset for i in range(len(variants))], [e["mean"] for e in entries], width=width,
-                 yerr=[e["sem"] for e in entries], capsize=3, label=controller)
+        axes.bar(
+            [i + offset for i in range(len(variants))],
+            [e["mean"] for e in entries],
+            width=width,
+            yerr=[e["sem"] for e in entries],
+            capsize=3,
+            label=controller,
+        )
     axes.set_xticks(range(len(variants)), [variant_label(v) for v in variants], rotation=15)
-    axes.set(ylabel="mean captured fraction", ylim=(0, 1),
-             title="Changed conditions (paper's Figure 4)")
+    axes.set(ylabel="mean captured fraction", ylim=(0, 1), title="Changed conditions (paper's Figure 4)")
     axes.legend()
     figure.tight_layout()
     save_figure(figure, path, dpi=100)
@@ -116,8 +134,9 @@ def write_report(out: Path, data: Mapping[str, Any]) -> None:
     experiments = data["experiments"]
     text = io.StringIO()
     mode = "quick run (small sizes: not comparable to the paper)" if data.get("quick") else "full run"
-    text.write(f"# The paper, reproduced\n\n{mode}; seed {data['seed']}; "
-               f"total wall time {data.get('seconds', 0):.0f} s.\n\n")
+    text.write(
+        f"# The paper, reproduced\n\n{mode}; seed {data['seed']}; total wall time {data.get('seconds', 0):.0f} s.\n\n"
+    )
     text.write("## Controllers (the paper's Figure 3)\n\n")
     text.write("| controller | paper | ours | difference (SE) | episodes | seed | wall time (s) |\n")
     text.write("| --- | --- | --- | --- | --- | --- | --- |\n")
@@ -129,15 +148,20 @@ def write_report(out: Path, data: Mapping[str, Any]) -> None:
             text.write(f"| {name} | {paper_text} | failed: {_error(entry)} | | | | |\n")
             continue
         difference = f"{difference_in_se(entry, reported):+.1f}" if reported else ""
-        text.write(f"| {name} | {paper_text} | {_fmt(entry['mean'], entry['sem'])} | {difference} | "
-                   f"{entry['episodes']} | {entry['seed']} | {entry['seconds']:.1f} |\n")
+        text.write(
+            f"| {name} | {paper_text} | {_fmt(entry['mean'], entry['sem'])} | {difference} | "
+            f"{entry['episodes']} | {entry['seed']} | {entry['seconds']:.1f} |\n"
+        )
     _seed_spread(text)
     text.write("\n## Adaptability (the paper's Figure 4)\n\n")
     controller = experiments.get("adaptability/reference", {}).get("controller", "three-dog evolved")
-    text.write("The paper shows these as a figure without numbers; simple-dog runs with one dog, the\n"
-               f"evolved three-dog controller (`{controller}`) and strombom (not in the paper) with three.\n\n")
-    text.write("| condition | simple-dog | evolved three-dog | three strombom dogs | episodes | seed | "
-               "wall time (s) |\n")
+    text.write(
+        "The paper shows these as a figure without numbers; simple-dog runs with one dog, the\n"
+        f"evolved three-dog controller (`{controller}`) and strombom (not in the paper) with three.\n\n"
+    )
+    text.write(
+        "| condition | simple-dog | evolved three-dog | three strombom dogs | episodes | seed | wall time (s) |\n"
+    )
     text.write("| --- | --- | --- | --- | --- | --- | --- |\n")
     for variant in VARIANTS:
         entry = experiments.get(variant.name)
@@ -146,17 +170,21 @@ def write_report(out: Path, data: Mapping[str, Any]) -> None:
             text.write(f"| {label} | failed: {_error(entry)} | | | | | |\n")
             continue
         simple = entry["simple-dog"]
-        cells = " | ".join(_fmt(entry[c]["mean"], entry[c]["sem"]) if c in entry else "not run"
-                           for c in ADAPTABILITY_COLUMNS)
+        cells = " | ".join(
+            _fmt(entry[c]["mean"], entry[c]["sem"]) if c in entry else "not run" for c in ADAPTABILITY_COLUMNS
+        )
         text.write(f"| {label} | {cells} | {simple['episodes']} | {entry['seed']} | {entry['seconds']:.1f} |\n")
     text.write("\n## Evolved programs\n\n")
     for name in ("split-dog", *EVOLVED):
         entry = experiments.get(name)
         if _ok(entry):
-            recording = f" Recording: `{entry['recording']}` (`rerun {entry['recording']}`)." \
-                if entry.get("recording") else ""
-            text.write(f"**{name}** ({entry.get('generations', '?')} generations).{recording}\n\n"
-                       f"```\n{entry['program']}\n```\n\n")
+            recording = (
+                f" Recording: `{entry['recording']}` (`rerun {entry['recording']}`)." if entry.get("recording") else ""
+            )
+            text.write(
+                f"**{name}** ({entry.get('generations', '?')} generations).{recording}\n\n"
+                f"```\n{entry['program']}\n```\n\n"
+            )
             text.write(_simplified(entry["program"], BY_NAME[name].load(), entry["episodes"], entry["seed"]))
     text.write("## Remarks\n\n")
     for remark in _remarks(experiments, bool(data.get("quick"))):
@@ -171,8 +199,10 @@ def _simplified(program: str, scenario: Scenario, episodes: int, seed: int) -> s
     """The program simplified exactly, its sizes, and both run on `episodes` episodes."""
     simplified = simplify(program, scenario)
     check = verify(scenario, simplified.original, simplified.text, episodes, seed)
-    return (f"Simplified exactly: {simplified.size_before} nodes to {simplified.size_after}; the two programs on "
-            f"the same episodes: {check.describe()}.\n\n```\n{simplified.text}\n```\n\n")
+    return (
+        f"Simplified exactly: {simplified.size_before} nodes to {simplified.size_after}; the two programs on "
+        f"the same episodes: {check.describe()}.\n\n```\n{simplified.text}\n```\n\n"
+    )
 
 
 def _seed_spread(text: io.StringIO) -> None:
@@ -183,16 +213,20 @@ def _seed_spread(text: io.StringIO) -> None:
         if path.is_file():
             summary = json.loads(path.read_text(encoding="utf-8"))["summary"]
             seeds = summary["seeds"]
-            rows.append(f"| {label} | {seeds[0]}-{seeds[-1]} | {summary['median']:.3f} | {summary['minimum']:.3f} | "
-                        f"{summary['maximum']:.3f} | {summary['beat_simple_dog']}/{len(seeds)} | "
-                        f"{summary['beat_paper']}/{len(seeds)} (paper {summary['paper']:.3f}) | "
-                        f"`docs/sweeps/{folder}` |")
+            rows.append(
+                f"| {label} | {seeds[0]}-{seeds[-1]} | {summary['median']:.3f} | {summary['minimum']:.3f} | "
+                f"{summary['maximum']:.3f} | {summary['beat_simple_dog']}/{len(seeds)} | "
+                f"{summary['beat_paper']}/{len(seeds)} (paper {summary['paper']:.3f}) | "
+                f"`docs/sweeps/{folder}` |"
+            )
     if not rows:
         return
-    text.write("\n## Seeds (the committed sweeps, `python -m evolution.sweep`)\n\n"
-               "Each seed's best re-measured on 10,000 fresh episodes; one run above is one of these seeds.\n\n"
-               "| search | seeds | median | minimum | maximum | beat simple-dog | reach the paper | outputs |\n"
-               "| --- | --- | --- | --- | --- | --- | --- | --- |\n")
+    text.write(
+        "\n## Seeds (the committed sweeps, `python -m evolution.sweep`)\n\n"
+        "Each seed's best re-measured on 10,000 fresh episodes; one run above is one of these seeds.\n\n"
+        "| search | seeds | median | minimum | maximum | beat simple-dog | reach the paper | outputs |\n"
+        "| --- | --- | --- | --- | --- | --- | --- | --- |\n"
+    )
     text.write("".join(f"{row}\n" for row in rows))
 
 
@@ -214,13 +248,17 @@ def _remarks(experiments: Mapping[str, Any], quick: bool) -> list[str]:
             remarks.append(f"{name}: within 3 standard errors of the paper ({difference:+.1f}).")
         elif name in EVOLVED:
             better = "above" if difference > 0 else "below"
-            remarks.append(f"{name}: {better} the paper by {entry['mean'] - reported[0]:+.3f}. An evolved result "
-                           "depends on the seed and on one run; the paper reports one run too.")
+            remarks.append(
+                f"{name}: {better} the paper by {entry['mean'] - reported[0]:+.3f}. An evolved result "
+                "depends on the seed and on one run; the paper reports one run too."
+            )
         else:
             remarks.append(f"{name}: differs from the paper by {difference:+.1f} standard errors.")
     split, rand = experiments.get("split-dog"), experiments.get("rand-dog")
     if _ok(split) and _ok(rand):
         relation = "below" if split["mean"] < rand["mean"] else "above"
-        remarks.append(f"split-dog is {relation} rand-dog here ({split['mean']:.3f} vs {rand['mean']:.3f}); "
-                       "the paper found it below.")
+        remarks.append(
+            f"split-dog is {relation} rand-dog here ({split['mean']:.3f} vs {rand['mean']:.3f}); "
+            "the paper found it below."
+        )
     return remarks

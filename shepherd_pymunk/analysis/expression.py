@@ -10,8 +10,8 @@ whether a node may be dropped, duplicated or compared with another.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import Iterator
 
 import numpy as np
 
@@ -22,7 +22,10 @@ from ..scenario.schema import Scenario
 CONST, FEATURE = "const", "feature"
 _NAME_OF_OPCODE = {opcode: name for name, (opcode, _) in FUNCTION_OPCODES.items()} | {OP_PAIR: ROOT}
 _OPCODE_OF_OP = {name: opcode for opcode, name in _NAME_OF_OPCODE.items()} | {
-    CONST: OP_CONST, FEATURE: OP_FEATURE, NOISE: OP_NOISE}
+    CONST: OP_CONST,
+    FEATURE: OP_FEATURE,
+    NOISE: OP_NOISE,
+}
 _ARITY = {name: arity for name, (_, arity) in FUNCTION_OPCODES.items()} | {ROOT: 2}
 
 
@@ -50,8 +53,9 @@ class Forest:
     def __init__(self) -> None:
         self._nodes: dict[tuple[object, ...], Node] = {}
 
-    def _intern(self, key: tuple[object, ...], op: str, children: tuple[Node, ...] = (), value: float = 0.0,
-                name: str = "") -> Node:
+    def _intern(
+        self, key: tuple[object, ...], op: str, children: tuple[Node, ...] = (), value: float = 0.0, name: str = ""
+    ) -> Node:
         node = self._nodes.get(key)
         if node is None:
             size = 1 + sum(child.size for child in children)

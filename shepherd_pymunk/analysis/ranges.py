@@ -11,8 +11,8 @@ which is monotone, so they bound the rounded results exactly: no outward roundin
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import Iterable
 
 from ..scenario.schema import Scenario
 
@@ -144,14 +144,20 @@ def feature_ranges(scenario: Scenario) -> dict[str, Range]:
 def union(ranges: Iterable[Range]) -> Range:
     """A range holding every value of each of `ranges`."""
     items = list(ranges)
-    return Range(min(r.lo for r in items), max(r.hi for r in items), any(r.nan for r in items),
-                 any(r.pos_zero for r in items), any(r.neg_zero for r in items))
+    return Range(
+        min(r.lo for r in items),
+        max(r.hi for r in items),
+        any(r.nan for r in items),
+        any(r.pos_zero for r in items),
+        any(r.neg_zero for r in items),
+    )
 
 
 def intersection(a: Range, b: Range) -> Range:
     """A range holding the values both `a` and `b` allow."""
-    return Range(max(a.lo, b.lo), min(a.hi, b.hi), a.nan and b.nan, a.pos_zero and b.pos_zero,
-                 a.neg_zero and b.neg_zero)
+    return Range(
+        max(a.lo, b.lo), min(a.hi, b.hi), a.nan and b.nan, a.pos_zero and b.pos_zero, a.neg_zero and b.neg_zero
+    )
 
 
 def at_most(a: Range, bound: float, strictly: bool = False) -> Range:

@@ -14,9 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .expression import CONST, FEATURE, Forest, Node, to_program
 from ..controllers.program import NOISE, ROOT, Program, evaluate
 from ..scenario.schema import Scenario
+from .expression import CONST, FEATURE, Forest, Node, to_program
 
 MAX_CASES = 24
 _MAX_LIFTS = 12  # lifts along one path: at most 2**12 cases to count
@@ -86,8 +86,12 @@ def render(tree: Tree, depth: int = 0) -> list[str]:
     pad = INDENT * depth
     if isinstance(tree, Case):
         return [f"{pad}force = ({expression(tree.force[0])}, {expression(tree.force[1])})  # case {tree.number}"]
-    return [f"{pad}if {expression(tree.a)} <= {expression(tree.b)}:", *render(tree.then, depth + 1),
-            f"{pad}else:", *render(tree.otherwise, depth + 1)]
+    return [
+        f"{pad}if {expression(tree.a)} <= {expression(tree.b)}:",
+        *render(tree.then, depth + 1),
+        f"{pad}else:",
+        *render(tree.otherwise, depth + 1),
+    ]
 
 
 def expression(node: Node) -> str:

@@ -31,19 +31,19 @@ is never evaluated). Unused subtrees disappear with the branches that held them.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 
-from . import ranges as R
 from ..controllers.loading import program_from_text
-from .expression import CONST, FEATURE, Forest, Node, features_read, to_text
 from ..controllers.program import FUNCTION_OPCODES, NOISE, OP_CONST, OP_PAIR, ROOT, compile_code, evaluate
-from .ranges import Range
-from ..world.rng import episode_seeds
-from ..scenario.schema import Scenario
 from ..engines.simulate import simulate
+from ..scenario.schema import Scenario
+from ..world.rng import episode_seeds
+from . import ranges as R
+from .expression import CONST, FEATURE, Forest, Node, features_read, to_text
+from .ranges import Range
 
 _TRANSFER: dict[str, Callable[..., Range]] = {"add": R.add, "sub": R.sub, "mul": R.mul, "div": R.div, "neg": R.neg}
 
@@ -68,8 +68,14 @@ def simplify(text: str, scenario: Scenario) -> Simplified:
     simplified = _Simplifier(forest, R.feature_ranges(scenario)).root(root)
     read = features_read(simplified)
     names = scenario.feature_names()
-    return Simplified(to_text(root), to_text(simplified), root.size, simplified.size,
-                      tuple(n for n in names if n in read), tuple(n for n in names if n not in read))
+    return Simplified(
+        to_text(root),
+        to_text(simplified),
+        root.size,
+        simplified.size,
+        tuple(n for n in names if n in read),
+        tuple(n for n in names if n not in read),
+    )
 
 
 @dataclass(frozen=True)
@@ -90,16 +96,24 @@ class Verification:
     def describe(self) -> str:
         """One line: passed or failed, on how many episodes."""
         verdict = "passed" if self.identical else f"FAILED in {self.mismatched} episode(s)"
-        return (f"{verdict}: {self.episodes} episodes (seed {self.seed}, {self.engine} engine), "
-                f"captured fraction {self.mean_fraction:.3f}")
+        return (
+            f"{verdict}: {self.episodes} episodes (seed {self.seed}, {self.engine} engine), "
+            f"captured fraction {self.mean_fraction:.3f}"
+        )
 
 
 # Episodes are run in chunks of at most this many recorded float64 values per program.
 _CHUNK_VALUES = 1 << 22
 
 
-def verify(scenario: Scenario, original: str, simplified: str, episodes: int = 10_000, seed: int | None = None,
-           engine: str | None = None) -> Verification:
+def verify(
+    scenario: Scenario,
+    original: str,
+    simplified: str,
+    episodes: int = 10_000,
+    seed: int | None = None,
+    engine: str | None = None,
+) -> Verification:
     """Run both programs on the same `episodes` episodes (starts from `seed`, default the
     scenario's) and compare their captured counts and every recorded frame: every sheep's and
     dog's position, every dog's velocity, and when each sheep was captured, bit for bit."""
@@ -110,14 +124,19 @@ def verify(scenario: Scenario, original: str, simplified: str, episodes: int = 1
     chunk = max(1, _CHUNK_VALUES // per_episode)
     mismatched, captured, engine_name = 0, 0, engine or scenario.engine
     for start in range(0, episodes, chunk):
-        part = seeds[start:start + chunk]
+        part = seeds[start : start + chunk]
         n = len(part)
-        results = simulate(scenario, programs, np.repeat([0, 1], n), np.concatenate([part, part]), engine,
-                           trajectories=True)
+        results = simulate(
+            scenario, programs, np.repeat([0, 1], n), np.concatenate([part, part]), engine, trajectories=True
+        )
         assert results.trajectories is not None
         differs = results.captured[:n] != results.captured[n:]
-        for track in (results.trajectories.sheep, results.trajectories.dogs, results.trajectories.dog_velocity,
-                      results.trajectories.captured_at):
+        for track in (
+            results.trajectories.sheep,
+            results.trajectories.dogs,
+            results.trajectories.dog_velocity,
+            results.trajectories.captured_at,
+        ):
             bits = track.view(np.int64).reshape(2, n, -1)
             differs |= (bits[0] != bits[1]).any(axis=1)
         mismatched += int(differs.sum())

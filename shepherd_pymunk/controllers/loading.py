@@ -12,8 +12,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .program import NOISE, Program, ProgramError, parse_program
 from ..scenario.schema import Scenario, all_feature_names
+from .program import NOISE, Program, ProgramError, parse_program
 from .strombom import strombom_program
 
 BASELINES = ("simple-dog", "rand-dog", "strombom")
@@ -84,8 +84,9 @@ def load_controller(spec: str, scenario: Scenario) -> Program:
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as error:
-        raise ProgramError(f"{path}: cannot read program ({error.strerror}); "
-                           f"expected a program file or one of {', '.join(BASELINES)}") from None
+        raise ProgramError(
+            f"{path}: cannot read program ({error.strerror}); expected a program file or one of {', '.join(BASELINES)}"
+        ) from None
     try:
         return program_from_text(text, scenario)
     except ProgramError as error:

@@ -13,13 +13,12 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 
 from ..world.compiled import rule
-
 from ..world.rng import uniform
 
 OP_CONST, OP_FEATURE, OP_ADD, OP_SUB, OP_MUL, OP_DIV, OP_NEG, OP_QIF, OP_PAIR, OP_NOISE = range(10)
@@ -31,8 +30,12 @@ OP_STROMBOM = 12
 
 # name -> (opcode, arity) of every function a program may use.
 FUNCTION_OPCODES: dict[str, tuple[int, int]] = {
-    "add": (OP_ADD, 2), "sub": (OP_SUB, 2), "mul": (OP_MUL, 2), "div": (OP_DIV, 2),
-    "neg": (OP_NEG, 1), "qif": (OP_QIF, 4),
+    "add": (OP_ADD, 2),
+    "sub": (OP_SUB, 2),
+    "mul": (OP_MUL, 2),
+    "div": (OP_DIV, 2),
+    "neg": (OP_NEG, 1),
+    "qif": (OP_QIF, 4),
 }
 ROOT = "pair"
 # A leaf that draws U(-0.5, 0.5) from the episode's stream each time it is evaluated (not
@@ -40,7 +43,9 @@ ROOT = "pair"
 NOISE = "uniform_noise"
 NOISE_HALF_WIDTH = 0.5
 
-_TOKEN = re.compile(r"\s*(?:(?P<name>[A-Za-z_][A-Za-z0-9_]*)|(?P<number>[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)|(?P<punct>[(),]))")
+_TOKEN = re.compile(
+    r"\s*(?:(?P<name>[A-Za-z_][A-Za-z0-9_]*)|(?P<number>[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)|(?P<punct>[(),]))"
+)
 
 
 class ProgramError(ValueError):
@@ -76,7 +81,7 @@ def _tokens(text: str) -> list[tuple[str, str]]:
     while position < len(text):
         match = _TOKEN.match(text, position)
         if not match or match.end() == position:
-            raise ProgramError(f"unexpected character {text[position:position + 1]!r} at offset {position}")
+            raise ProgramError(f"unexpected character {text[position : position + 1]!r} at offset {position}")
         kind = match.lastgroup or ""
         tokens.append((kind, match.group(kind)))
         position = match.end()
@@ -138,8 +143,10 @@ def parse_program(text: str, feature_index: dict[str, int]) -> Program:
                 args.append(float(feature_index[value]))
             else:
                 allowed = ", ".join(sorted(feature_index))
-                raise ProgramError(f"unknown name {value!r} (functions: {', '.join(FUNCTION_OPCODES)}; "
-                                   f"features in this scenario: {allowed})")
+                raise ProgramError(
+                    f"unknown name {value!r} (functions: {', '.join(FUNCTION_OPCODES)}; "
+                    f"features in this scenario: {allowed})"
+                )
             return
         ops.append(opcode)
         args.append(0.0)
@@ -211,8 +218,9 @@ def compile_code(ops: np.ndarray, args: np.ndarray) -> tuple[np.ndarray, np.ndar
 
 
 @rule
-def evaluate(code: np.ndarray, code_args: np.ndarray, features: np.ndarray, stack: np.ndarray,
-             rng_state: np.ndarray) -> tuple[float, float]:
+def evaluate(
+    code: np.ndarray, code_args: np.ndarray, features: np.ndarray, stack: np.ndarray, rng_state: np.ndarray
+) -> tuple[float, float]:
     """The force (fx, fy) a program's compiled code outputs for `features`.
 
     `stack` must hold at least the program's stack_size values. Protected division gives 1
@@ -273,5 +281,9 @@ class ProgramBatch:
         lengths = [len(p.code) for p in programs]
         starts = np.zeros(len(programs) + 1, dtype=np.int64)
         np.cumsum(lengths, out=starts[1:])
-        return cls(np.concatenate([p.code for p in programs]), np.concatenate([p.code_args for p in programs]),
-                   starts, max(p.stack_size for p in programs))
+        return cls(
+            np.concatenate([p.code for p in programs]),
+            np.concatenate([p.code_args for p in programs]),
+            starts,
+            max(p.stack_size for p in programs),
+        )

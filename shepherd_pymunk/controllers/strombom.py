@@ -22,15 +22,25 @@ import math
 
 import numpy as np
 
+from ..scenario.schema import Scenario
 from ..world.compiled import rule
 from ..world.geometry import DT, HEIGHT, PEN_SIZE, PEN_X, PEN_Y, V_DOG, WIDTH
 from .program import OP_STROMBOM, Program
-from ..scenario.schema import Scenario
 
 #: The parameter array's entries (the program's code_args), in the order of the
 #: `strombom:` scenario section; each name is also a module-level int, its index.
-PARAMETERS = ("spacing", "cohesion", "drive_distance", "collect_distance", "slow_radius", "slow_speed",
-              "gain", "damping", "entrance_depth", "funnel")
+PARAMETERS = (
+    "spacing",
+    "cohesion",
+    "drive_distance",
+    "collect_distance",
+    "slow_radius",
+    "slow_speed",
+    "gain",
+    "damping",
+    "entrance_depth",
+    "funnel",
+)
 globals().update({name.upper(): index for index, name in enumerate(PARAMETERS)})
 
 #: The decision `strombom_target` reports.
@@ -83,8 +93,9 @@ def _clamp(value: float, low: float, high: float) -> float:
 
 
 @rule
-def strombom_target(c: np.ndarray, p: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, free: np.ndarray,
-                    out: np.ndarray) -> int:
+def strombom_target(
+    c: np.ndarray, p: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, free: np.ndarray, out: np.ndarray
+) -> int:
     """Write to `out` the point dog `dog` heads for and return its mode (COLLECT, DRIVE, or
     IDLE with no free sheep, the target then the dog's own position)."""
     x, y = dogs[dog, 0], dogs[dog, 1]
@@ -136,8 +147,16 @@ def strombom_target(c: np.ndarray, p: np.ndarray, dog: int, dogs: np.ndarray, sh
 
 
 @rule
-def strombom_force(c: np.ndarray, p: np.ndarray, dog: int, dogs: np.ndarray, dog_velocity: np.ndarray,
-                   sheep: np.ndarray, free: np.ndarray, target: np.ndarray) -> tuple[float, float]:
+def strombom_force(
+    c: np.ndarray,
+    p: np.ndarray,
+    dog: int,
+    dogs: np.ndarray,
+    dog_velocity: np.ndarray,
+    sheep: np.ndarray,
+    free: np.ndarray,
+    target: np.ndarray,
+) -> tuple[float, float]:
     """Dog `dog`'s force towards its `strombom_target` (written to `target`):
     gain (P - x) - damping v, held so that the new velocity v + F dt is at most v_d, or
     slow_speed v_d within slow_radius r_a of a free sheep."""

@@ -51,12 +51,23 @@ class EpisodeBatch:
         """Arrays for `n` episodes of `world` (reset them before stepping)."""
         double, single = forces_workspace(world.sheep)
         sheep, dogs = (n, world.sheep, 2), (n, world.dogs, 2)
-        return cls(np.zeros(sheep), np.zeros(sheep), np.zeros(dogs), np.zeros(dogs),
-                   np.ones((n, world.sheep), dtype=np.bool_), np.zeros((n, 1), dtype=np.uint64),
-                   np.full((n, world.sheep), -1, dtype=np.int64), np.zeros(n, dtype=np.int64),
-                   np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64),
-                   np.zeros((n, world.dogs, world.feature_count)), np.zeros(sheep), np.zeros((n, *double.shape)),
-                   np.zeros((n, *single.shape), dtype=np.float32), np.ones(world.dogs, dtype=np.bool_))
+        return cls(
+            np.zeros(sheep),
+            np.zeros(sheep),
+            np.zeros(dogs),
+            np.zeros(dogs),
+            np.ones((n, world.sheep), dtype=np.bool_),
+            np.zeros((n, 1), dtype=np.uint64),
+            np.full((n, world.sheep), -1, dtype=np.int64),
+            np.zeros(n, dtype=np.int64),
+            np.zeros(n, dtype=np.int64),
+            np.zeros(n, dtype=np.int64),
+            np.zeros((n, world.dogs, world.feature_count)),
+            np.zeros(sheep),
+            np.zeros((n, *double.shape)),
+            np.zeros((n, *single.shape), dtype=np.float32),
+            np.ones(world.dogs, dtype=np.bool_),
+        )
 
     def arrays(self) -> tuple[np.ndarray, ...]:
         """Every array, in field order: the compiled calls' trailing arguments."""
@@ -64,8 +75,26 @@ class EpisodeBatch:
 
 
 @rule
-def _reset_one(c, e, seed, sheep, sheep_velocity, dogs, dog_velocity, free, rng_state, captured_at, frame, captured,
-               newly, features, sheep_force, double, single, all_dogs):
+def _reset_one(
+    c,
+    e,
+    seed,
+    sheep,
+    sheep_velocity,
+    dogs,
+    dog_velocity,
+    free,
+    rng_state,
+    captured_at,
+    frame,
+    captured,
+    newly,
+    features,
+    sheep_force,
+    double,
+    single,
+    all_dogs,
+):
     rng_state[e, 0] = seed
     spawn(c, rng_state[e], sheep[e], sheep_velocity[e], dogs[e], dog_velocity[e])
     free[e, :] = True
@@ -75,19 +104,88 @@ def _reset_one(c, e, seed, sheep, sheep_velocity, dogs, dog_velocity, free, rng_
 
 
 @episode
-def _reset(c, episodes, seeds, sheep, sheep_velocity, dogs, dog_velocity, free, rng_state, captured_at, frame,
-           captured, newly, features, sheep_force, double, single, all_dogs):
+def _reset(
+    c,
+    episodes,
+    seeds,
+    sheep,
+    sheep_velocity,
+    dogs,
+    dog_velocity,
+    free,
+    rng_state,
+    captured_at,
+    frame,
+    captured,
+    newly,
+    features,
+    sheep_force,
+    double,
+    single,
+    all_dogs,
+):
     for i in range(episodes.shape[0]):
-        _reset_one(c, episodes[i], seeds[i], sheep, sheep_velocity, dogs, dog_velocity, free, rng_state, captured_at,
-                   frame, captured, newly, features, sheep_force, double, single, all_dogs)
+        _reset_one(
+            c,
+            episodes[i],
+            seeds[i],
+            sheep,
+            sheep_velocity,
+            dogs,
+            dog_velocity,
+            free,
+            rng_state,
+            captured_at,
+            frame,
+            captured,
+            newly,
+            features,
+            sheep_force,
+            double,
+            single,
+            all_dogs,
+        )
 
 
 @rule
-def _step_one(c, fences, e, force, sheep, sheep_velocity, dogs, dog_velocity, free, rng_state, captured_at, frame,
-              captured, newly, features, sheep_force, double, single, all_dogs):
+def _step_one(
+    c,
+    fences,
+    e,
+    force,
+    sheep,
+    sheep_velocity,
+    dogs,
+    dog_velocity,
+    free,
+    rng_state,
+    captured_at,
+    frame,
+    captured,
+    newly,
+    features,
+    sheep_force,
+    double,
+    single,
+    all_dogs,
+):
     frame[e] += 1
-    newly[e] = world_step(c, fences, dogs[e], dog_velocity[e], force[e], sheep[e], sheep_velocity[e], free[e],
-                          all_dogs, sheep_force[e], (double[e], single[e]), rng_state[e], captured_at[e], frame[e])
+    newly[e] = world_step(
+        c,
+        fences,
+        dogs[e],
+        dog_velocity[e],
+        force[e],
+        sheep[e],
+        sheep_velocity[e],
+        free[e],
+        all_dogs,
+        sheep_force[e],
+        (double[e], single[e]),
+        rng_state[e],
+        captured_at[e],
+        frame[e],
+    )
     captured[e] += newly[e]
     all_features(c, dogs[e], sheep[e], free[e], features[e])
 
@@ -107,8 +205,12 @@ def _step_parallel(c, fences, force, *state):
 def reset(world: World, batch: EpisodeBatch, episodes: np.ndarray, seeds: np.ndarray) -> None:
     """Start episode `episodes[i]` of `batch` afresh from the uint64 seed `seeds[i]`, as the
     kernel starts an episode from that seed."""
-    _reset(world.constants, np.ascontiguousarray(episodes, dtype=np.int64),
-           np.ascontiguousarray(seeds, dtype=np.uint64), *batch.arrays())
+    _reset(
+        world.constants,
+        np.ascontiguousarray(episodes, dtype=np.int64),
+        np.ascontiguousarray(seeds, dtype=np.uint64),
+        *batch.arrays(),
+    )
 
 
 def step(world: World, batch: EpisodeBatch, forces: np.ndarray, parallel: bool) -> None:

@@ -30,8 +30,12 @@ class Trajectories:
     def allocate(cls, episodes: int, tracked: int, frames: int, sheep: int, dogs: int) -> Trajectories:
         """Zeroed tracks of `frames` frames for `tracked` episodes, and `captured_at` for all
         `episodes` (an engine fills captured_at always and the tracks only when recording)."""
-        return cls(np.zeros((tracked, frames, sheep, 2)), np.zeros((tracked, frames, dogs, 2)),
-                   np.zeros((tracked, frames, dogs, 2)), np.full((episodes, sheep), -1, dtype=np.int64))
+        return cls(
+            np.zeros((tracked, frames, sheep, 2)),
+            np.zeros((tracked, frames, dogs, 2)),
+            np.zeros((tracked, frames, dogs, 2)),
+            np.full((episodes, sheep), -1, dtype=np.int64),
+        )
 
     @property
     def frames(self) -> int:

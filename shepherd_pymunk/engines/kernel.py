@@ -11,18 +11,41 @@ import time
 import numpy as np
 from numba import prange
 
-from ..world.compiled import episode, kernel
-
-from .episodes import EpisodeResults, Trajectories
-from ..world.geometry import V_DOG, V_SHEEP, World
 from ..controllers.program import OP_STROMBOM, ProgramBatch
-from ..world.rules import (accelerate, capture, controls_workspace, dog_forces, forces_workspace, move, sheep_forces, spawn,
-                     strombom_forces)
+from ..world.compiled import episode, kernel
+from ..world.geometry import V_DOG, V_SHEEP, World
+from ..world.rules import (
+    accelerate,
+    capture,
+    controls_workspace,
+    dog_forces,
+    forces_workspace,
+    move,
+    sheep_forces,
+    spawn,
+    strombom_forces,
+)
+from .episodes import EpisodeResults, Trajectories
 
 
 @episode
-def _episode(c, fences, code, code_args, stack_size, seed, n_sheep, n_dogs, n_features, steps,
-             record, sheep_track, dog_track, dog_velocity_track, captured_at):
+def _episode(
+    c,
+    fences,
+    code,
+    code_args,
+    stack_size,
+    seed,
+    n_sheep,
+    n_dogs,
+    n_features,
+    steps,
+    record,
+    sheep_track,
+    dog_track,
+    dog_velocity_track,
+    captured_at,
+):
     rng_state = np.array([seed], dtype=np.uint64)
     sheep = np.empty((n_sheep, 2))
     sheep_velocity = np.empty((n_sheep, 2))
@@ -64,18 +87,51 @@ def _episode(c, fences, code, code_args, stack_size, seed, n_sheep, n_dogs, n_fe
 
 
 @kernel
-def _batch(c, fences, code, code_args, starts, stack_size, episode_program, episode_seed, n_sheep, n_dogs,
-           n_features, steps, record, sheep_track, dog_track, dog_velocity_track, captured_at, captured):
+def _batch(
+    c,
+    fences,
+    code,
+    code_args,
+    starts,
+    stack_size,
+    episode_program,
+    episode_seed,
+    n_sheep,
+    n_dogs,
+    n_features,
+    steps,
+    record,
+    sheep_track,
+    dog_track,
+    dog_velocity_track,
+    captured_at,
+    captured,
+):
     for e in prange(episode_seed.shape[0]):
         p = episode_program[e]
         track = np.int64(e) if record else np.int64(0)
-        captured[e] = _episode(c, fences, code[starts[p]:starts[p + 1]], code_args[starts[p]:starts[p + 1]],
-                               stack_size, episode_seed[e], n_sheep, n_dogs, n_features, steps, record,
-                               sheep_track[track], dog_track[track], dog_velocity_track[track], captured_at[e])
+        captured[e] = _episode(
+            c,
+            fences,
+            code[starts[p] : starts[p + 1]],
+            code_args[starts[p] : starts[p + 1]],
+            stack_size,
+            episode_seed[e],
+            n_sheep,
+            n_dogs,
+            n_features,
+            steps,
+            record,
+            sheep_track[track],
+            dog_track[track],
+            dog_velocity_track[track],
+            captured_at[e],
+        )
 
 
-def run_kernel(world: World, programs: ProgramBatch, episode_program: np.ndarray, episode_seeds: np.ndarray,
-               record: bool = False) -> EpisodeResults:
+def run_kernel(
+    world: World, programs: ProgramBatch, episode_program: np.ndarray, episode_seeds: np.ndarray, record: bool = False
+) -> EpisodeResults:
     """Run episode e with program `episode_program[e]` from seed `episode_seeds[e]`.
 
     With `record`, the result carries every frame of every episode (memory grows with
@@ -86,10 +142,26 @@ def run_kernel(world: World, programs: ProgramBatch, episode_program: np.ndarray
     out = Trajectories.allocate(n, n if record else 1, world.steps + 1 if record else 1, world.sheep, world.dogs)
     captured = np.zeros(n, dtype=np.int64)
     started = time.perf_counter()
-    _batch(world.constants, world.inner_fences, programs.code, programs.code_args, programs.starts,
-           programs.stack_size, np.ascontiguousarray(episode_program, dtype=np.int64),
-           np.ascontiguousarray(episode_seeds, dtype=np.uint64), world.sheep, world.dogs, world.feature_count,
-           world.steps, record, out.sheep, out.dogs, out.dog_velocity, out.captured_at, captured)
+    _batch(
+        world.constants,
+        world.inner_fences,
+        programs.code,
+        programs.code_args,
+        programs.starts,
+        programs.stack_size,
+        np.ascontiguousarray(episode_program, dtype=np.int64),
+        np.ascontiguousarray(episode_seeds, dtype=np.uint64),
+        world.sheep,
+        world.dogs,
+        world.feature_count,
+        world.steps,
+        record,
+        out.sheep,
+        out.dogs,
+        out.dog_velocity,
+        out.captured_at,
+        captured,
+    )
     seconds = time.perf_counter() - started
     trajectories = out if record else None
     return EpisodeResults(captured, world.sheep, "kernel", seconds, trajectories)

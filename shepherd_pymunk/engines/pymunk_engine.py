@@ -20,19 +20,26 @@ from __future__ import annotations
 
 import math
 import time
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 import pymunk
 from pymunk.batch import BodyFields, Buffer, get_space_bodies, set_space_bodies
 
-from ..world.compiled import rule
-from .episodes import EpisodeResults, Trajectories
-from ..world.geometry import V_DOG, V_SHEEP, World, build_world, fence_segments
 from ..controllers.program import Program
-from ..world.rules import (accelerate, capture_among, controller_forces, controls_workspace, forces_workspace, sheep_forces,
-                     spawn)
 from ..scenario.schema import Scenario, ScenarioError
+from ..world.compiled import rule
+from ..world.geometry import V_DOG, V_SHEEP, World, build_world, fence_segments
+from ..world.rules import (
+    accelerate,
+    capture_among,
+    controller_forces,
+    controls_workspace,
+    forces_workspace,
+    sheep_forces,
+    spawn,
+)
+from .episodes import EpisodeResults, Trajectories
 
 # Shape-filter categories: fences stop dogs and sheep, the pen sensor sees sheep only.
 _FENCE, _PEN, _DOG, _SHEEP = 1, 2, 4, 8
@@ -64,8 +71,10 @@ def check_no_tunnelling(scenario: Scenario) -> None:
     advance = top_speed * scenario.simulation.dt / settings.substeps
     clearance = settings.fence_radius + settings.agent_radius - COLLISION_SLOP
     if advance >= clearance:
-        raise ScenarioError(f"{scenario.name}: pymunk.substeps: agents move {advance:g} per substep, fences stop "
-                            f"them only below {clearance:g}: raise pymunk.substeps or pymunk.fence_radius")
+        raise ScenarioError(
+            f"{scenario.name}: pymunk.substeps: agents move {advance:g} per substep, fences stop "
+            f"them only below {clearance:g}: raise pymunk.substeps or pymunk.fence_radius"
+        )
 
 
 @rule
@@ -147,12 +156,12 @@ class _Space:
         get_space_bodies(self.space, BodyFields.BODY_ID, ids)
         record_ids = np.frombuffer(ids.int_buf(), dtype=np.uintp).tolist()
         rows = [self._row_of_id[i] for i in record_ids if i in self._row_of_id]
-        if not all(i in self._row_of_id for i in record_ids[:len(rows)]):
+        if not all(i in self._row_of_id for i in record_ids[: len(rows)]):
             raise RuntimeError("pymunk iterates a static body before a dynamic one")
         self._rows = np.array(rows, dtype=np.intp)
         # Static bodies read their (zero) velocity records too: the records cover every body.
         self._velocity_records = np.zeros((len(record_ids), 2))
-        self._agent_velocity_records = self._velocity_records[:len(rows)]
+        self._agent_velocity_records = self._velocity_records[: len(rows)]
         self._velocities_in.set_float_buf(self._velocity_records)
         self._state_out.clear()
         get_space_bodies(self.space, _STATE, self._state_out)
@@ -233,15 +242,22 @@ class PymunkEpisode:
         if not space.touching:
             return 0
         candidates = np.fromiter(space.touching, dtype=np.intp, count=len(space.touching))
-        newly = capture_among(c, self.sheep, self.sheep_velocity, self.free, self.captured_at, self.frame, candidates,
-                              self._captured)
+        newly = capture_among(
+            c, self.sheep, self.sheep_velocity, self.free, self.captured_at, self.frame, candidates, self._captured
+        )
         for s in self._captured[:newly].tolist():
             space.remove_sheep(s)
         return newly
 
 
-def _episode(scenario: Scenario, world: World, program: Program, seed: np.uint64,
-             captured_at: np.ndarray, tracks: tuple[np.ndarray, np.ndarray, np.ndarray] | None) -> int:
+def _episode(
+    scenario: Scenario,
+    world: World,
+    program: Program,
+    seed: np.uint64,
+    captured_at: np.ndarray,
+    tracks: tuple[np.ndarray, np.ndarray, np.ndarray] | None,
+) -> int:
     """Run one episode from `seed`; fill `captured_at` (and the frames of `tracks`); return
     how many sheep are captured at the end."""
     run = PymunkEpisode(scenario, world, seed, captured_at)
@@ -264,8 +280,13 @@ def _episode(scenario: Scenario, world: World, program: Program, seed: np.uint64
     return n_captured
 
 
-def run_pymunk(scenario: Scenario, programs: Sequence[Program], episode_program: np.ndarray, seeds: np.ndarray,
-               record: bool = False) -> EpisodeResults:
+def run_pymunk(
+    scenario: Scenario,
+    programs: Sequence[Program],
+    episode_program: np.ndarray,
+    seeds: np.ndarray,
+    record: bool = False,
+) -> EpisodeResults:
     """Run episode e of `scenario` with `programs[episode_program[e]]` from seed `seeds[e]`
     in pymunk.
 
@@ -284,8 +305,9 @@ def run_pymunk(scenario: Scenario, programs: Sequence[Program], episode_program:
     started = time.perf_counter()
     for e in range(n):
         tracks = (out.sheep[e], out.dogs[e], out.dog_velocity[e]) if record else None
-        captured[e] = _episode(scenario, world, programs[int(episode_program[e])], np.uint64(seeds[e]),
-                               out.captured_at[e], tracks)
+        captured[e] = _episode(
+            scenario, world, programs[int(episode_program[e])], np.uint64(seeds[e]), out.captured_at[e], tracks
+        )
     seconds = time.perf_counter() - started
     trajectories = out if record else None
     return EpisodeResults(captured, world.sheep, "pymunk", seconds, trajectories)

@@ -21,8 +21,9 @@ starts from the engine's uint64 episode seed u itself.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -31,12 +32,12 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from pettingzoo import ParallelEnv
 
+from ..analysis.ranges import feature_ranges
 from ..engines.batch import EpisodeBatch, all_features, reset, step
 from ..engines.episodes import Trajectories
-from ..world.geometry import build_world
-from ..analysis.ranges import feature_ranges
-from ..world.rng import EpisodeSeeds
 from ..scenario.schema import Scenario, ScenarioError, load_scenario, parse_scenario
+from ..world.geometry import build_world
+from ..world.rng import EpisodeSeeds
 
 OBSERVATIONS = ("features", "state")
 ENGINES = ("kernel", "pymunk")
@@ -93,14 +94,20 @@ class Layout:
         self.action_space = spaces.Box(-2 * v_dog, 2 * v_dog, shape=(dogs, 2), dtype=np.float64)
         if self.mode == "features":
             ranges = feature_ranges(scenario)  # what every feature can be (docs/world.md#feature-ranges)
-            low, high = (np.tile([getattr(ranges[name], end) for name in self.feature_names], (dogs, 1))
-                         for end in ("lo", "hi"))
+            low, high = (
+                np.tile([getattr(ranges[name], end) for name in self.feature_names], (dogs, 1)) for end in ("lo", "hi")
+            )
             self.observation_space: spaces.Space = spaces.Box(low, high, dtype=np.float64)
         else:
-            self.observation_space = spaces.Dict({
-                "dogs": self._positions(dogs), "dog_velocity": self._velocities(dogs, v_dog),
-                "sheep": self._positions(sheep), "sheep_velocity": self._velocities(sheep, scenario.sheep.v_max),
-                "captured": spaces.MultiBinary(sheep)})
+            self.observation_space = spaces.Dict(
+                {
+                    "dogs": self._positions(dogs),
+                    "dog_velocity": self._velocities(dogs, v_dog),
+                    "sheep": self._positions(sheep),
+                    "sheep_velocity": self._velocities(sheep, scenario.sheep.v_max),
+                    "captured": spaces.MultiBinary(sheep),
+                }
+            )
 
     def _positions(self, count: int) -> spaces.Box:
         field = self.scenario.field
@@ -110,13 +117,25 @@ class Layout:
     def _velocities(count: int, v_max: float) -> spaces.Box:
         return _widened(np.full((count, 2), -v_max), np.full((count, 2), v_max))
 
-    def observe(self, features: np.ndarray, dogs: np.ndarray, dog_velocity: np.ndarray, sheep: np.ndarray,
-                sheep_velocity: np.ndarray, free: np.ndarray) -> np.ndarray | dict[str, np.ndarray]:
+    def observe(
+        self,
+        features: np.ndarray,
+        dogs: np.ndarray,
+        dog_velocity: np.ndarray,
+        sheep: np.ndarray,
+        sheep_velocity: np.ndarray,
+        free: np.ndarray,
+    ) -> np.ndarray | dict[str, np.ndarray]:
         """The observation of this state (a copy)."""
         if self.mode == "features":
             return features[..., self.selected]
-        return {"dogs": dogs.copy(), "dog_velocity": dog_velocity.copy(), "sheep": sheep.copy(),
-                "sheep_velocity": sheep_velocity.copy(), "captured": (~free).astype(np.int8)}
+        return {
+            "dogs": dogs.copy(),
+            "dog_velocity": dog_velocity.copy(),
+            "sheep": sheep.copy(),
+            "sheep_velocity": sheep_velocity.copy(),
+            "captured": (~free).astype(np.int8),
+        }
 
     def forces(self, action: Any, batch: tuple[int, ...] = ()) -> np.ndarray:
         """`action` as float64 forces of shape batch + (dogs, 2); HerdingEnvError if it
@@ -125,8 +144,9 @@ class Layout:
         try:
             forces = np.asarray(action, dtype=np.float64)
         except (TypeError, ValueError):
-            raise HerdingEnvError(f"action: must be an array of numbers of shape {shape} "
-                                  f"(a force per dog), got {type(action).__name__}") from None
+            raise HerdingEnvError(
+                f"action: must be an array of numbers of shape {shape} (a force per dog), got {type(action).__name__}"
+            ) from None
         if forces.shape != shape:
             raise HerdingEnvError(f"action: must have shape {shape} (a force (fx, fy) per dog), got {forces.shape}")
         if not np.isfinite(forces).all():
@@ -143,8 +163,12 @@ class _KernelRun:
         reset(self.world, self.batch, np.zeros(1, dtype=np.int64), np.array([seed], dtype=np.uint64))
         b = self.batch
         self.dogs, self.dog_velocity, self.sheep = b.dogs[0], b.dog_velocity[0], b.sheep[0]
-        self.sheep_velocity, self.free, self.features, self.captured_at = (b.sheep_velocity[0], b.free[0],
-                                                                            b.features[0], b.captured_at[0])
+        self.sheep_velocity, self.free, self.features, self.captured_at = (
+            b.sheep_velocity[0],
+            b.free[0],
+            b.features[0],
+            b.captured_at[0],
+        )
 
     def step(self, forces: np.ndarray) -> int:
         step(self.world, self.batch, forces[None], parallel=False)
@@ -201,9 +225,14 @@ class HerdingEnv(gym.Env):
 
     metadata = {"render_modes": ["rgb_array", "rerun"], "render_fps": RENDER_FPS}
 
-    def __init__(self, scenario: ScenarioLike = None,
-                 observation: str = "features", engine: str | None = None, render_mode: str | None = None,
-                 recording: str | Path | None = None) -> None:
+    def __init__(
+        self,
+        scenario: ScenarioLike = None,
+        observation: str = "features",
+        engine: str | None = None,
+        render_mode: str | None = None,
+        recording: str | Path | None = None,
+    ) -> None:
         """`scenario`: a file, plain data or a Scenario; `engine`: kernel or pymunk (default
         the scenario's); `render_mode`: rgb_array (a frame like `evolution.render`'s) or rerun
         (every episode played is written to the Rerun file `recording`, default
@@ -225,8 +254,7 @@ class HerdingEnv(gym.Env):
         self._run: _KernelRun | _PymunkRun | None = None
         self._history = _History(self._steps + 1) if render_mode else None
 
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
-              ) -> tuple[Any, dict[str, Any]]:
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
         """Start the next episode (see the module docstring for seeds)."""
         super().reset(seed=seed)
         if seed is not None:
@@ -253,8 +281,13 @@ class HerdingEnv(gym.Env):
         if self._history is not None:
             self._history.add(self._run)
         terminated = self._captured == self._sheep
-        return (self._observe(), newly / self._sheep, terminated, not terminated and self._frame >= self._steps,
-                self._info())
+        return (
+            self._observe(),
+            newly / self._sheep,
+            terminated,
+            not terminated and self._frame >= self._steps,
+            self._info(),
+        )
 
     def _observe(self) -> Any:
         run = self._run
@@ -269,8 +302,11 @@ class HerdingEnv(gym.Env):
             return None
         from ..pictures.render import frame_image
 
-        return frame_image(self.scenario, self._history.trajectories(self._run.captured_at),
-                           title=f"{self.scenario.name} · episode seed {self._episode_seed}")
+        return frame_image(
+            self.scenario,
+            self._history.trajectories(self._run.captured_at),
+            title=f"{self.scenario.name} · episode seed {self._episode_seed}",
+        )
 
     def close(self) -> None:
         """With render_mode rerun, write every episode played to the recording."""
@@ -279,8 +315,12 @@ class HerdingEnv(gym.Env):
 
             self._history.finish(self._run.captured_at)
             played = self._history.finished
-            joined = Trajectories(*(np.concatenate([getattr(t, name) for t in played])
-                                    for name in ("sheep", "dogs", "dog_velocity", "captured_at")))
+            joined = Trajectories(
+                *(
+                    np.concatenate([getattr(t, name) for t in played])
+                    for name in ("sheep", "dogs", "dog_velocity", "captured_at")
+                )
+            )
             record_episodes(self.scenario, joined, self.recording, title=f"{self.scenario.name}: environment")
             self._history.finished, self._run = [], None
         super().close()
@@ -296,8 +336,9 @@ class HerdingVectorEnv(VectorEnv):
 
     metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": []}
 
-    def __init__(self, num_envs: int, scenario: ScenarioLike = None,
-                 observation: str = "features", engine: str = "kernel") -> None:
+    def __init__(
+        self, num_envs: int, scenario: ScenarioLike = None, observation: str = "features", engine: str = "kernel"
+    ) -> None:
         """The kernel engine only: pymunk steps one episode at a time."""
         if not isinstance(num_envs, int) or num_envs < 1:
             raise HerdingEnvError(f"num_envs: must be a positive integer (got {num_envs!r})")
@@ -306,8 +347,10 @@ class HerdingVectorEnv(VectorEnv):
         self.scenario = as_scenario(scenario)
         self.layout = Layout(self.scenario, observation)
         self.num_envs = num_envs
-        self.single_observation_space, self.single_action_space = (self.layout.observation_space,
-                                                                   self.layout.action_space)
+        self.single_observation_space, self.single_action_space = (
+            self.layout.observation_space,
+            self.layout.action_space,
+        )
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)
         self.world = build_world(self.scenario)
@@ -315,8 +358,7 @@ class HerdingVectorEnv(VectorEnv):
         self._seeds = EpisodeSeeds(self.scenario.seed)
         self._sheep, self._steps = self.scenario.sheep.count, self.scenario.simulation.steps
 
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
-              ) -> tuple[Any, dict[str, Any]]:
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
         """Start a new episode in every sub-environment (see the module docstring for seeds)."""
         super().reset(seed=seed)
         if seed is not None:
@@ -351,11 +393,15 @@ class HerdingParallelEnv(ParallelEnv):
     """PettingZoo: each dog an agent (`dog_0`, ...), its features its observation, its force
     its action, every agent rewarded with the captured fraction the step gained."""
 
-    metadata = {"name": "shepherd_herding_v0", "render_modes": HerdingEnv.metadata["render_modes"],
-                "render_fps": RENDER_FPS}
+    metadata = {
+        "name": "shepherd_herding_v0",
+        "render_modes": HerdingEnv.metadata["render_modes"],
+        "render_fps": RENDER_FPS,
+    }
 
-    def __init__(self, scenario: ScenarioLike = None,
-                 engine: str | None = None, render_mode: str | None = None) -> None:
+    def __init__(
+        self, scenario: ScenarioLike = None, engine: str | None = None, render_mode: str | None = None
+    ) -> None:
         """As HerdingEnv with `features` observations."""
         self.env = HerdingEnv(scenario, "features", engine, render_mode)
         self.render_mode = render_mode
@@ -363,8 +409,7 @@ class HerdingParallelEnv(ParallelEnv):
         self.agents: list[str] = []
         features = self.env.observation_space
         self._observation_space = spaces.Box(features.low[0], features.high[0], dtype=np.float64)
-        self._action_space = spaces.Box(self.env.action_space.low[0], self.env.action_space.high[0],
-                                        dtype=np.float64)
+        self._action_space = spaces.Box(self.env.action_space.low[0], self.env.action_space.high[0], dtype=np.float64)
 
     def observation_space(self, agent: str) -> spaces.Box:
         """One dog's features."""
@@ -374,8 +419,9 @@ class HerdingParallelEnv(ParallelEnv):
         """One dog's force."""
         return self._action_space
 
-    def reset(self, seed: int | None = None, options: dict[str, Any] | None = None
-              ) -> tuple[dict[str, np.ndarray], dict[str, dict[str, Any]]]:
+    def reset(
+        self, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, np.ndarray], dict[str, dict[str, Any]]]:
         """Start the next episode, every dog an agent again."""
         observation, info = self.env.reset(seed=seed, options=options)
         self.agents = list(self.possible_agents)
@@ -390,8 +436,13 @@ class HerdingParallelEnv(ParallelEnv):
         agents = self.agents
         if terminated or truncated:
             self.agents = []
-        return (self._per_agent(observation, agents), {a: reward for a in agents},
-                {a: terminated for a in agents}, {a: truncated for a in agents}, {a: dict(info) for a in agents})
+        return (
+            self._per_agent(observation, agents),
+            {a: reward for a in agents},
+            {a: terminated for a in agents},
+            {a: truncated for a in agents},
+            {a: dict(info) for a in agents},
+        )
 
     def _per_agent(self, observation: np.ndarray, agents: list[str] | None = None) -> dict[str, np.ndarray]:
         return {agent: observation[d] for d, agent in enumerate(agents or self.agents)}
@@ -405,11 +456,20 @@ class HerdingParallelEnv(ParallelEnv):
         self.env.close()
 
 
-def parallel_env(scenario: ScenarioLike = None, engine: str | None = None,
-                 render_mode: str | None = None) -> HerdingParallelEnv:
+def parallel_env(
+    scenario: ScenarioLike = None, engine: str | None = None, render_mode: str | None = None
+) -> HerdingParallelEnv:
     """The PettingZoo parallel environment of `scenario` (HerdingParallelEnv)."""
     return HerdingParallelEnv(scenario, engine, render_mode)
 
 
-__all__ = ["HerdingEnv", "HerdingEnvError", "HerdingParallelEnv", "HerdingVectorEnv", "Layout", "ScenarioError",
-           "as_scenario", "parallel_env"]
+__all__ = [
+    "HerdingEnv",
+    "HerdingEnvError",
+    "HerdingParallelEnv",
+    "HerdingVectorEnv",
+    "Layout",
+    "ScenarioError",
+    "as_scenario",
+    "parallel_env",
+]

@@ -14,6 +14,10 @@ def register_environments() -> bool:
     except ImportError:
         return False
     if ENV_ID not in gymnasium.registry:
-        gymnasium.register(id=ENV_ID, entry_point="shepherd_pymunk.learning.env:HerdingEnv",
-                           vector_entry_point="shepherd_pymunk.learning.env:HerdingVectorEnv", disable_env_checker=False)
+        gymnasium.register(
+            id=ENV_ID,
+            entry_point="shepherd_pymunk.learning.env:HerdingEnv",
+            vector_entry_point="shepherd_pymunk.learning.env:HerdingVectorEnv",
+            disable_env_checker=False,
+        )
     return True

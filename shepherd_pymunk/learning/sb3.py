@@ -14,7 +14,8 @@ dogs' forces, flattened.
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from gymnasium import spaces
@@ -31,8 +32,9 @@ class HerdingSB3VecEnv(VecEnv):
         self.vector = HerdingVectorEnv(num_envs, scenario)
         single = self.vector.single_observation_space
         field = self.vector.scenario.field
-        self.scale = np.array([field.width if name.endswith("_x") else field.height
-                               for name in self.vector.layout.feature_names])
+        self.scale = np.array(
+            [field.width if name.endswith("_x") else field.height for name in self.vector.layout.feature_names]
+        )
         size = int(np.prod(single.shape))
         observation_space = spaces.Box(-np.inf, np.inf, shape=(size,), dtype=np.float32)
         forces = self.vector.single_action_space
@@ -63,8 +65,11 @@ class HerdingSB3VecEnv(VecEnv):
         if dones.any():
             final = self.policy_input(infos["final_obs"])
             for e in np.flatnonzero(dones):
-                info_list[e] = {"terminal_observation": final[e], "TimeLimit.truncated": bool(truncated[e]),
-                                "captured": int(infos["captured"][e])}
+                info_list[e] = {
+                    "terminal_observation": final[e],
+                    "TimeLimit.truncated": bool(truncated[e]),
+                    "captured": int(infos["captured"][e]),
+                }
         return self.policy_input(observation), rewards.astype(np.float32), dones, info_list
 
     def close(self) -> None:
@@ -80,8 +85,7 @@ class HerdingSB3VecEnv(VecEnv):
 
     def env_method(self, method_name: str, *method_args: Any, indices: Any = None, **method_kwargs: Any) -> list[Any]:
         """Call a method of the vector environment, once per sub-environment asked for."""
-        return [getattr(self.vector, method_name)(*method_args, **method_kwargs)
-                for _ in self._get_indices(indices)]
+        return [getattr(self.vector, method_name)(*method_args, **method_kwargs) for _ in self._get_indices(indices)]
 
     def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> Sequence[bool]:
         """No sub-environment is wrapped."""

@@ -20,15 +20,15 @@ from matplotlib.colors import LinearSegmentedColormap, PowerNorm
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from ..outputs.atomic import atomic_output
-from ..engines.episodes import Trajectories
-from ..world.geometry import build_world
-from .palette import CENTRE_OF_MASS, dog_colour, rgb
-from ..controllers.program import Program
 from ..analysis.readable import Tree, case_of
-from .render import DPI, SHEEP_EDGE, draw_field
-from ..world.rules import controls_workspace, dog_features, dog_forces
+from ..controllers.program import Program
+from ..engines.episodes import Trajectories
+from ..outputs.atomic import atomic_output
 from ..scenario.schema import Scenario
+from ..world.geometry import build_world
+from ..world.rules import controls_workspace, dog_features, dog_forces
+from .palette import CENTRE_OF_MASS, dog_colour, rgb
+from .render import DPI, SHEEP_EDGE, draw_field
 
 GRID = 21  # arrows along each side of a panel
 HEAT_BINS = 50
@@ -42,12 +42,17 @@ def panel_sheep(scenario: Scenario) -> list[tuple[float, float]]:
     the other half, one just below the pen's entrance (all outside the pen)."""
     width, height, pen = scenario.field.width, scenario.field.height, scenario.pen
     below_pen = min(height, pen.y + pen.size + 0.15 * height)
-    return [(0.75 * width, 0.25 * height), (0.75 * width, 0.75 * height), (0.35 * width, 0.75 * height),
-            (pen.x + pen.size / 2, below_pen)]
+    return [
+        (0.75 * width, 0.25 * height),
+        (0.75 * width, 0.75 * height),
+        (0.35 * width, 0.75 * height),
+        (pen.x + pen.size / 2, below_pen),
+    ]
 
 
-def draw_policy(scenario: Scenario, program: Program, tree: Tree, others: np.ndarray, path: str | Path,
-                title: str) -> Path:
+def draw_policy(
+    scenario: Scenario, program: Program, tree: Tree, others: np.ndarray, path: str | Path, title: str
+) -> Path:
     """Draw the force of dog 0 over its position, one panel per `panel_sheep` position (the
     only sheep, so also the centre of mass), the other dogs at `others` (dogs - 1, 2); the
     arrows' colours are the cases of `tree`. Returns the path."""
@@ -66,15 +71,18 @@ def draw_policy(scenario: Scenario, program: Program, tree: Tree, others: np.nda
         for d, (ox, oy) in enumerate(others, start=1):
             axes.scatter([ox], [oy], s=90, color=rgb(dog_colour(d)), edgecolors="black", zorder=8)
         axes.set_title(f"nearest sheep at ({sheep_at[0]:.4g}, {sheep_at[1]:.4g})", fontsize=9)
-    handles = [Line2D([], [], marker=">", linestyle="", color=_case_colour(case), label=f"case {case}")
-               for case in sorted(seen)]
+    handles = [
+        Line2D([], [], marker=">", linestyle="", color=_case_colour(case), label=f"case {case}")
+        for case in sorted(seen)
+    ]
     figure.legend(handles=handles, loc="lower center", ncols=min(8, len(handles)), fontsize=8, frameon=False)
     figure.subplots_adjust(left=0.02, right=0.98, top=0.93, bottom=0.08, wspace=0.05, hspace=0.12)
     return _save(figure, path)
 
 
-def policy_arrows(scenario: Scenario, program: Program, tree: Tree, sheep_at: tuple[float, float],
-                  others: np.ndarray) -> np.ndarray:
+def policy_arrows(
+    scenario: Scenario, program: Program, tree: Tree, sheep_at: tuple[float, float], others: np.ndarray
+) -> np.ndarray:
     """Rows (x, y, fx, fy, case) for dog 0 at the centre of each of GRID x GRID cells of the
     field, one sheep at `sheep_at`, the other dogs at `others`: the force as the engines'
     rule computes it (`rules.dog_forces`), and the case the dog's features reach."""
@@ -87,8 +95,7 @@ def policy_arrows(scenario: Scenario, program: Program, tree: Tree, sheep_at: tu
     for x in (np.arange(GRID) + 0.5) * scenario.field.width / GRID:
         for y in (np.arange(GRID) + 0.5) * scenario.field.height / GRID:
             dogs = np.vstack([[x, y], others])
-            dog_forces(world.constants, program.code, program.code_args, dogs, sheep, free, rng_state, force,
-                       workspace)
+            dog_forces(world.constants, program.code, program.code_args, dogs, sheep, free, rng_state, force, workspace)
             dog_features(world.constants, 0, dogs, sheep, free, features)
             rows.append((x, y, force[0, 0], force[0, 1], case_of(tree, features)))
     return np.array(rows)
@@ -101,8 +108,18 @@ def _quiver(axes: Axes, arrows: np.ndarray, cell: float) -> None:
     moving = length > 0
     colours = np.array([_case_colour(int(k)) for k in case])
     scale = 0.8 * cell / np.where(moving, length, 1.0)
-    axes.quiver(x[moving], y[moving], (fx * scale)[moving], (fy * scale)[moving], color=colours[moving],
-                angles="xy", scale_units="xy", scale=1.0, width=0.004, zorder=6)
+    axes.quiver(
+        x[moving],
+        y[moving],
+        (fx * scale)[moving],
+        (fy * scale)[moving],
+        color=colours[moving],
+        angles="xy",
+        scale_units="xy",
+        scale=1.0,
+        width=0.004,
+        zorder=6,
+    )
     axes.scatter(x[~moving], y[~moving], s=6, color=colours[~moving], zorder=6)
 
 
@@ -127,10 +144,18 @@ def draw_behaviour(scenario: Scenario, trajectories: Trajectories, path: str | P
     counts, _, _ = np.histogram2d(dogs[:, 0], dogs[:, 1], bins=HEAT_BINS, range=[[0, width], [0, height]])
     share = np.ma.masked_equal(counts.T / counts.sum(), 0.0)
     red, green, blue = rgb(dog_colour(0))
-    heat = LinearSegmentedColormap.from_list("dog", [(red, green, blue, 0.0), (red, green, blue, 0.8),
-                                                     (red * 0.4, green * 0.4, blue * 0.4, 1.0)])
-    image = axes.imshow(share, extent=(0, width, height, 0), origin="upper", cmap=heat, norm=PowerNorm(0.5),
-                        zorder=2, interpolation="nearest")
+    heat = LinearSegmentedColormap.from_list(
+        "dog", [(red, green, blue, 0.0), (red, green, blue, 0.8), (red * 0.4, green * 0.4, blue * 0.4, 1.0)]
+    )
+    image = axes.imshow(
+        share,
+        extent=(0, width, height, 0),
+        origin="upper",
+        cmap=heat,
+        norm=PowerNorm(0.5),
+        zorder=2,
+        interpolation="nearest",
+    )
     bar = figure.colorbar(image, cax=figure.add_axes((0.85, 0.1, 0.03, 0.75)))
     bar.set_label("share of dog-steps in the cell")
     for episode in range(min(PATHS, trajectories.sheep.shape[0])):

@@ -34,22 +34,22 @@ episode subtree at `replay/<generation>/...` with its program text at
 from __future__ import annotations
 
 import uuid
+from collections.abc import Iterator, Mapping
 from contextlib import ExitStack, contextmanager
 from pathlib import Path
-from typing import Iterator, Mapping
 
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-from ..outputs.atomic import atomic_output
-from ..engines.episodes import Trajectories
-from ..world.geometry import build_world, feature_offsets, fence_segments
-from .palette import CAPTURED_SHEEP, CENTRE_OF_MASS, DOG_COLOURS, FREE_SHEEP, NEAREST_FREE_SHEEP, STEERING_POINT
 from ..controllers.program import OP_STROMBOM, Program
-from ..world.rules import dog_features
-from ..scenario.schema import Scenario, dump_scenario
 from ..controllers.strombom import MODES, strombom_target
+from ..engines.episodes import Trajectories
+from ..outputs.atomic import atomic_output
+from ..scenario.schema import Scenario, dump_scenario
+from ..world.geometry import build_world, feature_offsets, fence_segments
+from ..world.rules import dog_features
+from .palette import CAPTURED_SHEEP, CENTRE_OF_MASS, DOG_COLOURS, FREE_SHEEP, NEAREST_FREE_SHEEP, STEERING_POINT
 
 STEP = "step"
 GENERATION = "generation"
@@ -63,20 +63,29 @@ MODE_COLOURS = ((150, 150, 150), (255, 80, 80), (60, 120, 255))  # strombom: idl
 VELOCITY_ARROW_STEPS = 3.0
 FIELD_MARGIN = 3.0
 
-LEGEND = (f"Sheep: grey while free, green once captured (captured sheep sit at the pen's corner). "
-          f"Dogs: large points, each its own colour; arrows: velocity, drawn {VELOCITY_ARROW_STEPS:g} steps long. "
-          "Features (the groups the scenario enables): yellow line to the nearest free sheep, "
-          "cyan centre of mass, magenta steering point. Green line: the pen's open entrance. "
-          "A strombom dog's target: red while it collects a straggler, blue while it drives the flock.")
+LEGEND = (
+    f"Sheep: grey while free, green once captured (captured sheep sit at the pen's corner). "
+    f"Dogs: large points, each its own colour; arrows: velocity, drawn {VELOCITY_ARROW_STEPS:g} steps long. "
+    "Features (the groups the scenario enables): yellow line to the nearest free sheep, "
+    "cyan centre of mass, magenta steering point. Green line: the pen's open entrance. "
+    "A strombom dog's target: red while it collects a straggler, blue while it drives the flock."
+)
 
 
 class RecordingError(RuntimeError):
     """A recording that cannot be written; the message says why, in one line."""
 
 
-def record_episodes(scenario: Scenario, trajectories: Trajectories, path: str | Path, *, title: str,
-                    program_text: str | None = None, features: bool = True,
-                    controller: Program | None = None) -> Path:
+def record_episodes(
+    scenario: Scenario,
+    trajectories: Trajectories,
+    path: str | Path,
+    *,
+    title: str,
+    program_text: str | None = None,
+    features: bool = True,
+    controller: Program | None = None,
+) -> Path:
     """Write every episode of `trajectories` to the Rerun file `path`, atomically; return the path.
 
     Assumes the trajectories come from `scenario` (same sheep, dogs and steps). Episode i
@@ -87,8 +96,10 @@ def record_episodes(scenario: Scenario, trajectories: Trajectories, path: str | 
     """
     prefixes = [f"episode/{episode}" for episode in range(trajectories.sheep.shape[0])]
     captured = [int(trajectories.captured_count(episode)[-1]) for episode in range(len(prefixes))]
-    summary = (f"Captured per episode: {', '.join(f'{n}/{scenario.sheep.count}' for n in captured)} "
-               f"(mean fraction {np.mean(captured) / scenario.sheep.count:.3f}).")
+    summary = (
+        f"Captured per episode: {', '.join(f'{n}/{scenario.sheep.count}' for n in captured)} "
+        f"(mean fraction {np.mean(captured) / scenario.sheep.count:.3f})."
+    )
     with _rrd_file(path) as recording:
         _log_text(recording, "scenario", _describe(scenario, title, summary, program_text))
         for episode, prefix in enumerate(prefixes):
@@ -96,10 +107,16 @@ def record_episodes(scenario: Scenario, trajectories: Trajectories, path: str | 
             if controller is not None and controller.code[0] == OP_STROMBOM:
                 _log_strombom(recording, prefix, scenario, controller, trajectories, episode)
         views = [_field_view(prefix, f"episode {i}", scenario) for i, prefix in enumerate(prefixes)]
-        recording.send_blueprint(rrb.Blueprint(
-            rrb.Horizontal(rrb.Grid(*views), rrb.Vertical(_captured_plot(scenario, prefixes), _text_view("scenario")),
-                           column_shares=[3, 2]),
-            rrb.TimePanel(timeline=STEP)))
+        recording.send_blueprint(
+            rrb.Blueprint(
+                rrb.Horizontal(
+                    rrb.Grid(*views),
+                    rrb.Vertical(_captured_plot(scenario, prefixes), _text_view("scenario")),
+                    column_shares=[3, 2],
+                ),
+                rrb.TimePanel(timeline=STEP),
+            )
+        )
     return Path(path)
 
 
@@ -120,9 +137,11 @@ class EvolutionRecording:
         self._replays: list[int] = []
         self._stack = ExitStack()
         self._recording = self._stack.enter_context(_rrd_file(self.path))
-        summary = (f"Statistics per generation on the `{GENERATION}` timeline; the best program of a "
-                   f"generation is replayed every {scenario.recording.every} generations on one fixed "
-                   f"episode (switch the time panel to `{STEP}` to play a replay).")
+        summary = (
+            f"Statistics per generation on the `{GENERATION}` timeline; the best program of a "
+            f"generation is replayed every {scenario.recording.every} generations on one fixed "
+            f"episode (switch the time panel to `{STEP}` to play a replay)."
+        )
         _log_text(self._recording, "scenario", _describe(scenario, title, summary, None))
 
     def log_generation(self, generation: int, stats: Mapping[str, float]) -> None:
@@ -152,8 +171,11 @@ class EvolutionRecording:
         for (group, name), (generations, values) in self._series.items():
             entity = rr.new_entity_path(["evolution", group, name])
             self._recording.log(entity, rr.SeriesLines(names=f"{group} {name}"), static=True)
-            self._recording.send_columns(entity, [rr.TimeColumn(GENERATION, sequence=generations)],
-                                         rr.Scalars.columns(scalars=np.asarray(values)))
+            self._recording.send_columns(
+                entity,
+                [rr.TimeColumn(GENERATION, sequence=generations)],
+                rr.Scalars.columns(scalars=np.asarray(values)),
+            )
         self._recording.send_blueprint(self._blueprint())
         self._stack.close()
         return self.path
@@ -167,8 +189,7 @@ class EvolutionRecording:
         """The recording itself; leaving the block closes it, or aborts it on an exception."""
         return self
 
-    def __exit__(self, error_type: type[BaseException] | None, error: BaseException | None,
-                 traceback: object) -> None:
+    def __exit__(self, error_type: type[BaseException] | None, error: BaseException | None, traceback: object) -> None:
         """Close on success, abort on an exception (which goes on)."""
         if error is None:
             self.close()
@@ -177,19 +198,27 @@ class EvolutionRecording:
 
     def _blueprint(self) -> rrb.Blueprint:
         groups = list(dict.fromkeys(group for group, _ in self._series))
-        plots: list[rrb.View] = [rrb.TimeSeriesView(name=group, origin=rr.new_entity_path(["evolution", group]))
-                                 for group in groups]
+        plots: list[rrb.View] = [
+            rrb.TimeSeriesView(name=group, origin=rr.new_entity_path(["evolution", group])) for group in groups
+        ]
         plots.append(_text_view("scenario"))
         if not self._replays:
             return rrb.Blueprint(rrb.Vertical(*plots), rrb.TimePanel(timeline=GENERATION))
         prefixes = [f"replay/{generation}" for generation in self._replays]
-        tabs = [rrb.Vertical(_field_view(prefix, f"generation {g}", self.scenario), _text_view(f"{prefix}/program"),
-                             row_shares=[4, 1], name=f"generation {g}")
-                for g, prefix in zip(self._replays, prefixes)]
+        tabs = [
+            rrb.Vertical(
+                _field_view(prefix, f"generation {g}", self.scenario),
+                _text_view(f"{prefix}/program"),
+                row_shares=[4, 1],
+                name=f"generation {g}",
+            )
+            for g, prefix in zip(self._replays, prefixes)
+        ]
         plots.insert(len(groups), _captured_plot(self.scenario, prefixes))
         return rrb.Blueprint(
             rrb.Horizontal(rrb.Tabs(*tabs, active_tab=len(tabs) - 1), rrb.Vertical(*plots), column_shares=[3, 2]),
-            rrb.TimePanel(timeline=GENERATION))
+            rrb.TimePanel(timeline=GENERATION),
+        )
 
 
 @contextmanager
@@ -208,10 +237,16 @@ def _rrd_file(path: str | Path) -> Iterator[rr.RecordingStream]:
 
 
 def _describe(scenario: Scenario, title: str, summary: str, program_text: str | None) -> str:
-    parts = [f"# {title}", "",
-             f"Scenario `{scenario.name}`: {scenario.sheep.count} sheep, {scenario.dogs.count} dog(s), "
-             f"{scenario.simulation.steps} steps, features {', '.join(scenario.features)}.", "", summary, "",
-             LEGEND]
+    parts = [
+        f"# {title}",
+        "",
+        f"Scenario `{scenario.name}`: {scenario.sheep.count} sheep, {scenario.dogs.count} dog(s), "
+        f"{scenario.simulation.steps} steps, features {', '.join(scenario.features)}.",
+        "",
+        summary,
+        "",
+        LEGEND,
+    ]
     if program_text is not None:
         parts += ["", "## Program", "", "```", program_text, "```"]
     parts += ["", "## Scenario", "", "```yaml", dump_scenario(scenario).rstrip(), "```"]
@@ -225,16 +260,34 @@ def _log_text(recording: rr.RecordingStream, entity: str, markdown: str) -> None
 def _log_field(recording: rr.RecordingStream, prefix: str, scenario: Scenario) -> None:
     pen = scenario.pen
     entrance = [(pen.x, pen.y + pen.size), (pen.x + pen.size, pen.y + pen.size)]
-    recording.log(f"{prefix}/field/fences",
-                  rr.LineStrips2D(np.array(fence_segments(scenario)), colors=FENCE, radii=0.3), static=True)
-    recording.log(f"{prefix}/field/pen", rr.Boxes2D(mins=[(pen.x, pen.y)], sizes=[(pen.size, pen.size)],
-                                                   colors=(*ENTRANCE, 70), radii=0.1, labels="pen"), static=True)
-    recording.log(f"{prefix}/field/entrance",
-                  rr.LineStrips2D([entrance], colors=ENTRANCE, radii=0.25, labels="entrance (open)"), static=True)
+    recording.log(
+        f"{prefix}/field/fences",
+        rr.LineStrips2D(np.array(fence_segments(scenario)), colors=FENCE, radii=0.3),
+        static=True,
+    )
+    recording.log(
+        f"{prefix}/field/pen",
+        rr.Boxes2D(
+            mins=[(pen.x, pen.y)], sizes=[(pen.size, pen.size)], colors=(*ENTRANCE, 70), radii=0.1, labels="pen"
+        ),
+        static=True,
+    )
+    recording.log(
+        f"{prefix}/field/entrance",
+        rr.LineStrips2D([entrance], colors=ENTRANCE, radii=0.25, labels="entrance (open)"),
+        static=True,
+    )
 
 
-def _log_episode(recording: rr.RecordingStream, prefix: str, scenario: Scenario, trajectories: Trajectories,
-                 episode: int, features: bool, series_name: str) -> None:
+def _log_episode(
+    recording: rr.RecordingStream,
+    prefix: str,
+    scenario: Scenario,
+    trajectories: Trajectories,
+    episode: int,
+    features: bool,
+    series_name: str,
+) -> None:
     """Log one episode's field, agents, features and captured count under `prefix`."""
     frames = trajectories.frames
     steps = [rr.TimeColumn(STEP, sequence=np.arange(frames))]
@@ -246,20 +299,32 @@ def _log_episode(recording: rr.RecordingStream, prefix: str, scenario: Scenario,
     _log_field(recording, prefix, scenario)
     sheep_colours = np.where(free[..., None], np.uint8(FREE_SHEEP), np.uint8(CAPTURED_SHEEP))
     recording.log(f"{prefix}/sheep", rr.Points2D.from_fields(radii=SHEEP_RADIUS), static=True)
-    recording.send_columns(f"{prefix}/sheep", steps, rr.Points2D.columns(
-        positions=sheep.reshape(-1, 2), colors=sheep_colours.reshape(-1, 3)).partition(np.full(frames, n_sheep)))
+    recording.send_columns(
+        f"{prefix}/sheep",
+        steps,
+        rr.Points2D.columns(positions=sheep.reshape(-1, 2), colors=sheep_colours.reshape(-1, 3)).partition(
+            np.full(frames, n_sheep)
+        ),
+    )
     recording.log(f"{prefix}/dogs", rr.Points2D.from_fields(radii=DOG_RADIUS, colors=dog_colours), static=True)
-    recording.send_columns(f"{prefix}/dogs", steps,
-                           rr.Points2D.columns(positions=dogs.reshape(-1, 2)).partition(np.full(frames, n_dogs)))
+    recording.send_columns(
+        f"{prefix}/dogs", steps, rr.Points2D.columns(positions=dogs.reshape(-1, 2)).partition(np.full(frames, n_dogs))
+    )
     arrows = trajectories.dog_velocity[episode] * (scenario.simulation.dt * VELOCITY_ARROW_STEPS)
     recording.log(f"{prefix}/dogs/velocity", rr.Arrows2D.from_fields(colors=dog_colours, radii=0.3), static=True)
-    recording.send_columns(f"{prefix}/dogs/velocity", steps, rr.Arrows2D.columns(
-        origins=dogs.reshape(-1, 2), vectors=arrows.reshape(-1, 2)).partition(np.full(frames, n_dogs)))
+    recording.send_columns(
+        f"{prefix}/dogs/velocity",
+        steps,
+        rr.Arrows2D.columns(origins=dogs.reshape(-1, 2), vectors=arrows.reshape(-1, 2)).partition(
+            np.full(frames, n_dogs)
+        ),
+    )
     if features:
         _log_features(recording, prefix, scenario, trajectories, episode, steps, free)
     recording.log(f"{prefix}/captured", rr.SeriesLines(names=series_name), static=True)
-    recording.send_columns(f"{prefix}/captured", steps,
-                           rr.Scalars.columns(scalars=trajectories.captured_count(episode).astype(np.float64)))
+    recording.send_columns(
+        f"{prefix}/captured", steps, rr.Scalars.columns(scalars=trajectories.captured_count(episode).astype(np.float64))
+    )
 
 
 def _free_track(trajectories: Trajectories, episode: int) -> np.ndarray:
@@ -269,8 +334,15 @@ def _free_track(trajectories: Trajectories, episode: int) -> np.ndarray:
     return (captured_at[None, :] < 0) | (captured_at[None, :] > frames)
 
 
-def _log_features(recording: rr.RecordingStream, prefix: str, scenario: Scenario, trajectories: Trajectories,
-                  episode: int, steps: list[rr.TimeColumn], free: np.ndarray) -> None:
+def _log_features(
+    recording: rr.RecordingStream,
+    prefix: str,
+    scenario: Scenario,
+    trajectories: Trajectories,
+    episode: int,
+    steps: list[rr.TimeColumn],
+    free: np.ndarray,
+) -> None:
     """Log the enabled features of every dog, at the frames where some sheep is free."""
     dogs = trajectories.dogs[episode]
     n_dogs = dogs.shape[1]
@@ -281,7 +353,7 @@ def _log_features(recording: rr.RecordingStream, prefix: str, scenario: Scenario
 
     def at(group: str) -> np.ndarray:
         """The point feature `group`, at the shown frames: (shown frames, dogs, 2)."""
-        return track[shown][:, :, offsets[group]:offsets[group] + 2]
+        return track[shown][:, :, offsets[group] : offsets[group] + 2]
 
     if "nearest_free_sheep" in scenario.features:
         strips = np.stack([dogs[shown], at("nearest_free_sheep")], axis=2).reshape(-1, 2, 2)
@@ -296,8 +368,9 @@ def _log_features(recording: rr.RecordingStream, prefix: str, scenario: Scenario
     if "steering_point" in scenario.features:
         entity = f"{prefix}/features/steering_point"
         recording.log(entity, rr.Points2D.from_fields(colors=STEERING_POINT, radii=MARK_RADIUS), static=True)
-        recording.send_columns(entity, steps,
-                               rr.Points2D.columns(positions=at("steering_point").reshape(-1, 2)).partition(per_dog))
+        recording.send_columns(
+            entity, steps, rr.Points2D.columns(positions=at("steering_point").reshape(-1, 2)).partition(per_dog)
+        )
 
 
 def _feature_track(scenario: Scenario, trajectories: Trajectories, episode: int, free: np.ndarray) -> np.ndarray:
@@ -312,8 +385,9 @@ def _feature_track(scenario: Scenario, trajectories: Trajectories, episode: int,
     return track
 
 
-def strombom_track(scenario: Scenario, controller: Program, trajectories: Trajectories,
-                   episode: int) -> tuple[np.ndarray, np.ndarray]:
+def strombom_track(
+    scenario: Scenario, controller: Program, trajectories: Trajectories, episode: int
+) -> tuple[np.ndarray, np.ndarray]:
     """Every dog's strombom mode and target at every frame, int64 (frames, dogs) and float64
     (frames, dogs, 2): what `strombom_target` decides from that frame's positions."""
     c = build_world(scenario).constants
@@ -323,31 +397,53 @@ def strombom_track(scenario: Scenario, controller: Program, trajectories: Trajec
     targets = np.empty(dogs.shape)
     for frame in range(trajectories.frames):
         for dog in range(dogs.shape[1]):
-            modes[frame, dog] = strombom_target(c, controller.code_args, dog, dogs[frame], sheep[frame], free[frame],
-                                                targets[frame, dog])
+            modes[frame, dog] = strombom_target(
+                c, controller.code_args, dog, dogs[frame], sheep[frame], free[frame], targets[frame, dog]
+            )
     return modes, targets
 
 
-def _log_strombom(recording: rr.RecordingStream, prefix: str, scenario: Scenario, controller: Program,
-                  trajectories: Trajectories, episode: int) -> None:
+def _log_strombom(
+    recording: rr.RecordingStream,
+    prefix: str,
+    scenario: Scenario,
+    controller: Program,
+    trajectories: Trajectories,
+    episode: int,
+) -> None:
     modes, targets = strombom_track(scenario, controller, trajectories, episode)
     frames, n_dogs = modes.shape
     entity = f"{prefix}/strombom/target"
     recording.log(entity, rr.Points2D.from_fields(radii=MARK_RADIUS), static=True)
-    recording.send_columns(entity, [rr.TimeColumn(STEP, sequence=np.arange(frames))], rr.Points2D.columns(
-        positions=targets.reshape(-1, 2), colors=np.array(MODE_COLOURS, dtype=np.uint8)[modes.ravel()],
-        labels=[MODES[mode] for mode in modes.ravel()]).partition(np.full(frames, n_dogs)))
+    recording.send_columns(
+        entity,
+        [rr.TimeColumn(STEP, sequence=np.arange(frames))],
+        rr.Points2D.columns(
+            positions=targets.reshape(-1, 2),
+            colors=np.array(MODE_COLOURS, dtype=np.uint8)[modes.ravel()],
+            labels=[MODES[mode] for mode in modes.ravel()],
+        ).partition(np.full(frames, n_dogs)),
+    )
 
 
 def _field_view(prefix: str, name: str, scenario: Scenario) -> rrb.Spatial2DView:
     width, height = scenario.field.width, scenario.field.height
-    return rrb.Spatial2DView(name=name, origin=f"/{prefix}", visual_bounds=rrb.VisualBounds2D(
-        x_range=[-FIELD_MARGIN, width + FIELD_MARGIN], y_range=[-FIELD_MARGIN, height + FIELD_MARGIN]))
+    return rrb.Spatial2DView(
+        name=name,
+        origin=f"/{prefix}",
+        visual_bounds=rrb.VisualBounds2D(
+            x_range=[-FIELD_MARGIN, width + FIELD_MARGIN], y_range=[-FIELD_MARGIN, height + FIELD_MARGIN]
+        ),
+    )
 
 
 def _captured_plot(scenario: Scenario, prefixes: list[str]) -> rrb.TimeSeriesView:
-    return rrb.TimeSeriesView(name="captured sheep", origin="/", contents=[f"+ /{p}/captured" for p in prefixes],
-                              axis_y=rrb.ScalarAxis(range=[0.0, float(scenario.sheep.count)]))
+    return rrb.TimeSeriesView(
+        name="captured sheep",
+        origin="/",
+        contents=[f"+ /{p}/captured" for p in prefixes],
+        axis_y=rrb.ScalarAxis(range=[0.0, float(scenario.sheep.count)]),
+    )
 
 
 def _text_view(entity: str) -> rrb.TextDocumentView:

@@ -10,8 +10,8 @@ atomically and have exactly the requested size in pixels.
 from __future__ import annotations
 
 import shutil
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 from matplotlib.animation import FFMpegWriter
@@ -22,11 +22,11 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
 from PIL import Image
 
-from ..outputs.atomic import atomic_output
 from ..engines.episodes import Trajectories
+from ..outputs.atomic import atomic_output
+from ..scenario.schema import Scenario
 from ..world.geometry import fence_segments
 from .palette import CAPTURED_SHEEP, dog_colour, rgb
-from ..scenario.schema import Scenario
 
 FORMATS = (".png", ".gif", ".mp4")
 TRAIL_FRAMES = 40  # an animation's trails: the last 40 frames
@@ -56,8 +56,17 @@ def check_output(path: str | Path, size: tuple[int, int]) -> str:
     return suffix
 
 
-def render_episode(scenario: Scenario, trajectories: Trajectories, path: str | Path, *, episode: int = 0,
-                   size: tuple[int, int] = (600, 600), fps: int = 25, stride: int = 1, title: str = "") -> Path:
+def render_episode(
+    scenario: Scenario,
+    trajectories: Trajectories,
+    path: str | Path,
+    *,
+    episode: int = 0,
+    size: tuple[int, int] = (600, 600),
+    fps: int = 25,
+    stride: int = 1,
+    title: str = "",
+) -> Path:
     """Draw `episode` of `trajectories` (which come from `scenario`) to `path`; return the path.
 
     `.png`: the last frame with every trail. `.gif`/`.mp4`: every `stride`-th frame (and the
@@ -80,8 +89,15 @@ def render_episode(scenario: Scenario, trajectories: Trajectories, path: str | P
     return Path(path)
 
 
-def frame_image(scenario: Scenario, trajectories: Trajectories, *, episode: int = 0, frame: int = -1,
-                size: tuple[int, int] = (600, 600), title: str = "") -> np.ndarray:
+def frame_image(
+    scenario: Scenario,
+    trajectories: Trajectories,
+    *,
+    episode: int = 0,
+    frame: int = -1,
+    size: tuple[int, int] = (600, 600),
+    title: str = "",
+) -> np.ndarray:
     """Frame `frame` (default the last) of `episode` as an animation draws it, with trails
     of the last TRAIL_FRAMES frames: uint8 RGB (height, width, 3)."""
     scene = _Scene(scenario, trajectories, episode, size, title)
@@ -103,15 +119,17 @@ def draw_field(axes: Axes, scenario: Scenario) -> None:
     pen = scenario.pen
     axes.add_patch(Rectangle((pen.x, pen.y), pen.size, pen.size, facecolor=PEN, edgecolor="none", zorder=1))
     axes.add_collection(LineCollection(fence_segments(scenario), colors=FENCE, linewidths=2.0, zorder=5))
-    axes.plot([pen.x, pen.x + pen.size], [pen.y + pen.size] * 2, linestyle=(0, (4, 3)), color=FENCE,
-              linewidth=1.0, zorder=5)
+    axes.plot(
+        [pen.x, pen.x + pen.size], [pen.y + pen.size] * 2, linestyle=(0, (4, 3)), color=FENCE, linewidth=1.0, zorder=5
+    )
 
 
 class _Scene:
     """The field drawn once, with the agents' artists that `show` moves to a frame."""
 
-    def __init__(self, scenario: Scenario, trajectories: Trajectories, episode: int, size: tuple[int, int],
-                 title: str) -> None:
+    def __init__(
+        self, scenario: Scenario, trajectories: Trajectories, episode: int, size: tuple[int, int], title: str
+    ) -> None:
         self.trajectories, self.episode, self.title = trajectories, episode, title
         self.sheep_count = scenario.sheep.count
         width, height = scenario.field.width, scenario.field.height
@@ -125,8 +143,16 @@ class _Scene:
         draw_field(axes, scenario)
         pen = scenario.pen
         # Captured sheep all sit at the pen's corner: the pen shows how many there are.
-        self.pen_count = axes.text(pen.x + pen.size / 2, pen.y + pen.size / 2, "", ha="center", va="center",
-                                   fontsize=2 * font, color=PEN_TEXT, zorder=4)
+        self.pen_count = axes.text(
+            pen.x + pen.size / 2,
+            pen.y + pen.size / 2,
+            "",
+            ha="center",
+            va="center",
+            fontsize=2 * font,
+            color=PEN_TEXT,
+            zorder=4,
+        )
 
         # Marker sizes are in points: convert a radius in field units through the axes' scale.
         axes_pixels = min(size[0] / (width + 2 * MARGIN), size[1] * top / (height + 2 * MARGIN))
@@ -140,8 +166,15 @@ class _Scene:
         self.dog_trails = axes.add_collection(LineCollection([], colors=self.dog_colours, linewidths=1.2, zorder=3))
         self.sheep = axes.scatter([], [], s=area(SHEEP_RADIUS), edgecolors=SHEEP_EDGE, linewidths=0.5, zorder=6)
         start = trajectories.dogs[episode, 0]  # `show` moves them; one colour per point from the start
-        self.dogs = axes.scatter(start[:, 0], start[:, 1], s=area(DOG_RADIUS), c=self.dog_colours,
-                                 edgecolors="black", linewidths=0.8, zorder=7)
+        self.dogs = axes.scatter(
+            start[:, 0],
+            start[:, 1],
+            s=area(DOG_RADIUS),
+            c=self.dog_colours,
+            edgecolors="black",
+            linewidths=0.8,
+            zorder=7,
+        )
 
     def show(self, frame: int, trail: int | None) -> None:
         """Move every artist to `frame`; trails cover the last `trail` frames (None: all)."""
@@ -152,8 +185,8 @@ class _Scene:
         captured_at = trajectories.captured_at[episode]
         # A captured sheep's trail ends before it is moved to the pen's corner.
         ends = np.where(free, frame, captured_at - 1)
-        self.sheep_trails.set_segments([sheep[first:end + 1, s] for s, end in enumerate(ends) if end > first])
-        self.dog_trails.set_segments([dogs[first:frame + 1, d] for d in range(dogs.shape[1])])
+        self.sheep_trails.set_segments([sheep[first : end + 1, s] for s, end in enumerate(ends) if end > first])
+        self.dog_trails.set_segments([dogs[first : frame + 1, d] for d in range(dogs.shape[1])])
         self.sheep.set_offsets(sheep[frame])
         self.sheep.set_facecolors(np.where(free[:, None], 1.0, np.array(rgb(CAPTURED_SHEEP))))
         self.dogs.set_offsets(dogs[frame])
@@ -177,8 +210,9 @@ def _write_gif(scene: _Scene, frames: list[int], fps: int, path: Path) -> None:
         canvas.draw()
         # Each frame is reduced to a palette at once: a whole episode of RGB frames would not fit.
         rgb = Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
-        images.append(rgb.convert("RGB").quantize(GIF_COLOURS, method=Image.Quantize.FASTOCTREE,
-                                                  dither=Image.Dither.NONE))
+        images.append(
+            rgb.convert("RGB").quantize(GIF_COLOURS, method=Image.Quantize.FASTOCTREE, dither=Image.Dither.NONE)
+        )
 
     _frames(scene, frames, grab)
     images[0].save(path, format="GIF", save_all=True, append_images=images[1:], duration=1000 / fps, loop=0)

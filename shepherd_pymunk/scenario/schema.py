@@ -126,10 +126,28 @@ class Pymunk(_Strict):
 #: (tools/tune_strombom.py, docs/world.md#strombom): a key the scenario leaves out takes
 #: the value for its number of dogs.
 STROMBOM_TUNED = {
-    "one dog": {"cohesion": 1.1, "drive_distance": 0.75, "collect_distance": 2.0, "slow_radius": 3.0,
-                "slow_speed": 0.6, "gain": 0.2, "damping": 0.5, "entrance_depth": 10.0, "funnel": 0.4},
-    "several dogs": {"cohesion": 1.5, "drive_distance": 1.0, "collect_distance": 2.0, "slow_radius": 0.0,
-                     "slow_speed": 0.6, "gain": 0.05, "damping": 0.0, "entrance_depth": 5.0, "funnel": 0.3},
+    "one dog": {
+        "cohesion": 1.1,
+        "drive_distance": 0.75,
+        "collect_distance": 2.0,
+        "slow_radius": 3.0,
+        "slow_speed": 0.6,
+        "gain": 0.2,
+        "damping": 0.5,
+        "entrance_depth": 10.0,
+        "funnel": 0.4,
+    },
+    "several dogs": {
+        "cohesion": 1.5,
+        "drive_distance": 1.0,
+        "collect_distance": 2.0,
+        "slow_radius": 0.0,
+        "slow_speed": 0.6,
+        "gain": 0.05,
+        "damping": 0.0,
+        "entrance_depth": 5.0,
+        "funnel": 0.3,
+    },
 }
 
 
@@ -285,8 +303,9 @@ class Scenario(_Strict):
         """Where sheep start: the scenario's region, else the field's right half (docs/world.md#spawn)."""
         if self.sheep.spawn is not None:
             return self.sheep.spawn
-        return Region(x=Interval(low=self.field.width / 2, high=self.field.width),
-                      y=Interval(low=0.0, high=self.field.height))
+        return Region(
+            x=Interval(low=self.field.width / 2, high=self.field.width), y=Interval(low=0.0, high=self.field.height)
+        )
 
     @property
     def dog_spawn(self) -> Region:
@@ -294,8 +313,7 @@ class Scenario(_Strict):
         if self.dogs.spawn is not None:
             return self.dogs.spawn
         pen = self.pen
-        return Region(x=Interval(low=pen.x, high=pen.x + pen.size),
-                      y=Interval(low=pen.y, high=pen.y + pen.size))
+        return Region(x=Interval(low=pen.x, high=pen.x + pen.size), y=Interval(low=pen.y, high=pen.y + pen.size))
 
     def feature_names(self) -> list[str]:
         """The terminal names a controller may read, in the order docs/world.md#dog-features lists them."""
@@ -324,9 +342,12 @@ class Scenario(_Strict):
             for depth, part in enumerate(parents):
                 target = target.setdefault(part, {})
                 if not isinstance(target, dict):
-                    key = ".".join(parents[:depth + 1])
-                    raise ScenarioError(f"<overrides>: {key}: is a value, it has no key {parents[depth + 1:] or leaf!r}"
-                                        .replace("['", "'").replace("']", "'"))
+                    key = ".".join(parents[: depth + 1])
+                    raise ScenarioError(
+                        f"<overrides>: {key}: is a value, it has no key {parents[depth + 1 :] or leaf!r}".replace(
+                            "['", "'"
+                        ).replace("']", "'")
+                    )
             target[leaf] = value
         return parse_scenario(data, source="<overrides>")
 
@@ -356,8 +377,12 @@ class _KeyedValueError(ValueError):
 
 
 def _overlaps_pen(region: Region, pen: Pen) -> bool:
-    return (region.x.low < pen.x + pen.size and region.x.high > pen.x
-            and region.y.low < pen.y + pen.size and region.y.high > pen.y)
+    return (
+        region.x.low < pen.x + pen.size
+        and region.x.high > pen.x
+        and region.y.low < pen.y + pen.size
+        and region.y.high > pen.y
+    )
 
 
 _PLAIN_WORDS = (
@@ -417,7 +442,8 @@ class _UniqueKeyLoader(yaml.SafeLoader):
             key = self.construct_object(key_node, deep=deep)
             if key in seen:
                 raise yaml.constructor.ConstructorError(
-                    None, None, f"key {key!r} appears twice in one mapping", key_node.start_mark)
+                    None, None, f"key {key!r} appears twice in one mapping", key_node.start_mark
+                )
             seen.add(key)
         return super().construct_mapping(node, deep=deep)
 
@@ -444,8 +470,9 @@ def _scenario_data(chain: tuple[Path, ...]) -> dict[str, Any]:
     if "extends" in data:
         reference = data.pop("extends")
         if not isinstance(reference, str):
-            raise ScenarioError(f"{where}: extends: must be the path of a scenario file, relative to "
-                                f"this one (got {reference!r})")
+            raise ScenarioError(
+                f"{where}: extends: must be the path of a scenario file, relative to this one (got {reference!r})"
+            )
         base = _scenario_data((*chain, Path(os.path.normpath(path.parent / reference))))
         del base["name"]
         data = _merged(base, data)
@@ -464,7 +491,7 @@ def _read_mapping(path: Path, where: str) -> dict[str, Any]:
     except UnicodeDecodeError as error:
         raise ScenarioError(f"{where}: not UTF-8 text (byte {error.start})") from None
     try:
-        data = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 (a SafeLoader subclass)
+        data = yaml.load(text, Loader=_UniqueKeyLoader)
     except yaml.YAMLError as error:
         mark = getattr(error, "problem_mark", None)
         at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
@@ -489,6 +516,7 @@ def _merged(base: dict[str, Any], top: dict[str, Any]) -> dict[str, Any]:
 def changed_settings(scenario: Scenario, base: Scenario) -> dict[str, Any]:
     """The dotted keys in which `scenario`'s resolved settings differ from `base`'s (a list
     counts as one value), mapped to `scenario`'s values; `name` aside."""
+
     def flat(data: dict[str, Any], prefix: str = "") -> dict[str, Any]:
         items: dict[str, Any] = {}
         for key, value in data.items():

@@ -15,24 +15,36 @@ from __future__ import annotations
 
 import hashlib
 import os
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable, TypeVar
+from typing import TypeVar
 
 from numba import config, njit
 
 F = TypeVar("F", bound=Callable)
 
 _PACKAGE = Path(__file__).resolve().parent.parent
-_COMPILED_SOURCES = ("world/compiled.py", "world/geometry.py", "world/rng.py", "world/rules.py",
-                     "controllers/program.py", "controllers/strombom.py", "engines/kernel.py", "engines/batch.py")
+_COMPILED_SOURCES = (
+    "world/compiled.py",
+    "world/geometry.py",
+    "world/rng.py",
+    "world/rules.py",
+    "controllers/program.py",
+    "controllers/strombom.py",
+    "engines/kernel.py",
+    "engines/batch.py",
+)
 
 
 def _cache_dir() -> str:
     digest = hashlib.sha256()
     for name in _COMPILED_SOURCES:
         digest.update((_PACKAGE / name).read_bytes())
-    base = os.environ.get("SHEPHERD_CACHE_DIR") or os.environ.get("NUMBA_CACHE_DIR") \
+    base = (
+        os.environ.get("SHEPHERD_CACHE_DIR")
+        or os.environ.get("NUMBA_CACHE_DIR")
         or str(Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "shepherd-gp")
+    )
     return str(Path(base) / f"numba-{digest.hexdigest()[:16]}")
 
 

@@ -23,12 +23,35 @@ def _offset_name(group: str) -> str:
 #: The world-constants array, entry by entry. Each name is also a module-level int, its
 #: index: plain ints, which numba reads as compile-time constants.
 CONSTANTS = (
-    "WIDTH", "HEIGHT", "PEN_X", "PEN_Y", "PEN_SIZE",
-    "F_A", "F_R", "F_D", "F_F", "D_S", "D_D", "D_F",
-    "V_SHEEP", "V_DOG", "DT", "JITTER", "STEER_DISTANCE",
-    "SHEEP_X0", "SHEEP_X1", "SHEEP_Y0", "SHEEP_Y1",
-    "DOG_X0", "DOG_X1", "DOG_Y0", "DOG_Y1",
-    "STEER_ANCHOR_X", "STEER_ANCHOR_Y", "MASS_OF_ALL_SHEEP", "RELATIVE_FRAME",
+    "WIDTH",
+    "HEIGHT",
+    "PEN_X",
+    "PEN_Y",
+    "PEN_SIZE",
+    "F_A",
+    "F_R",
+    "F_D",
+    "F_F",
+    "D_S",
+    "D_D",
+    "D_F",
+    "V_SHEEP",
+    "V_DOG",
+    "DT",
+    "JITTER",
+    "STEER_DISTANCE",
+    "SHEEP_X0",
+    "SHEEP_X1",
+    "SHEEP_Y0",
+    "SHEEP_Y1",
+    "DOG_X0",
+    "DOG_X1",
+    "DOG_Y0",
+    "DOG_Y1",
+    "STEER_ANCHOR_X",
+    "STEER_ANCHOR_Y",
+    "MASS_OF_ALL_SHEEP",
+    "RELATIVE_FRAME",
     *(_offset_name(group) for group in FEATURE_GROUPS),  # POSITION_AT, ..., STEERING_POINT_AT
 )
 globals().update({name: index for index, name in enumerate(CONSTANTS)})
@@ -87,7 +110,7 @@ def world_constants(scenario: Scenario) -> np.ndarray:
     c[MASS_OF_ALL_SHEEP] = scenario.centre_of_mass_over == "all"
     c[RELATIVE_FRAME] = scenario.feature_frame == "relative"
     for first, region in ((SHEEP_X0, scenario.sheep_spawn), (DOG_X0, scenario.dog_spawn)):
-        c[first:first + 4] = region.x.low, region.x.high, region.y.low, region.y.high
+        c[first : first + 4] = region.x.low, region.x.high, region.y.low, region.y.high
     for group, offset in feature_offsets(scenario.dogs.count).items():
         c[CONSTANTS.index(_offset_name(group))] = offset
     return c
@@ -127,5 +150,10 @@ def fence_segments(scenario: Scenario) -> list[tuple[tuple[float, float], tuple[
 
 def build_world(scenario: Scenario) -> World:
     """The arrays both engines run on."""
-    return World(world_constants(scenario), inner_fences(scenario), scenario.sheep.count,
-                 scenario.dogs.count, scenario.simulation.steps)
+    return World(
+        world_constants(scenario),
+        inner_fences(scenario),
+        scenario.sheep.count,
+        scenario.dogs.count,
+        scenario.simulation.steps,
+    )

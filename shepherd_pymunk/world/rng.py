@@ -43,8 +43,9 @@ class EpisodeSeeds:
 
     def next(self, count: int | None = None) -> np.ndarray:
         """The next `count` seeds (uint64), or with no count the next one as a np.uint64."""
-        seeds = self._generator.integers(0, np.iinfo(np.uint64).max, size=1 if count is None else count,
-                                         dtype=np.uint64, endpoint=True)
+        seeds = self._generator.integers(
+            0, np.iinfo(np.uint64).max, size=1 if count is None else count, dtype=np.uint64, endpoint=True
+        )
         return seeds[0] if count is None else seeds
 
 

@@ -12,20 +12,57 @@ import math
 
 import numpy as np
 
-from .compiled import episode, rule
-from .geometry import (CENTRE_OF_MASS_AT, D_D, D_F, D_S, DOG_X0, DT, F_A, F_D, F_F, F_R, FENCE_AT, FENCE_AXIS,
-                       FENCE_HIGH, FENCE_LOW, HEIGHT, JITTER, NEAREST_FREE_SHEEP_AT, OTHER_DOGS_AT, PEN_SIZE, PEN_X,
-                       PEN_Y, POSITION_AT, SHEEP_X0, STEER_DISTANCE, STEERING_POINT_AT, V_DOG, V_SHEEP, VERTICAL,
-                       WIDTH)
-from .geometry import MASS_OF_ALL_SHEEP, RANK_AT, RELATIVE_FRAME, STEER_ANCHOR_X, STEER_ANCHOR_Y
 from ..controllers.program import OP_STROMBOM, evaluate
-from .rng import uniform
 from ..controllers.strombom import strombom_force
+from .compiled import episode, rule
+from .geometry import (
+    CENTRE_OF_MASS_AT,
+    D_D,
+    D_F,
+    D_S,
+    DOG_X0,
+    DT,
+    F_A,
+    F_D,
+    F_F,
+    F_R,
+    FENCE_AT,
+    FENCE_AXIS,
+    FENCE_HIGH,
+    FENCE_LOW,
+    HEIGHT,
+    JITTER,
+    MASS_OF_ALL_SHEEP,
+    NEAREST_FREE_SHEEP_AT,
+    OTHER_DOGS_AT,
+    PEN_SIZE,
+    PEN_X,
+    PEN_Y,
+    POSITION_AT,
+    RANK_AT,
+    RELATIVE_FRAME,
+    SHEEP_X0,
+    STEER_ANCHOR_X,
+    STEER_ANCHOR_Y,
+    STEER_DISTANCE,
+    STEERING_POINT_AT,
+    V_DOG,
+    V_SHEEP,
+    VERTICAL,
+    WIDTH,
+)
+from .rng import uniform
 
 
 @rule
-def spawn(c: np.ndarray, rng_state: np.ndarray, sheep: np.ndarray, sheep_velocity: np.ndarray,
-          dogs: np.ndarray, dog_velocity: np.ndarray) -> None:
+def spawn(
+    c: np.ndarray,
+    rng_state: np.ndarray,
+    sheep: np.ndarray,
+    sheep_velocity: np.ndarray,
+    dogs: np.ndarray,
+    dog_velocity: np.ndarray,
+) -> None:
     """Draw the episode's start: dogs uniform in their region at rest, then sheep uniform in
     theirs with velocity components ~ U(-v_s/2, v_s/2)."""
     for d in range(dogs.shape[0]):
@@ -42,8 +79,9 @@ def spawn(c: np.ndarray, rng_state: np.ndarray, sheep: np.ndarray, sheep_velocit
 
 
 @rule
-def dog_features(c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, free: np.ndarray,
-                 out: np.ndarray) -> None:
+def dog_features(
+    c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, free: np.ndarray, out: np.ndarray
+) -> None:
     """Fill `out` with every feature of dog `dog`, each group where the world constants
     place it (`geometry.feature_offsets`, the layout of `all_feature_names`).
 
@@ -109,9 +147,17 @@ def controls_workspace(n_features: int, stack_size: int) -> tuple[np.ndarray, np
 
 
 @rule
-def dog_forces(c: np.ndarray, code: np.ndarray, code_args: np.ndarray, dogs: np.ndarray, sheep: np.ndarray,
-               free: np.ndarray, rng_state: np.ndarray, out: np.ndarray,
-               workspace: tuple[np.ndarray, np.ndarray]) -> None:
+def dog_forces(
+    c: np.ndarray,
+    code: np.ndarray,
+    code_args: np.ndarray,
+    dogs: np.ndarray,
+    sheep: np.ndarray,
+    free: np.ndarray,
+    rng_state: np.ndarray,
+    out: np.ndarray,
+    workspace: tuple[np.ndarray, np.ndarray],
+) -> None:
     """Step 1: every dog's force, in dog order, from the program (compiled code) reading
     that dog's features; a non-finite component is no force (0). A program's noise leaves
     draw from `rng_state`. `workspace` comes from `controls_workspace(feature count, the
@@ -126,9 +172,18 @@ def dog_forces(c: np.ndarray, code: np.ndarray, code_args: np.ndarray, dogs: np.
 
 
 @rule
-def controller_forces(c: np.ndarray, code: np.ndarray, code_args: np.ndarray, dogs: np.ndarray,
-                      dog_velocity: np.ndarray, sheep: np.ndarray, free: np.ndarray, rng_state: np.ndarray,
-                      out: np.ndarray, workspace: tuple[np.ndarray, np.ndarray]) -> None:
+def controller_forces(
+    c: np.ndarray,
+    code: np.ndarray,
+    code_args: np.ndarray,
+    dogs: np.ndarray,
+    dog_velocity: np.ndarray,
+    sheep: np.ndarray,
+    free: np.ndarray,
+    rng_state: np.ndarray,
+    out: np.ndarray,
+    workspace: tuple[np.ndarray, np.ndarray],
+) -> None:
     """Step 1 for any controller: `dog_forces` of a program, or, for code that is the single
     opcode OP_STROMBOM, every dog's `strombom_force` (its parameters the code's arguments;
     the program stack of `workspace` holds its target)."""
@@ -139,8 +194,16 @@ def controller_forces(c: np.ndarray, code: np.ndarray, code_args: np.ndarray, do
 
 
 @rule
-def strombom_forces(c: np.ndarray, parameters: np.ndarray, dogs: np.ndarray, dog_velocity: np.ndarray,
-                    sheep: np.ndarray, free: np.ndarray, out: np.ndarray, target: np.ndarray) -> None:
+def strombom_forces(
+    c: np.ndarray,
+    parameters: np.ndarray,
+    dogs: np.ndarray,
+    dog_velocity: np.ndarray,
+    sheep: np.ndarray,
+    free: np.ndarray,
+    out: np.ndarray,
+    target: np.ndarray,
+) -> None:
     """Every dog's `strombom_force` in dog order, its parameters those of the strombom
     program; `target` (2 values) is scratch."""
     for d in range(dogs.shape[0]):
@@ -251,8 +314,15 @@ def _fence_avoidance(c: np.ndarray, fences: np.ndarray, padded: int, double: np.
 
 
 @rule
-def sheep_forces(c: np.ndarray, fences: np.ndarray, sheep: np.ndarray, free: np.ndarray, dogs: np.ndarray,
-                 out: np.ndarray, workspace: tuple[np.ndarray, np.ndarray]) -> None:
+def sheep_forces(
+    c: np.ndarray,
+    fences: np.ndarray,
+    sheep: np.ndarray,
+    free: np.ndarray,
+    dogs: np.ndarray,
+    out: np.ndarray,
+    workspace: tuple[np.ndarray, np.ndarray],
+) -> None:
     """The force on every sheep (zero on captured ones): clustering, dog avoidance, fences.
 
     Clustering between free sheep at distance 0 < r < d_s: F_r (d_s^2/r^2 - 1) - F_a along
@@ -280,8 +350,7 @@ def sheep_forces(c: np.ndarray, fences: np.ndarray, sheep: np.ndarray, free: np.
 
 
 @rule
-def accelerate(c: np.ndarray, velocities: np.ndarray, forces: np.ndarray, active: np.ndarray,
-               v_max: float) -> None:
+def accelerate(c: np.ndarray, velocities: np.ndarray, forces: np.ndarray, active: np.ndarray, v_max: float) -> None:
     """Step 3 for every active agent: v += F dt, then rescale v to length v_max if longer."""
     dt = c[DT]
     for agent in range(velocities.shape[0]):
@@ -297,8 +366,17 @@ def accelerate(c: np.ndarray, velocities: np.ndarray, forces: np.ndarray, active
 
 
 @rule
-def _fence_reset(old_across: float, new_across: float, old_along: float, new_along: float, at: float,
-                 low: float, high: float, jitter: float, rng_state: np.ndarray) -> float:
+def _fence_reset(
+    old_across: float,
+    new_across: float,
+    old_along: float,
+    new_along: float,
+    at: float,
+    low: float,
+    high: float,
+    jitter: float,
+    rng_state: np.ndarray,
+) -> float:
     """If the move crosses the line `across = at` within [low, high), the across-coordinate
     reset to `at` -/+ U(0, jitter) on the side it came from; otherwise NaN (no crossing)."""
     before = old_across < at
@@ -322,8 +400,14 @@ def _outer_reset(value: float, limit: float, jitter: float, rng_state: np.ndarra
 
 
 @rule
-def move(c: np.ndarray, fences: np.ndarray, positions: np.ndarray, velocities: np.ndarray, active: np.ndarray,
-         rng_state: np.ndarray) -> None:
+def move(
+    c: np.ndarray,
+    fences: np.ndarray,
+    positions: np.ndarray,
+    velocities: np.ndarray,
+    active: np.ndarray,
+    rng_state: np.ndarray,
+) -> None:
     """Step 4 for every active agent: p += v dt, then the paper's fence rule.
 
     A move that crosses an inner (pen) fence within its extent is undone across that
@@ -360,10 +444,22 @@ def move(c: np.ndarray, fences: np.ndarray, positions: np.ndarray, velocities: n
 
 
 @rule
-def world_step(c: np.ndarray, fences: np.ndarray, dogs: np.ndarray, dog_velocity: np.ndarray, dog_force: np.ndarray,
-               sheep: np.ndarray, sheep_velocity: np.ndarray, free: np.ndarray, all_dogs: np.ndarray,
-               sheep_force: np.ndarray, workspace: tuple[np.ndarray, np.ndarray], rng_state: np.ndarray,
-               captured_at: np.ndarray, frame: int) -> int:
+def world_step(
+    c: np.ndarray,
+    fences: np.ndarray,
+    dogs: np.ndarray,
+    dog_velocity: np.ndarray,
+    dog_force: np.ndarray,
+    sheep: np.ndarray,
+    sheep_velocity: np.ndarray,
+    free: np.ndarray,
+    all_dogs: np.ndarray,
+    sheep_force: np.ndarray,
+    workspace: tuple[np.ndarray, np.ndarray],
+    rng_state: np.ndarray,
+    captured_at: np.ndarray,
+    frame: int,
+) -> int:
     """Steps 3 to 6 of the batch engine, given the dogs' forces: sheep forces, then each
     kind of agent accelerated and moved (dogs first), then capture with `captured_at`
     `frame`. Returns how many sheep were captured. `all_dogs` is all True;
@@ -379,8 +475,15 @@ def world_step(c: np.ndarray, fences: np.ndarray, dogs: np.ndarray, dog_velocity
 
 
 @rule
-def _capture_one(c: np.ndarray, positions: np.ndarray, velocities: np.ndarray, free: np.ndarray,
-                 captured_at: np.ndarray, frame: int, s: int) -> bool:
+def _capture_one(
+    c: np.ndarray,
+    positions: np.ndarray,
+    velocities: np.ndarray,
+    free: np.ndarray,
+    captured_at: np.ndarray,
+    frame: int,
+    s: int,
+) -> bool:
     """Step 5 for sheep `s`: if free and inside the pen, fix it at the pen's corner at rest,
     no longer free, with `captured_at` `frame`. Returns whether it was captured."""
     x, y = positions[s, 0], positions[s, 1]
@@ -394,8 +497,9 @@ def _capture_one(c: np.ndarray, positions: np.ndarray, velocities: np.ndarray, f
 
 
 @rule
-def capture(c: np.ndarray, positions: np.ndarray, velocities: np.ndarray, free: np.ndarray,
-            captured_at: np.ndarray, frame: int) -> int:
+def capture(
+    c: np.ndarray, positions: np.ndarray, velocities: np.ndarray, free: np.ndarray, captured_at: np.ndarray, frame: int
+) -> int:
     """Step 5: every free sheep inside the pen is fixed at the pen's corner at rest, no
     longer free, and `captured_at` records `frame` for it. Returns how many were captured."""
     newly = 0
@@ -405,8 +509,16 @@ def capture(c: np.ndarray, positions: np.ndarray, velocities: np.ndarray, free: 
 
 
 @rule
-def capture_among(c: np.ndarray, positions: np.ndarray, velocities: np.ndarray, free: np.ndarray,
-                  captured_at: np.ndarray, frame: int, candidates: np.ndarray, captured: np.ndarray) -> int:
+def capture_among(
+    c: np.ndarray,
+    positions: np.ndarray,
+    velocities: np.ndarray,
+    free: np.ndarray,
+    captured_at: np.ndarray,
+    frame: int,
+    candidates: np.ndarray,
+    captured: np.ndarray,
+) -> int:
     """`capture` of the sheep `candidates` lists only (any other sheep stays as it is), in
     that order. Writes the ones captured to the start of `captured` and returns how many."""
     newly = 0
