@@ -14,7 +14,8 @@ from shepherd_pymunk.controllers.program import Program, ProgramError
 from shepherd_pymunk.engines.episodes import EpisodeResults, Trajectories
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.outputs.atomic import OutputError
-from shepherd_pymunk.scenario.schema import Scenario, ScenarioError, load_scenario
+from shepherd_pymunk.scenario.loading import load_scenario
+from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
 
 from .runs.errors import RunError
 

@@ -21,8 +21,9 @@ from pathlib import Path
 from shepherd_pymunk.analysis.expression import Forest
 from shepherd_pymunk.analysis.readable import Tree, decision_tree, render
 from shepherd_pymunk.analysis.simplify import Simplified, Verification, simplify, verify
+from shepherd_pymunk.controllers.kinds import KIND_NAMES
 from shepherd_pymunk.controllers.loading import program_from_text
-from shepherd_pymunk.controllers.program import ProgramError
+from shepherd_pymunk.controllers.program import Program
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.outputs.atomic import check_writable, prepare_folder, write_text_atomic
 from shepherd_pymunk.pictures.policy import draw_behaviour, draw_policy, representative_others
@@ -69,10 +70,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     request = ControllerRequest.from_arguments(args)
     out = check_writable(Path(args.out or f"explain-{Path(args.controller).stem}"), folder=True)
     scenario = request.scenario
-    try:
-        result = simplify(request.program.text, scenario)
-    except ProgramError as error:  # a controller that is a compiled rule, such as strombom
-        raise UserError(f"{request.name}: not a program tree, nothing to explain ({error})") from None
+    if not isinstance(request.program, Program):
+        kind = KIND_NAMES[request.program.kind]
+        raise UserError(f"{request.name}: a {kind} controller, not a program tree: nothing to explain")
+    result = simplify(request.program.text, scenario)
     check = verify(
         scenario, result.original, result.text, episodes=args.episodes, seed=request.seed, engine=request.engine
     )

@@ -20,7 +20,8 @@ from typing import Any
 
 import numba
 
-from shepherd_pymunk.scenario.schema import Scenario, load_scenario
+from shepherd_pymunk.scenario.loading import load_scenario
+from shepherd_pymunk.scenario.schema import Scenario
 
 from .cli import EXIT_INTERRUPTED, UserError, add_engine_argument, add_scenario_argument, checked_seed, run_command
 from .runs.rundir import read_scenario

@@ -33,7 +33,8 @@ from matplotlib.figure import Figure
 
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
 from shepherd_pymunk.outputs.atomic import check_writable, prepare_folder, write_text_atomic
-from shepherd_pymunk.scenario.schema import Scenario, load_scenario
+from shepherd_pymunk.scenario.loading import load_scenario
+from shepherd_pymunk.scenario.schema import Scenario
 
 from .cli import EXIT_INTERRUPTED, UserError, add_scenario_argument, run_command
 from .gp.algorithm import State

@@ -18,7 +18,8 @@ from .controllers.program import Program, ProgramError
 from .engines.episodes import EpisodeResults, Trajectories
 from .engines.simulate import run_episodes, simulate
 from .learning.registration import register_environments
-from .scenario.schema import Scenario, ScenarioError, load_scenario, parse_scenario
+from .scenario.loading import load_scenario
+from .scenario.schema import Scenario, ScenarioError, parse_scenario
 
 register_environments()
 

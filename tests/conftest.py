@@ -12,7 +12,8 @@ from helpers import SCENARIOS
 
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.engines.simulate import run_episodes
-from shepherd_pymunk.scenario.schema import Scenario, load_scenario
+from shepherd_pymunk.scenario.loading import load_scenario
+from shepherd_pymunk.scenario.schema import Scenario
 from shepherd_pymunk.world.geometry import inner_fences, world_constants
 
 

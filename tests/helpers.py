@@ -9,7 +9,8 @@ from typing import Any
 import numpy as np
 import yaml
 
-from shepherd_pymunk.scenario.schema import Scenario, load_scenario, parse_scenario
+from shepherd_pymunk.scenario.loading import load_scenario
+from shepherd_pymunk.scenario.schema import Scenario, parse_scenario
 
 #: The shipped scenario files.
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"

@@ -16,7 +16,8 @@ from shepherd_pymunk.analysis.readable import case_of, cases, decision_tree, exp
 from shepherd_pymunk.analysis.simplify import Simplified, simplify
 from shepherd_pymunk.controllers.loading import feature_index
 from shepherd_pymunk.controllers.program import NOISE
-from shepherd_pymunk.scenario.schema import Scenario, load_scenario
+from shepherd_pymunk.scenario.loading import load_scenario
+from shepherd_pymunk.scenario.schema import Scenario
 
 ONE_DOG = Scenario()
 REPRODUCTION = Path(__file__).resolve().parent.parent / "docs" / "reproduction"

@@ -11,7 +11,7 @@ from helpers import MULTI_DOG, make_scenario
 
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.engines.simulate import run_episodes
-from shepherd_pymunk.scenario.schema import all_feature_names
+from shepherd_pymunk.scenario.features import all_feature_names
 from shepherd_pymunk.world.geometry import build_world
 from shepherd_pymunk.world.rules import dog_features
 

@@ -12,18 +12,18 @@ import numpy as np
 import pytest
 from helpers import MULTI_DOG, make_scenario, rng
 
+from shepherd_pymunk.controllers.forces import controls_workspace, dog_forces
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
 from shepherd_pymunk.controllers.program import Program
 from shepherd_pymunk.engines.episodes import EpisodeResults
 from shepherd_pymunk.engines.simulate import run_episodes, simulate
-from shepherd_pymunk.scenario.schema import Scenario, all_feature_names
+from shepherd_pymunk.scenario.features import all_feature_names
+from shepherd_pymunk.scenario.schema import Scenario
 from shepherd_pymunk.world.geometry import inner_fences, world_constants
 from shepherd_pymunk.world.rng import episode_seeds
 from shepherd_pymunk.world.rules import (
     accelerate,
     capture,
-    controls_workspace,
-    dog_forces,
     forces_workspace,
     move,
     sheep_forces,

@@ -20,7 +20,8 @@ from hypothesis import strategies as st
 from evolution.gp.primitives import Individual, Language, constant_node, encode, language, tree_from_text
 from shepherd_pymunk.controllers.loading import feature_index, program_from_text
 from shepherd_pymunk.controllers.program import ProgramError, evaluate
-from shepherd_pymunk.scenario.schema import Scenario, all_feature_names
+from shepherd_pymunk.scenario.features import all_feature_names
+from shepherd_pymunk.scenario.schema import Scenario
 
 ONE_DOG = Scenario()
 THREE_DOGS = make_scenario(**MULTI_DOG)

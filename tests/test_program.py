@@ -20,7 +20,8 @@ from shepherd_pymunk.controllers.program import (
     evaluate,
     parse_program,
 )
-from shepherd_pymunk.scenario.schema import Scenario, all_feature_names
+from shepherd_pymunk.scenario.features import all_feature_names
+from shepherd_pymunk.scenario.schema import Scenario
 from shepherd_pymunk.world.rng import next_u64
 
 #: The one-dog layout (all groups are computed; the default scenario enables four).

@@ -13,18 +13,18 @@ import numpy as np
 import pytest
 from helpers import MULTI_DOG, make_scenario, rng
 
+from shepherd_pymunk.controllers.forces import controls_workspace, dog_forces
 from shepherd_pymunk.controllers.loading import program_from_text
-from shepherd_pymunk.scenario.schema import FEATURE_GROUPS, Scenario, all_feature_names, feature_group_names
+from shepherd_pymunk.scenario.features import FEATURE_GROUPS, all_feature_names, feature_group_names, feature_offsets
+from shepherd_pymunk.scenario.schema import Scenario
 from shepherd_pymunk.world import geometry
-from shepherd_pymunk.world.geometry import CONSTANTS, N_CONSTANTS, feature_offsets, world_constants
+from shepherd_pymunk.world.geometry import CONSTANTS, N_CONSTANTS, world_constants
 from shepherd_pymunk.world.rng import uniform
 from shepherd_pymunk.world.rules import (
     accelerate,
     capture,
     capture_among,
-    controls_workspace,
     dog_features,
-    dog_forces,
     forces_workspace,
     move,
     sheep_forces,

@@ -13,7 +13,7 @@ from evolution import run
 from evolution.gp.streams import REPLAY_STREAM
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.engines.simulate import run_episodes
-from shepherd_pymunk.scenario.schema import load_scenario
+from shepherd_pymunk.scenario.loading import load_scenario
 
 SCENARIO = """\
 name: recorded

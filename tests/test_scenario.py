@@ -14,7 +14,7 @@ from helpers import MULTI_DOG, SCENARIOS
 from evolution.cli import EXIT_USAGE, run_command
 from evolution.evaluate import main as evaluate_main
 from evolution.runs.rundir import SCENARIO, write_scenario
-from shepherd_pymunk.scenario.schema import (
+from shepherd_pymunk.scenario import (
     Scenario,
     ScenarioError,
     changed_settings,

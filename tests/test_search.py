@@ -20,7 +20,8 @@ from evolution.gp.operators import breed, full_tree, mutate_constant
 from evolution.gp.primitives import Individual, constant_node, language, tree_from_text
 from evolution.gp.selection import EpsilonLexicase, double_tournament
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
-from shepherd_pymunk.scenario.schema import GP, ScenarioError, load_scenario
+from shepherd_pymunk.scenario.loading import load_scenario
+from shepherd_pymunk.scenario.schema import GP, ScenarioError
 
 # Every option at once, small.
 SEARCH = {

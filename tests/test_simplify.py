@@ -16,7 +16,8 @@ from shepherd_pymunk.analysis.ranges import feature_ranges
 from shepherd_pymunk.analysis.simplify import simplify, verify
 from shepherd_pymunk.controllers.loading import feature_index, program_from_text, rand_dog_text, simple_dog_text
 from shepherd_pymunk.controllers.program import NOISE, evaluate
-from shepherd_pymunk.scenario.schema import Scenario, load_scenario
+from shepherd_pymunk.scenario.loading import load_scenario
+from shepherd_pymunk.scenario.schema import Scenario
 
 ONE_DOG = Scenario()
 THREE_DOGS = load_scenario(SCENARIOS / "paper" / "three_dogs.yaml")

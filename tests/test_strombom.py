@@ -12,9 +12,18 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from shepherd_pymunk.controllers.loading import load_controller
-from shepherd_pymunk.controllers.strombom import COLLECT, DRIVE, IDLE, sheep_spacing, strombom_force, strombom_target
+from shepherd_pymunk.controllers.strombom import (
+    COLLECT,
+    DRIVE,
+    IDLE,
+    STROMBOM_TUNED,
+    sheep_spacing,
+    strombom_force,
+    strombom_target,
+    tuned_parameters,
+)
 from shepherd_pymunk.engines.simulate import run_episodes
-from shepherd_pymunk.scenario.schema import STROMBOM_TUNED, ScenarioError
+from shepherd_pymunk.scenario.schema import ScenarioError
 from shepherd_pymunk.world.geometry import world_constants
 
 ONE_DOG = make_scenario()
@@ -30,7 +39,7 @@ def target_of(dogs: list, sheep: list, free: list | None = None, scenario=ONE_DO
     free_array = np.ones(len(sheep), dtype=np.bool_) if free is None else np.array(free)
     mode = strombom_target(
         world_constants(scenario),
-        program.code_args,
+        program.parameters,
         0,
         np.array(dogs, dtype=float),
         np.array(sheep, dtype=float),
@@ -115,7 +124,7 @@ velocity = st.floats(-3.0, 3.0)
 )
 def test_the_new_velocity_keeps_to_the_speed_limits(dog: tuple, v: tuple, sheep: list) -> None:
     program = load_controller("strombom", ONE_DOG)
-    c, p = world_constants(ONE_DOG), program.code_args
+    c, p = world_constants(ONE_DOG), program.parameters
     dogs, velocities, flock = np.array([dog]), np.array([v]), np.array(sheep)
     free = np.ones(len(sheep), dtype=np.bool_)
     fx, fy = strombom_force(c, p, 0, dogs, velocities, flock, free, np.empty(2))
@@ -135,10 +144,10 @@ def test_the_scenario_section_is_validated_with_its_key() -> None:
 
 
 def test_left_out_parameters_take_the_values_tuned_for_the_number_of_dogs() -> None:
-    assert ONE_DOG.strombom.tuned(1) == STROMBOM_TUNED["one dog"]
+    assert tuned_parameters(ONE_DOG) == STROMBOM_TUNED["one dog"]
     three = make_scenario(dogs={"count": 3}, strombom={"gain": 0.5})
-    assert three.strombom.tuned(3) == STROMBOM_TUNED["several dogs"] | {"gain": 0.5}
-    assert load_controller("strombom", three).code_args.tolist() == [R_A, *three.strombom.tuned(3).values()]
+    assert tuned_parameters(three) == STROMBOM_TUNED["several dogs"] | {"gain": 0.5}
+    assert load_controller("strombom", three).parameters.tolist() == [R_A, *tuned_parameters(three).values()]
 
 
 @pytest.mark.parametrize("engine", ["kernel", "pymunk"])

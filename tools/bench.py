@@ -30,7 +30,8 @@ import numpy as np
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.controllers.program import Program
 from shepherd_pymunk.engines.simulate import run_episodes
-from shepherd_pymunk.scenario.schema import Scenario, load_scenario
+from shepherd_pymunk.scenario.loading import load_scenario
+from shepherd_pymunk.scenario.schema import Scenario
 
 REPOSITORY = Path(__file__).resolve().parent.parent
 ONE_DOG = REPOSITORY / "scenarios" / "one_dog.yaml"

@@ -18,7 +18,8 @@ from stable_baselines3.common.callbacks import BaseCallback
 
 from shepherd_pymunk.engines.episodes import standard_error
 from shepherd_pymunk.learning.sb3 import HerdingSB3VecEnv
-from shepherd_pymunk.scenario.schema import Scenario, load_scenario
+from shepherd_pymunk.scenario.loading import load_scenario
+from shepherd_pymunk.scenario.schema import Scenario
 
 TRAINING_SEED = 20_140_719  # Strömbom et al.'s article number: any seed but the evaluation's
 

@@ -15,8 +15,10 @@ from typing import Any
 
 from evolution.gp.streams import TUNING_STREAM
 from shepherd_pymunk.controllers.loading import load_controller
+from shepherd_pymunk.controllers.strombom import tuned_parameters
 from shepherd_pymunk.engines.simulate import run_episodes
-from shepherd_pymunk.scenario.schema import Scenario, load_scenario
+from shepherd_pymunk.scenario.loading import load_scenario
+from shepherd_pymunk.scenario.schema import Scenario
 
 GRID: dict[str, list[float]] = {
     "cohesion": [0.6, 0.8, 1.0, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0, 2.5],
@@ -39,7 +41,7 @@ def score(scenario: Scenario, settings: dict[str, Any], episodes: int) -> float:
 
 def coordinate_search(scenario: Scenario, episodes: int, rounds: int) -> tuple[dict[str, Any], float]:
     """The best settings found and their tuning mean, starting from the scenario's."""
-    best = scenario.strombom.tuned(scenario.dogs.count)
+    best = tuned_parameters(scenario)
     best_score = score(scenario, best, episodes)
     print(f"start {best_score:.4f} {best}")
     for round_ in range(rounds):

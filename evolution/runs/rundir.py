@@ -17,7 +17,8 @@ from pathlib import Path
 from typing import Any
 
 from shepherd_pymunk.outputs.atomic import atomic_output, check_writable, write_text_atomic
-from shepherd_pymunk.scenario.schema import Scenario, ScenarioError, dump_scenario, load_scenario
+from shepherd_pymunk.scenario.loading import dump_scenario, load_scenario
+from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
 
 from ..gp.algorithm import COLUMNS, State
 from ..gp.primitives import Individual

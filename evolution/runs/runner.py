@@ -23,7 +23,8 @@ import numba
 
 from shepherd_pymunk.analysis.simplify import Simplified, simplify, verify
 from shepherd_pymunk.engines.episodes import standard_error
-from shepherd_pymunk.scenario.schema import Scenario, changed_settings
+from shepherd_pymunk.scenario.loading import changed_settings
+from shepherd_pymunk.scenario.schema import Scenario
 
 from ..gp.algorithm import Evolution, GenerationCallback, State
 from ..gp.fitness import Backend, DaskBackend, LocalBackend, final_fractions

@@ -12,7 +12,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
-from shepherd_pymunk.scenario.schema import Scenario, changed_settings, load_scenario
+from shepherd_pymunk.scenario.loading import changed_settings, load_scenario
+from shepherd_pymunk.scenario.schema import Scenario
 
 REPOSITORY = Path(__file__).resolve().parent.parent
 SCENARIOS = REPOSITORY / "scenarios"

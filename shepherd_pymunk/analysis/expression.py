@@ -16,7 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..controllers.loading import feature_index, program_from_text
-from ..controllers.program import FUNCTION_OPCODES, NOISE, OP_CONST, OP_FEATURE, OP_NOISE, OP_PAIR, ROOT, Program
+from ..controllers.program import FUNCTION_OPCODES, OP_CONST, OP_FEATURE, OP_NOISE, OP_PAIR, Program
+from ..scenario.language import FUNCTIONS, NOISE, ROOT, ROOT_ARITY
 from ..scenario.schema import Scenario
 
 CONST, FEATURE = "const", "feature"
@@ -26,7 +27,7 @@ _OPCODE_OF_OP = {name: opcode for opcode, name in _NAME_OF_OPCODE.items()} | {
     FEATURE: OP_FEATURE,
     NOISE: OP_NOISE,
 }
-_ARITY = {name: arity for name, (_, arity) in FUNCTION_OPCODES.items()} | {ROOT: 2}
+_ARITY = FUNCTIONS | {ROOT: ROOT_ARITY}
 
 
 @dataclass(frozen=True, eq=False)

@@ -14,6 +14,8 @@ import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 
+from ..scenario.features import enabled_features, feature_bounds
+from ..scenario.language import NOISE_HALF_WIDTH
 from ..scenario.schema import Scenario
 
 INF = math.inf
@@ -21,7 +23,6 @@ TINY = 5e-324  # the least positive double: a nonzero divisor is at least this f
 # Feature bounds are widened by this fraction of the field: a spawn draw, a centre of mass
 # (a rounded mean) or a steering point can exceed its exact bound by a few ulps.
 SLACK = 1e-9
-NOISE_HALF_WIDTH = 0.5
 
 
 @dataclass(frozen=True)
@@ -125,19 +126,14 @@ def feature_ranges(scenario: Scenario) -> dict[str, Range]:
     its position p minus the dog's d, in [lo - extent, hi]; p - d is -0.0 only if p is
     -0.0, which it never is.
     """
-    width, height, s = scenario.field.width, scenario.field.height, scenario.steering_distance
-    pad = SLACK * (max(width, height) + s)
-    relative = scenario.feature_frame == "relative"
+    pad = SLACK * (max(scenario.field.width, scenario.field.height) + scenario.steering_distance)
     ranges: dict[str, Range] = {}
-    for name in scenario.feature_names():
-        extent = width if name.endswith("_x") else height
-        if name == "dog_rank":
-            ranges[name] = between(0.0, scenario.dogs.count - 1.0)
-            continue
-        low, high = (-s, extent + s) if name.startswith("steer_") else (0.0, extent)
-        if relative and not name.startswith("dog_"):  # a point minus the dog's own position
-            low -= extent
-        ranges[name] = between(low - pad if low else low, high + pad)
+    for feature in enabled_features(scenario):
+        low, high = feature_bounds(feature, scenario)
+        if feature.group.reach == "rank":
+            ranges[feature.name] = between(low, high)
+        else:
+            ranges[feature.name] = between(low - pad if low else low, high + pad)
     return ranges
 
 

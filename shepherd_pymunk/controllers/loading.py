@@ -4,17 +4,19 @@ simple-dog is written as a tree of the same primitives the evolved dogs use
 (docs/world.md#simple-dog); its thresholds are the pen's far corner (25 in the paper) and 5
 beyond it.
 rand-dog pushes with a force whose components are each U(-0.5, 0.5), fresh every step.
-strombom is the reference heuristic of the herding literature, a compiled rule rather than
-a program (`strombom.py`).
+strombom is the reference heuristic of the herding literature, a controller kind of its own
+(`strombom.py`).
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from ..scenario.schema import Scenario, all_feature_names
+from ..scenario.features import all_feature_names
+from ..scenario.schema import Scenario
+from .kinds import Controller
 from .program import NOISE, Program, ProgramError, parse_program
-from .strombom import strombom_program
+from .strombom import Strombom
 
 BASELINES = ("simple-dog", "rand-dog", "strombom")
 
@@ -69,7 +71,7 @@ def program_from_text(text: str, scenario: Scenario) -> Program:
     return parse_program(text, feature_index(scenario))
 
 
-def load_controller(spec: str, scenario: Scenario) -> Program:
+def load_controller(spec: str, scenario: Scenario) -> Controller:
     """A controller by baseline name (`simple-dog`, `rand-dog`, `strombom`) or by program-file path.
 
     Raises ProgramError, naming the file, if the file is missing or its program malformed.
@@ -79,7 +81,7 @@ def load_controller(spec: str, scenario: Scenario) -> Program:
     if spec == "rand-dog":
         return parse_program(rand_dog_text(), {})
     if spec == "strombom":
-        return strombom_program(scenario)
+        return Strombom.of(scenario)
     path = Path(spec)
     try:
         text = path.read_text(encoding="utf-8")

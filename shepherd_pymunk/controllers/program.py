@@ -13,35 +13,23 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
+from ..scenario.language import FUNCTIONS, NOISE, NOISE_HALF_WIDTH, ROOT, ROOT_ARITY
 from ..world.compiled import rule
 from ..world.rng import uniform
+from .kinds import PROGRAM
 
 OP_CONST, OP_FEATURE, OP_ADD, OP_SUB, OP_MUL, OP_DIV, OP_NEG, OP_QIF, OP_PAIR, OP_NOISE = range(10)
 # Only in compiled code: pop b and a, and jump to the argument unless a <= b; jump to the argument.
 OP_BRANCH, OP_JUMP = 10, 11
-# The whole code of a controller that is not a program: Strömbom's heuristic, its arguments
-# the heuristic's parameters (`strombom.py`; `rules.controller_forces` dispatches it).
-OP_STROMBOM = 12
 
-# name -> (opcode, arity) of every function a program may use.
-FUNCTION_OPCODES: dict[str, tuple[int, int]] = {
-    "add": (OP_ADD, 2),
-    "sub": (OP_SUB, 2),
-    "mul": (OP_MUL, 2),
-    "div": (OP_DIV, 2),
-    "neg": (OP_NEG, 1),
-    "qif": (OP_QIF, 4),
-}
-ROOT = "pair"
-# A leaf that draws U(-0.5, 0.5) from the episode's stream each time it is evaluated (not
-# in a qif branch that is not taken); only the rand-dog baseline uses it, evolution never does.
-NOISE = "uniform_noise"
-NOISE_HALF_WIDTH = 0.5
+# name -> (opcode, arity) of every function a program may use (the arities: scenario.language).
+_OPCODES = {"add": OP_ADD, "sub": OP_SUB, "mul": OP_MUL, "div": OP_DIV, "neg": OP_NEG, "qif": OP_QIF}
+FUNCTION_OPCODES: dict[str, tuple[int, int]] = {name: (_OPCODES[name], arity) for name, arity in FUNCTIONS.items()}
 
 _TOKEN = re.compile(
     r"\s*(?:(?P<name>[A-Za-z_][A-Za-z0-9_]*)|(?P<number>[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)|(?P<punct>[(),]))"
@@ -63,6 +51,7 @@ class Program:
     code: np.ndarray  # int8, postfix with OP_BRANCH and OP_JUMP; no OP_PAIR
     code_args: np.ndarray  # float64: as `args`, or a jump's target index in `code`
     stack_size: int
+    kind: ClassVar[int] = PROGRAM
 
     @classmethod
     def of(cls, text: str, ops: np.ndarray, args: np.ndarray) -> Program:
@@ -73,6 +62,10 @@ class Program:
 
     def __len__(self) -> int:
         return len(self.ops)
+
+    def engine_arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """The compiled code and its arguments, as `evaluate` reads them."""
+        return self.code, self.code_args
 
 
 def _tokens(text: str) -> list[tuple[str, str]]:
@@ -170,7 +163,7 @@ def parse_program(text: str, feature_index: dict[str, int]) -> Program:
         raise ProgramError("the program is nested too deeply to read") from None
 
 
-_ARITY = {opcode: arity for opcode, arity in FUNCTION_OPCODES.values()} | {OP_PAIR: 2}
+_ARITY = {opcode: arity for opcode, arity in FUNCTION_OPCODES.values()} | {OP_PAIR: ROOT_ARITY}
 
 
 def compile_code(ops: np.ndarray, args: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
@@ -263,27 +256,3 @@ def evaluate(
                 stack[top - 1] = a / b if b != 0.0 else 1.0
         at += 1
     return stack[0], stack[1]
-
-
-@dataclass(frozen=True)
-class ProgramBatch:
-    """Several programs' code concatenated for one engine call; program i is
-    code[starts[i]:starts[i+1]] (its jump targets count from its own start)."""
-
-    code: np.ndarray
-    code_args: np.ndarray
-    starts: np.ndarray  # int64 (n + 1,)
-    stack_size: int
-
-    @classmethod
-    def of(cls, programs: Sequence[Program]) -> ProgramBatch:
-        """Concatenate `programs` (at least one)."""
-        lengths = [len(p.code) for p in programs]
-        starts = np.zeros(len(programs) + 1, dtype=np.int64)
-        np.cumsum(lengths, out=starts[1:])
-        return cls(
-            np.concatenate([p.code for p in programs]),
-            np.concatenate([p.code_args for p in programs]),
-            starts,
-            max(p.stack_size for p in programs),
-        )

@@ -1,9 +1,9 @@
 """Strömbom et al.'s herding heuristic (J. R. Soc. Interface 11: 20140719, 2014), adapted to
 this world: a controller that is not a program (docs/world.md#strombom).
 
-The engines take it as a Program whose code is the single opcode OP_STROMBOM and whose
-arguments are the parameters below, so every engine, command and environment that runs a
-program runs it too; `rules.controller_forces` dispatches it to `strombom_force`.
+It is a controller kind of its own (`kinds.STROMBOM`): the engines pass its parameters to
+`strombom_force`, dispatched by `forces.controller_forces` beside the programs' rule, so every
+engine, command and environment that runs a program runs it too.
 
 Each dog herds the free sheep nearer to it than to any other dog (all free sheep if it is
 nearest to none). With G their centre and N their number: if one of them is further than
@@ -19,13 +19,15 @@ free sheep.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
 from ..scenario.schema import Scenario
 from ..world.compiled import rule
 from ..world.geometry import DT, HEIGHT, PEN_SIZE, PEN_X, PEN_Y, V_DOG, WIDTH
-from .program import OP_STROMBOM, Program
+from .kinds import STROMBOM
 
 #: The parameter array's entries (the program's code_args), in the order of the
 #: `strombom:` scenario section; each name is also a module-level int, its index.
@@ -43,6 +45,43 @@ PARAMETERS = (
 )
 globals().update({name.upper(): index for index, name in enumerate(PARAMETERS)})
 
+#: The controller's parameters as tuned for one dog and for several
+#: (tools/tune_strombom.py, docs/world.md#strombom): a key the scenario leaves out takes
+#: the value for its number of dogs.
+STROMBOM_TUNED = {
+    "one dog": {
+        "cohesion": 1.1,
+        "drive_distance": 0.75,
+        "collect_distance": 2.0,
+        "slow_radius": 3.0,
+        "slow_speed": 0.6,
+        "gain": 0.2,
+        "damping": 0.5,
+        "entrance_depth": 10.0,
+        "funnel": 0.4,
+    },
+    "several dogs": {
+        "cohesion": 1.5,
+        "drive_distance": 1.0,
+        "collect_distance": 2.0,
+        "slow_radius": 0.0,
+        "slow_speed": 0.6,
+        "gain": 0.05,
+        "damping": 0.0,
+        "entrance_depth": 5.0,
+        "funnel": 0.3,
+    },
+}
+
+
+def tuned_parameters(scenario: Scenario) -> dict[str, float]:
+    """Every parameter but `spacing`: the scenario's `strombom:` value, else the one tuned for its number of dogs."""
+    settings = scenario.strombom
+    table = STROMBOM_TUNED["one dog" if scenario.dogs.count == 1 else "several dogs"]
+    chosen = {key: getattr(settings, key) for key in table}
+    return {key: table[key] if value is None else value for key, value in chosen.items()}
+
+
 #: The decision `strombom_target` reports.
 IDLE, COLLECT, DRIVE = 0, 1, 2
 MODES = ("idle", "collect", "drive")
@@ -58,15 +97,24 @@ def sheep_spacing(scenario: Scenario) -> float:
     return forces.d_s / math.sqrt(1.0 + forces.F_a / forces.F_r) if forces.F_r > 0 else forces.d_s
 
 
-def strombom_program(scenario: Scenario) -> Program:
-    """The heuristic with the scenario's `strombom:` parameters, as the engines run it."""
-    settings = scenario.strombom
-    spacing = sheep_spacing(scenario) if settings.spacing is None else settings.spacing
-    tuned = settings.tuned(scenario.dogs.count)
-    values = [spacing, *(tuned[name] for name in PARAMETERS[1:])]
-    code = np.array([OP_STROMBOM], dtype=np.int8)
-    arguments = np.array(values, dtype=np.float64)
-    return Program("strombom", code, arguments, code, arguments, stack_size=2)
+@dataclass(frozen=True)
+class Strombom:
+    """The heuristic as a controller of its own kind: its parameters, in the order of PARAMETERS."""
+
+    parameters: np.ndarray  # float64 (len(PARAMETERS),)
+    kind: ClassVar[int] = STROMBOM
+    stack_size: ClassVar[int] = 2  # scratch for a dog's target
+
+    @classmethod
+    def of(cls, scenario: Scenario) -> Strombom:
+        """The heuristic with the scenario's `strombom:` parameters, tuned values elsewhere."""
+        spacing = sheep_spacing(scenario) if scenario.strombom.spacing is None else scenario.strombom.spacing
+        tuned = tuned_parameters(scenario)
+        return cls(np.array([spacing, *(tuned[name] for name in PARAMETERS[1:])], dtype=np.float64))
+
+    def engine_arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """No code; the parameters as the arguments `strombom_force` reads."""
+        return np.empty(0, dtype=np.int8), self.parameters
 
 
 @rule

@@ -2,7 +2,7 @@
 reset and stepped by compiled calls (what the environments of `env.py` run on).
 
 A step takes each dog's force from the caller instead of a controller and then runs the
-batch engine's own `rules.world_step`, so an episode stepped here with the forces a
+batch engine's own `step.world_step`, so an episode stepped here with the forces a
 program gives is the kernel's episode, draw for draw. `step_parallel` runs every episode
 of the batch in one parallel call; `step_serial` on the calling thread (cheaper for one).
 """
@@ -16,7 +16,8 @@ from numba import prange
 
 from ..world.compiled import episode, kernel, rule
 from ..world.geometry import World
-from ..world.rules import dog_features, forces_workspace, spawn, world_step
+from ..world.rules import dog_features, forces_workspace, spawn
+from .step import world_step
 
 
 @rule

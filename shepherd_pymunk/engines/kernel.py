@@ -11,27 +11,20 @@ import time
 import numpy as np
 from numba import prange
 
-from ..controllers.program import OP_STROMBOM, ProgramBatch
+from ..controllers.forces import controller_forces, controls_workspace
+from ..controllers.kinds import ControllerBatch
 from ..world.compiled import episode, kernel
-from ..world.geometry import V_DOG, V_SHEEP, World
-from ..world.rules import (
-    accelerate,
-    capture,
-    controls_workspace,
-    dog_forces,
-    forces_workspace,
-    move,
-    sheep_forces,
-    spawn,
-    strombom_forces,
-)
+from ..world.geometry import World
+from ..world.rules import forces_workspace, spawn
 from .episodes import EpisodeResults, Trajectories
+from .step import world_step
 
 
 @episode
 def _episode(
     c,
     fences,
+    kind,
     code,
     code_args,
     stack_size,
@@ -63,20 +56,24 @@ def _episode(
         dog_track[0] = dogs
         dog_velocity_track[0] = dog_velocity
     n_captured = 0
-    heuristic = code[0] == OP_STROMBOM
     for step in range(steps):
-        # The controller, then rules.world_step's rules written out: calling world_step or a
-        # dispatching rule from here costs 3-8% of an episode (measured), inlining it more.
-        if heuristic:
-            strombom_forces(c, code_args, dogs, dog_velocity, sheep, free, dog_force, controls[1])
-        else:
-            dog_forces(c, code, code_args, dogs, sheep, free, rng_state, dog_force, controls)
-        sheep_forces(c, fences, sheep, free, dogs, sheep_force, workspace)
-        accelerate(c, dog_velocity, dog_force, all_dogs, c[V_DOG])
-        move(c, fences, dogs, dog_velocity, all_dogs, rng_state)
-        accelerate(c, sheep_velocity, sheep_force, free, c[V_SHEEP])
-        move(c, fences, sheep, sheep_velocity, free, rng_state)
-        n_captured += capture(c, sheep, sheep_velocity, free, captured_at, step + 1)
+        controller_forces(kind, c, code, code_args, dogs, dog_velocity, sheep, free, rng_state, dog_force, controls)
+        n_captured += world_step(
+            c,
+            fences,
+            dogs,
+            dog_velocity,
+            dog_force,
+            sheep,
+            sheep_velocity,
+            free,
+            all_dogs,
+            sheep_force,
+            workspace,
+            rng_state,
+            captured_at,
+            step + 1,
+        )
         if record:
             sheep_track[step + 1] = sheep
             dog_track[step + 1] = dogs
@@ -90,11 +87,13 @@ def _episode(
 def _batch(
     c,
     fences,
+    kinds,
     code,
-    code_args,
-    starts,
+    code_starts,
+    arguments,
+    argument_starts,
     stack_size,
-    episode_program,
+    episode_controller,
     episode_seed,
     n_sheep,
     n_dogs,
@@ -108,13 +107,14 @@ def _batch(
     captured,
 ):
     for e in prange(episode_seed.shape[0]):
-        p = episode_program[e]
+        p = episode_controller[e]
         track = np.int64(e) if record else np.int64(0)
         captured[e] = _episode(
             c,
             fences,
-            code[starts[p] : starts[p + 1]],
-            code_args[starts[p] : starts[p + 1]],
+            kinds[p],
+            code[code_starts[p] : code_starts[p + 1]],
+            arguments[argument_starts[p] : argument_starts[p + 1]],
             stack_size,
             episode_seed[e],
             n_sheep,
@@ -130,9 +130,13 @@ def _batch(
 
 
 def run_kernel(
-    world: World, programs: ProgramBatch, episode_program: np.ndarray, episode_seeds: np.ndarray, record: bool = False
+    world: World,
+    controllers: ControllerBatch,
+    episode_controller: np.ndarray,
+    episode_seeds: np.ndarray,
+    record: bool = False,
 ) -> EpisodeResults:
-    """Run episode e with program `episode_program[e]` from seed `episode_seeds[e]`.
+    """Run episode e with controller `episode_controller[e]` from seed `episode_seeds[e]`.
 
     With `record`, the result carries every frame of every episode (memory grows with
     episodes x steps x agents: ask for trajectories of a few episodes only).
@@ -145,11 +149,13 @@ def run_kernel(
     _batch(
         world.constants,
         world.inner_fences,
-        programs.code,
-        programs.code_args,
-        programs.starts,
-        programs.stack_size,
-        np.ascontiguousarray(episode_program, dtype=np.int64),
+        controllers.kinds,
+        controllers.code,
+        controllers.code_starts,
+        controllers.arguments,
+        controllers.argument_starts,
+        controllers.stack_size,
+        np.ascontiguousarray(episode_controller, dtype=np.int64),
         np.ascontiguousarray(episode_seeds, dtype=np.uint64),
         world.sheep,
         world.dogs,

@@ -26,20 +26,14 @@ import numpy as np
 import pymunk
 from pymunk.batch import BodyFields, Buffer, get_space_bodies, set_space_bodies
 
-from ..controllers.program import Program
+from ..controllers.forces import controller_forces, controls_workspace
+from ..controllers.kinds import Controller
 from ..scenario.schema import Scenario, ScenarioError
 from ..world.compiled import rule
-from ..world.geometry import V_DOG, V_SHEEP, World, build_world, fence_segments
-from ..world.rules import (
-    accelerate,
-    capture_among,
-    controller_forces,
-    controls_workspace,
-    forces_workspace,
-    sheep_forces,
-    spawn,
-)
+from ..world.geometry import World, build_world, fence_segments
+from ..world.rules import capture_among, forces_workspace, spawn
 from .episodes import EpisodeResults, Trajectories
+from .step import push
 
 # Shape-filter categories: fences stop dogs and sheep, the pen sensor sees sheep only.
 _FENCE, _PEN, _DOG, _SHEEP = 1, 2, 4, 8
@@ -231,9 +225,19 @@ class PymunkEpisode:
     def step(self, dog_force: np.ndarray) -> int:
         """One step with dog d pushed by `dog_force[d]`; returns how many sheep it captured."""
         c, space = self.world.constants, self._space
-        sheep_forces(c, self.world.inner_fences, self.sheep, self.free, self.dogs, self._sheep_force, self._workspace)
-        accelerate(c, self.dog_velocity, dog_force, self._all_dogs, c[V_DOG])
-        accelerate(c, self.sheep_velocity, self._sheep_force, self.free, c[V_SHEEP])
+        push(
+            c,
+            self.world.inner_fences,
+            self.dogs,
+            self.dog_velocity,
+            dog_force,
+            self.sheep,
+            self.sheep_velocity,
+            self.free,
+            self._all_dogs,
+            self._sheep_force,
+            self._workspace,
+        )
         space.push_velocities(self.velocities)
         for _ in self._substeps:
             space.space.step(self._substep_dt)
@@ -253,7 +257,7 @@ class PymunkEpisode:
 def _episode(
     scenario: Scenario,
     world: World,
-    program: Program,
+    controller: Controller,
     seed: np.uint64,
     captured_at: np.ndarray,
     tracks: tuple[np.ndarray, np.ndarray, np.ndarray] | None,
@@ -263,15 +267,15 @@ def _episode(
     run = PymunkEpisode(scenario, world, seed, captured_at)
     c = world.constants
     dogs, sheep, dog_velocity, free, rng_state = run.dogs, run.sheep, run.dog_velocity, run.free, run.rng_state
-    controls = controls_workspace(world.feature_count, program.stack_size)
-    code, code_args = program.code, program.code_args
+    controls = controls_workspace(world.feature_count, controller.stack_size)
+    kind, (code, code_args) = controller.kind, controller.engine_arrays()
     dog_force = np.empty((world.dogs, 2))
     if tracks is not None:
         sheep_track, dog_track, dog_velocity_track = tracks
         sheep_track[0], dog_track[0], dog_velocity_track[0] = sheep, dogs, dog_velocity
     n_captured = 0
     for step in range(world.steps):
-        controller_forces(c, code, code_args, dogs, dog_velocity, sheep, free, rng_state, dog_force, controls)
+        controller_forces(kind, c, code, code_args, dogs, dog_velocity, sheep, free, rng_state, dog_force, controls)
         n_captured += run.step(dog_force)
         if tracks is not None:
             sheep_track[step + 1], dog_track[step + 1], dog_velocity_track[step + 1] = sheep, dogs, dog_velocity
@@ -282,12 +286,12 @@ def _episode(
 
 def run_pymunk(
     scenario: Scenario,
-    programs: Sequence[Program],
-    episode_program: np.ndarray,
+    controllers: Sequence[Controller],
+    episode_controller: np.ndarray,
     seeds: np.ndarray,
     record: bool = False,
 ) -> EpisodeResults:
-    """Run episode e of `scenario` with `programs[episode_program[e]]` from seed `seeds[e]`
+    """Run episode e of `scenario` with `controllers[episode_controller[e]]` from seed `seeds[e]`
     in pymunk.
 
     Each episode's start and every draw of the rules come from its seed exactly as in the
@@ -306,7 +310,7 @@ def run_pymunk(
     for e in range(n):
         tracks = (out.sheep[e], out.dogs[e], out.dog_velocity[e]) if record else None
         captured[e] = _episode(
-            scenario, world, programs[int(episode_program[e])], np.uint64(seeds[e]), out.captured_at[e], tracks
+            scenario, world, controllers[int(episode_controller[e])], np.uint64(seeds[e]), out.captured_at[e], tracks
         )
     seconds = time.perf_counter() - started
     trajectories = out if record else None

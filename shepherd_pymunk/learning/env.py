@@ -35,7 +35,8 @@ from pettingzoo import ParallelEnv
 from ..analysis.ranges import feature_ranges
 from ..engines.batch import EpisodeBatch, all_features, reset, step
 from ..engines.episodes import Trajectories
-from ..scenario.schema import Scenario, ScenarioError, load_scenario, parse_scenario
+from ..scenario.loading import load_scenario
+from ..scenario.schema import Scenario, ScenarioError, parse_scenario
 from ..world.geometry import build_world
 from ..world.rng import EpisodeSeeds
 

@@ -21,12 +21,13 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from ..analysis.readable import Tree, case_of
+from ..controllers.forces import controls_workspace, dog_forces
 from ..controllers.program import Program
 from ..engines.episodes import Trajectories
 from ..outputs.atomic import atomic_output
 from ..scenario.schema import Scenario
 from ..world.geometry import build_world
-from ..world.rules import controls_workspace, dog_features, dog_forces
+from ..world.rules import dog_features
 from .palette import CENTRE_OF_MASS, dog_colour, rgb
 from .render import DPI, SHEEP_EDGE, draw_field
 

@@ -42,12 +42,14 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-from ..controllers.program import OP_STROMBOM, Program
-from ..controllers.strombom import MODES, strombom_target
+from ..controllers.kinds import Controller
+from ..controllers.strombom import MODES, Strombom, strombom_target
 from ..engines.episodes import Trajectories
 from ..outputs.atomic import atomic_output
-from ..scenario.schema import Scenario, dump_scenario
-from ..world.geometry import build_world, feature_offsets, fence_segments
+from ..scenario.features import feature_offsets
+from ..scenario.loading import dump_scenario
+from ..scenario.schema import Scenario
+from ..world.geometry import build_world, fence_segments
 from ..world.rules import dog_features
 from .palette import CAPTURED_SHEEP, CENTRE_OF_MASS, DOG_COLOURS, FREE_SHEEP, NEAREST_FREE_SHEEP, STEERING_POINT
 
@@ -84,7 +86,7 @@ def record_episodes(
     title: str,
     program_text: str | None = None,
     features: bool = True,
-    controller: Program | None = None,
+    controller: Controller | None = None,
 ) -> Path:
     """Write every episode of `trajectories` to the Rerun file `path`, atomically; return the path.
 
@@ -104,7 +106,7 @@ def record_episodes(
         _log_text(recording, "scenario", _describe(scenario, title, summary, program_text))
         for episode, prefix in enumerate(prefixes):
             _log_episode(recording, prefix, scenario, trajectories, episode, features, f"episode {episode}")
-            if controller is not None and controller.code[0] == OP_STROMBOM:
+            if isinstance(controller, Strombom):
                 _log_strombom(recording, prefix, scenario, controller, trajectories, episode)
         views = [_field_view(prefix, f"episode {i}", scenario) for i, prefix in enumerate(prefixes)]
         recording.send_blueprint(
@@ -386,7 +388,7 @@ def _feature_track(scenario: Scenario, trajectories: Trajectories, episode: int,
 
 
 def strombom_track(
-    scenario: Scenario, controller: Program, trajectories: Trajectories, episode: int
+    scenario: Scenario, controller: Strombom, trajectories: Trajectories, episode: int
 ) -> tuple[np.ndarray, np.ndarray]:
     """Every dog's strombom mode and target at every frame, int64 (frames, dogs) and float64
     (frames, dogs, 2): what `strombom_target` decides from that frame's positions."""
@@ -398,7 +400,7 @@ def strombom_track(
     for frame in range(trajectories.frames):
         for dog in range(dogs.shape[1]):
             modes[frame, dog] = strombom_target(
-                c, controller.code_args, dog, dogs[frame], sheep[frame], free[frame], targets[frame, dog]
+                c, controller.parameters, dog, dogs[frame], sheep[frame], free[frame], targets[frame, dog]
             )
     return modes, targets
 
@@ -407,7 +409,7 @@ def _log_strombom(
     recording: rr.RecordingStream,
     prefix: str,
     scenario: Scenario,
-    controller: Program,
+    controller: Strombom,
     trajectories: Trajectories,
     episode: int,
 ) -> None:

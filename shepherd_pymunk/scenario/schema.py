@@ -7,23 +7,20 @@ validated :class:`Scenario`.
 
 from __future__ import annotations
 
-import os
 import re
-from pathlib import Path
 from typing import Annotated, Any, Literal
 
-import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from ..controllers.program import FUNCTION_OPCODES
+from .features import FEATURE_GROUPS, enabled_features
+from .language import FUNCTIONS, PAPER_FUNCTIONS
 
 PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
 
-FEATURE_GROUPS = ("position", "other_dogs", "nearest_free_sheep", "centre_of_mass", "steering_point", "rank")
-#: The paper's function set, the default of `gp.functions` (any of FUNCTION_OPCODES may be named).
-PAPER_FUNCTIONS = ("add", "sub", "mul", "div", "neg", "qif")
+#: The engines a scenario may run on.
+ENGINES = ("kernel", "pymunk")
 
 
 class ScenarioError(ValueError):
@@ -122,38 +119,9 @@ class Pymunk(_Strict):
     agent_radius: PositiveFloat = 0.1
 
 
-#: The `strombom` controller's parameters as tuned for one dog and for several
-#: (tools/tune_strombom.py, docs/world.md#strombom): a key the scenario leaves out takes
-#: the value for its number of dogs.
-STROMBOM_TUNED = {
-    "one dog": {
-        "cohesion": 1.1,
-        "drive_distance": 0.75,
-        "collect_distance": 2.0,
-        "slow_radius": 3.0,
-        "slow_speed": 0.6,
-        "gain": 0.2,
-        "damping": 0.5,
-        "entrance_depth": 10.0,
-        "funnel": 0.4,
-    },
-    "several dogs": {
-        "cohesion": 1.5,
-        "drive_distance": 1.0,
-        "collect_distance": 2.0,
-        "slow_radius": 0.0,
-        "slow_speed": 0.6,
-        "gain": 0.05,
-        "damping": 0.0,
-        "entrance_depth": 5.0,
-        "funnel": 0.3,
-    },
-}
-
-
 class Strombom(_Strict):
     """The parameters of the `strombom` controller (docs/world.md#strombom). Each left out
-    (None) takes its tuned value for the scenario's number of dogs (STROMBOM_TUNED);
+    (None) takes its tuned value for the scenario's number of dogs (`controllers.strombom`);
     `spacing` (Strömbom's r_a) left out is where clustering balances."""
 
     spacing: PositiveFloat | None = None
@@ -167,11 +135,6 @@ class Strombom(_Strict):
     entrance_depth: NonNegativeFloat | None = None
     funnel: Annotated[float, Field(gt=0, le=1)] | None = None
 
-    def tuned(self, dogs: int) -> dict[str, float]:
-        """Every parameter but `spacing`: the scenario's, else the value tuned for `dogs` dogs."""
-        table = STROMBOM_TUNED["one dog" if dogs == 1 else "several dogs"]
-        return {key: default if getattr(self, key) is None else getattr(self, key) for key, default in table.items()}
-
 
 class GP(_Strict):
     """The genetic program (docs/world.md#genetic-program)."""
@@ -182,7 +145,7 @@ class GP(_Strict):
     ramp_depth: Annotated[int, Field(ge=1, le=30)] = 5
     max_depth: Annotated[int, Field(ge=1, le=30)] = 10
     grow_leaf_probability: Annotated[float, Field(gt=0, le=1)] = 0.5
-    functions: list[Literal[tuple(FUNCTION_OPCODES)]] = list(PAPER_FUNCTIONS)  # type: ignore[valid-type]
+    functions: list[Literal[tuple(FUNCTIONS)]] = list(PAPER_FUNCTIONS)  # type: ignore[valid-type]
     constant_sigma: PositiveFloat = 10.0
     tournament_size: Annotated[int, Field(ge=1, le=1000)] = 2
     elites: Annotated[int, Field(ge=0)] = 1
@@ -252,7 +215,7 @@ class Scenario(_Strict):
 
     name: Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z0-9_.-]+$")] = "scenario"
     seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
-    engine: Literal["kernel", "pymunk"] = "kernel"
+    engine: Literal[ENGINES] = "kernel"  # type: ignore[valid-type]
     episodes: Annotated[int, Field(ge=1, le=100_000)] = 10
     field: FieldSize = FieldSize()
     pen: Pen = Pen()
@@ -317,11 +280,7 @@ class Scenario(_Strict):
 
     def feature_names(self) -> list[str]:
         """The terminal names a controller may read, in the order docs/world.md#dog-features lists them."""
-        names: list[str] = []
-        for group in FEATURE_GROUPS:
-            if group in self.features:
-                names.extend(feature_group_names(group, self.dogs.count))
-        return names
+        return [feature.name for feature in enabled_features(self)]
 
     def resolved(self) -> dict[str, Any]:
         """Every setting, defaults included, as plain data (what `scenario.yaml` in a run holds)."""
@@ -350,23 +309,6 @@ class Scenario(_Strict):
                     )
             target[leaf] = value
         return parse_scenario(data, source="<overrides>")
-
-
-def all_feature_names(dog_count: int) -> list[str]:
-    """Every terminal the engines compute for a dog, in their fixed order (enabled or not)."""
-    return [name for group in FEATURE_GROUPS for name in feature_group_names(group, dog_count)]
-
-
-def feature_group_names(group: str, dog_count: int) -> list[str]:
-    """The terminal names of one feature group for a world with `dog_count` dogs."""
-    if group == "position":
-        return ["dog_x", "dog_y"]
-    if group == "other_dogs":
-        return [f"other{i}_{axis}" for i in range(1, dog_count) for axis in "xy"]
-    if group == "rank":
-        return ["dog_rank"]
-    prefix = {"nearest_free_sheep": "nfs", "centre_of_mass": "com", "steering_point": "steer"}[group]
-    return [f"{prefix}_x", f"{prefix}_y"]
 
 
 class _KeyedValueError(ValueError):
@@ -412,7 +354,7 @@ def _describe(error: ValidationError) -> str:
     return f"{location}: {message}" if location else message
 
 
-_NOT_A_MAPPING = "the scenario must be a mapping of keys to values"
+NOT_A_MAPPING = "the scenario must be a mapping of keys to values"
 
 
 def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
@@ -424,112 +366,10 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
     if data is None:
         data = {}
     if not isinstance(data, dict):
-        raise ScenarioError(f"{source}: {_NOT_A_MAPPING}")
+        raise ScenarioError(f"{source}: {NOT_A_MAPPING}")
     if "extends" in data:
         raise ScenarioError(f"{source}: extends: only allowed in a scenario file (read it with load_scenario)")
     try:
         return Scenario.model_validate(data)
     except ValidationError as error:
         raise ScenarioError(f"{source}: {_describe(error)}") from None
-
-
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """YAML's safe loader, refusing a mapping that repeats a key (YAML keeps the last silently)."""
-
-    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
-        seen = set()
-        for key_node, _ in node.value:
-            key = self.construct_object(key_node, deep=deep)
-            if key in seen:
-                raise yaml.constructor.ConstructorError(
-                    None, None, f"key {key!r} appears twice in one mapping", key_node.start_mark
-                )
-            seen.add(key)
-        return super().construct_mapping(node, deep=deep)
-
-
-def load_scenario(path: str | Path) -> Scenario:
-    """Read and validate a YAML scenario file; raise ScenarioError with file, line or key path.
-
-    A file may say `extends: PATH` (relative to itself): its keys are then laid over the
-    base scenario's, mappings merged key by key, lists and values replaced. Bases may
-    extend further bases; each must be a valid scenario itself. `name` is never inherited.
-    An error in a base names the chain, `variant.yaml -> base.yaml: message`.
-    """
-    path = Path(path)
-    return parse_scenario(_scenario_data((path,)), source=str(path))
-
-
-def _scenario_data(chain: tuple[Path, ...]) -> dict[str, Any]:
-    """The data of the last file of `chain` (the files that extend it before it), its bases
-    merged beneath it, named after the file unless it names itself."""
-    path, where = chain[-1], " -> ".join(str(link) for link in chain)
-    if any(path.resolve() == earlier.resolve() for earlier in chain[:-1]):
-        raise ScenarioError(f"{where}: extends forms a cycle")
-    data = _read_mapping(path, where)
-    if "extends" in data:
-        reference = data.pop("extends")
-        if not isinstance(reference, str):
-            raise ScenarioError(
-                f"{where}: extends: must be the path of a scenario file, relative to this one (got {reference!r})"
-            )
-        base = _scenario_data((*chain, Path(os.path.normpath(path.parent / reference))))
-        del base["name"]
-        data = _merged(base, data)
-    data.setdefault("name", path.stem)
-    if len(chain) > 1:  # a base is a scenario by itself; load_scenario validates the file it loads
-        parse_scenario(data, source=where)
-    return data
-
-
-def _read_mapping(path: Path, where: str) -> dict[str, Any]:
-    """The YAML mapping in one file (an empty file is an empty mapping); errors name `where`."""
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as error:
-        raise ScenarioError(f"{where}: cannot read scenario ({error.strerror})") from None
-    except UnicodeDecodeError as error:
-        raise ScenarioError(f"{where}: not UTF-8 text (byte {error.start})") from None
-    try:
-        data = yaml.load(text, Loader=_UniqueKeyLoader)
-    except yaml.YAMLError as error:
-        mark = getattr(error, "problem_mark", None)
-        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(error, "problem", None) or "malformed YAML"
-        raise ScenarioError(f"{where}: malformed YAML{at}: {problem}") from None
-    if data is None:
-        return {}
-    if not isinstance(data, dict):
-        raise ScenarioError(f"{where}: {_NOT_A_MAPPING}")
-    return data
-
-
-def _merged(base: dict[str, Any], top: dict[str, Any]) -> dict[str, Any]:
-    """`top` laid over `base`: mappings in both merge key by key, anything else from `top` replaces."""
-    merged = dict(base)
-    for key, value in top.items():
-        below = merged.get(key)
-        merged[key] = _merged(below, value) if isinstance(below, dict) and isinstance(value, dict) else value
-    return merged
-
-
-def changed_settings(scenario: Scenario, base: Scenario) -> dict[str, Any]:
-    """The dotted keys in which `scenario`'s resolved settings differ from `base`'s (a list
-    counts as one value), mapped to `scenario`'s values; `name` aside."""
-
-    def flat(data: dict[str, Any], prefix: str = "") -> dict[str, Any]:
-        items: dict[str, Any] = {}
-        for key, value in data.items():
-            if isinstance(value, dict):
-                items.update(flat(value, f"{prefix}{key}."))
-            else:
-                items[f"{prefix}{key}"] = value
-        return items
-
-    mine, theirs = flat(scenario.resolved()), flat(base.resolved())
-    return {key: value for key, value in mine.items() if key != "name" and theirs.get(key, object()) != value}
-
-
-def dump_scenario(scenario: Scenario) -> str:
-    """The fully resolved scenario as YAML text, loadable again by load_scenario."""
-    return yaml.safe_dump(scenario.resolved(), sort_keys=False)

@@ -25,6 +25,9 @@ F = TypeVar("F", bound=Callable)
 
 _PACKAGE = Path(__file__).resolve().parent.parent
 _COMPILED_SOURCES = (
+    "controllers/kinds.py",
+    "controllers/forces.py",
+    "engines/step.py",
     "world/compiled.py",
     "world/geometry.py",
     "world/rng.py",

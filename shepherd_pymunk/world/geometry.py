@@ -12,7 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..scenario.schema import FEATURE_GROUPS, Scenario, all_feature_names, feature_group_names
+from ..scenario.features import FEATURE_GROUPS, all_feature_names, feature_offsets, layout
+from ..scenario.schema import Scenario
 
 
 def _offset_name(group: str) -> str:
@@ -52,6 +53,8 @@ CONSTANTS = (
     "STEER_ANCHOR_Y",
     "MASS_OF_ALL_SHEEP",
     "RELATIVE_FRAME",
+    "RELATIVE_FROM",
+    "RELATIVE_TO",
     *(_offset_name(group) for group in FEATURE_GROUPS),  # POSITION_AT, ..., STEERING_POINT_AT
 )
 globals().update({name: index for index, name in enumerate(CONSTANTS)})
@@ -79,14 +82,15 @@ class World:
         return len(all_feature_names(self.dogs))
 
 
-def feature_offsets(dog_count: int) -> dict[str, int]:
-    """Where each feature group starts in the features of a dog among `dog_count`: the
-    layout of `all_feature_names`, group by group (an empty group starts where the next does)."""
-    offsets, at = {}, 0
-    for group in FEATURE_GROUPS:
-        offsets[group] = at
-        at += len(feature_group_names(group, dog_count))
-    return offsets
+def relative_span(dog_count: int) -> tuple[int, int]:
+    """The layout's features [from, to) that `feature_frame: relative` gives relative to the
+    dog: the feature table's points in the scenario's frame, which lie side by side."""
+    indices = [feature.index for feature in layout(dog_count) if feature.group.frame == "scenario"]
+    if not indices:
+        return 0, 0
+    if indices != list(range(indices[0], indices[-1] + 1)):
+        raise ValueError("the feature table's points in the scenario's frame must lie side by side")
+    return indices[0], indices[-1] + 1
 
 
 def steering_anchor(scenario: Scenario) -> tuple[float, float]:
@@ -111,6 +115,7 @@ def world_constants(scenario: Scenario) -> np.ndarray:
     c[RELATIVE_FRAME] = scenario.feature_frame == "relative"
     for first, region in ((SHEEP_X0, scenario.sheep_spawn), (DOG_X0, scenario.dog_spawn)):
         c[first : first + 4] = region.x.low, region.x.high, region.y.low, region.y.high
+    c[[RELATIVE_FROM, RELATIVE_TO]] = relative_span(scenario.dogs.count)
     for group, offset in feature_offsets(scenario.dogs.count).items():
         c[CONSTANTS.index(_offset_name(group))] = offset
     return c

@@ -12,8 +12,6 @@ import math
 
 import numpy as np
 
-from ..controllers.program import OP_STROMBOM, evaluate
-from ..controllers.strombom import strombom_force
 from .compiled import episode, rule
 from .geometry import (
     CENTRE_OF_MASS_AT,
@@ -41,12 +39,13 @@ from .geometry import (
     POSITION_AT,
     RANK_AT,
     RELATIVE_FRAME,
+    RELATIVE_FROM,
+    RELATIVE_TO,
     SHEEP_X0,
     STEER_ANCHOR_X,
     STEER_ANCHOR_Y,
     STEER_DISTANCE,
     STEERING_POINT_AT,
-    V_DOG,
     V_SHEEP,
     VERTICAL,
     WIDTH,
@@ -83,7 +82,7 @@ def dog_features(
     c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, free: np.ndarray, out: np.ndarray
 ) -> None:
     """Fill `out` with every feature of dog `dog`, each group where the world constants
-    place it (`geometry.feature_offsets`, the layout of `all_feature_names`).
+    place it (`geometry.world_constants`, the layout of the feature table `scenario.features`).
 
     Own position; the other dogs in index order; the nearest free sheep; the free sheep's
     centre of mass (or every sheep's, captured ones at the pen's corner, with
@@ -134,80 +133,10 @@ def dog_features(
     at = int(c[STEERING_POINT_AT])
     out[at], out[at + 1] = nearest_x + scale * rx, nearest_y + scale * ry
     out[int(c[RANK_AT])] = dog
-    if c[RELATIVE_FRAME]:  # every point between the own position and the rank, from the dog
-        for at in range(int(c[OTHER_DOGS_AT]), int(c[RANK_AT]), 2):
+    if c[RELATIVE_FRAME]:  # every point in the scenario's frame, from the dog
+        for at in range(int(c[RELATIVE_FROM]), int(c[RELATIVE_TO]), 2):
             out[at] -= x
             out[at + 1] -= y
-
-
-@episode
-def controls_workspace(n_features: int, stack_size: int) -> tuple[np.ndarray, np.ndarray]:
-    """The scratch arrays `dog_forces` needs: one dog's features and the program's stack."""
-    return np.empty(n_features), np.empty(stack_size)
-
-
-@rule
-def dog_forces(
-    c: np.ndarray,
-    code: np.ndarray,
-    code_args: np.ndarray,
-    dogs: np.ndarray,
-    sheep: np.ndarray,
-    free: np.ndarray,
-    rng_state: np.ndarray,
-    out: np.ndarray,
-    workspace: tuple[np.ndarray, np.ndarray],
-) -> None:
-    """Step 1: every dog's force, in dog order, from the program (compiled code) reading
-    that dog's features; a non-finite component is no force (0). A program's noise leaves
-    draw from `rng_state`. `workspace` comes from `controls_workspace(feature count, the
-    program's stack size)`.
-    """
-    features, stack = workspace
-    for d in range(dogs.shape[0]):
-        dog_features(c, d, dogs, sheep, free, features)
-        fx, fy = evaluate(code, code_args, features, stack, rng_state)
-        out[d, 0] = fx if np.isfinite(fx) else 0.0
-        out[d, 1] = fy if np.isfinite(fy) else 0.0
-
-
-@rule
-def controller_forces(
-    c: np.ndarray,
-    code: np.ndarray,
-    code_args: np.ndarray,
-    dogs: np.ndarray,
-    dog_velocity: np.ndarray,
-    sheep: np.ndarray,
-    free: np.ndarray,
-    rng_state: np.ndarray,
-    out: np.ndarray,
-    workspace: tuple[np.ndarray, np.ndarray],
-) -> None:
-    """Step 1 for any controller: `dog_forces` of a program, or, for code that is the single
-    opcode OP_STROMBOM, every dog's `strombom_force` (its parameters the code's arguments;
-    the program stack of `workspace` holds its target)."""
-    if code[0] == OP_STROMBOM:
-        strombom_forces(c, code_args, dogs, dog_velocity, sheep, free, out, workspace[1])
-    else:
-        dog_forces(c, code, code_args, dogs, sheep, free, rng_state, out, workspace)
-
-
-@rule
-def strombom_forces(
-    c: np.ndarray,
-    parameters: np.ndarray,
-    dogs: np.ndarray,
-    dog_velocity: np.ndarray,
-    sheep: np.ndarray,
-    free: np.ndarray,
-    out: np.ndarray,
-    target: np.ndarray,
-) -> None:
-    """Every dog's `strombom_force` in dog order, its parameters those of the strombom
-    program; `target` (2 values) is scratch."""
-    for d in range(dogs.shape[0]):
-        out[d, 0], out[d, 1] = strombom_force(c, parameters, d, dogs, dog_velocity, sheep, free, target)
 
 
 # The force loops run over the gathered free sheep in groups of this many (one SIMD vector
@@ -441,37 +370,6 @@ def move(
             y = _outer_reset(y, height, jitter, rng_state)
             velocities[agent, 1] = 0.0
         positions[agent, 0], positions[agent, 1] = x, y
-
-
-@rule
-def world_step(
-    c: np.ndarray,
-    fences: np.ndarray,
-    dogs: np.ndarray,
-    dog_velocity: np.ndarray,
-    dog_force: np.ndarray,
-    sheep: np.ndarray,
-    sheep_velocity: np.ndarray,
-    free: np.ndarray,
-    all_dogs: np.ndarray,
-    sheep_force: np.ndarray,
-    workspace: tuple[np.ndarray, np.ndarray],
-    rng_state: np.ndarray,
-    captured_at: np.ndarray,
-    frame: int,
-) -> int:
-    """Steps 3 to 6 of the batch engine, given the dogs' forces: sheep forces, then each
-    kind of agent accelerated and moved (dogs first), then capture with `captured_at`
-    `frame`. Returns how many sheep were captured. `all_dogs` is all True;
-    `sheep_force` scratch; `workspace` from `forces_workspace`. The kernel's episode loop
-    calls these same rules in this order itself (a call costs there); the tests check that
-    the two give the same episodes."""
-    sheep_forces(c, fences, sheep, free, dogs, sheep_force, workspace)
-    accelerate(c, dog_velocity, dog_force, all_dogs, c[V_DOG])
-    move(c, fences, dogs, dog_velocity, all_dogs, rng_state)
-    accelerate(c, sheep_velocity, sheep_force, free, c[V_SHEEP])
-    move(c, fences, sheep, sheep_velocity, free, rng_state)
-    return capture(c, sheep, sheep_velocity, free, captured_at, frame)
 
 
 @rule

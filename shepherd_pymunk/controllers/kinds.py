@@ -1,0 +1,62 @@
+"""The kinds of controller the engines run, each dispatched to a compiled rule of its own
+(`controllers.forces.controller_forces`): a program tree, or Strömbom's heuristic. A new
+kind is a constant here, a class with `engine_arrays`, and a branch of that dispatch."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import ClassVar, Protocol
+
+import numpy as np
+
+# Plain ints, which numba reads as compile-time constants.
+PROGRAM, STROMBOM = 0, 1
+KIND_NAMES = {PROGRAM: "program", STROMBOM: "strombom"}
+
+
+class Controller(Protocol):
+    """What every kind of controller gives the engines."""
+
+    kind: ClassVar[int]
+
+    @property
+    def stack_size(self) -> int:
+        """The scratch values its rule needs (a program's stack)."""
+        ...
+
+    def engine_arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """Its code (int8) and arguments (float64), as its compiled rule reads them."""
+        ...
+
+
+@dataclass(frozen=True)
+class ControllerBatch:
+    """Several controllers packed for one engine call: controller i is of kind `kinds[i]`,
+    its code `code[code_starts[i]:code_starts[i + 1]]` and its arguments likewise."""
+
+    kinds: np.ndarray  # int64 (n,)
+    code: np.ndarray  # int8
+    code_starts: np.ndarray  # int64 (n + 1,)
+    arguments: np.ndarray  # float64
+    argument_starts: np.ndarray  # int64 (n + 1,)
+    stack_size: int
+
+    @classmethod
+    def of(cls, controllers: Sequence[Controller]) -> ControllerBatch:
+        """Pack `controllers` (at least one)."""
+        arrays = [controller.engine_arrays() for controller in controllers]
+        return cls(
+            np.array([controller.kind for controller in controllers], dtype=np.int64),
+            np.concatenate([code for code, _ in arrays]).astype(np.int8),
+            _starts([len(code) for code, _ in arrays]),
+            np.concatenate([arguments for _, arguments in arrays]).astype(np.float64),
+            _starts([len(arguments) for _, arguments in arrays]),
+            max(controller.stack_size for controller in controllers),
+        )
+
+
+def _starts(lengths: list[int]) -> np.ndarray:
+    starts = np.zeros(len(lengths) + 1, dtype=np.int64)
+    np.cumsum(lengths, out=starts[1:])
+    return starts

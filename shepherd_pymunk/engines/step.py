@@ -1,0 +1,79 @@
+"""The step order (docs/world.md#step-order), written once: every engine calls these.
+
+A step is: the dogs' forces from their controller (`controllers.forces.controller_forces`,
+or forces given from outside in the environments); `push`, the sheep's forces and every
+agent's acceleration with its speed cap; the move with the fence rule (`move_agents`, dogs
+first; the pymunk engine moves bodies with its solver instead, docs/world.md#the-pymunk-engine);
+and capture. `world_step` is the whole step after the dogs' forces.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..world.compiled import rule
+from ..world.geometry import V_DOG, V_SHEEP
+from ..world.rules import accelerate, capture, move, sheep_forces
+
+
+@rule
+def push(
+    c: np.ndarray,
+    fences: np.ndarray,
+    dogs: np.ndarray,
+    dog_velocity: np.ndarray,
+    dog_force: np.ndarray,
+    sheep: np.ndarray,
+    sheep_velocity: np.ndarray,
+    free: np.ndarray,
+    all_dogs: np.ndarray,
+    sheep_force: np.ndarray,
+    workspace: tuple[np.ndarray, np.ndarray],
+) -> None:
+    """Steps 2 and 3 given the dogs' forces: the force on every free sheep, then every dog
+    and free sheep accelerated, v += F dt within its speed cap. `all_dogs` is all True,
+    `sheep_force` scratch, `workspace` from `forces_workspace`."""
+    sheep_forces(c, fences, sheep, free, dogs, sheep_force, workspace)
+    accelerate(c, dog_velocity, dog_force, all_dogs, c[V_DOG])
+    accelerate(c, sheep_velocity, sheep_force, free, c[V_SHEEP])
+
+
+@rule
+def move_agents(
+    c: np.ndarray,
+    fences: np.ndarray,
+    dogs: np.ndarray,
+    dog_velocity: np.ndarray,
+    sheep: np.ndarray,
+    sheep_velocity: np.ndarray,
+    free: np.ndarray,
+    all_dogs: np.ndarray,
+    rng_state: np.ndarray,
+) -> None:
+    """Step 4: the dogs, then the free sheep, moved with the paper's fence rule."""
+    move(c, fences, dogs, dog_velocity, all_dogs, rng_state)
+    move(c, fences, sheep, sheep_velocity, free, rng_state)
+
+
+@rule
+def world_step(
+    c: np.ndarray,
+    fences: np.ndarray,
+    dogs: np.ndarray,
+    dog_velocity: np.ndarray,
+    dog_force: np.ndarray,
+    sheep: np.ndarray,
+    sheep_velocity: np.ndarray,
+    free: np.ndarray,
+    all_dogs: np.ndarray,
+    sheep_force: np.ndarray,
+    workspace: tuple[np.ndarray, np.ndarray],
+    rng_state: np.ndarray,
+    captured_at: np.ndarray,
+    frame: int,
+) -> int:
+    """Steps 2 to 5 given the dogs' forces: `push`, `move_agents`, then capture, recording
+    `frame` in `captured_at`. Returns how many sheep were captured."""
+    push(c, fences, dogs, dog_velocity, dog_force, sheep, sheep_velocity, free, all_dogs, sheep_force, workspace)
+    move_agents(c, fences, dogs, dog_velocity, sheep, sheep_velocity, free, all_dogs, rng_state)
+    return capture(c, sheep, sheep_velocity, free, captured_at, frame)

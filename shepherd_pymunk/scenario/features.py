@@ -1,0 +1,151 @@
+"""The feature table: every value a dog can read, in one place (docs/world.md#dog-features).
+
+Each feature group has a row: its terminal names, whether its values are points (an x and a
+y) or a number, the frame its points are given in, and the reach of its values. The engines'
+layout (`world.geometry`), the scenario's terminal names, the simplifier's ranges
+(`analysis.ranges`), the environments' observation spaces and the docs all read this table.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Literal
+
+if TYPE_CHECKING:
+    from .schema import Scenario
+
+#: Where a group's points are given: always as they are (`absolute`), or in the scenario's
+#: `feature_frame` (`scenario`: absolute, or relative to the dog).
+Frame = Literal["absolute", "scenario"]
+#: What bounds a group's values: the field, the field widened by the steering distance, or
+#: the dog's index among the dogs.
+Reach = Literal["field", "steering", "rank"]
+
+
+@dataclass(frozen=True)
+class FeatureGroup:
+    """One row of the feature table: a group of terminals the scenario enables by name."""
+
+    name: str
+    prefix: str  # a point's terminals are <prefix>_x and <prefix>_y; a number's is <prefix>
+    point: bool
+    frame: Frame
+    reach: Reach
+    per_other_dog: bool  # one point per other dog (other1, other2, ...)
+    meaning: str
+
+    def names(self, dog_count: int) -> list[str]:
+        """The group's terminal names in a world of `dog_count` dogs (empty: no other dog)."""
+        if not self.point:
+            return [self.prefix]
+        prefixes = [f"{self.prefix}{i}" for i in range(1, dog_count)] if self.per_other_dog else [self.prefix]
+        return [f"{prefix}_{axis}" for prefix in prefixes for axis in "xy"]
+
+
+FEATURE_TABLE: tuple[FeatureGroup, ...] = (
+    FeatureGroup("position", "dog", True, "absolute", "field", False, "the dog's own position"),
+    FeatureGroup("other_dogs", "other", True, "scenario", "field", True, "every other dog's position, in index order"),
+    FeatureGroup(
+        "nearest_free_sheep",
+        "nfs",
+        True,
+        "scenario",
+        "field",
+        False,
+        "the nearest free sheep ((W, H) when none is free)",
+    ),
+    FeatureGroup(
+        "centre_of_mass",
+        "com",
+        True,
+        "scenario",
+        "field",
+        False,
+        "the free sheep's centre of mass (or every sheep's, with centre_of_mass_over: all)",
+    ),
+    FeatureGroup(
+        "steering_point",
+        "steer",
+        True,
+        "scenario",
+        "steering",
+        False,
+        "steering_distance beyond the nearest free sheep, on the ray from the steering anchor",
+    ),
+    FeatureGroup("rank", "dog_rank", False, "absolute", "rank", False, "the dog's index among the dogs"),
+)
+
+#: The group names, in the engines' layout order.
+FEATURE_GROUPS = tuple(group.name for group in FEATURE_TABLE)
+_BY_NAME = {group.name: group for group in FEATURE_TABLE}
+
+
+@dataclass(frozen=True)
+class Feature:
+    """One terminal: its name, its group, its axis (None for a number) and its place in the layout."""
+
+    name: str
+    group: FeatureGroup
+    axis: Literal["x", "y"] | None
+    index: int
+
+
+def feature_group(name: str) -> FeatureGroup:
+    """The table's row of group `name`."""
+    return _BY_NAME[name]
+
+
+def layout(dog_count: int) -> list[Feature]:
+    """Every feature the engines compute for a dog among `dog_count`, enabled or not, in order."""
+    features: list[Feature] = []
+    for group in FEATURE_TABLE:
+        for name in group.names(dog_count):
+            axis = name[-1] if group.point else None
+            features.append(Feature(name, group, axis, len(features)))  # type: ignore[arg-type]
+    return features
+
+
+def all_feature_names(dog_count: int) -> list[str]:
+    """Every terminal the engines compute for a dog, in their fixed order (enabled or not)."""
+    return [feature.name for feature in layout(dog_count)]
+
+
+def feature_group_names(group: str, dog_count: int) -> list[str]:
+    """The terminal names of one feature group for a world with `dog_count` dogs."""
+    return _BY_NAME[group].names(dog_count)
+
+
+def feature_offsets(dog_count: int) -> dict[str, int]:
+    """Where each group starts in the layout (an empty group starts where the next does)."""
+    offsets, at = {}, 0
+    for group in FEATURE_TABLE:
+        offsets[group.name] = at
+        at += len(group.names(dog_count))
+    return offsets
+
+
+def enabled_features(scenario: Scenario) -> list[Feature]:
+    """The features the scenario's dogs read, in layout order (their index is the layout's)."""
+    enabled = set(scenario.features)
+    return [feature for feature in layout(scenario.dogs.count) if feature.group.name in enabled]
+
+
+def is_relative(feature: Feature, scenario: Scenario) -> bool:
+    """Whether the feature is a point given relative to the dog (point - own position)."""
+    return feature.group.point and feature.group.frame == "scenario" and scenario.feature_frame == "relative"
+
+
+def feature_bounds(feature: Feature, scenario: Scenario) -> tuple[float, float]:
+    """The values the feature can take, as exact bounds before rounding (docs/world.md#feature-ranges).
+
+    Positions lie in [0, W] or [0, H]; the steering point s further out on either side; the
+    rank in [0, dogs - 1]. A relative point p - d lies in [low - extent, high].
+    """
+    if feature.group.reach == "rank":
+        return 0.0, scenario.dogs.count - 1.0
+    extent = scenario.field.width if feature.axis == "x" else scenario.field.height
+    s = scenario.steering_distance
+    low, high = (-s, extent + s) if feature.group.reach == "steering" else (0.0, extent)
+    if is_relative(feature, scenario):
+        low -= extent
+    return low, high
