@@ -7,7 +7,9 @@ import argparse
 import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import NoReturn
+from typing import Any, NoReturn
+
+import numba
 
 from shepherd_pymunk.controllers.loading import BASELINES, load_controller
 from shepherd_pymunk.controllers.program import Program, ProgramError
@@ -67,6 +69,27 @@ def checked_episodes(episodes: int) -> int:
     return episodes
 
 
+def add_search_arguments(parser: argparse.ArgumentParser, *, dask: str) -> None:
+    """--generations G, --population P, --workers N and --dask ADDRESS (what `dask` says it
+    does there): how big a search is and where it runs. `search_overrides` reads the first two."""
+    parser.add_argument("--generations", type=int, metavar="G", help="generations of a run, the initial one included")
+    parser.add_argument("--population", type=int, metavar="P", help="population of a run")
+    parser.add_argument(
+        "--workers",
+        type=int,
+        metavar="N",
+        help=f"threads of the batch engine on this machine (1 to {numba.config.NUMBA_NUM_THREADS}; "
+        "default: all); results do not depend on it",
+    )
+    parser.add_argument("--dask", metavar="ADDRESS", help=f"{dask} (tcp://host:8786; needs the cluster extra)")
+
+
+def search_overrides(args: argparse.Namespace) -> dict[str, Any]:
+    """The scenario overrides of --generations and --population, those given."""
+    named = {"gp.generations": args.generations, "gp.population": args.population}
+    return {key: value for key, value in named.items() if value is not None}
+
+
 def add_controller_arguments(parser: argparse.ArgumentParser) -> None:
     """SCENARIO --controller X [--seed S] [--engine E]: what evaluate, replay and render run."""
     add_scenario_argument(parser)
@@ -116,6 +139,14 @@ class ControllerRequest:
     def title(self, episodes: int) -> str:
         """One line naming the controller, scenario, episodes, seed and engine."""
         return f"{self.name} on {self.scenario.name}: {episodes} episode(s), seed {self.seed}, {self.engine} engine"
+
+
+def study_status(failed: Sequence[object], hint: str) -> int:
+    """A study's exit status: 0, or 1 after a line naming the parts that failed (and `hint`)."""
+    if not failed:
+        return 0
+    print(f"failed: {', '.join(map(str, failed))} ({hint})")
+    return 1
 
 
 def run_command(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None = None) -> NoReturn:

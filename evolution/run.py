@@ -18,11 +18,19 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-import numba
-
 from shepherd_pymunk.scenario.schema import Scenario, load_scenario
 
-from .cli import EXIT_INTERRUPTED, UserError, add_engine_argument, add_scenario_argument, checked_seed, run_command
+from .cli import (
+    EXIT_INTERRUPTED,
+    UserError,
+    add_engine_argument,
+    add_scenario_argument,
+    add_search_arguments,
+    add_seed_argument,
+    checked_seed,
+    run_command,
+    search_overrides,
+)
 from .runs.rundir import read_scenario
 from .runs.runner import RunInterrupted, evolve
 
@@ -35,18 +43,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     add_scenario_argument(parser, optional=True, extra=" (optional with --resume: the run's own scenario.yaml)")
     parser.add_argument("--out", metavar="DIR", help="run directory (default: runs/<scenario-name>-<timestamp>)")
-    parser.add_argument("--generations", type=int, metavar="G", help="generations, the initial one included")
-    parser.add_argument("--population", type=int, metavar="P", help="population size")
-    parser.add_argument("--seed", type=int, metavar="S", help="the run's seed")
+    add_seed_argument(parser, "the run's seed")
     add_engine_argument(parser, "the engine that evaluates fitness")
-    parser.add_argument(
-        "--workers",
-        type=int,
-        metavar="N",
-        help=f"threads of the batch engine on this machine (1 to {numba.config.NUMBA_NUM_THREADS}; "
-        "default: all); results do not depend on it",
-    )
-    parser.add_argument("--dask", metavar="ADDRESS", help="evaluate on the Dask scheduler at ADDRESS (tcp://host:8786)")
+    add_search_arguments(parser, dask="evaluate on the Dask scheduler at ADDRESS")
     parser.add_argument(
         "--resume", nargs="?", const=True, metavar="DIR", help="continue the interrupted run in DIR (or in --out)"
     )
@@ -55,13 +54,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _overrides(args: argparse.Namespace) -> dict[str, Any]:
-    named = {
-        "gp.generations": args.generations,
-        "gp.population": args.population,
-        "seed": checked_seed(args.seed),
-        "engine": args.engine,
-    }
-    overrides = {key: value for key, value in named.items() if value is not None}
+    named = {"seed": checked_seed(args.seed), "engine": args.engine}
+    overrides = search_overrides(args) | {key: value for key, value in named.items() if value is not None}
     if args.dask:
         overrides.update({"parallel.backend": "dask", "parallel.address": args.dask})
     return overrides

@@ -1,14 +1,17 @@
 """Shared fixtures of the world's test suite: scenarios, their constant arrays, and one
 session-wide warm-up of the compiled kernel (numba compile time is the largest single
-cost of the suite, so it is paid once). Helpers that are not fixtures live in helpers.py."""
+cost of the suite, so it is paid once; a test file whose tests all run it says
+`pytestmark = pytest.mark.usefixtures("compiled")`). Helpers that are not fixtures live in
+helpers.py."""
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import SCENARIOS
+from helpers import SCENARIOS, TINY, write_scenario
 
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.engines.simulate import run_episodes
@@ -60,3 +63,9 @@ def world_of() -> Callable[[Scenario], tuple[np.ndarray, np.ndarray]]:
         return world_constants(scenario), inner_fences(scenario)
 
     return world
+
+
+@pytest.fixture
+def tiny_file(tmp_path: Path) -> Path:
+    """helpers.TINY as a scenario file in the test's folder."""
+    return write_scenario(tmp_path, TINY)

@@ -1,5 +1,6 @@
 """Helpers the test files share (imported as `from helpers import ...`; fixtures live in
-conftest.py): scenarios from keyword data, the three-dog world, random streams."""
+conftest.py): scenarios from keyword data, the small scenarios the command tests run, the
+three-dog world, random streams, what a run computed."""
 
 from __future__ import annotations
 
@@ -36,3 +37,29 @@ def write_scenario(folder: Path, data: dict[str, Any]) -> Path:
     path = folder / f"{data.get('name', 'small')}.yaml"
     path.write_text(yaml.safe_dump(data), encoding="utf-8")
     return path
+
+
+#: A run of a few seconds: what the command tests evolve (several times over, in a sweep).
+TINY: dict[str, Any] = {
+    "name": "tiny",
+    "simulation": {"steps": 60},
+    "episodes": 2,
+    "gp": {
+        "population": 8,
+        "generations": 3,
+        "final_episodes": 30,
+        "validation_episodes": 10,
+        "shared_episodes": True,
+        "tournament_size": 3,
+    },
+}
+
+
+def untimed(logbook: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Logbook rows without their timings: what two runs of the same search share."""
+    return [{key: value for key, value in row.items() if key != "seconds"} for row in logbook]
+
+
+def trace(state: Any) -> tuple[list[dict[str, Any]], list[str]]:
+    """What a run computed (an `evolution.State`): its logbook without timings, and its hall of fame."""
+    return untimed(state.logbook), [str(individual) for individual in state.hall_of_fame]

@@ -16,8 +16,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from helpers import make_scenario, write_scenario
+from helpers import TINY, make_scenario, trace, untimed, write_scenario
 
+from evolution import sweep
 from evolution.cli import EXIT_INTERRUPTED, run_command
 from evolution.gp.algorithm import COLUMNS, Evolution, State
 from evolution.gp.fitness import DaskBackend, LocalBackend, generation_fitness, validation_fitness
@@ -28,10 +29,13 @@ from evolution.runs.errors import RunError
 from evolution.runs.rundir import load_checkpoint
 from evolution.runs.runner import RunInterrupted
 from evolution.runs.runner import evolve as evolve_run
+from evolution.runs.versions import PACKAGES, versions
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
 from shepherd_pymunk.engines.simulate import simulate
 from shepherd_pymunk.scenario.schema import Scenario
 from shepherd_pymunk.world.rng import episode_seeds
+
+pytestmark = pytest.mark.usefixtures("compiled")  # every test here runs compiled code
 
 SMALL = {
     "simulation": {"steps": 100},
@@ -49,17 +53,6 @@ ENDLESS = {
     "gp": {"population": 30, "generations": 100_000, "final_episodes": 50, "validation_episodes": 20},
 }
 REPOSITORY = Path(__file__).resolve().parent.parent
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _warm(compiled: None) -> None:
-    """Every test here runs the compiled kernel."""
-
-
-def trace(state: State) -> tuple[list[dict], list[str]]:
-    """What a run computed: its logbook without timings, and its hall of fame."""
-    rows = [{k: v for k, v in row.items() if k != "seconds"} for row in state.logbook]
-    return rows, [str(individual) for individual in state.hall_of_fame]
 
 
 def evolve(scenario: Scenario, backend: object) -> State:
@@ -114,6 +107,20 @@ def test_a_dask_cluster_gives_the_local_result(
         )
     assert (run / "best.txt").read_text().strip() == reference_best
     assert yaml.safe_load((run / "scenario.yaml").read_text())["parallel"]["backend"] == "dask"
+
+
+@pytest.mark.parametrize("command", [main, sweep.main], ids=["run", "sweep"])
+def test_dask_without_the_cluster_extra_is_one_line(
+    command, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setitem(sys.modules, "distributed", None)  # `import distributed` raises ImportError
+    out = tmp_path / "out"
+    with pytest.raises(SystemExit) as exit_:
+        run_command(command, [str(write_scenario(tmp_path, TINY)), "--out", str(out), "--dask", "tcp://nowhere:8786"])
+    error = capsys.readouterr().err
+    assert exit_.value.code == 2
+    assert error == 'error: --dask needs the cluster extra: pip install "shepherd-gp[cluster]"\n'
+    assert not out.exists()
 
 
 def test_the_elite_is_carried_and_measured_again(small: Scenario) -> None:
@@ -176,6 +183,7 @@ def test_the_run_directory(tmp_path: Path, capsys: pytest.CaptureFixture[str], r
     assert [list(row) for row in json.loads((run / "logbook.json").read_text())] == [list(COLUMNS)] * 4
     summary = json.loads((run / "summary.json").read_text())
     assert summary["seed"] == 7 and summary["best_fitness"]["episodes"] == 50
+    assert summary["versions"] == versions() and set(summary["versions"]) == {"python", *PACKAGES}
     simplified = (run / "best_simplified.txt").read_text().strip()
     assert summary["best_simplified_program"] == simplified and summary["best_simplified_verified"] == 1000
     assert summary["best_simplified_size"] == len(program_from_text(simplified, loaded_scenario(run)))
@@ -224,10 +232,7 @@ def uninterrupted(folder: Path, generations: int) -> Path:
 def assert_same_run(run: Path, reference: Path) -> None:
     for name in ("best.txt", "halloffame.txt"):
         assert (run / name).read_text() == (reference / name).read_text()
-    rows = [{k: v for k, v in row.items() if k != "seconds"} for row in json.loads((run / "logbook.json").read_text())]
-    expected = [
-        {k: v for k, v in row.items() if k != "seconds"} for row in json.loads((reference / "logbook.json").read_text())
-    ]
+    rows, expected = (untimed(json.loads((path / "logbook.json").read_text())) for path in (run, reference))
     assert rows == expected
     summary, reference_summary = (json.loads((path / "summary.json").read_text()) for path in (run, reference))
     assert summary["best_fitness"] == reference_summary["best_fitness"]

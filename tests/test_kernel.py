@@ -30,16 +30,13 @@ from shepherd_pymunk.world.rules import (
     spawn,
 )
 
+pytestmark = pytest.mark.usefixtures("compiled")  # every test here runs compiled code
+
 #: Drives each dog toward its steering point, pushed apart from the next dog: reads every group.
 MULTI_DOG_PROGRAM = (
     "pair(add(sub(steer_x, dog_x), mul(0.05, sub(dog_x, other1_x))), "
     "qif(com_y, dog_y, sub(steer_y, dog_y), sub(nfs_y, other2_y)))"
 )
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _warm(compiled: None) -> None:
-    """Every test here runs the compiled kernel."""
 
 
 def run(

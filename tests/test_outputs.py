@@ -9,30 +9,15 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import pytest
-from helpers import write_scenario
 
 from evolution import paper, render, replay, run
 from evolution.cli import run_command
 from shepherd_pymunk.outputs import atomic
 
-SMALL = {
-    "name": "small",
-    "simulation": {"steps": 50},
-    "episodes": 2,
-    "gp": {"population": 8, "generations": 2, "final_episodes": 20, "validation_episodes": 10},
-}
+pytestmark = pytest.mark.usefixtures("compiled")  # every test here runs compiled code
+
 # A folder nobody may create anything in, not even root.
 UNWRITABLE = Path("/sys/shepherd-gp-test")
-
-
-@pytest.fixture(autouse=True)
-def _warm(compiled: None) -> None:
-    """The commands run the compiled kernel."""
-
-
-@pytest.fixture
-def scenario(tmp_path: Path) -> Path:
-    return write_scenario(tmp_path, SMALL)
 
 
 def failure(main: Callable[[Sequence[str] | None], int], argv: list[str], capsys: pytest.CaptureFixture[str]) -> str:
@@ -62,20 +47,20 @@ def outputs(tmp_path: Path) -> dict[str, tuple[Path, str]]:
 
 @pytest.mark.parametrize("case", ["existing file", "under a file", "unwritable folder"])
 def test_a_run_folder_that_cannot_be_written(
-    case: str, tmp_path: Path, scenario: Path, capsys: pytest.CaptureFixture[str]
+    case: str, tmp_path: Path, tiny_file: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out, words = outputs(tmp_path)[case]
     before = files_below(tmp_path)
-    error = failure(run.main, [str(scenario), "--out", str(out), "--quiet"], capsys)
+    error = failure(run.main, [str(tiny_file), "--out", str(out), "--quiet"], capsys)
     assert str(out) in error and words in error
     assert files_below(tmp_path) == before
 
 
-def test_a_run_folder_holding_another_run(tmp_path: Path, scenario: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_a_run_folder_holding_another_run(tmp_path: Path, tiny_file: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "run"
-    assert run.main([str(scenario), "--out", str(out), "--quiet"]) == 0
+    assert run.main([str(tiny_file), "--out", str(out), "--quiet"]) == 0
     before = {name: (out / name).read_bytes() for name in ("best.txt", "logbook.json", "summary.json")}
-    error = failure(run.main, [str(scenario), "--out", str(out), "--quiet"], capsys)
+    error = failure(run.main, [str(tiny_file), "--out", str(out), "--quiet"], capsys)
     assert f"{out}: already holds a run" in error
     assert before == {name: (out / name).read_bytes() for name in before}
 
@@ -84,7 +69,7 @@ def test_a_run_folder_holding_another_run(tmp_path: Path, scenario: Path, capsys
 def test_a_full_disk(
     failing_write: int,
     tmp_path: Path,
-    scenario: Path,
+    tiny_file: Path,
     capsys: pytest.CaptureFixture[str],
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
@@ -101,7 +86,7 @@ def test_a_full_disk(
 
     monkeypatch.setattr(atomic.os, "fsync", fsync)
     out = tmp_path / "run"
-    error = failure(run.main, [str(scenario), "--out", str(out), "--quiet"], capsys)
+    error = failure(run.main, [str(tiny_file), "--out", str(out), "--quiet"], capsys)
     assert "No space left on device" in error and str(out) in error
     assert not [name for name in files_below(tmp_path) if name.endswith(".tmp")]
     if failing_write > 1:
@@ -112,7 +97,7 @@ def test_a_full_disk(
 @pytest.mark.parametrize("case", ["existing folder", "under a file", "unwritable folder"])
 @pytest.mark.parametrize("command", ["replay", "render"])
 def test_a_recording_or_picture_that_cannot_be_written(
-    command: str, case: str, tmp_path: Path, scenario: Path, capsys: pytest.CaptureFixture[str]
+    command: str, case: str, tmp_path: Path, tiny_file: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     suffix = ".rrd" if command == "replay" else ".png"
     a_file = tmp_path / "a-file"
@@ -125,7 +110,7 @@ def test_a_recording_or_picture_that_cannot_be_written(
     }[case]
     main = replay.main if command == "replay" else render.main
     before = files_below(tmp_path)
-    error = failure(main, [str(scenario), "--controller", "simple-dog", "--out", str(out)], capsys)
+    error = failure(main, [str(tiny_file), "--controller", "simple-dog", "--out", str(out)], capsys)
     assert str(out) in error and words in error
     assert files_below(tmp_path) == before
 

@@ -9,6 +9,8 @@ from pathlib import Path
 import pytest
 
 from evolution import paper
+from evolution.runs.versions import versions
+from evolution.studies import reproduction
 from evolution.studies.experiments import Experiment
 from evolution.studies.report import CONTROLLERS, FIGURES, VARIANTS
 
@@ -27,6 +29,7 @@ def test_quick_run_writes_every_file(quick_report: Path) -> None:
     for name in ("REPORT.md", "results.json", *FIGURES):
         path = quick_report / name
         assert path.is_file() and path.stat().st_size > 0, name
+    assert json.loads((quick_report / "results.json").read_text())["versions"] == versions()
     recordings = list((quick_report / "runs").rglob("best.rrd"))
     assert len(recordings) == 7  # split-dog; one dog and three dogs: six functions, four, the improved search
 
@@ -54,7 +57,7 @@ def test_every_table_is_filled(quick_report: Path) -> None:
 def test_results_are_reproducible_and_resume_skips_finished(quick_report: Path, monkeypatch) -> None:
     before = json.loads((quick_report / "results.json").read_text())
     ran = []
-    monkeypatch.setattr(paper.Paper, "baseline", lambda self, experiment: ran.append(experiment) or {})
+    monkeypatch.setattr(reproduction.Paper, "baseline", lambda self, experiment: ran.append(experiment) or {})
     assert paper.main(["--quick", "--out", str(quick_report), "--seed", "3", "--resume"]) == 0
     assert ran == []
     after = json.loads((quick_report / "results.json").read_text())
@@ -65,11 +68,11 @@ def test_one_failure_keeps_the_others(tmp_path: Path, monkeypatch) -> None:
     def broken(self, experiment: Experiment) -> dict:
         raise RuntimeError(f"{experiment.name} broke")
 
-    monkeypatch.setattr(paper.Paper, "baseline", broken)
+    monkeypatch.setattr(reproduction.Paper, "baseline", broken)
     monkeypatch.setattr(
-        paper,
+        reproduction,
         "QUICK",
-        paper.Sizes(episodes=20, one_dog=(6, 2), three_dogs=(6, 1), split_generations=1, validation_episodes=5),
+        reproduction.Sizes(episodes=20, one_dog=(6, 2), three_dogs=(6, 1), split_generations=1, validation_episodes=5),
     )
     out = tmp_path / "report"
     assert paper.main(["--quick", "--out", str(out)]) == 1

@@ -22,15 +22,12 @@ from shepherd_pymunk.controllers.loading import feature_index, program_from_text
 from shepherd_pymunk.controllers.program import ProgramError, evaluate
 from shepherd_pymunk.scenario.schema import Scenario, all_feature_names
 
+pytestmark = pytest.mark.usefixtures("compiled")  # every test here runs compiled code
+
 ONE_DOG = Scenario()
 THREE_DOGS = make_scenario(**MULTI_DOG)
 LANGUAGES = {id(ONE_DOG): language(ONE_DOG), id(THREE_DOGS): language(THREE_DOGS)}
 SPECIAL = [0.0, -0.0, 1.0, -1.0, 1e308, -1e308, 1e-308, float("inf"), float("-inf"), float("nan")]
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _warm(compiled: None) -> None:
-    """The agreement tests call the compiled evaluator."""
 
 
 @st.composite

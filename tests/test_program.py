@@ -23,6 +23,8 @@ from shepherd_pymunk.controllers.program import (
 from shepherd_pymunk.scenario.schema import Scenario, all_feature_names
 from shepherd_pymunk.world.rng import next_u64
 
+pytestmark = pytest.mark.usefixtures("compiled")  # every test here runs compiled code
+
 #: The one-dog layout (all groups are computed; the default scenario enables four).
 LAYOUT = all_feature_names(1)  # dog_x, dog_y, nfs_x, nfs_y, com_x, com_y, steer_x, steer_y
 INDEX = feature_index(Scenario())
@@ -41,11 +43,6 @@ def run(
     program = parse_program(text, index)
     stack = np.empty(program.stack_size)
     return evaluate(program.code, program.code_args, features, stack, rng(seed))
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _warm(compiled: None) -> None:
-    """Every test here calls the compiled evaluator."""
 
 
 # --- operator semantics, by hand ---

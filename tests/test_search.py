@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from deap import tools
-from helpers import SCENARIOS, make_scenario
+from helpers import SCENARIOS, make_scenario, trace
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -21,6 +21,8 @@ from evolution.gp.primitives import Individual, constant_node, language, tree_fr
 from evolution.gp.selection import EpsilonLexicase, double_tournament
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
 from shepherd_pymunk.scenario.schema import GP, ScenarioError, load_scenario
+
+pytestmark = pytest.mark.usefixtures("compiled")  # every test here runs compiled code
 
 # Every option at once, small.
 SEARCH = {
@@ -41,17 +43,6 @@ SEARCH = {
         "tournament_size": 3,
     },
 }
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _warm(compiled: None) -> None:
-    """Every test here runs the compiled kernel."""
-
-
-def trace(state) -> tuple[list[dict], list[str]]:
-    """What a run computed: its logbook without timings, and its hall of fame."""
-    rows = [{k: v for k, v in row.items() if k != "seconds"} for row in state.logbook]
-    return rows, [str(individual) for individual in state.hall_of_fame]
 
 
 # --- the paper's configuration is today's, bit for bit ---

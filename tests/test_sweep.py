@@ -8,35 +8,15 @@ import statistics
 from pathlib import Path
 
 import pytest
-from helpers import make_scenario, write_scenario
+from helpers import TINY, make_scenario
 
 from evolution import evolve, sweep
 from evolution.cli import run_command
+from evolution.runs.versions import versions
+from evolution.studies import sweeps
 from evolution.sweep import parse_seeds
 
-TINY = {
-    "name": "tiny",
-    "simulation": {"steps": 60},
-    "episodes": 2,
-    "gp": {
-        "population": 8,
-        "generations": 3,
-        "final_episodes": 30,
-        "validation_episodes": 10,
-        "shared_episodes": True,
-        "tournament_size": 3,
-    },
-}
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _warm(compiled: None) -> None:
-    """Every test here runs the compiled kernel."""
-
-
-@pytest.fixture
-def scenario(tmp_path: Path) -> Path:
-    return write_scenario(tmp_path, TINY)
+pytestmark = pytest.mark.usefixtures("compiled")  # every test here runs compiled code
 
 
 @pytest.mark.parametrize("text, seeds", [("0-3", [0, 1, 2, 3]), ("5", [5]), ("0,2, 7-8", [0, 2, 7, 8])])
@@ -45,16 +25,16 @@ def test_seeds(text: str, seeds: list[int]) -> None:
 
 
 @pytest.mark.parametrize("text", ["3-1", "a", "1,1", "-2", ""])
-def test_bad_seeds_are_one_line(text: str, scenario: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_bad_seeds_are_one_line(text: str, tiny_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit) as exit_:
-        run_command(sweep.main, [str(scenario), "--seeds", text, "--out", str(tmp_path / "s")])
+        run_command(sweep.main, [str(tiny_file), "--seeds", text, "--out", str(tmp_path / "s")])
     error = capsys.readouterr().err
     assert exit_.value.code == 2 and error.count("\n") == 1 and "--seeds" in error
 
 
-def test_a_sweep_is_each_seeds_run(scenario: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_a_sweep_is_each_seeds_run(tiny_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "sweep"
-    assert sweep.main([str(scenario), "--seeds", "1-2", "--out", str(out)]) == 0
+    assert sweep.main([str(tiny_file), "--seeds", "1-2", "--out", str(out)]) == 0
     rows = list(csv.DictReader((out / "sweep.csv").open()))
     assert [int(row["seed"]) for row in rows] == [1, 2] and all(row["status"] == "ok" for row in rows)
     data = json.loads((out / "sweep.json").read_text())
@@ -62,32 +42,33 @@ def test_a_sweep_is_each_seeds_run(scenario: Path, tmp_path: Path, capsys: pytes
         alone = evolve(make_scenario(**TINY).with_overrides(seed=int(row["seed"])), tmp_path / f"alone-{row['seed']}")
         assert float(row["mean"]) == alone.fitness.mean and row["best_program"] == alone.best_text
         assert len(entry["curve"]) == 3 and float(row["cpu_seconds"]) > 0
+    assert data["versions"] == versions() and data["versions"]["numba"]
     assert data["summary"]["median"] == statistics.median(float(row["mean"]) for row in rows)
     assert (out / "sweep.png").read_bytes()[:4] == b"\x89PNG"
     assert "median" in capsys.readouterr().out
     with pytest.raises(SystemExit) as exit_:  # not again without --resume
-        run_command(sweep.main, [str(scenario), "--seeds", "1-2", "--out", str(out)])
+        run_command(sweep.main, [str(tiny_file), "--seeds", "1-2", "--out", str(out)])
     assert exit_.value.code == 2
 
 
 def test_resume_finishes_what_is_missing_and_a_failed_seed_keeps_the_others(
-    scenario: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+    tiny_file: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     out = tmp_path / "sweep"
-    real = sweep.run_seed
+    real = sweeps.run_seed
 
     def broken(scenario_, seed, out_, workers):
         if seed == 4:
             raise RuntimeError("seed 4 broke")
         return real(scenario_, seed, out_, workers)
 
-    monkeypatch.setattr(sweep, "run_seed", broken)
-    assert sweep.main([str(scenario), "--seeds", "3-4", "--out", str(out)]) == 1
+    monkeypatch.setattr(sweeps, "run_seed", broken)
+    assert sweep.main([str(tiny_file), "--seeds", "3-4", "--out", str(out)]) == 1
     first = json.loads((out / "sweep.json").read_text())
     assert [entry["status"] for entry in first["seeds"]] == ["ok", "failed: RuntimeError: seed 4 broke"]
     assert first["summary"]["failed"] == [4]
-    monkeypatch.setattr(sweep, "run_seed", real)
-    assert sweep.main([str(scenario), "--seeds", "3-4", "--out", str(out), "--resume"]) == 0
+    monkeypatch.setattr(sweeps, "run_seed", real)
+    assert sweep.main([str(tiny_file), "--seeds", "3-4", "--out", str(out), "--resume"]) == 0
     second = json.loads((out / "sweep.json").read_text())
     assert second["seeds"][0]["best_program"] == first["seeds"][0]["best_program"]
     assert second["seeds"][1]["status"] == "ok"

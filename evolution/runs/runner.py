@@ -29,6 +29,7 @@ from ..gp.algorithm import Evolution, GenerationCallback, State
 from ..gp.fitness import Backend, DaskBackend, LocalBackend, final_fractions
 from ..gp.operators import Breeding, node_depths
 from ..gp.primitives import Individual, encode
+from .cluster import connect
 from .errors import RunError
 from .progress import RunProgress
 from .recording import RunRecording
@@ -45,6 +46,7 @@ from .rundir import (
     write_scenario,
     write_summary,
 )
+from .versions import versions
 
 # Episodes on which the simplified best program is checked against the best, bit for bit.
 SIMPLIFICATION_EPISODES = 1_000
@@ -95,6 +97,7 @@ class RunSummary:
     seconds: float  # evolution and final measure, over every session of the run
     evolution_seconds: float
     final_seconds: float
+    versions: dict[str, str | None]  # Python's, the libraries' and this package's (versions.py)
 
     def to_json(self) -> dict[str, Any]:
         """The summary as plain data, as summary.json stores it."""
@@ -198,14 +201,7 @@ def _scenario_backend(scenario: Scenario, workers: int | None, cleanup: ExitStac
     """The backend the scenario's `parallel` section asks for; a Dask client is closed by `cleanup`."""
     if scenario.parallel.backend == "local":
         return LocalBackend(scenario, workers)
-    if workers is not None:
-        raise RunError("workers: applies to this machine; a Dask cluster's size is its workers'")
-    from dask.distributed import Client
-
-    try:
-        client = Client(scenario.parallel.address, timeout="10s")
-    except (OSError, TimeoutError) as error:
-        raise RunError(f"cannot reach the Dask scheduler at {scenario.parallel.address}: {error}") from None
+    client = connect(scenario.parallel.address, workers)
     cleanup.callback(client.close)
     return DaskBackend(scenario, client)
 
@@ -290,6 +286,7 @@ class _Run:
             seconds=state.seconds + final_seconds,
             evolution_seconds=state.seconds,
             final_seconds=final_seconds,
+            versions=versions(),
         )
         write_best(self.run, best)
         write_best_simplified(self.run, summary.best_simplified_program)

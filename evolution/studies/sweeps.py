@@ -1,0 +1,285 @@
+"""A seed sweep: one evolution per seed, and how the results spread (`python -m evolution.sweep`).
+
+Each seed's run goes to `DIR/seed-<s>/` through `evolution.evolve`: one after another on
+this machine, side by side on a Dask cluster (`dask=ADDRESS`; each worker runs whole
+evolutions and must see DIR). After each generation the run's best-of-generation program
+is noted, so that at the end each seed's curve can be measured: every generation's best on
+`CURVE_EPISODES` validation episodes. The folder gets `sweep.csv` and `sweep.json` (per
+seed: the best's mean and SE over gp.final_episodes fresh episodes, the first generation
+whose best beat simple-dog and the paper, wall and CPU seconds, size; the versions of what
+ran it) and `sweep.png`. Killed, `resume=True` continues each unfinished run; a failed seed
+is reported and the others kept (attempts.py).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import statistics
+import time
+from contextlib import ExitStack
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from matplotlib.figure import Figure
+
+from shepherd_pymunk.controllers.loading import load_controller, program_from_text
+from shepherd_pymunk.outputs.atomic import check_writable, prepare_folder, write_text_atomic
+from shepherd_pymunk.scenario.schema import Scenario
+
+from ..gp.algorithm import State
+from ..gp.fitness import Backend, LocalBackend, validation_fitness
+from ..runs.cluster import connect
+from ..runs.errors import RunError
+from ..runs.figures import save_figure
+from ..runs.rundir import SUMMARY, holds_run
+from ..runs.runner import evolve
+from ..runs.versions import versions
+from .attempts import Failure, attempt
+from .experiments import PAPER_ONE_DOG, PAPER_THREE_DOGS
+
+if TYPE_CHECKING:
+    from distributed import Client
+
+CURVE_EPISODES = 200
+BESTS = "generation_bests.txt"  # in each run folder: the best program of every generation
+CPU = "cpu_seconds.json"  # in each run folder: the CPU time the run has taken so far
+COLUMNS = (
+    "seed",
+    "status",
+    "mean",
+    "sem",
+    "episodes",
+    "beat_simple_dog",
+    "beat_paper",
+    "wall_seconds",
+    "cpu_seconds",
+    "best_size",
+    "best_program",
+)
+
+
+@dataclass
+class SeedResult:
+    """One seed's run, as sweep.csv and sweep.json hold it."""
+
+    seed: int
+    status: str  # ok, or failed: the error
+    mean: float | None = None
+    sem: float | None = None
+    episodes: int | None = None
+    beat_simple_dog: int | None = None  # first generation whose best beat simple-dog (None: never)
+    beat_paper: int | None = None
+    wall_seconds: float | None = None
+    cpu_seconds: float | None = None
+    best_size: int | None = None
+    best_program: str | None = None
+    curve: list[float] | None = None  # each generation's best on CURVE_EPISODES episodes
+
+
+def paper_target(scenario: Scenario) -> float:
+    """What the paper reports for an evolved controller with this many dogs."""
+    return (PAPER_ONE_DOG if scenario.dogs.count == 1 else PAPER_THREE_DOGS)[0]
+
+
+class _Notes:
+    """A generation callback keeping a run's best-of-generation programs and CPU time on disk,
+    so that a resumed run still knows them."""
+
+    def __init__(self, run: Path) -> None:
+        self.bests_path, self.cpu_path = run / BESTS, run / CPU
+        self.bests = self.bests_path.read_text(encoding="utf-8").splitlines() if self.bests_path.exists() else []
+        self.cpu = json.loads(self.cpu_path.read_text())["cpu_seconds"] if self.cpu_path.exists() else 0.0
+        self.clock = time.process_time()
+
+    def __call__(self, state: State) -> None:
+        del self.bests[state.generation :]  # generations a killed run is about to redo
+        self.bests.append(str(state.best))
+        write_text_atomic(self.bests_path, "".join(f"{text}\n" for text in self.bests))
+        self.save_cpu()
+
+    def save_cpu(self) -> None:
+        """Add the CPU time since the last note to the run's total."""
+        now = time.process_time()
+        self.cpu += now - self.clock
+        self.clock = now
+        write_text_atomic(self.cpu_path, json.dumps({"cpu_seconds": self.cpu}) + "\n")
+
+
+def run_seed(scenario: Scenario, seed: int, out: Path, workers: int | None) -> SeedResult:
+    """Evolve (or finish) the seed's run and measure its curve; the seed's result."""
+    scenario = scenario.with_overrides(seed=seed)
+    run = out / f"seed-{seed}"
+    notes = _Notes(run)
+    finished = (run / SUMMARY).is_file()  # re-finishing a run costs no CPU of the run's own
+    result = evolve(scenario, run, workers=workers, resume=holds_run(run), on_generation=[notes])
+    if not finished:
+        notes.save_cpu()
+    backend: Backend = LocalBackend(scenario, workers)
+    programs = [program_from_text(text, scenario) for text in notes.bests]
+    # A run evolved elsewhere (`evolution.run`) into the sweep's folder has no notes: no curve.
+    curve = validation_fitness(backend, scenario, programs, CURVE_EPISODES, seed).tolist() if programs else []
+    simple = validation_fitness(backend, scenario, [load_controller("simple-dog", scenario)], CURVE_EPISODES, seed)[0]
+    fitness = result.fitness
+
+    def first_above(level: float) -> int | None:
+        return next((generation for generation, value in enumerate(curve) if value > level), None)
+
+    return SeedResult(
+        seed,
+        "ok",
+        fitness.mean,
+        fitness.sem,
+        fitness.episodes,
+        first_above(simple),
+        first_above(paper_target(scenario)),
+        result.summary.seconds,
+        notes.cpu,
+        result.summary.best_size,
+        result.best_text,
+        curve,
+    )
+
+
+def write_outputs(out: Path, scenario: Scenario, results: list[SeedResult], simple_dog: float) -> str:
+    """sweep.csv, sweep.json and sweep.png; the summary line."""
+    rows = [asdict(result) for result in results]
+    text = io.StringIO()
+    writer = csv.DictWriter(text, fieldnames=COLUMNS, extrasaction="ignore", lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    write_text_atomic(out / "sweep.csv", text.getvalue())
+    ok = [result.mean for result in results if result.mean is not None]
+    paper = paper_target(scenario)
+    summary = {
+        "scenario": scenario.name,
+        "seeds": [result.seed for result in results],
+        "median": statistics.median(ok) if ok else None,
+        "minimum": min(ok) if ok else None,
+        "maximum": max(ok) if ok else None,
+        "simple_dog": simple_dog,
+        "paper": paper,
+        "beat_simple_dog": sum(value > simple_dog for value in ok),
+        "beat_paper": sum(value >= paper for value in ok),
+        "failed": [result.seed for result in results if result.status != "ok"],
+    }
+    data = {"summary": summary, "versions": versions(), "seeds": rows}
+    write_text_atomic(out / "sweep.json", json.dumps(data, indent=1) + "\n")
+    save_figure(sweep_figure(scenario, results, simple_dog, paper), out / "sweep.png")
+    if not ok:
+        return f"{scenario.name}: no seed finished"
+    return (
+        f"{scenario.name}, seeds {summary['seeds'][0]}-{summary['seeds'][-1]}: median {summary['median']:.3f}, "
+        f"minimum {summary['minimum']:.3f}, maximum {summary['maximum']:.3f}; "
+        f"{summary['beat_simple_dog']}/{len(ok)} beat simple-dog ({simple_dog:.3f}), "
+        f"{summary['beat_paper']}/{len(ok)} reach the paper ({paper:.3f})"
+    )
+
+
+def sweep_figure(scenario: Scenario, results: list[SeedResult], simple_dog: float, paper: float) -> Figure:
+    """Each seed's curve of the best (on CURVE_EPISODES episodes), and the final fitnesses
+    as points beside the paper's and simple-dog's lines."""
+    figure = Figure(figsize=(9, 4.5), dpi=100)
+    curves, finals = figure.subplots(1, 2, gridspec_kw={"width_ratios": [3, 1]}, sharey=True)
+    ok = [result for result in results if result.mean is not None]
+    for place, result in enumerate(ok):
+        (line,) = curves.plot(
+            range(len(result.curve or [])), result.curve or [], linewidth=0.9, label=f"seed {result.seed}"
+        )
+        finals.errorbar([place], [result.mean], yerr=[result.sem], fmt="o", color=line.get_color())
+    for axes in (curves, finals):
+        axes.axhline(paper, color="black", linestyle="--", linewidth=0.8, label=f"paper {paper:.3f}")
+        axes.axhline(simple_dog, color="grey", linestyle=":", linewidth=0.8, label=f"simple-dog {simple_dog:.3f}")
+        axes.grid(alpha=0.3)
+    curves.set(
+        xlabel="generation",
+        ylabel=f"best of generation ({CURVE_EPISODES} episodes)",
+        ylim=(0, 1),
+        title=f"{scenario.name}: {len(results)} seeds",
+    )
+    curves.legend(fontsize=7, ncol=2, loc="lower right")
+    finals.set(
+        xticks=range(len(ok)),
+        xticklabels=[str(result.seed) for result in ok],
+        xlabel="seed",
+        xlim=(-0.5, max(len(ok), 1) - 0.5),
+        title=f"final ({ok[0].episodes if ok else 0} episodes)",
+    )
+    figure.tight_layout()
+    return figure
+
+
+@dataclass(frozen=True)
+class SweepOutcome:
+    """A finished sweep: each seed's result, simple-dog's fitness and the summary line."""
+
+    results: list[SeedResult]
+    simple_dog: float
+    line: str
+
+    @property
+    def failed(self) -> list[int]:
+        """The seeds whose run failed."""
+        return [result.seed for result in self.results if result.status != "ok"]
+
+
+def run_sweep(
+    scenario: Scenario,
+    seeds: list[int],
+    out: Path,
+    *,
+    workers: int | None = None,
+    dask: str | None = None,
+    resume: bool = False,
+) -> SweepOutcome:
+    """Evolve `scenario` once per seed into `out` (here, or on the Dask scheduler at `dask`),
+    then write sweep.csv, sweep.json and sweep.png. RunError for a folder that already holds
+    a sweep unless `resume`; RunInterrupted on Ctrl-C, after saving what the runs had."""
+    check_writable(out, folder=True)
+    started = (out / "sweep.json").exists() or any(holds_run(out / f"seed-{seed}") for seed in seeds)
+    if started and not resume:
+        raise RunError(f"--out: {out} already holds a sweep; continue it with --resume or choose another folder")
+    with ExitStack() as cleanup:
+        client = cleanup.enter_context(connect(dask, workers)) if dask is not None else None
+        prepare_folder(out)
+        print(f"sweeping {scenario.name} over seeds {_seeds_text(seeds)} into {out}", flush=True)
+        results = _run_all(scenario, seeds, out, workers, client)
+    backend = LocalBackend(scenario, workers)
+    simple_dog = float(
+        validation_fitness(
+            backend, scenario, [load_controller("simple-dog", scenario)], scenario.gp.final_episodes, scenario.seed
+        )[0]
+    )
+    return SweepOutcome(results, simple_dog, write_outputs(out, scenario, results, simple_dog))
+
+
+def _seeds_text(seeds: list[int]) -> str:
+    return f"{seeds[0]}-{seeds[-1]}" if seeds == list(range(seeds[0], seeds[-1] + 1)) else ",".join(map(str, seeds))
+
+
+def _run_all(
+    scenario: Scenario, seeds: list[int], out: Path, workers: int | None, client: Client | None
+) -> list[SeedResult]:
+    if client is not None:
+        futures = [client.submit(_guarded, scenario, seed, out.absolute(), None, pure=False) for seed in seeds]
+        return client.gather(futures)
+    results = []
+    for seed in seeds:
+        results.append(_guarded(scenario, seed, out, workers))
+        result = results[-1]
+        print(
+            f"seed {seed}: " + (f"{result.mean:.3f} +- {result.sem:.3f}" if result.status == "ok" else result.status),
+            flush=True,
+        )
+    return results
+
+
+def _guarded(scenario: Scenario, seed: int, out: Path, workers: int | None) -> SeedResult:
+    """run_seed, with a failure reported as the seed's result instead of ending the sweep."""
+    result = attempt(lambda: run_seed(scenario, seed, out, workers))
+    if isinstance(result, Failure):
+        write_text_atomic(out / f"seed-{seed}.error.txt", result.traceback)
+        return SeedResult(seed, f"failed: {result.error}")
+    return result
