@@ -4,6 +4,8 @@ three-dog world, random streams, what a run computed."""
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -30,6 +32,11 @@ def make_scenario(**data: Any) -> Scenario:
 def rng(seed: int) -> np.ndarray:
     """A fresh one-element SplitMix64 state, as the rule functions take it."""
     return np.array([seed], dtype=np.uint64)
+
+
+def python_output(code: str, *args: str) -> str:
+    """What `python -c code args...` prints, run in a fresh interpreter (it must succeed)."""
+    return subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, check=True).stdout
 
 
 def write_scenario(folder: Path, data: dict[str, Any]) -> Path:

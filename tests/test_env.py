@@ -6,14 +6,12 @@ from __future__ import annotations
 
 import re
 import shutil
-import subprocess
-import sys
 
 import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
-from helpers import SCENARIOS, make_scenario
+from helpers import SCENARIOS, make_scenario, python_output
 from pettingzoo.test import parallel_api_test
 
 from shepherd_pymunk.controllers.loading import load_controller
@@ -249,7 +247,7 @@ def test_rgb_array_renders_a_frame_and_rerun_writes_the_episodes(tmp_path) -> No
 
 def test_the_package_imports_without_gymnasium() -> None:
     code = "import sys; sys.modules['gymnasium'] = None; import shepherd_pymunk; print('ok')"
-    assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout == "ok\n"
+    assert python_output(code) == "ok\n"
 
 
 def test_the_readme_environment_examples_run(tmp_path, monkeypatch) -> None:

@@ -206,6 +206,11 @@ def command(*args: str) -> list[str]:
     return [sys.executable, "-m", "evolution.run", *args]
 
 
+def run_the_command(*args: str, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
+    """`python -m evolution.run args...` to its end, its output captured."""
+    return subprocess.run(command(*args), cwd=REPOSITORY, capture_output=True, text=True, timeout=120, env=env)
+
+
 def stop_midway(arguments: list[str], run: Path, signal_number: int) -> tuple[subprocess.CompletedProcess, int]:
     """Start the command on an endless run, send `signal_number` once a checkpoint exists,
     wait, and return the process and the latest generation its checkpoint holds."""
@@ -286,13 +291,7 @@ def test_a_finished_run_can_be_extended(tmp_path: Path) -> None:
 
 def test_a_bad_gp_section_is_refused_in_one_line(tmp_path: Path) -> None:
     scenario = write_scenario(tmp_path, {"name": "bad", "gp": {"population": 1}})
-    result = subprocess.run(
-        command(str(scenario), "--out", str(tmp_path / "run")),
-        cwd=REPOSITORY,
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    result = run_the_command(str(scenario), "--out", str(tmp_path / "run"))
     assert result.returncode == 2
     assert result.stderr.count("\n") == 1 and result.stderr.startswith("error: ") and "gp.population" in result.stderr
     assert not (tmp_path / "run").exists()
@@ -337,14 +336,7 @@ def test_a_run_directory_is_not_overwritten_nor_resumed_with_other_settings(
 
 
 def test_help() -> None:
-    result = subprocess.run(
-        command("--help"),
-        cwd=REPOSITORY,
-        capture_output=True,
-        text=True,
-        timeout=120,
-        env={**os.environ, "COLUMNS": "120"},
-    )
+    result = run_the_command("--help", env={**os.environ, "COLUMNS": "120"})
     for option in (
         "--out",
         "--generations",

@@ -6,14 +6,12 @@ from __future__ import annotations
 
 import json
 import pickle
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 from deap import gp
-from helpers import MULTI_DOG, make_scenario, rng
+from helpers import MULTI_DOG, make_scenario, python_output, rng
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -152,8 +150,7 @@ def test_individuals_unpickle_in_another_process(tmp_path: Path) -> None:
         "print(json.dumps([str(trees[0]), trees[0].fitness.values[0], trees[1].fitness.valid,\n"
         "                  program.ops.tolist(), program.args.tolist()]))\n"
     )
-    output = subprocess.run([sys.executable, "-c", script, str(path)], capture_output=True, text=True, check=True)
-    text, fitness, valid, ops, args = json.loads(output.stdout)
+    text, fitness, valid, ops, args = json.loads(python_output(script, str(path)))
     expected = encode(tree, lang)
     assert (text, fitness, valid) == (str(tree), 0.625, False)
     assert ops == expected.ops.tolist() and args == expected.args.tolist()

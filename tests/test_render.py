@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import python_output
 from PIL import Image
 
 from evolution import render
@@ -59,7 +58,7 @@ def test_mp4_without_ffmpeg_says_so(tmp_path: Path, trajectories: Trajectories) 
 
 def test_drawing_does_not_import_rerun() -> None:
     code = "import sys, shepherd_pymunk.pictures.render, shepherd_pymunk.pictures.policy; print('rerun' in sys.modules)"
-    assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout == "False\n"
+    assert python_output(code) == "False\n"
 
 
 def test_a_still_of_several_dogs(tmp_path: Path) -> None:

@@ -98,11 +98,7 @@ def _controllers(path: Path, experiments: Mapping[str, Any]) -> None:
         capsize=3,
         label="paper",
     )
-    axes.set_xticks(list(positions), [name.replace(", ", ",\n") for name in names], rotation=15)
-    axes.set(ylabel="mean captured fraction", ylim=(0, 1), title="Evaluated fitness (paper's Figure 3)")
-    axes.legend()
-    figure.tight_layout()
-    save_figure(figure, path, dpi=100)
+    _save_bars(path, figure, [name.replace(", ", ",\n") for name in names], "Evaluated fitness (paper's Figure 3)")
 
 
 def _adaptability(path: Path, experiments: Mapping[str, Any]) -> None:
@@ -122,8 +118,14 @@ def _adaptability(path: Path, experiments: Mapping[str, Any]) -> None:
             capsize=3,
             label=controller,
         )
-    axes.set_xticks(range(len(variants)), [variant_label(v) for v in variants], rotation=15)
-    axes.set(ylabel="mean captured fraction", ylim=(0, 1), title="Changed conditions (paper's Figure 4)")
+    _save_bars(path, figure, [variant_label(v) for v in variants], "Changed conditions (paper's Figure 4)")
+
+
+def _save_bars(path: Path, figure: Figure, labels: list[str], title: str) -> None:
+    """Label a bar chart of captured fractions (one group of bars per label) and save it."""
+    (axes,) = figure.axes
+    axes.set_xticks(range(len(labels)), labels, rotation=15)
+    axes.set(ylabel="mean captured fraction", ylim=(0, 1), title=title)
     axes.legend()
     figure.tight_layout()
     save_figure(figure, path, dpi=100)
