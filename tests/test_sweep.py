@@ -72,3 +72,17 @@ def test_resume_finishes_what_is_missing_and_a_failed_seed_keeps_the_others(
     second = json.loads((out / "sweep.json").read_text())
     assert second["seeds"][0]["best_program"] == first["seeds"][0]["best_program"]
     assert second["seeds"][1]["status"] == "ok"
+
+
+def test_a_sweep_on_dask_is_the_local_sweep(tiny_file: Path, tmp_path: Path) -> None:
+    from distributed import LocalCluster
+
+    local, remote = tmp_path / "local", tmp_path / "dask"
+    assert sweep.main([str(tiny_file), "--seeds", "5", "--out", str(local)]) == 0
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+        assert (
+            sweep.main([str(tiny_file), "--seeds", "5", "--out", str(remote), "--dask", cluster.scheduler_address]) == 0
+        )
+    here, there = (json.loads((out / "sweep.json").read_text())["seeds"] for out in (local, remote))
+    assert [entry["best_program"] for entry in there] == [entry["best_program"] for entry in here]
+    assert [entry["curve"] for entry in there] == [entry["curve"] for entry in here]
