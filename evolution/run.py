@@ -5,7 +5,8 @@ run. Every generation is checkpointed in the run directory (see rundir.py); `--r
 continues an interrupted run and ends exactly where the uninterrupted run would have.
 
 On a cluster: start a scheduler (`dask scheduler`) and workers (`dask worker
-tcp://HOST:8786 --nthreads 1`, each in an environment where this project is installed;
+tcp://HOST:8786 --nthreads 1`, each in an environment where this project is installed with
+the cluster extra, `pip install "shepherd-gp[cluster]"`;
 one thread per worker, since the batch engine already uses every core the worker has),
 then pass `--dask tcp://HOST:8786` or set `parallel: {backend: dask, address: ...}`.
 """

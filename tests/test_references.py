@@ -143,3 +143,10 @@ def test_the_checker_catches_a_wrong_anchor_a_missing_file_and_the_retired_name(
     ]
     guide = (tmp_path / "docs" / "guide.md").read_text()
     assert heading_anchors(guide) == {"the-guide", "fence-rule", "fence-rule-1"}
+
+
+def test_every_experiment_names_a_scenario_file_and_the_sweeps_folder_exists() -> None:
+    from evolution.studies.experiments import EXPERIMENTS, SCENARIOS, SWEEP_FOLDER
+
+    assert SCENARIOS == REPOSITORY / "scenarios" and SWEEP_FOLDER.is_dir()
+    assert [e.name for e in EXPERIMENTS if not (SCENARIOS / e.scenario).is_file()] == []
