@@ -15,7 +15,7 @@ from typing import Any, Literal
 from shepherd_pymunk.scenario.loading import changed_settings, load_scenario
 from shepherd_pymunk.scenario.schema import Scenario
 
-REPOSITORY = Path(__file__).resolve().parent.parent
+REPOSITORY = Path(__file__).resolve().parents[2]  # evolution/studies/ -> the repository
 SCENARIOS = REPOSITORY / "scenarios"
 ONE_DOG_FEATURES = Scenario.model_fields["features"].default  # what simple-dog reads
 
