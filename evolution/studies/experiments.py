@@ -14,7 +14,7 @@ from typing import Any, Literal
 
 from shepherd_pymunk.scenario.schema import Scenario, changed_settings, load_scenario
 
-REPOSITORY = Path(__file__).resolve().parent.parent
+REPOSITORY = Path(__file__).resolve().parents[2]
 SCENARIOS = REPOSITORY / "scenarios"
 ONE_DOG_FEATURES = Scenario.model_fields["features"].default  # what simple-dog reads
 
