@@ -228,7 +228,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--quick",
         action="store_true",
-        help="small populations, few generations and episodes: the same code path in ~2 minutes",
+        help="small populations, few generations and episodes: the same code path at a fraction of the cost",
     )
     add_seed_argument(parser, "seed of every experiment (default 1)")
     parser.add_argument("--resume", action="store_true", help="keep finished experiments in --out and run the rest")

@@ -43,7 +43,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--workers",
         type=int,
         metavar="N",
-        help=f"threads of the batch engine on this machine (1 to {numba.config.NUMBA_NUM_THREADS}; "
+        help="threads of the batch engine on this machine (1 to numba's NUMBA_NUM_THREADS, its cores; "
         "default: all); results do not depend on it",
     )
     parser.add_argument("--dask", metavar="ADDRESS", help="evaluate on the Dask scheduler at ADDRESS (tcp://host:8786)")

@@ -252,14 +252,15 @@ def test_the_package_imports_without_gymnasium() -> None:
     assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout == "ok\n"
 
 
-def test_the_readme_environment_examples_run(tmp_path, monkeypatch) -> None:
-    text = (SCENARIOS.parent / "README.md").read_text(encoding="utf-8")
-    section = text[text.index("## Environments") : text.index("### A learned dog")]
+def test_the_environments_page_examples_run(tmp_path, monkeypatch) -> None:
+    """The examples of docs/environments.md above its PPO section run as written."""
+    text = (SCENARIOS.parent / "docs" / "environments.md").read_text(encoding="utf-8")
+    section = text[: text.index("## A learned dog")]
     examples = re.findall(r"```python\n(.*?)```", section, flags=re.DOTALL)
     assert len(examples) == 3
     shutil.copytree(SCENARIOS, tmp_path / "scenarios")
     monkeypatch.chdir(tmp_path)
     namespace: dict = {}
     for example in examples:  # each goes on from the one before, as a reader would
-        exec(compile(example, "README.md environments", "exec"), namespace)
+        exec(compile(example, "docs/environments.md", "exec"), namespace)
     assert namespace["observations"]["dog_0"].shape == (len(namespace["dogs"].env.layout.feature_names),)
