@@ -18,8 +18,6 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-import numba
-
 from shepherd_pymunk.scenario.schema import Scenario, load_scenario
 
 from .cli import EXIT_INTERRUPTED, UserError, add_engine_argument, add_scenario_argument, checked_seed, run_command

@@ -1,5 +1,5 @@
 # The paper's one-dog experiment (scenarios/paper/one_dog.yaml) with the search that works
-# better (README, "Beyond the paper's search"; docs/sweeps/one_dog/): the dog also sees the
+# better (docs/results/search.md; docs/sweeps/one_dog/): the dog also sees the
 # flock's centre of mass and the steering point, and sees every point relative to itself
 # (so "go to the steering point" is pair(steer_x, steer_y)); every individual of a
 # generation meets the same episodes (identical programs run once); tournaments of 7.

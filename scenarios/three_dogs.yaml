@@ -1,5 +1,5 @@
 # The paper's three-dog experiment (scenarios/paper/three_dogs.yaml) with the search that
-# works better (README, "Beyond the paper's search"; docs/sweeps/three_dogs/): every dog
+# works better (docs/results/search.md; docs/sweeps/three_dogs/): every dog
 # also sees its rank among the dogs, so the one program they share can give them different
 # roles, and sees every point relative to itself; every individual of a generation meets
 # the same episodes (identical programs run once); tournaments of 7; the four functions of

@@ -298,7 +298,7 @@ def test_the_start_is_the_kernels_start(dogs: int) -> None:
 @pytest.mark.slow
 def test_simple_dog_captures_as_many_sheep_as_in_the_kernel() -> None:
     # The one documented departure: pymunk's fence contact instead of the paper's reset rule
-    # costs simple-dog about 0.02 of captured fraction (README). The issue bounds the
+    # costs simple-dog 0.004 to 0.012 of captured fraction (docs/world.md#the-pymunk-engine). The issue bounds the
     # difference at 0.04. With 1,000 pymunk and 10,000 kernel episodes its standard error is
     # about 0.008, so a correct engine stays inside the bound by over two standard errors,
     # while a broken capture, sensor or fence moves the mean by far more.

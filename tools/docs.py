@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import shlex
 import sys
 from collections.abc import Sequence
@@ -80,19 +81,20 @@ one of the baselines `simple-dog`, `rand-dog`, `strombom` ([programs.md](program
 # ---------------------------------------------------------------------------------------
 # The scenario keys: what each means. A key's `Field(description=...)` in the schema, where
 # there is one, takes precedence; every key of the schema must have one or the other.
+# `(world:anchor)` is a link to that section of docs/world.md (written so in this file, which
+# lives in tools/, so that tests/test_references.py checks the links in the generated pages).
 
 SECTIONS = {
-    "": "The experiment as a whole, and what the dogs see ([Dog features](world.md#dog-features)).",
-    "field": "The fenced field ([Field and pen](world.md#field-and-pen)).",
-    "pen": "The pen ([Field and pen](world.md#field-and-pen)).",
-    "sheep": "The flock ([Spawn](world.md#spawn), [Sheep forces](world.md#sheep-forces)).",
-    "dogs": "The dogs ([Spawn](world.md#spawn), [Dog features](world.md#dog-features)).",
-    "forces": "The paper's force parameters ([Sheep forces](world.md#sheep-forces)).",
-    "simulation": "Time stepping ([Step order](world.md#step-order), [Fence rule](world.md#fence-rule)).",
-    "pymunk": "The pymunk engine only ([The pymunk engine](world.md#the-pymunk-engine)).",
-    "strombom": "The `strombom` controller ([strombom](world.md#strombom)).",
-    "gp": "The genetic program ([Genetic program](world.md#genetic-program), "
-    "[Search options](world.md#search-options)).",
+    "": "The experiment as a whole, and what the dogs see ([Dog features](world:dog-features)).",
+    "field": "The fenced field ([Field and pen](world:field-and-pen)).",
+    "pen": "The pen ([Field and pen](world:field-and-pen)).",
+    "sheep": "The flock ([Spawn](world:spawn), [Sheep forces](world:sheep-forces)).",
+    "dogs": "The dogs ([Spawn](world:spawn), [Dog features](world:dog-features)).",
+    "forces": "The paper's force parameters ([Sheep forces](world:sheep-forces)).",
+    "simulation": "Time stepping ([Step order](world:step-order), [Fence rule](world:fence-rule)).",
+    "pymunk": "The pymunk engine only ([The pymunk engine](world:the-pymunk-engine)).",
+    "strombom": "The `strombom` controller ([strombom](world:strombom)).",
+    "gp": "The genetic program ([Genetic program](world:genetic-program), [Search options](world:search-options)).",
     "parallel": "Where fitness evaluations run.",
     "recording": "What evolution records ([run-directory.md](run-directory.md)).",
 }
@@ -109,10 +111,10 @@ DESCRIPTIONS = {
     "pen.size": "the pen's side P",
     "sheep.count": "number of sheep N_s",
     "sheep.v_max": "top speed of a sheep v_s",
-    "sheep.spawn": "where sheep start: inside the field and not over the pen ([Spawn](world.md#spawn))",
+    "sheep.spawn": "where sheep start: inside the field and not over the pen ([Spawn](world:spawn))",
     "dogs.count": "number of dogs N_d (3 in the paper's multi-dog experiment)",
     "dogs.v_max": "top speed of a dog v_d",
-    "dogs.spawn": "where dogs start: inside the field ([Spawn](world.md#spawn))",
+    "dogs.spawn": "where dogs start: inside the field ([Spawn](world:spawn))",
     "forces.F_a": "constant attraction between sheep",
     "forces.F_r": "scale of the repulsion between sheep",
     "forces.F_d": "scale of a dog's push on a sheep",
@@ -124,10 +126,10 @@ DESCRIPTIONS = {
     "simulation.steps": "steps per episode T",
     "simulation.fence_jitter": "largest offset j of a fence reset (the authors' implementation); "
     "below half the pen and field",
-    "features": "the dogs' feature groups, the terminals a program may read ([Dog features](world.md#dog-features))",
+    "features": "the dogs' feature groups, the terminals a program may read ([Dog features](world:dog-features))",
     "steering_distance": "distance s of the steering point beyond the nearest free sheep",
     "steering_anchor": "where the steering ray starts: the entrance's midpoint or the pen's centre "
-    "([Several dogs](world.md#several-dogs))",
+    "([Several dogs](world:several-dogs))",
     "centre_of_mass_over": "which sheep the centre of mass averages: the free ones, or all (the captured at "
     "the pen's corner)",
     "feature_frame": "`absolute` (the paper's) or `relative`: every point a dog sees but its own position, "
@@ -247,7 +249,9 @@ def parser_of(name: str) -> argparse.ArgumentParser:
 
 
 def _cell(text: str) -> str:
-    return " ".join(text.split()).replace("|", "\\|")
+    """One line of a table cell, each `(world:anchor)` made a link to that section of world.md."""
+    text = re.sub(r"\(world:([\w-]+)\)", r"(world.md#\1)", " ".join(text.split()))
+    return text.replace("|", "\\|")
 
 
 def _invocation(action: argparse.Action) -> str:
@@ -372,7 +376,9 @@ def type_text(prop: dict[str, Any]) -> str:
     kind = prop.get("type", "")
     if kind == "array":
         items = prop.get("items", {})
-        return "list of " + (", ".join(f"`{value}`" for value in items["enum"]) if "enum" in items else type_text(items))
+        if "enum" in items:
+            return "list of " + ", ".join(f"`{value}`" for value in items["enum"])
+        return "list of " + type_text(items)
     name = {"number": "number", "integer": "integer", "string": "text", "boolean": "true or false"}.get(kind, kind)
     if "pattern" in prop:
         name += " of letters, digits, `_ . -`"
@@ -394,7 +400,7 @@ def plain(value: Any) -> str:
 def _description(key: str, prop: dict[str, Any]) -> str:
     text = prop.get("description") or DESCRIPTIONS.get(key)
     if text is None:
-        raise KeyError(f"{key}: no description (add Field(description=...) in the schema or DESCRIPTIONS in tools/docs.py)")
+        raise KeyError(f"{key}: no description: add one to DESCRIPTIONS in tools/docs.py (or Field(description=...))")
     return text
 
 
@@ -430,7 +436,7 @@ def scenario_reference_page() -> str:
         if section != current:
             current = section
             title = "Top level" if not section else f"`{section}`"
-            lines += ["", f"## {title}", "", SECTIONS[section], "", "| key | type | default | meaning |"]
+            lines += ["", f"## {title}", "", _cell(SECTIONS[section]), "", "| key | type | default | meaning |"]
             lines.append("| --- | --- | --- | --- |")
         lines.append(
             f"| `{key}` | {_cell(type_text(prop))} | {_cell(_default_text(key, prop))} | "

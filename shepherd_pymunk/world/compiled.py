@@ -53,7 +53,7 @@ _CACHE_DIR = _cache_dir()
 # Threads that finish a parallel loop first sleep instead of spinning (unless the user says
 # otherwise), read by OpenMP when numba first starts its threads. The vector environment
 # runs one short parallel loop per step: on a shared machine a spinning thread takes the
-# core its sibling needs, and two threads stepped 40x slower than one (README, Performance).
+# core its sibling needs, and two threads stepped 40x slower than one (docs/results/performance.md).
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 
