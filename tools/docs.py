@@ -302,7 +302,8 @@ def command_section(name: str) -> str:
         if isinstance(action, argparse._HelpAction):
             continue
         required = " (required)" if action.required and action.option_strings else ""
-        lines.append(f"| `{_invocation(action)}` | {_cell(action.help or '')}{required} | {_default(action)} |")
+        help_text = re.sub(r"<(?=[A-Za-z/])", "&lt;", action.help or "")  # `<scenario>` is no HTML tag
+        lines.append(f"| `{_invocation(action)}` | {_cell(help_text)}{required} | {_default(action)} |")
     return "\n".join(lines) + "\n"
 
 
