@@ -9,8 +9,6 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, NoReturn
 
-import numba
-
 from shepherd_pymunk.controllers.loading import BASELINES, load_controller
 from shepherd_pymunk.controllers.program import Program, ProgramError
 from shepherd_pymunk.engines.episodes import EpisodeResults, Trajectories
@@ -79,7 +77,7 @@ def add_search_arguments(parser: argparse.ArgumentParser, *, dask: str) -> None:
         "--workers",
         type=int,
         metavar="N",
-        help=f"threads of the batch engine on this machine (1 to {numba.config.NUMBA_NUM_THREADS}; "
+        help="threads of the batch engine on this machine (1 to numba's NUMBA_NUM_THREADS, its cores; "
         "default: all); results do not depend on it",
     )
     parser.add_argument("--dask", metavar="ADDRESS", help=f"{dask} (tcp://host:8786; needs the cluster extra)")
