@@ -10,7 +10,9 @@ It writes:
 - docs/scenario-reference.md: every scenario key, its type, its default and what it means,
   from the pydantic schema (`shepherd_pymunk.scenario.schema.Scenario`);
 - the parameter table of docs/world.md, between `<!-- generated: paper-parameters -->` and
-  `<!-- end generated -->`: the paper's parameters with the schema's defaults.
+  `<!-- end generated -->`: the paper's parameters with the schema's defaults;
+- the feature table of docs/world.md#dog-features (`<!-- generated: feature-table -->`), from
+  `shepherd_pymunk.scenario.features`.
 
 tests/test_docs.py fails when a page differs from what this would write now.
 """
@@ -468,6 +470,24 @@ def paper_parameters_block() -> str:
     return "\n".join(lines) + "\n"
 
 
+def feature_table_block() -> str:
+    """The table of docs/world.md#dog-features, from the feature table (`scenario.features`)."""
+    from shepherd_pymunk.scenario.features import FEATURE_TABLE
+
+    reach = {"field": "[0, W] x [0, H]", "steering": "[-s, W + s] x [-s, H + s]", "rank": "[0, dogs - 1]"}
+    frame = {"absolute": "absolute", "scenario": "the scenario's `feature_frame`"}
+    lines = ["| group | terminals | frame | range (absolute) | meaning |", "| --- | --- | --- | --- | --- |"]
+    for group in FEATURE_TABLE:
+        if group.per_other_dog:
+            terminals = f"`{group.prefix}1_x`, `{group.prefix}1_y`, ..., `{group.prefix}{{N_d-1}}_y`"
+        else:
+            terminals = ", ".join(f"`{name}`" for name in group.names(1))
+        lines.append(
+            f"| `{group.name}` | {terminals} | {frame[group.frame]} | {reach[group.reach]} | {_cell(group.meaning)} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
 # ---------------------------------------------------------------------------------------
 # Pages
 
@@ -491,7 +511,12 @@ def generated_pages() -> dict[str, str]:
         "docs/commands.md": commands_page(),
         "docs/scenario-reference.md": scenario_reference_page(),
         "docs/world.md": replace_block(
-            world.read_text(encoding="utf-8"), "paper-parameters", paper_parameters_block(), "docs/world.md"
+            replace_block(
+                world.read_text(encoding="utf-8"), "paper-parameters", paper_parameters_block(), "docs/world.md"
+            ),
+            "feature-table",
+            feature_table_block(),
+            "docs/world.md",
         ),
     }
 

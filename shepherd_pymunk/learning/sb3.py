@@ -3,8 +3,8 @@
 SB3 has its own vector interface: flat float32 observations and actions, a list of info
 dicts, the last observation of an ended episode in its info's `terminal_observation`.
 `HerdingSB3VecEnv` adapts `HerdingVectorEnv` (features observations) to it, scaling each
-feature by the field's size so that the policy sees numbers of order 1; its actions are the
-dogs' forces, flattened.
+feature by the largest value the feature table lets it reach (`feature_scales`), so that
+the policy sees numbers of order 1; its actions are the dogs' forces, flattened.
 
     from stable_baselines3 import PPO
     from shepherd_pymunk.learning.sb3 import HerdingSB3VecEnv
@@ -21,7 +21,15 @@ import numpy as np
 from gymnasium import spaces
 from stable_baselines3.common.vec_env import VecEnv
 
+from ..scenario.features import enabled_features, feature_bounds
+from ..scenario.schema import Scenario
 from .env import HerdingVectorEnv, ScenarioLike
+
+
+def feature_scales(scenario: Scenario) -> np.ndarray:
+    """What each enabled feature is divided by for a policy: the largest magnitude the
+    feature table lets it reach (at least 1, so that a rank of one dog stays 0)."""
+    return np.array([max(1.0, *map(abs, feature_bounds(feature, scenario))) for feature in enabled_features(scenario)])
 
 
 class HerdingSB3VecEnv(VecEnv):
@@ -31,10 +39,7 @@ class HerdingSB3VecEnv(VecEnv):
         """Episodes from `seed` (default: the scenario's), as HerdingVectorEnv hands them out."""
         self.vector = HerdingVectorEnv(num_envs, scenario)
         single = self.vector.single_observation_space
-        field = self.vector.scenario.field
-        self.scale = np.array(
-            [field.width if name.endswith("_x") else field.height for name in self.vector.layout.feature_names]
-        )
+        self.scale = feature_scales(self.vector.scenario)
         size = int(np.prod(single.shape))
         observation_space = spaces.Box(-np.inf, np.inf, shape=(size,), dtype=np.float32)
         forces = self.vector.single_action_space
