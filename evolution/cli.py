@@ -15,13 +15,12 @@ from shepherd_pymunk.engines.episodes import EpisodeResults, Trajectories
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.outputs.atomic import OutputError
 from shepherd_pymunk.scenario.loading import load_scenario
-from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
+from shepherd_pymunk.scenario.schema import ENGINES, Scenario, ScenarioError
 
 from .runs.errors import RunError
 
 EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130
-ENGINES = ("kernel", "pymunk")
 
 
 class UserError(Exception):

@@ -36,12 +36,11 @@ from ..analysis.ranges import feature_ranges
 from ..engines.batch import EpisodeBatch, all_features, reset, step
 from ..engines.episodes import Trajectories
 from ..scenario.loading import load_scenario
-from ..scenario.schema import Scenario, ScenarioError, parse_scenario
+from ..scenario.schema import ENGINES, Scenario, ScenarioError, parse_scenario
 from ..world.geometry import build_world
 from ..world.rng import EpisodeSeeds
 
 OBSERVATIONS = ("features", "state")
-ENGINES = ("kernel", "pymunk")
 RENDER_FPS = 25
 
 
