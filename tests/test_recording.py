@@ -15,7 +15,13 @@ from evolution import replay
 from evolution.cli import run_command
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.engines.simulate import run_episodes
-from shepherd_pymunk.pictures.recording import CAPTURED_SHEEP, FREE_SHEEP, EvolutionRecording, record_episodes
+from shepherd_pymunk.pictures.recording import (
+    CAPTURED_SHEEP,
+    FREE_SHEEP,
+    EvolutionRecording,
+    drawn_sheep,
+    record_episodes,
+)
 from shepherd_pymunk.scenario.schema import Scenario, parse_scenario
 
 STEPS = 50
@@ -27,7 +33,18 @@ NEAR_PEN = {
     "dogs": {"spawn": {"x": [5, 50], "y": [55, 65]}},
 }
 ALL_FEATURES = ["position", "other_dogs", "nearest_free_sheep", "centre_of_mass", "steering_point"]
-EPISODE_ENTITIES = ["field/fences", "field/pen", "field/entrance", "sheep", "dogs", "dogs/velocity", "captured"]
+EPISODE_ENTITIES = [
+    "field/fences",
+    "field/pen",
+    "field/entrance",
+    "field/entrance/posts",
+    "field/labels",
+    "status",
+    "sheep",
+    "dogs",
+    "dogs/velocity",
+    "captured",
+]
 FEATURE_ENTITIES = ["features/nearest_free_sheep", "features/centre_of_mass", "features/steering_point"]
 RERUN = str(Path(sys.executable).with_name("rerun"))
 
@@ -91,15 +108,27 @@ def test_episode_recording_reads_back_as_the_trajectories(tmp_path: Path) -> Non
     for episode in range(2):
         steps, positions = temporal(chunks, f"/episode/{episode}/sheep", "Points2D:positions")
         assert list(steps) == list(range(STEPS + 1))
-        np.testing.assert_allclose(positions[chosen], trajectories.sheep[episode, chosen], rtol=1e-6, atol=1e-4)
+        drawn = drawn_sheep(scenario, trajectories, episode)
+        np.testing.assert_allclose(positions[chosen], drawn[chosen], rtol=1e-6, atol=1e-4)
+        free = trajectories.free(episode, chosen)
+        np.testing.assert_allclose(drawn[chosen][free], trajectories.sheep[episode, chosen][free])
+        in_pen = drawn[-1][~trajectories.free(episode, STEPS)]  # captured: each on its own place in the pen
+        pen = scenario.pen
+        assert ((in_pen > (pen.x, pen.y)) & (in_pen < (pen.x + pen.size, pen.y + pen.size))).all()
+        assert len({tuple(p) for p in in_pen}) == len(in_pen)
         _, colours = temporal(chunks, f"/episode/{episode}/sheep", "Points2D:colors")
         free = trajectories.free(episode, STEPS)
         packed = [(r << 24) | (g << 16) | (b << 8) | 0xFF for r, g, b in (FREE_SHEEP, CAPTURED_SHEEP)]
         assert colours[-1] == [packed[0] if f else packed[1] for f in free]
 
-        _, captured = temporal(chunks, f"/episode/{episode}/captured", "Scalars:scalars")
-        assert len(captured) == STEPS + 1
+        steps, captured = temporal(chunks, f"/episode/{episode}/captured", "Scalars:scalars")
+        held = [captured[np.searchsorted(steps, frame, side="right") - 1][0] for frame in range(STEPS + 1)]
+        assert held == list(trajectories.captured_count(episode)), "the plot's staircase, corner to corner"
         assert captured[-1][0] == results.fractions[episode] * scenario.sheep.count == results.captured[episode]
+        _, status = temporal(chunks, f"/episode/{episode}/status", "Points2D:labels")
+        assert status[-1] == [
+            f"captured {results.captured[episode]} / 8   (episode ends with {results.captured[episode]} / 8)"
+        ]
 
         _, dogs = temporal(chunks, f"/episode/{episode}/dogs", "Points2D:positions")
         _, strips = temporal(chunks, f"/episode/{episode}/features/nearest_free_sheep", "LineStrips2D:strips")
@@ -160,7 +189,7 @@ def test_evolution_recording_holds_statistics_and_replays(tmp_path: Path) -> Non
         steps, positions = temporal(chunks, f"/replay/{generation}/sheep", "Points2D:positions")
         latest = dict(zip(steps, positions))  # in logging order, as the viewer resolves a step
         assert sorted(latest) == list(range(STEPS + 1))
-        np.testing.assert_allclose(latest[STEPS], one.sheep[0, -1], atol=1e-4)
+        np.testing.assert_allclose(latest[STEPS], drawn_sheep(scenario, one, 0)[-1], atol=1e-4)
         assert f"/replay/{generation}/program" in chunks
     verified = subprocess.run([RERUN, "rrd", "verify", str(path)], capture_output=True, text=True, timeout=60)
     assert verified.returncode == 0, verified.stderr

@@ -13,6 +13,7 @@ from evolution import run
 from evolution.gp.streams import REPLAY_STREAM
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.pictures.recording import drawn_sheep
 from shepherd_pymunk.scenario.schema import load_scenario
 
 SCENARIO = """\
@@ -49,6 +50,7 @@ def test_best_recording_replays_the_best_program(recorded_run: Path) -> None:
     for episode in range(2):
         steps, positions = temporal(chunks, f"/episode/{episode}/sheep", "Points2D:positions")
         assert list(steps) == list(range(61))
-        np.testing.assert_allclose(positions[-1], expected.trajectories.sheep[episode, -1], atol=1e-4)
+        drawn = drawn_sheep(scenario, expected.trajectories, episode)  # type: ignore[arg-type]
+        np.testing.assert_allclose(positions[-1], drawn[-1], atol=1e-4)
         _, captured = temporal(chunks, f"/episode/{episode}/captured", "Scalars:scalars")
         assert captured[-1][0] == expected.captured[episode]

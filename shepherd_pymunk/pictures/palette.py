@@ -5,10 +5,12 @@ Recordings (Rerun) take them as they are; matplotlib pictures through `rgb`.
 
 from __future__ import annotations
 
-FREE_SHEEP = (225, 225, 225)
+# Recordings draw on FIELD; free and captured sheep stand out against it and each other.
+FIELD = (246, 244, 236)
+FREE_SHEEP = (30, 60, 160)
 CAPTURED_SHEEP = (80, 200, 120)
 DOG_COLOURS = ((255, 140, 0), (235, 70, 70), (90, 160, 255), (200, 100, 255))
-NEAREST_FREE_SHEEP = (255, 220, 0)
+NEAREST_FREE_SHEEP = (225, 180, 0)
 CENTRE_OF_MASS = (0, 210, 255)
 STEERING_POINT = (255, 0, 200)
 

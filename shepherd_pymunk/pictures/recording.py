@@ -10,9 +10,16 @@ Rerun's 2D views):
 
     scenario                                  TextDocument: title, legend, program, scenario
     episode/<i>/field/fences                  LineStrips2D, static: every fence
-    episode/<i>/field/pen                     Boxes2D, static: the pen's area
-    episode/<i>/field/entrance                LineStrips2D, static: the pen's open side
-    episode/<i>/sheep                         Points2D on `step`; instance s is sheep s throughout
+    episode/<i>/field/pen                     Image, static: the pen's area, filled (a 2 x 2 image
+                                              scaled to the pen by its Transform3D)
+    episode/<i>/field/entrance                LineStrips2D, static: the pen's open side, dashed,
+                                              between two posts
+    episode/<i>/field/labels                  Points2D, static: "pen" and "entrance (open)" beside
+                                              the geometry they name, never on it
+    episode/<i>/status                        Points2D on `step`: the captured count and the
+                                              episode's outcome, as a label above the field
+    episode/<i>/sheep                         Points2D on `step`; instance s is sheep s throughout;
+                                              a captured sheep is drawn in the pen (`drawn_sheep`)
     episode/<i>/dogs                          Points2D on `step`; instance d is dog d throughout
     episode/<i>/dogs/velocity                 Arrows2D on `step`
     episode/<i>/features/nearest_free_sheep   LineStrips2D on `step`: each dog to its nearest free sheep
@@ -20,15 +27,20 @@ Rerun's 2D views):
     episode/<i>/features/steering_point       Points2D on `step`, one per dog
     episode/<i>/strombom/target               Points2D on `step`, one per dog: a `strombom` dog's target,
                                               coloured and labelled by its mode (collect, drive, idle)
-    episode/<i>/captured                      Scalars on `step`: how many sheep are captured
+    episode/<i>/captured                      Scalars on `step`: how many sheep are captured, at
+                                              the first and last steps and either side of each change
 
 Step t of the `step` timeline is trajectory frame t: 0 is the start, t the state after step
-t. Features are drawn only for the feature groups the scenario enables (what the dog
-reads), and only while some sheep is free; a `strombom` controller's decisions likewise come
-from its own compiled rule on the recorded positions. An evolution recording holds `scenario`, the
-statistics `evolution/<group>/<name>` on the `generation` timeline, and each replay as an
-episode subtree at `replay/<generation>/...` with its program text at
-`replay/<generation>/program`.
+t. Sizes are field units, for the paper's 100 x 100 field, and scale with a larger or smaller
+one; a component that rarely changes (the sheep's colours, a label) is logged only at the
+steps where it changes, and the viewer shows its latest value. Features are drawn only for
+the feature groups the scenario enables (what the dog reads), and only while some sheep is
+free; a `strombom` controller's decisions likewise come from its own compiled rule on the
+recorded positions. An evolution recording holds `scenario`, the statistics
+`evolution/<group>/<name>` on the `generation` timeline, and each replay as an episode
+subtree at `replay/<generation>/...` with its program text at `replay/<generation>/program`;
+a replay's last frame (sheep, dogs, status) is also logged at
+its generation on the `generation` timeline, so the default view shows how it ended.
 """
 
 from __future__ import annotations
@@ -49,27 +61,58 @@ from ..outputs.atomic import atomic_output
 from ..scenario.schema import Scenario, dump_scenario
 from ..world.geometry import build_world, feature_offsets, fence_segments
 from ..world.rules import dog_features
-from .palette import CAPTURED_SHEEP, CENTRE_OF_MASS, DOG_COLOURS, FREE_SHEEP, NEAREST_FREE_SHEEP, STEERING_POINT
+from .palette import (
+    CAPTURED_SHEEP,
+    CENTRE_OF_MASS,
+    DOG_COLOURS,
+    FIELD,
+    FREE_SHEEP,
+    NEAREST_FREE_SHEEP,
+    STEERING_POINT,
+)
 
 STEP = "step"
 GENERATION = "generation"
 APPLICATION_ID = "shepherd-gp"
 
-FENCE = (190, 140, 80)
-ENTRANCE = (80, 200, 120)
-SHEEP_RADIUS, DOG_RADIUS, MARK_RADIUS, LINE_RADIUS = 0.8, 1.6, 0.7, 0.2
-MODE_COLOURS = ((150, 150, 150), (255, 80, 80), (60, 120, 255))  # strombom: idle, collect, drive
-# A velocity arrow reaches where the dog would be 3 steps on: one step is too short to see.
-VELOCITY_ARROW_STEPS = 3.0
-FIELD_MARGIN = 3.0
+FENCE = (120, 85, 50)
+PEN_FILL = (205, 225, 205, 255)
+ENTRANCE = (20, 140, 60)
+LABEL = (50, 50, 50)  # a label's text (a point of radius 0 only carries its label)
+# Radii and margins in field units for a 100 x 100 field; `_Sizes` scales them to the field.
+SHEEP_RADIUS, DOG_RADIUS, MARK_RADIUS, LINE_RADIUS = 0.65, 1.4, 0.9, 0.25
+ARROW_RADIUS, FENCE_RADIUS, ENTRANCE_RADIUS, POST_RADIUS = 0.45, 0.45, 0.3, 0.8
+FIELD_MARGIN = 6.0
+DASHES = 7  # the entrance is drawn as this many dashes: open, not a fence
+MODE_COLOURS = ((150, 150, 150), (220, 30, 120), (110, 60, 220))  # strombom: idle, collect, drive
+# A velocity arrow reaches where the dog would be 4 steps on: one step is too short to see.
+VELOCITY_ARROW_STEPS = 4.0
 
 LEGEND = (
-    f"Sheep: grey while free, green once captured (captured sheep sit at the pen's corner). "
-    f"Dogs: large points, each its own colour; arrows: velocity, drawn {VELOCITY_ARROW_STEPS:g} steps long. "
+    "Sheep: dark blue discs while free, green once captured; a captured sheep is drawn inside "
+    "the pen, in the column nearest to where it entered, rows filling from the entrance in the "
+    "order of capture (the world itself keeps captured sheep at the pen's corner). "
+    f"Dogs: large discs, each its own colour; arrows: velocity, drawn {VELOCITY_ARROW_STEPS:g} steps long. "
+    "Above the field: the captured count at this step and the episode's outcome. "
     "Features (the groups the scenario enables): yellow line to the nearest free sheep, "
-    "cyan centre of mass, magenta steering point. Green line: the pen's open entrance. "
-    "A strombom dog's target: red while it collects a straggler, blue while it drives the flock."
+    "cyan centre of mass, magenta steering point. Dashed green line between two posts: the "
+    "pen's open entrance. A strombom dog's target: pink while it collects a straggler, "
+    "violet while it drives the flock."
 )
+
+
+class _Sizes:
+    """The drawing's radii and margin for `scenario`'s field: the constants above, scaled."""
+
+    def __init__(self, scenario: Scenario) -> None:
+        scale = max(scenario.field.width, scenario.field.height) / 100.0
+        self.sheep, self.dog, self.mark, self.line = (
+            r * scale for r in (SHEEP_RADIUS, DOG_RADIUS, MARK_RADIUS, LINE_RADIUS)
+        )
+        self.arrow, self.fence, self.entrance, self.post = (
+            r * scale for r in (ARROW_RADIUS, FENCE_RADIUS, ENTRANCE_RADIUS, POST_RADIUS)
+        )
+        self.margin = FIELD_MARGIN * scale
 
 
 class RecordingError(RuntimeError):
@@ -89,8 +132,8 @@ def record_episodes(
     """Write every episode of `trajectories` to the Rerun file `path`, atomically; return the path.
 
     Assumes the trajectories come from `scenario` (same sheep, dogs and steps). Episode i
-    goes under `episode/<i>`; the default blueprint shows one 2D view per episode with the
-    captured-count plot and the scenario text beside them. `features` adds each dog's
+    goes under `episode/<i>`; the default blueprint shows one large 2D view per episode, as
+    tabs, with the captured-count plot and the scenario text beside them. `features` adds each dog's
     features, computed by the world's own rule from the recorded positions; a `strombom`
     `controller` adds its mode and target, from its own rule likewise.
     """
@@ -108,13 +151,8 @@ def record_episodes(
                 _log_strombom(recording, prefix, scenario, controller, trajectories, episode)
         views = [_field_view(prefix, f"episode {i}", scenario) for i, prefix in enumerate(prefixes)]
         recording.send_blueprint(
-            rrb.Blueprint(
-                rrb.Horizontal(
-                    rrb.Grid(*views),
-                    rrb.Vertical(_captured_plot(scenario, prefixes), _text_view("scenario")),
-                    column_shares=[3, 2],
-                ),
-                rrb.TimePanel(timeline=STEP),
+            _blueprint(
+                rrb.Tabs(*views, active_tab=0), [_captured_plot(scenario, prefixes), _text_view("scenario")], STEP
             )
         )
     return Path(path)
@@ -162,6 +200,7 @@ class EvolutionRecording:
             raise ValueError(f"a replay is one episode, got {trajectories.sheep.shape[0]}")
         prefix = f"replay/{generation}"
         _log_episode(self._recording, prefix, self.scenario, trajectories, 0, True, f"generation {generation}")
+        self._log_outcome(prefix, generation, trajectories)
         _log_text(self._recording, f"{prefix}/program", f"```\n{program_text}\n```")
         if generation not in self._replays:
             self._replays.append(generation)
@@ -196,29 +235,41 @@ class EvolutionRecording:
         else:
             self.abort()
 
+    def _log_outcome(self, prefix: str, generation: int, trajectories: Trajectories) -> None:
+        """The replay's last frame at `generation` on the `generation` timeline: the statistics'
+        timeline then shows how each replay ended (the `step` timeline plays it)."""
+        at = [rr.TimeColumn(GENERATION, sequence=[generation])]
+        count = trajectories.captured_count(0)
+        free = trajectories.free(0, trajectories.frames - 1)
+        sheep = rr.Points2D.columns(
+            positions=drawn_sheep(self.scenario, trajectories, 0)[-1],
+            colors=np.where(free[:, None], np.uint8(FREE_SHEEP), np.uint8(CAPTURED_SHEEP)),
+        )
+        self._recording.send_columns(f"{prefix}/sheep", at, sheep.partition([len(free)]))
+        dogs = trajectories.dogs[0, -1]
+        self._recording.send_columns(f"{prefix}/dogs", at, rr.Points2D.columns(positions=dogs).partition([len(dogs)]))
+        label = f"generation {generation}: {_status(count[-1], count[-1], self.scenario.sheep.count)}"
+        self._recording.send_columns(f"{prefix}/status", at, rr.Points2D.columns(labels=[label]))
+
     def _blueprint(self) -> rrb.Blueprint:
         groups = list(dict.fromkeys(group for group, _ in self._series))
         plots: list[rrb.View] = [
             rrb.TimeSeriesView(name=group, origin=rr.new_entity_path(["evolution", group])) for group in groups
         ]
-        plots.append(_text_view("scenario"))
         if not self._replays:
-            return rrb.Blueprint(rrb.Vertical(*plots), rrb.TimePanel(timeline=GENERATION))
+            return _blueprint(rrb.Vertical(*plots), [_text_view("scenario")], GENERATION)
         prefixes = [f"replay/{generation}" for generation in self._replays]
         tabs = [
             rrb.Vertical(
                 _field_view(prefix, f"generation {g}", self.scenario),
                 _text_view(f"{prefix}/program"),
-                row_shares=[4, 1],
+                row_shares=[6, 1],
                 name=f"generation {g}",
             )
             for g, prefix in zip(self._replays, prefixes)
         ]
-        plots.insert(len(groups), _captured_plot(self.scenario, prefixes))
-        return rrb.Blueprint(
-            rrb.Horizontal(rrb.Tabs(*tabs, active_tab=len(tabs) - 1), rrb.Vertical(*plots), column_shares=[3, 2]),
-            rrb.TimePanel(timeline=GENERATION),
-        )
+        side = [*plots, _captured_plot(self.scenario, prefixes), _text_view("scenario")]
+        return _blueprint(rrb.Tabs(*tabs, active_tab=len(tabs) - 1), side, GENERATION)
 
 
 @contextmanager
@@ -257,24 +308,46 @@ def _log_text(recording: rr.RecordingStream, entity: str, markdown: str) -> None
     recording.log(entity, rr.TextDocument(markdown, media_type=rr.MediaType.MARKDOWN), static=True)
 
 
-def _log_field(recording: rr.RecordingStream, prefix: str, scenario: Scenario) -> None:
+def _log_field(recording: rr.RecordingStream, prefix: str, scenario: Scenario, sizes: _Sizes) -> None:
     pen = scenario.pen
-    entrance = [(pen.x, pen.y + pen.size), (pen.x + pen.size, pen.y + pen.size)]
+    gap = pen.y + pen.size
     recording.log(
         f"{prefix}/field/fences",
-        rr.LineStrips2D(np.array(fence_segments(scenario)), colors=FENCE, radii=0.3),
+        rr.LineStrips2D(np.array(fence_segments(scenario)), colors=FENCE, radii=sizes.fence),
         static=True,
     )
     recording.log(
         f"{prefix}/field/pen",
-        rr.Boxes2D(
-            mins=[(pen.x, pen.y)], sizes=[(pen.size, pen.size)], colors=(*ENTRANCE, 70), radii=0.1, labels="pen"
-        ),
+        rr.Transform3D(translation=(pen.x, pen.y, 0.0), scale=(pen.size / 2, pen.size / 2, 1.0)),
         static=True,
     )
     recording.log(
+        f"{prefix}/field/pen",
+        rr.Image(np.full((2, 2, 4), PEN_FILL, dtype=np.uint8), color_model="RGBA", draw_order=-5.0),
+        static=True,
+    )
+    ends = np.linspace(pen.x, pen.x + pen.size, 2 * DASHES)
+    dashes = [[(ends[k], gap), (ends[k + 1], gap)] for k in range(0, 2 * DASHES - 1, 2)]
+    recording.log(
         f"{prefix}/field/entrance",
-        rr.LineStrips2D([entrance], colors=ENTRANCE, radii=0.25, labels="entrance (open)"),
+        rr.LineStrips2D(dashes, colors=ENTRANCE, radii=sizes.entrance),
+        static=True,
+    )
+    recording.log(
+        f"{prefix}/field/entrance/posts",
+        rr.Points2D([(pen.x, gap), (pen.x + pen.size, gap)], colors=ENTRANCE, radii=sizes.post),
+        static=True,
+    )
+    # Each label on an invisible point beside what it names: below the entrance, above the pen.
+    recording.log(
+        f"{prefix}/field/labels",
+        rr.Points2D(
+            [(pen.x + pen.size / 2, gap + 2.5 * sizes.post), (pen.x + pen.size / 2, pen.y + 2.0 * sizes.post)],
+            colors=LABEL,
+            radii=0.0,
+            labels=["entrance (open)", "pen"],
+            show_labels=True,
+        ),
         static=True,
     )
 
@@ -288,30 +361,38 @@ def _log_episode(
     features: bool,
     series_name: str,
 ) -> None:
-    """Log one episode's field, agents, features and captured count under `prefix`."""
+    """Log one episode's field, agents, features, status and captured count under `prefix`."""
     frames = trajectories.frames
+    sizes = _Sizes(scenario)
     steps = [rr.TimeColumn(STEP, sequence=np.arange(frames))]
-    sheep, dogs = trajectories.sheep[episode], trajectories.dogs[episode]
+    sheep, dogs = drawn_sheep(scenario, trajectories, episode), trajectories.dogs[episode]
     n_sheep, n_dogs = sheep.shape[1], dogs.shape[1]
     free = _free_track(trajectories, episode)
     dog_colours = np.array([DOG_COLOURS[d % len(DOG_COLOURS)] for d in range(n_dogs)], dtype=np.uint8)
 
-    _log_field(recording, prefix, scenario)
-    sheep_colours = np.where(free[..., None], np.uint8(FREE_SHEEP), np.uint8(CAPTURED_SHEEP))
-    recording.log(f"{prefix}/sheep", rr.Points2D.from_fields(radii=SHEEP_RADIUS), static=True)
+    _log_field(recording, prefix, scenario, sizes)
+    recording.log(f"{prefix}/sheep", rr.Points2D.from_fields(radii=sizes.sheep), static=True)
     recording.send_columns(
         f"{prefix}/sheep",
         steps,
-        rr.Points2D.columns(positions=sheep.reshape(-1, 2), colors=sheep_colours.reshape(-1, 3)).partition(
-            np.full(frames, n_sheep)
-        ),
+        rr.Points2D.columns(positions=sheep.reshape(-1, 2)).partition(np.full(frames, n_sheep)),
     )
-    recording.log(f"{prefix}/dogs", rr.Points2D.from_fields(radii=DOG_RADIUS, colors=dog_colours), static=True)
+    changed = _changes(trajectories.captured_count(episode))
+    sheep_colours = np.where(free[changed, :, None], np.uint8(FREE_SHEEP), np.uint8(CAPTURED_SHEEP))
+    recording.send_columns(
+        f"{prefix}/sheep",
+        [rr.TimeColumn(STEP, sequence=changed)],
+        rr.Points2D.columns(colors=sheep_colours.reshape(-1, 3)).partition(np.full(len(changed), n_sheep)),
+    )
+    _log_status(recording, prefix, scenario, trajectories, episode, sizes)
+    recording.log(f"{prefix}/dogs", rr.Points2D.from_fields(radii=sizes.dog, colors=dog_colours), static=True)
     recording.send_columns(
         f"{prefix}/dogs", steps, rr.Points2D.columns(positions=dogs.reshape(-1, 2)).partition(np.full(frames, n_dogs))
     )
     arrows = trajectories.dog_velocity[episode] * (scenario.simulation.dt * VELOCITY_ARROW_STEPS)
-    recording.log(f"{prefix}/dogs/velocity", rr.Arrows2D.from_fields(colors=dog_colours, radii=0.3), static=True)
+    recording.log(
+        f"{prefix}/dogs/velocity", rr.Arrows2D.from_fields(colors=dog_colours, radii=sizes.arrow), static=True
+    )
     recording.send_columns(
         f"{prefix}/dogs/velocity",
         steps,
@@ -320,11 +401,81 @@ def _log_episode(
         ),
     )
     if features:
-        _log_features(recording, prefix, scenario, trajectories, episode, steps, free)
+        _log_features(recording, prefix, scenario, trajectories, episode, steps, free, sizes)
+    count = trajectories.captured_count(episode)
+    corners = _corners(count)  # the plot's staircase needs only its corners
     recording.log(f"{prefix}/captured", rr.SeriesLines(names=series_name), static=True)
     recording.send_columns(
-        f"{prefix}/captured", steps, rr.Scalars.columns(scalars=trajectories.captured_count(episode).astype(np.float64))
+        f"{prefix}/captured",
+        [rr.TimeColumn(STEP, sequence=corners)],
+        rr.Scalars.columns(scalars=count[corners].astype(np.float64)),
     )
+
+
+def _changes(values: np.ndarray) -> np.ndarray:
+    """The frames at which `values` (one row per frame) differs from the frame before, and frame 0."""
+    values = values.reshape(len(values), -1)
+    return np.flatnonzero(np.r_[True, (values[1:] != values[:-1]).any(axis=1)])
+
+
+def _corners(count: np.ndarray) -> np.ndarray:
+    """The frames that draw the staircase of `count` exactly: the first and the last, and
+    either side of each step up."""
+    changed = _changes(count)[1:]
+    return np.unique(np.r_[0, changed - 1, changed, len(count) - 1])
+
+
+def _log_status(
+    recording: rr.RecordingStream,
+    prefix: str,
+    scenario: Scenario,
+    trajectories: Trajectories,
+    episode: int,
+    sizes: _Sizes,
+) -> None:
+    """The captured count and the outcome as a label above the field, at each step the count changes."""
+    count = trajectories.captured_count(episode)
+    changed = _changes(count)
+    entity = f"{prefix}/status"
+    recording.log(
+        entity,
+        rr.Points2D([(scenario.field.width / 2, -0.8 * sizes.margin)], colors=LABEL, radii=0.0, show_labels=True),
+        static=True,
+    )
+    recording.send_columns(
+        entity,
+        [rr.TimeColumn(STEP, sequence=changed)],
+        rr.Points2D.columns(labels=[_status(count[f], count[-1], scenario.sheep.count) for f in changed]),
+    )
+
+
+def _status(captured: int, final: int, sheep: int) -> str:
+    return f"captured {captured} / {sheep}   (episode ends with {final} / {sheep})"
+
+
+def drawn_sheep(scenario: Scenario, trajectories: Trajectories, episode: int) -> np.ndarray:
+    """Where the recording draws each sheep at each frame, float64 (frames, sheep, 2).
+
+    A free sheep is where it is. The world moves a captured sheep to the pen's corner (all of
+    them on one point); the drawing puts it in a slot of a grid inside the pen instead, from
+    its capture frame on: the free slot of the column nearest to where it entered (its
+    position at the frame before), rows filling from the entrance inward in capture order.
+    """
+    pen = scenario.pen
+    drawn = trajectories.sheep[episode].copy()
+    captured_at = trajectories.captured_at[episode]
+    side = int(np.ceil(np.sqrt(max(scenario.sheep.count, 1))))
+    spacing = pen.size / side
+    filled = np.zeros(side, dtype=np.int64)
+    for s in sorted(np.flatnonzero(captured_at >= 0), key=lambda s: (captured_at[s], s)):
+        frame = int(captured_at[s])
+        entered = drawn[max(frame - 1, 0), s, 0]
+        wanted = (entered - pen.x) / spacing - 0.5
+        column = min(np.flatnonzero(filled < side), key=lambda c: (abs(c - wanted), c))
+        row = filled[column]
+        filled[column] += 1
+        drawn[frame:, s] = (pen.x + (column + 0.5) * spacing, pen.y + pen.size - (row + 0.5) * spacing)
+    return drawn
 
 
 def _free_track(trajectories: Trajectories, episode: int) -> np.ndarray:
@@ -342,6 +493,7 @@ def _log_features(
     episode: int,
     steps: list[rr.TimeColumn],
     free: np.ndarray,
+    sizes: _Sizes,
 ) -> None:
     """Log the enabled features of every dog, at the frames where some sheep is free."""
     dogs = trajectories.dogs[episode]
@@ -358,16 +510,16 @@ def _log_features(
     if "nearest_free_sheep" in scenario.features:
         strips = np.stack([dogs[shown], at("nearest_free_sheep")], axis=2).reshape(-1, 2, 2)
         entity = f"{prefix}/features/nearest_free_sheep"
-        recording.log(entity, rr.LineStrips2D.from_fields(colors=NEAREST_FREE_SHEEP, radii=LINE_RADIUS), static=True)
+        recording.log(entity, rr.LineStrips2D.from_fields(colors=NEAREST_FREE_SHEEP, radii=sizes.line), static=True)
         recording.send_columns(entity, steps, rr.LineStrips2D.columns(strips=strips).partition(per_dog))
     if "centre_of_mass" in scenario.features:  # the same for every dog: one point
         entity = f"{prefix}/features/centre_of_mass"
-        recording.log(entity, rr.Points2D.from_fields(colors=CENTRE_OF_MASS, radii=MARK_RADIUS), static=True)
+        recording.log(entity, rr.Points2D.from_fields(colors=CENTRE_OF_MASS, radii=sizes.mark), static=True)
         centres = rr.Points2D.columns(positions=at("centre_of_mass")[:, 0])
         recording.send_columns(entity, steps, centres.partition(shown.astype(np.int64)))
     if "steering_point" in scenario.features:
         entity = f"{prefix}/features/steering_point"
-        recording.log(entity, rr.Points2D.from_fields(colors=STEERING_POINT, radii=MARK_RADIUS), static=True)
+        recording.log(entity, rr.Points2D.from_fields(colors=STEERING_POINT, radii=sizes.mark), static=True)
         recording.send_columns(
             entity, steps, rr.Points2D.columns(positions=at("steering_point").reshape(-1, 2)).partition(per_dog)
         )
@@ -414,26 +566,42 @@ def _log_strombom(
     modes, targets = strombom_track(scenario, controller, trajectories, episode)
     frames, n_dogs = modes.shape
     entity = f"{prefix}/strombom/target"
-    recording.log(entity, rr.Points2D.from_fields(radii=MARK_RADIUS), static=True)
+    recording.log(entity, rr.Points2D.from_fields(radii=_Sizes(scenario).mark * 1.5, show_labels=True), static=True)
     recording.send_columns(
         entity,
         [rr.TimeColumn(STEP, sequence=np.arange(frames))],
+        rr.Points2D.columns(positions=targets.reshape(-1, 2)).partition(np.full(frames, n_dogs)),
+    )
+    changed = _changes(modes)  # the mode's colour and label, logged where some dog's mode changes
+    recording.send_columns(
+        entity,
+        [rr.TimeColumn(STEP, sequence=changed)],
         rr.Points2D.columns(
-            positions=targets.reshape(-1, 2),
-            colors=np.array(MODE_COLOURS, dtype=np.uint8)[modes.ravel()],
-            labels=[MODES[mode] for mode in modes.ravel()],
-        ).partition(np.full(frames, n_dogs)),
+            colors=np.array(MODE_COLOURS, dtype=np.uint8)[modes[changed].ravel()],
+            labels=[f"dog {d}: {MODES[mode]}" for row in modes[changed] for d, mode in enumerate(row)],
+        ).partition(np.full(len(changed), n_dogs)),
     )
 
 
 def _field_view(prefix: str, name: str, scenario: Scenario) -> rrb.Spatial2DView:
-    width, height = scenario.field.width, scenario.field.height
+    width, height, margin = scenario.field.width, scenario.field.height, _Sizes(scenario).margin
     return rrb.Spatial2DView(
         name=name,
         origin=f"/{prefix}",
-        visual_bounds=rrb.VisualBounds2D(
-            x_range=[-FIELD_MARGIN, width + FIELD_MARGIN], y_range=[-FIELD_MARGIN, height + FIELD_MARGIN]
-        ),
+        contents=["$origin/**", f"- /{prefix}/captured"],
+        background=FIELD,
+        visual_bounds=rrb.VisualBounds2D(x_range=[-margin / 2, width + margin / 2], y_range=[-margin, height + 1.0]),
+    )
+
+
+def _blueprint(main: rrb.Container, side: list[rrb.View], timeline: str) -> rrb.Blueprint:
+    """The field (or tabs of fields) large on the left, `side` stacked on the right, and the side
+    panels folded away: the field takes the screen."""
+    return rrb.Blueprint(
+        rrb.Horizontal(main, rrb.Vertical(*side), column_shares=[2, 1]),
+        rrb.BlueprintPanel(state="collapsed"),
+        rrb.SelectionPanel(state="collapsed"),
+        rrb.TimePanel(timeline=timeline, state="collapsed"),
     )
 
 
