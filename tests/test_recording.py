@@ -109,7 +109,7 @@ def test_episode_recording_reads_back_as_the_trajectories(tmp_path: Path) -> Non
         steps, positions = temporal(chunks, f"/episode/{episode}/sheep", "Points2D:positions")
         assert list(steps) == list(range(STEPS + 1))
         drawn = drawn_sheep(scenario, trajectories, episode)
-        np.testing.assert_allclose(positions[chosen], drawn[chosen], rtol=1e-6, atol=1e-4)
+        np.testing.assert_allclose(positions[chosen], drawn[chosen], atol=0.01)
         free = trajectories.free(episode, chosen)
         np.testing.assert_allclose(drawn[chosen][free], trajectories.sheep[episode, chosen][free])
         in_pen = drawn[-1][~trajectories.free(episode, STEPS)]  # captured: each on its own place in the pen
@@ -135,10 +135,10 @@ def test_episode_recording_reads_back_as_the_trajectories(tmp_path: Path) -> Non
         free = trajectories.free(episode, chosen)
         assert len(strips[chosen]) == scenario.dogs.count
         for dog, (start, end) in zip(dogs[chosen], strips[chosen]):
-            assert start == pytest.approx(dog)
+            assert start == pytest.approx(dog, abs=0.01)
             distances = np.linalg.norm(trajectories.sheep[episode, chosen][free] - np.array(dog), axis=1)
             nearest = trajectories.sheep[episode, chosen][free][np.argmin(distances)]
-            np.testing.assert_allclose(end, nearest, atol=1e-4)
+            np.testing.assert_allclose(end, nearest, atol=0.01)
 
     verified = subprocess.run([RERUN, "rrd", "verify", str(path)], capture_output=True, text=True, timeout=60)
     assert verified.returncode == 0, verified.stderr
@@ -189,7 +189,7 @@ def test_evolution_recording_holds_statistics_and_replays(tmp_path: Path) -> Non
         steps, positions = temporal(chunks, f"/replay/{generation}/sheep", "Points2D:positions")
         latest = dict(zip(steps, positions))  # in logging order, as the viewer resolves a step
         assert sorted(latest) == list(range(STEPS + 1))
-        np.testing.assert_allclose(latest[STEPS], drawn_sheep(scenario, one, 0)[-1], atol=1e-4)
+        np.testing.assert_allclose(latest[STEPS], drawn_sheep(scenario, one, 0)[-1], atol=0.01)
         assert f"/replay/{generation}/program" in chunks
     verified = subprocess.run([RERUN, "rrd", "verify", str(path)], capture_output=True, text=True, timeout=60)
     assert verified.returncode == 0, verified.stderr

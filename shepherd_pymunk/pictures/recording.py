@@ -33,7 +33,8 @@ Rerun's 2D views):
 Step t of the `step` timeline is trajectory frame t: 0 is the start, t the state after step
 t. Sizes are field units, for the paper's 100 x 100 field, and scale with a larger or smaller
 one; a component that rarely changes (the sheep's colours, a label) is logged only at the
-steps where it changes, and the viewer shows its latest value. Features are drawn only for
+steps where it changes, and the viewer shows its latest value; positions are recorded to
+1/64 of a unit. Features are drawn only for
 the feature groups the scenario enables (what the dog reads), and only while some sheep is
 free; a `strombom` controller's decisions likewise come from its own compiled rule on the
 recorded positions. An evolution recording holds `scenario`, the statistics
@@ -83,6 +84,7 @@ LABEL = (50, 50, 50)  # a label's text (a point of radius 0 only carries its lab
 SHEEP_RADIUS, DOG_RADIUS, MARK_RADIUS, LINE_RADIUS = 0.65, 1.4, 0.9, 0.25
 ARROW_RADIUS, FENCE_RADIUS, ENTRANCE_RADIUS, POST_RADIUS = 0.45, 0.45, 0.3, 0.8
 FIELD_MARGIN = 6.0
+QUANTUM = 64  # positions are recorded to 1/64 of a field unit (`_quantised`)
 DASHES = 7  # the entrance is drawn as this many dashes: open, not a fence
 MODE_COLOURS = ((150, 150, 150), (220, 30, 120), (110, 60, 220))  # strombom: idle, collect, drive
 # A velocity arrow reaches where the dog would be 4 steps on: one step is too short to see.
@@ -365,7 +367,7 @@ def _log_episode(
     frames = trajectories.frames
     sizes = _Sizes(scenario)
     steps = [rr.TimeColumn(STEP, sequence=np.arange(frames))]
-    sheep, dogs = drawn_sheep(scenario, trajectories, episode), trajectories.dogs[episode]
+    sheep, dogs = _quantised(drawn_sheep(scenario, trajectories, episode)), _quantised(trajectories.dogs[episode])
     n_sheep, n_dogs = sheep.shape[1], dogs.shape[1]
     free = _free_track(trajectories, episode)
     dog_colours = np.array([DOG_COLOURS[d % len(DOG_COLOURS)] for d in range(n_dogs)], dtype=np.uint8)
@@ -410,6 +412,12 @@ def _log_episode(
         [rr.TimeColumn(STEP, sequence=corners)],
         rr.Scalars.columns(scalars=count[corners].astype(np.float64)),
     )
+
+
+def _quantised(positions: np.ndarray) -> np.ndarray:
+    """Positions rounded to 1/QUANTUM of a unit (a tenth of a pixel at full screen): float32's
+    low mantissa bytes become zeros, which the file's compression removes."""
+    return np.round(positions * QUANTUM) / QUANTUM
 
 
 def _changes(values: np.ndarray) -> np.ndarray:
@@ -508,7 +516,7 @@ def _log_features(
         return track[shown][:, :, offsets[group] : offsets[group] + 2]
 
     if "nearest_free_sheep" in scenario.features:
-        strips = np.stack([dogs[shown], at("nearest_free_sheep")], axis=2).reshape(-1, 2, 2)
+        strips = _quantised(np.stack([dogs[shown], at("nearest_free_sheep")], axis=2).reshape(-1, 2, 2))
         entity = f"{prefix}/features/nearest_free_sheep"
         recording.log(entity, rr.LineStrips2D.from_fields(colors=NEAREST_FREE_SHEEP, radii=sizes.line), static=True)
         recording.send_columns(entity, steps, rr.LineStrips2D.columns(strips=strips).partition(per_dog))
