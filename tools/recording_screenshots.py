@@ -72,7 +72,7 @@ def main(argv: list[str] | None = None) -> int:
         recording = record_episodes(
             scenario, shown, Path(folder) / "simple.rrd", title=f"simple-dog, seed 3, cut at step {STEP}"
         )
-        png = args.out / f"simple-dog-step-{STEP}.png"
+        png = args.out / f"after-simple-dog-step-{STEP}.png"
         result = screenshot(recording, png)
     free = int(shown.free(0, STEP).sum())
     print(f"{png}: {len(result.errors)} console errors; {measure(png, free, scenario.sheep.count - free, 1)}")
