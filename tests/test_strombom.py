@@ -180,5 +180,7 @@ def test_its_recording_shows_each_dog_s_mode_and_target(tmp_path) -> None:
     times, positions = temporal(chunks, "/episode/0/strombom/target", "Points2D:positions")
     assert times.tolist() == list(range(41))
     np.testing.assert_allclose(np.array(positions)[:, 0], targets[:, 0], rtol=1e-6)
-    _, labels = temporal(chunks, "/episode/0/strombom/target", "Points2D:labels")
-    assert [label[0] for label in labels] == [("collect", "drive")[m - 1] for m in modes[:, 0]]
+    label_times, labels = temporal(chunks, "/episode/0/strombom/target", "Points2D:labels")
+    changes = [t for t in range(41) if t == 0 or modes[t, 0] != modes[t - 1, 0]]  # labels are logged where they change
+    assert label_times.tolist() == changes
+    assert [label[0] for label in labels] == [f"dog 0: {('collect', 'drive')[modes[t, 0] - 1]}" for t in changes]
