@@ -1,6 +1,6 @@
 """The batch engine: many episodes in one compiled call, in parallel across cores.
 
-It runs the rules of `rules.py` exactly, the paper's fence reset included. Each episode
+It runs the step order of `step.py` exactly, the paper's fence reset included. Each episode
 draws from its own seeded stream, so results do not depend on the number of threads.
 """
 
@@ -11,13 +11,12 @@ import time
 import numpy as np
 from numba import prange
 
-from ..controllers.forces import controller_forces, controls_workspace
-from ..controllers.kinds import ControllerBatch
+from ..controllers.forces import controls_workspace, dog_forces, strombom_forces
+from ..controllers.kinds import STROMBOM, ControllerBatch
 from ..world.compiled import episode, kernel
-from ..world.geometry import World
-from ..world.rules import forces_workspace, spawn
+from ..world.geometry import V_DOG, V_SHEEP, World
+from ..world.rules import accelerate, capture, forces_workspace, move, sheep_forces, spawn
 from .episodes import EpisodeResults, Trajectories
-from .step import world_step
 
 
 @episode
@@ -57,23 +56,20 @@ def _episode(
         dog_velocity_track[0] = dog_velocity
     n_captured = 0
     for step in range(steps):
-        controller_forces(kind, c, code, code_args, dogs, dog_velocity, sheep, free, rng_state, dog_force, controls)
-        n_captured += world_step(
-            c,
-            fences,
-            dogs,
-            dog_velocity,
-            dog_force,
-            sheep,
-            sheep_velocity,
-            free,
-            all_dogs,
-            sheep_force,
-            workspace,
-            rng_state,
-            captured_at,
-            step + 1,
-        )
+        # controllers.forces.controller_forces, then step.world_step, written out: the calls cost
+        # 6-10% of an episode (CPU per episode, interleaved: docs/results/performance.md#the-step-order),
+        # and writing them out gives the speed back. tests/test_env.py checks that the stepped
+        # batch (step.world_step) plays the kernel's episodes exactly.
+        if kind == STROMBOM:
+            strombom_forces(c, code_args, dogs, dog_velocity, sheep, free, dog_force, controls[1])
+        else:
+            dog_forces(c, code, code_args, dogs, sheep, free, rng_state, dog_force, controls)
+        sheep_forces(c, fences, sheep, free, dogs, sheep_force, workspace)
+        accelerate(c, dog_velocity, dog_force, all_dogs, c[V_DOG])
+        move(c, fences, dogs, dog_velocity, all_dogs, rng_state)
+        accelerate(c, sheep_velocity, sheep_force, free, c[V_SHEEP])
+        move(c, fences, sheep, sheep_velocity, free, rng_state)
+        n_captured += capture(c, sheep, sheep_velocity, free, captured_at, step + 1)
         if record:
             sheep_track[step + 1] = sheep
             dog_track[step + 1] = dogs

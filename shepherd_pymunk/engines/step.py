@@ -4,7 +4,11 @@ A step is: the dogs' forces from their controller (`controllers.forces.controlle
 or forces given from outside in the environments); `push`, the sheep's forces and every
 agent's acceleration with its speed cap; the move with the fence rule (`move_agents`, dogs
 first; the pymunk engine moves bodies with its solver instead, docs/world.md#the-pymunk-engine);
-and capture. `world_step` is the whole step after the dogs' forces.
+and capture. `world_step` is the whole step after the dogs' forces: the stepped batch of the
+environments runs it, and the pymunk engine runs `push`. The batch kernel writes these same
+calls out in its episode loop, since calling them cost it 6-10% of an episode
+(docs/results/performance.md#the-step-order); the tests check that it plays `world_step`'s
+episodes exactly.
 """
 
 from __future__ import annotations
