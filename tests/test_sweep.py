@@ -12,9 +12,11 @@ from helpers import TINY, make_scenario
 
 from evolution import evolve, sweep
 from evolution.cli import run_command
+from evolution.gp.fitness import LocalBackend, validation_fitness
 from evolution.runs.versions import versions
 from evolution.studies import sweeps
 from evolution.sweep import parse_seeds
+from shepherd_pymunk.controllers.loading import load_controller
 
 pytestmark = pytest.mark.usefixtures("compiled")  # every test here runs compiled code
 
@@ -42,8 +44,20 @@ def test_a_sweep_is_each_seeds_run(tiny_file: Path, tmp_path: Path, capsys: pyte
         alone = evolve(make_scenario(**TINY).with_overrides(seed=int(row["seed"])), tmp_path / f"alone-{row['seed']}")
         assert float(row["mean"]) == alone.fitness.mean and row["best_program"] == alone.best_text
         assert len(entry["curve"]) == 3 and float(row["cpu_seconds"]) > 0
+        assert len(entry["curve_cpu"]) == 3 and entry["curve_cpu"] == sorted(entry["curve_cpu"])
+        for target in sweeps.TARGETS:  # the time to quality is the curve's first generation above the level
+            generation = entry[f"beat_{target}"]
+            expected = None if generation is None else entry["curve_cpu"][generation]
+            assert entry[f"cpu_to_{target}"] == expected
+            assert (entry[f"wall_to_{target}"] is None) == (generation is None)
     assert data["versions"] == versions() and data["versions"]["numba"]
     assert data["summary"]["median"] == statistics.median(float(row["mean"]) for row in rows)
+    assert set(data["summary"]["time_to"]) == {"simple_dog", "paper", "strombom"}
+    tiny = make_scenario(**TINY)
+    strombom = validation_fitness(
+        LocalBackend(tiny), tiny, [load_controller("strombom", tiny)], tiny.gp.final_episodes, tiny.seed
+    )
+    assert data["summary"]["strombom"] == float(strombom[0])
     assert (out / "sweep.png").read_bytes()[:4] == b"\x89PNG"
     assert "median" in capsys.readouterr().out
     with pytest.raises(SystemExit) as exit_:  # not again without --resume

@@ -5,9 +5,10 @@ this machine, side by side on a Dask cluster (`dask=ADDRESS`; each worker runs w
 evolutions and must see DIR). After each generation the run's best-of-generation program
 is noted, so that at the end each seed's curve can be measured: every generation's best on
 `CURVE_EPISODES` validation episodes. The folder gets `sweep.csv` and `sweep.json` (per
-seed: the best's mean and SE over gp.final_episodes fresh episodes, the first generation
-whose best beat simple-dog and the paper, wall and CPU seconds, size; the versions of what
-ran it) and `sweep.png`. Killed, `resume=True` continues each unfinished run; a failed seed
+seed: the best's mean and SE over gp.final_episodes fresh episodes; the first generation
+whose best beat simple-dog, the paper and Strömbom, and the run's wall and CPU seconds when it
+ended, the time to quality; wall and CPU seconds in all, size; the versions of what ran it)
+and `sweep.png`. Killed, `resume=True` continues each unfinished run; a failed seed
 is reported and the others kept (attempts.py).
 """
 
@@ -45,15 +46,17 @@ if TYPE_CHECKING:
 
 CURVE_EPISODES = 200
 BESTS = "generation_bests.txt"  # in each run folder: the best program of every generation
-CPU = "cpu_seconds.json"  # in each run folder: the CPU time the run has taken so far
+CPU = "cpu_seconds.json"  # in each run folder: the CPU and wall time the run has taken, in all and by generation
+#: The levels a seed's curve is timed against: simple-dog, the paper's evolved number, Strömbom.
+TARGETS = ("simple_dog", "paper", "strombom")
 COLUMNS = (
     "seed",
     "status",
     "mean",
     "sem",
     "episodes",
-    "beat_simple_dog",
-    "beat_paper",
+    *(f"beat_{target}" for target in TARGETS),
+    *(f"{clock}_to_{target}" for target in TARGETS for clock in ("wall", "cpu")),
     "wall_seconds",
     "cpu_seconds",
     "best_size",
@@ -72,11 +75,20 @@ class SeedResult:
     episodes: int | None = None
     beat_simple_dog: int | None = None  # first generation whose best beat simple-dog (None: never)
     beat_paper: int | None = None
+    beat_strombom: int | None = None
+    # The run's wall and CPU seconds when that generation ended (None: never beaten).
+    wall_to_simple_dog: float | None = None
+    cpu_to_simple_dog: float | None = None
+    wall_to_paper: float | None = None
+    cpu_to_paper: float | None = None
+    wall_to_strombom: float | None = None
+    cpu_to_strombom: float | None = None
     wall_seconds: float | None = None
     cpu_seconds: float | None = None
     best_size: int | None = None
     best_program: str | None = None
     curve: list[float] | None = None  # each generation's best on CURVE_EPISODES episodes
+    curve_cpu: list[float] | None = None  # the run's CPU seconds when each generation ended
 
 
 def paper_target(scenario: Scenario) -> float:
@@ -85,27 +97,45 @@ def paper_target(scenario: Scenario) -> float:
 
 
 class _Notes:
-    """A generation callback keeping a run's best-of-generation programs and CPU time on disk,
-    so that a resumed run still knows them."""
+    """A generation callback keeping on disk a run's best-of-generation programs, its CPU and
+    wall time, and both times at the end of each generation, so that a resumed run still
+    knows them (a resumed run's clocks go on from where they stopped)."""
 
     def __init__(self, run: Path) -> None:
         self.bests_path, self.cpu_path = run / BESTS, run / CPU
         self.bests = self.bests_path.read_text(encoding="utf-8").splitlines() if self.bests_path.exists() else []
-        self.cpu = json.loads(self.cpu_path.read_text())["cpu_seconds"] if self.cpu_path.exists() else 0.0
-        self.clock = time.process_time()
+        saved = json.loads(self.cpu_path.read_text()) if self.cpu_path.exists() else {}
+        self.cpu, self.wall = saved.get("cpu_seconds", 0.0), saved.get("wall_seconds", 0.0)
+        self.generations: list[list[float]] = saved.get("generations", [])  # [wall, cpu] at each end
+        self.clock, self.wall_clock = time.process_time(), time.perf_counter()
 
     def __call__(self, state: State) -> None:
         del self.bests[state.generation :]  # generations a killed run is about to redo
+        del self.generations[state.generation :]
         self.bests.append(str(state.best))
         write_text_atomic(self.bests_path, "".join(f"{text}\n" for text in self.bests))
         self.save_cpu()
+        self.generations.append([self.wall, self.cpu])
+        self._write()
 
     def save_cpu(self) -> None:
-        """Add the CPU time since the last note to the run's total."""
-        now = time.process_time()
+        """Add the CPU and wall time since the last note to the run's totals."""
+        now, wall_now = time.process_time(), time.perf_counter()
         self.cpu += now - self.clock
-        self.clock = now
-        write_text_atomic(self.cpu_path, json.dumps({"cpu_seconds": self.cpu}) + "\n")
+        self.wall += wall_now - self.wall_clock
+        self.clock, self.wall_clock = now, wall_now
+        self._write()
+
+    def _write(self) -> None:
+        data = {"cpu_seconds": self.cpu, "wall_seconds": self.wall, "generations": self.generations}
+        write_text_atomic(self.cpu_path, json.dumps(data) + "\n")
+
+    def time_at(self, generation: int | None) -> tuple[float | None, float | None]:
+        """The run's wall and CPU seconds when `generation` ended (None, None: no such generation)."""
+        if generation is None or generation >= len(self.generations):
+            return None, None
+        wall, cpu = self.generations[generation]
+        return wall, cpu
 
 
 def run_seed(scenario: Scenario, seed: int, out: Path, workers: int | None) -> SeedResult:
@@ -121,30 +151,44 @@ def run_seed(scenario: Scenario, seed: int, out: Path, workers: int | None) -> S
     programs = [program_from_text(text, scenario) for text in notes.bests]
     # A run evolved elsewhere (`evolution.run`) into the sweep's folder has no notes: no curve.
     curve = validation_fitness(backend, scenario, programs, CURVE_EPISODES, seed).tolist() if programs else []
-    simple = validation_fitness(backend, scenario, [load_controller("simple-dog", scenario)], CURVE_EPISODES, seed)[0]
+    baselines = [load_controller(name, scenario) for name in ("simple-dog", "strombom")]
+    simple, strombom = validation_fitness(backend, scenario, baselines, CURVE_EPISODES, seed)
+    levels = {"simple_dog": simple, "paper": paper_target(scenario), "strombom": strombom}
+    firsts = {
+        target: next((generation for generation, value in enumerate(curve) if value > level), None)
+        for target, level in levels.items()
+    }
+    times = {}
+    for target, generation in firsts.items():
+        times[f"wall_to_{target}"], times[f"cpu_to_{target}"] = notes.time_at(generation)
     fitness = result.fitness
-
-    def first_above(level: float) -> int | None:
-        return next((generation for generation, value in enumerate(curve) if value > level), None)
-
     return SeedResult(
         seed,
         "ok",
         fitness.mean,
         fitness.sem,
         fitness.episodes,
-        first_above(simple),
-        first_above(paper_target(scenario)),
-        result.summary.seconds,
-        notes.cpu,
-        result.summary.best_size,
-        result.best_text,
-        curve,
+        **{f"beat_{target}": generation for target, generation in firsts.items()},
+        **times,
+        wall_seconds=result.summary.seconds,
+        cpu_seconds=notes.cpu,
+        best_size=result.summary.best_size,
+        best_program=result.best_text,
+        curve=curve,
+        curve_cpu=[cpu for _, cpu in notes.generations] if len(notes.generations) == len(curve) else None,
     )
 
 
-def write_outputs(out: Path, scenario: Scenario, results: list[SeedResult], simple_dog: float) -> str:
-    """sweep.csv, sweep.json and sweep.png; the summary line."""
+def _median_or_none(values: list[float | None]) -> float | None:
+    reached = [value for value in values if value is not None]
+    return statistics.median(reached) if reached else None
+
+
+def write_outputs(
+    out: Path, scenario: Scenario, results: list[SeedResult], simple_dog: float, strombom: float | None = None
+) -> str:
+    """sweep.csv, sweep.json and sweep.png; the summary line. `simple_dog` and `strombom` are
+    the baselines' fitness on the final episodes."""
     rows = [asdict(result) for result in results]
     text = io.StringIO()
     writer = csv.DictWriter(text, fieldnames=COLUMNS, extrasaction="ignore", lineterminator="\n")
@@ -163,11 +207,23 @@ def write_outputs(out: Path, scenario: Scenario, results: list[SeedResult], simp
         "paper": paper,
         "beat_simple_dog": sum(value > simple_dog for value in ok),
         "beat_paper": sum(value >= paper for value in ok),
+        "strombom": strombom,
+        "beat_strombom": None if strombom is None else sum(value >= strombom for value in ok),
+        # Time to quality: the median over the seeds whose curve got there of the run's wall and
+        # CPU seconds when its best first beat each level (simple-dog, the paper, Strömbom).
+        "time_to": {
+            target: {
+                "seeds": sum(getattr(result, f"beat_{target}") is not None for result in results),
+                "wall_seconds": _median_or_none([getattr(result, f"wall_to_{target}") for result in results]),
+                "cpu_seconds": _median_or_none([getattr(result, f"cpu_to_{target}") for result in results]),
+            }
+            for target in TARGETS
+        },
         "failed": [result.seed for result in results if result.status != "ok"],
     }
     data = {"summary": summary, "versions": versions(), "seeds": rows}
     write_text_atomic(out / "sweep.json", json.dumps(data, indent=1) + "\n")
-    save_figure(sweep_figure(scenario, results, simple_dog, paper), out / "sweep.png")
+    save_figure(sweep_figure(scenario, results, simple_dog, paper, strombom), out / "sweep.png")
     if not ok:
         return f"{scenario.name}: no seed finished"
     return (
@@ -175,23 +231,32 @@ def write_outputs(out: Path, scenario: Scenario, results: list[SeedResult], simp
         f"minimum {summary['minimum']:.3f}, maximum {summary['maximum']:.3f}; "
         f"{summary['beat_simple_dog']}/{len(ok)} beat simple-dog ({simple_dog:.3f}), "
         f"{summary['beat_paper']}/{len(ok)} reach the paper ({paper:.3f})"
+        + ("" if strombom is None else f", {summary['beat_strombom']}/{len(ok)} reach Strömbom ({strombom:.3f})")
     )
 
 
-def sweep_figure(scenario: Scenario, results: list[SeedResult], simple_dog: float, paper: float) -> Figure:
-    """Each seed's curve of the best (on CURVE_EPISODES episodes), and the final fitnesses
-    as points beside the paper's and simple-dog's lines."""
-    figure = Figure(figsize=(9, 4.5), dpi=100)
-    curves, finals = figure.subplots(1, 2, gridspec_kw={"width_ratios": [3, 1]}, sharey=True)
+def sweep_figure(
+    scenario: Scenario, results: list[SeedResult], simple_dog: float, paper: float, strombom: float | None = None
+) -> Figure:
+    """Each seed's curve of the best (on CURVE_EPISODES episodes) by generation and by the
+    run's CPU seconds, and the final fitnesses as points, beside the paper's, simple-dog's
+    and Strömbom's lines."""
+    figure = Figure(figsize=(13, 4.5), dpi=100)
+    curves, timed, finals = figure.subplots(1, 3, gridspec_kw={"width_ratios": [3, 3, 1]}, sharey=True)
     ok = [result for result in results if result.mean is not None]
     for place, result in enumerate(ok):
         (line,) = curves.plot(
             range(len(result.curve or [])), result.curve or [], linewidth=0.9, label=f"seed {result.seed}"
         )
+        if result.curve_cpu:
+            timed.plot(result.curve_cpu, result.curve or [], linewidth=0.9, color=line.get_color())
         finals.errorbar([place], [result.mean], yerr=[result.sem], fmt="o", color=line.get_color())
-    for axes in (curves, finals):
+    timed.set(xlabel="the run's CPU seconds", title="time to quality")
+    for axes in (curves, timed, finals):
         axes.axhline(paper, color="black", linestyle="--", linewidth=0.8, label=f"paper {paper:.3f}")
         axes.axhline(simple_dog, color="grey", linestyle=":", linewidth=0.8, label=f"simple-dog {simple_dog:.3f}")
+        if strombom is not None:
+            axes.axhline(strombom, color="tab:red", linestyle="-.", linewidth=0.8, label=f"Strömbom {strombom:.3f}")
         axes.grid(alpha=0.3)
     curves.set(
         xlabel="generation",
@@ -247,12 +312,12 @@ def run_sweep(
         print(f"sweeping {scenario.name} over seeds {_seeds_text(seeds)} into {out}", flush=True)
         results = _run_all(scenario, seeds, out, workers, client)
     backend = LocalBackend(scenario, workers)
-    simple_dog = float(
-        validation_fitness(
-            backend, scenario, [load_controller("simple-dog", scenario)], scenario.gp.final_episodes, scenario.seed
-        )[0]
+    baselines = [load_controller(name, scenario) for name in ("simple-dog", "strombom")]
+    simple_dog, strombom = (
+        float(value)
+        for value in validation_fitness(backend, scenario, baselines, scenario.gp.final_episodes, scenario.seed)
     )
-    return SweepOutcome(results, simple_dog, write_outputs(out, scenario, results, simple_dog))
+    return SweepOutcome(results, simple_dog, write_outputs(out, scenario, results, simple_dog, strombom))
 
 
 def _seeds_text(seeds: list[int]) -> str:
