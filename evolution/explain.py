@@ -19,6 +19,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from shepherd_pymunk.analysis.expression import Forest
+from shepherd_pymunk.analysis.pruning import Pruned, prune
 from shepherd_pymunk.analysis.readable import Tree, decision_tree, render
 from shepherd_pymunk.analysis.simplify import Simplified, Verification, simplify, verify
 from shepherd_pymunk.controllers.kinds import KIND_NAMES
@@ -36,9 +37,11 @@ from .cli import (
     checked_episodes,
     run_command,
 )
+from .gp.streams import PRUNING_STREAM
 
 VERIFY_EPISODES = 10_000
 BEHAVIOUR_EPISODES = 200
+PRUNE_EPISODES = 10_000
 NOTES = (
     "Constants are rounded for reading; simplified.txt holds the exact program. "
     "`/` is protected division (x / 0 is 1); `a <= b` is false when either side is NaN; "
@@ -60,6 +63,14 @@ def build_parser() -> argparse.ArgumentParser:
         f"behaviour picture records the first {BEHAVIOUR_EPISODES} of them",
     )
     parser.add_argument("--out", metavar="DIR", help="where to write (default: explain-<program stem>/)")
+    parser.add_argument(
+        "--prune",
+        type=float,
+        metavar="SHARE",
+        help="also write pruned.txt: another program, without the qif sides the original takes on fewer than "
+        f"SHARE of the steps of {BEHAVIOUR_EPISODES} episodes (e.g. 0.01), simplified again, and both measured "
+        f"on {PRUNE_EPISODES:,} fresh episodes",
+    )
     return parser
 
 
@@ -67,6 +78,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Explain the program; 0 if the simplified program verified, 1 if not."""
     args = build_parser().parse_args(argv)
     checked_episodes(args.episodes)
+    if args.prune is not None and not 0.0 < args.prune < 1.0:
+        raise UserError(f"--prune: must be a share of the steps, above 0 and below 1 (got {args.prune})")
     request = ControllerRequest.from_arguments(args)
     out = check_writable(Path(args.out or f"explain-{Path(args.controller).stem}"), folder=True)
     scenario = request.scenario
@@ -93,9 +106,58 @@ def main(argv: Sequence[str] | None = None) -> int:
     name = f"{Path(request.name).stem} on {scenario.name}"
     write_pictures(request, result.text, tree, min(BEHAVIOUR_EPISODES, args.episodes), prepare_folder(out), name)
     write_text_atomic(out / "simplified.txt", result.text + "\n")
-    write_text_atomic(out / "explain.md", explanation(name, result, check, readable))
-    print(f"\nwrote {out}/: simplified.txt, explain.md, policy.png, behaviour.png")
+    written = ["simplified.txt", "explain.md", "policy.png", "behaviour.png"]
+    markdown = explanation(name, result, check, readable)
+    if args.prune is not None:
+        pruned, comparison = pruned_comparison(request, result, args.prune)
+        print("", comparison.strip(), sep="\n")
+        write_text_atomic(out / "pruned.txt", pruned.text + "\n")
+        markdown += "\n" + comparison
+        written.insert(1, "pruned.txt")
+    write_text_atomic(out / "explain.md", markdown)
+    print(f"\nwrote {out}/: {', '.join(written)}")
     return 0 if check.identical else 1
+
+
+def pruned_comparison(request: ControllerRequest, result: Simplified, share: float) -> tuple[Pruned, str]:
+    """Prune the simplified program on the episodes it plays and measure both on fresh
+    episodes: the pruned program, and the Markdown section of explain.md that says so."""
+    scenario = request.scenario
+    watched = run_episodes(
+        scenario,
+        program_from_text(result.text, scenario),
+        BEHAVIOUR_EPISODES,
+        seed=request.seed,
+        engine=request.engine,
+        trajectories=True,
+    ).trajectories
+    assert watched is not None
+    pruned = prune(result.text, scenario, watched, share)
+    rows = []
+    for label, text, size in (("original", result.text, result.size_after), ("pruned", pruned.text, pruned.size)):
+        measured = run_episodes(
+            scenario, program_from_text(text, scenario), PRUNE_EPISODES, seed=request.seed, stream=PRUNING_STREAM
+        )
+        rows.append(f"| {label} | {size} | {measured.mean:.4f} +- {measured.sem:.4f} |")
+    return pruned, "\n".join(
+        [
+            "## Pruned: another program",
+            "",
+            f"Not the original: the simplified program without the qif sides it takes on fewer than {share:g} of "
+            f"the steps of {BEHAVIOUR_EPISODES} episodes, simplified again. Its force differs from the "
+            f"original's on {pruned.differs:.2%} of those steps. Both measured on {PRUNE_EPISODES:,} fresh "
+            "episodes (captured fraction, mean +- SE):",
+            "",
+            "| program | nodes | captured |",
+            "| --- | --- | --- |",
+            *rows,
+            "",
+            "```",
+            pruned.text,
+            "```",
+            "",
+        ]
+    )
 
 
 def write_pictures(request: ControllerRequest, text: str, tree: Tree, episodes: int, out: Path, name: str) -> None:

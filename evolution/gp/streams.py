@@ -7,7 +7,9 @@ starts; choosing the run's best among its candidates uses VALIDATION_STREAM, its
 re-measure FINAL_STREAM, and the replays in a run's recordings REPLAY_STREAM: none meets a
 start that evolution or another of them has seen (docs/world.md#fitness). Tuning a
 hand-designed controller's parameters (tools/tune_strombom.py) uses TUNING_STREAM, so that
-the 10,000 episodes it is then measured on are not the ones it was tuned on.
+the 10,000 episodes it is then measured on are not the ones it was tuned on. A pruned program
+(`explain --prune`) and its original are measured on PRUNING_STREAM, apart from the episodes
+the pruning watched.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ FINAL_STREAM = 2**40
 VALIDATION_STREAM = 2**40 + 1
 REPLAY_STREAM = 2**40 + 2
 TUNING_STREAM = 2**40 + 3
+PRUNING_STREAM = 2**40 + 4
 
 
 def generation_stream(generation: int) -> int:
