@@ -10,8 +10,9 @@ depth-10 tree, 1 thread and all threads), pymunk (the same on the pymunk engine)
 generation (seconds per generation of the one-dog evolution, population 250 x 10
 episodes, breeding and encoding included), recording (seconds to write best.rrd and the
 overhead of evolution.rrd per generation), env (steps per second of the Gymnasium
-environment, one episode, and of the vector environment, 256 episodes a step, on 1 thread
-and all threads; the dog at rest, so no episode ends early).
+environment, one episode, with the captured and the shaped reward, median and range, and of
+the vector environment, 256 episodes a step, on 1 thread and all threads, both rewards;
+the dog at rest, so no episode ends early).
 """
 
 from __future__ import annotations
@@ -48,6 +49,17 @@ def median_times(action: Callable[[], object], repeats: int) -> tuple[float, flo
         walls.append(time.perf_counter() - wall)
         cpus.append(time.process_time() - cpu)
     return statistics.median(walls), statistics.median(cpus)
+
+
+def wall_times(action: Callable[[], object], repeats: int) -> list[float]:
+    """Wall time of each of `repeats` calls of `action`, after one warm-up call."""
+    action()
+    walls = []
+    for _ in range(repeats):
+        started = time.perf_counter()
+        action()
+        walls.append(time.perf_counter() - started)
+    return walls
 
 
 def median_seconds(action: Callable[[], object], repeats: int) -> float:
@@ -181,41 +193,49 @@ def bench_recording(scenario: Scenario, repeats: int) -> None:
 
 def bench_env(scenario: Scenario, repeats: int) -> None:
     """Steps per second of the environments: one episode (`gymnasium.make`, its wrappers
-    included), and 256 episodes stepped by one compiled call (`gymnasium.make_vec`)."""
+    included), and 256 episodes stepped by one compiled call (`gymnasium.make_vec`), each
+    with today's captured reward and with shaping."""
     import gymnasium
 
     from shepherd_pymunk.learning.registration import ENV_ID
 
     steps = scenario.simulation.steps
-    env = gymnasium.make(ENV_ID, scenario=scenario)
-    rest = np.zeros(env.action_space.shape)
+    print(f"env: median (range) of {repeats}; a dog at rest, {steps} steps an episode")
+    for reward in ("captured", "shaped"):
+        env = gymnasium.make(ENV_ID, scenario=scenario, reward=reward)
+        rest = np.zeros(env.action_space.shape)
 
-    def episode() -> None:
-        env.reset(seed=3)
-        for _ in range(steps):
-            env.step(rest)
+        def episode() -> None:
+            env.reset(seed=3)
+            for _ in range(steps):
+                env.step(rest)
 
-    wall = median_seconds(episode, repeats)
-    print(f"env: median of {repeats}; a dog at rest, {steps} steps an episode")
-    print(f"  one environment   {steps / wall:,.0f} steps/s")
-    count = 256
-    envs = gymnasium.make_vec(ENV_ID, num_envs=count, vectorization_mode="vector_entry_point", scenario=scenario)
-    rests = np.zeros(envs.action_space.shape)
-
-    def vector_episode() -> None:
-        envs.reset(seed=3)
-        for _ in range(steps):
-            envs.step(rests)
-
-    threads = numba.config.NUMBA_NUM_THREADS
-    for count_threads in sorted({1, threads}):
-        numba.set_num_threads(count_threads)
-        wall, cpu = median_times(vector_episode, repeats)
+        rates = sorted(steps / wall for wall in wall_times(episode, repeats))
         print(
-            f"  vector, {count} episodes, {count_threads} thread{'s' if count_threads > 1 else ''}: "
-            f"{count * steps / wall:,.0f} episode-steps/s (CPU {cpu / wall:.2f} cores)"
+            f"  one environment, {reward:8s} {statistics.median(rates):,.0f} steps/s "
+            f"({rates[0]:,.0f} to {rates[-1]:,.0f})"
         )
-    numba.set_num_threads(threads)
+    count = 256
+    threads = numba.config.NUMBA_NUM_THREADS
+    for reward in ("captured", "shaped"):
+        envs = gymnasium.make_vec(
+            ENV_ID, num_envs=count, vectorization_mode="vector_entry_point", scenario=scenario, reward=reward
+        )
+        rests = np.zeros(envs.action_space.shape)
+
+        def vector_episode() -> None:
+            envs.reset(seed=3)
+            for _ in range(steps):
+                envs.step(rests)
+
+        for count_threads in sorted({1, threads}):
+            numba.set_num_threads(count_threads)
+            wall, cpu = median_times(vector_episode, repeats)
+            print(
+                f"  vector, {count} episodes, {reward}, {count_threads} thread{'s' if count_threads > 1 else ''}: "
+                f"{count * steps / wall:,.0f} episode-steps/s (CPU {cpu / wall:.2f} cores)"
+            )
+        numba.set_num_threads(threads)
 
 
 SECTIONS = {

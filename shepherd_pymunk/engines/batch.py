@@ -5,15 +5,21 @@ A step takes each dog's force from the caller instead of a controller and then r
 batch engine's own `step.world_step`, so an episode stepped here with the forces a
 program gives is the kernel's episode, draw for draw. `step_parallel` runs every episode
 of the batch in one parallel call; `step_serial` on the calling thread (cheaper for one).
+
+With shaping constants (`shaping_constants`), every reset and step also stores the state's
+shaping potential (`flock_potential`, docs/environments.md#rewards) in `potential`, computed
+in the same compiled call; with zero weights it is left 0 and costs nothing.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, fields
 
 import numpy as np
 from numba import prange
 
+from ..scenario.schema import Scenario
 from ..world.compiled import episode, kernel, rule
 from ..world.geometry import World
 from ..world.rules import dog_features, forces_workspace, spawn
@@ -25,6 +31,52 @@ def all_features(c: np.ndarray, dogs: np.ndarray, sheep: np.ndarray, free: np.nd
     """out[d] = every feature of dog d (`rules.dog_features`), for every dog."""
     for d in range(dogs.shape[0]):
         dog_features(c, d, dogs, sheep, free, out[d])
+
+
+#: The shaping constants' layout: the goal point (x, y), then the weights of the goal and
+#: spread terms, each already divided by (sheep count x field diagonal).
+GOAL_X, GOAL_Y, GOAL_WEIGHT, SPREAD_WEIGHT = range(4)
+
+
+def shaping_constants(scenario: Scenario, goal_weight: float, spread_weight: float) -> np.ndarray:
+    """float64 (4,): what `flock_potential` reads for `scenario`: the goal, the pen entrance's
+    midpoint (pen.x + size/2, pen.y + size), and the two weights over (sheep x the field's
+    diagonal); both weights zero turns shaping off."""
+    pen, field = scenario.pen, scenario.field
+    scale = scenario.sheep.count * math.hypot(field.width, field.height)
+    goal = (pen.x + pen.size / 2, pen.y + pen.size)
+    return np.array([*goal, goal_weight / scale, spread_weight / scale], dtype=np.float64)
+
+
+NO_SHAPING = np.zeros(4)
+
+
+@rule
+def flock_potential(shaping: np.ndarray, sheep: np.ndarray, free: np.ndarray) -> float:
+    """Phi = -(w_goal * sum |x_s - goal| + w_spread * sum |x_s - m|) over the free sheep s,
+    m their centre of mass, the weights those of `shaping_constants`; 0 when none is free."""
+    count, mx, my = 0, 0.0, 0.0
+    for s in range(sheep.shape[0]):
+        if free[s]:
+            count += 1
+            mx += sheep[s, 0]
+            my += sheep[s, 1]
+    if count == 0:
+        return 0.0
+    mx, my = mx / count, my / count
+    goal, spread = 0.0, 0.0
+    for s in range(sheep.shape[0]):
+        if free[s]:
+            goal += math.hypot(sheep[s, 0] - shaping[GOAL_X], sheep[s, 1] - shaping[GOAL_Y])
+            spread += math.hypot(sheep[s, 0] - mx, sheep[s, 1] - my)
+    return -(shaping[GOAL_WEIGHT] * goal + shaping[SPREAD_WEIGHT] * spread)
+
+
+@rule
+def _shaped(shaping: np.ndarray, sheep: np.ndarray, free: np.ndarray) -> float:
+    if shaping[GOAL_WEIGHT] == 0.0 and shaping[SPREAD_WEIGHT] == 0.0:
+        return 0.0
+    return flock_potential(shaping, sheep, free)
 
 
 @dataclass(frozen=True)
@@ -42,6 +94,7 @@ class EpisodeBatch:
     captured: np.ndarray  # int64 (n,)
     newly: np.ndarray  # int64 (n,): captured by the last step
     features: np.ndarray  # (n, dogs, every feature): after the last step
+    potential: np.ndarray  # (n,): the shaping potential after the last step (0 without shaping)
     sheep_force: np.ndarray  # scratch, as the two below
     double: np.ndarray
     single: np.ndarray
@@ -64,20 +117,27 @@ class EpisodeBatch:
             np.zeros(n, dtype=np.int64),
             np.zeros(n, dtype=np.int64),
             np.zeros((n, world.dogs, world.feature_count)),
+            np.zeros(n),
             np.zeros(sheep),
             np.zeros((n, *double.shape)),
             np.zeros((n, *single.shape), dtype=np.float32),
             np.ones(world.dogs, dtype=np.bool_),
         )
 
+    def __post_init__(self) -> None:
+        # Built once: a step passes them to a compiled call, and rebuilding the tuple from
+        # the dataclass's fields cost 40% of a one-episode step.
+        object.__setattr__(self, "_arrays", tuple(getattr(self, field.name) for field in fields(self)))
+
     def arrays(self) -> tuple[np.ndarray, ...]:
         """Every array, in field order: the compiled calls' trailing arguments."""
-        return tuple(getattr(self, field.name) for field in fields(self))
+        return self._arrays  # type: ignore[attr-defined]
 
 
 @rule
 def _reset_one(
     c,
+    shaping,
     e,
     seed,
     sheep,
@@ -91,6 +151,7 @@ def _reset_one(
     captured,
     newly,
     features,
+    potential,
     sheep_force,
     double,
     single,
@@ -102,11 +163,13 @@ def _reset_one(
     captured_at[e, :] = -1
     frame[e] = captured[e] = newly[e] = 0
     all_features(c, dogs[e], sheep[e], free[e], features[e])
+    potential[e] = _shaped(shaping, sheep[e], free[e])
 
 
 @episode
 def _reset(
     c,
+    shaping,
     episodes,
     seeds,
     sheep,
@@ -120,6 +183,7 @@ def _reset(
     captured,
     newly,
     features,
+    potential,
     sheep_force,
     double,
     single,
@@ -128,6 +192,7 @@ def _reset(
     for i in range(episodes.shape[0]):
         _reset_one(
             c,
+            shaping,
             episodes[i],
             seeds[i],
             sheep,
@@ -141,6 +206,7 @@ def _reset(
             captured,
             newly,
             features,
+            potential,
             sheep_force,
             double,
             single,
@@ -152,6 +218,7 @@ def _reset(
 def _step_one(
     c,
     fences,
+    shaping,
     e,
     force,
     sheep,
@@ -165,6 +232,7 @@ def _step_one(
     captured,
     newly,
     features,
+    potential,
     sheep_force,
     double,
     single,
@@ -189,33 +257,56 @@ def _step_one(
     )
     captured[e] += newly[e]
     all_features(c, dogs[e], sheep[e], free[e], features[e])
+    potential[e] = _shaped(shaping, sheep[e], free[e])
 
 
-@episode
-def _step_serial(c, fences, force, *state):
+@rule
+def _finite(force):
     for e in range(force.shape[0]):
-        _step_one(c, fences, e, force, *state)
+        for d in range(force.shape[1]):
+            if not (math.isfinite(force[e, d, 0]) and math.isfinite(force[e, d, 1])):
+                return False
+    return True
+
+
+@rule
+def _step_serial(c, fences, shaping, force, *state):
+    """Every episode on this thread, unless a force is not finite: then nothing, and False."""
+    if not _finite(force):
+        return False
+    for e in range(force.shape[0]):
+        _step_one(c, fences, shaping, e, force, *state)
+    return True
 
 
 @kernel
-def _step_parallel(c, fences, force, *state):
+def _step_parallel(c, fences, shaping, force, *state):
     for e in prange(force.shape[0]):
-        _step_one(c, fences, e, force, *state)
+        _step_one(c, fences, shaping, e, force, *state)
 
 
-def reset(world: World, batch: EpisodeBatch, episodes: np.ndarray, seeds: np.ndarray) -> None:
+def reset(
+    world: World, batch: EpisodeBatch, episodes: np.ndarray, seeds: np.ndarray, shaping: np.ndarray = NO_SHAPING
+) -> None:
     """Start episode `episodes[i]` of `batch` afresh from the uint64 seed `seeds[i]`, as the
-    kernel starts an episode from that seed."""
+    kernel starts an episode from that seed (and its potential with `shaping`)."""
     _reset(
         world.constants,
+        shaping,
         np.ascontiguousarray(episodes, dtype=np.int64),
         np.ascontiguousarray(seeds, dtype=np.uint64),
         *batch.arrays(),
     )
 
 
-def step(world: World, batch: EpisodeBatch, forces: np.ndarray, parallel: bool) -> None:
+def step(
+    world: World, batch: EpisodeBatch, forces: np.ndarray, parallel: bool, shaping: np.ndarray = NO_SHAPING
+) -> bool:
     """One step of every episode of `batch`, dog d of episode e pushed by `forces[e, d]`
-    (float64 (n, dogs, 2), finite); fills `newly`, `captured`, `frame` and `features`."""
-    stepper = _step_parallel if parallel else _step_serial
-    stepper(world.constants, world.inner_fences, forces, *batch.arrays())
+    (float64 (n, dogs, 2)); fills `newly`, `captured`, `frame`, `features` and, with
+    `shaping`, `potential`. Serially, a force that is not finite steps nothing and gives
+    False (checked in the compiled call); in parallel the caller checks."""
+    if parallel:
+        _step_parallel(world.constants, world.inner_fences, shaping, forces, *batch.arrays())
+        return True
+    return _step_serial(world.constants, world.inner_fences, shaping, forces, *batch.arrays())

@@ -9,8 +9,10 @@ PettingZoo `ParallelEnv` in which each dog is an agent.
 
 They step the world's own rules: the kernel's `rules.world_step` (through `engines/batch.py`)
 or, with `engine="pymunk"`, the pymunk engine's step. An action is each dog's force, taken
-as a controller's output is (docs/world.md#step-order); the reward is the sheep captured by
-the step over the sheep count, so an episode's return is the paper's fitness.
+as a controller's output is (docs/world.md#step-order). The reward (`reward=`) is `captured`,
+the sheep captured by the step over the sheep count, so an episode's return is the paper's
+fitness, or `shaped`: that plus gamma * Phi(s') - Phi(s), a potential-based shaping term
+(docs/environments.md#rewards) that leaves the optimal policy unchanged.
 
 Seeds: `reset(seed=s)` starts the episodes of `run_episodes(scenario, controller, n, seed=s)`
 in order: the first reset after it plays that run's episode 0, the next reset episode 1, and
@@ -33,15 +35,30 @@ from gymnasium.vector.utils import batch_space
 from pettingzoo import ParallelEnv
 
 from ..analysis.ranges import feature_ranges
-from ..engines.batch import EpisodeBatch, all_features, reset, step
+from ..engines.batch import (
+    NO_SHAPING,
+    EpisodeBatch,
+    all_features,
+    flock_potential,
+    reset,
+    shaping_constants,
+    step,
+)
 from ..engines.episodes import Trajectories
+from ..scenario.features import enabled_features, feature_bounds
 from ..scenario.loading import load_scenario
 from ..scenario.schema import ENGINES, Scenario, ScenarioError, parse_scenario
 from ..world.geometry import build_world
 from ..world.rng import EpisodeSeeds
 
-OBSERVATIONS = ("features", "state")
+OBSERVATIONS = ("features", "normalised", "state")
+REWARDS = ("captured", "shaped")
+#: The weights of the shaping potential's two terms: the free sheep's distances to the pen
+#: entrance's midpoint and to their centre of mass (docs/environments.md#rewards).
+GOAL_WEIGHT, SPREAD_WEIGHT = 1.0, 1.0
+DEFAULT_GAMMA = 0.99  # stable-baselines3 PPO's default discount
 RENDER_FPS = 25
+NOT_FINITE = "action: every force component must be finite"
 
 
 class HerdingEnvError(ValueError):
@@ -76,27 +93,56 @@ def _widened(low: np.ndarray, high: np.ndarray) -> spaces.Box:
     return spaces.Box(low - slack, high + slack, dtype=np.float64)
 
 
+class Reward:
+    """How a step is rewarded: the captured fraction it gained, plus with shaping
+    gamma * Phi(s') - Phi(s) (`engines.batch.flock_potential`, computed in the step's call)."""
+
+    def __init__(self, scenario: Scenario, reward: str, gamma: float) -> None:
+        """`reward`: `captured` or `shaped`; `gamma` in (0, 1], the learner's discount."""
+        self.mode = _choice("reward", reward, REWARDS)
+        if not (isinstance(gamma, (int, float)) and 0.0 < gamma <= 1.0):
+            raise HerdingEnvError(f"gamma: must be a number in (0, 1] (got {gamma!r})")
+        self.gamma, self.sheep = float(gamma), scenario.sheep.count
+        self.shaped = self.mode == "shaped"
+        self.shaping = shaping_constants(scenario, GOAL_WEIGHT, SPREAD_WEIGHT) if self.shaped else NO_SHAPING
+
+    def __call__(self, newly: Any, potential: Any, previous: Any) -> Any:
+        """The reward of a step that captured `newly` and moved the potential from `previous`
+        to `potential` (numbers or arrays alike)."""
+        if self.shaped:
+            return newly / self.sheep + (self.gamma * potential - previous)
+        return newly / self.sheep
+
+
 class Layout:
     """What an agent of a scenario observes and does: the spaces, and observations from
     the world's arrays (with any leading batch dimensions)."""
 
     def __init__(self, scenario: Scenario, observation: str) -> None:
-        """`observation`: `features` (each dog's terminals, in `feature_names()` order) or
-        `state` (every position and velocity, and which sheep are captured)."""
+        """`observation`: `features` (each dog's terminals, in `feature_names()` order),
+        `normalised` (the same, each mapped from the feature table's bounds `feature_bounds`
+        [low, high] to [-1, 1]) or `state` (every position and velocity, and which sheep
+        are captured)."""
         self.mode = _choice("observation", observation, OBSERVATIONS)
         self.scenario = scenario
         from ..controllers.loading import feature_index
 
         self.feature_names = scenario.feature_names()
         self.selected = np.array(list(feature_index(scenario).values()), dtype=np.intp)
+        first = int(self.selected[0]) if len(self.selected) else 0
+        contiguous = np.array_equal(self.selected, np.arange(first, first + len(self.selected)))
+        self._columns = slice(first, first + len(self.selected)) if contiguous else self.selected
         dogs, sheep = scenario.dogs.count, scenario.sheep.count
         v_dog = scenario.dogs.v_max
         self.action_space = spaces.Box(-2 * v_dog, 2 * v_dog, shape=(dogs, 2), dtype=np.float64)
-        if self.mode == "features":
+        if self.mode != "state":
             ranges = feature_ranges(scenario)  # what every feature can be (docs/world.md#feature-ranges)
             low, high = (
                 np.tile([getattr(ranges[name], end) for name in self.feature_names], (dogs, 1)) for end in ("lo", "hi")
             )
+            if self.mode == "normalised":
+                self.centre, self.scale = normalisation(scenario)
+                low, high = (low - self.centre) * self.scale, (high - self.centre) * self.scale
             self.observation_space: spaces.Space = spaces.Box(low, high, dtype=np.float64)
         else:
             self.observation_space = spaces.Dict(
@@ -128,7 +174,9 @@ class Layout:
     ) -> np.ndarray | dict[str, np.ndarray]:
         """The observation of this state (a copy)."""
         if self.mode == "features":
-            return features[..., self.selected]
+            return features[..., self._columns].copy()
+        if self.mode == "normalised":
+            return (features[..., self._columns] - self.centre) * self.scale
         return {
             "dogs": dogs.copy(),
             "dog_velocity": dog_velocity.copy(),
@@ -137,10 +185,16 @@ class Layout:
             "captured": (~free).astype(np.int8),
         }
 
-    def forces(self, action: Any, batch: tuple[int, ...] = ()) -> np.ndarray:
+    def forces(self, action: Any, batch: tuple[int, ...] = (), finite: bool = True) -> np.ndarray:
         """`action` as float64 forces of shape batch + (dogs, 2); HerdingEnvError if it
-        has another shape or a component that is not a finite number."""
+        has another shape or (unless `finite` is False: the caller checks) a component
+        that is not a finite number."""
         shape = batch + self.action_space.shape
+        if type(action) is np.ndarray and action.dtype == np.float64 and action.shape == shape:
+            forces = action  # the common case, checked without a copy
+            if finite and not np.isfinite(forces).all():
+                raise HerdingEnvError(NOT_FINITE)
+            return forces
         try:
             forces = np.asarray(action, dtype=np.float64)
         except (TypeError, ValueError):
@@ -149,19 +203,32 @@ class Layout:
             ) from None
         if forces.shape != shape:
             raise HerdingEnvError(f"action: must have shape {shape} (a force (fx, fy) per dog), got {forces.shape}")
-        if not np.isfinite(forces).all():
-            raise HerdingEnvError("action: every force component must be finite")
+        if finite and not np.isfinite(forces).all():
+            raise HerdingEnvError(NOT_FINITE)
         return forces
 
 
-class _KernelRun:
-    """One episode on the batch engine's arrays (an EpisodeBatch of one)."""
+def normalisation(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
+    """Per enabled feature, the centre c and scale k with (x - c) * k mapping the feature
+    table's bounds [low, high] (`feature_bounds`) to [-1, 1]; k = 0 for a feature that
+    takes one value only (a lone dog's rank), which observes as 0."""
+    bounds = np.array([feature_bounds(feature, scenario) for feature in enabled_features(scenario)]).reshape(-1, 2)
+    low, high = bounds[:, 0], bounds[:, 1]
+    width = high - low
+    return (low + high) / 2, np.divide(2.0, width, out=np.zeros_like(width), where=width > 0)
 
-    def __init__(self, scenario: Scenario, seed: np.uint64) -> None:
+
+class _KernelRun:
+    """One episode on the batch engine's arrays (an EpisodeBatch of one): the forces checked
+    and the step taken, with the potential if shaping, in one compiled call."""
+
+    def __init__(self, scenario: Scenario, seed: np.uint64, shaping: np.ndarray) -> None:
         self.world = build_world(scenario)
         self.batch = EpisodeBatch.allocate(self.world, 1)
-        reset(self.world, self.batch, np.zeros(1, dtype=np.int64), np.array([seed], dtype=np.uint64))
+        self.shaping = shaping
+        reset(self.world, self.batch, np.zeros(1, dtype=np.int64), np.array([seed], dtype=np.uint64), shaping)
         b = self.batch
+        self.potential = b.potential
         self.dogs, self.dog_velocity, self.sheep = b.dogs[0], b.dog_velocity[0], b.sheep[0]
         self.sheep_velocity, self.free, self.features, self.captured_at = (
             b.sheep_velocity[0],
@@ -171,27 +238,36 @@ class _KernelRun:
         )
 
     def step(self, forces: np.ndarray) -> int:
-        step(self.world, self.batch, forces[None], parallel=False)
+        if not step(self.world, self.batch, forces[None], False, self.shaping):
+            raise HerdingEnvError(NOT_FINITE)
         return int(self.batch.newly[0])
 
 
 class _PymunkRun:
     """One episode in a pymunk space (the pymunk engine's step)."""
 
-    def __init__(self, scenario: Scenario, seed: np.uint64) -> None:
+    def __init__(self, scenario: Scenario, seed: np.uint64, shaping: np.ndarray) -> None:
         from ..engines.pymunk_engine import PymunkEpisode
 
+        self.shaping, self.potential = shaping, np.zeros(1)
         self.world = world = build_world(scenario)
         self.captured_at = np.full(world.sheep, -1, dtype=np.int64)
         self.episode = episode = PymunkEpisode(scenario, world, seed, self.captured_at)
         self.dogs, self.dog_velocity, self.sheep = episode.dogs, episode.dog_velocity, episode.sheep
         self.sheep_velocity, self.free = episode.sheep_velocity, episode.free
         self.features = np.empty((world.dogs, world.feature_count))
-        all_features(world.constants, self.dogs, self.sheep, self.free, self.features)
+        self._observed()
+
+    def _observed(self) -> None:
+        all_features(self.world.constants, self.dogs, self.sheep, self.free, self.features)
+        if self.shaping is not NO_SHAPING:
+            self.potential[0] = flock_potential(self.shaping, self.sheep, self.free)
 
     def step(self, forces: np.ndarray) -> int:
+        if not np.isfinite(forces).all():
+            raise HerdingEnvError(NOT_FINITE)
         newly = self.episode.step(forces)
-        all_features(self.world.constants, self.dogs, self.sheep, self.free, self.features)
+        self._observed()
         return newly
 
 
@@ -221,7 +297,8 @@ class _History:
 
 class HerdingEnv(gym.Env):
     """One episode of a scenario: observations (dogs, features) or the whole state, an
-    action of a force per dog, the captured fraction gained as reward (module docstring)."""
+    action of a force per dog, the captured fraction gained (and with `shaped` a shaping
+    term) as reward (module docstring)."""
 
     metadata = {"render_modes": ["rgb_array", "rerun"], "render_fps": RENDER_FPS}
 
@@ -232,13 +309,17 @@ class HerdingEnv(gym.Env):
         engine: str | None = None,
         render_mode: str | None = None,
         recording: str | Path | None = None,
+        reward: str = "captured",
+        gamma: float = DEFAULT_GAMMA,
     ) -> None:
         """`scenario`: a file, plain data or a Scenario; `engine`: kernel or pymunk (default
         the scenario's); `render_mode`: rgb_array (a frame like `evolution.render`'s) or rerun
         (every episode played is written to the Rerun file `recording`, default
-        `<scenario name>-env.rrd`, on `close`)."""
+        `<scenario name>-env.rrd`, on `close`); `reward`: captured or shaped, with the
+        shaping's discount `gamma` (the learner's)."""
         self.scenario = as_scenario(scenario)
         self.layout = Layout(self.scenario, observation)
+        self.reward = Reward(self.scenario, reward, gamma)
         self.engine = _choice("engine", engine or self.scenario.engine, ENGINES)
         if self.engine == "pymunk":
             from ..engines.pymunk_engine import check_no_tunnelling
@@ -265,7 +346,9 @@ class HerdingEnv(gym.Env):
             episode_seed = self._seeds.next()
         if self._history is not None and self._run is not None:
             self._history.finish(self._run.captured_at)
-        self._run = (_KernelRun if self.engine == "kernel" else _PymunkRun)(self.scenario, episode_seed)
+        self._run = (_KernelRun if self.engine == "kernel" else _PymunkRun)(
+            self.scenario, episode_seed, self.reward.shaping
+        )
         self._frame, self._captured, self._episode_seed = 0, 0, int(episode_seed)
         if self._history is not None:
             self._history.add(self._run)
@@ -273,17 +356,19 @@ class HerdingEnv(gym.Env):
 
     def step(self, action: Any) -> tuple[Any, float, bool, bool, dict[str, Any]]:
         """One step of the world with dog d pushed by the force `action[d]`."""
-        if self._run is None:
+        run = self._run
+        if run is None:
             raise HerdingEnvError("step: call reset() first")
-        newly = self._run.step(self.layout.forces(action))
+        previous = run.potential[0]
+        newly = run.step(self.layout.forces(action, finite=False))  # the run checks
         self._frame += 1
         self._captured += newly
         if self._history is not None:
-            self._history.add(self._run)
+            self._history.add(run)
         terminated = self._captured == self._sheep
         return (
             self._observe(),
-            newly / self._sheep,
+            float(self.reward(newly, run.potential[0], previous)),
             terminated,
             not terminated and self._frame >= self._steps,
             self._info(),
@@ -294,7 +379,15 @@ class HerdingEnv(gym.Env):
         return self.layout.observe(run.features, run.dogs, run.dog_velocity, run.sheep, run.sheep_velocity, run.free)
 
     def _info(self) -> dict[str, Any]:
-        return {"captured": self._captured, "frame": self._frame, "episode_seed": self._episode_seed}
+        info = {
+            "captured": self._captured,
+            "captured_fraction": self._captured / self._sheep,
+            "frame": self._frame,
+            "episode_seed": self._episode_seed,
+        }
+        if self.reward.shaped:
+            info["potential"] = float(self._run.potential[0])
+        return info
 
     def render(self) -> np.ndarray | None:
         """rgb_array: the current frame, uint8 (600, 600, 3); rerun: None (written on close)."""
@@ -337,15 +430,22 @@ class HerdingVectorEnv(VectorEnv):
     metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": []}
 
     def __init__(
-        self, num_envs: int, scenario: ScenarioLike = None, observation: str = "features", engine: str = "kernel"
+        self,
+        num_envs: int,
+        scenario: ScenarioLike = None,
+        observation: str = "features",
+        engine: str = "kernel",
+        reward: str = "captured",
+        gamma: float = DEFAULT_GAMMA,
     ) -> None:
-        """The kernel engine only: pymunk steps one episode at a time."""
+        """As HerdingEnv, on the kernel engine only: pymunk steps one episode at a time."""
         if not isinstance(num_envs, int) or num_envs < 1:
             raise HerdingEnvError(f"num_envs: must be a positive integer (got {num_envs!r})")
         if engine != "kernel":
             raise HerdingEnvError(f"engine: the vector environment runs on the kernel engine only (got {engine!r})")
         self.scenario = as_scenario(scenario)
         self.layout = Layout(self.scenario, observation)
+        self.reward = Reward(self.scenario, reward, gamma)
         self.num_envs = num_envs
         self.single_observation_space, self.single_action_space = (
             self.layout.observation_space,
@@ -363,24 +463,27 @@ class HerdingVectorEnv(VectorEnv):
         super().reset(seed=seed)
         if seed is not None:
             self._seeds = EpisodeSeeds(seed)
-        reset(self.world, self.batch, np.arange(self.num_envs), self._seeds.next(self.num_envs))
+        reset(self.world, self.batch, np.arange(self.num_envs), self._seeds.next(self.num_envs), self.reward.shaping)
         return self._observe(), {}
 
     def step(self, actions: Any) -> tuple[Any, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         """One step of every episode; ended ones restart at once (the class docstring)."""
         forces = self.layout.forces(actions, (self.num_envs,))
         batch = self.batch
-        step(self.world, batch, forces, parallel=True)
-        rewards = batch.newly / self._sheep
+        previous = batch.potential.copy() if self.reward.shaped else batch.potential
+        step(self.world, batch, forces, True, self.reward.shaping)
+        rewards = self.reward(batch.newly, batch.potential, previous)
         terminated = batch.captured == self._sheep
         truncated = ~terminated & (batch.frame >= self._steps)
         observation = self._observe()
         infos: dict[str, Any] = {"captured": batch.captured.copy()}
+        if self.reward.shaped:
+            infos["potential"] = batch.potential.copy()
         ended = terminated | truncated
         if ended.any():
             infos |= {"final_obs": observation, "_final_obs": ended}
             restart = np.flatnonzero(ended)
-            reset(self.world, batch, restart, self._seeds.next(len(restart)))
+            reset(self.world, batch, restart, self._seeds.next(len(restart)), self.reward.shaping)
             observation = self._observe()
         return observation, rewards, terminated, truncated, infos
 
@@ -400,10 +503,18 @@ class HerdingParallelEnv(ParallelEnv):
     }
 
     def __init__(
-        self, scenario: ScenarioLike = None, engine: str | None = None, render_mode: str | None = None
+        self,
+        scenario: ScenarioLike = None,
+        engine: str | None = None,
+        render_mode: str | None = None,
+        observation: str = "features",
+        reward: str = "captured",
+        gamma: float = DEFAULT_GAMMA,
     ) -> None:
-        """As HerdingEnv with `features` observations."""
-        self.env = HerdingEnv(scenario, "features", engine, render_mode)
+        """As HerdingEnv, with `features` or `normalised` observations."""
+        if observation == "state":
+            raise HerdingEnvError("observation: each agent observes its own features (features or normalised)")
+        self.env = HerdingEnv(scenario, observation, engine, render_mode, reward=reward, gamma=gamma)
         self.render_mode = render_mode
         self.possible_agents = [f"dog_{d}" for d in range(self.env.scenario.dogs.count)]
         self.agents: list[str] = []
@@ -457,10 +568,11 @@ class HerdingParallelEnv(ParallelEnv):
 
 
 def parallel_env(
-    scenario: ScenarioLike = None, engine: str | None = None, render_mode: str | None = None
+    scenario: ScenarioLike = None, engine: str | None = None, render_mode: str | None = None, **options: Any
 ) -> HerdingParallelEnv:
-    """The PettingZoo parallel environment of `scenario` (HerdingParallelEnv)."""
-    return HerdingParallelEnv(scenario, engine, render_mode)
+    """The PettingZoo parallel environment of `scenario` (HerdingParallelEnv; `options`:
+    observation, reward, gamma)."""
+    return HerdingParallelEnv(scenario, engine, render_mode, **options)
 
 
 __all__ = [
@@ -469,6 +581,7 @@ __all__ = [
     "HerdingParallelEnv",
     "HerdingVectorEnv",
     "Layout",
+    "Reward",
     "ScenarioError",
     "as_scenario",
     "parallel_env",
