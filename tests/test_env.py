@@ -191,7 +191,11 @@ def test_three_simple_dogs_through_pettingzoo_are_the_engine() -> None:
     ("arguments", "error", "message"),
     [
         ({"scenario": {"sheep": {"cout": 3}}}, ScenarioError, r"sheep\.cout: unknown key"),
-        ({"observation": "pixels"}, HerdingEnvError, r"observation: must be one of features, normalised, state \(got 'pixels'\)"),
+        (
+            {"observation": "pixels"},
+            HerdingEnvError,
+            r"observation: must be one of features, normalised, state \(got 'pixels'\)",
+        ),
         ({"engine": "box2d"}, HerdingEnvError, r"engine: must be one of kernel, pymunk"),
         ({"render_mode": "ansi"}, HerdingEnvError, r"render_mode: must be one of rgb_array, rerun"),
     ],
