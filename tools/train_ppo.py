@@ -1,30 +1,55 @@
-"""Train a stable-baselines3 PPO dog on the vector environment for a wall-time budget, then
-measure it on fresh episodes as `evolution.evaluate` measures a controller.
+"""Train a stable-baselines3 PPO dog on the vector environment, save it, and measure it on
+the episodes `evolution.evaluate` uses, through the same route as `--controller policy.zip`.
 
-    python tools/train_ppo.py scenarios/one_dog.yaml --minutes 10 --out ppo-dog.zip
+    python tools/train_ppo.py scenarios/paper/one_dog.yaml --minutes 15 --out ppo-dog.zip
+    python tools/train_ppo.py scenarios/paper/one_dog.yaml --steps 5000000 --seed 2 --record ppo.rrd
 
-Training episodes come from seed TRAINING_SEED, never the evaluation's (the scenario's seed,
-stream 0, as `evolution.evaluate`); the policy acts deterministically when measured.
+The recipe (docs/environments.md#a-learned-dog-ppo): the shaped reward (potential-based, so
+the task is unchanged), normalised features, HYPERPARAMETERS below with the shaping's
+gamma equal to PPO's. Training stops at --steps or --minutes, whichever comes first.
+Training episodes come from TRAINING_SEED + --seed, never the evaluation's (the scenario's
+seed, stream 0, as `evolution.evaluate`); the policy acts deterministically when measured.
+The last line is one JSON object: steps, minutes, CPU seconds and the measured fraction.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import sys
 import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
 
-import numpy as np
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
 
-from shepherd_pymunk.engines.episodes import standard_error
+from shepherd_pymunk.learning.env import REWARDS, HerdingEnv, HerdingEnvError
+from shepherd_pymunk.learning.policy import Policy, load_policy, run_policy, save_policy
 from shepherd_pymunk.learning.sb3 import HerdingSB3VecEnv
+from shepherd_pymunk.outputs.atomic import OutputError, check_writable
 from shepherd_pymunk.scenario.loading import load_scenario
-from shepherd_pymunk.scenario.schema import Scenario
+from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
 
 TRAINING_SEED = 20_140_719  # Strömbom et al.'s article number: any seed but the evaluation's
+OBSERVATION = "normalised"
+#: PPO's settings: SB3's defaults except rollout length and batch size, sized for 64 episodes
+#: stepped together (16,384 steps an update, 8 minibatches of 2,048, 5 epochs).
+HYPERPARAMETERS: dict[str, Any] = {
+    "n_steps": 256,
+    "batch_size": 2048,
+    "n_epochs": 5,
+    "gamma": 0.99,
+    "gae_lambda": 0.95,
+    "learning_rate": 3e-4,
+    "clip_range": 0.2,
+    "ent_coef": 0.0,
+    "policy_kwargs": {"net_arch": [64, 64]},
+}
 
 
-class _WallClock(BaseCallback):
+class _Budget(BaseCallback):
     """Stops training once `seconds` of wall time have passed."""
 
     def __init__(self, seconds: float) -> None:
@@ -35,44 +60,88 @@ class _WallClock(BaseCallback):
         return time.perf_counter() < self.deadline
 
 
-def measure(model: PPO, scenario: Scenario, episodes: int) -> np.ndarray:
-    """Captured fraction of the first `episodes` episodes of the scenario's seed (those of
-    `run_episodes(scenario, ..., episodes)`), the deterministic policy acting: one
-    sub-environment each, all stepped together."""
-    envs = HerdingSB3VecEnv(scenario, episodes, seed=scenario.seed)
-    observation = envs.reset()
-    captured = np.full(episodes, -1)
-    while (captured < 0).any():
-        actions, _ = model.predict(observation, deterministic=True)
-        observation, _, dones, infos = envs.step(actions)
-        for e in np.flatnonzero(dones & (captured < 0)):
-            captured[e] = infos[e]["captured"]
-    return captured / scenario.sheep.count
+def train(scenario: Scenario, reward: str, envs: int, steps: int, minutes: float, seed: int) -> PPO:
+    """PPO trained on `envs` episodes at a time for `steps` steps or `minutes`, whichever first."""
+    gamma = HYPERPARAMETERS["gamma"]
+    vector = HerdingSB3VecEnv(scenario, envs, TRAINING_SEED + seed, OBSERVATION, reward, gamma)
+    model = PPO("MlpPolicy", vector, seed=seed, verbose=0, device="cpu", **HYPERPARAMETERS)
+    model.learn(total_timesteps=steps, callback=_Budget(60 * minutes))
+    return model
 
 
-def main() -> None:
-    """Train, save, measure, print."""
+def record(scenario: Scenario, policy: Policy, path: Path, episodes: int) -> None:
+    """Write `episodes` episodes of the policy to the Rerun file `path` through the
+    environment's `rerun` render mode (the evaluation's first episodes)."""
+    env = HerdingEnv(scenario, policy.observation, render_mode="rerun", recording=path)
+    for episode in range(episodes):
+        observation, _ = env.reset(seed=scenario.seed if episode == 0 else None)
+        done = False
+        while not done:
+            observation, _, terminated, truncated, _ = env.step(policy.forces(observation[None])[0])
+            done = terminated or truncated
+    env.close()
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The script's arguments."""
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("scenario")
-    parser.add_argument("--minutes", type=float, default=10.0)
-    parser.add_argument("--envs", type=int, default=64)
-    parser.add_argument("--episodes", type=int, default=10_000, help="fresh episodes to measure on")
-    parser.add_argument("--out", default="ppo-dog.zip")
-    args = parser.parse_args()
-    scenario = load_scenario(args.scenario)
-    envs = HerdingSB3VecEnv(scenario, args.envs, seed=TRAINING_SEED)
-    model = PPO("MlpPolicy", envs, n_steps=256, batch_size=1024, gamma=0.995, learning_rate=3e-4, seed=0, verbose=0)
-    started = time.perf_counter()
-    model.learn(total_timesteps=10**12, callback=_WallClock(60 * args.minutes))
-    trained = time.perf_counter() - started
-    model.save(args.out)
-    fractions = measure(model, scenario, args.episodes)
+    parser.add_argument("--minutes", type=float, default=15.0, help="wall-time budget (default 15)")
+    parser.add_argument("--steps", type=int, default=5_000_000, help="step budget (default 5,000,000)")
+    parser.add_argument("--envs", type=int, default=64, help="episodes stepped together (default 64)")
+    parser.add_argument("--reward", choices=REWARDS, default="shaped", help="default shaped")
+    parser.add_argument("--seed", type=int, default=0, help="training seed (PPO's and the episodes')")
+    parser.add_argument("--episodes", type=int, default=10_000, help="fresh episodes to measure on (default 10,000)")
+    parser.add_argument("--record", metavar="FILE.rrd", help="also record 3 measured episodes for Rerun")
+    parser.add_argument("--out", default="ppo-dog.zip", help="the policy file (default ppo-dog.zip)")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Train, save, measure, print; one line and status 2 for bad arguments."""
+    args = build_parser().parse_args(argv)
+    try:
+        if args.minutes <= 0 or args.steps < 1 or args.envs < 1 or args.episodes < 1 or args.seed < 0:
+            raise HerdingEnvError("--minutes, --steps, --envs and --episodes must be positive, --seed >= 0")
+        if not args.out.endswith(".zip") or (args.record and not args.record.endswith(".rrd")):
+            raise HerdingEnvError("--out must end in .zip and --record in .rrd")
+        for path in filter(None, (args.out, args.record)):
+            check_writable(path)
+        scenario = load_scenario(args.scenario)
+    except (HerdingEnvError, ScenarioError, OutputError) as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    started, cpu = time.perf_counter(), time.process_time()
+    model = train(scenario, args.reward, args.envs, args.steps, args.minutes, args.seed)
+    trained, cpu_seconds = time.perf_counter() - started, time.process_time() - cpu
+    save_policy(model, args.out, scenario, OBSERVATION)
+    policy = load_policy(args.out, scenario)
+    results = run_policy(scenario, policy, args.episodes)
+    if args.record:
+        record(scenario, policy, Path(args.record), 3)
+    summary = {
+        "scenario": scenario.name,
+        "reward": args.reward,
+        "seed": args.seed,
+        "envs": args.envs,
+        "steps": int(model.num_timesteps),
+        "minutes": round(trained / 60, 2),
+        "cpu_seconds": round(cpu_seconds, 1),
+        "episodes": args.episodes,
+        "captured_fraction": round(results.mean, 4),
+        "sem": round(results.sem, 4),
+        "none_captured": round(results.none_captured, 4),
+        "policy": args.out,
+        "hyperparameters": HYPERPARAMETERS,
+    }
     print(
-        f"PPO on {scenario.name}: {model.num_timesteps:,} steps in {trained / 60:.1f} min; "
-        f"captured fraction {fractions.mean():.4f} +- {standard_error(fractions):.4f} over {len(fractions)} "
-        f"fresh episodes; saved {args.out}"
+        f"PPO ({args.reward}) on {scenario.name}: {summary['steps']:,} steps in {summary['minutes']} min "
+        f"({summary['cpu_seconds']} CPU s); captured fraction {results.mean:.4f} +- {results.sem:.4f} over "
+        f"{args.episodes} fresh episodes; saved {args.out}"
     )
+    print(json.dumps(summary))
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

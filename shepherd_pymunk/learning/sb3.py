@@ -2,14 +2,15 @@
 
 SB3 has its own vector interface: flat float32 observations and actions, a list of info
 dicts, the last observation of an ended episode in its info's `terminal_observation`.
-`HerdingSB3VecEnv` adapts `HerdingVectorEnv` (features observations) to it, scaling each
-feature by the largest value the feature table lets it reach (`feature_scales`), so that
-the policy sees numbers of order 1; its actions are the dogs' forces, flattened.
+`HerdingSB3VecEnv` adapts `HerdingVectorEnv` to it, by default with `normalised` features
+(each mapped from the feature table's bounds to [-1, 1]) so that the policy sees numbers of
+order 1, and any reward of the environments; its actions are the dogs' forces, flattened.
 
     from stable_baselines3 import PPO
     from shepherd_pymunk.learning.sb3 import HerdingSB3VecEnv
 
-    model = PPO("MlpPolicy", HerdingSB3VecEnv("scenarios/one_dog.yaml", num_envs=64)).learn(1_000_000)
+    envs = HerdingSB3VecEnv("scenarios/one_dog.yaml", num_envs=64, reward="shaped", gamma=0.99)
+    model = PPO("MlpPolicy", envs, gamma=0.99).learn(1_000_000)
 """
 
 from __future__ import annotations
@@ -21,25 +22,29 @@ import numpy as np
 from gymnasium import spaces
 from stable_baselines3.common.vec_env import VecEnv
 
-from ..scenario.features import enabled_features, feature_bounds
-from ..scenario.schema import Scenario
-from .env import HerdingVectorEnv, ScenarioLike
-
-
-def feature_scales(scenario: Scenario) -> np.ndarray:
-    """What each enabled feature is divided by for a policy: the largest magnitude the
-    feature table lets it reach (at least 1, so that a rank of one dog stays 0)."""
-    return np.array([max(1.0, *map(abs, feature_bounds(feature, scenario))) for feature in enabled_features(scenario)])
+from .env import DEFAULT_GAMMA, HerdingEnvError, HerdingVectorEnv, ScenarioLike
+from .policy import policy_input
 
 
 class HerdingSB3VecEnv(VecEnv):
     """`num_envs` episodes of `scenario` stepped together, as SB3 expects them."""
 
-    def __init__(self, scenario: ScenarioLike, num_envs: int, seed: int | None = None) -> None:
-        """Episodes from `seed` (default: the scenario's), as HerdingVectorEnv hands them out."""
-        self.vector = HerdingVectorEnv(num_envs, scenario)
+    def __init__(
+        self,
+        scenario: ScenarioLike,
+        num_envs: int,
+        seed: int | None = None,
+        observation: str = "normalised",
+        reward: str = "captured",
+        gamma: float = DEFAULT_GAMMA,
+    ) -> None:
+        """Episodes from `seed` (default: the scenario's), as HerdingVectorEnv hands them out;
+        `observation` features or normalised, `reward` and `gamma` as the environments'."""
+        if observation == "state":
+            raise HerdingEnvError("observation: the SB3 adapter takes features or normalised observations")
+        self.vector = HerdingVectorEnv(num_envs, scenario, observation, reward=reward, gamma=gamma)
+        self.observation = observation
         single = self.vector.single_observation_space
-        self.scale = feature_scales(self.vector.scenario)
         size = int(np.prod(single.shape))
         observation_space = spaces.Box(-np.inf, np.inf, shape=(size,), dtype=np.float32)
         forces = self.vector.single_action_space
@@ -48,8 +53,8 @@ class HerdingSB3VecEnv(VecEnv):
         self._seed, self._actions = seed, np.zeros((num_envs, *forces.shape))
 
     def policy_input(self, observation: np.ndarray) -> np.ndarray:
-        """Features (envs, dogs, features) as the policy sees them: scaled, flat, float32."""
-        return (observation / self.scale).reshape(self.num_envs, -1).astype(np.float32)
+        """Features (envs, dogs, features) as the policy sees them: flat, float32."""
+        return policy_input(observation)
 
     def reset(self) -> np.ndarray:
         """Start every episode (the first call from the seed given, later ones continuing)."""
