@@ -9,8 +9,9 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, NoReturn
 
+from shepherd_pymunk.controllers.kinds import Controller
 from shepherd_pymunk.controllers.loading import BASELINES, load_controller
-from shepherd_pymunk.controllers.program import Program, ProgramError
+from shepherd_pymunk.controllers.program import ProgramError
 from shepherd_pymunk.engines.episodes import EpisodeResults, Trajectories
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.outputs.atomic import OutputError
@@ -95,35 +96,72 @@ def add_controller_arguments(parser: argparse.ArgumentParser) -> None:
         "--controller",
         required=True,
         metavar="PROGRAM_OR_BASELINE",
-        help=f"a program file (e.g. runs/.../best.txt), or one of {', '.join(BASELINES)}",
+        help=f"a program file (e.g. runs/.../best.txt), a learned policy ({POLICY_SUFFIX}, saved by "
+        f"tools/train_ppo.py; needs the rl-train extra), or one of {', '.join(BASELINES)}",
     )
     add_seed_argument(parser, "seed of the episodes' starts (default: the scenario's)")
     add_engine_argument(parser)
 
 
+POLICY_SUFFIX = ".zip"
+
+
+def load_learned_policy(path: str, scenario: Scenario) -> Any:
+    """The learned policy at `path` for `scenario` (`shepherd_pymunk.learning.policy`, imported
+    only now: it needs the rl extras); UserError in one line if it cannot be used."""
+    try:
+        from shepherd_pymunk.learning.policy import PolicyError, load_policy
+    except ImportError as error:
+        raise UserError(
+            f"{path}: a learned policy needs the rl-train extra (pip install 'shepherd-gp[rl-train]'); "
+            f"{error.name or 'it'} cannot be imported"
+        ) from None
+    try:
+        return load_policy(path, scenario)
+    except PolicyError as error:
+        raise UserError(str(error)) from None
+
+
 @dataclass(frozen=True)
 class ControllerRequest:
     """A controller to run on a scenario, from a seed, with an engine: what the arguments
-    of `add_controller_arguments` ask for."""
+    of `add_controller_arguments` ask for. The controller is a compiled kind (`program`)
+    or a learned policy (`policy`, a `.zip` file), which runs through the stepped batch
+    engine (`shepherd_pymunk.learning.policy.run_policy`) on the same episodes."""
 
     name: str
     scenario: Scenario
-    program: Program
+    program: Controller | None
     seed: int
     engine: str
+    policy: Any = None  # shepherd_pymunk.learning.policy.Policy, when the controller is one
 
     @classmethod
     def from_arguments(cls, args: argparse.Namespace) -> ControllerRequest:
         """Read the shared arguments; ScenarioError, ProgramError or UserError if they are wrong."""
         seed = checked_seed(args.seed)
         scenario = load_scenario(args.scenario)
-        program = load_controller(args.controller, scenario)
-        return cls(
-            args.controller, scenario, program, scenario.seed if seed is None else seed, args.engine or scenario.engine
-        )
+        engine = args.engine or scenario.engine
+        seed = scenario.seed if seed is None else seed
+        if args.controller.endswith(POLICY_SUFFIX):
+            if engine != "kernel":
+                raise UserError(f"--engine {engine}: a learned policy runs on the kernel engine's rules only")
+            return cls(args.controller, scenario, None, seed, engine, load_learned_policy(args.controller, scenario))
+        return cls(args.controller, scenario, load_controller(args.controller, scenario), seed, engine)
+
+    @property
+    def text(self) -> str | None:
+        """The controller's text: a program's, or a line describing a policy."""
+        controller = self.policy if self.policy is not None else self.program
+        return getattr(controller, "text", None)
 
     def run(self, episodes: int, trajectories: bool = False) -> EpisodeResults:
         """Run `episodes` fresh episodes (keeping their trajectories if asked)."""
+        if self.policy is not None:
+            from shepherd_pymunk.learning.policy import run_policy
+
+            return run_policy(self.scenario, self.policy, episodes, self.seed, trajectories)
+        assert self.program is not None
         return run_episodes(
             self.scenario, self.program, episodes, seed=self.seed, engine=self.engine, trajectories=trajectories
         )

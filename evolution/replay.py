@@ -59,7 +59,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             trajectories,
             out,
             title=title,
-            program_text=request.program.text,
+            program_text=request.text,
             features=not args.no_features,
             controller=request.program,
         )

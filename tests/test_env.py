@@ -17,8 +17,10 @@ from pettingzoo.test import parallel_api_test
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.controllers.program import Program, evaluate
 from shepherd_pymunk.engines.simulate import run_episodes, simulate
-from shepherd_pymunk.learning.env import HerdingEnv, HerdingEnvError, Layout, parallel_env
+from shepherd_pymunk.learning.env import HerdingEnv, HerdingEnvError, HerdingVectorEnv, Layout, parallel_env
 from shepherd_pymunk.learning.registration import ENV_ID
+from shepherd_pymunk.scenario.features import enabled_features, feature_bounds
+from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
 from shepherd_pymunk.world.geometry import build_world
 from shepherd_pymunk.world.rng import episode_seeds
@@ -58,7 +60,7 @@ def play(env: gym.Env, policy: ProgramPolicy, seed: int, episodes: int) -> tuple
     return captured, returns
 
 
-@pytest.mark.parametrize("observation", ["features", "state"])
+@pytest.mark.parametrize("observation", ["features", "normalised", "state"])
 @pytest.mark.parametrize("engine", ["kernel", "pymunk"])
 def test_gymnasium_checker_passes(observation: str, engine: str, tmp_path, monkeypatch) -> None:
     monkeypatch.chdir(tmp_path)  # render_mode rerun writes its recording here
@@ -266,3 +268,104 @@ def test_the_environments_page_examples_run(tmp_path, monkeypatch) -> None:
     for example in examples:  # each goes on from the one before, as a reader would
         exec(compile(example, "docs/environments.md", "exec"), namespace)
     assert namespace["observations"]["dog_0"].shape == (len(namespace["dogs"].env.layout.feature_names),)
+
+
+def shaped_episode(env: HerdingEnv, policy: ProgramPolicy, seed: int) -> tuple[list[dict], list[float], bool]:
+    """The infos (reset's first) and rewards of one episode, and whether it terminated."""
+    observation, info = env.reset(seed=seed)
+    infos, rewards, terminated, truncated = [info], [], False, False
+    while not (terminated or truncated):
+        observation, reward, terminated, truncated, info = env.step(policy(observation))
+        infos.append(info)
+        rewards.append(reward)
+    return infos, rewards, terminated
+
+
+@pytest.mark.parametrize(("engine", "seed"), [("kernel", 3), ("pymunk", 4)])
+def test_shaping_terms_telescope_over_an_episode(engine: str, seed: int) -> None:
+    """With gamma = 1 the shaping terms of an episode add up to Phi(last) - Phi(first), and
+    the last potential of an episode that ends with every sheep penned is 0."""
+    scenario = load_scenario(ONE_DOG).with_overrides(**{"sheep.count": 4})  # simple-dog pens all 4 on these seeds
+    env = HerdingEnv(scenario, engine=engine, reward="shaped", gamma=1.0)
+    policy = ProgramPolicy(load_controller("simple-dog", scenario), scenario)
+    infos, rewards, terminated = shaped_episode(env, policy, seed)
+    assert terminated and infos[-1]["potential"] == 0.0 and infos[0]["potential"] < 0.0
+    captured = np.diff([info["captured"] for info in infos]) / scenario.sheep.count
+    shaping = np.array(rewards) - captured
+    assert shaping.sum() == pytest.approx(infos[-1]["potential"] - infos[0]["potential"], abs=1e-12)
+    assert infos[-1]["captured_fraction"] == 1.0
+
+
+def test_shaping_is_gamma_phi_next_minus_phi_and_leaves_the_episode_unchanged() -> None:
+    scenario = load_scenario(ONE_DOG)
+    program = load_controller("simple-dog", scenario)
+    shaped = HerdingEnv(scenario, reward="shaped", gamma=0.9)
+    infos, rewards, _ = shaped_episode(shaped, ProgramPolicy(program, scenario), 5)
+    potential = np.array([info["potential"] for info in infos])
+    captured = np.diff([info["captured"] for info in infos]) / scenario.sheep.count
+    assert np.array(rewards) == pytest.approx(captured + 0.9 * potential[1:] - potential[:-1], abs=1e-15)
+    assert infos[-1]["captured"] == run_episodes(scenario, program, 1, seed=5).captured[0]
+
+
+def test_the_potential_is_minus_the_free_sheep_s_distances_to_the_entrance_and_their_centre() -> None:
+    scenario = load_scenario(ONE_DOG)
+    env = HerdingEnv(scenario, observation="state", reward="shaped")
+    pen, field = scenario.pen, scenario.field
+    entrance = np.array([pen.x + pen.size / 2, pen.y + pen.size])
+    scale = scenario.sheep.count * np.hypot(field.width, field.height)
+    observation, info = env.reset(seed=2)
+    for _ in range(300):
+        free = observation["sheep"][observation["captured"] == 0]
+        if len(free):
+            goal = np.linalg.norm(free - entrance, axis=1).sum()
+            spread = np.linalg.norm(free - free.mean(axis=0), axis=1).sum()
+            assert info["potential"] == pytest.approx(-(goal + spread) / scale, rel=1e-12)
+        observation, _, _, _, info = env.step(np.array([[0.0, -2.0]]))
+
+
+def test_the_vector_environment_shapes_as_one_environment() -> None:
+    scenario = load_scenario(ONE_DOG).with_overrides(**{"simulation.steps": 40})
+    envs = HerdingVectorEnv(3, scenario, reward="shaped")
+    single = HerdingEnv(scenario, reward="shaped")
+    envs.reset(seed=4)
+    single.reset(seed=4)
+    force = np.array([[0.5, -1.0]])
+    for _ in range(40):
+        _, rewards, _, truncated, _ = envs.step(np.tile(force, (3, 1, 1)))
+        _, reward, _, single_truncated, _ = single.step(force)
+        assert rewards[0] == reward
+    assert truncated.all() and single_truncated
+
+
+def test_normalised_features_map_the_feature_table_s_bounds_to_minus_one_one() -> None:
+    scenario = make_scenario(
+        feature_frame="relative", features=["position", "nearest_free_sheep", "centre_of_mass", "steering_point"]
+    )
+    plain, normalised = HerdingEnv(scenario), HerdingEnv(scenario, observation="normalised")
+    bounds = np.array([feature_bounds(feature, scenario) for feature in enabled_features(scenario)])
+    observation, _ = plain.reset(seed=1)
+    scaled, _ = normalised.reset(seed=1)
+    for _ in range(100):
+        expected = 2 * (observation - bounds[:, 0]) / (bounds[:, 1] - bounds[:, 0]) - 1
+        assert scaled == pytest.approx(expected, abs=1e-12)
+        assert normalised.observation_space.contains(scaled) and np.abs(scaled).max() <= 1 + 1e-9
+        observation, *_ = plain.step(np.array([[2.0, 1.0]]))
+        scaled, *_ = normalised.step(np.array([[2.0, 1.0]]))
+
+
+def test_a_lone_dog_s_rank_normalises_to_zero() -> None:
+    env = HerdingEnv(make_scenario(features=["position", "rank"]), observation="normalised")
+    observation, _ = env.reset(seed=0)
+    assert observation[0, -1] == 0.0 and env.observation_space.contains(observation)
+
+
+@pytest.mark.parametrize(
+    ("arguments", "message"),
+    [
+        ({"reward": "dense"}, r"reward: must be one of captured, shaped \(got 'dense'\)"),
+        ({"reward": "shaped", "gamma": 1.5}, r"gamma: must be a number in \(0, 1\] \(got 1.5\)"),
+    ],
+)
+def test_bad_reward_arguments_raise_one_clear_error(arguments: dict, message: str) -> None:
+    with pytest.raises(HerdingEnvError, match=message):
+        HerdingEnv(ONE_DOG, **arguments)

@@ -25,6 +25,7 @@ CONFINED = {
     "gymnasium": "shepherd_pymunk.learning",
     "pettingzoo": "shepherd_pymunk.learning",
     "stable_baselines3": "shepherd_pymunk.learning",
+    "torch": "shepherd_pymunk.learning",
 }
 
 
