@@ -1,0 +1,148 @@
+"""A learned policy as a controller (`--controller policy.zip`): saved, loaded by the
+commands, run on the batch engine with one batched forward pass a step, and measured as
+stepping the environment with that policy measures it. Needs the rl-train extra."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from helpers import SCENARIOS, python_output
+
+pytest.importorskip("stable_baselines3")
+
+from stable_baselines3 import PPO
+
+from evolution import evaluate, render, replay
+from shepherd_pymunk.learning.policy import load_policy, policy_input, run_policy, save_policy
+from shepherd_pymunk.learning.sb3 import HerdingSB3VecEnv
+from shepherd_pymunk.scenario.loading import load_scenario
+
+EPISODES = 12
+
+
+@pytest.fixture(scope="module")
+def policy_file(tmp_path_factory: pytest.TempPathFactory) -> tuple:
+    """A small PPO policy, trained for 2,048 steps on a short one-dog world, saved."""
+    scenario = load_scenario(SCENARIOS / "one_dog.yaml").with_overrides(**{"simulation.steps": 120})
+    envs = HerdingSB3VecEnv(scenario, 8, seed=99, reward="shaped")
+    model = PPO("MlpPolicy", envs, n_steps=256, batch_size=512, n_epochs=2, seed=1, device="cpu")
+    model.learn(total_timesteps=2048)
+    folder = tmp_path_factory.mktemp("policy")
+    path = save_policy(model, folder / "dog.zip", scenario, "normalised")
+    scenario_file = folder / "short.yaml"
+    scenario_file.write_text(f"extends: {SCENARIOS / 'one_dog.yaml'}\nsimulation:\n  steps: 120\n", encoding="utf-8")
+    return scenario, model, path, scenario_file
+
+
+def stepped_captured(scenario, model, episodes: int, seed: int) -> list[int]:
+    """Each episode's captured count, stepping the vector environment with the policy's
+    deterministic actions on all episodes' observations (episode e in sub-environment e)."""
+    envs = HerdingSB3VecEnv(scenario, episodes, seed=seed)
+    observation = envs.reset()
+    captured = np.full(episodes, -1)
+    while (captured < 0).any():
+        actions, _ = model.predict(observation, deterministic=True)
+        observation, _, dones, infos = envs.step(actions)
+        for e in np.flatnonzero(dones & (captured < 0)):
+            captured[e] = infos[e]["captured"]
+    return captured.tolist()
+
+
+def evaluate_command(*arguments: object) -> subprocess.CompletedProcess:
+    """`python -m evolution.evaluate arguments...`, run to its end."""
+    command = [sys.executable, "-m", "evolution.evaluate", *map(str, arguments)]
+    return subprocess.run(command, capture_output=True, text=True)
+
+
+def test_evaluate_with_a_policy_gives_the_environment_s_captured_counts(policy_file, capsys) -> None:
+    scenario, model, path, scenario_file = policy_file
+    expected = stepped_captured(scenario, model, EPISODES, seed=7)
+    assert run_policy(scenario, load_policy(path, scenario), EPISODES, seed=7).captured.tolist() == expected
+    evaluate.main([str(scenario_file), "--controller", str(path), "--episodes", str(EPISODES), "--seed", "7", "--json"])
+    report = json.loads(capsys.readouterr().out)
+    assert report["mean"] == pytest.approx(np.mean(expected) / scenario.sheep.count, abs=1e-12)
+
+
+def test_a_policy_s_trajectories_replay_and_render(policy_file, tmp_path, capsys) -> None:
+    scenario, _, path, scenario_file = policy_file
+    results = run_policy(scenario, load_policy(path, scenario), 2, seed=3, trajectories=True)
+    assert results.trajectories.sheep.shape == (2, scenario.simulation.steps + 1, scenario.sheep.count, 2)
+    assert results.captured.tolist() == run_policy(scenario, load_policy(path, scenario), 2, seed=3).captured.tolist()
+    assert (
+        replay.main(
+            [str(scenario_file), "--controller", str(path), "--episodes", "2", "--out", str(tmp_path / "p.rrd")]
+        )
+        == 0
+    )
+    assert render.main([str(scenario_file), "--controller", str(path), "--out", str(tmp_path / "p.png")]) == 0
+    assert (tmp_path / "p.rrd").stat().st_size > 0 and (tmp_path / "p.png").stat().st_size > 0
+
+
+def test_the_policy_reads_what_the_adapter_gives_it(policy_file) -> None:
+    scenario, _, path, _ = policy_file
+    policy = load_policy(path, scenario)
+    envs = HerdingSB3VecEnv(scenario, 3, seed=1)
+    observation = envs.vector.reset(seed=1)[0]
+    assert np.array_equal(envs.policy_input(observation), policy_input(observation))
+    assert policy.forces(observation).shape == (3, 1, 2)
+
+
+@pytest.mark.parametrize(
+    ("arguments", "message"),
+    [
+        (["--engine", "pymunk"], "a learned policy runs on the kernel engine's rules only"),
+        (["--controller", "missing.zip"], "missing.zip: cannot read the policy"),
+    ],
+)
+def test_bad_policy_arguments_exit_2_with_one_line(policy_file, arguments: list, message: str) -> None:
+    _, _, path, scenario_file = policy_file
+    command = [
+        sys.executable,
+        "-m",
+        "evolution.evaluate",
+        str(scenario_file),
+        "--controller",
+        str(path),
+        "--episodes",
+        "2",
+    ]
+    result = subprocess.run(command + arguments, capture_output=True, text=True)
+    assert result.returncode == 2 and message in result.stderr and len(result.stderr.splitlines()) == 1
+
+
+def test_a_policy_of_other_features_is_refused(policy_file) -> None:
+    _, _, path, _ = policy_file
+    command = [
+        sys.executable,
+        "-m",
+        "evolution.evaluate",
+        str(SCENARIOS / "three_dogs.yaml"),
+        "--controller",
+        str(path),
+    ]
+    result = subprocess.run(command, capture_output=True, text=True)
+    assert result.returncode == 2 and "trained on 1 dog(s)" in result.stderr
+
+
+def test_without_the_extra_one_line_names_it(policy_file) -> None:
+    _, _, path, scenario_file = policy_file
+    code = (
+        "import sys; sys.modules['stable_baselines3'] = None; from evolution.cli import run_command; "
+        "from evolution.evaluate import main; run_command(main)"
+    )
+    result = subprocess.run(
+        [sys.executable, "-c", code, str(scenario_file), "--controller", str(path)], capture_output=True, text=True
+    )
+    assert result.returncode == 2 and "rl-train extra" in result.stderr and len(result.stderr.splitlines()) == 1
+
+
+def test_the_package_and_the_commands_import_neither_torch_nor_stable_baselines3() -> None:
+    code = (
+        "import sys, shepherd_pymunk, evolution.evaluate, evolution.replay, evolution.render; "
+        "print(sorted(m for m in ('torch', 'stable_baselines3') if m in sys.modules))"
+    )
+    assert python_output(code) == "[]\n"
