@@ -10,9 +10,9 @@ depth-10 tree, 1 thread and all threads), pymunk (the same on the pymunk engine)
 generation (seconds per generation of the one-dog evolution, population 250 x 10
 episodes, breeding and encoding included), recording (seconds to write best.rrd and the
 overhead of evolution.rrd per generation), env (steps per second of the Gymnasium
-environment, one episode, with the captured and the shaped reward, median and range, and of
-the vector environment, 256 episodes a step, on 1 thread and all threads, both rewards;
-the dog at rest, so no episode ends early).
+environment, one episode, and of the vector environment, 256 episodes a step, on 1 thread
+and all threads; the captured and the shaped reward taking turns, median and range and
+their ratio; the dog at rest, so no episode ends early).
 """
 
 from __future__ import annotations
@@ -49,17 +49,6 @@ def median_times(action: Callable[[], object], repeats: int) -> tuple[float, flo
         walls.append(time.perf_counter() - wall)
         cpus.append(time.process_time() - cpu)
     return statistics.median(walls), statistics.median(cpus)
-
-
-def wall_times(action: Callable[[], object], repeats: int) -> list[float]:
-    """Wall time of each of `repeats` calls of `action`, after one warm-up call."""
-    action()
-    walls = []
-    for _ in range(repeats):
-        started = time.perf_counter()
-        action()
-        walls.append(time.perf_counter() - started)
-    return walls
 
 
 def median_seconds(action: Callable[[], object], repeats: int) -> float:
@@ -191,51 +180,72 @@ def bench_recording(scenario: Scenario, repeats: int) -> None:
     )
 
 
+def interleaved_rates(runs: dict[str, Callable[[], float]], repeats: int) -> dict[str, list[float]]:
+    """Each run's rate `repeats` times, the runs taking turns (after one warm-up each), so
+    that all of them meet the same load; then a line per run (median and range) and the
+    median ratio of each later run to the first over the turns."""
+    for run in runs.values():
+        run()
+    rates: dict[str, list[float]] = {name: [] for name in runs}
+    for _ in range(repeats):
+        for name, run in runs.items():
+            rates[name].append(run())
+    first = next(iter(runs))
+    for name, values in rates.items():
+        ordered = sorted(values)
+        ratio = statistics.median(a / b for a, b in zip(values, rates[first]))
+        versus = f"; x{ratio:.3f} of {first}" if name != first else ""
+        print(f"  {name:40s} {statistics.median(ordered):,.0f} ({ordered[0]:,.0f} to {ordered[-1]:,.0f}){versus}")
+    return rates
+
+
 def bench_env(scenario: Scenario, repeats: int) -> None:
-    """Steps per second of the environments: one episode (`gymnasium.make`, its wrappers
-    included), and 256 episodes stepped by one compiled call (`gymnasium.make_vec`), each
-    with today's captured reward and with shaping."""
+    """Steps per second of the environments with the captured and the shaped reward, taking
+    turns: one episode (`gymnasium.make`, its wrappers included), and 256 episodes stepped
+    by one compiled call (`gymnasium.make_vec`) on 1 thread and all threads."""
     import gymnasium
 
     from shepherd_pymunk.learning.registration import ENV_ID
 
-    steps = scenario.simulation.steps
-    print(f"env: median (range) of {repeats}; a dog at rest, {steps} steps an episode")
-    for reward in ("captured", "shaped"):
+    steps, count, rewards = scenario.simulation.steps, 256, ("captured", "shaped")
+
+    def one(reward: str) -> Callable[[], float]:
         env = gymnasium.make(ENV_ID, scenario=scenario, reward=reward)
         rest = np.zeros(env.action_space.shape)
 
-        def episode() -> None:
+        def episode() -> float:
             env.reset(seed=3)
+            started = time.perf_counter()
             for _ in range(steps):
                 env.step(rest)
+            return steps / (time.perf_counter() - started)
 
-        rates = sorted(steps / wall for wall in wall_times(episode, repeats))
-        print(
-            f"  one environment, {reward:8s} {statistics.median(rates):,.0f} steps/s "
-            f"({rates[0]:,.0f} to {rates[-1]:,.0f})"
-        )
-    count = 256
-    threads = numba.config.NUMBA_NUM_THREADS
-    for reward in ("captured", "shaped"):
+        return episode
+
+    def vector(reward: str) -> Callable[[], float]:
         envs = gymnasium.make_vec(
             ENV_ID, num_envs=count, vectorization_mode="vector_entry_point", scenario=scenario, reward=reward
         )
         rests = np.zeros(envs.action_space.shape)
 
-        def vector_episode() -> None:
+        def episode() -> float:
             envs.reset(seed=3)
+            started = time.perf_counter()
             for _ in range(steps):
                 envs.step(rests)
+            return count * steps / (time.perf_counter() - started)
 
-        for count_threads in sorted({1, threads}):
-            numba.set_num_threads(count_threads)
-            wall, cpu = median_times(vector_episode, repeats)
-            print(
-                f"  vector, {count} episodes, {reward}, {count_threads} thread{'s' if count_threads > 1 else ''}: "
-                f"{count * steps / wall:,.0f} episode-steps/s (CPU {cpu / wall:.2f} cores)"
-            )
-        numba.set_num_threads(threads)
+        return episode
+
+    print(f"env: median (range) of {repeats}, the rewards taking turns; a dog at rest, {steps} steps an episode")
+    print("  one environment, steps/s:")
+    interleaved_rates({reward: one(reward) for reward in rewards}, repeats)
+    threads = numba.config.NUMBA_NUM_THREADS
+    for count_threads in sorted({1, threads}):
+        numba.set_num_threads(count_threads)
+        print(f"  vector, {count} episodes, {count_threads} thread(s), episode-steps/s:")
+        interleaved_rates({reward: vector(reward) for reward in rewards}, repeats)
+    numba.set_num_threads(threads)
 
 
 SECTIONS = {

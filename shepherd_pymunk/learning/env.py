@@ -350,6 +350,7 @@ class HerdingEnv(gym.Env):
             self.scenario, episode_seed, self.reward.shaping
         )
         self._frame, self._captured, self._episode_seed = 0, 0, int(episode_seed)
+        self._potential = self._run.potential.item()
         if self._history is not None:
             self._history.add(self._run)
         return self._observe(), self._info()
@@ -359,8 +360,9 @@ class HerdingEnv(gym.Env):
         run = self._run
         if run is None:
             raise HerdingEnvError("step: call reset() first")
-        previous = run.potential[0]
+        previous = self._potential
         newly = run.step(self.layout.forces(action, finite=False))  # the run checks
+        self._potential = run.potential.item()  # a Python float: cheaper arithmetic
         self._frame += 1
         self._captured += newly
         if self._history is not None:
@@ -368,7 +370,7 @@ class HerdingEnv(gym.Env):
         terminated = self._captured == self._sheep
         return (
             self._observe(),
-            float(self.reward(newly, run.potential[0], previous)),
+            self.reward(newly, self._potential, previous),
             terminated,
             not terminated and self._frame >= self._steps,
             self._info(),
@@ -386,7 +388,7 @@ class HerdingEnv(gym.Env):
             "episode_seed": self._episode_seed,
         }
         if self.reward.shaped:
-            info["potential"] = float(self._run.potential[0])
+            info["potential"] = self._potential
         return info
 
     def render(self) -> np.ndarray | None:
