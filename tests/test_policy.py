@@ -146,3 +146,10 @@ def test_the_package_and_the_commands_import_neither_torch_nor_stable_baselines3
         "print(sorted(m for m in ('torch', 'stable_baselines3') if m in sys.modules))"
     )
     assert python_output(code) == "[]\n"
+
+
+def test_explain_refuses_a_policy_in_one_line(policy_file, tmp_path) -> None:
+    _, _, path, scenario_file = policy_file
+    command = [sys.executable, "-m", "evolution.explain", str(scenario_file), "--controller", str(path)]
+    result = subprocess.run([*command, "--out", str(tmp_path / "x")], capture_output=True, text=True)
+    assert result.returncode == 2 and "a learned policy controller, not a program tree" in result.stderr
