@@ -307,7 +307,7 @@ def test_shaping_is_gamma_phi_next_minus_phi_and_leaves_the_episode_unchanged() 
     assert infos[-1]["captured"] == run_episodes(scenario, program, 1, seed=5).captured[0]
 
 
-def test_the_potential_is_minus_the_free_sheep_s_distances_to_the_entrance_and_their_centre() -> None:
+def test_the_potential_is_minus_the_free_sheep_s_distances_to_the_entrance_and_their_spread() -> None:
     scenario = load_scenario(ONE_DOG)
     env = HerdingEnv(scenario, observation="state", reward="shaped")
     pen, field = scenario.pen, scenario.field
@@ -318,7 +318,7 @@ def test_the_potential_is_minus_the_free_sheep_s_distances_to_the_entrance_and_t
         free = observation["sheep"][observation["captured"] == 0]
         if len(free):
             goal = np.linalg.norm(free - entrance, axis=1).sum()
-            spread = np.linalg.norm(free - free.mean(axis=0), axis=1).sum()
+            spread = len(free) * np.sqrt((np.linalg.norm(free - free.mean(axis=0), axis=1) ** 2).mean())
             assert info["potential"] == pytest.approx(-(goal + spread) / scale, rel=1e-12)
         observation, _, _, _, info = env.step(np.array([[0.0, -2.0]]))
 

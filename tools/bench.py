@@ -209,8 +209,9 @@ def bench_env(scenario: Scenario, repeats: int) -> None:
 
     steps, count, rewards = scenario.simulation.steps, 256, ("captured", "shaped")
 
-    def one(reward: str) -> Callable[[], float]:
-        env = gymnasium.make(ENV_ID, scenario=scenario, reward=reward)
+    def episodes(env: gymnasium.Env | gymnasium.vector.VectorEnv, per_step: int) -> Callable[[], float]:
+        """A call playing one episode of `env` from seed 3, the dog(s) at rest: steps per second
+        (times `per_step`, the episodes each step advances)."""
         rest = np.zeros(env.action_space.shape)
 
         def episode() -> float:
@@ -218,24 +219,18 @@ def bench_env(scenario: Scenario, repeats: int) -> None:
             started = time.perf_counter()
             for _ in range(steps):
                 env.step(rest)
-            return steps / (time.perf_counter() - started)
+            return per_step * steps / (time.perf_counter() - started)
 
         return episode
+
+    def one(reward: str) -> Callable[[], float]:
+        return episodes(gymnasium.make(ENV_ID, scenario=scenario, reward=reward), 1)
 
     def vector(reward: str) -> Callable[[], float]:
-        envs = gymnasium.make_vec(
+        made = gymnasium.make_vec(
             ENV_ID, num_envs=count, vectorization_mode="vector_entry_point", scenario=scenario, reward=reward
         )
-        rests = np.zeros(envs.action_space.shape)
-
-        def episode() -> float:
-            envs.reset(seed=3)
-            started = time.perf_counter()
-            for _ in range(steps):
-                envs.step(rests)
-            return count * steps / (time.perf_counter() - started)
-
-        return episode
+        return episodes(made, count)
 
     print(f"env: median (range) of {repeats}, the rewards taking turns; a dog at rest, {steps} steps an episode")
     print("  one environment, steps/s:")

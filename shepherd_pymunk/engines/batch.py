@@ -53,25 +53,24 @@ NO_SHAPING = np.zeros(4)
 
 @rule
 def flock_potential(shaping: np.ndarray, sheep: np.ndarray, free: np.ndarray) -> float:
-    """Phi = -(w_goal * sum |x_s - goal| + w_spread * sum |x_s - m|) over the free sheep s,
-    m their centre of mass, the weights those of `shaping_constants`; 0 when none is free."""
-    count, mx, my = 0, 0.0, 0.0
+    """Phi = -(w_goal * sum |x_s - goal| + w_spread * k * r) over the k free sheep s, r their
+    root-mean-square distance to their centre of mass, the weights those of
+    `shaping_constants`; 0 when none is free. One pass: r from the sums of x and |x|^2."""
+    count, sx, sy, squares, goal = 0, 0.0, 0.0, 0.0, 0.0
     for s in range(sheep.shape[0]):
         if free[s]:
+            x, y = sheep[s, 0], sheep[s, 1]
+            gx, gy = x - shaping[GOAL_X], y - shaping[GOAL_Y]
+            goal += math.sqrt(gx * gx + gy * gy)  # sqrt, not hypot: a tenth of the cost
             count += 1
-            mx += sheep[s, 0]
-            my += sheep[s, 1]
+            sx += x
+            sy += y
+            squares += x * x + y * y
     if count == 0:
         return 0.0
-    mx, my = mx / count, my / count
-    goal, spread = 0.0, 0.0
-    for s in range(sheep.shape[0]):
-        if free[s]:
-            gx, gy = sheep[s, 0] - shaping[GOAL_X], sheep[s, 1] - shaping[GOAL_Y]
-            cx, cy = sheep[s, 0] - mx, sheep[s, 1] - my
-            goal += math.sqrt(gx * gx + gy * gy)  # sqrt, not hypot: a tenth of the cost
-            spread += math.sqrt(cx * cx + cy * cy)
-    return -(shaping[GOAL_WEIGHT] * goal + shaping[SPREAD_WEIGHT] * spread)
+    mx, my = sx / count, sy / count
+    radius = math.sqrt(max(0.0, squares / count - (mx * mx + my * my)))
+    return -(shaping[GOAL_WEIGHT] * goal + shaping[SPREAD_WEIGHT] * count * radius)
 
 
 @rule
