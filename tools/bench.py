@@ -180,23 +180,33 @@ def bench_recording(scenario: Scenario, repeats: int) -> None:
     )
 
 
-def interleaved_rates(runs: dict[str, Callable[[], float]], repeats: int) -> dict[str, list[float]]:
-    """Each run's rate `repeats` times, the runs taking turns (after one warm-up each), so
-    that all of them meet the same load; then a line per run (median and range) and the
-    median ratio of each later run to the first over the turns."""
+def interleaved_rates(runs: dict[str, Callable[[], float]], repeats: int) -> None:
+    """Each run's rate (work per second) `repeats` times, the runs taking turns (after one
+    warm-up each), so that all of them meet the same load; then a line per run: the median
+    and range by wall time, the median per CPU second (which the host's steal does not
+    lower), and the median ratios of each later run to the first over the turns. A run
+    returns its work per call."""
     for run in runs.values():
         run()
-    rates: dict[str, list[float]] = {name: [] for name in runs}
+    walls: dict[str, list[float]] = {name: [] for name in runs}
+    cpus: dict[str, list[float]] = {name: [] for name in runs}
     for _ in range(repeats):
         for name, run in runs.items():
-            rates[name].append(run())
+            wall, cpu = time.perf_counter(), time.process_time()
+            work = run()
+            walls[name].append(work / (time.perf_counter() - wall))
+            cpus[name].append(work / max(time.process_time() - cpu, 1e-9))
     first = next(iter(runs))
-    for name, values in rates.items():
-        ordered = sorted(values)
-        ratio = statistics.median(a / b for a, b in zip(values, rates[first]))
-        versus = f"; x{ratio:.3f} of {first}" if name != first else ""
-        print(f"  {name:40s} {statistics.median(ordered):,.0f} ({ordered[0]:,.0f} to {ordered[-1]:,.0f}){versus}")
-    return rates
+    for name in runs:
+        ordered = sorted(walls[name])
+        line = (
+            f"  {name:10s} {statistics.median(ordered):,.0f} ({ordered[0]:,.0f} to {ordered[-1]:,.0f}); "
+            f"{statistics.median(cpus[name]):,.0f} per CPU second"
+        )
+        if name != first:
+            ratios = [statistics.median(a / b for a, b in zip(rates[name], rates[first])) for rates in (walls, cpus)]
+            line += f"; x{ratios[0]:.3f} of {first} (wall), x{ratios[1]:.3f} (CPU)"
+        print(line)
 
 
 def bench_env(scenario: Scenario, repeats: int) -> None:
@@ -210,16 +220,15 @@ def bench_env(scenario: Scenario, repeats: int) -> None:
     steps, count, rewards = scenario.simulation.steps, 256, ("captured", "shaped")
 
     def episodes(env: gymnasium.Env | gymnasium.vector.VectorEnv, per_step: int) -> Callable[[], float]:
-        """A call playing one episode of `env` from seed 3, the dog(s) at rest: steps per second
-        (times `per_step`, the episodes each step advances)."""
+        """A call playing one episode of `env` from seed 3, the dog(s) at rest; it returns the
+        steps taken (times `per_step`, the episodes each step advances)."""
         rest = np.zeros(env.action_space.shape)
 
         def episode() -> float:
             env.reset(seed=3)
-            started = time.perf_counter()
             for _ in range(steps):
                 env.step(rest)
-            return per_step * steps / (time.perf_counter() - started)
+            return per_step * steps
 
         return episode
 
