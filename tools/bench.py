@@ -11,7 +11,8 @@ generation (seconds per generation of the one-dog evolution, population 250 x 10
 episodes, breeding and encoding included), recording (seconds to write best.rrd and the
 overhead of evolution.rrd per generation), env (steps per second of the Gymnasium
 environment, one episode, and of the vector environment, 256 episodes a step, on 1 thread
-and all threads; the dog at rest, so no episode ends early).
+and all threads; the captured and the shaped reward taking turns, median and range and
+their ratio; the dog at rest, so no episode ends early).
 """
 
 from __future__ import annotations
@@ -179,42 +180,75 @@ def bench_recording(scenario: Scenario, repeats: int) -> None:
     )
 
 
+def interleaved_rates(runs: dict[str, Callable[[], float]], repeats: int) -> None:
+    """Each run's rate (work per second) `repeats` times, the runs taking turns (after one
+    warm-up each), so that all of them meet the same load; then a line per run: the median
+    and range by wall time, the median per CPU second (which the host's steal does not
+    lower), and the median ratios of each later run to the first over the turns. A run
+    returns its work per call."""
+    for run in runs.values():
+        run()
+    walls: dict[str, list[float]] = {name: [] for name in runs}
+    cpus: dict[str, list[float]] = {name: [] for name in runs}
+    for _ in range(repeats):
+        for name, run in runs.items():
+            wall, cpu = time.perf_counter(), time.process_time()
+            work = run()
+            walls[name].append(work / (time.perf_counter() - wall))
+            cpus[name].append(work / max(time.process_time() - cpu, 1e-9))
+    first = next(iter(runs))
+    for name in runs:
+        ordered = sorted(walls[name])
+        line = (
+            f"  {name:10s} {statistics.median(ordered):,.0f} ({ordered[0]:,.0f} to {ordered[-1]:,.0f}); "
+            f"{statistics.median(cpus[name]):,.0f} per CPU second"
+        )
+        if name != first:
+            ratios = [statistics.median(a / b for a, b in zip(rates[name], rates[first])) for rates in (walls, cpus)]
+            line += f"; x{ratios[0]:.3f} of {first} (wall), x{ratios[1]:.3f} (CPU)"
+        print(line)
+
+
 def bench_env(scenario: Scenario, repeats: int) -> None:
-    """Steps per second of the environments: one episode (`gymnasium.make`, its wrappers
-    included), and 256 episodes stepped by one compiled call (`gymnasium.make_vec`)."""
+    """Steps per second of the environments with the captured and the shaped reward, taking
+    turns: one episode (`gymnasium.make`, its wrappers included), and 256 episodes stepped
+    by one compiled call (`gymnasium.make_vec`) on 1 thread and all threads."""
     import gymnasium
 
     from shepherd_pymunk.learning.registration import ENV_ID
 
-    steps = scenario.simulation.steps
-    env = gymnasium.make(ENV_ID, scenario=scenario)
-    rest = np.zeros(env.action_space.shape)
+    steps, count, rewards = scenario.simulation.steps, 256, ("captured", "shaped")
 
-    def episode() -> None:
-        env.reset(seed=3)
-        for _ in range(steps):
-            env.step(rest)
+    def episodes(env: gymnasium.Env | gymnasium.vector.VectorEnv, per_step: int) -> Callable[[], float]:
+        """A call playing one episode of `env` from seed 3, the dog(s) at rest; it returns the
+        steps taken (times `per_step`, the episodes each step advances)."""
+        rest = np.zeros(env.action_space.shape)
 
-    wall = median_seconds(episode, repeats)
-    print(f"env: median of {repeats}; a dog at rest, {steps} steps an episode")
-    print(f"  one environment   {steps / wall:,.0f} steps/s")
-    count = 256
-    envs = gymnasium.make_vec(ENV_ID, num_envs=count, vectorization_mode="vector_entry_point", scenario=scenario)
-    rests = np.zeros(envs.action_space.shape)
+        def episode() -> float:
+            env.reset(seed=3)
+            for _ in range(steps):
+                env.step(rest)
+            return per_step * steps
 
-    def vector_episode() -> None:
-        envs.reset(seed=3)
-        for _ in range(steps):
-            envs.step(rests)
+        return episode
 
+    def one(reward: str) -> Callable[[], float]:
+        return episodes(gymnasium.make(ENV_ID, scenario=scenario, reward=reward), 1)
+
+    def vector(reward: str) -> Callable[[], float]:
+        made = gymnasium.make_vec(
+            ENV_ID, num_envs=count, vectorization_mode="vector_entry_point", scenario=scenario, reward=reward
+        )
+        return episodes(made, count)
+
+    print(f"env: median (range) of {repeats}, the rewards taking turns; a dog at rest, {steps} steps an episode")
+    print("  one environment, steps/s:")
+    interleaved_rates({reward: one(reward) for reward in rewards}, repeats)
     threads = numba.config.NUMBA_NUM_THREADS
     for count_threads in sorted({1, threads}):
         numba.set_num_threads(count_threads)
-        wall, cpu = median_times(vector_episode, repeats)
-        print(
-            f"  vector, {count} episodes, {count_threads} thread{'s' if count_threads > 1 else ''}: "
-            f"{count * steps / wall:,.0f} episode-steps/s (CPU {cpu / wall:.2f} cores)"
-        )
+        print(f"  vector, {count} episodes, {count_threads} thread(s), episode-steps/s:")
+        interleaved_rates({reward: vector(reward) for reward in rewards}, repeats)
     numba.set_num_threads(threads)
 
 
