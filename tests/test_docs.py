@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from shepherd_pymunk.scenario.schema import Scenario, load_scenario
+from shepherd_pymunk.scenario import Scenario, load_scenario
 
 REPOSITORY = Path(__file__).resolve().parent.parent
 

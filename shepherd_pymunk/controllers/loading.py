@@ -21,34 +21,75 @@ from .strombom import Strombom
 BASELINES = ("simple-dog", "rand-dog", "strombom")
 
 
+# For each entrance, the world axis (0: x, 1: y) and sign of the canonical X and Y in which
+# the entrance is the pen's bottom side: (X axis, X sign, Y axis, Y sign).
+_CANONICAL_AXES = {"bottom": (0, 1, 1, 1), "top": (0, 1, 1, -1), "right": (1, 1, 0, 1), "left": (1, 1, 0, -1)}
+
+
+def _canonical_frame(scenario: Scenario) -> tuple[tuple[int, float, float], tuple[int, float, float]]:
+    """The canonical frame of simple-dog (docs/world.md#simple-dog): for X and Y, the world
+    axis, sign and offset with canonical = offset + sign * world. In it the entrance is the
+    pen's bottom side and the pen's centre lies in the left half: a rotation or reflection
+    of the field, the identity for the paper's pen."""
+    pen, extents = scenario.pen, (scenario.field.width, scenario.field.height)
+    x_axis, x_sign, y_axis, y_sign = _CANONICAL_AXES[pen.entrance]
+    x_offset = 0.0
+    y_offset = extents[y_axis] if y_sign < 0 else 0.0
+    if pen.centre[x_axis] > extents[x_axis] / 2.0:  # mirrored, so that the field lies to the pen's right
+        x_sign, x_offset = -1, extents[x_axis]
+    return (x_axis, float(x_sign), x_offset), (y_axis, float(y_sign), y_offset)
+
+
+def _pen_far_side(pen_low: float, size: float, sign: float, offset: float) -> float:
+    """The pen's greatest canonical coordinate along one axis."""
+    return pen_low + size if sign > 0 else offset - pen_low
+
+
 def simple_dog_text(scenario: Scenario) -> str:
     """The simple-dog program for the scenario's pen, as program text. It reads the nearest
     free sheep where it is: with `feature_frame: relative` as the feature plus the dog's
-    own position."""
-    px = _number(scenario.pen.x + scenario.pen.size)
-    py = _number(scenario.pen.y + scenario.pen.size)
-    px5 = _number(scenario.pen.x + scenario.pen.size + 5)
+    own position. Written for the paper's pen (open at the bottom, the field to its right),
+    it reads every other pen in the canonical frame of `_canonical_frame`, and turns its
+    force back into the world's."""
+    pen = scenario.pen
+    (x_axis, x_sign, x_offset), (y_axis, y_sign, y_offset) = _canonical_frame(scenario)
+    corner = (pen.x, pen.y)
+    far_x = _pen_far_side(corner[x_axis], pen.size, x_sign, x_offset)
+    far_y = _pen_far_side(corner[y_axis], pen.size, y_sign, y_offset)
+    px, py, px5 = _number(far_x), _number(far_y), _number(far_x + 5)
     relative = scenario.feature_frame == "relative"
-    sx, sy = ("add(nfs_x, dog_x)", "add(nfs_y, dog_y)") if relative else ("nfs_x", "nfs_y")
+    world_sheep = ("add(nfs_x, dog_x)", "add(nfs_y, dog_y)") if relative else ("nfs_x", "nfs_y")
 
-    def sheep_ahead(offset: float, lo: float, hi: float, sheep: str = sx, dog: str = "dog_x") -> str:
+    def canonical(world: tuple[str, str], axis: int, sign: float, offset: float) -> str:
+        return world[axis] if sign > 0 else f"sub({_number(offset)}, {world[axis]})"
+
+    dog_x, dog_y = (
+        canonical(("dog_x", "dog_y"), *frame) for frame in ((x_axis, x_sign, x_offset), (y_axis, y_sign, y_offset))
+    )
+    sx, sy = (canonical(world_sheep, *frame) for frame in ((x_axis, x_sign, x_offset), (y_axis, y_sign, y_offset)))
+
+    def sheep_ahead(offset: float, lo: float, hi: float, sheep: str = sx, dog: str = dog_x) -> str:
         """lo if the sheep, shifted by offset, is at or before the dog, else hi."""
         return f"qif(add({sheep}, {_number(offset)}), {dog}, {_number(lo)}, {_number(hi)})"
 
     force_x = (
-        f"qif(dog_x, {px}, "
-        f"qif(dog_y, {py}, 0.0, qif({sx}, {px}, qif({sy}, {py}, 0.6, 0.0), {sheep_ahead(15, -0.6, 0.6)})), "
+        f"qif({dog_x}, {px}, "
+        f"qif({dog_y}, {py}, 0.0, qif({sx}, {px}, qif({sy}, {py}, 0.6, 0.0), {sheep_ahead(15, -0.6, 0.6)})), "
         f"qif({sx}, {px}, qif({sy}, {py}, 0.6, {sheep_ahead(15, -0.4, 0.4)}), {sheep_ahead(15, -1, 1)}))"
     )
     near_pen_y = f"qif({sy}, {py}, -3.0, 0.0)"
     force_y = (
-        f"qif(dog_x, {px}, "
-        f"qif(dog_y, {py}, 2.0, qif({sx}, {px}, qif({sy}, {py}, 0.6, {sheep_ahead(10, -0.6, 0.6, sy, 'dog_y')}), "
+        f"qif({dog_x}, {px}, "
+        f"qif({dog_y}, {py}, 2.0, qif({sx}, {px}, qif({sy}, {py}, 0.6, {sheep_ahead(10, -0.6, 0.6, sy, dog_y)}), "
         f"qif({sx}, {px5}, {near_pen_y}, 1.0))), "
-        f"qif({sx}, {px}, qif({sy}, {py}, 0.6, {sheep_ahead(15, -1, 1, sy, 'dog_y')}), "
-        f"qif({sx}, {px5}, {near_pen_y}, {sheep_ahead(15, -1, 1, sy, 'dog_y')})))"
+        f"qif({sx}, {px}, qif({sy}, {py}, 0.6, {sheep_ahead(15, -1, 1, sy, dog_y)}), "
+        f"qif({sx}, {px5}, {near_pen_y}, {sheep_ahead(15, -1, 1, sy, dog_y)})))"
     )
-    return f"pair({force_x}, {force_y})"
+    # The canonical force back in the world's axes: world[axis] = sign * canonical.
+    world_force = [force_x, force_y]
+    for axis, sign, force in ((x_axis, x_sign, force_x), (y_axis, y_sign, force_y)):
+        world_force[axis] = force if sign > 0 else f"neg({force})"
+    return f"pair({world_force[0]}, {world_force[1]})"
 
 
 def rand_dog_text() -> str:

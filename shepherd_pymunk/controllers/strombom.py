@@ -9,11 +9,11 @@ Each dog herds the free sheep nearer to it than to any other dog (all free sheep
 nearest to none). With G their centre and N their number: if one of them is further than
 f_N = cohesion r_a N^(2/3) from G, the dog *collects* it (goes collect_distance r_a beyond it,
 away from G); otherwise it *drives* (goes drive_distance r_a sqrt(N) behind G, away from
-the goal). The goal is a point entrance_depth below the pen's entrance until G lies within
-the entrance's width (scaled by `funnel`), then the pen's centre: the flock goes in from
-below, not against the pen's side fence. The dog turns the target P into a force
-F = gain (P - x) - damping v, its speed held to slow_speed v_d within slow_radius r_a of a
-free sheep.
+the goal). The goal is a point entrance_depth out of the pen's entrance (below it, for the
+paper's pen) until G lies in front of the entrance, within its width scaled by `funnel`,
+then the pen's centre: the flock goes in through the entrance, not against a fenced side.
+The dog turns the target P into a force F = gain (P - x) - damping v, its speed held to
+slow_speed v_d within slow_radius r_a of a free sheep.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ import numpy as np
 
 from ..scenario.schema import Scenario
 from ..world.compiled import rule
-from ..world.geometry import DT, HEIGHT, PEN_SIZE, PEN_X, PEN_Y, V_DOG, WIDTH
+from ..world.geometry import DT, ENTRANCE_X, ENTRANCE_Y, HEIGHT, OUT_X, OUT_Y, PEN_SIZE, PEN_X, PEN_Y, V_DOG, WIDTH
 from .kinds import STROMBOM
 
 #: The parameter array's entries (the program's code_args), in the order of the
@@ -85,7 +85,7 @@ def tuned_parameters(scenario: Scenario) -> dict[str, float]:
 #: The decision `strombom_target` reports.
 IDLE, COLLECT, DRIVE = 0, 1, 2
 MODES = ("idle", "collect", "drive")
-# How far inside the field's fences a target is kept, and below the entrance a dog leaving
+# How far inside the field's fences a target is kept, and out of the entrance a dog leaving
 # the pen aims (field units).
 MARGIN = 1.0
 
@@ -141,6 +141,15 @@ def _clamp(value: float, low: float, high: float) -> float:
 
 
 @rule
+def _in_pen(c: np.ndarray, x: float, y: float) -> bool:
+    """Whether (x, y) is in the pen: within its square, its fenced sides included, and
+    strictly behind its entrance line."""
+    pen_x, pen_y, size = c[PEN_X], c[PEN_Y], c[PEN_SIZE]
+    inside = pen_x <= x <= pen_x + size and pen_y <= y <= pen_y + size
+    return inside and (x - c[ENTRANCE_X]) * c[OUT_X] + (y - c[ENTRANCE_Y]) * c[OUT_Y] < 0.0
+
+
+@rule
 def strombom_target(
     c: np.ndarray, p: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, free: np.ndarray, out: np.ndarray
 ) -> int:
@@ -172,24 +181,28 @@ def strombom_target(
     r_a = p[SPACING]
     f_n = p[COHESION] * r_a * n ** (2.0 / 3.0)
     pen_x, pen_y, size = c[PEN_X], c[PEN_Y], c[PEN_SIZE]
+    ex, ey, ox, oy = c[ENTRANCE_X], c[ENTRANCE_Y], c[OUT_X], c[OUT_Y]
+    across_x = ox == 0.0  # the entrance's line runs along x (a bottom or top entrance)
     if furthest > f_n * f_n:
         mode, ax, ay, distance = COLLECT, fx, fy, p[COLLECT_DISTANCE] * r_a
         ux, uy = fx - gx, fy - gy
     else:
         mode, ax, ay, distance = DRIVE, gx, gy, p[DRIVE_DISTANCE] * r_a * math.sqrt(n)
-        goal_x = pen_x + size / 2.0
-        under_entrance = abs(gx - goal_x) <= p[FUNNEL] * size / 2.0
-        goal_y = pen_y + size / 2.0 if under_entrance else pen_y + size + p[ENTRANCE_DEPTH]
+        offset = gx - ex if across_x else gy - ey  # G's offset along the entrance's line
+        if abs(offset) <= p[FUNNEL] * size / 2.0:  # in front of the entrance: the pen's centre
+            goal_x, goal_y = pen_x + size / 2.0, pen_y + size / 2.0
+        else:  # entrance_depth out of the entrance
+            goal_x, goal_y = ex + ox * p[ENTRANCE_DEPTH], ey + oy * p[ENTRANCE_DEPTH]
         ux, uy = gx - goal_x, gy - goal_y
     length = math.sqrt(ux * ux + uy * uy)
     scale = distance / length if length > 0.0 else 0.0
     tx = _clamp(ax + scale * ux, MARGIN, c[WIDTH] - MARGIN)
     ty = _clamp(ay + scale * uy, MARGIN, c[HEIGHT] - MARGIN)
-    entrance = pen_y + size
-    dog_in_pen = pen_x <= x <= pen_x + size and y < entrance
-    target_in_pen = pen_x <= tx <= pen_x + size and ty < entrance
-    if dog_in_pen != target_in_pen:  # the pen's fences are in the way: through the entrance
-        tx, ty = _clamp(tx, pen_x + MARGIN, pen_x + size - MARGIN), entrance + MARGIN
+    if _in_pen(c, x, y) != _in_pen(c, tx, ty):  # the pen's fences are in the way: through the entrance
+        if across_x:
+            tx, ty = _clamp(tx, pen_x + MARGIN, pen_x + size - MARGIN), ey + oy * MARGIN
+        else:
+            tx, ty = ex + ox * MARGIN, _clamp(ty, pen_y + MARGIN, pen_y + size - MARGIN)
     out[0], out[1] = tx, ty
     return mode
 

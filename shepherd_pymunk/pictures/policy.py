@@ -40,14 +40,15 @@ CASE_COLOURS = [colormaps["tab20"](i) for i in (*range(0, 20, 2), *range(1, 20, 
 
 def panel_sheep(scenario: Scenario) -> list[tuple[float, float]]:
     """The nearest-sheep positions of the policy panels: two in the flock's half, one in
-    the other half, one just below the pen's entrance (all outside the pen)."""
+    the other half, one just out of the pen's entrance (all outside the pen)."""
     width, height, pen = scenario.field.width, scenario.field.height, scenario.pen
-    below_pen = min(height, pen.y + pen.size + 0.15 * height)
+    (ex, ey), (ox, oy) = pen.entrance_midpoint, pen.outward
+    before_pen = (min(width, max(0.0, ex + ox * 0.15 * width)), min(height, max(0.0, ey + oy * 0.15 * height)))
     return [
         (0.75 * width, 0.25 * height),
         (0.75 * width, 0.75 * height),
         (0.35 * width, 0.75 * height),
-        (pen.x + pen.size / 2, below_pen),
+        before_pen,
     ]
 
 

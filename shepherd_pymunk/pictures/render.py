@@ -119,9 +119,8 @@ def draw_field(axes: Axes, scenario: Scenario) -> None:
     pen = scenario.pen
     axes.add_patch(Rectangle((pen.x, pen.y), pen.size, pen.size, facecolor=PEN, edgecolor="none", zorder=1))
     axes.add_collection(LineCollection(fence_segments(scenario), colors=FENCE, linewidths=2.0, zorder=5))
-    axes.plot(
-        [pen.x, pen.x + pen.size], [pen.y + pen.size] * 2, linestyle=(0, (4, 3)), color=FENCE, linewidth=1.0, zorder=5
-    )
+    (x0, y0), (x1, y1) = pen.entrance_ends
+    axes.plot([x0, x1], [y0, y1], linestyle=(0, (4, 3)), color=FENCE, linewidth=1.0, zorder=5)
 
 
 class _Scene:

@@ -67,12 +67,52 @@ class FieldSize(_Strict):
     height: PositiveFloat = 100.0
 
 
+#: The sides a pen's entrance may open on; each the unit vector pointing out of the pen
+#: through it (y points down).
+ENTRANCES = {"bottom": (0.0, 1.0), "top": (0.0, -1.0), "left": (-1.0, 0.0), "right": (1.0, 0.0)}
+
+
 class Pen(_Strict):
-    """The pen [x, x + size] x [y, y + size]; its bottom side (the entrance) is open."""
+    """The pen [x, x + size] x [y, y + size]; the side `entrance` (the paper's: bottom) is open,
+    the other three fenced (docs/world.md#field-and-pen)."""
 
     x: NonNegativeFloat = 0.0
     y: NonNegativeFloat = 0.0
     size: PositiveFloat = 25.0
+    entrance: Literal[tuple(ENTRANCES)] = "bottom"  # type: ignore[valid-type]
+
+    @property
+    def outward(self) -> tuple[float, float]:
+        """The unit vector out of the pen through its entrance ((0, 1) for the paper's)."""
+        return ENTRANCES[self.entrance]
+
+    @property
+    def centre(self) -> tuple[float, float]:
+        """The pen's centre."""
+        return self.x + self.size / 2.0, self.y + self.size / 2.0
+
+    @property
+    def entrance_midpoint(self) -> tuple[float, float]:
+        """The midpoint of the open side ((x + size/2, y + size) for the paper's bottom entrance)."""
+        (cx, cy), (ox, oy) = self.centre, self.outward
+        x = self.x + self.size if ox > 0 else self.x if ox < 0 else cx
+        y = self.y + self.size if oy > 0 else self.y if oy < 0 else cy
+        return x, y
+
+    @property
+    def entrance_ends(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        """The open side's two ends, as a segment."""
+        (ex, ey), (ox, oy), half = self.entrance_midpoint, self.outward, self.size / 2.0
+        return (ex - oy * half, ey - ox * half), (ex + oy * half, ey + ox * half)
+
+    def sides_on_fence(self, width: float, height: float) -> dict[str, bool]:
+        """For each side of the pen, whether it lies on the field's fence."""
+        return {
+            "left": self.x == 0.0,
+            "right": self.x + self.size == width,
+            "top": self.y == 0.0,
+            "bottom": self.y + self.size == height,
+        }
 
 
 class Sheep(_Strict):
@@ -243,8 +283,13 @@ class Scenario(_Strict):
         pen = self.pen
         if pen.x + pen.size > width or pen.y + pen.size > height:
             raise _KeyedValueError("pen", "must lie inside the field")
-        if pen.y + pen.size >= height:
-            raise _KeyedValueError("pen", "its open bottom side must face the field, not the bottom fence")
+        if pen.sides_on_fence(width, height)[pen.entrance]:
+            raise _KeyedValueError(
+                "pen.entrance",
+                f"the pen's {pen.entrance} side lies on the field's fence: the entrance must face the field",
+            )
+        if self.sheep.spawn is None and default_sheep_region(self.field, pen) is None:
+            raise _KeyedValueError("sheep.spawn", "the pen meets both halves of the field either way: give a region")
         sheep_spawn, dog_spawn = self.sheep_spawn, self.dog_spawn
         for key, region in (("sheep.spawn", sheep_spawn), ("dogs.spawn", dog_spawn)):
             if region.x.low < 0 or region.x.high > width or region.y.low < 0 or region.y.high > height:
@@ -263,12 +308,13 @@ class Scenario(_Strict):
 
     @property
     def sheep_spawn(self) -> Region:
-        """Where sheep start: the scenario's region, else the field's right half (docs/world.md#spawn)."""
+        """Where sheep start: the scenario's region, else `default_sheep_region` (for the
+        paper's pen the field's right half, docs/world.md#spawn)."""
         if self.sheep.spawn is not None:
             return self.sheep.spawn
-        return Region(
-            x=Interval(low=self.field.width / 2, high=self.field.width), y=Interval(low=0.0, high=self.field.height)
-        )
+        region = default_sheep_region(self.field, self.pen)
+        assert region is not None, "refused by the geometry check"
+        return region
 
     @property
     def dog_spawn(self) -> Region:
@@ -316,6 +362,31 @@ class _KeyedValueError(ValueError):
 
     def __init__(self, key: str, message: str) -> None:
         super().__init__(f"{key}: {message}")
+
+
+def default_sheep_region(field: FieldSize, pen: Pen) -> Region | None:
+    """The sheep's default region (docs/world.md#spawn): a half of the field clear of the pen.
+
+    The field is cut in two by the line through its centre parallel to the entrance's axis
+    (x = W/2 for a bottom or top entrance), and if exactly one half is clear of the pen,
+    that half is the region: for the paper's pen, the right half. Otherwise the same with
+    the other line (y = H/2). None if the pen overlaps both halves both ways.
+    """
+    width, height = field.width, field.height
+    vertical_cut = (
+        Region(x=Interval(low=width / 2, high=width), y=Interval(low=0.0, high=height)),
+        Region(x=Interval(low=0.0, high=width / 2), y=Interval(low=0.0, high=height)),
+    )
+    horizontal_cut = (
+        Region(x=Interval(low=0.0, high=width), y=Interval(low=height / 2, high=height)),
+        Region(x=Interval(low=0.0, high=width), y=Interval(low=0.0, high=height / 2)),
+    )
+    cuts = (vertical_cut, horizontal_cut) if pen.outward[0] == 0.0 else (horizontal_cut, vertical_cut)
+    for halves in cuts:
+        clear = [half for half in halves if not _overlaps_pen(half, pen)]
+        if len(clear) == 1:
+            return clear[0]
+    return None
 
 
 def _overlaps_pen(region: Region, pen: Pen) -> bool:

@@ -3,7 +3,8 @@ compiled rules read.
 
 `world_constants` packs every number a rule needs into one float64 array; the index
 names below are the only way the rules address it. `inner_fences` lists the pen's fence
-segments that are not part of the field's own fence (for the paper's pen: its right side).
+segments that are not part of the field's own fence (for the paper's pen: its right side;
+the entrance may open on any side).
 """
 
 from __future__ import annotations
@@ -51,6 +52,10 @@ CONSTANTS = (
     "DOG_Y1",
     "STEER_ANCHOR_X",
     "STEER_ANCHOR_Y",
+    "ENTRANCE_X",
+    "ENTRANCE_Y",
+    "OUT_X",
+    "OUT_Y",
     "MASS_OF_ALL_SHEEP",
     "RELATIVE_FRAME",
     "RELATIVE_FROM",
@@ -97,8 +102,7 @@ def steering_anchor(scenario: Scenario) -> tuple[float, float]:
     """The point the steering ray starts from (`steering_anchor`): the pen entrance's
     midpoint, or the pen's centre."""
     pen = scenario.pen
-    y = pen.y + pen.size if scenario.steering_anchor == "entrance" else pen.y + pen.size / 2.0
-    return pen.x + pen.size / 2.0, y
+    return pen.entrance_midpoint if scenario.steering_anchor == "entrance" else pen.centre
 
 
 def world_constants(scenario: Scenario) -> np.ndarray:
@@ -111,6 +115,8 @@ def world_constants(scenario: Scenario) -> np.ndarray:
     c[[V_SHEEP, V_DOG, DT, JITTER]] = scenario.sheep.v_max, scenario.dogs.v_max, sim.dt, sim.fence_jitter
     c[STEER_DISTANCE] = scenario.steering_distance
     c[[STEER_ANCHOR_X, STEER_ANCHOR_Y]] = steering_anchor(scenario)
+    c[[ENTRANCE_X, ENTRANCE_Y]] = pen.entrance_midpoint
+    c[[OUT_X, OUT_Y]] = pen.outward
     c[MASS_OF_ALL_SHEEP] = scenario.centre_of_mass_over == "all"
     c[RELATIVE_FRAME] = scenario.feature_frame == "relative"
     for first, region in ((SHEEP_X0, scenario.sheep_spawn), (DOG_X0, scenario.dog_spawn)):
@@ -122,22 +128,33 @@ def world_constants(scenario: Scenario) -> np.ndarray:
 
 
 def inner_fences(scenario: Scenario) -> np.ndarray:
-    """The pen's fenced sides that the field's fence does not already provide.
+    """The pen's fenced sides that the field's fence does not already provide, in the order
+    right, left, top, bottom (docs/world.md#field-and-pen).
 
-    The pen's bottom side is its open entrance. A side that ends on the field's fence
-    extends to infinity there, so that nothing slips round its end (docs/world.md#field-and-pen: the paper's
-    right pen fence acts for every y < P).
+    The entrance side is open. Each fence's extent [low, high) runs between the pen's
+    corners, except at an end that meets the field's fence, where it extends to infinity so
+    that nothing slips round that end (the paper's right pen fence acts for every y < P);
+    an end at a corner shared with another inner fence is closed, so that no move slips
+    through the corner point.
     """
-    pen, width = scenario.pen, scenario.field.width
+    pen = scenario.pen
     x0, y0, x1, y1 = pen.x, pen.y, pen.x + pen.size, pen.y + pen.size
-    top_low = -np.inf if y0 == 0 else y0
-    segments = []
-    if x1 < width:
-        segments.append((VERTICAL, x1, top_low, y1))
-    if x0 > 0:
-        segments.append((VERTICAL, x0, top_low, y1))
-    if y0 > 0:
-        segments.append((HORIZONTAL, y0, -np.inf if x0 == 0 else x0, np.inf if x1 == width else x1))
+    on_fence = pen.sides_on_fence(scenario.field.width, scenario.field.height)
+    inner = {side: not on_fence[side] and side != pen.entrance for side in on_fence}
+
+    def extent(low: float, high: float, low_side: str, high_side: str) -> tuple[float, float]:
+        """The extent between the corners with `low_side` and `high_side`."""
+        low = -np.inf if on_fence[low_side] else low
+        high = np.inf if on_fence[high_side] else np.nextafter(high, np.inf) if inner[high_side] else high
+        return low, high
+
+    sides = (
+        ("right", VERTICAL, x1, extent(y0, y1, "top", "bottom")),
+        ("left", VERTICAL, x0, extent(y0, y1, "top", "bottom")),
+        ("top", HORIZONTAL, y0, extent(x0, x1, "left", "right")),
+        ("bottom", HORIZONTAL, y1, extent(x0, x1, "left", "right")),
+    )
+    segments = [(axis, at, low, high) for side, axis, at, (low, high) in sides if inner[side]]
     return np.array(segments, dtype=np.float64).reshape(-1, 4)
 
 
