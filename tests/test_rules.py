@@ -437,6 +437,8 @@ def test_multi_dog_features(multi_dog: Scenario, world_of) -> None:
         "steer_x": 36.5 + 10 * 24 / 40,
         "steer_y": 57.0 + 10 * 32 / 40,
         "dog_rank": 1.0,  # its index among the dogs
+        "sees": 1.0,  # it sees the whole field: the three free sheep
+        "seen": 3.0,
     }
     assert dict(zip(names, out)) == pytest.approx(expected, rel=1e-12)
     out = features_of(c, 2, dogs, sheep, [True, False, True, True])
@@ -509,6 +511,8 @@ def test_features_land_under_their_names(world_of, n_dogs: int) -> None:
             "com_y": 50.0,
             **steer,
             "dog_rank": dog,
+            "sees": 1.0,
+            "seen": 2.0,
         }
         for i, other in enumerate([d for d in range(n_dogs) if d != dog], start=1):
             expected[f"other{i}_x"], expected[f"other{i}_y"] = dogs[other]

@@ -119,6 +119,7 @@ DESCRIPTIONS = {
     "dogs.count": "number of dogs N_d (3 in the paper's multi-dog experiment)",
     "dogs.v_max": "top speed of a dog v_d",
     "dogs.spawn": "where dogs start: inside the field ([Spawn](world:spawn))",
+    "dogs.vision": "how far a dog sees sheep, R > 0; none: the whole field, the paper's ([Vision](world:vision))",
     "forces.F_a": "constant attraction between sheep",
     "forces.F_r": "scale of the repulsion between sheep",
     "forces.F_d": "scale of a dog's push on a sheep",
@@ -182,8 +183,9 @@ DESCRIPTIONS = {
 
 # What a default of None (a key left out) means.
 NONE_DEFAULTS = {
-    "sheep.spawn": "the field's right half",
+    "sheep.spawn": "the half of the field clear of the pen (for the paper's pen: the right half)",
     "dogs.spawn": "the pen",
+    "dogs.vision": "the whole field",
     "strombom.spacing": "where clustering balances, d_s / sqrt(1 + F_a / F_r)",
     "parallel.address": "none",
 }
@@ -203,6 +205,7 @@ PAPER_PARAMETERS = (
     ("N_d", ("dogs.count",), "number of dogs (3 in the multi-dog experiment)"),
     ("v_d", ("dogs.v_max",), "top speed of a dog"),
     ("", ("dogs.spawn",), "where dogs start"),
+    ("R", ("dogs.vision",), "how far a dog sees sheep (this project; [Vision](#vision))"),
     ("F_a", ("forces.F_a",), "constant attraction between sheep"),
     ("F_r", ("forces.F_r",), "scale of the repulsion between sheep"),
     ("F_d", ("forces.F_d",), "scale of a dog's push on a sheep"),
@@ -239,7 +242,7 @@ PAPER_PARAMETERS = (
     ("", ("pymunk.fence_radius",), "half the thickness of a pymunk fence"),
     ("", ("pymunk.agent_radius",), "radius of a pymunk agent"),
 )
-PAPER_NONE_DEFAULTS = {"sheep.spawn": "right half", "dogs.spawn": "the pen"}
+PAPER_NONE_DEFAULTS = {"sheep.spawn": "right half", "dogs.spawn": "the pen", "dogs.vision": "the whole field"}
 
 
 # ---------------------------------------------------------------------------------------
@@ -477,7 +480,13 @@ def feature_table_block() -> str:
     """The table of docs/world.md#dog-features, from the feature table (`scenario.features`)."""
     from shepherd_pymunk.scenario.features import FEATURE_TABLE
 
-    reach = {"field": "[0, W] x [0, H]", "steering": "[-s, W + s] x [-s, H + s]", "rank": "[0, dogs - 1]"}
+    reach = {
+        "field": "[0, W] x [0, H]",
+        "steering": "[-s, W + s] x [-s, H + s]",
+        "rank": "[0, dogs - 1]",
+        "flag": "{0, 1}",
+        "flock": "[0, N_s]",
+    }
     frame = {"absolute": "absolute", "scenario": "the scenario's `feature_frame`"}
     lines = ["| group | terminals | frame | range (absolute) | meaning |", "| --- | --- | --- | --- | --- |"]
     for group in FEATURE_TABLE:
@@ -485,9 +494,8 @@ def feature_table_block() -> str:
             terminals = f"`{group.prefix}1_x`, `{group.prefix}1_y`, ..., `{group.prefix}{{N_d-1}}_y`"
         else:
             terminals = ", ".join(f"`{name}`" for name in group.names(1))
-        lines.append(
-            f"| `{group.name}` | {terminals} | {frame[group.frame]} | {reach[group.reach]} | {_cell(group.meaning)} |"
-        )
+        reaches = ", ".join(f"`{name}` {reach[each]}" for name, each in group.numbers) or reach[group.reach]
+        lines.append(f"| `{group.name}` | {terminals} | {frame[group.frame]} | {reaches} | {_cell(group.meaning)} |")
     return "\n".join(lines) + "\n"
 
 

@@ -14,7 +14,7 @@ import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from ..scenario.features import enabled_features, feature_bounds
+from ..scenario.features import WHOLE_NUMBER_REACHES, enabled_features, feature_bounds
 from ..scenario.language import NOISE_HALF_WIDTH
 from ..scenario.schema import Scenario
 
@@ -122,15 +122,17 @@ def feature_ranges(scenario: Scenario) -> dict[str, Range]:
     with `at` > 0, an outer reset U[0, j) or W - U[0, j); the nearest sheep is such a
     position or (W, H), the centre of mass a sum started at +0.0 over a count, the steering
     point the nearest sheep plus an offset. In the pymunk engine positions stay strictly
-    inside the field. The rank is 0 to dogs - 1. With `feature_frame: relative` a point is
-    its position p minus the dog's d, in [lo - extent, hi]; p - d is -0.0 only if p is
-    -0.0, which it never is.
+    inside the field. The rank is 0 to dogs - 1, `sees` 0 or 1, `seen` 0 to N_s, whole
+    numbers. With `feature_frame: relative` a point is its position p minus the dog's d, in
+    [lo - extent, hi], and with dogs.vision R a point from the sheep the dog sees within
+    [-R, R] (widened by s for the steering point); p - d is -0.0 only if p is -0.0, which it
+    never is (a dog that sees no sheep reads its own position: d - d = +0.0).
     """
     pad = SLACK * (max(scenario.field.width, scenario.field.height) + scenario.steering_distance)
     ranges: dict[str, Range] = {}
     for feature in enabled_features(scenario):
         low, high = feature_bounds(feature, scenario)
-        if feature.group.reach == "rank":
+        if feature.reach in WHOLE_NUMBER_REACHES:
             ranges[feature.name] = between(low, high)
         else:
             ranges[feature.name] = between(low - pad if low else low, high + pad)

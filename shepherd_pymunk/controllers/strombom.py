@@ -26,7 +26,20 @@ import numpy as np
 
 from ..scenario.schema import Scenario
 from ..world.compiled import rule
-from ..world.geometry import DT, ENTRANCE_X, ENTRANCE_Y, HEIGHT, OUT_X, OUT_Y, PEN_SIZE, PEN_X, PEN_Y, V_DOG, WIDTH
+from ..world.geometry import (
+    DT,
+    ENTRANCE_X,
+    ENTRANCE_Y,
+    HEIGHT,
+    OUT_X,
+    OUT_Y,
+    PEN_SIZE,
+    PEN_X,
+    PEN_Y,
+    V_DOG,
+    VISION2,
+    WIDTH,
+)
 from .kinds import STROMBOM
 
 #: The parameter array's entries (the program's code_args), in the order of the
@@ -83,8 +96,10 @@ def tuned_parameters(scenario: Scenario) -> dict[str, float]:
 
 
 #: The decision `strombom_target` reports.
-IDLE, COLLECT, DRIVE = 0, 1, 2
-MODES = ("idle", "collect", "drive")
+IDLE, COLLECT, DRIVE, SEARCH = 0, 1, 2, 3
+MODES = ("idle", "collect", "drive", "search")
+# How far ahead on its circle round the field's centre a searching dog aims (radians).
+SEARCH_LEAD = math.pi / 4.0
 # How far inside the field's fences a target is kept, and out of the entrance a dog leaving
 # the pen aims (field units).
 MARGIN = 1.0
@@ -130,9 +145,33 @@ def _nearest_dog(dogs: np.ndarray, x: float, y: float) -> int:
 
 
 @rule
-def _herded(dogs: np.ndarray, dog: int, sheep: np.ndarray, free: np.ndarray, s: int, own: bool) -> bool:
-    """Whether free sheep `s` is among those dog `dog` herds (with `own`: its nearest dog is `dog`)."""
-    return free[s] and (not own or _nearest_dog(dogs, sheep[s, 0], sheep[s, 1]) == dog)
+def _sees(c: np.ndarray, dogs: np.ndarray, dog: int, sheep: np.ndarray, s: int) -> bool:
+    """Whether dog `dog` sees sheep `s`: within dogs.vision of it (always, without vision)."""
+    dx, dy = sheep[s, 0] - dogs[dog, 0], sheep[s, 1] - dogs[dog, 1]
+    return dx * dx + dy * dy <= c[VISION2]
+
+
+@rule
+def _herded(c: np.ndarray, dogs: np.ndarray, dog: int, sheep: np.ndarray, free: np.ndarray, s: int, own: bool) -> bool:
+    """Whether free sheep `s` is among those dog `dog` herds: one it sees (with `own`: whose
+    nearest dog is `dog`)."""
+    return (
+        free[s] and _sees(c, dogs, dog, sheep, s) and (not own or _nearest_dog(dogs, sheep[s, 0], sheep[s, 1]) == dog)
+    )
+
+
+@rule
+def _search_target(c: np.ndarray, x: float, y: float) -> tuple[float, float]:
+    """Where a dog that sees no free sheep heads (docs/world.md#strombom): SEARCH_LEAD ahead
+    of it on the circle round the field's centre of radius max(R, min(W, H)/2 - R)."""
+    cx, cy = c[WIDTH] / 2.0, c[HEIGHT] / 2.0
+    vision = math.sqrt(c[VISION2])
+    radius = max(vision, min(cx, cy) - vision)
+    dx, dy = x - cx, y - cy
+    length = math.sqrt(dx * dx + dy * dy)
+    ux, uy = (dx / length, dy / length) if length > 0.0 else (1.0, 0.0)
+    turn_x, turn_y = math.cos(SEARCH_LEAD), math.sin(SEARCH_LEAD)
+    return cx + radius * (ux * turn_x - uy * turn_y), cy + radius * (ux * turn_y + uy * turn_x)
 
 
 @rule
@@ -153,28 +192,34 @@ def _in_pen(c: np.ndarray, x: float, y: float) -> bool:
 def strombom_target(
     c: np.ndarray, p: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, free: np.ndarray, out: np.ndarray
 ) -> int:
-    """Write to `out` the point dog `dog` heads for and return its mode (COLLECT, DRIVE, or
-    IDLE with no free sheep, the target then the dog's own position)."""
+    """Write to `out` the point dog `dog` heads for and return its mode: COLLECT or DRIVE;
+    IDLE with no free sheep, the target then the dog's own position; SEARCH when it sees
+    none (with dogs.vision), the target `_search_target`."""
     x, y = dogs[dog, 0], dogs[dog, 1]
     own = False
     for s in range(sheep.shape[0]):
-        if _herded(dogs, dog, sheep, free, s, True):
+        if _herded(c, dogs, dog, sheep, free, s, True):
             own = True
             break
     n = 0
     gx = gy = 0.0
     for s in range(sheep.shape[0]):
-        if _herded(dogs, dog, sheep, free, s, own):
+        if _herded(c, dogs, dog, sheep, free, s, own):
             gx += sheep[s, 0]
             gy += sheep[s, 1]
             n += 1
     if n == 0:
         out[0], out[1] = x, y
+        for s in range(sheep.shape[0]):
+            if free[s]:  # there are sheep, out of sight
+                out[0], out[1] = _search_target(c, x, y)
+                _keep_out_of_the_pen(c, x, y, out)
+                return SEARCH
         return IDLE
     gx, gy = gx / n, gy / n
     furthest, fx, fy = -1.0, gx, gy
     for s in range(sheep.shape[0]):
-        if _herded(dogs, dog, sheep, free, s, own):
+        if _herded(c, dogs, dog, sheep, free, s, own):
             dx, dy = sheep[s, 0] - gx, sheep[s, 1] - gy
             if dx * dx + dy * dy > furthest:
                 furthest, fx, fy = dx * dx + dy * dy, sheep[s, 0], sheep[s, 1]
@@ -196,15 +241,25 @@ def strombom_target(
         ux, uy = gx - goal_x, gy - goal_y
     length = math.sqrt(ux * ux + uy * uy)
     scale = distance / length if length > 0.0 else 0.0
-    tx = _clamp(ax + scale * ux, MARGIN, c[WIDTH] - MARGIN)
-    ty = _clamp(ay + scale * uy, MARGIN, c[HEIGHT] - MARGIN)
+    out[0], out[1] = ax + scale * ux, ay + scale * uy
+    _keep_out_of_the_pen(c, x, y, out)
+    return mode
+
+
+@rule
+def _keep_out_of_the_pen(c: np.ndarray, x: float, y: float, target: np.ndarray) -> None:
+    """Clamp the target of a dog at (x, y) inside the field's fences, and send it through
+    the entrance if exactly one of the dog and the target is in the pen."""
+    pen_x, pen_y, size = c[PEN_X], c[PEN_Y], c[PEN_SIZE]
+    ex, ey, ox, oy = c[ENTRANCE_X], c[ENTRANCE_Y], c[OUT_X], c[OUT_Y]
+    tx = _clamp(target[0], MARGIN, c[WIDTH] - MARGIN)
+    ty = _clamp(target[1], MARGIN, c[HEIGHT] - MARGIN)
     if _in_pen(c, x, y) != _in_pen(c, tx, ty):  # the pen's fences are in the way: through the entrance
-        if across_x:
+        if ox == 0.0:
             tx, ty = _clamp(tx, pen_x + MARGIN, pen_x + size - MARGIN), ey + oy * MARGIN
         else:
             tx, ty = ex + ox * MARGIN, _clamp(ty, pen_y + MARGIN, pen_y + size - MARGIN)
-    out[0], out[1] = tx, ty
-    return mode
+    target[0], target[1] = tx, ty
 
 
 @rule
@@ -220,7 +275,7 @@ def strombom_force(
 ) -> tuple[float, float]:
     """Dog `dog`'s force towards its `strombom_target` (written to `target`):
     gain (P - x) - damping v, held so that the new velocity v + F dt is at most v_d, or
-    slow_speed v_d within slow_radius r_a of a free sheep."""
+    slow_speed v_d within slow_radius r_a of a free sheep it sees."""
     strombom_target(c, p, dog, dogs, sheep, free, target)
     x, y = dogs[dog, 0], dogs[dog, 1]
     vx, vy = dog_velocity[dog, 0], dog_velocity[dog, 1]
@@ -230,7 +285,7 @@ def strombom_force(
     slow = p[SLOW_RADIUS] * p[SPACING]
     speed = c[V_DOG]
     for s in range(sheep.shape[0]):
-        if free[s]:
+        if free[s] and _sees(c, dogs, dog, sheep, s):
             dx, dy = sheep[s, 0] - x, sheep[s, 1] - y
             if dx * dx + dy * dy < slow * slow:
                 speed = p[SLOW_SPEED] * c[V_DOG]

@@ -17,9 +17,11 @@ if TYPE_CHECKING:
 #: Where a group's points are given: always as they are (`absolute`), or in the scenario's
 #: `feature_frame` (`scenario`: absolute, or relative to the dog).
 Frame = Literal["absolute", "scenario"]
-#: What bounds a group's values: the field, the field widened by the steering distance, or
-#: the dog's index among the dogs.
-Reach = Literal["field", "steering", "rank"]
+#: What bounds a value: the field, the field widened by the steering distance, the dog's
+#: index among the dogs, a flag (0 or 1), or a count of sheep (0 to N_s).
+Reach = Literal["field", "steering", "rank", "flag", "flock"]
+#: The reaches of whole numbers: bounds that no rounding passes.
+WHOLE_NUMBER_REACHES = ("rank", "flag", "flock")
 
 
 @dataclass(frozen=True)
@@ -33,11 +35,16 @@ class FeatureGroup:
     reach: Reach
     per_other_dog: bool  # one point per other dog (other1, other2, ...)
     meaning: str
+    # Computed from the sheep the dog sees (docs/world.md#vision): with dogs.vision R, a
+    # point within R of the dog, or the dog itself.
+    sighted: bool = False
+    # A group of several numbers: each terminal's name and reach (else one, `prefix`).
+    numbers: tuple[tuple[str, Reach], ...] = ()
 
     def names(self, dog_count: int) -> list[str]:
         """The group's terminal names in a world of `dog_count` dogs (empty: no other dog)."""
         if not self.point:
-            return [self.prefix]
+            return [name for name, _ in self.numbers] if self.numbers else [self.prefix]
         prefixes = [f"{self.prefix}{i}" for i in range(1, dog_count)] if self.per_other_dog else [self.prefix]
         return [f"{prefix}_{axis}" for prefix in prefixes for axis in "xy"]
 
@@ -52,7 +59,8 @@ FEATURE_TABLE: tuple[FeatureGroup, ...] = (
         "scenario",
         "field",
         False,
-        "the nearest free sheep ((W, H) when none is free)",
+        "the nearest free sheep it sees ((W, H) when none is free; the dog itself when it sees none, with dogs.vision)",
+        sighted=True,
     ),
     FeatureGroup(
         "centre_of_mass",
@@ -61,7 +69,8 @@ FEATURE_TABLE: tuple[FeatureGroup, ...] = (
         "scenario",
         "field",
         False,
-        "the free sheep's centre of mass (or every sheep's, with centre_of_mass_over: all)",
+        "the centre of mass of the free sheep it sees (or of every sheep it sees, with centre_of_mass_over: all)",
+        sighted=True,
     ),
     FeatureGroup(
         "steering_point",
@@ -71,8 +80,19 @@ FEATURE_TABLE: tuple[FeatureGroup, ...] = (
         "steering",
         False,
         "steering_distance beyond the nearest free sheep, on the ray from the steering anchor",
+        sighted=True,
     ),
     FeatureGroup("rank", "dog_rank", False, "absolute", "rank", False, "the dog's index among the dogs"),
+    FeatureGroup(
+        "vision",
+        "vision",
+        False,
+        "absolute",
+        "flock",
+        False,
+        "whether the dog sees a free sheep (1 or 0), and how many it sees",
+        numbers=(("sees", "flag"), ("seen", "flock")),
+    ),
 )
 
 #: The group names, in the engines' layout order.
@@ -88,6 +108,7 @@ class Feature:
     group: FeatureGroup
     axis: Literal["x", "y"] | None
     index: int
+    reach: Reach
 
 
 def feature_group(name: str) -> FeatureGroup:
@@ -99,9 +120,11 @@ def layout(dog_count: int) -> list[Feature]:
     """Every feature the engines compute for a dog among `dog_count`, enabled or not, in order."""
     features: list[Feature] = []
     for group in FEATURE_TABLE:
+        reaches = dict(group.numbers)
         for name in group.names(dog_count):
             axis = name[-1] if group.point else None
-            features.append(Feature(name, group, axis, len(features)))  # type: ignore[arg-type]
+            reach = reaches.get(name, group.reach)
+            features.append(Feature(name, group, axis, len(features), reach))  # type: ignore[arg-type]
     return features
 
 
@@ -139,13 +162,20 @@ def feature_bounds(feature: Feature, scenario: Scenario) -> tuple[float, float]:
     """The values the feature can take, as exact bounds before rounding (docs/world.md#feature-ranges).
 
     Positions lie in [0, W] or [0, H]; the steering point s further out on either side; the
-    rank in [0, dogs - 1]. A relative point p - d lies in [low - extent, high].
+    rank in [0, dogs - 1]; a flag in [0, 1]; a count of sheep in [0, N_s]. A relative point
+    p - d lies in [low - extent, high]; one computed from the sheep a dog sees within
+    dogs.vision R also in [-R, R] ([-R - s, R + s] for the steering point).
     """
-    if feature.group.reach == "rank":
-        return 0.0, scenario.dogs.count - 1.0
+    whole = {"rank": scenario.dogs.count - 1.0, "flag": 1.0, "flock": float(scenario.sheep.count)}
+    if feature.reach in whole:
+        return 0.0, whole[feature.reach]
     extent = scenario.field.width if feature.axis == "x" else scenario.field.height
     s = scenario.steering_distance
-    low, high = (-s, extent + s) if feature.group.reach == "steering" else (0.0, extent)
+    low, high = (-s, extent + s) if feature.reach == "steering" else (0.0, extent)
     if is_relative(feature, scenario):
         low -= extent
+        vision = scenario.dogs.vision
+        if feature.group.sighted and vision is not None:
+            sight = vision + s if feature.reach == "steering" else vision
+            low, high = max(low, -sight), min(high, sight)
     return low, high

@@ -124,11 +124,13 @@ class Sheep(_Strict):
 
 
 class Dogs(_Strict):
-    """The dogs: how many, how fast, where they start (default: inside the pen)."""
+    """The dogs: how many, how fast, where they start (default: inside the pen), how far they
+    see sheep (default None: the whole field, the paper's; docs/world.md#vision)."""
 
     count: Annotated[int, Field(ge=1, le=16)] = 1
     v_max: PositiveFloat = 3.0
     spawn: Region | None = None
+    vision: PositiveFloat | None = None
 
 
 class Forces(_Strict):

@@ -56,6 +56,8 @@ CONSTANTS = (
     "ENTRANCE_Y",
     "OUT_X",
     "OUT_Y",
+    "VISION2",
+    "LIMITED_VISION",
     "MASS_OF_ALL_SHEEP",
     "RELATIVE_FRAME",
     "RELATIVE_FROM",
@@ -117,6 +119,8 @@ def world_constants(scenario: Scenario) -> np.ndarray:
     c[[STEER_ANCHOR_X, STEER_ANCHOR_Y]] = steering_anchor(scenario)
     c[[ENTRANCE_X, ENTRANCE_Y]] = pen.entrance_midpoint
     c[[OUT_X, OUT_Y]] = pen.outward
+    vision = scenario.dogs.vision
+    c[[VISION2, LIMITED_VISION]] = (np.inf, 0.0) if vision is None else (vision * vision, 1.0)
     c[MASS_OF_ALL_SHEEP] = scenario.centre_of_mass_over == "all"
     c[RELATIVE_FRAME] = scenario.feature_frame == "relative"
     for first, region in ((SHEEP_X0, scenario.sheep_spawn), (DOG_X0, scenario.dog_spawn)):

@@ -30,6 +30,7 @@ from .geometry import (
     FENCE_LOW,
     HEIGHT,
     JITTER,
+    LIMITED_VISION,
     MASS_OF_ALL_SHEEP,
     NEAREST_FREE_SHEEP_AT,
     OTHER_DOGS_AT,
@@ -48,6 +49,8 @@ from .geometry import (
     STEERING_POINT_AT,
     V_SHEEP,
     VERTICAL,
+    VISION2,
+    VISION_AT,
     WIDTH,
 )
 from .rng import uniform
@@ -84,13 +87,16 @@ def dog_features(
     """Fill `out` with every feature of dog `dog`, each group where the world constants
     place it (`geometry.world_constants`, the layout of the feature table `scenario.features`).
 
-    Own position; the other dogs in index order; the nearest free sheep; the free sheep's
-    centre of mass (or every sheep's, captured ones at the pen's corner, with
-    `centre_of_mass_over: all`); the steering point, `steering_distance` beyond the nearest free
-    sheep on the ray from the steering anchor (the pen entrance's midpoint, or the pen's
-    centre); the dog's rank, its index among the dogs. With no free sheep, the nearest sheep
-    and the free sheep's centre of mass read (W, H). With `feature_frame: relative` every
-    point but the dog's own position is given relative to the dog (point - own position).
+    Own position; the other dogs in index order (at any distance); the nearest free sheep;
+    the free sheep's centre of mass (or every sheep's, captured ones at the pen's corner,
+    with `centre_of_mass_over: all`); the steering point, `steering_distance` beyond the
+    nearest free sheep on the ray from the steering anchor (the pen entrance's midpoint, or
+    the pen's centre); the dog's rank, its index among the dogs; whether it sees a free
+    sheep and how many. With no free sheep, the nearest sheep and the free sheep's centre of
+    mass read (W, H). With `dogs.vision` R the sheep are those within R of the dog
+    (docs/world.md#vision), and a dog that sees none reads its own position for both. With
+    `feature_frame: relative` every point but the dog's own position is given relative to
+    the dog (point - own position).
     """
     x, y = dogs[dog, 0], dogs[dog, 1]
     at = int(c[POSITION_AT])
@@ -100,7 +106,9 @@ def dog_features(
         if other != dog:
             out[at], out[at + 1] = dogs[other, 0], dogs[other, 1]
             at += 2
-    nearest_x, nearest_y = c[WIDTH], c[HEIGHT]
+    unseen_x, unseen_y = (x, y) if c[LIMITED_VISION] else (c[WIDTH], c[HEIGHT])
+    sight = c[VISION2]  # infinite: the whole field
+    nearest_x, nearest_y = unseen_x, unseen_y
     best = np.inf
     sum_x = sum_y = 0.0
     n_free = 0
@@ -108,31 +116,38 @@ def dog_features(
         if free[s]:
             dx, dy = sheep[s, 0] - x, sheep[s, 1] - y
             distance2 = dx * dx + dy * dy
-            if distance2 < best:
-                best = distance2
-                nearest_x, nearest_y = sheep[s, 0], sheep[s, 1]
-            sum_x += sheep[s, 0]
-            sum_y += sheep[s, 1]
-            n_free += 1
+            if distance2 <= sight:
+                if distance2 < best:
+                    best = distance2
+                    nearest_x, nearest_y = sheep[s, 0], sheep[s, 1]
+                sum_x += sheep[s, 0]
+                sum_y += sheep[s, 1]
+                n_free += 1
     at = int(c[NEAREST_FREE_SHEEP_AT])
     out[at], out[at + 1] = nearest_x, nearest_y
     at = int(c[CENTRE_OF_MASS_AT])
     if c[MASS_OF_ALL_SHEEP]:
         all_x = all_y = 0.0
+        n_all = 0
         for s in range(sheep.shape[0]):
-            all_x += sheep[s, 0]
-            all_y += sheep[s, 1]
-        out[at], out[at + 1] = all_x / sheep.shape[0], all_y / sheep.shape[0]
+            dx, dy = sheep[s, 0] - x, sheep[s, 1] - y
+            if dx * dx + dy * dy <= sight:
+                all_x += sheep[s, 0]
+                all_y += sheep[s, 1]
+                n_all += 1
+        out[at], out[at + 1] = (all_x / n_all, all_y / n_all) if n_all else (x, y)
     elif n_free:
         out[at], out[at + 1] = sum_x / n_free, sum_y / n_free
     else:
-        out[at], out[at + 1] = c[WIDTH], c[HEIGHT]
+        out[at], out[at + 1] = unseen_x, unseen_y
     rx, ry = nearest_x - c[STEER_ANCHOR_X], nearest_y - c[STEER_ANCHOR_Y]
     length = math.sqrt(rx * rx + ry * ry)
     scale = c[STEER_DISTANCE] / length if length > 0.0 else 0.0
     at = int(c[STEERING_POINT_AT])
     out[at], out[at + 1] = nearest_x + scale * rx, nearest_y + scale * ry
     out[int(c[RANK_AT])] = dog
+    at = int(c[VISION_AT])
+    out[at], out[at + 1] = 1.0 if n_free else 0.0, n_free
     if c[RELATIVE_FRAME]:  # every point in the scenario's frame, from the dog
         for at in range(int(c[RELATIVE_FROM]), int(c[RELATIVE_TO]), 2):
             out[at] -= x
