@@ -6,6 +6,7 @@ pen of each orientation, in both engines where the rule is the engine's."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -14,6 +15,8 @@ from helpers import SCENARIOS, make_scenario, rng
 from test_scenario import rejection
 from test_strombom import R_A, target_of
 
+from evolution.cli import EXIT_USAGE, run_command
+from evolution.evaluate import main as evaluate_main
 from shepherd_pymunk.controllers.loading import feature_index, load_controller, program_from_text, simple_dog_text
 from shepherd_pymunk.controllers.strombom import DRIVE
 from shepherd_pymunk.engines.simulate import run_episodes
@@ -343,3 +346,23 @@ def test_the_shipped_corner_pen_is_the_papers_world(dogs: str) -> None:
     corner = load_scenario(SCENARIOS / "future" / "pens" / f"corner_{dogs}.yaml")
     paper = load_scenario(SCENARIOS / "paper" / f"{dogs}.yaml")
     assert corner.with_overrides(name=paper.name) == paper
+
+
+@pytest.mark.parametrize(
+    ("content", "expected"),
+    [
+        ("pen: {entrance: top}\n", "pen.entrance: the pen's top side lies on the field's fence"),
+        ("dogs: {vision: -1}\n", "dogs.vision: must be > 0"),
+        ("dogs: {vision: .inf}\n", "dogs.vision: must be a finite number"),
+    ],
+)
+def test_the_commands_refuse_a_bad_pen_or_vision_in_one_line_with_status_2(
+    tmp_path: Path, content: str, expected: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "bad.yaml"
+    path.write_text(content, encoding="utf-8")
+    with pytest.raises(SystemExit) as caught:
+        run_command(evaluate_main, [str(path), "--controller", "strombom", "--episodes", "1"])
+    assert caught.value.code == EXIT_USAGE
+    err = capsys.readouterr().err
+    assert err.startswith(f"error: {path}: {expected}") and err.count("\n") == 1, err

@@ -11,7 +11,9 @@ generation (seconds per generation of the one-dog evolution, population 250 x 10
 episodes, breeding and encoding included), recording (seconds to write best.rrd and the
 overhead of evolution.rrd per generation), env (steps per second of the Gymnasium
 environment, one episode, and of the vector environment, 256 episodes a step, on 1 thread
-and all threads; the dog at rest, so no episode ends early).
+and all threads; the dog at rest, so no episode ends early), worlds (CPU ms per episode on
+1 thread of each world of scenarios/future/ against the paper's, interleaved, with rand-dog,
+whose episodes all run their 500 steps, and strombom).
 """
 
 from __future__ import annotations
@@ -218,12 +220,46 @@ def bench_env(scenario: Scenario, repeats: int) -> None:
     numba.set_num_threads(threads)
 
 
+FUTURE = REPOSITORY / "scenarios" / "future"
+
+
+def bench_worlds(scenario: Scenario, repeats: int) -> None:
+    """CPU ms per episode on one thread of the one-dog worlds of scenarios/future/ and of
+    the paper's, the worlds taking turns in every repeat (so that a busy spell of a shared
+    machine falls on all of them), and each one's ratio to the paper's. rand-dog never
+    ends an episode early, so its figure is the world's cost per 500 steps; strombom's
+    includes the steps its captures save."""
+    episodes = 400
+    worlds = {"paper": load_scenario(REPOSITORY / "scenarios" / "paper" / "one_dog.yaml")}
+    for path in sorted(FUTURE.rglob("*one_dog.yaml")):
+        worlds[path.stem] = load_scenario(path)
+    threads = numba.config.NUMBA_NUM_THREADS
+    numba.set_num_threads(1)
+    print(f"worlds: CPU ms per episode, 1 thread, {episodes} episodes a call, median of {repeats}, interleaved")
+    for name in ("rand-dog", "strombom"):
+        runs = {world: (s, load_controller(name, s)) for world, s in worlds.items()}
+        for s, controller in runs.values():
+            run_episodes(s, controller, 20, seed=3)  # compiled and warm
+        cpus: dict[str, list[float]] = {world: [] for world in runs}
+        for _ in range(repeats):
+            for world, (s, controller) in runs.items():
+                cpu = time.process_time()
+                run_episodes(s, controller, episodes, seed=3)
+                cpus[world].append(1000 * (time.process_time() - cpu) / episodes)
+        paper = statistics.median(cpus["paper"])
+        for world, values in cpus.items():
+            ms = statistics.median(values)
+            print(f"  {name:9s} {world:34s} {ms:.3f} ms/episode  x{ms / paper:.2f}")
+    numba.set_num_threads(threads)
+
+
 SECTIONS = {
     "kernel": bench_kernel,
     "pymunk": bench_pymunk,
     "generation": bench_generation,
     "recording": bench_recording,
     "env": bench_env,
+    "worlds": bench_worlds,
 }
 
 
