@@ -64,7 +64,7 @@ def test_the_relative_frame_gives_every_point_from_the_dog(compiled: None) -> No
     absolute, relative = features(compiled), features(compiled, feature_frame="relative")
     x, y = DOGS[0]
     for name, value in absolute.items():
-        if name in ("dog_x", "dog_y", "dog_rank", "sees", "seen"):  # not points: never relative
+        if name in ("dog_x", "dog_y", "dog_rank", "sees", "seen", "into_x", "into_y"):  # never relative
             assert relative[name] == value
         else:
             assert relative[name] == value - (x if name.endswith("_x") else y), name

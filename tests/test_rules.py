@@ -436,6 +436,10 @@ def test_multi_dog_features(multi_dog: Scenario, world_of) -> None:
         # from the entrance midpoint (12.5, 25) to the sheep: (24, 32), length 40; 10 further
         "steer_x": 36.5 + 10 * 24 / 40,
         "steer_y": 57.0 + 10 * 32 / 40,
+        "pen_x": 12.5,  # the entrance's midpoint, and the way in: up
+        "pen_y": 25.0,
+        "into_x": 0.0,
+        "into_y": -1.0,
         "dog_rank": 1.0,  # its index among the dogs
         "sees": 1.0,  # it sees the whole field: the three free sheep
         "seen": 3.0,
@@ -510,6 +514,10 @@ def test_features_land_under_their_names(world_of, n_dogs: int) -> None:
             "com_x": 70.0,
             "com_y": 50.0,
             **steer,
+            "pen_x": 12.5,
+            "pen_y": 25.0,
+            "into_x": 0.0,
+            "into_y": -1.0,
             "dog_rank": dog,
             "sees": 1.0,
             "seen": 2.0,

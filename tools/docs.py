@@ -111,6 +111,8 @@ DESCRIPTIONS = {
     "pen.x": "the pen's left side",
     "pen.y": "the pen's top side",
     "pen.size": "the pen's side P",
+    "pen.placements": "pens, one drawn per episode from its random stream; "
+    "the four keys above are then left out ([Placements](world:placements))",
     "pen.entrance": "the pen's open side, `bottom` (the paper's), `top`, `left` or `right`; it must face the field "
     "([Field and pen](world:field-and-pen))",
     "sheep.count": "number of sheep N_s",
@@ -186,6 +188,7 @@ NONE_DEFAULTS = {
     "sheep.spawn": "the half of the field clear of the pen (for the paper's pen: the right half)",
     "dogs.spawn": "the pen",
     "dogs.vision": "the whole field",
+    "pen.placements": "none: the one pen of x, y, size, entrance",
     "strombom.spacing": "where clustering balances, d_s / sqrt(1 + F_a / F_r)",
     "parallel.address": "none",
 }
@@ -380,6 +383,8 @@ def type_text(prop: dict[str, Any]) -> str:
         return " or ".join(kinds) + ", or left out"
     if prop.get("$ref", "").endswith("/Region"):
         return "region `{x: [low, high], y: [low, high]}`"
+    if prop.get("$ref", "").endswith("/PenPlacement"):
+        return "pen `{x, y, size, entrance}`"
     if "enum" in prop:
         return "one of " + ", ".join(f"`{value}`" for value in prop["enum"])
     kind = prop.get("type", "")
@@ -486,6 +491,7 @@ def feature_table_block() -> str:
         "rank": "[0, dogs - 1]",
         "flag": "{0, 1}",
         "flock": "[0, N_s]",
+        "unit": "{-1, 0, 1}",
     }
     frame = {"absolute": "absolute", "scenario": "the scenario's `feature_frame`"}
     lines = ["| group | terminals | frame | range (absolute) | meaning |", "| --- | --- | --- | --- | --- |"]
@@ -494,7 +500,8 @@ def feature_table_block() -> str:
             terminals = f"`{group.prefix}1_x`, `{group.prefix}1_y`, ..., `{group.prefix}{{N_d-1}}_y`"
         else:
             terminals = ", ".join(f"`{name}`" for name in group.names(1))
-        reaches = ", ".join(f"`{name}` {reach[each]}" for name, each in group.numbers) or reach[group.reach]
+        numbers = [f"`{name}` {reach[each]}" for name, each in group.numbers]
+        reaches = ", ".join(([reach[group.reach]] if group.point or not numbers else []) + numbers)
         lines.append(f"| `{group.name}` | {terminals} | {frame[group.frame]} | {reaches} | {_cell(group.meaning)} |")
     return "\n".join(lines) + "\n"
 

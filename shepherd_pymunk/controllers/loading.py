@@ -118,6 +118,8 @@ def load_controller(spec: str, scenario: Scenario) -> Controller:
     Raises ProgramError, naming the file, if the file is missing or its program malformed.
     """
     if spec == "simple-dog":
+        if scenario.pen.placements is not None:
+            raise ProgramError("simple-dog: written for one pen, it cannot follow pen.placements; give one pen")
         return program_from_text(simple_dog_text(scenario), scenario)
     if spec == "rand-dog":
         return parse_program(rand_dog_text(), {})

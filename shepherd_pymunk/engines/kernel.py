@@ -1,7 +1,8 @@
 """The batch engine: many episodes in one compiled call, in parallel across cores.
 
 It runs the rules of `rules.py` exactly, the paper's fence reset included. Each episode
-draws from its own seeded stream, so results do not depend on the number of threads.
+draws from its own seeded stream, so results do not depend on the number of threads; with
+pen.placements its first draw chooses its pen, whose constants and fences it then runs on.
 """
 
 from __future__ import annotations
@@ -15,15 +16,16 @@ from ..controllers.forces import controller_forces, controls_workspace
 from ..controllers.kinds import ControllerBatch
 from ..world.compiled import episode, kernel
 from ..world.geometry import World
-from ..world.rules import forces_workspace, spawn
+from ..world.rules import draw_pen, forces_workspace, spawn
 from .episodes import EpisodeResults, Trajectories
 from .step import world_step
 
 
 @episode
 def _episode(
-    c,
-    fences,
+    pens,
+    pen_fences,
+    pen_fence_starts,
     kind,
     code,
     code_args,
@@ -40,6 +42,9 @@ def _episode(
     captured_at,
 ):
     rng_state = np.array([seed], dtype=np.uint64)
+    pen = draw_pen(pens[0], rng_state)  # the episode's first draw, with pen.placements only
+    c = pens[pen]
+    fences = pen_fences[pen_fence_starts[pen] : pen_fence_starts[pen + 1]]
     sheep = np.empty((n_sheep, 2))
     sheep_velocity = np.empty((n_sheep, 2))
     dogs = np.empty((n_dogs, 2))
@@ -85,8 +90,9 @@ def _episode(
 
 @kernel
 def _batch(
-    c,
-    fences,
+    pens,
+    pen_fences,
+    pen_fence_starts,
     kinds,
     code,
     code_starts,
@@ -110,8 +116,9 @@ def _batch(
         p = episode_controller[e]
         track = np.int64(e) if record else np.int64(0)
         captured[e] = _episode(
-            c,
-            fences,
+            pens,
+            pen_fences,
+            pen_fence_starts,
             kinds[p],
             code[code_starts[p] : code_starts[p + 1]],
             arguments[argument_starts[p] : argument_starts[p + 1]],
@@ -147,8 +154,9 @@ def run_kernel(
     captured = np.zeros(n, dtype=np.int64)
     started = time.perf_counter()
     _batch(
-        world.constants,
-        world.inner_fences,
+        world.pen_constants,
+        world.pen_fences,
+        world.pen_fence_starts,
         controllers.kinds,
         controllers.code,
         controllers.code_starts,

@@ -31,7 +31,7 @@ from ..controllers.kinds import Controller
 from ..scenario.schema import Scenario, ScenarioError
 from ..world.compiled import rule
 from ..world.geometry import World, build_world, fence_segments
-from ..world.rules import capture_among, forces_workspace, spawn
+from ..world.rules import capture_among, draw_pen, forces_workspace, spawn
 from .episodes import EpisodeResults, Trajectories
 from .step import push
 
@@ -201,17 +201,20 @@ class PymunkEpisode:
     """
 
     def __init__(self, scenario: Scenario, world: World, seed: np.uint64, captured_at: np.ndarray) -> None:
-        """Spawn from `seed` (as the kernel does) and settle the space; `captured_at` (all -1)
-        receives each capture's frame."""
+        """Draw the pen and spawn from `seed` (as the kernel does) and settle the space;
+        `captured_at` (all -1) receives each capture's frame."""
         self.world, self.captured_at = world, captured_at
         n_dogs, n_sheep = world.dogs, world.sheep
         self.rng_state = np.array([seed], dtype=np.uint64)
+        self.pen = pen = draw_pen(world.constants, self.rng_state)
+        self.c = world.pen_constants[pen]
+        self.fences = world.pen_fences[world.pen_fence_starts[pen] : world.pen_fence_starts[pen + 1]]
         self.positions = np.empty((n_dogs + n_sheep, 2))
         self.velocities = np.empty((n_dogs + n_sheep, 2))
         self.dogs, self.sheep = self.positions[:n_dogs], self.positions[n_dogs:]
         self.dog_velocity, self.sheep_velocity = self.velocities[:n_dogs], self.velocities[n_dogs:]
-        spawn(world.constants, self.rng_state, self.sheep, self.sheep_velocity, self.dogs, self.dog_velocity)
-        self._space = _Space(scenario, self.positions, n_dogs)
+        spawn(self.c, self.rng_state, self.sheep, self.sheep_velocity, self.dogs, self.dog_velocity)
+        self._space = _Space(scenario.placed(pen), self.positions, n_dogs)
         self._substep_dt = scenario.simulation.dt / scenario.pymunk.substeps
         self._space.settle(self._substep_dt)
         self._substeps = range(scenario.pymunk.substeps)
@@ -224,10 +227,10 @@ class PymunkEpisode:
 
     def step(self, dog_force: np.ndarray) -> int:
         """One step with dog d pushed by `dog_force[d]`; returns how many sheep it captured."""
-        c, space = self.world.constants, self._space
+        c, space = self.c, self._space
         push(
             c,
-            self.world.inner_fences,
+            self.fences,
             self.dogs,
             self.dog_velocity,
             dog_force,
@@ -265,7 +268,7 @@ def _episode(
     """Run one episode from `seed`; fill `captured_at` (and the frames of `tracks`); return
     how many sheep are captured at the end."""
     run = PymunkEpisode(scenario, world, seed, captured_at)
-    c = world.constants
+    c = run.c
     dogs, sheep, dog_velocity, free, rng_state = run.dogs, run.sheep, run.dog_velocity, run.free, run.rng_state
     controls = controls_workspace(world.feature_count, controller.stack_size)
     kind, (code, code_args) = controller.kind, controller.engine_arrays()

@@ -84,6 +84,8 @@ class Layout:
         """`observation`: `features` (each dog's terminals, in `feature_names()` order) or
         `state` (every position and velocity, and which sheep are captured)."""
         self.mode = _choice("observation", observation, OBSERVATIONS)
+        if scenario.pen.placements is not None:
+            raise HerdingEnvError("pen.placements: the environments run one pen; give x, y, size and entrance")
         self.scenario = scenario
         from ..controllers.loading import feature_index
 

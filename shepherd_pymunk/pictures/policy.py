@@ -41,7 +41,7 @@ CASE_COLOURS = [colormaps["tab20"](i) for i in (*range(0, 20, 2), *range(1, 20, 
 def panel_sheep(scenario: Scenario) -> list[tuple[float, float]]:
     """The nearest-sheep positions of the policy panels: two in the flock's half, one in
     the other half, one just out of the pen's entrance (all outside the pen)."""
-    width, height, pen = scenario.field.width, scenario.field.height, scenario.pen
+    width, height, pen = scenario.field.width, scenario.field.height, scenario.placed(0).pen
     (ex, ey), (ox, oy) = pen.entrance_midpoint, pen.outward
     before_pen = (min(width, max(0.0, ex + ox * 0.15 * width)), min(height, max(0.0, ey + oy * 0.15 * height)))
     return [

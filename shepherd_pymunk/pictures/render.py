@@ -116,7 +116,7 @@ def draw_field(axes: Axes, scenario: Scenario) -> None:
     axes.set_aspect("equal")
     axes.axis("off")
     axes.add_patch(Rectangle((0, 0), width, height, facecolor=GRASS, edgecolor="none", zorder=0))
-    pen = scenario.pen
+    pen = scenario.placed(0).pen  # with placements: the first
     axes.add_patch(Rectangle((pen.x, pen.y), pen.size, pen.size, facecolor=PEN, edgecolor="none", zorder=1))
     axes.add_collection(LineCollection(fence_segments(scenario), colors=FENCE, linewidths=2.0, zorder=5))
     (x0, y0), (x1, y1) = pen.entrance_ends
@@ -140,7 +140,7 @@ class _Scene:
         top = 1.0 - 2.2 * font / 72 * DPI / size[1]
         axes = self.figure.add_axes((0.0, 0.0, 1.0, top))
         draw_field(axes, scenario)
-        pen = scenario.pen
+        pen = scenario.placed(0).pen
         # Captured sheep all sit at the pen's corner: the pen shows how many there are.
         self.pen_count = axes.text(
             pen.x + pen.size / 2,

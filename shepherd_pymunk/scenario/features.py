@@ -18,10 +18,11 @@ if TYPE_CHECKING:
 #: `feature_frame` (`scenario`: absolute, or relative to the dog).
 Frame = Literal["absolute", "scenario"]
 #: What bounds a value: the field, the field widened by the steering distance, the dog's
-#: index among the dogs, a flag (0 or 1), or a count of sheep (0 to N_s).
-Reach = Literal["field", "steering", "rank", "flag", "flock"]
+#: index among the dogs, a flag (0 or 1), a count of sheep (0 to N_s), or a component of
+#: an axis' unit vector (-1, 0 or 1).
+Reach = Literal["field", "steering", "rank", "flag", "flock", "unit"]
 #: The reaches of whole numbers: bounds that no rounding passes.
-WHOLE_NUMBER_REACHES = ("rank", "flag", "flock")
+WHOLE_NUMBER_REACHES = ("rank", "flag", "flock", "unit")
 
 
 @dataclass(frozen=True)
@@ -38,15 +39,17 @@ class FeatureGroup:
     # Computed from the sheep the dog sees (docs/world.md#vision): with dogs.vision R, a
     # point within R of the dog, or the dog itself.
     sighted: bool = False
-    # A group of several numbers: each terminal's name and reach (else one, `prefix`).
+    # Numbers, each terminal's name and reach: the group's (else one, `prefix`), or after a
+    # point group's point, always absolute.
     numbers: tuple[tuple[str, Reach], ...] = ()
 
     def names(self, dog_count: int) -> list[str]:
         """The group's terminal names in a world of `dog_count` dogs (empty: no other dog)."""
+        numbers = [name for name, _ in self.numbers]
         if not self.point:
-            return [name for name, _ in self.numbers] if self.numbers else [self.prefix]
+            return numbers or [self.prefix]
         prefixes = [f"{self.prefix}{i}" for i in range(1, dog_count)] if self.per_other_dog else [self.prefix]
-        return [f"{prefix}_{axis}" for prefix in prefixes for axis in "xy"]
+        return [f"{prefix}_{axis}" for prefix in prefixes for axis in "xy"] + numbers
 
 
 FEATURE_TABLE: tuple[FeatureGroup, ...] = (
@@ -81,6 +84,16 @@ FEATURE_TABLE: tuple[FeatureGroup, ...] = (
         False,
         "steering_distance beyond the nearest free sheep, on the ray from the steering anchor",
         sighted=True,
+    ),
+    FeatureGroup(
+        "pen",
+        "pen",
+        True,
+        "scenario",
+        "field",
+        False,
+        "the pen entrance's midpoint, and the unit vector into the pen (into_x, into_y, always absolute)",
+        numbers=(("into_x", "unit"), ("into_y", "unit")),
     ),
     FeatureGroup("rank", "dog_rank", False, "absolute", "rank", False, "the dog's index among the dogs"),
     FeatureGroup(
@@ -122,7 +135,7 @@ def layout(dog_count: int) -> list[Feature]:
     for group in FEATURE_TABLE:
         reaches = dict(group.numbers)
         for name in group.names(dog_count):
-            axis = name[-1] if group.point else None
+            axis = name[-1] if group.point and name not in reaches else None
             reach = reaches.get(name, group.reach)
             features.append(Feature(name, group, axis, len(features), reach))  # type: ignore[arg-type]
     return features
@@ -155,20 +168,26 @@ def enabled_features(scenario: Scenario) -> list[Feature]:
 
 def is_relative(feature: Feature, scenario: Scenario) -> bool:
     """Whether the feature is a point given relative to the dog (point - own position)."""
-    return feature.group.point and feature.group.frame == "scenario" and scenario.feature_frame == "relative"
+    return feature.axis is not None and feature.group.frame == "scenario" and scenario.feature_frame == "relative"
 
 
 def feature_bounds(feature: Feature, scenario: Scenario) -> tuple[float, float]:
     """The values the feature can take, as exact bounds before rounding (docs/world.md#feature-ranges).
 
     Positions lie in [0, W] or [0, H]; the steering point s further out on either side; the
-    rank in [0, dogs - 1]; a flag in [0, 1]; a count of sheep in [0, N_s]. A relative point
+    rank in [0, dogs - 1]; a flag in [0, 1]; a count of sheep in [0, N_s]; a unit vector's
+    component in [-1, 1]. A relative point
     p - d lies in [low - extent, high]; one computed from the sheep a dog sees within
     dogs.vision R also in [-R, R] ([-R - s, R + s] for the steering point).
     """
-    whole = {"rank": scenario.dogs.count - 1.0, "flag": 1.0, "flock": float(scenario.sheep.count)}
+    whole = {
+        "rank": (0.0, scenario.dogs.count - 1.0),
+        "flag": (0.0, 1.0),
+        "flock": (0.0, float(scenario.sheep.count)),
+        "unit": (-1.0, 1.0),
+    }
     if feature.reach in whole:
-        return 0.0, whole[feature.reach]
+        return whole[feature.reach]
     extent = scenario.field.width if feature.axis == "x" else scenario.field.height
     s = scenario.steering_distance
     low, high = (-s, extent + s) if feature.reach == "steering" else (0.0, extent)

@@ -72,7 +72,7 @@ class FieldSize(_Strict):
 ENTRANCES = {"bottom": (0.0, 1.0), "top": (0.0, -1.0), "left": (-1.0, 0.0), "right": (1.0, 0.0)}
 
 
-class Pen(_Strict):
+class PenPlacement(_Strict):
     """The pen [x, x + size] x [y, y + size]; the side `entrance` (the paper's: bottom) is open,
     the other three fenced (docs/world.md#field-and-pen)."""
 
@@ -113,6 +113,31 @@ class Pen(_Strict):
             "top": self.y == 0.0,
             "bottom": self.y + self.size == height,
         }
+
+
+#: The keys of one pen, which a pen with placements leaves at their defaults.
+PLACEMENT_KEYS = ("x", "y", "size", "entrance")
+
+
+class Pen(PenPlacement):
+    """The pen (`x`, `y`, `size`, `entrance`), or with `placements` a list of pens, one drawn
+    per episode from its random stream (docs/world.md#placements); the four keys are then
+    left at their defaults."""
+
+    placements: Annotated[list[PenPlacement], Field(min_length=1, max_length=1000)] | None = None
+
+    @model_validator(mode="after")
+    def _one_way(self) -> Pen:
+        alone = PenPlacement()
+        if self.placements is not None and any(getattr(self, key) != getattr(alone, key) for key in PLACEMENT_KEYS):
+            raise ValueError("placements: give either placements or x, y, size and entrance, not both")
+        return self
+
+    def placement(self, index: int) -> Pen:
+        """Pen `index` of the placements as a pen of its own (the pen itself without placements)."""
+        if self.placements is None:
+            return self
+        return Pen.model_validate(self.placements[index].model_dump())
 
 
 class Sheep(_Strict):
@@ -282,49 +307,79 @@ class Scenario(_Strict):
     @model_validator(mode="after")
     def _geometry(self) -> Scenario:
         width, height = self.field.width, self.field.height
-        pen = self.pen
-        if pen.x + pen.size > width or pen.y + pen.size > height:
-            raise _KeyedValueError("pen", "must lie inside the field")
-        if pen.sides_on_fence(width, height)[pen.entrance]:
-            raise _KeyedValueError(
-                "pen.entrance",
-                f"the pen's {pen.entrance} side lies on the field's fence: the entrance must face the field",
-            )
-        if self.sheep.spawn is None and default_sheep_region(self.field, pen) is None:
-            raise _KeyedValueError("sheep.spawn", "the pen meets both halves of the field either way: give a region")
-        sheep_spawn, dog_spawn = self.sheep_spawn, self.dog_spawn
-        for key, region in (("sheep.spawn", sheep_spawn), ("dogs.spawn", dog_spawn)):
-            if region.x.low < 0 or region.x.high > width or region.y.low < 0 or region.y.high > height:
+        placements = self.pen.placements
+        for index, pen in enumerate(self.pens):
+            key = "pen" if placements is None else f"pen.placements.{index}"
+            if pen.x + pen.size > width or pen.y + pen.size > height:
                 raise _KeyedValueError(key, "must lie inside the field")
-        if _overlaps_pen(sheep_spawn, pen):
-            raise _KeyedValueError("sheep.spawn", "sheep must not spawn inside the pen")
+            if pen.sides_on_fence(width, height)[pen.entrance]:
+                raise _KeyedValueError(
+                    f"{key}.entrance",
+                    f"the pen's {pen.entrance} side lies on the field's fence: the entrance must face the field",
+                )
+            for other, earlier in enumerate(self.pens[:index]):
+                if _overlaps_pen(_square(earlier), pen):
+                    raise _KeyedValueError(key, f"overlaps pen.placements.{other}")
+            if self.sheep.spawn is None and default_sheep_region(self.field, pen) is None:
+                what = "the pen" if placements is None else key
+                raise _KeyedValueError(
+                    "sheep.spawn", f"{what} meets both halves of the field either way: give a region"
+                )
+            sheep_spawn, dog_spawn = self.sheep_spawn_of(pen), self.dog_spawn_of(pen)
+            for region_key, region in (("sheep.spawn", sheep_spawn), ("dogs.spawn", dog_spawn)):
+                if region.x.low < 0 or region.x.high > width or region.y.low < 0 or region.y.high > height:
+                    raise _KeyedValueError(region_key, "must lie inside the field")
+            if _overlaps_pen(sheep_spawn, pen):
+                where = "the pen" if placements is None else key
+                raise _KeyedValueError("sheep.spawn", f"sheep must not spawn inside {where}")
+            if self.simulation.fence_jitter >= min(width, height, pen.size) / 2:
+                raise _KeyedValueError("simulation.fence_jitter", "must be smaller than half the pen and field")
         if not self.features:
             raise _KeyedValueError("features", "must list at least one feature group")
         if len(set(self.features)) != len(self.features):
             raise _KeyedValueError("features", "must not repeat a feature group")
         if "other_dogs" in self.features and self.dogs.count < 2:
             raise _KeyedValueError("features", "other_dogs needs at least 2 dogs")
-        if self.simulation.fence_jitter >= min(width, height, pen.size) / 2:
-            raise _KeyedValueError("simulation.fence_jitter", "must be smaller than half the pen and field")
         return self
+
+    @property
+    def pens(self) -> list[Pen]:
+        """Every pen an episode may meet: the pen, or each of its placements."""
+        pen = self.pen
+        return [pen] if pen.placements is None else [pen.placement(i) for i in range(len(pen.placements))]
+
+    def placed(self, index: int) -> Scenario:
+        """The scenario with placement `index` as its one pen (itself without placements)."""
+        if self.pen.placements is None:
+            return self
+        return self.model_copy(update={"pen": self.pen.placement(index)})
 
     @property
     def sheep_spawn(self) -> Region:
         """Where sheep start: the scenario's region, else `default_sheep_region` (for the
-        paper's pen the field's right half, docs/world.md#spawn)."""
-        if self.sheep.spawn is not None:
-            return self.sheep.spawn
-        region = default_sheep_region(self.field, self.pen)
-        assert region is not None, "refused by the geometry check"
-        return region
+        paper's pen the field's right half, docs/world.md#spawn); with placements, the
+        first's."""
+        return self.sheep_spawn_of(self.pens[0])
 
     @property
     def dog_spawn(self) -> Region:
-        """Where dogs start: the scenario's region, else anywhere inside the pen (docs/world.md#spawn)."""
+        """Where dogs start: the scenario's region, else anywhere inside the pen
+        (docs/world.md#spawn); with placements, the first's."""
+        return self.dog_spawn_of(self.pens[0])
+
+    def sheep_spawn_of(self, pen: Pen) -> Region:
+        """Where sheep start when the pen is `pen`."""
+        if self.sheep.spawn is not None:
+            return self.sheep.spawn
+        region = default_sheep_region(self.field, pen)
+        assert region is not None, "refused by the geometry check"
+        return region
+
+    def dog_spawn_of(self, pen: Pen) -> Region:
+        """Where dogs start when the pen is `pen`."""
         if self.dogs.spawn is not None:
             return self.dogs.spawn
-        pen = self.pen
-        return Region(x=Interval(low=pen.x, high=pen.x + pen.size), y=Interval(low=pen.y, high=pen.y + pen.size))
+        return _square(pen)
 
     def feature_names(self) -> list[str]:
         """The terminal names a controller may read, in the order docs/world.md#dog-features lists them."""
@@ -333,6 +388,8 @@ class Scenario(_Strict):
     def resolved(self) -> dict[str, Any]:
         """Every setting, defaults included, as plain data (what `scenario.yaml` in a run holds)."""
         data = self.model_dump(mode="json")
+        if self.pen.placements is not None:  # the regions follow the pen drawn
+            return data
         data["sheep"]["spawn"] = self.sheep_spawn.model_dump(mode="json")
         data["dogs"]["spawn"] = self.dog_spawn.model_dump(mode="json")
         for region in (data["sheep"]["spawn"], data["dogs"]["spawn"]):
@@ -366,7 +423,7 @@ class _KeyedValueError(ValueError):
         super().__init__(f"{key}: {message}")
 
 
-def default_sheep_region(field: FieldSize, pen: Pen) -> Region | None:
+def default_sheep_region(field: FieldSize, pen: PenPlacement) -> Region | None:
     """The sheep's default region (docs/world.md#spawn): a half of the field clear of the pen.
 
     The field is cut in two by the line through its centre parallel to the entrance's axis
@@ -391,7 +448,12 @@ def default_sheep_region(field: FieldSize, pen: Pen) -> Region | None:
     return None
 
 
-def _overlaps_pen(region: Region, pen: Pen) -> bool:
+def _square(pen: PenPlacement) -> Region:
+    """The pen's square as a region."""
+    return Region(x=Interval(low=pen.x, high=pen.x + pen.size), y=Interval(low=pen.y, high=pen.y + pen.size))
+
+
+def _overlaps_pen(region: Region, pen: PenPlacement) -> bool:
     return (
         region.x.low < pen.x + pen.size
         and region.x.high > pen.x

@@ -58,6 +58,7 @@ CONSTANTS = (
     "OUT_Y",
     "VISION2",
     "LIMITED_VISION",
+    "PLACEMENTS",
     "MASS_OF_ALL_SHEEP",
     "RELATIVE_FRAME",
     "RELATIVE_FROM",
@@ -77,11 +78,16 @@ VERTICAL, HORIZONTAL = 0.0, 1.0
 class World:
     """What the engines need to know of a scenario, in arrays."""
 
-    constants: np.ndarray  # float64 (N_CONSTANTS,)
-    inner_fences: np.ndarray  # float64 (n, 4)
+    constants: np.ndarray  # float64 (N_CONSTANTS,): those of the first pen
+    inner_fences: np.ndarray  # float64 (n, 4): those of the first pen
     sheep: int
     dogs: int
     steps: int
+    # One row of constants per pen an episode may meet (one, or each of pen.placements), and
+    # their inner fences one after the other, pen p's rows pen_fence_starts[p] to [p + 1].
+    pen_constants: np.ndarray  # float64 (pens, N_CONSTANTS)
+    pen_fences: np.ndarray  # float64 (rows, 4)
+    pen_fence_starts: np.ndarray  # int64 (pens + 1,)
 
     @property
     def feature_count(self) -> int:
@@ -92,7 +98,9 @@ class World:
 def relative_span(dog_count: int) -> tuple[int, int]:
     """The layout's features [from, to) that `feature_frame: relative` gives relative to the
     dog: the feature table's points in the scenario's frame, which lie side by side."""
-    indices = [feature.index for feature in layout(dog_count) if feature.group.frame == "scenario"]
+    indices = [
+        feature.index for feature in layout(dog_count) if feature.group.frame == "scenario" and feature.axis is not None
+    ]
     if not indices:
         return 0, 0
     if indices != list(range(indices[0], indices[-1] + 1)):
@@ -108,8 +116,12 @@ def steering_anchor(scenario: Scenario) -> tuple[float, float]:
 
 
 def world_constants(scenario: Scenario) -> np.ndarray:
-    """Every number the rules read, packed in the order of CONSTANTS."""
+    """Every number the rules read, packed in the order of CONSTANTS; with pen.placements,
+    those of the first placement (`pen_constants` gives each)."""
+    placements = scenario.pen.placements
+    scenario = scenario.placed(0)
     c = np.zeros(N_CONSTANTS)
+    c[PLACEMENTS] = 0 if placements is None else len(placements)
     f, pen, forces, sim = scenario.field, scenario.pen, scenario.forces, scenario.simulation
     c[[WIDTH, HEIGHT, PEN_X, PEN_Y, PEN_SIZE]] = f.width, f.height, pen.x, pen.y, pen.size
     c[[F_A, F_R, F_D, F_F]] = forces.F_a, forces.F_r, forces.F_d, forces.F_f
@@ -139,9 +151,9 @@ def inner_fences(scenario: Scenario) -> np.ndarray:
     corners, except at an end that meets the field's fence, where it extends to infinity so
     that nothing slips round that end (the paper's right pen fence acts for every y < P);
     an end at a corner shared with another inner fence is closed, so that no move slips
-    through the corner point.
+    through the corner point. With `pen.placements`, the first placement's.
     """
-    pen = scenario.pen
+    pen = scenario.placed(0).pen
     x0, y0, x1, y1 = pen.x, pen.y, pen.x + pen.size, pen.y + pen.size
     on_fence = pen.sides_on_fence(scenario.field.width, scenario.field.height)
     inner = {side: not on_fence[side] and side != pen.entrance for side in on_fence}
@@ -163,7 +175,8 @@ def inner_fences(scenario: Scenario) -> np.ndarray:
 
 
 def fence_segments(scenario: Scenario) -> list[tuple[tuple[float, float], tuple[float, float]]]:
-    """Every fence as a finite line segment ((x0, y0), (x1, y1)): the field's four, then the pen's."""
+    """Every fence as a finite line segment ((x0, y0), (x1, y1)): the field's four, then the
+    pen's (with `pen.placements`, the first placement's: see `Scenario.placed`)."""
     w, h = scenario.field.width, scenario.field.height
     segments = [((0.0, 0.0), (w, 0.0)), ((w, 0.0), (w, h)), ((w, h), (0.0, h)), ((0.0, h), (0.0, 0.0))]
     for axis, at, low, high in inner_fences(scenario):
@@ -174,12 +187,34 @@ def fence_segments(scenario: Scenario) -> list[tuple[tuple[float, float], tuple[
     return segments
 
 
+def pen_constants(scenario: Scenario) -> np.ndarray:
+    """The world constants of each pen an episode may meet, one row each (one row without
+    `pen.placements`): its pen, entrance, steering anchor and spawn regions."""
+    count = 1 if scenario.pen.placements is None else len(scenario.pen.placements)
+    rows = np.array([world_constants(scenario.placed(i)) for i in range(count)])
+    rows[:, PLACEMENTS] = world_constants(scenario)[PLACEMENTS]
+    return rows
+
+
+def pen_fences(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
+    """The inner fences of each pen an episode may meet, one after the other, and where
+    each pen's start (pen p's are rows starts[p] to starts[p + 1])."""
+    count = 1 if scenario.pen.placements is None else len(scenario.pen.placements)
+    each = [inner_fences(scenario.placed(i)) for i in range(count)]
+    starts = np.cumsum([0, *(len(fences) for fences in each)]).astype(np.int64)
+    return np.ascontiguousarray(np.concatenate(each)), starts
+
+
 def build_world(scenario: Scenario) -> World:
     """The arrays both engines run on."""
+    fences, starts = pen_fences(scenario)
     return World(
         world_constants(scenario),
         inner_fences(scenario),
         scenario.sheep.count,
         scenario.dogs.count,
         scenario.simulation.steps,
+        pen_constants(scenario),
+        fences,
+        starts,
     )

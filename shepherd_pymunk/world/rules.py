@@ -20,6 +20,8 @@ from .geometry import (
     D_S,
     DOG_X0,
     DT,
+    ENTRANCE_X,
+    ENTRANCE_Y,
     F_A,
     F_D,
     F_F,
@@ -34,9 +36,13 @@ from .geometry import (
     MASS_OF_ALL_SHEEP,
     NEAREST_FREE_SHEEP_AT,
     OTHER_DOGS_AT,
+    OUT_X,
+    OUT_Y,
+    PEN_AT,
     PEN_SIZE,
     PEN_X,
     PEN_Y,
+    PLACEMENTS,
     POSITION_AT,
     RANK_AT,
     RELATIVE_FRAME,
@@ -54,6 +60,16 @@ from .geometry import (
     WIDTH,
 )
 from .rng import uniform
+
+
+@rule
+def draw_pen(c: np.ndarray, rng_state: np.ndarray) -> int:
+    """The pen of the episode (docs/world.md#placements): with pen.placements, placement
+    floor(P u) of the P, u the stream's first draw; without, pen 0 and no draw."""
+    count = int(c[PLACEMENTS])
+    if count == 0:
+        return 0
+    return min(int(uniform(rng_state, 0.0, count)), count - 1)
 
 
 @rule
@@ -91,7 +107,8 @@ def dog_features(
     the free sheep's centre of mass (or every sheep's, captured ones at the pen's corner,
     with `centre_of_mass_over: all`); the steering point, `steering_distance` beyond the
     nearest free sheep on the ray from the steering anchor (the pen entrance's midpoint, or
-    the pen's centre); the dog's rank, its index among the dogs; whether it sees a free
+    the pen's centre); the pen entrance's midpoint and the unit vector into the pen; the
+    dog's rank, its index among the dogs; whether it sees a free
     sheep and how many. With no free sheep, the nearest sheep and the free sheep's centre of
     mass read (W, H). With `dogs.vision` R the sheep are those within R of the dog
     (docs/world.md#vision), and a dog that sees none reads its own position for both. With
@@ -145,6 +162,8 @@ def dog_features(
     scale = c[STEER_DISTANCE] / length if length > 0.0 else 0.0
     at = int(c[STEERING_POINT_AT])
     out[at], out[at + 1] = nearest_x + scale * rx, nearest_y + scale * ry
+    at = int(c[PEN_AT])  # the entrance, and the way in (0 - out: never -0.0)
+    out[at], out[at + 1], out[at + 2], out[at + 3] = c[ENTRANCE_X], c[ENTRANCE_Y], 0.0 - c[OUT_X], 0.0 - c[OUT_Y]
     out[int(c[RANK_AT])] = dog
     at = int(c[VISION_AT])
     out[at], out[at + 1] = 1.0 if n_free else 0.0, n_free

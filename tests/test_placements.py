@@ -1,0 +1,139 @@
+"""pen.placements: a pen drawn per episode from the episode's own stream
+(docs/world.md#placements): the draw, each pen's constants, fences and spawn regions, the
+`pen` feature group, both engines, and the refusals."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from helpers import make_scenario, rng
+from test_scenario import rejection
+
+from shepherd_pymunk.controllers.loading import feature_index, load_controller
+from shepherd_pymunk.controllers.program import ProgramError
+from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.learning.env import HerdingEnv, HerdingEnvError
+from shepherd_pymunk.scenario import parse_scenario
+from shepherd_pymunk.world.geometry import (
+    DOG_X0,
+    PEN_X,
+    PLACEMENTS,
+    SHEEP_X0,
+    STEER_ANCHOR_X,
+    build_world,
+    world_constants,
+)
+from shepherd_pymunk.world.rng import episode_seeds, uniform
+from shepherd_pymunk.world.rules import dog_features, draw_pen
+
+# the paper's corner; the middle of the left fence, open right; the top-right corner, open left
+PLACED = [{"x": 0.0, "y": 0.0}, {"x": 0.0, "y": 37.5, "entrance": "right"}, {"x": 75.0, "y": 0.0, "entrance": "left"}]
+SCENARIO = make_scenario(pen={"placements": PLACED}, simulation={"steps": 120})
+# each pen's (x, y), entrance midpoint, sheep's default region (the half clear of it)
+EXPECTED = [
+    ((0.0, 0.0), (12.5, 25.0), (50.0, 100.0, 0.0, 100.0)),
+    ((0.0, 37.5), (25.0, 50.0), (50.0, 100.0, 0.0, 100.0)),
+    ((75.0, 0.0), (75.0, 12.5), (0.0, 100.0, 50.0, 100.0)),
+]
+
+
+def test_each_pen_has_its_own_constants_fences_and_regions() -> None:
+    world = build_world(SCENARIO)
+    assert world.pen_constants.shape[0] == 3 and (world.pen_constants[:, PLACEMENTS] == 3).all()
+    assert world.pen_fence_starts.tolist() == [0, 1, 3, 4]
+    assert world.pen_fences.tolist() == [
+        [0.0, 25.0, -np.inf, 25.0],
+        [1.0, 37.5, -np.inf, 25.0],
+        [1.0, 62.5, -np.inf, 25.0],
+        [1.0, 25.0, 75.0, np.inf],
+    ]
+    for row, (corner, entrance, sheep) in zip(world.pen_constants, EXPECTED, strict=True):
+        assert tuple(row[PEN_X : PEN_X + 2]) == corner
+        assert tuple(row[STEER_ANCHOR_X : STEER_ANCHOR_X + 2]) == entrance
+        assert tuple(row[SHEEP_X0 : SHEEP_X0 + 4]) == sheep
+        assert tuple(row[DOG_X0 : DOG_X0 + 4]) == (corner[0], corner[0] + 25, corner[1], corner[1] + 25)
+    assert world_constants(make_scenario())[PLACEMENTS] == 0  # the paper's: no draw
+
+
+def test_the_pen_is_the_streams_first_draw_and_uniform() -> None:
+    c = build_world(SCENARIO).constants
+    seeds = episode_seeds(0, 3000)
+    drawn = [draw_pen(c, rng(int(seed))) for seed in seeds]
+    assert drawn[:50] == [int(uniform(rng(int(seed)), 0.0, 3.0)) for seed in seeds[:50]]
+    assert np.bincount(drawn).tolist() == pytest.approx([1000, 1000, 1000], abs=90)
+    state = rng(5)
+    assert draw_pen(world_constants(make_scenario()), state) == 0 and state[0] == 5  # no draw without placements
+
+
+@pytest.mark.parametrize("engine", ["kernel", "pymunk"])
+def test_each_episode_runs_in_the_pen_it_drew(engine: str) -> None:
+    episodes = 9 if engine == "kernel" else 6
+    longer = SCENARIO.with_overrides(**{"simulation.steps": 400})
+    result = run_episodes(longer, load_controller("strombom", longer), episodes, engine=engine, trajectories=True)
+    tr = result.trajectories
+    assert tr is not None
+    c = build_world(SCENARIO).constants
+    seen = set()
+    for e, seed in enumerate(episode_seeds(SCENARIO.seed, episodes)):
+        pen = draw_pen(c, rng(int(seed)))
+        seen.add(pen)
+        (x, y), _, (sx0, sx1, sy0, sy1) = EXPECTED[pen]
+        dogs, sheep = tr.dogs[e, 0], tr.sheep[e, 0]
+        assert ((dogs >= (x, y)) & (dogs <= (x + 25, y + 25))).all()  # the dogs start in the pen drawn
+        assert ((sheep >= (sx0, sy0)) & (sheep <= (sx1, sy1))).all()  # the sheep in its clear half
+        captured = tr.captured_at[e] >= 0
+        assert (tr.sheep[e, -1, captured] == (x, y)).all()  # captured at that pen's corner
+    assert len(seen) >= 2
+    assert result.captured.sum() > 0
+
+
+def test_the_pen_group_gives_the_entrance_and_the_way_in() -> None:
+    scenario = make_scenario(pen={"placements": PLACED}, features=["position", "pen"], feature_frame="relative")
+    world = build_world(scenario)
+    index = feature_index(scenario)
+    out = np.empty(world.feature_count)
+    into = [(0.0, -1.0), (-1.0, 0.0), (1.0, 0.0)]
+    for row, (_, (ex, ey), _), way in zip(world.pen_constants, EXPECTED, into, strict=True):
+        dog_features(row, 0, np.array([[40.0, 30.0]]), np.array([[60.0, 60.0]]), np.array([True]), out)
+        values = [out[index[name]] for name in ("pen_x", "pen_y", "into_x", "into_y")]
+        assert values == [ex - 40.0, ey - 30.0, *way]  # the entrance from the dog; the way in absolute
+    assert scenario.feature_names() == ["dog_x", "dog_y", "pen_x", "pen_y", "into_x", "into_y"]
+
+
+def test_a_scenario_with_placements_resolves_and_reloads() -> None:
+    again = parse_scenario(SCENARIO.resolved())
+    assert again == SCENARIO
+    assert SCENARIO.with_overrides(**{"sheep.count": 5}).pen == SCENARIO.pen
+
+
+def test_the_environments_refuse_placements_in_one_line() -> None:
+    with pytest.raises(HerdingEnvError, match=r"^pen.placements: the environments run one pen"):
+        HerdingEnv(SCENARIO)
+
+
+@pytest.mark.parametrize(
+    ("data", "message"),
+    [
+        ({"pen": {"x": 10.0, "placements": PLACED}}, "pen.placements: give either placements or x, y, size"),
+        ({"pen": {"placements": []}}, "pen.placements: List should have at least 1 item"),
+        ({"pen": {"placements": [*PLACED, {"x": 90.0}]}}, "pen.placements.3: must lie inside the field"),
+        ({"pen": {"placements": [{"entrance": "top"}]}}, "pen.placements.0.entrance: the pen's top side lies on"),
+        ({"pen": {"placements": [*PLACED, {"x": 10.0, "y": 50.0}]}}, "pen.placements.3: overlaps pen.placements.1"),
+        (
+            {"pen": {"placements": PLACED}, "sheep": {"spawn": {"x": [30, 100], "y": [0, 100]}}},
+            "sheep.spawn: sheep must not spawn inside pen.placements.2",
+        ),
+        (
+            {"pen": {"placements": [*PLACED, {"x": 37.5, "y": 37.5, "entrance": "top"}]}},
+            "sheep.spawn: pen.placements.3 meets both halves of the field",
+        ),
+        ({"pen": {"placements": [{"size": -1.0}]}}, "pen.placements.0.size: must be > 0"),
+    ],
+)
+def test_bad_placements_are_refused_in_one_line_naming_the_key(data: dict, message: str) -> None:
+    assert message in rejection(data)
+
+
+def test_simple_dog_is_refused_with_placements_in_one_line() -> None:
+    with pytest.raises(ProgramError, match=r"^simple-dog: written for one pen, it cannot follow pen.placements"):
+        load_controller("simple-dog", SCENARIO)
