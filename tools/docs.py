@@ -109,14 +109,19 @@ DESCRIPTIONS = {
     "field.width": "field width W",
     "field.height": "field height H",
     "pen.x": "the pen's left side",
-    "pen.y": "the pen's top side; the bottom side, y = pen.y + size, is the open entrance",
+    "pen.y": "the pen's top side",
     "pen.size": "the pen's side P",
+    "pen.placements": "pens, one drawn per episode from its random stream; "
+    "the four keys above are then left out ([Placements](world:placements))",
+    "pen.entrance": "the pen's open side, `bottom` (the paper's), `top`, `left` or `right`; it must face the field "
+    "([Field and pen](world:field-and-pen))",
     "sheep.count": "number of sheep N_s",
     "sheep.v_max": "top speed of a sheep v_s",
     "sheep.spawn": "where sheep start: inside the field and not over the pen ([Spawn](world:spawn))",
     "dogs.count": "number of dogs N_d (3 in the paper's multi-dog experiment)",
     "dogs.v_max": "top speed of a dog v_d",
     "dogs.spawn": "where dogs start: inside the field ([Spawn](world:spawn))",
+    "dogs.vision": "how far a dog sees sheep, R > 0; none: the whole field, the paper's ([Vision](world:vision))",
     "forces.F_a": "constant attraction between sheep",
     "forces.F_r": "scale of the repulsion between sheep",
     "forces.F_d": "scale of a dog's push on a sheep",
@@ -180,8 +185,10 @@ DESCRIPTIONS = {
 
 # What a default of None (a key left out) means.
 NONE_DEFAULTS = {
-    "sheep.spawn": "the field's right half",
+    "sheep.spawn": "the half of the field clear of the pen (for the paper's pen: the right half)",
     "dogs.spawn": "the pen",
+    "dogs.vision": "the whole field",
+    "pen.placements": "none: the one pen of x, y, size, entrance",
     "strombom.spacing": "where clustering balances, d_s / sqrt(1 + F_a / F_r)",
     "parallel.address": "none",
 }
@@ -194,12 +201,14 @@ PAPER_PARAMETERS = (
     ("H", ("field.height",), "field height"),
     ("", ("pen.x", "pen.y"), "the pen's top-left corner"),
     ("P", ("pen.size",), "the pen's side"),
+    ("", ("pen.entrance",), "the pen's open side"),
     ("N_s", ("sheep.count",), "number of sheep"),
     ("v_s", ("sheep.v_max",), "top speed of a sheep"),
     ("", ("sheep.spawn",), "where sheep start ([Spawn](#spawn))"),
     ("N_d", ("dogs.count",), "number of dogs (3 in the multi-dog experiment)"),
     ("v_d", ("dogs.v_max",), "top speed of a dog"),
     ("", ("dogs.spawn",), "where dogs start"),
+    ("R", ("dogs.vision",), "how far a dog sees sheep (this project; [Vision](#vision))"),
     ("F_a", ("forces.F_a",), "constant attraction between sheep"),
     ("F_r", ("forces.F_r",), "scale of the repulsion between sheep"),
     ("F_d", ("forces.F_d",), "scale of a dog's push on a sheep"),
@@ -236,7 +245,7 @@ PAPER_PARAMETERS = (
     ("", ("pymunk.fence_radius",), "half the thickness of a pymunk fence"),
     ("", ("pymunk.agent_radius",), "radius of a pymunk agent"),
 )
-PAPER_NONE_DEFAULTS = {"sheep.spawn": "right half", "dogs.spawn": "the pen"}
+PAPER_NONE_DEFAULTS = {"sheep.spawn": "right half", "dogs.spawn": "the pen", "dogs.vision": "the whole field"}
 
 
 # ---------------------------------------------------------------------------------------
@@ -374,6 +383,8 @@ def type_text(prop: dict[str, Any]) -> str:
         return " or ".join(kinds) + ", or left out"
     if prop.get("$ref", "").endswith("/Region"):
         return "region `{x: [low, high], y: [low, high]}`"
+    if prop.get("$ref", "").endswith("/PenPlacement"):
+        return "pen `{x, y, size, entrance}`"
     if "enum" in prop:
         return "one of " + ", ".join(f"`{value}`" for value in prop["enum"])
     kind = prop.get("type", "")
@@ -474,7 +485,14 @@ def feature_table_block() -> str:
     """The table of docs/world.md#dog-features, from the feature table (`scenario.features`)."""
     from shepherd_pymunk.scenario.features import FEATURE_TABLE
 
-    reach = {"field": "[0, W] x [0, H]", "steering": "[-s, W + s] x [-s, H + s]", "rank": "[0, dogs - 1]"}
+    reach = {
+        "field": "[0, W] x [0, H]",
+        "steering": "[-s, W + s] x [-s, H + s]",
+        "rank": "[0, dogs - 1]",
+        "flag": "{0, 1}",
+        "flock": "[0, N_s]",
+        "unit": "{-1, 0, 1}",
+    }
     frame = {"absolute": "absolute", "scenario": "the scenario's `feature_frame`"}
     lines = ["| group | terminals | frame | range (absolute) | meaning |", "| --- | --- | --- | --- | --- |"]
     for group in FEATURE_TABLE:
@@ -482,9 +500,9 @@ def feature_table_block() -> str:
             terminals = f"`{group.prefix}1_x`, `{group.prefix}1_y`, ..., `{group.prefix}{{N_d-1}}_y`"
         else:
             terminals = ", ".join(f"`{name}`" for name in group.names(1))
-        lines.append(
-            f"| `{group.name}` | {terminals} | {frame[group.frame]} | {reach[group.reach]} | {_cell(group.meaning)} |"
-        )
+        numbers = [f"`{name}` {reach[each]}" for name, each in group.numbers]
+        reaches = ", ".join(([reach[group.reach]] if group.point or not numbers else []) + numbers)
+        lines.append(f"| `{group.name}` | {terminals} | {frame[group.frame]} | {reaches} | {_cell(group.meaning)} |")
     return "\n".join(lines) + "\n"
 
 

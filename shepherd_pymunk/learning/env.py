@@ -124,6 +124,8 @@ class Layout:
         [low, high] to [-1, 1]) or `state` (every position and velocity, and which sheep
         are captured)."""
         self.mode = _choice("observation", observation, OBSERVATIONS)
+        if scenario.pen.placements is not None:
+            raise HerdingEnvError("pen.placements: the environments run one pen; give x, y, size and entrance")
         self.scenario = scenario
         from ..controllers.loading import feature_index
 

@@ -3,7 +3,8 @@ compiled rules read.
 
 `world_constants` packs every number a rule needs into one float64 array; the index
 names below are the only way the rules address it. `inner_fences` lists the pen's fence
-segments that are not part of the field's own fence (for the paper's pen: its right side).
+segments that are not part of the field's own fence (for the paper's pen: its right side;
+the entrance may open on any side).
 """
 
 from __future__ import annotations
@@ -51,6 +52,13 @@ CONSTANTS = (
     "DOG_Y1",
     "STEER_ANCHOR_X",
     "STEER_ANCHOR_Y",
+    "ENTRANCE_X",
+    "ENTRANCE_Y",
+    "OUT_X",
+    "OUT_Y",
+    "VISION2",
+    "LIMITED_VISION",
+    "PLACEMENTS",
     "MASS_OF_ALL_SHEEP",
     "RELATIVE_FRAME",
     "RELATIVE_FROM",
@@ -70,11 +78,16 @@ VERTICAL, HORIZONTAL = 0.0, 1.0
 class World:
     """What the engines need to know of a scenario, in arrays."""
 
-    constants: np.ndarray  # float64 (N_CONSTANTS,)
-    inner_fences: np.ndarray  # float64 (n, 4)
+    constants: np.ndarray  # float64 (N_CONSTANTS,): those of the first pen
+    inner_fences: np.ndarray  # float64 (n, 4): those of the first pen
     sheep: int
     dogs: int
     steps: int
+    # One row of constants per pen an episode may meet (one, or each of pen.placements), and
+    # their inner fences one after the other, pen p's rows pen_fence_starts[p] to [p + 1].
+    pen_constants: np.ndarray  # float64 (pens, N_CONSTANTS)
+    pen_fences: np.ndarray  # float64 (rows, 4)
+    pen_fence_starts: np.ndarray  # int64 (pens + 1,)
 
     @property
     def feature_count(self) -> int:
@@ -85,7 +98,9 @@ class World:
 def relative_span(dog_count: int) -> tuple[int, int]:
     """The layout's features [from, to) that `feature_frame: relative` gives relative to the
     dog: the feature table's points in the scenario's frame, which lie side by side."""
-    indices = [feature.index for feature in layout(dog_count) if feature.group.frame == "scenario"]
+    indices = [
+        feature.index for feature in layout(dog_count) if feature.group.frame == "scenario" and feature.axis is not None
+    ]
     if not indices:
         return 0, 0
     if indices != list(range(indices[0], indices[-1] + 1)):
@@ -97,13 +112,16 @@ def steering_anchor(scenario: Scenario) -> tuple[float, float]:
     """The point the steering ray starts from (`steering_anchor`): the pen entrance's
     midpoint, or the pen's centre."""
     pen = scenario.pen
-    y = pen.y + pen.size if scenario.steering_anchor == "entrance" else pen.y + pen.size / 2.0
-    return pen.x + pen.size / 2.0, y
+    return pen.entrance_midpoint if scenario.steering_anchor == "entrance" else pen.centre
 
 
 def world_constants(scenario: Scenario) -> np.ndarray:
-    """Every number the rules read, packed in the order of CONSTANTS."""
+    """Every number the rules read, packed in the order of CONSTANTS; with pen.placements,
+    those of the first placement (`pen_constants` gives each)."""
+    placements = scenario.pen.placements
+    scenario = scenario.placed(0)
     c = np.zeros(N_CONSTANTS)
+    c[PLACEMENTS] = 0 if placements is None else len(placements)
     f, pen, forces, sim = scenario.field, scenario.pen, scenario.forces, scenario.simulation
     c[[WIDTH, HEIGHT, PEN_X, PEN_Y, PEN_SIZE]] = f.width, f.height, pen.x, pen.y, pen.size
     c[[F_A, F_R, F_D, F_F]] = forces.F_a, forces.F_r, forces.F_d, forces.F_f
@@ -111,6 +129,10 @@ def world_constants(scenario: Scenario) -> np.ndarray:
     c[[V_SHEEP, V_DOG, DT, JITTER]] = scenario.sheep.v_max, scenario.dogs.v_max, sim.dt, sim.fence_jitter
     c[STEER_DISTANCE] = scenario.steering_distance
     c[[STEER_ANCHOR_X, STEER_ANCHOR_Y]] = steering_anchor(scenario)
+    c[[ENTRANCE_X, ENTRANCE_Y]] = pen.entrance_midpoint
+    c[[OUT_X, OUT_Y]] = pen.outward
+    vision = scenario.dogs.vision
+    c[[VISION2, LIMITED_VISION]] = (np.inf, 0.0) if vision is None else (vision * vision, 1.0)
     c[MASS_OF_ALL_SHEEP] = scenario.centre_of_mass_over == "all"
     c[RELATIVE_FRAME] = scenario.feature_frame == "relative"
     for first, region in ((SHEEP_X0, scenario.sheep_spawn), (DOG_X0, scenario.dog_spawn)):
@@ -122,27 +144,39 @@ def world_constants(scenario: Scenario) -> np.ndarray:
 
 
 def inner_fences(scenario: Scenario) -> np.ndarray:
-    """The pen's fenced sides that the field's fence does not already provide.
+    """The pen's fenced sides that the field's fence does not already provide, in the order
+    right, left, top, bottom (docs/world.md#field-and-pen).
 
-    The pen's bottom side is its open entrance. A side that ends on the field's fence
-    extends to infinity there, so that nothing slips round its end (docs/world.md#field-and-pen: the paper's
-    right pen fence acts for every y < P).
+    The entrance side is open. Each fence's extent [low, high) runs between the pen's
+    corners, except at an end that meets the field's fence, where it extends to infinity so
+    that nothing slips round that end (the paper's right pen fence acts for every y < P);
+    an end at a corner shared with another inner fence is closed, so that no move slips
+    through the corner point. With `pen.placements`, the first placement's.
     """
-    pen, width = scenario.pen, scenario.field.width
+    pen = scenario.placed(0).pen
     x0, y0, x1, y1 = pen.x, pen.y, pen.x + pen.size, pen.y + pen.size
-    top_low = -np.inf if y0 == 0 else y0
-    segments = []
-    if x1 < width:
-        segments.append((VERTICAL, x1, top_low, y1))
-    if x0 > 0:
-        segments.append((VERTICAL, x0, top_low, y1))
-    if y0 > 0:
-        segments.append((HORIZONTAL, y0, -np.inf if x0 == 0 else x0, np.inf if x1 == width else x1))
+    on_fence = pen.sides_on_fence(scenario.field.width, scenario.field.height)
+    inner = {side: not on_fence[side] and side != pen.entrance for side in on_fence}
+
+    def extent(low: float, high: float, low_side: str, high_side: str) -> tuple[float, float]:
+        """The extent between the corners with `low_side` and `high_side`."""
+        low = -np.inf if on_fence[low_side] else low
+        high = np.inf if on_fence[high_side] else np.nextafter(high, np.inf) if inner[high_side] else high
+        return low, high
+
+    sides = (
+        ("right", VERTICAL, x1, extent(y0, y1, "top", "bottom")),
+        ("left", VERTICAL, x0, extent(y0, y1, "top", "bottom")),
+        ("top", HORIZONTAL, y0, extent(x0, x1, "left", "right")),
+        ("bottom", HORIZONTAL, y1, extent(x0, x1, "left", "right")),
+    )
+    segments = [(axis, at, low, high) for side, axis, at, (low, high) in sides if inner[side]]
     return np.array(segments, dtype=np.float64).reshape(-1, 4)
 
 
 def fence_segments(scenario: Scenario) -> list[tuple[tuple[float, float], tuple[float, float]]]:
-    """Every fence as a finite line segment ((x0, y0), (x1, y1)): the field's four, then the pen's."""
+    """Every fence as a finite line segment ((x0, y0), (x1, y1)): the field's four, then the
+    pen's (with `pen.placements`, the first placement's: see `Scenario.placed`)."""
     w, h = scenario.field.width, scenario.field.height
     segments = [((0.0, 0.0), (w, 0.0)), ((w, 0.0), (w, h)), ((w, h), (0.0, h)), ((0.0, h), (0.0, 0.0))]
     for axis, at, low, high in inner_fences(scenario):
@@ -153,12 +187,34 @@ def fence_segments(scenario: Scenario) -> list[tuple[tuple[float, float], tuple[
     return segments
 
 
+def pen_constants(scenario: Scenario) -> np.ndarray:
+    """The world constants of each pen an episode may meet, one row each (one row without
+    `pen.placements`): its pen, entrance, steering anchor and spawn regions."""
+    count = 1 if scenario.pen.placements is None else len(scenario.pen.placements)
+    rows = np.array([world_constants(scenario.placed(i)) for i in range(count)])
+    rows[:, PLACEMENTS] = world_constants(scenario)[PLACEMENTS]
+    return rows
+
+
+def pen_fences(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
+    """The inner fences of each pen an episode may meet, one after the other, and where
+    each pen's start (pen p's are rows starts[p] to starts[p + 1])."""
+    count = 1 if scenario.pen.placements is None else len(scenario.pen.placements)
+    each = [inner_fences(scenario.placed(i)) for i in range(count)]
+    starts = np.cumsum([0, *(len(fences) for fences in each)]).astype(np.int64)
+    return np.ascontiguousarray(np.concatenate(each)), starts
+
+
 def build_world(scenario: Scenario) -> World:
     """The arrays both engines run on."""
+    fences, starts = pen_fences(scenario)
     return World(
         world_constants(scenario),
         inner_fences(scenario),
         scenario.sheep.count,
         scenario.dogs.count,
         scenario.simulation.steps,
+        pen_constants(scenario),
+        fences,
+        starts,
     )
