@@ -187,3 +187,20 @@ def test_the_shipped_vision_scenarios_load() -> None:
     paths = sorted((SCENARIOS / "future" / "vision").glob("*.yaml"))
     radii = {load_scenario(path).dogs.vision for path in paths}
     assert radii == {10.0, 20.0, 30.0, 50.0} and len(paths) == 8
+
+
+def test_a_recording_moves_each_dogs_vision_circle_with_it_and_colours_the_search(tmp_path) -> None:
+    from test_recording import read_rrd, temporal
+
+    from shepherd_pymunk.controllers.strombom import MODES
+    from shepherd_pymunk.pictures.recording import MODE_COLOURS, record_episodes
+
+    assert len(MODE_COLOURS) == len(MODES)  # every mode strombom_target reports has its colour
+    scenario = make_scenario(simulation={"steps": 30}, dogs={"count": 2, "vision": 15.0})
+    strombom = load_controller("strombom", scenario)
+    trajectories = run_episodes(scenario, strombom, 1, seed=2, trajectories=True).trajectories
+    chunks = read_rrd(record_episodes(scenario, trajectories, tmp_path / "v.rrd", title="v", controller=strombom))
+    for dog in range(2):
+        times, translations = temporal(chunks, f"/episode/0/dogs/vision/{dog}", "Transform3D:translation")
+        assert times.tolist() == list(range(31))
+        np.testing.assert_allclose(np.array(translations)[:, 0, :2], trajectories.dogs[0, :, dog], atol=0.01)

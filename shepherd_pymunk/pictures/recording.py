@@ -88,7 +88,9 @@ ARROW_RADIUS, FENCE_RADIUS, ENTRANCE_RADIUS, POST_RADIUS = 0.45, 0.45, 0.3, 0.8
 FIELD_MARGIN = 6.0
 QUANTUM = 64  # positions are recorded to 1/64 of a field unit (`_quantised`)
 DASHES = 7  # the entrance is drawn as this many dashes: open, not a fence
-MODE_COLOURS = ((150, 150, 150), (220, 30, 120), (110, 60, 220))  # strombom: idle, collect, drive
+# Strömbom's modes, in the order of strombom.MODES: idle, collect, drive, search.
+MODE_COLOURS = ((150, 150, 150), (220, 30, 120), (110, 60, 220), (240, 170, 0))
+VISION_SEGMENTS = 64  # sides of the polygon drawn for a vision circle
 # A velocity arrow reaches where the dog would be 4 steps on: one step is too short to see.
 VELOCITY_ARROW_STEPS = 4.0
 
@@ -101,7 +103,8 @@ LEGEND = (
     "Features (the groups the scenario enables): yellow line to the nearest free sheep, "
     "cyan centre of mass, magenta steering point. Dashed green line between two posts: the "
     "pen's open entrance. A strombom dog's target: pink while it collects a straggler, "
-    "violet while it drives the flock."
+    "violet while it drives the flock, amber while it searches for sheep it cannot see. With `dogs.vision`, "
+    "a circle in each dog's colour is what it sees."
 )
 
 
@@ -404,6 +407,8 @@ def _log_episode(
             np.full(frames, n_dogs)
         ),
     )
+    if scenario.dogs.vision is not None:
+        _log_vision(recording, prefix, scenario.dogs.vision, dogs, dog_colours, steps, sizes.arrow / 2)
     if features:
         _log_features(recording, prefix, scenario, trajectories, episode, steps, free, sizes)
     count = trajectories.captured_count(episode)
@@ -414,6 +419,26 @@ def _log_episode(
         [rr.TimeColumn(STEP, sequence=corners)],
         rr.Scalars.columns(scalars=count[corners].astype(np.float64)),
     )
+
+
+def _log_vision(
+    recording: rr.RecordingStream,
+    prefix: str,
+    radius: float,
+    dogs: np.ndarray,
+    colours: np.ndarray,
+    steps: list[rr.TimeColumn],
+    width: float,
+) -> None:
+    """Each dog's vision circle (`dogs.vision`): a static circle, moved with the dog by a
+    translation a step (two numbers a step, not the circle's points)."""
+    angles = np.linspace(0.0, 2.0 * np.pi, VISION_SEGMENTS + 1)
+    circle = radius * np.stack([np.cos(angles), np.sin(angles)], axis=1)
+    for dog in range(dogs.shape[1]):
+        entity = f"{prefix}/dogs/vision/{dog}"
+        recording.log(entity, rr.LineStrips2D([circle], colors=colours[dog], radii=width), static=True)
+        translation = np.concatenate([dogs[:, dog], np.zeros((len(dogs), 1))], axis=1)
+        recording.send_columns(entity, steps, rr.Transform3D.columns(translation=translation))
 
 
 def _quantised(positions: np.ndarray) -> np.ndarray:
