@@ -248,3 +248,27 @@ def test_replay_bad_input_is_one_line_and_exit_2(case: str, tmp_path: Path, caps
     error = capsys.readouterr().err
     assert error.startswith("error: ") and error.count("\n") == 1
     assert not out.exists()
+
+
+@pytest.mark.parametrize("entrance", ["bottom", "top", "left", "right"])
+def test_captured_sheep_are_drawn_inside_the_pen_filling_from_its_entrance(entrance: str) -> None:
+    from shepherd_pymunk.engines.episodes import Trajectories
+
+    scenario = parse_scenario(
+        {
+            "pen": {"x": 40.0, "y": 40.0, "size": 20.0, "entrance": entrance},
+            "sheep": {"count": 4, "spawn": {"x": [0.0, 30.0], "y": [0.0, 30.0]}},
+        }
+    )
+    tracks = Trajectories.allocate(1, 1, 3, 4, 1)
+    tracks.captured_at[0] = [1, 2, -1, 1]
+    drawn = drawn_sheep(scenario, tracks, 0)
+    mx, my = scenario.pen.entrance_midpoint
+    ox, oy = scenario.pen.outward
+    depth = [(mx - drawn[2, s, 0]) * ox + (my - drawn[2, s, 1]) * oy for s in range(4)]
+    for s in (0, 1, 3):
+        x, y = drawn[2, s]
+        assert 40.0 < x < 60.0 and 40.0 < y < 60.0, "inside the pen"
+        assert 0.0 < depth[s] < 20.0
+    assert depth[0] == pytest.approx(5.0), "the first captured: in the row by the entrance"
+    assert (drawn[2, 2] == 0.0).all(), "a free sheep is where it is"

@@ -317,7 +317,8 @@ def _log_text(recording: rr.RecordingStream, entity: str, markdown: str) -> None
 
 def _log_field(recording: rr.RecordingStream, prefix: str, scenario: Scenario, sizes: _Sizes) -> None:
     pen = scenario.pen
-    gap = pen.y + pen.size
+    (ax, ay), (bx, by) = pen.entrance_ends
+    (ox, oy), (cx, cy), (mx, my) = pen.outward, pen.centre, pen.entrance_midpoint
     recording.log(
         f"{prefix}/field/fences",
         rr.LineStrips2D(np.array(fence_segments(scenario)), colors=FENCE, radii=sizes.fence),
@@ -333,8 +334,9 @@ def _log_field(recording: rr.RecordingStream, prefix: str, scenario: Scenario, s
         rr.Image(np.full((2, 2, 4), PEN_FILL, dtype=np.uint8), color_model="RGBA", draw_order=-5.0),
         static=True,
     )
-    ends = np.linspace(pen.x, pen.x + pen.size, 2 * DASHES)
-    dashes = [[(ends[k], gap), (ends[k + 1], gap)] for k in range(0, 2 * DASHES - 1, 2)]
+    ends = np.linspace(0.0, 1.0, 2 * DASHES)
+    points = [(ax + t * (bx - ax), ay + t * (by - ay)) for t in ends]
+    dashes = [[points[k], points[k + 1]] for k in range(0, 2 * DASHES - 1, 2)]
     recording.log(
         f"{prefix}/field/entrance",
         rr.LineStrips2D(dashes, colors=ENTRANCE, radii=sizes.entrance),
@@ -342,14 +344,17 @@ def _log_field(recording: rr.RecordingStream, prefix: str, scenario: Scenario, s
     )
     recording.log(
         f"{prefix}/field/entrance/posts",
-        rr.Points2D([(pen.x, gap), (pen.x + pen.size, gap)], colors=ENTRANCE, radii=sizes.post),
+        rr.Points2D([(ax, ay), (bx, by)], colors=ENTRANCE, radii=sizes.post),
         static=True,
     )
-    # Each label on an invisible point beside what it names: below the entrance, above the pen.
+    # Each label on an invisible point beside what it names: outside the entrance, inside the
+    # pen by its far side.
+    inside = pen.size / 2 - 2.0 * sizes.post
+    out = (2.5 if oy else 8.0) * sizes.post  # a label is wider than it is tall
     recording.log(
         f"{prefix}/field/labels",
         rr.Points2D(
-            [(pen.x + pen.size / 2, gap + 2.5 * sizes.post), (pen.x + pen.size / 2, pen.y + 2.0 * sizes.post)],
+            [(mx + ox * out, my + oy * out), (cx - ox * inside, cy - oy * inside)],
             colors=LABEL,
             radii=0.0,
             labels=["entrance (open)", "pen"],
@@ -497,6 +502,9 @@ def drawn_sheep(scenario: Scenario, trajectories: Trajectories, episode: int) ->
     position at the frame before), rows filling from the entrance inward in capture order.
     """
     pen = scenario.pen
+    (ax, ay), (bx, by) = pen.entrance_ends
+    ux, uy = (bx - ax) / pen.size, (by - ay) / pen.size  # along the entrance, a unit vector
+    ox, oy = pen.outward
     drawn = trajectories.sheep[episode].copy()
     captured_at = trajectories.captured_at[episode]
     side = int(np.ceil(np.sqrt(max(scenario.sheep.count, 1))))
@@ -504,12 +512,13 @@ def drawn_sheep(scenario: Scenario, trajectories: Trajectories, episode: int) ->
     filled = np.zeros(side, dtype=np.int64)
     for s in sorted(np.flatnonzero(captured_at >= 0), key=lambda s: (captured_at[s], s)):
         frame = int(captured_at[s])
-        entered = drawn[max(frame - 1, 0), s, 0]
-        wanted = (entered - pen.x) / spacing - 0.5
+        ex, ey = drawn[max(frame - 1, 0), s]
+        wanted = ((ex - ax) * ux + (ey - ay) * uy) / spacing - 0.5
         column = min(np.flatnonzero(filled < side), key=lambda c: (abs(c - wanted), c))
         row = filled[column]
         filled[column] += 1
-        drawn[frame:, s] = (pen.x + (column + 0.5) * spacing, pen.y + pen.size - (row + 0.5) * spacing)
+        along, inward = (column + 0.5) * spacing, (row + 0.5) * spacing
+        drawn[frame:, s] = (ax + ux * along - ox * inward, ay + uy * along - oy * inward)
     return drawn
 
 
