@@ -5,8 +5,9 @@ the episodes `evolution.evaluate` uses, through the same route as `--controller 
     python tools/train_ppo.py scenarios/paper/one_dog.yaml --steps 5000000 --seed 2 --record ppo.rrd
 
 The recipe (docs/environments.md#a-learned-dog-ppo): the shaped reward (potential-based, so
-the task is unchanged), normalised features, HYPERPARAMETERS below with the shaping's
-gamma equal to PPO's. Training stops at --steps or --minutes, whichever comes first.
+the task is unchanged) with the potential's dog term (weight --dog-weight, default
+DOG_WEIGHT), normalised features, HYPERPARAMETERS below with the shaping's gamma equal to
+PPO's (--gamma, default GAMMA). `--dog-weight 0 --gamma 0.99` is the recipe before them. Training stops at --steps or --minutes, whichever comes first.
 Training episodes come from TRAINING_SEED + --seed, never the evaluation's (the scenario's
 seed, stream 0, as `evolution.evaluate`); the policy acts deterministically when measured.
 The last line is one JSON object: steps, minutes, CPU seconds and the measured fraction.
@@ -34,13 +35,22 @@ from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
 
 TRAINING_SEED = 20_140_719  # Strömbom et al.'s article number: any seed but the evaluation's
 OBSERVATION = "normalised"
+#: The discount of PPO and of the shaping: an episode is 500 steps, and pens are reached late
+#: in it, so the horizon 1 / (1 - gamma) should exceed it (0.99's is 100 steps, and a sheep
+#: penned at step 300 is worth 0.99^300 = 0.05 at the start); and each step's shaping term
+#: carries (1 - gamma) |Phi(s')| whatever the dog does, a tenth of 0.99's at 0.999.
+GAMMA = 0.999
+#: The weight of the potential's dog term (each dog's distance to its steering point over
+#: the field's diagonal): at full speed (3 a step) about 0.02 a step, against (1 - GAMMA) |Phi|
+#: of about 0.001, so the dog is told at once to go behind the flock.
+DOG_WEIGHT = 1.0
 #: PPO's settings: SB3's defaults except rollout length and batch size, sized for 64 episodes
 #: stepped together (16,384 steps an update, 8 minibatches of 2,048, 5 epochs).
 HYPERPARAMETERS: dict[str, Any] = {
     "n_steps": 256,
     "batch_size": 2048,
     "n_epochs": 5,
-    "gamma": 0.99,
+    "gamma": GAMMA,
     "gae_lambda": 0.95,
     "learning_rate": 3e-4,
     "clip_range": 0.2,
@@ -60,11 +70,15 @@ class _Budget(BaseCallback):
         return time.perf_counter() < self.deadline
 
 
-def train(scenario: Scenario, reward: str, envs: int, steps: int, minutes: float, seed: int) -> PPO:
-    """PPO trained on `envs` episodes at a time for `steps` steps or `minutes`, whichever first."""
-    gamma = HYPERPARAMETERS["gamma"]
-    vector = HerdingSB3VecEnv(scenario, envs, TRAINING_SEED + seed, OBSERVATION, reward, gamma)
-    model = PPO("MlpPolicy", vector, seed=seed, verbose=0, device="cpu", **HYPERPARAMETERS)
+def train(
+    scenario: Scenario, reward: str, envs: int, steps: int, minutes: float, seed: int, settings: dict[str, Any]
+) -> PPO:
+    """PPO trained on `envs` episodes at a time for `steps` steps or `minutes`, whichever
+    first, with HYPERPARAMETERS and `settings` (gamma, the shaping's too, and dog_weight)."""
+    options = {**HYPERPARAMETERS, **settings}
+    gamma, dog_weight = options["gamma"], options.pop("dog_weight")
+    vector = HerdingSB3VecEnv(scenario, envs, TRAINING_SEED + seed, OBSERVATION, reward, gamma, dog_weight)
+    model = PPO("MlpPolicy", vector, seed=seed, verbose=0, device="cpu", **options)
     model.learn(total_timesteps=steps, callback=_Budget(60 * minutes))
     return model
 
@@ -90,6 +104,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--steps", type=int, default=5_000_000, help="step budget (default 5,000,000)")
     parser.add_argument("--envs", type=int, default=64, help="episodes stepped together (default 64)")
     parser.add_argument("--reward", choices=REWARDS, default="shaped", help="default shaped")
+    parser.add_argument("--gamma", type=float, default=GAMMA, help=f"PPO's and the shaping's (default {GAMMA})")
+    parser.add_argument("--dog-weight", type=float, default=DOG_WEIGHT, help=f"default {DOG_WEIGHT}")
     parser.add_argument("--seed", type=int, default=0, help="training seed (PPO's and the episodes')")
     parser.add_argument("--episodes", type=int, default=10_000, help="fresh episodes to measure on (default 10,000)")
     parser.add_argument("--record", metavar="FILE.rrd", help="also record 3 measured episodes for Rerun")
@@ -103,6 +119,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.minutes <= 0 or args.steps < 1 or args.envs < 1 or args.episodes < 1 or args.seed < 0:
             raise HerdingEnvError("--minutes, --steps, --envs and --episodes must be positive, --seed >= 0")
+        if not (0.0 < args.gamma <= 1.0 and args.dog_weight >= 0.0):
+            raise HerdingEnvError("--gamma must be in (0, 1] and --dog-weight >= 0")
         if not args.out.endswith(".zip") or (args.record and not args.record.endswith(".rrd")):
             raise HerdingEnvError("--out must end in .zip and --record in .rrd")
         for path in filter(None, (args.out, args.record)):
@@ -112,7 +130,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"error: {error}", file=sys.stderr)
         return 2
     started, cpu = time.perf_counter(), time.process_time()
-    model = train(scenario, args.reward, args.envs, args.steps, args.minutes, args.seed)
+    settings = {"gamma": args.gamma, "dog_weight": args.dog_weight}
+    model = train(scenario, args.reward, args.envs, args.steps, args.minutes, args.seed, settings)
     trained, cpu_seconds = time.perf_counter() - started, time.process_time() - cpu
     save_policy(model, args.out, scenario, OBSERVATION)
     policy = load_policy(args.out, scenario)
@@ -132,7 +151,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "sem": round(results.sem, 4),
         "none_captured": round(results.none_captured, 4),
         "policy": args.out,
-        "hyperparameters": HYPERPARAMETERS,
+        "hyperparameters": {**HYPERPARAMETERS, **settings},
     }
     print(
         f"PPO ({args.reward}) on {scenario.name}: {summary['steps']:,} steps in {summary['minutes']} min "

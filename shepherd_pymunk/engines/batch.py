@@ -21,7 +21,7 @@ from numba import prange
 
 from ..scenario.schema import Scenario
 from ..world.compiled import episode, kernel, rule
-from ..world.geometry import World
+from ..world.geometry import RELATIVE_FRAME, STEERING_POINT_AT, World
 from ..world.rules import dog_features, forces_workspace, spawn
 from .step import world_step
 
@@ -34,28 +34,48 @@ def all_features(c: np.ndarray, dogs: np.ndarray, sheep: np.ndarray, free: np.nd
 
 
 #: The shaping constants' layout: the goal point (x, y), then the weights of the goal and
-#: spread terms, each already divided by (sheep count x field diagonal).
-GOAL_X, GOAL_Y, GOAL_WEIGHT, SPREAD_WEIGHT = range(4)
+#: spread terms, each already divided by (sheep count x field diagonal), and of the dog term,
+#: divided by (dog count x field diagonal).
+GOAL_X, GOAL_Y, GOAL_WEIGHT, SPREAD_WEIGHT, DOG_WEIGHT = range(5)
 
 
-def shaping_constants(scenario: Scenario, goal_weight: float, spread_weight: float) -> np.ndarray:
-    """float64 (4,): what `flock_potential` reads for `scenario`: the goal, the pen entrance's
-    midpoint (pen.x + size/2, pen.y + size), and the two weights over (sheep x the field's
-    diagonal); both weights zero turns shaping off."""
+def shaping_constants(scenario: Scenario, goal_weight: float, spread_weight: float, dog_weight: float) -> np.ndarray:
+    """float64 (5,): what `flock_potential` reads for `scenario`: the goal, the pen entrance's
+    midpoint (pen.x + size/2, pen.y + size), the two flock weights over (sheep x the field's
+    diagonal) and the dog weight over (dogs x the diagonal); all weights zero turns shaping off."""
     pen, field = scenario.pen, scenario.field
-    scale = scenario.sheep.count * math.hypot(field.width, field.height)
+    diagonal = math.hypot(field.width, field.height)
+    scale = scenario.sheep.count * diagonal
     goal = (pen.x + pen.size / 2, pen.y + pen.size)
-    return np.array([*goal, goal_weight / scale, spread_weight / scale], dtype=np.float64)
+    weights = (goal_weight / scale, spread_weight / scale, dog_weight / (scenario.dogs.count * diagonal))
+    return np.array([*goal, *weights], dtype=np.float64)
 
 
-NO_SHAPING = np.zeros(4)
+NO_SHAPING = np.zeros(5)
 
 
 @rule
-def flock_potential(shaping: np.ndarray, sheep: np.ndarray, free: np.ndarray) -> float:
-    """Phi = -(w_goal * sum |x_s - goal| + w_spread * k * r) over the k free sheep s, r their
-    root-mean-square distance to their centre of mass, the weights those of
-    `shaping_constants`; 0 when none is free. One pass: r from the sums of x and |x|^2."""
+def _dogs_to_steering_points(c: np.ndarray, dogs: np.ndarray, features: np.ndarray) -> float:
+    """The sum over the dogs of each one's distance to its steering point, read from its
+    features (`rules.dog_features`, already relative to the dog with `feature_frame: relative`)."""
+    at, total = int(c[STEERING_POINT_AT]), 0.0
+    for d in range(dogs.shape[0]):
+        dx, dy = features[d, at], features[d, at + 1]
+        if not c[RELATIVE_FRAME]:
+            dx, dy = dx - dogs[d, 0], dy - dogs[d, 1]
+        total += math.sqrt(dx * dx + dy * dy)
+    return total
+
+
+@rule
+def flock_potential(
+    c: np.ndarray, shaping: np.ndarray, sheep: np.ndarray, free: np.ndarray, dogs: np.ndarray, features: np.ndarray
+) -> float:
+    """Phi = -(w_goal * sum |x_s - goal| + w_spread * k * r + w_dog * sum |x_d - steer_d|)
+    over the k free sheep s, r their root-mean-square distance to their centre of mass, and
+    over the dogs d, steer_d dog d's steering point (its features, filled before this); the
+    weights those of `shaping_constants`; 0 when none is free. One pass over the sheep: r
+    from the sums of x and |x|^2."""
     count, sx, sy, squares, goal = 0, 0.0, 0.0, 0.0, 0.0
     for s in range(sheep.shape[0]):
         if free[s]:
@@ -70,14 +90,19 @@ def flock_potential(shaping: np.ndarray, sheep: np.ndarray, free: np.ndarray) ->
         return 0.0
     mx, my = sx / count, sy / count
     radius = math.sqrt(max(0.0, squares / count - (mx * mx + my * my)))
-    return -(shaping[GOAL_WEIGHT] * goal + shaping[SPREAD_WEIGHT] * count * radius)
+    phi = -(shaping[GOAL_WEIGHT] * goal + shaping[SPREAD_WEIGHT] * count * radius)
+    if shaping[DOG_WEIGHT] != 0.0:
+        phi -= shaping[DOG_WEIGHT] * _dogs_to_steering_points(c, dogs, features)
+    return phi
 
 
 @rule
-def _shaped(shaping: np.ndarray, sheep: np.ndarray, free: np.ndarray) -> float:
-    if shaping[GOAL_WEIGHT] == 0.0 and shaping[SPREAD_WEIGHT] == 0.0:
+def _shaped(
+    c: np.ndarray, shaping: np.ndarray, sheep: np.ndarray, free: np.ndarray, dogs: np.ndarray, features: np.ndarray
+) -> float:
+    if shaping[GOAL_WEIGHT] == 0.0 and shaping[SPREAD_WEIGHT] == 0.0 and shaping[DOG_WEIGHT] == 0.0:
         return 0.0
-    return flock_potential(shaping, sheep, free)
+    return flock_potential(c, shaping, sheep, free, dogs, features)
 
 
 @dataclass(frozen=True)
@@ -164,7 +189,7 @@ def _reset_one(
     captured_at[e, :] = -1
     frame[e] = captured[e] = newly[e] = 0
     all_features(c, dogs[e], sheep[e], free[e], features[e])
-    potential[e] = _shaped(shaping, sheep[e], free[e])
+    potential[e] = _shaped(c, shaping, sheep[e], free[e], dogs[e], features[e])
 
 
 @episode
@@ -258,7 +283,7 @@ def _step_one(
     )
     captured[e] += newly[e]
     all_features(c, dogs[e], sheep[e], free[e], features[e])
-    potential[e] = _shaped(shaping, sheep[e], free[e])
+    potential[e] = _shaped(c, shaping, sheep[e], free[e], dogs[e], features[e])
 
 
 @rule

@@ -53,9 +53,12 @@ from ..world.rng import EpisodeSeeds
 
 OBSERVATIONS = ("features", "normalised", "state")
 REWARDS = ("captured", "shaped")
-#: The weights of the shaping potential's two terms: the free sheep's distances to the pen
+#: The weights of the shaping potential's flock terms: the free sheep's distances to the pen
 #: entrance's midpoint and to their centre of mass (docs/environments.md#rewards).
 GOAL_WEIGHT, SPREAD_WEIGHT = 1.0, 1.0
+#: The default weight of its dog term, each dog's distance to its steering point (`dog_weight`):
+#: 0, the potential without it; tools/train_ppo.py's recipe uses 1.
+DOG_WEIGHT = 0.0
 DEFAULT_GAMMA = 0.99  # stable-baselines3 PPO's default discount
 RENDER_FPS = 25
 NOT_FINITE = "action: every force component must be finite"
@@ -97,14 +100,18 @@ class Reward:
     """How a step is rewarded: the captured fraction it gained, plus with shaping
     gamma * Phi(s') - Phi(s) (`engines.batch.flock_potential`, computed in the step's call)."""
 
-    def __init__(self, scenario: Scenario, reward: str, gamma: float) -> None:
-        """`reward`: `captured` or `shaped`; `gamma` in (0, 1], the learner's discount."""
+    def __init__(self, scenario: Scenario, reward: str, gamma: float, dog_weight: float = DOG_WEIGHT) -> None:
+        """`reward`: `captured` or `shaped`; `gamma` in (0, 1], the learner's discount;
+        `dog_weight` >= 0, the weight of the potential's dog term."""
         self.mode = _choice("reward", reward, REWARDS)
         if not (isinstance(gamma, (int, float)) and 0.0 < gamma <= 1.0):
             raise HerdingEnvError(f"gamma: must be a number in (0, 1] (got {gamma!r})")
+        if not (isinstance(dog_weight, (int, float)) and 0.0 <= dog_weight < np.inf):
+            raise HerdingEnvError(f"dog_weight: must be a finite number >= 0 (got {dog_weight!r})")
         self.gamma, self.sheep = float(gamma), scenario.sheep.count
         self.shaped = self.mode == "shaped"
-        self.shaping = shaping_constants(scenario, GOAL_WEIGHT, SPREAD_WEIGHT) if self.shaped else NO_SHAPING
+        weights = (GOAL_WEIGHT, SPREAD_WEIGHT, float(dog_weight))
+        self.shaping = shaping_constants(scenario, *weights) if self.shaped else NO_SHAPING
 
     def __call__(self, newly: Any, potential: Any, previous: Any) -> Any:
         """The reward of a step that captured `newly` and moved the potential from `previous`
@@ -261,7 +268,8 @@ class _PymunkRun:
     def _observed(self) -> None:
         all_features(self.world.constants, self.dogs, self.sheep, self.free, self.features)
         if self.shaping is not NO_SHAPING:
-            self.potential[0] = flock_potential(self.shaping, self.sheep, self.free)
+            c = self.world.constants
+            self.potential[0] = flock_potential(c, self.shaping, self.sheep, self.free, self.dogs, self.features)
 
     def step(self, forces: np.ndarray) -> int:
         if not np.isfinite(forces).all():
@@ -311,15 +319,16 @@ class HerdingEnv(gym.Env):
         recording: str | Path | None = None,
         reward: str = "captured",
         gamma: float = DEFAULT_GAMMA,
+        dog_weight: float = DOG_WEIGHT,
     ) -> None:
         """`scenario`: a file, plain data or a Scenario; `engine`: kernel or pymunk (default
         the scenario's); `render_mode`: rgb_array (a frame like `evolution.render`'s) or rerun
         (every episode played is written to the Rerun file `recording`, default
         `<scenario name>-env.rrd`, on `close`); `reward`: captured or shaped, with the
-        shaping's discount `gamma` (the learner's)."""
+        shaping's discount `gamma` (the learner's) and its dog term's weight `dog_weight`."""
         self.scenario = as_scenario(scenario)
         self.layout = Layout(self.scenario, observation)
-        self.reward = Reward(self.scenario, reward, gamma)
+        self.reward = Reward(self.scenario, reward, gamma, dog_weight)
         self.engine = _choice("engine", engine or self.scenario.engine, ENGINES)
         if self.engine == "pymunk":
             from ..engines.pymunk_engine import check_no_tunnelling
@@ -439,6 +448,7 @@ class HerdingVectorEnv(VectorEnv):
         engine: str = "kernel",
         reward: str = "captured",
         gamma: float = DEFAULT_GAMMA,
+        dog_weight: float = DOG_WEIGHT,
     ) -> None:
         """As HerdingEnv, on the kernel engine only: pymunk steps one episode at a time."""
         if not isinstance(num_envs, int) or num_envs < 1:
@@ -447,7 +457,7 @@ class HerdingVectorEnv(VectorEnv):
             raise HerdingEnvError(f"engine: the vector environment runs on the kernel engine only (got {engine!r})")
         self.scenario = as_scenario(scenario)
         self.layout = Layout(self.scenario, observation)
-        self.reward = Reward(self.scenario, reward, gamma)
+        self.reward = Reward(self.scenario, reward, gamma, dog_weight)
         self.num_envs = num_envs
         self.single_observation_space, self.single_action_space = (
             self.layout.observation_space,
@@ -512,11 +522,14 @@ class HerdingParallelEnv(ParallelEnv):
         observation: str = "features",
         reward: str = "captured",
         gamma: float = DEFAULT_GAMMA,
+        dog_weight: float = DOG_WEIGHT,
     ) -> None:
         """As HerdingEnv, with `features` or `normalised` observations."""
         if observation == "state":
             raise HerdingEnvError("observation: each agent observes its own features (features or normalised)")
-        self.env = HerdingEnv(scenario, observation, engine, render_mode, reward=reward, gamma=gamma)
+        self.env = HerdingEnv(
+            scenario, observation, engine, render_mode, reward=reward, gamma=gamma, dog_weight=dog_weight
+        )
         self.render_mode = render_mode
         self.possible_agents = [f"dog_{d}" for d in range(self.env.scenario.dogs.count)]
         self.agents: list[str] = []
@@ -573,7 +586,7 @@ def parallel_env(
     scenario: ScenarioLike = None, engine: str | None = None, render_mode: str | None = None, **options: Any
 ) -> HerdingParallelEnv:
     """The PettingZoo parallel environment of `scenario` (HerdingParallelEnv; `options`:
-    observation, reward, gamma)."""
+    observation, reward, gamma, dog_weight)."""
     return HerdingParallelEnv(scenario, engine, render_mode, **options)
 
 

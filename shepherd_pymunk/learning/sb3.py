@@ -22,7 +22,7 @@ import numpy as np
 from gymnasium import spaces
 from stable_baselines3.common.vec_env import VecEnv
 
-from .env import DEFAULT_GAMMA, HerdingEnvError, HerdingVectorEnv, ScenarioLike
+from .env import DEFAULT_GAMMA, DOG_WEIGHT, HerdingEnvError, HerdingVectorEnv, ScenarioLike
 from .policy import policy_input
 
 
@@ -37,12 +37,15 @@ class HerdingSB3VecEnv(VecEnv):
         observation: str = "normalised",
         reward: str = "captured",
         gamma: float = DEFAULT_GAMMA,
+        dog_weight: float = DOG_WEIGHT,
     ) -> None:
         """Episodes from `seed` (default: the scenario's), as HerdingVectorEnv hands them out;
-        `observation` features or normalised, `reward` and `gamma` as the environments'."""
+        `observation` features or normalised, `reward`, `gamma` and `dog_weight` as the environments'."""
         if observation == "state":
             raise HerdingEnvError("observation: the SB3 adapter takes features or normalised observations")
-        self.vector = HerdingVectorEnv(num_envs, scenario, observation, reward=reward, gamma=gamma)
+        self.vector = HerdingVectorEnv(
+            num_envs, scenario, observation, reward=reward, gamma=gamma, dog_weight=dog_weight
+        )
         self.observation = observation
         single = self.vector.single_observation_space
         size = int(np.prod(single.shape))
