@@ -281,12 +281,14 @@ def shaped_episode(env: HerdingEnv, policy: ProgramPolicy, seed: int) -> tuple[l
     return infos, rewards, terminated
 
 
+@pytest.mark.parametrize("dog_weight", [0.0, 1.0])
 @pytest.mark.parametrize(("engine", "seed"), [("kernel", 3), ("pymunk", 4)])
-def test_shaping_terms_telescope_over_an_episode(engine: str, seed: int) -> None:
+def test_shaping_terms_telescope_over_an_episode(engine: str, seed: int, dog_weight: float) -> None:
     """With gamma = 1 the shaping terms of an episode add up to Phi(last) - Phi(first), and
-    the last potential of an episode that ends with every sheep penned is 0."""
+    the last potential of an episode that ends with every sheep penned is 0, with the dog
+    term or without it."""
     scenario = load_scenario(ONE_DOG).with_overrides(**{"sheep.count": 4})  # simple-dog pens all 4 on these seeds
-    env = HerdingEnv(scenario, engine=engine, reward="shaped", gamma=1.0)
+    env = HerdingEnv(scenario, engine=engine, reward="shaped", gamma=1.0, dog_weight=dog_weight)
     policy = ProgramPolicy(load_controller("simple-dog", scenario), scenario)
     infos, rewards, terminated = shaped_episode(env, policy, seed)
     assert terminated and infos[-1]["potential"] == 0.0 and infos[0]["potential"] < 0.0
@@ -296,10 +298,11 @@ def test_shaping_terms_telescope_over_an_episode(engine: str, seed: int) -> None
     assert infos[-1]["captured_fraction"] == 1.0
 
 
-def test_shaping_is_gamma_phi_next_minus_phi_and_leaves_the_episode_unchanged() -> None:
+@pytest.mark.parametrize("dog_weight", [0.0, 1.0])
+def test_shaping_is_gamma_phi_next_minus_phi_and_leaves_the_episode_unchanged(dog_weight: float) -> None:
     scenario = load_scenario(ONE_DOG)
     program = load_controller("simple-dog", scenario)
-    shaped = HerdingEnv(scenario, reward="shaped", gamma=0.9)
+    shaped = HerdingEnv(scenario, reward="shaped", gamma=0.9, dog_weight=dog_weight)
     infos, rewards, _ = shaped_episode(shaped, ProgramPolicy(program, scenario), 5)
     potential = np.array([info["potential"] for info in infos])
     captured = np.diff([info["captured"] for info in infos]) / scenario.sheep.count
@@ -307,20 +310,45 @@ def test_shaping_is_gamma_phi_next_minus_phi_and_leaves_the_episode_unchanged() 
     assert infos[-1]["captured"] == run_episodes(scenario, program, 1, seed=5).captured[0]
 
 
-def test_the_potential_is_minus_the_free_sheep_s_distances_to_the_entrance_and_their_spread() -> None:
-    scenario = load_scenario(ONE_DOG)
-    env = HerdingEnv(scenario, observation="state", reward="shaped")
+def dogs_to_steering_points(scenario: Scenario, dogs: np.ndarray, free: np.ndarray) -> float:
+    """The sum over the dogs of each one's distance to the point steering_distance beyond its
+    nearest free sheep on the ray from the pen entrance's midpoint, computed afresh."""
+    pen = scenario.pen
+    entrance = np.array([pen.x + pen.size / 2, pen.y + pen.size])
+    total = 0.0
+    for dog in dogs:
+        nearest = free[np.argmin(np.linalg.norm(free - dog, axis=1))]
+        ray = nearest - entrance
+        steer = nearest + scenario.steering_distance * ray / np.linalg.norm(ray)
+        total += float(np.linalg.norm(steer - dog))
+    return total
+
+
+@pytest.mark.parametrize("frame", ["absolute", "relative"])
+@pytest.mark.parametrize(("scenario_file", "dog_weight"), [(ONE_DOG, 0.0), (ONE_DOG, 0.5), (THREE_DOGS, 2.0)])
+def test_the_potential_is_minus_the_sheep_s_distances_to_the_entrance_their_spread_and_the_dogs_term(
+    scenario_file: str, dog_weight: float, frame: str
+) -> None:
+    """Phi = -(goal + spread) / (N D) - dog_weight * (sum of the dogs' distances to their
+    steering points) / (dogs D), in either feature frame (the dog term reads the features)."""
+    scenario = load_scenario(scenario_file).with_overrides(feature_frame=frame)
+    env = HerdingEnv(scenario, observation="state", reward="shaped", dog_weight=dog_weight)
     pen, field = scenario.pen, scenario.field
     entrance = np.array([pen.x + pen.size / 2, pen.y + pen.size])
-    scale = scenario.sheep.count * np.hypot(field.width, field.height)
+    diagonal = np.hypot(field.width, field.height)
     observation, info = env.reset(seed=2)
+    force = np.tile([[0.0, -2.0]], (scenario.dogs.count, 1))
     for _ in range(300):
         free = observation["sheep"][observation["captured"] == 0]
         if len(free):
             goal = np.linalg.norm(free - entrance, axis=1).sum()
             spread = len(free) * np.sqrt((np.linalg.norm(free - free.mean(axis=0), axis=1) ** 2).mean())
-            assert info["potential"] == pytest.approx(-(goal + spread) / scale, rel=1e-12)
-        observation, _, _, _, info = env.step(np.array([[0.0, -2.0]]))
+            dogs = dogs_to_steering_points(scenario, observation["dogs"], free) / (scenario.dogs.count * diagonal)
+            expected = -(goal + spread) / (scenario.sheep.count * diagonal) - dog_weight * dogs
+            assert info["potential"] == pytest.approx(expected, rel=1e-12)
+        else:
+            assert info["potential"] == 0.0
+        observation, _, _, _, info = env.step(force)
 
 
 def test_the_vector_environment_shapes_as_one_environment() -> None:
@@ -364,6 +392,7 @@ def test_a_lone_dog_s_rank_normalises_to_zero() -> None:
     [
         ({"reward": "dense"}, r"reward: must be one of captured, shaped \(got 'dense'\)"),
         ({"reward": "shaped", "gamma": 1.5}, r"gamma: must be a number in \(0, 1\] \(got 1.5\)"),
+        ({"reward": "shaped", "dog_weight": -1.0}, r"dog_weight: must be a finite number >= 0 \(got -1.0\)"),
     ],
 )
 def test_bad_reward_arguments_raise_one_clear_error(arguments: dict, message: str) -> None:

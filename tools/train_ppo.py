@@ -7,7 +7,8 @@ the episodes `evolution.evaluate` uses, through the same route as `--controller 
 The recipe (docs/environments.md#a-learned-dog-ppo): the shaped reward (potential-based, so
 the task is unchanged) with the potential's dog term (weight --dog-weight, default
 DOG_WEIGHT), normalised features, HYPERPARAMETERS below with the shaping's gamma equal to
-PPO's (--gamma, default GAMMA). `--dog-weight 0 --gamma 0.99` is the recipe before them. Training stops at --steps or --minutes, whichever comes first.
+PPO's (--gamma, default GAMMA); `--dog-weight 0 --gamma 0.99` is the recipe before them.
+Training stops at --steps or --minutes, whichever comes first.
 Training episodes come from TRAINING_SEED + --seed, never the evaluation's (the scenario's
 seed, stream 0, as `evolution.evaluate`); the policy acts deterministically when measured.
 The last line is one JSON object: steps, minutes, CPU seconds and the measured fraction.
