@@ -193,51 +193,9 @@ def _reset_one(
 
 
 @episode
-def _reset(
-    c,
-    shaping,
-    episodes,
-    seeds,
-    sheep,
-    sheep_velocity,
-    dogs,
-    dog_velocity,
-    free,
-    rng_state,
-    captured_at,
-    frame,
-    captured,
-    newly,
-    features,
-    potential,
-    sheep_force,
-    double,
-    single,
-    all_dogs,
-):
+def _reset(c, shaping, episodes, seeds, *state):
     for i in range(episodes.shape[0]):
-        _reset_one(
-            c,
-            shaping,
-            episodes[i],
-            seeds[i],
-            sheep,
-            sheep_velocity,
-            dogs,
-            dog_velocity,
-            free,
-            rng_state,
-            captured_at,
-            frame,
-            captured,
-            newly,
-            features,
-            potential,
-            sheep_force,
-            double,
-            single,
-            all_dogs,
-        )
+        _reset_one(c, shaping, episodes[i], seeds[i], *state)
 
 
 @rule
