@@ -1,0 +1,103 @@
+"""Build the gallery of evolved dogs, docs/dogs/, from the committed sweeps.
+
+    python tools/gallery.py                  # every seed of docs/sweeps/one_dog and three_dogs
+    python tools/gallery.py --only one_dog:3 # one dog (repeatable)
+    python tools/gallery.py --table          # only print the tables, from the folders as they are
+
+For each seed of each sweep, writes the seed's best program to
+`docs/dogs/<sweep>/seed-<N>/best.txt` and runs, into that folder,
+
+    python -m evolution.explain scenarios/<sweep>.yaml --controller .../best.txt --prune 0.01 --out .../
+
+(in this process, one dog at a time). Every file is written atomically; the same sweeps give the
+same files. Beside them, `pruned-readable.txt`: the readable form of pruned.txt (another program),
+as explain renders the original's. Seed folders the sweep no longer has are removed. Prints a
+Markdown table per sweep: the sweep's fitness, the sizes from explain.md, the pruned program's
+fitness beside the original's on the same episodes, and how often its force differs, for
+docs/dogs/README.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import shutil
+from pathlib import Path
+
+from evolution import explain
+from shepherd_pymunk.analysis.expression import Forest
+from shepherd_pymunk.analysis.readable import decision_tree, render
+from shepherd_pymunk.outputs.atomic import write_text_atomic
+from shepherd_pymunk.scenario.loading import load_scenario
+
+REPOSITORY = Path(__file__).resolve().parent.parent
+SWEEPS = ("one_dog", "three_dogs")
+SHARE = "0.01"
+SIZES = re.compile(r"Simplified exactly from (\d+) to (\d+) nodes")
+DIFFERS = re.compile(r"Its force differs from the original's on ([\d.]+%)")
+MEASURED = re.compile(r"^\| (original|pruned) \| (\d+) \| ([\d.]+) \+- ([\d.]+) \|$", re.MULTILINE)
+
+
+def build_dog(sweep: str, seed: int, program: str) -> Path:
+    """Write one dog's folder: its program as best.txt, and what explain writes beside it."""
+    folder = Path("docs/dogs") / sweep / f"seed-{seed}"
+    write_text_atomic(folder / "best.txt", program.strip() + "\n")
+    arguments = [f"scenarios/{sweep}.yaml", "--controller", str(folder / "best.txt"), "--prune", SHARE]
+    if explain.main([*arguments, "--out", str(folder)]) != 0:
+        raise SystemExit(f"{folder}: the exact simplification failed its check")
+    scenario, forest = load_scenario(arguments[0]), Forest()
+    pruned = forest.parse((folder / "pruned.txt").read_text(encoding="utf-8").strip(), scenario)
+    readable = "\n".join(render(decision_tree(pruned, forest, scenario)))
+    write_text_atomic(folder / "pruned-readable.txt", f"# pruned.txt, ANOTHER program than best.txt\n{readable}\n")
+    return folder
+
+
+def summary_row(entry: dict, folder: Path) -> str:
+    """One dog's row of the summary table, from the sweep's entry and the dog's explain.md."""
+    text = (folder / "explain.md").read_text(encoding="utf-8")
+    sizes, differs, measured = SIZES.search(text), DIFFERS.search(text), MEASURED.findall(text)
+    if sizes is None or differs is None or [row[0] for row in measured] != ["original", "pruned"]:
+        raise SystemExit(f"{folder}/explain.md: not the layout this script reads")
+    (_, _, original, _), (_, size, pruned, error) = measured
+    return (
+        f"| {entry['seed']} | {entry['mean']:.4f} | {sizes[1]} | {sizes[2]} | {size} | "
+        f"{pruned} +- {error} | {original} | {differs[1]} |"
+    )
+
+
+def main() -> None:
+    """Build the dogs asked for (all by default) and print the summary tables."""
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--only", action="append", metavar="SWEEP:SEED", help="build only this dog (repeatable)")
+    parser.add_argument("--table", action="store_true", help="build nothing: print the tables of the built dogs")
+    args = parser.parse_args()
+    os.chdir(REPOSITORY)  # explain is given paths from the repository's root, as the page shows them
+    only = {tuple(item.split(":")) for item in args.only or ()}
+    for sweep in SWEEPS:
+        data = json.loads((Path("docs/sweeps") / sweep / "sweep.json").read_text(encoding="utf-8"))
+        entries = [entry for entry in data["seeds"] if entry["status"] == "ok"]
+        if not only and not args.table:
+            kept = {f"seed-{entry['seed']}" for entry in entries}
+            for stale in sorted((Path("docs/dogs") / sweep).glob("seed-*")):
+                if stale.name not in kept:
+                    shutil.rmtree(stale)
+        rows = []
+        for entry in entries:
+            folder = Path("docs/dogs") / sweep / f"seed-{entry['seed']}"
+            if not args.table and (not only or (sweep, str(entry["seed"])) in only):
+                build_dog(sweep, entry["seed"], entry["best_program"])
+            if (folder / "explain.md").is_file():
+                rows.append(summary_row(entry, folder))
+        print(f"\n{sweep}:\n")
+        print(
+            "| seed | captured (sweep) | nodes | simplified | pruned | pruned: captured | "
+            "original on the same episodes | force differs |"
+        )
+        print("|" + " --- |" * 8)
+        print("\n".join(rows), flush=True)
+
+
+if __name__ == "__main__":
+    main()
