@@ -11,7 +11,9 @@ For each seed of each sweep, writes the seed's best program to
 
 (in this process, one dog at a time). Every file is written atomically; the same sweeps give the
 same files. Beside them, `pruned-readable.txt`: the readable form of pruned.txt (another program),
-as explain renders the original's. Seed folders the sweep no longer has are removed. Prints a
+as explain renders the original's, and `whereabouts.txt`: on the episodes behaviour.png records,
+each dog's mean position while sheep are free and its time at the bottom corners, before and after
+the last sheep is penned (the heat map merges the dogs and counts both). Seed folders the sweep no longer has are removed. Prints a
 Markdown table per sweep: the sweep's fitness, the sizes from explain.md, the pruned program's
 fitness beside the original's on the same episodes, and how often its force differs, for
 docs/dogs/README.md.
@@ -26,11 +28,16 @@ import re
 import shutil
 from pathlib import Path
 
+import numpy as np
+
 from evolution import explain
 from shepherd_pymunk.analysis.expression import Forest
 from shepherd_pymunk.analysis.readable import decision_tree, render
+from shepherd_pymunk.controllers.loading import program_from_text
+from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.outputs.atomic import write_text_atomic
 from shepherd_pymunk.scenario.loading import load_scenario
+from shepherd_pymunk.scenario.schema import Scenario
 
 REPOSITORY = Path(__file__).resolve().parent.parent
 SWEEPS = ("one_dog", "three_dogs")
@@ -51,7 +58,39 @@ def build_dog(sweep: str, seed: int, program: str) -> Path:
     pruned = forest.parse((folder / "pruned.txt").read_text(encoding="utf-8").strip(), scenario)
     readable = "\n".join(render(decision_tree(pruned, forest, scenario)))
     write_text_atomic(folder / "pruned-readable.txt", f"# pruned.txt, ANOTHER program than best.txt\n{readable}\n")
+    simplified = (folder / "simplified.txt").read_text(encoding="utf-8").strip()
+    write_text_atomic(folder / "whereabouts.txt", whereabouts(scenario, simplified))
     return folder
+
+
+def whereabouts(scenario: Scenario, text: str) -> str:
+    """What behaviour.png merges, told apart: on the episodes it records, the share of frames after
+    the last sheep is penned, and for each dog its mean position while sheep are free and its
+    share of frames near the bottom corners before and after."""
+    recorded = run_episodes(
+        scenario, program_from_text(text, scenario), explain.BEHAVIOUR_EPISODES, trajectories=True
+    ).trajectories
+    assert recorded is not None
+    penned = recorded.captured_at >= 0
+    done = np.where(penned.all(axis=1), recorded.captured_at.max(axis=1), recorded.frames)
+    after = np.arange(recorded.frames)[None, :] >= done[:, None]
+    lines = [
+        f"# the {explain.BEHAVIOUR_EPISODES} episodes of behaviour.png; frames after the last sheep is penned: "
+        f"{after.mean():.1%}"
+    ]
+    for dog in range(recorded.dogs.shape[2]):
+        at = recorded.dogs[:, :, dog, :]
+        near = [
+            (np.abs(at[..., 0] - x) < 4) & (np.abs(at[..., 1] - scenario.field.height) < 4)
+            for x in (0.0, scenario.field.width)
+        ]
+        shares = [f"{corner[mask].mean() if mask.any() else 0.0:.1%}" for mask in (~after, after) for corner in near]
+        lines.append(
+            f"dog {dog}: while sheep are free, mean position ({at[~after][:, 0].mean():.0f}, "
+            f"{at[~after][:, 1].mean():.0f}), within 4 of the bottom-left / bottom-right corner "
+            f"{shares[0]} / {shares[1]}; after the last capture {shares[2]} / {shares[3]}"
+        )
+    return "\n".join(lines) + "\n"
 
 
 def summary_row(entry: dict, folder: Path) -> str:
