@@ -9,14 +9,14 @@ For each seed of each sweep, writes the seed's best program to
 
     python -m evolution.explain scenarios/<sweep>.yaml --controller .../best.txt --prune 0.01 --out .../
 
-(in this process, one dog at a time). Every file is written atomically; the same sweeps give the
-same files. Beside them, `pruned-readable.txt`: the readable form of pruned.txt (another program),
-as explain renders the original's, and `whereabouts.txt`: on the episodes behaviour.png records,
-each dog's mean position while sheep are free and its time at the bottom corners, before and after
-the last sheep is penned (the heat map merges the dogs and counts both). Seed folders the sweep no longer has are removed. Prints a
-Markdown table per sweep: the sweep's fitness, the sizes from explain.md, the pruned program's
-fitness beside the original's on the same episodes, and how often its force differs, for
-docs/dogs/README.md.
+(in this process, one dog at a time). Beside explain's files it writes `pruned-readable.txt`, the
+readable form of pruned.txt (another program), and `whereabouts.txt`: on the episodes
+behaviour.png records, each dog's mean position while sheep are free and its time at the bottom
+corners, before and after the last sheep is penned (the heat map merges the dogs and counts both).
+Every file is written atomically, and the same sweeps give the same files. Seed folders the sweep
+no longer has are removed. Prints a Markdown table per sweep for docs/dogs/README.md: the sweep's
+fitness, the sizes from explain.md, the pruned program's fitness beside the original's on the
+same episodes, and how often its force differs.
 """
 
 from __future__ import annotations
