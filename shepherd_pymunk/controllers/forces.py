@@ -1,13 +1,17 @@
-"""The controllers' step (docs/world.md#step-order, step 1): every dog's force from its
-controller, dispatched by the controller's kind, compiled like the world's rules."""
+"""The controllers' steps (docs/world.md#step-order): every dog's force from its
+controller (steps 1 and 2), and the force a sheep program adds to every free sheep's (the
+end of step 3), each dispatched by the controller's kind, compiled like the world's rules."""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
 from ..world.compiled import episode, rule
-from ..world.rules import dog_features
-from .kinds import STROMBOM
+from ..world.geometry import SHEEP_MAX_FORCE
+from ..world.rules import dog_features, flock_centre, sheep_features
+from .kinds import SHEEP_PROGRAM, STROMBOM
 from .program import evaluate
 from .strombom import strombom_force
 
@@ -81,3 +85,65 @@ def strombom_forces(
     `target` (2 values) is scratch."""
     for d in range(dogs.shape[0]):
         out[d, 0], out[d, 1] = strombom_force(c, parameters, d, dogs, dog_velocity, sheep, free, target)
+
+
+@rule
+def capped(fx: float, fy: float, cap: float) -> tuple[float, float]:
+    """A program's force as a sheep feels it: a non-finite component is 0, and a force
+    longer than `cap` is rescaled to length `cap` (docs/world.md#sheep-program)."""
+    fx = fx if np.isfinite(fx) else 0.0
+    fy = fy if np.isfinite(fy) else 0.0
+    length = math.hypot(fx, fy)
+    if length > cap:
+        scale = cap / length
+        fx *= scale
+        fy *= scale
+    return fx, fy
+
+
+@rule
+def sheep_program_forces(
+    c: np.ndarray,
+    code: np.ndarray,
+    code_args: np.ndarray,
+    sheep: np.ndarray,
+    free: np.ndarray,
+    dogs: np.ndarray,
+    rng_state: np.ndarray,
+    out: np.ndarray,
+    workspace: tuple[np.ndarray, np.ndarray],
+) -> None:
+    """The end of step 3 with a sheep program: for every free sheep in index order, the program's
+    force on that sheep's features (`rules.sheep_features`, from the positions at the start
+    of the step), `capped` at `sheep_program.max_force`, added to its force in `out`. Noise
+    leaves draw from `rng_state`. `workspace` comes from `controls_workspace(sheep feature
+    count, the program's stack size)`."""
+    features, stack = workspace
+    centre = flock_centre(sheep, free)
+    cap = c[SHEEP_MAX_FORCE]
+    for s in range(sheep.shape[0]):
+        if free[s]:
+            sheep_features(c, s, sheep, dogs, centre, features)
+            fx, fy = evaluate(code, code_args, features, stack, rng_state)
+            fx, fy = capped(fx, fy, cap)
+            out[s, 0] += fx
+            out[s, 1] += fy
+
+
+@rule
+def sheep_controller_forces(
+    kind: int,
+    c: np.ndarray,
+    code: np.ndarray,
+    code_args: np.ndarray,
+    sheep: np.ndarray,
+    free: np.ndarray,
+    dogs: np.ndarray,
+    rng_state: np.ndarray,
+    out: np.ndarray,
+    workspace: tuple[np.ndarray, np.ndarray],
+) -> None:
+    """The end of step 3 for a sheep controller of any kind (`kinds`): a sheep program's
+    `sheep_program_forces`; the paper's sheep add nothing."""
+    if kind == SHEEP_PROGRAM:
+        sheep_program_forces(c, code, code_args, sheep, free, dogs, rng_state, out, workspace)

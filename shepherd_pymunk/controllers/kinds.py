@@ -1,6 +1,9 @@
-"""The kinds of controller the engines run, each dispatched to a compiled rule of its own
-(`controllers.forces.controller_forces`): a program tree, or Strömbom's heuristic. A new
-kind is a constant here, a class with `engine_arrays`, and a branch of that dispatch."""
+"""The kinds of controller the engines run, each dispatched to a compiled rule of its own.
+
+The dogs' (`controllers.forces.controller_forces`): a program tree, or Strömbom's heuristic.
+The sheep's (`controllers.forces.sheep_controller_forces`): the paper's sheep, which add
+nothing to the paper's forces, or a sheep program (docs/world.md#sheep-program). A new kind
+is a constant here, a class with `engine_arrays`, and a branch of its dispatch."""
 
 from __future__ import annotations
 
@@ -11,8 +14,10 @@ from typing import ClassVar, Protocol
 import numpy as np
 
 # Plain ints, which numba reads as compile-time constants.
-PROGRAM, STROMBOM = 0, 1
-KIND_NAMES = {PROGRAM: "program", STROMBOM: "strombom"}
+PROGRAM, STROMBOM, SHEEP_PROGRAM, PAPER_SHEEP = 0, 1, 2, 3
+KIND_NAMES = {PROGRAM: "program", STROMBOM: "strombom", SHEEP_PROGRAM: "sheep program", PAPER_SHEEP: "paper sheep"}
+#: The kinds that drive the sheep rather than the dogs.
+SHEEP_KINDS = (SHEEP_PROGRAM, PAPER_SHEEP)
 
 
 class Controller(Protocol):
@@ -28,6 +33,19 @@ class Controller(Protocol):
     def engine_arrays(self) -> tuple[np.ndarray, np.ndarray]:
         """Its code (int8) and arguments (float64), as its compiled rule reads them."""
         ...
+
+
+@dataclass(frozen=True)
+class PaperSheep:
+    """The paper's sheep: the paper's forces alone, no code and no arguments."""
+
+    text: ClassVar[str] = "paper"
+    kind: ClassVar[int] = PAPER_SHEEP
+    stack_size: ClassVar[int] = 0
+
+    def engine_arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """No code, no arguments."""
+        return np.empty(0, dtype=np.int8), np.empty(0, dtype=np.float64)
 
 
 @dataclass(frozen=True)

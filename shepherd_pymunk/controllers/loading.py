@@ -12,13 +12,15 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..scenario.features import all_feature_names
+from ..scenario.features import all_feature_names, sheep_feature_names
 from ..scenario.schema import Scenario
-from .kinds import Controller
-from .program import NOISE, Program, ProgramError, parse_program
+from .kinds import Controller, PaperSheep
+from .program import NOISE, Program, ProgramError, SheepProgram, parse_program
 from .strombom import Strombom
 
 BASELINES = ("simple-dog", "rand-dog", "strombom")
+#: The sheep controller by name: the paper's sheep, its forces alone (the default).
+PAPER_SHEEP_NAME = "paper"
 
 
 # For each entrance, the world axis (0: x, 1: y) and sign of the canonical X and Y in which
@@ -112,6 +114,37 @@ def program_from_text(text: str, scenario: Scenario) -> Program:
     return parse_program(text, feature_index(scenario))
 
 
+def sheep_program_from_text(text: str) -> SheepProgram:
+    """Parse sheep-program text against the sheep's terminals; ProgramError if it does not fit."""
+    index = {name: i for i, name in enumerate(sheep_feature_names())}
+    program = parse_program(text, index, SheepProgram)
+    assert isinstance(program, SheepProgram)
+    return program
+
+
+def _read_program_file(path: Path, expected: str) -> str:
+    """The text of program file `path`; ProgramError naming it (and `expected`) if unreadable."""
+    try:
+        return path.read_text(encoding="utf-8")
+    except OSError as error:
+        raise ProgramError(f"{path}: cannot read program ({error.strerror}); expected {expected}") from None
+
+
+def load_sheep(spec: str) -> Controller:
+    """A sheep controller: `paper` (the paper's sheep) or a sheep-program file's path.
+
+    Raises ProgramError, naming the file, if the file is missing or its program malformed
+    (a dog's terminal among them)."""
+    if spec == PAPER_SHEEP_NAME:
+        return PaperSheep()
+    path = Path(spec)
+    text = _read_program_file(path, f"a sheep-program file or {PAPER_SHEEP_NAME!r}")
+    try:
+        return sheep_program_from_text(text)
+    except ProgramError as error:
+        raise ProgramError(f"{path}: {error}") from None
+
+
 def load_controller(spec: str, scenario: Scenario) -> Controller:
     """A controller by baseline name (`simple-dog`, `rand-dog`, `strombom`) or by program-file path.
 
@@ -126,12 +159,7 @@ def load_controller(spec: str, scenario: Scenario) -> Controller:
     if spec == "strombom":
         return Strombom.of(scenario)
     path = Path(spec)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as error:
-        raise ProgramError(
-            f"{path}: cannot read program ({error.strerror}); expected a program file or one of {', '.join(BASELINES)}"
-        ) from None
+    text = _read_program_file(path, f"a program file or one of {', '.join(BASELINES)}")
     try:
         return program_from_text(text, scenario)
     except ProgramError as error:

@@ -21,7 +21,7 @@ import numpy as np
 from ..scenario.language import FUNCTIONS, NOISE, NOISE_HALF_WIDTH, ROOT, ROOT_ARITY
 from ..world.compiled import rule
 from ..world.rng import uniform
-from .kinds import PROGRAM
+from .kinds import PROGRAM, SHEEP_PROGRAM
 
 OP_CONST, OP_FEATURE, OP_ADD, OP_SUB, OP_MUL, OP_DIV, OP_NEG, OP_QIF, OP_PAIR, OP_NOISE = range(10)
 # Only in compiled code: pop b and a, and jump to the argument unless a <= b; jump to the argument.
@@ -52,6 +52,7 @@ class Program:
     code_args: np.ndarray  # float64: as `args`, or a jump's target index in `code`
     stack_size: int
     kind: ClassVar[int] = PROGRAM
+    terminals: ClassVar[str] = "features in this scenario"  # what an unknown name's error lists
 
     @classmethod
     def of(cls, text: str, ops: np.ndarray, args: np.ndarray) -> Program:
@@ -66,6 +67,14 @@ class Program:
     def engine_arrays(self) -> tuple[np.ndarray, np.ndarray]:
         """The compiled code and its arguments, as `evaluate` reads them."""
         return self.code, self.code_args
+
+
+class SheepProgram(Program):
+    """A sheep program (docs/world.md#sheep-program): a Program over the sheep's terminals,
+    whose force every free sheep adds, capped, to the paper's forces."""
+
+    kind: ClassVar[int] = SHEEP_PROGRAM
+    terminals: ClassVar[str] = "a sheep program's terminals"
 
 
 def _tokens(text: str) -> list[tuple[str, str]]:
@@ -83,8 +92,8 @@ def _tokens(text: str) -> list[tuple[str, str]]:
     return tokens
 
 
-def parse_program(text: str, feature_index: dict[str, int]) -> Program:
-    """Parse DEAP-style program text into a Program.
+def parse_program(text: str, feature_index: dict[str, int], program_class: type[Program] = Program) -> Program:
+    """Parse DEAP-style program text into a Program (or a `program_class`, e.g. SheepProgram).
 
     `feature_index` maps each terminal name the scenario allows to its index in the
     engines' feature layout. Raises ProgramError on an unknown name, a wrong number of
@@ -138,7 +147,7 @@ def parse_program(text: str, feature_index: dict[str, int]) -> Program:
                 allowed = ", ".join(sorted(feature_index))
                 raise ProgramError(
                     f"unknown name {value!r} (functions: {', '.join(FUNCTION_OPCODES)}; "
-                    f"features in this scenario: {allowed})"
+                    f"{program_class.terminals}: {allowed})"
                 )
             return
         ops.append(opcode)
@@ -158,7 +167,7 @@ def parse_program(text: str, feature_index: dict[str, int]) -> Program:
         node(0)
         if position != len(tokens):
             raise ProgramError(f"unexpected {tokens[position][1]!r} after the end of the program")
-        return Program.of(text.strip(), np.array(ops, dtype=np.int8), np.array(args, dtype=np.float64))
+        return program_class.of(text.strip(), np.array(ops, dtype=np.int8), np.array(args, dtype=np.float64))
     except RecursionError:  # reading or compiling it
         raise ProgramError("the program is nested too deeply to read") from None
 

@@ -2,8 +2,9 @@
 reset and stepped by compiled calls (what the environments of `env.py` run on).
 
 A step takes each dog's force from the caller instead of a controller and then runs the
-batch engine's own `step.world_step`, so an episode stepped here with the forces a
-program gives is the kernel's episode, draw for draw. `step_parallel` runs every episode
+batch engine's own `step.world_step`, its sheep driven by the batch's sheep controller (the
+paper's sheep unless told), so an episode stepped here with the forces a program gives is
+the kernel's episode, draw for draw. `step_parallel` runs every episode
 of the batch in one parallel call; `step_serial` on the calling thread (cheaper for one).
 
 With shaping constants (`shaping_constants`), every reset and step also stores the state's
@@ -19,6 +20,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 from numba import prange
 
+from ..controllers.kinds import Controller, PaperSheep
 from ..scenario.schema import Scenario
 from ..world.compiled import episode, kernel, rule
 from ..world.geometry import RELATIVE_FRAME, STEERING_POINT_AT, World
@@ -125,12 +127,20 @@ class EpisodeBatch:
     double: np.ndarray
     single: np.ndarray
     all_dogs: np.ndarray
+    sheep_kind: np.ndarray  # int64 (1,): the sheep controller's kind (controllers.kinds)
+    sheep_code: np.ndarray  # its code and arguments (`engine_arrays`)
+    sheep_code_args: np.ndarray
+    sheep_features: np.ndarray  # scratch: (n, sheep feature count)
+    sheep_stack: np.ndarray  # scratch: (n, its stack size)
 
     @classmethod
-    def allocate(cls, world: World, n: int) -> EpisodeBatch:
-        """Arrays for `n` episodes of `world` (reset them before stepping)."""
+    def allocate(cls, world: World, n: int, sheep_controller: Controller | None = None) -> EpisodeBatch:
+        """Arrays for `n` episodes of `world`, their sheep driven by `sheep_controller`
+        (default: the paper's sheep); reset them before stepping."""
         double, single = forces_workspace(world.sheep)
         sheep, dogs = (n, world.sheep, 2), (n, world.dogs, 2)
+        flock = sheep_controller or PaperSheep()
+        code, code_args = flock.engine_arrays()
         return cls(
             np.zeros(sheep),
             np.zeros(sheep),
@@ -148,6 +158,11 @@ class EpisodeBatch:
             np.zeros((n, *double.shape)),
             np.zeros((n, *single.shape), dtype=np.float32),
             np.ones(world.dogs, dtype=np.bool_),
+            np.array([flock.kind], dtype=np.int64),
+            np.ascontiguousarray(code, dtype=np.int8),
+            np.ascontiguousarray(code_args, dtype=np.float64),
+            np.zeros((n, world.sheep_feature_count)),
+            np.zeros((n, flock.stack_size)),
         )
 
     def __post_init__(self) -> None:
@@ -182,6 +197,11 @@ def _reset_one(
     double,
     single,
     all_dogs,
+    sheep_kind,
+    sheep_code,
+    sheep_code_args,
+    sheep_features,
+    sheep_stack,
 ):
     rng_state[e, 0] = seed
     spawn(c, rng_state[e], sheep[e], sheep_velocity[e], dogs[e], dog_velocity[e])
@@ -221,6 +241,11 @@ def _step_one(
     double,
     single,
     all_dogs,
+    sheep_kind,
+    sheep_code,
+    sheep_code_args,
+    sheep_features,
+    sheep_stack,
 ):
     frame[e] += 1
     newly[e] = world_step(
@@ -235,6 +260,8 @@ def _step_one(
         all_dogs,
         sheep_force[e],
         (double[e], single[e]),
+        (sheep_kind[0], sheep_code, sheep_code_args),
+        (sheep_features[e], sheep_stack[e]),
         rng_state[e],
         captured_at[e],
         frame[e],

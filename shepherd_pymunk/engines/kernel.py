@@ -1,8 +1,10 @@
 """The batch engine: many episodes in one compiled call, in parallel across cores.
 
-It runs the step order of `step.py` exactly, the paper's fence reset included. Each episode
-draws from its own seeded stream, so results do not depend on the number of threads; with
-pen.placements its first draw chooses its pen, whose constants and fences it then runs on.
+It runs the step order of `step.py` exactly, the paper's fence reset included. Episode e
+runs dog controller `episode_controller[e]` against sheep controller `episode_sheep[e]` (the
+paper's sheep unless told). Each episode draws from its own seeded stream, so results do
+not depend on the number of threads; with pen.placements its first draw chooses its pen,
+whose constants and fences it then runs on.
 """
 
 from __future__ import annotations
@@ -12,8 +14,8 @@ import time
 import numpy as np
 from numba import prange
 
-from ..controllers.forces import controls_workspace, dog_forces, strombom_forces
-from ..controllers.kinds import STROMBOM, ControllerBatch
+from ..controllers.forces import controls_workspace, dog_forces, sheep_program_forces, strombom_forces
+from ..controllers.kinds import SHEEP_PROGRAM, STROMBOM, ControllerBatch, PaperSheep
 from ..world.compiled import episode, kernel
 from ..world.geometry import V_DOG, V_SHEEP, World
 from ..world.rules import accelerate, capture, draw_pen, forces_workspace, move, sheep_forces, spawn
@@ -29,10 +31,15 @@ def _episode(
     code,
     code_args,
     stack_size,
+    sheep_kind,
+    sheep_code,
+    sheep_code_args,
+    sheep_stack_size,
     seed,
     n_sheep,
     n_dogs,
     n_features,
+    n_sheep_features,
     steps,
     record,
     sheep_track,
@@ -52,6 +59,7 @@ def _episode(
     free = np.ones(n_sheep, dtype=np.bool_)
     all_dogs = np.ones(n_dogs, dtype=np.bool_)
     controls = controls_workspace(n_features, stack_size)
+    sheep_controls = controls_workspace(n_sheep_features, sheep_stack_size)
     dog_force = np.empty((n_dogs, 2))
     sheep_force = np.empty((n_sheep, 2))
     workspace = forces_workspace(n_sheep)  # captured_at comes from Trajectories.allocate: all -1
@@ -70,6 +78,10 @@ def _episode(
         else:
             dog_forces(c, code, code_args, dogs, sheep, free, rng_state, dog_force, controls)
         sheep_forces(c, fences, sheep, free, dogs, sheep_force, workspace)
+        if sheep_kind == SHEEP_PROGRAM:  # the paper's sheep add nothing
+            sheep_program_forces(
+                c, sheep_code, sheep_code_args, sheep, free, dogs, rng_state, sheep_force, sheep_controls
+            )
         accelerate(c, dog_velocity, dog_force, all_dogs, c[V_DOG])
         move(c, fences, dogs, dog_velocity, all_dogs, rng_state)
         accelerate(c, sheep_velocity, sheep_force, free, c[V_SHEEP])
@@ -95,11 +107,19 @@ def _batch(
     arguments,
     argument_starts,
     stack_size,
+    sheep_kinds,
+    sheep_code,
+    sheep_code_starts,
+    sheep_arguments,
+    sheep_argument_starts,
+    sheep_stack_size,
     episode_controller,
+    episode_sheep,
     episode_seed,
     n_sheep,
     n_dogs,
     n_features,
+    n_sheep_features,
     steps,
     record,
     sheep_track,
@@ -110,6 +130,7 @@ def _batch(
 ):
     for e in prange(episode_seed.shape[0]):
         p = episode_controller[e]
+        q = episode_sheep[e]
         track = np.int64(e) if record else np.int64(0)
         captured[e] = _episode(
             pens,
@@ -119,10 +140,15 @@ def _batch(
             code[code_starts[p] : code_starts[p + 1]],
             arguments[argument_starts[p] : argument_starts[p + 1]],
             stack_size,
+            sheep_kinds[q],
+            sheep_code[sheep_code_starts[q] : sheep_code_starts[q + 1]],
+            sheep_arguments[sheep_argument_starts[q] : sheep_argument_starts[q + 1]],
+            sheep_stack_size,
             episode_seed[e],
             n_sheep,
             n_dogs,
             n_features,
+            n_sheep_features,
             steps,
             record,
             sheep_track[track],
@@ -138,8 +164,11 @@ def run_kernel(
     episode_controller: np.ndarray,
     episode_seeds: np.ndarray,
     record: bool = False,
+    sheep: ControllerBatch | None = None,
+    episode_sheep: np.ndarray | None = None,
 ) -> EpisodeResults:
-    """Run episode e with controller `episode_controller[e]` from seed `episode_seeds[e]`.
+    """Run episode e with controller `episode_controller[e]` from seed `episode_seeds[e]`,
+    its sheep those of `sheep` controller `episode_sheep[e]` (default: the paper's sheep).
 
     With `record`, the result carries every frame of every episode (memory grows with
     episodes x steps x agents: ask for trajectories of a few episodes only).
@@ -148,6 +177,10 @@ def run_kernel(
     # Not recording, the compiled loop still takes track arrays: one frame of one episode, unused.
     out = Trajectories.allocate(n, n if record else 1, world.steps + 1 if record else 1, world.sheep, world.dogs)
     captured = np.zeros(n, dtype=np.int64)
+    if sheep is None:
+        sheep, episode_sheep = ControllerBatch.of([PaperSheep()]), None
+    if episode_sheep is None:
+        episode_sheep = np.zeros(n, dtype=np.int64)
     started = time.perf_counter()
     _batch(
         world.pen_constants,
@@ -159,11 +192,19 @@ def run_kernel(
         controllers.arguments,
         controllers.argument_starts,
         controllers.stack_size,
+        sheep.kinds,
+        sheep.code,
+        sheep.code_starts,
+        sheep.arguments,
+        sheep.argument_starts,
+        sheep.stack_size,
         np.ascontiguousarray(episode_controller, dtype=np.int64),
+        np.ascontiguousarray(episode_sheep, dtype=np.int64),
         np.ascontiguousarray(episode_seeds, dtype=np.uint64),
         world.sheep,
         world.dogs,
         world.feature_count,
+        world.sheep_feature_count,
         world.steps,
         record,
         out.sheep,

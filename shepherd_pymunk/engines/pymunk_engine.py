@@ -3,7 +3,7 @@
 Each episode gets its own pymunk Space: static segments for the field's fences and the
 pen's inner fences, a sensor over the pen, and one small dynamic circle per dog and sheep.
 Every step calls the compiled rules of `rules.py` from Python (the dogs' forces from their
-program, sheep forces, v += F dt with the speed cap), hands the velocities to pymunk, lets
+program, sheep forces with a sheep program's if any, v += F dt with the speed cap), hands the velocities to pymunk, lets
 pymunk move the bodies in `scenario.pymunk.substeps` substeps and stop them at the fences
 (zero elasticity, zero friction), and reads positions and velocities back. That contact
 replaces the paper's fence reset rule (`rules.move`), the engine's one departure
@@ -27,7 +27,7 @@ import pymunk
 from pymunk.batch import BodyFields, Buffer, get_space_bodies, set_space_bodies
 
 from ..controllers.forces import controller_forces, controls_workspace
-from ..controllers.kinds import Controller
+from ..controllers.kinds import Controller, PaperSheep
 from ..scenario.schema import Scenario, ScenarioError
 from ..world.compiled import rule
 from ..world.geometry import World, build_world, fence_segments
@@ -200,9 +200,17 @@ class PymunkEpisode:
     controller: sheep forces, the speed caps, pymunk's move, capture.
     """
 
-    def __init__(self, scenario: Scenario, world: World, seed: np.uint64, captured_at: np.ndarray) -> None:
+    def __init__(
+        self,
+        scenario: Scenario,
+        world: World,
+        seed: np.uint64,
+        captured_at: np.ndarray,
+        sheep_controller: Controller | None = None,
+    ) -> None:
         """Draw the pen and spawn from `seed` (as the kernel does) and settle the space;
-        `captured_at` (all -1) receives each capture's frame."""
+        `captured_at` (all -1) receives each capture's frame. The sheep feel the paper's
+        forces plus `sheep_controller`'s (default: the paper's sheep, nothing more)."""
         self.world, self.captured_at = world, captured_at
         n_dogs, n_sheep = world.dogs, world.sheep
         self.rng_state = np.array([seed], dtype=np.uint64)
@@ -223,6 +231,9 @@ class PymunkEpisode:
         self._all_dogs = np.ones(n_dogs, dtype=np.bool_)
         self._sheep_force = np.empty((n_sheep, 2))
         self._workspace = forces_workspace(n_sheep)
+        sheep_controller = sheep_controller or PaperSheep()
+        self._sheep_controller = (sheep_controller.kind, *sheep_controller.engine_arrays())
+        self._sheep_workspace = controls_workspace(world.sheep_feature_count, sheep_controller.stack_size)
         self.frame = 0
 
     def step(self, dog_force: np.ndarray) -> int:
@@ -240,6 +251,9 @@ class PymunkEpisode:
             self._all_dogs,
             self._sheep_force,
             self._workspace,
+            self._sheep_controller,
+            self._sheep_workspace,
+            self.rng_state,
         )
         space.push_velocities(self.velocities)
         for _ in self._substeps:
@@ -264,10 +278,11 @@ def _episode(
     seed: np.uint64,
     captured_at: np.ndarray,
     tracks: tuple[np.ndarray, np.ndarray, np.ndarray] | None,
+    sheep_controller: Controller,
 ) -> int:
-    """Run one episode from `seed`; fill `captured_at` (and the frames of `tracks`); return
-    how many sheep are captured at the end."""
-    run = PymunkEpisode(scenario, world, seed, captured_at)
+    """Run one episode from `seed` against `sheep_controller`; fill `captured_at` (and the
+    frames of `tracks`); return how many sheep are captured at the end."""
+    run = PymunkEpisode(scenario, world, seed, captured_at, sheep_controller)
     c = run.c
     dogs, sheep, dog_velocity, free, rng_state = run.dogs, run.sheep, run.dog_velocity, run.free, run.rng_state
     controls = controls_workspace(world.feature_count, controller.stack_size)
@@ -293,9 +308,11 @@ def run_pymunk(
     episode_controller: np.ndarray,
     seeds: np.ndarray,
     record: bool = False,
+    sheep: Sequence[Controller] | None = None,
+    episode_sheep: np.ndarray | None = None,
 ) -> EpisodeResults:
     """Run episode e of `scenario` with `controllers[episode_controller[e]]` from seed `seeds[e]`
-    in pymunk.
+    in pymunk, against sheep controller `sheep[episode_sheep[e]]` (default: the paper's sheep).
 
     Each episode's start and every draw of the rules come from its seed exactly as in the
     kernel, so frame 0 is the kernel's frame 0; from the first fence contact on the two
@@ -309,12 +326,13 @@ def run_pymunk(
     n = len(seeds)
     out = Trajectories.allocate(n, n if record else 0, world.steps + 1, world.sheep, world.dogs)
     captured = np.zeros(n, dtype=np.int64)
+    sheep = list(sheep) if sheep is not None else [PaperSheep()]
+    episode_sheep = np.zeros(n, dtype=np.int64) if episode_sheep is None else episode_sheep
     started = time.perf_counter()
     for e in range(n):
         tracks = (out.sheep[e], out.dogs[e], out.dog_velocity[e]) if record else None
-        captured[e] = _episode(
-            scenario, world, controllers[int(episode_controller[e])], np.uint64(seeds[e]), out.captured_at[e], tracks
-        )
+        dog, flock = controllers[int(episode_controller[e])], sheep[int(episode_sheep[e])]
+        captured[e] = _episode(scenario, world, dog, np.uint64(seeds[e]), out.captured_at[e], tracks, flock)
     seconds = time.perf_counter() - started
     trajectories = out if record else None
     return EpisodeResults(captured, world.sheep, "pymunk", seconds, trajectories)

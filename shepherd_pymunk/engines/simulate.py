@@ -6,7 +6,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..controllers.kinds import Controller, ControllerBatch
+from ..controllers.kinds import Controller, ControllerBatch, PaperSheep
 from ..scenario.schema import Scenario
 from ..world.geometry import build_world
 from ..world.rng import episode_seeds
@@ -21,21 +21,36 @@ def simulate(
     seeds: np.ndarray,
     engine: str | None = None,
     trajectories: bool = False,
+    sheep: Sequence[Controller] | None = None,
+    episode_sheep: np.ndarray | None = None,
 ) -> EpisodeResults:
-    """Run episode e of controller `controllers[episode_controller[e]]` from seed `seeds[e]`.
+    """Run episode e of controller `controllers[episode_controller[e]]` from seed `seeds[e]`,
+    its sheep driven by `sheep[episode_sheep[e]]` (default: the paper's sheep; with one sheep
+    controller `episode_sheep` may be left out).
 
     `engine` is `kernel` or `pymunk` (default: the scenario's). With `trajectories`, every
     frame of every episode comes back too.
     """
     engine = engine or scenario.engine
+    sheep = list(sheep) if sheep is not None else [PaperSheep()]
+    if episode_sheep is None:
+        if len(sheep) != 1:
+            raise ValueError("several sheep controllers need episode_sheep")
+        episode_sheep = np.zeros(len(seeds), dtype=np.int64)
     if engine == "kernel":
         return run_kernel(
-            build_world(scenario), ControllerBatch.of(controllers), episode_controller, seeds, record=trajectories
+            build_world(scenario),
+            ControllerBatch.of(controllers),
+            episode_controller,
+            seeds,
+            record=trajectories,
+            sheep=ControllerBatch.of(sheep),
+            episode_sheep=episode_sheep,
         )
     if engine == "pymunk":
         from .pymunk_engine import run_pymunk
 
-        return run_pymunk(scenario, controllers, episode_controller, seeds, record=trajectories)
+        return run_pymunk(scenario, controllers, episode_controller, seeds, trajectories, sheep, episode_sheep)
     raise ValueError(f"unknown engine {engine!r}")
 
 
@@ -47,9 +62,11 @@ def run_episodes(
     engine: str | None = None,
     trajectories: bool = False,
     stream: int = 0,
+    sheep: Controller | None = None,
 ) -> EpisodeResults:
     """Run `episodes` fresh episodes of one controller, their starts drawn from `seed`
-    (default: the scenario's) and `stream`."""
+    (default: the scenario's) and `stream`, against `sheep` (default: the paper's sheep)."""
     seed = scenario.seed if seed is None else seed
     seeds = episode_seeds(seed, episodes, stream)
-    return simulate(scenario, [controller], np.zeros(episodes, dtype=np.int64), seeds, engine, trajectories)
+    flock = None if sheep is None else [sheep]
+    return simulate(scenario, [controller], np.zeros(episodes, dtype=np.int64), seeds, engine, trajectories, flock)

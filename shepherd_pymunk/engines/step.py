@@ -1,7 +1,8 @@
 """The step order (docs/world.md#step-order), written once: every engine calls these.
 
 A step is: the dogs' forces from their controller (`controllers.forces.controller_forces`,
-or forces given from outside in the environments); `push`, the sheep's forces and every
+or forces given from outside in the environments); `push`, the sheep's forces (the paper's,
+plus a sheep program's with one: `controllers.forces.sheep_controller_forces`) and every
 agent's acceleration with its speed cap; the move with the fence rule (`move_agents`, dogs
 first; the pymunk engine moves bodies with its solver instead, docs/world.md#the-pymunk-engine);
 and capture. `world_step` is the whole step after the dogs' forces: the stepped batch of the
@@ -15,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..controllers.forces import sheep_controller_forces
 from ..world.compiled import rule
 from ..world.geometry import V_DOG, V_SHEEP
 from ..world.rules import accelerate, capture, move, sheep_forces
@@ -33,11 +35,19 @@ def push(
     all_dogs: np.ndarray,
     sheep_force: np.ndarray,
     workspace: tuple[np.ndarray, np.ndarray],
+    sheep_controller: tuple[int, np.ndarray, np.ndarray],
+    sheep_workspace: tuple[np.ndarray, np.ndarray],
+    rng_state: np.ndarray,
 ) -> None:
-    """Steps 2 and 3 given the dogs' forces: the force on every free sheep, then every dog
-    and free sheep accelerated, v += F dt within its speed cap. `all_dogs` is all True,
-    `sheep_force` scratch, `workspace` from `forces_workspace`."""
+    """Steps 3 and 4 given the dogs' forces: the force on every free sheep (the paper's,
+    plus the sheep controller's, whose noise draws from `rng_state`), then every dog and
+    free sheep accelerated, v += F dt within its speed cap. `all_dogs` is all True,
+    `sheep_force` scratch, `workspace` from `forces_workspace`; `sheep_controller` is
+    (kind, code, code_args) of a sheep controller (`controllers.kinds`), and
+    `sheep_workspace` from `controls_workspace(sheep feature count, its stack size)`."""
     sheep_forces(c, fences, sheep, free, dogs, sheep_force, workspace)
+    kind, code, code_args = sheep_controller
+    sheep_controller_forces(kind, c, code, code_args, sheep, free, dogs, rng_state, sheep_force, sheep_workspace)
     accelerate(c, dog_velocity, dog_force, all_dogs, c[V_DOG])
     accelerate(c, sheep_velocity, sheep_force, free, c[V_SHEEP])
 
@@ -54,7 +64,7 @@ def move_agents(
     all_dogs: np.ndarray,
     rng_state: np.ndarray,
 ) -> None:
-    """Step 4: the dogs, then the free sheep, moved with the paper's fence rule."""
+    """Step 5: the dogs, then the free sheep, moved with the paper's fence rule."""
     move(c, fences, dogs, dog_velocity, all_dogs, rng_state)
     move(c, fences, sheep, sheep_velocity, free, rng_state)
 
@@ -72,12 +82,29 @@ def world_step(
     all_dogs: np.ndarray,
     sheep_force: np.ndarray,
     workspace: tuple[np.ndarray, np.ndarray],
+    sheep_controller: tuple[int, np.ndarray, np.ndarray],
+    sheep_workspace: tuple[np.ndarray, np.ndarray],
     rng_state: np.ndarray,
     captured_at: np.ndarray,
     frame: int,
 ) -> int:
-    """Steps 2 to 5 given the dogs' forces: `push`, `move_agents`, then capture, recording
+    """Steps 3 to 6 given the dogs' forces: `push`, `move_agents`, then capture, recording
     `frame` in `captured_at`. Returns how many sheep were captured."""
-    push(c, fences, dogs, dog_velocity, dog_force, sheep, sheep_velocity, free, all_dogs, sheep_force, workspace)
+    push(
+        c,
+        fences,
+        dogs,
+        dog_velocity,
+        dog_force,
+        sheep,
+        sheep_velocity,
+        free,
+        all_dogs,
+        sheep_force,
+        workspace,
+        sheep_controller,
+        sheep_workspace,
+        rng_state,
+    )
     move_agents(c, fences, dogs, dog_velocity, sheep, sheep_velocity, free, all_dogs, rng_state)
     return capture(c, sheep, sheep_velocity, free, captured_at, frame)

@@ -1,9 +1,11 @@
-"""The feature table: every value a dog can read, in one place (docs/world.md#dog-features).
+"""The feature table: every value a dog or a sheep program can read, in one place
+(docs/world.md#dog-features, docs/world.md#sheep-program).
 
-Each feature group has a row: its terminal names, whether its values are points (an x and a
-y) or a number, the frame its points are given in, and the reach of its values. The engines'
-layout (`world.geometry`), the scenario's terminal names, the simplifier's ranges
-(`analysis.ranges`), the environments' observation spaces and the docs all read this table.
+Each feature group has a row, for the dogs' programs or the sheep's (`agent`): its
+terminal names, whether its values are points (an x and a y) or a number, the frame its
+points are given in, and the reach of its values. The engines' layout (`world.geometry`),
+the scenario's terminal names, the simplifier's ranges (`analysis.ranges`), the
+environments' observation spaces and the docs all read this table.
 """
 
 from __future__ import annotations
@@ -14,9 +16,12 @@ from typing import TYPE_CHECKING, Literal
 if TYPE_CHECKING:
     from .schema import Scenario
 
-#: Where a group's points are given: always as they are (`absolute`), or in the scenario's
-#: `feature_frame` (`scenario`: absolute, or relative to the dog).
-Frame = Literal["absolute", "scenario"]
+#: Where a group's points are given: always as they are (`absolute`), in the scenario's
+#: `feature_frame` (`scenario`: absolute, or relative to the dog), or in the sheep program's
+#: `sheep_program.frame` (`sheep`: absolute, or relative to the sheep).
+Frame = Literal["absolute", "scenario", "sheep"]
+#: Whose program reads a group: every dog's, or the sheep's.
+Agent = Literal["dog", "sheep"]
 #: What bounds a value: the field, the field widened by the steering distance, the dog's
 #: index among the dogs, a flag (0 or 1), a count of sheep (0 to N_s), or a component of
 #: an axis' unit vector (-1, 0 or 1).
@@ -42,6 +47,7 @@ class FeatureGroup:
     # Numbers, each terminal's name and reach: the group's (else one, `prefix`), or after a
     # point group's point, always absolute.
     numbers: tuple[tuple[str, Reach], ...] = ()
+    agent: Agent = "dog"
 
     def names(self, dog_count: int) -> list[str]:
         """The group's terminal names in a world of `dog_count` dogs (empty: no other dog)."""
@@ -106,10 +112,30 @@ FEATURE_TABLE: tuple[FeatureGroup, ...] = (
         "whether the dog sees a free sheep (1 or 0), and how many it sees",
         numbers=(("sees", "flag"), ("seen", "flock")),
     ),
+    # The sheep program's terminals (docs/world.md#sheep-program), always all of them.
+    FeatureGroup(
+        "sheep_position", "sheep", True, "absolute", "field", False, "the sheep's own position", agent="sheep"
+    ),
+    FeatureGroup(
+        "nearest_dog",
+        "ndog",
+        True,
+        "sheep",
+        "field",
+        False,
+        "the nearest dog (the lowest index on a tie)",
+        agent="sheep",
+    ),
+    FeatureGroup(
+        "flock_centre", "flock", True, "sheep", "field", False, "the mean position of the free sheep", agent="sheep"
+    ),
+    FeatureGroup("entrance", "entrance", True, "sheep", "field", False, "the pen entrance's midpoint", agent="sheep"),
 )
 
-#: The group names, in the engines' layout order.
-FEATURE_GROUPS = tuple(group.name for group in FEATURE_TABLE)
+#: The dogs' group names, in the engines' layout order.
+FEATURE_GROUPS = tuple(group.name for group in FEATURE_TABLE if group.agent == "dog")
+#: The sheep program's group names, in its layout order.
+SHEEP_FEATURE_GROUPS = tuple(group.name for group in FEATURE_TABLE if group.agent == "sheep")
 _BY_NAME = {group.name: group for group in FEATURE_TABLE}
 
 
@@ -129,10 +155,13 @@ def feature_group(name: str) -> FeatureGroup:
     return _BY_NAME[name]
 
 
-def layout(dog_count: int) -> list[Feature]:
-    """Every feature the engines compute for a dog among `dog_count`, enabled or not, in order."""
+def layout(dog_count: int, agent: Agent = "dog") -> list[Feature]:
+    """Every feature the engines compute for a dog among `dog_count` (or with `agent`
+    "sheep", for a sheep), enabled or not, in order."""
     features: list[Feature] = []
     for group in FEATURE_TABLE:
+        if group.agent != agent:
+            continue
         reaches = dict(group.numbers)
         for name in group.names(dog_count):
             axis = name[-1] if group.point and name not in reaches else None
@@ -151,24 +180,38 @@ def feature_group_names(group: str, dog_count: int) -> list[str]:
     return _BY_NAME[group].names(dog_count)
 
 
-def feature_offsets(dog_count: int) -> dict[str, int]:
-    """Where each group starts in the layout (an empty group starts where the next does)."""
+def sheep_feature_names() -> list[str]:
+    """Every terminal a sheep program reads, in the engines' fixed order."""
+    return [feature.name for feature in layout(1, "sheep")]
+
+
+def feature_offsets(dog_count: int, agent: Agent = "dog") -> dict[str, int]:
+    """Where each group of `agent`'s starts in its layout (an empty group starts where the next does)."""
     offsets, at = {}, 0
     for group in FEATURE_TABLE:
+        if group.agent != agent:
+            continue
         offsets[group.name] = at
         at += len(group.names(dog_count))
     return offsets
 
 
-def enabled_features(scenario: Scenario) -> list[Feature]:
-    """The features the scenario's dogs read, in layout order (their index is the layout's)."""
+def enabled_features(scenario: Scenario, agent: Agent = "dog") -> list[Feature]:
+    """The features the scenario's dogs read (with `agent` "sheep": a sheep program, every
+    one of its layout), in layout order (their index is the layout's)."""
+    if agent == "sheep":
+        return layout(scenario.dogs.count, "sheep")
     enabled = set(scenario.features)
     return [feature for feature in layout(scenario.dogs.count) if feature.group.name in enabled]
 
 
 def is_relative(feature: Feature, scenario: Scenario) -> bool:
-    """Whether the feature is a point given relative to the dog (point - own position)."""
-    return feature.axis is not None and feature.group.frame == "scenario" and scenario.feature_frame == "relative"
+    """Whether the feature is a point given relative to the agent reading it (point - own position)."""
+    if feature.axis is None:
+        return False
+    if feature.group.frame == "sheep":
+        return scenario.sheep_program.frame == "relative"
+    return feature.group.frame == "scenario" and scenario.feature_frame == "relative"
 
 
 def feature_bounds(feature: Feature, scenario: Scenario) -> tuple[float, float]:

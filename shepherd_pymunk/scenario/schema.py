@@ -158,6 +158,16 @@ class Dogs(_Strict):
     vision: PositiveFloat | None = None
 
 
+class SheepProgram(_Strict):
+    """A sheep program's part of the world (docs/world.md#sheep-program; this project, not the
+    paper's): the cap on the magnitude of the force it adds to a sheep's, and the frame of
+    its points (relative: each point minus the sheep's own position). Without a sheep
+    program (`--sheep paper`, the default) neither matters."""
+
+    max_force: NonNegativeFloat = 0.5
+    frame: Literal["absolute", "relative"] = "relative"
+
+
 class Forces(_Strict):
     """The paper's force parameters (section "Initial conditions")."""
 
@@ -289,6 +299,7 @@ class Scenario(_Strict):
     sheep: Sheep = Sheep()
     dogs: Dogs = Dogs()
     forces: Forces = Forces()
+    sheep_program: SheepProgram = SheepProgram()
     simulation: Simulation = Simulation()
     features: list[Literal[FEATURE_GROUPS]] = ["position", "nearest_free_sheep"]  # type: ignore[valid-type]
     steering_distance: NonNegativeFloat = 10.0

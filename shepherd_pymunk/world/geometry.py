@@ -13,7 +13,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..scenario.features import FEATURE_GROUPS, all_feature_names, feature_offsets, layout
+from ..scenario.features import (
+    FEATURE_GROUPS,
+    SHEEP_FEATURE_GROUPS,
+    Agent,
+    all_feature_names,
+    feature_offsets,
+    layout,
+    sheep_feature_names,
+)
 from ..scenario.schema import Scenario
 
 
@@ -64,6 +72,13 @@ CONSTANTS = (
     "RELATIVE_FROM",
     "RELATIVE_TO",
     *(_offset_name(group) for group in FEATURE_GROUPS),  # POSITION_AT, ..., STEERING_POINT_AT
+    # The sheep program's (docs/world.md#sheep-program): its force's cap, its frame, and its
+    # layout, like the dogs' above.
+    "SHEEP_MAX_FORCE",
+    "SHEEP_RELATIVE_FRAME",
+    "SHEEP_RELATIVE_FROM",
+    "SHEEP_RELATIVE_TO",
+    *(_offset_name(group) for group in SHEEP_FEATURE_GROUPS),  # SHEEP_POSITION_AT, ..., ENTRANCE_AT
 )
 globals().update({name: index for index, name in enumerate(CONSTANTS)})
 N_CONSTANTS = len(CONSTANTS)
@@ -94,12 +109,21 @@ class World:
         """How many feature values the engines compute per dog (all groups)."""
         return len(all_feature_names(self.dogs))
 
+    @property
+    def sheep_feature_count(self) -> int:
+        """How many feature values the engines compute per sheep for a sheep program."""
+        return len(sheep_feature_names())
 
-def relative_span(dog_count: int) -> tuple[int, int]:
+
+def relative_span(dog_count: int, agent: Agent = "dog") -> tuple[int, int]:
     """The layout's features [from, to) that `feature_frame: relative` gives relative to the
-    dog: the feature table's points in the scenario's frame, which lie side by side."""
+    dog (with `agent` "sheep", that `sheep_program.frame: relative` gives relative to the
+    sheep): the feature table's points in that frame, which lie side by side."""
+    frame = "sheep" if agent == "sheep" else "scenario"
     indices = [
-        feature.index for feature in layout(dog_count) if feature.group.frame == "scenario" and feature.axis is not None
+        feature.index
+        for feature in layout(dog_count, agent)
+        if feature.group.frame == frame and feature.axis is not None
     ]
     if not indices:
         return 0, 0
@@ -139,6 +163,11 @@ def world_constants(scenario: Scenario) -> np.ndarray:
         c[first : first + 4] = region.x.low, region.x.high, region.y.low, region.y.high
     c[[RELATIVE_FROM, RELATIVE_TO]] = relative_span(scenario.dogs.count)
     for group, offset in feature_offsets(scenario.dogs.count).items():
+        c[CONSTANTS.index(_offset_name(group))] = offset
+    c[SHEEP_MAX_FORCE] = scenario.sheep_program.max_force
+    c[SHEEP_RELATIVE_FRAME] = scenario.sheep_program.frame == "relative"
+    c[[SHEEP_RELATIVE_FROM, SHEEP_RELATIVE_TO]] = relative_span(scenario.dogs.count, "sheep")
+    for group, offset in feature_offsets(scenario.dogs.count, "sheep").items():
         c[CONSTANTS.index(_offset_name(group))] = offset
     return c
 

@@ -20,6 +20,7 @@ from .geometry import (
     D_S,
     DOG_X0,
     DT,
+    ENTRANCE_AT,
     ENTRANCE_X,
     ENTRANCE_Y,
     F_A,
@@ -30,10 +31,12 @@ from .geometry import (
     FENCE_AXIS,
     FENCE_HIGH,
     FENCE_LOW,
+    FLOCK_CENTRE_AT,
     HEIGHT,
     JITTER,
     LIMITED_VISION,
     MASS_OF_ALL_SHEEP,
+    NEAREST_DOG_AT,
     NEAREST_FREE_SHEEP_AT,
     OTHER_DOGS_AT,
     OUT_X,
@@ -48,6 +51,10 @@ from .geometry import (
     RELATIVE_FRAME,
     RELATIVE_FROM,
     RELATIVE_TO,
+    SHEEP_POSITION_AT,
+    SHEEP_RELATIVE_FRAME,
+    SHEEP_RELATIVE_FROM,
+    SHEEP_RELATIVE_TO,
     SHEEP_X0,
     STEER_ANCHOR_X,
     STEER_ANCHOR_Y,
@@ -169,6 +176,54 @@ def dog_features(
     out[at], out[at + 1] = 1.0 if n_free else 0.0, n_free
     if c[RELATIVE_FRAME]:  # every point in the scenario's frame, from the dog
         for at in range(int(c[RELATIVE_FROM]), int(c[RELATIVE_TO]), 2):
+            out[at] -= x
+            out[at + 1] -= y
+
+
+@rule
+def flock_centre(sheep: np.ndarray, free: np.ndarray) -> tuple[float, float]:
+    """The mean position of the free sheep, summed in index order; (nan, nan) when none is free."""
+    sum_x = sum_y = 0.0
+    n_free = 0
+    for s in range(sheep.shape[0]):
+        if free[s]:
+            sum_x += sheep[s, 0]
+            sum_y += sheep[s, 1]
+            n_free += 1
+    if n_free == 0:
+        return np.nan, np.nan
+    return sum_x / n_free, sum_y / n_free
+
+
+@rule
+def sheep_features(
+    c: np.ndarray, s: int, sheep: np.ndarray, dogs: np.ndarray, centre: tuple[float, float], out: np.ndarray
+) -> None:
+    """Fill `out` with every feature a sheep program reads for sheep `s`, each group where
+    the world constants place it (the sheep rows of the feature table `scenario.features`):
+    its own position; the nearest dog (the lowest index on a tie); `centre`, the free
+    sheep's mean position (`flock_centre`); the pen entrance's midpoint. With
+    `sheep_program.frame: relative` every point but its own position is given relative to
+    the sheep (point - own position)."""
+    x, y = sheep[s, 0], sheep[s, 1]
+    at = int(c[SHEEP_POSITION_AT])
+    out[at], out[at + 1] = x, y
+    best = np.inf
+    nearest_x, nearest_y = dogs[0, 0], dogs[0, 1]
+    for d in range(dogs.shape[0]):
+        dx, dy = dogs[d, 0] - x, dogs[d, 1] - y
+        distance2 = dx * dx + dy * dy
+        if distance2 < best:
+            best = distance2
+            nearest_x, nearest_y = dogs[d, 0], dogs[d, 1]
+    at = int(c[NEAREST_DOG_AT])
+    out[at], out[at + 1] = nearest_x, nearest_y
+    at = int(c[FLOCK_CENTRE_AT])
+    out[at], out[at + 1] = centre
+    at = int(c[ENTRANCE_AT])
+    out[at], out[at + 1] = c[ENTRANCE_X], c[ENTRANCE_Y]
+    if c[SHEEP_RELATIVE_FRAME]:
+        for at in range(int(c[SHEEP_RELATIVE_FROM]), int(c[SHEEP_RELATIVE_TO]), 2):
             out[at] -= x
             out[at + 1] -= y
 
