@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from typing import Any, NoReturn
 
 from shepherd_pymunk.controllers.kinds import Controller
-from shepherd_pymunk.controllers.loading import BASELINES, load_controller
+from shepherd_pymunk.controllers.loading import BASELINES, PAPER_SHEEP_NAME, load_controller, load_sheep
 from shepherd_pymunk.controllers.program import ProgramError
 from shepherd_pymunk.engines.episodes import EpisodeResults, Trajectories
 from shepherd_pymunk.engines.simulate import run_episodes
@@ -90,7 +90,7 @@ def search_overrides(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def add_controller_arguments(parser: argparse.ArgumentParser) -> None:
-    """SCENARIO --controller X [--seed S] [--engine E]: what evaluate, replay and render run."""
+    """SCENARIO --controller X [--sheep Y] [--seed S] [--engine E]: what evaluate, replay and render run."""
     add_scenario_argument(parser)
     parser.add_argument(
         "--controller",
@@ -98,6 +98,14 @@ def add_controller_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="PROGRAM_OR_BASELINE",
         help=f"a program file (e.g. runs/.../best.txt), a learned policy ({POLICY_SUFFIX}, saved by "
         f"tools/train_ppo.py; needs the rl-train extra), or one of {', '.join(BASELINES)}",
+    )
+    parser.add_argument(
+        "--sheep",
+        default=PAPER_SHEEP_NAME,
+        metavar="PROGRAM",
+        help=f"the sheep: a sheep-program file (e.g. runs/.../best_sheep.txt), whose capped force every free "
+        f"sheep adds to the paper's (docs/world.md#sheep-program), or {PAPER_SHEEP_NAME} "
+        f"(default: the paper's sheep)",
     )
     add_seed_argument(parser, "seed of the episodes' starts (default: the scenario's)")
     add_engine_argument(parser)
@@ -135,6 +143,8 @@ class ControllerRequest:
     seed: int
     engine: str
     policy: Any = None  # shepherd_pymunk.learning.policy.Policy, when the controller is one
+    sheep: Controller | None = None  # the sheep's controller (None: the paper's sheep)
+    sheep_name: str = PAPER_SHEEP_NAME
 
     @classmethod
     def from_arguments(cls, args: argparse.Namespace) -> ControllerRequest:
@@ -143,11 +153,15 @@ class ControllerRequest:
         scenario = load_scenario(args.scenario)
         engine = args.engine or scenario.engine
         seed = scenario.seed if seed is None else seed
+        sheep = load_sheep(args.sheep)
         if args.controller.endswith(POLICY_SUFFIX):
             if engine != "kernel":
                 raise UserError(f"--engine {engine}: a learned policy runs on the kernel engine's rules only")
+            if args.sheep != PAPER_SHEEP_NAME:
+                raise UserError(f"--sheep {args.sheep}: a learned policy runs against the paper's sheep only")
             return cls(args.controller, scenario, None, seed, engine, load_learned_policy(args.controller, scenario))
-        return cls(args.controller, scenario, load_controller(args.controller, scenario), seed, engine)
+        program = load_controller(args.controller, scenario)
+        return cls(args.controller, scenario, program, seed, engine, sheep=sheep, sheep_name=args.sheep)
 
     @property
     def text(self) -> str | None:
@@ -163,7 +177,13 @@ class ControllerRequest:
             return run_policy(self.scenario, self.policy, episodes, self.seed, trajectories)
         assert self.program is not None
         return run_episodes(
-            self.scenario, self.program, episodes, seed=self.seed, engine=self.engine, trajectories=trajectories
+            self.scenario,
+            self.program,
+            episodes,
+            seed=self.seed,
+            engine=self.engine,
+            trajectories=trajectories,
+            sheep=self.sheep,
         )
 
     def run_recorded(self, episodes: int) -> tuple[EpisodeResults, Trajectories]:
@@ -172,9 +192,18 @@ class ControllerRequest:
         assert results.trajectories is not None
         return results, results.trajectories
 
+    @property
+    def against(self) -> str:
+        """`against sheep <program>`, or nothing for the paper's sheep."""
+        return "" if self.sheep_name == PAPER_SHEEP_NAME else f"against sheep {self.sheep_name}"
+
     def title(self, episodes: int) -> str:
-        """One line naming the controller, scenario, episodes, seed and engine."""
-        return f"{self.name} on {self.scenario.name}: {episodes} episode(s), seed {self.seed}, {self.engine} engine"
+        """One line naming the controller, the sheep (unless the paper's), scenario, episodes, seed and engine."""
+        against = f" {self.against}" if self.against else ""
+        return (
+            f"{self.name}{against} on {self.scenario.name}: {episodes} episode(s), seed {self.seed}, "
+            f"{self.engine} engine"
+        )
 
 
 def study_status(failed: Sequence[object], hint: str) -> int:

@@ -36,6 +36,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     report = {
         "scenario": scenario.name,
         "controller": args.controller,
+        "sheep": args.sheep,
         "engine": engine,
         "episodes": args.episodes,
         "seed": seed,
@@ -47,7 +48,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.json:
         print(json.dumps(report))
     else:
-        print(f"{args.controller} on {scenario.name} ({engine} engine, {args.episodes} episodes, seed {seed})")
+        print(f"{request.title(args.episodes)}")
         print(f"  captured fraction  {result.mean:.4f} +- {result.sem:.4f} (standard error)")
         print(f"  nothing captured   {result.none_captured:.1%} of episodes")
         print(f"  wall time          {result.seconds:.2f} s ({1000 * result.seconds / args.episodes:.3f} ms/episode)")

@@ -10,6 +10,12 @@ constants rounded for reading), and writes into --out (default `explain-<program
 pictures `policy.png` (the dog's force over its position, coloured by case) and
 `behaviour.png` (where the dogs spend their time, and the flock's centre of mass).
 Exit status 0 if the check passed, 1 if it did not.
+
+With `--sheep SHEEP.txt` (a sheep program, docs/world.md#sheep-program) it explains the sheep
+program instead, checked on episodes against the `--controller` dog, and writes
+`simplified.txt` and `explain.md` (no pictures: they draw a dog's policy):
+
+    python -m evolution.explain scenarios/one_dog.yaml --controller best_dog.txt --sheep best_sheep.txt
 """
 
 from __future__ import annotations
@@ -24,7 +30,7 @@ from shepherd_pymunk.analysis.readable import Tree, decision_tree, render
 from shepherd_pymunk.analysis.simplify import Simplified, Verification, simplify, verify
 from shepherd_pymunk.controllers.kinds import KIND_NAMES
 from shepherd_pymunk.controllers.loading import program_from_text
-from shepherd_pymunk.controllers.program import Program
+from shepherd_pymunk.controllers.program import Program, SheepProgram
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.outputs.atomic import check_writable, prepare_folder, write_text_atomic
 from shepherd_pymunk.pictures.policy import draw_behaviour, draw_policy, representative_others
@@ -81,6 +87,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.prune is not None and not 0.0 < args.prune < 1.0:
         raise UserError(f"--prune: must be a share of the steps, above 0 and below 1 (got {args.prune})")
     request = ControllerRequest.from_arguments(args)
+    if isinstance(request.sheep, SheepProgram):
+        if args.prune is not None:
+            raise UserError("--prune: prunes a dog's program; a sheep program is explained without it")
+        out = check_writable(Path(args.out or f"explain-{Path(args.sheep).stem}"), folder=True)
+        return explain_sheep(request, request.sheep, args.episodes, out)
     out = check_writable(Path(args.out or f"explain-{Path(args.controller).stem}"), folder=True)
     scenario = request.scenario
     if not isinstance(request.program, Program):
@@ -88,7 +99,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise UserError(f"{request.name}: a {kind} controller, not a program tree: nothing to explain")
     result = simplify(request.program.text, scenario)
     check = verify(
-        scenario, result.original, result.text, episodes=args.episodes, seed=request.seed, engine=request.engine
+        scenario,
+        result.original,
+        result.text,
+        episodes=args.episodes,
+        seed=request.seed,
+        engine=request.engine,
+        opponent=request.sheep,
     )
     forest = Forest()
     tree = decision_tree(forest.parse(result.text, scenario), forest, scenario)
@@ -119,6 +136,42 @@ def main(argv: Sequence[str] | None = None) -> int:
     return 0 if check.identical else 1
 
 
+def explain_sheep(request: ControllerRequest, sheep: SheepProgram, episodes: int, out: Path) -> int:
+    """Explain the sheep program `sheep`, checked against the request's dog: print the sizes,
+    the verdict and the readable form, and write simplified.txt and explain.md into `out`;
+    0 if the check passed, 1 if not."""
+    scenario = request.scenario
+    result = simplify(sheep.text, scenario, "sheep")
+    check = verify(
+        scenario,
+        result.original,
+        result.text,
+        episodes=episodes,
+        seed=request.seed,
+        engine=request.engine,
+        agent="sheep",
+        opponent=request.program,
+    )
+    forest = Forest()
+    readable = "\n".join(render(decision_tree(forest.parse(result.text, scenario, "sheep"), forest, scenario, "sheep")))
+    name = f"sheep {request.sheep_name} against {request.name}"
+    print(
+        f"{name} on {scenario.name}: {result.size_before} nodes -> {result.size_after} nodes",
+        f"simplified: {result.text}",
+        f"verification: {check.describe()}",
+        f"reads: {', '.join(result.features_read) or '(nothing)'}; "
+        f"never reads: {', '.join(result.features_unread) or '(nothing)'}",
+        "",
+        readable,
+        sep="\n",
+    )
+    folder = prepare_folder(out)
+    write_text_atomic(folder / "simplified.txt", result.text + "\n")
+    write_text_atomic(folder / "explain.md", explanation(f"{name} on {scenario.name}", result, check, readable, False))
+    print(f"\nwrote {out}/: simplified.txt, explain.md")
+    return 0 if check.identical else 1
+
+
 def pruned_comparison(request: ControllerRequest, result: Simplified, share: float) -> tuple[Pruned, str]:
     """Prune the simplified program on the episodes it plays and measure both on fresh
     episodes: the pruned program, and the Markdown section of explain.md that says so."""
@@ -130,13 +183,19 @@ def pruned_comparison(request: ControllerRequest, result: Simplified, share: flo
         seed=request.seed,
         engine=request.engine,
         trajectories=True,
+        sheep=request.sheep,
     ).trajectories
     assert watched is not None
     pruned = prune(result.text, scenario, watched, share)
     rows = []
     for label, text, size in (("original", result.text, result.size_after), ("pruned", pruned.text, pruned.size)):
         measured = run_episodes(
-            scenario, program_from_text(text, scenario), PRUNE_EPISODES, seed=request.seed, stream=PRUNING_STREAM
+            scenario,
+            program_from_text(text, scenario),
+            PRUNE_EPISODES,
+            seed=request.seed,
+            stream=PRUNING_STREAM,
+            sheep=request.sheep,
         )
         rows.append(f"| {label} | {size} | {measured.mean:.4f} +- {measured.sem:.4f} |")
     return pruned, "\n".join(
@@ -165,7 +224,7 @@ def write_pictures(request: ControllerRequest, text: str, tree: Tree, episodes: 
     scenario = request.scenario
     program = program_from_text(text, scenario)
     recorded = run_episodes(
-        scenario, program, episodes, seed=request.seed, engine=request.engine, trajectories=True
+        scenario, program, episodes, seed=request.seed, engine=request.engine, trajectories=True, sheep=request.sheep
     ).trajectories
     assert recorded is not None
     draw_policy(
@@ -179,8 +238,8 @@ def write_pictures(request: ControllerRequest, text: str, tree: Tree, episodes: 
     draw_behaviour(scenario, recorded, out / "behaviour.png", f"{name}: where the dogs are over {episodes} episodes")
 
 
-def explanation(name: str, result: Simplified, check: Verification, readable: str) -> str:
-    """The Markdown of `explain.md`."""
+def explanation(name: str, result: Simplified, check: Verification, readable: str, pictures: bool = True) -> str:
+    """The Markdown of `explain.md` (without its pictures' section unless `pictures`)."""
     never = ", ".join(f"`{n}`" for n in result.features_unread) or "none: every feature matters"
     return "\n".join(
         [
@@ -208,21 +267,26 @@ def explanation(name: str, result: Simplified, check: Verification, readable: st
             result.text,
             "```",
             "",
-            "## Pictures",
-            "",
-            "![policy](policy.png)",
-            "",
-            "`policy.png`: the dog's force direction at each of its positions, for four positions of the nearest "
-            "sheep (white; the only sheep, so also the centre of mass), other dogs (if any) where they are on average; "
-            "colours are the cases above, dots a zero force.",
-            "",
-            "![behaviour](behaviour.png)",
-            "",
-            "`behaviour.png`: where the dogs spend their time over the recorded episodes (square-root colour scale), "
-            "and the free flock's centre of mass in the first few (cyan, a dot at the start).",
-            "",
+            *(PICTURES if pictures else ()),
         ]
     )
+
+
+PICTURES = (
+    "## Pictures",
+    "",
+    "![policy](policy.png)",
+    "",
+    "`policy.png`: the dog's force direction at each of its positions, for four positions of the nearest "
+    "sheep (white; the only sheep, so also the centre of mass), other dogs (if any) where they are on average; "
+    "colours are the cases above, dots a zero force.",
+    "",
+    "![behaviour](behaviour.png)",
+    "",
+    "`behaviour.png`: where the dogs spend their time over the recorded episodes (square-root colour scale), "
+    "and the free flock's centre of mass in the first few (cyan, a dot at the start).",
+    "",
+)
 
 
 if __name__ == "__main__":

@@ -66,7 +66,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             size=size,
             fps=args.fps,
             stride=args.stride,
-            title=f"{request.name} · {request.scenario.name} · seed {request.seed}",
+            title=" · ".join(
+                part for part in (request.name, request.against, request.scenario.name, f"seed {request.seed}") if part
+            ),
         )
     except RenderError as error:
         raise UserError(str(error)) from None

@@ -14,7 +14,9 @@ environment, one episode, and of the vector environment, 256 episodes a step, on
 and all threads; the captured and the shaped reward taking turns, median and range and
 their ratio; the dog at rest, so no episode ends early), worlds (CPU ms per episode on 1
 thread of each world of scenarios/future/ against the paper's, interleaved, with rand-dog,
-whose episodes all run their 500 steps, and strombom).
+whose episodes all run their 500 steps, and strombom), sheep (CPU ms per episode on 1
+thread of the paper's sheep against a random depth-10 sheep program, interleaved, with
+rand-dog and simple-dog).
 """
 
 from __future__ import annotations
@@ -58,12 +60,13 @@ def median_seconds(action: Callable[[], object], repeats: int) -> float:
     return median_times(action, repeats)[0]
 
 
-def random_deep_tree(scenario: Scenario, depth: int = 10, seed: int = 7) -> Program:
-    """A grown random tree of the evolution's language whose depth is exactly `depth`."""
+def random_deep_tree(scenario: Scenario, depth: int = 10, seed: int = 7, agent: str = "dog") -> Program:
+    """A grown random tree of the evolution's language (a dog's, or a sheep program's) whose
+    depth is exactly `depth`."""
     from evolution.gp.operators import grown_tree, node_depths
     from evolution.gp.primitives import encode, language
 
-    lang = language(scenario)
+    lang = language(scenario, agent)  # type: ignore[arg-type]
     rng = random.Random(seed)
     while True:
         tree = grown_tree(lang, rng, depth, scenario.gp.grow_leaf_probability)
@@ -287,6 +290,35 @@ def bench_worlds(scenario: Scenario, repeats: int) -> None:
     numba.set_num_threads(threads)
 
 
+def bench_sheep(scenario: Scenario, repeats: int) -> None:
+    """CPU ms per episode on one thread of the paper's sheep and of a random depth-10 sheep
+    program (docs/world.md#sheep-program), taking turns in every repeat, and the ratio.
+    rand-dog's episodes all run their 500 steps; simple-dog's end when every sheep is in."""
+    from shepherd_pymunk.controllers.kinds import PaperSheep
+
+    episodes = 400
+    flocks = {"paper sheep": PaperSheep(), "sheep program": random_deep_tree(scenario, agent="sheep")}
+    threads = numba.config.NUMBA_NUM_THREADS
+    numba.set_num_threads(1)
+    print(f"sheep: CPU ms per episode, 1 thread, {episodes} episodes a call, median of {repeats}, interleaved")
+    print(f"  the sheep program: {len(flocks['sheep program'])} nodes")
+    for name in ("rand-dog", "simple-dog"):
+        dog = load_controller(name, scenario)
+        cpus: dict[str, list[float]] = {flock: [] for flock in flocks}
+        for flock in flocks.values():
+            run_episodes(scenario, dog, 20, seed=3, sheep=flock)  # compiled and warm
+        for _ in range(repeats):
+            for label, flock in flocks.items():
+                cpu = time.process_time()
+                run_episodes(scenario, dog, episodes, seed=3, sheep=flock)
+                cpus[label].append(1000 * (time.process_time() - cpu) / episodes)
+        paper = statistics.median(cpus["paper sheep"])
+        for label, values in cpus.items():
+            ms = statistics.median(values)
+            print(f"  {name:10s} {label:14s} {ms:.3f} ms/episode  x{ms / paper:.2f}")
+    numba.set_num_threads(threads)
+
+
 SECTIONS = {
     "kernel": bench_kernel,
     "pymunk": bench_pymunk,
@@ -294,6 +326,7 @@ SECTIONS = {
     "recording": bench_recording,
     "env": bench_env,
     "worlds": bench_worlds,
+    "sheep": bench_sheep,
 }
 
 

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 from deap import base, gp
 
-from shepherd_pymunk.controllers.loading import feature_index
+from shepherd_pymunk.controllers.loading import terminal_index
 from shepherd_pymunk.controllers.program import (
     FUNCTION_OPCODES,
     OP_CONST,
@@ -30,7 +30,9 @@ from shepherd_pymunk.controllers.program import (
     ROOT,
     Program,
     ProgramError,
+    SheepProgram,
 )
+from shepherd_pymunk.scenario.features import Agent
 from shepherd_pymunk.scenario.schema import Scenario
 
 
@@ -118,6 +120,7 @@ class Language:
     leaves: tuple[object, ...]
     constant: NormalConstant
     codes: dict[str, tuple[int, float]]  # node name -> (opcode, argument) for the encoder
+    program_class: type[Program] = Program  # what `encode` makes: a dog's Program or a SheepProgram
 
     def is_constant_leaf(self, leaf: object) -> bool:
         """Whether `leaf`, drawn from `leaves`, stands for a fresh constant."""
@@ -128,14 +131,18 @@ class Language:
         return node.arity == 0 and node.name not in self.codes
 
 
-def language(scenario: Scenario) -> Language:
-    """The typed primitive set of `scenario`: its features, its gp.functions, normal(0, sigma).
+def language(scenario: Scenario, agent: Agent = "dog") -> Language:
+    """The typed primitive set of `scenario`: its features (with `agent` "sheep": the sheep
+    program's terminals, docs/world.md#sheep-program), its gp.functions, normal(0, sigma).
 
     Safe to call many times in one process and in many processes: each call builds an
     independent set (DEAP 1.4 keeps ephemeral classes per set).
     """
-    names = scenario.feature_names()
-    pset = gp.PrimitiveSetTyped(scenario.name, [float] * len(names), Pair)
+    index = terminal_index(scenario, agent)
+    names = list(index)
+    pset = gp.PrimitiveSetTyped(
+        scenario.name if agent == "dog" else f"{scenario.name}-sheep", [float] * len(names), Pair
+    )
     pset.renameArguments(**{f"ARG{i}": name for i, name in enumerate(names)})
     for name in names:
         pset.mapping[name].name = name  # renameArguments renames the value, not the node's name
@@ -148,7 +155,7 @@ def language(scenario: Scenario) -> Language:
     features = tuple(pset.mapping[name] for name in names)
     codes: dict[str, tuple[int, float]] = {ROOT: (OP_PAIR, 0.0)}
     codes.update({name: (FUNCTION_OPCODES[name][0], 0.0) for name in scenario.gp.functions})
-    codes.update({name: (OP_FEATURE, float(index)) for name, index in feature_index(scenario).items()})
+    codes.update({name: (OP_FEATURE, float(at)) for name, at in index.items()})
     return Language(
         pset,
         pset.mapping[ROOT],
@@ -156,6 +163,7 @@ def language(scenario: Scenario) -> Language:
         (*features, pset.mapping[CONSTANT]),
         constant,
         codes,
+        SheepProgram if agent == "sheep" else Program,
     )
 
 
@@ -189,7 +197,7 @@ def encode(tree: gp.PrimitiveTree, lang: Language) -> Program:
             texts.append(f"{node.name}({', '.join(operands)})")
         else:
             texts.append(node.format())
-    return Program.of(texts[0], np.array(ops[::-1], dtype=np.int8), np.array(args[::-1], dtype=np.float64))
+    return lang.program_class.of(texts[0], np.array(ops[::-1], dtype=np.int8), np.array(args[::-1], dtype=np.float64))
 
 
 def tree_from_text(text: str, lang: Language) -> Individual:

@@ -15,8 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..controllers.loading import feature_index, program_from_text
-from ..controllers.program import FUNCTION_OPCODES, OP_CONST, OP_FEATURE, OP_NOISE, OP_PAIR, Program
+from ..controllers.loading import agent_program_from_text, terminal_index
+from ..controllers.program import FUNCTION_OPCODES, OP_CONST, OP_FEATURE, OP_NOISE, OP_PAIR, Program, SheepProgram
+from ..scenario.features import Agent
 from ..scenario.language import FUNCTIONS, NOISE, ROOT, ROOT_ARITY
 from ..scenario.schema import Scenario
 
@@ -82,9 +83,10 @@ class Forest:
             raise ValueError(f"{op} takes {_ARITY[op]} arguments, got {len(children)}")
         return self._intern((op, *map(id, children)), op, tuple(children))
 
-    def from_program(self, program: Program, scenario: Scenario) -> Node:
-        """The tree of a parsed program whose features index the scenario's layout."""
-        names = {index: name for name, index in feature_index(scenario).items()}
+    def from_program(self, program: Program, scenario: Scenario, agent: Agent = "dog") -> Node:
+        """The tree of a parsed program whose features index the scenario's layout (of
+        `agent`'s terminals)."""
+        names = {index: name for name, index in terminal_index(scenario, agent).items()}
         position = 0
 
         def node() -> Node:
@@ -102,9 +104,10 @@ class Forest:
 
         return node()
 
-    def parse(self, text: str, scenario: Scenario) -> Node:
-        """The tree of program text; ProgramError if it is not a controller for the scenario."""
-        return self.from_program(program_from_text(text, scenario), scenario)
+    def parse(self, text: str, scenario: Scenario, agent: Agent = "dog") -> Node:
+        """The tree of program text (a dog's, or with `agent` "sheep" a sheep program);
+        ProgramError if it is not a controller for the scenario."""
+        return self.from_program(agent_program_from_text(text, scenario, agent), scenario, agent)
 
 
 def to_text(node: Node) -> str:
@@ -118,13 +121,15 @@ def to_text(node: Node) -> str:
     return f"{node.op}({', '.join(to_text(child) for child in node.children)})"
 
 
-def to_program(root: Node, scenario: Scenario) -> Program:
-    """The tree `root` (whose op is `pair`) as a compiled Program for the scenario."""
-    layout = feature_index(scenario)
+def to_program(root: Node, scenario: Scenario, agent: Agent = "dog") -> Program:
+    """The tree `root` (whose op is `pair`) as a compiled Program for the scenario (a
+    SheepProgram with `agent` "sheep")."""
+    layout = terminal_index(scenario, agent)
     nodes = list(root.walk())
     ops = [_OPCODE_OF_OP[n.op] for n in nodes]
     args = [n.value if n.op == CONST else float(layout[n.name]) if n.op == FEATURE else 0.0 for n in nodes]
-    return Program.of(to_text(root), np.array(ops, dtype=np.int8), np.array(args, dtype=np.float64))
+    kind = SheepProgram if agent == "sheep" else Program
+    return kind.of(to_text(root), np.array(ops, dtype=np.int8), np.array(args, dtype=np.float64))
 
 
 def features_read(node: Node) -> set[str]:

@@ -14,7 +14,7 @@ import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from ..scenario.features import WHOLE_NUMBER_REACHES, enabled_features, feature_bounds
+from ..scenario.features import WHOLE_NUMBER_REACHES, Agent, enabled_features, feature_bounds
 from ..scenario.language import NOISE_HALF_WIDTH
 from ..scenario.schema import Scenario
 
@@ -109,8 +109,9 @@ def between(lo: float, hi: float) -> Range:
 NOISE = between(-NOISE_HALF_WIDTH, NOISE_HALF_WIDTH)  # -0.5 + U[0, 1): never -0.0
 
 
-def feature_ranges(scenario: Scenario) -> dict[str, Range]:
-    """The range of every feature the scenario's dogs read.
+def feature_ranges(scenario: Scenario, agent: Agent = "dog") -> dict[str, Range]:
+    """The range of every feature the scenario's dogs read (with `agent` "sheep": a sheep
+    program's terminals, points in the field, or relative to the sheep in [-W, W] x [-H, H]).
 
     Positions (own, other dogs', the nearest free sheep's, the free sheep's centre of mass)
     lie in [0, W] x [0, H]; the steering point, steering_distance s beyond the nearest free
@@ -130,7 +131,7 @@ def feature_ranges(scenario: Scenario) -> dict[str, Range]:
     """
     pad = SLACK * (max(scenario.field.width, scenario.field.height) + scenario.steering_distance)
     ranges: dict[str, Range] = {}
-    for feature in enabled_features(scenario):
+    for feature in enabled_features(scenario, agent):
         low, high = feature_bounds(feature, scenario)
         if feature.reach in WHOLE_NUMBER_REACHES:
             ranges[feature.name] = between(low, high)

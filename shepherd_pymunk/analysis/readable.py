@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..controllers.program import NOISE, ROOT, Program, evaluate
+from ..scenario.features import Agent
 from ..scenario.schema import Scenario
 from .expression import CONST, FEATURE, Forest, Node, to_program
 
@@ -53,10 +54,11 @@ class Branch:
 Tree = Case | Branch
 
 
-def decision_tree(root: Node, forest: Forest, scenario: Scenario) -> Tree:
-    """The decision tree of the program `root` (a `pair` for `scenario`): as many qifs lifted
-    along each path as keeps it within MAX_CASES cases."""
-    build = _Builder(forest, scenario)
+def decision_tree(root: Node, forest: Forest, scenario: Scenario, agent: Agent = "dog") -> Tree:
+    """The decision tree of the program `root` (a `pair` for `scenario`, a dog's or with
+    `agent` "sheep" a sheep program): as many qifs lifted along each path as keeps it within
+    MAX_CASES cases."""
+    build = _Builder(forest, scenario, agent)
     best: Tree = build(root.children, 0, [0])
     for lifts in range(1, _MAX_LIFTS + 1):
         counter = [0]
@@ -148,8 +150,8 @@ def _operand(node: Node, precedence: int, right: bool) -> str:
 class _Builder:
     """Builds decision trees of one scenario's programs."""
 
-    def __init__(self, forest: Forest, scenario: Scenario) -> None:
-        self.forest, self.scenario = forest, scenario
+    def __init__(self, forest: Forest, scenario: Scenario, agent: Agent = "dog") -> None:
+        self.forest, self.scenario, self.agent = forest, scenario, agent
 
     def __call__(self, force: tuple[Node, ...], lifts: int, counter: list[int]) -> Tree:
         """The tree of `force` with at most `lifts` qifs lifted along each path; `counter`
@@ -161,7 +163,7 @@ class _Builder:
         a, b = qif.children[:2]
         then = self(tuple(_resolve(self.forest, n, a, b, True) for n in force), lifts - 1, counter)
         otherwise = self(tuple(_resolve(self.forest, n, a, b, False) for n in force), lifts - 1, counter)
-        return Branch(a, b, then, otherwise, to_program(self.forest.apply(ROOT, a, b), self.scenario))
+        return Branch(a, b, then, otherwise, to_program(self.forest.apply(ROOT, a, b), self.scenario, self.agent))
 
 
 def _first_liftable(force: tuple[Node, ...]) -> Node | None:

@@ -36,9 +36,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..controllers.loading import program_from_text
+from ..controllers.kinds import Controller
+from ..controllers.loading import agent_program_from_text, terminal_index
 from ..controllers.program import FUNCTION_OPCODES, NOISE, OP_CONST, OP_PAIR, ROOT, compile_code, evaluate
 from ..engines.simulate import simulate
+from ..scenario.features import Agent
 from ..scenario.schema import Scenario
 from ..world.rng import episode_seeds
 from . import ranges as R
@@ -60,14 +62,15 @@ class Simplified:
     features_unread: tuple[str, ...]  # the scenario's features the simplified program never reads
 
 
-def simplify(text: str, scenario: Scenario) -> Simplified:
-    """Simplify program text for `scenario`: the result gives the same force for every input
-    the scenario's world can produce. ProgramError if the text is not a program for it."""
+def simplify(text: str, scenario: Scenario, agent: Agent = "dog") -> Simplified:
+    """Simplify program text for `scenario` (a dog's, or with `agent` "sheep" a sheep
+    program): the result gives the same force for every input the scenario's world can
+    produce. ProgramError if the text is not a program for it."""
     forest = Forest()
-    root = forest.parse(text, scenario)
-    simplified = _Simplifier(forest, R.feature_ranges(scenario)).root(root)
+    root = forest.parse(text, scenario, agent)
+    simplified = _Simplifier(forest, R.feature_ranges(scenario, agent)).root(root)
     read = features_read(simplified)
-    names = scenario.feature_names()
+    names = list(terminal_index(scenario, agent))
     return Simplified(
         to_text(root),
         to_text(simplified),
@@ -113,12 +116,19 @@ def verify(
     episodes: int = 10_000,
     seed: int | None = None,
     engine: str | None = None,
+    agent: Agent = "dog",
+    opponent: Controller | None = None,
 ) -> Verification:
     """Run both programs on the same `episodes` episodes (starts from `seed`, default the
     scenario's) and compare their captured counts and every recorded frame: every sheep's and
-    dog's position, every dog's velocity, and when each sheep was captured, bit for bit."""
+    dog's position, every dog's velocity, and when each sheep was captured, bit for bit.
+
+    The programs are dogs', against the sheep `opponent` (default: the paper's sheep), or with
+    `agent` "sheep" sheep programs, against the dog `opponent` (required)."""
     seed = scenario.seed if seed is None else seed
-    programs = [program_from_text(original, scenario), program_from_text(simplified, scenario)]
+    programs = [agent_program_from_text(text, scenario, agent) for text in (original, simplified)]
+    if agent == "sheep" and opponent is None:
+        raise ValueError("a sheep program is verified against a dog: give opponent")
     seeds = episode_seeds(seed, episodes)
     per_episode = (scenario.simulation.steps + 1) * (scenario.sheep.count + 2 * scenario.dogs.count) * 2
     chunk = max(1, _CHUNK_VALUES // per_episode)
@@ -126,9 +136,14 @@ def verify(
     for start in range(0, episodes, chunk):
         part = seeds[start : start + chunk]
         n = len(part)
-        results = simulate(
-            scenario, programs, np.repeat([0, 1], n), np.concatenate([part, part]), engine, trajectories=True
-        )
+        which, starts = np.repeat([0, 1], n), np.concatenate([part, part])
+        if agent == "sheep":
+            assert opponent is not None
+            dogs = np.zeros(2 * n, dtype=np.int64)
+            results = simulate(scenario, [opponent], dogs, starts, engine, True, programs, which)
+        else:
+            flock = None if opponent is None else [opponent]
+            results = simulate(scenario, programs, which, starts, engine, True, flock)
         assert results.trajectories is not None
         differs = results.captured[:n] != results.captured[n:]
         for track in (

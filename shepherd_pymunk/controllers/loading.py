@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..scenario.features import all_feature_names, sheep_feature_names
+from ..scenario.features import Agent, all_feature_names, sheep_feature_names
 from ..scenario.schema import Scenario
 from .kinds import Controller, PaperSheep
 from .program import NOISE, Program, ProgramError, SheepProgram, parse_program
@@ -114,12 +114,24 @@ def program_from_text(text: str, scenario: Scenario) -> Program:
     return parse_program(text, feature_index(scenario))
 
 
+def terminal_index(scenario: Scenario, agent: Agent = "dog") -> dict[str, int]:
+    """The terminals a program of `agent`'s may read in the scenario, mapped to their index in
+    the engines' layout: the dogs' enabled features (`feature_index`), or every sheep terminal."""
+    if agent == "sheep":
+        return {name: i for i, name in enumerate(sheep_feature_names())}
+    return feature_index(scenario)
+
+
 def sheep_program_from_text(text: str) -> SheepProgram:
     """Parse sheep-program text against the sheep's terminals; ProgramError if it does not fit."""
-    index = {name: i for i, name in enumerate(sheep_feature_names())}
-    program = parse_program(text, index, SheepProgram)
+    program = parse_program(text, {name: i for i, name in enumerate(sheep_feature_names())}, SheepProgram)
     assert isinstance(program, SheepProgram)
     return program
+
+
+def agent_program_from_text(text: str, scenario: Scenario, agent: Agent = "dog") -> Program:
+    """Parse a dog's program (`program_from_text`) or, with `agent` "sheep", a sheep program."""
+    return sheep_program_from_text(text) if agent == "sheep" else program_from_text(text, scenario)
 
 
 def _read_program_file(path: Path, expected: str) -> str:
