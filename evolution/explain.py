@@ -110,16 +110,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     forest = Forest()
     tree = decision_tree(forest.parse(result.text, scenario), forest, scenario)
     readable = "\n".join(render(tree))
-    print(
-        f"{request.name} on {scenario.name}: {result.size_before} nodes -> {result.size_after} nodes",
-        f"simplified: {result.text}",
-        f"verification: {check.describe()}",
-        f"reads: {', '.join(result.features_read) or '(nothing)'}; "
-        f"never reads: {', '.join(result.features_unread) or '(nothing)'}",
-        "",
-        readable,
-        sep="\n",
-    )
+    print_summary(f"{request.name} on {scenario.name}", result, check, readable)
     name = f"{Path(request.name).stem} on {scenario.name}"
     write_pictures(request, result.text, tree, min(BEHAVIOUR_EPISODES, args.episodes), prepare_folder(out), name)
     write_text_atomic(out / "simplified.txt", result.text + "\n")
@@ -134,6 +125,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     write_text_atomic(out / "explain.md", markdown)
     print(f"\nwrote {out}/: {', '.join(written)}")
     return 0 if check.identical else 1
+
+
+def print_summary(name: str, result: Simplified, check: Verification, readable: str) -> None:
+    """Print the sizes, the simplified program, the verdict, the terminals read and the readable form."""
+    print(
+        f"{name}: {result.size_before} nodes -> {result.size_after} nodes",
+        f"simplified: {result.text}",
+        f"verification: {check.describe()}",
+        f"reads: {', '.join(result.features_read) or '(nothing)'}; "
+        f"never reads: {', '.join(result.features_unread) or '(nothing)'}",
+        "",
+        readable,
+        sep="\n",
+    )
 
 
 def explain_sheep(request: ControllerRequest, sheep: SheepProgram, episodes: int, out: Path) -> int:
@@ -155,16 +160,7 @@ def explain_sheep(request: ControllerRequest, sheep: SheepProgram, episodes: int
     forest = Forest()
     readable = "\n".join(render(decision_tree(forest.parse(result.text, scenario, "sheep"), forest, scenario, "sheep")))
     name = f"sheep {request.sheep_name} against {request.name}"
-    print(
-        f"{name} on {scenario.name}: {result.size_before} nodes -> {result.size_after} nodes",
-        f"simplified: {result.text}",
-        f"verification: {check.describe()}",
-        f"reads: {', '.join(result.features_read) or '(nothing)'}; "
-        f"never reads: {', '.join(result.features_unread) or '(nothing)'}",
-        "",
-        readable,
-        sep="\n",
-    )
+    print_summary(f"{name} on {scenario.name}", result, check, readable)
     folder = prepare_folder(out)
     write_text_atomic(folder / "simplified.txt", result.text + "\n")
     write_text_atomic(folder / "explain.md", explanation(f"{name} on {scenario.name}", result, check, readable, False))
