@@ -59,7 +59,8 @@ def build_parser() -> argparse.ArgumentParser:
     """The command line of `python -m evolution.explain`."""
     parser = argparse.ArgumentParser(
         prog="python -m evolution.explain",
-        description="Simplify a program exactly, check it on episodes, and write a readable form and pictures.",
+        description="Simplify a program exactly, check it on episodes, and write a readable form and pictures; "
+        "with --sheep PROGRAM, the sheep program instead, checked against the --controller dog (no pictures).",
     )
     add_controller_arguments(parser)
     add_episodes_argument(

@@ -11,7 +11,8 @@ It writes:
   from the pydantic schema (`shepherd_pymunk.scenario.schema.Scenario`);
 - the parameter table of docs/world.md, between `<!-- generated: paper-parameters -->` and
   `<!-- end generated -->`: the paper's parameters with the schema's defaults;
-- the feature table of docs/world.md#dog-features (`<!-- generated: feature-table -->`), from
+- the feature tables of docs/world.md#dog-features (`<!-- generated: feature-table -->`) and
+  docs/world.md#sheep-program (`<!-- generated: sheep-feature-table -->`), from
   `shepherd_pymunk.scenario.features`.
 
 tests/test_docs.py fails when a page differs from what this would write now.
@@ -93,6 +94,7 @@ SECTIONS = {
     "sheep": "The flock ([Spawn](world:spawn), [Sheep forces](world:sheep-forces)).",
     "dogs": "The dogs ([Spawn](world:spawn), [Dog features](world:dog-features)).",
     "forces": "The paper's force parameters ([Sheep forces](world:sheep-forces)).",
+    "sheep_program": "A sheep program's part of the world, this project's ([Sheep program](world:sheep-program)).",
     "simulation": "Time stepping ([Step order](world:step-order), [Fence rule](world:fence-rule)).",
     "pymunk": "The pymunk engine only ([The pymunk engine](world:the-pymunk-engine)).",
     "strombom": "The `strombom` controller ([strombom](world:strombom)).",
@@ -129,6 +131,10 @@ DESCRIPTIONS = {
     "forces.d_s": "reach of clustering",
     "forces.d_d": "reach of dog avoidance",
     "forces.d_f": "reach of fence avoidance",
+    "sheep_program.max_force": "the cap on the magnitude of the force a sheep program adds to a sheep's "
+    "(0: none); only with `--sheep PROGRAM` or coevolution",
+    "sheep_program.frame": "`relative` (each point a sheep program reads but its own position, relative to "
+    "the sheep) or `absolute`",
     "simulation.dt": "time step",
     "simulation.steps": "steps per episode T",
     "simulation.fence_jitter": "largest offset j of a fence reset (the authors' implementation); "
@@ -481,8 +487,9 @@ def paper_parameters_block() -> str:
     return "\n".join(lines) + "\n"
 
 
-def feature_table_block() -> str:
-    """The table of docs/world.md#dog-features, from the feature table (`scenario.features`)."""
+def feature_table_block(agent: str = "dog") -> str:
+    """The table of docs/world.md#dog-features (with `agent` "sheep": of
+    docs/world.md#sheep-program), from the feature table (`scenario.features`)."""
     from shepherd_pymunk.scenario.features import FEATURE_TABLE
 
     reach = {
@@ -493,9 +500,15 @@ def feature_table_block() -> str:
         "flock": "[0, N_s]",
         "unit": "{-1, 0, 1}",
     }
-    frame = {"absolute": "absolute", "scenario": "the scenario's `feature_frame`"}
+    frame = {
+        "absolute": "absolute",
+        "scenario": "the scenario's `feature_frame`",
+        "sheep": "`sheep_program.frame` (default relative)",
+    }
     lines = ["| group | terminals | frame | range (absolute) | meaning |", "| --- | --- | --- | --- | --- |"]
     for group in FEATURE_TABLE:
+        if group.agent != agent:
+            continue
         if group.per_other_dog:
             terminals = f"`{group.prefix}1_x`, `{group.prefix}1_y`, ..., `{group.prefix}{{N_d-1}}_y`"
         else:
@@ -530,10 +543,15 @@ def generated_pages() -> dict[str, str]:
         "docs/scenario-reference.md": scenario_reference_page(),
         "docs/world.md": replace_block(
             replace_block(
-                world.read_text(encoding="utf-8"), "paper-parameters", paper_parameters_block(), "docs/world.md"
+                replace_block(
+                    world.read_text(encoding="utf-8"), "paper-parameters", paper_parameters_block(), "docs/world.md"
+                ),
+                "feature-table",
+                feature_table_block(),
+                "docs/world.md",
             ),
-            "feature-table",
-            feature_table_block(),
+            "sheep-feature-table",
+            feature_table_block("sheep"),
             "docs/world.md",
         ),
     }
