@@ -19,6 +19,7 @@ from typing import Protocol
 import numba
 import numpy as np
 
+from shepherd_pymunk.controllers.kinds import Controller
 from shepherd_pymunk.controllers.program import Program
 from shepherd_pymunk.engines.simulate import simulate
 from shepherd_pymunk.scenario.schema import Scenario
@@ -30,15 +31,28 @@ from .streams import FINAL_STREAM, VALIDATION_STREAM, generation_stream
 class Backend(Protocol):
     """Runs episodes: `captured(programs, episode_program, seeds)` -> sheep captured per episode."""
 
-    def captured(self, programs: Sequence[Program], episode_program: np.ndarray, seeds: np.ndarray) -> np.ndarray:
-        """Episode e runs `programs[episode_program[e]]` from `seeds[e]`; its captured count."""
+    def captured(
+        self,
+        programs: Sequence[Controller],
+        episode_program: np.ndarray,
+        seeds: np.ndarray,
+        sheep: Sequence[Controller] | None = None,
+        episode_sheep: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """Episode e runs `programs[episode_program[e]]` from `seeds[e]`, against the sheep
+        controller `sheep[episode_sheep[e]]` (default: the paper's sheep); its captured count."""
         ...
 
 
 def _captured(
-    scenario: Scenario, programs: Sequence[Program], episode_program: np.ndarray, seeds: np.ndarray
+    scenario: Scenario,
+    programs: Sequence[Controller],
+    episode_program: np.ndarray,
+    seeds: np.ndarray,
+    sheep: Sequence[Controller] | None = None,
+    episode_sheep: np.ndarray | None = None,
 ) -> np.ndarray:
-    return simulate(scenario, programs, episode_program, seeds).captured
+    return simulate(scenario, programs, episode_program, seeds, sheep=sheep, episode_sheep=episode_sheep).captured
 
 
 class LocalBackend:
@@ -48,11 +62,18 @@ class LocalBackend:
         self.scenario = scenario
         self.threads = threads
 
-    def captured(self, programs: Sequence[Program], episode_program: np.ndarray, seeds: np.ndarray) -> np.ndarray:
+    def captured(
+        self,
+        programs: Sequence[Controller],
+        episode_program: np.ndarray,
+        seeds: np.ndarray,
+        sheep: Sequence[Controller] | None = None,
+        episode_sheep: np.ndarray | None = None,
+    ) -> np.ndarray:
         """See Backend."""
         if self.threads is not None:
             numba.set_num_threads(self.threads)  # per calling thread, so set it where the engine runs
-        return _captured(self.scenario, programs, episode_program, seeds)
+        return _captured(self.scenario, programs, episode_program, seeds, sheep, episode_sheep)
 
 
 class DaskBackend:
@@ -65,12 +86,20 @@ class DaskBackend:
         self.client = client
         self.chunks_per_worker = chunks_per_worker
 
-    def captured(self, programs: Sequence[Program], episode_program: np.ndarray, seeds: np.ndarray) -> np.ndarray:
+    def captured(
+        self,
+        programs: Sequence[Controller],
+        episode_program: np.ndarray,
+        seeds: np.ndarray,
+        sheep: Sequence[Controller] | None = None,
+        episode_sheep: np.ndarray | None = None,
+    ) -> np.ndarray:
         """See Backend."""
         client = self.client
         workers = max(1, len(client.nthreads()))  # type: ignore[attr-defined]
         chunks = [c for c in np.array_split(np.arange(len(seeds)), workers * self.chunks_per_worker) if len(c)]
         shared = client.scatter(list(programs), hash=False)  # type: ignore[attr-defined]
+        flock = None if sheep is None else client.scatter(list(sheep), hash=False)  # type: ignore[attr-defined]
         futures = [
             client.submit(
                 _captured,
@@ -78,6 +107,8 @@ class DaskBackend:
                 shared,
                 episode_program[c],
                 seeds[c],  # type: ignore[attr-defined]
+                flock,
+                None if episode_sheep is None else episode_sheep[c],
                 pure=False,
             )
             for c in chunks

@@ -9,7 +9,8 @@ start that evolution or another of them has seen (docs/world.md#fitness). Tuning
 hand-designed controller's parameters (tools/tune_strombom.py) uses TUNING_STREAM, so that
 the 10,000 episodes it is then measured on are not the ones it was tuned on. A pruned program
 (`explain --prune`) and its original are measured on PRUNING_STREAM, apart from the episodes
-the pruning watched.
+the pruning watched. A coevolution run's CIAO table of champions (runs/measures.py) uses
+CIAO_STREAM.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ VALIDATION_STREAM = 2**40 + 1
 REPLAY_STREAM = 2**40 + 2
 TUNING_STREAM = 2**40 + 3
 PRUNING_STREAM = 2**40 + 4
+CIAO_STREAM = 2**40 + 5
 
 
 def generation_stream(generation: int) -> int:

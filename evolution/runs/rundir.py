@@ -21,6 +21,7 @@ from shepherd_pymunk.scenario.loading import dump_scenario, load_scenario
 from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
 
 from ..gp.algorithm import COLUMNS, State
+from ..gp.coevolution import CoState
 from ..gp.primitives import Individual
 from .errors import RunError
 from .figures import fitness_figure, save_figure
@@ -64,29 +65,32 @@ def read_scenario(run: Path) -> Scenario:
         raise RunError(f"cannot resume: {error}") from None
 
 
-def save_checkpoint(run: Path, state: State) -> None:
+def save_checkpoint(run: Path, state: State | CoState) -> None:
     """Write the state atomically: a kill at any instant leaves the old or the new file."""
     with atomic_output(run / CHECKPOINT) as temporary, open(temporary, "wb") as handle:
         pickle.dump(state, handle, protocol=pickle.HIGHEST_PROTOCOL)
 
 
-def load_checkpoint(run: Path) -> State:
-    """The state saved by save_checkpoint; RunError if the file is unreadable."""
+def load_checkpoint(run: Path, kind: type = State) -> Any:
+    """The state saved by save_checkpoint, a `kind` (a State, or a CoState for coevolution);
+    RunError if the file is unreadable or holds another kind."""
     try:
         with open(run / CHECKPOINT, "rb") as handle:
             state = pickle.load(handle)
     except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ImportError) as error:
         raise RunError(f"{run / CHECKPOINT}: cannot read the checkpoint ({error})") from None
-    if not isinstance(state, State):
-        raise RunError(f"{run / CHECKPOINT}: not a checkpoint of this program")
+    if not isinstance(state, kind):
+        what = "coevolution" if kind is CoState else "one-sided"
+        raise RunError(f"{run / CHECKPOINT}: not a checkpoint of a {what} run of this program")
     return state
 
 
-def write_logbook(run: Path, state: State) -> None:
-    """The logbook as CSV and JSON, one row per generation, columns COLUMNS."""
-    rows = [{column: row[column] for column in COLUMNS} for row in state.logbook]
+def write_logbook(run: Path, state: State | CoState, columns: tuple[str, ...] = COLUMNS) -> None:
+    """The logbook as CSV and JSON, one row per generation, columns `columns` (a one-sided
+    run's COLUMNS, or coevolution's)."""
+    rows = [{column: row[column] for column in columns} for row in state.logbook]
     text = io.StringIO()
-    writer = csv.DictWriter(text, fieldnames=COLUMNS, lineterminator="\n")
+    writer = csv.DictWriter(text, fieldnames=columns, lineterminator="\n")
     writer.writeheader()
     writer.writerows(rows)
     write_text_atomic(run / LOGBOOK_CSV, text.getvalue())

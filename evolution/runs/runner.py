@@ -27,10 +27,12 @@ from shepherd_pymunk.scenario.loading import changed_settings
 from shepherd_pymunk.scenario.schema import Scenario
 
 from ..gp.algorithm import Evolution, GenerationCallback, State
+from ..gp.coevolution import CoState
 from ..gp.fitness import Backend, DaskBackend, LocalBackend, final_fractions
 from ..gp.operators import Breeding, node_depths
 from ..gp.primitives import Individual, encode
 from .cluster import connect
+from .coevolve import CoRun
 from .errors import RunError
 from .progress import RunProgress
 from .recording import RunRecording
@@ -149,8 +151,10 @@ def evolve(
     resume: bool = False,
     quiet: bool = True,
     on_generation: Iterable[GenerationCallback] = (),
-) -> RunResult:
-    """Evolve a dog for `scenario` in the run directory `out`; the finished run.
+) -> Any:
+    """Evolve a dog for `scenario` in the run directory `out`; the finished run, a RunResult.
+    With a `coevolution:` section, coevolve dogs and sheep programs instead (coevolve.py);
+    the finished run is then a CoRunResult, and the callbacks get a CoState.
 
     `out` defaults to `runs/<name>-<timestamp>`. `workers` is the number of threads of the
     batch engine on this machine (default: all); `backend` replaces the backend the
@@ -168,19 +172,24 @@ def evolve(
     if resume and out is None:
         raise RunError("resume: name the run directory to continue")
     run = Path(out) if out is not None else default_run_directory(scenario)
-    state = _resumed_state(run, scenario) if resume else None
+    coevolving = scenario.coevolution is not None
+    state = _resumed_state(run, scenario, CoState if coevolving else State) if resume else None
     if state is None:
         check_new_run(run)
     with ExitStack() as cleanup:
         if backend is None:
             backend = _scenario_backend(scenario, workers, cleanup)
+        # Built before anything is written: a coevolution's fixed dog that cannot be read stops here.
+        runner = (
+            CoRun(run, scenario, backend, state, quiet) if coevolving else _Run(run, scenario, backend, state, quiet)
+        )
         write_scenario(run, scenario)  # a resumed run's too: it may have changed RESUMABLE_CHANGES
-        return _Run(run, scenario, backend, state, quiet).execute(on_generation)
+        return runner.execute(tuple(on_generation))  # type: ignore[arg-type]
 
 
-def _resumed_state(run: Path, scenario: Scenario) -> State:
-    """The saved state of the run in `run`, after checking it was started with `scenario`
-    (but for RESUMABLE_CHANGES)."""
+def _resumed_state(run: Path, scenario: Scenario, kind: type = State) -> Any:
+    """The saved state (a `kind`: State, or CoState for coevolution) of the run in `run`,
+    after checking it was started with `scenario` (but for RESUMABLE_CHANGES)."""
     stored = read_scenario(run)
     changes = changed_settings(scenario, stored)
     refused = [key for key in changes if not key.startswith(RESUMABLE_CHANGES)]
@@ -189,7 +198,7 @@ def _resumed_state(run: Path, scenario: Scenario) -> State:
             f"{run}: the run there was started with other settings ({', '.join(refused)}); "
             "resume it without changing them"
         )
-    state = load_checkpoint(run)
+    state = load_checkpoint(run, kind)
     if scenario.gp.generations <= state.generation:
         raise RunError(
             f"{run}: the run there has {state.generation + 1} generations already; "

@@ -280,6 +280,33 @@ class Parallel(_Strict):
         return self
 
 
+class Coevolution(_Strict):
+    """Sheep that evolve against the dogs (docs/world.md#coevolution; this project's): a
+    population of sheep programs (docs/world.md#sheep-program) beside the dogs', each side
+    measured against a sample of the other's champions. With `mode: sheep` only the sheep
+    evolve, against the fixed dog `dog`."""
+
+    mode: Literal["both", "sheep"] = "both"
+    # The fixed dog of `mode: sheep`: a program file (relative to the current folder, as a
+    # command's --controller) or a baseline's name.
+    dog: Annotated[str, Field(min_length=1)] | None = None
+    sheep_opponents: Annotated[int, Field(ge=1, le=50)] = 2
+    dog_opponents: Annotated[int, Field(ge=1, le=50)] = 2
+    hall_of_fame: Annotated[int, Field(ge=1, le=1000)] = 10
+    ciao_every: Annotated[int, Field(ge=1)] = 10
+    ciao_episodes: Annotated[int, Field(ge=1, le=100_000)] = 200
+
+    @model_validator(mode="after")
+    def _fixed_dog(self) -> Coevolution:
+        if self.mode == "sheep" and self.dog is None:
+            raise ValueError("dog: required with mode: sheep (the fixed dog program the sheep evolve against)")
+        if self.mode == "both" and self.dog is not None:
+            raise ValueError("dog: only with mode: sheep (with mode: both the dogs evolve too)")
+        if self.mode == "sheep" and self.dog_opponents != 1:
+            raise ValueError("dog_opponents: must be 1 with mode: sheep (the one fixed dog)")
+        return self
+
+
 class Recording(_Strict):
     """What evolution records: the best-of-generation replay every `every` generations."""
 
@@ -314,6 +341,8 @@ class Scenario(_Strict):
     gp: GP = GP()
     parallel: Parallel = Parallel()
     recording: Recording = Recording()
+    # None: the dogs evolve against the paper's sheep, the paper's experiment.
+    coevolution: Coevolution | None = None
 
     @model_validator(mode="after")
     def _geometry(self) -> Scenario:
@@ -351,6 +380,15 @@ class Scenario(_Strict):
             raise _KeyedValueError("features", "must not repeat a feature group")
         if "other_dogs" in self.features and self.dogs.count < 2:
             raise _KeyedValueError("features", "other_dogs needs at least 2 dogs")
+        if self.coevolution is not None:
+            if self.gp.selection == "lexicase":
+                raise _KeyedValueError("gp.selection", "lexicase compares episodes; coevolution selects by tournament")
+            if self.gp.islands > 1:
+                raise _KeyedValueError("gp.islands", "coevolution runs one population a side: give 1")
+            if self.gp.population < max(self.coevolution.sheep_opponents, self.coevolution.dog_opponents):
+                raise _KeyedValueError(
+                    "coevolution", "sheep_opponents and dog_opponents must be at most gp.population"
+                )
         return self
 
     @property

@@ -1,0 +1,152 @@
+"""Coevolution (docs/world.md#coevolution): the pairings measure what the engines measure,
+sheep score one minus the dogs', the opponents are the champions and the hall of fame, a run
+is determined by its seed whether resumed or run on other thread counts, it writes its
+measures, and bad input is one line and exit 2."""
+
+from __future__ import annotations
+
+import csv
+import json
+import random
+from collections.abc import Iterator
+from pathlib import Path
+
+import numba
+import numpy as np
+import pytest
+from helpers import TINY, untimed, write_scenario
+
+from evolution import evolve, run
+from evolution.cli import run_command
+from evolution.gp.coevolution import Coevolution, pairing_fractions
+from evolution.gp.fitness import DaskBackend, LocalBackend
+from shepherd_pymunk.controllers.kinds import PaperSheep
+from shepherd_pymunk.controllers.loading import load_controller, sheep_program_from_text
+from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.scenario.schema import Scenario, parse_scenario
+from shepherd_pymunk.world.rng import episode_seeds
+
+pytestmark = pytest.mark.usefixtures("compiled")
+
+#: helpers.TINY (a run of seconds) with a coevolution section, its CIAO table small.
+COEVOLVING = {**TINY, "coevolution": {"ciao_every": 1, "ciao_episodes": 20}}
+ONE_SIDED = {**TINY, "coevolution": {"mode": "sheep", "dog": "simple-dog", "dog_opponents": 1, "ciao_episodes": 20}}
+
+
+def scenario_of(data: dict) -> Scenario:
+    return parse_scenario(data, source="<test>")
+
+
+def co_trace(result) -> tuple[list, str, str, list]:
+    """What a coevolution run computed: its logbook without timings, its best pair and the
+    final measures of summary.json."""
+    summary = json.loads((result.run / "summary.json").read_text(encoding="utf-8"))
+    return untimed(result.logbook), summary["best_dog"], summary["best_sheep"], summary["dog_vs_best_sheep"]
+
+
+@pytest.fixture()
+def all_threads() -> Iterator[None]:
+    """Give numba back all its threads after the test (`workers` sets them)."""
+    yield
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+
+
+def test_pairing_fractions_are_the_engines_episodes() -> None:
+    scenario = scenario_of({**TINY, "simulation": {"steps": 300}})
+    dog = load_controller("simple-dog", scenario)
+    flee = sheep_program_from_text("pair(neg(ndog_x), neg(ndog_y))")
+    seeds = episode_seeds(3, 6)
+    fractions = pairing_fractions(
+        LocalBackend(scenario), scenario, [dog], [PaperSheep(), flee], [(0, 1), (0, 0)], seeds
+    )
+    for row, sheep in zip(fractions, (flee, PaperSheep())):
+        alone = run_episodes(scenario, dog, 6, seed=3, sheep=sheep)
+        assert row.tolist() == alone.fractions.tolist()
+
+
+def test_sheep_score_one_minus_the_fixed_dogs_captures(tmp_path: Path) -> None:
+    result = evolve(scenario_of(ONE_SIDED), tmp_path / "run")
+    for row in result.logbook:
+        assert row["dog_mean"] == pytest.approx(1.0 - row["sheep_mean"], abs=1e-12)
+    assert (tmp_path / "run" / "best_dog.txt").read_text(encoding="utf-8") == (
+        load_controller("simple-dog", scenario_of(ONE_SIDED)).text + "\n"
+    )
+
+
+def test_the_opponents_are_the_champion_and_hall_of_fame_members() -> None:
+    scenario = scenario_of({**COEVOLVING, "coevolution": {"sheep_opponents": 3, "hall_of_fame": 4}})
+    coevolution = Coevolution(scenario, LocalBackend(scenario))
+    state = coevolution.start()
+    for _ in range(5):
+        coevolution.advance(state)
+    rng = random.Random(1)
+    chosen = coevolution.opponents(state, "sheep", state.sheep, rng)
+    assert chosen[0] == state.champions["sheep"][-1]
+    hall = state.hall_of_fame("sheep", 4)
+    assert set(chosen[1:]) <= set(hall) - {chosen[0]} and len(set(chosen)) == len(chosen)
+    assert len(chosen) == min(3, len(hall) + (chosen[0] not in hall))
+
+
+def test_a_run_writes_its_measures(tmp_path: Path) -> None:
+    result = evolve(scenario_of(COEVOLVING), tmp_path / "run")
+    folder = tmp_path / "run"
+    for name in ("best_dog.txt", "best_sheep.txt", "ciao.csv", "ciao.png", "master.csv", "master.png", "summary.json"):
+        assert (folder / name).is_file(), name
+    with open(folder / "ciao.csv", encoding="utf-8") as handle:
+        rows = list(csv.reader(handle))
+    assert rows[0] == ["dog \\ sheep", "0", "1", "2"] and len(rows) == 4
+    table = np.array([[float(value) for value in row[1:]] for row in rows[1:]])
+    np.testing.assert_allclose(table, result.ciao, atol=1e-6)
+    with open(folder / "master.csv", encoding="utf-8") as handle:
+        master = list(csv.DictReader(handle))
+    np.testing.assert_allclose([float(row["dog"]) for row in master], result.ciao.mean(axis=1), atol=1e-6)
+    np.testing.assert_allclose([float(row["sheep"]) for row in master], 1 - result.ciao.mean(axis=0), atol=1e-6)
+
+
+@pytest.mark.usefixtures("all_threads")
+def test_the_seed_decides_and_resume_and_workers_do_not(tmp_path: Path) -> None:
+    scenario = scenario_of(COEVOLVING)
+    whole = evolve(scenario, tmp_path / "whole")
+    again = evolve(scenario, tmp_path / "again", workers=1)
+    stopped = scenario.with_overrides(**{"gp.generations": 2})
+    evolve(stopped, tmp_path / "resumed")
+    resumed = evolve(scenario, tmp_path / "resumed", resume=True, workers=2)
+    assert co_trace(again) == co_trace(whole) == co_trace(resumed)
+    np.testing.assert_array_equal(resumed.ciao, whole.ciao)
+    other = evolve(scenario.with_overrides(seed=1), tmp_path / "other")
+    assert co_trace(other) != co_trace(whole)
+
+
+@pytest.mark.slow
+def test_a_dask_cluster_gives_the_local_coevolution() -> None:
+    from dask.distributed import Client, LocalCluster
+
+    scenario = scenario_of(COEVOLVING)
+    local = Coevolution(scenario, LocalBackend(scenario)).run()
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None)
+    with cluster, Client(cluster) as client:
+        remote = Coevolution(scenario, DaskBackend(scenario, client)).run()
+    assert untimed(remote.logbook) == untimed(local.logbook) and remote.champions == local.champions
+
+
+@pytest.mark.parametrize(
+    ("section", "message"),
+    [
+        ({"mode": "sheep"}, "coevolution.dog: required with mode: sheep"),
+        ({"sheep_opponents": 0}, "coevolution.sheep_opponents: must be >= 1"),
+        ({"dog_opponents": 51}, "coevolution.dog_opponents: must be <= 50"),
+        ({"mode": "sheep", "dog": "missing.txt", "dog_opponents": 1}, "missing.txt: cannot read program"),
+        ({"mode": "both", "dog": "simple-dog"}, "coevolution.dog: only with mode: sheep"),
+        ({"opponents": 2}, "coevolution.opponents: unknown key"),
+    ],
+)
+def test_bad_coevolution_input_is_one_line_and_exit_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], section: dict, message: str
+) -> None:
+    path = write_scenario(tmp_path, {**TINY, "coevolution": section})
+    with pytest.raises(SystemExit) as caught:
+        run_command(run.main, [str(path), "--out", str(tmp_path / "out"), "--quiet"])
+    assert caught.value.code == 2
+    error = capsys.readouterr().err
+    assert error.startswith("error: ") and message in error and error.count("\n") == 1, error
+    assert not (tmp_path / "out").exists()
