@@ -41,7 +41,8 @@ def build_parser() -> argparse.ArgumentParser:
     """The command's arguments."""
     parser = argparse.ArgumentParser(
         prog="python -m evolution.run",
-        description="Evolve a sheep-herding dog with the paper's genetic program. Defaults come from the scenario.",
+        description="Evolve a sheep-herding dog with the paper's genetic program. Defaults come from the scenario; "
+        "with a coevolution: section, dogs and sheep programs evolve together (docs/world.md#coevolution).",
     )
     add_scenario_argument(parser, optional=True, extra=" (optional with --resume: the run's own scenario.yaml)")
     parser.add_argument("--out", metavar="DIR", help="run directory (default: runs/<scenario-name>-<timestamp>)")

@@ -101,6 +101,8 @@ SECTIONS = {
     "gp": "The genetic program ([Genetic program](world:genetic-program), [Search options](world:search-options)).",
     "parallel": "Where fitness evaluations run.",
     "recording": "What evolution records ([run-directory.md](run-directory.md)).",
+    "coevolution": "Sheep programs that evolve against the dogs ([Coevolution](world:coevolution)); "
+    "left out, the dogs evolve against the paper's sheep.",
 }
 
 DESCRIPTIONS = {
@@ -187,6 +189,17 @@ DESCRIPTIONS = {
     "parallel.address": "the Dask scheduler, e.g. `tcp://host:8786`; required with `dask`",
     "recording.every": "replay the best of generation into evolution.rrd every this many generations",
     "recording.best_episodes": "episodes of best.rrd, and `evolution.replay`'s default",
+    "coevolution.mode": "`both` (dogs and sheep programs evolve) or `sheep` (sheep programs only, against `dog`)",
+    "coevolution.dog": "the fixed dog of `mode: sheep`: a program file (relative to the current folder) "
+    "or a baseline's name; only with `mode: sheep`",
+    "coevolution.sheep_opponents": "sheep programs each dog meets a generation: the latest sheep champion and "
+    "hall-of-fame members",
+    "coevolution.dog_opponents": "dogs each sheep program meets a generation: the latest dog champion and "
+    "hall-of-fame members; 1 with `mode: sheep`",
+    "coevolution.hall_of_fame": "each side's hall of fame: its champions of this many latest generations",
+    "coevolution.ciao_every": "the CIAO table and master tournament compare the champions of every this many "
+    "generations (and the last)",
+    "coevolution.ciao_episodes": "episodes of each cell of the CIAO table",
 }
 
 # What a default of None (a key left out) means.
@@ -197,6 +210,7 @@ NONE_DEFAULTS = {
     "pen.placements": "none: the one pen of x, y, size, entrance",
     "strombom.spacing": "where clustering balances, d_s / sqrt(1 + F_a / F_r)",
     "parallel.address": "none",
+    "coevolution.dog": "none (required with `mode: sheep`)",
 }
 STROMBOM_NONE = "tuned for the number of dogs"
 
@@ -341,7 +355,11 @@ def _schema() -> tuple[dict[str, Any], dict[str, Any]]:
 
 
 def _resolve(prop: dict[str, Any], defs: dict[str, Any]) -> dict[str, Any] | None:
-    """The nested model a property holds, if it is one (not a region)."""
+    """The nested model a property holds, if it is one (not a region), or may hold: a section
+    left out by default (`coevolution`)."""
+    options = [option for option in prop.get("anyOf", ()) if option.get("type") != "null"]
+    if len(options) == 1 and prop.get("default", 0) is None and "$ref" in options[0]:
+        prop = options[0]
     reference = prop.get("$ref", "")
     name = reference.rsplit("/", 1)[-1]
     if name and name not in ("Region", "Interval"):

@@ -13,6 +13,7 @@ import random
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
+from typing import Protocol, TypeVar
 
 import numpy as np
 from deap import tools
@@ -62,6 +63,34 @@ class State:
 
 
 GenerationCallback = Callable[[State], None]
+S = TypeVar("S")
+
+
+class Loop(Protocol[S]):
+    """A generational search: its first generation, and each next one in place."""
+
+    def start(self) -> S:
+        """Generation 0, evaluated."""
+        ...
+
+    def advance(self, state: S) -> None:
+        """The next generation, bred and evaluated, in place."""
+        ...
+
+
+def generations(loop: Loop[S], state: S | None, on_generation: Iterable[Callable[[S], None]], total: int) -> S:
+    """Continue `loop` from `state` (or start it) until `total` generations are evaluated,
+    calling every callback after each generation (generation 0 included)."""
+    callbacks = list(on_generation)
+    if state is None:
+        state = loop.start()
+        for callback in callbacks:
+            callback(state)
+    while state.generation + 1 < total:  # type: ignore[attr-defined]
+        loop.advance(state)
+        for callback in callbacks:
+            callback(state)
+    return state
 
 
 class Evolution:
@@ -124,16 +153,7 @@ class Evolution:
     def run(self, state: State | None = None, on_generation: Iterable[GenerationCallback] = ()) -> State:
         """Continue from `state` (or start) until `scenario.gp.generations` generations are
         evaluated, calling every callback after each generation (generation 0 included)."""
-        callbacks = list(on_generation)
-        if state is None:
-            state = self.start()
-            for callback in callbacks:
-                callback(state)
-        while state.generation + 1 < self.settings.generations:
-            self.advance(state)
-            for callback in callbacks:
-                callback(state)
-        return state
+        return generations(self, state, on_generation, self.settings.generations)
 
     def candidates(self, state: State) -> list[Individual]:
         """Who may be the run's best: the hall of fame, then the latest generation's fittest

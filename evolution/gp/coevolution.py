@@ -32,6 +32,7 @@ from shepherd_pymunk.scenario.schema import Coevolution as Settings
 from shepherd_pymunk.scenario.schema import Scenario
 from shepherd_pymunk.world.rng import episode_seeds
 
+from .algorithm import generations
 from .fitness import Backend
 from .operators import Breeding, breed, initial_population
 from .primitives import Individual, Language, encode, language, tree_from_text
@@ -143,16 +144,7 @@ class Coevolution:
     def run(self, state: CoState | None = None, on_generation: Iterable[CoCallback] = ()) -> CoState:
         """Continue from `state` (or start) until `gp.generations` generations are evaluated,
         calling every callback after each generation (generation 0 included)."""
-        callbacks = list(on_generation)
-        if state is None:
-            state = self.start()
-            for callback in callbacks:
-                callback(state)
-        while state.generation + 1 < self.gp.generations:
-            self.advance(state)
-            for callback in callbacks:
-                callback(state)
-        return state
+        return generations(self, state, on_generation, self.gp.generations)
 
     def opponents(self, state: CoState, side: str, population: list[Individual], rng: random.Random) -> list[str]:
         """The programs (text) of `side` that the other side meets this generation: the side's

@@ -386,9 +386,7 @@ class Scenario(_Strict):
             if self.gp.islands > 1:
                 raise _KeyedValueError("gp.islands", "coevolution runs one population a side: give 1")
             if self.gp.population < max(self.coevolution.sheep_opponents, self.coevolution.dog_opponents):
-                raise _KeyedValueError(
-                    "coevolution", "sheep_opponents and dog_opponents must be at most gp.population"
-                )
+                raise _KeyedValueError("coevolution", "sheep_opponents and dog_opponents must be at most gp.population")
         return self
 
     @property
