@@ -62,6 +62,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             program_text=request.text,
             features=not args.no_features,
             controller=request.program,
+            sheep_controller=request.sheep,
         )
     except RecordingError as error:
         raise UserError(f"{out}: cannot write the recording ({error})") from None

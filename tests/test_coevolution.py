@@ -90,7 +90,8 @@ def test_the_opponents_are_the_champion_and_hall_of_fame_members() -> None:
 def test_a_run_writes_its_measures(tmp_path: Path) -> None:
     result = evolve(scenario_of(COEVOLVING), tmp_path / "run")
     folder = tmp_path / "run"
-    for name in ("best_dog.txt", "best_sheep.txt", "ciao.csv", "ciao.png", "master.csv", "master.png", "summary.json"):
+    names = ("best_dog.txt", "best_sheep.txt", "ciao.csv", "ciao.png", "master.csv", "master.png", "best.rrd")
+    for name in (*names, "summary.json", "halloffame_dog.txt", "halloffame_sheep.txt"):
         assert (folder / name).is_file(), name
     with open(folder / "ciao.csv", encoding="utf-8") as handle:
         rows = list(csv.reader(handle))

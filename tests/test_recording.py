@@ -272,3 +272,25 @@ def test_captured_sheep_are_drawn_inside_the_pen_filling_from_its_entrance(entra
         assert 0.0 < depth[s] < 20.0
     assert depth[0] == pytest.approx(5.0), "the first captured: in the row by the entrance"
     assert (drawn[2, 2] == 0.0).all(), "a free sheep is where it is"
+
+
+def test_a_sheep_programs_force_is_drawn_as_the_rule_computes_it(tmp_path: Path) -> None:
+    from shepherd_pymunk.controllers.loading import sheep_program_from_text
+    from shepherd_pymunk.pictures.recording import SHEEP_FORCE_ARROW
+
+    scenario = parse_scenario(NEAR_PEN)
+    flee = sheep_program_from_text("pair(neg(ndog_x), neg(ndog_y))")  # away from the dog, capped at 0.5
+    trajectories = run_episodes(
+        scenario, load_controller("simple-dog", scenario), 1, seed=1, trajectories=True, sheep=flee
+    ).trajectories
+    chunks = read_rrd(record_episodes(scenario, trajectories, tmp_path / "s.rrd", title="s", sheep_controller=flee))
+    steps, vectors = temporal(chunks, "/episode/0/sheep/program_force", "Arrows2D:vectors")
+    assert list(steps) == list(range(STEPS + 1))
+    for frame in (0, 20, STEPS):
+        away = trajectories.sheep[0, frame] - trajectories.dogs[0, frame, 0]
+        expected = 0.5 * away / np.linalg.norm(away, axis=1, keepdims=True) * SHEEP_FORCE_ARROW
+        free = trajectories.free(0, frame)
+        np.testing.assert_allclose(np.array(vectors[frame])[free], expected[free], atol=1e-4)
+        assert not np.array(vectors[frame])[~free].any(), "a captured sheep has no force"
+    paper = read_rrd(record_episodes(scenario, trajectories, tmp_path / "p.rrd", title="p"))
+    assert "/episode/0/sheep/program_force" not in paper

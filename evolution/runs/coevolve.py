@@ -7,7 +7,8 @@ program are the last generation's champions (best_dog.txt, best_sheep.txt); the 
 measured against the paper's sheep and against the best sheep on `gp.final_episodes` fresh
 episodes (summary.json); and the measures of progress are written (measures.py): the CIAO
 table of every recorded generation's champions (ciao.csv, ciao.png) and the master
-tournament (master.csv, master.png).
+tournament (master.csv, master.png); and best.rrd records the final pair, the sheep
+program's force drawn.
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ from ..gp.primitives import Individual
 from ..gp.streams import FINAL_STREAM
 from .measures import ciao_table, recorded_generations, write_ciao, write_master
 from .progress import RunProgress
+from .recording import record_pair
 from .rundir import save_checkpoint, write_logbook, write_summary
 from .versions import versions
 
@@ -140,6 +142,9 @@ class CoRun:
         write_master(self.run, generations, table, title)
         for side in SIDES:
             write_text_atomic(self.run / BEST[side], state.champions[side][last] + "\n")
+        record_pair(
+            self.run, scenario, best_dog, best_sheep, (state.champions["dog"][last], state.champions["sheep"][last])
+        )
         summary = CoSummary(
             scenario=scenario.name,
             seed=scenario.seed,

@@ -1,6 +1,7 @@
 """The recordings of a run: `evolution.rrd` (statistics every generation, the best of the
 generation replayed every `recording.every` generations) and `best.rrd` (the run's best
-program on `recording.best_episodes` episodes).
+program on `recording.best_episodes` episodes; of a coevolution run, `record_pair`: the
+final best dog against the final best sheep, the sheep program's force drawn).
 
 Replays run on the scenario's engine from fixed seeds (streams.REPLAY_STREAM), so the
 replays of different generations show different programs on the same starts.
@@ -10,6 +11,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from shepherd_pymunk.controllers.kinds import Controller
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.pictures.recording import EvolutionRecording, record_episodes
 from shepherd_pymunk.scenario.schema import Scenario
@@ -64,3 +66,19 @@ class RunRecording:
     def abort(self) -> None:
         """Discard evolution.rrd's new recording (after a failure): the file stays as it was."""
         self.evolution.abort()
+
+
+def record_pair(run: Path, scenario: Scenario, dog: Controller, sheep: Controller, texts: tuple[str, str]) -> None:
+    """best.rrd of a coevolution run: `dog` against `sheep` (their program texts `texts`) on
+    `recording.best_episodes` replay episodes, with the force the sheep program adds drawn."""
+    episodes = scenario.recording.best_episodes
+    result = run_episodes(scenario, dog, episodes, stream=REPLAY_STREAM, trajectories=True, sheep=sheep)
+    record_episodes(
+        scenario,
+        result.trajectories,  # type: ignore[arg-type]
+        run / BEST_RECORDING,
+        title=f"{scenario.name}: the best dog against the best sheep",
+        program_text=f"dog: {texts[0]}\n\nsheep: {texts[1]}",
+        controller=dog,
+        sheep_controller=sheep,
+    )

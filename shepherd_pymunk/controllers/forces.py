@@ -118,16 +118,33 @@ def sheep_program_forces(
     of the step), `capped` at `sheep_program.max_force`, added to its force in `out`. Noise
     leaves draw from `rng_state`. `workspace` comes from `controls_workspace(sheep feature
     count, the program's stack size)`."""
-    features, stack = workspace
     centre = flock_centre(sheep, free)
-    cap = c[SHEEP_MAX_FORCE]
     for s in range(sheep.shape[0]):
         if free[s]:
-            sheep_features(c, s, sheep, dogs, centre, features)
-            fx, fy = evaluate(code, code_args, features, stack, rng_state)
-            fx, fy = capped(fx, fy, cap)
+            fx, fy = sheep_program_force(c, code, code_args, s, sheep, dogs, centre, rng_state, workspace)
             out[s, 0] += fx
             out[s, 1] += fy
+
+
+@rule
+def sheep_program_force(
+    c: np.ndarray,
+    code: np.ndarray,
+    code_args: np.ndarray,
+    s: int,
+    sheep: np.ndarray,
+    dogs: np.ndarray,
+    centre: tuple[float, float],
+    rng_state: np.ndarray,
+    workspace: tuple[np.ndarray, np.ndarray],
+) -> tuple[float, float]:
+    """The force a sheep program adds to sheep `s`: the program on its features
+    (`rules.sheep_features`, `centre` the free sheep's mean), `capped` at
+    `sheep_program.max_force`."""
+    features, stack = workspace
+    sheep_features(c, s, sheep, dogs, centre, features)
+    fx, fy = evaluate(code, code_args, features, stack, rng_state)
+    return capped(fx, fy, c[SHEEP_MAX_FORCE])
 
 
 @rule

@@ -13,6 +13,7 @@ DOG_COLOURS = ((255, 140, 0), (235, 70, 70), (90, 160, 255), (200, 100, 255))
 NEAREST_FREE_SHEEP = (225, 180, 0)
 CENTRE_OF_MASS = (0, 210, 255)
 STEERING_POINT = (255, 0, 200)
+SHEEP_PROGRAM_FORCE = (200, 30, 30)
 
 
 def rgb(colour: tuple[int, int, int]) -> tuple[float, float, float]:

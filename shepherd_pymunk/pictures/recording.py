@@ -22,6 +22,9 @@ Rerun's 2D views):
                                               a captured sheep is drawn in the pen (`drawn_sheep`)
     episode/<i>/dogs                          Points2D on `step`; instance d is dog d throughout
     episode/<i>/dogs/velocity                 Arrows2D on `step`
+    episode/<i>/sheep/program_force           Arrows2D on `step`, with a sheep program: the capped
+                                              force it adds to each free sheep next step
+                                              (`sheep_force_track`), drawn SHEEP_FORCE_ARROW long a unit
     episode/<i>/features/nearest_free_sheep   LineStrips2D on `step`: each dog to its nearest free sheep
     episode/<i>/features/centre_of_mass       Points2D on `step`
     episode/<i>/features/steering_point       Points2D on `step`, one per dog
@@ -55,7 +58,9 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
+from ..controllers.forces import controls_workspace, sheep_program_force
 from ..controllers.kinds import Controller
+from ..controllers.program import SheepProgram
 from ..controllers.strombom import MODES, Strombom, strombom_target
 from ..engines.episodes import Trajectories
 from ..outputs.atomic import atomic_output
@@ -63,7 +68,7 @@ from ..scenario.features import feature_offsets
 from ..scenario.loading import dump_scenario
 from ..scenario.schema import Scenario
 from ..world.geometry import build_world, fence_segments
-from ..world.rules import dog_features
+from ..world.rules import dog_features, flock_centre
 from .palette import (
     CAPTURED_SHEEP,
     CENTRE_OF_MASS,
@@ -71,6 +76,7 @@ from .palette import (
     FIELD,
     FREE_SHEEP,
     NEAREST_FREE_SHEEP,
+    SHEEP_PROGRAM_FORCE,
     STEERING_POINT,
 )
 
@@ -93,6 +99,9 @@ MODE_COLOURS = ((150, 150, 150), (220, 30, 120), (110, 60, 220), (240, 170, 0))
 VISION_SEGMENTS = 64  # sides of the polygon drawn for a vision circle
 # A velocity arrow reaches where the dog would be 4 steps on: one step is too short to see.
 VELOCITY_ARROW_STEPS = 4.0
+# A sheep program's force (at most sheep_program.max_force, 0.5 by default) is drawn this many
+# field units long per unit of force.
+SHEEP_FORCE_ARROW = 10.0
 
 LEGEND = (
     "Sheep: dark blue discs while free, green once captured; a captured sheep is drawn inside "
@@ -104,7 +113,8 @@ LEGEND = (
     "cyan centre of mass, magenta steering point. Dashed green line between two posts: the "
     "pen's open entrance. A strombom dog's target: pink while it collects a straggler, "
     "violet while it drives the flock, amber while it searches for sheep it cannot see. With `dogs.vision`, "
-    "a circle in each dog's colour is what it sees."
+    "a circle in each dog's colour is what it sees. With a sheep program, red arrows: the force it adds "
+    f"to each free sheep next step, {SHEEP_FORCE_ARROW:g} field units long per unit of force."
 )
 
 
@@ -135,6 +145,7 @@ def record_episodes(
     program_text: str | None = None,
     features: bool = True,
     controller: Controller | None = None,
+    sheep_controller: Controller | None = None,
 ) -> Path:
     """Write every episode of `trajectories` to the Rerun file `path`, atomically; return the path.
 
@@ -142,7 +153,9 @@ def record_episodes(
     goes under `episode/<i>`; the default blueprint shows one large 2D view per episode, as
     tabs, with the captured-count plot and the scenario text beside them. `features` adds each dog's
     features, computed by the world's own rule from the recorded positions; a `strombom`
-    `controller` adds its mode and target, from its own rule likewise.
+    `controller` adds its mode and target, from its own rule likewise; a sheep program
+    `sheep_controller` (the one the trajectories ran against) adds the force it gives each
+    free sheep, from its own rule likewise.
     """
     prefixes = [f"episode/{episode}" for episode in range(trajectories.sheep.shape[0])]
     captured = [int(trajectories.captured_count(episode)[-1]) for episode in range(len(prefixes))]
@@ -156,6 +169,8 @@ def record_episodes(
             _log_episode(recording, prefix, scenario, trajectories, episode, features, f"episode {episode}")
             if isinstance(controller, Strombom):
                 _log_strombom(recording, prefix, scenario, controller, trajectories, episode)
+            if isinstance(sheep_controller, SheepProgram):
+                _log_sheep_force(recording, prefix, scenario, sheep_controller, trajectories, episode)
         views = [_field_view(prefix, f"episode {i}", scenario) for i, prefix in enumerate(prefixes)]
         recording.send_blueprint(
             _blueprint(
@@ -597,6 +612,52 @@ def strombom_track(
                 c, controller.parameters, dog, dogs[frame], sheep[frame], free[frame], targets[frame, dog]
             )
     return modes, targets
+
+
+def sheep_force_track(
+    scenario: Scenario, program: SheepProgram, trajectories: Trajectories, episode: int
+) -> np.ndarray:
+    """The capped force `program` adds to every sheep at every frame, float64 (frames,
+    sheep, 2), zero for a captured sheep: what `sheep_program_force` computes from that
+    frame's positions, i.e. what it adds next step. A noise leaf draws from a fresh stream,
+    not the episode's (evolution never grows one)."""
+    c = build_world(scenario).constants
+    dogs, sheep = trajectories.dogs[episode], trajectories.sheep[episode]
+    free = _free_track(trajectories, episode)
+    workspace = controls_workspace(build_world(scenario).sheep_feature_count, program.stack_size)
+    rng_state = np.zeros(1, dtype=np.uint64)
+    forces = np.zeros(sheep.shape)
+    for frame in range(trajectories.frames):
+        centre = flock_centre(sheep[frame], free[frame])
+        for s in np.flatnonzero(free[frame]):
+            forces[frame, s] = sheep_program_force(
+                c, program.code, program.code_args, int(s), sheep[frame], dogs[frame], centre, rng_state, workspace
+            )
+    return forces
+
+
+def _log_sheep_force(
+    recording: rr.RecordingStream,
+    prefix: str,
+    scenario: Scenario,
+    program: SheepProgram,
+    trajectories: Trajectories,
+    episode: int,
+) -> None:
+    forces = sheep_force_track(scenario, program, trajectories, episode)
+    frames, n_sheep = forces.shape[:2]
+    entity = f"{prefix}/sheep/program_force"
+    recording.log(
+        entity, rr.Arrows2D.from_fields(colors=SHEEP_PROGRAM_FORCE, radii=_Sizes(scenario).arrow / 2), static=True
+    )
+    recording.send_columns(
+        entity,
+        [rr.TimeColumn(STEP, sequence=np.arange(frames))],
+        rr.Arrows2D.columns(
+            origins=_quantised(drawn_sheep(scenario, trajectories, episode)).reshape(-1, 2),
+            vectors=(forces * SHEEP_FORCE_ARROW).reshape(-1, 2),
+        ).partition(np.full(frames, n_sheep)),
+    )
 
 
 def _log_strombom(
