@@ -18,11 +18,12 @@ from helpers import TINY, untimed, write_scenario
 
 from evolution import evolve, run
 from evolution.cli import run_command
-from evolution.gp.coevolution import Coevolution, pairing_fractions
+from evolution.gp.coevolution import Coevolution, episode_plan, pairing_fractions
 from evolution.gp.fitness import DaskBackend, LocalBackend
+from evolution.gp.streams import generation_stream
 from shepherd_pymunk.controllers.kinds import PaperSheep
 from shepherd_pymunk.controllers.loading import load_controller, sheep_program_from_text
-from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.engines.simulate import run_episodes, simulate
 from shepherd_pymunk.scenario.schema import Scenario, parse_scenario
 from shepherd_pymunk.world.rng import episode_seeds
 
@@ -64,6 +65,32 @@ def test_pairing_fractions_are_the_engines_episodes() -> None:
         assert row.tolist() == alone.fractions.tolist()
 
 
+def test_each_individual_meets_its_opponents_in_turn_on_the_shared_starts() -> None:
+    seeds = np.array([11, 12, 13, 14, 15], dtype=np.uint64)
+    individual, opponent, starts = episode_plan(2, 2, seeds)
+    assert individual.tolist() == [0] * 5 + [1] * 5
+    assert opponent.tolist() == [0, 1, 0, 1, 0] * 2
+    assert starts.tolist() == [11, 12, 13, 14, 15] * 2
+
+
+def test_fitness_is_the_mean_over_the_plans_episodes(tmp_path: Path) -> None:
+    """A generation's fitnesses, recomputed from the engine episode by episode."""
+    scenario = scenario_of({**ONE_SIDED, "gp": {**TINY["gp"], "generations": 1}})
+    coevolution = Coevolution(scenario, LocalBackend(scenario))
+    state = coevolution.start()
+    dog = load_controller("simple-dog", scenario)
+    seeds = episode_seeds(scenario.seed, scenario.episodes, generation_stream(0))
+    for individual in state.sheep[:3]:
+        sheep = coevolution.programs([str(individual)], "sheep")[0]
+        captured = [run_episodes_from(scenario, dog, sheep, seed) for seed in seeds]
+        assert individual.fitness.values[0] == pytest.approx(1 - np.mean(captured) / scenario.sheep.count, abs=1e-12)
+
+
+def run_episodes_from(scenario: Scenario, dog, sheep, seed: np.uint64) -> int:
+    """Sheep captured in the one episode of `seed`."""
+    return int(simulate(scenario, [dog], np.zeros(1, dtype=np.int64), np.array([seed]), sheep=[sheep]).captured[0])
+
+
 def test_sheep_score_one_minus_the_fixed_dogs_captures(tmp_path: Path) -> None:
     result = evolve(scenario_of(ONE_SIDED), tmp_path / "run")
     for row in result.logbook:
@@ -74,7 +101,7 @@ def test_sheep_score_one_minus_the_fixed_dogs_captures(tmp_path: Path) -> None:
 
 
 def test_the_opponents_are_the_champion_and_hall_of_fame_members() -> None:
-    scenario = scenario_of({**COEVOLVING, "coevolution": {"sheep_opponents": 3, "hall_of_fame": 4}})
+    scenario = scenario_of({**COEVOLVING, "episodes": 3, "coevolution": {"sheep_opponents": 3, "hall_of_fame": 4}})
     coevolution = Coevolution(scenario, LocalBackend(scenario))
     state = coevolution.start()
     for _ in range(5):
@@ -136,6 +163,7 @@ def test_a_dask_cluster_gives_the_local_coevolution() -> None:
         ({"mode": "sheep"}, "coevolution.dog: required with mode: sheep"),
         ({"sheep_opponents": 0}, "coevolution.sheep_opponents: must be >= 1"),
         ({"dog_opponents": 51}, "coevolution.dog_opponents: must be <= 50"),
+        ({"sheep_opponents": 3}, "coevolution.sheep_opponents: must be at most gp.population and episodes (2)"),
         ({"mode": "sheep", "dog": "missing.txt", "dog_opponents": 1}, "missing.txt: cannot read program"),
         ({"mode": "both", "dog": "simple-dog"}, "coevolution.dog: only with mode: sheep"),
         ({"opponents": 2}, "coevolution.opponents: unknown key"),

@@ -7,9 +7,10 @@ generation every dog meets `coevolution.sheep_opponents` sheep programs and ever
 program `coevolution.dog_opponents` dogs: the other side's champion of the previous
 generation (its fittest) and the rest drawn, without replacement, from its hall of fame,
 the champions of the `coevolution.hall_of_fame` generations before (in generation 0, drawn
-from the other side's initial population). Every pairing runs the generation's
-`scenario.episodes` starts, the same for every pairing of both sides. A dog's fitness is its
-mean captured fraction; a sheep program's is one minus its. With `mode: sheep` the dog side
+from the other side's initial population). Every individual of both sides plays the
+generation's `scenario.episodes` starts, the same for all, its e-th against opponent e mod
+(its opponents), so that it plays as many episodes as in a one-sided run (`episode_plan`).
+A dog's fitness is its mean captured fraction; a sheep program's is one minus its. With `mode: sheep` the dog side
 is the one fixed dog, never bred.
 
 All the randomness comes from one `random.Random` seeded with the run's seed, whose state
@@ -92,6 +93,19 @@ def pairing_fractions(
     episode_sheep = np.repeat(plan[:, 1], n)
     captured = backend.captured(list(dogs), episode_dog, np.tile(seeds, len(plan)), list(sheep), episode_sheep)
     return (captured / scenario.sheep.count).reshape(len(plan), n)
+
+
+def episode_plan(individuals: int, opponents: int, seeds: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Who meets whom on which start: individual i's e-th episode meets opponent e mod
+    `opponents` from `seeds[e]`, so every individual meets every opponent on the same starts
+    and on len(seeds) / opponents of them. Returns, per episode (individual-major), the
+    individual, the opponent and the seed."""
+    n = len(seeds)
+    return (
+        np.repeat(np.arange(individuals, dtype=np.int64), n),
+        np.tile(np.arange(n, dtype=np.int64) % opponents, individuals),
+        np.tile(seeds, individuals),
+    )
 
 
 class Coevolution:
@@ -178,11 +192,15 @@ class Coevolution:
         dogs = dog_programs + dog_opponents  # dog i < len(dog_programs) evolves; the rest are opponents
         flock = sheep_programs + sheep_opponents
         n_dogs, n_sheep = len(dog_programs), len(sheep_programs)
-        dog_pairs = [(i, n_sheep + j) for i in range(n_dogs) for j in range(len(sheep_opponents))]
-        sheep_pairs = [(n_dogs + i, j) for j in range(n_sheep) for i in range(len(dog_opponents))]
-        fractions = pairing_fractions(self.backend, self.scenario, dogs, flock, dog_pairs + sheep_pairs, seeds)
-        dog_fitness = fractions[: len(dog_pairs)].reshape(n_dogs, -1).mean(axis=1) if n_dogs else np.empty(0)
-        sheep_fitness = 1.0 - fractions[len(dog_pairs) :].reshape(n_sheep, -1).mean(axis=1)
+        dog_side = episode_plan(n_dogs, len(sheep_opponents), seeds)
+        sheep_side = episode_plan(n_sheep, len(dog_opponents), seeds)
+        episode_dog = np.concatenate([dog_side[0], n_dogs + sheep_side[1]])
+        episode_sheep = np.concatenate([n_sheep + dog_side[1], sheep_side[0]])
+        starts = np.concatenate([dog_side[2], sheep_side[2]])
+        captured = self.backend.captured(dogs, episode_dog, starts, flock, episode_sheep)
+        fractions = captured / self.scenario.sheep.count
+        dog_fitness = fractions[: len(dog_side[0])].reshape(n_dogs, -1).mean(axis=1) if n_dogs else np.empty(0)
+        sheep_fitness = 1.0 - fractions[len(dog_side[0]) :].reshape(n_sheep, -1).mean(axis=1)
         row: dict[str, float] = {"generation": state.generation}
         for side, population, fitness in (("dog", state.dogs, dog_fitness), ("sheep", state.sheep, sheep_fitness)):
             for individual, value in zip(population, fitness):

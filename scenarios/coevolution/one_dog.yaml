@@ -2,8 +2,8 @@
 # (scenarios/one_dog.yaml) with a population of sheep programs beside the dogs'
 # (docs/world.md#sheep-program). Every dog meets the previous generation's champion sheep
 # program and one from the sheep's hall of fame, and every sheep program the champion dog
-# and one from the dogs' hall of fame, on the generation's shared starts; a dog scores the
-# captured fraction, a sheep program one minus it.
+# and one from the dogs' hall of fame, in turn on the generation's shared starts (5 each);
+# a dog scores the captured fraction, a sheep program one minus it.
 # The section is new as a whole, so each of its keys counts as changed:
 # changes: coevolution.mode, coevolution.dog, coevolution.sheep_opponents, coevolution.dog_opponents, coevolution.hall_of_fame, coevolution.ciao_every, coevolution.ciao_episodes
 extends: ../one_dog.yaml

@@ -385,8 +385,14 @@ class Scenario(_Strict):
                 raise _KeyedValueError("gp.selection", "lexicase compares episodes; coevolution selects by tournament")
             if self.gp.islands > 1:
                 raise _KeyedValueError("gp.islands", "coevolution runs one population a side: give 1")
-            if self.gp.population < max(self.coevolution.sheep_opponents, self.coevolution.dog_opponents):
-                raise _KeyedValueError("coevolution", "sheep_opponents and dog_opponents must be at most gp.population")
+            for key in ("sheep_opponents", "dog_opponents"):
+                most = min(self.gp.population, self.episodes)
+                if getattr(self.coevolution, key) > most:
+                    raise _KeyedValueError(
+                        f"coevolution.{key}",
+                        f"must be at most gp.population and episodes ({most}): each individual meets its "
+                        "opponents in turn on the generation's episodes",
+                    )
         return self
 
     @property
