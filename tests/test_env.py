@@ -93,6 +93,26 @@ def test_simple_dog_through_the_environment_is_the_engine(engine: str, episodes:
     assert returns == pytest.approx([n / scenario.sheep.count for n in expected], abs=1e-12)
 
 
+@pytest.mark.parametrize(("engine", "episodes"), [("kernel", 4), ("pymunk", 2)])
+def test_the_environment_runs_a_sheep_program_as_the_engine_does(engine: str, episodes: int, tmp_path) -> None:
+    flee = tmp_path / "sheep.txt"
+    flee.write_text("pair(neg(ndog_x), neg(ndog_y))", encoding="utf-8")
+    env = HerdingEnv(ONE_DOG, engine=engine, sheep=str(flee))
+    program = load_controller("simple-dog", env.scenario)
+    captured, _ = play(env, ProgramPolicy(program, env.scenario), 3, episodes)
+    sheep = env.sheep
+    expected = run_episodes(env.scenario, program, episodes, seed=3, engine=engine, sheep=sheep).captured.tolist()
+    assert captured == expected
+    assert expected != run_episodes(env.scenario, program, episodes, seed=3, engine=engine).captured.tolist()
+
+
+def test_a_sheep_program_that_cannot_be_read_is_refused_in_one_line(tmp_path) -> None:
+    bad = tmp_path / "sheep.txt"
+    bad.write_text("pair(nfs_x, 1.0)", encoding="utf-8")
+    with pytest.raises(HerdingEnvError, match=r"^sheep: .*sheep.txt: unknown name 'nfs_x'"):
+        HerdingEnv(ONE_DOG, sheep=str(bad))
+
+
 def test_the_vector_environment_is_the_engine() -> None:
     n = 6
     envs = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="vector_entry_point", scenario=THREE_DOGS)

@@ -35,6 +35,9 @@ from gymnasium.vector.utils import batch_space
 from pettingzoo import ParallelEnv
 
 from ..analysis.ranges import feature_ranges
+from ..controllers.kinds import Controller
+from ..controllers.loading import load_sheep
+from ..controllers.program import ProgramError
 from ..engines.batch import (
     NO_SHAPING,
     EpisodeBatch,
@@ -94,6 +97,17 @@ def _widened(low: np.ndarray, high: np.ndarray) -> spaces.Box:
     and that rounding may pass by a unit in the last place (a velocity after the speed cap)."""
     slack = 1e-9 * np.maximum(1.0, np.maximum(np.abs(low), np.abs(high)))
     return spaces.Box(low - slack, high + slack, dtype=np.float64)
+
+
+def as_sheep(sheep: str | Controller | None) -> Controller | None:
+    """The sheep controller an environment's `sheep` names: None or `paper` (the paper's
+    sheep), a sheep-program file, or a sheep controller; HerdingEnvError if it cannot be read."""
+    if sheep is None or not isinstance(sheep, str):
+        return sheep
+    try:
+        return load_sheep(sheep)
+    except ProgramError as error:
+        raise HerdingEnvError(f"sheep: {error}") from None
 
 
 class Reward:
@@ -231,9 +245,11 @@ class _KernelRun:
     """One episode on the batch engine's arrays (an EpisodeBatch of one): the forces checked
     and the step taken, with the potential if shaping, in one compiled call."""
 
-    def __init__(self, scenario: Scenario, seed: np.uint64, shaping: np.ndarray) -> None:
+    def __init__(
+        self, scenario: Scenario, seed: np.uint64, shaping: np.ndarray, sheep: Controller | None = None
+    ) -> None:
         self.world = build_world(scenario)
-        self.batch = EpisodeBatch.allocate(self.world, 1)
+        self.batch = EpisodeBatch.allocate(self.world, 1, sheep)
         self.shaping = shaping
         reset(self.world, self.batch, np.zeros(1, dtype=np.int64), np.array([seed], dtype=np.uint64), shaping)
         b = self.batch
@@ -255,13 +271,15 @@ class _KernelRun:
 class _PymunkRun:
     """One episode in a pymunk space (the pymunk engine's step)."""
 
-    def __init__(self, scenario: Scenario, seed: np.uint64, shaping: np.ndarray) -> None:
+    def __init__(
+        self, scenario: Scenario, seed: np.uint64, shaping: np.ndarray, sheep: Controller | None = None
+    ) -> None:
         from ..engines.pymunk_engine import PymunkEpisode
 
         self.shaping, self.potential = shaping, np.zeros(1)
         self.world = world = build_world(scenario)
         self.captured_at = np.full(world.sheep, -1, dtype=np.int64)
-        self.episode = episode = PymunkEpisode(scenario, world, seed, self.captured_at)
+        self.episode = episode = PymunkEpisode(scenario, world, seed, self.captured_at, sheep)
         self.dogs, self.dog_velocity, self.sheep = episode.dogs, episode.dog_velocity, episode.sheep
         self.sheep_velocity, self.free = episode.sheep_velocity, episode.free
         self.features = np.empty((world.dogs, world.feature_count))
@@ -322,13 +340,17 @@ class HerdingEnv(gym.Env):
         reward: str = "captured",
         gamma: float = DEFAULT_GAMMA,
         dog_weight: float = DOG_WEIGHT,
+        sheep: str | Controller | None = None,
     ) -> None:
         """`scenario`: a file, plain data or a Scenario; `engine`: kernel or pymunk (default
         the scenario's); `render_mode`: rgb_array (a frame like `evolution.render`'s) or rerun
         (every episode played is written to the Rerun file `recording`, default
         `<scenario name>-env.rrd`, on `close`); `reward`: captured or shaped, with the
-        shaping's discount `gamma` (the learner's) and its dog term's weight `dog_weight`."""
+        shaping's discount `gamma` (the learner's) and its dog term's weight `dog_weight`;
+        `sheep`: the sheep, a sheep-program file or controller (docs/world.md#sheep-program;
+        default: the paper's)."""
         self.scenario = as_scenario(scenario)
+        self.sheep = as_sheep(sheep)
         self.layout = Layout(self.scenario, observation)
         self.reward = Reward(self.scenario, reward, gamma, dog_weight)
         self.engine = _choice("engine", engine or self.scenario.engine, ENGINES)
@@ -358,7 +380,7 @@ class HerdingEnv(gym.Env):
         if self._history is not None and self._run is not None:
             self._history.finish(self._run.captured_at)
         self._run = (_KernelRun if self.engine == "kernel" else _PymunkRun)(
-            self.scenario, episode_seed, self.reward.shaping
+            self.scenario, episode_seed, self.reward.shaping, self.sheep
         )
         self._frame, self._captured, self._episode_seed = 0, 0, int(episode_seed)
         self._potential = self._run.potential.item()
@@ -451,6 +473,7 @@ class HerdingVectorEnv(VectorEnv):
         reward: str = "captured",
         gamma: float = DEFAULT_GAMMA,
         dog_weight: float = DOG_WEIGHT,
+        sheep: str | Controller | None = None,
     ) -> None:
         """As HerdingEnv, on the kernel engine only: pymunk steps one episode at a time."""
         if not isinstance(num_envs, int) or num_envs < 1:
@@ -468,7 +491,7 @@ class HerdingVectorEnv(VectorEnv):
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)
         self.world = build_world(self.scenario)
-        self.batch = EpisodeBatch.allocate(self.world, num_envs)
+        self.batch = EpisodeBatch.allocate(self.world, num_envs, as_sheep(sheep))
         self._seeds = EpisodeSeeds(self.scenario.seed)
         self._sheep, self._steps = self.scenario.sheep.count, self.scenario.simulation.steps
 
@@ -525,12 +548,13 @@ class HerdingParallelEnv(ParallelEnv):
         reward: str = "captured",
         gamma: float = DEFAULT_GAMMA,
         dog_weight: float = DOG_WEIGHT,
+        sheep: str | Controller | None = None,
     ) -> None:
         """As HerdingEnv, with `features` or `normalised` observations."""
         if observation == "state":
             raise HerdingEnvError("observation: each agent observes its own features (features or normalised)")
         self.env = HerdingEnv(
-            scenario, observation, engine, render_mode, reward=reward, gamma=gamma, dog_weight=dog_weight
+            scenario, observation, engine, render_mode, reward=reward, gamma=gamma, dog_weight=dog_weight, sheep=sheep
         )
         self.render_mode = render_mode
         self.possible_agents = [f"dog_{d}" for d in range(self.env.scenario.dogs.count)]
