@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from helpers import TINY, untimed, write_scenario
 
-from evolution import evolve, run
+from evolution import evolve, run, sweep
 from evolution.cli import run_command
 from evolution.gp.coevolution import Coevolution, episode_plan, pairing_fractions
 from evolution.gp.fitness import DaskBackend, LocalBackend
@@ -178,4 +178,16 @@ def test_bad_coevolution_input_is_one_line_and_exit_2(
     assert caught.value.code == 2
     error = capsys.readouterr().err
     assert error.startswith("error: ") and message in error and error.count("\n") == 1, error
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_sweep_of_a_coevolution_scenario_is_refused_in_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = write_scenario(tmp_path, COEVOLVING)
+    with pytest.raises(SystemExit) as caught:
+        run_command(sweep.main, [str(path), "--seeds", "0-1", "--out", str(tmp_path / "out")])
+    assert caught.value.code == 2
+    error = capsys.readouterr().err
+    assert error.startswith("error: tiny: a coevolution scenario is not swept yet") and error.count("\n") == 1
     assert not (tmp_path / "out").exists()

@@ -301,7 +301,13 @@ def run_sweep(
 ) -> SweepOutcome:
     """Evolve `scenario` once per seed into `out` (here, or on the Dask scheduler at `dask`),
     then write sweep.csv, sweep.json and sweep.png. RunError for a folder that already holds
-    a sweep unless `resume`; RunInterrupted on Ctrl-C, after saving what the runs had."""
+    a sweep unless `resume`, or for a coevolution scenario (not swept yet: run each seed with
+    `evolution.run --seed`); RunInterrupted on Ctrl-C, after saving what the runs had."""
+    if scenario.coevolution is not None:
+        raise RunError(
+            f"{scenario.name}: a coevolution scenario is not swept yet; run each seed with "
+            "python -m evolution.run SCENARIO --seed S"
+        )
     check_writable(out, folder=True)
     started = (out / "sweep.json").exists() or any(holds_run(out / f"seed-{seed}") for seed in seeds)
     if started and not resume:
