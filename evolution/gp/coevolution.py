@@ -9,8 +9,8 @@ generation (its fittest) and the rest drawn, without replacement, from its hall 
 the champions of the `coevolution.hall_of_fame` generations before (in generation 0, drawn
 from the other side's initial population). Every individual of both sides plays the
 generation's `scenario.episodes` starts, the same for all, its e-th against opponent e mod
-(its opponents), so that it plays as many episodes as in a one-sided run (`episode_plan`).
-A dog's fitness is its mean captured fraction; a sheep program's is one minus its. With `mode: sheep` the dog side
+(its opponents), so that it plays as many episodes as in a one-sided run (`episode_plan`);
+identical programs run once (`distinct`). A dog's fitness is its mean captured fraction; a sheep program's is one minus its. With `mode: sheep` the dog side
 is the one fixed dog, never bred.
 
 All the randomness comes from one `random.Random` seeded with the run's seed, whose state
@@ -29,6 +29,7 @@ from deap import tools
 
 from shepherd_pymunk.controllers.kinds import Controller
 from shepherd_pymunk.controllers.loading import load_controller
+from shepherd_pymunk.controllers.program import Program
 from shepherd_pymunk.scenario.schema import Coevolution as Settings
 from shepherd_pymunk.scenario.schema import Scenario
 from shepherd_pymunk.world.rng import episode_seeds
@@ -93,6 +94,21 @@ def pairing_fractions(
     episode_sheep = np.repeat(plan[:, 1], n)
     captured = backend.captured(list(dogs), episode_dog, np.tile(seeds, len(plan)), list(sheep), episode_sheep)
     return (captured / scenario.sheep.count).reshape(len(plan), n)
+
+
+def distinct(programs: Iterable[Program]) -> tuple[list[Program], np.ndarray]:
+    """Each distinct program once (by text, in first-seen order), and for each program the
+    row of its distinct one: identical programs on the same episodes score the same, so they
+    run once (as in a one-sided run with shared episodes)."""
+    rows: dict[str, int] = {}
+    kept: list[Program] = []
+    index = []
+    for program in programs:
+        if program.text not in rows:
+            rows[program.text] = len(kept)
+            kept.append(program)
+        index.append(rows[program.text])
+    return kept, np.array(index, dtype=np.int64)
 
 
 def episode_plan(individuals: int, opponents: int, seeds: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -183,12 +199,13 @@ class Coevolution:
         if self.one_sided:
             assert self.fixed_dog is not None
             dog_opponents: list[Controller] = [self.fixed_dog]
-            dog_programs: list[Controller] = []
+            dog_programs: list[Program] = []
+            dog_rows = np.empty(0, dtype=np.int64)
         else:
             dog_opponents = self.programs(self.opponents(state, "dog", state.dogs, rng), "dog")
-            dog_programs = [encode(individual, self.languages["dog"]) for individual in state.dogs]
+            dog_programs, dog_rows = distinct(encode(individual, self.languages["dog"]) for individual in state.dogs)
         sheep_opponents = self.programs(self.opponents(state, "sheep", state.sheep, rng), "sheep")
-        sheep_programs = [encode(individual, self.languages["sheep"]) for individual in state.sheep]
+        sheep_programs, sheep_rows = distinct(encode(individual, self.languages["sheep"]) for individual in state.sheep)
         dogs = dog_programs + dog_opponents  # dog i < len(dog_programs) evolves; the rest are opponents
         flock = sheep_programs + sheep_opponents
         n_dogs, n_sheep = len(dog_programs), len(sheep_programs)
@@ -199,8 +216,10 @@ class Coevolution:
         starts = np.concatenate([dog_side[2], sheep_side[2]])
         captured = self.backend.captured(dogs, episode_dog, starts, flock, episode_sheep)
         fractions = captured / self.scenario.sheep.count
-        dog_fitness = fractions[: len(dog_side[0])].reshape(n_dogs, -1).mean(axis=1) if n_dogs else np.empty(0)
-        sheep_fitness = 1.0 - fractions[len(dog_side[0]) :].reshape(n_sheep, -1).mean(axis=1)
+        dog_fitness = (
+            fractions[: len(dog_side[0])].reshape(n_dogs, -1).mean(axis=1)[dog_rows] if n_dogs else np.empty(0)
+        )
+        sheep_fitness = 1.0 - fractions[len(dog_side[0]) :].reshape(n_sheep, -1).mean(axis=1)[sheep_rows]
         row: dict[str, float] = {"generation": state.generation}
         for side, population, fitness in (("dog", state.dogs, dog_fitness), ("sheep", state.sheep, sheep_fitness)):
             for individual, value in zip(population, fitness):
