@@ -10,8 +10,9 @@ the champions of the `coevolution.hall_of_fame` generations before (in generatio
 from the other side's initial population). Every individual of both sides plays the
 generation's `scenario.episodes` starts, the same for all, its e-th against opponent e mod
 (its opponents), so that it plays as many episodes as in a one-sided run (`episode_plan`);
-identical programs run once (`distinct`). A dog's fitness is its mean captured fraction; a sheep program's is one minus its. With `mode: sheep` the dog side
-is the one fixed dog, never bred.
+identical programs run once (`distinct`). A dog's fitness is its mean captured fraction; a
+sheep program's is one minus its. With `mode: sheep` the dog side is the one fixed dog,
+never bred.
 
 All the randomness comes from one `random.Random` seeded with the run's seed, whose state
 the CoState carries, so a run resumed from any checkpoint continues exactly as it would have.
