@@ -21,6 +21,7 @@ from helpers import TINY, make_scenario, trace, untimed, write_scenario
 from evolution import sweep
 from evolution.cli import EXIT_INTERRUPTED, run_command
 from evolution.gp.algorithm import COLUMNS, Evolution, State
+from evolution.gp.coevolution import CoState
 from evolution.gp.fitness import DaskBackend, LocalBackend, generation_fitness, validation_fitness
 from evolution.gp.primitives import encode
 from evolution.gp.streams import generation_stream
@@ -51,6 +52,19 @@ ENDLESS = {
     "episodes": 4,
     "seed": 3,
     "gp": {"population": 30, "generations": 100_000, "final_episodes": 50, "validation_episodes": 20},
+}
+# The same endless run coevolving dogs and sheep programs (docs/world.md#coevolution).
+ENDLESS_COEVOLUTION = {**ENDLESS, "name": "endless_coevolution", "coevolution": {"ciao_every": 4, "ciao_episodes": 10}}
+# What a stopped and resumed run must share with an uninterrupted one, of each kind: the
+# scenario, the files that must be equal, the summary's final measure and the checkpoint's class.
+KINDS = {
+    "one-sided": (ENDLESS, ("best.txt", "halloffame.txt"), "best_fitness", State),
+    "coevolution": (
+        ENDLESS_COEVOLUTION,
+        ("best_dog.txt", "best_sheep.txt", "halloffame_dog.txt", "halloffame_sheep.txt", "ciao.csv", "master.csv"),
+        "dog_vs_best_sheep",
+        CoState,
+    ),
 }
 REPOSITORY = Path(__file__).resolve().parent.parent
 
@@ -211,9 +225,11 @@ def run_the_command(*args: str, env: dict[str, str] | None = None) -> subprocess
     return subprocess.run(command(*args), cwd=REPOSITORY, capture_output=True, text=True, timeout=120, env=env)
 
 
-def stop_midway(arguments: list[str], run: Path, signal_number: int) -> tuple[subprocess.CompletedProcess, int]:
+def stop_midway(
+    arguments: list[str], run: Path, signal_number: int, kind: type = State
+) -> tuple[subprocess.CompletedProcess, int]:
     """Start the command on an endless run, send `signal_number` once a checkpoint exists,
-    wait, and return the process and the latest generation its checkpoint holds."""
+    wait, and return the process and the latest generation its checkpoint (a `kind`) holds."""
     process = subprocess.Popen(
         command(*arguments), cwd=REPOSITORY, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
     )
@@ -224,44 +240,50 @@ def stop_midway(arguments: list[str], run: Path, signal_number: int) -> tuple[su
     stdout, stderr = process.communicate(timeout=300)
     assert not (run / "summary.json").exists()
     return subprocess.CompletedProcess(process.args, process.returncode, stdout, stderr), load_checkpoint(
-        run
+        run, kind
     ).generation
 
 
-def uninterrupted(folder: Path, generations: int) -> Path:
-    """The endless run's first `generations` generations, run without a stop, in `folder`."""
-    scenario = make_scenario(**ENDLESS).with_overrides(**{"gp.generations": generations})
+def uninterrupted(folder: Path, generations: int, data: dict = ENDLESS) -> Path:
+    """The endless run (of `data`)'s first `generations` generations, run without a stop, in `folder`."""
+    scenario = make_scenario(**data).with_overrides(**{"gp.generations": generations})
     return evolve_run(scenario, folder / f"uninterrupted-{generations}").run
 
 
-def assert_same_run(run: Path, reference: Path) -> None:
-    for name in ("best.txt", "halloffame.txt"):
+def assert_same_run(run: Path, reference: Path, kind: str = "one-sided") -> None:
+    _, names, measure, _ = KINDS[kind]
+    for name in names:
         assert (run / name).read_text() == (reference / name).read_text()
     rows, expected = (untimed(json.loads((path / "logbook.json").read_text())) for path in (run, reference))
     assert rows == expected
     summary, reference_summary = (json.loads((path / "summary.json").read_text()) for path in (run, reference))
-    assert summary["best_fitness"] == reference_summary["best_fitness"]
+    assert summary[measure] == reference_summary[measure]
 
 
 @pytest.mark.slow
-def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path: Path) -> None:
+@pytest.mark.parametrize("kind", KINDS)
+def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path: Path, kind: str) -> None:
+    data, _, _, state = KINDS[kind]
     run = tmp_path / "run"
-    _, saved = stop_midway([str(write_scenario(tmp_path, ENDLESS)), "--out", str(run), "--quiet"], run, signal.SIGKILL)
+    arguments = [str(write_scenario(tmp_path, data)), "--out", str(run), "--quiet"]
+    _, saved = stop_midway(arguments, run, signal.SIGKILL, state)
     generations = saved + 3
     assert main(["--resume", str(run), "--generations", str(generations), "--quiet"]) == 0
-    assert_same_run(run, uninterrupted(tmp_path, generations))
+    assert_same_run(run, uninterrupted(tmp_path, generations, data), kind)
 
 
 @pytest.mark.slow
-def test_ctrl_c_saves_and_says_how_to_resume(tmp_path: Path) -> None:
+@pytest.mark.parametrize("kind", KINDS)
+def test_ctrl_c_saves_and_says_how_to_resume(tmp_path: Path, kind: str) -> None:
+    data, _, _, state = KINDS[kind]
     run = tmp_path / "run"
-    scenario = write_scenario(tmp_path, ENDLESS)
-    stopped, saved = stop_midway([str(scenario), "--out", str(run)], run, signal.SIGINT)
+    scenario = write_scenario(tmp_path, data)
+    stopped, saved = stop_midway([str(scenario), "--out", str(run)], run, signal.SIGINT, state)
     assert stopped.returncode == EXIT_INTERRUPTED
     assert f"--resume {run}" in stopped.stderr and "Traceback" not in stopped.stderr
     generations = saved + 2
     assert main([str(scenario), "--out", str(run), "--resume", "--generations", str(generations), "--quiet"]) == 0
-    assert_same_run(run, uninterrupted(tmp_path, generations))
+    assert_same_run(run, uninterrupted(tmp_path, generations, data), kind)
 
 
 def test_an_interrupted_run_keeps_what_it_saved(tmp_path: Path) -> None:

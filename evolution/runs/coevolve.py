@@ -29,6 +29,7 @@ from ..gp.coevolution import COLUMNS, SIDES, CoCallback, Coevolution, CoState, p
 from ..gp.fitness import Backend
 from ..gp.primitives import Individual
 from ..gp.streams import FINAL_STREAM
+from .errors import RunInterrupted
 from .measures import ciao_table, recorded_generations, write_ciao, write_master
 from .progress import RunProgress
 from .recording import record_pair
@@ -86,9 +87,11 @@ class CoRun:
     def __init__(self, run: Path, scenario: Scenario, backend: Backend, state: CoState | None, quiet: bool) -> None:
         self.run, self.scenario, self.backend, self.state, self.quiet = run, scenario, backend, state, quiet
         self.coevolution = Coevolution(scenario, backend)
+        self.saved = -1 if state is None else state.generation
 
     def _save(self, state: CoState) -> None:
         save_checkpoint(self.run, state)
+        self.saved = state.generation
         write_logbook(self.run, state, COLUMNS)
         for side in SIDES:
             size = self.coevolution.settings.hall_of_fame
@@ -99,19 +102,22 @@ class CoRun:
         scenario, state = self.scenario, self.state
         shown = "sheep" if self.coevolution.one_sided else "dog"
         done = 0 if state is None else state.generation + 1
-        with RunProgress(scenario.gp.generations, done, self.quiet) as progress:
-            progress.message(
-                f"{'resuming' if state else 'coevolving'} {scenario.name} (seed {scenario.seed}) in {self.run}"
-            )
+        try:
+            with RunProgress(scenario.gp.generations, done, self.quiet) as progress:
+                progress.message(
+                    f"{'resuming' if state else 'coevolving'} {scenario.name} (seed {scenario.seed}) in {self.run}"
+                )
 
-            def show(current: CoState) -> None:
-                population = current.sheep if shown == "sheep" else current.dogs
-                best = max(population, key=lambda individual: individual.fitness.values[0])
-                progress(_Shown(current, shown, best))  # type: ignore[arg-type]
+                def show(current: CoState) -> None:
+                    population = current.sheep if shown == "sheep" else current.dogs
+                    best = max(population, key=lambda individual: individual.fitness.values[0])
+                    progress(_Shown(current, shown, best))  # type: ignore[arg-type]
 
-            state = self.coevolution.run(state, [self._save, *on_generation, show])
-            progress.message("measuring the final pair and the champions' CIAO table")
-            return self._finish(state)
+                state = self.coevolution.run(state, [self._save, *on_generation, show])
+                progress.message("measuring the final pair and the champions' CIAO table")
+                return self._finish(state)
+        except KeyboardInterrupt:
+            raise RunInterrupted(self.run, self.saved) from None
 
     def _controllers(self, state: CoState, side: str, generations: list[int]) -> list[Controller]:
         """The champions of `side` of those generations, as the engines run them."""

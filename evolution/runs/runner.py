@@ -33,7 +33,7 @@ from ..gp.operators import Breeding, node_depths
 from ..gp.primitives import Individual, encode
 from .cluster import connect
 from .coevolve import CoRun
-from .errors import RunError
+from .errors import RunError, RunInterrupted
 from .progress import RunProgress
 from .recording import RunRecording
 from .rundir import (
@@ -125,16 +125,6 @@ class RunResult:
     def fitness(self) -> Measurement:
         """The best program's fitness over gp.final_episodes fresh episodes."""
         return self.summary.best_fitness
-
-
-class RunInterrupted(KeyboardInterrupt):
-    """A run stopped by Ctrl-C after saving what it had: `generation` is the latest saved
-    generation (-1 if none), and `run` can be resumed."""
-
-    def __init__(self, run: Path, generation: int) -> None:
-        super().__init__(f"interrupted: {run}")
-        self.run = run
-        self.generation = generation
 
 
 def default_run_directory(scenario: Scenario) -> Path:
