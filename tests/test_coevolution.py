@@ -129,6 +129,10 @@ def test_a_run_writes_its_measures(tmp_path: Path) -> None:
         master = list(csv.DictReader(handle))
     np.testing.assert_allclose([float(row["dog"]) for row in master], result.ciao.mean(axis=1), atol=1e-6)
     np.testing.assert_allclose([float(row["sheep"]) for row in master], 1 - result.ciao.mean(axis=0), atol=1e-6)
+    # generations 0, 1, 2: the first quarter is generation 0, the last generation 2
+    quarters = json.loads((folder / "summary.json").read_text(encoding="utf-8"))["master_quarters"]
+    assert quarters["dog"] == pytest.approx([result.ciao[0].mean(), result.ciao[2].mean()])
+    assert quarters["sheep"] == pytest.approx([1 - result.ciao[:, 0].mean(), 1 - result.ciao[:, 2].mean()])
 
 
 @pytest.mark.usefixtures("all_threads")

@@ -30,7 +30,7 @@ from ..gp.fitness import Backend
 from ..gp.primitives import Individual
 from ..gp.streams import FINAL_STREAM
 from .errors import RunInterrupted
-from .measures import ciao_table, recorded_generations, write_ciao, write_master
+from .measures import ciao_table, quarter_means, recorded_generations, write_ciao, write_master
 from .progress import RunProgress
 from .recording import record_pair
 from .rundir import save_checkpoint, write_logbook, write_summary
@@ -57,6 +57,9 @@ class CoSummary:
     dog_vs_best_sheep: tuple[float, float]
     final_episodes: int
     ciao_generations: list[int]
+    # Each side's mean master-tournament score over its champions of the first quarter of the
+    # generations and of the last quarter (measures.quarter_means): the last above the first is progress.
+    master_quarters: dict[str, tuple[float, float]]
     ciao_episodes: int
     seconds: float
     versions: dict[str, str | None]
@@ -163,6 +166,7 @@ class CoRun:
             dog_vs_best_sheep=(float(final[1].mean()), standard_error(final[1])),
             final_episodes=len(seeds),
             ciao_generations=generations,
+            master_quarters=quarter_means(generations, table),
             ciao_episodes=settings.ciao_episodes,
             seconds=state.seconds,
             versions=versions(),

@@ -56,6 +56,17 @@ def master_scores(table: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return table.mean(axis=1), 1.0 - table.mean(axis=0)
 
 
+def quarter_means(generations: Sequence[int], table: np.ndarray) -> dict[str, tuple[float, float]]:
+    """For each side, the mean master-tournament score of the champions of the first quarter
+    of the run's generations (generation <= last / 4) and of the last quarter (>= 3 last / 4):
+    whether the side made progress against every recorded opponent."""
+    last = generations[-1]
+    first = [i for i, g in enumerate(generations) if 4 * g <= last]
+    final = [i for i, g in enumerate(generations) if 4 * g >= 3 * last]
+    scores = dict(zip(("dog", "sheep"), master_scores(table)))
+    return {side: (float(s[first].mean()), float(s[final].mean())) for side, s in scores.items()}
+
+
 def _csv(header: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
     text = io.StringIO()
     writer = csv.writer(text, lineterminator="\n")
