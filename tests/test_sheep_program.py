@@ -5,16 +5,25 @@ stepped batch (step.world_step) against the kernel, and the programs refused."""
 from __future__ import annotations
 
 import math
+import random
 from pathlib import Path
 
 import numpy as np
 import pytest
 from helpers import make_scenario, rng
 
-from shepherd_pymunk.controllers.forces import capped, controls_workspace, dog_forces, sheep_controller_forces
+from evolution.gp.operators import grown_tree
+from evolution.gp.primitives import encode, language
+from shepherd_pymunk.controllers.forces import (
+    capped,
+    controls_workspace,
+    dog_forces,
+    sheep_controller_forces,
+    sheep_workspace,
+)
 from shepherd_pymunk.controllers.kinds import PAPER_SHEEP, PROGRAM, SHEEP_PROGRAM, STROMBOM, PaperSheep
 from shepherd_pymunk.controllers.loading import load_controller, load_sheep, program_from_text, sheep_program_from_text
-from shepherd_pymunk.controllers.program import ProgramError, SheepProgram
+from shepherd_pymunk.controllers.program import ProgramError, SheepProgram, evaluate, evaluate_lanes
 from shepherd_pymunk.engines.batch import EpisodeBatch, reset, step
 from shepherd_pymunk.engines.simulate import run_episodes, simulate
 from shepherd_pymunk.scenario.features import enabled_features, feature_bounds, sheep_feature_names
@@ -85,7 +94,7 @@ def dispatched(kind: int, text: str, max_force: float = 0.5) -> np.ndarray:
     c = world_constants(make_scenario(dogs={"count": 2}, sheep_program={"max_force": max_force}))
     program = sheep_program_from_text(text)
     out = np.ones((3, 2))
-    workspace = controls_workspace(8, program.stack_size)
+    workspace = sheep_workspace(3, 8, program.stack_size, len(program.code))
     sheep_controller_forces(kind, c, program.code, program.code_args, SHEEP, FREE, DOGS, rng(1), out, workspace)
     return out
 
@@ -253,3 +262,27 @@ def test_bad_sheep_program_settings_are_refused(data: dict, message: str) -> Non
 
     with pytest.raises(ScenarioError, match=message):
         make_scenario(**data)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_the_lanes_evaluate_each_sheep_as_the_program_does(seed: int) -> None:
+    """evaluate_lanes, every sheep at once, gives each lane what `evaluate` gives it alone,
+    bit for bit, for random programs of the sheep's language (qifs nested, lanes disagreeing)."""
+    scenario = make_scenario()
+    lang = language(scenario, "sheep")
+    draw = random.Random(seed)
+    values = np.random.default_rng(seed)
+    for _ in range(20):
+        program = encode(grown_tree(lang, draw, 8, 0.3), lang)
+        n = 20
+        features = values.uniform(-100.0, 100.0, (n, 8))
+        features[::3, 2] = features[::3, 3]  # some comparisons tie
+        workspace = sheep_workspace(n, 8, program.stack_size, len(program.code))
+        lanes = workspace[0]
+        lanes[:] = features
+        _, stack, active, other, saved, marks, _ = workspace
+        evaluate_lanes(program.code, program.code_args, lanes, n, stack, active, other, saved, marks, rng(1))
+        alone = np.empty(program.stack_size)
+        for lane in range(n):
+            expected = evaluate(program.code, program.code_args, features[lane], alone, rng(1))
+            assert np.array_equal([stack[0, lane], stack[1, lane]], expected, equal_nan=True), program.text

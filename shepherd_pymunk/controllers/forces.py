@@ -12,7 +12,7 @@ from ..world.compiled import episode, rule
 from ..world.geometry import SHEEP_MAX_FORCE
 from ..world.rules import dog_features, flock_centre, sheep_features
 from .kinds import SHEEP_PROGRAM, STROMBOM
-from .program import evaluate
+from .program import evaluate, evaluate_lanes
 from .strombom import strombom_force
 
 
@@ -101,6 +101,23 @@ def capped(fx: float, fy: float, cap: float) -> tuple[float, float]:
     return fx, fy
 
 
+@episode
+def sheep_workspace(n_sheep: int, n_features: int, stack_size: int, code_length: int) -> tuple:
+    """The scratch arrays `sheep_program_forces` needs for `n_sheep` sheep and a sheep program
+    of `code_length` compiled instructions and `stack_size` stack (`evaluate_lanes`'s, every
+    sheep a lane, and the lanes' sheep)."""
+    levels = code_length + 1  # a qif nests in fewer levels than the code has instructions
+    return (
+        np.empty((n_sheep, n_features)),
+        np.empty((stack_size, n_sheep)),
+        np.empty((levels + 1, n_sheep), dtype=np.bool_),
+        np.empty((levels, n_sheep), dtype=np.bool_),
+        np.empty((levels, n_sheep)),
+        np.empty((levels, 2), dtype=np.int64),
+        np.empty(n_sheep, dtype=np.int64),
+    )
+
+
 @rule
 def sheep_program_forces(
     c: np.ndarray,
@@ -111,40 +128,29 @@ def sheep_program_forces(
     dogs: np.ndarray,
     rng_state: np.ndarray,
     out: np.ndarray,
-    workspace: tuple[np.ndarray, np.ndarray],
+    workspace: tuple,
 ) -> None:
-    """The end of step 3 with a sheep program: for every free sheep in index order, the program's
-    force on that sheep's features (`rules.sheep_features`, from the positions at the start
-    of the step), `capped` at `sheep_program.max_force`, added to its force in `out`. Noise
-    leaves draw from `rng_state`. `workspace` comes from `controls_workspace(sheep feature
-    count, the program's stack size)`."""
+    """The end of step 3 with a sheep program: for every free sheep, the program's force on
+    that sheep's features (`rules.sheep_features`, from the positions at the start of the
+    step), `capped` at `sheep_program.max_force`, added to its force in `out`. The free
+    sheep are the lanes of one `evaluate_lanes`, in index order (a noise leaf draws from
+    `rng_state` for each sheep that evaluates it, in that order). `workspace` comes from
+    `sheep_workspace`."""
+    features, stack, active, other, saved, marks, lanes = workspace
     centre = flock_centre(sheep, free)
+    n = 0
     for s in range(sheep.shape[0]):
         if free[s]:
-            fx, fy = sheep_program_force(c, code, code_args, s, sheep, dogs, centre, rng_state, workspace)
-            out[s, 0] += fx
-            out[s, 1] += fy
-
-
-@rule
-def sheep_program_force(
-    c: np.ndarray,
-    code: np.ndarray,
-    code_args: np.ndarray,
-    s: int,
-    sheep: np.ndarray,
-    dogs: np.ndarray,
-    centre: tuple[float, float],
-    rng_state: np.ndarray,
-    workspace: tuple[np.ndarray, np.ndarray],
-) -> tuple[float, float]:
-    """The force a sheep program adds to sheep `s`: the program on its features
-    (`rules.sheep_features`, `centre` the free sheep's mean), `capped` at
-    `sheep_program.max_force`."""
-    features, stack = workspace
-    sheep_features(c, s, sheep, dogs, centre, features)
-    fx, fy = evaluate(code, code_args, features, stack, rng_state)
-    return capped(fx, fy, c[SHEEP_MAX_FORCE])
+            sheep_features(c, s, sheep, dogs, centre, features[n])
+            lanes[n] = s
+            n += 1
+    evaluate_lanes(code, code_args, features, n, stack, active, other, saved, marks, rng_state)
+    cap = c[SHEEP_MAX_FORCE]
+    for lane in range(n):
+        fx, fy = capped(stack[0, lane], stack[1, lane], cap)
+        s = lanes[lane]
+        out[s, 0] += fx
+        out[s, 1] += fy
 
 
 @rule
@@ -158,7 +164,7 @@ def sheep_controller_forces(
     dogs: np.ndarray,
     rng_state: np.ndarray,
     out: np.ndarray,
-    workspace: tuple[np.ndarray, np.ndarray],
+    workspace: tuple,
 ) -> None:
     """The end of step 3 for a sheep controller of any kind (`kinds`): a sheep program's
     `sheep_program_forces`; the paper's sheep add nothing."""

@@ -253,15 +253,110 @@ def evaluate(
             stack[top] = uniform(rng_state, -NOISE_HALF_WIDTH, NOISE_HALF_WIDTH)
             top += 1
         else:
-            a, b = stack[top - 2], stack[top - 1]
             top -= 1
-            if op == OP_ADD:
-                stack[top - 1] = a + b
-            elif op == OP_SUB:
-                stack[top - 1] = a - b
-            elif op == OP_MUL:
-                stack[top - 1] = a * b
-            else:
-                stack[top - 1] = a / b if b != 0.0 else 1.0
+            stack[top - 1] = binary(op, stack[top - 1], stack[top])
         at += 1
     return stack[0], stack[1]
+
+
+@rule
+def binary(op: int, a: float, b: float) -> float:
+    """The binary function `op` (add, sub, mul, or protected div: 1 for a zero divisor) of a and b."""
+    if op == OP_ADD:
+        return a + b
+    if op == OP_SUB:
+        return a - b
+    if op == OP_MUL:
+        return a * b
+    return a / b if b != 0.0 else 1.0
+
+
+@rule
+def evaluate_lanes(
+    code: np.ndarray,
+    code_args: np.ndarray,
+    features: np.ndarray,
+    n: int,
+    stack: np.ndarray,
+    active: np.ndarray,
+    other: np.ndarray,
+    saved: np.ndarray,
+    marks: np.ndarray,
+    rng_state: np.ndarray,
+) -> None:
+    """The program on `n` inputs at once (lanes): lane l reads `features[l]`, and its force
+    lands in stack[0, l], stack[1, l], bit for bit what `evaluate` gives it (docs/world.md#sheep-program).
+
+    Each operation runs once for every lane, so a program's dispatch is paid once for all of
+    them. A `qif` runs its c branch for the lanes whose a <= b and its d branch for the
+    others, either skipped when no lane takes it: lanes that do not take a branch compute it
+    too, on values they then drop (no operation traps). A noise leaf draws, in lane order, for
+    the lanes that evaluate it. Scratch: `stack` (stack size, n), and for the qifs nested at
+    most L deep (fewer than the code's length), `active` (L + 1, n) bool, `other` (L, n) bool,
+    `saved` (L, n) and `marks` (L, 2) int64.
+    """
+    for lane in range(n):
+        active[0, lane] = True
+    top = at = level = 0
+    while True:
+        while level > 0 and at == marks[level - 1, 0]:  # the innermost qif's d branch is done
+            level -= 1
+            for lane in range(n):  # the lanes that took c get its value back
+                if active[level, lane] and not other[level, lane]:
+                    stack[top - 1, lane] = saved[level, lane]
+        if at >= code.shape[0]:
+            break
+        op = code[at]
+        if op == OP_FEATURE:
+            index = int(code_args[at])
+            for lane in range(n):
+                stack[top, lane] = features[lane, index]
+            top += 1
+        elif op == OP_CONST:
+            value = code_args[at]
+            for lane in range(n):
+                stack[top, lane] = value
+            top += 1
+        elif op == OP_BRANCH:  # a qif: a and b are on the stack, c follows, then JUMP, then d
+            top -= 2
+            d_start = int(code_args[at])
+            marks[level, 0], marks[level, 1] = int(code_args[d_start - 1]), d_start
+            any_c = False
+            for lane in range(n):
+                takes_c = active[level, lane] and stack[top, lane] <= stack[top + 1, lane]
+                other[level, lane] = active[level, lane] and not takes_c
+                active[level + 1, lane] = takes_c
+                any_c = any_c or takes_c
+            level += 1
+            if not any_c:
+                for lane in range(n):
+                    active[level, lane] = other[level - 1, lane]
+                at = d_start
+                continue
+        elif op == OP_JUMP:  # the innermost qif's c branch is done
+            frame = level - 1
+            any_d = False
+            for lane in range(n):
+                saved[frame, lane] = stack[top - 1, lane]
+                active[level, lane] = other[frame, lane]
+                any_d = any_d or other[frame, lane]
+            if any_d:  # d's value goes where c's was
+                top -= 1
+                at = int(marks[frame, 1])
+            else:  # every lane took c: the qif is done
+                level -= 1
+                at = int(marks[frame, 0])
+            continue
+        elif op == OP_NEG:
+            for lane in range(n):
+                stack[top - 1, lane] = -stack[top - 1, lane]
+        elif op == OP_NOISE:
+            for lane in range(n):
+                draws = active[level, lane]
+                stack[top, lane] = uniform(rng_state, -NOISE_HALF_WIDTH, NOISE_HALF_WIDTH) if draws else 0.0
+            top += 1
+        else:
+            top -= 1
+            for lane in range(n):
+                stack[top - 1, lane] = binary(op, stack[top - 1, lane], stack[top, lane])
+        at += 1

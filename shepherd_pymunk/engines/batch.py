@@ -20,6 +20,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 from numba import prange
 
+from ..controllers.forces import sheep_workspace
 from ..controllers.kinds import Controller, PaperSheep
 from ..scenario.schema import Scenario
 from ..world.compiled import episode, kernel, rule
@@ -130,8 +131,14 @@ class EpisodeBatch:
     sheep_kind: np.ndarray  # int64 (1,): the sheep controller's kind (controllers.kinds)
     sheep_code: np.ndarray  # its code and arguments (`engine_arrays`)
     sheep_code_args: np.ndarray
-    sheep_features: np.ndarray  # scratch: (n, sheep feature count)
-    sheep_stack: np.ndarray  # scratch: (n, its stack size)
+    # Scratch: row e is episode e's `controllers.forces.sheep_workspace`.
+    sheep_features: np.ndarray
+    sheep_stack: np.ndarray
+    sheep_active: np.ndarray
+    sheep_other: np.ndarray
+    sheep_saved: np.ndarray
+    sheep_marks: np.ndarray
+    sheep_lanes: np.ndarray
 
     @classmethod
     def allocate(cls, world: World, n: int, sheep_controller: Controller | None = None) -> EpisodeBatch:
@@ -161,8 +168,10 @@ class EpisodeBatch:
             np.array([flock.kind], dtype=np.int64),
             np.ascontiguousarray(code, dtype=np.int8),
             np.ascontiguousarray(code_args, dtype=np.float64),
-            np.zeros((n, world.sheep_feature_count)),
-            np.zeros((n, flock.stack_size)),
+            *(
+                np.zeros((n, *array.shape), dtype=array.dtype)
+                for array in sheep_workspace(world.sheep, world.sheep_feature_count, flock.stack_size, len(code))
+            ),
         )
 
     def __post_init__(self) -> None:
@@ -202,6 +211,11 @@ def _reset_one(
     sheep_code_args,
     sheep_features,
     sheep_stack,
+    sheep_active,
+    sheep_other,
+    sheep_saved,
+    sheep_marks,
+    sheep_lanes,
 ):
     rng_state[e, 0] = seed
     spawn(c, rng_state[e], sheep[e], sheep_velocity[e], dogs[e], dog_velocity[e])
@@ -246,6 +260,11 @@ def _step_one(
     sheep_code_args,
     sheep_features,
     sheep_stack,
+    sheep_active,
+    sheep_other,
+    sheep_saved,
+    sheep_marks,
+    sheep_lanes,
 ):
     frame[e] += 1
     newly[e] = world_step(
@@ -261,7 +280,15 @@ def _step_one(
         sheep_force[e],
         (double[e], single[e]),
         (sheep_kind[0], sheep_code, sheep_code_args),
-        (sheep_features[e], sheep_stack[e]),
+        (
+            sheep_features[e],
+            sheep_stack[e],
+            sheep_active[e],
+            sheep_other[e],
+            sheep_saved[e],
+            sheep_marks[e],
+            sheep_lanes[e],
+        ),
         rng_state[e],
         captured_at[e],
         frame[e],

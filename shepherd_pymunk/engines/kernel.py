@@ -14,7 +14,7 @@ import time
 import numpy as np
 from numba import prange
 
-from ..controllers.forces import controls_workspace, dog_forces, sheep_program_forces, strombom_forces
+from ..controllers.forces import controls_workspace, dog_forces, sheep_program_forces, sheep_workspace, strombom_forces
 from ..controllers.kinds import SHEEP_PROGRAM, STROMBOM, ControllerBatch, PaperSheep
 from ..world.compiled import episode, kernel
 from ..world.geometry import V_DOG, V_SHEEP, World
@@ -59,7 +59,7 @@ def _episode(
     free = np.ones(n_sheep, dtype=np.bool_)
     all_dogs = np.ones(n_dogs, dtype=np.bool_)
     controls = controls_workspace(n_features, stack_size)
-    sheep_controls = controls_workspace(n_sheep_features, sheep_stack_size)
+    sheep_controls = sheep_workspace(n_sheep, n_sheep_features, sheep_stack_size, sheep_code.shape[0])
     dog_force = np.empty((n_dogs, 2))
     sheep_force = np.empty((n_sheep, 2))
     workspace = forces_workspace(n_sheep)  # captured_at comes from Trajectories.allocate: all -1

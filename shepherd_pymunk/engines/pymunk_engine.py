@@ -26,7 +26,7 @@ import numpy as np
 import pymunk
 from pymunk.batch import BodyFields, Buffer, get_space_bodies, set_space_bodies
 
-from ..controllers.forces import controller_forces, controls_workspace
+from ..controllers.forces import controller_forces, controls_workspace, sheep_workspace
 from ..controllers.kinds import Controller, PaperSheep
 from ..scenario.schema import Scenario, ScenarioError
 from ..world.compiled import rule
@@ -232,8 +232,11 @@ class PymunkEpisode:
         self._sheep_force = np.empty((n_sheep, 2))
         self._workspace = forces_workspace(n_sheep)
         sheep_controller = sheep_controller or PaperSheep()
-        self._sheep_controller = (sheep_controller.kind, *sheep_controller.engine_arrays())
-        self._sheep_workspace = controls_workspace(world.sheep_feature_count, sheep_controller.stack_size)
+        code, code_args = sheep_controller.engine_arrays()
+        self._sheep_controller = (sheep_controller.kind, code, code_args)
+        self._sheep_workspace = sheep_workspace(
+            n_sheep, world.sheep_feature_count, sheep_controller.stack_size, len(code)
+        )
         self.frame = 0
 
     def step(self, dog_force: np.ndarray) -> int:

@@ -36,7 +36,7 @@ def push(
     sheep_force: np.ndarray,
     workspace: tuple[np.ndarray, np.ndarray],
     sheep_controller: tuple[int, np.ndarray, np.ndarray],
-    sheep_workspace: tuple[np.ndarray, np.ndarray],
+    sheep_workspace: tuple,
     rng_state: np.ndarray,
 ) -> None:
     """Steps 3 and 4 given the dogs' forces: the force on every free sheep (the paper's,
@@ -44,7 +44,7 @@ def push(
     free sheep accelerated, v += F dt within its speed cap. `all_dogs` is all True,
     `sheep_force` scratch, `workspace` from `forces_workspace`; `sheep_controller` is
     (kind, code, code_args) of a sheep controller (`controllers.kinds`), and
-    `sheep_workspace` from `controls_workspace(sheep feature count, its stack size)`."""
+    `sheep_workspace` from `controllers.forces.sheep_workspace`."""
     sheep_forces(c, fences, sheep, free, dogs, sheep_force, workspace)
     kind, code, code_args = sheep_controller
     sheep_controller_forces(kind, c, code, code_args, sheep, free, dogs, rng_state, sheep_force, sheep_workspace)
@@ -83,7 +83,7 @@ def world_step(
     sheep_force: np.ndarray,
     workspace: tuple[np.ndarray, np.ndarray],
     sheep_controller: tuple[int, np.ndarray, np.ndarray],
-    sheep_workspace: tuple[np.ndarray, np.ndarray],
+    sheep_workspace: tuple,
     rng_state: np.ndarray,
     captured_at: np.ndarray,
     frame: int,

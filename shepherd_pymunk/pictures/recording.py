@@ -58,7 +58,7 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-from ..controllers.forces import controls_workspace, sheep_program_force
+from ..controllers.forces import sheep_program_forces, sheep_workspace
 from ..controllers.kinds import Controller
 from ..controllers.program import SheepProgram
 from ..controllers.strombom import MODES, Strombom, strombom_target
@@ -68,7 +68,7 @@ from ..scenario.features import feature_offsets
 from ..scenario.loading import dump_scenario
 from ..scenario.schema import Scenario
 from ..world.geometry import build_world, fence_segments
-from ..world.rules import dog_features, flock_centre
+from ..world.rules import dog_features
 from .palette import (
     CAPTURED_SHEEP,
     CENTRE_OF_MASS,
@@ -618,21 +618,27 @@ def sheep_force_track(
     scenario: Scenario, program: SheepProgram, trajectories: Trajectories, episode: int
 ) -> np.ndarray:
     """The capped force `program` adds to every sheep at every frame, float64 (frames,
-    sheep, 2), zero for a captured sheep: what `sheep_program_force` computes from that
+    sheep, 2), zero for a captured sheep: what `sheep_program_forces` adds from that
     frame's positions, i.e. what it adds next step. A noise leaf draws from a fresh stream,
     not the episode's (evolution never grows one)."""
-    c = build_world(scenario).constants
+    world = build_world(scenario)
     dogs, sheep = trajectories.dogs[episode], trajectories.sheep[episode]
     free = _free_track(trajectories, episode)
-    workspace = controls_workspace(build_world(scenario).sheep_feature_count, program.stack_size)
+    workspace = sheep_workspace(world.sheep, world.sheep_feature_count, program.stack_size, len(program.code))
     rng_state = np.zeros(1, dtype=np.uint64)
     forces = np.zeros(sheep.shape)
     for frame in range(trajectories.frames):
-        centre = flock_centre(sheep[frame], free[frame])
-        for s in np.flatnonzero(free[frame]):
-            forces[frame, s] = sheep_program_force(
-                c, program.code, program.code_args, int(s), sheep[frame], dogs[frame], centre, rng_state, workspace
-            )
+        sheep_program_forces(
+            world.constants,
+            program.code,
+            program.code_args,
+            sheep[frame],
+            free[frame],
+            dogs[frame],
+            rng_state,
+            forces[frame],
+            workspace,
+        )
     return forces
 
 
