@@ -1,5 +1,6 @@
 """`--sheep PROGRAM` in the commands: evaluate measures the dog against those sheep, explain
-explains a sheep program, and a sheep program that does not fit is one line and exit 2."""
+explains a sheep program, replay records its force, and a sheep program that does not fit
+is one line and exit 2."""
 
 from __future__ import annotations
 
@@ -7,8 +8,9 @@ import json
 from pathlib import Path
 
 import pytest
+from rerun.chunk import RrdReader
 
-from evolution import evaluate, explain
+from evolution import evaluate, explain, replay
 from evolution.cli import run_command
 from shepherd_pymunk.analysis.simplify import simplify
 from shepherd_pymunk.controllers.loading import load_controller, sheep_program_from_text
@@ -93,3 +95,22 @@ def test_a_sheep_program_that_does_not_fit_is_one_line_and_exit_2(
     error = capsys.readouterr().err
     assert error.startswith(f"error: {sheep}: {message}") and error.count("\n") == 1, error
     assert not (tmp_path / "out").exists()
+
+
+def test_replay_records_the_sheep_programs_force(files: tuple[Path, Path], tmp_path: Path) -> None:
+    scenario_path, sheep = files
+    out = tmp_path / "pair.rrd"
+    argv = [
+        str(scenario_path),
+        "--controller",
+        "simple-dog",
+        "--sheep",
+        str(sheep),
+        "--episodes",
+        "1",
+        "--out",
+        str(out),
+    ]
+    assert run(replay.main, argv) == 0
+    entities = {chunk.entity_path for chunk in RrdReader(out).stream().to_chunks()}
+    assert "/episode/0/sheep/program_force" in entities
