@@ -24,6 +24,11 @@ SHORT_YAML = "simulation: {steps: 300}\n"
 SHEEP = "pair(qif(ndog_x, 0.0, add(neg(ndog_x), mul(0.0, flock_x)), flock_x), sub(flock_y, mul(0.1, ndog_y)))"
 
 
+def arguments(scenario: Path, sheep: Path, *more: str) -> list[str]:
+    """SCENARIO --controller simple-dog --sheep SHEEP, then `more`."""
+    return [str(scenario), "--controller", "simple-dog", "--sheep", str(sheep), *more]
+
+
 def run(main, argv: list[str]) -> int:
     with pytest.raises(SystemExit) as exit_:
         run_command(main, argv)
@@ -40,7 +45,7 @@ def files(tmp_path: Path) -> tuple[Path, Path]:
 
 def test_evaluate_runs_the_dog_against_the_sheep(files: tuple[Path, Path], capsys: pytest.CaptureFixture[str]) -> None:
     scenario_path, sheep = files
-    argv = [str(scenario_path), "--controller", "simple-dog", "--sheep", str(sheep), "--episodes", "40", "--json"]
+    argv = arguments(scenario_path, sheep, "--episodes", "40", "--json")
     assert run(evaluate.main, argv) == 0
     report = json.loads(capsys.readouterr().out)
     scenario = load_scenario(scenario_path)
@@ -55,17 +60,7 @@ def test_explain_explains_a_sheep_program(
 ) -> None:
     scenario_path, sheep = files
     out = tmp_path / "out"
-    argv = [
-        str(scenario_path),
-        "--controller",
-        "simple-dog",
-        "--sheep",
-        str(sheep),
-        "--episodes",
-        "20",
-        "--out",
-        str(out),
-    ]
+    argv = arguments(scenario_path, sheep, "--episodes", "20", "--out", str(out))
     assert run(explain.main, argv) == 0
     printed = capsys.readouterr().out
     result = simplify(SHEEP, load_scenario(scenario_path), "sheep")
@@ -90,7 +85,7 @@ def test_a_sheep_program_that_does_not_fit_is_one_line_and_exit_2(
 ) -> None:
     scenario_path, sheep = files
     sheep.write_text(text, encoding="utf-8")
-    argv = [str(scenario_path), "--controller", "simple-dog", "--sheep", str(sheep), "--episodes", "5"]
+    argv = arguments(scenario_path, sheep, "--episodes", "5")
     assert run(main, [*argv, "--out", str(tmp_path / "out")] if main is explain.main else argv) == 2
     error = capsys.readouterr().err
     assert error.startswith(f"error: {sheep}: {message}") and error.count("\n") == 1, error
@@ -100,17 +95,7 @@ def test_a_sheep_program_that_does_not_fit_is_one_line_and_exit_2(
 def test_replay_records_the_sheep_programs_force(files: tuple[Path, Path], tmp_path: Path) -> None:
     scenario_path, sheep = files
     out = tmp_path / "pair.rrd"
-    argv = [
-        str(scenario_path),
-        "--controller",
-        "simple-dog",
-        "--sheep",
-        str(sheep),
-        "--episodes",
-        "1",
-        "--out",
-        str(out),
-    ]
+    argv = arguments(scenario_path, sheep, "--episodes", "1", "--out", str(out))
     assert run(replay.main, argv) == 0
     entities = {chunk.entity_path for chunk in RrdReader(out).stream().to_chunks()}
     assert "/episode/0/sheep/program_force" in entities
