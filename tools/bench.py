@@ -27,6 +27,7 @@ import statistics
 import tempfile
 import time
 from collections.abc import Callable, Sequence
+from functools import partial
 from pathlib import Path
 
 import numba
@@ -260,6 +261,20 @@ def bench_env(scenario: Scenario, repeats: int) -> None:
 FUTURE = REPOSITORY / "scenarios" / "future"
 
 
+def interleaved_cpu_ms(runs: dict[str, Callable[[int], object]], episodes: int, repeats: int) -> dict[str, float]:
+    """Each run's median CPU ms per episode over `repeats` calls of `run(episodes)`, the runs
+    taking turns in every repeat (after a warm-up call of 20 episodes each)."""
+    for run in runs.values():
+        run(20)  # compiled and warm
+    cpus: dict[str, list[float]] = {name: [] for name in runs}
+    for _ in range(repeats):
+        for name, run in runs.items():
+            cpu = time.process_time()
+            run(episodes)
+            cpus[name].append(1000 * (time.process_time() - cpu) / episodes)
+    return {name: statistics.median(values) for name, values in cpus.items()}
+
+
 def bench_worlds(scenario: Scenario, repeats: int) -> None:
     """CPU ms per episode on one thread of the one-dog worlds of scenarios/future/ and of
     the paper's, the worlds taking turns in every repeat (so that a busy spell of a shared
@@ -274,19 +289,10 @@ def bench_worlds(scenario: Scenario, repeats: int) -> None:
     numba.set_num_threads(1)
     print(f"worlds: CPU ms per episode, 1 thread, {episodes} episodes a call, median of {repeats}, interleaved")
     for name in ("rand-dog", "strombom"):
-        runs = {world: (s, load_controller(name, s)) for world, s in worlds.items()}
-        for s, controller in runs.values():
-            run_episodes(s, controller, 20, seed=3)  # compiled and warm
-        cpus: dict[str, list[float]] = {world: [] for world in runs}
-        for _ in range(repeats):
-            for world, (s, controller) in runs.items():
-                cpu = time.process_time()
-                run_episodes(s, controller, episodes, seed=3)
-                cpus[world].append(1000 * (time.process_time() - cpu) / episodes)
-        paper = statistics.median(cpus["paper"])
-        for world, values in cpus.items():
-            ms = statistics.median(values)
-            print(f"  {name:9s} {world:34s} {ms:.3f} ms/episode  x{ms / paper:.2f}")
+        runs = {world: partial(run_episodes, s, load_controller(name, s), seed=3) for world, s in worlds.items()}
+        medians = interleaved_cpu_ms(runs, episodes, repeats)
+        for world, ms in medians.items():
+            print(f"  {name:9s} {world:34s} {ms:.3f} ms/episode  x{ms / medians['paper']:.2f}")
     numba.set_num_threads(threads)
 
 
@@ -304,18 +310,10 @@ def bench_sheep(scenario: Scenario, repeats: int) -> None:
     print(f"  the sheep program: {len(flocks['sheep program'])} nodes")
     for name in ("rand-dog", "simple-dog"):
         dog = load_controller(name, scenario)
-        cpus: dict[str, list[float]] = {flock: [] for flock in flocks}
-        for flock in flocks.values():
-            run_episodes(scenario, dog, 20, seed=3, sheep=flock)  # compiled and warm
-        for _ in range(repeats):
-            for label, flock in flocks.items():
-                cpu = time.process_time()
-                run_episodes(scenario, dog, episodes, seed=3, sheep=flock)
-                cpus[label].append(1000 * (time.process_time() - cpu) / episodes)
-        paper = statistics.median(cpus["paper sheep"])
-        for label, values in cpus.items():
-            ms = statistics.median(values)
-            print(f"  {name:10s} {label:14s} {ms:.3f} ms/episode  x{ms / paper:.2f}")
+        runs = {label: partial(run_episodes, scenario, dog, seed=3, sheep=flock) for label, flock in flocks.items()}
+        medians = interleaved_cpu_ms(runs, episodes, repeats)
+        for label, ms in medians.items():
+            print(f"  {name:10s} {label:14s} {ms:.3f} ms/episode  x{ms / medians['paper sheep']:.2f}")
     numba.set_num_threads(threads)
 
 
