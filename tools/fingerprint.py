@@ -10,8 +10,9 @@ Each line hashes the positions, dog velocities and capture frames of a few recor
 plus the captured counts of many unrecorded ones (the kernel's fast path, which stops an
 episode once every sheep is penned), for one scenario, controller and engine. Evolved programs
 are read from the reproduction's committed results, so the lines cover the paper's worlds, the
-shipped scenarios, Strömbom, three dogs and the pymunk engine; short evolution runs cover the
-GP library, hashing their logbooks (times left out) and best programs.
+shipped scenarios, Strömbom, three dogs and the pymunk engine, and some against a sheep
+program (docs/world.md#sheep-program); short evolution runs cover the GP library, hashing their
+logbooks (times left out) and best programs, and a coevolution run its best pair and CIAO table.
 """
 
 from __future__ import annotations
@@ -25,6 +26,8 @@ import numpy as np
 
 from evolution import evolve
 from shepherd_pymunk import load_controller, load_scenario, run_episodes
+from shepherd_pymunk.controllers.kinds import Controller
+from shepherd_pymunk.controllers.loading import sheep_program_from_text
 
 REPOSITORY = Path(__file__).resolve().parent.parent
 REPRODUCTION = REPOSITORY / "docs" / "reproduction"
@@ -48,18 +51,36 @@ CONFIGURATIONS = (
 )
 
 
-def fingerprint(scenario_path: str, controller: str, engine: str, recorded: int, counted: int) -> str:
-    """The hash of `recorded` recorded episodes and `counted` counted ones of one configuration."""
+#: A sheep program (docs/world.md#sheep-program) that reads every sheep terminal, nested qifs
+#: whose sheep disagree, and forces above and below the cap: (scenario, controller, engine)
+#: configurations run against it.
+SHEEP_PROGRAM = (
+    "pair(qif(ndog_x, 0.0, sub(flock_x, mul(0.2, ndog_x)), qif(sheep_y, 50.0, entrance_x, neg(ndog_y))), "
+    "add(div(flock_y, ndog_y), qif(entrance_y, sheep_x, mul(0.01, ndog_y), 3.0)))"
+)
+SHEEP_CONFIGURATIONS = (
+    ("scenarios/one_dog.yaml", "docs/reproduction/one_dog_improved_best.txt", "kernel"),
+    ("scenarios/three_dogs.yaml", "docs/reproduction/three_dogs_improved_best.txt", "kernel"),
+    ("scenarios/paper/one_dog.yaml", "simple-dog", "pymunk"),
+)
+
+
+def fingerprint(
+    scenario_path: str, controller: str, engine: str, recorded: int, counted: int, sheep: Controller | None = None
+) -> str:
+    """The hash of `recorded` recorded episodes and `counted` counted ones of one configuration
+    (against `sheep`, default the paper's)."""
     scenario = load_scenario(REPOSITORY / scenario_path)
     spec = str(REPOSITORY / controller) if controller.endswith(".txt") else controller
     program = load_controller(spec, scenario)
     digest = hashlib.sha256()
-    result = run_episodes(scenario, program, recorded, seed=11, engine=engine, trajectories=True)
+    result = run_episodes(scenario, program, recorded, seed=11, engine=engine, trajectories=True, sheep=sheep)
     tracks = result.trajectories
     for array in (tracks.sheep, tracks.dogs, tracks.dog_velocity, tracks.captured_at, result.captured):
         digest.update(np.ascontiguousarray(array).tobytes())
     if engine == "kernel":
-        digest.update(run_episodes(scenario, program, counted, seed=12, engine=engine).captured.tobytes())
+        counts = run_episodes(scenario, program, counted, seed=12, engine=engine, sheep=sheep).captured
+        digest.update(counts.tobytes())
     return digest.hexdigest()[:24]
 
 
@@ -68,6 +89,7 @@ EVOLUTIONS = (
     ("scenarios/paper/one_dog.yaml", 3, 40),
     ("scenarios/one_dog.yaml", 3, 40),
     ("scenarios/three_dogs.yaml", 2, 30),
+    ("scenarios/coevolution/one_dog.yaml", 3, 20),
 )
 
 
@@ -77,6 +99,13 @@ def evolution_fingerprint(scenario_path: str, generations: int, population: int,
         **{"gp.generations": generations, "gp.population": population}
     )
     result = evolve(scenario, out)
+    if scenario.coevolution is not None:  # a CoRunResult: its best pair and its CIAO table
+        digest = hashlib.sha256(f"{result.summary.best_dog} {result.summary.best_sheep}".encode())
+        digest.update(result.ciao.tobytes())
+        for row in result.logbook:
+            digest.update(repr(sorted((key, value) for key, value in row.items() if "second" not in key)).encode())
+        digest.update(repr(result.summary.dog_vs_best_sheep).encode())
+        return digest.hexdigest()[:24]
     digest = hashlib.sha256(result.best_text.encode())
     for row in result.logbook:
         digest.update(repr(sorted((key, value) for key, value in row.items() if "second" not in key)).encode())
@@ -92,6 +121,10 @@ def main() -> None:
     args = parser.parse_args()
     for scenario, controller, engine in CONFIGURATIONS:
         print(fingerprint(scenario, controller, engine, args.recorded, args.counted), scenario, controller, engine)
+    sheep = sheep_program_from_text(SHEEP_PROGRAM)
+    for scenario, controller, engine in SHEEP_CONFIGURATIONS:
+        digest = fingerprint(scenario, controller, engine, args.recorded, args.counted, sheep)
+        print(digest, scenario, controller, engine, "against the SHEEP_PROGRAM")
     with tempfile.TemporaryDirectory() as folder:
         for index, (scenario, generations, population) in enumerate(EVOLUTIONS):
             digest = evolution_fingerprint(scenario, generations, population, Path(folder) / str(index))
