@@ -14,7 +14,9 @@ environment, one episode, and of the vector environment, 256 episodes a step, on
 and all threads; the captured and the shaped reward taking turns, median and range and
 their ratio; the dog at rest, so no episode ends early), worlds (CPU ms per episode on 1
 thread of each world of scenarios/future/ against the paper's, interleaved, with rand-dog,
-whose episodes all run their 500 steps, and strombom).
+whose episodes all run their 500 steps, and strombom), sheep (CPU ms per episode on 1
+thread of the paper's sheep against a random depth-10 sheep program, interleaved, with
+rand-dog and simple-dog).
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ import statistics
 import tempfile
 import time
 from collections.abc import Callable, Sequence
+from functools import partial
 from pathlib import Path
 
 import numba
@@ -58,12 +61,13 @@ def median_seconds(action: Callable[[], object], repeats: int) -> float:
     return median_times(action, repeats)[0]
 
 
-def random_deep_tree(scenario: Scenario, depth: int = 10, seed: int = 7) -> Program:
-    """A grown random tree of the evolution's language whose depth is exactly `depth`."""
+def random_deep_tree(scenario: Scenario, depth: int = 10, seed: int = 7, agent: str = "dog") -> Program:
+    """A grown random tree of the evolution's language (a dog's, or a sheep program's) whose
+    depth is exactly `depth`."""
     from evolution.gp.operators import grown_tree, node_depths
     from evolution.gp.primitives import encode, language
 
-    lang = language(scenario)
+    lang = language(scenario, agent)  # type: ignore[arg-type]
     rng = random.Random(seed)
     while True:
         tree = grown_tree(lang, rng, depth, scenario.gp.grow_leaf_probability)
@@ -257,6 +261,20 @@ def bench_env(scenario: Scenario, repeats: int) -> None:
 FUTURE = REPOSITORY / "scenarios" / "future"
 
 
+def interleaved_cpu_ms(runs: dict[str, Callable[[int], object]], episodes: int, repeats: int) -> dict[str, float]:
+    """Each run's median CPU ms per episode over `repeats` calls of `run(episodes)`, the runs
+    taking turns in every repeat (after a warm-up call of 20 episodes each)."""
+    for run in runs.values():
+        run(20)  # compiled and warm
+    cpus: dict[str, list[float]] = {name: [] for name in runs}
+    for _ in range(repeats):
+        for name, run in runs.items():
+            cpu = time.process_time()
+            run(episodes)
+            cpus[name].append(1000 * (time.process_time() - cpu) / episodes)
+    return {name: statistics.median(values) for name, values in cpus.items()}
+
+
 def bench_worlds(scenario: Scenario, repeats: int) -> None:
     """CPU ms per episode on one thread of the one-dog worlds of scenarios/future/ and of
     the paper's, the worlds taking turns in every repeat (so that a busy spell of a shared
@@ -271,19 +289,31 @@ def bench_worlds(scenario: Scenario, repeats: int) -> None:
     numba.set_num_threads(1)
     print(f"worlds: CPU ms per episode, 1 thread, {episodes} episodes a call, median of {repeats}, interleaved")
     for name in ("rand-dog", "strombom"):
-        runs = {world: (s, load_controller(name, s)) for world, s in worlds.items()}
-        for s, controller in runs.values():
-            run_episodes(s, controller, 20, seed=3)  # compiled and warm
-        cpus: dict[str, list[float]] = {world: [] for world in runs}
-        for _ in range(repeats):
-            for world, (s, controller) in runs.items():
-                cpu = time.process_time()
-                run_episodes(s, controller, episodes, seed=3)
-                cpus[world].append(1000 * (time.process_time() - cpu) / episodes)
-        paper = statistics.median(cpus["paper"])
-        for world, values in cpus.items():
-            ms = statistics.median(values)
-            print(f"  {name:9s} {world:34s} {ms:.3f} ms/episode  x{ms / paper:.2f}")
+        runs = {world: partial(run_episodes, s, load_controller(name, s), seed=3) for world, s in worlds.items()}
+        medians = interleaved_cpu_ms(runs, episodes, repeats)
+        for world, ms in medians.items():
+            print(f"  {name:9s} {world:34s} {ms:.3f} ms/episode  x{ms / medians['paper']:.2f}")
+    numba.set_num_threads(threads)
+
+
+def bench_sheep(scenario: Scenario, repeats: int) -> None:
+    """CPU ms per episode on one thread of the paper's sheep and of a random depth-10 sheep
+    program (docs/world.md#sheep-program), taking turns in every repeat, and the ratio.
+    rand-dog's episodes all run their 500 steps; simple-dog's end when every sheep is in."""
+    from shepherd_pymunk.controllers.kinds import PaperSheep
+
+    episodes = 400
+    flocks = {"paper sheep": PaperSheep(), "sheep program": random_deep_tree(scenario, agent="sheep")}
+    threads = numba.config.NUMBA_NUM_THREADS
+    numba.set_num_threads(1)
+    print(f"sheep: CPU ms per episode, 1 thread, {episodes} episodes a call, median of {repeats}, interleaved")
+    print(f"  the sheep program: {len(flocks['sheep program'])} nodes")
+    for name in ("rand-dog", "simple-dog"):
+        dog = load_controller(name, scenario)
+        runs = {label: partial(run_episodes, scenario, dog, seed=3, sheep=flock) for label, flock in flocks.items()}
+        medians = interleaved_cpu_ms(runs, episodes, repeats)
+        for label, ms in medians.items():
+            print(f"  {name:10s} {label:14s} {ms:.3f} ms/episode  x{ms / medians['paper sheep']:.2f}")
     numba.set_num_threads(threads)
 
 
@@ -294,6 +324,7 @@ SECTIONS = {
     "recording": bench_recording,
     "env": bench_env,
     "worlds": bench_worlds,
+    "sheep": bench_sheep,
 }
 
 

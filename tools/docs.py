@@ -11,7 +11,8 @@ It writes:
   from the pydantic schema (`shepherd_pymunk.scenario.schema.Scenario`);
 - the parameter table of docs/world.md, between `<!-- generated: paper-parameters -->` and
   `<!-- end generated -->`: the paper's parameters with the schema's defaults;
-- the feature table of docs/world.md#dog-features (`<!-- generated: feature-table -->`), from
+- the feature tables of docs/world.md#dog-features (`<!-- generated: feature-table -->`) and
+  docs/world.md#sheep-program (`<!-- generated: sheep-feature-table -->`), from
   `shepherd_pymunk.scenario.features`.
 
 tests/test_docs.py fails when a page differs from what this would write now.
@@ -93,12 +94,15 @@ SECTIONS = {
     "sheep": "The flock ([Spawn](world:spawn), [Sheep forces](world:sheep-forces)).",
     "dogs": "The dogs ([Spawn](world:spawn), [Dog features](world:dog-features)).",
     "forces": "The paper's force parameters ([Sheep forces](world:sheep-forces)).",
+    "sheep_program": "A sheep program's part of the world, this project's ([Sheep program](world:sheep-program)).",
     "simulation": "Time stepping ([Step order](world:step-order), [Fence rule](world:fence-rule)).",
     "pymunk": "The pymunk engine only ([The pymunk engine](world:the-pymunk-engine)).",
     "strombom": "The `strombom` controller ([strombom](world:strombom)).",
     "gp": "The genetic program ([Genetic program](world:genetic-program), [Search options](world:search-options)).",
     "parallel": "Where fitness evaluations run.",
     "recording": "What evolution records ([run-directory.md](run-directory.md)).",
+    "coevolution": "Sheep programs that evolve against the dogs ([Coevolution](world:coevolution)); "
+    "left out, the dogs evolve against the paper's sheep.",
 }
 
 DESCRIPTIONS = {
@@ -129,6 +133,10 @@ DESCRIPTIONS = {
     "forces.d_s": "reach of clustering",
     "forces.d_d": "reach of dog avoidance",
     "forces.d_f": "reach of fence avoidance",
+    "sheep_program.max_force": "the cap on the magnitude of the force a sheep program adds to a sheep's "
+    "(0: none); only with `--sheep PROGRAM` or coevolution",
+    "sheep_program.frame": "`relative` (each point a sheep program reads but its own position, relative to "
+    "the sheep) or `absolute`",
     "simulation.dt": "time step",
     "simulation.steps": "steps per episode T",
     "simulation.fence_jitter": "largest offset j of a fence reset (the authors' implementation); "
@@ -181,6 +189,17 @@ DESCRIPTIONS = {
     "parallel.address": "the Dask scheduler, e.g. `tcp://host:8786`; required with `dask`",
     "recording.every": "replay the best of generation into evolution.rrd every this many generations",
     "recording.best_episodes": "episodes of best.rrd, and `evolution.replay`'s default",
+    "coevolution.mode": "`both` (dogs and sheep programs evolve) or `sheep` (sheep programs only, against `dog`)",
+    "coevolution.dog": "the fixed dog of `mode: sheep`: a program file (relative to the current folder) "
+    "or a baseline's name; only with `mode: sheep`",
+    "coevolution.sheep_opponents": "sheep programs each dog meets a generation: the latest sheep champion and "
+    "hall-of-fame members",
+    "coevolution.dog_opponents": "dogs each sheep program meets a generation: the latest dog champion and "
+    "hall-of-fame members; 1 with `mode: sheep`",
+    "coevolution.hall_of_fame": "each side's hall of fame: its champions of this many latest generations",
+    "coevolution.ciao_every": "the CIAO table and master tournament compare the champions of every this many "
+    "generations (and the last)",
+    "coevolution.ciao_episodes": "episodes of each cell of the CIAO table",
 }
 
 # What a default of None (a key left out) means.
@@ -191,6 +210,7 @@ NONE_DEFAULTS = {
     "pen.placements": "none: the one pen of x, y, size, entrance",
     "strombom.spacing": "where clustering balances, d_s / sqrt(1 + F_a / F_r)",
     "parallel.address": "none",
+    "coevolution.dog": "none (required with `mode: sheep`)",
 }
 STROMBOM_NONE = "tuned for the number of dogs"
 
@@ -335,7 +355,11 @@ def _schema() -> tuple[dict[str, Any], dict[str, Any]]:
 
 
 def _resolve(prop: dict[str, Any], defs: dict[str, Any]) -> dict[str, Any] | None:
-    """The nested model a property holds, if it is one (not a region)."""
+    """The nested model a property holds, if it is one (not a region), or may hold: a section
+    left out by default (`coevolution`)."""
+    options = [option for option in prop.get("anyOf", ()) if option.get("type") != "null"]
+    if len(options) == 1 and prop.get("default", 0) is None and "$ref" in options[0]:
+        prop = options[0]
     reference = prop.get("$ref", "")
     name = reference.rsplit("/", 1)[-1]
     if name and name not in ("Region", "Interval"):
@@ -481,8 +505,9 @@ def paper_parameters_block() -> str:
     return "\n".join(lines) + "\n"
 
 
-def feature_table_block() -> str:
-    """The table of docs/world.md#dog-features, from the feature table (`scenario.features`)."""
+def feature_table_block(agent: str = "dog") -> str:
+    """The table of docs/world.md#dog-features (with `agent` "sheep": of
+    docs/world.md#sheep-program), from the feature table (`scenario.features`)."""
     from shepherd_pymunk.scenario.features import FEATURE_TABLE
 
     reach = {
@@ -493,9 +518,15 @@ def feature_table_block() -> str:
         "flock": "[0, N_s]",
         "unit": "{-1, 0, 1}",
     }
-    frame = {"absolute": "absolute", "scenario": "the scenario's `feature_frame`"}
+    frame = {
+        "absolute": "absolute",
+        "scenario": "the scenario's `feature_frame`",
+        "sheep": "`sheep_program.frame` (default relative)",
+    }
     lines = ["| group | terminals | frame | range (absolute) | meaning |", "| --- | --- | --- | --- | --- |"]
     for group in FEATURE_TABLE:
+        if group.agent != agent:
+            continue
         if group.per_other_dog:
             terminals = f"`{group.prefix}1_x`, `{group.prefix}1_y`, ..., `{group.prefix}{{N_d-1}}_y`"
         else:
@@ -530,10 +561,15 @@ def generated_pages() -> dict[str, str]:
         "docs/scenario-reference.md": scenario_reference_page(),
         "docs/world.md": replace_block(
             replace_block(
-                world.read_text(encoding="utf-8"), "paper-parameters", paper_parameters_block(), "docs/world.md"
+                replace_block(
+                    world.read_text(encoding="utf-8"), "paper-parameters", paper_parameters_block(), "docs/world.md"
+                ),
+                "feature-table",
+                feature_table_block(),
+                "docs/world.md",
             ),
-            "feature-table",
-            feature_table_block(),
+            "sheep-feature-table",
+            feature_table_block("sheep"),
             "docs/world.md",
         ),
     }
