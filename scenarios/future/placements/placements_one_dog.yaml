@@ -3,9 +3,9 @@
 # left fence open right, the middle of the top fence open down, the top-right corner open
 # left, the bottom-right corner open up; the sheep start in the half of the field clear of
 # the pen drawn, the dogs in it. The dogs also read the pen feature group (where the
-# entrance is and which way is in). Otherwise scenarios/paper/one_dog.yaml.
+# entrance is and which way is in). Otherwise scenarios/one_dog.yaml (the shipped search).
 # changes: dogs.spawn, features, pen.placements, sheep.spawn
-extends: ../../paper/one_dog.yaml
+extends: ../../one_dog.yaml
 name: placements_one_dog
 pen:
   placements:
@@ -14,4 +14,4 @@ pen:
     - {x: 37.5, y: 0.0, entrance: bottom}
     - {x: 75.0, y: 0.0, entrance: left}
     - {x: 75.0, y: 75.0, entrance: top}
-features: [position, nearest_free_sheep, pen]
+features: [position, nearest_free_sheep, centre_of_mass, steering_point, pen]

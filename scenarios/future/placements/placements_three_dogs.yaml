@@ -3,9 +3,9 @@
 # left fence open right, the middle of the top fence open down, the top-right corner open
 # left, the bottom-right corner open up; the sheep start in the half of the field clear of
 # the pen drawn, the dogs in it. The dogs also read the pen feature group (where the
-# entrance is and which way is in). Otherwise scenarios/paper/three_dogs.yaml.
+# entrance is and which way is in). Otherwise scenarios/three_dogs.yaml (the shipped search).
 # changes: dogs.spawn, features, pen.placements, sheep.spawn
-extends: ../../paper/three_dogs.yaml
+extends: ../../three_dogs.yaml
 name: placements_three_dogs
 pen:
   placements:
@@ -14,4 +14,4 @@ pen:
     - {x: 37.5, y: 0.0, entrance: bottom}
     - {x: 75.0, y: 0.0, entrance: left}
     - {x: 75.0, y: 75.0, entrance: top}
-features: [position, other_dogs, nearest_free_sheep, centre_of_mass, steering_point, pen]
+features: [position, other_dogs, nearest_free_sheep, centre_of_mass, steering_point, rank, pen]

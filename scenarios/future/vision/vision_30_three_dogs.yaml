@@ -1,9 +1,9 @@
 # Dogs that see only what is near (issue 17): each dog perceives the sheep within 30 of itself
 # (dogs.vision, docs/world.md#vision), and may read whether it sees any and how many (the
-# vision feature group). Otherwise scenarios/paper/three_dogs.yaml.
+# vision feature group). Otherwise scenarios/three_dogs.yaml (the shipped search).
 # changes: dogs.vision, features
-extends: ../../paper/three_dogs.yaml
+extends: ../../three_dogs.yaml
 name: vision_30_three_dogs
 dogs:
   vision: 30.0
-features: [position, other_dogs, nearest_free_sheep, centre_of_mass, steering_point, vision]
+features: [position, other_dogs, nearest_free_sheep, centre_of_mass, steering_point, rank, vision]
