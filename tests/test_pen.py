@@ -226,6 +226,51 @@ def test_strombom_drives_to_the_point_out_of_the_entrance_then_into_the_pen(name
         np.testing.assert_allclose(target, np.clip(expected, 1.0, 99.0), rtol=1e-12)
 
 
+def test_strombom_drives_a_flock_behind_a_free_standing_pen_round_its_side() -> None:
+    # G = (85, 50) is behind the entrance's line y = 37.5 and 35 to its right: the goal is
+    # 10 out of the entrance's right end and 10 beyond the pen's side, (50 + 12.5 + 10, 27.5).
+    scenario = pen_scenario("free-standing, open up")
+    mode, target = target_of([[99.0, 99.0]], [[84.0, 50.0], [86.0, 50.0]], scenario=scenario)
+    away = np.array([85.0, 50.0]) - (72.5, 27.5)
+    assert mode == DRIVE
+    np.testing.assert_allclose(target, (85.0, 50.0) + 0.75 * R_A * math.sqrt(2) * away / np.linalg.norm(away))
+
+
+def test_a_strombom_dog_goes_round_a_free_standing_pen_not_through_it() -> None:
+    # The flock in front of the entrance is driven to the pen's centre, so the dog's target is
+    # above it, (50, 15 - 0.75 R_A sqrt 2); from (50, 95) the way crosses the pen, so the dog
+    # aims at a corner of the pen grown by 2 that it sees: (35.5, 64.5) and (64.5, 64.5) make
+    # equal ways, and the first of them is taken.
+    scenario = pen_scenario("free-standing, open up")
+    sheep = [[49.0, 15.0], [51.0, 15.0]]
+    assert target_of([[50.0, 95.0]], sheep, scenario=scenario)[1].tolist() == [35.5, 64.5]
+    straight = target_of([[50.0, 95.0]], sheep, scenario=scenario.with_overrides(**{"strombom.detour": False}))[1]
+    np.testing.assert_allclose(straight, (50.0, 15.0 - 0.75 * R_A * math.sqrt(2)))
+
+
+# A dog whose way to its target (behind a flock in front of the entrance) crosses the pen.
+CROSSING = {
+    "paper": ((30.0, 5.0), (12.5, 45.0)),
+    "left fence, open right": ((5.0, 30.0), (45.0, 50.0)),
+    "free-standing, open up": ((50.0, 95.0), (50.0, 15.0)),
+}
+
+
+@pytest.mark.parametrize(
+    ("name", "detours"), [("paper", False), ("left fence, open right", False), ("free-standing, open up", True)]
+)
+def test_strombom_detours_by_default_round_a_free_standing_pen_only(name: str, detours: bool) -> None:
+    dog, (gx, gy) = CROSSING[name]
+    sheep = [[gx - 1.0, gy], [gx + 1.0, gy]]
+    scenario = pen_scenario(name)
+    on, off = (
+        target_of([list(dog)], sheep, scenario=scenario.with_overrides(**{"strombom.detour": value}))[1]
+        for value in (True, False)
+    )
+    assert not np.array_equal(on, off)
+    assert np.array_equal(target_of([list(dog)], sheep, scenario=scenario)[1], on if detours else off)
+
+
 @pytest.mark.parametrize(
     ("name", "dog", "expected"),
     [

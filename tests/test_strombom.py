@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.controllers.strombom import (
     COLLECT,
+    DETOUR_AUTO,
     DRIVE,
     IDLE,
     STROMBOM_TUNED,
@@ -138,6 +139,8 @@ def test_the_new_velocity_keeps_to_the_speed_limits(dog: tuple, v: tuple, sheep:
 def test_the_scenario_section_is_validated_with_its_key() -> None:
     with pytest.raises(ScenarioError, match=r"strombom\.slow_speed: must be <= 1"):
         make_scenario(strombom={"slow_speed": 1.5})
+    with pytest.raises(ScenarioError, match=r"strombom\.detour: must be a valid boolean"):
+        make_scenario(strombom={"detour": 3})
     with pytest.raises(ScenarioError, match=r"strombom\.speed: unknown key"):
         make_scenario(strombom={"speed": 1.0})
     assert make_scenario(strombom={"spacing": 5.0}).strombom.spacing == 5.0
@@ -147,7 +150,8 @@ def test_left_out_parameters_take_the_values_tuned_for_the_number_of_dogs() -> N
     assert tuned_parameters(ONE_DOG) == STROMBOM_TUNED["one dog"]
     three = make_scenario(dogs={"count": 3}, strombom={"gain": 0.5})
     assert tuned_parameters(three) == STROMBOM_TUNED["several dogs"] | {"gain": 0.5}
-    assert load_controller("strombom", three).parameters.tolist() == [R_A, *tuned_parameters(three).values()]
+    parameters = [R_A, *tuned_parameters(three).values(), DETOUR_AUTO]
+    assert load_controller("strombom", three).parameters.tolist() == parameters
 
 
 @pytest.mark.parametrize("engine", ["kernel", "pymunk"])

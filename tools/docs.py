@@ -154,6 +154,7 @@ DESCRIPTIONS = {
     "strombom.damping": "the damping of the dog's velocity",
     "strombom.entrance_depth": "how far below the entrance the goal point lies",
     "strombom.funnel": "the share of the pen's half-width within which the flock counts as below the entrance",
+    "strombom.detour": "steer the flock and the dog round the pen (left out: on for a free-standing pen)",
     "gp.population": "individuals per generation",
     "gp.generations": "generations, the initial one included (100 in the paper's three-dog experiment)",
     "gp.p_mutation": "probability that an offspring comes from mutation (the implementation's source has 0.1)",
@@ -190,6 +191,7 @@ NONE_DEFAULTS = {
     "dogs.vision": "the whole field",
     "pen.placements": "none: the one pen of x, y, size, entrance",
     "strombom.spacing": "where clustering balances, d_s / sqrt(1 + F_a / F_r)",
+    "strombom.detour": "on for a free-standing pen, off for one against a fence",
     "parallel.address": "none",
 }
 STROMBOM_NONE = "tuned for the number of dogs"
@@ -422,7 +424,7 @@ def _default_text(key: str, prop: dict[str, Any]) -> str:
     value = prop.get("default")
     if value is not None:
         return f"`{plain(value)}`"
-    if key.startswith("strombom.") and key != "strombom.spacing":
+    if key.startswith("strombom.") and key not in NONE_DEFAULTS:
         from shepherd_pymunk.controllers.strombom import STROMBOM_TUNED
 
         one, several = (STROMBOM_TUNED[dogs][key.split(".", 1)[1]] for dogs in ("one dog", "several dogs"))

@@ -12,8 +12,10 @@ away from G); otherwise it *drives* (goes drive_distance r_a sqrt(N) behind G, a
 the goal). The goal is a point entrance_depth out of the pen's entrance (below it, for the
 paper's pen) until G lies in front of the entrance, within its width scaled by `funnel`,
 then the pen's centre: the flock goes in through the entrance, not against a fenced side.
-The dog turns the target P into a force F = gain (P - x) - damping v, its speed held to
-slow_speed v_d within slow_radius r_a of a free sheep.
+With `detour` (by default for a free-standing pen) a flock behind the entrance's line is
+first driven round the pen's side, and a dog whose way to its target crosses the pen goes
+round the pen's corners. The dog turns the target P into a force F = gain (P - x) -
+damping v, its speed held to slow_speed v_d within slow_radius r_a of a free sheep.
 """
 
 from __future__ import annotations
@@ -55,6 +57,7 @@ PARAMETERS = (
     "damping",
     "entrance_depth",
     "funnel",
+    "detour",
 )
 globals().update({name.upper(): index for index, name in enumerate(PARAMETERS)})
 
@@ -87,8 +90,14 @@ STROMBOM_TUNED = {
 }
 
 
+#: `detour`'s value in the parameter array when the scenario leaves it out: decided for each
+#: episode's pen, on for a free-standing pen.
+DETOUR_AUTO = -1.0
+
+
 def tuned_parameters(scenario: Scenario) -> dict[str, float]:
-    """Every parameter but `spacing`: the scenario's `strombom:` value, else the one tuned for its number of dogs."""
+    """Every tuned parameter (all but `spacing` and `detour`): the scenario's `strombom:`
+    value, else the one tuned for its number of dogs."""
     settings = scenario.strombom
     table = STROMBOM_TUNED["one dog" if scenario.dogs.count == 1 else "several dogs"]
     chosen = {key: getattr(settings, key) for key in table}
@@ -125,7 +134,8 @@ class Strombom:
         """The heuristic with the scenario's `strombom:` parameters, tuned values elsewhere."""
         spacing = sheep_spacing(scenario) if scenario.strombom.spacing is None else scenario.strombom.spacing
         tuned = tuned_parameters(scenario)
-        return cls(np.array([spacing, *(tuned[name] for name in PARAMETERS[1:])], dtype=np.float64))
+        detour = DETOUR_AUTO if scenario.strombom.detour is None else float(scenario.strombom.detour)
+        return cls(np.array([spacing, *(tuned[name] for name in PARAMETERS[1:-1]), detour], dtype=np.float64))
 
     def engine_arrays(self) -> tuple[np.ndarray, np.ndarray]:
         """No code; the parameters as the arguments `strombom_force` reads."""
@@ -213,7 +223,7 @@ def strombom_target(
         for s in range(sheep.shape[0]):
             if free[s]:  # there are sheep, out of sight
                 out[0], out[1] = _search_target(c, x, y)
-                _keep_out_of_the_pen(c, x, y, out)
+                _keep_out_of_the_pen(c, p, x, y, out)
                 return SEARCH
         return IDLE
     gx, gy = gx / n, gy / n
@@ -234,22 +244,88 @@ def strombom_target(
     else:
         mode, ax, ay, distance = DRIVE, gx, gy, p[DRIVE_DISTANCE] * r_a * math.sqrt(n)
         offset = gx - ex if across_x else gy - ey  # G's offset along the entrance's line
-        if abs(offset) <= p[FUNNEL] * size / 2.0:  # in front of the entrance: the pen's centre
+        depth = p[ENTRANCE_DEPTH]
+        behind = _detours(c, p) and (gx - ex) * ox + (gy - ey) * oy <= 0.0 and not _in_pen(c, gx, gy)
+        if behind:  # round the pen's side first: out of the entrance's end on G's side
+            side = 1.0 if offset >= 0.0 else -1.0
+            lateral = side * (size / 2.0 + depth)
+            goal_x = ex + ox * depth + (lateral if across_x else 0.0)
+            goal_y = ey + oy * depth + (0.0 if across_x else lateral)
+        elif abs(offset) <= p[FUNNEL] * size / 2.0:  # in front of the entrance: the pen's centre
             goal_x, goal_y = pen_x + size / 2.0, pen_y + size / 2.0
         else:  # entrance_depth out of the entrance
-            goal_x, goal_y = ex + ox * p[ENTRANCE_DEPTH], ey + oy * p[ENTRANCE_DEPTH]
+            goal_x, goal_y = ex + ox * depth, ey + oy * depth
         ux, uy = gx - goal_x, gy - goal_y
     length = math.sqrt(ux * ux + uy * uy)
     scale = distance / length if length > 0.0 else 0.0
     out[0], out[1] = ax + scale * ux, ay + scale * uy
-    _keep_out_of_the_pen(c, x, y, out)
+    _keep_out_of_the_pen(c, p, x, y, out)
     return mode
 
 
 @rule
-def _keep_out_of_the_pen(c: np.ndarray, x: float, y: float, target: np.ndarray) -> None:
-    """Clamp the target of a dog at (x, y) inside the field's fences, and send it through
-    the entrance if exactly one of the dog and the target is in the pen."""
+def _detours(c: np.ndarray, p: np.ndarray) -> bool:
+    """Whether the dog steers round the pen: `detour`, or when it is left out, whether the
+    pen is free-standing, clear of every field fence (docs/world.md#strombom says why)."""
+    if p[DETOUR] != DETOUR_AUTO:
+        return p[DETOUR] != 0.0
+    pen_x, pen_y, size = c[PEN_X], c[PEN_Y], c[PEN_SIZE]
+    return pen_x > 0.0 and pen_y > 0.0 and pen_x + size < c[WIDTH] and pen_y + size < c[HEIGHT]
+
+
+@rule
+def _crosses_pen(c: np.ndarray, clearance: float, x0: float, y0: float, x1: float, y1: float) -> bool:
+    """Whether the segment from (x0, y0) to (x1, y1) meets the pen's square grown by
+    `clearance` on every side (Liang-Barsky clipping)."""
+    low, high = 0.0, 1.0
+    dx, dy = x1 - x0, y1 - y0
+    edges = (
+        (-dx, x0 - (c[PEN_X] - clearance)),
+        (dx, c[PEN_X] + c[PEN_SIZE] + clearance - x0),
+        (-dy, y0 - (c[PEN_Y] - clearance)),
+        (dy, c[PEN_Y] + c[PEN_SIZE] + clearance - y0),
+    )
+    for direction, room in edges:
+        if direction == 0.0:
+            if room < 0.0:
+                return False
+        else:
+            t = room / direction
+            if direction < 0.0:
+                low = max(low, t)
+            else:
+                high = min(high, t)
+            if low > high:
+                return False
+    return True
+
+
+@rule
+def _round_the_pen(c: np.ndarray, x: float, y: float, target: np.ndarray) -> None:
+    """If the way from the dog at (x, y) to its target crosses the pen (grown by MARGIN),
+    aim instead at the corner of the pen grown by 2 MARGIN, inside the field's margin and in
+    clear sight of the dog (the way to it misses the pen itself), that makes the way
+    dog - corner - target shortest."""
+    if not _crosses_pen(c, MARGIN, x, y, target[0], target[1]):
+        return
+    best, bx, by = np.inf, target[0], target[1]
+    grown = 2.0 * MARGIN
+    for corner in range(4):
+        cx = c[PEN_X] - grown if corner % 2 == 0 else c[PEN_X] + c[PEN_SIZE] + grown
+        cy = c[PEN_Y] - grown if corner < 2 else c[PEN_Y] + c[PEN_SIZE] + grown
+        inside = MARGIN <= cx <= c[WIDTH] - MARGIN and MARGIN <= cy <= c[HEIGHT] - MARGIN
+        if inside and not _crosses_pen(c, 0.0, x, y, cx, cy):
+            way = math.hypot(cx - x, cy - y) + math.hypot(target[0] - cx, target[1] - cy)
+            if way < best:
+                best, bx, by = way, cx, cy
+    target[0], target[1] = bx, by
+
+
+@rule
+def _keep_out_of_the_pen(c: np.ndarray, p: np.ndarray, x: float, y: float, target: np.ndarray) -> None:
+    """Clamp the target of a dog at (x, y) inside the field's fences, send it through the
+    entrance if exactly one of the dog and the target is in the pen, and with `detour`
+    round the pen when both are outside it and the way between crosses it."""
     pen_x, pen_y, size = c[PEN_X], c[PEN_Y], c[PEN_SIZE]
     ex, ey, ox, oy = c[ENTRANCE_X], c[ENTRANCE_Y], c[OUT_X], c[OUT_Y]
     tx = _clamp(target[0], MARGIN, c[WIDTH] - MARGIN)
@@ -260,6 +336,8 @@ def _keep_out_of_the_pen(c: np.ndarray, x: float, y: float, target: np.ndarray) 
         else:
             tx, ty = ex + ox * MARGIN, _clamp(ty, pen_y + MARGIN, pen_y + size - MARGIN)
     target[0], target[1] = tx, ty
+    if _detours(c, p) and not _in_pen(c, x, y) and not _in_pen(c, tx, ty):
+        _round_the_pen(c, x, y, target)
 
 
 @rule

@@ -189,7 +189,8 @@ class Pymunk(_Strict):
 class Strombom(_Strict):
     """The parameters of the `strombom` controller (docs/world.md#strombom). Each left out
     (None) takes its tuned value for the scenario's number of dogs (`controllers.strombom`);
-    `spacing` (Strömbom's r_a) left out is where clustering balances."""
+    `spacing` (Strömbom's r_a) left out is where clustering balances; `detour` left out is
+    on for a free-standing pen, one clear of every field fence."""
 
     spacing: PositiveFloat | None = None
     cohesion: PositiveFloat | None = None
@@ -201,6 +202,7 @@ class Strombom(_Strict):
     damping: NonNegativeFloat | None = None
     entrance_depth: NonNegativeFloat | None = None
     funnel: Annotated[float, Field(gt=0, le=1)] | None = None
+    detour: bool | None = None
 
 
 class GP(_Strict):
