@@ -7,12 +7,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from helpers import make_scenario, rng
+from matplotlib.colors import to_rgb
 from test_scenario import rejection
 
 from shepherd_pymunk.controllers.loading import feature_index, load_controller
 from shepherd_pymunk.controllers.program import ProgramError
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.learning.env import HerdingEnv, HerdingEnvError
+from shepherd_pymunk.pictures.recording import drawn_sheep
+from shepherd_pymunk.pictures.render import PEN, frame_image
 from shepherd_pymunk.scenario import parse_scenario
 from shepherd_pymunk.world.geometry import (
     DOG_X0,
@@ -83,8 +86,24 @@ def test_each_episode_runs_in_the_pen_it_drew(engine: str) -> None:
         assert ((sheep >= (sx0, sy0)) & (sheep <= (sx1, sy1))).all()  # the sheep in its clear half
         captured = tr.captured_at[e] >= 0
         assert (tr.sheep[e, -1, captured] == (x, y)).all()  # captured at that pen's corner
+        assert tr.pen(e) == pen  # the trajectories say which
     assert len(seen) >= 2
     assert result.captured.sum() > 0
+
+
+def test_recordings_and_renders_draw_the_pen_each_episode_drew(tmp_path) -> None:
+    longer = SCENARIO.with_overrides(**{"simulation.steps": 400})
+    tr = run_episodes(longer, load_controller("strombom", longer), 9, trajectories=True).trajectories
+    assert tr is not None
+    for e in range(9):
+        x, y = EXPECTED[tr.pen(e)][0]
+        drawn = drawn_sheep(longer.placed(tr.pen(e)), tr, e)[-1, tr.captured_at[e] >= 0]
+        assert ((drawn > (x, y)) & (drawn < (x + 25, y + 25))).all()  # in the slots of that pen
+        image = frame_image(longer, tr, episode=e, size=(200, 200))
+        pen_colour = np.abs(image - np.array(to_rgb(PEN)) * 255).max(axis=-1) <= 2
+        rows, columns = np.nonzero(pen_colour)
+        # the pen's patch lies where the pen drawn stands: right for x = 75, low for y = 37.5
+        assert (columns.mean() > 100) == (x > 50) and (rows.mean() > 70) == (y > 30)
 
 
 def test_the_pen_group_gives_the_entrance_and_the_way_in() -> None:

@@ -19,12 +19,14 @@ class Trajectories:
 
     Frame 0 is the start; frame t is the state after step t. `captured_at[e, s]` is the
     first frame at which sheep s of episode e is in the pen, or -1 if it never is.
+    `pens[e]` is the placement episode e drew (docs/world.md#placements); None: pen 0 for all.
     """
 
     sheep: np.ndarray  # float64 (episodes, steps + 1, sheep, 2)
     dogs: np.ndarray  # float64 (episodes, steps + 1, dogs, 2)
     dog_velocity: np.ndarray  # float64 (episodes, steps + 1, dogs, 2)
     captured_at: np.ndarray  # int64 (episodes, sheep)
+    pens: np.ndarray | None = None  # int64 (episodes,)
 
     @classmethod
     def allocate(cls, episodes: int, tracked: int, frames: int, sheep: int, dogs: int) -> Trajectories:
@@ -35,7 +37,12 @@ class Trajectories:
             np.zeros((tracked, frames, dogs, 2)),
             np.zeros((tracked, frames, dogs, 2)),
             np.full((episodes, sheep), -1, dtype=np.int64),
+            np.zeros(episodes, dtype=np.int64),
         )
+
+    def pen(self, episode: int) -> int:
+        """The placement `episode` drew: the index for `Scenario.placed`."""
+        return 0 if self.pens is None else int(self.pens[episode])
 
     @property
     def frames(self) -> int:

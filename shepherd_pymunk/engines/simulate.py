@@ -8,8 +8,9 @@ import numpy as np
 
 from ..controllers.kinds import Controller, ControllerBatch
 from ..scenario.schema import Scenario
-from ..world.geometry import build_world
+from ..world.geometry import build_world, pen_constants
 from ..world.rng import episode_seeds
+from ..world.rules import draw_pen
 from .episodes import EpisodeResults
 from .kernel import run_kernel
 
@@ -25,18 +26,28 @@ def simulate(
     """Run episode e of controller `controllers[episode_controller[e]]` from seed `seeds[e]`.
 
     `engine` is `kernel` or `pymunk` (default: the scenario's). With `trajectories`, every
-    frame of every episode comes back too.
+    frame of every episode comes back too, with the pen each episode drew.
     """
     engine = engine or scenario.engine
     if engine == "kernel":
-        return run_kernel(
-            build_world(scenario), ControllerBatch.of(controllers), episode_controller, seeds, record=trajectories
-        )
-    if engine == "pymunk":
+        world, batch = build_world(scenario), ControllerBatch.of(controllers)
+        results = run_kernel(world, batch, episode_controller, seeds, record=trajectories)
+    elif engine == "pymunk":
         from .pymunk_engine import run_pymunk
 
-        return run_pymunk(scenario, controllers, episode_controller, seeds, record=trajectories)
-    raise ValueError(f"unknown engine {engine!r}")
+        results = run_pymunk(scenario, controllers, episode_controller, seeds, record=trajectories)
+    else:
+        raise ValueError(f"unknown engine {engine!r}")
+    if results.trajectories is not None and results.trajectories.pens is not None:
+        results.trajectories.pens[:] = drawn_pens(scenario, seeds)
+    return results
+
+
+def drawn_pens(scenario: Scenario, seeds: np.ndarray) -> np.ndarray:
+    """The placement each episode started from `seeds` draws, int64: its stream's first
+    draw, as both engines make it (`rules.draw_pen`); all 0 without pen.placements."""
+    first = pen_constants(scenario)[0]
+    return np.array([draw_pen(first, np.array([seed], dtype=np.uint64)) for seed in seeds], dtype=np.int64)
 
 
 def run_episodes(

@@ -153,9 +153,10 @@ def record_episodes(
     with _rrd_file(path) as recording:
         _log_text(recording, "scenario", _describe(scenario, title, summary, program_text))
         for episode, prefix in enumerate(prefixes):
-            _log_episode(recording, prefix, scenario, trajectories, episode, features, f"episode {episode}")
+            placed = scenario.placed(trajectories.pen(episode))  # the pen this episode drew
+            _log_episode(recording, prefix, placed, trajectories, episode, features, f"episode {episode}")
             if isinstance(controller, Strombom):
-                _log_strombom(recording, prefix, scenario, controller, trajectories, episode)
+                _log_strombom(recording, prefix, placed, controller, trajectories, episode)
         views = [_field_view(prefix, f"episode {i}", scenario) for i, prefix in enumerate(prefixes)]
         recording.send_blueprint(
             _blueprint(
@@ -206,7 +207,8 @@ class EvolutionRecording:
         if trajectories.sheep.shape[0] != 1:
             raise ValueError(f"a replay is one episode, got {trajectories.sheep.shape[0]}")
         prefix = f"replay/{generation}"
-        _log_episode(self._recording, prefix, self.scenario, trajectories, 0, True, f"generation {generation}")
+        placed = self.scenario.placed(trajectories.pen(0))
+        _log_episode(self._recording, prefix, placed, trajectories, 0, True, f"generation {generation}")
         self._log_outcome(prefix, generation, trajectories)
         _log_text(self._recording, f"{prefix}/program", f"```\n{program_text}\n```")
         if generation not in self._replays:
@@ -249,7 +251,7 @@ class EvolutionRecording:
         count = trajectories.captured_count(0)
         free = trajectories.free(0, trajectories.frames - 1)
         sheep = rr.Points2D.columns(
-            positions=drawn_sheep(self.scenario, trajectories, 0)[-1],
+            positions=drawn_sheep(self.scenario.placed(trajectories.pen(0)), trajectories, 0)[-1],
             colors=np.where(free[:, None], np.uint8(FREE_SHEEP), np.uint8(CAPTURED_SHEEP)),
         )
         self._recording.send_columns(f"{prefix}/sheep", at, sheep.partition([len(free)]))

@@ -116,7 +116,7 @@ def draw_field(axes: Axes, scenario: Scenario) -> None:
     axes.set_aspect("equal")
     axes.axis("off")
     axes.add_patch(Rectangle((0, 0), width, height, facecolor=GRASS, edgecolor="none", zorder=0))
-    pen = scenario.placed(0).pen  # with placements: the first
+    pen = scenario.placed(0).pen  # with placements, the first (a scene draws its episode's)
     axes.add_patch(Rectangle((pen.x, pen.y), pen.size, pen.size, facecolor=PEN, edgecolor="none", zorder=1))
     axes.add_collection(LineCollection(fence_segments(scenario), colors=FENCE, linewidths=2.0, zorder=5))
     (x0, y0), (x1, y1) = pen.entrance_ends
@@ -130,6 +130,7 @@ class _Scene:
         self, scenario: Scenario, trajectories: Trajectories, episode: int, size: tuple[int, int], title: str
     ) -> None:
         self.trajectories, self.episode, self.title = trajectories, episode, title
+        scenario = scenario.placed(trajectories.pen(episode))  # the pen this episode drew
         self.sheep_count = scenario.sheep.count
         width, height = scenario.field.width, scenario.field.height
         # Half a pixel more, so that matplotlib's truncation to whole pixels gives exactly `size`.
@@ -140,7 +141,7 @@ class _Scene:
         top = 1.0 - 2.2 * font / 72 * DPI / size[1]
         axes = self.figure.add_axes((0.0, 0.0, 1.0, top))
         draw_field(axes, scenario)
-        pen = scenario.placed(0).pen
+        pen = scenario.pen
         # Captured sheep all sit at the pen's corner: the pen shows how many there are.
         self.pen_count = axes.text(
             pen.x + pen.size / 2,
