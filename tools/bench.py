@@ -30,6 +30,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
+from shepherd_pymunk.controllers.kinds import Controller
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.controllers.program import Program
 from shepherd_pymunk.engines.simulate import run_episodes
@@ -257,12 +258,23 @@ def bench_env(scenario: Scenario, repeats: int) -> None:
 FUTURE = REPOSITORY / "scenarios" / "future"
 
 
+def episode_steps(scenario: Scenario, controller: Controller, episodes: int, seed: int) -> int:
+    """The steps `episodes` episodes of `controller` run: each to its last capture if it
+    pens every sheep, else all of simulation.steps (from a recorded run, not timed)."""
+    result = run_episodes(scenario, controller, episodes, seed=seed, trajectories=True)
+    assert result.trajectories is not None
+    captured_at = result.trajectories.captured_at
+    done = (captured_at >= 0).all(axis=1)
+    return int(np.where(done, captured_at.max(axis=1), scenario.simulation.steps).sum())
+
+
 def bench_worlds(scenario: Scenario, repeats: int) -> None:
     """CPU ms per episode on one thread of the one-dog worlds of scenarios/future/ and of
     the paper's, the worlds taking turns in every repeat (so that a busy spell of a shared
     machine falls on all of them), and each one's ratio to the paper's. rand-dog never
     ends an episode early, so its figure is the world's cost per 500 steps; strombom's
-    includes the steps its captures save."""
+    includes the steps its captures save, so it is also given per 1,000 steps run (an
+    episode ends at the step its last sheep is captured)."""
     episodes = 400
     worlds = {"paper": load_scenario(REPOSITORY / "scenarios" / "paper" / "one_dog.yaml")}
     for path in sorted(FUTURE.rglob("*one_dog.yaml")):
@@ -275,15 +287,21 @@ def bench_worlds(scenario: Scenario, repeats: int) -> None:
         for s, controller in runs.values():
             run_episodes(s, controller, 20, seed=3)  # compiled and warm
         cpus: dict[str, list[float]] = {world: [] for world in runs}
+        steps_run = {world: episode_steps(s, controller, episodes, 3) for world, (s, controller) in runs.items()}
         for _ in range(repeats):
             for world, (s, controller) in runs.items():
                 cpu = time.process_time()
                 run_episodes(s, controller, episodes, seed=3)
                 cpus[world].append(1000 * (time.process_time() - cpu) / episodes)
         paper = statistics.median(cpus["paper"])
+        paper_per_step = paper * episodes / steps_run["paper"]
         for world, values in cpus.items():
             ms = statistics.median(values)
-            print(f"  {name:9s} {world:34s} {ms:.3f} ms/episode  x{ms / paper:.2f}")
+            per_step = ms * episodes / steps_run[world]
+            print(
+                f"  {name:9s} {world:34s} {ms:.3f} ms/episode  x{ms / paper:.2f}"
+                f"   {1000 * per_step:.3f} ms/1000 steps  x{per_step / paper_per_step:.2f}"
+            )
     numba.set_num_threads(threads)
 
 
