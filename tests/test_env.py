@@ -313,8 +313,7 @@ def test_shaping_is_gamma_phi_next_minus_phi_and_leaves_the_episode_unchanged(do
 def dogs_to_steering_points(scenario: Scenario, dogs: np.ndarray, free: np.ndarray) -> float:
     """The sum over the dogs of each one's distance to the point steering_distance beyond its
     nearest free sheep on the ray from the pen entrance's midpoint, computed afresh."""
-    pen = scenario.pen
-    entrance = np.array([pen.x + pen.size / 2, pen.y + pen.size])
+    entrance = np.array(scenario.pen.entrance_midpoint)
     total = 0.0
     for dog in dogs:
         nearest = free[np.argmin(np.linalg.norm(free - dog, axis=1))]
@@ -324,17 +323,27 @@ def dogs_to_steering_points(scenario: Scenario, dogs: np.ndarray, free: np.ndarr
     return total
 
 
+LEFT_FENCE_PEN = {"x": 0.0, "y": 37.5, "entrance": "right"}
+
+
 @pytest.mark.parametrize("frame", ["absolute", "relative"])
-@pytest.mark.parametrize(("scenario_file", "dog_weight"), [(ONE_DOG, 0.0), (ONE_DOG, 0.5), (THREE_DOGS, 2.0)])
+@pytest.mark.parametrize(
+    ("scenario_file", "dog_weight", "pen"),
+    [(ONE_DOG, 0.0, None), (ONE_DOG, 0.5, None), (THREE_DOGS, 2.0, None), (ONE_DOG, 0.5, LEFT_FENCE_PEN)],
+)
 def test_the_potential_is_minus_the_sheep_s_distances_to_the_entrance_their_spread_and_the_dogs_term(
-    scenario_file: str, dog_weight: float, frame: str
+    scenario_file: str, dog_weight: float, pen: dict | None, frame: str
 ) -> None:
     """Phi = -(goal + spread) / (N D) - dog_weight * (sum of the dogs' distances to their
-    steering points) / (dogs D), in either feature frame (the dog term reads the features)."""
+    steering points) / (dogs D), in either feature frame (the dog term reads the features),
+    the goal the pen entrance's midpoint: (12.5, 25) for the paper's pen, (25, 50) for a pen
+    on the left fence open right."""
     scenario = load_scenario(scenario_file).with_overrides(feature_frame=frame)
+    if pen is not None:
+        scenario = scenario.with_overrides(pen=pen)
     env = HerdingEnv(scenario, observation="state", reward="shaped", dog_weight=dog_weight)
-    pen, field = scenario.pen, scenario.field
-    entrance = np.array([pen.x + pen.size / 2, pen.y + pen.size])
+    field = scenario.field
+    entrance = np.array([12.5, 25.0] if pen is None else [25.0, 50.0])
     diagonal = np.hypot(field.width, field.height)
     observation, info = env.reset(seed=2)
     force = np.tile([[0.0, -2.0]], (scenario.dogs.count, 1))

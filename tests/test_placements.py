@@ -8,12 +8,13 @@ import numpy as np
 import pytest
 from helpers import make_scenario, rng
 from matplotlib.colors import to_rgb
+from test_env import ProgramPolicy, play
 from test_scenario import rejection
 
-from shepherd_pymunk.controllers.loading import feature_index, load_controller
+from shepherd_pymunk.controllers.loading import feature_index, load_controller, program_from_text
 from shepherd_pymunk.controllers.program import ProgramError
 from shepherd_pymunk.engines.simulate import run_episodes
-from shepherd_pymunk.learning.env import HerdingEnv, HerdingEnvError
+from shepherd_pymunk.learning.env import HerdingEnv, HerdingVectorEnv
 from shepherd_pymunk.pictures.recording import drawn_sheep
 from shepherd_pymunk.pictures.render import PEN, frame_image
 from shepherd_pymunk.scenario import parse_scenario
@@ -125,9 +126,26 @@ def test_a_scenario_with_placements_resolves_and_reloads() -> None:
     assert SCENARIO.with_overrides(**{"sheep.count": 5}).pen == SCENARIO.pen
 
 
-def test_the_environments_refuse_placements_in_one_line() -> None:
-    with pytest.raises(HerdingEnvError, match=r"^pen.placements: the environments run one pen"):
-        HerdingEnv(SCENARIO)
+@pytest.mark.parametrize(("engine", "episodes"), [("kernel", 6), ("pymunk", 2)])
+def test_the_environments_run_each_episode_in_the_pen_it_drew(engine: str, episodes: int) -> None:
+    scenario = SCENARIO.with_overrides(
+        features=["position", "nearest_free_sheep", "steering_point", "pen"], feature_frame="relative"
+    )
+    program = program_from_text("pair(add(steer_x, mul(into_x, 0.5)), add(steer_y, mul(into_y, 0.5)))", scenario)
+    env = HerdingEnv(scenario, engine=engine, observation="features")
+    index = {name: i for i, name in enumerate(scenario.feature_names())}
+    for e, seed in enumerate(episode_seeds(3, episodes)):
+        observation, _ = env.reset(seed=3 if e == 0 else None)
+        _, (ex, ey), _ = EXPECTED[draw_pen(build_world(scenario).constants, rng(int(seed)))]
+        dog = observation[0, [index["dog_x"], index["dog_y"]]]
+        assert (observation[0, [index["pen_x"], index["pen_y"]]] + dog).tolist() == pytest.approx([ex, ey])
+    captured, _ = play(env, ProgramPolicy(program, scenario), 3, episodes)  # the engine's episodes, draw for draw
+    assert captured == run_episodes(scenario, program, episodes, seed=3, engine=engine).captured.tolist()
+    vector = HerdingVectorEnv(3, scenario)
+    vector.reset(seed=3)
+    assert vector.batch.pen.tolist() == [
+        draw_pen(build_world(scenario).constants, rng(int(s))) for s in episode_seeds(3, 3)
+    ]
 
 
 @pytest.mark.parametrize(

@@ -21,8 +21,8 @@ from numba import prange
 
 from ..scenario.schema import Scenario
 from ..world.compiled import episode, kernel, rule
-from ..world.geometry import RELATIVE_FRAME, STEERING_POINT_AT, World
-from ..world.rules import dog_features, forces_workspace, spawn
+from ..world.geometry import ENTRANCE_X, ENTRANCE_Y, RELATIVE_FRAME, STEERING_POINT_AT, World
+from ..world.rules import dog_features, draw_pen, forces_workspace, spawn
 from .step import world_step
 
 
@@ -33,25 +33,24 @@ def all_features(c: np.ndarray, dogs: np.ndarray, sheep: np.ndarray, free: np.nd
         dog_features(c, d, dogs, sheep, free, out[d])
 
 
-#: The shaping constants' layout: the goal point (x, y), then the weights of the goal and
-#: spread terms, each already divided by (sheep count x field diagonal), and of the dog term,
-#: divided by (dog count x field diagonal).
-GOAL_X, GOAL_Y, GOAL_WEIGHT, SPREAD_WEIGHT, DOG_WEIGHT = range(5)
+#: The shaping constants' layout: the weights of the goal and spread terms, each already
+#: divided by (sheep count x field diagonal), and of the dog term, divided by (dog count x
+#: field diagonal). The goal is the entrance's midpoint of the episode's pen, from its constants.
+GOAL_WEIGHT, SPREAD_WEIGHT, DOG_WEIGHT = range(3)
 
 
 def shaping_constants(scenario: Scenario, goal_weight: float, spread_weight: float, dog_weight: float) -> np.ndarray:
-    """float64 (5,): what `flock_potential` reads for `scenario`: the goal, the pen entrance's
-    midpoint (pen.x + size/2, pen.y + size), the two flock weights over (sheep x the field's
-    diagonal) and the dog weight over (dogs x the diagonal); all weights zero turns shaping off."""
-    pen, field = scenario.pen, scenario.field
+    """float64 (3,): what `flock_potential` reads for `scenario`: the two flock weights over
+    (sheep x the field's diagonal) and the dog weight over (dogs x the diagonal); all weights
+    zero turns shaping off."""
+    field = scenario.field
     diagonal = math.hypot(field.width, field.height)
     scale = scenario.sheep.count * diagonal
-    goal = (pen.x + pen.size / 2, pen.y + pen.size)
     weights = (goal_weight / scale, spread_weight / scale, dog_weight / (scenario.dogs.count * diagonal))
-    return np.array([*goal, *weights], dtype=np.float64)
+    return np.array(weights, dtype=np.float64)
 
 
-NO_SHAPING = np.zeros(5)
+NO_SHAPING = np.zeros(3)
 
 
 @rule
@@ -74,13 +73,13 @@ def flock_potential(
     """Phi = -(w_goal * sum |x_s - goal| + w_spread * k * r + w_dog * sum |x_d - steer_d|)
     over the k free sheep s, r their root-mean-square distance to their centre of mass, and
     over the dogs d, steer_d dog d's steering point (its features, filled before this); the
-    weights those of `shaping_constants`; 0 when none is free. One pass over the sheep: r
-    from the sums of x and |x|^2."""
+    goal the pen entrance's midpoint (c's), the weights those of `shaping_constants`; 0 when
+    none is free. One pass over the sheep: r from the sums of x and |x|^2."""
     count, sx, sy, squares, goal = 0, 0.0, 0.0, 0.0, 0.0
     for s in range(sheep.shape[0]):
         if free[s]:
             x, y = sheep[s, 0], sheep[s, 1]
-            gx, gy = x - shaping[GOAL_X], y - shaping[GOAL_Y]
+            gx, gy = x - c[ENTRANCE_X], y - c[ENTRANCE_Y]
             goal += math.sqrt(gx * gx + gy * gy)  # sqrt, not hypot: a tenth of the cost
             count += 1
             sx += x
@@ -125,6 +124,7 @@ class EpisodeBatch:
     double: np.ndarray
     single: np.ndarray
     all_dogs: np.ndarray
+    pen: np.ndarray  # int64 (n,): the placement each episode drew (0 without pen.placements)
 
     @classmethod
     def allocate(cls, world: World, n: int) -> EpisodeBatch:
@@ -148,6 +148,7 @@ class EpisodeBatch:
             np.zeros((n, *double.shape)),
             np.zeros((n, *single.shape), dtype=np.float32),
             np.ones(world.dogs, dtype=np.bool_),
+            np.zeros(n, dtype=np.int64),
         )
 
     def __post_init__(self) -> None:
@@ -162,7 +163,7 @@ class EpisodeBatch:
 
 @rule
 def _reset_one(
-    c,
+    pens,
     shaping,
     e,
     seed,
@@ -182,8 +183,11 @@ def _reset_one(
     double,
     single,
     all_dogs,
+    pen,
 ):
     rng_state[e, 0] = seed
+    pen[e] = draw_pen(pens[0], rng_state[e])  # the stream's first draw, with pen.placements only
+    c = pens[pen[e]]
     spawn(c, rng_state[e], sheep[e], sheep_velocity[e], dogs[e], dog_velocity[e])
     free[e, :] = True
     captured_at[e, :] = -1
@@ -193,15 +197,16 @@ def _reset_one(
 
 
 @episode
-def _reset(c, shaping, episodes, seeds, *state):
+def _reset(pens, shaping, episodes, seeds, *state):
     for i in range(episodes.shape[0]):
-        _reset_one(c, shaping, episodes[i], seeds[i], *state)
+        _reset_one(pens, shaping, episodes[i], seeds[i], *state)
 
 
 @rule
 def _step_one(
-    c,
-    fences,
+    pens,
+    pen_fences,
+    fence_starts,
     shaping,
     e,
     force,
@@ -221,7 +226,10 @@ def _step_one(
     double,
     single,
     all_dogs,
+    pen,
 ):
+    c = pens[pen[e]]
+    fences = pen_fences[fence_starts[pen[e]] : fence_starts[pen[e] + 1]]
     frame[e] += 1
     newly[e] = world_step(
         c,
@@ -254,28 +262,29 @@ def _finite(force):
 
 
 @rule
-def _step_serial(c, fences, shaping, force, *state):
+def _step_serial(pens, pen_fences, fence_starts, shaping, force, *state):
     """Every episode on this thread, unless a force is not finite: then nothing, and False."""
     if not _finite(force):
         return False
     for e in range(force.shape[0]):
-        _step_one(c, fences, shaping, e, force, *state)
+        _step_one(pens, pen_fences, fence_starts, shaping, e, force, *state)
     return True
 
 
 @kernel
-def _step_parallel(c, fences, shaping, force, *state):
+def _step_parallel(pens, pen_fences, fence_starts, shaping, force, *state):
     for e in prange(force.shape[0]):
-        _step_one(c, fences, shaping, e, force, *state)
+        _step_one(pens, pen_fences, fence_starts, shaping, e, force, *state)
 
 
 def reset(
     world: World, batch: EpisodeBatch, episodes: np.ndarray, seeds: np.ndarray, shaping: np.ndarray = NO_SHAPING
 ) -> None:
     """Start episode `episodes[i]` of `batch` afresh from the uint64 seed `seeds[i]`, as the
-    kernel starts an episode from that seed (and its potential with `shaping`)."""
+    kernel starts an episode from that seed (its pen, with pen.placements, drawn first; its
+    potential with `shaping`)."""
     _reset(
-        world.constants,
+        world.pen_constants,
         shaping,
         np.ascontiguousarray(episodes, dtype=np.int64),
         np.ascontiguousarray(seeds, dtype=np.uint64),
@@ -290,7 +299,8 @@ def step(
     (float64 (n, dogs, 2)); fills `newly`, `captured`, `frame`, `features` and, with
     `shaping`, `potential`. Serially, a force that is not finite steps nothing and gives
     False (checked in the compiled call); in parallel the caller checks."""
+    pens = (world.pen_constants, world.pen_fences, world.pen_fence_starts)
     if parallel:
-        _step_parallel(world.constants, world.inner_fences, shaping, forces, *batch.arrays())
+        _step_parallel(*pens, shaping, forces, *batch.arrays())
         return True
-    return _step_serial(world.constants, world.inner_fences, shaping, forces, *batch.arrays())
+    return _step_serial(*pens, shaping, forces, *batch.arrays())

@@ -131,8 +131,6 @@ class Layout:
         [low, high] to [-1, 1]) or `state` (every position and velocity, and which sheep
         are captured)."""
         self.mode = _choice("observation", observation, OBSERVATIONS)
-        if scenario.pen.placements is not None:
-            raise HerdingEnvError("pen.placements: the environments run one pen; give x, y, size and entrance")
         self.scenario = scenario
         from ..controllers.loading import feature_index
 
@@ -246,6 +244,11 @@ class _KernelRun:
             b.captured_at[0],
         )
 
+    @property
+    def pen(self) -> int:
+        """The placement the episode drew."""
+        return int(self.batch.pen[0])
+
     def step(self, forces: np.ndarray) -> int:
         if not step(self.world, self.batch, forces[None], False, self.shaping):
             raise HerdingEnvError(NOT_FINITE)
@@ -267,10 +270,15 @@ class _PymunkRun:
         self.features = np.empty((world.dogs, world.feature_count))
         self._observed()
 
+    @property
+    def pen(self) -> int:
+        """The placement the episode drew."""
+        return self.episode.pen
+
     def _observed(self) -> None:
-        all_features(self.world.constants, self.dogs, self.sheep, self.free, self.features)
+        c = self.episode.c  # the constants of the pen drawn
+        all_features(c, self.dogs, self.sheep, self.free, self.features)
         if self.shaping is not NO_SHAPING:
-            c = self.world.constants
             self.potential[0] = flock_potential(c, self.shaping, self.sheep, self.free, self.dogs, self.features)
 
     def step(self, forces: np.ndarray) -> int:
@@ -293,15 +301,15 @@ class _History:
     def add(self, run: _KernelRun | _PymunkRun) -> None:
         self.current.append((run.sheep.copy(), run.dogs.copy(), run.dog_velocity.copy()))
 
-    def trajectories(self, captured_at: np.ndarray, frames: int | None = None) -> Trajectories:
-        """The current episode as Trajectories (padded with its last frame to `frames`)."""
+    def trajectories(self, run: _KernelRun | _PymunkRun, frames: int | None = None) -> Trajectories:
+        """The current episode, `run`'s, as Trajectories (padded with its last frame to `frames`)."""
         track = self.current + [self.current[-1]] * max(0, (frames or len(self.current)) - len(self.current))
         sheep, dogs, velocity = (np.stack(part)[None] for part in zip(*track))
-        return Trajectories(sheep, dogs, velocity, captured_at[None].copy())
+        return Trajectories(sheep, dogs, velocity, run.captured_at[None].copy(), np.array([run.pen]))
 
-    def finish(self, captured_at: np.ndarray) -> None:
+    def finish(self, run: _KernelRun | _PymunkRun) -> None:
         if self.current:
-            self.finished.append(self.trajectories(captured_at, self.frames))
+            self.finished.append(self.trajectories(run, self.frames))
         self.current = []
 
 
@@ -356,7 +364,7 @@ class HerdingEnv(gym.Env):
         else:
             episode_seed = self._seeds.next()
         if self._history is not None and self._run is not None:
-            self._history.finish(self._run.captured_at)
+            self._history.finish(self._run)
         self._run = (_KernelRun if self.engine == "kernel" else _PymunkRun)(
             self.scenario, episode_seed, self.reward.shaping
         )
@@ -410,7 +418,7 @@ class HerdingEnv(gym.Env):
 
         return frame_image(
             self.scenario,
-            self._history.trajectories(self._run.captured_at),
+            self._history.trajectories(self._run),
             title=f"{self.scenario.name} · episode seed {self._episode_seed}",
         )
 
@@ -419,12 +427,12 @@ class HerdingEnv(gym.Env):
         if self.render_mode == "rerun" and self._history is not None and self._run is not None:
             from ..pictures.recording import record_episodes
 
-            self._history.finish(self._run.captured_at)
+            self._history.finish(self._run)
             played = self._history.finished
             joined = Trajectories(
                 *(
                     np.concatenate([getattr(t, name) for t in played])
-                    for name in ("sheep", "dogs", "dog_velocity", "captured_at")
+                    for name in ("sheep", "dogs", "dog_velocity", "captured_at", "pens")
                 )
             )
             record_episodes(self.scenario, joined, self.recording, title=f"{self.scenario.name}: environment")
