@@ -44,11 +44,12 @@ PENS = {
     "top fence, open down": "future/pens/top_fence_open_down_{dogs}.yaml",
     "free-standing, open up": "future/pens/centre_open_up_{dogs}.yaml",
 }
-#: Two pens the placements never hold: the middle of the bottom fence, open up, and the
-#: middle of the right fence, open left (each with its default regions).
+#: Two pens the placements never hold, each with its default regions: the middle of the
+#: bottom fence, open up, and the middle of the right fence, open left; each the mirror image
+#: of a fixed pen, whose scenario (and so Strömbom's parameters tuned for it) it takes.
 UNSEEN = {
-    "bottom fence, open up": {"x": 37.5, "y": 75.0, "entrance": "top"},
-    "right fence, open left": {"x": 75.0, "y": 37.5, "entrance": "left"},
+    "bottom fence, open up": ({"x": 37.5, "y": 75.0, "entrance": "top"}, "top fence, open down"),
+    "right fence, open left": ({"x": 75.0, "y": 37.5, "entrance": "left"}, "left fence, open right"),
 }
 RADII = (10, 20, 30, 50)
 WHOLE_FIELD = "whole field"
@@ -131,8 +132,8 @@ def study(sweeps: Path, episodes: int) -> dict[str, Any]:
     tests: dict[str, Any] = {}
     if generalist is not None:
         worlds = {label: scenario_of(template, "one_dog") for label, template in PENS.items()}
-        for label, pen in UNSEEN.items():
-            worlds[label] = worlds["corner (the paper's)"].with_overrides(pen=pen)
+        for label, (pen, mirror) in UNSEEN.items():
+            worlds[label] = worlds[mirror].with_overrides(pen=pen)
         for label, world in worlds.items():
             print(f"  generalist: {label}", flush=True)
             tested = world.with_overrides(features=placements.features)
