@@ -2,7 +2,9 @@
 # top, its other three sides fenced. It overlaps every half of the field, so the sheep's
 # region is given: the strip x in [70, 100], beside the pen and 7.5 from it, so that the
 # flock must be brought round to the entrance. Otherwise scenarios/three_dogs.yaml (the shipped search).
-# changes: dogs.spawn.x, dogs.spawn.y, pen.entrance, pen.x, pen.y, sheep.spawn.x
+# The strombom: section is Strömbom's heuristic tuned for this pen (tools/tune_strombom.py
+# --episodes 500 --rounds 2: 0.8694 -> 0.9825 on its tuning episodes); evolution does not read it.
+# changes: dogs.spawn.x, dogs.spawn.y, pen.entrance, pen.x, pen.y, sheep.spawn.x, strombom.cohesion, strombom.collect_distance, strombom.damping, strombom.drive_distance, strombom.entrance_depth, strombom.funnel, strombom.gain, strombom.slow_radius, strombom.slow_speed
 extends: ../../three_dogs.yaml
 name: pen_centre_open_up_three_dogs
 pen:
@@ -13,3 +15,13 @@ sheep:
   spawn:
     x: [70.0, 100.0]
     y: [0.0, 100.0]
+strombom:
+  cohesion: 2.5
+  drive_distance: 1.4
+  collect_distance: 2.5
+  slow_radius: 0.0
+  slow_speed: 0.6
+  gain: 0.05
+  damping: 0.0
+  entrance_depth: 0.0
+  funnel: 0.2
