@@ -86,8 +86,10 @@ def run(scenario: Scenario, spec: str = "simple-dog", episodes: int = 2, seed: i
     return run_episodes(scenario, load_controller(spec, scenario), episodes, seed=seed, trajectories=True)
 
 
-def test_episode_recording_reads_back_as_the_trajectories(tmp_path: Path) -> None:
-    scenario = parse_scenario({**NEAR_PEN, "dogs": {**NEAR_PEN["dogs"], "count": 2}, "features": ALL_FEATURES})
+@pytest.mark.parametrize("frame", ["absolute", "relative"])
+def test_episode_recording_reads_back_as_the_trajectories(frame: str, tmp_path: Path) -> None:
+    data = {**NEAR_PEN, "dogs": {**NEAR_PEN["dogs"], "count": 2}, "features": ALL_FEATURES, "feature_frame": frame}
+    scenario = parse_scenario(data)
     results = run(scenario, "rand-dog", seed=0)
     trajectories = results.trajectories
     chosen = 17
@@ -138,7 +140,11 @@ def test_episode_recording_reads_back_as_the_trajectories(tmp_path: Path) -> Non
             assert start == pytest.approx(dog, abs=0.01)
             distances = np.linalg.norm(trajectories.sheep[episode, chosen][free] - np.array(dog), axis=1)
             nearest = trajectories.sheep[episode, chosen][free][np.argmin(distances)]
-            np.testing.assert_allclose(end, nearest, atol=0.01)
+            np.testing.assert_allclose(end, nearest, atol=0.01)  # where the sheep is, in either frame
+        _, centres = temporal(chunks, f"/episode/{episode}/features/centre_of_mass", "Points2D:positions")
+        np.testing.assert_allclose(
+            centres[chosen][0], trajectories.sheep[episode, chosen][free].mean(axis=0), atol=0.01
+        )
 
     verified = subprocess.run([RERUN, "rrd", "verify", str(path)], capture_output=True, text=True, timeout=60)
     assert verified.returncode == 0, verified.stderr

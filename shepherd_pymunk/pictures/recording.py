@@ -549,9 +549,11 @@ def _log_features(
     offsets = feature_offsets(n_dogs)
     per_dog = np.where(shown, n_dogs, 0)
 
+    origin = dogs[shown] if scenario.feature_frame == "relative" else 0.0  # relative points: from the dog
+
     def at(group: str) -> np.ndarray:
-        """The point feature `group`, at the shown frames: (shown frames, dogs, 2)."""
-        return track[shown][:, :, offsets[group] : offsets[group] + 2]
+        """The point feature `group` where it lies in the field, at the shown frames: (shown frames, dogs, 2)."""
+        return track[shown][:, :, offsets[group] : offsets[group] + 2] + origin
 
     if "nearest_free_sheep" in scenario.features:
         strips = _quantised(np.stack([dogs[shown], at("nearest_free_sheep")], axis=2).reshape(-1, 2, 2))
