@@ -1,9 +1,21 @@
 # Dogs that see only what is near (issue 17): each dog perceives the sheep within 10 of itself
 # (dogs.vision, docs/world.md#vision), and may read whether it sees any and how many (the
 # vision feature group). Otherwise scenarios/one_dog.yaml (the shipped search).
-# changes: dogs.vision, features
+# The strombom: section is Strömbom's heuristic tuned for this vision radius (tools/tune_strombom.py
+# --episodes 500 --rounds 1: 0.0319 -> 0.2849 on its tuning episodes); evolution does not read it.
+# changes: dogs.vision, features, strombom.cohesion, strombom.collect_distance, strombom.damping, strombom.drive_distance, strombom.entrance_depth, strombom.funnel, strombom.gain, strombom.slow_radius, strombom.slow_speed
 extends: ../../one_dog.yaml
 name: vision_10_one_dog
 dogs:
   vision: 10.0
 features: [position, nearest_free_sheep, centre_of_mass, steering_point, vision]
+strombom:
+  cohesion: 1.1
+  drive_distance: 0.7
+  collect_distance: 2.0
+  slow_radius: 0.0
+  slow_speed: 0.6
+  gain: 0.5
+  damping: 0.25
+  entrance_depth: 15.0
+  funnel: 0.3

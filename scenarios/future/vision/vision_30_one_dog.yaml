@@ -1,9 +1,21 @@
 # Dogs that see only what is near (issue 17): each dog perceives the sheep within 30 of itself
 # (dogs.vision, docs/world.md#vision), and may read whether it sees any and how many (the
 # vision feature group). Otherwise scenarios/one_dog.yaml (the shipped search).
-# changes: dogs.vision, features
+# The strombom: section is Strömbom's heuristic tuned for this vision radius (tools/tune_strombom.py
+# --episodes 500 --rounds 1: 0.1804 -> 0.9808 on its tuning episodes); evolution does not read it.
+# changes: dogs.vision, features, strombom.cohesion, strombom.collect_distance, strombom.damping, strombom.drive_distance, strombom.entrance_depth, strombom.funnel, strombom.gain, strombom.slow_radius, strombom.slow_speed
 extends: ../../one_dog.yaml
 name: vision_30_one_dog
 dogs:
   vision: 30.0
 features: [position, nearest_free_sheep, centre_of_mass, steering_point, vision]
+strombom:
+  cohesion: 1.75
+  drive_distance: 1.4
+  collect_distance: 2.0
+  slow_radius: 0.0
+  slow_speed: 0.6
+  gain: 0.1
+  damping: 0.0
+  entrance_depth: 7.5
+  funnel: 0.6

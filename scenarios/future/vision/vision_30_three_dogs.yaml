@@ -1,9 +1,21 @@
 # Dogs that see only what is near (issue 17): each dog perceives the sheep within 30 of itself
 # (dogs.vision, docs/world.md#vision), and may read whether it sees any and how many (the
 # vision feature group). Otherwise scenarios/three_dogs.yaml (the shipped search).
-# changes: dogs.vision, features
+# The strombom: section is Strömbom's heuristic tuned for this vision radius (tools/tune_strombom.py
+# --episodes 500 --rounds 1: 0.9587 -> 0.9647 on its tuning episodes); evolution does not read it.
+# changes: dogs.vision, features, strombom.cohesion, strombom.collect_distance, strombom.damping, strombom.drive_distance, strombom.entrance_depth, strombom.funnel, strombom.gain, strombom.slow_radius, strombom.slow_speed
 extends: ../../three_dogs.yaml
 name: vision_30_three_dogs
 dogs:
   vision: 30.0
 features: [position, other_dogs, nearest_free_sheep, centre_of_mass, steering_point, rank, vision]
+strombom:
+  cohesion: 1.2
+  drive_distance: 1.2
+  collect_distance: 1.0
+  slow_radius: 0.0
+  slow_speed: 0.6
+  gain: 0.05
+  damping: 0.0
+  entrance_depth: 5.0
+  funnel: 0.3
