@@ -5,7 +5,8 @@ that see only what is near (docs/results/future.md).
 
 Reads the committed sweeps (`python -m evolution.sweep SCENARIO --seeds 0-3`, one folder per
 scenario name under --sweeps: each seed's best already measured on 10,000 episodes it never
-saw), and measures what the sweeps do not hold, each on --episodes (10,000) episodes:
+saw), and measures what the sweeps do not hold, each on --episodes (10,000) episodes (the
+baselines of a previous future.json in --out are reused where their scenario is unchanged):
 - Strömbom and simple-dog in every world, as `python -m evolution.evaluate` does;
 - the generalist (the best of each seed of the placements sweep) on every fixed pen and on
   two pens its placements never hold, from the final-measure stream of its run's seed.
@@ -17,6 +18,7 @@ paper's Figure 4) and prints the tables of docs/results/future.md.
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import statistics
 from pathlib import Path
@@ -84,14 +86,27 @@ def evolved(sweeps: Path, scenario: Scenario) -> dict[str, Any] | None:
     }
 
 
-def baseline(scenario: Scenario, name: str, episodes: int) -> dict[str, float] | None:
-    """`name`'s mean and standard error on `episodes` episodes; None if it refuses the scenario."""
-    try:
-        controller = load_controller(name, scenario)
-    except ProgramError:
-        return None
-    result = run_episodes(scenario, controller, episodes)
-    return {"mean": result.mean, "sem": result.sem}
+class Baselines:
+    """Strömbom's and simple-dog's measurements, each kept under the key of what it measured
+    (the resolved scenario, the controller, the episodes): a study run again reuses those of
+    its previous future.json whose scenario has not changed."""
+
+    def __init__(self, episodes: int, previous: dict[str, Any]) -> None:
+        self.episodes, self.measured = episodes, dict(previous)
+
+    def __call__(self, scenario: Scenario, name: str) -> dict[str, float] | None:
+        """`name`'s mean and standard error; None if it refuses the scenario."""
+        text = f"{scenario.model_dump_json()} {name} {self.episodes}"
+        key = hashlib.sha256(text.encode("utf-8")).hexdigest()
+        if key not in self.measured:
+            try:
+                controller = load_controller(name, scenario)
+            except ProgramError:
+                self.measured[key] = None
+            else:
+                result = run_episodes(scenario, controller, self.episodes)
+                self.measured[key] = {"mean": result.mean, "sem": result.sem}
+        return self.measured[key]
 
 
 def generalist_on(programs: list[str], seeds: list[int], scenario: Scenario, episodes: int) -> list[float]:
@@ -114,7 +129,7 @@ def one(values: dict[str, float] | None) -> str:
     return "refused" if values is None else f"{values['mean']:.3f} +- {values['sem']:.3f}"
 
 
-def study(sweeps: Path, episodes: int) -> dict[str, Any]:
+def study(sweeps: Path, episodes: int, baseline: Baselines) -> dict[str, Any]:
     """Every number of the three studies."""
     pens: dict[str, Any] = {}
     for label, template in PENS.items():
@@ -124,8 +139,8 @@ def study(sweeps: Path, episodes: int) -> dict[str, Any]:
             pens[f"{label} / {dogs_label}"] = {
                 "scenario": template.format(dogs=dogs),
                 "evolved": evolved(sweeps, scenario),
-                "strombom": baseline(scenario, "strombom", episodes),
-                "simple-dog": baseline(scenario, "simple-dog", episodes),
+                "strombom": baseline(scenario, "strombom"),
+                "simple-dog": baseline(scenario, "simple-dog"),
             }
     placements = scenario_of("future/placements/placements_{dogs}.yaml", "one_dog")
     generalist = evolved(sweeps, placements)
@@ -141,7 +156,7 @@ def study(sweeps: Path, episodes: int) -> dict[str, Any]:
             tests[label] = {
                 "generalist": generalist_on(generalist["programs"], generalist["seeds"], tested, episodes),
                 "specialist_median": None if specialist is None else specialist["median"],
-                "strombom": baseline(world, "strombom", episodes),
+                "strombom": baseline(world, "strombom"),
             }
     vision: dict[str, Any] = {}
     for radius in (*RADII, WHOLE_FIELD):
@@ -150,13 +165,14 @@ def study(sweeps: Path, episodes: int) -> dict[str, Any]:
             print(f"  vision: {radius}, {dogs_label}", flush=True)
             vision[f"{radius} / {dogs_label}"] = {
                 "evolved": evolved(sweeps, scenario),
-                "strombom": baseline(scenario, "strombom", episodes),
+                "strombom": baseline(scenario, "strombom"),
             }
     return {
         "episodes": episodes,
         "pens": pens,
         "generalist": {"sweep": generalist, "tests": tests},
         "vision": vision,
+        "baselines": baseline.measured,
     }
 
 
@@ -229,7 +245,9 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=REPOSITORY / "docs" / "results" / "future")
     parser.add_argument("--episodes", type=int, default=10_000, help="episodes per measurement (default 10,000)")
     args = parser.parse_args()
-    results = study(args.sweeps, args.episodes)
+    previous = args.out / "future.json"
+    kept = json.loads(previous.read_text(encoding="utf-8")).get("baselines", {}) if previous.exists() else {}
+    results = study(args.sweeps, args.episodes, Baselines(args.episodes, kept))
     args.out.mkdir(parents=True, exist_ok=True)
     write_text_atomic(args.out / "future.json", json.dumps(results, indent=1) + "\n")
     draw_vision(results, args.out / "vision.png")
