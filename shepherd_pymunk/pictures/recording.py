@@ -166,11 +166,12 @@ def record_episodes(
     with _rrd_file(path) as recording:
         _log_text(recording, "scenario", _describe(scenario, title, summary, program_text))
         for episode, prefix in enumerate(prefixes):
-            _log_episode(recording, prefix, scenario, trajectories, episode, features, f"episode {episode}")
+            placed = scenario.placed(trajectories.pen(episode))  # the pen this episode drew
+            _log_episode(recording, prefix, placed, trajectories, episode, features, f"episode {episode}")
             if isinstance(controller, Strombom):
-                _log_strombom(recording, prefix, scenario, controller, trajectories, episode)
+                _log_strombom(recording, prefix, placed, controller, trajectories, episode)
             if isinstance(sheep_controller, SheepProgram):
-                _log_sheep_force(recording, prefix, scenario, sheep_controller, trajectories, episode)
+                _log_sheep_force(recording, prefix, placed, sheep_controller, trajectories, episode)
         views = [_field_view(prefix, f"episode {i}", scenario) for i, prefix in enumerate(prefixes)]
         recording.send_blueprint(
             _blueprint(
@@ -221,7 +222,8 @@ class EvolutionRecording:
         if trajectories.sheep.shape[0] != 1:
             raise ValueError(f"a replay is one episode, got {trajectories.sheep.shape[0]}")
         prefix = f"replay/{generation}"
-        _log_episode(self._recording, prefix, self.scenario, trajectories, 0, True, f"generation {generation}")
+        placed = self.scenario.placed(trajectories.pen(0))
+        _log_episode(self._recording, prefix, placed, trajectories, 0, True, f"generation {generation}")
         self._log_outcome(prefix, generation, trajectories)
         _log_text(self._recording, f"{prefix}/program", f"```\n{program_text}\n```")
         if generation not in self._replays:
@@ -264,7 +266,7 @@ class EvolutionRecording:
         count = trajectories.captured_count(0)
         free = trajectories.free(0, trajectories.frames - 1)
         sheep = rr.Points2D.columns(
-            positions=drawn_sheep(self.scenario, trajectories, 0)[-1],
+            positions=drawn_sheep(self.scenario.placed(trajectories.pen(0)), trajectories, 0)[-1],
             colors=np.where(free[:, None], np.uint8(FREE_SHEEP), np.uint8(CAPTURED_SHEEP)),
         )
         self._recording.send_columns(f"{prefix}/sheep", at, sheep.partition([len(free)]))
@@ -562,9 +564,11 @@ def _log_features(
     offsets = feature_offsets(n_dogs)
     per_dog = np.where(shown, n_dogs, 0)
 
+    origin = dogs[shown] if scenario.feature_frame == "relative" else 0.0  # relative points: from the dog
+
     def at(group: str) -> np.ndarray:
-        """The point feature `group`, at the shown frames: (shown frames, dogs, 2)."""
-        return track[shown][:, :, offsets[group] : offsets[group] + 2]
+        """The point feature `group` where it lies in the field, at the shown frames: (shown frames, dogs, 2)."""
+        return track[shown][:, :, offsets[group] : offsets[group] + 2] + origin
 
     if "nearest_free_sheep" in scenario.features:
         strips = _quantised(np.stack([dogs[shown], at("nearest_free_sheep")], axis=2).reshape(-1, 2, 2))
