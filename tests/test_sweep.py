@@ -65,6 +65,17 @@ def test_a_sweep_is_each_seeds_run(tiny_file: Path, tmp_path: Path, capsys: pyte
     assert exit_.value.code == 2
 
 
+def test_a_sweep_of_pen_placements_has_no_simple_dog_level(tmp_path: Path) -> None:
+    # simple-dog is written for one pen and refuses placements: the sweep still runs, without its level.
+    placed = {**TINY, "pen": {"placements": [{"x": 0.0, "y": 0.0}, {"x": 0.0, "y": 37.5, "entrance": "right"}]}}
+    outcome = sweeps.run_sweep(make_scenario(**placed), [0], tmp_path / "sweep")
+    assert outcome.failed == [] and outcome.simple_dog is None
+    data = json.loads((tmp_path / "sweep" / "sweep.json").read_text())
+    assert data["summary"]["simple_dog"] is None and data["summary"]["beat_simple_dog"] is None
+    assert data["summary"]["strombom"] is not None and data["seeds"][0]["beat_simple_dog"] is None
+    assert "simple-dog" not in outcome.line
+
+
 def test_resume_finishes_what_is_missing_and_a_failed_seed_keeps_the_others(
     tiny_file: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:

@@ -19,14 +19,16 @@ import io
 import json
 import statistics
 import time
-from contextlib import ExitStack
+from contextlib import ExitStack, suppress
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from matplotlib.figure import Figure
 
+from shepherd_pymunk.controllers.kinds import Controller
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
+from shepherd_pymunk.controllers.program import ProgramError
 from shepherd_pymunk.outputs.atomic import check_writable, prepare_folder, write_text_atomic
 from shepherd_pymunk.scenario.schema import Scenario
 
@@ -151,11 +153,10 @@ def run_seed(scenario: Scenario, seed: int, out: Path, workers: int | None) -> S
     programs = [program_from_text(text, scenario) for text in notes.bests]
     # A run evolved elsewhere (`evolution.run`) into the sweep's folder has no notes: no curve.
     curve = validation_fitness(backend, scenario, programs, CURVE_EPISODES, seed).tolist() if programs else []
-    baselines = [load_controller(name, scenario) for name in ("simple-dog", "strombom")]
-    simple, strombom = validation_fitness(backend, scenario, baselines, CURVE_EPISODES, seed)
+    simple, strombom = baseline_fitness(backend, scenario, CURVE_EPISODES, seed)
     levels = {"simple_dog": simple, "paper": paper_target(scenario), "strombom": strombom}
     firsts = {
-        target: next((generation for generation, value in enumerate(curve) if value > level), None)
+        target: None if level is None else next((g for g, value in enumerate(curve) if value > level), None)
         for target, level in levels.items()
     }
     times = {}
@@ -179,16 +180,29 @@ def run_seed(scenario: Scenario, seed: int, out: Path, workers: int | None) -> S
     )
 
 
+def baseline_fitness(backend: Backend, scenario: Scenario, episodes: int, seed: int) -> tuple[float | None, ...]:
+    """simple-dog's and Strömbom's fitness on `episodes` validation episodes of `seed`; None
+    for a baseline the scenario does not take (simple-dog and pen.placements)."""
+    names = ("simple-dog", "strombom")
+    taken: dict[str, Controller] = {}
+    for name in names:
+        with suppress(ProgramError):  # a baseline the scenario refuses has no level
+            taken[name] = load_controller(name, scenario)
+    values = validation_fitness(backend, scenario, list(taken.values()), episodes, seed) if taken else []
+    measured = dict(zip(taken, (float(value) for value in values), strict=True))
+    return tuple(measured.get(name) for name in names)
+
+
 def _median_or_none(values: list[float | None]) -> float | None:
     reached = [value for value in values if value is not None]
     return statistics.median(reached) if reached else None
 
 
 def write_outputs(
-    out: Path, scenario: Scenario, results: list[SeedResult], simple_dog: float, strombom: float | None = None
+    out: Path, scenario: Scenario, results: list[SeedResult], simple_dog: float | None, strombom: float | None = None
 ) -> str:
     """sweep.csv, sweep.json and sweep.png; the summary line. `simple_dog` and `strombom` are
-    the baselines' fitness on the final episodes."""
+    the baselines' fitness on the final episodes (None: the scenario does not take it)."""
     rows = [asdict(result) for result in results]
     text = io.StringIO()
     writer = csv.DictWriter(text, fieldnames=COLUMNS, extrasaction="ignore", lineterminator="\n")
@@ -205,7 +219,7 @@ def write_outputs(
         "maximum": max(ok) if ok else None,
         "simple_dog": simple_dog,
         "paper": paper,
-        "beat_simple_dog": sum(value > simple_dog for value in ok),
+        "beat_simple_dog": None if simple_dog is None else sum(value > simple_dog for value in ok),
         "beat_paper": sum(value >= paper for value in ok),
         "strombom": strombom,
         "beat_strombom": None if strombom is None else sum(value >= strombom for value in ok),
@@ -229,14 +243,18 @@ def write_outputs(
     return (
         f"{scenario.name}, seeds {summary['seeds'][0]}-{summary['seeds'][-1]}: median {summary['median']:.3f}, "
         f"minimum {summary['minimum']:.3f}, maximum {summary['maximum']:.3f}; "
-        f"{summary['beat_simple_dog']}/{len(ok)} beat simple-dog ({simple_dog:.3f}), "
-        f"{summary['beat_paper']}/{len(ok)} reach the paper ({paper:.3f})"
+        + ("" if simple_dog is None else f"{summary['beat_simple_dog']}/{len(ok)} beat simple-dog ({simple_dog:.3f}), ")
+        + f"{summary['beat_paper']}/{len(ok)} reach the paper ({paper:.3f})"
         + ("" if strombom is None else f", {summary['beat_strombom']}/{len(ok)} reach Strömbom ({strombom:.3f})")
     )
 
 
 def sweep_figure(
-    scenario: Scenario, results: list[SeedResult], simple_dog: float, paper: float, strombom: float | None = None
+    scenario: Scenario,
+    results: list[SeedResult],
+    simple_dog: float | None,
+    paper: float,
+    strombom: float | None = None,
 ) -> Figure:
     """Each seed's curve of the best (on CURVE_EPISODES episodes) by generation and by the
     run's CPU seconds, and the final fitnesses as points, beside the paper's, simple-dog's
@@ -254,7 +272,8 @@ def sweep_figure(
     timed.set(xlabel="the run's CPU seconds", title="time to quality")
     for axes in (curves, timed, finals):
         axes.axhline(paper, color="black", linestyle="--", linewidth=0.8, label=f"paper {paper:.3f}")
-        axes.axhline(simple_dog, color="grey", linestyle=":", linewidth=0.8, label=f"simple-dog {simple_dog:.3f}")
+        if simple_dog is not None:
+            axes.axhline(simple_dog, color="grey", linestyle=":", linewidth=0.8, label=f"simple-dog {simple_dog:.3f}")
         if strombom is not None:
             axes.axhline(strombom, color="tab:red", linestyle="-.", linewidth=0.8, label=f"Strömbom {strombom:.3f}")
         axes.grid(alpha=0.3)
@@ -281,7 +300,7 @@ class SweepOutcome:
     """A finished sweep: each seed's result, simple-dog's fitness and the summary line."""
 
     results: list[SeedResult]
-    simple_dog: float
+    simple_dog: float | None
     line: str
 
     @property
@@ -318,11 +337,7 @@ def run_sweep(
         print(f"sweeping {scenario.name} over seeds {_seeds_text(seeds)} into {out}", flush=True)
         results = _run_all(scenario, seeds, out, workers, client)
     backend = LocalBackend(scenario, workers)
-    baselines = [load_controller(name, scenario) for name in ("simple-dog", "strombom")]
-    simple_dog, strombom = (
-        float(value)
-        for value in validation_fitness(backend, scenario, baselines, scenario.gp.final_episodes, scenario.seed)
-    )
+    simple_dog, strombom = baseline_fitness(backend, scenario, scenario.gp.final_episodes, scenario.seed)
     return SweepOutcome(results, simple_dog, write_outputs(out, scenario, results, simple_dog, strombom))
 
 
