@@ -195,7 +195,10 @@ def tables(results: dict[str, Any]) -> str:
     for label, row in results["generalist"]["tests"].items():
         values = row["generalist"]
         cell = f"{statistics.median(values):.3f} ({min(values):.3f}-{max(values):.3f})"
-        specialist = "never trained" if row["specialist_median"] is None else f"{row['specialist_median']:.3f}"
+        if row["specialist_median"] is not None:
+            specialist = f"{row['specialist_median']:.3f}"
+        else:
+            specialist = "none: a pen no dog was evolved on" if label in UNSEEN else "not run"
         lines.append(f"| {label} | {cell} | {specialist} | {one(row['strombom'])} |")
     lines += ["", "| vision R | dogs | evolved, seeds 0-3: median (range) | Strömbom |", "| --- | --- | --- | --- |"]
     for key, row in results["vision"].items():
