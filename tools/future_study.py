@@ -6,7 +6,7 @@ that see only what is near (docs/results/future.md).
 Reads the committed sweeps (`python -m evolution.sweep SCENARIO --seeds 0-3`, one folder per
 scenario name under --sweeps: each seed's best already measured on 10,000 episodes it never
 saw), and measures what the sweeps do not hold, each on --episodes (10,000) episodes (the
-baselines of a previous future.json in --out are reused where their scenario is unchanged):
+measurements of a previous future.json in --out are reused where they measure the same thing):
 - Strömbom and simple-dog in every world, as `python -m evolution.evaluate` does;
 - the generalist (the best of each seed of the placements sweep) on every fixed pen and on
   two pens its placements never hold, from the final-measure stream of its run's seed.
@@ -28,7 +28,7 @@ from matplotlib.figure import Figure
 
 from evolution.gp.streams import FINAL_STREAM
 from evolution.runs.figures import save_figure
-from shepherd_pymunk.controllers.loading import load_controller, program_from_text
+from shepherd_pymunk.controllers.loading import BASELINES, load_controller, program_from_text
 from shepherd_pymunk.controllers.program import ProgramError
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.outputs.atomic import write_text_atomic
@@ -86,35 +86,41 @@ def evolved(sweeps: Path, scenario: Scenario) -> dict[str, Any] | None:
     }
 
 
-class Baselines:
-    """Strömbom's and simple-dog's measurements, each kept under the key of what it measured
-    (the resolved scenario, the controller, the episodes): a study run again reuses those of
-    its previous future.json whose scenario has not changed."""
+class Measurements:
+    """Every measurement of the study, kept under the key of what it measured (the resolved
+    scenario, the controller, the episodes, their seed and stream): a study run again reuses
+    those of its previous future.json that still measure the same thing."""
 
     def __init__(self, episodes: int, previous: dict[str, Any]) -> None:
         self.episodes, self.measured = episodes, dict(previous)
 
-    def __call__(self, scenario: Scenario, name: str) -> dict[str, float] | None:
-        """`name`'s mean and standard error; None if it refuses the scenario."""
-        text = f"{scenario.model_dump_json()} {name} {self.episodes}"
+    def __call__(
+        self, scenario: Scenario, controller: str, seed: int | None = None, stream: int = 0
+    ) -> dict[str, float] | None:
+        """The mean and standard error of `controller` (a baseline's name or a program's
+        text) on the episodes of (seed, stream), by default `evolution.evaluate`'s; None if
+        it refuses the scenario."""
+        text = f"{scenario.model_dump_json()} {controller} {self.episodes}"
+        if seed is not None or stream:
+            text += f" {seed} {stream}"
         key = hashlib.sha256(text.encode("utf-8")).hexdigest()
         if key not in self.measured:
             try:
-                controller = load_controller(name, scenario)
+                if controller in BASELINES:
+                    loaded = load_controller(controller, scenario)
+                else:
+                    loaded = program_from_text(controller, scenario)
             except ProgramError:
                 self.measured[key] = None
             else:
-                result = run_episodes(scenario, controller, self.episodes)
+                result = run_episodes(scenario, loaded, self.episodes, seed=seed, stream=stream)
                 self.measured[key] = {"mean": result.mean, "sem": result.sem}
         return self.measured[key]
 
 
-def generalist_on(programs: list[str], seeds: list[int], scenario: Scenario, episodes: int) -> list[float]:
+def generalist_on(programs: list[str], seeds: list[int], scenario: Scenario, measure: Measurements) -> list[float]:
     """Each seed's generalist on `scenario`, from its run's final-measure episodes."""
-    return [
-        run_episodes(scenario, program_from_text(text, scenario), episodes, seed=seed, stream=FINAL_STREAM).mean
-        for text, seed in zip(programs, seeds, strict=True)
-    ]
+    return [measure(scenario, text, seed, FINAL_STREAM)["mean"] for text, seed in zip(programs, seeds, strict=True)]
 
 
 def spread(values: dict[str, Any] | None) -> str:
@@ -129,7 +135,7 @@ def one(values: dict[str, float] | None) -> str:
     return "refused" if values is None else f"{values['mean']:.3f} +- {values['sem']:.3f}"
 
 
-def study(sweeps: Path, episodes: int, baseline: Baselines) -> dict[str, Any]:
+def study(sweeps: Path, episodes: int, baseline: Measurements) -> dict[str, Any]:
     """Every number of the three studies."""
     pens: dict[str, Any] = {}
     for label, template in PENS.items():
@@ -154,7 +160,7 @@ def study(sweeps: Path, episodes: int, baseline: Baselines) -> dict[str, Any]:
             tested = world.with_overrides(features=placements.features)
             specialist = pens.get(f"{label} / one dog", {}).get("evolved")
             tests[label] = {
-                "generalist": generalist_on(generalist["programs"], generalist["seeds"], tested, episodes),
+                "generalist": generalist_on(generalist["programs"], generalist["seeds"], tested, baseline),
                 "specialist_median": None if specialist is None else specialist["median"],
                 "strombom": baseline(world, "strombom"),
             }
@@ -172,7 +178,7 @@ def study(sweeps: Path, episodes: int, baseline: Baselines) -> dict[str, Any]:
         "pens": pens,
         "generalist": {"sweep": generalist, "tests": tests},
         "vision": vision,
-        "baselines": baseline.measured,
+        "measurements": baseline.measured,
     }
 
 
@@ -249,8 +255,8 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=10_000, help="episodes per measurement (default 10,000)")
     args = parser.parse_args()
     previous = args.out / "future.json"
-    kept = json.loads(previous.read_text(encoding="utf-8")).get("baselines", {}) if previous.exists() else {}
-    results = study(args.sweeps, args.episodes, Baselines(args.episodes, kept))
+    kept = json.loads(previous.read_text(encoding="utf-8")).get("measurements", {}) if previous.exists() else {}
+    results = study(args.sweeps, args.episodes, Measurements(args.episodes, kept))
     args.out.mkdir(parents=True, exist_ok=True)
     write_text_atomic(args.out / "future.json", json.dumps(results, indent=1) + "\n")
     draw_vision(results, args.out / "vision.png")
