@@ -231,7 +231,14 @@ def stop_midway(
     """Start the command on an endless run, send `signal_number` once a checkpoint exists,
     wait, and return the process and the latest generation its checkpoint (a `kind`) holds."""
     process = subprocess.Popen(
-        command(*arguments), cwd=REPOSITORY, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+        command(*arguments),
+        cwd=REPOSITORY,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        # A shell's background job ignores SIGINT, and so would the command it starts: give
+        # the command the default, as a terminal's Ctrl-C finds it.
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     while not (run / "checkpoint.pkl").exists():
         assert process.poll() is None, process.communicate()
