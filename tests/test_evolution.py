@@ -88,7 +88,7 @@ def reference(small: Scenario) -> State:
 @pytest.fixture(scope="module")
 def reference_best(small: Scenario, reference: State) -> str:
     """The small run's best program."""
-    return str(Evolution(small, LocalBackend(small)).best_of_run(reference)[0])
+    return str(Evolution(small, LocalBackend(small)).best_of_run(reference).best)
 
 
 def test_runs_do_not_depend_on_the_number_of_threads(small: Scenario, reference: State) -> None:
@@ -155,12 +155,16 @@ def test_the_best_of_a_run_is_the_best_candidate_on_validation_episodes(small: S
     assert len(set(texts)) == len(texts)
     assert {str(individual) for individual in reference.hall_of_fame} <= set(texts)
     assert str(reference.best) in texts
-    best, validation, candidates = evolution.best_of_run(reference)
+    chosen = evolution.best_of_run(reference)
     programs = [encode(individual, evolution.language) for individual in pool]
     fitness = validation_fitness(evolution.backend, small, programs, small.gp.validation_episodes, small.seed)
-    assert (str(best), validation, candidates) == (texts[int(np.argmax(fitness))], fitness.max(), len(pool))
-    unvalidated = Evolution(small.with_overrides(**{"gp.validation_episodes": 0}), LocalBackend(small))
-    assert unvalidated.best_of_run(reference) == (reference.hall_of_fame[0], None, 1)
+    assert (str(chosen.best), chosen.validation) == (texts[int(np.argmax(fitness))], fitness.max())
+    assert [str(individual) for individual in chosen.candidates] == texts
+    assert chosen.fractions is not None and np.array_equal(chosen.fractions.mean(axis=1), fitness)
+    unvalidated = Evolution(small.with_overrides(**{"gp.validation_episodes": 0}), LocalBackend(small)).best_of_run(
+        reference
+    )
+    assert (unvalidated.best, unvalidated.validation, unvalidated.fractions) == (reference.hall_of_fame[0], None, None)
 
 
 def test_fitness_is_the_mean_captured_fraction_on_fresh_starts() -> None:

@@ -18,7 +18,7 @@ from evolution import Evolution, LocalBackend, evolve
 from evolution.gp.fitness import generation_fractions
 from evolution.gp.operators import breed, full_tree, mutate_constant
 from evolution.gp.primitives import Individual, constant_node, language, tree_from_text
-from evolution.gp.selection import EpsilonLexicase, double_tournament
+from evolution.gp.selection import EpsilonLexicase, double_tournament, lexicographic_tournament
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import GP, ScenarioError
@@ -44,6 +44,8 @@ SEARCH = {
         "tournament_size": 3,
     },
 }
+# The options against bloat: lexicographic tournaments, and the run's readable dog.
+READABLE = SEARCH | {"gp": SEARCH["gp"] | {"selection": "lexicographic", "readable": True}}
 
 
 # --- the paper's configuration is today's, bit for bit ---
@@ -161,6 +163,23 @@ def test_double_tournament_prefers_the_smaller_winner(seed: int) -> None:
         assert double_tournament([small, large], 2, 2.0, rng) is expected
 
 
+@settings(max_examples=50, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), fitness=st.lists(st.sampled_from([0.25, 0.5]), min_size=4, max_size=4))
+def test_lexicographic_tournament_breaks_fitness_ties_by_size(seed: int, fitness: list[float]) -> None:
+    lang = language(make_scenario())
+    population = [full_tree(lang, random.Random(i), 1 + i % 2) for i in range(4)]  # sizes 3, 7, 3, 7
+    for individual, value in zip(population, fitness):
+        individual.fitness.values = (value,)
+    rng, replay = random.Random(seed), random.Random(seed)
+    for _ in range(20):
+        drawn = [replay.choice(population) for _ in range(3)]
+        best = max(individual.fitness.values[0] for individual in drawn)
+        fittest = [individual for individual in drawn if individual.fitness.values[0] == best]
+        smallest = min(len(individual) for individual in fittest)
+        expected = next(individual for individual in fittest if len(individual) == smallest)
+        assert lexicographic_tournament(population, 3, rng) is expected
+
+
 def test_constant_mutation_redraws_one_constant() -> None:
     scenario = make_scenario()
     lang = language(scenario)
@@ -215,6 +234,7 @@ def test_island_settings_are_checked() -> None:
         ({"population": 12, "islands": 4, "migrants": 3}, "gp.migrants: must be <"),
         ({"selection": "lexicase"}, "gp.selection: lexicase compares episodes"),
         ({"p_mutation": 0.6, "p_constant_mutation": 0.5}, "gp.p_constant_mutation"),
+        ({"readable": True, "validation_episodes": 0}, "gp.readable: choosing the readable dog needs"),
     ):
         with pytest.raises(ScenarioError, match=words):
             make_scenario(gp=gp)
@@ -223,18 +243,21 @@ def test_island_settings_are_checked() -> None:
 # --- every option keeps the project's guarantees ---
 
 
-def test_every_option_is_deterministic_whatever_the_threads() -> None:
-    scenario = make_scenario(**SEARCH)
+@pytest.mark.parametrize("options", [SEARCH, READABLE], ids=["lexicase", "readable"])
+def test_every_option_is_deterministic_whatever_the_threads(options: dict) -> None:
+    scenario = make_scenario(**options)
     one = Evolution(scenario, LocalBackend(scenario, threads=1)).run()
     every = Evolution(scenario, LocalBackend(scenario)).run()
     assert trace(one) == trace(every)
     assert any(row["evaluations"] < scenario.gp.population for row in one.logbook)  # the cache hits
 
 
-def test_every_option_resumes_exactly(tmp_path: Path) -> None:
-    scenario = make_scenario(**SEARCH)
+@pytest.mark.parametrize("options", [SEARCH, READABLE], ids=["lexicase", "readable"])
+def test_every_option_resumes_exactly(tmp_path: Path, options: dict) -> None:
+    scenario = make_scenario(**options)
     whole = evolve(scenario, tmp_path / "whole")
     evolve(scenario.with_overrides(**{"gp.generations": 2}), tmp_path / "parts")
     resumed = evolve(scenario, tmp_path / "parts", resume=True)
     assert resumed.logbook == [row | {"seconds": resumed.logbook[i]["seconds"]} for i, row in enumerate(whole.logbook)]
     assert resumed.best_text == whole.best_text and resumed.fitness == whole.fitness
+    assert resumed.summary.readable == whole.summary.readable

@@ -178,14 +178,16 @@ DESCRIPTIONS = {
     "gp.validation_episodes": "episodes on which the hall of fame and the last generation's fittest are "
     "re-measured to choose the run's best; 0: the hall of fame's first (this project: the paper does not say)",
     "gp.shared_episodes": "every individual of a generation on the same episodes; identical programs run once",
-    "gp.selection": "`tournament`, `lexicase` (epsilon-lexicase; needs `shared_episodes`) or "
-    "`double_tournament` (against bloat)",
+    "gp.selection": "`tournament`, `lexicase` (epsilon-lexicase; needs `shared_episodes`), "
+    "`double_tournament` or `lexicographic` (ties in fitness go to the smaller; both against bloat)",
     "gp.parsimony_size": "`double_tournament`: the smaller winner wins with probability parsimony_size / 2",
     "gp.p_constant_mutation": "probability that an offspring is a parent with one constant redrawn; "
     "p_mutation + this at most 1",
     "gp.islands": "islands the population is split into (it must divide the population), ring migration",
     "gp.migration_interval": "islands: migrate every this many generations",
     "gp.migrants": "islands: this many fittest replace the next island's least fit",
+    "gp.readable": "also choose the readable dog, readable.txt: the smallest program within one standard "
+    "error of the best on the validation episodes (needs validation episodes)",
     "parallel.backend": "`local` (this machine's threads) or `dask` (a Dask distributed cluster)",
     "parallel.address": "the Dask scheduler, e.g. `tcp://host:8786`; required with `dask`",
     "recording.every": "replay the best of generation into evolution.rrd every this many generations",

@@ -20,9 +20,10 @@ from deap import tools
 
 from shepherd_pymunk.scenario.schema import Scenario
 
-from .fitness import Backend, generation_fractions, validation_fitness
+from .fitness import Backend, generation_fractions, validation_fractions
 from .operators import Breeding, breed, initial_population
 from .primitives import Individual, Language, encode, language
+from .readable import SizeArchive
 
 COLUMNS = (
     "generation",
@@ -50,6 +51,7 @@ class State:
     hall_of_fame: tools.HallOfFame
     breeding: Breeding = field(default_factory=Breeding)  # totals over the run
     seconds: float = 0.0  # wall time spent in generations, over every session of the run
+    archive: SizeArchive | None = None  # with gp.readable: the fittest of each size (readable.py)
 
     @property
     def row(self) -> dict:
@@ -60,6 +62,17 @@ class State:
     def best(self) -> Individual:
         """The fittest individual of the latest generation (the first on ties)."""
         return tools.selBest(self.population, 1)[0]
+
+
+@dataclass(frozen=True)
+class BestOfRun:
+    """The run's best, its validation fitness (None without validation), and the candidates
+    it was chosen among with their validation fractions (candidates x episodes)."""
+
+    best: Individual
+    validation: float | None
+    candidates: list[Individual]
+    fractions: np.ndarray | None
 
 
 GenerationCallback = Callable[[State], None]
@@ -113,6 +126,8 @@ class Evolution:
         logbook = tools.Logbook()
         logbook.header = COLUMNS
         state = State(0, population, rng.getstate(), logbook, tools.HallOfFame(self.settings.hall_of_fame))
+        if self.settings.readable:
+            state.archive = SizeArchive()
         self._evaluate(state, started)
         return state
 
@@ -163,21 +178,22 @@ class Evolution:
             pool.setdefault(str(individual), individual)
         return list(pool.values())
 
-    def best_of_run(self, state: State) -> tuple[Individual, float | None, int]:
-        """The run's best, its validation fitness and how many candidates it beat.
+    def best_of_run(self, state: State) -> BestOfRun:
+        """The run's best, chosen among its candidates.
 
         With `gp.validation_episodes` 0: the hall of fame's first, no validation fitness.
         Otherwise the candidate with the highest mean over that many validation episodes
         (the first on ties).
         """
-        episodes = self.settings.validation_episodes
-        if episodes == 0:
-            return state.hall_of_fame[0], None, 1
+        if self.settings.validation_episodes == 0:
+            return BestOfRun(state.hall_of_fame[0], None, [state.hall_of_fame[0]], None)
         pool = self.candidates(state)
         programs = [encode(individual, self.language) for individual in pool]
-        fitness = validation_fitness(self.backend, self.scenario, programs, episodes, self.scenario.seed)
+        episodes = self.settings.validation_episodes
+        fractions = validation_fractions(self.backend, self.scenario, programs, episodes, self.scenario.seed)
+        fitness = fractions.mean(axis=1)
         chosen = int(np.argmax(fitness))
-        return pool[chosen], float(fitness[chosen]), len(pool)
+        return BestOfRun(pool[chosen], float(fitness[chosen]), pool, fractions)
 
     def _evaluate(self, state: State, started: float) -> None:
         """Evaluate the generation on its episodes. With shared episodes, every distinct
@@ -202,6 +218,8 @@ class Evolution:
             if self.settings.shared_episodes:
                 individual.cases = row
         state.hall_of_fame.update(state.population)
+        if state.archive is not None:
+            state.archive.update(state.population)
         sizes = np.array([len(individual) for individual in state.population])
         depths = np.array([individual.height for individual in state.population])
         seconds = time.perf_counter() - started

@@ -159,11 +159,19 @@ def generation_fitness(
     return generation_fractions(backend, scenario, programs, seed, generation).mean(axis=1)
 
 
+def validation_fractions(
+    backend: Backend, scenario: Scenario, programs: Sequence[Program], episodes: int, seed: int
+) -> np.ndarray:
+    """The captured fractions of each program on `episodes` validation starts, shape
+    (len(programs), episodes)."""
+    return captured_fractions(backend, scenario, programs, episodes, seed, VALIDATION_STREAM)
+
+
 def validation_fitness(
     backend: Backend, scenario: Scenario, programs: Sequence[Program], episodes: int, seed: int
 ) -> np.ndarray:
     """The mean captured fraction of each program over `episodes` validation starts."""
-    return captured_fractions(backend, scenario, programs, episodes, seed, VALIDATION_STREAM).mean(axis=1)
+    return validation_fractions(backend, scenario, programs, episodes, seed).mean(axis=1)
 
 
 def final_fractions(backend: Backend, scenario: Scenario, program: Program, episodes: int, seed: int) -> np.ndarray:

@@ -1,5 +1,6 @@
-"""Parent selection: the paper's tournament, epsilon-lexicase over episodes, and a double
-tournament against bloat (`gp.selection`, docs/world.md#search-options).
+"""Parent selection: the paper's tournament, epsilon-lexicase over episodes, and two
+tournaments against bloat, double and lexicographic (`gp.selection`,
+docs/world.md#search-options).
 
 Each does what DEAP's selTournament, selAutomaticEpsilonLexicase and selDoubleTournament
 do, but draws from the run's private `random.Random` (DEAP's draw from the global
@@ -28,6 +29,13 @@ Select = Callable[[], Individual]
 def tournament(population: Sequence[Individual], size: int, rng: random.Random) -> Individual:
     """The fittest of `size` individuals drawn uniformly with replacement (the first on ties)."""
     return max((rng.choice(population) for _ in range(size)), key=_FITNESS)
+
+
+def lexicographic_tournament(population: Sequence[Individual], size: int, rng: random.Random) -> Individual:
+    """The fittest of `size` individuals drawn uniformly with replacement, the smallest of
+    them on a tie in fitness, the first drawn on a tie in both (Luke and Panait 2002's
+    lexicographic parsimony pressure: it costs no fitness, since size only breaks ties)."""
+    return max((rng.choice(population) for _ in range(size)), key=lambda i: (i.fitness.values[0], -len(i)))
 
 
 def double_tournament(
@@ -76,4 +84,6 @@ def selector(population: Sequence[Individual], settings: GP, rng: random.Random)
         return EpsilonLexicase(population, rng)
     if settings.selection == "double_tournament":
         return lambda: double_tournament(population, settings.tournament_size, settings.parsimony_size, rng)
+    if settings.selection == "lexicographic":
+        return lambda: lexicographic_tournament(population, settings.tournament_size, rng)
     return lambda: tournament(population, settings.tournament_size, rng)

@@ -10,7 +10,8 @@ hand-designed controller's parameters (tools/tune_strombom.py) uses TUNING_STREA
 the 10,000 episodes it is then measured on are not the ones it was tuned on. A pruned program
 (`explain --prune`) and its original are measured on PRUNING_STREAM, apart from the episodes
 the pruning watched. A coevolution run's CIAO table of champions (runs/measures.py) uses
-CIAO_STREAM.
+CIAO_STREAM. Choosing a run's readable dog (readable.py) watches the programs it prunes on
+READABLE_WATCH_STREAM and measures the candidates the run did not validate on READABLE_STREAM.
 """
 
 from __future__ import annotations
@@ -22,6 +23,8 @@ REPLAY_STREAM = 2**40 + 2
 TUNING_STREAM = 2**40 + 3
 PRUNING_STREAM = 2**40 + 4
 CIAO_STREAM = 2**40 + 5
+READABLE_WATCH_STREAM = 2**40 + 6
+READABLE_STREAM = 2**40 + 7
 
 
 def generation_stream(generation: int) -> int:

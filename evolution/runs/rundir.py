@@ -3,8 +3,8 @@
 `scenario.yaml` (the resolved scenario), `checkpoint.pkl` (the State after the latest
 generation), `logbook.csv` and `logbook.json`, `best.txt` and `halloffame.txt` (program
 text, one program a line), `best_simplified.txt` (the best, simplified exactly),
-`fitness.png` (max and mean fitness per generation, the paper's Figure 2) and
-`summary.json`.
+`fitness.png` (max and mean fitness per generation, the paper's Figure 2),
+`summary.json`, and with `gp.readable` `readable.txt` (the readable dog, another program).
 """
 
 from __future__ import annotations
@@ -32,6 +32,7 @@ LOGBOOK_CSV = "logbook.csv"
 LOGBOOK_JSON = "logbook.json"
 BEST = "best.txt"
 BEST_SIMPLIFIED = "best_simplified.txt"
+READABLE = "readable.txt"
 HALL_OF_FAME = "halloffame.txt"
 FITNESS_PLOT = "fitness.png"
 SUMMARY = "summary.json"
@@ -110,6 +111,11 @@ def write_best(run: Path, best: Individual) -> None:
 def write_best_simplified(run: Path, text: str) -> None:
     """best_simplified.txt: the best program simplified exactly (shepherd_pymunk.analysis.simplify)."""
     write_text_atomic(run / BEST_SIMPLIFIED, f"{text}\n")
+
+
+def write_readable(run: Path, text: str) -> None:
+    """readable.txt: the run's readable dog (evolution/gp/readable.py), a program file."""
+    write_text_atomic(run / READABLE, f"{text}\n")
 
 
 def plot_fitness(run: Path, state: State, title: str) -> None:

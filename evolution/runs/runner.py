@@ -21,16 +21,20 @@ from typing import Any
 
 import numba
 
+from shepherd_pymunk.analysis.expression import Forest
+from shepherd_pymunk.analysis.readable import decision_tree, render
 from shepherd_pymunk.analysis.simplify import Simplified, simplify, verify
+from shepherd_pymunk.controllers.loading import program_from_text
 from shepherd_pymunk.engines.episodes import standard_error
 from shepherd_pymunk.scenario.loading import changed_settings
 from shepherd_pymunk.scenario.schema import Scenario
 
-from ..gp.algorithm import Evolution, GenerationCallback, State
+from ..gp.algorithm import BestOfRun, Evolution, GenerationCallback, State
 from ..gp.coevolution import CoState
 from ..gp.fitness import Backend, DaskBackend, LocalBackend, final_fractions
 from ..gp.operators import Breeding, node_depths
 from ..gp.primitives import Individual, encode
+from ..gp.readable import choose_readable
 from .cluster import connect
 from .coevolve import CoRun
 from .errors import RunError, RunInterrupted
@@ -46,6 +50,7 @@ from .rundir import (
     write_best_simplified,
     write_hall_of_fame,
     write_logbook,
+    write_readable,
     write_scenario,
     write_summary,
 )
@@ -78,6 +83,22 @@ class Validation:
 
 
 @dataclass(frozen=True)
+class ReadableDog:
+    """The run's readable dog (gp.readable): the smallest program within one standard error
+    of the best on the validation episodes; another program, measured on its own."""
+
+    program: str  # simplified exactly; readable.txt
+    size: int
+    lines: int  # of its readable form (python -m evolution.explain readable.txt)
+    origin: str  # a candidate for the best, the size archive, or a pruned candidate
+    validation: float
+    best_validation: float
+    best_validation_sem: float
+    candidates: int
+    fitness: Measurement  # over gp.final_episodes fresh episodes, the best's own
+
+
+@dataclass(frozen=True)
 class RunSummary:
     """What `summary.json` holds: the run's settings, its best program and its measures."""
 
@@ -101,6 +122,7 @@ class RunSummary:
     evolution_seconds: float
     final_seconds: float
     versions: dict[str, str | None]  # Python's, the libraries' and this package's (versions.py)
+    readable: ReadableDog | None = None  # with gp.readable: readable.txt, another program
 
     def to_json(self) -> dict[str, Any]:
         """The summary as plain data, as summary.json stores it."""
@@ -256,15 +278,42 @@ class _Run:
         check = verify(self.scenario, simplified.original, simplified.text, SIMPLIFICATION_EPISODES, self.scenario.seed)
         return simplified, check.episodes if check.identical else 0
 
+    def _readable(self, chosen: BestOfRun, state: State) -> ReadableDog | None:
+        """With `gp.readable`: the run's readable dog (gp/readable.py), measured on the best's
+        final episodes."""
+        scenario = self.scenario
+        if not scenario.gp.readable:
+            return None
+        assert chosen.fractions is not None and state.archive is not None
+        texts = [str(individual) for individual in chosen.candidates]
+        readable = choose_readable(self.backend, scenario, texts, chosen.fractions, state.archive.front())
+        program = program_from_text(readable.text, scenario)
+        fractions = final_fractions(self.backend, scenario, program, scenario.gp.final_episodes, scenario.seed)
+        forest = Forest()
+        lines = len(render(decision_tree(forest.parse(readable.text, scenario), forest, scenario)))
+        return ReadableDog(
+            program=readable.text,
+            size=readable.size,
+            lines=lines,
+            origin=readable.origin,
+            validation=readable.validation,
+            best_validation=readable.best_validation,
+            best_validation_sem=readable.best_standard_error,
+            candidates=readable.candidates,
+            fitness=Measurement(float(fractions.mean()), standard_error(fractions), len(fractions)),
+        )
+
     def _finish(self, state: State, recording: RunRecording) -> RunResult:
         """Choose the run's best, re-measure it on fresh episodes, write the remaining files."""
         scenario, evolution = self.scenario, self.evolution
         started = time.perf_counter()
-        best, validation, candidates = evolution.best_of_run(state)
+        chosen = evolution.best_of_run(state)
+        best = chosen.best
         fractions = final_fractions(
             self.backend, scenario, encode(best, evolution.language), scenario.gp.final_episodes, scenario.seed
         )
         simplified, verified = self._simplified(best)
+        readable = self._readable(chosen, state)
         final_seconds = time.perf_counter() - started
         summary = RunSummary(
             scenario=scenario.name,
@@ -281,7 +330,8 @@ class _Run:
             best_simplified_verified=verified,
             best_fitness=Measurement(float(fractions.mean()), standard_error(fractions), len(fractions)),
             best_training_fitness=best.fitness.values[0],
-            best_validation=Validation(validation, scenario.gp.validation_episodes, candidates),
+            best_validation=Validation(chosen.validation, scenario.gp.validation_episodes, len(chosen.candidates)),
+            readable=readable,
             breeding=state.breeding,
             seconds=state.seconds + final_seconds,
             evolution_seconds=state.seconds,
@@ -290,6 +340,8 @@ class _Run:
         )
         write_best(self.run, best)
         write_best_simplified(self.run, summary.best_simplified_program)
+        if readable is not None:
+            write_readable(self.run, readable.program)
         recording.finish(best)
         write_hall_of_fame(self.run, state)
         write_logbook(self.run, state)

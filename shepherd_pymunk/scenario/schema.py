@@ -237,12 +237,15 @@ class GP(_Strict):
     # Search options beyond the paper's algorithm (docs/world.md#search-options); each
     # default is the paper's behaviour.
     shared_episodes: bool = False
-    selection: Literal["tournament", "lexicase", "double_tournament"] = "tournament"
+    selection: Literal["tournament", "lexicase", "double_tournament", "lexicographic"] = "tournament"
     parsimony_size: Annotated[float, Field(ge=1, le=2)] = 1.4
     p_constant_mutation: Annotated[float, Field(ge=0, le=1)] = 0.0
     islands: Annotated[int, Field(ge=1, le=1000)] = 1
     migration_interval: Annotated[int, Field(ge=1)] = 10
     migrants: Annotated[int, Field(ge=0)] = 5
+    # The run also writes its readable dog: the smallest program within one standard error
+    # of the best on the validation episodes (docs/world.md#search-options).
+    readable: bool = False
 
     @model_validator(mode="after")
     def _consistent(self) -> GP:
@@ -260,6 +263,8 @@ class GP(_Strict):
             raise ValueError("p_constant_mutation: p_mutation + p_constant_mutation must be <= 1")
         if self.selection == "lexicase" and not self.shared_episodes:
             raise ValueError("selection: lexicase compares episodes, so it needs shared_episodes: true")
+        if self.readable and self.validation_episodes == 0:
+            raise ValueError("readable: choosing the readable dog needs validation_episodes > 0")
         if self.population % self.islands:
             raise ValueError(f"islands: must divide the population ({self.population})")
         if self.elites >= self.population // self.islands:
