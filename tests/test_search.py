@@ -15,10 +15,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from evolution import Evolution, LocalBackend, evolve
-from evolution.gp.fitness import generation_fractions
+from evolution.gp.fitness import captured_fractions, generation_fractions
 from evolution.gp.operators import breed, full_tree, mutate_constant
 from evolution.gp.primitives import Individual, constant_node, language, tree_from_text
 from evolution.gp.selection import EpsilonLexicase, double_tournament, lexicographic_tournament
+from evolution.gp.streams import race_stream
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import GP, ScenarioError
@@ -44,8 +45,10 @@ SEARCH = {
         "tournament_size": 3,
     },
 }
-# The options against bloat: lexicographic tournaments, and the run's readable dog.
-READABLE = SEARCH | {"gp": SEARCH["gp"] | {"selection": "lexicographic", "readable": True}}
+# The options against bloat and luck: lexicographic tournaments, the run's readable dog, racing.
+READABLE = SEARCH | {
+    "gp": SEARCH["gp"] | {"selection": "lexicographic", "readable": True, "race": 4, "race_episodes": 6}
+}
 
 
 # --- the paper's configuration is today's, bit for bit ---
@@ -112,6 +115,27 @@ def test_identical_programs_are_evaluated_once() -> None:
     assert state.logbook[-1]["evaluations"] == len(distinct) < len(state.population)
     assert state.population[5].fitness.values == state.population[0].fitness.values
     np.testing.assert_array_equal(state.population[5].cases, state.population[0].cases)
+
+
+# --- racing ---
+
+
+def test_racing_measures_the_fittest_again_and_averages_all_their_episodes() -> None:
+    plain = make_scenario(**SEARCH)
+    raced = plain.with_overrides(**{"gp.race": 3, "gp.race_episodes": 5})
+    before = Evolution(plain, LocalBackend(plain)).start()
+    evolution = Evolution(raced, LocalBackend(raced))
+    after = evolution.start()
+    assert [str(i) for i in after.population] == [str(i) for i in before.population]  # racing draws nothing
+    old = np.array([individual.fitness.values[0] for individual in before.population])
+    new = np.array([individual.fitness.values[0] for individual in after.population])
+    texts = [str(individual) for individual in before.population]
+    fittest = list(dict.fromkeys(texts[i] for i in np.argsort(-old, kind="stable")))[:3]
+    programs = [program_from_text(text, raced) for text in fittest]
+    more = captured_fractions(evolution.backend, raced, programs, 5, raced.seed, race_stream(0), shared=True)
+    expected = {text: (old[texts.index(text)] * 4 + row.sum()) / 9 for text, row in zip(fittest, more)}
+    for text, value, was in zip(texts, new, old):
+        assert value == expected.get(text, was)
 
 
 # --- selection ---

@@ -186,6 +186,9 @@ DESCRIPTIONS = {
     "gp.islands": "islands the population is split into (it must divide the population), ring migration",
     "gp.migration_interval": "islands: migrate every this many generations",
     "gp.migrants": "islands: this many fittest replace the next island's least fit",
+    "gp.race": "racing: each generation's this many fittest programs are measured on race_episodes more "
+    "episodes, their fitness the mean over all of theirs; 0: no racing",
+    "gp.race_episodes": "racing: the episodes added to each raced program",
     "gp.readable": "also choose the readable dog, readable.txt: the smallest program within one standard "
     "error of the best on the validation episodes (needs validation episodes)",
     "parallel.backend": "`local` (this machine's threads) or `dask` (a Dask distributed cluster)",

@@ -18,12 +18,14 @@ from typing import Protocol, TypeVar
 import numpy as np
 from deap import tools
 
+from shepherd_pymunk.controllers.program import Program
 from shepherd_pymunk.scenario.schema import Scenario
 
-from .fitness import Backend, generation_fractions, validation_fractions
+from .fitness import Backend, captured_fractions, generation_fractions, validation_fractions
 from .operators import Breeding, breed, initial_population
 from .primitives import Individual, Language, encode, language
 from .readable import SizeArchive
+from .streams import race_stream
 
 COLUMNS = (
     "generation",
@@ -195,6 +197,36 @@ class Evolution:
         chosen = int(np.argmax(fitness))
         return BestOfRun(pool[chosen], float(fitness[chosen]), pool, fractions)
 
+    def _raced(self, programs: list[Program], fitness: np.ndarray, generation: int) -> np.ndarray:
+        """`fitness` with the `gp.race` fittest distinct programs (the first on ties) measured
+        on `gp.race_episodes` more episodes of the generation's race stream, each now its mean
+        over all of its episodes; every copy of a raced program gets its new fitness."""
+        episodes, extra = self.scenario.episodes, self.settings.race_episodes
+        order = np.argsort(-fitness, kind="stable")
+        raced: dict[str, int] = {}
+        for index in order:
+            if len(raced) == self.settings.race:
+                break
+            raced.setdefault(programs[index].text, int(index))
+        chosen = list(raced.values())
+        more = captured_fractions(
+            self.backend,
+            self.scenario,
+            [programs[i] for i in chosen],
+            extra,
+            self.scenario.seed,
+            race_stream(generation),
+            shared=self.settings.shared_episodes,
+        )
+        updated = fitness.copy()
+        combined = {
+            programs[i].text: (fitness[i] * episodes + row.sum()) / (episodes + extra) for i, row in zip(chosen, more)
+        }
+        for index, program in enumerate(programs):
+            if program.text in combined:
+                updated[index] = combined[program.text]
+        return updated
+
     def _evaluate(self, state: State, started: float) -> None:
         """Evaluate the generation on its episodes. With shared episodes, every distinct
         program runs once (identical programs would score identically) and each individual
@@ -213,6 +245,8 @@ class Evolution:
             cases = generation_fractions(self.backend, self.scenario, programs, self.scenario.seed, state.generation)
             evaluations = len(programs)
         fitness = cases.mean(axis=1)
+        if self.settings.race:
+            fitness = self._raced(programs, fitness, state.generation)
         for individual, value, row in zip(state.population, fitness, cases):
             individual.fitness.values = (float(value),)
             if self.settings.shared_episodes:

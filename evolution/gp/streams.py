@@ -12,6 +12,7 @@ the 10,000 episodes it is then measured on are not the ones it was tuned on. A p
 the pruning watched. A coevolution run's CIAO table of champions (runs/measures.py) uses
 CIAO_STREAM. Choosing a run's readable dog (readable.py) watches the programs it prunes on
 READABLE_WATCH_STREAM and measures the candidates the run did not validate on READABLE_STREAM.
+With `gp.race`, generation g's fittest are measured again on `race_stream(g)`.
 """
 
 from __future__ import annotations
@@ -27,6 +28,14 @@ READABLE_WATCH_STREAM = 2**40 + 6
 READABLE_STREAM = 2**40 + 7
 
 
+RACE_STREAM = 2**41
+
+
 def generation_stream(generation: int) -> int:
     """The stream of generation `generation`'s fitness episodes."""
     return EVOLUTION_STREAM + generation
+
+
+def race_stream(generation: int) -> int:
+    """The stream of the episodes on which generation `generation`'s fittest are raced (`gp.race`)."""
+    return RACE_STREAM + generation

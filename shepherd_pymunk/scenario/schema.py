@@ -246,6 +246,10 @@ class GP(_Strict):
     # The run also writes its readable dog: the smallest program within one standard error
     # of the best on the validation episodes (docs/world.md#search-options).
     readable: bool = False
+    # Racing: each generation's `race` fittest programs are measured on `race_episodes` more
+    # episodes, and their fitness is their mean over all of theirs (docs/world.md#search-options).
+    race: Annotated[int, Field(ge=0, le=1_000_000)] = 0
+    race_episodes: Annotated[int, Field(ge=1, le=1_000_000)] = 40
 
     @model_validator(mode="after")
     def _consistent(self) -> GP:
