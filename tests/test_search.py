@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 
 from evolution import Evolution, LocalBackend, evolve
 from evolution.gp.fitness import captured_fractions, generation_fractions
-from evolution.gp.operators import breed, full_tree, mutate_constant
+from evolution.gp.operators import breed, full_tree, initial_population, mutate_constant
 from evolution.gp.primitives import Individual, constant_node, language, tree_from_text
 from evolution.gp.selection import EpsilonLexicase, double_tournament, lexicographic_tournament
 from evolution.gp.streams import race_stream
@@ -47,7 +47,8 @@ SEARCH = {
 }
 # The options against bloat and luck: lexicographic tournaments, the run's readable dog, racing.
 READABLE = SEARCH | {
-    "gp": SEARCH["gp"] | {"selection": "lexicographic", "readable": True, "race": 4, "race_episodes": 6}
+    "gp": SEARCH["gp"]
+    | {"selection": "lexicographic", "readable": True, "race": 4, "race_episodes": 6, "restart_after": 1}
 }
 
 
@@ -136,6 +137,27 @@ def test_racing_measures_the_fittest_again_and_averages_all_their_episodes() -> 
     expected = {text: (old[texts.index(text)] * 4 + row.sum()) / 9 for text, row in zip(fittest, more)}
     for text, value, was in zip(texts, new, old):
         assert value == expected.get(text, was)
+
+
+def test_a_stalled_population_starts_again_and_the_hall_of_fame_keeps_its_best() -> None:
+    scenario = make_scenario(**SEARCH).with_overrides(**{"gp.restart_after": 1, "gp.generations": 6})
+    evolution = Evolution(scenario, LocalBackend(scenario))
+    state = evolution.start()
+    while state.generation + 1 < scenario.gp.generations:
+        stalled = state.generation - state.lineage_gain >= 1
+        best_before = state.hall_of_fame[0].fitness.values[0]
+        rng = random.Random()
+        rng.setstate(state.rng_state)
+        fresh = [str(individual) for individual in initial_population(evolution.language, scenario.gp, rng)]
+        evolution.advance(state)
+        assert (state.generation in state.restarts) == stalled
+        if stalled:  # a new initial population, drawn from the run's generator
+            assert [str(individual) for individual in state.population] == fresh
+            assert state.lineage_gain == state.generation
+        assert state.hall_of_fame[0].fitness.values[0] >= best_before  # the best of every start is kept
+    assert state.restarts, "a population of 24 stalls within 6 generations at restart_after 1"
+    never = Evolution(scenario.with_overrides(**{"gp.restart_after": 0}), LocalBackend(scenario)).run()
+    assert never.restarts == ()
 
 
 # --- selection ---

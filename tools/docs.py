@@ -189,6 +189,8 @@ DESCRIPTIONS = {
     "gp.race": "racing: each generation's this many fittest programs are measured on race_episodes more "
     "episodes, their fitness the mean over all of theirs; 0: no racing",
     "gp.race_episodes": "racing: the episodes added to each raced program",
+    "gp.restart_after": "restarts: a population whose best training fitness has not risen for this many "
+    "generations starts again from a new initial population (the hall of fame keeps the best); 0: never",
     "gp.readable": "also choose the readable dog, readable.txt: the smallest program within one standard "
     "error of the best on the validation episodes (needs validation episodes)",
     "parallel.backend": "`local` (this machine's threads) or `dask` (a Dask distributed cluster)",

@@ -54,6 +54,11 @@ class State:
     breeding: Breeding = field(default_factory=Breeding)  # totals over the run
     seconds: float = 0.0  # wall time spent in generations, over every session of the run
     archive: SizeArchive | None = None  # with gp.readable: the fittest of each size (readable.py)
+    # With gp.restart_after: the best training fitness since the population last started,
+    # the generation it was reached, and the generations at which the population restarted.
+    lineage_best: float = -1.0
+    lineage_gain: int = 0
+    restarts: tuple[int, ...] = ()
 
     @property
     def row(self) -> dict:
@@ -139,11 +144,23 @@ class Evolution:
         With `gp.islands` > 1 the population is that many islands of equal size (contiguous
         slices of it), each bred from itself; every `gp.migration_interval` generations
         each island's `gp.migrants` fittest replace the least fit of the next island in a
-        ring (DEAP's migRing with selBest and selWorst), before breeding.
+        ring (DEAP's migRing with selBest and selWorst), before breeding. A stalled
+        population (`stalled`) is replaced by a new initial population instead.
         """
         started = time.perf_counter()
         rng = random.Random()
         rng.setstate(state.rng_state)
+        if self.stalled(state):
+            state.population = initial_population(self.language, self.settings, rng)
+            state.restarts = (*state.restarts, state.generation + 1)
+            state.lineage_best, state.lineage_gain = -1.0, state.generation + 1
+        else:
+            state.population = self._bred(state, rng)
+        state.rng_state = rng.getstate()
+        state.generation += 1
+        self._evaluate(state, started)
+
+    def _bred(self, state: State, rng: random.Random) -> list[Individual]:
         islands = self._islands(state.population)
         self.migrate(islands, state.generation)
         population = []
@@ -152,10 +169,14 @@ class Evolution:
             offspring, report = breed(island, len(island) - len(elites), self.language, self.settings, rng)
             population += elites + offspring
             state.breeding.add(report)
-        state.population = population
-        state.rng_state = rng.getstate()
-        state.generation += 1
-        self._evaluate(state, started)
+        return population
+
+    def stalled(self, state: State) -> bool:
+        """Whether the population restarts now (`gp.restart_after` g > 0): its best training
+        fitness has not risen for g generations since it started. A restart draws a new
+        initial population; the hall of fame keeps the best programs of every start."""
+        after = self.settings.restart_after
+        return after > 0 and state.generation - state.lineage_gain >= after
 
     def _islands(self, population: list[Individual]) -> list[list[Individual]]:
         size = len(population) // self.settings.islands
@@ -247,6 +268,8 @@ class Evolution:
         fitness = cases.mean(axis=1)
         if self.settings.race:
             fitness = self._raced(programs, fitness, state.generation)
+        if fitness.max() > state.lineage_best:
+            state.lineage_best, state.lineage_gain = float(fitness.max()), state.generation
         for individual, value, row in zip(state.population, fitness, cases):
             individual.fitness.values = (float(value),)
             if self.settings.shared_episodes:

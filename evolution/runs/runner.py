@@ -123,6 +123,7 @@ class RunSummary:
     final_seconds: float
     versions: dict[str, str | None]  # Python's, the libraries' and this package's (versions.py)
     readable: ReadableDog | None = None  # with gp.readable: readable.txt, another program
+    restarts: tuple[int, ...] = ()  # with gp.restart_after: the generations that started again
 
     def to_json(self) -> dict[str, Any]:
         """The summary as plain data, as summary.json stores it."""
@@ -332,6 +333,7 @@ class _Run:
             best_training_fitness=best.fitness.values[0],
             best_validation=Validation(chosen.validation, scenario.gp.validation_episodes, len(chosen.candidates)),
             readable=readable,
+            restarts=state.restarts,
             breeding=state.breeding,
             seconds=state.seconds + final_seconds,
             evolution_seconds=state.seconds,

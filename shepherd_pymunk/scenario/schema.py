@@ -250,6 +250,9 @@ class GP(_Strict):
     # episodes, and their fitness is their mean over all of theirs (docs/world.md#search-options).
     race: Annotated[int, Field(ge=0, le=1_000_000)] = 0
     race_episodes: Annotated[int, Field(ge=1, le=1_000_000)] = 40
+    # Restarts: a population whose best training fitness has not risen for this many
+    # generations starts again from a new initial population; 0: never.
+    restart_after: Annotated[int, Field(ge=0, le=100_000)] = 0
 
     @model_validator(mode="after")
     def _consistent(self) -> GP:
