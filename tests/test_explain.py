@@ -16,6 +16,8 @@ from shepherd_pymunk.analysis.readable import case_of, cases, decision_tree, exp
 from shepherd_pymunk.analysis.simplify import Simplified, simplify
 from shepherd_pymunk.controllers.loading import feature_index
 from shepherd_pymunk.controllers.program import NOISE
+from shepherd_pymunk.engines.episodes import Trajectories
+from shepherd_pymunk.pictures.policy import running_frames
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario
 
@@ -208,3 +210,11 @@ def test_explain_bad_input_is_one_line_and_exit_2(
     assert error.startswith("error: ") and error.count("\n") == 1, error
     assert not (tmp_path / "out").exists(), "nothing written"
     assert a_file.read_text(encoding="utf-8") == ""
+
+
+def test_the_behaviour_picture_counts_only_the_frames_an_episode_runs() -> None:
+    trajectories = Trajectories.allocate(2, 2, 5, 2, 1)
+    trajectories.captured_at[:] = [[1, 3], [-1, 2]]  # every sheep penned by frame 3; one stays free
+    np.testing.assert_array_equal(
+        running_frames(trajectories), [[True, True, True, True, False], [True, True, True, True, True]]
+    )

@@ -3,8 +3,8 @@
 `draw_policy`: the force a dog's program gives (its direction, as the engines take it: a
 non-finite component is 0) over the dog's own position, for a few nearest-sheep positions,
 each arrow coloured by the case of the readable form (`readable.py`) that decides it.
-`draw_behaviour`: over many recorded episodes, where the dogs spend their time, and the
-path of the free flock's centre of mass in a few of them. matplotlib's object API; files
+`draw_behaviour`: over many recorded episodes, where each dog spends its time while they
+run, and the path of the free flock's centre of mass in a few of them. matplotlib's object API; files
 written atomically.
 """
 
@@ -135,37 +135,53 @@ def representative_others(trajectories: Trajectories) -> np.ndarray:
 
 
 def draw_behaviour(scenario: Scenario, trajectories: Trajectories, path: str | Path, title: str) -> Path:
-    """Draw where the dogs are over every frame of every recorded episode (a heat map, square
-    root scale) and the free flock's centre of mass in the first PATHS episodes. Returns the path."""
+    """Draw where each dog is over the frames of the recorded episodes while they run (a heat
+    map per dog, each on its own square-root scale; an episode ends at the frame its last sheep is
+    penned), and the free flock's centre of mass in the first PATHS episodes. Returns the path."""
     width, height = scenario.field.width, scenario.field.height
-    figure = Figure(figsize=(7.5, 6.6), dpi=DPI, facecolor="white")
+    dogs = trajectories.dogs.shape[2]
+    figure = Figure(figsize=(6.4 * dogs, 6.2), dpi=DPI, facecolor="white", layout="constrained")
     FigureCanvasAgg(figure)
-    axes = figure.add_axes((0.02, 0.02, 0.8, 0.9))
-    draw_field(axes, scenario)
-    dogs = trajectories.dogs.reshape(-1, 2)
-    counts, _, _ = np.histogram2d(dogs[:, 0], dogs[:, 1], bins=HEAT_BINS, range=[[0, width], [0, height]])
-    share = np.ma.masked_equal(counts.T / counts.sum(), 0.0)
-    red, green, blue = rgb(dog_colour(0))
-    heat = LinearSegmentedColormap.from_list(
-        "dog", [(red, green, blue, 0.0), (red, green, blue, 0.8), (red * 0.4, green * 0.4, blue * 0.4, 1.0)]
-    )
-    image = axes.imshow(
-        share,
-        extent=(0, width, height, 0),
-        origin="upper",
-        cmap=heat,
-        norm=PowerNorm(0.5),
-        zorder=2,
-        interpolation="nearest",
-    )
-    bar = figure.colorbar(image, cax=figure.add_axes((0.85, 0.1, 0.03, 0.75)))
-    bar.set_label("share of dog-steps in the cell")
-    for episode in range(min(PATHS, trajectories.sheep.shape[0])):
-        com = centre_of_mass_path(trajectories, episode)
-        axes.plot(com[:, 0], com[:, 1], color=rgb(CENTRE_OF_MASS), linewidth=1.2, zorder=4)
-        axes.scatter(com[:1, 0], com[:1, 1], s=25, color=rgb(CENTRE_OF_MASS), edgecolors="black", zorder=5)
-    axes.set_title(title, fontsize=10)
+    running = running_frames(trajectories)
+    shares = []
+    for dog in range(dogs):
+        positions = trajectories.dogs[:, :, dog][running]
+        counts, _, _ = np.histogram2d(positions[:, 0], positions[:, 1], bins=HEAT_BINS, range=[[0, width], [0, height]])
+        shares.append(counts.T / max(counts.sum(), 1.0))
+    for dog, (axes, share) in enumerate(zip(figure.subplots(1, dogs, squeeze=False)[0], shares)):
+        draw_field(axes, scenario)
+        red, green, blue = rgb(dog_colour(dog))
+        heat = LinearSegmentedColormap.from_list(
+            f"dog{dog}", [(red, green, blue, 0.0), (red, green, blue, 0.8), (red * 0.4, green * 0.4, blue * 0.4, 1.0)]
+        )
+        image = axes.imshow(
+            np.ma.masked_equal(share, 0.0),
+            extent=(0, width, height, 0),
+            origin="upper",
+            cmap=heat,
+            norm=PowerNorm(0.5, vmin=0.0, vmax=float(share.max()) or 1.0),
+            zorder=2,
+            interpolation="nearest",
+        )
+        for episode in range(min(PATHS, trajectories.sheep.shape[0])):
+            com = centre_of_mass_path(trajectories, episode)
+            axes.plot(com[:, 0], com[:, 1], color=rgb(CENTRE_OF_MASS), linewidth=1.2, zorder=4)
+            axes.scatter(com[:1, 0], com[:1, 1], s=25, color=rgb(CENTRE_OF_MASS), edgecolors="black", zorder=5)
+        bar = figure.colorbar(image, ax=axes, fraction=0.046, pad=0.02)
+        bar.set_label("share of the dog's steps in the cell")
+        if dogs > 1:
+            axes.set_title(f"dog {dog}", fontsize=10)
+    figure.suptitle(title, fontsize=11)
     return _save(figure, path)
+
+
+def running_frames(trajectories: Trajectories) -> np.ndarray:
+    """Which frames of each episode belong to it, (episodes, frames) bool: up to and including
+    the frame its last sheep is penned, or every frame if a sheep stays free (a recording goes
+    on after an episode's end, the dogs moving with no sheep left)."""
+    captured = trajectories.captured_at[: trajectories.sheep.shape[0]]
+    ended = np.where((captured >= 0).all(axis=1), captured.max(axis=1), trajectories.frames - 1)
+    return np.arange(trajectories.frames)[None, :] <= ended[:, None]
 
 
 def centre_of_mass_path(trajectories: Trajectories, episode: int) -> np.ndarray:
