@@ -15,10 +15,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from evolution import Evolution, LocalBackend, evolve
-from evolution.gp.fitness import generation_fractions
-from evolution.gp.operators import breed, full_tree, mutate_constant
+from evolution.gp.fitness import captured_fractions, generation_fractions
+from evolution.gp.operators import breed, full_tree, initial_population, mutate_constant
 from evolution.gp.primitives import Individual, constant_node, language, tree_from_text
-from evolution.gp.selection import EpsilonLexicase, double_tournament
+from evolution.gp.selection import EpsilonLexicase, double_tournament, lexicographic_tournament
+from evolution.gp.streams import race_stream
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import GP, ScenarioError
@@ -43,6 +44,11 @@ SEARCH = {
         "migrants": 2,
         "tournament_size": 3,
     },
+}
+# The options against bloat and luck: lexicographic tournaments, the run's readable dog, racing.
+READABLE = SEARCH | {
+    "gp": SEARCH["gp"]
+    | {"selection": "lexicographic", "readable": True, "race": 4, "race_episodes": 6, "restart_after": 1}
 }
 
 
@@ -112,6 +118,48 @@ def test_identical_programs_are_evaluated_once() -> None:
     np.testing.assert_array_equal(state.population[5].cases, state.population[0].cases)
 
 
+# --- racing ---
+
+
+def test_racing_measures_the_fittest_again_and_averages_all_their_episodes() -> None:
+    plain = make_scenario(**SEARCH)
+    raced = plain.with_overrides(**{"gp.race": 3, "gp.race_episodes": 5})
+    before = Evolution(plain, LocalBackend(plain)).start()
+    evolution = Evolution(raced, LocalBackend(raced))
+    after = evolution.start()
+    assert [str(i) for i in after.population] == [str(i) for i in before.population]  # racing draws nothing
+    old = np.array([individual.fitness.values[0] for individual in before.population])
+    new = np.array([individual.fitness.values[0] for individual in after.population])
+    texts = [str(individual) for individual in before.population]
+    fittest = list(dict.fromkeys(texts[i] for i in np.argsort(-old, kind="stable")))[:3]
+    programs = [program_from_text(text, raced) for text in fittest]
+    more = captured_fractions(evolution.backend, raced, programs, 5, raced.seed, race_stream(0), shared=True)
+    expected = {text: (old[texts.index(text)] * 4 + row.sum()) / 9 for text, row in zip(fittest, more)}
+    for text, value, was in zip(texts, new, old):
+        assert value == expected.get(text, was)
+
+
+def test_a_stalled_population_starts_again_and_the_hall_of_fame_keeps_its_best() -> None:
+    scenario = make_scenario(**SEARCH).with_overrides(**{"gp.restart_after": 1, "gp.generations": 6})
+    evolution = Evolution(scenario, LocalBackend(scenario))
+    state = evolution.start()
+    while state.generation + 1 < scenario.gp.generations:
+        stalled = state.generation - state.lineage_gain >= 1
+        best_before = state.hall_of_fame[0].fitness.values[0]
+        rng = random.Random()
+        rng.setstate(state.rng_state)
+        fresh = [str(individual) for individual in initial_population(evolution.language, scenario.gp, rng)]
+        evolution.advance(state)
+        assert (state.generation in state.restarts) == stalled
+        if stalled:  # a new initial population, drawn from the run's generator
+            assert [str(individual) for individual in state.population] == fresh
+            assert state.lineage_gain == state.generation
+        assert state.hall_of_fame[0].fitness.values[0] >= best_before  # the best of every start is kept
+    assert state.restarts, "a population of 24 stalls within 6 generations at restart_after 1"
+    never = Evolution(scenario.with_overrides(**{"gp.restart_after": 0}), LocalBackend(scenario)).run()
+    assert never.restarts == ()
+
+
 # --- selection ---
 
 
@@ -159,6 +207,23 @@ def test_double_tournament_prefers_the_smaller_winner(seed: int) -> None:
         replay.random()
         expected = small if small in winners else large
         assert double_tournament([small, large], 2, 2.0, rng) is expected
+
+
+@settings(max_examples=50, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), fitness=st.lists(st.sampled_from([0.25, 0.5]), min_size=4, max_size=4))
+def test_lexicographic_tournament_breaks_fitness_ties_by_size(seed: int, fitness: list[float]) -> None:
+    lang = language(make_scenario())
+    population = [full_tree(lang, random.Random(i), 1 + i % 2) for i in range(4)]  # sizes 3, 7, 3, 7
+    for individual, value in zip(population, fitness):
+        individual.fitness.values = (value,)
+    rng, replay = random.Random(seed), random.Random(seed)
+    for _ in range(20):
+        drawn = [replay.choice(population) for _ in range(3)]
+        best = max(individual.fitness.values[0] for individual in drawn)
+        fittest = [individual for individual in drawn if individual.fitness.values[0] == best]
+        smallest = min(len(individual) for individual in fittest)
+        expected = next(individual for individual in fittest if len(individual) == smallest)
+        assert lexicographic_tournament(population, 3, rng) is expected
 
 
 def test_constant_mutation_redraws_one_constant() -> None:
@@ -215,6 +280,7 @@ def test_island_settings_are_checked() -> None:
         ({"population": 12, "islands": 4, "migrants": 3}, "gp.migrants: must be <"),
         ({"selection": "lexicase"}, "gp.selection: lexicase compares episodes"),
         ({"p_mutation": 0.6, "p_constant_mutation": 0.5}, "gp.p_constant_mutation"),
+        ({"readable": True, "validation_episodes": 0}, "gp.readable: choosing the readable dog needs"),
     ):
         with pytest.raises(ScenarioError, match=words):
             make_scenario(gp=gp)
@@ -223,18 +289,21 @@ def test_island_settings_are_checked() -> None:
 # --- every option keeps the project's guarantees ---
 
 
-def test_every_option_is_deterministic_whatever_the_threads() -> None:
-    scenario = make_scenario(**SEARCH)
+@pytest.mark.parametrize("options", [SEARCH, READABLE], ids=["lexicase", "readable"])
+def test_every_option_is_deterministic_whatever_the_threads(options: dict) -> None:
+    scenario = make_scenario(**options)
     one = Evolution(scenario, LocalBackend(scenario, threads=1)).run()
     every = Evolution(scenario, LocalBackend(scenario)).run()
     assert trace(one) == trace(every)
     assert any(row["evaluations"] < scenario.gp.population for row in one.logbook)  # the cache hits
 
 
-def test_every_option_resumes_exactly(tmp_path: Path) -> None:
-    scenario = make_scenario(**SEARCH)
+@pytest.mark.parametrize("options", [SEARCH, READABLE], ids=["lexicase", "readable"])
+def test_every_option_resumes_exactly(tmp_path: Path, options: dict) -> None:
+    scenario = make_scenario(**options)
     whole = evolve(scenario, tmp_path / "whole")
     evolve(scenario.with_overrides(**{"gp.generations": 2}), tmp_path / "parts")
     resumed = evolve(scenario, tmp_path / "parts", resume=True)
     assert resumed.logbook == [row | {"seconds": resumed.logbook[i]["seconds"]} for i, row in enumerate(whole.logbook)]
     assert resumed.best_text == whole.best_text and resumed.fitness == whole.fitness
+    assert resumed.summary.readable == whole.summary.readable
