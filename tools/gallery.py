@@ -3,6 +3,7 @@
     python tools/gallery.py                  # every seed of docs/sweeps/one_dog and three_dogs
     python tools/gallery.py --only one_dog:3 # one dog (repeatable)
     python tools/gallery.py --table          # only print the tables, from the folders as they are
+    python tools/gallery.py --pictures       # only redraw policy.png, behaviour.png and whereabouts.txt
 
 For each seed of each sweep, writes the seed's best program to
 `docs/dogs/<sweep>/seed-<N>/best.txt` and runs, into that folder,
@@ -12,7 +13,7 @@ For each seed of each sweep, writes the seed's best program to
 (in this process, one dog at a time). Beside explain's files it writes `pruned-readable.txt`, the
 readable form of pruned.txt (another program), and `whereabouts.txt`: on the episodes
 behaviour.png records, each dog's mean position while sheep are free and its time at the bottom
-corners, before and after the last sheep is penned (the heat map merges the dogs and counts both).
+corners, before and after the last sheep is penned (behaviour.png counts only the former).
 Every file is written atomically, and the same sweeps give the same files. Seed folders the sweep
 no longer has are removed. Prints a Markdown table per sweep for docs/dogs/README.md: the sweep's
 fitness, the sizes from explain.md, the pruned program's fitness beside the original's on the
@@ -31,11 +32,13 @@ from pathlib import Path
 import numpy as np
 
 from evolution import explain
+from evolution.cli import ControllerRequest
 from shepherd_pymunk.analysis.expression import Forest
 from shepherd_pymunk.analysis.readable import decision_tree, render
 from shepherd_pymunk.controllers.loading import program_from_text
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.outputs.atomic import write_text_atomic
+from shepherd_pymunk.pictures.policy import running_frames
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario
 
@@ -63,17 +66,29 @@ def build_dog(sweep: str, seed: int, program: str) -> Path:
     return folder
 
 
+def redraw(sweep: str, seed: int) -> None:
+    """Redraw one built dog's pictures and whereabouts.txt from its simplified.txt, as explain
+    draws them, without measuring it again (no pruning, no fresh episodes)."""
+    folder = Path("docs/dogs") / sweep / f"seed-{seed}"
+    scenario, forest = load_scenario(f"scenarios/{sweep}.yaml"), Forest()
+    text = (folder / "simplified.txt").read_text(encoding="utf-8").strip()
+    tree = decision_tree(forest.parse(text, scenario), forest, scenario)
+    request = ControllerRequest(
+        str(folder / "best.txt"), scenario, program_from_text(text, scenario), scenario.seed, scenario.engine
+    )
+    explain.write_pictures(request, text, tree, explain.BEHAVIOUR_EPISODES, folder, f"best on {scenario.name}")
+    write_text_atomic(folder / "whereabouts.txt", whereabouts(scenario, text))
+
+
 def whereabouts(scenario: Scenario, text: str) -> str:
-    """What behaviour.png merges, told apart: on the episodes it records, the share of frames after
-    the last sheep is penned, and for each dog its mean position while sheep are free and its
-    share of frames near the bottom corners before and after."""
+    """Where each dog is, in numbers: on the episodes behaviour.png records, the share of frames
+    after the last sheep is penned (which behaviour.png leaves out), and for each dog its mean
+    position while sheep are free and its share of frames near the bottom corners before and after."""
     recorded = run_episodes(
         scenario, program_from_text(text, scenario), explain.BEHAVIOUR_EPISODES, trajectories=True
     ).trajectories
     assert recorded is not None
-    penned = recorded.captured_at >= 0
-    done = np.where(penned.all(axis=1), recorded.captured_at.max(axis=1), recorded.frames)
-    after = np.arange(recorded.frames)[None, :] >= done[:, None]
+    after = ~running_frames(recorded)
     lines = [
         f"# the {explain.BEHAVIOUR_EPISODES} episodes of behaviour.png; frames after the last sheep is penned: "
         f"{after.mean():.1%}"
@@ -111,13 +126,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--only", action="append", metavar="SWEEP:SEED", help="build only this dog (repeatable)")
     parser.add_argument("--table", action="store_true", help="build nothing: print the tables of the built dogs")
+    parser.add_argument("--pictures", action="store_true", help="only redraw the built dogs' pictures")
     args = parser.parse_args()
     os.chdir(REPOSITORY)  # explain is given paths from the repository's root, as the page shows them
     only = {tuple(item.split(":")) for item in args.only or ()}
     for sweep in SWEEPS:
         data = json.loads((Path("docs/sweeps") / sweep / "sweep.json").read_text(encoding="utf-8"))
         entries = [entry for entry in data["seeds"] if entry["status"] == "ok"]
-        if not only and not args.table:
+        if not only and not args.table and not args.pictures:
             kept = {f"seed-{entry['seed']}" for entry in entries}
             for stale in sorted((Path("docs/dogs") / sweep).glob("seed-*")):
                 if stale.name not in kept:
@@ -125,7 +141,10 @@ def main() -> None:
         rows = []
         for entry in entries:
             folder = Path("docs/dogs") / sweep / f"seed-{entry['seed']}"
-            if not args.table and (not only or (sweep, str(entry["seed"])) in only):
+            chosen = not only or (sweep, str(entry["seed"])) in only
+            if args.pictures and chosen:
+                redraw(sweep, entry["seed"])
+            elif not args.table and chosen:
                 build_dog(sweep, entry["seed"], entry["best_program"])
             if (folder / "explain.md").is_file():
                 rows.append(summary_row(entry, folder))
