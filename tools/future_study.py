@@ -4,8 +4,9 @@ that see only what is near (docs/results/future.md).
     python tools/future_study.py --sweeps docs/sweeps/future --out docs/results/future
 
 Reads the committed sweeps (`python -m evolution.sweep SCENARIO --seeds 0-3`, one folder per
-scenario name under --sweeps: each seed's best already measured on 10,000 episodes it never
-saw), and measures what the sweeps do not hold, each on --episodes (10,000) episodes (the
+scenario name under --sweeps, or for the shipped scenarios, the paper's corner, under
+--shipped: each seed's best already measured on 10,000 episodes it never saw; seeds 0-3 of
+each), and measures what the sweeps do not hold, each on --episodes (10,000) episodes (the
 measurements of a previous future.json in --out are reused where they measure the same thing):
 - Strömbom and simple-dog in every world, as `python -m evolution.evaluate` does;
 - the generalist (the best of each seed of the placements sweep) on every fixed pen and on
@@ -54,6 +55,7 @@ UNSEEN = {
     "right fence, open left": ({"x": 75.0, "y": 37.5, "entrance": "left"}, "left fence, open right"),
 }
 RADII = (10, 20, 30, 50)
+STUDY_SEEDS = (0, 1, 2, 3)
 WHOLE_FIELD = "whole field"
 
 
@@ -67,13 +69,15 @@ def scenario_of(template: str, dogs: str) -> Scenario:
     return load_scenario(SCENARIOS / template.format(dogs=dogs))
 
 
-def evolved(sweeps: Path, scenario: Scenario) -> dict[str, Any] | None:
-    """The sweep of `scenario`: each seed's 10,000-episode mean and best program; None if not swept."""
-    path = sweeps / scenario.name / "sweep.json"
-    if not path.exists():
+def evolved(sweeps: list[Path], scenario: Scenario) -> dict[str, Any] | None:
+    """The sweep of `scenario`, in the first of `sweeps` that holds one: each of STUDY_SEEDS'
+    10,000-episode mean and best program; None if not swept."""
+    paths = [folder / scenario.name / "sweep.json" for folder in sweeps]
+    path = next((path for path in paths if path.exists()), None)
+    if path is None:
         return None
     data = json.loads(path.read_text(encoding="utf-8"))
-    seeds = [entry for entry in data["seeds"] if entry["status"] == "ok"]
+    seeds = [entry for entry in data["seeds"] if entry["status"] == "ok" and entry["seed"] in STUDY_SEEDS]
     means = [entry["mean"] for entry in seeds]
     return {
         "seeds": [entry["seed"] for entry in seeds],
@@ -135,7 +139,7 @@ def one(values: dict[str, float] | None) -> str:
     return "refused" if values is None else f"{values['mean']:.3f} +- {values['sem']:.3f}"
 
 
-def study(sweeps: Path, episodes: int, baseline: Measurements) -> dict[str, Any]:
+def study(sweeps: list[Path], episodes: int, baseline: Measurements) -> dict[str, Any]:
     """Every number of the three studies."""
     pens: dict[str, Any] = {}
     for label, template in PENS.items():
@@ -251,12 +255,13 @@ def main() -> None:
     """Measure, write future.json and vision.png, print the tables."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--sweeps", type=Path, default=REPOSITORY / "docs" / "sweeps" / "future")
+    parser.add_argument("--shipped", type=Path, default=REPOSITORY / "docs" / "sweeps", help="the shipped sweeps")
     parser.add_argument("--out", type=Path, default=REPOSITORY / "docs" / "results" / "future")
     parser.add_argument("--episodes", type=int, default=10_000, help="episodes per measurement (default 10,000)")
     args = parser.parse_args()
     previous = args.out / "future.json"
     kept = json.loads(previous.read_text(encoding="utf-8")).get("measurements", {}) if previous.exists() else {}
-    results = study(args.sweeps, args.episodes, Measurements(args.episodes, kept))
+    results = study([args.sweeps, args.shipped], args.episodes, Measurements(args.episodes, kept))
     args.out.mkdir(parents=True, exist_ok=True)
     write_text_atomic(args.out / "future.json", json.dumps(results, indent=1) + "\n")
     draw_vision(results, args.out / "vision.png")
