@@ -18,11 +18,14 @@ from typing import Protocol, TypeVar
 import numpy as np
 from deap import tools
 
+from shepherd_pymunk.controllers.program import Program
 from shepherd_pymunk.scenario.schema import Scenario
 
-from .fitness import Backend, generation_fractions, validation_fitness
+from .fitness import Backend, captured_fractions, generation_fractions, validation_fractions
 from .operators import Breeding, breed, initial_population
 from .primitives import Individual, Language, encode, language
+from .readable import SizeArchive
+from .streams import race_stream
 
 COLUMNS = (
     "generation",
@@ -50,6 +53,12 @@ class State:
     hall_of_fame: tools.HallOfFame
     breeding: Breeding = field(default_factory=Breeding)  # totals over the run
     seconds: float = 0.0  # wall time spent in generations, over every session of the run
+    archive: SizeArchive | None = None  # with gp.readable: the fittest of each size (readable.py)
+    # With gp.restart_after: the best training fitness since the population last started,
+    # the generation it was reached, and the generations at which the population restarted.
+    lineage_best: float = -1.0
+    lineage_gain: int = 0
+    restarts: tuple[int, ...] = ()
 
     @property
     def row(self) -> dict:
@@ -60,6 +69,17 @@ class State:
     def best(self) -> Individual:
         """The fittest individual of the latest generation (the first on ties)."""
         return tools.selBest(self.population, 1)[0]
+
+
+@dataclass(frozen=True)
+class BestOfRun:
+    """The run's best, its validation fitness (None without validation), and the candidates
+    it was chosen among with their validation fractions (candidates x episodes)."""
+
+    best: Individual
+    validation: float | None
+    candidates: list[Individual]
+    fractions: np.ndarray | None
 
 
 GenerationCallback = Callable[[State], None]
@@ -113,6 +133,8 @@ class Evolution:
         logbook = tools.Logbook()
         logbook.header = COLUMNS
         state = State(0, population, rng.getstate(), logbook, tools.HallOfFame(self.settings.hall_of_fame))
+        if self.settings.readable:
+            state.archive = SizeArchive()
         self._evaluate(state, started)
         return state
 
@@ -122,11 +144,23 @@ class Evolution:
         With `gp.islands` > 1 the population is that many islands of equal size (contiguous
         slices of it), each bred from itself; every `gp.migration_interval` generations
         each island's `gp.migrants` fittest replace the least fit of the next island in a
-        ring (DEAP's migRing with selBest and selWorst), before breeding.
+        ring (DEAP's migRing with selBest and selWorst), before breeding. A stalled
+        population (`stalled`) is replaced by a new initial population instead.
         """
         started = time.perf_counter()
         rng = random.Random()
         rng.setstate(state.rng_state)
+        if self.stalled(state):
+            state.population = initial_population(self.language, self.settings, rng)
+            state.restarts = (*state.restarts, state.generation + 1)
+            state.lineage_best, state.lineage_gain = -1.0, state.generation + 1
+        else:
+            state.population = self._bred(state, rng)
+        state.rng_state = rng.getstate()
+        state.generation += 1
+        self._evaluate(state, started)
+
+    def _bred(self, state: State, rng: random.Random) -> list[Individual]:
         islands = self._islands(state.population)
         self.migrate(islands, state.generation)
         population = []
@@ -135,10 +169,14 @@ class Evolution:
             offspring, report = breed(island, len(island) - len(elites), self.language, self.settings, rng)
             population += elites + offspring
             state.breeding.add(report)
-        state.population = population
-        state.rng_state = rng.getstate()
-        state.generation += 1
-        self._evaluate(state, started)
+        return population
+
+    def stalled(self, state: State) -> bool:
+        """Whether the population restarts now (`gp.restart_after` g > 0): its best training
+        fitness has not risen for g generations since it started. A restart draws a new
+        initial population; the hall of fame keeps the best programs of every start."""
+        after = self.settings.restart_after
+        return after > 0 and state.generation - state.lineage_gain >= after
 
     def _islands(self, population: list[Individual]) -> list[list[Individual]]:
         size = len(population) // self.settings.islands
@@ -163,21 +201,52 @@ class Evolution:
             pool.setdefault(str(individual), individual)
         return list(pool.values())
 
-    def best_of_run(self, state: State) -> tuple[Individual, float | None, int]:
-        """The run's best, its validation fitness and how many candidates it beat.
+    def best_of_run(self, state: State) -> BestOfRun:
+        """The run's best, chosen among its candidates.
 
         With `gp.validation_episodes` 0: the hall of fame's first, no validation fitness.
         Otherwise the candidate with the highest mean over that many validation episodes
         (the first on ties).
         """
-        episodes = self.settings.validation_episodes
-        if episodes == 0:
-            return state.hall_of_fame[0], None, 1
+        if self.settings.validation_episodes == 0:
+            return BestOfRun(state.hall_of_fame[0], None, [state.hall_of_fame[0]], None)
         pool = self.candidates(state)
         programs = [encode(individual, self.language) for individual in pool]
-        fitness = validation_fitness(self.backend, self.scenario, programs, episodes, self.scenario.seed)
+        episodes = self.settings.validation_episodes
+        fractions = validation_fractions(self.backend, self.scenario, programs, episodes, self.scenario.seed)
+        fitness = fractions.mean(axis=1)
         chosen = int(np.argmax(fitness))
-        return pool[chosen], float(fitness[chosen]), len(pool)
+        return BestOfRun(pool[chosen], float(fitness[chosen]), pool, fractions)
+
+    def _raced(self, programs: list[Program], fitness: np.ndarray, generation: int) -> np.ndarray:
+        """`fitness` with the `gp.race` fittest distinct programs (the first on ties) measured
+        on `gp.race_episodes` more episodes of the generation's race stream, each now its mean
+        over all of its episodes; every copy of a raced program gets its new fitness."""
+        episodes, extra = self.scenario.episodes, self.settings.race_episodes
+        order = np.argsort(-fitness, kind="stable")
+        raced: dict[str, int] = {}
+        for index in order:
+            if len(raced) == self.settings.race:
+                break
+            raced.setdefault(programs[index].text, int(index))
+        chosen = list(raced.values())
+        more = captured_fractions(
+            self.backend,
+            self.scenario,
+            [programs[i] for i in chosen],
+            extra,
+            self.scenario.seed,
+            race_stream(generation),
+            shared=self.settings.shared_episodes,
+        )
+        updated = fitness.copy()
+        combined = {
+            programs[i].text: (fitness[i] * episodes + row.sum()) / (episodes + extra) for i, row in zip(chosen, more)
+        }
+        for index, program in enumerate(programs):
+            if program.text in combined:
+                updated[index] = combined[program.text]
+        return updated
 
     def _evaluate(self, state: State, started: float) -> None:
         """Evaluate the generation on its episodes. With shared episodes, every distinct
@@ -197,11 +266,17 @@ class Evolution:
             cases = generation_fractions(self.backend, self.scenario, programs, self.scenario.seed, state.generation)
             evaluations = len(programs)
         fitness = cases.mean(axis=1)
+        if self.settings.race:
+            fitness = self._raced(programs, fitness, state.generation)
+        if fitness.max() > state.lineage_best:
+            state.lineage_best, state.lineage_gain = float(fitness.max()), state.generation
         for individual, value, row in zip(state.population, fitness, cases):
             individual.fitness.values = (float(value),)
             if self.settings.shared_episodes:
                 individual.cases = row
         state.hall_of_fame.update(state.population)
+        if state.archive is not None:
+            state.archive.update(state.population)
         sizes = np.array([len(individual) for individual in state.population])
         depths = np.array([individual.height for individual in state.population])
         seconds = time.perf_counter() - started
