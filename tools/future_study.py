@@ -134,6 +134,11 @@ def spread(values: dict[str, Any] | None) -> str:
     return f"{values['median']:.3f} ({values['minimum']:.3f}-{values['maximum']:.3f})"
 
 
+def generations(values: dict[str, Any] | None) -> str:
+    """A sweep's generations, from its seeds' curves."""
+    return "" if values is None or values["generations"] is None else str(values["generations"])
+
+
 def one(values: dict[str, float] | None) -> str:
     """A baseline's cell: mean +- standard error."""
     return "refused" if values is None else f"{values['mean']:.3f} +- {values['sem']:.3f}"
@@ -189,13 +194,14 @@ def study(sweeps: list[Path], episodes: int, baseline: Measurements) -> dict[str
 def tables(results: dict[str, Any]) -> str:
     """The Markdown tables of docs/results/future.md."""
     lines = [
-        "| pen | dogs | evolved, seeds 0-3: median (range) | Strömbom | simple-dog |",
-        "| --- | --- | --- | --- | --- |",
+        "| pen | dogs | evolved, seeds 0-3: median (range) | generations | Strömbom | simple-dog |",
+        "| --- | --- | --- | --- | --- | --- |",
     ]
     for key, row in results["pens"].items():
         label, dogs = key.split(" / ")
         lines.append(
-            f"| {label} | {dogs} | {spread(row['evolved'])} | {one(row['strombom'])} | {one(row['simple-dog'])} |"
+            f"| {label} | {dogs} | {spread(row['evolved'])} | {generations(row['evolved'])} | "
+            f"{one(row['strombom'])} | {one(row['simple-dog'])} |"
         )
     lines += [
         "",
@@ -210,10 +216,16 @@ def tables(results: dict[str, Any]) -> str:
         else:
             specialist = "none: a pen no dog was evolved on" if label in UNSEEN else "not run"
         lines.append(f"| {label} | {cell} | {specialist} | {one(row['strombom'])} |")
-    lines += ["", "| vision R | dogs | evolved, seeds 0-3: median (range) | Strömbom |", "| --- | --- | --- | --- |"]
+    lines += [
+        "",
+        "| vision R | dogs | evolved, seeds 0-3: median (range) | generations | Strömbom |",
+        "| --- | --- | --- | --- | --- |",
+    ]
     for key, row in results["vision"].items():
         radius, dogs = key.split(" / ")
-        lines.append(f"| {radius} | {dogs} | {spread(row['evolved'])} | {one(row['strombom'])} |")
+        lines.append(
+            f"| {radius} | {dogs} | {spread(row['evolved'])} | {generations(row['evolved'])} | {one(row['strombom'])} |"
+        )
     return "\n".join(lines) + "\n"
 
 
