@@ -3,12 +3,17 @@ the episodes `evolution.evaluate` uses, through the same route as `--controller 
 
     python tools/train_ppo.py scenarios/paper/one_dog.yaml --minutes 15 --out ppo-dog.zip
     python tools/train_ppo.py scenarios/paper/one_dog.yaml --steps 5000000 --seed 2 --record ppo.rrd
+    python tools/train_ppo.py scenarios/paper/one_dog.yaml --warm-start simple-dog --minutes 10
 
 The recipe (docs/environments.md#a-learned-dog-ppo): the shaped reward (potential-based, so
 the task is unchanged) with the potential's dog term (weight --dog-weight, default
 DOG_WEIGHT), normalised features, HYPERPARAMETERS below with the shaping's gamma equal to
 PPO's (--gamma, default GAMMA); `--dog-weight 0 --gamma 0.99` is the recipe before them.
 Training stops at --steps or --minutes, whichever comes first.
+With --warm-start EXPERT (strombom, simple-dog, rand-dog or a program file) the policy is
+first cloned from EXPERT's episodes (docs/environments.md#a-warm-start-behaviour-cloning:
+--imitation-episodes of them, --imitation-epochs passes), within the same budget; --steps 0
+measures the cloned policy alone.
 Training episodes come from TRAINING_SEED + --seed, never the evaluation's (the scenario's
 seed, stream 0, as `evolution.evaluate`); the policy acts deterministically when measured.
 The last line is one JSON object: steps, minutes, CPU seconds and the measured fraction.
@@ -21,12 +26,18 @@ import json
 import sys
 import time
 from collections.abc import Sequence
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
 
+from shepherd_pymunk.controllers.kinds import Controller
+from shepherd_pymunk.controllers.loading import load_controller
+from shepherd_pymunk.controllers.program import ProgramError
+from shepherd_pymunk.learning.cloning import Cloned, clone
+from shepherd_pymunk.learning.demonstrations import demonstrate
 from shepherd_pymunk.learning.env import REWARDS, HerdingEnv, HerdingEnvError
 from shepherd_pymunk.learning.policy import Policy, load_policy, run_policy, save_policy
 from shepherd_pymunk.learning.sb3 import HerdingSB3VecEnv
@@ -58,6 +69,10 @@ HYPERPARAMETERS: dict[str, Any] = {
     "ent_coef": 0.0,
     "policy_kwargs": {"net_arch": [64, 64]},
 }
+#: The warm start's sizes: 256 expert episodes (about 127,000 steps on the paper's one-dog
+#: world, 8 s to record) and 30 passes over them (about 11 s); the actor's loss stops
+#: falling by then.
+IMITATION_EPISODES, IMITATION_EPOCHS = 256, 30
 
 
 class _Budget(BaseCallback):
@@ -72,16 +87,34 @@ class _Budget(BaseCallback):
 
 
 def train(
-    scenario: Scenario, reward: str, envs: int, steps: int, minutes: float, seed: int, settings: dict[str, Any]
-) -> PPO:
+    scenario: Scenario,
+    reward: str,
+    envs: int,
+    steps: int,
+    minutes: float,
+    seed: int,
+    settings: dict[str, Any],
+    warm_start: tuple[Controller, int, int] | None = None,
+) -> tuple[PPO, Cloned | None]:
     """PPO trained on `envs` episodes at a time for `steps` steps or `minutes`, whichever
-    first, with HYPERPARAMETERS and `settings` (gamma, the shaping's too, and dog_weight)."""
+    first, with HYPERPARAMETERS and `settings` (gamma, the shaping's too, and dog_weight);
+    with `warm_start` (expert, episodes, epochs) its policy is first cloned from that many of
+    the expert's training episodes, within the same minutes. The model and what cloning did."""
+    started = time.perf_counter()
     options = {**HYPERPARAMETERS, **settings}
     gamma, dog_weight = options["gamma"], options.pop("dog_weight")
     vector = HerdingSB3VecEnv(scenario, envs, TRAINING_SEED + seed, OBSERVATION, reward, gamma, dog_weight)
     model = PPO("MlpPolicy", vector, seed=seed, verbose=0, device="cpu", **options)
-    model.learn(total_timesteps=steps, callback=_Budget(60 * minutes))
-    return model
+    cloned = None
+    if warm_start is not None:
+        expert, episodes, epochs = warm_start
+        demonstrations = demonstrate(
+            scenario, expert, episodes, TRAINING_SEED + seed, OBSERVATION, reward, gamma, dog_weight
+        )
+        cloned = clone(model, demonstrations, gamma, epochs, seed=seed)
+    if steps:
+        model.learn(total_timesteps=steps, callback=_Budget(60 * minutes - (time.perf_counter() - started)))
+    return model, cloned
 
 
 def record(scenario: Scenario, policy: Policy, path: Path, episodes: int) -> None:
@@ -102,12 +135,21 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("scenario")
     parser.add_argument("--minutes", type=float, default=15.0, help="wall-time budget (default 15)")
-    parser.add_argument("--steps", type=int, default=5_000_000, help="step budget (default 5,000,000)")
+    parser.add_argument(
+        "--steps", type=int, default=5_000_000, help="step budget (default 5,000,000; 0 with --warm-start)"
+    )
     parser.add_argument("--envs", type=int, default=64, help="episodes stepped together (default 64)")
     parser.add_argument("--reward", choices=REWARDS, default="shaped", help="default shaped")
     parser.add_argument("--gamma", type=float, default=GAMMA, help=f"PPO's and the shaping's (default {GAMMA})")
     parser.add_argument("--dog-weight", type=float, default=DOG_WEIGHT, help=f"default {DOG_WEIGHT}")
     parser.add_argument("--seed", type=int, default=0, help="training seed (PPO's and the episodes')")
+    parser.add_argument(
+        "--warm-start", metavar="EXPERT", help="clone EXPERT first: strombom, simple-dog, a program file"
+    )
+    parser.add_argument(
+        "--imitation-episodes", type=int, default=IMITATION_EPISODES, help=f"default {IMITATION_EPISODES}"
+    )
+    parser.add_argument("--imitation-epochs", type=int, default=IMITATION_EPOCHS, help=f"default {IMITATION_EPOCHS}")
     parser.add_argument("--episodes", type=int, default=10_000, help="fresh episodes to measure on (default 10,000)")
     parser.add_argument("--record", metavar="FILE.rrd", help="also record 3 measured episodes for Rerun")
     parser.add_argument("--out", default="ppo-dog.zip", help="the policy file (default ppo-dog.zip)")
@@ -118,8 +160,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Train, save, measure, print; one line and status 2 for bad arguments."""
     args = build_parser().parse_args(argv)
     try:
-        if args.minutes <= 0 or args.steps < 1 or args.envs < 1 or args.episodes < 1 or args.seed < 0:
+        if args.minutes <= 0 or args.steps < 0 or args.envs < 1 or args.episodes < 1 or args.seed < 0:
             raise HerdingEnvError("--minutes, --steps, --envs and --episodes must be positive, --seed >= 0")
+        if args.steps == 0 and not args.warm_start:
+            raise HerdingEnvError("--steps 0 trains nothing without --warm-start")
+        if args.imitation_episodes < 1 or args.imitation_epochs < 1:
+            raise HerdingEnvError("--imitation-episodes and --imitation-epochs must be positive")
         if not (0.0 < args.gamma <= 1.0 and args.dog_weight >= 0.0):
             raise HerdingEnvError("--gamma must be in (0, 1] and --dog-weight >= 0")
         if not args.out.endswith(".zip") or (args.record and not args.record.endswith(".rrd")):
@@ -127,12 +173,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         for path in filter(None, (args.out, args.record)):
             check_writable(path)
         scenario = load_scenario(args.scenario)
-    except (HerdingEnvError, ScenarioError, OutputError) as error:
+        expert = load_controller(args.warm_start, scenario) if args.warm_start else None
+    except (HerdingEnvError, ScenarioError, OutputError, ProgramError) as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
     started, cpu = time.perf_counter(), time.process_time()
     settings = {"gamma": args.gamma, "dog_weight": args.dog_weight}
-    model = train(scenario, args.reward, args.envs, args.steps, args.minutes, args.seed, settings)
+    warm_start = None if expert is None else (expert, args.imitation_episodes, args.imitation_epochs)
+    model, cloned = train(scenario, args.reward, args.envs, args.steps, args.minutes, args.seed, settings, warm_start)
     trained, cpu_seconds = time.perf_counter() - started, time.process_time() - cpu
     save_policy(model, args.out, scenario, OBSERVATION)
     policy = load_policy(args.out, scenario)
@@ -153,9 +201,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         "none_captured": round(results.none_captured, 4),
         "policy": args.out,
         "hyperparameters": {**HYPERPARAMETERS, **settings},
+        "warm_start": None if cloned is None else {"expert": args.warm_start, **asdict(cloned)},
     }
+    warm = f", cloned from {args.warm_start}" if args.warm_start else ""
     print(
-        f"PPO ({args.reward}) on {scenario.name}: {summary['steps']:,} steps in {summary['minutes']} min "
+        f"PPO ({args.reward}{warm}) on {scenario.name}: {summary['steps']:,} steps in {summary['minutes']} min "
         f"({summary['cpu_seconds']} CPU s); captured fraction {results.mean:.4f} +- {results.sem:.4f} over "
         f"{args.episodes} fresh episodes; saved {args.out}"
     )

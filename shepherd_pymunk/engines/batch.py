@@ -10,6 +10,11 @@ of the batch in one parallel call; `step_serial` on the calling thread (cheaper 
 With shaping constants (`shaping_constants`), every reset and step also stores the state's
 shaping potential (`flock_potential`, docs/environments.md#rewards) in `potential`, computed
 in the same compiled call; with zero weights it is left 0 and costs nothing.
+
+`controller_forces_of` gives the forces a controller would apply to every episode's dogs in
+the batch's current state (the kernel's step 1, a program's noise drawn from the episode's
+own stream), and the actions within an environment's action space that have the same
+effect: what imitation learning records (`learning/imitation.py`).
 """
 
 from __future__ import annotations
@@ -20,12 +25,12 @@ from dataclasses import dataclass, fields
 import numpy as np
 from numba import prange
 
-from ..controllers.forces import sheep_workspace
+from ..controllers.forces import controller_forces, controls_workspace, sheep_workspace
 from ..controllers.kinds import Controller, PaperSheep
 from ..scenario.schema import Scenario
 from ..world.compiled import episode, kernel, rule
-from ..world.geometry import ENTRANCE_X, ENTRANCE_Y, RELATIVE_FRAME, STEERING_POINT_AT, World
-from ..world.rules import dog_features, draw_pen, forces_workspace, spawn
+from ..world.geometry import DT, ENTRANCE_X, ENTRANCE_Y, RELATIVE_FRAME, STEERING_POINT_AT, V_DOG, World
+from ..world.rules import accelerate, dog_features, draw_pen, forces_workspace, spawn
 from .step import world_step
 
 
@@ -358,3 +363,63 @@ def step(
         _step_parallel(*pens, shaping, forces, *batch.arrays())
         return True
     return _step_serial(*pens, shaping, forces, *batch.arrays())
+
+
+@episode
+def _controller_forces(
+    pens,
+    kind,
+    code,
+    code_args,
+    stack_size,
+    n_features,
+    pen,
+    dogs,
+    dog_velocity,
+    sheep,
+    free,
+    rng_state,
+    forces,
+    actions,
+):
+    controls = controls_workspace(n_features, stack_size)
+    all_dogs = np.ones(dogs.shape[1], dtype=np.bool_)
+    velocity = np.empty((dogs.shape[1], 2))
+    for e in range(dogs.shape[0]):
+        c = pens[pen[e]]
+        controller_forces(
+            kind, c, code, code_args, dogs[e], dog_velocity[e], sheep[e], free[e], rng_state[e], forces[e], controls
+        )
+        velocity[:] = dog_velocity[e]
+        accelerate(c, velocity, forces[e], all_dogs, c[V_DOG])
+        for d in range(dogs.shape[1]):
+            actions[e, d, 0] = (velocity[d, 0] - dog_velocity[e, d, 0]) / c[DT]
+            actions[e, d, 1] = (velocity[d, 1] - dog_velocity[e, d, 1]) / c[DT]
+
+
+def controller_forces_of(world: World, batch: EpisodeBatch, controller: Controller) -> tuple[np.ndarray, np.ndarray]:
+    """The forces `controller` applies to every episode's dogs in the batch's current state,
+    float64 (n, dogs, 2), as the kernel computes them at this step (a program's noise drawn
+    from each episode's stream, which this advances as the kernel's step 1 does, so that the
+    next `step` with these forces plays the kernel's episode); and the actions of the same
+    effect, (v' - v) / dt with v' the velocity the force gives (`rules.accelerate`, its speed
+    cap included): within [-2 v_dog, 2 v_dog] / dt whatever the force's length."""
+    code, code_args = controller.engine_arrays()
+    forces, actions = np.empty_like(batch.dogs), np.empty_like(batch.dogs)
+    _controller_forces(
+        world.pen_constants,
+        controller.kind,
+        np.ascontiguousarray(code, dtype=np.int8),
+        np.ascontiguousarray(code_args, dtype=np.float64),
+        controller.stack_size,
+        world.feature_count,
+        batch.pen,
+        batch.dogs,
+        batch.dog_velocity,
+        batch.sheep,
+        batch.free,
+        batch.rng_state,
+        forces,
+        actions,
+    )
+    return forces, actions
