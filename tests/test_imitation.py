@@ -101,7 +101,11 @@ def test_cloning_fits_the_ppo_network_s_actor_and_critic_to_the_expert() -> None
     assert cloned.samples == demonstrations.lengths.sum() == len(inputs)
     assert after[0] < 0.05 * before[0] and after[1] < 0.3 * before[1]
     assert cloned.actor_loss == pytest.approx(after[0], rel=0.5)
-    assert model.policy.log_std.detach().numpy().tolist() == [0.0, 0.0]  # PPO's exploration, untouched
+    with torch.no_grad():  # the standard deviation of largest likelihood given the mean: the mean's RMS error
+        mean = model.policy.get_distribution(torch.as_tensor(inputs)).distribution.mean.numpy()
+    rms = np.sqrt(((mean - actions) ** 2).mean(axis=0))
+    assert cloned.std == pytest.approx(rms.tolist(), rel=1e-5)
+    assert model.policy.log_std.detach().numpy() == pytest.approx(np.log(rms), rel=1e-5)
 
 
 def train_ppo(*arguments: object) -> subprocess.CompletedProcess:
@@ -120,6 +124,7 @@ def test_train_ppo_measures_the_cloned_policy_alone_with_steps_0(tmp_path) -> No
     summary = json.loads(result.stdout.splitlines()[-1])
     assert summary["steps"] == 0 and summary["episodes"] == 20 and out.stat().st_size > 0
     assert summary["warm_start"]["expert"] == "simple-dog" and summary["warm_start"]["epochs"] == 2
+    assert len(summary["warm_start"]["std"]) == 2
     assert 0 < summary["warm_start"]["samples"] <= 8 * 100
 
 

@@ -4,12 +4,16 @@ tools/train_ppo.py (the `rl-train` extra; docs/environments.md#a-warm-start-beha
 The network cloned is the one PPO then fine-tunes (`model.policy`): its actor's mean, the
 deterministic action, is fitted to the expert's actions by mean squared error, and its
 critic to the discounted shaped returns of the expert's episodes, also by mean squared
-error, both in one loss, minibatch by minibatch with Adam. The actor's log standard
-deviation is left as PPO starts it, so that fine-tuning explores as PPO alone does.
+error, both in one loss, minibatch by minibatch with Adam. Then the actor's log standard
+deviation, per action component, is set to its maximum-likelihood value given the fitted
+mean: the log of the root-mean-square error of the mean (at least MIN_STD). So PPO starts
+from a policy whose random actions spread as far from the mean as the expert's do, not
+PPO's default standard deviation of 1, whose noise would bury the cloned behaviour.
 """
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
@@ -18,6 +22,10 @@ import torch
 from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
 
 from .demonstrations import Demonstrations
+
+#: The smallest standard deviation cloning gives the actor: an expert the network fits
+#: exactly would otherwise leave PPO nothing to explore with (a log of minus infinity).
+MIN_STD = 0.01
 
 
 @dataclass(frozen=True)
@@ -28,6 +36,7 @@ class Cloned:
     epochs: int
     actor_loss: float  # mean squared error of the actor's mean, per action component
     critic_loss: float  # mean squared error of the value
+    std: list[float]  # the actor's standard deviation per action component, as set
     seconds: float
 
 
@@ -42,7 +51,8 @@ def clone(
 ) -> Cloned:
     """Fit `model.policy`'s actor mean to the demonstrations' actions and its critic to their
     returns discounted by `gamma`, for `epochs` passes over the samples in minibatches of
-    `batch_size`, shuffled from `seed`, by Adam at `learning_rate`."""
+    `batch_size`, shuffled from `seed`, by Adam at `learning_rate`; then set its log standard
+    deviation to the maximum-likelihood value given the mean (the module docstring)."""
     started = time.perf_counter()
     observations, actions, returns = (torch.as_tensor(array) for array in demonstrations.samples(gamma))
     policy = model.policy
@@ -64,5 +74,9 @@ def clone(
             optimizer.step()
             losses.append((actor.item(), critic.item()))
     policy.set_training_mode(False)
+    with torch.no_grad():
+        residual = policy.get_distribution(observations).distribution.mean - actions
+        policy.log_std.copy_(torch.log(residual.pow(2).mean(dim=0).sqrt()).clamp(min=math.log(MIN_STD)))
     actor_loss, critic_loss = np.mean(losses, axis=0)
-    return Cloned(count, epochs, float(actor_loss), float(critic_loss), time.perf_counter() - started)
+    std = policy.log_std.exp().tolist()
+    return Cloned(count, epochs, float(actor_loss), float(critic_loss), std, time.perf_counter() - started)
