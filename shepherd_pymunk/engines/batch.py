@@ -14,7 +14,7 @@ in the same compiled call; with zero weights it is left 0 and costs nothing.
 `controller_forces_of` gives the forces a controller would apply to every episode's dogs in
 the batch's current state (the kernel's step 1, a program's noise drawn from the episode's
 own stream), and the actions within an environment's action space that have the same
-effect: what imitation learning records (`learning/imitation.py`).
+effect: what behaviour cloning records (`learning/demonstrations.py`).
 """
 
 from __future__ import annotations
