@@ -17,6 +17,10 @@ measures the cloned policy alone.
 Training episodes come from TRAINING_SEED + --seed, never the evaluation's (the scenario's
 seed, stream 0, as `evolution.evaluate`); the policy acts deterministically when measured.
 The last line is one JSON object: steps, minutes, CPU seconds and the measured fraction.
+With --checkpoints DIR the policy is also saved every --checkpoint-steps steps (and once
+cloned, at step 0) as DIR/steps-<n>.zip, with DIR/checkpoints.json listing each file's
+steps and the training's wall and CPU seconds when it was saved: the points of
+`tools/learning_study.py`.
 """
 
 from __future__ import annotations
@@ -31,7 +35,7 @@ from pathlib import Path
 from typing import Any
 
 from stable_baselines3 import PPO
-from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 
 from shepherd_pymunk.controllers.kinds import Controller
 from shepherd_pymunk.controllers.loading import load_controller
@@ -41,7 +45,7 @@ from shepherd_pymunk.learning.demonstrations import demonstrate
 from shepherd_pymunk.learning.env import REWARDS, HerdingEnv, HerdingEnvError
 from shepherd_pymunk.learning.policy import Policy, load_policy, run_policy, save_policy
 from shepherd_pymunk.learning.sb3 import HerdingSB3VecEnv
-from shepherd_pymunk.outputs.atomic import OutputError, check_writable
+from shepherd_pymunk.outputs.atomic import OutputError, check_writable, write_text_atomic
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
 
@@ -73,6 +77,7 @@ HYPERPARAMETERS: dict[str, Any] = {
 #: world, 8 s to record) and 30 passes over them (about 11 s); the actor's loss stops
 #: falling by then.
 IMITATION_EPISODES, IMITATION_EPOCHS = 256, 30
+CHECKPOINTS = "checkpoints.json"
 
 
 class _Budget(BaseCallback):
@@ -86,6 +91,53 @@ class _Budget(BaseCallback):
         return time.perf_counter() < self.deadline
 
 
+class Checkpoints:
+    """Saves the policy as `folder`/steps-<n>.zip when asked, and lists in
+    `folder`/checkpoints.json each file's steps and the wall and CPU seconds since `started`
+    (the training's clocks, the warm start's included; the saving's own time is left out)."""
+
+    def __init__(self, folder: Path, scenario: Scenario, every: int) -> None:
+        self.folder, self.scenario, self.every = folder, scenario, every
+        self.started, self.cpu_started = time.perf_counter(), time.process_time()
+        self.paused, self.cpu_paused = 0.0, 0.0
+        self.points: list[dict[str, Any]] = []
+        folder.mkdir(parents=True, exist_ok=True)
+
+    def save(self, model: PPO, steps: int) -> None:
+        """Save `model` as trained for `steps` PPO steps."""
+        wall, cpu = time.perf_counter(), time.process_time()
+        name = f"steps-{steps}.zip"
+        save_policy(model, self.folder / name, self.scenario, OBSERVATION)
+        self.points.append(
+            {
+                "file": name,
+                "steps": steps,
+                "wall_seconds": round(wall - self.started - self.paused, 3),
+                "cpu_seconds": round(cpu - self.cpu_started - self.cpu_paused, 3),
+            }
+        )
+        write_text_atomic(self.folder / CHECKPOINTS, json.dumps(self.points, indent=1) + "\n")
+        self.paused += time.perf_counter() - wall
+        self.cpu_paused += time.process_time() - cpu
+
+
+class _Saving(BaseCallback):
+    """Asks `checkpoints` to save the policy whenever a rollout ends past the next multiple of
+    its `every` steps."""
+
+    def __init__(self, checkpoints: Checkpoints) -> None:
+        super().__init__()
+        self.checkpoints, self.next = checkpoints, checkpoints.every
+
+    def _on_step(self) -> bool:
+        return True
+
+    def _on_rollout_end(self) -> None:
+        if self.num_timesteps >= self.next:
+            self.checkpoints.save(self.model, self.num_timesteps)
+            self.next += self.checkpoints.every * (1 + (self.num_timesteps - self.next) // self.checkpoints.every)
+
+
 def train(
     scenario: Scenario,
     reward: str,
@@ -95,11 +147,13 @@ def train(
     seed: int,
     settings: dict[str, Any],
     warm_start: tuple[Controller, int, int] | None = None,
+    checkpoints: Checkpoints | None = None,
 ) -> tuple[PPO, Cloned | None]:
     """PPO trained on `envs` episodes at a time for `steps` steps or `minutes`, whichever
     first, with HYPERPARAMETERS and `settings` (gamma, the shaping's too, and dog_weight);
     with `warm_start` (expert, episodes, epochs) its policy is first cloned from that many of
-    the expert's training episodes, within the same minutes. The model and what cloning did."""
+    the expert's training episodes, within the same minutes; with `checkpoints` the clone and
+    the policy every `checkpoints.every` steps are saved. The model and what cloning did."""
     started = time.perf_counter()
     options = {**HYPERPARAMETERS, **settings}
     gamma, dog_weight = options["gamma"], options.pop("dog_weight")
@@ -112,8 +166,17 @@ def train(
             scenario, expert, episodes, TRAINING_SEED + seed, OBSERVATION, reward, gamma, dog_weight
         )
         cloned = clone(model, demonstrations, gamma, epochs, seed=seed)
+        if checkpoints is not None:
+            checkpoints.save(model, 0)
     if steps:
-        model.learn(total_timesteps=steps, callback=_Budget(60 * minutes - (time.perf_counter() - started)))
+        callbacks: list[BaseCallback] = [_Budget(60 * minutes - (time.perf_counter() - started))]
+        if checkpoints is not None:
+            callbacks.append(_Saving(checkpoints))
+        model.learn(total_timesteps=steps, callback=CallbackList(callbacks))
+        if checkpoints is not None and (
+            not checkpoints.points or checkpoints.points[-1]["steps"] != model.num_timesteps
+        ):
+            checkpoints.save(model, int(model.num_timesteps))
     return model, cloned
 
 
@@ -153,6 +216,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--episodes", type=int, default=10_000, help="fresh episodes to measure on (default 10,000)")
     parser.add_argument("--record", metavar="FILE.rrd", help="also record 3 measured episodes for Rerun")
     parser.add_argument("--out", default="ppo-dog.zip", help="the policy file (default ppo-dog.zip)")
+    parser.add_argument("--checkpoints", metavar="DIR", help="also save the policy along the way into DIR")
+    parser.add_argument(
+        "--checkpoint-steps", type=int, default=250_000, help="steps between checkpoints (default 250,000)"
+    )
     return parser
 
 
@@ -164,6 +231,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise HerdingEnvError("--minutes, --steps, --envs and --episodes must be positive, --seed >= 0")
         if args.steps == 0 and not args.warm_start:
             raise HerdingEnvError("--steps 0 trains nothing without --warm-start")
+        if args.checkpoint_steps < 1:
+            raise HerdingEnvError("--checkpoint-steps must be positive")
         if args.imitation_episodes < 1 or args.imitation_epochs < 1:
             raise HerdingEnvError("--imitation-episodes and --imitation-epochs must be positive")
         if not (0.0 < args.gamma <= 1.0 and args.dog_weight >= 0.0):
@@ -172,6 +241,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise HerdingEnvError("--out must end in .zip and --record in .rrd")
         for path in filter(None, (args.out, args.record)):
             check_writable(path)
+        if args.checkpoints:
+            check_writable(args.checkpoints, folder=True)
         scenario = load_scenario(args.scenario)
         expert = load_controller(args.warm_start, scenario) if args.warm_start else None
     except (HerdingEnvError, ScenarioError, OutputError, ProgramError) as error:
@@ -180,7 +251,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     started, cpu = time.perf_counter(), time.process_time()
     settings = {"gamma": args.gamma, "dog_weight": args.dog_weight}
     warm_start = None if expert is None else (expert, args.imitation_episodes, args.imitation_epochs)
-    model, cloned = train(scenario, args.reward, args.envs, args.steps, args.minutes, args.seed, settings, warm_start)
+    checkpoints = (
+        None if args.checkpoints is None else Checkpoints(Path(args.checkpoints), scenario, args.checkpoint_steps)
+    )
+    model, cloned = train(
+        scenario, args.reward, args.envs, args.steps, args.minutes, args.seed, settings, warm_start, checkpoints
+    )
     trained, cpu_seconds = time.perf_counter() - started, time.process_time() - cpu
     save_policy(model, args.out, scenario, OBSERVATION)
     policy = load_policy(args.out, scenario)

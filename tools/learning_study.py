@@ -1,0 +1,312 @@
+"""Evolution against learning at equal compute (docs/results/learning.md): the shipped GP
+search and PPO (captured reward, shaped reward, shaped with simple-dog's warm start), three
+seeds each, best-so-far fitness against the CPU and wall seconds of training.
+
+    python tools/learning_study.py run one_dog --out study     # trains, into study/one_dog/
+    python tools/learning_study.py measure one_dog --out study # measures, writes the results
+
+`run` trains every method on every seed that has no finished run yet, one run after another
+on this machine, each in its own process (so that they share the machine alike): the GP
+search through `python -m evolution.sweep`, PPO through `tools/train_ppo.py --checkpoints`.
+`measure` takes every run's points (each generation's best program; each PPO checkpoint),
+scores each on VALIDATION_EPISODES episodes of VALIDATION_SEED, and at every point hands in
+the best so far by that score, as a run stopped there would. Each handed-in controller is
+measured on the 10,000 episodes `evolution.evaluate` uses (the scenario's seed), beside
+simple-dog and Strömbom. It writes `<world>.json` (every point) and `<world>.png` into
+docs/results/learning/ (--results) and prints the Markdown table of the page.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from shepherd_pymunk.controllers.loading import load_controller, program_from_text
+from shepherd_pymunk.engines.episodes import EpisodeResults
+from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.learning.policy import load_policy, run_policy
+from shepherd_pymunk.outputs.atomic import atomic_output, write_text_atomic
+from shepherd_pymunk.scenario.loading import load_scenario
+from shepherd_pymunk.scenario.schema import Scenario
+
+ROOT = Path(__file__).resolve().parent.parent
+SEEDS = (0, 1, 2)
+#: The episodes that choose a run's best so far: neither the evaluation's (the scenario's
+#: seed 0) nor any training run's (GP: the run's seed; PPO: train_ppo's TRAINING_SEED + seed).
+VALIDATION_SEED, VALIDATION_EPISODES = 7_919, 200
+EVALUATION_EPISODES = 10_000
+#: Every run on one thread, so that CPU seconds and wall seconds tell the same story.
+ONE_THREAD = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "NUMBA_NUM_THREADS": "1"}
+BUDGET_FRACTIONS = (0.1, 0.25, 0.5, 1.0)  # the table's columns: shares of the largest CPU budget
+
+
+@dataclass(frozen=True)
+class Method:
+    """One way to train a dog: its label, the scenario it trains on and its arguments."""
+
+    label: str
+    folder: str
+    scenario: str
+    arguments: tuple[str, ...]
+    colour: str
+
+    @property
+    def evolved(self) -> bool:
+        """Whether it is the GP search (else PPO)."""
+        return self.folder == "gp"
+
+
+@dataclass(frozen=True)
+class World:
+    """A world of the study: the scenario its measurements run on, and its methods."""
+
+    scenario: str
+    methods: tuple[Method, ...]
+
+
+def _ppo(reward: str, warm: bool, scenario: str, colour: str) -> Method:
+    label = f"PPO, {reward} reward" + (", simple-dog's warm start" if warm else "")
+    folder = f"ppo-{reward}" + ("-warm" if warm else "")
+    arguments = ("--reward", reward, "--minutes", "20") + (("--warm-start", "simple-dog") if warm else ())
+    return Method(label, folder, scenario, arguments, colour)
+
+
+def _world(name: str) -> World:
+    """The study of the paper's world `name`: GP with the shipped scenario's search at its
+    budget, PPO on the paper's features (where simple-dog's clone herds)."""
+    paper, shipped = f"scenarios/paper/{name}.yaml", f"scenarios/{name}.yaml"
+    generations = load_scenario(ROOT / shipped).gp.generations
+    gp = Method(f"GP, shipped search ({generations} generations)", "gp", shipped, (), "tab:blue")
+    ppo = (
+        _ppo("captured", False, paper, "tab:grey"),
+        _ppo("shaped", False, paper, "tab:orange"),
+        _ppo("shaped", True, paper, "tab:red"),
+    )
+    return World(paper, (gp, *ppo))
+
+
+WORLDS = {"one_dog": _world("one_dog"), "three_dogs": _world("three_dogs")}
+
+
+def run_folder(out: Path, world: str, method: Method, seed: int) -> Path:
+    """Where one run of `method` on `seed` keeps its points."""
+    return out / world / method.folder / f"seed-{seed}"
+
+
+def finished(folder: Path, method: Method) -> bool:
+    """Whether the run in `folder` ended (a GP run's summary, a PPO run's policy)."""
+    return (folder / ("summary.json" if method.evolved else "policy.zip")).exists()
+
+
+def command(folder: Path, method: Method, seed: int) -> list[str]:
+    """The command that trains one run into `folder`."""
+    if method.evolved:
+        sweep = ["-m", "evolution.sweep", method.scenario, "--seeds", str(seed), "--workers", "1"]
+        return [sys.executable, *sweep, "--out", str(folder.parent)]
+    outputs = ["--checkpoints", str(folder), "--out", str(folder / "policy.zip")]
+    training = [str(ROOT / "tools" / "train_ppo.py"), method.scenario, "--seed", str(seed), *method.arguments]
+    return [sys.executable, *training, *outputs, "--episodes", str(VALIDATION_EPISODES)]
+
+
+def train_all(out: Path, world: str) -> None:
+    """Train every method on every seed that has no finished run, seed by seed, so that the
+    methods share the machine's hours alike."""
+    environment = {**os.environ, **ONE_THREAD, "PYTHONPATH": str(ROOT)}
+    for seed in SEEDS:
+        for method in WORLDS[world].methods:
+            folder = run_folder(out, world, method, seed)
+            if finished(folder, method):
+                continue
+            folder.parent.mkdir(parents=True, exist_ok=True)
+            log = folder.parent / f"seed-{seed}.log"
+            print(f"{world}: {method.label}, seed {seed}", flush=True)
+            with log.open("w", encoding="utf-8") as output:
+                subprocess.run(command(folder, method, seed), cwd=ROOT, env=environment, stdout=output, check=True)
+
+
+@dataclass(frozen=True)
+class Point:
+    """A controller a run had when its training clocks read `cpu` and `wall` seconds."""
+
+    cpu: float
+    wall: float
+    label: str  # "generation 12", "steps 250000"
+    measure: Callable[[int, int], EpisodeResults]  # (episodes, seed) -> results
+
+
+def gp_points(folder: Path, scenario: Scenario) -> list[Point]:
+    """Each generation's best program of a GP run, at the run's clocks when it ended."""
+    programs = (folder / "generation_bests.txt").read_text(encoding="utf-8").splitlines()
+    clocks = json.loads((folder / "cpu_seconds.json").read_text())["generations"]
+    points = []
+    for generation, (text, (wall, cpu)) in enumerate(zip(programs, clocks, strict=True)):
+        program = program_from_text(text, scenario)
+        points.append(
+            Point(cpu, wall, f"generation {generation}", lambda n, s, p=program: run_episodes(scenario, p, n, seed=s))
+        )
+    return points
+
+
+def ppo_points(folder: Path, scenario: Scenario) -> list[Point]:
+    """Each checkpoint of a PPO run (the clone first, with a warm start)."""
+    points = []
+    for entry in json.loads((folder / "checkpoints.json").read_text()):
+        policy = load_policy(folder / entry["file"], scenario)
+        points.append(
+            Point(
+                entry["cpu_seconds"],
+                entry["wall_seconds"],
+                f"steps {entry['steps']}",
+                lambda n, s, p=policy: run_policy(scenario, p, n, s),
+            )
+        )
+    return points
+
+
+def best_so_far(points: list[Point], evaluation_seed: int) -> list[dict[str, Any]]:
+    """At each point, the controller with the best validation score so far, and its
+    measurement on the evaluation episodes (each handed-in controller measured once)."""
+    scores = [point.measure(VALIDATION_EPISODES, VALIDATION_SEED).mean for point in points]
+    measured: dict[int, EpisodeResults] = {}
+    rows, best = [], 0
+    for index, point in enumerate(points):
+        if scores[index] > scores[best]:
+            best = index
+        if best not in measured:
+            measured[best] = points[best].measure(EVALUATION_EPISODES, evaluation_seed)
+        result = measured[best]
+        rows.append(
+            {
+                "cpu_seconds": point.cpu,
+                "wall_seconds": point.wall,
+                "point": point.label,
+                "validation": scores[index],
+                "handed_in": points[best].label,
+                "mean": result.mean,
+                "sem": result.sem,
+            }
+        )
+    return rows
+
+
+def measure_world(out: Path, world: str) -> dict[str, Any]:
+    """Every finished run's best-so-far curve, and the baselines, on the world's episodes."""
+    scenario = load_scenario(ROOT / WORLDS[world].scenario)
+    results: dict[str, Any] = {"scenario": scenario.name, "episodes": EVALUATION_EPISODES, "methods": {}}
+    for name in ("simple-dog", "strombom"):
+        baseline = run_episodes(scenario, load_controller(name, scenario), EVALUATION_EPISODES)
+        results[name] = {"mean": baseline.mean, "sem": baseline.sem}
+    for method in WORLDS[world].methods:
+        own = load_scenario(ROOT / method.scenario)
+        runs = {}
+        for seed in SEEDS:
+            folder = run_folder(out, world, method, seed)
+            if not finished(folder, method):
+                continue
+            points = gp_points(folder, own) if method.evolved else ppo_points(folder, own)
+            runs[str(seed)] = best_so_far(points, scenario.seed)
+        results["methods"][method.label] = {"colour": method.colour, "runs": runs}
+    return results
+
+
+def at_budget(rows: list[dict[str, Any]], cpu: float) -> float | None:
+    """A run's handed-in fitness at `cpu` CPU seconds (None: it had nothing by then)."""
+    reached = [row["mean"] for row in rows if row["cpu_seconds"] <= cpu]
+    return reached[-1] if reached else None
+
+
+def table(results: dict[str, Any]) -> str:
+    """The page's table: per method, the median (range) over seeds of the handed-in fitness at
+    shares of the largest CPU budget any run used, and at each run's end."""
+    largest = max(rows[-1]["cpu_seconds"] for m in results["methods"].values() for rows in m["runs"].values())
+    budgets = [fraction * largest for fraction in BUDGET_FRACTIONS]
+    header = "| method | seeds | " + " | ".join(f"at {b:.0f} CPU s" for b in budgets) + " | at its end (CPU s) |"
+    lines = [header, "|" + " --- |" * (len(budgets) + 3)]
+    for label, method in results["methods"].items():
+        runs = list(method["runs"].values())
+        cells = [_spread([at_budget(rows, budget) for rows in runs]) for budget in budgets]
+        ends = _spread([rows[-1]["mean"] for rows in runs])
+        seconds = "-".join(f"{value:.0f}" for value in _range([rows[-1]["cpu_seconds"] for rows in runs]))
+        lines.append(f"| {label} | {len(runs)} | " + " | ".join(cells) + f" | {ends} ({seconds}) |")
+    for name in ("simple-dog", "strombom"):
+        lines.append(
+            f"| {name} (no training) | | " + " | ".join([f"{results[name]['mean']:.3f}"] * len(budgets)) + " | |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def _range(values: list[float]) -> tuple[float, float]:
+    return (min(values), max(values)) if values else (0.0, 0.0)
+
+
+def _spread(values: list[float | None]) -> str:
+    """Median (range) of the runs that had a controller; how many had none."""
+    present = [value for value in values if value is not None]
+    missing = len(values) - len(present)
+    if not present:
+        return "none yet"
+    low, high = _range(present)
+    text = f"{float(np.median(present)):.3f} ({low:.3f}-{high:.3f})"
+    return text + (f", {missing} none yet" if missing else "")
+
+
+def figure(results: dict[str, Any], path: Path, title: str) -> None:
+    """Best-so-far fitness against CPU seconds and wall seconds, a line per run."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
+    for clock, ax in zip(("cpu_seconds", "wall_seconds"), axes, strict=True):
+        for label, method in results["methods"].items():
+            for index, rows in enumerate(method["runs"].values()):
+                ax.step(
+                    [row[clock] for row in rows],
+                    [row["mean"] for row in rows],
+                    where="post",
+                    color=method["colour"],
+                    linewidth=1.0,
+                    label=label if index == 0 else None,
+                )
+        for name, style in (("simple-dog", ":"), ("strombom", "--")):
+            ax.axhline(results[name]["mean"], color="black", linestyle=style, linewidth=0.8, label=name)
+        ax.set(xscale="log", xlabel=clock.replace("_", " ") + " of training (log)")
+    axes[0].set(ylabel=f"captured fraction, best so far ({EVALUATION_EPISODES:,} episodes)", ylim=(0, 1))
+    axes[0].legend(fontsize=7, loc="upper left")
+    fig.suptitle(title)
+    fig.tight_layout()
+    with atomic_output(path) as temporary:
+        fig.savefig(temporary, dpi=110, format="png")
+    plt.close(fig)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """`run` or `measure` one world of the study."""
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("action", choices=("run", "measure"))
+    parser.add_argument("world", choices=sorted(WORLDS))
+    parser.add_argument("--out", type=Path, default=Path("learning-study"), help="the runs' folder")
+    parser.add_argument("--results", type=Path, default=ROOT / "docs" / "results" / "learning")
+    args = parser.parse_args(argv)
+    if args.action == "run":
+        train_all(args.out, args.world)
+        return 0
+    results = measure_world(args.out, args.world)
+    args.results.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(args.results / f"{args.world}.json", json.dumps(results, indent=1) + "\n")
+    figure(results, args.results / f"{args.world}.png", f"{results['scenario']}: evolution against learning")
+    print(table(results), end="")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
