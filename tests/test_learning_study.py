@@ -1,0 +1,91 @@
+"""Evolution against learning: tools/train_ppo.py --checkpoints saves the clone and the policy
+along the way with the training's clocks, and tools/learning_study.py hands in, at every
+point, the best so far by validation, measuring each handed-in controller once."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from helpers import SCENARIOS
+
+from shepherd_pymunk.engines.episodes import EpisodeResults
+from shepherd_pymunk.learning.policy import load_policy, run_policy
+from shepherd_pymunk.scenario.loading import load_scenario
+
+TOOLS = Path(__file__).resolve().parent.parent / "tools"
+
+
+def _study():
+    spec = importlib.util.spec_from_file_location("learning_study", TOOLS / "learning_study.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # its dataclasses look their module up
+    spec.loader.exec_module(module)
+    return module
+
+
+def _results(fraction: float, episodes: int) -> EpisodeResults:
+    """`episodes` episodes of 20 sheep each capturing `fraction` of them."""
+    return EpisodeResults(np.full(episodes, round(20 * fraction), dtype=np.int64), 20, "kernel", 0.0)
+
+
+def test_the_study_hands_in_the_best_so_far_by_validation_and_measures_each_once() -> None:
+    study = _study()
+    validation = [0.10, 0.30, 0.20, 0.50, 0.45]
+    evaluation = [0.05, 0.25, 0.90, 0.40, 1.00]  # what the evaluation episodes would say
+    calls: list[tuple[int, int]] = []
+
+    def measure(index: int):
+        def run(episodes: int, seed: int) -> EpisodeResults:
+            calls.append((index, episodes))
+            chosen = validation if seed == study.VALIDATION_SEED else evaluation
+            return _results(chosen[index], episodes)
+
+        return run
+
+    points = [study.Point(10.0 * i, 11.0 * i, f"generation {i}", measure(i)) for i in range(5)]
+    rows = study.best_so_far(points, evaluation_seed=0)
+    assert [row["handed_in"] for row in rows] == [f"generation {i}" for i in (0, 1, 1, 3, 3)]
+    assert [row["mean"] for row in rows] == pytest.approx([0.05, 0.25, 0.25, 0.40, 0.40])
+    assert [row["cpu_seconds"] for row in rows] == [0.0, 10.0, 20.0, 30.0, 40.0]
+    measured = [index for index, episodes in calls if episodes == study.EVALUATION_EPISODES]
+    assert measured == [0, 1, 3]  # generation 2's and 4's evaluation scores are never looked at
+    assert study.at_budget(rows, 25.0) == pytest.approx(0.25) and study.at_budget(rows, -1.0) is None
+
+
+def test_train_ppo_checkpoints_are_the_clone_and_every_rollout_past_each_multiple(tmp_path) -> None:
+    pytest.importorskip("stable_baselines3")
+    scenario_file = tmp_path / "short.yaml"
+    scenario_file.write_text(f"extends: {SCENARIOS / 'paper' / 'one_dog.yaml'}\nsimulation:\n  steps: 60\n", "utf-8")
+    folder, out = tmp_path / "points", tmp_path / "final.zip"
+    arguments = ["--warm-start", "simple-dog", "--imitation-episodes", "4", "--imitation-epochs", "1"]
+    training = ["--envs", "4", "--steps", "2048", "--checkpoint-steps", "1024", "--episodes", "8"]
+    outputs = ["--checkpoints", folder, "--out", out]
+    result = subprocess.run(
+        [sys.executable, str(TOOLS / "train_ppo.py"), scenario_file, *arguments, *training, *outputs],
+        capture_output=True,
+        text=True,
+    )
+    assert result.returncode == 0, result.stderr
+    points = json.loads((folder / "checkpoints.json").read_text())
+    assert [point["steps"] for point in points] == [0, 1024, 2048]  # rollouts of 256 steps x 4 episodes
+    clocks = [point["cpu_seconds"] for point in points]
+    assert clocks == sorted(clocks) and clocks[0] > 0
+    scenario = load_scenario(scenario_file)
+    last = run_policy(scenario, load_policy(folder / points[-1]["file"], scenario), 8)
+    assert last.captured.tolist() == run_policy(scenario, load_policy(out, scenario), 8).captured.tolist()
+
+
+def test_train_ppo_refuses_a_checkpoint_interval_of_zero(tmp_path) -> None:
+    pytest.importorskip("stable_baselines3")
+    command = [sys.executable, str(TOOLS / "train_ppo.py"), SCENARIOS / "paper" / "one_dog.yaml"]
+    result = subprocess.run(
+        [*command, "--checkpoint-steps", "0", "--out", tmp_path / "p.zip"], capture_output=True, text=True
+    )
+    assert result.returncode == 2 and result.stderr.strip() == "error: --checkpoint-steps must be positive"
+    assert not (tmp_path / "p.zip").exists()
