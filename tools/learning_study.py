@@ -5,8 +5,8 @@ seeds each, best-so-far fitness against the CPU and wall seconds of training.
     python tools/learning_study.py run one_dog --out study     # trains, into study/one_dog/
     python tools/learning_study.py measure one_dog --out study # measures, writes the results
 
-`run` trains every method on every seed that has no finished run yet, one run after another
-on this machine, each in its own process (so that they share the machine alike): the GP
+`run` trains every method on every seed that no other `run` has claimed, one run after
+another, each in its own process on one thread (start one `run` per core): the GP
 search through `python -m evolution.sweep`, PPO through `tools/train_ppo.py --checkpoints`.
 `measure` takes every run's points (each generation's best program; each PPO checkpoint),
 scores each on VALIDATION_EPISODES episodes of VALIDATION_SEED, and at every point hands in
@@ -122,18 +122,21 @@ def command(folder: Path, method: Method, seed: int) -> list[str]:
 
 
 def train_all(out: Path, world: str) -> None:
-    """Train every method on every seed that has no finished run, seed by seed, so that the
-    methods share the machine's hours alike."""
+    """Train every method on every seed that no process has claimed, seed by seed, so that
+    the methods share the machine's hours alike. A run is claimed by creating its log
+    (`<method>/seed-<s>.log`), so that several of these processes can share the work, one per
+    core; delete the log of a run that was killed to train it again."""
     environment = {**os.environ, **ONE_THREAD, "PYTHONPATH": str(ROOT)}
     for seed in SEEDS:
         for method in WORLDS[world].methods:
             folder = run_folder(out, world, method, seed)
-            if finished(folder, method):
-                continue
             folder.parent.mkdir(parents=True, exist_ok=True)
-            log = folder.parent / f"seed-{seed}.log"
+            try:
+                output = (folder.parent / f"seed-{seed}.log").open("x", encoding="utf-8")
+            except FileExistsError:
+                continue
             print(f"{world}: {method.label}, seed {seed}", flush=True)
-            with log.open("w", encoding="utf-8") as output:
+            with output:
                 subprocess.run(command(folder, method, seed), cwd=ROOT, env=environment, stdout=output, check=True)
 
 
