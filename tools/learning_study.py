@@ -102,8 +102,10 @@ WORLDS = {"one_dog": _world("one_dog"), "three_dogs": _world("three_dogs")}
 
 
 def run_folder(out: Path, world: str, method: Method, seed: int) -> Path:
-    """Where one run of `method` on `seed` keeps its points."""
-    return out / world / method.folder / f"seed-{seed}"
+    """Where one run of `method` on `seed` keeps its points: a GP run in a sweep folder of its
+    own (`gp/seed-<s>/seed-<s>`, so that the seeds can run side by side)."""
+    folder = out / world / method.folder / f"seed-{seed}"
+    return folder / f"seed-{seed}" if method.evolved else folder
 
 
 def finished(folder: Path, method: Method) -> bool:
