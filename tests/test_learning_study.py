@@ -1,6 +1,6 @@
 """Evolution against learning: tools/train_ppo.py --checkpoints saves the clone and the policy
-along the way with the training's clocks, and tools/learning_study.py hands in, at every
-point, the best so far by validation, measuring each handed-in controller once."""
+along the way with the training's clocks, and tools/learning_study.py hands in, at each CPU
+budget, the best so far by validation, measuring each handed-in controller once."""
 
 from __future__ import annotations
 
@@ -49,13 +49,16 @@ def test_the_study_hands_in_the_best_so_far_by_validation_and_measures_each_once
         return run
 
     points = [study.Point(10.0 * i, 11.0 * i, f"generation {i}", measure(i)) for i in range(5)]
+    # The grid: the last point within 15 CPU s (10 s), within 30 (30 s), and the last (40 s).
+    assert study.budget_grid(points) == [1, 3, 4]
     rows = study.best_so_far(points, evaluation_seed=0)
-    assert [row["handed_in"] for row in rows] == [f"generation {i}" for i in (0, 1, 1, 3, 3)]
-    assert [row["mean"] for row in rows] == pytest.approx([0.05, 0.25, 0.25, 0.40, 0.40])
-    assert [row["cpu_seconds"] for row in rows] == [0.0, 10.0, 20.0, 30.0, 40.0]
+    assert [row["point"] for row in rows] == ["generation 1", "generation 3", "generation 4"]
+    assert [row["handed_in"] for row in rows] == ["generation 1", "generation 3", "generation 3"]
+    assert [row["mean"] for row in rows] == pytest.approx([0.25, 0.40, 0.40])
+    assert [row["cpu_seconds"] for row in rows] == [10.0, 30.0, 40.0]
     measured = [index for index, episodes in calls if episodes == study.EVALUATION_EPISODES]
-    assert measured == [0, 1, 3]  # generation 2's and 4's evaluation scores are never looked at
-    assert study.at_budget(rows, 25.0) == pytest.approx(0.25) and study.at_budget(rows, -1.0) is None
+    assert measured == [1, 3]  # the others' evaluation scores are never looked at
+    assert study.at_budget(rows, 35.0) == pytest.approx(0.40) and study.at_budget(rows, 5.0) is None
 
 
 def test_train_ppo_checkpoints_are_the_clone_and_every_rollout_past_each_multiple(tmp_path) -> None:

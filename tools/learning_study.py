@@ -9,10 +9,12 @@ seeds each, best-so-far fitness against the CPU and wall seconds of training.
 another, each in its own process on one thread (start one `run` per core): the GP
 search through `python -m evolution.sweep`, PPO through `tools/train_ppo.py --checkpoints`.
 `measure` takes every run's points (each generation's best program; each PPO checkpoint),
-scores each on VALIDATION_EPISODES episodes of VALIDATION_SEED, and at every point hands in
-the best so far by that score, as a run stopped there would. Each handed-in controller is
-measured on the 10,000 episodes `evolution.evaluate` uses (the scenario's seed), beside
-simple-dog and Strömbom. It writes `<world>.json` (every point) and `<world>.png` into
+scores each on VALIDATION_EPISODES episodes of VALIDATION_SEED, and at CPU budgets of 15,
+30, 60, ... seconds and at the run's end hands in the best so far by that score, as a run
+stopped there would. Each handed-in controller is measured on the 10,000 episodes
+`evolution.evaluate` uses (the scenario's seed), beside simple-dog and Strömbom. A run's
+measurement is kept in its folder (`best_so_far.json`); start one `measure` per core, then
+one more to write the results. It writes `<world>.json` (every point) and `<world>.png` into
 docs/results/learning/ (--results) and prints the Markdown table of the page.
 """
 
@@ -51,6 +53,8 @@ EVALUATION_EPISODES = 10_000
 #: Every run on one thread, so that CPU seconds and wall seconds tell the same story.
 ONE_THREAD = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "NUMBA_NUM_THREADS": "1"}
 BUDGET_FRACTIONS = (0.1, 0.25, 0.5, 1.0)  # the table's columns: shares of the largest CPU budget
+FIRST_BUDGET = 15.0  # CPU seconds: a run is measured at 15, 30, 60, ... and at its end
+MEASURED, CLAIM = "best_so_far.json", "best_so_far.claim"  # in each run's folder
 
 
 @dataclass(frozen=True)
@@ -181,24 +185,36 @@ def ppo_points(folder: Path, scenario: Scenario) -> list[Point]:
     return points
 
 
+def budget_grid(points: list[Point]) -> list[int]:
+    """The indices of the points a run is measured at: the last point reached by each CPU
+    budget of FIRST_BUDGET seconds doubled again and again, and the run's last point."""
+    chosen, budget = [], FIRST_BUDGET
+    while budget < points[-1].cpu:
+        reached = [index for index, point in enumerate(points) if point.cpu <= budget]
+        if reached and reached[-1] not in chosen:
+            chosen.append(reached[-1])
+        budget *= 2
+    return [*chosen, len(points) - 1] if len(points) - 1 not in chosen else chosen
+
+
 def best_so_far(points: list[Point], evaluation_seed: int) -> list[dict[str, Any]]:
-    """At each point, the controller with the best validation score so far, and its
-    measurement on the evaluation episodes (each handed-in controller measured once)."""
+    """At each point of the budget grid, the controller with the best validation score so
+    far, and its measurement on the evaluation episodes (each handed-in controller measured
+    once)."""
     scores = [point.measure(VALIDATION_EPISODES, VALIDATION_SEED).mean for point in points]
     measured: dict[int, EpisodeResults] = {}
-    rows, best = [], 0
-    for index, point in enumerate(points):
-        if scores[index] > scores[best]:
-            best = index
+    rows = []
+    for index in budget_grid(points):
+        best = max(range(index + 1), key=lambda i: (scores[i], -i))  # the first of equals
         if best not in measured:
             measured[best] = points[best].measure(EVALUATION_EPISODES, evaluation_seed)
-        result = measured[best]
+        result, point = measured[best], points[index]
         rows.append(
             {
                 "cpu_seconds": point.cpu,
                 "wall_seconds": point.wall,
                 "point": point.label,
-                "validation": scores[index],
+                "validation": scores[best],
                 "handed_in": points[best].label,
                 "mean": result.mean,
                 "sem": result.sem,
@@ -207,24 +223,41 @@ def best_so_far(points: list[Point], evaluation_seed: int) -> list[dict[str, Any
     return rows
 
 
-def measure_world(out: Path, world: str) -> dict[str, Any]:
-    """Every finished run's best-so-far curve, and the baselines, on the world's episodes."""
+def measure_run(folder: Path, method: Method, own: Scenario, evaluation_seed: int) -> list[dict[str, Any]] | None:
+    """A finished run's best-so-far rows, kept in its folder (MEASURED) once computed; None
+    while another `measure` computes them (it claims a run by creating CLAIM)."""
+    kept = folder / MEASURED
+    if not kept.exists():
+        try:
+            (folder / CLAIM).open("x").close()
+        except FileExistsError:
+            return None
+        points = gp_points(folder, own) if method.evolved else ppo_points(folder, own)
+        write_text_atomic(kept, json.dumps(best_so_far(points, evaluation_seed), indent=1) + "\n")
+    return json.loads(kept.read_text())
+
+
+def measure_world(out: Path, world: str) -> tuple[dict[str, Any], int]:
+    """Every finished run's best-so-far curve, and the baselines, on the world's episodes;
+    and how many finished runs another `measure` is still measuring."""
     scenario = load_scenario(ROOT / WORLDS[world].scenario)
     results: dict[str, Any] = {"scenario": scenario.name, "episodes": EVALUATION_EPISODES, "methods": {}}
-    for name in ("simple-dog", "strombom"):
-        baseline = run_episodes(scenario, load_controller(name, scenario), EVALUATION_EPISODES)
-        results[name] = {"mean": baseline.mean, "sem": baseline.sem}
+    pending = 0
     for method in WORLDS[world].methods:
         own = load_scenario(ROOT / method.scenario)
         runs = {}
         for seed in SEEDS:
             folder = run_folder(out, world, method, seed)
-            if not finished(folder, method):
-                continue
-            points = gp_points(folder, own) if method.evolved else ppo_points(folder, own)
-            runs[str(seed)] = best_so_far(points, scenario.seed)
+            if finished(folder, method):
+                rows = measure_run(folder, method, own, scenario.seed)
+                pending += rows is None
+                if rows is not None:
+                    runs[str(seed)] = rows
         results["methods"][method.label] = {"colour": method.colour, "runs": runs}
-    return results
+    for name in ("simple-dog", "strombom"):
+        baseline = run_episodes(scenario, load_controller(name, scenario), EVALUATION_EPISODES)
+        results[name] = {"mean": baseline.mean, "sem": baseline.sem}
+    return results, pending
 
 
 def at_budget(rows: list[dict[str, Any]], cpu: float) -> float | None:
@@ -305,7 +338,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.action == "run":
         train_all(args.out, args.world)
         return 0
-    results = measure_world(args.out, args.world)
+    results, pending = measure_world(args.out, args.world)
+    if pending:
+        print(f"{pending} runs are being measured by another process: run measure again when it ends")
+        return 0
     args.results.mkdir(parents=True, exist_ok=True)
     write_text_atomic(args.results / f"{args.world}.json", json.dumps(results, indent=1) + "\n")
     figure(results, args.results / f"{args.world}.png", f"{results['scenario']}: evolution against learning")
