@@ -52,8 +52,8 @@ VALIDATION_SEED, VALIDATION_EPISODES = 7_919, 200
 EVALUATION_EPISODES = 10_000
 #: Every run on one thread, so that CPU seconds and wall seconds tell the same story.
 ONE_THREAD = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "NUMBA_NUM_THREADS": "1"}
-BUDGET_FRACTIONS = (0.1, 0.25, 0.5, 1.0)  # the table's columns: shares of the largest CPU budget
 FIRST_BUDGET = 15.0  # CPU seconds: a run is measured at 15, 30, 60, ... and at its end
+TABLE_BUDGETS = tuple(FIRST_BUDGET * 2**k for k in range(1, 6))  # the table's columns: 30 to 480
 MEASURED, CLAIM = "best_so_far.json", "best_so_far.claim"  # in each run's folder
 
 
@@ -268,21 +268,18 @@ def at_budget(rows: list[dict[str, Any]], cpu: float) -> float | None:
 
 def table(results: dict[str, Any]) -> str:
     """The page's table: per method, the median (range) over seeds of the handed-in fitness at
-    shares of the largest CPU budget any run used, and at each run's end."""
-    largest = max(rows[-1]["cpu_seconds"] for m in results["methods"].values() for rows in m["runs"].values())
-    budgets = [fraction * largest for fraction in BUDGET_FRACTIONS]
-    header = "| method | seeds | " + " | ".join(f"at {b:.0f} CPU s" for b in budgets) + " | at its end (CPU s) |"
-    lines = [header, "|" + " --- |" * (len(budgets) + 3)]
+    TABLE_BUDGETS CPU seconds, and at each run's end."""
+    header = "| method | seeds | " + " | ".join(f"at {b:.0f} CPU s" for b in TABLE_BUDGETS) + " | at its end (CPU s) |"
+    lines = [header, "|" + " --- |" * (len(TABLE_BUDGETS) + 3)]
     for label, method in results["methods"].items():
         runs = list(method["runs"].values())
-        cells = [_spread([at_budget(rows, budget) for rows in runs]) for budget in budgets]
+        cells = [_spread([at_budget(rows, budget) for rows in runs]) for budget in TABLE_BUDGETS]
         ends = _spread([rows[-1]["mean"] for rows in runs])
         seconds = "-".join(f"{value:.0f}" for value in _range([rows[-1]["cpu_seconds"] for rows in runs]))
         lines.append(f"| {label} | {len(runs)} | " + " | ".join(cells) + f" | {ends} ({seconds}) |")
     for name in ("simple-dog", "strombom"):
-        lines.append(
-            f"| {name} (no training) | | " + " | ".join([f"{results[name]['mean']:.3f}"] * len(budgets)) + " | |"
-        )
+        cells = [f"{results[name]['mean']:.3f}"] * len(TABLE_BUDGETS)
+        lines.append(f"| {name} (no training) | | " + " | ".join(cells) + " | |")
     return "\n".join(lines) + "\n"
 
 
@@ -319,9 +316,9 @@ def figure(results: dict[str, Any], path: Path, title: str) -> None:
             ax.axhline(results[name]["mean"], color="black", linestyle=style, linewidth=0.8, label=name)
         ax.set(xscale="log", xlabel=clock.replace("_", " ") + " of training (log)")
     axes[0].set(ylabel=f"captured fraction, best so far ({EVALUATION_EPISODES:,} episodes)", ylim=(0, 1))
-    axes[0].legend(fontsize=7, loc="upper left")
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="lower center", ncol=3, fontsize=8)
     fig.suptitle(title)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.12, 1, 1))
     with atomic_output(path) as temporary:
         fig.savefig(temporary, dpi=110, format="png")
     plt.close(fig)
