@@ -1,9 +1,9 @@
 # A search candidate for one dog (issue 19): the shipped search with racing, so that
 # selection stops chasing the luck of 10 episodes: each generation's 10 fittest programs are
-# measured on 40 more episodes, their fitness the mean over all 50 (docs/world.md#search-options).
-# changes: gp.race, gp.race_episodes
+# measured on 40 more episodes (gp.race_episodes, by default), their fitness the mean over all
+# 50 (docs/world.md#search-options).
+# changes: gp.race
 extends: ../one_dog.yaml
 name: one_dog_race
 gp:
   race: 10
-  race_episodes: 40
