@@ -35,6 +35,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.ticker import NullFormatter
 
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
 from shepherd_pymunk.engines.episodes import EpisodeResults
@@ -315,6 +316,7 @@ def figure(results: dict[str, Any], path: Path, title: str) -> None:
         for name, style in (("simple-dog", ":"), ("strombom", "--")):
             ax.axhline(results[name]["mean"], color="black", linestyle=style, linewidth=0.8, label=name)
         ax.set(xscale="log", xlabel=clock.replace("_", " ") + " of training (log)")
+        ax.xaxis.set_minor_formatter(NullFormatter())  # a range under a decade labels its minor ticks
     axes[0].set(ylabel=f"captured fraction, best so far ({EVALUATION_EPISODES:,} episodes)", ylim=(0, 1))
     fig.legend(*axes[0].get_legend_handles_labels(), loc="lower center", ncol=3, fontsize=8)
     fig.suptitle(title)
