@@ -135,7 +135,7 @@ class _Saving(BaseCallback):
     def _on_rollout_end(self) -> None:
         if self.num_timesteps >= self.next:
             self.checkpoints.save(self.model, self.num_timesteps)
-            self.next += self.checkpoints.every * (1 + (self.num_timesteps - self.next) // self.checkpoints.every)
+            self.next = (self.num_timesteps // self.checkpoints.every + 1) * self.checkpoints.every
 
 
 def train(
