@@ -11,12 +11,11 @@ from test_recording import NEAR_PEN, STEPS, run
 
 from shepherd_pymunk.pictures.palette import CAPTURED_SHEEP, FREE_SHEEP, dog_colour
 from shepherd_pymunk.pictures.recording import record_episodes
-from shepherd_pymunk.pictures.viewer import blank, chromium, colour_pixels, load, screenshot
+from shepherd_pymunk.pictures.viewer import FIELD_VIEW, blank, chromium, colour_pixels, load, screenshot, showing
 from shepherd_pymunk.scenario.schema import parse_scenario
 
 pytestmark = pytest.mark.browser
 
-FIELD_VIEW = (0, 60, 930, 880)  # left, top, right, bottom: the field view at 1400 x 900
 SHEEP_PIXELS, DOG_PIXELS = 30, 60  # the targets, per visible agent
 
 
@@ -29,7 +28,8 @@ def test_the_viewer_shows_the_sheep_and_the_dogs(tmp_path: Path) -> None:
     assert 0 < free < scenario.sheep.count, "the chosen step shows free and captured sheep"
     recording = record_episodes(scenario, trajectories, tmp_path / "short.rrd", title="browser test")
 
-    shot = screenshot(recording, tmp_path / "viewer.png")  # the viewer opens at the last step
+    # The viewer opens at the last step; the data has arrived once a free sheep shows.
+    shot = screenshot(recording, tmp_path / "viewer.png", ready=showing(FREE_SHEEP))
 
     assert shot.errors == [], "the viewer loaded the recording without errors"
     pixels = load(shot.path)

@@ -25,12 +25,11 @@ from shepherd_pymunk.engines.episodes import Trajectories
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.pictures.palette import CAPTURED_SHEEP, FREE_SHEEP, dog_colour
 from shepherd_pymunk.pictures.recording import record_episodes
-from shepherd_pymunk.pictures.viewer import colour_pixels, load, screenshot
+from shepherd_pymunk.pictures.viewer import FIELD_VIEW, colour_pixels, load, screenshot, showing
 from shepherd_pymunk.scenario.loading import load_scenario
 
 REPOSITORY = Path(__file__).resolve().parent.parent
 STEP = 269
-FIELD_VIEW = (0, 60, 930, 880)  # left, top, right, bottom: the field view at 1400 x 900
 
 
 def cut(trajectories: Trajectories, step: int) -> Trajectories:
@@ -73,7 +72,7 @@ def main(argv: list[str] | None = None) -> int:
             scenario, shown, Path(folder) / "simple.rrd", title=f"simple-dog, seed 3, cut at step {STEP}"
         )
         png = args.out / f"after-simple-dog-step-{STEP}.png"
-        result = screenshot(recording, png)
+        result = screenshot(recording, png, ready=showing(FREE_SHEEP))
     free = int(shown.free(0, STEP).sum())
     print(f"{png}: {len(result.errors)} console errors; {measure(png, free, scenario.sheep.count - free, 1)}")
     for name in ("best.rrd", "evolution.rrd") if args.run else ():

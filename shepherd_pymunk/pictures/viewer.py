@@ -20,6 +20,7 @@ import subprocess
 import sys
 import time
 import urllib.parse
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -37,6 +38,7 @@ CHROMIUM_ARGS = (
     "--disable-dev-shm-usage",
 )
 SIZE = (1400, 900)
+FIELD_VIEW = (0, 60, 930, 880)  # left, top, right, bottom: the field view at SIZE
 TOP_BAR, TIME_PANEL = 40, 45  # pixel rows of the viewer's top bar and collapsed time panel
 SHADING, TOLERANCE = (0.6, 1.15), 14.0  # how a shaded point's pixels relate to its colour
 SETTLED = 0.002  # the fraction of pixels that may still change (the plot's cursor, a hover)
@@ -79,9 +81,12 @@ def screenshot(
     *,
     size: tuple[int, int] = SIZE,
     timeout: float = 180.0,
+    ready: Callable[[np.ndarray], bool] | None = None,
 ) -> Screenshot:
     """Serve `recording`, open it in headless Chromium at `size`, wait until the picture
-    settles (the viewer follows the data to its last step), and save it to `out`.
+    settles (the viewer follows the data to its last step) and, if given, `ready` holds of
+    its RGB pixels, and save it to `out`. `ready` tells a loaded recording from a viewer
+    that still waits for the data (an empty viewer settles too, and is not blank).
 
     The step shown is the last: the viewer has no URL or blueprint setting for the current
     time of a file it serves, so a picture of step t is taken of a recording cut at step t."""
@@ -113,7 +118,7 @@ def screenshot(
                 page = browser.new_page(viewport={"width": size[0], "height": size[1]})
                 page.on("console", lambda m: messages.append(m.text) if m.type == "error" else None)
                 page.goto(url)
-                Path(out).write_bytes(_settle(page, timeout, Path(out)))
+                Path(out).write_bytes(_settle(page, timeout, Path(out), ready))
             finally:
                 browser.close()
     finally:
@@ -126,22 +131,34 @@ def screenshot(
     )
 
 
-def _settle(page, timeout: float, out: Path) -> bytes:
+def _settle(page, timeout: float, out: Path, ready: Callable[[np.ndarray], bool] | None) -> bytes:
     """Wait until two screenshots in a row, 2 s apart, show (nearly: `SETTLED`) the same views
-    and are not blank; return the last. The top bar (its latency reading) and the time panel
-    (data still arriving) may change. If they never settle, the last screenshot is left at
-    `out`, to see why."""
+    and are not blank, and `ready` holds of the last; return it. The top bar (its latency
+    reading) and the time panel (data still arriving) may change. If they never settle, the
+    last screenshot is left at `out`, to see why."""
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
+
     deadline = time.monotonic() + timeout
-    previous = None
+    previous, shot = None, None
     while True:
         time.sleep(2.0)
-        shot = page.screenshot()
-        views = _decode(shot)[TOP_BAR:-TIME_PANEL]
-        if previous is not None and np.any(views != previous, axis=-1).mean() < SETTLED and not blank(views):
+        # Software WebGL on a busy machine can take longer than Playwright's default 30 s to
+        # draw a frame: a screenshot may take what is left of `timeout`.
+        left = max(deadline - time.monotonic(), 1.0)
+        try:
+            shot = page.screenshot(timeout=1000.0 * left)
+        except PlaywrightTimeout:
+            if shot is not None:
+                out.write_bytes(shot)
+            raise ViewerError(f"the viewer drew no frame within {timeout:g} s") from None
+        pixels = _decode(shot)
+        views = pixels[TOP_BAR:-TIME_PANEL]
+        settled = previous is not None and np.any(views != previous, axis=-1).mean() < SETTLED
+        if settled and not blank(views) and (ready is None or ready(pixels)):
             return shot
         if time.monotonic() > deadline:
             out.write_bytes(shot)
-            raise ViewerError(f"the viewer did not settle within {timeout:g} s (its last screenshot: {out})")
+            raise ViewerError(f"the viewer did not show the recording within {timeout:g} s (last screenshot: {out})")
         previous = views
 
 
@@ -160,6 +177,11 @@ def blank(pixels: np.ndarray) -> bool:
     flat = pixels.reshape(-1, 3)
     _, counts = np.unique(flat[:: max(1, len(flat) // 20000)], axis=0, return_counts=True)
     return counts.max() > 0.98 * counts.sum()
+
+
+def showing(colour: tuple[int, int, int], box: tuple[int, int, int, int] = FIELD_VIEW) -> Callable[[np.ndarray], bool]:
+    """A `ready` test for `screenshot`: some pixels within `box` show the palette `colour`."""
+    return lambda pixels: colour_pixels(pixels, colour, box) > 0
 
 
 def colour_pixels(
