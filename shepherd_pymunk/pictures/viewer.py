@@ -42,6 +42,7 @@ FIELD_VIEW = (0, 60, 930, 880)  # left, top, right, bottom: the field view at SI
 TOP_BAR, TIME_PANEL = 40, 45  # pixel rows of the viewer's top bar and collapsed time panel
 SHADING, TOLERANCE = (0.6, 1.15), 14.0  # how a shaded point's pixels relate to its colour
 SETTLED = 0.002  # the fraction of pixels that may still change (the plot's cursor, a hover)
+RELOAD_AFTER = 5  # settled screenshots that `ready` rejects before the page is loaded again
 
 
 class ViewerError(RuntimeError):
@@ -110,7 +111,8 @@ def screenshot(
     )
     messages: list[str] = []
     try:
-        _wait_for_port(web, server, timeout=30.0)
+        for port in (web, grpc):  # the page, and the proxy it streams the recording from
+            _wait_for_port(port, server, timeout=30.0)
         url = f"http://127.0.0.1:{web}/?url={urllib.parse.quote(f'rerun+http://localhost:{grpc}/proxy', safe='')}"
         with sync_playwright() as playwright:
             browser = playwright.chromium.launch(executable_path=browser_path, headless=True, args=list(CHROMIUM_ARGS))
@@ -134,12 +136,13 @@ def screenshot(
 def _settle(page, timeout: float, out: Path, ready: Callable[[np.ndarray], bool] | None) -> bytes:
     """Wait until two screenshots in a row, 2 s apart, show (nearly: `SETTLED`) the same views
     and are not blank, and `ready` holds of the last; return it. The top bar (its latency
-    reading) and the time panel (data still arriving) may change. If they never settle, the
-    last screenshot is left at `out`, to see why."""
+    reading) and the time panel (data still arriving) may change. A viewer that settles
+    without the data (`ready` rejects it RELOAD_AFTER times) is loaded again. If it never
+    shows the recording, the last screenshot is left at `out`, to see why."""
     from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
     deadline = time.monotonic() + timeout
-    previous, shot = None, None
+    previous, shot, rejected = None, None, 0
     while True:
         time.sleep(2.0)
         # Software WebGL on a busy machine can take longer than Playwright's default 30 s to
@@ -154,8 +157,12 @@ def _settle(page, timeout: float, out: Path, ready: Callable[[np.ndarray], bool]
         pixels = _decode(shot)
         views = pixels[TOP_BAR:-TIME_PANEL]
         settled = previous is not None and np.any(views != previous, axis=-1).mean() < SETTLED
-        if settled and not blank(views) and (ready is None or ready(pixels)):
-            return shot
+        if settled and not blank(views):
+            if ready is None or ready(pixels):
+                return shot
+            rejected += 1
+            if rejected % RELOAD_AFTER == 0:
+                page.reload()
         if time.monotonic() > deadline:
             out.write_bytes(shot)
             raise ViewerError(f"the viewer did not show the recording within {timeout:g} s (last screenshot: {out})")
