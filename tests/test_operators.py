@@ -100,6 +100,19 @@ def test_crossover_discards_and_counts_children_deeper_than_max_depth(seed: int)
     assert (str(first), str(second)) == before  # the parents are untouched
 
 
+@settings(max_examples=200, deadline=None)
+@given(seed=SEEDS, max_size=st.integers(3, 60))
+def test_crossover_discards_and_counts_children_larger_than_max_size(seed: int, max_size: int) -> None:
+    rng = random.Random(seed)
+    first, second = random_tree(rng), random_tree(rng)
+    replay = random.Random()
+    replay.setstate(rng.getstate())
+    unlimited, _ = crossover(first, second, SETTINGS.max_depth, replay)
+    kept, discarded = crossover(first, second, SETTINGS.max_depth, rng, max_size)
+    assert [str(c) for c in kept] == [str(c) for c in unlimited if len(c) <= max_size]
+    assert discarded == 2 - len(kept)
+
+
 def test_crossover_discards_happen_and_siblings_survive() -> None:
     rng = random.Random(0)
     deep = full_tree(LANG, rng, SETTINGS.max_depth)
@@ -137,3 +150,33 @@ def test_tournament_picks_the_fittest_of_uniform_draws(seed: int, size: int) -> 
     drawn = [replay.choice(population) for _ in range(size)]
     winner = tournament(population, size, rng)
     assert winner is max(drawn, key=lambda tree: tree.fitness.values[0])
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=SEEDS, max_size=st.integers(15, 40))
+def test_a_size_limit_holds_from_the_first_generation_on(seed: int, max_size: int) -> None:
+    limited = SETTINGS.model_copy(update={"max_size": max_size, "p_mutation": 0.3})
+    rng = random.Random(seed)
+    population = initial_population(LANG, limited, rng)
+    assert all(len(tree) <= max_size and well_formed(tree, SETTINGS.max_depth) for tree in population)
+    for index, tree in enumerate(population):
+        tree.fitness.values = (index / len(population),)
+    offspring, report = breed(population, 19, LANG, limited, rng)
+    assert len(offspring) == 19 and all(len(child) <= max_size for child in offspring)
+    assert report.mutations + 2 * report.crossovers - report.discarded >= 19
+
+
+def test_a_size_limit_draws_initial_trees_again_until_they_fit() -> None:
+    """The limited population's full half is the unlimited draws of full trees, those too
+    large left out."""
+    limited = SETTINGS.model_copy(update={"max_size": 16})
+    population = initial_population(LANG, limited, random.Random(4))
+    rng = random.Random(4)
+    fitting: list[str] = []
+    while len(fitting) < SETTINGS.population // 2:
+        tree = full_tree(LANG, rng, SETTINGS.ramp_depth)
+        if len(tree) <= 16:
+            fitting.append(str(tree))
+    assert [str(t) for t in population[: SETTINGS.population // 2]] == fitting
+    unlimited = initial_population(LANG, SETTINGS, random.Random(4))
+    assert any(len(tree) > 16 for tree in unlimited[: SETTINGS.population // 2])  # some were drawn again

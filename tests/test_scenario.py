@@ -143,6 +143,11 @@ BAD = [
     ({"features": []}, "features: must list at least one"),
     ({"features": ["position", "position"]}, "features: must not repeat"),
     ({"gp": {"ramp_depth": 11}}, "gp.ramp_depth: must be <= max_depth"),
+    # The smallest full trees, by hand: neg chains, 1 + 2 * 5 = 11 nodes at ramp_depth 5;
+    # with binary functions only, 1 + 2 * (1 + 2 * 3) = 15 at ramp_depth 3.
+    ({"gp": {"max_size": 10}}, "gp.max_size: must be >= 11, the smallest full tree of ramp_depth 5"),
+    ({"gp": {"max_size": 14, "ramp_depth": 3, "functions": ["add", "qif"]}}, "gp.max_size: must be >= 15"),
+    ({"gp": {"max_size": 2}}, "gp.max_size: must be >= 3"),
     ({"gp": {"functions": []}}, "gp.functions: must name at least one function"),
     ({"gp": {"functions": ["add", "add"]}}, "gp.functions: must not repeat"),
     ({"gp": {"population": 4, "elites": 4}}, "gp.elites: must be < population"),

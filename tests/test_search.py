@@ -45,10 +45,18 @@ SEARCH = {
         "tournament_size": 3,
     },
 }
-# The options against bloat and luck: lexicographic tournaments, the run's readable dog, racing.
+# The options against bloat and luck: lexicographic tournaments, a size limit, the run's
+# readable dog, racing, restarts.
 READABLE = SEARCH | {
     "gp": SEARCH["gp"]
-    | {"selection": "lexicographic", "readable": True, "race": 4, "race_episodes": 6, "restart_after": 1}
+    | {
+        "selection": "lexicographic",
+        "max_size": 40,
+        "readable": True,
+        "race": 4,
+        "race_episodes": 6,
+        "restart_after": 1,
+    }
 }
 
 

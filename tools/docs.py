@@ -191,6 +191,8 @@ DESCRIPTIONS = {
     "gp.race_episodes": "racing: the episodes added to each raced program",
     "gp.restart_after": "restarts: a population whose best training fitness has not risen for this many "
     "generations starts again from a new initial population (the hall of fame keeps the best); 0: never",
+    "gp.max_size": "a size limit beside max_depth: mutants and crossover children with more nodes are "
+    "discarded, initial trees with more drawn again (world:search-options)",
     "gp.readable": "also choose the readable dog, readable.txt: the smallest program within one standard "
     "error of the best on the validation episodes (needs validation episodes)",
     "parallel.backend": "`local` (this machine's threads) or `dask` (a Dask distributed cluster)",
@@ -218,6 +220,7 @@ NONE_DEFAULTS = {
     "pen.placements": "none: the one pen of x, y, size, entrance",
     "strombom.spacing": "where clustering balances, d_s / sqrt(1 + F_a / F_r)",
     "strombom.detour": "on for a free-standing pen, off for one against a fence",
+    "gp.max_size": "none: no size limit",
     "parallel.address": "none",
     "coevolution.dog": "none (required with `mode: sheep`)",
 }

@@ -7,7 +7,9 @@ Where the paper differs from DEAP's operators, these are small functions on DEAP
   that cannot make the tree deeper than `max_depth` (DEAP's mutUniform may pick the root
   and has no depth limit);
 - crossover: a child deeper than `max_depth` is discarded and its sibling kept, and the
-  discards are counted (DEAP's staticLimit substitutes a parent instead).
+  discards are counted (DEAP's staticLimit substitutes a parent instead);
+- with `max_size`, a child of either operator larger than that many nodes is discarded too,
+  and an initial tree larger than it is drawn again.
 The subtree swap does what DEAP's cxOnePoint does, and the selections of selection.py what
 DEAP's selectors do, but they draw from a private `random.Random`: DEAP's draw from the
 global generator, which another thread (an in-process Dask scheduler, say) may also draw
@@ -33,7 +35,7 @@ class Breeding:
 
     mutations: int = 0
     crossovers: int = 0
-    discarded: int = 0  # crossover children deeper than max_depth
+    discarded: int = 0  # children deeper than max_depth or larger than max_size
     constant_mutations: int = 0
 
     def add(self, other: Breeding) -> None:
@@ -95,13 +97,32 @@ def grown_tree(lang: Language, rng: random.Random, max_depth: int, leaf_probabil
     )
 
 
+def within_size(size: int, max_size: int | None) -> bool:
+    """Whether a tree of `size` nodes keeps to `max_size` (None: no limit)."""
+    return max_size is None or size <= max_size
+
+
+def _drawn_within(draw: Callable[[], Individual], max_size: int | None) -> Individual:
+    """The first tree `draw` gives that has at most `max_size` nodes."""
+    tree = draw()
+    while not within_size(len(tree), max_size):
+        tree = draw()
+    return tree
+
+
 def initial_population(lang: Language, settings: GP, rng: random.Random) -> list[Individual]:
     """The paper's ramped half-and-half: the first half full trees of depth `ramp_depth`,
-    the rest grown up to `max_depth`."""
+    the rest grown up to `max_depth`; with `max_size`, a tree larger than it is drawn again."""
     full = settings.population // 2
-    return [full_tree(lang, rng, settings.ramp_depth) for _ in range(full)] + [
-        grown_tree(lang, rng, settings.max_depth, settings.grow_leaf_probability)
-        for _ in range(settings.population - full)
+
+    def draw_full() -> Individual:
+        return full_tree(lang, rng, settings.ramp_depth)
+
+    def draw_grown() -> Individual:
+        return grown_tree(lang, rng, settings.max_depth, settings.grow_leaf_probability)
+
+    return [_drawn_within(draw_full, settings.max_size) for _ in range(full)] + [
+        _drawn_within(draw_grown, settings.max_size) for _ in range(settings.population - full)
     ]
 
 
@@ -126,12 +147,12 @@ def mutate_constant(individual: Individual, lang: Language, rng: random.Random) 
 
 
 def crossover(
-    first: Individual, second: Individual, max_depth: int, rng: random.Random
+    first: Individual, second: Individual, max_depth: int, rng: random.Random, max_size: int | None = None
 ) -> tuple[list[Individual], int]:
     """Swap uniformly chosen subtrees below the roots of two parents.
 
-    Returns the children no deeper than `max_depth` (new trees; the parents are untouched)
-    and how many were discarded for being deeper.
+    Returns the children no deeper than `max_depth` and with at most `max_size` nodes (new
+    trees; the parents are untouched) and how many were discarded for being deeper or larger.
     """
     depths = (node_depths(first), node_depths(second))
     points = (rng.randrange(1, len(first)), rng.randrange(1, len(second)))
@@ -141,7 +162,8 @@ def crossover(
         tree, mine, theirs = (first, second)[me], spans[me], spans[other]
         outside = max(max(depths[me][: mine.start]), max(depths[me][mine.stop :], default=0))
         inserted = depths[me][points[me]] + max(depths[other][theirs]) - depths[other][points[other]]
-        if max(outside, inserted) <= max_depth:
+        size = len(tree) - (mine.stop - mine.start) + (theirs.stop - theirs.start)
+        if max(outside, inserted) <= max_depth and within_size(size, max_size):
             kept.append(Individual(tree[: mine.start] + (first, second)[other][theirs] + tree[mine.stop :]))
     return kept, 2 - len(kept)
 
@@ -151,22 +173,27 @@ def breed(
 ) -> tuple[list[Individual], Breeding]:
     """`count` offspring of an evaluated population, each from a subtree mutation
     (probability `p_mutation`), a constant mutation (`p_constant_mutation`) or a crossover
-    of parents chosen by `gp.selection`; the offspring's fitness is unset."""
+    of parents chosen by `gp.selection`; the offspring's fitness is unset. A mutant larger
+    than `max_size` is discarded, as crossover's children deeper or larger than the limits are."""
     select = selector(population, settings, rng)
     offspring: list[Individual] = []
     report = Breeding()
     while len(offspring) < count:
         draw = rng.random()
         if draw < settings.p_mutation:
-            offspring.append(mutate(Individual(select()), lang, settings, rng))
+            mutant = mutate(Individual(select()), lang, settings, rng)
             report.mutations += 1
+            if within_size(len(mutant), settings.max_size):
+                offspring.append(mutant)
+            else:
+                report.discarded += 1
         elif draw < settings.p_mutation + settings.p_constant_mutation:
             offspring.append(mutate_constant(Individual(select()), lang, rng))
             report.constant_mutations += 1
         else:
             first = select()
             second = select()
-            children, discarded = crossover(first, second, settings.max_depth, rng)
+            children, discarded = crossover(first, second, settings.max_depth, rng, settings.max_size)
             offspring.extend(children[: count - len(offspring)])
             report.crossovers += 1
             report.discarded += discarded

@@ -215,6 +215,16 @@ class Strombom(_Strict):
     detour: bool | None = None
 
 
+def _smallest_full_tree(functions: list[str], depth: int) -> int:
+    """The nodes of the smallest tree whose leaves all sit at `depth`: `pair` over two chains
+    of the function with the fewest arguments."""
+    fewest = min(FUNCTIONS[name] for name in functions)
+    subtree = 1
+    for _ in range(depth - 1):
+        subtree = 1 + fewest * subtree
+    return 1 + 2 * subtree
+
+
 class GP(_Strict):
     """The genetic program (docs/world.md#genetic-program)."""
 
@@ -253,6 +263,9 @@ class GP(_Strict):
     # Restarts: a population whose best training fitness has not risen for this many
     # generations starts again from a new initial population; 0: never.
     restart_after: Annotated[int, Field(ge=0, le=100_000)] = 0
+    # A size limit beside max_depth: no program is born with more nodes than this (the root
+    # pair included); None: no limit, as in the paper.
+    max_size: Annotated[int, Field(ge=3, le=1_000_000)] | None = None
 
     @model_validator(mode="after")
     def _consistent(self) -> GP:
@@ -272,6 +285,9 @@ class GP(_Strict):
             raise ValueError("selection: lexicase compares episodes, so it needs shared_episodes: true")
         if self.readable and self.validation_episodes == 0:
             raise ValueError("readable: choosing the readable dog needs validation_episodes > 0")
+        smallest = _smallest_full_tree(self.functions, self.ramp_depth)
+        if self.max_size is not None and self.max_size < smallest:
+            raise ValueError(f"max_size: must be >= {smallest}, the smallest full tree of ramp_depth {self.ramp_depth}")
         if self.population % self.islands:
             raise ValueError(f"islands: must divide the population ({self.population})")
         if self.elites >= self.population // self.islands:
