@@ -40,9 +40,12 @@ REPOSITORY = Path(__file__).resolve().parents[1]
 SCENARIOS = REPOSITORY / "scenarios"
 FUTURE = SCENARIOS / "future"
 DOGS = {"one dog": "one_dog", "three dogs": "three_dogs"}
-#: The fixed pens, each by its scenario file for one dog ({dogs} is one_dog or three_dogs).
+#: The paper's corner for each number of dogs: the scenario whose search the other worlds
+#: extend (for one dog, the search before racing and restarts: docs/results/search.md).
+CORNERS = {"one_dog": "search/one_dog_relative_features.yaml", "three_dogs": "three_dogs.yaml"}
+#: The fixed pens, each by its scenario file ({dogs} is one_dog or three_dogs, {corner} its CORNERS entry).
 PENS = {
-    "corner (the paper's)": "{dogs}.yaml",
+    "corner (the paper's)": "{corner}",
     "left fence, open right": "future/pens/left_fence_open_right_{dogs}.yaml",
     "top fence, open down": "future/pens/top_fence_open_down_{dogs}.yaml",
     "free-standing, open up": "future/pens/centre_open_up_{dogs}.yaml",
@@ -64,9 +67,14 @@ def vision_file(radius: int | str) -> str:
     return PENS["corner (the paper's)"] if radius == WHOLE_FIELD else f"future/vision/vision_{radius}_{{dogs}}.yaml"
 
 
+def scenario_file(template: str, dogs: str) -> str:
+    """The scenario file of `template` for `dogs` (one_dog or three_dogs), under scenarios/."""
+    return template.format(dogs=dogs, corner=CORNERS[dogs])
+
+
 def scenario_of(template: str, dogs: str) -> Scenario:
     """The shipped scenario `template` for `dogs` (one_dog or three_dogs)."""
-    return load_scenario(SCENARIOS / template.format(dogs=dogs))
+    return load_scenario(SCENARIOS / scenario_file(template, dogs))
 
 
 def evolved(sweeps: list[Path], scenario: Scenario) -> dict[str, Any] | None:
@@ -152,7 +160,7 @@ def study(sweeps: list[Path], episodes: int, baseline: Measurements) -> dict[str
             scenario = scenario_of(template, dogs)
             print(f"  pens: {label}, {dogs_label}", flush=True)
             pens[f"{label} / {dogs_label}"] = {
-                "scenario": template.format(dogs=dogs),
+                "scenario": scenario_file(template, dogs),
                 "evolved": evolved(sweeps, scenario),
                 "strombom": baseline(scenario, "strombom"),
                 "simple-dog": baseline(scenario, "simple-dog"),

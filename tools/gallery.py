@@ -1,14 +1,14 @@
 """Build the gallery of evolved dogs, docs/dogs/, from the committed sweeps.
 
-    python tools/gallery.py                  # every seed of docs/sweeps/one_dog and three_dogs
+    python tools/gallery.py                  # every seed of every sweep of SWEEPS
     python tools/gallery.py --only one_dog:3 # one dog (repeatable)
     python tools/gallery.py --table          # only print the tables, from the folders as they are
     python tools/gallery.py --pictures       # only redraw policy.png, behaviour.png and whereabouts.txt
 
-For each seed of each sweep, writes the seed's best program to
+For each seed of each sweep (docs/sweeps/<sweep>/sweep.json), writes the seed's best program to
 `docs/dogs/<sweep>/seed-<N>/best.txt` and runs, into that folder,
 
-    python -m evolution.explain scenarios/<sweep>.yaml --controller .../best.txt --prune 0.01 --out .../
+    python -m evolution.explain <its scenario> --controller .../best.txt --prune 0.01 --out .../
 
 (in this process, one dog at a time). Beside explain's files it writes `pruned-readable.txt`, the
 readable form of pruned.txt (another program), and `whereabouts.txt`: on the episodes
@@ -43,7 +43,12 @@ from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario
 
 REPOSITORY = Path(__file__).resolve().parent.parent
-SWEEPS = ("one_dog", "three_dogs")
+#: The gallery's sweeps (folders of docs/sweeps/), each with the scenario it was swept with.
+SWEEPS = {
+    "one_dog": "scenarios/one_dog.yaml",
+    "one_dog_relative_features": "scenarios/search/one_dog_relative_features.yaml",
+    "three_dogs": "scenarios/three_dogs.yaml",
+}
 SHARE = "0.01"
 SIZES = re.compile(r"Simplified exactly from (\d+) to (\d+) nodes")
 DIFFERS = re.compile(r"Its force differs from the original's on ([\d.]+%)")
@@ -54,7 +59,7 @@ def build_dog(sweep: str, seed: int, program: str) -> Path:
     """Write one dog's folder: its program as best.txt, and what explain writes beside it."""
     folder = Path("docs/dogs") / sweep / f"seed-{seed}"
     write_text_atomic(folder / "best.txt", program.strip() + "\n")
-    arguments = [f"scenarios/{sweep}.yaml", "--controller", str(folder / "best.txt"), "--prune", SHARE]
+    arguments = [SWEEPS[sweep], "--controller", str(folder / "best.txt"), "--prune", SHARE]
     if explain.main([*arguments, "--out", str(folder)]) != 0:
         raise SystemExit(f"{folder}: the exact simplification failed its check")
     scenario, forest = load_scenario(arguments[0]), Forest()
@@ -70,7 +75,7 @@ def redraw(sweep: str, seed: int) -> None:
     """Redraw one built dog's pictures and whereabouts.txt from its simplified.txt, as explain
     draws them, without measuring it again (no pruning, no fresh episodes)."""
     folder = Path("docs/dogs") / sweep / f"seed-{seed}"
-    scenario, forest = load_scenario(f"scenarios/{sweep}.yaml"), Forest()
+    scenario, forest = load_scenario(SWEEPS[sweep]), Forest()
     text = (folder / "simplified.txt").read_text(encoding="utf-8").strip()
     tree = decision_tree(forest.parse(text, scenario), forest, scenario)
     request = ControllerRequest(

@@ -90,10 +90,12 @@ EXPERIMENTS = (
         "Figure 3",
     ),
     # Beyond the paper: the shipped scenarios' search (docs/world.md#search-options), same seed.
+    # One dog's is the search the committed report measured; scenarios/one_dog.yaml has since
+    # added racing and restarts to it (docs/results/search.md).
     Experiment(
         "one-dog evolved, improved search",
         "evolution",
-        "one_dog.yaml",
+        "search/one_dog_relative_features.yaml",
         PAPER_ONE_DOG,
         "the paper's one-dog result",
         "Figure 3",
@@ -134,7 +136,7 @@ ONE_DOG_RUN = "one-dog evolved"
 # (label, folder under docs/sweeps/).
 SWEEPS = (
     ("one dog, the paper's search", "paper_one_dog"),
-    ("one dog, improved search", "one_dog"),
+    ("one dog, improved search", "one_dog_relative_features"),
     ("three dogs, the paper's search", "paper_three_dogs"),
     ("three dogs, improved search", "three_dogs"),
 )

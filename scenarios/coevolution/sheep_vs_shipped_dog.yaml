@@ -1,12 +1,12 @@
 # Sheep programs evolved against a fixed dog (docs/world.md#coevolution, mode: sheep): the
 # shipped one-dog dog, the improved search's best of the reproduction
-# (docs/reproduction/one_dog_improved_best.txt, evolved on scenarios/one_dog.yaml, whose
-# world this keeps). Only the sheep evolve; each meets that one dog on the generation's
+# (docs/reproduction/one_dog_improved_best.txt, evolved on scenarios/search/one_dog_relative_features.yaml,
+# then the shipped search, whose world this keeps). Only the sheep evolve; each meets that one dog on the generation's
 # shared starts and scores one minus the captured fraction. Run it from the repository's
 # folder: the dog's path is relative to the current folder, as a command's --controller.
 # The section is new as a whole, so each of its keys counts as changed:
 # changes: coevolution.mode, coevolution.dog, coevolution.sheep_opponents, coevolution.dog_opponents, coevolution.hall_of_fame, coevolution.ciao_every, coevolution.ciao_episodes
-extends: ../one_dog.yaml
+extends: ../search/one_dog_relative_features.yaml
 name: sheep_vs_shipped_dog
 coevolution:
   mode: sheep

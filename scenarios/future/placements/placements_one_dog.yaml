@@ -3,9 +3,11 @@
 # left fence open right, the middle of the top fence open down, the top-right corner open
 # left, the bottom-right corner open up; the sheep start in the half of the field clear of
 # the pen drawn, the dogs in it. The dogs also read the pen feature group (where the
-# entrance is and which way is in). Otherwise scenarios/one_dog.yaml (the shipped search).
+# entrance is and which way is in). Otherwise the search its results
+# were measured with: scenarios/search/one_dog_relative_features.yaml, shipped before racing and
+# restarts (docs/results/search.md).
 # changes: dogs.spawn, features, pen.placements, sheep.spawn
-extends: ../../one_dog.yaml
+extends: ../../search/one_dog_relative_features.yaml
 name: placements_one_dog
 pen:
   placements:

@@ -1,10 +1,12 @@
 # Dogs that see only what is near (issue 17): each dog perceives the sheep within 50 of itself
 # (dogs.vision, docs/world.md#vision), and may read whether it sees any and how many (the
-# vision feature group). Otherwise scenarios/one_dog.yaml (the shipped search).
+# vision feature group). Otherwise the search its results
+# were measured with: scenarios/search/one_dog_relative_features.yaml, shipped before racing and
+# restarts (docs/results/search.md).
 # The strombom: section is Strömbom's heuristic tuned for this vision radius (tools/tune_strombom.py
 # --episodes 500 --rounds 1: 0.5952 -> 0.8634 on its tuning episodes); evolution does not read it.
 # changes: dogs.vision, features, strombom.cohesion, strombom.collect_distance, strombom.damping, strombom.drive_distance, strombom.entrance_depth, strombom.funnel, strombom.gain, strombom.slow_radius, strombom.slow_speed
-extends: ../../one_dog.yaml
+extends: ../../search/one_dog_relative_features.yaml
 name: vision_50_one_dog
 dogs:
   vision: 50.0
