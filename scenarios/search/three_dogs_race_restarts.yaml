@@ -1,5 +1,5 @@
 # A search candidate for three dogs (issue 19): the shipped three-dog search with the racing
-# and restarts of one_dog_race_restarts.yaml, at the same settings (they were chosen on one
+# and restarts of the shipped ../one_dog.yaml, at the same settings (they were chosen on one
 # dog; three dogs were not tuned separately).
 # changes: gp.race, gp.restart_after
 extends: ../three_dogs.yaml
