@@ -29,6 +29,7 @@ from matplotlib.figure import Figure
 
 from evolution.gp.streams import FINAL_STREAM
 from evolution.runs.figures import save_figure
+from evolution.studies.experiments import MEASURED_ONE_DOG
 from shepherd_pymunk.controllers.loading import BASELINES, load_controller, program_from_text
 from shepherd_pymunk.controllers.program import ProgramError
 from shepherd_pymunk.engines.simulate import run_episodes
@@ -40,9 +41,8 @@ REPOSITORY = Path(__file__).resolve().parents[1]
 SCENARIOS = REPOSITORY / "scenarios"
 FUTURE = SCENARIOS / "future"
 DOGS = {"one dog": "one_dog", "three dogs": "three_dogs"}
-#: The paper's corner for each number of dogs: the scenario whose search the other worlds
-#: extend (for one dog, the search before racing and restarts: docs/results/search.md).
-CORNERS = {"one_dog": "search/one_dog_relative_features.yaml", "three_dogs": "three_dogs.yaml"}
+#: The paper's corner for each number of dogs: the scenario whose search the other worlds extend.
+CORNERS = {"one_dog": MEASURED_ONE_DOG, "three_dogs": "three_dogs.yaml"}
 #: The fixed pens, each by its scenario file ({dogs} is one_dog or three_dogs, {corner} its CORNERS entry).
 PENS = {
     "corner (the paper's)": "{corner}",

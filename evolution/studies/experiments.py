@@ -45,6 +45,9 @@ class Experiment:
 
 # What the paper reports for its evolved dogs (mean, SE over 10,000 episodes;
 # docs/world.md#the-papers-numbers): every evolution is compared with one of these.
+#: The one-dog search the committed studies (this report, the future study) were measured with;
+#: scenarios/one_dog.yaml has since added racing and restarts to it (docs/results/search.md).
+MEASURED_ONE_DOG = "search/one_dog_relative_features.yaml"
 PAPER_ONE_DOG = (0.743, 0.003)
 PAPER_THREE_DOGS = (0.780, 0.003)
 
@@ -90,12 +93,11 @@ EXPERIMENTS = (
         "Figure 3",
     ),
     # Beyond the paper: the shipped scenarios' search (docs/world.md#search-options), same seed.
-    # One dog's is the search the committed report measured; scenarios/one_dog.yaml has since
-    # added racing and restarts to it (docs/results/search.md).
+    # One dog's is MEASURED_ONE_DOG.
     Experiment(
         "one-dog evolved, improved search",
         "evolution",
-        "search/one_dog_relative_features.yaml",
+        MEASURED_ONE_DOG,
         PAPER_ONE_DOG,
         "the paper's one-dog result",
         "Figure 3",
