@@ -34,7 +34,7 @@ from shepherd_pymunk.controllers.loading import BASELINES, load_controller, prog
 from shepherd_pymunk.controllers.program import ProgramError
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.outputs.atomic import write_text_atomic
-from shepherd_pymunk.scenario.loading import load_scenario
+from shepherd_pymunk.scenario.loading import changed_settings, load_scenario
 from shepherd_pymunk.scenario.schema import Scenario
 
 REPOSITORY = Path(__file__).resolve().parents[1]
@@ -112,7 +112,10 @@ class Measurements:
         """The mean and standard error of `controller` (a baseline's name or a program's
         text) on the episodes of (seed, stream), by default `evolution.evaluate`'s; None if
         it refuses the scenario."""
-        text = f"{scenario.model_dump_json()} {controller} {self.episodes}"
+        # The settings that differ from the schema's defaults: a new setting whose default
+        # keeps the old behaviour leaves every key, and so every measurement, as it was.
+        settings = json.dumps(changed_settings(scenario, Scenario()), sort_keys=True)
+        text = f"{settings} {controller} {self.episodes}"
         if seed is not None or stream:
             text += f" {seed} {stream}"
         key = hashlib.sha256(text.encode("utf-8")).hexdigest()
