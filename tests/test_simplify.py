@@ -84,6 +84,16 @@ NAN_X = f"sub({INF_X}, {INF_X})"  # inf - inf: may be NaN
         ("qif(dog_x, nfs_x, qif(dog_x, nfs_x, dog_y, nfs_y), 1.0)", "qif(dog_x, nfs_x, dog_y, 1.0)"),
         ("qif(dog_x, nfs_x, 1.0, qif(nfs_x, dog_x, dog_y, nfs_y))", "qif(dog_x, nfs_x, 1.0, dog_y)"),
         ("qif(div(dog_x, sub(add(nfs_x, nfs_y), nfs_y)), -5.0, nfs_x, nfs_y)", "nfs_y"),  # x + y - y >= 0
+        # offsets from a common base: (x - 1.5) + 9.25 is x + 7.75, give or take two roundings
+        ("qif(dog_x, sub(add(dog_x, -1.5), -9.25), nfs_x, nfs_y)", "nfs_x"),
+        ("qif(add(dog_x, 3.0), add(sub(dog_x, -2.0), 1.5), nfs_x, nfs_y)", "nfs_x"),
+        ("qif(sub(add(dog_x, nfs_x), 9.0), sub(add(dog_x, nfs_x), 8.5), nfs_x, nfs_y)", "nfs_x"),
+        (
+            "qif(add(dog_x, nfs_x), sub(dog_x, 1.0), nfs_x, nfs_y)",
+            "qif(add(dog_x, nfs_x), sub(dog_x, 1.0), nfs_x, nfs_y)",
+        ),
+        ("qif(sub(sub(dog_x, 16.25), dog_x), -16.5, nfs_x, nfs_y)", "nfs_y"),  # (x - 16.25) - x is near -16.25
+        ("qif(sub(sub(dog_x, 16.25), dog_x), -16.0, nfs_x, nfs_y)", "nfs_x"),
     ],
 )
 def test_rule(original: str, expected: str) -> None:
@@ -112,6 +122,64 @@ def test_trap_is_left_alone(trap: str, naive: str) -> None:
     for dog_x, nfs_x in ((0.0, 0.0), (0.5, 0.5), (2.0, 2.0), (100.0, 3.0)):
         point = {"dog_x": dog_x, "dog_y": 1.0, "nfs_x": nfs_x, "nfs_y": 1.0}
         assert force(f"pair({result}, 0.0)", ONE_DOG, point, 0) == force(f"pair({trap}, 0.0)", ONE_DOG, point, 0)
+
+
+# x <= (x + 1) - (1 - 1e-15) holds in real numbers, and not in doubles: for x near 64, x + 1
+# rounds by up to 7e-15.
+ROUNDING_TRAP = "qif(dog_x, sub(add(dog_x, 1.0), 0.999999999999999), nfs_x, nfs_y)"
+
+
+@pytest.mark.parametrize(
+    "original",
+    [ROUNDING_TRAP, "qif(add(dog_x, 3.0), add(sub(dog_x, -2.0), 1.0), nfs_x, nfs_y)"],
+    ids=["within the rounding", "zero offset"],
+)
+def test_an_offset_within_the_rounding_error_decides_nothing(original: str) -> None:
+    assert simplified_x(original) == original
+
+
+def test_the_rounding_trap_is_real() -> None:
+    point = {"dog_x": 63.69616873214543, "dog_y": 1.0, "nfs_x": 2.0, "nfs_y": 3.0}
+    assert force(f"pair({ROUNDING_TRAP}, 0.0)", ONE_DOG, point, 0) == force("pair(nfs_y, 0.0)", ONE_DOG, point, 0)
+
+
+def chain(base: str, steps: list[tuple[str, float]]) -> str:
+    """`base` with each (add or sub, constant) applied in turn."""
+    for op, constant in steps:
+        base = f"{op}({base}, {constant!r})"
+    return base
+
+
+STEPS = st.lists(
+    st.tuples(
+        st.sampled_from(["add", "sub"]),
+        st.one_of(st.floats(-200, 200), st.sampled_from([1.0, 0.999999999999999, 1e-13, -1e-13])),
+    ),
+    max_size=4,
+)
+
+
+def apply_chain(values: np.ndarray, steps: list[tuple[str, float]]) -> np.ndarray:
+    """`chain` evaluated in doubles on every value at once."""
+    for op, constant in steps:
+        values = values + constant if op == "add" else values - constant
+    return values
+
+
+@settings(max_examples=300, deadline=None)
+@given(left=STEPS, right=STEPS)
+def test_a_comparison_decided_by_offsets_holds_on_every_input(
+    left: list[tuple[str, float]], right: list[tuple[str, float]]
+) -> None:
+    scenario = load_scenario(SCENARIOS / "one_dog.yaml")  # relative features: steer_x is negative too
+    found = feature_ranges(scenario)["steer_x"]
+    text = f"pair(qif({chain('steer_x', left)}, {chain('steer_x', right)}, nfs_x, nfs_y), 0.0)"
+    result = simplify(text, scenario).text
+    if "qif" in result:
+        return  # undecided: the random-tree test checks that it keeps the force
+    x = np.concatenate([[found.lo, found.hi, 0.0], np.random.default_rng(0).uniform(found.lo, found.hi, 100_000)])
+    holds = apply_chain(x, left) <= apply_chain(x, right)
+    assert holds.all() if result.startswith("pair(nfs_x") else not holds.any(), text
 
 
 def test_a_force_that_is_never_finite_is_zero() -> None:

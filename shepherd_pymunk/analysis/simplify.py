@@ -16,8 +16,10 @@ and
 - folds constant subexpressions with the evaluator itself (`program.evaluate`);
 - replaces a subexpression whose range is one finite value by that constant;
 - drops every qif branch no reachable input takes: by the comparison's ranges, by a
-  comparison already decided on the path, or by monotonicity (x <= x + y when y >= 0,
-  so that, say, (x + y) - y >= 0), and a qif whose branches are equal;
+  comparison already decided on the path, by monotonicity (x <= x + y when y >= 0,
+  so that, say, (x + y) - y >= 0), or by offsets from a common base with their rounding
+  errors bounded ((x - 1.5) + 9.25 is x + 7.75 give or take two roundings, so x is below
+  it; (x - 16.25) - x is near -16.25), and a qif whose branches are equal;
 - applies identities only where they hold bit for bit: neg(neg(x)) is x; x - x is +0.0
   only for finite x; x + 0.0 is x only if x is never -0.0 (-0.0 + 0.0 is +0.0); x / x
   is 1.0 only if x is never infinite or NaN (the protected 0 / 0 is 1); qif(a, a, c, d)
@@ -31,6 +33,7 @@ is never evaluated). Unused subtrees disappear with the branches that held them.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -207,6 +210,9 @@ class _Path:
             return False
         if x is y or rx.hi <= ry.lo:
             return True
+        below, above = self.offsets(x), self.offsets(y)  # y - x >= 0 by their offsets from a common base
+        if any(above[base][0] >= below[base][1] for base in below.keys() & above.keys()):
+            return True
         for bigger, smaller_side in ((y, False), (x, True)):
             if bigger.op not in ("add", "sub"):
                 continue
@@ -224,6 +230,43 @@ class _Path:
                 if moves and (self.proves_at_most(term, y) if smaller_side else self.proves_at_most(x, term)):
                     return True
         return False
+
+    def difference(self, a: Node, b: Node) -> Range | None:
+        """Bounds on the rounded a - b from the offsets of a and b from a common base (None if
+        they have none): rounding is monotone, so it stays within the exact difference's bounds."""
+        above, below = self.offsets(a), self.offsets(b)
+        common = above.keys() & below.keys()
+        if not common:
+            return None
+        lo = max(_down(above[base][0] - below[base][1]) for base in common)
+        hi = min(_up(above[base][1] - below[base][0]) for base in common)
+        return R.Range(lo, hi, False, True, True)
+
+    def offsets(self, node: Node) -> dict[Node, tuple[float, float]]:
+        """Each node `base` that `node` is, up to added and subtracted finite amounts, with
+        bounds (lo, hi) such that base + lo <= node <= base + hi in real numbers on this path:
+        (x + c1) - c2 is x plus [c1 - c2 - e, c1 - c2 + e], where e bounds the two roundings.
+        A rounding moves a finite result by at most 2^-52 of its magnitude (and the least
+        subnormal); every bound is rounded outwards."""
+        r = self.found.get(node)
+        if r is None or not r.finite or r.empty or not node.deterministic:
+            return {}
+        found = {node: (0.0, 0.0)}
+        if node.op not in ("add", "sub"):
+            return found
+        error = max(-r.lo, r.hi) * 2.0**-52 + R.TINY
+        p, q = node.children
+        for inner, amount in ((p, q), (q, p)) if node.op == "add" else ((p, q),):
+            ra = self.found.get(amount)
+            if ra is None or not ra.finite or ra.empty:
+                continue
+            lo_amount, hi_amount = (ra.lo, ra.hi) if node.op == "add" else (-ra.hi, -ra.lo)
+            for base, (lo, hi) in self.offsets(inner).items():
+                bounds = (_down(_down(lo + lo_amount) - error), _up(_up(hi + hi_amount) + error))
+                if base in found:
+                    bounds = (max(bounds[0], found[base][0]), min(bounds[1], found[base][1]))
+                found[base] = bounds
+        return found
 
 
 class _Simplifier:
@@ -268,6 +311,8 @@ class _Simplifier:
         found = _TRANSFER[op](*(r for _, r in children))
         if op == "sub" and path.proves_at_most(nodes[1], nodes[0]):
             found = R.intersection(found, R.Range(0.0, R.INF, True, True, True))  # a >= b: a - b >= 0
+        if op == "sub" and (gap := path.difference(*nodes)) is not None:
+            found = R.intersection(found, gap)  # (x + 3) - x is 3, give or take the roundings
         rewritten = self.identity(op, children)
         if rewritten is not None:
             node, again = self.visit(rewritten, path)
@@ -363,6 +408,16 @@ class _Simplifier:
             if found.point is not None:
                 return self.forest.const(found.point), found
         return qif, found
+
+
+def _down(value: float) -> float:
+    """The next double below `value`: a rounded sum moved to bound the exact one from below."""
+    return math.nextafter(value, -math.inf)
+
+
+def _up(value: float) -> float:
+    """The next double above `value`."""
+    return math.nextafter(value, math.inf)
 
 
 def _is_const(node: Node, value: float) -> bool:
