@@ -3,6 +3,7 @@ within one standard error of the best on the validation episodes, a program of i
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -13,6 +14,8 @@ from evolution import LocalBackend, evolve
 from evolution.gp.fitness import final_fractions
 from evolution.gp.primitives import Individual, language, tree_from_text
 from evolution.gp.readable import SizeArchive, choose_readable
+from evolution.runs.errors import RunError
+from evolution.runs.runner import reanalyse
 from shepherd_pymunk.analysis.simplify import simplify
 from shepherd_pymunk.controllers.loading import program_from_text, simple_dog_text
 
@@ -74,6 +77,19 @@ def test_the_smallest_program_within_one_standard_error_of_the_best_is_chosen() 
 
 
 @pytest.mark.usefixtures("compiled")
+def test_candidates_that_simplify_to_one_program_are_measured_together() -> None:
+    backend = LocalBackend(SHORT, threads=1)
+    big, variant = simple_dog_text(SHORT), "pair(add(nfs_x, 0.0), nfs_y)"  # variant simplifies to SMALL
+    assert simplify(variant, SHORT).text == SMALL
+    # The best, variant, is SMALL measured again: its 1.0 and SMALL's own 0.5 are one program's
+    # eight episodes, 0.75 +- 0.094, which SMALL meets; big (0.875) is larger.
+    chosen = choose_readable(backend, SHORT, [SMALL, big, variant], fractions([0.5] * 4, [0.875] * 4, [1.0] * 4), [])
+    pooled = np.array([0.5] * 4 + [1.0] * 4)
+    assert (chosen.text, chosen.origin, chosen.validation, chosen.best_validation) == (SMALL, "candidate", 0.75, 0.75)
+    assert chosen.best_standard_error == pytest.approx(pooled.std(ddof=1) / np.sqrt(8))
+
+
+@pytest.mark.usefixtures("compiled")
 def test_archived_and_pruned_programs_are_measured_before_they_compete() -> None:
     backend = LocalBackend(SHORT, threads=1)
     big = simple_dog_text(SHORT)
@@ -113,3 +129,22 @@ def test_a_readable_run_writes_its_readable_dog_beside_the_best(tmp_path: Path) 
     plain = evolve(scenario.with_overrides(**{"gp.readable": False}), tmp_path / "plain")
     assert plain.summary.readable is None and not (tmp_path / "plain" / "readable.txt").exists()
     assert plain.best_text == result.best_text  # the readable dog never changes the run
+    # Reanalysing the finished run (as after a change of the simplifier or the rule) writes
+    # what the run wrote: here nothing changed in between, so the same files.
+    written = {name: (tmp_path / "run" / name).read_text() for name in ("readable.txt", "best_simplified.txt")}
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    (tmp_path / "run" / "readable.txt").write_text("pair(0.0, 0.0)\n")
+    (tmp_path / "run" / "summary.json").write_text(json.dumps({**summary, "readable": None, "best_simplified_size": 0}))
+    assert reanalyse(tmp_path / "run") == summary
+    assert {name: (tmp_path / "run" / name).read_text() for name in written} == written
+
+
+@pytest.mark.usefixtures("compiled")
+def test_reanalyse_refuses_a_run_that_is_not_finished(tmp_path: Path) -> None:
+    scenario = make_scenario(episodes=2, simulation={"steps": 20}, gp={"population": 6, "generations": 2})
+    evolve(scenario, tmp_path / "run")
+    (tmp_path / "run" / "summary.json").unlink()
+    with pytest.raises(RunError, match="not finished"):
+        reanalyse(tmp_path / "run")
+    with pytest.raises(RunError):
+        reanalyse(tmp_path / "nothing")

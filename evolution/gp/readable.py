@@ -82,28 +82,40 @@ def choose_readable(
     validated_fractions: np.ndarray,
     archive: Sequence[Individual],
 ) -> Readable:
-    """The smallest program within one standard error of the best validated mean.
+    """The smallest program within one standard error of the best's validated mean.
 
     `validated` are the programs the run's best was chosen among and `validated_fractions`
     their captured fractions on the validation episodes (programs x episodes); `archive` is
-    the size archive's front. Ties in size go to the higher validation mean.
+    the size archive's front. Candidates that simplify to the same program are one program,
+    measured on all their episodes together: the best's too, so that it is always eligible
+    and the readable dog is never larger than the best simplified. Ties in size go to the
+    higher validation mean.
     """
     means = validated_fractions.mean(axis=1)
     best = int(np.argmax(means))
-    threshold = means[best] - standard_error(validated_fractions[best])
-    pool: dict[str, tuple[int, str, float | None]] = {}  # simplified text -> size, origin, mean
+    simplified = [simplify(text, scenario) for text in validated]
+    rows: dict[str, list[int]] = {}
+    for index, result in enumerate(simplified):
+        rows.setdefault(result.text, []).append(index)
+    pooled = {text: validated_fractions[indices].ravel() for text, indices in rows.items()}
+    mean_of = {
+        text: float(means[indices[0]] if len(indices) == 1 else pooled[text].mean()) for text, indices in rows.items()
+    }
+    best_text = simplified[best].text
+    best_mean, best_error = mean_of[best_text], standard_error(pooled[best_text])
+    pool: dict[str, tuple[int, str, float | None]] = {  # simplified text -> size, origin, mean
+        text: (simplified[indices[0]].size_after, "candidate", mean_of[text]) for text, indices in rows.items()
+    }
 
-    def offer(text: str, origin: str, mean: float | None = None) -> None:
-        simplified = simplify(text, scenario)
-        if simplified.text not in pool:
-            pool[simplified.text] = (simplified.size_after, origin, mean)
+    def offer(text: str, origin: str) -> None:
+        result = simplify(text, scenario)
+        if result.text not in pool:
+            pool[result.text] = (result.size_after, origin, None)
 
-    for text, mean in zip(validated, means):
-        offer(text, "candidate", float(mean))
     for individual in archive:
         offer(str(individual), "archive")
     for rank in np.argsort(-means, kind="stable")[:PRUNED_CANDIDATES]:
-        for origin, text in _pruned(scenario, simplify(validated[rank], scenario).text, int(rank)):
+        for origin, text in _pruned(scenario, simplified[rank].text, int(rank)):
             offer(text, origin)
     unmeasured = [text for text, (_, _, mean) in pool.items() if mean is None]
     if unmeasured:
@@ -119,11 +131,10 @@ def choose_readable(
         for text, row in zip(unmeasured, fractions):
             size, origin, _ = pool[text]
             pool[text] = (size, origin, float(row.mean()))
+    threshold = best_mean - best_error
     eligible = [(size, -mean, text) for text, (size, _, mean) in pool.items() if mean is not None and mean >= threshold]
     size, negative_mean, text = min(eligible)
-    return Readable(
-        text, size, pool[text][1], -negative_mean, float(means[best]), float(means[best] - threshold), len(pool)
-    )
+    return Readable(text, size, pool[text][1], -negative_mean, best_mean, best_error, len(pool))
 
 
 def _pruned(scenario: Scenario, text: str, rank: int) -> list[tuple[str, str]]:

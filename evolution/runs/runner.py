@@ -12,6 +12,7 @@ generation's fittest on `gp.validation_episodes` episodes), re-measures it on
 
 from __future__ import annotations
 
+import json
 import time
 from collections.abc import Iterable
 from contextlib import ExitStack
@@ -41,6 +42,7 @@ from .errors import RunError, RunInterrupted
 from .progress import RunProgress
 from .recording import RunRecording
 from .rundir import (
+    SUMMARY,
     check_new_run,
     load_checkpoint,
     plot_fitness,
@@ -218,6 +220,36 @@ def _resumed_state(run: Path, scenario: Scenario, kind: type = State) -> Any:
             f"gp.generations must be at least that (got {scenario.gp.generations})"
         )
     return state
+
+
+def reanalyse(run: str | Path, workers: int | None = None) -> dict[str, Any]:
+    """Simplify a finished run's best and choose its readable dog again, with this version's
+    simplifier and readable rule, rewriting best_simplified.txt, readable.txt (with
+    gp.readable) and those entries of summary.json; the summary, as written. Evolution, the
+    best and its measurement stay as they are: for runs finished before the simplifier or
+    the rule changed, it gives the files a run started now writes. RunError for a folder
+    that holds no finished one-sided run."""
+    run = Path(run)
+    scenario = read_scenario(run)
+    state = load_checkpoint(run)
+    summary_file = run / SUMMARY
+    if not summary_file.is_file() or state.generation + 1 < scenario.gp.generations:
+        raise RunError(f"{run}: the run there is not finished (no {SUMMARY}); resume it first")
+    summary = json.loads(summary_file.read_text(encoding="utf-8"))
+    with ExitStack() as cleanup:
+        finished = _Run(run, scenario, _scenario_backend(scenario, workers, cleanup), state, quiet=True)
+        chosen = finished.evolution.best_of_run(state)
+        simplified, verified = finished._simplified(chosen.best)
+        readable = finished._readable(chosen, state)
+    summary["best_simplified_program"] = simplified.text if verified else str(chosen.best)
+    summary["best_simplified_size"] = simplified.size_after if verified else len(chosen.best)
+    summary["best_simplified_verified"] = verified
+    summary["readable"] = None if readable is None else asdict(readable)
+    write_best_simplified(run, summary["best_simplified_program"])
+    if readable is not None:
+        write_readable(run, readable.program)
+    write_summary(run, summary)
+    return summary
 
 
 def _scenario_backend(scenario: Scenario, workers: int | None, cleanup: ExitStack) -> Backend:

@@ -1,0 +1,48 @@
+"""Simplify finished runs' best programs and choose their readable dogs again, with this version.
+
+    python tools/reanalyse.py runs/readable_one_dog-seed-9 docs-sweep/seed-8/seed-8
+
+For runs finished before the exact simplifier or the readable dog's rule changed: rewrites
+each run's best_simplified.txt, readable.txt and those entries of summary.json as a run
+started now writes them (`evolution.runs.runner.reanalyse`); evolution, the best and its
+measurement are left as they are. Prints one line a run: the simplified best's size and the
+readable dog's size, lines and fitness, before and after.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from evolution.cli import run_command
+from evolution.runs.runner import reanalyse
+
+
+def _described(summary: dict[str, Any]) -> str:
+    readable = summary.get("readable")
+    best = f"best simplified {summary['best_simplified_size']} nodes"
+    if not readable:
+        return best
+    return f"{best}, readable {readable['size']} nodes, {readable['lines']} lines, {readable['fitness']['mean']:.4f}"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Reanalyse every run folder given, printing what changed."""
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("runs", type=Path, nargs="+", metavar="RUN", help="a finished run's folder")
+    parser.add_argument("--workers", type=int, help="threads of the batch engine (default: all)")
+    args = parser.parse_args(argv)
+    for run in args.runs:
+        before = (
+            json.loads((run / "summary.json").read_text(encoding="utf-8")) if (run / "summary.json").is_file() else None
+        )
+        after = reanalyse(run, args.workers)
+        print(f"{run}: {_described(before) if before else '-'} -> {_described(after)}", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    run_command(main)
