@@ -5,8 +5,9 @@
     python tools/gallery.py --table          # only print the tables, from the folders as they are
     python tools/gallery.py --pictures       # only redraw policy.png, behaviour.png and whereabouts.txt
 
-For each seed of each sweep (docs/sweeps/<sweep>/sweep.json), writes the seed's best program to
-`docs/dogs/<sweep>/seed-<N>/best.txt` and runs, into that folder,
+For each seed of each section's sweep (docs/sweeps/<sweep>/sweep.json, or one a seed), writes
+the seed's best program to `docs/dogs/<section>/seed-<N>/best.txt` (for a readable section, its
+readable dog, the seed's readable.txt, to `readable.txt`) and runs, into that folder,
 
     python -m evolution.explain <its scenario> --controller .../best.txt --prune 0.01 --out .../
 
@@ -27,7 +28,9 @@ import json
 import os
 import re
 import shutil
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -43,11 +46,32 @@ from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario
 
 REPOSITORY = Path(__file__).resolve().parent.parent
-#: The gallery's sweeps (folders of docs/sweeps/), each with the scenario it was swept with.
+
+
+@dataclass(frozen=True)
+class Section:
+    """A section of the gallery, docs/dogs/<its name>/: one dog a seed of a sweep."""
+
+    scenario: str  # the scenario the sweep was swept with
+    sweeps: str  # its sweep.json, or one a seed (a glob), under docs/sweeps/
+    readable: bool = False  # each seed's readable dog (readable.txt beside sweep.json), not its best
+
+    @property
+    def program_file(self) -> str:
+        """The name of a dog's program in its folder."""
+        return "readable.txt" if self.readable else "best.txt"
+
+
+#: The gallery's sections.
 SWEEPS = {
-    "one_dog": "scenarios/one_dog.yaml",
-    "one_dog_relative_features": "scenarios/search/one_dog_relative_features.yaml",
-    "three_dogs": "scenarios/three_dogs.yaml",
+    "one_dog": Section("scenarios/one_dog.yaml", "one_dog/sweep.json"),
+    "one_dog_relative_features": Section(
+        "scenarios/search/one_dog_relative_features.yaml", "one_dog_relative_features/sweep.json"
+    ),
+    "three_dogs": Section("scenarios/three_dogs.yaml", "three_dogs/sweep.json"),
+    "readable_one_dog": Section(
+        "scenarios/readable/one_dog.yaml", "confirmation/readable_one_dog_race_restarts/seed-*/sweep.json", True
+    ),
 }
 SHARE = "0.01"
 SIZES = re.compile(r"Simplified exactly from (\d+) to (\d+) nodes")
@@ -56,16 +80,19 @@ MEASURED = re.compile(r"^\| (original|pruned) \| (\d+) \| ([\d.]+) \+- ([\d.]+) 
 
 
 def build_dog(sweep: str, seed: int, program: str) -> Path:
-    """Write one dog's folder: its program as best.txt, and what explain writes beside it."""
+    """Write one dog's folder: its program (best.txt or readable.txt), and what explain writes beside it."""
     folder = Path("docs/dogs") / sweep / f"seed-{seed}"
-    write_text_atomic(folder / "best.txt", program.strip() + "\n")
-    arguments = [SWEEPS[sweep], "--controller", str(folder / "best.txt"), "--prune", SHARE]
+    program_file = folder / SWEEPS[sweep].program_file
+    write_text_atomic(program_file, program.strip() + "\n")
+    arguments = [SWEEPS[sweep].scenario, "--controller", str(program_file), "--prune", SHARE]
     if explain.main([*arguments, "--out", str(folder)]) != 0:
         raise SystemExit(f"{folder}: the exact simplification failed its check")
     scenario, forest = load_scenario(arguments[0]), Forest()
     pruned = forest.parse((folder / "pruned.txt").read_text(encoding="utf-8").strip(), scenario)
     readable = "\n".join(render(decision_tree(pruned, forest, scenario)))
-    write_text_atomic(folder / "pruned-readable.txt", f"# pruned.txt, ANOTHER program than best.txt\n{readable}\n")
+    write_text_atomic(
+        folder / "pruned-readable.txt", f"# pruned.txt, ANOTHER program than {program_file.name}\n{readable}\n"
+    )
     simplified = (folder / "simplified.txt").read_text(encoding="utf-8").strip()
     write_text_atomic(folder / "whereabouts.txt", whereabouts(scenario, simplified))
     return folder
@@ -75,13 +102,18 @@ def redraw(sweep: str, seed: int) -> None:
     """Redraw one built dog's pictures and whereabouts.txt from its simplified.txt, as explain
     draws them, without measuring it again (no pruning, no fresh episodes)."""
     folder = Path("docs/dogs") / sweep / f"seed-{seed}"
-    scenario, forest = load_scenario(SWEEPS[sweep]), Forest()
+    scenario, forest = load_scenario(SWEEPS[sweep].scenario), Forest()
     text = (folder / "simplified.txt").read_text(encoding="utf-8").strip()
     tree = decision_tree(forest.parse(text, scenario), forest, scenario)
     request = ControllerRequest(
-        str(folder / "best.txt"), scenario, program_from_text(text, scenario), scenario.seed, scenario.engine
+        str(folder / SWEEPS[sweep].program_file),
+        scenario,
+        program_from_text(text, scenario),
+        scenario.seed,
+        scenario.engine,
     )
-    explain.write_pictures(request, text, tree, explain.BEHAVIOUR_EPISODES, folder, f"best on {scenario.name}")
+    name = f"{Path(SWEEPS[sweep].program_file).stem} on {scenario.name}"  # as explain names them
+    explain.write_pictures(request, text, tree, explain.BEHAVIOUR_EPISODES, folder, name)
     write_text_atomic(folder / "whereabouts.txt", whereabouts(scenario, text))
 
 
@@ -113,6 +145,19 @@ def whereabouts(scenario: Scenario, text: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+def dogs(section: Section) -> list[tuple[dict[str, Any], str]]:
+    """Each seed's sweep entry and its dog's program (the best, or readable.txt), by seed."""
+    found = []
+    for sweep_file in sorted(Path("docs/sweeps").glob(section.sweeps)):
+        data = json.loads(sweep_file.read_text(encoding="utf-8"))
+        for entry in data["seeds"]:
+            if entry["status"] != "ok":
+                continue
+            readable = sweep_file.parent / "readable.txt"
+            found.append((entry, readable.read_text(encoding="utf-8") if section.readable else entry["best_program"]))
+    return sorted(found, key=lambda dog: dog[0]["seed"])
+
+
 def summary_row(entry: dict, folder: Path) -> str:
     """One dog's row of the summary table, from the sweep's entry and the dog's explain.md."""
     text = (folder / "explain.md").read_text(encoding="utf-8")
@@ -135,28 +180,27 @@ def main() -> None:
     args = parser.parse_args()
     os.chdir(REPOSITORY)  # explain is given paths from the repository's root, as the page shows them
     only = {tuple(item.split(":")) for item in args.only or ()}
-    for sweep in SWEEPS:
-        data = json.loads((Path("docs/sweeps") / sweep / "sweep.json").read_text(encoding="utf-8"))
-        entries = [entry for entry in data["seeds"] if entry["status"] == "ok"]
+    for sweep, section in SWEEPS.items():
+        found = dogs(section)
         if not only and not args.table and not args.pictures:
-            kept = {f"seed-{entry['seed']}" for entry in entries}
+            kept = {f"seed-{entry['seed']}" for entry, _ in found}
             for stale in sorted((Path("docs/dogs") / sweep).glob("seed-*")):
                 if stale.name not in kept:
                     shutil.rmtree(stale)
         rows = []
-        for entry in entries:
+        for entry, program in found:
             folder = Path("docs/dogs") / sweep / f"seed-{entry['seed']}"
             chosen = not only or (sweep, str(entry["seed"])) in only
             if args.pictures and chosen:
                 redraw(sweep, entry["seed"])
             elif not args.table and chosen:
-                build_dog(sweep, entry["seed"], entry["best_program"])
+                build_dog(sweep, entry["seed"], program)
             if (folder / "explain.md").is_file():
                 rows.append(summary_row(entry, folder))
         print(f"\n{sweep}:\n")
         print(
-            "| seed | captured (sweep) | nodes | simplified | pruned | pruned: captured | "
-            "original on the same episodes | force differs |"
+            "| seed | the seed's best (sweep) | nodes | simplified | pruned | pruned: captured | "
+            "this dog on the same episodes | force differs |"
         )
         print("|" + " --- |" * 8)
         print("\n".join(rows), flush=True)
