@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from evolution.cli import run_command
+from evolution.runs.rundir import SUMMARY
 from evolution.runs.runner import reanalyse
 
 
@@ -36,9 +37,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--workers", type=int, help="threads of the batch engine (default: all)")
     args = parser.parse_args(argv)
     for run in args.runs:
-        before = (
-            json.loads((run / "summary.json").read_text(encoding="utf-8")) if (run / "summary.json").is_file() else None
-        )
+        before = json.loads((run / SUMMARY).read_text(encoding="utf-8")) if (run / SUMMARY).is_file() else None
         after = reanalyse(run, args.workers)
         print(f"{run}: {_described(before) if before else '-'} -> {_described(after)}", flush=True)
     return 0

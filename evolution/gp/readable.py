@@ -98,6 +98,7 @@ def choose_readable(
     for index, result in enumerate(simplified):
         rows.setdefault(result.text, []).append(index)
     pooled = {text: validated_fractions[indices].ravel() for text, indices in rows.items()}
+    # A lone candidate keeps its row's mean as computed for all rows at once, bit for bit.
     mean_of = {
         text: float(means[indices[0]] if len(indices) == 1 else pooled[text].mean()) for text, indices in rows.items()
     }

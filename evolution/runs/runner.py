@@ -241,15 +241,23 @@ def reanalyse(run: str | Path, workers: int | None = None) -> dict[str, Any]:
         chosen = finished.evolution.best_of_run(state)
         simplified, verified = finished._simplified(chosen.best)
         readable = finished._readable(chosen, state)
-    summary["best_simplified_program"] = simplified.text if verified else str(chosen.best)
-    summary["best_simplified_size"] = simplified.size_after if verified else len(chosen.best)
-    summary["best_simplified_verified"] = verified
+    summary.update(_simplified_fields(simplified, verified, chosen.best))
     summary["readable"] = None if readable is None else asdict(readable)
     write_best_simplified(run, summary["best_simplified_program"])
     if readable is not None:
         write_readable(run, readable.program)
     write_summary(run, summary)
     return summary
+
+
+def _simplified_fields(simplified: Simplified, verified: int, best: Individual) -> dict[str, Any]:
+    """The summary's best_simplified_* entries: the simplified best, or the best itself when
+    the simplification did not verify."""
+    return {
+        "best_simplified_program": simplified.text if verified else str(best),
+        "best_simplified_size": simplified.size_after if verified else len(best),
+        "best_simplified_verified": verified,
+    }
 
 
 def _scenario_backend(scenario: Scenario, workers: int | None, cleanup: ExitStack) -> Backend:
@@ -358,9 +366,7 @@ class _Run:
             best_program=str(best),
             best_size=len(best),
             best_depth=max(node_depths(best)),
-            best_simplified_program=simplified.text if verified else str(best),
-            best_simplified_size=simplified.size_after if verified else len(best),
-            best_simplified_verified=verified,
+            **_simplified_fields(simplified, verified, best),
             best_fitness=Measurement(float(fractions.mean()), standard_error(fractions), len(fractions)),
             best_training_fitness=best.fitness.values[0],
             best_validation=Validation(chosen.validation, scenario.gp.validation_episodes, len(chosen.candidates)),
