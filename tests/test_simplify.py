@@ -88,10 +88,14 @@ NAN_X = f"sub({INF_X}, {INF_X})"  # inf - inf: may be NaN
         ("qif(dog_x, sub(add(dog_x, -1.5), -9.25), nfs_x, nfs_y)", "nfs_x"),
         ("qif(add(dog_x, 3.0), add(sub(dog_x, -2.0), 1.5), nfs_x, nfs_y)", "nfs_x"),
         ("qif(sub(add(dog_x, nfs_x), 9.0), sub(add(dog_x, nfs_x), 8.5), nfs_x, nfs_y)", "nfs_x"),
+        ("qif(add(dog_x, nfs_x), sub(dog_x, 1.0), nfs_x, nfs_y)", "nfs_y"),  # x + nfs_x >= x > x - 1
         (
-            "qif(add(dog_x, nfs_x), sub(dog_x, 1.0), nfs_x, nfs_y)",
-            "qif(add(dog_x, nfs_x), sub(dog_x, 1.0), nfs_x, nfs_y)",
+            "qif(add(dog_x, nfs_x), add(dog_x, 1.0), nfs_x, nfs_y)",  # nfs_x may be above or below 1
+            "qif(add(dog_x, nfs_x), add(dog_x, 1.0), nfs_x, nfs_y)",
         ),
+        ("qif(dog_x, sub(dog_x, 8.0), nfs_x, nfs_y)", "nfs_y"),  # x > x - 8
+        ("qif(add(dog_x, 3.0), add(sub(dog_x, -2.0), 0.5), nfs_x, nfs_y)", "nfs_y"),  # x + 3 > x + 2.5
+        ("qif(sub(add(dog_x, nfs_x), 8.5), sub(add(dog_x, nfs_x), 9.0), nfs_x, nfs_y)", "nfs_y"),
         ("qif(sub(sub(dog_x, 16.25), dog_x), -16.5, nfs_x, nfs_y)", "nfs_y"),  # (x - 16.25) - x is near -16.25
         ("qif(sub(sub(dog_x, 16.25), dog_x), -16.0, nfs_x, nfs_y)", "nfs_x"),
     ],
@@ -127,12 +131,19 @@ def test_trap_is_left_alone(trap: str, naive: str) -> None:
 # x <= (x + 1) - (1 - 1e-15) holds in real numbers, and not in doubles: for x near 64, x + 1
 # rounds by up to 7e-15.
 ROUNDING_TRAP = "qif(dog_x, sub(add(dog_x, 1.0), 0.999999999999999), nfs_x, nfs_y)"
+# and (x + 1) - (1 - 1e-15) > x holds in real numbers, and not in doubles at the same x
+STRICT_ROUNDING_TRAP = "qif(sub(add(dog_x, 1.0), 0.999999999999999), dog_x, nfs_x, nfs_y)"
 
 
 @pytest.mark.parametrize(
     "original",
-    [ROUNDING_TRAP, "qif(add(dog_x, 3.0), add(sub(dog_x, -2.0), 1.0), nfs_x, nfs_y)"],
-    ids=["within the rounding", "zero offset"],
+    [
+        ROUNDING_TRAP,
+        STRICT_ROUNDING_TRAP,
+        "qif(add(dog_x, 3.0), add(sub(dog_x, -2.0), 1.0), nfs_x, nfs_y)",
+        "qif(add(sub(dog_x, -2.0), 1.0), add(dog_x, 3.0), nfs_x, nfs_y)",
+    ],
+    ids=["within the rounding", "above within the rounding", "zero offset", "zero offset above"],
 )
 def test_an_offset_within_the_rounding_error_decides_nothing(original: str) -> None:
     assert simplified_x(original) == original
@@ -140,7 +151,8 @@ def test_an_offset_within_the_rounding_error_decides_nothing(original: str) -> N
 
 def test_the_rounding_trap_is_real() -> None:
     point = {"dog_x": 63.69616873214543, "dog_y": 1.0, "nfs_x": 2.0, "nfs_y": 3.0}
-    assert force(f"pair({ROUNDING_TRAP}, 0.0)", ONE_DOG, point, 0) == force("pair(nfs_y, 0.0)", ONE_DOG, point, 0)
+    for trap, taken in ((ROUNDING_TRAP, "nfs_y"), (STRICT_ROUNDING_TRAP, "nfs_x")):
+        assert force(f"pair({trap}, 0.0)", ONE_DOG, point, 0) == force(f"pair({taken}, 0.0)", ONE_DOG, point, 0)
 
 
 def chain(base: str, steps: list[tuple[str, float]]) -> str:

@@ -196,6 +196,8 @@ class _Path:
                 return True
             if self.proves_at_most(a, b):
                 return True
+            if self.proves_above(a, b):
+                return False
         if ra.empty or rb.empty or ra.lo > rb.hi:
             return False
         if not (ra.nan or rb.nan) and ra.hi <= rb.lo:
@@ -230,6 +232,12 @@ class _Path:
                 if moves and (self.proves_at_most(term, y) if smaller_side else self.proves_at_most(x, term)):
                     return True
         return False
+
+    def proves_above(self, x: Node, y: Node) -> bool:
+        """Whether x > y (neither NaN) holds on this path, by their offsets from a common base:
+        x >= base + lo_x > base + hi_y >= y in real numbers."""
+        above, below = self.offsets(x), self.offsets(y)
+        return any(above[base][0] > below[base][1] for base in above.keys() & below.keys())
 
     def difference(self, a: Node, b: Node) -> Range | None:
         """Bounds on the rounded a - b from the offsets of a and b from a common base (None if
