@@ -62,16 +62,17 @@ class Section:
         return "readable.txt" if self.readable else "best.txt"
 
 
-#: The gallery's sections.
+#: The gallery's sections. The shipped one-dog search's runs are the readable scenario's (the same
+#: evolution, the readable dog chosen after it): one section shows their bests, one their readable dogs.
+SHIPPED_ONE_DOG_RUNS = "confirmation/readable_one_dog_race_restarts/seed-*/sweep.json"
 SWEEPS = {
-    "one_dog": Section("scenarios/one_dog.yaml", "one_dog/sweep.json"),
+    "one_dog": Section("scenarios/one_dog.yaml", SHIPPED_ONE_DOG_RUNS),
+    "readable_one_dog": Section("scenarios/readable/one_dog.yaml", SHIPPED_ONE_DOG_RUNS, True),
+    "one_dog_race_restarts": Section("scenarios/search/one_dog_race_restarts.yaml", "one_dog_race_restarts/sweep.json"),
     "one_dog_relative_features": Section(
         "scenarios/search/one_dog_relative_features.yaml", "one_dog_relative_features/sweep.json"
     ),
     "three_dogs": Section("scenarios/three_dogs.yaml", "three_dogs/sweep.json"),
-    "readable_one_dog": Section(
-        "scenarios/readable/one_dog.yaml", "confirmation/readable_one_dog_race_restarts/seed-*/sweep.json", True
-    ),
 }
 SHARE = "0.01"
 SIZES = re.compile(r"Simplified exactly from (\d+) to (\d+) nodes")
