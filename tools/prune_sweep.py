@@ -1,6 +1,7 @@
 """Prune every seed's best program of a committed sweep, and measure each pruned program.
 
-    python tools/prune_sweep.py docs/sweeps/one_dog_race_restarts --scenario scenarios/search/one_dog_race_restarts.yaml --shares 0.01 0.05
+    python tools/prune_sweep.py docs/sweeps/one_dog_race_restarts \
+        --scenario scenarios/search/one_dog_race_restarts.yaml --shares 0.01 0.05
 
 For each seed of `SWEEP/sweep.json` (its scenario read from the seed's run folder when there,
 else given with --scenario), the best program is simplified exactly, pruned at each share on
