@@ -73,6 +73,9 @@ SWEEPS = {
         "scenarios/search/one_dog_relative_features.yaml", "one_dog_relative_features/sweep.json"
     ),
     "three_dogs": Section("scenarios/three_dogs.yaml", "three_dogs/sweep.json"),
+    "readable_three_dogs": Section(
+        "scenarios/readable/three_dogs.yaml", "confirmation/readable_three_dogs_max_size/seed-*/sweep.json", True
+    ),
 }
 SHARE = "0.01"
 SIZES = re.compile(r"Simplified exactly from (\d+) to (\d+) nodes")
