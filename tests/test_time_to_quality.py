@@ -40,16 +40,17 @@ def test_a_sweep_and_a_folder_of_seed_sweeps_make_one_figure(tmp_path: Path) -> 
     ("make", "expected"),
     [
         (lambda folder: folder.mkdir(), "no sweep.json, and no seed-<N>/sweep.json in it"),
+        (lambda folder: write_sweep(folder, "old", [seed(0, [0.1, 0.2], None)]), "no finished seed has a curve"),
         (
-            lambda folder: write_sweep(folder, "old", [seed(0, [0.1, 0.2], None)]),
-            "no seed has a curve with CPU seconds",
+            lambda folder: write_sweep(folder, "failed", [{**seed(0, [0.1, 0.2], [1.0, 2.0]), "mean": None}]),
+            "no finished seed has a curve",
         ),
         (
             lambda folder: (folder.mkdir(), (folder / "sweep.json").write_text("{", encoding="utf-8")),
             "not a sweep.json",
         ),
     ],
-    ids=["no sweep", "no CPU seconds", "malformed"],
+    ids=["no sweep", "no CPU seconds", "only a failed seed", "malformed"],
 )
 def test_bad_sweeps_are_refused_with_one_line(tmp_path: Path, make, expected: str) -> None:
     make(tmp_path / "sweep")

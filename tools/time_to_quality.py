@@ -47,9 +47,9 @@ def load_sweep(folder: Path) -> tuple[dict[str, Any], list[dict[str, Any]]]:
             seeds.extend(data["seeds"])
         except (OSError, ValueError, KeyError, TypeError) as error:
             raise RunError(f"{path}: not a sweep.json ({error})") from error
-    timed = [seed for seed in seeds if seed.get("curve") and seed.get("curve_cpu")]
+    timed = [seed for seed in seeds if seed.get("mean") is not None and seed.get("curve") and seed.get("curve_cpu")]
     if not timed:
-        raise RunError(f"{folder}: no seed has a curve with CPU seconds (swept before they were recorded?)")
+        raise RunError(f"{folder}: no finished seed has a curve with CPU seconds (swept before they were recorded?)")
     return summaries[0], timed
 
 
