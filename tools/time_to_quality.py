@@ -23,6 +23,7 @@ from matplotlib.figure import Figure
 from evolution.cli import run_command
 from evolution.runs.errors import RunError
 from evolution.runs.figures import save_figure
+from evolution.studies.sweeps import reference_lines
 
 STYLES = ["-", "--", ":", "-."]
 
@@ -70,13 +71,7 @@ def figure_of(sweeps: list[tuple[dict[str, Any], list[dict[str, Any]]]]) -> Figu
                 label=label,
             )
     first = sweeps[0][0]
-    for key, name, style in (
-        ("paper", "paper", "--"),
-        ("simple_dog", "simple-dog", ":"),
-        ("strombom", "Strömbom", "-."),
-    ):
-        if first.get(key) is not None:
-            axes.axhline(first[key], color="black", linestyle=style, linewidth=0.7, label=f"{name} {first[key]:.3f}")
+    reference_lines(axes, first["paper"], first.get("simple_dog"), first.get("strombom"))
     axes.set(
         xlabel="the run's CPU seconds",
         ylabel="best of generation (validation episodes)",

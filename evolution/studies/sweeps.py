@@ -45,6 +45,7 @@ from .experiments import PAPER_ONE_DOG, PAPER_THREE_DOGS
 
 if TYPE_CHECKING:
     from distributed import Client
+    from matplotlib.axes import Axes
 
 CURVE_EPISODES = 200
 BESTS = "generation_bests.txt"  # in each run folder: the best program of every generation
@@ -249,6 +250,15 @@ def write_outputs(
     )
 
 
+def reference_lines(axes: Axes, paper: float, simple_dog: float | None, strombom: float | None) -> None:
+    """The paper's, simple-dog's and (where known) Strömbom's fitness as labelled horizontal lines."""
+    axes.axhline(paper, color="black", linestyle="--", linewidth=0.8, label=f"paper {paper:.3f}")
+    if simple_dog is not None:
+        axes.axhline(simple_dog, color="grey", linestyle=":", linewidth=0.8, label=f"simple-dog {simple_dog:.3f}")
+    if strombom is not None:
+        axes.axhline(strombom, color="tab:red", linestyle="-.", linewidth=0.8, label=f"Strömbom {strombom:.3f}")
+
+
 def sweep_figure(
     scenario: Scenario,
     results: list[SeedResult],
@@ -271,11 +281,7 @@ def sweep_figure(
         finals.errorbar([place], [result.mean], yerr=[result.sem], fmt="o", color=line.get_color())
     timed.set(xlabel="the run's CPU seconds", title="time to quality")
     for axes in (curves, timed, finals):
-        axes.axhline(paper, color="black", linestyle="--", linewidth=0.8, label=f"paper {paper:.3f}")
-        if simple_dog is not None:
-            axes.axhline(simple_dog, color="grey", linestyle=":", linewidth=0.8, label=f"simple-dog {simple_dog:.3f}")
-        if strombom is not None:
-            axes.axhline(strombom, color="tab:red", linestyle="-.", linewidth=0.8, label=f"Strömbom {strombom:.3f}")
+        reference_lines(axes, paper, simple_dog, strombom)
         axes.grid(alpha=0.3)
     curves.set(
         xlabel="generation",
