@@ -72,7 +72,12 @@ SWEEPS = {
     "one_dog_relative_features": Section(
         "scenarios/search/one_dog_relative_features.yaml", "one_dog_relative_features/sweep.json"
     ),
-    "three_dogs": Section("scenarios/three_dogs.yaml", "three_dogs/sweep.json"),
+    "three_dogs": Section(
+        "scenarios/three_dogs.yaml", "confirmation/three_dogs_size_100_generations_200/seed-*/sweep.json"
+    ),
+    "three_dogs_relative_rank": Section(
+        "scenarios/search/three_dogs_relative_rank.yaml", "three_dogs_relative_rank/sweep.json"
+    ),
     "readable_three_dogs": Section(
         "scenarios/readable/three_dogs.yaml", "confirmation/readable_three_dogs_max_size/seed-*/sweep.json", True
     ),

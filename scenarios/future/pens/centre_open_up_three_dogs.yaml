@@ -1,11 +1,12 @@
 # A pen open on any side (issue 17): a free-standing pen in the field's centre, open at the
 # top, its other three sides fenced. It overlaps every half of the field, so the sheep's
 # region is given: the strip x in [70, 100], beside the pen and 7.5 from it, so that the
-# flock must be brought round to the entrance. Otherwise scenarios/three_dogs.yaml (the shipped search).
+# flock must be brought round to the entrance. Otherwise the search its results were measured with:
+# scenarios/search/three_dogs_relative_rank.yaml, shipped before the size limit (docs/results/search.md).
 # The strombom: section is Strömbom's heuristic tuned for this pen (tools/tune_strombom.py
 # --episodes 500 --rounds 2: 0.8694 -> 0.9825 on its tuning episodes); evolution does not read it.
 # changes: dogs.spawn.x, dogs.spawn.y, pen.entrance, pen.x, pen.y, sheep.spawn.x, strombom.cohesion, strombom.collect_distance, strombom.damping, strombom.drive_distance, strombom.entrance_depth, strombom.funnel, strombom.gain, strombom.slow_radius, strombom.slow_speed
-extends: ../../three_dogs.yaml
+extends: ../../search/three_dogs_relative_rank.yaml
 name: pen_centre_open_up_three_dogs
 pen:
   x: 37.5

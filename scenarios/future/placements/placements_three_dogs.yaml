@@ -3,9 +3,10 @@
 # left fence open right, the middle of the top fence open down, the top-right corner open
 # left, the bottom-right corner open up; the sheep start in the half of the field clear of
 # the pen drawn, the dogs in it. The dogs also read the pen feature group (where the
-# entrance is and which way is in). Otherwise scenarios/three_dogs.yaml (the shipped search).
+# entrance is and which way is in). Otherwise the search its results were measured with:
+# scenarios/search/three_dogs_relative_rank.yaml, shipped before the size limit (docs/results/search.md).
 # changes: dogs.spawn, features, pen.placements, sheep.spawn
-extends: ../../three_dogs.yaml
+extends: ../../search/three_dogs_relative_rank.yaml
 name: placements_three_dogs
 pen:
   placements:
