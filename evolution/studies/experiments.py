@@ -48,6 +48,9 @@ class Experiment:
 #: The one-dog search the committed studies (this report, the future study) were measured with;
 #: scenarios/one_dog.yaml has since added racing and restarts to it (docs/results/search.md).
 MEASURED_ONE_DOG = "search/one_dog_relative_features.yaml"
+#: The three-dog search they were measured with; scenarios/three_dogs.yaml has since added a size
+#: limit and 100 more generations to it.
+MEASURED_THREE_DOGS = "search/three_dogs_relative_rank.yaml"
 PAPER_ONE_DOG = (0.743, 0.003)
 PAPER_THREE_DOGS = (0.780, 0.003)
 
@@ -93,7 +96,7 @@ EXPERIMENTS = (
         "Figure 3",
     ),
     # Beyond the paper: the shipped scenarios' search (docs/world.md#search-options), same seed.
-    # One dog's is MEASURED_ONE_DOG.
+    # Their measured ones: MEASURED_ONE_DOG, MEASURED_THREE_DOGS.
     Experiment(
         "one-dog evolved, improved search",
         "evolution",
@@ -105,7 +108,7 @@ EXPERIMENTS = (
     Experiment(
         "three-dog evolved, improved search",
         "evolution",
-        "three_dogs.yaml",
+        MEASURED_THREE_DOGS,
         PAPER_THREE_DOGS,
         "the paper's three-dog result",
         "Figure 3",
@@ -140,7 +143,7 @@ SWEEPS = (
     ("one dog, the paper's search", "paper_one_dog"),
     ("one dog, improved search", "one_dog_relative_features"),
     ("three dogs, the paper's search", "paper_three_dogs"),
-    ("three dogs, improved search", "three_dogs"),
+    ("three dogs, improved search", "three_dogs_relative_rank"),
 )
 SWEEP_FOLDER = REPOSITORY / "docs" / "sweeps"
 
