@@ -1,5 +1,7 @@
-# A search candidate for three dogs: as three_dogs_rank (shared episodes, tournaments of 7,
-# the four functions, the dog's rank as a feature), and every point seen relative to the dog.
+# A search candidate for three dogs, shipped as scenarios/three_dogs.yaml until issue 19 added
+# a size limit and 100 more generations to it, and the search the scenarios that extend this
+# file were measured with: as three_dogs_rank (shared episodes, tournaments of 7, the four
+# functions, the dog's rank as a feature), and every point seen relative to the dog.
 # changes: gp.shared_episodes, gp.tournament_size, gp.functions, features, feature_frame
 extends: ../paper/three_dogs.yaml
 name: three_dogs_relative_rank
