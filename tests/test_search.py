@@ -4,22 +4,23 @@ keeps runs deterministic whatever the number of threads, and resumable exactly."
 
 from __future__ import annotations
 
+import json
 import random
 from pathlib import Path
 
 import numpy as np
 import pytest
 from deap import tools
-from helpers import SCENARIOS, make_scenario, trace
+from helpers import SCENARIOS, make_scenario, trace, untimed
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from evolution import Evolution, LocalBackend, evolve
-from evolution.gp.fitness import captured_fractions, generation_fractions
+from evolution.gp.fitness import DaskBackend, captured_fractions, generation_fractions
 from evolution.gp.operators import breed, full_tree, initial_population, mutate_constant
 from evolution.gp.primitives import Individual, constant_node, language, tree_from_text
 from evolution.gp.selection import EpsilonLexicase, double_tournament, lexicographic_tournament
-from evolution.gp.streams import race_stream
+from evolution.gp.streams import STOP_STREAM, race_stream
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import GP, ScenarioError
@@ -46,7 +47,7 @@ SEARCH = {
     },
 }
 # The options against bloat and luck: lexicographic tournaments, a size limit, the run's
-# readable dog, racing, restarts.
+# readable dog, racing, restarts, early stopping.
 READABLE = SEARCH | {
     "gp": SEARCH["gp"]
     | {
@@ -56,6 +57,8 @@ READABLE = SEARCH | {
         "race": 4,
         "race_episodes": 6,
         "restart_after": 1,
+        "stop_after": 3,
+        "stop_episodes": 10,
     }
 }
 
@@ -166,6 +169,48 @@ def test_a_stalled_population_starts_again_and_the_hall_of_fame_keeps_its_best()
     assert state.restarts, "a population of 24 stalls within 6 generations at restart_after 1"
     never = Evolution(scenario.with_overrides(**{"gp.restart_after": 0}), LocalBackend(scenario)).run()
     assert never.restarts == ()
+
+
+def test_a_stalled_validation_curve_stops_the_run_where_the_rule_says() -> None:
+    scenario = make_scenario(**SEARCH).with_overrides(
+        **{"gp.stop_after": 3, "gp.stop_episodes": 12, "gp.generations": 40, "gp.islands": 1}
+    )
+    evolution = Evolution(scenario, LocalBackend(scenario))
+    bests: list[str] = []
+    state = evolution.run(on_generation=[lambda current: bests.append(str(current.best))])
+    programs = [program_from_text(text, scenario) for text in bests]
+    # Each generation's best on the same 12 starts of the stop stream, measured here at once.
+    expected = captured_fractions(evolution.backend, scenario, programs, 12, scenario.seed, STOP_STREAM, shared=True)
+    assert state.curve == tuple(expected.mean(axis=1))
+    highest = [int(np.argmax(state.curve[: g + 1])) for g in range(len(state.curve))]  # first of equals
+    stops = [g for g in range(len(state.curve)) if g - highest[g] >= 3]
+    assert stops == [state.generation] and state.generation + 1 < 40, "stops at the first stall of 3, not later"
+    assert state.curve_best == max(state.curve) and str(state.curve_leader) == bests[highest[-1]]
+    assert str(state.curve_leader) in [str(individual) for individual in evolution.candidates(state)]
+    # Stopping changes nothing before it: the run is the first generations of one that never stops.
+    whole = Evolution(scenario.with_overrides(**{"gp.stop_after": 0}), LocalBackend(scenario)).run()
+    assert untimed(state.logbook) == untimed(whole.logbook)[: state.generation + 1]
+    assert whole.curve == () and whole.curve_leader is None
+
+
+def test_a_run_that_stopped_early_says_so(tmp_path: Path) -> None:
+    scenario = make_scenario(**SEARCH).with_overrides(
+        **{"gp.stop_after": 2, "gp.stop_episodes": 8, "gp.generations": 40}
+    )
+    result = evolve(scenario, tmp_path / "run")
+    curve = result.summary.validation_curve
+    assert curve is not None and curve.stopped_early and curve.episodes == 8
+    assert result.summary.generations == len(curve.values) == len(result.logbook) < 40
+    assert len(curve.values) - 1 - curve.best_generation == 2 and curve.best == max(curve.values)
+    stored = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert stored["validation_curve"]["values"] == curve.values
+    again = evolve(scenario, tmp_path / "run", resume=True)  # a stopped run is finished: resuming re-finishes it
+    assert again.summary.generations == result.summary.generations and again.best_text == result.best_text
+
+
+def test_coevolution_refuses_early_stopping() -> None:
+    with pytest.raises(ScenarioError, match=r"gp\.stop_after: coevolution has no validation curve"):
+        make_scenario(coevolution={"mode": "both"}, gp={"stop_after": 5})
 
 
 # --- selection ---
@@ -304,6 +349,19 @@ def test_every_option_is_deterministic_whatever_the_threads(options: dict) -> No
     every = Evolution(scenario, LocalBackend(scenario)).run()
     assert trace(one) == trace(every)
     assert any(row["evaluations"] < scenario.gp.population for row in one.logbook)  # the cache hits
+
+
+@pytest.mark.slow
+def test_every_option_gives_the_local_run_on_dask() -> None:
+    from dask.distributed import Client, LocalCluster
+
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None)
+    with cluster, Client(cluster) as client:
+        for options in (SEARCH, READABLE):
+            scenario = make_scenario(**options)
+            local = Evolution(scenario, LocalBackend(scenario)).run()
+            remote = Evolution(scenario, DaskBackend(scenario, client)).run()
+            assert trace(remote) == trace(local) and remote.curve == local.curve
 
 
 @pytest.mark.parametrize("options", [SEARCH, READABLE], ids=["lexicase", "readable"])

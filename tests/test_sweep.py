@@ -43,7 +43,7 @@ def test_a_sweep_is_each_seeds_run(tiny_file: Path, tmp_path: Path, capsys: pyte
     for row, entry in zip(rows, data["seeds"]):
         alone = evolve(make_scenario(**TINY).with_overrides(seed=int(row["seed"])), tmp_path / f"alone-{row['seed']}")
         assert float(row["mean"]) == alone.fitness.mean and row["best_program"] == alone.best_text
-        assert len(entry["curve"]) == 3 and float(row["cpu_seconds"]) > 0
+        assert len(entry["curve"]) == 3 and float(row["cpu_seconds"]) > 0 and int(row["generations"]) == 3
         assert len(entry["curve_cpu"]) == 3 and entry["curve_cpu"] == sorted(entry["curve_cpu"])
         for target in sweeps.TARGETS:  # the time to quality is the curve's first generation above the level
             generation = entry[f"beat_{target}"]

@@ -9,6 +9,7 @@ resumed from any checkpoint continues exactly as it would have without stopping.
 
 from __future__ import annotations
 
+import copy
 import random
 import time
 from collections.abc import Callable, Iterable
@@ -25,7 +26,7 @@ from .fitness import Backend, captured_fractions, generation_fractions, validati
 from .operators import Breeding, breed, initial_population
 from .primitives import Individual, Language, encode, language
 from .readable import SizeArchive
-from .streams import race_stream
+from .streams import STOP_STREAM, race_stream
 
 COLUMNS = (
     "generation",
@@ -59,6 +60,14 @@ class State:
     lineage_best: float = -1.0
     lineage_gain: int = 0
     restarts: tuple[int, ...] = ()
+    # With gp.stop_after: the validation curve (each generation's best on the same
+    # gp.stop_episodes starts), its highest point, the generation and program that reached
+    # it, and the values of the programs measured so far (each program is measured once).
+    curve: tuple[float, ...] = ()
+    curve_best: float = -1.0
+    curve_gain: int = 0
+    curve_leader: Individual | None = None
+    curve_measured: dict[str, float] | None = None
 
     @property
     def row(self) -> dict:
@@ -98,15 +107,22 @@ class Loop(Protocol[S]):
         ...
 
 
-def generations(loop: Loop[S], state: S | None, on_generation: Iterable[Callable[[S], None]], total: int) -> S:
+def generations(
+    loop: Loop[S],
+    state: S | None,
+    on_generation: Iterable[Callable[[S], None]],
+    total: int,
+    stop: Callable[[S], bool] = lambda state: False,
+) -> S:
     """Continue `loop` from `state` (or start it) until `total` generations are evaluated,
-    calling every callback after each generation (generation 0 included)."""
+    or until `stop` says so after a generation, calling every callback after each generation
+    (generation 0 included)."""
     callbacks = list(on_generation)
     if state is None:
         state = loop.start()
         for callback in callbacks:
             callback(state)
-    while state.generation + 1 < total:  # type: ignore[attr-defined]
+    while state.generation + 1 < total and not stop(state):  # type: ignore[attr-defined]
         loop.advance(state)
         for callback in callbacks:
             callback(state)
@@ -135,6 +151,8 @@ class Evolution:
         state = State(0, population, rng.getstate(), logbook, tools.HallOfFame(self.settings.hall_of_fame))
         if self.settings.readable:
             state.archive = SizeArchive()
+        if self.settings.stop_after:
+            state.curve_measured = {}
         self._evaluate(state, started)
         return state
 
@@ -178,6 +196,16 @@ class Evolution:
         after = self.settings.restart_after
         return after > 0 and state.generation - state.lineage_gain >= after
 
+    def stopped(self, state: State) -> bool:
+        """Whether the run stops early after this generation (`gp.stop_after` g > 0): its
+        validation curve has not risen above its highest point for g generations."""
+        after = self.settings.stop_after
+        return after > 0 and state.generation - state.curve_gain >= after
+
+    def finished(self, state: State) -> bool:
+        """Whether the run ends after this generation: the last of `gp.generations`, or stopped early."""
+        return state.generation + 1 >= self.settings.generations or self.stopped(state)
+
     def _islands(self, population: list[Individual]) -> list[list[Individual]]:
         size = len(population) // self.settings.islands
         return [population[start : start + size] for start in range(0, len(population), size)]
@@ -191,13 +219,15 @@ class Evolution:
     def run(self, state: State | None = None, on_generation: Iterable[GenerationCallback] = ()) -> State:
         """Continue from `state` (or start) until `scenario.gp.generations` generations are
         evaluated, calling every callback after each generation (generation 0 included)."""
-        return generations(self, state, on_generation, self.settings.generations)
+        return generations(self, state, on_generation, self.settings.generations, self.stopped)
 
     def candidates(self, state: State) -> list[Individual]:
         """Who may be the run's best: the hall of fame, then the latest generation's fittest
-        (as many as the hall of fame holds), each program once."""
+        (as many as the hall of fame holds), then with `gp.stop_after` the program at the
+        validation curve's highest point; each program once."""
         pool: dict[str, Individual] = {}
-        for individual in [*state.hall_of_fame, *tools.selBest(state.population, self.settings.hall_of_fame)]:
+        leader = [] if state.curve_leader is None else [state.curve_leader]
+        for individual in [*state.hall_of_fame, *tools.selBest(state.population, self.settings.hall_of_fame), *leader]:
             pool.setdefault(str(individual), individual)
         return list(pool.values())
 
@@ -248,6 +278,29 @@ class Evolution:
                 updated[index] = combined[program.text]
         return updated
 
+    def _extend_curve(self, state: State) -> None:
+        """Add the generation's best, measured on the `gp.stop_episodes` starts of the stop
+        stream that every generation's best meets, to the validation curve."""
+        assert state.curve_measured is not None
+        best = state.best
+        text = str(best)
+        if text not in state.curve_measured:
+            program = encode(best, self.language)
+            fractions = captured_fractions(
+                self.backend,
+                self.scenario,
+                [program],
+                self.settings.stop_episodes,
+                self.scenario.seed,
+                STOP_STREAM,
+                shared=True,
+            )
+            state.curve_measured[text] = float(fractions.mean())
+        value = state.curve_measured[text]
+        state.curve = (*state.curve, value)
+        if value > state.curve_best:
+            state.curve_best, state.curve_gain, state.curve_leader = value, state.generation, copy.deepcopy(best)
+
     def _evaluate(self, state: State, started: float) -> None:
         """Evaluate the generation on its episodes. With shared episodes, every distinct
         program runs once (identical programs would score identically) and each individual
@@ -277,6 +330,8 @@ class Evolution:
         state.hall_of_fame.update(state.population)
         if state.archive is not None:
             state.archive.update(state.population)
+        if state.curve_measured is not None:
+            self._extend_curve(state)
         sizes = np.array([len(individual) for individual in state.population])
         depths = np.array([individual.height for individual in state.population])
         seconds = time.perf_counter() - started

@@ -12,7 +12,8 @@ the 10,000 episodes it is then measured on are not the ones it was tuned on. A p
 the pruning watched. A coevolution run's CIAO table of champions (runs/measures.py) uses
 CIAO_STREAM. Choosing a run's readable dog (readable.py) watches the programs it prunes on
 READABLE_WATCH_STREAM and measures the candidates the run did not validate on READABLE_STREAM.
-With `gp.race`, generation g's fittest are measured again on `race_stream(g)`.
+With `gp.race`, generation g's fittest are measured again on `race_stream(g)`. With
+`gp.stop_after`, every generation's best is measured on the same starts of STOP_STREAM.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ PRUNING_STREAM = 2**40 + 4
 CIAO_STREAM = 2**40 + 5
 READABLE_WATCH_STREAM = 2**40 + 6
 READABLE_STREAM = 2**40 + 7
+STOP_STREAM = 2**40 + 8
 
 
 RACE_STREAM = 2**41

@@ -16,8 +16,8 @@ from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.pictures.recording import EvolutionRecording, record_episodes
 from shepherd_pymunk.scenario.schema import Scenario
 
-from ..gp.algorithm import State
-from ..gp.primitives import Individual, Language, encode
+from ..gp.algorithm import Evolution, State
+from ..gp.primitives import Individual, encode
 from ..gp.streams import REPLAY_STREAM
 
 EVOLUTION_RECORDING = "evolution.rrd"
@@ -28,8 +28,9 @@ STATISTICS = ("max", "mean", "size_mean", "size_max")
 class RunRecording:
     """A run directory's recordings; call it after every generation, then `finish`."""
 
-    def __init__(self, run: Path, scenario: Scenario, lang: Language, resumed: State | None) -> None:
-        self.run, self.scenario, self.lang = run, scenario, lang
+    def __init__(self, run: Path, scenario: Scenario, evolution: Evolution, resumed: State | None) -> None:
+        self.run, self.scenario, self.lang = run, scenario, evolution.language
+        self.finished = evolution.finished
         self.evolution = EvolutionRecording(scenario, run / EVOLUTION_RECORDING, title=f"{scenario.name} evolution")
         for row in resumed.logbook if resumed else ():  # earlier generations' statistics; their replays are gone
             self._statistics(row)
@@ -38,7 +39,7 @@ class RunRecording:
         """Record the generation just evaluated."""
         self._statistics(state.row)
         generation = state.generation
-        if generation % self.scenario.recording.every == 0 or generation + 1 == self.scenario.gp.generations:
+        if generation % self.scenario.recording.every == 0 or self.finished(state):
             best = state.best
             replay = run_episodes(self.scenario, encode(best, self.lang), 1, stream=REPLAY_STREAM, trajectories=True)
             self.evolution.log_replay(generation, str(best), replay.trajectories)  # type: ignore[arg-type]

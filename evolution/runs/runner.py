@@ -85,6 +85,19 @@ class Validation:
 
 
 @dataclass(frozen=True)
+class ValidationCurve:
+    """With gp.stop_after: each generation's best on the same `episodes` validation starts,
+    its highest point and the generation that reached it, and whether the run stopped early
+    (the curve had not risen for gp.stop_after generations) or ran every generation."""
+
+    episodes: int
+    values: list[float]
+    best: float
+    best_generation: int
+    stopped_early: bool
+
+
+@dataclass(frozen=True)
 class ReadableDog:
     """The run's readable dog (gp.readable): the smallest program within one standard error
     of the best on the validation episodes; another program, measured on its own."""
@@ -126,6 +139,7 @@ class RunSummary:
     versions: dict[str, str | None]  # Python's, the libraries' and this package's (versions.py)
     readable: ReadableDog | None = None  # with gp.readable: readable.txt, another program
     restarts: tuple[int, ...] = ()  # with gp.restart_after: the generations that started again
+    validation_curve: ValidationCurve | None = None  # with gp.stop_after
 
     def to_json(self) -> dict[str, Any]:
         """The summary as plain data, as summary.json stores it."""
@@ -233,11 +247,11 @@ def reanalyse(run: str | Path, workers: int | None = None) -> dict[str, Any]:
     scenario = read_scenario(run)
     state = load_checkpoint(run)
     summary_file = run / SUMMARY
-    if not summary_file.is_file() or state.generation + 1 < scenario.gp.generations:
-        raise RunError(f"{run}: the run there is not finished (no {SUMMARY}); resume it first")
-    summary = json.loads(summary_file.read_text(encoding="utf-8"))
     with ExitStack() as cleanup:
         finished = _Run(run, scenario, _scenario_backend(scenario, workers, cleanup), state, quiet=True)
+        if not summary_file.is_file() or not finished.evolution.finished(state):
+            raise RunError(f"{run}: the run there is not finished (no {SUMMARY}); resume it first")
+        summary = json.loads(summary_file.read_text(encoding="utf-8"))
         chosen = finished.evolution.best_of_run(state)
         simplified, verified = finished._simplified(chosen.best)
         readable = finished._readable(chosen, state)
@@ -286,7 +300,7 @@ class _Run:
     def execute(self, on_generation: Iterable[GenerationCallback]) -> RunResult:
         """Run the remaining generations and finish; RunInterrupted on Ctrl-C."""
         scenario, state = self.scenario, self.state
-        recording = RunRecording(self.run, scenario, self.evolution.language, state)
+        recording = RunRecording(self.run, scenario, self.evolution, state)
         done = 0 if state is None else state.generation + 1
         try:
             with RunProgress(scenario.gp.generations, done, self.quiet) as progress:
@@ -294,6 +308,11 @@ class _Run:
                     f"{'resuming' if state else 'evolving'} {scenario.name} (seed {scenario.seed}) in {self.run}"
                 )
                 state = self.evolution.run(state, [self._save, recording, *on_generation, progress])
+                if self.evolution.stopped(state):
+                    progress.message(
+                        f"stopping early: the validation curve has not risen for {scenario.gp.stop_after} "
+                        f"generations (its best {state.curve_best:.3f}, generation {state.curve_gain})"
+                    )
                 progress.message(
                     f"choosing the best program and measuring it on {scenario.gp.final_episodes} new episodes"
                 )
@@ -344,6 +363,18 @@ class _Run:
             fitness=Measurement(float(fractions.mean()), standard_error(fractions), len(fractions)),
         )
 
+    def _curve(self, state: State) -> ValidationCurve | None:
+        """With `gp.stop_after`: the run's validation curve, for its summary."""
+        if not self.scenario.gp.stop_after:
+            return None
+        return ValidationCurve(
+            episodes=self.scenario.gp.stop_episodes,
+            values=list(state.curve),
+            best=state.curve_best,
+            best_generation=state.curve_gain,
+            stopped_early=self.evolution.stopped(state),
+        )
+
     def _finish(self, state: State, recording: RunRecording) -> RunResult:
         """Choose the run's best, re-measure it on fresh episodes, write the remaining files."""
         scenario, evolution = self.scenario, self.evolution
@@ -372,6 +403,7 @@ class _Run:
             best_validation=Validation(chosen.validation, scenario.gp.validation_episodes, len(chosen.candidates)),
             readable=readable,
             restarts=state.restarts,
+            validation_curve=self._curve(state),
             breeding=state.breeding,
             seconds=state.seconds + final_seconds,
             evolution_seconds=state.seconds,

@@ -60,6 +60,7 @@ COLUMNS = (
     "episodes",
     *(f"beat_{target}" for target in TARGETS),
     *(f"{clock}_to_{target}" for target in TARGETS for clock in ("wall", "cpu")),
+    "generations",
     "wall_seconds",
     "cpu_seconds",
     "best_size",
@@ -86,6 +87,7 @@ class SeedResult:
     cpu_to_paper: float | None = None
     wall_to_strombom: float | None = None
     cpu_to_strombom: float | None = None
+    generations: int | None = None  # evaluated: fewer than gp.generations when the run stopped early
     wall_seconds: float | None = None
     cpu_seconds: float | None = None
     best_size: int | None = None
@@ -172,6 +174,7 @@ def run_seed(scenario: Scenario, seed: int, out: Path, workers: int | None) -> S
         fitness.episodes,
         **{f"beat_{target}": generation for target, generation in firsts.items()},
         **times,
+        generations=result.summary.generations,
         wall_seconds=result.summary.seconds,
         cpu_seconds=notes.cpu,
         best_size=result.summary.best_size,

@@ -263,6 +263,11 @@ class GP(_Strict):
     # Restarts: a population whose best training fitness has not risen for this many
     # generations starts again from a new initial population; 0: never.
     restart_after: Annotated[int, Field(ge=0, le=100_000)] = 0
+    # Early stopping: the run ends once its validation curve (each generation's best on the
+    # same `stop_episodes` validation starts) has not risen above its highest point for this
+    # many generations; 0: never, every run has `generations` generations.
+    stop_after: Annotated[int, Field(ge=0, le=100_000)] = 0
+    stop_episodes: Annotated[int, Field(ge=1, le=1_000_000)] = 200
     # A size limit beside max_depth: no program is born with more nodes than this (the root
     # pair included); None: no limit, as in the paper.
     max_size: Annotated[int, Field(ge=3, le=1_000_000)] | None = None
@@ -415,6 +420,10 @@ class Scenario(_Strict):
                 raise _KeyedValueError("gp.selection", "lexicase compares episodes; coevolution selects by tournament")
             if self.gp.islands > 1:
                 raise _KeyedValueError("gp.islands", "coevolution runs one population a side: give 1")
+            if self.gp.stop_after:
+                raise _KeyedValueError(
+                    "gp.stop_after", "coevolution has no validation curve (its opponents change): give 0"
+                )
             for key in ("sheep_opponents", "dog_opponents"):
                 most = min(self.gp.population, self.episodes)
                 if getattr(self.coevolution, key) > most:
