@@ -171,9 +171,30 @@ def test_a_stalled_population_starts_again_and_the_hall_of_fame_keeps_its_best()
     assert never.restarts == ()
 
 
-def test_a_stalled_validation_curve_stops_the_run_where_the_rule_says() -> None:
+def keras_stop(curve: tuple[float, ...], patience: int, min_delta: float) -> int | None:
+    """The generation after which Keras's EarlyStopping rule stops on `curve` (None: never)."""
+    level, rise = curve[0], 0
+    for generation, value in enumerate(curve):
+        if value > level + min_delta:
+            level, rise = value, generation
+        if generation - rise >= patience:
+            return generation
+    return None
+
+
+@pytest.mark.parametrize("min_delta", [0.0, 0.01])
+def test_a_stalled_validation_curve_stops_the_run_where_the_rule_says(min_delta: float) -> None:
     scenario = make_scenario(**SEARCH).with_overrides(
-        **{"gp.stop_after": 3, "gp.stop_episodes": 12, "gp.generations": 40, "gp.islands": 1}
+        **{
+            "seed": 3,
+            "simulation.steps": 400,
+            "gp.population": 40,
+            "gp.islands": 1,
+            "gp.generations": 40,
+            "gp.stop_after": 6,
+            "gp.stop_episodes": 12,
+            "gp.stop_min_delta": min_delta,
+        }
     )
     evolution = Evolution(scenario, LocalBackend(scenario))
     bests: list[str] = []
@@ -181,16 +202,21 @@ def test_a_stalled_validation_curve_stops_the_run_where_the_rule_says() -> None:
     programs = [program_from_text(text, scenario) for text in bests]
     # Each generation's best on the same 12 starts of the stop stream, measured here at once.
     expected = captured_fractions(evolution.backend, scenario, programs, 12, scenario.seed, STOP_STREAM, shared=True)
-    assert state.curve == tuple(expected.mean(axis=1))
-    highest = [int(np.argmax(state.curve[: g + 1])) for g in range(len(state.curve))]  # first of equals
-    stops = [g for g in range(len(state.curve)) if g - highest[g] >= 3]
-    assert stops == [state.generation] and state.generation + 1 < 40, "stops at the first stall of 3, not later"
-    assert state.curve_best == max(state.curve) and str(state.curve_leader) == bests[highest[-1]]
+    assert state.curve == tuple(expected.mean(axis=1)) and len(set(state.curve)) > 3, "a curve that moves"
+    assert keras_stop(state.curve, 6, min_delta) == state.generation < 39
+    top = int(np.argmax(state.curve))  # the first generation at the highest point
+    assert str(state.curve_leader) == bests[top]
     assert str(state.curve_leader) in [str(individual) for individual in evolution.candidates(state)]
-    # Stopping changes nothing before it: the run is the first generations of one that never stops.
-    whole = Evolution(scenario.with_overrides(**{"gp.stop_after": 0}), LocalBackend(scenario)).run()
-    assert untimed(state.logbook) == untimed(whole.logbook)[: state.generation + 1]
+    # Stopping changes nothing before it: the run is as long a run that never stops.
+    never = scenario.with_overrides(**{"gp.stop_after": 0, "gp.generations": state.generation + 1})
+    whole = Evolution(never, LocalBackend(scenario)).run()
+    assert untimed(state.logbook) == untimed(whole.logbook)
     assert whole.curve == () and whole.curve_leader is None
+
+
+def test_a_larger_min_delta_stops_sooner() -> None:
+    assert keras_stop((0.1, 0.2, 0.205, 0.21, 0.3), 2, 0.0) is None
+    assert keras_stop((0.1, 0.2, 0.205, 0.21, 0.3), 2, 0.01) == 3
 
 
 def test_a_run_that_stopped_early_says_so(tmp_path: Path) -> None:
@@ -201,7 +227,8 @@ def test_a_run_that_stopped_early_says_so(tmp_path: Path) -> None:
     curve = result.summary.validation_curve
     assert curve is not None and curve.stopped_early and curve.episodes == 8
     assert result.summary.generations == len(curve.values) == len(result.logbook) < 40
-    assert len(curve.values) - 1 - curve.best_generation == 2 and curve.best == max(curve.values)
+    assert len(curve.values) - 1 - curve.last_rise == 2 and curve.best == max(curve.values)
+    assert curve.values.index(curve.best) == curve.best_generation
     stored = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert stored["validation_curve"]["values"] == curve.values
     again = evolve(scenario, tmp_path / "run", resume=True)  # a stopped run is finished: resuming re-finishes it

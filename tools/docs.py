@@ -192,8 +192,10 @@ DESCRIPTIONS = {
     "gp.restart_after": "restarts: a population whose best training fitness has not risen for this many "
     "generations starts again from a new initial population (the hall of fame keeps the best); 0: never",
     "gp.stop_after": "early stopping: the run ends once its validation curve (each generation's best on the "
-    "same stop_episodes starts) has not risen for this many generations (world:search-options); 0: never",
+    "same stop_episodes starts) has not risen by more than stop_min_delta for this many generations "
+    "(world:search-options); 0: never",
     "gp.stop_episodes": "early stopping: the validation starts each generation's best is measured on",
+    "gp.stop_min_delta": "early stopping: a rise of the curve is a value above the last rise's by more than this",
     "gp.max_size": "a size limit beside max_depth: mutants and crossover children with more nodes are "
     "discarded, initial trees with more drawn again (world:search-options)",
     "gp.readable": "also choose the readable dog, readable.txt: the smallest program within one standard "

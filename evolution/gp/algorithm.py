@@ -61,11 +61,12 @@ class State:
     lineage_gain: int = 0
     restarts: tuple[int, ...] = ()
     # With gp.stop_after: the validation curve (each generation's best on the same
-    # gp.stop_episodes starts), its highest point, the generation and program that reached
-    # it, and the values of the programs measured so far (each program is measured once).
+    # gp.stop_episodes starts); its value and generation at its last rise (a value above the
+    # last rise's by more than gp.stop_min_delta); the program at its highest point; and the
+    # values of the programs measured so far (each program is measured once).
     curve: tuple[float, ...] = ()
-    curve_best: float = -1.0
-    curve_gain: int = 0
+    curve_level: float = -1.0
+    curve_rise: int = 0
     curve_leader: Individual | None = None
     curve_measured: dict[str, float] | None = None
 
@@ -198,9 +199,10 @@ class Evolution:
 
     def stopped(self, state: State) -> bool:
         """Whether the run stops early after this generation (`gp.stop_after` g > 0): its
-        validation curve has not risen above its highest point for g generations."""
+        validation curve has not risen for g generations (a rise: a value above the last
+        rise's by more than `gp.stop_min_delta`, as Keras's EarlyStopping counts one)."""
         after = self.settings.stop_after
-        return after > 0 and state.generation - state.curve_gain >= after
+        return after > 0 and state.generation - state.curve_rise >= after
 
     def finished(self, state: State) -> bool:
         """Whether the run ends after this generation: the last of `gp.generations`, or stopped early."""
@@ -297,9 +299,11 @@ class Evolution:
             )
             state.curve_measured[text] = float(fractions.mean())
         value = state.curve_measured[text]
+        if not state.curve or value > max(state.curve):
+            state.curve_leader = copy.deepcopy(best)
         state.curve = (*state.curve, value)
-        if value > state.curve_best:
-            state.curve_best, state.curve_gain, state.curve_leader = value, state.generation, copy.deepcopy(best)
+        if value > state.curve_level + self.settings.stop_min_delta:
+            state.curve_level, state.curve_rise = value, state.generation
 
     def _evaluate(self, state: State, started: float) -> None:
         """Evaluate the generation on its episodes. With shared episodes, every distinct

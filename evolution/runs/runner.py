@@ -87,13 +87,15 @@ class Validation:
 @dataclass(frozen=True)
 class ValidationCurve:
     """With gp.stop_after: each generation's best on the same `episodes` validation starts,
-    its highest point and the generation that reached it, and whether the run stopped early
-    (the curve had not risen for gp.stop_after generations) or ran every generation."""
+    its highest point and the first generation that reached it, the generation of its last
+    rise (by more than gp.stop_min_delta), and whether the run stopped early (no rise for
+    gp.stop_after generations) or ran every generation."""
 
     episodes: int
     values: list[float]
     best: float
     best_generation: int
+    last_rise: int
     stopped_early: bool
 
 
@@ -310,8 +312,9 @@ class _Run:
                 state = self.evolution.run(state, [self._save, recording, *on_generation, progress])
                 if self.evolution.stopped(state):
                     progress.message(
-                        f"stopping early: the validation curve has not risen for {scenario.gp.stop_after} "
-                        f"generations (its best {state.curve_best:.3f}, generation {state.curve_gain})"
+                        f"stopping early: the validation curve has not risen by more than "
+                        f"{scenario.gp.stop_min_delta} since generation {state.curve_rise} "
+                        f"({scenario.gp.stop_after} generations; its highest point {max(state.curve):.3f})"
                     )
                 progress.message(
                     f"choosing the best program and measuring it on {scenario.gp.final_episodes} new episodes"
@@ -370,8 +373,9 @@ class _Run:
         return ValidationCurve(
             episodes=self.scenario.gp.stop_episodes,
             values=list(state.curve),
-            best=state.curve_best,
-            best_generation=state.curve_gain,
+            best=max(state.curve),
+            best_generation=state.curve.index(max(state.curve)),
+            last_rise=state.curve_rise,
             stopped_early=self.evolution.stopped(state),
         )
 

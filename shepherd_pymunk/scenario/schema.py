@@ -264,10 +264,11 @@ class GP(_Strict):
     # generations starts again from a new initial population; 0: never.
     restart_after: Annotated[int, Field(ge=0, le=100_000)] = 0
     # Early stopping: the run ends once its validation curve (each generation's best on the
-    # same `stop_episodes` validation starts) has not risen above its highest point for this
-    # many generations; 0: never, every run has `generations` generations.
+    # same `stop_episodes` validation starts) has not risen by more than `stop_min_delta`
+    # for this many generations; 0: never, every run has `generations` generations.
     stop_after: Annotated[int, Field(ge=0, le=100_000)] = 0
     stop_episodes: Annotated[int, Field(ge=1, le=1_000_000)] = 200
+    stop_min_delta: Annotated[float, Field(ge=0, le=1)] = 0.0
     # A size limit beside max_depth: no program is born with more nodes than this (the root
     # pair included); None: no limit, as in the paper.
     max_size: Annotated[int, Field(ge=3, le=1_000_000)] | None = None
