@@ -16,6 +16,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from evolution import Evolution, LocalBackend, evolve
+from evolution.gp.algorithm import last_rise, stop_generation
 from evolution.gp.fitness import DaskBackend, captured_fractions, generation_fractions
 from evolution.gp.operators import breed, full_tree, initial_population, mutate_constant
 from evolution.gp.primitives import Individual, constant_node, language, tree_from_text
@@ -171,17 +172,6 @@ def test_a_stalled_population_starts_again_and_the_hall_of_fame_keeps_its_best()
     assert never.restarts == ()
 
 
-def keras_stop(curve: tuple[float, ...], patience: int, min_delta: float) -> int | None:
-    """The generation after which Keras's EarlyStopping rule stops on `curve` (None: never)."""
-    level, rise = curve[0], 0
-    for generation, value in enumerate(curve):
-        if value > level + min_delta:
-            level, rise = value, generation
-        if generation - rise >= patience:
-            return generation
-    return None
-
-
 @pytest.mark.parametrize("min_delta", [0.0, 0.01])
 def test_a_stalled_validation_curve_stops_the_run_where_the_rule_says(min_delta: float) -> None:
     scenario = make_scenario(**SEARCH).with_overrides(
@@ -203,7 +193,7 @@ def test_a_stalled_validation_curve_stops_the_run_where_the_rule_says(min_delta:
     # Each generation's best on the same 12 starts of the stop stream, measured here at once.
     expected = captured_fractions(evolution.backend, scenario, programs, 12, scenario.seed, STOP_STREAM, shared=True)
     assert state.curve == tuple(expected.mean(axis=1)) and len(set(state.curve)) > 3, "a curve that moves"
-    assert keras_stop(state.curve, 6, min_delta) == state.generation < 39
+    assert stop_generation(state.curve, 6, min_delta) == state.generation < 39
     top = int(np.argmax(state.curve))  # the first generation at the highest point
     assert str(state.curve_leader) == bests[top]
     assert str(state.curve_leader) in [str(individual) for individual in evolution.candidates(state)]
@@ -214,9 +204,13 @@ def test_a_stalled_validation_curve_stops_the_run_where_the_rule_says(min_delta:
     assert whole.curve == () and whole.curve_leader is None
 
 
-def test_a_larger_min_delta_stops_sooner() -> None:
-    assert keras_stop((0.1, 0.2, 0.205, 0.21, 0.3), 2, 0.0) is None
-    assert keras_stop((0.1, 0.2, 0.205, 0.21, 0.3), 2, 0.01) == 3
+def test_the_stop_rule_is_kerass_early_stopping_by_hand() -> None:
+    curve = (0.1, 0.2, 0.205, 0.215, 0.3, 0.3, 0.3)
+    assert [last_rise(curve[: g + 1], 0.0) for g in range(7)] == [0, 1, 2, 3, 4, 4, 4]
+    assert [last_rise(curve[: g + 1], 0.01) for g in range(7)] == [0, 1, 1, 3, 4, 4, 4]  # 0.205 is no rise
+    assert stop_generation(curve, 2, 0.0) == 6 and stop_generation(curve, 2, 0.01) == 6
+    assert stop_generation(curve[:4], 2, 0.0) is None and stop_generation(curve[:4], 2, 0.06) == 3
+    assert stop_generation((0.5, 0.5, 0.5), 1, 0.0) == 1  # equal is no rise
 
 
 def test_a_run_that_stopped_early_says_so(tmp_path: Path) -> None:

@@ -93,8 +93,9 @@ def _world(name: str) -> World:
     """The study of the paper's world `name`: GP with the shipped scenario's search at its
     budget, PPO on the paper's features (where simple-dog's clone herds)."""
     paper, shipped = f"scenarios/paper/{name}.yaml", f"scenarios/{name}.yaml"
-    generations = load_scenario(ROOT / shipped).gp.generations
-    gp = Method(f"GP, shipped search ({generations} generations)", "gp", shipped, (), "tab:blue")
+    search = load_scenario(ROOT / shipped).gp
+    budget = f"{'up to ' if search.stop_after else ''}{search.generations} generations"
+    gp = Method(f"GP, shipped search ({budget})", "gp", shipped, (), "tab:blue")
     ppo = (
         _ppo("captured", False, paper, "tab:grey"),
         _ppo("shaped", False, paper, "tab:orange"),

@@ -12,7 +12,7 @@ from __future__ import annotations
 import copy
 import random
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Protocol, TypeVar
 
@@ -22,11 +22,11 @@ from deap import tools
 from shepherd_pymunk.controllers.program import Program
 from shepherd_pymunk.scenario.schema import Scenario
 
-from .fitness import Backend, captured_fractions, generation_fractions, validation_fractions
+from .fitness import Backend, captured_fractions, generation_fractions, stop_curve_fitness, validation_fractions
 from .operators import Breeding, breed, initial_population
 from .primitives import Individual, Language, encode, language
 from .readable import SizeArchive
-from .streams import STOP_STREAM, race_stream
+from .streams import race_stream
 
 COLUMNS = (
     "generation",
@@ -61,12 +61,9 @@ class State:
     lineage_gain: int = 0
     restarts: tuple[int, ...] = ()
     # With gp.stop_after: the validation curve (each generation's best on the same
-    # gp.stop_episodes starts); its value and generation at its last rise (a value above the
-    # last rise's by more than gp.stop_min_delta); the program at its highest point; and the
-    # values of the programs measured so far (each program is measured once).
+    # gp.stop_episodes starts), the program at its highest point, and the values of the
+    # programs measured so far (each program is measured once).
     curve: tuple[float, ...] = ()
-    curve_level: float = -1.0
-    curve_rise: int = 0
     curve_leader: Individual | None = None
     curve_measured: dict[str, float] | None = None
 
@@ -106,6 +103,23 @@ class Loop(Protocol[S]):
     def advance(self, state: S) -> None:
         """The next generation, bred and evaluated, in place."""
         ...
+
+
+def last_rise(curve: Sequence[float], min_delta: float) -> int:
+    """The generation of the validation curve's last rise: a value above the value of the last
+    rise (generation 0's is the first) by more than `min_delta`, as Keras's EarlyStopping
+    counts an improvement."""
+    level, rise = curve[0], 0
+    for generation, value in enumerate(curve):
+        if value > level + min_delta:
+            level, rise = value, generation
+    return rise
+
+
+def stop_generation(curve: Sequence[float], patience: int, min_delta: float) -> int | None:
+    """The generation after which a run with `gp.stop_after` = `patience` and
+    `gp.stop_min_delta` = `min_delta` stops on `curve` (None: it does not stop within it)."""
+    return next((g for g in range(len(curve)) if g - last_rise(curve[: g + 1], min_delta) >= patience), None)
 
 
 def generations(
@@ -202,7 +216,7 @@ class Evolution:
         validation curve has not risen for g generations (a rise: a value above the last
         rise's by more than `gp.stop_min_delta`, as Keras's EarlyStopping counts one)."""
         after = self.settings.stop_after
-        return after > 0 and state.generation - state.curve_rise >= after
+        return after > 0 and state.generation - last_rise(state.curve, self.settings.stop_min_delta) >= after
 
     def finished(self, state: State) -> bool:
         """Whether the run ends after this generation: the last of `gp.generations`, or stopped early."""
@@ -287,23 +301,12 @@ class Evolution:
         best = state.best
         text = str(best)
         if text not in state.curve_measured:
-            program = encode(best, self.language)
-            fractions = captured_fractions(
-                self.backend,
-                self.scenario,
-                [program],
-                self.settings.stop_episodes,
-                self.scenario.seed,
-                STOP_STREAM,
-                shared=True,
-            )
-            state.curve_measured[text] = float(fractions.mean())
+            value = stop_curve_fitness(self.backend, self.scenario, [encode(best, self.language)])
+            state.curve_measured[text] = float(value[0])
         value = state.curve_measured[text]
         if not state.curve or value > max(state.curve):
             state.curve_leader = copy.deepcopy(best)
         state.curve = (*state.curve, value)
-        if value > state.curve_level + self.settings.stop_min_delta:
-            state.curve_level, state.curve_rise = value, state.generation
 
     def _evaluate(self, state: State, started: float) -> None:
         """Evaluate the generation on its episodes. With shared episodes, every distinct

@@ -25,7 +25,7 @@ from shepherd_pymunk.engines.simulate import simulate
 from shepherd_pymunk.scenario.schema import Scenario
 from shepherd_pymunk.world.rng import episode_seeds
 
-from .streams import FINAL_STREAM, VALIDATION_STREAM, generation_stream
+from .streams import FINAL_STREAM, STOP_STREAM, VALIDATION_STREAM, generation_stream
 
 
 class Backend(Protocol):
@@ -172,6 +172,13 @@ def validation_fitness(
 ) -> np.ndarray:
     """The mean captured fraction of each program over `episodes` validation starts."""
     return validation_fractions(backend, scenario, programs, episodes, seed).mean(axis=1)
+
+
+def stop_curve_fitness(backend: Backend, scenario: Scenario, programs: Sequence[Program]) -> np.ndarray:
+    """The validation curve's value of each program (`gp.stop_after`): its mean captured
+    fraction on the `gp.stop_episodes` starts of STOP_STREAM, the same starts for every program."""
+    episodes, seed = scenario.gp.stop_episodes, scenario.seed
+    return captured_fractions(backend, scenario, programs, episodes, seed, STOP_STREAM, shared=True).mean(axis=1)
 
 
 def final_fractions(backend: Backend, scenario: Scenario, program: Program, episodes: int, seed: int) -> np.ndarray:

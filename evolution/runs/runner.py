@@ -30,7 +30,7 @@ from shepherd_pymunk.engines.episodes import standard_error
 from shepherd_pymunk.scenario.loading import changed_settings
 from shepherd_pymunk.scenario.schema import Scenario
 
-from ..gp.algorithm import BestOfRun, Evolution, GenerationCallback, State
+from ..gp.algorithm import BestOfRun, Evolution, GenerationCallback, State, last_rise
 from ..gp.coevolution import CoState
 from ..gp.fitness import Backend, DaskBackend, LocalBackend, final_fractions
 from ..gp.operators import Breeding, node_depths
@@ -311,9 +311,10 @@ class _Run:
                 )
                 state = self.evolution.run(state, [self._save, recording, *on_generation, progress])
                 if self.evolution.stopped(state):
+                    rise = last_rise(state.curve, scenario.gp.stop_min_delta)
                     progress.message(
                         f"stopping early: the validation curve has not risen by more than "
-                        f"{scenario.gp.stop_min_delta} since generation {state.curve_rise} "
+                        f"{scenario.gp.stop_min_delta} since generation {rise} "
                         f"({scenario.gp.stop_after} generations; its highest point {max(state.curve):.3f})"
                     )
                 progress.message(
@@ -375,7 +376,7 @@ class _Run:
             values=list(state.curve),
             best=max(state.curve),
             best_generation=state.curve.index(max(state.curve)),
-            last_rise=state.curve_rise,
+            last_rise=last_rise(state.curve, self.scenario.gp.stop_min_delta),
             stopped_early=self.evolution.stopped(state),
         )
 

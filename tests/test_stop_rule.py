@@ -1,0 +1,84 @@
+"""tools/stop_rule.py: the stop rule tried on a finished run says exactly where a run with the
+rule stops, and bad input is one line."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from helpers import make_scenario
+
+from evolution.studies.sweeps import run_sweep
+
+TOOL = Path(__file__).resolve().parent.parent / "tools" / "stop_rule.py"
+# A small search whose curve moves (test_search.py's stop test).
+MOVING = {
+    "episodes": 4,
+    "seed": 3,
+    "simulation": {"steps": 400},
+    "gp": {
+        "population": 40,
+        "generations": 14,
+        "final_episodes": 20,
+        "validation_episodes": 10,
+        "shared_episodes": True,
+        "tournament_size": 3,
+        "stop_episodes": 12,
+    },
+}
+
+
+def load_tool():
+    spec = importlib.util.spec_from_file_location("stop_rule", TOOL)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def run(*arguments: object) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, TOOL, *map(str, arguments)], capture_output=True, text=True, check=False)
+
+
+@pytest.mark.usefixtures("compiled")
+def test_the_rule_tried_on_a_finished_run_stops_where_a_run_with_it_stops(tmp_path: Path) -> None:
+    tool = load_tool()
+    plain = make_scenario(**MOVING)
+    run_sweep(plain, [3], tmp_path / "plain")
+    curve = tool.measure_run(tmp_path / "plain" / "seed-3")
+    assert len(curve["curve"]) == len(curve["cpu"]) == 14 and curve["seed"] == 3
+    stopping = plain.with_overrides(**{"gp.stop_after": 4, "gp.stop_min_delta": 0.01})
+    run_sweep(stopping, [3], tmp_path / "stopping")
+    summary = json.loads((tmp_path / "stopping" / "seed-3" / "summary.json").read_text())
+    stopped = summary["validation_curve"]
+    assert stopped["stopped_early"] and curve["curve"][: summary["generations"]] == stopped["values"]
+    [line] = tool.grid([curve], [0.01], [4])
+    assert f"seed 3: after {summary['generations'] - 1}, {stopped['best']:.3f}" in line
+    out = tmp_path / "curves.json"
+    result = run(tmp_path / "plain" / "seed-3", "--out", out, "--min-delta", "0.01", "--after", "4")
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == line and json.loads(out.read_text()) == [curve]
+    again = run("--curves", out, "--min-delta", "0.01", "--after", "4")
+    assert again.returncode == 0 and again.stdout.strip() == line
+
+
+@pytest.mark.parametrize(
+    ("arguments", "expected"),
+    [
+        ((), "give run folders or --curves"),
+        (("--curves", "missing.json"), "missing.json: not the curves"),
+        (("--curves", "broken.json"), "broken.json: not the curves"),
+        (("nowhere",), "nowhere"),
+        (("--curves", "broken.json", "--after", "a"), "not a comma-separated list of ints"),
+    ],
+)
+def test_bad_input_is_one_line(tmp_path: Path, arguments: tuple[str, ...], expected: str) -> None:
+    (tmp_path / "broken.json").write_text(json.dumps([{"seed": 0, "curve": [0.1], "cpu": []}]), encoding="utf-8")
+    result = subprocess.run(
+        [sys.executable, TOOL, *arguments], capture_output=True, text=True, check=False, cwd=tmp_path
+    )
+    assert result.returncode == 2 and expected in result.stderr and result.stderr.strip().count("\n") <= 1
+    assert "Traceback" not in result.stderr

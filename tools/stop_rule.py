@@ -1,0 +1,123 @@
+"""Try early-stopping rules on finished runs, exactly as a run with them would stop.
+
+    python tools/stop_rule.py RUN... --out curves.json                 # measure, then print the grid
+    python tools/stop_rule.py --curves curves.json --min-delta 0.005,0.01 --after 20,30
+
+Each RUN is a sweep's run folder (`DIR/seed-<N>/seed-<N>`: its scenario.yaml,
+generation_bests.txt and cpu_seconds.json). Every generation's best is measured as a run with
+`gp.stop_after` measures it (`stop_curve_fitness`: the scenario's `gp.stop_episodes` starts of
+the stop stream), so the curves are the ones such a run computes. Since stopping changes
+nothing before the stop, the generation at which each rule (`gp.stop_min_delta`,
+`gp.stop_after`) stops each run is exact; printed with the curve's highest point then and the
+run's CPU seconds when that generation ended (the curve's own cost not included), one line a
+rule, and the median of those seconds over the runs. The curves are written atomically to
+`--out` as JSON, to try other rules with `--curves` without measuring again.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from evolution.cli import run_command
+from evolution.gp.algorithm import stop_generation
+from evolution.gp.fitness import LocalBackend, stop_curve_fitness
+from evolution.runs.errors import RunError
+from evolution.runs.rundir import read_scenario
+from evolution.studies.sweeps import BESTS, CPU
+from shepherd_pymunk.controllers.loading import program_from_text
+from shepherd_pymunk.outputs.atomic import write_text_atomic
+
+
+def measure_run(run: Path, workers: int | None = None) -> dict[str, Any]:
+    """One run's curve as the stop rule measures it, with its CPU seconds at each generation's end."""
+    scenario = read_scenario(run)
+    try:
+        texts = (run / BESTS).read_text(encoding="utf-8").splitlines()
+        clocks = json.loads((run / CPU).read_text(encoding="utf-8"))["generations"]
+    except (OSError, ValueError, KeyError) as error:
+        raise RunError(f"{run}: not a sweep's run folder ({error})") from None
+    distinct = list(dict.fromkeys(texts))  # each program measured once, as a run does
+    values = stop_curve_fitness(
+        LocalBackend(scenario, workers), scenario, [program_from_text(t, scenario) for t in distinct]
+    )
+    value_of = dict(zip(distinct, values.tolist(), strict=True))
+    return {
+        "run": str(run),
+        "seed": scenario.seed,
+        "curve": [value_of[t] for t in texts],
+        "cpu": [c for _, c in clocks],
+    }
+
+
+def read_curves(path: Path) -> list[dict[str, Any]]:
+    """Curves written by `--out`; RunError for a file that does not hold them."""
+    try:
+        curves = json.loads(path.read_text(encoding="utf-8"))
+        for entry in curves:
+            if not entry["curve"] or len(entry["curve"]) != len(entry["cpu"]) or not isinstance(entry["seed"], int):
+                raise ValueError("a run's curve and CPU seconds must be as long as each other, and not empty")
+    except (OSError, ValueError, KeyError, TypeError) as error:
+        raise RunError(f"{path}: not the curves of tools/stop_rule.py --out ({error})") from None
+    return curves
+
+
+def grid(curves: Sequence[dict[str, Any]], min_deltas: Sequence[float], afters: Sequence[int]) -> list[str]:
+    """One line a rule: where it stops each run, the curve's highest point then, the CPU seconds, and their median."""
+    lines = []
+    for min_delta in min_deltas:
+        for after in afters:
+            cells, seconds = [], []
+            for entry in curves:
+                curve = entry["curve"]
+                stop = stop_generation(curve, after, min_delta)
+                last = len(curve) - 1 if stop is None else stop
+                seconds.append(entry["cpu"][last])
+                where = "never" if stop is None else f"after {stop}"
+                cells.append(f"seed {entry['seed']}: {where}, {max(curve[: last + 1]):.3f}, {seconds[-1]:.0f} s")
+            lines.append(
+                f"{min_delta:g}, {after}: " + " | ".join(cells) + f" | median {statistics.median(seconds):.0f} s"
+            )
+    return lines
+
+
+def _numbers(kind: type) -> Any:
+    """An argparse type: a comma-separated list of `kind`."""
+
+    def parse(text: str) -> list:
+        try:
+            return [kind(part) for part in text.split(",")]
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not a comma-separated list of {kind.__name__}s: {text!r}") from None
+
+    return parse
+
+
+def main(argv: list[str] | None = None) -> int:
+    """The command line: measure runs (or read measured curves), print the grid of rules."""
+    parser = argparse.ArgumentParser(prog="tools/stop_rule.py", description=__doc__.split("\n")[0])
+    parser.add_argument("runs", nargs="*", type=Path, help="a sweep's run folders, DIR/seed-<N>/seed-<N>")
+    parser.add_argument("--curves", type=Path, help="curves measured before (--out of an earlier call)")
+    parser.add_argument("--out", type=Path, help="write the measured curves here (JSON)")
+    parser.add_argument("--min-delta", type=_numbers(float), default=[0.0, 0.005, 0.01, 0.015, 0.02])
+    parser.add_argument("--after", type=_numbers(int), default=[10, 15, 20, 25, 30, 35, 40, 50])
+    parser.add_argument("--workers", type=int, default=None, help="threads of the batch engine (default: all)")
+    args = parser.parse_args(argv)
+    if bool(args.runs) == bool(args.curves):
+        raise RunError("give run folders or --curves, one of the two")
+    if args.curves:
+        curves = read_curves(args.curves)
+    else:
+        curves = [measure_run(run, args.workers) for run in args.runs]
+        if args.out:
+            write_text_atomic(args.out, json.dumps(curves) + "\n")
+    print("\n".join(grid(curves, args.min_delta, args.after)))
+    return 0
+
+
+if __name__ == "__main__":
+    run_command(main)
