@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -14,7 +15,9 @@ from helpers import make_scenario
 
 from evolution.studies.sweeps import run_sweep
 
-TOOL = Path(__file__).resolve().parent.parent / "tools" / "stop_rule.py"
+ROOT = Path(__file__).resolve().parent.parent
+TOOL = ROOT / "tools" / "stop_rule.py"
+ENVIRONMENT = {**os.environ, "PYTHONPATH": str(ROOT)}  # this checkout's package, installed or not
 # A small search whose curve moves (test_search.py's stop test).
 MOVING = {
     "episodes": 4,
@@ -39,8 +42,9 @@ def load_tool():
     return module
 
 
-def run(*arguments: object) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, TOOL, *map(str, arguments)], capture_output=True, text=True, check=False)
+def run(*arguments: object, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    command = [sys.executable, TOOL, *map(str, arguments)]
+    return subprocess.run(command, capture_output=True, text=True, check=False, cwd=cwd, env=ENVIRONMENT)
 
 
 @pytest.mark.usefixtures("compiled")
@@ -77,8 +81,6 @@ def test_the_rule_tried_on_a_finished_run_stops_where_a_run_with_it_stops(tmp_pa
 )
 def test_bad_input_is_one_line(tmp_path: Path, arguments: tuple[str, ...], expected: str) -> None:
     (tmp_path / "broken.json").write_text(json.dumps([{"seed": 0, "curve": [0.1], "cpu": []}]), encoding="utf-8")
-    result = subprocess.run(
-        [sys.executable, TOOL, *arguments], capture_output=True, text=True, check=False, cwd=tmp_path
-    )
+    result = run(*arguments, cwd=tmp_path)
     assert result.returncode == 2 and expected in result.stderr and result.stderr.strip().count("\n") <= 1
     assert "Traceback" not in result.stderr

@@ -85,16 +85,12 @@ def grid(curves: Sequence[dict[str, Any]], min_deltas: Sequence[float], afters: 
     return lines
 
 
-def _numbers(kind: type) -> Any:
-    """An argparse type: a comma-separated list of `kind`."""
-
-    def parse(text: str) -> list:
-        try:
-            return [kind(part) for part in text.split(",")]
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"not a comma-separated list of {kind.__name__}s: {text!r}") from None
-
-    return parse
+def numbers(text: str, kind: type, option: str) -> list:
+    """A comma-separated list of `kind` given to `option`; RunError if it is not one."""
+    try:
+        return [kind(part) for part in text.split(",")]
+    except ValueError:
+        raise RunError(f"{option}: not a comma-separated list of {kind.__name__}s: {text!r}") from None
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -103,10 +99,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("runs", nargs="*", type=Path, help="a sweep's run folders, DIR/seed-<N>/seed-<N>")
     parser.add_argument("--curves", type=Path, help="curves measured before (--out of an earlier call)")
     parser.add_argument("--out", type=Path, help="write the measured curves here (JSON)")
-    parser.add_argument("--min-delta", type=_numbers(float), default=[0.0, 0.005, 0.01, 0.015, 0.02])
-    parser.add_argument("--after", type=_numbers(int), default=[10, 15, 20, 25, 30, 35, 40, 50])
+    parser.add_argument("--min-delta", default="0,0.005,0.01,0.015,0.02", help="the stop_min_delta values to try")
+    parser.add_argument("--after", default="10,15,20,25,30,35,40,50", help="the stop_after values to try")
     parser.add_argument("--workers", type=int, default=None, help="threads of the batch engine (default: all)")
     args = parser.parse_args(argv)
+    min_deltas, afters = numbers(args.min_delta, float, "--min-delta"), numbers(args.after, int, "--after")
     if bool(args.runs) == bool(args.curves):
         raise RunError("give run folders or --curves, one of the two")
     if args.curves:
@@ -115,7 +112,7 @@ def main(argv: list[str] | None = None) -> int:
         curves = [measure_run(run, args.workers) for run in args.runs]
         if args.out:
             write_text_atomic(args.out, json.dumps(curves) + "\n")
-    print("\n".join(grid(curves, args.min_delta, args.after)))
+    print("\n".join(grid(curves, min_deltas, afters)))
     return 0
 
 

@@ -2,7 +2,8 @@
 # of 100 nodes, 200 generations) with early stopping: the run ends once each generation's best,
 # measured on the same 200 validation starts, has not risen by more than 0.01 for 30
 # generations (gp.stop_after, gp.stop_min_delta; docs/world.md#search-options). Chosen on
-# tuning seeds 9-12 (docs/results/search.md#three-dogs-early-stopping).
+# tuning seeds 9-12; not shipped: it stopped seed 2 at 0.914
+# (docs/results/search.md#three-dogs-early-stopping).
 # changes: gp.stop_after, gp.stop_min_delta
 extends: three_dogs_generations_200.yaml
 name: three_dogs_stop
