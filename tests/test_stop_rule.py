@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 from helpers import make_scenario
 
+from evolution import evolve
 from evolution.studies.sweeps import run_sweep
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -55,12 +56,12 @@ def test_the_rule_tried_on_a_finished_run_stops_where_a_run_with_it_stops(tmp_pa
     curve = tool.measure_run(tmp_path / "plain" / "seed-3")
     assert len(curve["curve"]) == len(curve["cpu"]) == 14 and curve["seed"] == 3
     stopping = plain.with_overrides(**{"gp.stop_after": 4, "gp.stop_min_delta": 0.01})
-    run_sweep(stopping, [3], tmp_path / "stopping")
-    summary = json.loads((tmp_path / "stopping" / "seed-3" / "summary.json").read_text())
-    stopped = summary["validation_curve"]
-    assert stopped["stopped_early"] and curve["curve"][: summary["generations"]] == stopped["values"]
+    summary = evolve(stopping, tmp_path / "stopping").summary
+    stopped = summary.validation_curve
+    assert stopped is not None and stopped.stopped_early
+    assert curve["curve"][: summary.generations] == stopped.values
     [line] = tool.grid([curve], [0.01], [4])
-    assert f"seed 3: after {summary['generations'] - 1}, {stopped['best']:.3f}" in line
+    assert f"seed 3: after {summary.generations - 1}, {stopped.best:.3f}" in line
     out = tmp_path / "curves.json"
     result = run(tmp_path / "plain" / "seed-3", "--out", out, "--min-delta", "0.01", "--after", "4")
     assert result.returncode == 0, result.stderr
