@@ -249,10 +249,13 @@ def reanalyse(run: str | Path, workers: int | None = None) -> dict[str, Any]:
     scenario = read_scenario(run)
     state = load_checkpoint(run)
     summary_file = run / SUMMARY
+    unfinished = RunError(f"{run}: the run there is not finished (no {SUMMARY}); resume it first")
+    if not summary_file.is_file():
+        raise unfinished
     with ExitStack() as cleanup:
         finished = _Run(run, scenario, _scenario_backend(scenario, workers, cleanup), state, quiet=True)
-        if not summary_file.is_file() or not finished.evolution.finished(state):
-            raise RunError(f"{run}: the run there is not finished (no {SUMMARY}); resume it first")
+        if not finished.evolution.finished(state):  # extended since its summary was written
+            raise unfinished
         summary = json.loads(summary_file.read_text(encoding="utf-8"))
         chosen = finished.evolution.best_of_run(state)
         simplified, verified = finished._simplified(chosen.best)
