@@ -4,22 +4,24 @@ keeps runs deterministic whatever the number of threads, and resumable exactly."
 
 from __future__ import annotations
 
+import json
 import random
 from pathlib import Path
 
 import numpy as np
 import pytest
 from deap import tools
-from helpers import SCENARIOS, make_scenario, trace
+from helpers import SCENARIOS, make_scenario, trace, untimed
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from evolution import Evolution, LocalBackend, evolve
-from evolution.gp.fitness import captured_fractions, generation_fractions
+from evolution.gp.algorithm import last_rise, stop_generation
+from evolution.gp.fitness import DaskBackend, captured_fractions, generation_fractions
 from evolution.gp.operators import breed, full_tree, initial_population, mutate_constant
 from evolution.gp.primitives import Individual, constant_node, language, tree_from_text
 from evolution.gp.selection import EpsilonLexicase, double_tournament, lexicographic_tournament
-from evolution.gp.streams import race_stream
+from evolution.gp.streams import STOP_STREAM, race_stream
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import GP, ScenarioError
@@ -46,7 +48,7 @@ SEARCH = {
     },
 }
 # The options against bloat and luck: lexicographic tournaments, a size limit, the run's
-# readable dog, racing, restarts.
+# readable dog, racing, restarts, early stopping.
 READABLE = SEARCH | {
     "gp": SEARCH["gp"]
     | {
@@ -56,6 +58,8 @@ READABLE = SEARCH | {
         "race": 4,
         "race_episodes": 6,
         "restart_after": 1,
+        "stop_after": 3,
+        "stop_episodes": 10,
     }
 }
 
@@ -166,6 +170,68 @@ def test_a_stalled_population_starts_again_and_the_hall_of_fame_keeps_its_best()
     assert state.restarts, "a population of 24 stalls within 6 generations at restart_after 1"
     never = Evolution(scenario.with_overrides(**{"gp.restart_after": 0}), LocalBackend(scenario)).run()
     assert never.restarts == ()
+
+
+@pytest.mark.parametrize("min_delta", [0.0, 0.01])
+def test_a_stalled_validation_curve_stops_the_run_where_the_rule_says(min_delta: float) -> None:
+    scenario = make_scenario(**SEARCH).with_overrides(
+        **{
+            "seed": 3,
+            "simulation.steps": 400,
+            "gp.population": 40,
+            "gp.islands": 1,
+            "gp.generations": 40,
+            "gp.stop_after": 6,
+            "gp.stop_episodes": 12,
+            "gp.stop_min_delta": min_delta,
+        }
+    )
+    evolution = Evolution(scenario, LocalBackend(scenario))
+    bests: list[str] = []
+    state = evolution.run(on_generation=[lambda current: bests.append(str(current.best))])
+    programs = [program_from_text(text, scenario) for text in bests]
+    # Each generation's best on the same 12 starts of the stop stream, measured here at once.
+    expected = captured_fractions(evolution.backend, scenario, programs, 12, scenario.seed, STOP_STREAM, shared=True)
+    assert state.curve == tuple(expected.mean(axis=1)) and len(set(state.curve)) > 3, "a curve that moves"
+    assert stop_generation(state.curve, 6, min_delta) == state.generation < 39
+    top = int(np.argmax(state.curve))  # the first generation at the highest point
+    assert str(state.curve_leader) == bests[top]
+    assert str(state.curve_leader) in [str(individual) for individual in evolution.candidates(state)]
+    # Stopping changes nothing before it: the run is as long a run that never stops.
+    never = scenario.with_overrides(**{"gp.stop_after": 0, "gp.generations": state.generation + 1})
+    whole = Evolution(never, LocalBackend(scenario)).run()
+    assert untimed(state.logbook) == untimed(whole.logbook)
+    assert whole.curve == () and whole.curve_leader is None
+
+
+def test_the_stop_rule_is_kerass_early_stopping_by_hand() -> None:
+    curve = (0.1, 0.2, 0.205, 0.215, 0.3, 0.3, 0.3)
+    assert [last_rise(curve[: g + 1], 0.0) for g in range(7)] == [0, 1, 2, 3, 4, 4, 4]
+    assert [last_rise(curve[: g + 1], 0.01) for g in range(7)] == [0, 1, 1, 3, 4, 4, 4]  # 0.205 is no rise
+    assert stop_generation(curve, 2, 0.0) == 6 and stop_generation(curve, 2, 0.01) == 6
+    assert stop_generation(curve[:4], 2, 0.0) is None and stop_generation(curve[:4], 2, 0.06) == 3
+    assert stop_generation((0.5, 0.5, 0.5), 1, 0.0) == 1  # equal is no rise
+
+
+def test_a_run_that_stopped_early_says_so(tmp_path: Path) -> None:
+    scenario = make_scenario(**SEARCH).with_overrides(
+        **{"gp.stop_after": 2, "gp.stop_episodes": 8, "gp.generations": 40}
+    )
+    result = evolve(scenario, tmp_path / "run")
+    curve = result.summary.validation_curve
+    assert curve is not None and curve.stopped_early and curve.episodes == 8
+    assert result.summary.generations == len(curve.values) == len(result.logbook) < 40
+    assert len(curve.values) - 1 - curve.last_rise == 2 and curve.best == max(curve.values)
+    assert curve.values.index(curve.best) == curve.best_generation
+    stored = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert stored["validation_curve"]["values"] == curve.values
+    again = evolve(scenario, tmp_path / "run", resume=True)  # a stopped run is finished: resuming re-finishes it
+    assert again.summary.generations == result.summary.generations and again.best_text == result.best_text
+
+
+def test_coevolution_refuses_early_stopping() -> None:
+    with pytest.raises(ScenarioError, match=r"gp\.stop_after: coevolution has no validation curve"):
+        make_scenario(coevolution={"mode": "both"}, gp={"stop_after": 5})
 
 
 # --- selection ---
@@ -304,6 +370,19 @@ def test_every_option_is_deterministic_whatever_the_threads(options: dict) -> No
     every = Evolution(scenario, LocalBackend(scenario)).run()
     assert trace(one) == trace(every)
     assert any(row["evaluations"] < scenario.gp.population for row in one.logbook)  # the cache hits
+
+
+@pytest.mark.slow
+def test_every_option_gives_the_local_run_on_dask() -> None:
+    from dask.distributed import Client, LocalCluster
+
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None)
+    with cluster, Client(cluster) as client:
+        for options in (SEARCH, READABLE):
+            scenario = make_scenario(**options)
+            local = Evolution(scenario, LocalBackend(scenario)).run()
+            remote = Evolution(scenario, DaskBackend(scenario, client)).run()
+            assert trace(remote) == trace(local) and remote.curve == local.curve
 
 
 @pytest.mark.parametrize("options", [SEARCH, READABLE], ids=["lexicase", "readable"])
