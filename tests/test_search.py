@@ -197,7 +197,7 @@ def test_a_stalled_validation_curve_stops_the_run_where_the_rule_says(min_delta:
     top = int(np.argmax(state.curve))  # the first generation at the highest point
     assert str(state.curve_leader) == bests[top]
     assert str(state.curve_leader) in [str(individual) for individual in evolution.candidates(state)]
-    # Stopping changes nothing before it: the run is as long a run that never stops.
+    # Stopping changes nothing before it: the run equals a run of its length that never stops.
     never = scenario.with_overrides(**{"gp.stop_after": 0, "gp.generations": state.generation + 1})
     whole = Evolution(never, LocalBackend(scenario)).run()
     assert untimed(state.logbook) == untimed(whole.logbook)
