@@ -229,9 +229,18 @@ def test_a_run_that_stopped_early_says_so(tmp_path: Path) -> None:
     assert again.summary.generations == result.summary.generations and again.best_text == result.best_text
 
 
-def test_coevolution_refuses_early_stopping() -> None:
-    with pytest.raises(ScenarioError, match=r"gp\.stop_after: coevolution has no validation curve"):
-        make_scenario(coevolution={"mode": "both"}, gp={"stop_after": 5})
+@pytest.mark.parametrize(
+    ("setting", "message"),
+    [
+        ({"stop_after": 5}, r"gp\.stop_after: coevolution has no validation curve"),
+        ({"race": 4}, r"gp\.race: coevolution does not race its fittest on more episodes: give 0"),
+        ({"restart_after": 40}, r"gp\.restart_after: coevolution does not restart a stalled population: give 0"),
+        ({"readable": True}, r"gp\.readable: coevolution does not choose a readable dog: give false"),
+    ],
+)
+def test_coevolution_refuses_the_one_sided_options(setting: dict, message: str) -> None:
+    with pytest.raises(ScenarioError, match=message):
+        make_scenario(coevolution={"mode": "both"}, gp=setting)
 
 
 # --- selection ---

@@ -225,6 +225,14 @@ def _smallest_full_tree(functions: list[str], depth: int) -> int:
     return 1 + 2 * subtree
 
 
+# What the one-sided search does with these gp settings and coevolution does not (coevolve.py).
+_ONE_SIDED = {
+    "race": "race its fittest on more episodes",
+    "restart_after": "restart a stalled population",
+    "readable": "choose a readable dog",
+}
+
+
 class GP(_Strict):
     """The genetic program (docs/world.md#genetic-program)."""
 
@@ -425,6 +433,11 @@ class Scenario(_Strict):
                 raise _KeyedValueError(
                     "gp.stop_after", "coevolution has no validation curve (its opponents change): give 0"
                 )
+            for key, value, default in (("race", self.gp.race, 0), ("restart_after", self.gp.restart_after, 0)):
+                if value != default:
+                    raise _KeyedValueError(f"gp.{key}", f"coevolution does not {_ONE_SIDED[key]}: give {default}")
+            if self.gp.readable:
+                raise _KeyedValueError("gp.readable", f"coevolution does not {_ONE_SIDED['readable']}: give false")
             for key in ("sheep_opponents", "dog_opponents"):
                 most = min(self.gp.population, self.episodes)
                 if getattr(self.coevolution, key) > most:
