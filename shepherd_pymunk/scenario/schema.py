@@ -433,11 +433,11 @@ class Scenario(_Strict):
                 raise _KeyedValueError(
                     "gp.stop_after", "coevolution has no validation curve (its opponents change): give 0"
                 )
-            for key, value, default in (("race", self.gp.race, 0), ("restart_after", self.gp.restart_after, 0)):
-                if value != default:
-                    raise _KeyedValueError(f"gp.{key}", f"coevolution does not {_ONE_SIDED[key]}: give {default}")
-            if self.gp.readable:
-                raise _KeyedValueError("gp.readable", f"coevolution does not {_ONE_SIDED['readable']}: give false")
+            for key, what in _ONE_SIDED.items():
+                default = GP.model_fields[key].default
+                if getattr(self.gp, key) != default:
+                    shown = str(default).lower()  # as YAML writes it: 0, false
+                    raise _KeyedValueError(f"gp.{key}", f"coevolution does not {what}: give {shown}")
             for key in ("sheep_opponents", "dog_opponents"):
                 most = min(self.gp.population, self.episodes)
                 if getattr(self.coevolution, key) > most:
