@@ -203,7 +203,8 @@ def test_the_run_directory(tmp_path: Path, capsys: pytest.CaptureFixture[str], r
     assert summary["seed"] == 7 and summary["best_fitness"]["episodes"] == 50
     assert summary["versions"] == versions() and set(summary["versions"]) == {"python", *PACKAGES}
     simplified = (run / "best_simplified.txt").read_text().strip()
-    assert summary["best_simplified_program"] == simplified and summary["best_simplified_verified"] == 1000
+    # checked on as many episodes as the final measure's 50 (at most 1,000)
+    assert summary["best_simplified_program"] == simplified and summary["best_simplified_verified"] == 50
     assert summary["best_simplified_size"] == len(program_from_text(simplified, loaded_scenario(run)))
     assert summary["best_simplified_size"] <= summary["best_size"]
     assert summary["best_program"] == (run / "best.txt").read_text().strip() == reference_best

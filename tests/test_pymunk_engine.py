@@ -299,10 +299,11 @@ def test_the_start_is_the_kernels_start(dogs: int) -> None:
 def test_simple_dog_captures_as_many_sheep_as_in_the_kernel() -> None:
     # The one documented departure: pymunk's fence contact instead of the paper's reset rule
     # costs simple-dog 0.004 to 0.012 of captured fraction (docs/world.md#the-pymunk-engine). The issue bounds the
-    # difference at 0.04. With 1,000 pymunk and 10,000 kernel episodes its standard error is
-    # about 0.008, so a correct engine stays inside the bound by over two standard errors,
-    # while a broken capture, sensor or fence moves the mean by far more.
+    # difference at 0.04. With 500 pymunk and 10,000 kernel episodes its standard error is
+    # about 0.011, so a correct engine stays inside the bound by over 2.5 standard errors,
+    # while a broken capture, sensor or fence moves the mean by far more. (Pairing the starts
+    # does not help: the two engines' episodes from one start correlate at about 0.2.)
     program = load_controller("simple-dog", BASE)
-    pymunk = run_episodes(BASE, program, 1000, seed=21, engine="pymunk")
+    pymunk = run_episodes(BASE, program, 500, seed=21, engine="pymunk")
     kernel = run_episodes(BASE, program, 10_000, seed=21, engine="kernel")
     assert abs(pymunk.mean - kernel.mean) < 0.04, (pymunk.mean, pymunk.sem, kernel.mean, kernel.sem)

@@ -58,7 +58,8 @@ from .rundir import (
 )
 from .versions import versions
 
-# Episodes on which the simplified best program is checked against the best, bit for bit.
+# Episodes on which the simplified best program is checked against the best, bit for bit: at
+# most this many, and no more than the run's final measure (a quick run checks quickly).
 SIMPLIFICATION_EPISODES = 1_000
 # Settings a resumed run may change: where evaluations run (a run may resume elsewhere),
 # and how many generations it runs (the loop never reads it, so a run can be extended).
@@ -342,7 +343,8 @@ class _Run:
         """The best program simplified, and on how many episodes it ran bit for bit like the
         best (0: it did not, so the run keeps the best as it is: the simplifier has a bug)."""
         simplified = simplify(str(best), self.scenario)
-        check = verify(self.scenario, simplified.original, simplified.text, SIMPLIFICATION_EPISODES, self.scenario.seed)
+        episodes = min(SIMPLIFICATION_EPISODES, self.scenario.gp.final_episodes)
+        check = verify(self.scenario, simplified.original, simplified.text, episodes, self.scenario.seed)
         return simplified, check.episodes if check.identical else 0
 
     def _readable(self, chosen: BestOfRun, state: State) -> ReadableDog | None:

@@ -54,7 +54,7 @@ class Sizes:
 
 
 FULL = Sizes(episodes=10_000, one_dog=(250, 220), three_dogs=(250, 100), split_generations=10, validation_episodes=None)
-QUICK = Sizes(episodes=300, one_dog=(30, 5), three_dogs=(20, 3), split_generations=2, validation_episodes=50)
+QUICK = Sizes(episodes=100, one_dog=(30, 5), three_dogs=(20, 3), split_generations=2, validation_episodes=50)
 
 
 class Results:
