@@ -333,7 +333,7 @@ def test_evolved_programs_shrink(name: str) -> None:
 @pytest.mark.slow
 @pytest.mark.parametrize("name", NAMES)
 def test_evolved_programs_verify_on_two_thousand_episodes(name: str, compiled: None) -> None:
-    # explain checks on 10,000 by default; the random trees above cover the breadth of inputs.
+    # explain checks on 10,000 by default; the random-tree tests cover the breadth of inputs.
     scenario, text = reproduction(name)
     check = verify(scenario, text, simplify(text, scenario).text, episodes=2_000, seed=1)
     assert check.identical and check.episodes == 2_000, check.describe()
