@@ -126,7 +126,7 @@ def test_breed_fills_the_generation_with_valid_offspring(seed: int, p_mutation: 
     rng = random.Random(seed)
     population = initial_population(LANG, SETTINGS, rng)
     for index, tree in enumerate(population):
-        tree.fitness.values = (index / len(population),)
+        tree.fitness.values = (index / len(population), 0.0)
     settings_ = SETTINGS.model_copy(update={"p_mutation": p_mutation})
     offspring, report = breed(population, 19, LANG, settings_, rng)
     assert len(offspring) == 19
@@ -144,7 +144,7 @@ def test_tournament_picks_the_fittest_of_uniform_draws(seed: int, size: int) -> 
     rng = random.Random(seed)
     population = [full_tree(LANG, rng, 1) for _ in range(8)]
     for tree in population:
-        tree.fitness.values = (rng.choice([0.0, 0.5, 1.0]),)
+        tree.fitness.values = (rng.choice([0.0, 0.5, 1.0]), 0.0)
     replay = random.Random()
     replay.setstate(rng.getstate())
     drawn = [replay.choice(population) for _ in range(size)]
@@ -160,7 +160,7 @@ def test_a_size_limit_holds_from_the_first_generation_on(seed: int, max_size: in
     population = initial_population(LANG, limited, rng)
     assert all(len(tree) <= max_size and well_formed(tree, SETTINGS.max_depth) for tree in population)
     for index, tree in enumerate(population):
-        tree.fitness.values = (index / len(population),)
+        tree.fitness.values = (index / len(population), 0.0)
     offspring, report = breed(population, 19, LANG, limited, rng)
     assert len(offspring) == 19 and all(len(child) <= max_size for child in offspring)
     assert report.mutations + 2 * report.crossovers - report.discarded >= 19

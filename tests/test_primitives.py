@@ -139,7 +139,7 @@ def test_constants_print_in_a_form_the_parser_reads() -> None:
 def test_individuals_unpickle_in_another_process(tmp_path: Path) -> None:
     lang = language(ONE_DOG)
     tree = tree_from_text("pair(qif(dog_x, 25.0, neg(nfs_x), 0.75), div(nfs_y, dog_y))", lang)
-    tree.fitness.values = (0.625,)
+    tree.fitness.values = (0.625, 0.0)
     path = tmp_path / "individuals.pkl"
     path.write_bytes(pickle.dumps([tree, Individual(tree)]))
     script = (

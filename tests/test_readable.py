@@ -25,7 +25,7 @@ SMALL = "pair(nfs_x, nfs_y)"
 
 def individual(text: str, fitness: float) -> Individual:
     tree = tree_from_text(text, language(SHORT))
-    tree.fitness.values = (fitness,)
+    tree.fitness.values = (fitness, 0.0)
     return tree
 
 
@@ -49,10 +49,10 @@ def test_the_archive_holds_copies_that_later_generations_cannot_change() -> None
     population = [individual("pair(nfs_x, nfs_y)", 0.4)]
     archive = SizeArchive()
     archive.update(population)
-    population[0].fitness.values = (0.9,)
+    population[0].fitness.values = (0.9, 0.0)
     population[0][-1] = population[0][-2]  # both leaves: a variation in place
     kept = archive.front()[0]
-    assert kept.fitness.values == (0.4,) and str(kept) == SMALL != str(population[0])
+    assert kept.fitness.values == (0.4, 0.0) and str(kept) == SMALL != str(population[0])
 
 
 def fractions(*rows: list[float]) -> np.ndarray:

@@ -17,12 +17,20 @@ from hypothesis import strategies as st
 
 from evolution import Evolution, LocalBackend, evolve
 from evolution.gp.algorithm import last_rise, stop_generation
-from evolution.gp.fitness import DaskBackend, captured_fractions, generation_fractions
+from evolution.gp.fitness import (
+    DaskBackend,
+    captured_counts,
+    captured_fractions,
+    generation_fractions,
+    generation_frames,
+    pen_time,
+)
 from evolution.gp.operators import breed, full_tree, initial_population, mutate_constant
-from evolution.gp.primitives import Individual, constant_node, language, tree_from_text
-from evolution.gp.selection import EpsilonLexicase, double_tournament, lexicographic_tournament
+from evolution.gp.primitives import Individual, constant_node, encode, language, tree_from_text
+from evolution.gp.selection import EpsilonLexicase, double_tournament, lexicographic_tournament, tournament
 from evolution.gp.streams import STOP_STREAM, race_stream
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
+from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import GP, ScenarioError
 
@@ -48,11 +56,12 @@ SEARCH = {
     },
 }
 # The options against bloat and luck: lexicographic tournaments, a size limit, the run's
-# readable dog, racing, restarts, early stopping.
+# readable dog, racing, restarts, early stopping, the tie-break on pen time.
 READABLE = SEARCH | {
     "gp": SEARCH["gp"]
     | {
         "selection": "lexicographic",
+        "tie_break": "pen_time",
         "max_size": 40,
         "readable": True,
         "race": 4,
@@ -128,6 +137,58 @@ def test_identical_programs_are_evaluated_once() -> None:
     assert state.logbook[-1]["evaluations"] == len(distinct) < len(state.population)
     assert state.population[5].fitness.values == state.population[0].fitness.values
     np.testing.assert_array_equal(state.population[5].cases, state.population[0].cases)
+
+
+# --- the tie-break on pen time ---
+
+
+def test_pen_time_counts_each_penned_sheep_from_its_frame_to_the_end() -> None:
+    frames = np.array([[1, -1], [500, 3], [-1, -1]])  # 3 episodes of 2 sheep, 500 steps
+    np.testing.assert_allclose(pen_time(frames, 500), [500 / 1000, (1 + 498) / 1000, 0.0])
+
+
+def test_the_capture_frames_give_each_engines_captured_count() -> None:
+    scenario = make_scenario(simulation={"steps": 300})
+    dog = load_controller("simple-dog", scenario)
+    for engine, episodes in (("kernel", 200), ("pymunk", 3)):
+        result = run_episodes(scenario, dog, episodes, seed=4, engine=engine)
+        assert result.captured.sum() > 0, engine
+        np.testing.assert_array_equal(captured_counts(result.captured_at), result.captured)
+
+
+def test_the_tie_break_is_each_programs_mean_pen_time_and_leaves_the_fraction_alone() -> None:
+    plain = make_scenario(**SEARCH)
+    timed = plain.with_overrides(**{"gp.tie_break": "pen_time"})
+    untied = Evolution(plain, LocalBackend(plain)).start()
+    tied = Evolution(timed, LocalBackend(timed)).start()
+    programs = [encode(individual, language(timed)) for individual in tied.population]
+    frames = generation_frames(LocalBackend(timed), timed, programs, timed.seed, 0)
+    expected = pen_time(frames, timed.simulation.steps).mean(axis=1)
+    assert len(set(expected)) > 2  # the population's dogs differ in pen time
+    assert [i.fitness.values[0] for i in tied.population] == [i.fitness.values[0] for i in untied.population]
+    assert [i.fitness.values[1] for i in tied.population] == expected.tolist()
+    assert all(individual.fitness.values[1] == 0.0 for individual in untied.population)
+
+
+def test_of_two_dogs_that_pen_as_many_sheep_the_sooner_wins_everywhere_fitnesses_compare() -> None:
+    lang = language(make_scenario())
+    small, large = tree_from_text("pair(dog_x, nfs_y)", lang), tree_from_text("pair(add(dog_x, 3.5), nfs_y)", lang)
+    small.fitness.values, large.fitness.values = (0.5, 0.2), (0.5, 0.3)
+    population = [small, large]
+    rng = random.Random(0)
+    assert tournament(population, 12, rng) is large  # drawing only `small` 12 times: 1 in 4096
+    assert lexicographic_tournament(population, 12, rng) is large  # pen time before size
+    assert tools.selBest(population, 1)[0] is large
+    hall = tools.HallOfFame(1)
+    hall.update(population)
+    assert str(hall[0]) == str(large)
+    large.fitness.values = (0.5, 0.2)  # no tie-break left: the smaller wins the lexicographic one
+    assert lexicographic_tournament(population, 12, rng) is small
+
+
+def test_the_tie_break_is_checked() -> None:
+    with pytest.raises(ScenarioError, match=r"gp\.tie_break"):
+        make_scenario(gp={"tie_break": "fastest"})
 
 
 # --- racing ---
@@ -236,6 +297,7 @@ def test_a_run_that_stopped_early_says_so(tmp_path: Path) -> None:
         ({"race": 4}, r"gp\.race: coevolution does not race its fittest on more episodes: give 0"),
         ({"restart_after": 40}, r"gp\.restart_after: coevolution does not restart a stalled population: give 0"),
         ({"readable": True}, r"gp\.readable: coevolution does not choose a readable dog: give false"),
+        ({"tie_break": "pen_time"}, r"gp\.tie_break: coevolution does not break ties in fitness: give none"),
     ],
 )
 def test_coevolution_refuses_the_one_sided_options(setting: dict, message: str) -> None:
@@ -252,7 +314,7 @@ def population_with_cases(cases: list[list[float]]) -> list[Individual]:
     for row in cases:
         individual = full_tree(lang, random.Random(len(population)), 1)
         individual.cases = np.array(row)
-        individual.fitness.values = (float(np.mean(row)),)
+        individual.fitness.values = (float(np.mean(row)), 0.0)
         population.append(individual)
     return population
 
@@ -281,7 +343,7 @@ def test_double_tournament_prefers_the_smaller_winner(seed: int) -> None:
     lang = language(make_scenario())
     small, large = full_tree(lang, random.Random(1), 1), full_tree(lang, random.Random(2), 3)
     for individual in (small, large):
-        individual.fitness.values = (0.5,)
+        individual.fitness.values = (0.5, 0.0)
     rng, replay = random.Random(seed), random.Random(seed)
     for _ in range(20):
         # Equal fitness: each fitness tournament returns its first draw. With parsimony_size
@@ -298,7 +360,7 @@ def test_lexicographic_tournament_breaks_fitness_ties_by_size(seed: int, fitness
     lang = language(make_scenario())
     population = [full_tree(lang, random.Random(i), 1 + i % 2) for i in range(4)]  # sizes 3, 7, 3, 7
     for individual, value in zip(population, fitness):
-        individual.fitness.values = (value,)
+        individual.fitness.values = (value, 0.0)
     rng, replay = random.Random(seed), random.Random(seed)
     for _ in range(20):
         drawn = [replay.choice(population) for _ in range(3)]
@@ -326,7 +388,7 @@ def test_breeding_counts_constant_mutations() -> None:
     lang = language(scenario)
     population = [full_tree(lang, random.Random(i), 2) for i in range(6)]
     for individual in population:
-        individual.fitness.values = (0.1,)
+        individual.fitness.values = (0.1, 0.0)
     offspring, report = breed(population, 6, lang, scenario.gp, random.Random(0))
     assert (report.constant_mutations, report.mutations, report.crossovers) == (6, 0, 0)
     sizes = {len(parent) for parent in population}

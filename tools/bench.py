@@ -127,11 +127,11 @@ class _TimedBackend:
         self.backend = LocalBackend(scenario)
         self.seconds = 0.0
 
-    def captured(self, programs: Sequence[Program], episode_program: np.ndarray, seeds: np.ndarray) -> np.ndarray:
-        """LocalBackend.captured, timed."""
+    def capture_frames(self, programs: Sequence[Program], episode_program: np.ndarray, seeds: np.ndarray) -> np.ndarray:
+        """LocalBackend.capture_frames, timed."""
         started = time.perf_counter()
         try:
-            return self.backend.captured(programs, episode_program, seeds)
+            return self.backend.capture_frames(programs, episode_program, seeds)
         finally:
             self.seconds += time.perf_counter() - started
 

@@ -196,6 +196,9 @@ DESCRIPTIONS = {
     "(world:search-options); 0: never",
     "gp.stop_episodes": "early stopping: the validation starts each generation's best is measured on",
     "gp.stop_min_delta": "early stopping: a rise of the curve is a value above the last rise's by more than this",
+    "gp.tie_break": "what decides between equal captured fractions: `none` (the paper) or `pen_time`, the "
+    "share of the sheep-steps spent in the pen, so that the dog that pens as many sheep sooner wins "
+    "(world:search-options)",
     "gp.max_size": "a size limit beside max_depth: mutants and crossover children with more nodes are "
     "discarded, initial trees with more drawn again (world:search-options)",
     "gp.readable": "also choose the readable dog, readable.txt: the smallest program within one standard "

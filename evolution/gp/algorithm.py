@@ -22,7 +22,15 @@ from deap import tools
 from shepherd_pymunk.controllers.program import Program
 from shepherd_pymunk.scenario.schema import Scenario
 
-from .fitness import Backend, captured_fractions, generation_fractions, stop_curve_fitness, validation_fractions
+from .fitness import (
+    Backend,
+    captured_fractions,
+    fractions_of,
+    generation_frames,
+    pen_time,
+    stop_curve_fitness,
+    validation_fractions,
+)
 from .operators import Breeding, breed, initial_population
 from .primitives import Individual, Language, encode, language
 from .readable import SizeArchive
@@ -311,27 +319,33 @@ class Evolution:
     def _evaluate(self, state: State, started: float) -> None:
         """Evaluate the generation on its episodes. With shared episodes, every distinct
         program runs once (identical programs would score identically) and each individual
-        keeps its per-episode fractions as `cases` for lexicase."""
+        keeps its per-episode fractions as `cases` for lexicase. Each fitness is the mean
+        captured fraction and, with `gp.tie_break: pen_time`, the mean pen time (else 0)."""
         programs = [encode(individual, self.language) for individual in state.population]
         if self.settings.shared_episodes:
             distinct = {program.text: index for index, program in reversed(list(enumerate(programs)))}
             order = sorted(distinct.values())
-            fractions = generation_fractions(
+            frames = generation_frames(
                 self.backend, self.scenario, [programs[i] for i in order], self.scenario.seed, state.generation
             )
             row_of = {programs[i].text: row for row, i in enumerate(order)}
-            cases = fractions[[row_of[program.text] for program in programs]]
+            frames = frames[[row_of[program.text] for program in programs]]
             evaluations = len(order)
         else:
-            cases = generation_fractions(self.backend, self.scenario, programs, self.scenario.seed, state.generation)
+            frames = generation_frames(self.backend, self.scenario, programs, self.scenario.seed, state.generation)
             evaluations = len(programs)
+        cases = fractions_of(self.scenario, frames)
         fitness = cases.mean(axis=1)
         if self.settings.race:
             fitness = self._raced(programs, fitness, state.generation)
+        if self.settings.tie_break == "pen_time":
+            tie_break = pen_time(frames, self.scenario.simulation.steps).mean(axis=1)
+        else:
+            tie_break = np.zeros(len(programs))
         if fitness.max() > state.lineage_best:
             state.lineage_best, state.lineage_gain = float(fitness.max()), state.generation
-        for individual, value, row in zip(state.population, fitness, cases):
-            individual.fitness.values = (float(value),)
+        for individual, value, second, row in zip(state.population, fitness, tie_break, cases):
+            individual.fitness.values = (float(value), float(second))
             if self.settings.shared_episodes:
                 individual.cases = row
         state.hall_of_fame.update(state.population)

@@ -36,7 +36,7 @@ from shepherd_pymunk.scenario.schema import Scenario
 from shepherd_pymunk.world.rng import episode_seeds
 
 from .algorithm import generations
-from .fitness import Backend
+from .fitness import Backend, fractions_of
 from .operators import Breeding, breed, initial_population
 from .primitives import Individual, Language, encode, language, tree_from_text
 from .streams import generation_stream
@@ -93,8 +93,8 @@ def pairing_fractions(
     plan = np.array(pairs, dtype=np.int64).reshape(-1, 2)
     episode_dog = np.repeat(plan[:, 0], n)
     episode_sheep = np.repeat(plan[:, 1], n)
-    captured = backend.captured(list(dogs), episode_dog, np.tile(seeds, len(plan)), list(sheep), episode_sheep)
-    return (captured / scenario.sheep.count).reshape(len(plan), n)
+    frames = backend.capture_frames(list(dogs), episode_dog, np.tile(seeds, len(plan)), list(sheep), episode_sheep)
+    return fractions_of(scenario, frames).reshape(len(plan), n)
 
 
 def distinct(programs: Iterable[Program]) -> tuple[list[Program], np.ndarray]:
@@ -215,8 +215,8 @@ class Coevolution:
         episode_dog = np.concatenate([dog_side[0], n_dogs + sheep_side[1]])
         episode_sheep = np.concatenate([n_sheep + dog_side[1], sheep_side[0]])
         starts = np.concatenate([dog_side[2], sheep_side[2]])
-        captured = self.backend.captured(dogs, episode_dog, starts, flock, episode_sheep)
-        fractions = captured / self.scenario.sheep.count
+        frames = self.backend.capture_frames(dogs, episode_dog, starts, flock, episode_sheep)
+        fractions = fractions_of(self.scenario, frames)
         dog_fitness = (
             fractions[: len(dog_side[0])].reshape(n_dogs, -1).mean(axis=1)[dog_rows] if n_dogs else np.empty(0)
         )
@@ -224,7 +224,7 @@ class Coevolution:
         row: dict[str, float] = {"generation": state.generation}
         for side, population, fitness in (("dog", state.dogs, dog_fitness), ("sheep", state.sheep, sheep_fitness)):
             for individual, value in zip(population, fitness):
-                individual.fitness.values = (float(value),)
+                individual.fitness.values = (float(value), 0.0)  # no tie-break here (schema)
             if population:
                 state.champions[side].append(str(tools.selBest(population, 1)[0]))
                 sizes = [len(individual) for individual in population]

@@ -1,5 +1,8 @@
 """Programs to fitnesses: many episodes in one engine call, on this machine or on Dask.
 
+A backend returns the frame at which each sheep of each episode entered the pen; the captured
+fraction (the paper's fitness) and the pen time (`gp.tie_break`) both come from those frames.
+
 A measurement runs every program on `episodes` fresh starts. Episode e of a measurement
 runs program e mod n (programs interleaved, so that the engine's threads share big and
 small programs evenly) from the e-th seed of `episode_seeds(seed, n * episodes, stream)`;
@@ -29,9 +32,10 @@ from .streams import FINAL_STREAM, STOP_STREAM, VALIDATION_STREAM, generation_st
 
 
 class Backend(Protocol):
-    """Runs episodes: `captured(programs, episode_program, seeds)` -> sheep captured per episode."""
+    """Runs episodes: `capture_frames(programs, episode_program, seeds)` -> the frame at which
+    each sheep of each episode entered the pen (-1: never), int64 (episodes, sheep)."""
 
-    def captured(
+    def capture_frames(
         self,
         programs: Sequence[Controller],
         episode_program: np.ndarray,
@@ -40,11 +44,11 @@ class Backend(Protocol):
         episode_sheep: np.ndarray | None = None,
     ) -> np.ndarray:
         """Episode e runs `programs[episode_program[e]]` from `seeds[e]`, against the sheep
-        controller `sheep[episode_sheep[e]]` (default: the paper's sheep); its captured count."""
+        controller `sheep[episode_sheep[e]]` (default: the paper's sheep); its capture frames."""
         ...
 
 
-def _captured(
+def _capture_frames(
     scenario: Scenario,
     programs: Sequence[Controller],
     episode_program: np.ndarray,
@@ -52,7 +56,7 @@ def _captured(
     sheep: Sequence[Controller] | None = None,
     episode_sheep: np.ndarray | None = None,
 ) -> np.ndarray:
-    return simulate(scenario, programs, episode_program, seeds, sheep=sheep, episode_sheep=episode_sheep).captured
+    return simulate(scenario, programs, episode_program, seeds, sheep=sheep, episode_sheep=episode_sheep).captured_at
 
 
 class LocalBackend:
@@ -62,7 +66,7 @@ class LocalBackend:
         self.scenario = scenario
         self.threads = threads
 
-    def captured(
+    def capture_frames(
         self,
         programs: Sequence[Controller],
         episode_program: np.ndarray,
@@ -73,7 +77,7 @@ class LocalBackend:
         """See Backend."""
         if self.threads is not None:
             numba.set_num_threads(self.threads)  # per calling thread, so set it where the engine runs
-        return _captured(self.scenario, programs, episode_program, seeds, sheep, episode_sheep)
+        return _capture_frames(self.scenario, programs, episode_program, seeds, sheep, episode_sheep)
 
 
 class DaskBackend:
@@ -86,7 +90,7 @@ class DaskBackend:
         self.client = client
         self.chunks_per_worker = chunks_per_worker
 
-    def captured(
+    def capture_frames(
         self,
         programs: Sequence[Controller],
         episode_program: np.ndarray,
@@ -102,7 +106,7 @@ class DaskBackend:
         flock = None if sheep is None else client.scatter(list(sheep), hash=False)  # type: ignore[attr-defined]
         futures = [
             client.submit(
-                _captured,
+                _capture_frames,
                 self.scenario,
                 shared,
                 episode_program[c],
@@ -116,6 +120,44 @@ class DaskBackend:
         return np.concatenate(client.gather(futures))  # type: ignore[attr-defined]
 
 
+def captured_counts(frames: np.ndarray) -> np.ndarray:
+    """Sheep in the pen at the end of each episode, from its capture frames (last axis: sheep)."""
+    return (frames >= 0).sum(axis=-1)
+
+
+def pen_time(frames: np.ndarray, steps: int) -> np.ndarray:
+    """The share of each episode's sheep-steps spent in the pen, from its capture frames (last
+    axis: sheep): a sheep penned at frame f of an episode of `steps` steps counts
+    (steps + 1 - f) / steps, one never penned 0; the mean over the sheep. It is 1 only when
+    every sheep is penned by the first step, and, at the same captured count, higher for the
+    episode whose sheep went in sooner (`gp.tie_break`)."""
+    penned = np.where(frames >= 0, steps + 1 - frames, 0)
+    return penned.sum(axis=-1) / (frames.shape[-1] * steps)
+
+
+def capture_frames(
+    backend: Backend,
+    scenario: Scenario,
+    programs: Sequence[Program],
+    episodes: int,
+    seed: int,
+    stream: int,
+    shared: bool = False,
+) -> np.ndarray:
+    """Capture frames, shape (len(programs), episodes, sheep), of every program on fresh starts:
+    its own starts, or with `shared` the same starts for every program."""
+    n = len(programs)
+    plan = np.tile(np.arange(n, dtype=np.int64), episodes)
+    seeds = np.repeat(episode_seeds(seed, episodes, stream), n) if shared else episode_seeds(seed, n * episodes, stream)
+    frames = backend.capture_frames(programs, plan, seeds)
+    return frames.reshape(episodes, n, -1).transpose(1, 0, 2)
+
+
+def fractions_of(scenario: Scenario, frames: np.ndarray) -> np.ndarray:
+    """The captured fraction of each episode, from its capture frames (last axis: sheep)."""
+    return captured_counts(frames) / scenario.sheep.count
+
+
 def captured_fractions(
     backend: Backend,
     scenario: Scenario,
@@ -127,20 +169,16 @@ def captured_fractions(
 ) -> np.ndarray:
     """Captured fractions, shape (len(programs), episodes), of every program on fresh starts:
     its own starts, or with `shared` the same starts for every program."""
-    n = len(programs)
-    plan = np.tile(np.arange(n, dtype=np.int64), episodes)
-    seeds = np.repeat(episode_seeds(seed, episodes, stream), n) if shared else episode_seeds(seed, n * episodes, stream)
-    captured = backend.captured(programs, plan, seeds)
-    return (captured / scenario.sheep.count).reshape(episodes, n).T
+    return fractions_of(scenario, capture_frames(backend, scenario, programs, episodes, seed, stream, shared))
 
 
-def generation_fractions(
+def generation_frames(
     backend: Backend, scenario: Scenario, programs: Sequence[Program], seed: int, generation: int
 ) -> np.ndarray:
-    """The captured fraction of each program of a generation in each of its scenario.episodes
-    episodes, shape (programs, episodes): new starts every generation, the same for every
-    program with `gp.shared_episodes`."""
-    return captured_fractions(
+    """The capture frames of each program of a generation in each of its scenario.episodes
+    episodes, shape (programs, episodes, sheep): new starts every generation, the same for
+    every program with `gp.shared_episodes`."""
+    return capture_frames(
         backend,
         scenario,
         programs,
@@ -149,6 +187,14 @@ def generation_fractions(
         generation_stream(generation),
         shared=scenario.gp.shared_episodes,
     )
+
+
+def generation_fractions(
+    backend: Backend, scenario: Scenario, programs: Sequence[Program], seed: int, generation: int
+) -> np.ndarray:
+    """The captured fraction of each program of a generation in each of its episodes, shape
+    (programs, episodes) (`generation_frames`)."""
+    return fractions_of(scenario, generation_frames(backend, scenario, programs, seed, generation))
 
 
 def generation_fitness(

@@ -41,9 +41,11 @@ class Pair:
 
 
 class Fitness(base.Fitness):
-    """A single fitness to maximise: the mean captured fraction."""
+    """The fitness to maximise, compared lexicographically as DEAP compares fitnesses: the mean
+    captured fraction, then the mean pen time (`fitness.pen_time`) with `gp.tie_break:
+    pen_time`, otherwise 0 (so that the captured fraction alone decides)."""
 
-    weights = (1.0,)
+    weights = (1.0, 1.0)
 
 
 class Individual(gp.PrimitiveTree):

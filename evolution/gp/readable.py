@@ -36,8 +36,8 @@ WATCHED_EPISODES = 100
 
 
 class SizeArchive:
-    """The fittest individual (by training fitness, the first on ties) of each size ever
-    evaluated in a run; part of the run's State, so a resumed run keeps it."""
+    """The fittest individual (by training fitness, its tie-break included, the first on ties)
+    of each size ever evaluated in a run; part of the run's State, so a resumed run keeps it."""
 
     def __init__(self) -> None:
         self.fittest_of_size: dict[int, Individual] = {}
@@ -47,7 +47,7 @@ class SizeArchive:
         for individual in population:
             size = len(individual)
             kept = self.fittest_of_size.get(size)
-            if kept is None or individual.fitness.values[0] > kept.fitness.values[0]:
+            if kept is None or individual.fitness > kept.fitness:
                 self.fittest_of_size[size] = Individual(individual)
                 self.fittest_of_size[size].fitness.values = individual.fitness.values
 
@@ -56,7 +56,7 @@ class SizeArchive:
         front: list[Individual] = []
         for size in sorted(self.fittest_of_size):
             individual = self.fittest_of_size[size]
-            if not front or individual.fitness.values[0] > front[-1].fitness.values[0]:
+            if not front or individual.fitness > front[-1].fitness:
                 front.append(individual)
         return front
 

@@ -35,7 +35,7 @@ def lexicographic_tournament(population: Sequence[Individual], size: int, rng: r
     """The fittest of `size` individuals drawn uniformly with replacement, the smallest of
     them on a tie in fitness, the first drawn on a tie in both (Luke and Panait 2002's
     lexicographic parsimony pressure: it costs no fitness, since size only breaks ties)."""
-    return max((rng.choice(population) for _ in range(size)), key=lambda i: (i.fitness.values[0], -len(i)))
+    return max((rng.choice(population) for _ in range(size)), key=lambda i: (*i.fitness.wvalues, -len(i)))
 
 
 def double_tournament(

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -70,6 +70,8 @@ class EpisodeResults:
     engine: str
     seconds: float
     trajectories: Trajectories | None = None
+    # int64 (episodes, sheep): the frame at which each sheep entered the pen, -1 if it never did
+    captured_at: np.ndarray = field(kw_only=True)
 
     @property
     def fractions(self) -> np.ndarray:

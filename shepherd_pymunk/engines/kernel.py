@@ -215,4 +215,4 @@ def run_kernel(
     )
     seconds = time.perf_counter() - started
     trajectories = out if record else None
-    return EpisodeResults(captured, world.sheep, "kernel", seconds, trajectories)
+    return EpisodeResults(captured, world.sheep, "kernel", seconds, trajectories, captured_at=out.captured_at)

@@ -338,4 +338,4 @@ def run_pymunk(
         captured[e] = _episode(scenario, world, dog, np.uint64(seeds[e]), out.captured_at[e], tracks, flock)
     seconds = time.perf_counter() - started
     trajectories = out if record else None
-    return EpisodeResults(captured, world.sheep, "pymunk", seconds, trajectories)
+    return EpisodeResults(captured, world.sheep, "pymunk", seconds, trajectories, captured_at=out.captured_at)

@@ -155,4 +155,5 @@ def run_policy(
         step(world, batch, forces, parallel=True)
     if track is not None:
         track.captured_at[:] = batch.captured_at
-    return EpisodeResults(batch.captured.copy(), sheep, "kernel", time.perf_counter() - started, track)
+    seconds = time.perf_counter() - started
+    return EpisodeResults(batch.captured.copy(), sheep, "kernel", seconds, track, captured_at=batch.captured_at.copy())

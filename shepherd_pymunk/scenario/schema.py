@@ -230,6 +230,7 @@ _ONE_SIDED = {
     "race": "race its fittest on more episodes",
     "restart_after": "restart a stalled population",
     "readable": "choose a readable dog",
+    "tie_break": "break ties in fitness",
 }
 
 
@@ -277,6 +278,10 @@ class GP(_Strict):
     stop_after: Annotated[int, Field(ge=0, le=100_000)] = 0
     stop_episodes: Annotated[int, Field(ge=1, le=1_000_000)] = 200
     stop_min_delta: Annotated[float, Field(ge=0, le=1)] = 0.0
+    # What decides between equal captured fractions wherever fitnesses compare (tournaments,
+    # elites, hall of fame, migration): nothing, as in the paper, or `pen_time`, the share of
+    # the sheep-steps spent in the pen, so that of two dogs that pen as many sheep the sooner wins.
+    tie_break: Literal["none", "pen_time"] = "none"
     # A size limit beside max_depth: no program is born with more nodes than this (the root
     # pair included); None: no limit, as in the paper.
     max_size: Annotated[int, Field(ge=3, le=1_000_000)] | None = None
