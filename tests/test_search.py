@@ -5,6 +5,7 @@ keeps runs deterministic whatever the number of threads, and resumable exactly."
 from __future__ import annotations
 
 import json
+import math
 import random
 from pathlib import Path
 
@@ -56,12 +57,14 @@ SEARCH = {
     },
 }
 # The options against bloat and luck: lexicographic tournaments, a size limit, the run's
-# readable dog, racing, restarts, early stopping, the tie-break on pen time.
+# readable dog, racing, restarts, early stopping, the tie-break on pen time, screening.
 READABLE = SEARCH | {
     "gp": SEARCH["gp"]
     | {
         "selection": "lexicographic",
         "tie_break": "pen_time",
+        "screen_episodes": 2,
+        "screen_share": 0.3,
         "max_size": 40,
         "readable": True,
         "race": 4,
@@ -191,6 +194,41 @@ def test_the_tie_break_is_checked() -> None:
         make_scenario(gp={"tie_break": "fastest"})
 
 
+# --- screening ---
+
+
+def test_screening_gives_the_fittest_share_every_episode_and_the_rest_the_first_ones() -> None:
+    plain = make_scenario(**SEARCH).with_overrides(**{"gp.selection": "tournament"})
+    scenario = plain.with_overrides(**{"gp.screen_episodes": 2, "gp.screen_share": 0.3, "gp.tie_break": "pen_time"})
+    state = Evolution(scenario, LocalBackend(scenario)).start()
+    lang, steps = language(scenario), scenario.simulation.steps
+    distinct = list({str(individual): individual for individual in state.population}.values())
+    programs = [encode(individual, lang) for individual in distinct]
+    frames = generation_frames(LocalBackend(plain), plain, programs, plain.seed, 0)  # all 4 episodes each
+    first = captured_counts(frames[:, :2]).mean(axis=1) / scenario.sheep.count
+    kept = set(np.argsort(-first, kind="stable")[: math.ceil(0.3 * len(programs))].tolist())
+    assert 0 < len(kept) < len(programs)
+    for index, individual in enumerate(distinct):
+        met = frames[index] if index in kept else frames[index, :2]
+        fractions = captured_counts(met) / scenario.sheep.count
+        assert individual.fitness.values == (fractions.mean(), pen_time(met, steps).mean()), index
+        np.testing.assert_array_equal(individual.cases, captured_counts(frames[index, :2]) / scenario.sheep.count)
+    assert state.logbook[-1]["evaluations"] == len(programs)
+
+
+@pytest.mark.parametrize(
+    ("gp", "episodes", "message"),
+    [
+        ({"screen_episodes": 2}, 4, r"gp\.screen_episodes: screening compares programs on the same starts"),
+        ({"screen_episodes": 4, "shared_episodes": True}, 4, r"gp\.screen_episodes: must be < episodes \(4\)"),
+        ({"screen_share": 0.0, "shared_episodes": True}, 4, r"gp\.screen_share"),
+    ],
+)
+def test_screening_settings_are_checked(gp: dict, episodes: int, message: str) -> None:
+    with pytest.raises(ScenarioError, match=message):
+        make_scenario(episodes=episodes, gp=gp)
+
+
 # --- racing ---
 
 
@@ -298,6 +336,7 @@ def test_a_run_that_stopped_early_says_so(tmp_path: Path) -> None:
         ({"restart_after": 40}, r"gp\.restart_after: coevolution does not restart a stalled population: give 0"),
         ({"readable": True}, r"gp\.readable: coevolution does not choose a readable dog: give false"),
         ({"tie_break": "pen_time"}, r"gp\.tie_break: coevolution does not break ties in fitness: give none"),
+        ({"screen_episodes": 2, "shared_episodes": True}, r"gp\.screen_episodes: coevolution does not screen"),
     ],
 )
 def test_coevolution_refuses_the_one_sided_options(setting: dict, message: str) -> None:

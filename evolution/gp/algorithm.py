@@ -10,6 +10,7 @@ resumed from any checkpoint continues exactly as it would have without stopping.
 from __future__ import annotations
 
 import copy
+import math
 import random
 import time
 from collections.abc import Callable, Iterable, Sequence
@@ -26,7 +27,9 @@ from .fitness import (
     Backend,
     captured_fractions,
     fractions_of,
+    frames_on_starts,
     generation_frames,
+    generation_starts,
     pen_time,
     stop_curve_fitness,
     validation_fractions,
@@ -272,11 +275,41 @@ class Evolution:
         chosen = int(np.argmax(fitness))
         return BestOfRun(pool[chosen], float(fitness[chosen]), pool, fractions)
 
-    def _raced(self, programs: list[Program], fitness: np.ndarray, generation: int) -> np.ndarray:
+    def _measures(self, frames: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """From each program's capture frames on its episodes: its mean captured fraction, its
+        tie-break (the mean pen time with `gp.tie_break: pen_time`, else 0), the episodes it
+        met, and its fraction in each."""
+        fractions = fractions_of(self.scenario, frames)
+        if self.settings.tie_break == "pen_time":
+            tie_break = pen_time(frames, self.scenario.simulation.steps).mean(axis=1)
+        else:
+            tie_break = np.zeros(len(frames))
+        return fractions.mean(axis=1), tie_break, np.full(len(frames), frames.shape[1]), fractions
+
+    def _measured_shared(
+        self, programs: list[Program], generation: int
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """`_measures` of distinct programs on the generation's shared starts. With
+        `gp.screen_episodes` k > 0, every program meets the first k starts and only the fittest
+        `gp.screen_share` of them (at least one, the first on ties) the rest too; each
+        program's measures are over the episodes it met, and its cases are the first k."""
+        starts = generation_starts(self.scenario, self.scenario.seed, generation)
+        screen = self.settings.screen_episodes
+        if not screen:
+            return self._measures(frames_on_starts(self.backend, programs, starts))
+        first = frames_on_starts(self.backend, programs, starts[:screen])
+        fitness, tie_break, met, cases = self._measures(first)
+        kept = np.argsort(-fitness, kind="stable")[: math.ceil(self.settings.screen_share * len(programs))]
+        rest = frames_on_starts(self.backend, [programs[i] for i in kept], starts[screen:])
+        fitness[kept], tie_break[kept], met[kept], _ = self._measures(np.concatenate([first[kept], rest], axis=1))
+        return fitness, tie_break, met, cases
+
+    def _raced(self, programs: list[Program], fitness: np.ndarray, met: np.ndarray, generation: int) -> np.ndarray:
         """`fitness` with the `gp.race` fittest distinct programs (the first on ties) measured
         on `gp.race_episodes` more episodes of the generation's race stream, each now its mean
-        over all of its episodes; every copy of a raced program gets its new fitness."""
-        episodes, extra = self.scenario.episodes, self.settings.race_episodes
+        over all of its episodes (`met` of the generation's and these); every copy of a raced
+        program gets its new fitness."""
+        extra = self.settings.race_episodes
         order = np.argsort(-fitness, kind="stable")
         raced: dict[str, int] = {}
         for index in order:
@@ -295,7 +328,7 @@ class Evolution:
         )
         updated = fitness.copy()
         combined = {
-            programs[i].text: (fitness[i] * episodes + row.sum()) / (episodes + extra) for i, row in zip(chosen, more)
+            programs[i].text: (fitness[i] * met[i] + row.sum()) / (met[i] + extra) for i, row in zip(chosen, more)
         }
         for index, program in enumerate(programs):
             if program.text in combined:
@@ -325,23 +358,17 @@ class Evolution:
         if self.settings.shared_episodes:
             distinct = {program.text: index for index, program in reversed(list(enumerate(programs)))}
             order = sorted(distinct.values())
-            frames = generation_frames(
-                self.backend, self.scenario, [programs[i] for i in order], self.scenario.seed, state.generation
-            )
+            measured = self._measured_shared([programs[i] for i in order], state.generation)
             row_of = {programs[i].text: row for row, i in enumerate(order)}
-            frames = frames[[row_of[program.text] for program in programs]]
+            rows = [row_of[program.text] for program in programs]
+            fitness, tie_break, met, cases = (values[rows] for values in measured)
             evaluations = len(order)
         else:
             frames = generation_frames(self.backend, self.scenario, programs, self.scenario.seed, state.generation)
+            fitness, tie_break, met, cases = self._measures(frames)
             evaluations = len(programs)
-        cases = fractions_of(self.scenario, frames)
-        fitness = cases.mean(axis=1)
         if self.settings.race:
-            fitness = self._raced(programs, fitness, state.generation)
-        if self.settings.tie_break == "pen_time":
-            tie_break = pen_time(frames, self.scenario.simulation.steps).mean(axis=1)
-        else:
-            tie_break = np.zeros(len(programs))
+            fitness = self._raced(programs, fitness, met, state.generation)
         if fitness.max() > state.lineage_best:
             state.lineage_best, state.lineage_gain = float(fitness.max()), state.generation
         for individual, value, second, row in zip(state.population, fitness, tie_break, cases):

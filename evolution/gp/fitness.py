@@ -146,11 +146,26 @@ def capture_frames(
 ) -> np.ndarray:
     """Capture frames, shape (len(programs), episodes, sheep), of every program on fresh starts:
     its own starts, or with `shared` the same starts for every program."""
+    if shared:
+        return frames_on_starts(backend, programs, episode_seeds(seed, episodes, stream))
     n = len(programs)
     plan = np.tile(np.arange(n, dtype=np.int64), episodes)
-    seeds = np.repeat(episode_seeds(seed, episodes, stream), n) if shared else episode_seeds(seed, n * episodes, stream)
-    frames = backend.capture_frames(programs, plan, seeds)
+    frames = backend.capture_frames(programs, plan, episode_seeds(seed, n * episodes, stream))
     return frames.reshape(episodes, n, -1).transpose(1, 0, 2)
+
+
+def frames_on_starts(backend: Backend, programs: Sequence[Program], starts: np.ndarray) -> np.ndarray:
+    """Capture frames, shape (len(programs), len(starts), sheep), of every program from every
+    start of `starts` (episode seeds)."""
+    n = len(programs)
+    plan = np.tile(np.arange(n, dtype=np.int64), len(starts))
+    frames = backend.capture_frames(programs, plan, np.repeat(starts, n))
+    return frames.reshape(len(starts), n, -1).transpose(1, 0, 2)
+
+
+def generation_starts(scenario: Scenario, seed: int, generation: int) -> np.ndarray:
+    """The shared starts of a generation (`gp.shared_episodes`): its scenario.episodes seeds."""
+    return episode_seeds(seed, scenario.episodes, generation_stream(generation))
 
 
 def fractions_of(scenario: Scenario, frames: np.ndarray) -> np.ndarray:

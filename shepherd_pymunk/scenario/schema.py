@@ -231,6 +231,7 @@ _ONE_SIDED = {
     "restart_after": "restart a stalled population",
     "readable": "choose a readable dog",
     "tie_break": "break ties in fitness",
+    "screen_episodes": "screen programs on part of the episodes",
 }
 
 
@@ -282,6 +283,11 @@ class GP(_Strict):
     # elites, hall of fame, migration): nothing, as in the paper, or `pen_time`, the share of
     # the sheep-steps spent in the pen, so that of two dogs that pen as many sheep the sooner wins.
     tie_break: Literal["none", "pen_time"] = "none"
+    # Screening: every program meets the first `screen_episodes` of a generation's shared
+    # starts, and only the fittest `screen_share` of them the rest too; 0: every program
+    # meets them all (docs/world.md#search-options).
+    screen_episodes: Annotated[int, Field(ge=0, le=100_000)] = 0
+    screen_share: Annotated[float, Field(gt=0, le=1)] = 0.25
     # A size limit beside max_depth: no program is born with more nodes than this (the root
     # pair included); None: no limit, as in the paper.
     max_size: Annotated[int, Field(ge=3, le=1_000_000)] | None = None
@@ -304,6 +310,10 @@ class GP(_Strict):
             raise ValueError("selection: lexicase compares episodes, so it needs shared_episodes: true")
         if self.readable and self.validation_episodes == 0:
             raise ValueError("readable: choosing the readable dog needs validation_episodes > 0")
+        if self.screen_episodes and not self.shared_episodes:
+            raise ValueError(
+                "screen_episodes: screening compares programs on the same starts, so it needs shared_episodes: true"
+            )
         smallest = _smallest_full_tree(self.functions, self.ramp_depth)
         if self.max_size is not None and self.max_size < smallest:
             raise ValueError(f"max_size: must be >= {smallest}, the smallest full tree of ramp_depth {self.ramp_depth}")
@@ -429,6 +439,8 @@ class Scenario(_Strict):
             raise _KeyedValueError("features", "must not repeat a feature group")
         if "other_dogs" in self.features and self.dogs.count < 2:
             raise _KeyedValueError("features", "other_dogs needs at least 2 dogs")
+        if self.gp.screen_episodes >= self.episodes:
+            raise _KeyedValueError("gp.screen_episodes", f"must be < episodes ({self.episodes}), or 0 for no screening")
         if self.coevolution is not None:
             if self.gp.selection == "lexicase":
                 raise _KeyedValueError("gp.selection", "lexicase compares episodes; coevolution selects by tournament")
