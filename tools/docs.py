@@ -199,6 +199,9 @@ DESCRIPTIONS = {
     "gp.tie_break": "what decides between equal captured fractions: `none` (the paper) or `pen_time`, the "
     "share of the sheep-steps spent in the pen, so that the dog that pens as many sheep sooner wins "
     "(world:search-options)",
+    "gp.screen_episodes": "screening: every program meets the first this many of a generation's shared starts, "
+    "only the fittest screen_share of them all episodes (world:search-options); 0: every program meets them all",
+    "gp.screen_share": "screening: the share of the programs, the fittest on the first starts, that meet the rest",
     "gp.max_size": "a size limit beside max_depth: mutants and crossover children with more nodes are "
     "discarded, initial trees with more drawn again (world:search-options)",
     "gp.readable": "also choose the readable dog, readable.txt: the smallest program within one standard "

@@ -295,9 +295,11 @@ class Evolution:
         program's measures are over the episodes it met, and its cases are the first k."""
         starts = generation_starts(self.scenario, self.scenario.seed, generation)
         screen = self.settings.screen_episodes
+        # Contiguous, so that each mean adds its episodes in the order it always did (numpy's
+        # pairwise sum runs along contiguous rows only), and the runs stay bit for bit the same.
         if not screen:
-            return self._measures(frames_on_starts(self.backend, programs, starts))
-        first = frames_on_starts(self.backend, programs, starts[:screen])
+            return self._measures(np.ascontiguousarray(frames_on_starts(self.backend, programs, starts)))
+        first = np.ascontiguousarray(frames_on_starts(self.backend, programs, starts[:screen]))
         fitness, tie_break, met, cases = self._measures(first)
         kept = np.argsort(-fitness, kind="stable")[: math.ceil(self.settings.screen_share * len(programs))]
         rest = frames_on_starts(self.backend, [programs[i] for i in kept], starts[screen:])
