@@ -198,16 +198,17 @@ def test_the_tie_break_is_checked() -> None:
 
 
 def test_screening_gives_the_fittest_share_every_episode_and_the_rest_the_first_ones() -> None:
-    plain = make_scenario(**SEARCH).with_overrides(**{"gp.selection": "tournament"})
-    scenario = plain.with_overrides(**{"gp.screen_episodes": 2, "gp.screen_share": 0.3, "gp.tie_break": "pen_time"})
+    plain = make_scenario(**SEARCH).with_overrides(**{"gp.selection": "tournament", "simulation.steps": 400})
+    scenario = plain.with_overrides(**{"gp.screen_episodes": 2, "gp.screen_share": 0.05, "gp.tie_break": "pen_time"})
     state = Evolution(scenario, LocalBackend(scenario)).start()
     lang, steps = language(scenario), scenario.simulation.steps
     distinct = list({str(individual): individual for individual in state.population}.values())
     programs = [encode(individual, lang) for individual in distinct]
     frames = generation_frames(LocalBackend(plain), plain, programs, plain.seed, 0)  # all 4 episodes each
     first = captured_counts(frames[:, :2]).mean(axis=1) / scenario.sheep.count
-    kept = set(np.argsort(-first, kind="stable")[: math.ceil(0.3 * len(programs))].tolist())
-    assert 0 < len(kept) < len(programs)
+    cut = sorted(first, reverse=True)[math.ceil(0.05 * len(programs)) - 1]
+    kept = {index for index, value in enumerate(first) if value >= cut}  # the fittest 5%, ties at the cut too
+    assert math.ceil(0.05 * len(programs)) < len(kept) < len(programs)  # this population has ties at the cut
     for index, individual in enumerate(distinct):
         met = frames[index] if index in kept else frames[index, :2]
         fractions = captured_counts(met) / scenario.sheep.count

@@ -291,8 +291,9 @@ class Evolution:
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """`_measures` of distinct programs on the generation's shared starts. With
         `gp.screen_episodes` k > 0, every program meets the first k starts and only the fittest
-        `gp.screen_share` of them (at least one, the first on ties) the rest too; each
-        program's measures are over the episodes it met, and its cases are the first k."""
+        `gp.screen_share` of them (at least one, and every program as fit on them as the last)
+        the rest too; each program's measures are over the episodes it met, and its cases are
+        the first k."""
         starts = generation_starts(self.scenario, self.scenario.seed, generation)
         screen = self.settings.screen_episodes
         # Contiguous, so that each mean adds its episodes in the order it always did (numpy's
@@ -301,7 +302,8 @@ class Evolution:
             return self._measures(np.ascontiguousarray(frames_on_starts(self.backend, programs, starts)))
         first = np.ascontiguousarray(frames_on_starts(self.backend, programs, starts[:screen]))
         fitness, tie_break, met, cases = self._measures(first)
-        kept = np.argsort(-fitness, kind="stable")[: math.ceil(self.settings.screen_share * len(programs))]
+        cut = np.sort(fitness)[::-1][math.ceil(self.settings.screen_share * len(programs)) - 1]
+        kept = np.flatnonzero(fitness >= cut)
         rest = frames_on_starts(self.backend, [programs[i] for i in kept], starts[screen:])
         fitness[kept], tie_break[kept], met[kept], _ = self._measures(np.concatenate([first[kept], rest], axis=1))
         return fitness, tie_break, met, cases

@@ -1,9 +1,9 @@
 # A search candidate for three dogs (issue 19): the shipped three-dog search (../three_dogs.yaml:
-# three_dogs_size_100.yaml for 200 generations, 10 shared episodes a generation) with screening:
-# every program meets the first 5 of a generation's starts and only the fittest quarter of them
-# all 10 (gp.screen_episodes, gp.screen_share), so that selection among the fittest sees as many
-# episodes as before while the rest, whose episodes run longest, meet half
-# (docs/results/search.md#three-dogs-a-tie-break-racing-and-screening).
+# three_dogs_size_100.yaml for 200 generations, 10 shared episodes a generation) with screening
+# (gp.screen_episodes, gp.screen_share): every program meets the first 5 of a generation's
+# starts, and only the fittest quarter on them (with those tied with the last) all 10, so that
+# selection among the fittest sees as many episodes as before while the rest, whose episodes run
+# longest, meet half (docs/results/search.md#three-dogs-a-tie-break-racing-and-screening).
 # changes: gp.generations, gp.screen_episodes
 extends: three_dogs_size_100.yaml
 name: three_dogs_screened
