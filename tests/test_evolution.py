@@ -7,6 +7,7 @@ from __future__ import annotations
 import csv
 import json
 import os
+import pickle
 import signal
 import subprocess
 import sys
@@ -367,6 +368,21 @@ def test_a_run_directory_is_not_overwritten_nor_resumed_with_other_settings(
         assert exit_.value.code == 2
     errors = capsys.readouterr().err.splitlines()
     assert "already holds a run" in errors[0] and "other settings (seed)" in errors[1]
+
+
+def test_a_checkpoint_of_an_earlier_version_is_refused_in_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    scenario = write_scenario(tmp_path, SMALL | {"gp": SMALL["gp"] | {"generations": 2}})
+    assert main([str(scenario), "--out", str(tmp_path / "run"), "--quiet"]) == 0
+    checkpoint = tmp_path / "run" / "checkpoint.pkl"
+    state = pickle.loads(checkpoint.read_bytes())
+    state.population[0].fitness.wvalues = state.population[0].fitness.wvalues[:1]  # as before gp.tie_break
+    checkpoint.write_bytes(pickle.dumps(state))
+    with pytest.raises(SystemExit) as exit_:
+        run_command(main, ["--resume", str(tmp_path / "run"), "--generations", "3"])
+    error = capsys.readouterr().err
+    assert exit_.value.code == 2 and error.count("\n") == 1 and "written by an earlier version" in error, error
 
 
 def test_help() -> None:

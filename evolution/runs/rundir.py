@@ -22,7 +22,7 @@ from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
 
 from ..gp.algorithm import COLUMNS, State
 from ..gp.coevolution import CoState
-from ..gp.primitives import Individual
+from ..gp.primitives import Fitness, Individual
 from .errors import RunError
 from .figures import fitness_figure, save_figure
 
@@ -83,6 +83,10 @@ def load_checkpoint(run: Path, kind: type = State) -> Any:
     if not isinstance(state, kind):
         what = "coevolution" if kind is CoState else "one-sided"
         raise RunError(f"{run / CHECKPOINT}: not a checkpoint of a {what} run of this program")
+    populations = (state.dogs, state.sheep) if kind is CoState else (state.population,)
+    if any(len(individual.fitness.wvalues) != len(Fitness.weights) for group in populations for individual in group):
+        # Before gp.tie_break a fitness had one value; resumed, ties would now compare differently.
+        raise RunError(f"{run / CHECKPOINT}: written by an earlier version of this program: start the run again")
     return state
 
 
