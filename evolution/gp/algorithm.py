@@ -10,6 +10,7 @@ resumed from any checkpoint continues exactly as it would have without stopping.
 from __future__ import annotations
 
 import copy
+import math
 import random
 import time
 from collections.abc import Callable, Iterable, Sequence
@@ -22,7 +23,17 @@ from deap import tools
 from shepherd_pymunk.controllers.program import Program
 from shepherd_pymunk.scenario.schema import Scenario
 
-from .fitness import Backend, captured_fractions, generation_fractions, stop_curve_fitness, validation_fractions
+from .fitness import (
+    Backend,
+    captured_fractions,
+    fractions_of,
+    frames_on_starts,
+    generation_frames,
+    generation_starts,
+    pen_time,
+    stop_curve_fitness,
+    validation_fractions,
+)
 from .operators import Breeding, breed, initial_population
 from .primitives import Individual, Language, encode, language
 from .readable import SizeArchive
@@ -264,11 +275,45 @@ class Evolution:
         chosen = int(np.argmax(fitness))
         return BestOfRun(pool[chosen], float(fitness[chosen]), pool, fractions)
 
-    def _raced(self, programs: list[Program], fitness: np.ndarray, generation: int) -> np.ndarray:
+    def _measures(self, frames: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """From each program's capture frames on its episodes: its mean captured fraction, its
+        tie-break (the mean pen time with `gp.tie_break: pen_time`, else 0), the episodes it
+        met, and its fraction in each."""
+        fractions = fractions_of(self.scenario, frames)
+        if self.settings.tie_break == "pen_time":
+            tie_break = pen_time(frames, self.scenario.simulation.steps).mean(axis=1)
+        else:
+            tie_break = np.zeros(len(frames))
+        return fractions.mean(axis=1), tie_break, np.full(len(frames), frames.shape[1]), fractions
+
+    def _measured_shared(
+        self, programs: list[Program], generation: int
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """`_measures` of distinct programs on the generation's shared starts. With
+        `gp.screen_episodes` k > 0, every program meets the first k starts and only the fittest
+        `gp.screen_share` of them (at least one, and every program as fit on them as the last)
+        the rest too; each program's measures are over the episodes it met, and its cases are
+        the first k."""
+        starts = generation_starts(self.scenario, self.scenario.seed, generation)
+        screen = self.settings.screen_episodes
+        # Contiguous, so that each mean adds its episodes in the order it always did (numpy's
+        # pairwise sum runs along contiguous rows only), and the runs stay bit for bit the same.
+        if not screen:
+            return self._measures(np.ascontiguousarray(frames_on_starts(self.backend, programs, starts)))
+        first = np.ascontiguousarray(frames_on_starts(self.backend, programs, starts[:screen]))
+        fitness, tie_break, met, cases = self._measures(first)
+        cut = np.sort(fitness)[::-1][math.ceil(self.settings.screen_share * len(programs)) - 1]
+        kept = np.flatnonzero(fitness >= cut)
+        rest = frames_on_starts(self.backend, [programs[i] for i in kept], starts[screen:])
+        fitness[kept], tie_break[kept], met[kept], _ = self._measures(np.concatenate([first[kept], rest], axis=1))
+        return fitness, tie_break, met, cases
+
+    def _raced(self, programs: list[Program], fitness: np.ndarray, met: np.ndarray, generation: int) -> np.ndarray:
         """`fitness` with the `gp.race` fittest distinct programs (the first on ties) measured
         on `gp.race_episodes` more episodes of the generation's race stream, each now its mean
-        over all of its episodes; every copy of a raced program gets its new fitness."""
-        episodes, extra = self.scenario.episodes, self.settings.race_episodes
+        over all of its episodes (`met` of the generation's and these); every copy of a raced
+        program gets its new fitness."""
+        extra = self.settings.race_episodes
         order = np.argsort(-fitness, kind="stable")
         raced: dict[str, int] = {}
         for index in order:
@@ -287,7 +332,7 @@ class Evolution:
         )
         updated = fitness.copy()
         combined = {
-            programs[i].text: (fitness[i] * episodes + row.sum()) / (episodes + extra) for i, row in zip(chosen, more)
+            programs[i].text: (fitness[i] * met[i] + row.sum()) / (met[i] + extra) for i, row in zip(chosen, more)
         }
         for index, program in enumerate(programs):
             if program.text in combined:
@@ -311,27 +356,27 @@ class Evolution:
     def _evaluate(self, state: State, started: float) -> None:
         """Evaluate the generation on its episodes. With shared episodes, every distinct
         program runs once (identical programs would score identically) and each individual
-        keeps its per-episode fractions as `cases` for lexicase."""
+        keeps its per-episode fractions as `cases` for lexicase. Each fitness is the mean
+        captured fraction and, with `gp.tie_break: pen_time`, the mean pen time (else 0)."""
         programs = [encode(individual, self.language) for individual in state.population]
         if self.settings.shared_episodes:
             distinct = {program.text: index for index, program in reversed(list(enumerate(programs)))}
             order = sorted(distinct.values())
-            fractions = generation_fractions(
-                self.backend, self.scenario, [programs[i] for i in order], self.scenario.seed, state.generation
-            )
+            measured = self._measured_shared([programs[i] for i in order], state.generation)
             row_of = {programs[i].text: row for row, i in enumerate(order)}
-            cases = fractions[[row_of[program.text] for program in programs]]
+            rows = [row_of[program.text] for program in programs]
+            fitness, tie_break, met, cases = (values[rows] for values in measured)
             evaluations = len(order)
         else:
-            cases = generation_fractions(self.backend, self.scenario, programs, self.scenario.seed, state.generation)
+            frames = generation_frames(self.backend, self.scenario, programs, self.scenario.seed, state.generation)
+            fitness, tie_break, met, cases = self._measures(frames)
             evaluations = len(programs)
-        fitness = cases.mean(axis=1)
         if self.settings.race:
-            fitness = self._raced(programs, fitness, state.generation)
+            fitness = self._raced(programs, fitness, met, state.generation)
         if fitness.max() > state.lineage_best:
             state.lineage_best, state.lineage_gain = float(fitness.max()), state.generation
-        for individual, value, row in zip(state.population, fitness, cases):
-            individual.fitness.values = (float(value),)
+        for individual, value, second, row in zip(state.population, fitness, tie_break, cases):
+            individual.fitness.values = (float(value), float(second))
             if self.settings.shared_episodes:
                 individual.cases = row
         state.hall_of_fame.update(state.population)
