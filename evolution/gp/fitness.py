@@ -192,16 +192,10 @@ def generation_frames(
 ) -> np.ndarray:
     """The capture frames of each program of a generation in each of its scenario.episodes
     episodes, shape (programs, episodes, sheep): new starts every generation, the same for
-    every program with `gp.shared_episodes`."""
-    return capture_frames(
-        backend,
-        scenario,
-        programs,
-        scenario.episodes,
-        seed,
-        generation_stream(generation),
-        shared=scenario.gp.shared_episodes,
-    )
+    every program with `gp.shared_episodes` (`generation_starts`)."""
+    if scenario.gp.shared_episodes:
+        return frames_on_starts(backend, programs, generation_starts(scenario, seed, generation))
+    return capture_frames(backend, scenario, programs, scenario.episodes, seed, generation_stream(generation))
 
 
 def generation_fractions(
