@@ -65,6 +65,10 @@ COLUMNS = (
     "cpu_seconds",
     "best_size",
     "best_program",
+    "readable_mean",
+    "readable_sem",
+    "readable_size",
+    "readable_lines",
 )
 
 
@@ -92,6 +96,11 @@ class SeedResult:
     cpu_seconds: float | None = None
     best_size: int | None = None
     best_program: str | None = None
+    # With gp.readable: the run's readable dog (readable.txt), measured on the best's final episodes.
+    readable_mean: float | None = None
+    readable_sem: float | None = None
+    readable_size: int | None = None
+    readable_lines: int | None = None
     curve: list[float] | None = None  # each generation's best on CURVE_EPISODES episodes
     curve_cpu: list[float] | None = None  # the run's CPU seconds when each generation ended
 
@@ -166,6 +175,7 @@ def run_seed(scenario: Scenario, seed: int, out: Path, workers: int | None) -> S
     for target, generation in firsts.items():
         times[f"wall_to_{target}"], times[f"cpu_to_{target}"] = notes.time_at(generation)
     fitness = result.fitness
+    readable = result.summary.readable
     return SeedResult(
         seed,
         "ok",
@@ -179,6 +189,10 @@ def run_seed(scenario: Scenario, seed: int, out: Path, workers: int | None) -> S
         cpu_seconds=notes.cpu,
         best_size=result.summary.best_size,
         best_program=result.best_text,
+        readable_mean=None if readable is None else readable.fitness.mean,
+        readable_sem=None if readable is None else readable.fitness.sem,
+        readable_size=None if readable is None else readable.size,
+        readable_lines=None if readable is None else readable.lines,
         curve=curve,
         curve_cpu=[cpu for _, cpu in notes.generations] if len(notes.generations) == len(curve) else None,
     )
