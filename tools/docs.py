@@ -13,7 +13,9 @@ It writes:
   `<!-- end generated -->`: the paper's parameters with the schema's defaults;
 - the feature tables of docs/world.md#dog-features (`<!-- generated: feature-table -->`) and
   docs/world.md#sheep-program (`<!-- generated: sheep-feature-table -->`), from
-  `shepherd_pymunk.scenario.features`.
+  `shepherd_pymunk.scenario.features`;
+- every table of measured numbers in README.md and docs/results/*.md, each in its block
+  `<!-- generated: NAME -->`, from the committed data (`evolution.studies.tables`).
 
 tests/test_docs.py fails when a page differs from what this would write now.
 """
@@ -576,26 +578,40 @@ def replace_block(text: str, name: str, content: str, path: str) -> str:
     return f"{head}{start}\n{content}{END_BLOCK}{tail}"
 
 
+def result_tables(pages: dict[str, str]) -> dict[str, str]:
+    """`pages` with every result table of `evolution.studies.tables` written into its page's
+    block, from the committed data."""
+    from evolution.studies.tables import TABLES
+
+    pages = dict(pages)
+    for name, (page, render) in TABLES.items():
+        text = pages[page] if page in pages else (REPOSITORY / page).read_text(encoding="utf-8")
+        pages[page] = replace_block(text, name, render(), page)
+    return pages
+
+
 def generated_pages() -> dict[str, str]:
     """Every generated file (relative to the repository) with the text it should hold now."""
     world = REPOSITORY / "docs" / "world.md"
-    return {
-        "docs/commands.md": commands_page(),
-        "docs/scenario-reference.md": scenario_reference_page(),
-        "docs/world.md": replace_block(
-            replace_block(
+    return result_tables(
+        {
+            "docs/commands.md": commands_page(),
+            "docs/scenario-reference.md": scenario_reference_page(),
+            "docs/world.md": replace_block(
                 replace_block(
-                    world.read_text(encoding="utf-8"), "paper-parameters", paper_parameters_block(), "docs/world.md"
+                    replace_block(
+                        world.read_text(encoding="utf-8"), "paper-parameters", paper_parameters_block(), "docs/world.md"
+                    ),
+                    "feature-table",
+                    feature_table_block(),
+                    "docs/world.md",
                 ),
-                "feature-table",
-                feature_table_block(),
+                "sheep-feature-table",
+                feature_table_block("sheep"),
                 "docs/world.md",
             ),
-            "sheep-feature-table",
-            feature_table_block("sheep"),
-            "docs/world.md",
-        ),
-    }
+        }
+    )
 
 
 def stale_pages() -> list[str]:

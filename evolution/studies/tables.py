@@ -1,0 +1,378 @@
+"""The result tables of the README and of docs/results/, written from committed data.
+
+Each table is a function of the committed json (sweeps under docs/sweeps/, studies under
+docs/results/, the reproduction's results.json) that returns markdown. `tools/docs.py` puts
+each between `<!-- generated: NAME -->` and `<!-- end generated -->` in its page, and
+tests/test_docs.py fails when a page's table differs from what its data give, so no table
+can go stale and none is copied by hand.
+
+Numbers carry what their data give: a single measurement its standard error (`0.840 +- 0.002`),
+a sweep the median and range of its seeds' bests. A seed counts as above a baseline only when
+its mean is more than two standard errors of the difference above it.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import statistics
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from . import baselines
+from .experiments import BY_NAME, PAPER_ONE_DOG, PAPER_THREE_DOGS
+
+REPOSITORY = Path(__file__).resolve().parents[2]
+SWEEPS = REPOSITORY / "docs" / "sweeps"
+REPRODUCTION = REPOSITORY / "docs" / "reproduction" / "results.json"
+LEARNING = REPOSITORY / "docs" / "results" / "learning"
+CAPS = REPOSITORY / "docs" / "results" / "coevolution" / "caps" / "caps.json"
+#: How many standard errors of a difference make a seed "above" a baseline.
+MARGIN = 2.0
+#: The PPO recipe of the README's row (docs/results/learning.md).
+PPO_RECIPE = "PPO, shaped reward, simple-dog's warm start"
+
+
+class MissingData(LookupError):
+    """A table names committed data that do not exist: one line, naming the path."""
+
+
+@dataclass(frozen=True)
+class SeedBest:
+    """One seed's run of a sweep: its best, and its readable dog where the run chose one,
+    each over the run's final episodes."""
+
+    seed: int
+    mean: float
+    sem: float
+    readable_mean: float | None
+    readable_sem: float | None
+    readable_size: int | None
+
+
+def _read_json(path: Path) -> Any:
+    if not path.is_file():
+        raise MissingData(f"{path.relative_to(REPOSITORY)}: no such committed data")
+    return json.loads(path.read_text(encoding="utf-8"))
+
+
+def sweep_seeds(folder: str) -> list[SeedBest]:
+    """Every finished seed of the sweep in docs/sweeps/`folder`: its own sweep.json, or one
+    sweep.json per seed folder (seeds run side by side), in seed order."""
+    root = SWEEPS / folder
+    files = sorted(root.glob("sweep.json")) + sorted(root.glob("seed-*/sweep.json"))
+    if not files:
+        raise MissingData(f"{root.relative_to(REPOSITORY)}: no sweep.json")
+    seeds = [
+        SeedBest(
+            row["seed"],
+            row["mean"],
+            row["sem"],
+            row.get("readable_mean"),
+            row.get("readable_sem"),
+            row.get("readable_size"),
+        )
+        for path in files
+        for row in _read_json(path)["seeds"]
+        if row["status"] == "ok"
+    ]
+    return sorted(seeds, key=lambda seed: seed.seed)
+
+
+def seeds_text(seeds: Sequence[int]) -> str:
+    """`0-7` for a run of seeds, else the list."""
+    ordered = sorted(seeds)
+    if ordered == list(range(ordered[0], ordered[-1] + 1)) and len(ordered) > 1:
+        return f"{ordered[0]}-{ordered[-1]}"
+    return ", ".join(str(seed) for seed in ordered)
+
+
+def spread(values: Sequence[float]) -> str:
+    """The median and range of a sweep's values: `0.942 (0.852-0.993)`."""
+    return f"{statistics.median(values):.3f} ({min(values):.3f}-{max(values):.3f})"
+
+
+def measured(mean: float, sem: float) -> str:
+    """One measurement with its standard error."""
+    return f"{mean:.3f} +- {sem:.3f}"
+
+
+def above(mean: float, sem: float, level: float, level_sem: float) -> bool:
+    """Whether `mean` is more than MARGIN standard errors of the difference above `level`."""
+    return mean - level > MARGIN * math.hypot(sem, level_sem)
+
+
+def count_above(pairs: Sequence[tuple[float, float]], level: float, level_sem: float) -> int:
+    """How many (mean, sem) pairs are above `level`."""
+    return sum(above(mean, sem, level, level_sem) for mean, sem in pairs)
+
+
+def baseline(controller: str, world: str, seed: int = 0) -> dict[str, Any]:
+    """A committed baseline measurement in the paper's world `world` (one_dog, three_dogs)."""
+    try:
+        return baselines.lookup(baselines.load(), controller, f"scenarios/paper/{world}.yaml", seed)
+    except FileNotFoundError as error:
+        raise MissingData(f"{baselines.DATA.relative_to(REPOSITORY)}: no such committed data") from error
+
+
+def _paper(world: str) -> tuple[float, float]:
+    return PAPER_ONE_DOG if world == "one_dog" else PAPER_THREE_DOGS
+
+
+def evolved_cell(pairs: Sequence[tuple[float, float]], world: str) -> str:
+    """A sweep's cell: median (range), and how many seeds are above the paper and Strömbom."""
+    strombom = baseline("strombom", world)
+    paper = _paper(world)
+    n = len(pairs)
+    return (
+        f"{spread([mean for mean, _ in pairs])}; above the paper {count_above(pairs, *paper)}/{n}, "
+        f"above Strömbom {count_above(pairs, strombom['mean'], strombom['sem'])}/{n}"
+    )
+
+
+def _bests(folder: str) -> list[tuple[float, float]]:
+    return [(seed.mean, seed.sem) for seed in sweep_seeds(folder)]
+
+
+def _readables(folder: str) -> list[tuple[float, float]]:
+    seeds = sweep_seeds(folder)
+    missing = [seed.seed for seed in seeds if seed.readable_mean is None]
+    if missing:
+        raise MissingData(f"docs/sweeps/{folder}: seeds {missing} have no readable dog's fitness")
+    return [(seed.readable_mean, seed.readable_sem) for seed in seeds]  # type: ignore[misc]
+
+
+def learned_ends(world: str, method: str = PPO_RECIPE) -> list[float]:
+    """Each seed's end of a learning study's method (10,000 episodes)."""
+    runs = _read_json(LEARNING / f"{world}.json")["methods"][method]["runs"]
+    return [points[-1]["mean"] for _, points in sorted(runs.items())]
+
+
+# ---------------------------------------------------------------------------------------
+# The sweeps behind the README's table: (one dog, three dogs).
+
+PAPER_SWEEPS = ("paper_one_dog", "paper_three_dogs")
+SHIPPED_SWEEPS = ("confirmation/readable_one_dog_race_restarts", "confirmation/three_dogs_size_100_generations_200")
+READABLE_SWEEPS = ("confirmation/readable_one_dog_race_restarts", "confirmation/readable_three_dogs_max_size")
+
+
+def readme_results() -> str:
+    """The README's one results table: the paper's search, the shipped search, its readable
+    dogs, the baselines and the learned dog, one dog and three, in the paper's world."""
+
+    def seeds_of(folder: str) -> str:
+        return seeds_text([seed.seed for seed in sweep_seeds(folder)])
+
+    def sweep_row(label: str, folders: tuple[str, str], cells: Callable[[str], list[tuple[float, float]]]) -> str:
+        one, three = (evolved_cell(cells(folder), world) for folder, world in zip(folders, WORLDS))
+        return f"| {label} (seeds {seeds_of(folders[0])} / {seeds_of(folders[1])}) | {one} | {three} |"
+
+    def baseline_row(label: str, controller: str) -> str:
+        one, three = (baseline(controller, world) for world in WORLDS)
+        return f"| {label} | {measured(one['mean'], one['sem'])} | {measured(three['mean'], three['sem'])} |"
+
+    ppo = [learned_ends(world) for world in WORLDS]
+    lines = [
+        "| controller | one dog | three dogs |",
+        "| --- | --- | --- |",
+        f"| the paper's evolved dog, as the paper reports it | {measured(*PAPER_ONE_DOG)} | "
+        f"{measured(*PAPER_THREE_DOGS)} |",
+        sweep_row("the paper's search, rerun here (`scenarios/paper/`)", PAPER_SWEEPS, _bests),
+        sweep_row("the shipped search (`scenarios/one_dog.yaml`, `three_dogs.yaml`)", SHIPPED_SWEEPS, _bests),
+        sweep_row("readable dogs (`scenarios/readable/`)", READABLE_SWEEPS, _readables),
+        baseline_row("Strömbom's heuristic (not in the paper)", "strombom"),
+        baseline_row("simple-dog, the paper's hand-written dog", "simple-dog"),
+        f"| PPO, shaped reward, simple-dog's warm start (seeds 0-2, not in the paper) | {spread(ppo[0])} | "
+        f"{spread(ppo[1])} |",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+WORLDS = ("one_dog", "three_dogs")
+
+
+# ---------------------------------------------------------------------------------------
+# docs/results/search.md: every committed confirmation sweep of a search, one row each.
+
+CONFIRMATION = "confirmation/"
+#: (label, sweep folder, world) for the search page's summary table.
+SEARCH_SWEEPS = (
+    ("one dog, the paper's search (`paper/one_dog.yaml`)", "paper_one_dog", "one_dog"),
+    ("one dog, relative features (`search/one_dog_relative_features.yaml`)", "one_dog_relative_features", "one_dog"),
+    ("one dog, racing and restarts (`search/one_dog_race_restarts.yaml`)", "one_dog_race_restarts", "one_dog"),
+    (
+        "one dog, shipped: racing, restarts, size limit 30 (`one_dog.yaml`)",
+        f"{CONFIRMATION}readable_one_dog_race_restarts",
+        "one_dog",
+    ),
+    (
+        "one dog, a population of 200 (`search/one_dog_population_200.yaml`)",
+        f"{CONFIRMATION}one_dog_population_200",
+        "one_dog",
+    ),
+    ("three dogs, the paper's search (`paper/three_dogs.yaml`)", "paper_three_dogs", "three_dogs"),
+    ("three dogs, relative rank (`search/three_dogs_relative_rank.yaml`)", "three_dogs_relative_rank", "three_dogs"),
+    (
+        "three dogs, size limit 100 (`search/three_dogs_size_100.yaml`)",
+        f"{CONFIRMATION}three_dogs_size_100",
+        "three_dogs",
+    ),
+    (
+        "three dogs, shipped: size limit 100, 200 generations (`three_dogs.yaml`)",
+        f"{CONFIRMATION}three_dogs_size_100_generations_200",
+        "three_dogs",
+    ),
+    (
+        "three dogs, size limit 50 (`readable/three_dogs.yaml`)",
+        f"{CONFIRMATION}readable_three_dogs_max_size",
+        "three_dogs",
+    ),
+    ("three dogs, early stopping (`search/three_dogs_stop.yaml`)", f"{CONFIRMATION}three_dogs_stop", "three_dogs"),
+    (
+        "three dogs, 5 episodes a generation (`search/three_dogs_episodes_5.yaml`)",
+        f"{CONFIRMATION}three_dogs_episodes_5",
+        "three_dogs",
+    ),
+    (
+        "three dogs, a population of 150 (`search/three_dogs_population_150.yaml`)",
+        f"{CONFIRMATION}three_dogs_population_150",
+        "three_dogs",
+    ),
+)
+
+
+def search_sweeps() -> str:
+    """The search page's table: each confirmation sweep's seeds, bests and counts."""
+    lines = [
+        "| search | seeds | each seed's best (10,000 episodes) | median (range) | above the paper | above Strömbom |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    for label, folder, world in SEARCH_SWEEPS:
+        seeds = sweep_seeds(folder)
+        pairs = [(seed.mean, seed.sem) for seed in seeds]
+        strombom = baseline("strombom", world)
+        n = len(seeds)
+        lines.append(
+            f"| {label} | {seeds_text([seed.seed for seed in seeds])} | "
+            f"{', '.join(f'{seed.mean:.3f}' for seed in seeds)} | {spread([mean for mean, _ in pairs])} | "
+            f"{count_above(pairs, *_paper(world))}/{n} | "
+            f"{count_above(pairs, strombom['mean'], strombom['sem'])}/{n} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+# ---------------------------------------------------------------------------------------
+# docs/results/baselines.md and docs/results/reproduction.md
+
+#: The baselines page's rows: (label, controller, world), each on seeds 0 and 1.
+BASELINE_ROWS = (
+    ("rand-dog", "rand-dog", "one_dog"),
+    ("simple-dog", "simple-dog", "one_dog"),
+    ("three simple-dogs", "simple-dog", "three_dogs"),
+    ("strombom, one dog", "strombom", "one_dog"),
+    ("strombom, three dogs", "strombom", "three_dogs"),
+)
+
+
+def baselines_table() -> str:
+    """The baselines page's table: each hand-written controller on seeds 0 and 1, beside
+    what the paper reports for it."""
+    lines = ["| controller | scenario | seed | captured | the paper |", "| --- | --- | --- | --- | --- |"]
+    for label, controller, world in BASELINE_ROWS:
+        reported = BY_NAME[controller].paper if controller in BY_NAME and world == "one_dog" else None
+        for seed in (0, 1):
+            row = baseline(controller, world, seed)
+            paper = measured(*reported) if reported and seed == 0 else ""
+            lines.append(
+                f"| {label} | `scenarios/paper/{world}.yaml` | {seed} | {measured(row['mean'], row['sem'])} | {paper} |"
+            )
+    return "\n".join(lines) + "\n"
+
+
+#: The reproduction page's rows: results.json's experiment and the row's label.
+REPRODUCTION_ROWS = (
+    ("rand-dog", "rand-dog"),
+    ("simple-dog", "simple-dog"),
+    ("split-dog", "split-dog (10 generations)"),
+    ("one-dog evolved", "best evolved, one dog (250 x 220)"),
+    ("three-dog evolved", "best evolved, three dogs (250 x 100)"),
+    ("one-dog evolved, four functions", "the same, one dog, `add, sub, mul, qif`"),
+    ("three-dog evolved, four functions", "the same, three dogs, `add, sub, mul, qif`"),
+    ("strombom", "strombom (not in the paper)"),
+    (
+        "one-dog evolved, improved search",
+        "an earlier improved search, one dog (`search/one_dog_relative_features.yaml`)",
+    ),
+    (
+        "three-dog evolved, improved search",
+        "an earlier improved search, three dogs (`search/three_dogs_relative_rank.yaml`)",
+    ),
+)
+
+
+def reproduction_table() -> str:
+    """The reproduction page's table: results.json's controllers beside the paper's numbers,
+    and what the shipped searches give on the reproduction's seed."""
+    data = _read_json(REPRODUCTION)
+    seed = data["seed"]
+    lines = ["| controller | paper | ours (10,000 episodes) |", "| --- | --- | --- |"]
+    for name, label in REPRODUCTION_ROWS:
+        entry = data["experiments"][name]
+        experiment = BY_NAME[name]
+        paper = measured(*experiment.paper) if experiment.paper else experiment.compared_with
+        lines.append(f"| {label} | {paper} | {measured(entry['mean'], entry['sem'])} |")
+    for folder, world in zip(SHIPPED_SWEEPS, WORLDS):
+        best = next(s for s in sweep_seeds(folder) if s.seed == seed)
+        label = f"the shipped search, `{world}.yaml`, seed {seed}'s run"
+        lines.append(f"| {label} | {measured(*_paper(world))} | {measured(best.mean, best.sem)} |")
+    return "\n".join(lines) + "\n"
+
+
+# ---------------------------------------------------------------------------------------
+# docs/results/learning.md and docs/results/coevolution.md
+
+
+def learning_ends(world: str) -> str:
+    """Each learning method's end per seed, in `world` (10,000 episodes)."""
+    methods = _read_json(LEARNING / f"{world}.json")["methods"]
+    seeds = sorted({seed for method in methods.values() for seed in method["runs"]}, key=int)
+    lines = ["| method | " + " | ".join(f"seed {seed}" for seed in seeds) + " |", "| --- |" + " --- |" * len(seeds)]
+    for label, method in methods.items():
+        cells = []
+        for seed in seeds:
+            end = method["runs"][seed][-1]
+            cells.append(f"{measured(end['mean'], end['sem'])} ({end['cpu_seconds']:.0f} CPU s)")
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def coevolution_caps() -> str:
+    """The caps table: one dog against the paper's sheep and against sheep evolved under each
+    cap, on the run's final episodes (caps.json)."""
+    rows = _read_json(CAPS)
+    dogs = sorted({row["dog"] for row in rows})
+    lines = [
+        "| cap (`sheep_program.max_force`) | seed | the dog against the paper's sheep | against the evolved sheep |",
+        "| --- | --- | --- | --- |",
+    ]
+    for row in rows:
+        cap = f"{row['cap']}" + (" (the default)" if row["cap"] == 0.5 else "")
+        paper, evolved = measured(*row["dog_vs_paper_sheep"]), measured(*row["dog_vs_best_sheep"])
+        lines.append(f"| {cap} | {row['seed']} | {paper} | {evolved} |")
+    lines.append("")
+    lines.append("The dog: " + ", ".join(f"`{dog}`" for dog in dogs) + ".")
+    return "\n".join(lines) + "\n"
+
+
+#: Every generated table: block name -> (page, function).
+TABLES: dict[str, tuple[str, Callable[[], str]]] = {
+    "results": ("README.md", readme_results),
+    "search-sweeps": ("docs/results/search.md", search_sweeps),
+    "baselines": ("docs/results/baselines.md", baselines_table),
+    "reproduction": ("docs/results/reproduction.md", reproduction_table),
+    "learning-one-dog-ends": ("docs/results/learning.md", lambda: learning_ends("one_dog")),
+    "learning-three-dogs-ends": ("docs/results/learning.md", lambda: learning_ends("three_dogs")),
+    "coevolution-caps": ("docs/results/coevolution.md", coevolution_caps),
+}
