@@ -9,7 +9,7 @@ from typing import Any
 
 from matplotlib.figure import Figure
 
-from shepherd_pymunk.outputs.atomic import atomic_output
+from shepherd_pymunk.pictures.png import save_png
 
 
 def fitness_figure(logbook: Sequence[dict[str, Any]], title: str) -> Figure:
@@ -28,5 +28,4 @@ def fitness_figure(logbook: Sequence[dict[str, Any]], title: str) -> Figure:
 
 def save_figure(figure: Figure, path: Path, dpi: float | None = None) -> None:
     """Write a figure as PNG, atomically (at the figure's own dpi unless `dpi` is given)."""
-    with atomic_output(path) as temporary:
-        figure.savefig(temporary, format="png", dpi=dpi or figure.dpi)
+    save_png(figure, path, dpi or figure.dpi)

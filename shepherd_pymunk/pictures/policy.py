@@ -24,11 +24,11 @@ from ..analysis.readable import Tree, case_of
 from ..controllers.forces import controls_workspace, dog_forces
 from ..controllers.program import Program
 from ..engines.episodes import Trajectories
-from ..outputs.atomic import atomic_output
 from ..scenario.schema import Scenario
 from ..world.geometry import build_world
 from ..world.rules import dog_features
 from .palette import CENTRE_OF_MASS, dog_colour, rgb
+from .png import save_png
 from .render import DPI, SHEEP_EDGE, draw_field
 
 GRID = 21  # arrows along each side of a panel
@@ -79,7 +79,7 @@ def draw_policy(
     ]
     figure.legend(handles=handles, loc="lower center", ncols=min(8, len(handles)), fontsize=8, frameon=False)
     figure.subplots_adjust(left=0.02, right=0.98, top=0.93, bottom=0.08, wspace=0.05, hspace=0.12)
-    return _save(figure, path)
+    return save_png(figure, path, DPI)
 
 
 def policy_arrows(
@@ -172,7 +172,7 @@ def draw_behaviour(scenario: Scenario, trajectories: Trajectories, path: str | P
         if dogs > 1:
             axes.set_title(f"dog {dog}", fontsize=10)
     figure.suptitle(title, fontsize=11)
-    return _save(figure, path)
+    return save_png(figure, path, DPI)
 
 
 def running_frames(trajectories: Trajectories) -> np.ndarray:
@@ -193,9 +193,3 @@ def centre_of_mass_path(trajectories: Trajectories, episode: int) -> np.ndarray:
     total = (trajectories.sheep[episode] * free[:, :, None]).sum(axis=1)
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(count[:, None] > 0, total / count[:, None], np.nan)
-
-
-def _save(figure: Figure, path: str | Path) -> Path:
-    with atomic_output(path) as temporary:
-        figure.savefig(temporary, format="png", dpi=DPI)
-    return Path(path)

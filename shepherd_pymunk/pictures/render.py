@@ -27,6 +27,7 @@ from ..outputs.atomic import atomic_output
 from ..scenario.schema import Scenario
 from ..world.geometry import fence_segments
 from .palette import CAPTURED_SHEEP, dog_colour, rgb
+from .png import save_png
 
 FORMATS = (".png", ".gif", ".mp4")
 TRAIL_FRAMES = 40  # an animation's trails: the last 40 frames
@@ -78,14 +79,13 @@ def render_episode(
         raise RenderError(f"fps and stride must be >= 1 (got fps {fps}, stride {stride})")
     scene = _Scene(scenario, trajectories, episode, size, title)
     last = trajectories.frames - 1
+    if suffix == ".png":
+        scene.show(last, trail=None)
+        return save_png(scene.figure, path, DPI)
     with atomic_output(path) as temporary:
-        if suffix == ".png":
-            scene.show(last, trail=None)
-            scene.figure.savefig(temporary, format="png", dpi=DPI)
-        else:
-            frames = sorted(set(range(0, last + 1, stride)) | {last})
-            writer = _write_gif if suffix == ".gif" else _write_mp4
-            writer(scene, frames, fps, temporary)
+        frames = sorted(set(range(0, last + 1, stride)) | {last})
+        writer = _write_gif if suffix == ".gif" else _write_mp4
+        writer(scene, frames, fps, temporary)
     return Path(path)
 
 
