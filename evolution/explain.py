@@ -26,14 +26,14 @@ from pathlib import Path
 
 from shepherd_pymunk.analysis.expression import Forest
 from shepherd_pymunk.analysis.pruning import Pruned, prune
-from shepherd_pymunk.analysis.readable import Tree, decision_tree, render
+from shepherd_pymunk.analysis.readable import decision_tree, render
 from shepherd_pymunk.analysis.simplify import Simplified, Verification, simplify, verify
 from shepherd_pymunk.controllers.kinds import KIND_NAMES
 from shepherd_pymunk.controllers.loading import program_from_text
 from shepherd_pymunk.controllers.program import Program, SheepProgram
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.outputs.atomic import check_writable, prepare_folder, write_text_atomic
-from shepherd_pymunk.pictures.policy import draw_behaviour, draw_policy, representative_others
+from shepherd_pymunk.pictures.policy import BEHAVIOUR_EPISODES, draw_program
 
 from .cli import (
     ControllerRequest,
@@ -46,7 +46,6 @@ from .cli import (
 from .gp.streams import PRUNING_STREAM
 
 VERIFY_EPISODES = 10_000
-BEHAVIOUR_EPISODES = 200
 PRUNE_EPISODES = 10_000
 NOTES = (
     "Constants are rounded for reading; simplified.txt holds the exact program. "
@@ -113,7 +112,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     readable = "\n".join(render(tree))
     print_summary(f"{request.name} on {scenario.name}", result, check, readable)
     name = f"{Path(request.name).stem} on {scenario.name}"
-    write_pictures(request, result.text, tree, min(BEHAVIOUR_EPISODES, args.episodes), prepare_folder(out), name)
+    draw_program(
+        scenario,
+        program_from_text(result.text, scenario),
+        tree,
+        prepare_folder(out),
+        name,
+        episodes=min(BEHAVIOUR_EPISODES, args.episodes),
+        seed=request.seed,
+        engine=request.engine,
+        sheep=request.sheep,
+    )
     write_text_atomic(out / "simplified.txt", result.text + "\n")
     written = ["simplified.txt", "explain.md", "policy.png", "behaviour.png"]
     markdown = explanation(name, result, check, readable)
@@ -214,25 +223,6 @@ def pruned_comparison(request: ControllerRequest, result: Simplified, share: flo
             "",
         ]
     )
-
-
-def write_pictures(request: ControllerRequest, text: str, tree: Tree, episodes: int, out: Path, name: str) -> None:
-    """Record `episodes` episodes of the program `text` and draw policy.png and behaviour.png into `out`."""
-    scenario = request.scenario
-    program = program_from_text(text, scenario)
-    recorded = run_episodes(
-        scenario, program, episodes, seed=request.seed, engine=request.engine, trajectories=True, sheep=request.sheep
-    ).trajectories
-    assert recorded is not None
-    draw_policy(
-        scenario,
-        program,
-        tree,
-        representative_others(recorded),
-        out / "policy.png",
-        f"{name}: the dog's force (direction) by case",
-    )
-    draw_behaviour(scenario, recorded, out / "behaviour.png", f"{name}: where the dogs are over {episodes} episodes")
 
 
 def explanation(name: str, result: Simplified, check: Verification, readable: str, pictures: bool = True) -> str:

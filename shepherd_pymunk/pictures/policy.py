@@ -4,8 +4,9 @@
 non-finite component is 0) over the dog's own position, for a few nearest-sheep positions,
 each arrow coloured by the case of the readable form (`readable.py`) that decides it.
 `draw_behaviour`: over many recorded episodes, where each dog spends its time while they
-run, and the path of the free flock's centre of mass in a few of them. matplotlib's object API; files
-written atomically.
+run, and the path of the free flock's centre of mass in a few of them. `draw_program`: both, for
+a program on episodes it plays (what `evolution.explain` and the gallery draw). matplotlib's
+object API; files written atomically.
 """
 
 from __future__ import annotations
@@ -22,8 +23,10 @@ from matplotlib.lines import Line2D
 
 from ..analysis.readable import Tree, case_of
 from ..controllers.forces import controls_workspace, dog_forces
+from ..controllers.kinds import Controller
 from ..controllers.program import Program
 from ..engines.episodes import Trajectories
+from ..engines.simulate import run_episodes
 from ..outputs.atomic import atomic_output
 from ..scenario.schema import Scenario
 from ..world.geometry import build_world
@@ -36,6 +39,36 @@ HEAT_BINS = 50
 PATHS = 5  # centre-of-mass paths drawn
 # Cases by colour: tab20's ten strong colours, then its ten light ones.
 CASE_COLOURS = [colormaps["tab20"](i) for i in (*range(0, 20, 2), *range(1, 20, 2))]
+BEHAVIOUR_EPISODES = 200  # the episodes behaviour.png records, at most
+
+
+def draw_program(
+    scenario: Scenario,
+    program: Program,
+    tree: Tree,
+    out: Path,
+    name: str,
+    *,
+    episodes: int,
+    seed: int,
+    engine: str,
+    sheep: Controller | None = None,
+) -> None:
+    """Record `episodes` episodes of `program` (from `seed`, on `engine`, against `sheep`) and
+    draw `out`/policy.png and `out`/behaviour.png, titled with `name`."""
+    recorded = run_episodes(
+        scenario, program, episodes, seed=seed, engine=engine, trajectories=True, sheep=sheep
+    ).trajectories
+    assert recorded is not None
+    draw_policy(
+        scenario,
+        program,
+        tree,
+        representative_others(recorded),
+        out / "policy.png",
+        f"{name}: the dog's force (direction) by case",
+    )
+    draw_behaviour(scenario, recorded, out / "behaviour.png", f"{name}: where the dogs are over {episodes} episodes")
 
 
 def panel_sheep(scenario: Scenario) -> list[tuple[float, float]]:

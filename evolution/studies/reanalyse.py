@@ -1,6 +1,6 @@
 """Simplify finished runs' best programs and choose their readable dogs again, with this version.
 
-    python tools/reanalyse.py runs/readable_one_dog-seed-9 docs-sweep/seed-8/seed-8
+    python -m evolution.study reanalyse runs/readable_one_dog-seed-9 docs-sweep/seed-8/seed-8
 
 For runs finished before the exact simplifier or the readable dog's rule changed: rewrites
 each run's best_simplified.txt, readable.txt and those entries of summary.json as a run
@@ -17,9 +17,9 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from evolution.cli import run_command
-from evolution.runs.rundir import SUMMARY
-from evolution.runs.runner import reanalyse
+from ..runs.rundir import SUMMARY
+from ..runs.runner import reanalyse
+from .command import study_parser
 
 
 def _described(summary: dict[str, Any]) -> str:
@@ -30,18 +30,19 @@ def _described(summary: dict[str, Any]) -> str:
     return f"{best}, readable {readable['size']} nodes, {readable['lines']} lines, {readable['fitness']['mean']:.4f}"
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Reanalyse every run folder given, printing what changed."""
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+def build_parser() -> argparse.ArgumentParser:
+    """The study's arguments."""
+    parser = study_parser("reanalyse", __doc__)
     parser.add_argument("runs", type=Path, nargs="+", metavar="RUN", help="a finished run's folder")
     parser.add_argument("--workers", type=int, help="threads of the batch engine (default: all)")
-    args = parser.parse_args(argv)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Reanalyse every run folder given, printing what changed."""
+    args = build_parser().parse_args(argv)
     for run in args.runs:
         before = json.loads((run / SUMMARY).read_text(encoding="utf-8")) if (run / SUMMARY).is_file() else None
         after = reanalyse(run, args.workers)
         print(f"{run}: {_described(before) if before else '-'} -> {_described(after)}", flush=True)
     return 0
-
-
-if __name__ == "__main__":
-    run_command(main)

@@ -1,13 +1,14 @@
 """One figure of best fitness against CPU seconds, for sweeps run side by side on one machine.
 
-    python tools/time_to_quality.py docs/sweeps/cost/paper_beside_size_limit \
+    python -m evolution.study time-to-quality docs/sweeps/cost/paper_beside_size_limit \
         docs/sweeps/cost/shipped_size_limit --out docs/sweeps/cost/time_to_quality.png
 
 Each SWEEP is a sweep folder (`sweep.json`) or a folder of per-seed sweep folders
 (`seed-<N>/sweep.json`). Every seed's curve (the best of each generation on the sweep's
 validation episodes) is drawn against the run's CPU seconds when that generation ended, one
 colour a sweep, one line style a seed, with the paper's, simple-dog's and Strömbom's lines of
-the first sweep. The figure is written atomically.
+the first sweep. The figure is written atomically. With --check it draws nothing and says
+which curves it would draw.
 """
 
 from __future__ import annotations
@@ -20,10 +21,10 @@ from typing import Any
 
 from matplotlib.figure import Figure
 
-from evolution.cli import run_command
-from evolution.runs.errors import RunError
-from evolution.runs.figures import save_figure
-from evolution.studies.sweeps import reference_lines
+from ..runs.errors import RunError
+from ..runs.figures import save_figure
+from .command import study_parser
+from .sweeps import reference_lines
 
 STYLES = ["-", "--", ":", "-."]
 
@@ -84,16 +85,23 @@ def figure_of(sweeps: list[tuple[dict[str, Any], list[dict[str, Any]]]]) -> Figu
     return figure
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Draw the figure of the sweeps given."""
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+def build_parser() -> argparse.ArgumentParser:
+    """The study's arguments."""
+    parser = study_parser("time-to-quality", __doc__)
     parser.add_argument("sweeps", type=Path, nargs="+", metavar="SWEEP", help="a sweep folder")
     parser.add_argument("--out", type=Path, required=True, help="the figure to write (.png)")
-    args = parser.parse_args(argv)
-    save_figure(figure_of([load_sweep(folder) for folder in args.sweeps]), args.out)
+    parser.add_argument("--check", action="store_true", help="draw nothing: say which curves it would draw")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Draw the figure of the sweeps given."""
+    args = build_parser().parse_args(argv)
+    sweeps = [load_sweep(folder) for folder in args.sweeps]
+    if args.check:
+        for folder, (summary, seeds) in zip(args.sweeps, sweeps, strict=True):
+            print(f"{folder}: {summary['scenario']}, seeds {', '.join(str(seed['seed']) for seed in seeds)}")
+        return 0
+    save_figure(figure_of(sweeps), args.out)
     print(f"wrote {args.out}")
     return 0
-
-
-if __name__ == "__main__":
-    run_command(main)

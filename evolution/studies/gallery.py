@@ -1,9 +1,9 @@
 """Build the gallery of evolved dogs, docs/dogs/, from the committed sweeps.
 
-    python tools/gallery.py                  # every seed of every sweep of SWEEPS
-    python tools/gallery.py --only one_dog:3 # one dog (repeatable)
-    python tools/gallery.py --table          # only print the tables, from the folders as they are
-    python tools/gallery.py --pictures       # only redraw policy.png, behaviour.png and whereabouts.txt
+    python -m evolution.study gallery                  # every seed of every sweep of SWEEPS
+    python -m evolution.study gallery --only one_dog:3 # one dog (repeatable)
+    python -m evolution.study gallery --table          # only print the tables, from the folders as they are
+    python -m evolution.study gallery --pictures       # only redraw policy.png, behaviour.png and whereabouts.txt
 
 For each seed of each section's sweep (docs/sweeps/<sweep>/sweep.json, or one a seed), writes
 the seed's best program to `docs/dogs/<section>/seed-<N>/best.txt` (for a readable section, its
@@ -11,14 +11,15 @@ readable dog, the seed's readable.txt, to `readable.txt`) and runs, into that fo
 
     python -m evolution.explain <its scenario> --controller .../best.txt --prune 0.01 --out .../
 
-(in this process, one dog at a time). Beside explain's files it writes `pruned-readable.txt`, the
+(one dog at a time). Beside explain's files it writes `pruned-readable.txt`, the
 readable form of pruned.txt (another program), and `whereabouts.txt`: on the episodes
 behaviour.png records, each dog's mean position while sheep are free and its time at the bottom
 corners, before and after the last sheep is penned (behaviour.png counts only the former).
 Every file is written atomically, and the same sweeps give the same files. Seed folders the sweep
 no longer has are removed. Prints a Markdown table per sweep for docs/dogs/README.md: the sweep's
 fitness, the sizes from explain.md, the pruned program's fitness beside the original's on the
-same episodes, and how often its force differs.
+same episodes, and how often its force differs. A section whose sweep is missing stops it
+(RunError) before anything is written or removed.
 """
 
 from __future__ import annotations
@@ -28,24 +29,27 @@ import json
 import os
 import re
 import shutil
+import subprocess
+import sys
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from evolution import explain
-from evolution.cli import ControllerRequest
 from shepherd_pymunk.analysis.expression import Forest
 from shepherd_pymunk.analysis.readable import decision_tree, render
 from shepherd_pymunk.controllers.loading import program_from_text
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.outputs.atomic import write_text_atomic
-from shepherd_pymunk.pictures.policy import running_frames
+from shepherd_pymunk.pictures.policy import BEHAVIOUR_EPISODES, draw_program, running_frames
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario
 
-REPOSITORY = Path(__file__).resolve().parent.parent
+from ..runs.errors import RunError
+from .command import study_parser
+from .experiments import REPOSITORY
 
 
 @dataclass(frozen=True)
@@ -94,8 +98,10 @@ def build_dog(sweep: str, seed: int, program: str) -> Path:
     program_file = folder / SWEEPS[sweep].program_file
     write_text_atomic(program_file, program.strip() + "\n")
     arguments = [SWEEPS[sweep].scenario, "--controller", str(program_file), "--prune", SHARE]
-    if explain.main([*arguments, "--out", str(folder)]) != 0:
-        raise SystemExit(f"{folder}: the exact simplification failed its check")
+    # The explain command as a user runs it (a command is above the studies: not imported).
+    explained = subprocess.run([sys.executable, "-m", "evolution.explain", *arguments, "--out", str(folder)])
+    if explained.returncode != 0:
+        raise RunError(f"{folder}: explain failed or its exact simplification failed its check")
     scenario, forest = load_scenario(arguments[0]), Forest()
     pruned = forest.parse((folder / "pruned.txt").read_text(encoding="utf-8").strip(), scenario)
     readable = "\n".join(render(decision_tree(pruned, forest, scenario)))
@@ -114,15 +120,18 @@ def redraw(sweep: str, seed: int) -> None:
     scenario, forest = load_scenario(SWEEPS[sweep].scenario), Forest()
     text = (folder / "simplified.txt").read_text(encoding="utf-8").strip()
     tree = decision_tree(forest.parse(text, scenario), forest, scenario)
-    request = ControllerRequest(
-        str(folder / SWEEPS[sweep].program_file),
-        scenario,
-        program_from_text(text, scenario),
-        scenario.seed,
-        scenario.engine,
-    )
     name = f"{Path(SWEEPS[sweep].program_file).stem} on {scenario.name}"  # as explain names them
-    explain.write_pictures(request, text, tree, explain.BEHAVIOUR_EPISODES, folder, name)
+    program = program_from_text(text, scenario)
+    draw_program(
+        scenario,
+        program,
+        tree,
+        folder,
+        name,
+        episodes=BEHAVIOUR_EPISODES,
+        seed=scenario.seed,
+        engine=scenario.engine,
+    )
     write_text_atomic(folder / "whereabouts.txt", whereabouts(scenario, text))
 
 
@@ -131,12 +140,12 @@ def whereabouts(scenario: Scenario, text: str) -> str:
     after the last sheep is penned (which behaviour.png leaves out), and for each dog its mean
     position while sheep are free and its share of frames near the bottom corners before and after."""
     recorded = run_episodes(
-        scenario, program_from_text(text, scenario), explain.BEHAVIOUR_EPISODES, trajectories=True
+        scenario, program_from_text(text, scenario), BEHAVIOUR_EPISODES, trajectories=True
     ).trajectories
     assert recorded is not None
     after = ~running_frames(recorded)
     lines = [
-        f"# the {explain.BEHAVIOUR_EPISODES} episodes of behaviour.png; frames after the last sheep is penned: "
+        f"# the {BEHAVIOUR_EPISODES} episodes of behaviour.png; frames after the last sheep is penned: "
         f"{after.mean():.1%}"
     ]
     for dog in range(recorded.dogs.shape[2]):
@@ -157,7 +166,10 @@ def whereabouts(scenario: Scenario, text: str) -> str:
 def dogs(section: Section) -> list[tuple[dict[str, Any], str]]:
     """Each seed's sweep entry and its dog's program (the best, or readable.txt), by seed."""
     found = []
-    for sweep_file in sorted(Path("docs/sweeps").glob(section.sweeps)):
+    files = sorted(Path("docs/sweeps").glob(section.sweeps))
+    if not files:  # building on would remove the section's dogs
+        raise RunError(f"docs/sweeps/{section.sweeps}: no sweep of the gallery's section {section.scenario}")
+    for sweep_file in files:
         data = json.loads(sweep_file.read_text(encoding="utf-8"))
         for entry in data["seeds"]:
             if entry["status"] != "ok":
@@ -172,7 +184,7 @@ def summary_row(entry: dict, folder: Path) -> str:
     text = (folder / "explain.md").read_text(encoding="utf-8")
     sizes, differs, measured = SIZES.search(text), DIFFERS.search(text), MEASURED.findall(text)
     if sizes is None or differs is None or [row[0] for row in measured] != ["original", "pruned"]:
-        raise SystemExit(f"{folder}/explain.md: not the layout this script reads")
+        raise RunError(f"{folder}/explain.md: not the layout the gallery reads")
     (_, _, original, _), (_, size, pruned, error) = measured
     return (
         f"| {entry['seed']} | {entry['mean']:.4f} | {sizes[1]} | {sizes[2]} | {size} | "
@@ -180,17 +192,25 @@ def summary_row(entry: dict, folder: Path) -> str:
     )
 
 
-def main() -> None:
-    """Build the dogs asked for (all by default) and print the summary tables."""
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+def build_parser() -> argparse.ArgumentParser:
+    """The study's arguments."""
+    parser = study_parser("gallery", __doc__)
     parser.add_argument("--only", action="append", metavar="SWEEP:SEED", help="build only this dog (repeatable)")
     parser.add_argument("--table", action="store_true", help="build nothing: print the tables of the built dogs")
     parser.add_argument("--pictures", action="store_true", help="only redraw the built dogs' pictures")
-    args = parser.parse_args()
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Build the dogs asked for (all by default) and print the summary tables."""
+    args = build_parser().parse_args(argv)
     os.chdir(REPOSITORY)  # explain is given paths from the repository's root, as the page shows them
     only = {tuple(item.split(":")) for item in args.only or ()}
-    for sweep, section in SWEEPS.items():
-        found = dogs(section)
+    every = {sweep: dogs(section) for sweep, section in SWEEPS.items()}  # every sweep there before any change
+    known = {(sweep, str(entry["seed"])) for sweep, found in every.items() for entry, _ in found}
+    if only - known:
+        raise RunError(f"--only: no such dog in the sweeps: {', '.join(':'.join(dog) for dog in sorted(only - known))}")
+    for sweep, found in every.items():
         if not only and not args.table and not args.pictures:
             kept = {f"seed-{entry['seed']}" for entry, _ in found}
             for stale in sorted((Path("docs/dogs") / sweep).glob("seed-*")):
@@ -206,6 +226,8 @@ def main() -> None:
                 build_dog(sweep, entry["seed"], program)
             if (folder / "explain.md").is_file():
                 rows.append(summary_row(entry, folder))
+            elif args.table:  # a row left out of the table would go unnoticed
+                raise RunError(f"{folder}: not built; build it with --only {sweep}:{entry['seed']}")
         print(f"\n{sweep}:\n")
         print(
             "| seed | the seed's best (sweep) | nodes | simplified | pruned | pruned: captured | "
@@ -213,7 +235,4 @@ def main() -> None:
         )
         print("|" + " --- |" * 8)
         print("\n".join(rows), flush=True)
-
-
-if __name__ == "__main__":
-    main()
+    return 0

@@ -2,12 +2,13 @@
 search and PPO (captured reward, shaped reward, shaped with simple-dog's warm start), three
 seeds each, best-so-far fitness against the CPU and wall seconds of training.
 
-    python tools/learning_study.py run one_dog --out study     # trains, into study/one_dog/
-    python tools/learning_study.py measure one_dog --out study # measures, writes the results
+    python -m evolution.study learning run one_dog --out study     # trains, into study/one_dog/
+    python -m evolution.study learning measure one_dog --out study # measures, writes the results
+    python -m evolution.study learning measure one_dog --check     # what measure would write
 
 `run` trains every method on every seed that no other `run` has claimed, one run after
 another, each in its own process on one thread (start one `run` per core): the GP
-search through `python -m evolution.sweep`, PPO through `tools/train_ppo.py --checkpoints`.
+search through `python -m evolution.sweep`, PPO through `python -m evolution.train_ppo --checkpoints`.
 `measure` takes every run's points (each generation's best program; each PPO checkpoint),
 scores each on VALIDATION_EPISODES episodes of VALIDATION_SEED, and at CPU budgets of 15,
 30, 60, ... seconds and at the run's end hands in the best so far by that score, as a run
@@ -15,7 +16,10 @@ stopped there would. Each handed-in controller is measured on the 10,000 episode
 `evolution.evaluate` uses (the scenario's seed), beside simple-dog and Strömbom. A run's
 measurement is kept in its folder (`best_so_far.json`); start one `measure` per core, then
 one more to write the results. It writes `<world>.json` (every point) and `<world>.png` into
-docs/results/learning/ (--results) and prints the Markdown table of the page.
+docs/results/learning/ (--results) and prints the Markdown table of the page. With --check it
+trains, measures and writes nothing: it reads the committed <world>.json and says the rows a
+measure would write (RunError if one of the world's methods or seeds is missing from it).
+Needs the rl extra (the PPO policies are read through shepherd_pymunk.learning).
 """
 
 from __future__ import annotations
@@ -45,10 +49,14 @@ from shepherd_pymunk.outputs.atomic import atomic_output, write_text_atomic
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario
 
-ROOT = Path(__file__).resolve().parent.parent
+from ..runs.errors import RunError
+from .command import study_parser
+from .experiments import MEASURED_ONE_DOG, MEASURED_THREE_DOGS, REPOSITORY
+
+ROOT = REPOSITORY
 SEEDS = (0, 1, 2)
 #: The episodes that choose a run's best so far: neither the evaluation's (the scenario's
-#: seed 0) nor any training run's (GP: the run's seed; PPO: train_ppo's TRAINING_SEED + seed).
+#: seed 0) nor any training run's (GP: the run's seed; PPO: shepherd_pymunk.learning.training's TRAINING_SEED + seed).
 VALIDATION_SEED, VALIDATION_EPISODES = 7_919, 200
 EVALUATION_EPISODES = 10_000
 #: Every run on one thread, so that CPU seconds and wall seconds tell the same story.
@@ -89,12 +97,13 @@ def _ppo(reward: str, warm: bool, scenario: str, colour: str) -> Method:
     return Method(label, folder, scenario, arguments, colour)
 
 
-def _world(name: str) -> World:
-    """The study of the paper's world `name`: GP with the shipped scenario's search at its
-    budget, PPO on the paper's features (where simple-dog's clone herds)."""
-    paper, shipped = f"scenarios/paper/{name}.yaml", f"scenarios/{name}.yaml"
+def _world(name: str, searched: str) -> World:
+    """The study of the paper's world `name`: GP with the search `searched` (a file under
+    scenarios/) at its budget, PPO on the paper's features (where simple-dog's clone herds)."""
+    paper, shipped = f"scenarios/paper/{name}.yaml", f"scenarios/{searched}"
     search = load_scenario(ROOT / shipped).gp
     budget = f"{'up to ' if search.stop_after else ''}{search.generations} generations"
+    # The label the committed results carry: the search was the shipped one when they were measured.
     gp = Method(f"GP, shipped search ({budget})", "gp", shipped, (), "tab:blue")
     ppo = (
         _ppo("captured", False, paper, "tab:grey"),
@@ -104,7 +113,9 @@ def _world(name: str) -> World:
     return World(paper, (gp, *ppo))
 
 
-WORLDS = {"one_dog": _world("one_dog"), "three_dogs": _world("three_dogs")}
+#: The searches the committed results were measured with (scenarios/one_dog.yaml and
+#: three_dogs.yaml then; they have since changed): a rerun runs what the page reports.
+WORLDS = {"one_dog": _world("one_dog", MEASURED_ONE_DOG), "three_dogs": _world("three_dogs", MEASURED_THREE_DOGS)}
 
 
 def run_folder(out: Path, world: str, method: Method, seed: int) -> Path:
@@ -125,7 +136,7 @@ def command(folder: Path, method: Method, seed: int) -> list[str]:
         sweep = ["-m", "evolution.sweep", method.scenario, "--seeds", str(seed), "--workers", "1"]
         return [sys.executable, *sweep, "--out", str(folder.parent)]
     outputs = ["--checkpoints", str(folder), "--out", str(folder / "policy.zip")]
-    training = [str(ROOT / "tools" / "train_ppo.py"), method.scenario, "--seed", str(seed), *method.arguments]
+    training = ["-m", "evolution.train_ppo", method.scenario, "--seed", str(seed), *method.arguments]
     return [sys.executable, *training, *outputs, "--episodes", str(VALIDATION_EPISODES)]
 
 
@@ -240,8 +251,8 @@ def measure_run(folder: Path, method: Method, own: Scenario, evaluation_seed: in
 
 
 def measure_world(out: Path, world: str) -> tuple[dict[str, Any], int]:
-    """Every finished run's best-so-far curve, and the baselines, on the world's episodes;
-    and how many finished runs another `measure` is still measuring."""
+    """Every run's best-so-far curve, and the baselines, on the world's episodes; and how many
+    runs another `measure` is still measuring. RunError if a run has not finished."""
     scenario = load_scenario(ROOT / WORLDS[world].scenario)
     results: dict[str, Any] = {"scenario": scenario.name, "episodes": EVALUATION_EPISODES, "methods": {}}
     pending = 0
@@ -250,11 +261,12 @@ def measure_world(out: Path, world: str) -> tuple[dict[str, Any], int]:
         runs = {}
         for seed in SEEDS:
             folder = run_folder(out, world, method, seed)
-            if finished(folder, method):
-                rows = measure_run(folder, method, own, scenario.seed)
-                pending += rows is None
-                if rows is not None:
-                    runs[str(seed)] = rows
+            if not finished(folder, method):  # a seed left out would shrink the table's row unnoticed
+                raise RunError(f"{folder}: {method.label}, seed {seed} has not finished: train it with `run` first")
+            rows = measure_run(folder, method, own, scenario.seed)
+            pending += rows is None
+            if rows is not None:
+                runs[str(seed)] = rows
         results["methods"][method.label] = {"colour": method.colour, "runs": runs}
     for name in ("simple-dog", "strombom"):
         baseline = run_episodes(scenario, load_controller(name, scenario), EVALUATION_EPISODES)
@@ -327,14 +339,44 @@ def figure(results: dict[str, Any], path: Path, title: str) -> None:
     plt.close(fig)
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """`run` or `measure` one world of the study."""
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def build_parser() -> argparse.ArgumentParser:
+    """The study's arguments."""
+    parser = study_parser("learning", __doc__)
     parser.add_argument("action", choices=("run", "measure"))
     parser.add_argument("world", choices=sorted(WORLDS))
     parser.add_argument("--out", type=Path, default=Path("learning-study"), help="the runs' folder")
     parser.add_argument("--results", type=Path, default=ROOT / "docs" / "results" / "learning")
-    args = parser.parse_args(argv)
+    parser.add_argument("--check", action="store_true", help="with measure: only say what it would write")
+    return parser
+
+
+def check(path: Path, world: str) -> str:
+    """The table `measure` wrote into `path` (a committed <world>.json); RunError if it lacks a
+    method or seed of WORLDS[world], or is of another scenario."""
+    try:
+        results = json.loads(path.read_text(encoding="utf-8"))
+        methods, scenario = results["methods"], results["scenario"]
+    except (OSError, ValueError, KeyError, TypeError) as error:
+        raise RunError(f"{path}: not the results of a measure ({error})") from None
+    expected = load_scenario(ROOT / WORLDS[world].scenario).name
+    if scenario != expected:
+        raise RunError(f"{path}: measured on {scenario}, not {expected}")
+    for method in WORLDS[world].methods:
+        runs = methods.get(method.label, {}).get("runs", {})
+        missing = [seed for seed in SEEDS if str(seed) not in runs]
+        if missing:
+            raise RunError(f"{path}: {method.label}: no run of seed(s) {', '.join(map(str, missing))}")
+    return table(results)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """`run` or `measure` one world of the study."""
+    args = build_parser().parse_args(argv)
+    if args.check:
+        if args.action != "measure":
+            raise RunError("--check: checks what `measure` writes; `run` trains")
+        print(check(args.results / f"{args.world}.json", args.world), end="")
+        return 0
     if args.action == "run":
         train_all(args.out, args.world)
         return 0
@@ -347,7 +389,3 @@ def main(argv: Sequence[str] | None = None) -> int:
     figure(results, args.results / f"{args.world}.png", f"{results['scenario']}: evolution against learning")
     print(table(results), end="")
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,7 +1,8 @@
 """The paper's next experiment, measured: pens moved and turned, a generalist dog, and dogs
 that see only what is near (docs/results/future.md).
 
-    python tools/future_study.py --sweeps docs/sweeps/future --out docs/results/future
+    python -m evolution.study future --sweeps docs/sweeps/future --out docs/results/future
+    python -m evolution.study future --check   # what a rerun would write, measuring nothing
 
 Reads the committed sweeps (`python -m evolution.sweep SCENARIO --seeds 0-3`, one folder per
 scenario name under --sweeps, or for the shipped scenarios, the paper's corner, under
@@ -13,7 +14,11 @@ measurements of a previous future.json in --out are reused where they measure th
   two pens its placements never hold, from the final-measure stream of its run's seed.
 
 Writes `future.json` (every number), `vision.png` (fitness against vision radius, like the
-paper's Figure 4) and prints the tables of docs/results/future.md.
+paper's Figure 4) and prints the tables of docs/results/future.md. A sweep the study reads
+that is missing, or lacks one of seeds 0-3, stops it (RunError) before anything is measured.
+With --check it measures and writes nothing: it reads the sweeps and the previous future.json
+and says which rows a rerun would write, how many measurements it would reuse and make, and
+which rows of the previous future.json it would drop or change (RunError for a dropped row).
 """
 
 from __future__ import annotations
@@ -21,15 +26,14 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
+import math
 import statistics
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 from matplotlib.figure import Figure
 
-from evolution.gp.streams import FINAL_STREAM
-from evolution.runs.figures import save_figure
-from evolution.studies.experiments import MEASURED_ONE_DOG
 from shepherd_pymunk.controllers.loading import BASELINES, load_controller, program_from_text
 from shepherd_pymunk.controllers.program import ProgramError
 from shepherd_pymunk.engines.simulate import run_episodes
@@ -37,12 +41,15 @@ from shepherd_pymunk.outputs.atomic import write_text_atomic
 from shepherd_pymunk.scenario.loading import changed_settings, load_scenario
 from shepherd_pymunk.scenario.schema import Scenario
 
-REPOSITORY = Path(__file__).resolve().parents[1]
-SCENARIOS = REPOSITORY / "scenarios"
-FUTURE = SCENARIOS / "future"
+from ..gp.streams import FINAL_STREAM
+from ..runs.errors import RunError
+from ..runs.figures import save_figure
+from .command import study_parser
+from .experiments import MEASURED_ONE_DOG, MEASURED_THREE_DOGS, REPOSITORY, SCENARIOS
+
 DOGS = {"one dog": "one_dog", "three dogs": "three_dogs"}
 #: The paper's corner for each number of dogs: the scenario whose search the other worlds extend.
-CORNERS = {"one_dog": MEASURED_ONE_DOG, "three_dogs": "three_dogs.yaml"}
+CORNERS = {"one_dog": MEASURED_ONE_DOG, "three_dogs": MEASURED_THREE_DOGS}
 #: The fixed pens, each by its scenario file ({dogs} is one_dog or three_dogs, {corner} its CORNERS entry).
 PENS = {
     "corner (the paper's)": "{corner}",
@@ -77,15 +84,21 @@ def scenario_of(template: str, dogs: str) -> Scenario:
     return load_scenario(SCENARIOS / scenario_file(template, dogs))
 
 
-def evolved(sweeps: list[Path], scenario: Scenario) -> dict[str, Any] | None:
+def evolved(sweeps: list[Path], scenario: Scenario) -> dict[str, Any]:
     """The sweep of `scenario`, in the first of `sweeps` that holds one: each of STUDY_SEEDS'
-    10,000-episode mean and best program; None if not swept."""
+    10,000-episode mean and best program. RunError if none holds it, or if it lacks a seed:
+    a row left out would go unnoticed in the tables."""
     paths = [folder / scenario.name / "sweep.json" for folder in sweeps]
     path = next((path for path in paths if path.exists()), None)
     if path is None:
-        return None
-    data = json.loads(path.read_text(encoding="utf-8"))
-    seeds = [entry for entry in data["seeds"] if entry["status"] == "ok" and entry["seed"] in STUDY_SEEDS]
+        raise RunError(f"{scenario.name}: no sweep of it: none of {', '.join(map(str, paths))} exists")
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+        seeds = [entry for entry in data["seeds"] if entry["status"] == "ok" and entry["seed"] in STUDY_SEEDS]
+    except (ValueError, KeyError, TypeError) as error:
+        raise RunError(f"{path}: not a sweep.json ({error})") from None
+    if [entry["seed"] for entry in seeds] != list(STUDY_SEEDS):
+        raise RunError(f"{path}: seeds {', '.join(map(str, STUDY_SEEDS))} must all have finished")
     means = [entry["mean"] for entry in seeds]
     return {
         "seeds": [entry["seed"] for entry in seeds],
@@ -101,10 +114,13 @@ def evolved(sweeps: list[Path], scenario: Scenario) -> dict[str, Any] | None:
 class Measurements:
     """Every measurement of the study, kept under the key of what it measured (the resolved
     scenario, the controller, the episodes, their seed and stream): a study run again reuses
-    those of its previous future.json that still measure the same thing."""
+    those of its previous future.json that still measure the same thing. With `dry`, what is
+    not kept is counted in `to_make` and not measured (its value is NaN, and never written)."""
 
-    def __init__(self, episodes: int, previous: dict[str, Any]) -> None:
-        self.episodes, self.measured = episodes, dict(previous)
+    def __init__(self, episodes: int, previous: dict[str, Any], dry: bool = False) -> None:
+        self.episodes, self.measured, self.dry = episodes, dict(previous), dry
+        self.reused: set[str] = set()
+        self.to_make: set[str] = set()
 
     def __call__(
         self, scenario: Scenario, controller: str, seed: int | None = None, stream: int = 0
@@ -119,7 +135,12 @@ class Measurements:
         if seed is not None or stream:
             text += f" {seed} {stream}"
         key = hashlib.sha256(text.encode("utf-8")).hexdigest()
-        if key not in self.measured:
+        if key in self.measured:
+            self.reused.add(key)
+        elif self.dry:
+            self.to_make.add(key)
+            return {"mean": math.nan, "sem": math.nan}
+        else:
             try:
                 if controller in BASELINES:
                     loaded = load_controller(controller, scenario)
@@ -138,16 +159,14 @@ def generalist_on(programs: list[str], seeds: list[int], scenario: Scenario, mea
     return [measure(scenario, text, seed, FINAL_STREAM)["mean"] for text, seed in zip(programs, seeds, strict=True)]
 
 
-def spread(values: dict[str, Any] | None) -> str:
+def spread(values: dict[str, Any]) -> str:
     """A sweep's cell: median (minimum-maximum) over its seeds."""
-    if values is None:
-        return "not run"
     return f"{values['median']:.3f} ({values['minimum']:.3f}-{values['maximum']:.3f})"
 
 
-def generations(values: dict[str, Any] | None) -> str:
+def generations(values: dict[str, Any]) -> str:
     """A sweep's generations, from its seeds' curves."""
-    return "" if values is None or values["generations"] is None else str(values["generations"])
+    return "" if values["generations"] is None else str(values["generations"])
 
 
 def one(values: dict[str, float] | None) -> str:
@@ -171,19 +190,18 @@ def study(sweeps: list[Path], episodes: int, baseline: Measurements) -> dict[str
     placements = scenario_of("future/placements/placements_{dogs}.yaml", "one_dog")
     generalist = evolved(sweeps, placements)
     tests: dict[str, Any] = {}
-    if generalist is not None:
-        worlds = {label: scenario_of(template, "one_dog") for label, template in PENS.items()}
-        for label, (pen, mirror) in UNSEEN.items():
-            worlds[label] = worlds[mirror].with_overrides(pen=pen)
-        for label, world in worlds.items():
-            print(f"  generalist: {label}", flush=True)
-            tested = world.with_overrides(features=placements.features)
-            specialist = pens.get(f"{label} / one dog", {}).get("evolved")
-            tests[label] = {
-                "generalist": generalist_on(generalist["programs"], generalist["seeds"], tested, baseline),
-                "specialist_median": None if specialist is None else specialist["median"],
-                "strombom": baseline(world, "strombom"),
-            }
+    worlds = {label: scenario_of(template, "one_dog") for label, template in PENS.items()}
+    for label, (pen, mirror) in UNSEEN.items():
+        worlds[label] = worlds[mirror].with_overrides(pen=pen)
+    for label, world in worlds.items():
+        print(f"  generalist: {label}", flush=True)
+        tested = world.with_overrides(features=placements.features)
+        specialist = pens.get(f"{label} / one dog")  # none on the pens no dog was evolved on
+        tests[label] = {
+            "generalist": generalist_on(generalist["programs"], generalist["seeds"], tested, baseline),
+            "specialist_median": None if specialist is None else specialist["evolved"]["median"],
+            "strombom": baseline(world, "strombom"),
+        }
     vision: dict[str, Any] = {}
     for radius in (*RADII, WHOLE_FIELD):
         for dogs_label, dogs in DOGS.items():
@@ -225,7 +243,7 @@ def tables(results: dict[str, Any]) -> str:
         if row["specialist_median"] is not None:
             specialist = f"{row['specialist_median']:.3f}"
         else:
-            specialist = "none: a pen no dog was evolved on" if label in UNSEEN else "not run"
+            specialist = "none: a pen no dog was evolved on"
         lines.append(f"| {label} | {cell} | {specialist} | {one(row['strombom'])} |")
     lines += [
         "",
@@ -274,22 +292,58 @@ def draw_vision(results: dict[str, Any], path: Path) -> None:
     save_figure(figure, path)
 
 
-def main() -> None:
-    """Measure, write future.json and vision.png, print the tables."""
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+def build_parser() -> argparse.ArgumentParser:
+    """The study's arguments."""
+    parser = study_parser("future", __doc__)
     parser.add_argument("--sweeps", type=Path, default=REPOSITORY / "docs" / "sweeps" / "future")
     parser.add_argument("--shipped", type=Path, default=REPOSITORY / "docs" / "sweeps", help="the shipped sweeps")
     parser.add_argument("--out", type=Path, default=REPOSITORY / "docs" / "results" / "future")
     parser.add_argument("--episodes", type=int, default=10_000, help="episodes per measurement (default 10,000)")
-    args = parser.parse_args()
-    previous = args.out / "future.json"
-    kept = json.loads(previous.read_text(encoding="utf-8")).get("measurements", {}) if previous.exists() else {}
-    results = study([args.sweeps, args.shipped], args.episodes, Measurements(args.episodes, kept))
+    parser.add_argument("--check", action="store_true", help="measure and write nothing: say what a rerun would write")
+    return parser
+
+
+def compared(results: dict[str, Any], previous: dict[str, Any]) -> tuple[list[str], list[str]]:
+    """The rows of `previous` (a future.json) that `results` leaves out, and those whose
+    numbers from the sweeps (evolved dogs, the generalist's specialist) differ, each as
+    `section: row`."""
+    dropped, changed = [], []
+    old_generalist = previous.get("generalist", {})
+    for section, rows, old, field in (
+        ("pens", results["pens"], previous.get("pens", {}), "evolved"),
+        ("generalist", results["generalist"]["tests"], old_generalist.get("tests", {}), "specialist_median"),
+        ("vision", results["vision"], previous.get("vision", {}), "evolved"),
+    ):
+        dropped += [f"{section}: {key}" for key in old if key not in rows]
+        changed += [f"{section}: {key}" for key, row in rows.items() if key in old and row[field] != old[key][field]]
+    if old_generalist and results["generalist"]["sweep"] != old_generalist.get("sweep"):
+        changed.append("generalist: its sweep")
+    return dropped, changed
+
+
+def check(results: dict[str, Any], previous: dict[str, Any], measure: Measurements) -> None:
+    """Print what a rerun would write; RunError if it would drop a row of `previous`."""
+    dropped, changed = compared(results, previous)
+    if dropped:
+        raise RunError(f"future: a rerun would drop {len(dropped)} row(s) of future.json: {'; '.join(dropped)}")
+    rows = {"pens": results["pens"], "generalist": results["generalist"]["tests"], "vision": results["vision"]}
+    print(", ".join(f"{len(value)} {section} rows" for section, value in rows.items()) + ", every one from its sweep")
+    print(f"measurements: {len(measure.reused)} kept in future.json, {len(measure.to_make)} to make")
+    print("rows whose evolved dogs differ from future.json: " + ("; ".join(changed) or "none"))
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Measure, write future.json and vision.png, print the tables (with --check: only say what it would write)."""
+    args = build_parser().parse_args(argv)
+    path = args.out / "future.json"
+    previous = json.loads(path.read_text(encoding="utf-8")) if path.exists() else {}
+    measure = Measurements(args.episodes, previous.get("measurements", {}), dry=args.check)
+    results = study([args.sweeps, args.shipped], args.episodes, measure)
+    if args.check:
+        check(results, previous, measure)
+        return 0
     args.out.mkdir(parents=True, exist_ok=True)
     write_text_atomic(args.out / "future.json", json.dumps(results, indent=1) + "\n")
     draw_vision(results, args.out / "vision.png")
     print(tables(results))
-
-
-if __name__ == "__main__":
-    main()
+    return 0

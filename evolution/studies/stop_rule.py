@@ -1,7 +1,7 @@
 """Try early-stopping rules on finished runs, exactly as a run with them would stop.
 
-    python tools/stop_rule.py RUN... --out curves.json                 # measure, then print the grid
-    python tools/stop_rule.py --curves curves.json --min-delta 0.005,0.01 --after 20,30
+    python -m evolution.study stop-rule RUN... --out curves.json     # measure, then print the grid
+    python -m evolution.study stop-rule --curves curves.json --min-delta 0.005,0.01 --after 20,30
 
 Each RUN is a sweep's run folder (`DIR/seed-<N>/seed-<N>`: its scenario.yaml,
 generation_bests.txt and cpu_seconds.json). Every generation's best is measured as a run with
@@ -23,14 +23,15 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from evolution.cli import run_command
-from evolution.gp.algorithm import stop_generation
-from evolution.gp.fitness import LocalBackend, stop_curve_fitness
-from evolution.runs.errors import RunError
-from evolution.runs.rundir import read_scenario
-from evolution.studies.sweeps import BESTS, CPU
 from shepherd_pymunk.controllers.loading import program_from_text
 from shepherd_pymunk.outputs.atomic import write_text_atomic
+
+from ..gp.algorithm import stop_generation
+from ..gp.fitness import LocalBackend, stop_curve_fitness
+from ..runs.errors import RunError
+from ..runs.rundir import read_scenario
+from .command import numbers, study_parser
+from .sweeps import BESTS, CPU
 
 
 def measure_run(run: Path, workers: int | None = None) -> dict[str, Any]:
@@ -62,7 +63,7 @@ def read_curves(path: Path) -> list[dict[str, Any]]:
             if not entry["curve"] or len(entry["curve"]) != len(entry["cpu"]) or not isinstance(entry["seed"], int):
                 raise ValueError("a run's curve and CPU seconds must be as long as each other, and not empty")
     except (OSError, ValueError, KeyError, TypeError) as error:
-        raise RunError(f"{path}: not the curves of tools/stop_rule.py --out ({error})") from None
+        raise RunError(f"{path}: not the curves of the stop-rule study's --out ({error})") from None
     return curves
 
 
@@ -85,24 +86,21 @@ def grid(curves: Sequence[dict[str, Any]], min_deltas: Sequence[float], afters: 
     return lines
 
 
-def numbers(text: str, kind: type, option: str) -> list:
-    """A comma-separated list of `kind` given to `option`; RunError if it is not one."""
-    try:
-        return [kind(part) for part in text.split(",")]
-    except ValueError:
-        raise RunError(f"{option}: not a comma-separated list of {kind.__name__}s: {text!r}") from None
-
-
-def main(argv: list[str] | None = None) -> int:
-    """The command line: measure runs (or read measured curves), print the grid of rules."""
-    parser = argparse.ArgumentParser(prog="tools/stop_rule.py", description=__doc__.split("\n")[0])
+def build_parser() -> argparse.ArgumentParser:
+    """The study's arguments."""
+    parser = study_parser("stop-rule", __doc__)
     parser.add_argument("runs", nargs="*", type=Path, help="a sweep's run folders, DIR/seed-<N>/seed-<N>")
     parser.add_argument("--curves", type=Path, help="curves measured before (--out of an earlier call)")
     parser.add_argument("--out", type=Path, help="write the measured curves here (JSON)")
     parser.add_argument("--min-delta", default="0,0.005,0.01,0.015,0.02", help="the stop_min_delta values to try")
     parser.add_argument("--after", default="10,15,20,25,30,35,40,50", help="the stop_after values to try")
     parser.add_argument("--workers", type=int, default=None, help="threads of the batch engine (default: all)")
-    args = parser.parse_args(argv)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """The command line: measure runs (or read measured curves), print the grid of rules."""
+    args = build_parser().parse_args(argv)
     min_deltas, afters = numbers(args.min_delta, float, "--min-delta"), numbers(args.after, int, "--after")
     if bool(args.runs) == bool(args.curves):
         raise RunError("give run folders or --curves, one of the two")
@@ -114,7 +112,3 @@ def main(argv: list[str] | None = None) -> int:
             write_text_atomic(args.out, json.dumps(curves) + "\n")
     print("\n".join(grid(curves, min_deltas, afters)))
     return 0
-
-
-if __name__ == "__main__":
-    run_command(main)

@@ -1,6 +1,6 @@
 """Tune the `strombom` controller's parameters by coordinate search on tuning episodes.
 
-    python tools/tune_strombom.py scenarios/one_dog.yaml --episodes 500 --rounds 3
+    python -m evolution.study tune-strombom scenarios/one_dog.yaml --episodes 500 --rounds 3
 
 Every candidate is measured on the same episodes of TUNING_STREAM (never the episodes a
 report measures on); each round tries, parameter by parameter, every value of its grid
@@ -11,14 +11,18 @@ Prints each improvement and, at the end, the `strombom:` section to paste into a
 from __future__ import annotations
 
 import argparse
+from collections.abc import Sequence
 from typing import Any
 
-from evolution.gp.streams import TUNING_STREAM
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.controllers.strombom import tuned_parameters
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario
+
+from ..gp.streams import TUNING_STREAM
+from ..runs.errors import RunError
+from .command import study_parser
 
 GRID: dict[str, list[float]] = {
     "cohesion": [0.6, 0.8, 1.0, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0, 2.5],
@@ -60,17 +64,21 @@ def coordinate_search(scenario: Scenario, episodes: int, rounds: int) -> tuple[d
     return best, best_score
 
 
-def main() -> None:
-    """Tune and print the result."""
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def build_parser() -> argparse.ArgumentParser:
+    """The study's arguments."""
+    parser = study_parser("tune-strombom", __doc__)
     parser.add_argument("scenario")
-    parser.add_argument("--episodes", type=int, default=500)
-    parser.add_argument("--rounds", type=int, default=3)
-    args = parser.parse_args()
+    parser.add_argument("--episodes", type=int, default=500, help="tuning episodes per candidate (default 500)")
+    parser.add_argument("--rounds", type=int, default=3, help="rounds over every parameter at most (default 3)")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Tune and print the result."""
+    args = build_parser().parse_args(argv)
+    if args.episodes < 1 or args.rounds < 1:
+        raise RunError(f"--episodes and --rounds must be >= 1 (got {args.episodes}, {args.rounds})")
     best, best_score = coordinate_search(load_scenario(args.scenario), args.episodes, args.rounds)
     print(f"best {best_score:.4f} on {args.episodes} tuning episodes")
     print("strombom:\n" + "".join(f"  {key}: {value}\n" for key, value in best.items()))
-
-
-if __name__ == "__main__":
-    main()
+    return 0
