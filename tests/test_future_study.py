@@ -1,28 +1,19 @@
-"""tools/future_study.py's memory of measurements: what it reuses and what it measures again."""
+"""The future study's memory of measurements (evolution.studies.future): what it reuses,
+what it measures again, and what a dry run only counts."""
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
+import math
 
 import pytest
 from helpers import make_scenario
 
-TOOLS = Path(__file__).resolve().parent.parent / "tools"
-
-
-def _study():
-    spec = importlib.util.spec_from_file_location("future_study", TOOLS / "future_study.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
+from evolution.studies import future
 
 
 @pytest.mark.usefixtures("compiled")
 def test_a_measurement_is_reused_for_the_same_world_and_made_again_for_another() -> None:
-    measure = _study().Measurements(episodes=3, previous={})
+    measure = future.Measurements(episodes=3, previous={})
     scenario = make_scenario(simulation={"steps": 30})
     first = measure(scenario, "simple-dog")
     # Another name, or a default written out, measures the same thing: the same key.
@@ -31,5 +22,17 @@ def test_a_measurement_is_reused_for_the_same_world_and_made_again_for_another()
     measure(scenario.with_overrides(**{"sheep.count": 5}), "simple-dog")
     measure(scenario, "simple-dog", seed=1)
     assert len(measure.measured) == 3
-    again = _study().Measurements(episodes=3, previous=measure.measured)
+    again = future.Measurements(episodes=3, previous=measure.measured)
     assert again(scenario, "simple-dog") == first and len(again.measured) == 3
+
+
+@pytest.mark.usefixtures("compiled")
+def test_a_dry_run_measures_nothing_and_counts_what_it_would_measure() -> None:
+    scenario = make_scenario(simulation={"steps": 30})
+    kept = future.Measurements(episodes=3, previous={})
+    first = kept(scenario, "simple-dog")
+    dry = future.Measurements(episodes=3, previous=kept.measured, dry=True)
+    assert dry(scenario, "simple-dog") == first
+    assert math.isnan(dry(scenario, "strombom")["mean"])
+    assert (len(dry.reused), len(dry.to_make)) == (1, 1)
+    assert dry.measured == kept.measured  # nothing added: a dry run writes nothing

@@ -2,14 +2,13 @@
 engine's captured counts, and replayed through the environment the same episode), a force
 outside the action space is recorded as the action of its effect, returns are discounted
 within an episode, cloning fits the PPO network's actor to the expert, and
-tools/train_ppo.py --warm-start measures a cloned policy."""
+`python -m evolution.train_ppo --warm-start` measures a cloned policy."""
 
 from __future__ import annotations
 
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -22,7 +21,6 @@ from shepherd_pymunk.learning.env import HerdingEnv
 from shepherd_pymunk.scenario.loading import load_scenario
 
 PAPER = load_scenario(SCENARIOS / "paper" / "one_dog.yaml")
-TRAIN_PPO = Path(__file__).resolve().parent.parent / "tools" / "train_ppo.py"
 EPISODES, SEED = 6, 3
 
 
@@ -109,8 +107,9 @@ def test_cloning_fits_the_ppo_network_s_actor_and_critic_to_the_expert() -> None
 
 
 def train_ppo(*arguments: object) -> subprocess.CompletedProcess:
-    """`python tools/train_ppo.py arguments...`, run to its end."""
-    return subprocess.run([sys.executable, str(TRAIN_PPO), *map(str, arguments)], capture_output=True, text=True)
+    """`python -m evolution.train_ppo arguments...`, run to its end."""
+    command = [sys.executable, "-m", "evolution.train_ppo", *map(str, arguments)]
+    return subprocess.run(command, capture_output=True, text=True)
 
 
 def test_train_ppo_measures_the_cloned_policy_alone_with_steps_0(tmp_path) -> None:

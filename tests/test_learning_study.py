@@ -1,14 +1,12 @@
-"""Evolution against learning: tools/train_ppo.py --checkpoints saves the clone and the policy
-along the way with the training's clocks, and tools/learning_study.py hands in, at each CPU
+"""Evolution against learning: `python -m evolution.train_ppo --checkpoints` saves the clone and the policy
+along the way with the training's clocks, and the learning study hands in, at each CPU
 budget, the best so far by validation, measuring each handed-in controller once."""
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,15 +16,11 @@ from shepherd_pymunk.engines.episodes import EpisodeResults
 from shepherd_pymunk.learning.policy import load_policy, run_policy
 from shepherd_pymunk.scenario.loading import load_scenario
 
-TOOLS = Path(__file__).resolve().parent.parent / "tools"
-
 
 def _study():
-    spec = importlib.util.spec_from_file_location("learning_study", TOOLS / "learning_study.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # its dataclasses look their module up
-    spec.loader.exec_module(module)
-    return module
+    from evolution.studies import learning
+
+    return learning
 
 
 def _results(fraction: float, episodes: int) -> EpisodeResults:
@@ -72,7 +66,7 @@ def test_train_ppo_checkpoints_are_the_clone_and_every_rollout_past_each_multipl
     training = ["--envs", "4", "--steps", "2048", "--checkpoint-steps", "1024", "--episodes", "8"]
     outputs = ["--checkpoints", folder, "--out", out]
     result = subprocess.run(
-        [sys.executable, str(TOOLS / "train_ppo.py"), scenario_file, *arguments, *training, *outputs],
+        [sys.executable, "-m", "evolution.train_ppo", scenario_file, *arguments, *training, *outputs],
         capture_output=True,
         text=True,
     )
@@ -88,7 +82,7 @@ def test_train_ppo_checkpoints_are_the_clone_and_every_rollout_past_each_multipl
 
 def test_train_ppo_refuses_a_checkpoint_interval_of_zero(tmp_path) -> None:
     pytest.importorskip("stable_baselines3")
-    command = [sys.executable, str(TOOLS / "train_ppo.py"), SCENARIOS / "paper" / "one_dog.yaml"]
+    command = [sys.executable, "-m", "evolution.train_ppo", SCENARIOS / "paper" / "one_dog.yaml"]
     result = subprocess.run(
         [*command, "--checkpoint-steps", "0", "--out", tmp_path / "p.zip"], capture_output=True, text=True
     )

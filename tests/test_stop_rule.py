@@ -1,9 +1,8 @@
-"""tools/stop_rule.py: the stop rule tried on a finished run says exactly where a run with the
-rule stops, and bad input is one line."""
+"""The stop-rule study (`python -m evolution.study stop-rule`): the stop rule tried on a finished
+run says exactly where a run with the rule stops, and bad input is one line."""
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import os
 import subprocess
@@ -14,10 +13,10 @@ import pytest
 from helpers import make_scenario
 
 from evolution import evolve
+from evolution.studies import stop_rule
 from evolution.studies.sweeps import run_sweep
 
 ROOT = Path(__file__).resolve().parent.parent
-TOOL = ROOT / "tools" / "stop_rule.py"
 ENVIRONMENT = {**os.environ, "PYTHONPATH": str(ROOT)}  # this checkout's package, installed or not
 # A small search whose curve moves (test_search.py's stop test).
 MOVING = {
@@ -36,31 +35,23 @@ MOVING = {
 }
 
 
-def load_tool():
-    spec = importlib.util.spec_from_file_location("stop_rule", TOOL)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def run(*arguments: object, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    command = [sys.executable, TOOL, *map(str, arguments)]
+    command = [sys.executable, "-m", "evolution.study", "stop-rule", *map(str, arguments)]
     return subprocess.run(command, capture_output=True, text=True, check=False, cwd=cwd, env=ENVIRONMENT)
 
 
 @pytest.mark.usefixtures("compiled")
 def test_the_rule_tried_on_a_finished_run_stops_where_a_run_with_it_stops(tmp_path: Path) -> None:
-    tool = load_tool()
     plain = make_scenario(**MOVING)
     run_sweep(plain, [3], tmp_path / "plain")
-    curve = tool.measure_run(tmp_path / "plain" / "seed-3")
+    curve = stop_rule.measure_run(tmp_path / "plain" / "seed-3")
     assert len(curve["curve"]) == len(curve["cpu"]) == 14 and curve["seed"] == 3
     stopping = plain.with_overrides(**{"gp.stop_after": 4, "gp.stop_min_delta": 0.01})
     summary = evolve(stopping, tmp_path / "stopping").summary
     stopped = summary.validation_curve
     assert stopped is not None and stopped.stopped_early
     assert curve["curve"][: summary.generations] == stopped.values
-    [line] = tool.grid([curve], [0.01], [4])
+    [line] = stop_rule.grid([curve], [0.01], [4])
     assert f"seed 3: after {summary.generations - 1}, {stopped.best:.3f}" in line
     out = tmp_path / "curves.json"
     result = run(tmp_path / "plain" / "seed-3", "--out", out, "--min-delta", "0.01", "--after", "4")

@@ -1,15 +1,18 @@
-"""tools/time_to_quality.py: the figure of sweeps side by side, and its refusals."""
+"""The time-to-quality study (`python -m evolution.study time-to-quality`): the figure of sweeps
+side by side, and its refusals."""
 
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
-TOOL = Path(__file__).resolve().parent.parent / "tools" / "time_to_quality.py"
+ROOT = Path(__file__).resolve().parent.parent
+ENVIRONMENT = {**os.environ, "PYTHONPATH": str(ROOT)}  # this checkout's package, installed or not
 
 
 def write_sweep(folder: Path, name: str, seeds: list[dict]) -> None:
@@ -23,7 +26,8 @@ def seed(number: int, curve: list[float], cpu: list[float] | None) -> dict:
 
 
 def run(*arguments: object) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, TOOL, *map(str, arguments)], capture_output=True, text=True, check=False)
+    command = [sys.executable, "-m", "evolution.study", "time-to-quality", *map(str, arguments)]
+    return subprocess.run(command, capture_output=True, text=True, check=False, env=ENVIRONMENT)
 
 
 def test_a_sweep_and_a_folder_of_seed_sweeps_make_one_figure(tmp_path: Path) -> None:
