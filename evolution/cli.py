@@ -97,7 +97,7 @@ def add_controller_arguments(parser: argparse.ArgumentParser) -> None:
         required=True,
         metavar="PROGRAM_OR_BASELINE",
         help=f"a program file (e.g. runs/.../best.txt), a learned policy ({POLICY_SUFFIX}, saved by "
-        f"tools/train_ppo.py; needs the rl-train extra), or one of {', '.join(BASELINES)}",
+        f"python -m evolution.train_ppo; needs the rl-train extra), or one of {', '.join(BASELINES)}",
     )
     parser.add_argument(
         "--sheep",

@@ -7,6 +7,8 @@ from __future__ import annotations
 import re
 import shutil
 
+# Gymnasium's and PettingZoo's own checkers judge the environments, so this test imports them
+# itself (tests/test_layering.py's DIRECT); everything else reaches them through learning.
 import gymnasium as gym
 import numpy as np
 import pytest

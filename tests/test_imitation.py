@@ -73,6 +73,7 @@ def test_returns_are_discounted_to_each_episode_s_end_and_samples_skip_the_paddi
 
 def test_cloning_fits_the_ppo_network_s_actor_and_critic_to_the_expert() -> None:
     pytest.importorskip("stable_baselines3")
+    # The network cloning fits, built and read here (tests/test_layering.py's DIRECT).
     import torch
     from stable_baselines3 import PPO
 

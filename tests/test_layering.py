@@ -1,9 +1,11 @@
 """The rooms' import rule (docs/architecture.md): a room imports only the rooms below it.
 
-Every import statement of every module counts, those inside functions included. The order
-of each package's rooms is the list below; a package's top-level modules (its public names,
-evolution's commands) may import any room. Only `learning` may import the learning
-libraries, and the world knows nothing of evolution.
+Every import statement of every module of the repository counts (both packages, tools/ and
+tests/), those inside functions included. The order of each package's rooms is the list
+below; a package's top-level modules (its public names, evolution's commands) may import any
+room, and tools/ and tests/ may import any module of either package. Only `learning` may
+import the learning libraries (the rest reach them through it), but for the test modules of
+DIRECT, which say why; and the world knows nothing of evolution.
 """
 
 from __future__ import annotations
@@ -29,11 +31,21 @@ CONFINED = {
 }
 
 
+#: The test modules that import a learning library themselves, and why.
+DIRECT = {
+    "tests.test_env": "Gymnasium's and PettingZoo's own API checkers (check_env, parallel_api_test) judge the envs",
+    "tests.test_imitation": "cloning's test builds the PPO network it fits and reads its outputs with torch",
+    "tests.test_policy": "a policy file is saved from a PPO model the test builds",
+}
+#: The folders of the repository's modules besides the packages'.
+OTHERS = ("tools", "tests")
+
+
 def modules() -> list[tuple[str, Path]]:
-    """Every module of both packages: its dotted name and file."""
+    """Every module of the repository: its dotted name and file."""
     found = []
-    for package in ROOMS:
-        for path in sorted((REPOSITORY / package).rglob("*.py")):
+    for folder in (*ROOMS, *OTHERS):
+        for path in sorted((REPOSITORY / folder).rglob("*.py")):
             parts = list(path.relative_to(REPOSITORY).with_suffix("").parts)
             if parts[-1] == "__init__":
                 parts = parts[:-1]
@@ -74,15 +86,16 @@ def violations() -> list[str]:
     """Every import that breaks the rule, as `module imports name`."""
     wrong = []
     for module, path in modules():
-        package, level = room_of(module)  # type: ignore[misc]
+        room = room_of(module)  # None: tools/ and tests/, which may import any room
         for name in sorted(imported(module, path)):
             top = name.split(".")[0]
-            if top in CONFINED and not module.startswith(CONFINED[top]):
+            if top in CONFINED and not module.startswith(CONFINED[top]) and module not in DIRECT:
                 wrong.append(f"{module} imports {name}: only {CONFINED[top]} may")
                 continue
             target = room_of(name)
-            if target is None:
+            if target is None or room is None:
                 continue
+            package, level = room
             target_package, target_level = target
             if package == "shepherd_pymunk" and target_package == "evolution":
                 wrong.append(f"{module} imports {name}: the world knows nothing of evolution")
@@ -93,6 +106,24 @@ def violations() -> list[str]:
 
 def test_every_room_imports_only_the_rooms_below_it() -> None:
     assert violations() == []
+
+
+def test_the_rule_reads_every_module_of_the_repository() -> None:
+    """Both packages, tools/ and tests/: every Python file the repository holds but none elsewhere."""
+    read = {path for _, path in modules()}
+    hidden = [path for path in REPOSITORY.rglob("*.py") if any(part.startswith(".") for part in path.parts)]
+    assert read == set(REPOSITORY.rglob("*.py")) - set(hidden)
+    names = {name for name, _ in modules()}
+    assert {"evolution.studies.future", "evolution.study", "tools.bench", "tests.test_layering"} <= names
+
+
+def test_each_direct_import_of_a_learning_library_is_one_a_test_needs() -> None:
+    """DIRECT names only test modules that do import a learning library (it cannot go stale)."""
+    paths = dict(modules())
+    for module in DIRECT:
+        assert module.startswith("tests."), module
+        names = imported(module, paths[module])
+        assert any(name.split(".")[0] in CONFINED for name in names), f"{module} no longer imports one"
 
 
 def test_every_room_says_what_it_holds_and_may_import() -> None:
@@ -119,3 +150,27 @@ def test_the_rule_catches_each_kind_of_wrong_import(
     original = modules
     monkeypatch.setattr(f"{__name__}.modules", lambda: [*original(), ("shepherd_pymunk.world.rules_probe", module)])
     assert any(expected in line for line in violations() if line.startswith("shepherd_pymunk.world.rules_probe"))
+
+
+@pytest.mark.parametrize(
+    ("probe", "source", "expected"),
+    [
+        ("tools.probe", "import torch\n", "only shepherd_pymunk.learning may"),
+        ("tests.test_probe", "from stable_baselines3 import PPO\n", "only shepherd_pymunk.learning may"),
+        ("evolution.studies.probe", "from evolution import explain\n", "above its own room"),
+        ("evolution.studies.probe", "from evolution.cli import run_command\n", "above its own room"),
+        ("tools.probe", "from evolution.studies.future import study\nfrom evolution.cli import UserError\n", None),
+        ("tests.test_probe", "from shepherd_pymunk.learning.env import HerdingEnv\n", None),
+    ],
+)
+def test_tools_tests_and_studies_are_held_to_the_rule(
+    probe: str, source: str, expected: str | None, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """tools/ and tests/ may import any module of the packages but no learning library; a study
+    may not import a command."""
+    module = tmp_path / "probe.py"
+    module.write_text(source, encoding="utf-8")
+    original = modules
+    monkeypatch.setattr(f"{__name__}.modules", lambda: [*original(), (probe, module)])
+    found = [line for line in violations() if line.startswith(f"{probe} ")]
+    assert found == [] if expected is None else found and all(expected in line for line in found)

@@ -14,7 +14,7 @@ from helpers import SCENARIOS, python_output
 
 pytest.importorskip("stable_baselines3")
 
-from stable_baselines3 import PPO
+from stable_baselines3 import PPO  # the saved policies' model, built here (tests/test_layering.py's DIRECT)
 
 from evolution import evaluate, render, replay
 from shepherd_pymunk.learning.policy import load_policy, policy_input, run_policy, save_policy

@@ -29,6 +29,7 @@ import time
 from collections.abc import Callable, Sequence
 from functools import partial
 from pathlib import Path
+from typing import Any
 
 import numba
 import numpy as np
@@ -220,13 +221,11 @@ def bench_env(scenario: Scenario, repeats: int) -> None:
     """Steps per second of the environments with the captured and the shaped reward, taking
     turns: one episode (`gymnasium.make`, its wrappers included), and 256 episodes stepped
     by one compiled call (`gymnasium.make_vec`) on 1 thread and all threads."""
-    import gymnasium
-
-    from shepherd_pymunk.learning.registration import ENV_ID
+    from shepherd_pymunk.learning.registration import make, make_vec
 
     steps, count, rewards = scenario.simulation.steps, 256, ("captured", "shaped")
 
-    def episodes(env: gymnasium.Env | gymnasium.vector.VectorEnv, per_step: int) -> Callable[[], float]:
+    def episodes(env: Any, per_step: int) -> Callable[[], float]:  # a gymnasium Env or VectorEnv
         """A call playing one episode of `env` from seed 3, the dog(s) at rest; it returns the
         steps taken (times `per_step`, the episodes each step advances)."""
         rest = np.zeros(env.action_space.shape)
@@ -240,13 +239,10 @@ def bench_env(scenario: Scenario, repeats: int) -> None:
         return episode
 
     def one(reward: str) -> Callable[[], float]:
-        return episodes(gymnasium.make(ENV_ID, scenario=scenario, reward=reward), 1)
+        return episodes(make(scenario=scenario, reward=reward), 1)
 
     def vector(reward: str) -> Callable[[], float]:
-        made = gymnasium.make_vec(
-            ENV_ID, num_envs=count, vectorization_mode="vector_entry_point", scenario=scenario, reward=reward
-        )
-        return episodes(made, count)
+        return episodes(make_vec(count, scenario=scenario, reward=reward), count)
 
     print(f"env: median (range) of {repeats}, the rewards taking turns; a dog at rest, {steps} steps an episode")
     print("  one environment, steps/s:")

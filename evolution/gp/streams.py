@@ -6,7 +6,7 @@ Every episode's seed is drawn from (the run's seed, a stream number) by
 starts; choosing the run's best among its candidates uses VALIDATION_STREAM, its final
 re-measure FINAL_STREAM, and the replays in a run's recordings REPLAY_STREAM: none meets a
 start that evolution or another of them has seen (docs/world.md#fitness). Tuning a
-hand-designed controller's parameters (tools/tune_strombom.py) uses TUNING_STREAM, so that
+hand-designed controller's parameters (python -m evolution.study tune-strombom) uses TUNING_STREAM, so that
 the 10,000 episodes it is then measured on are not the ones it was tuned on. A pruned program
 (`explain --prune`) and its original are measured on PRUNING_STREAM, apart from the episodes
 the pruning watched. A coevolution run's CIAO table of champions (runs/measures.py) uses

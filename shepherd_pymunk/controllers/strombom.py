@@ -62,7 +62,7 @@ PARAMETERS = (
 globals().update({name.upper(): index for index, name in enumerate(PARAMETERS)})
 
 #: The controller's parameters as tuned for one dog and for several
-#: (tools/tune_strombom.py, docs/world.md#strombom): a key the scenario leaves out takes
+#: (python -m evolution.study tune-strombom, docs/world.md#strombom): a key the scenario leaves out takes
 #: the value for its number of dogs.
 STROMBOM_TUNED = {
     "one dog": {

@@ -1,5 +1,5 @@
 """Behaviour cloning into a stable-baselines3 actor-critic policy: the warm start of
-tools/train_ppo.py (the `rl-train` extra; docs/environments.md#a-warm-start-behaviour-cloning).
+`python -m evolution.train_ppo` (the `rl-train` extra; docs/environments.md#a-warm-start-behaviour-cloning).
 
 The network cloned is the one PPO then fine-tunes (`model.policy`): its actor's mean, the
 deterministic action, is fitted to the expert's actions by mean squared error, and its

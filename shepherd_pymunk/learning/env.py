@@ -60,7 +60,7 @@ REWARDS = ("captured", "shaped")
 #: entrance's midpoint and to their centre of mass (docs/environments.md#rewards).
 GOAL_WEIGHT, SPREAD_WEIGHT = 1.0, 1.0
 #: The default weight of its dog term, each dog's distance to its steering point (`dog_weight`):
-#: 0, the potential without it; tools/train_ppo.py's recipe uses 1.
+#: 0, the potential without it; the PPO recipe (learning/recipe.py) uses 1.
 DOG_WEIGHT = 0.0
 DEFAULT_GAMMA = 0.99  # stable-baselines3 PPO's default discount
 RENDER_FPS = 25

@@ -4,7 +4,7 @@
 # flock must be brought round to the entrance. Otherwise the search its results
 # were measured with: scenarios/search/one_dog_relative_features.yaml, shipped before racing and
 # restarts (docs/results/search.md).
-# The strombom: section is Strömbom's heuristic tuned for this pen (tools/tune_strombom.py
+# The strombom: section is Strömbom's heuristic tuned for this pen (python -m evolution.study tune-strombom
 # --episodes 500 --rounds 2: 0.2078 -> 0.4620 on its tuning episodes); evolution does not read it.
 # changes: dogs.spawn.x, dogs.spawn.y, pen.entrance, pen.x, pen.y, sheep.spawn.x, strombom.cohesion, strombom.collect_distance, strombom.damping, strombom.drive_distance, strombom.entrance_depth, strombom.funnel, strombom.gain, strombom.slow_radius, strombom.slow_speed
 extends: ../../search/one_dog_relative_features.yaml

@@ -3,7 +3,7 @@
 # region is given: the strip x in [70, 100], beside the pen and 7.5 from it, so that the
 # flock must be brought round to the entrance. Otherwise the search its results were measured with:
 # scenarios/search/three_dogs_relative_rank.yaml, shipped before the size limit (docs/results/search.md).
-# The strombom: section is Strömbom's heuristic tuned for this pen (tools/tune_strombom.py
+# The strombom: section is Strömbom's heuristic tuned for this pen (python -m evolution.study tune-strombom
 # --episodes 500 --rounds 2: 0.8694 -> 0.9825 on its tuning episodes); evolution does not read it.
 # changes: dogs.spawn.x, dogs.spawn.y, pen.entrance, pen.x, pen.y, sheep.spawn.x, strombom.cohesion, strombom.collect_distance, strombom.damping, strombom.drive_distance, strombom.entrance_depth, strombom.funnel, strombom.gain, strombom.slow_radius, strombom.slow_speed
 extends: ../../search/three_dogs_relative_rank.yaml

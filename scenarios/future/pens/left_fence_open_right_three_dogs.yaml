@@ -2,7 +2,7 @@
 # the right, its top and bottom sides fenced. The sheep's default region is then the field's
 # right half (docs/world.md#spawn). Otherwise the search its results were measured with:
 # scenarios/search/three_dogs_relative_rank.yaml, shipped before the size limit (docs/results/search.md).
-# The strombom: section is Strömbom's heuristic tuned for this pen (tools/tune_strombom.py
+# The strombom: section is Strömbom's heuristic tuned for this pen (python -m evolution.study tune-strombom
 # --episodes 500 --rounds 2: 0.8968 -> 0.9908 on its tuning episodes); evolution does not read it.
 # changes: dogs.spawn.y, pen.entrance, pen.y, strombom.cohesion, strombom.collect_distance, strombom.damping, strombom.drive_distance, strombom.entrance_depth, strombom.funnel, strombom.gain, strombom.slow_radius, strombom.slow_speed
 extends: ../../search/three_dogs_relative_rank.yaml

@@ -3,7 +3,7 @@
 # bottom half (docs/world.md#spawn). Otherwise the search its results
 # were measured with: scenarios/search/one_dog_relative_features.yaml, shipped before racing and
 # restarts (docs/results/search.md).
-# The strombom: section is Strömbom's heuristic tuned for this pen (tools/tune_strombom.py
+# The strombom: section is Strömbom's heuristic tuned for this pen (python -m evolution.study tune-strombom
 # --episodes 500 --rounds 2: 0.4898 -> 0.6498 on its tuning episodes); evolution does not read it.
 # changes: dogs.spawn.x, pen.x, sheep.spawn.x, sheep.spawn.y, strombom.cohesion, strombom.collect_distance, strombom.damping, strombom.drive_distance, strombom.entrance_depth, strombom.funnel, strombom.gain, strombom.slow_radius, strombom.slow_speed
 extends: ../../search/one_dog_relative_features.yaml

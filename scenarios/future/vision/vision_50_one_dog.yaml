@@ -3,7 +3,7 @@
 # vision feature group). Otherwise the search its results
 # were measured with: scenarios/search/one_dog_relative_features.yaml, shipped before racing and
 # restarts (docs/results/search.md).
-# The strombom: section is Strömbom's heuristic tuned for this vision radius (tools/tune_strombom.py
+# The strombom: section is Strömbom's heuristic tuned for this vision radius (python -m evolution.study tune-strombom
 # --episodes 500 --rounds 1: 0.5952 -> 0.8634 on its tuning episodes); evolution does not read it.
 # changes: dogs.vision, features, strombom.cohesion, strombom.collect_distance, strombom.damping, strombom.drive_distance, strombom.entrance_depth, strombom.funnel, strombom.gain, strombom.slow_radius, strombom.slow_speed
 extends: ../../search/one_dog_relative_features.yaml

@@ -2,7 +2,7 @@
 # (dogs.vision, docs/world.md#vision), and may read whether it sees any and how many (the
 # vision feature group). Otherwise the search its results were measured with:
 # scenarios/search/three_dogs_relative_rank.yaml, shipped before the size limit (docs/results/search.md).
-# The strombom: section is Strömbom's heuristic tuned for this vision radius (tools/tune_strombom.py
+# The strombom: section is Strömbom's heuristic tuned for this vision radius (python -m evolution.study tune-strombom
 # --episodes 500 --rounds 1: 0.9638 -> 0.9892 on its tuning episodes); evolution does not read it.
 # changes: dogs.vision, features, strombom.cohesion, strombom.collect_distance, strombom.damping, strombom.drive_distance, strombom.entrance_depth, strombom.funnel, strombom.gain, strombom.slow_radius, strombom.slow_speed
 extends: ../../search/three_dogs_relative_rank.yaml
