@@ -1,11 +1,15 @@
 """What CI installs: constraints.txt pins every package the test extra needs, within the
-ranges pyproject.toml allows, and Dask stays out of the core dependencies."""
+ranges pyproject.toml allows, and Dask stays out of the core dependencies; and the console
+scripts pyproject.toml declares run the commands."""
 
 from __future__ import annotations
 
+import importlib
+import sys
 import tomllib
 from pathlib import Path
 
+import pytest
 from packaging.requirements import Requirement
 from packaging.utils import canonicalize_name
 
@@ -38,3 +42,20 @@ def test_the_test_extra_is_pinned_within_its_ranges() -> None:
 def test_dask_is_the_cluster_extra() -> None:
     assert not any(Requirement(text).name == "dask" for text in PROJECT["dependencies"])
     assert [Requirement(text).name for text in PROJECT["optional-dependencies"]["cluster"]] == ["dask"]
+
+
+def test_every_command_is_a_console_script_that_runs_it(monkeypatch: pytest.MonkeyPatch, capsys) -> None:
+    """Each of [project.scripts] resolves to a function that runs its command (`--help` shows the
+    command's own usage and exits 0), and every command module has one."""
+    scripts = PROJECT["scripts"]
+    commands = {path.stem for path in (REPOSITORY / "evolution").glob("*.py")} - {"__init__", "cli", "console"}
+    assert {f"shepherd-{name.replace('_', '-')}" for name in commands} == set(scripts)
+    for name, target in scripts.items():
+        module, _, function = target.partition(":")
+        script = getattr(importlib.import_module(module), function)
+        command = name.removeprefix("shepherd-").replace("-", "_")
+        monkeypatch.setattr(sys, "argv", [name, "--help"])
+        with pytest.raises(SystemExit) as stopped:
+            script()
+        assert stopped.value.code == 0
+        assert capsys.readouterr().out.startswith(f"usage: python -m evolution.{command} "), name
