@@ -4,6 +4,7 @@ parsers and the schema. And the hand-written pages' examples still fit the code.
 
 from __future__ import annotations
 
+import importlib
 import importlib.util
 import re
 from pathlib import Path
@@ -48,19 +49,21 @@ def test_the_check_mode_names_a_stale_page(tmp_path: Path, monkeypatch: pytest.M
 
 
 def test_every_command_module_is_documented() -> None:
-    """The list of commands is the evolution package's command modules, each with a build_parser."""
-    modules = {path.stem for path in (REPOSITORY / "evolution").glob("*.py")} - {"__init__", "cli"}
+    """The list of commands is the evolution package's command modules, each with a build_parser,
+    and every study of `python -m evolution.study`."""
+    modules = {path.stem for path in (REPOSITORY / "evolution").glob("*.py")} - {"__init__", "cli", "console"}
     assert set(docs.COMMANDS) == modules
-    assert set(docs.EXAMPLES) == modules
+    studies = {f"study {name}" for name in importlib.import_module("evolution.study").STUDIES}
+    assert set(docs.EXAMPLES) == modules | studies == set(docs.command_names())
 
 
-@pytest.mark.parametrize("name", docs.COMMANDS)
+@pytest.mark.parametrize("name", docs.command_names())
 def test_a_command_example_parses_and_names_existing_files(name: str) -> None:
     arguments = docs.example_arguments(name)
     docs.parser_of(name).parse_args(arguments)
     for word in arguments:
         if word.startswith(("scenarios/", "docs/")):
-            assert (REPOSITORY / word).is_file(), word
+            assert (REPOSITORY / word).exists(), word
 
 
 def test_every_scenario_key_is_described() -> None:

@@ -295,9 +295,13 @@ def draw_vision(results: dict[str, Any], path: Path) -> None:
 def build_parser() -> argparse.ArgumentParser:
     """The study's arguments."""
     parser = study_parser("future", __doc__)
-    parser.add_argument("--sweeps", type=Path, default=REPOSITORY / "docs" / "sweeps" / "future")
+    parser.add_argument(
+        "--sweeps", type=Path, default=REPOSITORY / "docs" / "sweeps" / "future", help="the future worlds' sweeps"
+    )
     parser.add_argument("--shipped", type=Path, default=REPOSITORY / "docs" / "sweeps", help="the shipped sweeps")
-    parser.add_argument("--out", type=Path, default=REPOSITORY / "docs" / "results" / "future")
+    parser.add_argument(
+        "--out", type=Path, default=REPOSITORY / "docs" / "results" / "future", help="where future.json goes"
+    )
     parser.add_argument("--episodes", type=int, default=10_000, help="episodes per measurement (default 10,000)")
     parser.add_argument("--check", action="store_true", help="measure and write nothing: say what a rerun would write")
     return parser

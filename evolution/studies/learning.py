@@ -342,10 +342,12 @@ def figure(results: dict[str, Any], path: Path, title: str) -> None:
 def build_parser() -> argparse.ArgumentParser:
     """The study's arguments."""
     parser = study_parser("learning", __doc__)
-    parser.add_argument("action", choices=("run", "measure"))
-    parser.add_argument("world", choices=sorted(WORLDS))
+    parser.add_argument("action", choices=("run", "measure"), help="train the runs, or measure them")
+    parser.add_argument("world", choices=sorted(WORLDS), help="the paper's world")
     parser.add_argument("--out", type=Path, default=Path("learning-study"), help="the runs' folder")
-    parser.add_argument("--results", type=Path, default=ROOT / "docs" / "results" / "learning")
+    parser.add_argument(
+        "--results", type=Path, default=ROOT / "docs" / "results" / "learning", help="where <world>.json goes"
+    )
     parser.add_argument("--check", action="store_true", help="with measure: only say what it would write")
     return parser
 

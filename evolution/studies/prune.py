@@ -37,7 +37,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = study_parser("prune", __doc__)
     parser.add_argument("sweep", type=Path, help="a sweep folder holding sweep.json")
     parser.add_argument("--scenario", help="the sweep's scenario file (default: scenarios/<its name>.yaml)")
-    parser.add_argument("--shares", type=float, nargs="+", default=[0.01, 0.05])
+    parser.add_argument("--shares", type=float, nargs="+", default=[0.01, 0.05], help="the shares to prune at")
     parser.add_argument("--check", action="store_true", help="measure nothing: say which seeds it would prune")
     return parser
 

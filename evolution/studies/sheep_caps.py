@@ -37,10 +37,12 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--caps", default="0.005,0.01,0.02,0.05,0.5", help="sheep_program.max_force values")
     parser.add_argument("--seeds", default="0", help="seeds, comma-separated (default 0)")
     parser.add_argument("--dog", default=None, help="the fixed dog (default: the scenario's, the shipped one-dog dog)")
-    parser.add_argument("--population", type=int, default=100)
-    parser.add_argument("--generations", type=int, default=15)
+    parser.add_argument("--population", type=int, default=100, help="sheep programs a generation (default 100)")
+    parser.add_argument("--generations", type=int, default=15, help="generations of each run (default 15)")
     parser.add_argument("--episodes", type=int, default=2000, help="final episodes of each run (default 2,000)")
-    parser.add_argument("--out", type=Path, default=Path("docs/results/coevolution/caps"))
+    parser.add_argument(
+        "--out", type=Path, default=Path("docs/results/coevolution/caps"), help="the runs' folder and caps.json's"
+    )
     parser.add_argument("--check", action="store_true", help="evolve and write nothing: say what a run would write")
     return parser
 

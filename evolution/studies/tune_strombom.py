@@ -67,7 +67,7 @@ def coordinate_search(scenario: Scenario, episodes: int, rounds: int) -> tuple[d
 def build_parser() -> argparse.ArgumentParser:
     """The study's arguments."""
     parser = study_parser("tune-strombom", __doc__)
-    parser.add_argument("scenario")
+    parser.add_argument("scenario", help="the scenario whose strombom: section is tuned")
     parser.add_argument("--episodes", type=int, default=500, help="tuning episodes per candidate (default 500)")
     parser.add_argument("--rounds", type=int, default=3, help="rounds over every parameter at most (default 3)")
     return parser

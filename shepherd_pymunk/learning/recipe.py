@@ -73,7 +73,7 @@ def build_parser() -> argparse.ArgumentParser:
         epilog=details,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("scenario")
+    parser.add_argument("scenario", help="scenario YAML file to train on")
     parser.add_argument("--minutes", type=float, default=15.0, help="wall-time budget (default 15)")
     parser.add_argument(
         "--steps", type=int, default=5_000_000, help="step budget (default 5,000,000; 0 with --warm-start)"
