@@ -12,7 +12,7 @@ A scenario with a `coevolution:` section evolves dogs and sheep programs togethe
 then returns a CoRunResult (`summary.best_dog`, `summary.best_sheep`, `ciao`).
 
 The commands (`python -m evolution.run`, `sweep`, `evaluate`, `replay`, `render`, `explain`,
-`paper`) are thin layers over these functions and over `shepherd_pymunk`.
+`paper`, `study`, `train_ppo`) are thin layers over these functions and over `shepherd_pymunk`.
 """
 
 from .gp.algorithm import COLUMNS, Evolution, State
