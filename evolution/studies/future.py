@@ -220,8 +220,8 @@ def study(sweeps: list[Path], episodes: int, baseline: Measurements) -> dict[str
     }
 
 
-def tables(results: dict[str, Any]) -> str:
-    """The Markdown tables of docs/results/future.md."""
+def pens_table(results: dict[str, Any]) -> str:
+    """docs/results/future.md's table of the fixed pens: evolved, Strömbom and simple-dog in each."""
     lines = [
         "| pen | dogs | evolved, seeds 0-3: median (range) | generations | Strömbom | simple-dog |",
         "| --- | --- | --- | --- | --- | --- |",
@@ -232,8 +232,12 @@ def tables(results: dict[str, Any]) -> str:
             f"| {label} | {dogs} | {spread(row['evolved'])} | {generations(row['evolved'])} | "
             f"{one(row['strombom'])} | {one(row['simple-dog'])} |"
         )
-    lines += [
-        "",
+    return "\n".join(lines) + "\n"
+
+
+def generalist_table(results: dict[str, Any]) -> str:
+    """docs/results/future.md's table of the generalist in every pen, beside each specialist."""
+    lines = [
         "| pen | generalist, seeds 0-3: median (range) | specialist median | Strömbom |",
         "| --- | --- | --- | --- |",
     ]
@@ -245,8 +249,12 @@ def tables(results: dict[str, Any]) -> str:
         else:
             specialist = "none: a pen no dog was evolved on"
         lines.append(f"| {label} | {cell} | {specialist} | {one(row['strombom'])} |")
-    lines += [
-        "",
+    return "\n".join(lines) + "\n"
+
+
+def vision_table(results: dict[str, Any]) -> str:
+    """docs/results/future.md's table of evolved dogs and Strömbom by vision radius."""
+    lines = [
         "| vision R | dogs | evolved, seeds 0-3: median (range) | generations | Strömbom |",
         "| --- | --- | --- | --- | --- |",
     ]
@@ -349,5 +357,5 @@ def main(argv: Sequence[str] | None = None) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     write_text_atomic(args.out / "future.json", json.dumps(results, indent=1) + "\n")
     draw_vision(results, args.out / "vision.png")
-    print(tables(results))
+    print("\n".join(table(results) for table in (pens_table, generalist_table, vision_table)))
     return 0

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from . import baselines
+from . import baselines, future, learning
 from .experiments import BY_NAME, PAPER_ONE_DOG, PAPER_THREE_DOGS
 
 REPOSITORY = Path(__file__).resolve().parents[2]
@@ -29,6 +29,7 @@ SWEEPS = REPOSITORY / "docs" / "sweeps"
 REPRODUCTION = REPOSITORY / "docs" / "reproduction" / "results.json"
 LEARNING = REPOSITORY / "docs" / "results" / "learning"
 CAPS = REPOSITORY / "docs" / "results" / "coevolution" / "caps" / "caps.json"
+FUTURE = REPOSITORY / "docs" / "results" / "future" / "future.json"
 #: How many standard errors of a difference make a seed "above" a baseline.
 MARGIN = 2.0
 #: The PPO recipe of the README's row (docs/results/learning.md).
@@ -375,4 +376,12 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
     "learning-one-dog-ends": ("docs/results/learning.md", lambda: learning_ends("one_dog")),
     "learning-three-dogs-ends": ("docs/results/learning.md", lambda: learning_ends("three_dogs")),
     "coevolution-caps": ("docs/results/coevolution.md", coevolution_caps),
+    "future-pens": ("docs/results/future.md", lambda: future.pens_table(_read_json(FUTURE))),
+    "future-generalist": ("docs/results/future.md", lambda: future.generalist_table(_read_json(FUTURE))),
+    "future-vision": ("docs/results/future.md", lambda: future.vision_table(_read_json(FUTURE))),
+    "learning-one-dog": ("docs/results/learning.md", lambda: learning.table(_read_json(LEARNING / "one_dog.json"))),
+    "learning-three-dogs": (
+        "docs/results/learning.md",
+        lambda: learning.table(_read_json(LEARNING / "three_dogs.json")),
+    ),
 }
