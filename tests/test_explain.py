@@ -14,10 +14,10 @@ from evolution.cli import run_command
 from shepherd_pymunk.analysis.expression import Forest
 from shepherd_pymunk.analysis.readable import case_of, cases, decision_tree, expression, render
 from shepherd_pymunk.analysis.simplify import Simplified, simplify
-from shepherd_pymunk.controllers.loading import feature_index
 from shepherd_pymunk.controllers.program import NOISE
 from shepherd_pymunk.engines.episodes import Trajectories
 from shepherd_pymunk.pictures.policy import running_frames
+from shepherd_pymunk.scenario.features import feature_index
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario
 

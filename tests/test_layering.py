@@ -1,6 +1,7 @@
 """The rooms' import rule (docs/architecture.md): a room imports only the rooms below it.
 
-Every import statement of every module counts, those inside functions included. The order
+Every import statement of every module counts, those inside functions (or under
+`TYPE_CHECKING`) included, and no modules import each other, directly or round a loop. The order
 of each package's rooms is the list below; a package's top-level modules (its public names,
 evolution's commands) may import any room. Only `learning` may import the learning
 libraries, and the world knows nothing of evolution.
@@ -91,8 +92,30 @@ def violations() -> list[str]:
     return wrong
 
 
+def cycles() -> list[list[str]]:
+    """Every group of modules that import each other, directly or round a loop (sorted names)."""
+    found = modules()
+    known = {module for module, _ in found}
+    edges = {module: imported(module, path) & known for module, path in found}
+    reach: dict[str, set[str]] = {}
+    for start in edges:
+        seen, todo = set(), list(edges[start])
+        while todo:
+            module = todo.pop()
+            if module not in seen:
+                seen.add(module)
+                todo.extend(edges[module])
+        reach[start] = seen
+    groups = {tuple(sorted(m for m in reach[a] if a in reach[m])) for a in edges if a in reach[a]}
+    return sorted(list(group) for group in groups)
+
+
 def test_every_room_imports_only_the_rooms_below_it() -> None:
     assert violations() == []
+
+
+def test_no_modules_import_each_other() -> None:
+    assert cycles() == []
 
 
 def test_every_room_says_what_it_holds_and_may_import() -> None:
@@ -119,3 +142,17 @@ def test_the_rule_catches_each_kind_of_wrong_import(
     original = modules
     monkeypatch.setattr(f"{__name__}.modules", lambda: [*original(), ("shepherd_pymunk.world.rules_probe", module)])
     assert any(expected in line for line in violations() if line.startswith("shepherd_pymunk.world.rules_probe"))
+
+
+def test_the_rule_catches_two_modules_of_one_room_importing_each_other(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    first, second = tmp_path / "first.py", tmp_path / "second.py"
+    first.write_text("from . import second_probe\n", encoding="utf-8")
+    second.write_text(
+        "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from .first_probe import X\n", encoding="utf-8"
+    )
+    original = modules
+    probes = [("shepherd_pymunk.world.first_probe", first), ("shepherd_pymunk.world.second_probe", second)]
+    monkeypatch.setattr(f"{__name__}.modules", lambda: [*original(), *probes])
+    assert cycles() == [["shepherd_pymunk.world.first_probe", "shepherd_pymunk.world.second_probe"]]

@@ -17,10 +17,11 @@ from test_strombom import R_A, target_of
 
 from evolution.cli import EXIT_USAGE, run_command
 from evolution.evaluate import main as evaluate_main
-from shepherd_pymunk.controllers.loading import feature_index, load_controller, program_from_text, simple_dog_text
+from shepherd_pymunk.controllers.loading import load_controller, program_from_text, simple_dog_text
 from shepherd_pymunk.controllers.strombom import DRIVE
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.scenario import load_scenario
+from shepherd_pymunk.scenario.features import feature_index
 from shepherd_pymunk.world.geometry import (
     ENTRANCE_X,
     HORIZONTAL,

@@ -11,13 +11,14 @@ from matplotlib.colors import to_rgb
 from test_env import ProgramPolicy, play
 from test_scenario import rejection
 
-from shepherd_pymunk.controllers.loading import feature_index, load_controller, program_from_text
+from shepherd_pymunk.controllers.loading import load_controller, program_from_text
 from shepherd_pymunk.controllers.program import ProgramError
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.learning.env import HerdingEnv, HerdingVectorEnv
 from shepherd_pymunk.pictures.recording import drawn_sheep
 from shepherd_pymunk.pictures.render import PEN, frame_image
 from shepherd_pymunk.scenario import parse_scenario
+from shepherd_pymunk.scenario.features import feature_index
 from shepherd_pymunk.world.geometry import (
     DOG_X0,
     PEN_X,

@@ -16,9 +16,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from evolution.gp.primitives import Individual, Language, constant_node, encode, language, tree_from_text
-from shepherd_pymunk.controllers.loading import feature_index, program_from_text
+from shepherd_pymunk.controllers.loading import program_from_text
 from shepherd_pymunk.controllers.program import ProgramError, evaluate
-from shepherd_pymunk.scenario.features import all_feature_names
+from shepherd_pymunk.scenario.features import all_feature_names, feature_index
 from shepherd_pymunk.scenario.schema import Scenario
 
 pytestmark = pytest.mark.usefixtures("compiled")  # every test here runs compiled code

@@ -11,7 +11,7 @@ from helpers import MULTI_DOG, make_scenario, rng
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from shepherd_pymunk.controllers.loading import feature_index, program_from_text
+from shepherd_pymunk.controllers.loading import program_from_text
 from shepherd_pymunk.controllers.program import (
     FUNCTION_OPCODES,
     NOISE_HALF_WIDTH,
@@ -20,7 +20,7 @@ from shepherd_pymunk.controllers.program import (
     evaluate,
     parse_program,
 )
-from shepherd_pymunk.scenario.features import all_feature_names
+from shepherd_pymunk.scenario.features import all_feature_names, feature_index
 from shepherd_pymunk.scenario.schema import Scenario
 from shepherd_pymunk.world.rng import next_u64
 

@@ -14,8 +14,9 @@ from hypothesis import strategies as st
 
 from shepherd_pymunk.analysis.ranges import feature_ranges
 from shepherd_pymunk.analysis.simplify import simplify, verify
-from shepherd_pymunk.controllers.loading import feature_index, program_from_text, rand_dog_text, simple_dog_text
+from shepherd_pymunk.controllers.loading import program_from_text, rand_dog_text, simple_dog_text
 from shepherd_pymunk.controllers.program import NOISE, evaluate
+from shepherd_pymunk.scenario.features import feature_index
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario
 

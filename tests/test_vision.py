@@ -13,11 +13,11 @@ from test_scenario import rejection
 from test_strombom import R_A, target_of
 
 from shepherd_pymunk.analysis.ranges import feature_ranges
-from shepherd_pymunk.controllers.loading import feature_index, load_controller
+from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.controllers.strombom import DRIVE, IDLE, SEARCH
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.scenario import load_scenario
-from shepherd_pymunk.scenario.features import all_feature_names, enabled_features, feature_bounds
+from shepherd_pymunk.scenario.features import all_feature_names, enabled_features, feature_bounds, feature_index
 from shepherd_pymunk.world.geometry import build_world, world_constants
 from shepherd_pymunk.world.rules import dog_features
 

@@ -21,7 +21,6 @@ from dataclasses import dataclass
 import numpy as np
 from deap import base, gp
 
-from shepherd_pymunk.controllers.loading import terminal_index
 from shepherd_pymunk.controllers.program import (
     FUNCTION_OPCODES,
     OP_CONST,
@@ -32,7 +31,7 @@ from shepherd_pymunk.controllers.program import (
     ProgramError,
     SheepProgram,
 )
-from shepherd_pymunk.scenario.features import Agent
+from shepherd_pymunk.scenario.features import Agent, terminal_index
 from shepherd_pymunk.scenario.schema import Scenario
 
 

@@ -15,9 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..controllers.loading import agent_program_from_text, terminal_index
+from ..controllers.loading import agent_program_from_text
 from ..controllers.program import FUNCTION_OPCODES, OP_CONST, OP_FEATURE, OP_NOISE, OP_PAIR, Program, SheepProgram
-from ..scenario.features import Agent
+from ..scenario.features import Agent, terminal_index
 from ..scenario.language import FUNCTIONS, NOISE, ROOT, ROOT_ARITY
 from ..scenario.schema import Scenario
 

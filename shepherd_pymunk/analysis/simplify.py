@@ -40,10 +40,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..controllers.kinds import Controller
-from ..controllers.loading import agent_program_from_text, terminal_index
+from ..controllers.loading import agent_program_from_text
 from ..controllers.program import FUNCTION_OPCODES, NOISE, OP_CONST, OP_PAIR, ROOT, compile_code, evaluate
 from ..engines.simulate import simulate
-from ..scenario.features import Agent
+from ..scenario.features import Agent, terminal_index
 from ..scenario.schema import Scenario
 from ..world.rng import episode_seeds
 from . import ranges as R

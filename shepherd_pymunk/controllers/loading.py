@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..scenario.features import Agent, all_feature_names, sheep_feature_names
+from ..scenario.features import Agent, feature_index, sheep_terminal_index
 from ..scenario.schema import Scenario
 from .kinds import Controller, PaperSheep
 from .program import NOISE, Program, ProgramError, SheepProgram, parse_program
@@ -103,28 +103,14 @@ def _number(value: float) -> str:
     return repr(float(value))
 
 
-def feature_index(scenario: Scenario) -> dict[str, int]:
-    """The scenario's enabled terminal names, mapped to their index in the engines' layout."""
-    layout = {name: i for i, name in enumerate(all_feature_names(scenario.dogs.count))}
-    return {name: layout[name] for name in scenario.feature_names()}
-
-
 def program_from_text(text: str, scenario: Scenario) -> Program:
     """Parse program text against the scenario's features; ProgramError if it does not fit."""
     return parse_program(text, feature_index(scenario))
 
 
-def terminal_index(scenario: Scenario, agent: Agent = "dog") -> dict[str, int]:
-    """The terminals a program of `agent`'s may read in the scenario, mapped to their index in
-    the engines' layout: the dogs' enabled features (`feature_index`), or every sheep terminal."""
-    if agent == "sheep":
-        return {name: i for i, name in enumerate(sheep_feature_names())}
-    return feature_index(scenario)
-
-
 def sheep_program_from_text(text: str) -> SheepProgram:
     """Parse sheep-program text against the sheep's terminals; ProgramError if it does not fit."""
-    program = parse_program(text, {name: i for i, name in enumerate(sheep_feature_names())}, SheepProgram)
+    program = parse_program(text, sheep_terminal_index(), SheepProgram)
     assert isinstance(program, SheepProgram)
     return program
 

@@ -48,7 +48,7 @@ from ..engines.batch import (
     step,
 )
 from ..engines.episodes import Trajectories
-from ..scenario.features import enabled_features, feature_bounds
+from ..scenario.features import enabled_features, feature_bounds, feature_index
 from ..scenario.loading import load_scenario
 from ..scenario.schema import ENGINES, Scenario, ScenarioError, parse_scenario
 from ..world.geometry import build_world
@@ -146,8 +146,6 @@ class Layout:
         are captured)."""
         self.mode = _choice("observation", observation, OBSERVATIONS)
         self.scenario = scenario
-        from ..controllers.loading import feature_index
-
         self.feature_names = scenario.feature_names()
         self.selected = np.array(list(feature_index(scenario).values()), dtype=np.intp)
         first = int(self.selected[0]) if len(self.selected) else 0

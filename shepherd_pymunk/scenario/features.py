@@ -11,10 +11,7 @@ environments' observation spaces and the docs all read this table.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Literal
-
-if TYPE_CHECKING:
-    from .schema import Scenario
+from typing import Literal, Protocol
 
 #: Where a group's points are given: always as they are (`absolute`), in the scenario's
 #: `feature_frame` (`scenario`: absolute, or relative to the dog), or in the sheep program's
@@ -28,6 +25,54 @@ Agent = Literal["dog", "sheep"]
 Reach = Literal["field", "steering", "rank", "flag", "flock", "unit"]
 #: The reaches of whole numbers: bounds that no rounding passes.
 WHOLE_NUMBER_REACHES = ("rank", "flag", "flock", "unit")
+
+
+class _Count(Protocol):
+    @property
+    def count(self) -> int: ...
+
+
+class _Dogs(_Count, Protocol):
+    @property
+    def vision(self) -> float | None: ...
+
+
+class _SheepProgram(Protocol):
+    @property
+    def frame(self) -> str: ...
+
+
+class _Field(Protocol):
+    @property
+    def width(self) -> float: ...
+
+    @property
+    def height(self) -> float: ...
+
+
+class ScenarioSettings(Protocol):
+    """The settings of a scenario (`schema.Scenario`) that the table's functions read."""
+
+    @property
+    def dogs(self) -> _Dogs: ...
+
+    @property
+    def sheep(self) -> _Count: ...
+
+    @property
+    def sheep_program(self) -> _SheepProgram: ...
+
+    @property
+    def field(self) -> _Field: ...
+
+    @property
+    def features(self) -> list[str]: ...
+
+    @property
+    def feature_frame(self) -> str: ...
+
+    @property
+    def steering_distance(self) -> float: ...
 
 
 @dataclass(frozen=True)
@@ -196,7 +241,7 @@ def feature_offsets(dog_count: int, agent: Agent = "dog") -> dict[str, int]:
     return offsets
 
 
-def enabled_features(scenario: Scenario, agent: Agent = "dog") -> list[Feature]:
+def enabled_features(scenario: ScenarioSettings, agent: Agent = "dog") -> list[Feature]:
     """The features the scenario's dogs read (with `agent` "sheep": a sheep program, every
     one of its layout), in layout order (their index is the layout's)."""
     if agent == "sheep":
@@ -205,7 +250,23 @@ def enabled_features(scenario: Scenario, agent: Agent = "dog") -> list[Feature]:
     return [feature for feature in layout(scenario.dogs.count) if feature.group.name in enabled]
 
 
-def is_relative(feature: Feature, scenario: Scenario) -> bool:
+def feature_index(scenario: ScenarioSettings) -> dict[str, int]:
+    """The scenario's enabled terminal names, mapped to their index in the engines' layout."""
+    return {feature.name: feature.index for feature in enabled_features(scenario)}
+
+
+def terminal_index(scenario: ScenarioSettings, agent: Agent = "dog") -> dict[str, int]:
+    """The terminals a program of `agent`'s may read in the scenario, mapped to their index in
+    the engines' layout: the dogs' enabled features (`feature_index`), or every sheep terminal."""
+    return sheep_terminal_index() if agent == "sheep" else feature_index(scenario)
+
+
+def sheep_terminal_index() -> dict[str, int]:
+    """Every sheep-program terminal, mapped to its index in the engines' layout."""
+    return {name: i for i, name in enumerate(sheep_feature_names())}
+
+
+def is_relative(feature: Feature, scenario: ScenarioSettings) -> bool:
     """Whether the feature is a point given relative to the agent reading it (point - own position)."""
     if feature.axis is None:
         return False
@@ -214,7 +275,7 @@ def is_relative(feature: Feature, scenario: Scenario) -> bool:
     return feature.group.frame == "scenario" and scenario.feature_frame == "relative"
 
 
-def feature_bounds(feature: Feature, scenario: Scenario) -> tuple[float, float]:
+def feature_bounds(feature: Feature, scenario: ScenarioSettings) -> tuple[float, float]:
     """The values the feature can take, as exact bounds before rounding (docs/world.md#feature-ranges).
 
     Positions lie in [0, W] or [0, H]; the steering point s further out on either side; the
