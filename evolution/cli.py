@@ -9,11 +9,11 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, NoReturn
 
-from shepherd_pymunk.controllers.kinds import Controller
+from shepherd_pymunk.controllers.kinds import Controller, ControllerError
 from shepherd_pymunk.controllers.loading import BASELINES, PAPER_SHEEP_NAME, load_controller, load_sheep
-from shepherd_pymunk.controllers.program import ProgramError
 from shepherd_pymunk.engines.episodes import EpisodeResults, Trajectories
 from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.learning.registration import POLICY_SUFFIX
 from shepherd_pymunk.outputs.atomic import OutputError
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import ENGINES, Scenario, ScenarioError
@@ -29,7 +29,7 @@ class UserError(Exception):
 
 
 # Everything a user can get wrong: a command prints these as one line and exits 2.
-USER_ERRORS = (ScenarioError, ProgramError, UserError, RunError, OutputError)
+USER_ERRORS = (ScenarioError, ControllerError, UserError, RunError, OutputError)
 
 
 def add_scenario_argument(parser: argparse.ArgumentParser, *, optional: bool = False, extra: str = "") -> None:
@@ -111,38 +111,17 @@ def add_controller_arguments(parser: argparse.ArgumentParser) -> None:
     add_engine_argument(parser)
 
 
-POLICY_SUFFIX = ".zip"
-
-
-def load_learned_policy(path: str, scenario: Scenario) -> Any:
-    """The learned policy at `path` for `scenario` (`shepherd_pymunk.learning.policy`, imported
-    only now: it needs the rl extras); UserError in one line if it cannot be used."""
-    try:
-        from shepherd_pymunk.learning.policy import PolicyError, load_policy
-    except ImportError as error:
-        raise UserError(
-            f"{path}: a learned policy needs the rl-train extra (pip install 'shepherd-gp[rl-train]'); "
-            f"{error.name or 'it'} cannot be imported"
-        ) from None
-    try:
-        return load_policy(path, scenario)
-    except PolicyError as error:
-        raise UserError(str(error)) from None
-
-
 @dataclass(frozen=True)
 class ControllerRequest:
     """A controller to run on a scenario, from a seed, with an engine: what the arguments
-    of `add_controller_arguments` ask for. The controller is a compiled kind (`program`)
-    or a learned policy (`policy`, a `.zip` file), which runs through the stepped batch
-    engine (`shepherd_pymunk.learning.policy.run_policy`) on the same episodes."""
+    of `add_controller_arguments` ask for. The controller (`program`) is of any kind, a
+    learned policy's `.zip` included (`load_controller`); the engines dispatch on it."""
 
     name: str
     scenario: Scenario
-    program: Controller | None
+    program: Controller
     seed: int
     engine: str
-    policy: Any = None  # shepherd_pymunk.learning.policy.Policy, when the controller is one
     sheep: Controller | None = None  # the sheep's controller (None: the paper's sheep)
     sheep_name: str = PAPER_SHEEP_NAME
 
@@ -154,28 +133,16 @@ class ControllerRequest:
         engine = args.engine or scenario.engine
         seed = scenario.seed if seed is None else seed
         sheep = load_sheep(args.sheep)
-        if args.controller.endswith(POLICY_SUFFIX):
-            if engine != "kernel":
-                raise UserError(f"--engine {engine}: a learned policy runs on the kernel engine's rules only")
-            if args.sheep != PAPER_SHEEP_NAME:
-                raise UserError(f"--sheep {args.sheep}: a learned policy runs against the paper's sheep only")
-            return cls(args.controller, scenario, None, seed, engine, load_learned_policy(args.controller, scenario))
         program = load_controller(args.controller, scenario)
         return cls(args.controller, scenario, program, seed, engine, sheep=sheep, sheep_name=args.sheep)
 
     @property
     def text(self) -> str | None:
         """The controller's text: a program's, or a line describing a policy."""
-        controller = self.policy if self.policy is not None else self.program
-        return getattr(controller, "text", None)
+        return getattr(self.program, "text", None)
 
     def run(self, episodes: int, trajectories: bool = False) -> EpisodeResults:
         """Run `episodes` fresh episodes (keeping their trajectories if asked)."""
-        if self.policy is not None:
-            from shepherd_pymunk.learning.policy import run_policy
-
-            return run_policy(self.scenario, self.policy, episodes, self.seed, trajectories)
-        assert self.program is not None
         return run_episodes(
             self.scenario,
             self.program,

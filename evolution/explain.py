@@ -96,7 +96,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     out = check_writable(Path(args.out or f"explain-{Path(args.controller).stem}"), folder=True)
     scenario = request.scenario
     if not isinstance(request.program, Program):
-        kind = "learned policy" if request.program is None else KIND_NAMES[request.program.kind]
+        kind = KIND_NAMES[request.program.kind]
         raise UserError(f"{request.name}: a {kind} controller, not a program tree: nothing to explain")
     result = simplify(request.program.text, scenario)
     check = verify(

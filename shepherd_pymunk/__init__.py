@@ -10,18 +10,20 @@
     result.trajectories.sheep.shape                        # (3, steps + 1, sheep, 2)
 
 With Gymnasium installed (the `rl` extra), importing the package registers the environment
-`shepherd_pymunk/Herding-v0` (`shepherd_pymunk.learning.env`).
+`shepherd_pymunk/Herding-v0` (`shepherd_pymunk.learning.env`); and it registers the learned
+policy's `.zip` with `load_controller` (`shepherd_pymunk.learning.registration`).
 """
 
 from .controllers.loading import load_controller, program_from_text
 from .controllers.program import Program, ProgramError
 from .engines.episodes import EpisodeResults, Trajectories
 from .engines.simulate import run_episodes, simulate
-from .learning.registration import register_environments
+from .learning.registration import register_environments, register_policy_kind
 from .scenario.loading import load_scenario
 from .scenario.schema import Scenario, ScenarioError, parse_scenario
 
 register_environments()
+register_policy_kind()
 
 __all__ = [
     "EpisodeResults",

@@ -15,7 +15,8 @@ import pytest
 from helpers import SCENARIOS
 
 from shepherd_pymunk.engines.episodes import EpisodeResults
-from shepherd_pymunk.learning.policy import load_policy, run_policy
+from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.learning.policy import load_policy
 from shepherd_pymunk.scenario.loading import load_scenario
 
 TOOLS = Path(__file__).resolve().parent.parent / "tools"
@@ -82,8 +83,8 @@ def test_train_ppo_checkpoints_are_the_clone_and_every_rollout_past_each_multipl
     clocks = [point["cpu_seconds"] for point in points]
     assert clocks == sorted(clocks) and clocks[0] > 0
     scenario = load_scenario(scenario_file)
-    last = run_policy(scenario, load_policy(folder / points[-1]["file"], scenario), 8)
-    assert last.captured.tolist() == run_policy(scenario, load_policy(out, scenario), 8).captured.tolist()
+    last = run_episodes(scenario, load_policy(folder / points[-1]["file"], scenario), 8)
+    assert last.captured.tolist() == run_episodes(scenario, load_policy(out, scenario), 8).captured.tolist()
 
 
 def test_train_ppo_refuses_a_checkpoint_interval_of_zero(tmp_path) -> None:

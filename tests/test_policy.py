@@ -17,7 +17,10 @@ pytest.importorskip("stable_baselines3")
 from stable_baselines3 import PPO
 
 from evolution import evaluate, render, replay
-from shepherd_pymunk.learning.policy import load_policy, policy_input, run_policy, save_policy
+from shepherd_pymunk.controllers.kinds import LEARNED_POLICY, ControllerBatch, ControllerError
+from shepherd_pymunk.controllers.loading import load_controller, sheep_program_from_text
+from shepherd_pymunk.engines.simulate import run_episodes, simulate
+from shepherd_pymunk.learning.policy import load_policy, policy_input, save_policy
 from shepherd_pymunk.learning.sb3 import HerdingSB3VecEnv
 from shepherd_pymunk.scenario.loading import load_scenario
 
@@ -61,7 +64,9 @@ def evaluate_command(*arguments: object) -> subprocess.CompletedProcess:
 def test_evaluate_with_a_policy_gives_the_environment_s_captured_counts(policy_file, capsys) -> None:
     scenario, model, path, scenario_file = policy_file
     expected = stepped_captured(scenario, model, EPISODES, seed=7)
-    assert run_policy(scenario, load_policy(path, scenario), EPISODES, seed=7).captured.tolist() == expected
+    policy = load_controller(str(path), scenario)
+    assert policy.kind == LEARNED_POLICY
+    assert run_episodes(scenario, policy, EPISODES, seed=7).captured.tolist() == expected
     evaluate.main([str(scenario_file), "--controller", str(path), "--episodes", str(EPISODES), "--seed", "7", "--json"])
     report = json.loads(capsys.readouterr().out)
     assert report["mean"] == pytest.approx(np.mean(expected) / scenario.sheep.count, abs=1e-12)
@@ -69,9 +74,9 @@ def test_evaluate_with_a_policy_gives_the_environment_s_captured_counts(policy_f
 
 def test_a_policy_s_trajectories_replay_and_render(policy_file, tmp_path, capsys) -> None:
     scenario, _, path, scenario_file = policy_file
-    results = run_policy(scenario, load_policy(path, scenario), 2, seed=3, trajectories=True)
+    results = run_episodes(scenario, load_policy(path, scenario), 2, seed=3, trajectories=True)
     assert results.trajectories.sheep.shape == (2, scenario.simulation.steps + 1, scenario.sheep.count, 2)
-    assert results.captured.tolist() == run_policy(scenario, load_policy(path, scenario), 2, seed=3).captured.tolist()
+    assert results.captured.tolist() == run_episodes(scenario, load_policy(path, scenario), 2, seed=3).captured.tolist()
     assert (
         replay.main(
             [str(scenario_file), "--controller", str(path), "--episodes", "2", "--out", str(tmp_path / "p.rrd")]
@@ -112,6 +117,18 @@ def test_bad_policy_arguments_exit_2_with_one_line(policy_file, arguments: list,
     ]
     result = subprocess.run(command + arguments, capture_output=True, text=True)
     assert result.returncode == 2 and message in result.stderr and len(result.stderr.splitlines()) == 1
+
+
+def test_the_engines_refuse_a_policy_where_it_cannot_run(policy_file) -> None:
+    scenario, _, path, _ = policy_file
+    policy = load_policy(path, scenario)
+    seeds = np.arange(2, dtype=np.uint64)
+    with pytest.raises(ControllerError, match="runs alone"):
+        simulate(scenario, [policy, load_controller("strombom", scenario)], np.array([0, 1]), seeds)
+    with pytest.raises(ControllerError, match="against the paper's sheep only"):
+        run_episodes(scenario, policy, 2, sheep=sheep_program_from_text("pair(0.0, 0.0)"))
+    with pytest.raises(ControllerError, match="no compiled code"):
+        ControllerBatch.of([policy])
 
 
 def test_a_policy_of_other_features_is_refused(policy_file) -> None:

@@ -40,7 +40,7 @@ from matplotlib.ticker import NullFormatter
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
 from shepherd_pymunk.engines.episodes import EpisodeResults
 from shepherd_pymunk.engines.simulate import run_episodes
-from shepherd_pymunk.learning.policy import load_policy, run_policy
+from shepherd_pymunk.learning.policy import load_policy
 from shepherd_pymunk.outputs.atomic import atomic_output, write_text_atomic
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario
@@ -181,7 +181,7 @@ def ppo_points(folder: Path, scenario: Scenario) -> list[Point]:
                 entry["cpu_seconds"],
                 entry["wall_seconds"],
                 f"steps {entry['steps']}",
-                lambda n, s, p=policy: run_policy(scenario, p, n, s),
+                lambda n, s, p=policy: run_episodes(scenario, p, n, s),
             )
         )
     return points

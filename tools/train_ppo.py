@@ -40,10 +40,11 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from shepherd_pymunk.controllers.kinds import Controller
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.controllers.program import ProgramError
+from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.learning.cloning import Cloned, clone
 from shepherd_pymunk.learning.demonstrations import demonstrate
 from shepherd_pymunk.learning.env import REWARDS, HerdingEnv, HerdingEnvError
-from shepherd_pymunk.learning.policy import Policy, load_policy, run_policy, save_policy
+from shepherd_pymunk.learning.policy import Policy, load_policy, save_policy
 from shepherd_pymunk.learning.sb3 import HerdingSB3VecEnv
 from shepherd_pymunk.outputs.atomic import OutputError, check_writable, write_text_atomic
 from shepherd_pymunk.scenario.loading import load_scenario
@@ -260,7 +261,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     trained, cpu_seconds = time.perf_counter() - started, time.process_time() - cpu
     save_policy(model, args.out, scenario, OBSERVATION)
     policy = load_policy(args.out, scenario)
-    results = run_policy(scenario, policy, args.episodes)
+    results = run_episodes(scenario, policy, args.episodes)
     if args.record:
         record(scenario, policy, Path(args.record), 3)
     summary = {

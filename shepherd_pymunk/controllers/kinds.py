@@ -3,7 +3,12 @@
 The dogs' (`controllers.forces.controller_forces`): a program tree, or Strömbom's heuristic.
 The sheep's (`controllers.forces.sheep_controller_forces`): the paper's sheep, which add
 nothing to the paper's forces, or a sheep program (docs/world.md#sheep-program). A new kind
-is a constant here, a class with `engine_arrays`, and a branch of its dispatch."""
+is a constant here, a class with `engine_arrays`, and a branch of its dispatch.
+
+One kind is not compiled: a learned policy (`LEARNED_POLICY`), whose network runs outside
+compiled code. The engines' entry point (`engines.simulate`) runs it on the stepped batch
+engine (`engines.stepped`), taking its forces each step; its class and its loading live in
+`learning` (docs/architecture.md#controller-kinds)."""
 
 from __future__ import annotations
 
@@ -14,10 +19,20 @@ from typing import ClassVar, Protocol
 import numpy as np
 
 # Plain ints, which numba reads as compile-time constants.
-PROGRAM, STROMBOM, SHEEP_PROGRAM, PAPER_SHEEP = 0, 1, 2, 3
-KIND_NAMES = {PROGRAM: "program", STROMBOM: "strombom", SHEEP_PROGRAM: "sheep program", PAPER_SHEEP: "paper sheep"}
+PROGRAM, STROMBOM, SHEEP_PROGRAM, PAPER_SHEEP, LEARNED_POLICY = 0, 1, 2, 3, 4
+KIND_NAMES = {
+    PROGRAM: "program",
+    STROMBOM: "strombom",
+    SHEEP_PROGRAM: "sheep program",
+    PAPER_SHEEP: "paper sheep",
+    LEARNED_POLICY: "learned policy",
+}
 #: The kinds that drive the sheep rather than the dogs.
 SHEEP_KINDS = (SHEEP_PROGRAM, PAPER_SHEEP)
+
+
+class ControllerError(ValueError):
+    """A controller that cannot be loaded, or cannot run as asked; one line, naming what and where."""
 
 
 class Controller(Protocol):
@@ -62,7 +77,7 @@ class ControllerBatch:
 
     @classmethod
     def of(cls, controllers: Sequence[Controller]) -> ControllerBatch:
-        """Pack `controllers` (at least one)."""
+        """Pack `controllers` (at least one, each of a compiled kind)."""
         arrays = [controller.engine_arrays() for controller in controllers]
         return cls(
             np.array([controller.kind for controller in controllers], dtype=np.int64),

@@ -6,10 +6,14 @@ beyond it.
 rand-dog pushes with a force whose components are each U(-0.5, 0.5), fresh every step.
 strombom is the reference heuristic of the herding literature, a controller kind of its own
 (`strombom.py`).
+A kind defined in a room above this one is loaded from a file by its suffix, through the
+loader that room registers (`register_file_kind`): a learned policy's `.zip`
+(`learning.registration`, registered when the package is imported).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 from ..scenario.features import Agent, feature_index, sheep_terminal_index
@@ -21,6 +25,14 @@ from .strombom import Strombom
 BASELINES = ("simple-dog", "rand-dog", "strombom")
 #: The sheep controller by name: the paper's sheep, its forces alone (the default).
 PAPER_SHEEP_NAME = "paper"
+#: The loaders of the kinds defined above this room, by file suffix (`register_file_kind`).
+_FILE_KINDS: dict[str, Callable[[Path, Scenario], Controller]] = {}
+
+
+def register_file_kind(suffix: str, load: Callable[[Path, Scenario], Controller]) -> None:
+    """Have `load_controller` load a file ending in `suffix` with `load(path, scenario)`, which
+    raises ControllerError naming the file if it cannot."""
+    _FILE_KINDS[suffix] = load
 
 
 # For each entrance, the world axis (0: x, 1: y) and sign of the canonical X and Y in which
@@ -144,9 +156,11 @@ def load_sheep(spec: str) -> Controller:
 
 
 def load_controller(spec: str, scenario: Scenario) -> Controller:
-    """A controller by baseline name (`simple-dog`, `rand-dog`, `strombom`) or by program-file path.
+    """A controller by baseline name (`simple-dog`, `rand-dog`, `strombom`), by the path of a
+    file of a registered kind (a learned policy's `.zip`), or by program-file path.
 
-    Raises ProgramError, naming the file, if the file is missing or its program malformed.
+    Raises ProgramError, naming the file, if the file is missing or its program malformed
+    (ControllerError from a registered kind's loader likewise).
     """
     if spec == "simple-dog":
         if scenario.pen.placements is not None:
@@ -157,6 +171,8 @@ def load_controller(spec: str, scenario: Scenario) -> Controller:
     if spec == "strombom":
         return Strombom.of(scenario)
     path = Path(spec)
+    if path.suffix in _FILE_KINDS:
+        return _FILE_KINDS[path.suffix](path, scenario)
     text = _read_program_file(path, f"a program file or one of {', '.join(BASELINES)}")
     try:
         return program_from_text(text, scenario)

@@ -21,7 +21,7 @@ import numpy as np
 from ..scenario.language import FUNCTIONS, NOISE, NOISE_HALF_WIDTH, ROOT, ROOT_ARITY
 from ..world.compiled import rule
 from ..world.rng import uniform
-from .kinds import PROGRAM, SHEEP_PROGRAM
+from .kinds import PROGRAM, SHEEP_PROGRAM, ControllerError
 
 OP_CONST, OP_FEATURE, OP_ADD, OP_SUB, OP_MUL, OP_DIV, OP_NEG, OP_QIF, OP_PAIR, OP_NOISE = range(10)
 # Only in compiled code: pop b and a, and jump to the argument unless a <= b; jump to the argument.
@@ -36,7 +36,7 @@ _TOKEN = re.compile(
 )
 
 
-class ProgramError(ValueError):
+class ProgramError(ControllerError):
     """A program text that cannot be a controller for the scenario; one line, with the reason."""
 
 

@@ -1,4 +1,5 @@
-"""Running controllers on a scenario with either engine: the one entry point both use."""
+"""Running controllers on a scenario with either engine: the one entry point both use, and
+where a controller's kind picks what runs it (a learned policy: the stepped batch engine)."""
 
 from __future__ import annotations
 
@@ -6,13 +7,14 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..controllers.kinds import Controller, ControllerBatch, PaperSheep
+from ..controllers.kinds import LEARNED_POLICY, Controller, ControllerBatch, ControllerError, PaperSheep
 from ..scenario.schema import Scenario
 from ..world.geometry import build_world, pen_constants
 from ..world.rng import episode_seeds
 from ..world.rules import draw_pen
 from .episodes import EpisodeResults
 from .kernel import run_kernel
+from .stepped import run_stepped
 
 
 def simulate(
@@ -30,7 +32,9 @@ def simulate(
     controller `episode_sheep` may be left out).
 
     `engine` is `kernel` or `pymunk` (default: the scenario's). With `trajectories`, every
-    frame of every episode comes back too, with the pen each episode drew.
+    frame of every episode comes back too, with the pen each episode drew. A learned policy
+    runs alone, on the stepped batch engine (`stepped.run_stepped`); ControllerError in one
+    line if it cannot run as asked.
     """
     engine = engine or scenario.engine
     sheep = list(sheep) if sheep is not None else [PaperSheep()]
@@ -38,7 +42,11 @@ def simulate(
         if len(sheep) != 1:
             raise ValueError("several sheep controllers need episode_sheep")
         episode_sheep = np.zeros(len(seeds), dtype=np.int64)
-    if engine == "kernel":
+    if any(controller.kind == LEARNED_POLICY for controller in controllers):
+        if len(controllers) != 1:
+            raise ControllerError("a learned policy runs alone: one controller for every episode")
+        results = run_stepped(scenario, controllers[0], seeds, engine, trajectories, sheep)  # type: ignore[arg-type]
+    elif engine == "kernel":
         results = run_kernel(
             build_world(scenario),
             ControllerBatch.of(controllers),

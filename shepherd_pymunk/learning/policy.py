@@ -1,14 +1,14 @@
-"""A learned policy as a controller: saved with what it observes, loaded for a scenario, and
-run on the same episodes as the kernel runs a program (the `rl-train` extra for loading).
+"""A learned policy as a controller kind (`controllers.kinds.LEARNED_POLICY`): saved with what
+it observes, loaded for a scenario (`load_controller` loads a `.zip` through
+`learning.registration`), and run by `run_episodes` as every kind is (the `rl-train` extra
+for loading).
 
-A policy is not a compiled controller kind: its network runs in torch, not in the kernel's
-compiled loop, and evaluating it there one episode at a time would put the hot loop in
-Python. So `run_policy` runs every episode through the stepped batch engine
-(`engines/batch.py`, the world's compiled rules), and at each step evaluates the network
-once on all the episodes' observations together (one batched forward pass, deterministic
-actions). Episode e starts from the seed the kernel gives episode e of
-`run_episodes(scenario, controller, n, seed)`, as the environments' `reset(seed)` does, and
-the results are `run_episodes`'s: an `EpisodeResults`, with `Trajectories` if asked.
+Its network runs in torch, not in the kernel's compiled loop, and evaluating it there one
+episode at a time would put the hot loop in Python. So the engines run it on the stepped
+batch engine (`engines.stepped`, the world's compiled rules), and at each step it evaluates
+the network once on all the episodes' observations together (`Policy.step_forces`: one
+batched forward pass, deterministic actions). Episode e starts from the seed the kernel
+gives episode e, as the environments' `reset(seed)` does.
 
 A policy file is stable-baselines3's zip with one more member, `shepherd.json`: the
 observation mode, the dogs and the feature names it was trained on, so that a policy is
@@ -20,33 +20,25 @@ from __future__ import annotations
 
 import io
 import json
-import time
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
-from ..engines.batch import EpisodeBatch, reset, step
-from ..engines.episodes import EpisodeResults, Trajectories
+from ..controllers.kinds import LEARNED_POLICY, ControllerError
+from ..engines.batch import EpisodeBatch
 from ..outputs.atomic import atomic_output
 from ..scenario.schema import Scenario
-from ..world.geometry import build_world
-from ..world.rng import episode_seeds
 from .env import Layout
+from .extras import missing_extra
 
 METADATA = "shepherd.json"
-EXTRA = "the rl-train extra (pip install 'shepherd-gp[rl-train]': stable-baselines3 and torch)"
 
 
-class PolicyError(ValueError):
-    """A policy file that cannot be used on a scenario, or a missing extra; one line."""
-
-
-def missing_extra(what: str, error: ImportError) -> PolicyError:
-    """The one-line error for `what` needing the rl-train extra that is not installed."""
-    return PolicyError(f"{what} needs {EXTRA}; {error.name or 'it'} cannot be imported")
+class PolicyError(ControllerError):
+    """A policy file that cannot be used on a scenario; one line."""
 
 
 def policy_input(observation: np.ndarray) -> np.ndarray:
@@ -78,6 +70,9 @@ def save_policy(model: Any, path: str | Path, scenario: Scenario, observation: s
 class Policy:
     """A loaded policy: its network and what it observes, checked against a scenario."""
 
+    kind: ClassVar[int] = LEARNED_POLICY
+    stack_size: ClassVar[int] = 0
+
     path: Path
     model: Any  # a stable-baselines3 algorithm
     observation: str
@@ -88,6 +83,18 @@ class Policy:
         of one batched forward pass over `observation` (episodes, dogs, features)."""
         actions, _ = self.model.predict(policy_input(observation), deterministic=True)
         return np.ascontiguousarray(actions, dtype=np.float64).reshape(observation.shape[0], -1, 2)
+
+    def step_forces(self, batch: EpisodeBatch) -> np.ndarray:
+        """The forces (episodes, dogs, 2) of the policy's actions in `batch`'s current state,
+        as the environments apply them: what the stepped batch engine asks each step."""
+        observation = self.layout.observe(
+            batch.features, batch.dogs, batch.dog_velocity, batch.sheep, batch.sheep_velocity, batch.free
+        )
+        return self.layout.forces(self.forces(observation), (observation.shape[0],))
+
+    def engine_arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """None: a policy is not compiled, the stepped batch engine runs it (`engines.stepped`)."""
+        raise ControllerError(f"{self.path}: a learned policy has no compiled code; run it with run_episodes")
 
     @property
     def text(self) -> str:
@@ -122,38 +129,3 @@ def load_policy(path: str | Path, scenario: Scenario) -> Policy:
         raise PolicyError(f"{path}: unknown stable-baselines3 algorithm {metadata.get('algorithm')!r}")
     model = algorithm.load(path, device="cpu")
     return Policy(path, model, metadata["observation"], Layout(scenario, metadata["observation"]))
-
-
-def run_policy(
-    scenario: Scenario, policy: Policy, episodes: int, seed: int | None = None, trajectories: bool = False
-) -> EpisodeResults:
-    """`episodes` fresh episodes driven by `policy`, from the starts of `run_episodes(scenario,
-    ..., episodes, seed)` (default seed: the scenario's), stepped together on the batch
-    engine; as the kernel, an episode whose sheep are all penned stops counting, and with
-    `trajectories` every frame of every episode is kept."""
-    started = time.perf_counter()
-    seed = scenario.seed if seed is None else seed
-    world = build_world(scenario)
-    batch = EpisodeBatch.allocate(world, episodes)
-    reset(world, batch, np.arange(episodes), episode_seeds(seed, episodes, 0))
-    steps, sheep = scenario.simulation.steps, scenario.sheep.count
-    track = Trajectories.allocate(episodes, episodes, steps + 1, sheep, world.dogs) if trajectories else None
-    layout = policy.layout
-    for frame in range(steps + 1):
-        if track is not None:
-            track.sheep[:, frame], track.dogs[:, frame], track.dog_velocity[:, frame] = (
-                batch.sheep,
-                batch.dogs,
-                batch.dog_velocity,
-            )
-        if frame == steps or (track is None and (batch.captured == sheep).all()):
-            break
-        observation = layout.observe(
-            batch.features, batch.dogs, batch.dog_velocity, batch.sheep, batch.sheep_velocity, batch.free
-        )
-        forces = layout.forces(policy.forces(observation), (episodes,))
-        step(world, batch, forces, parallel=True)
-    if track is not None:
-        track.captured_at[:] = batch.captured_at
-    seconds = time.perf_counter() - started
-    return EpisodeResults(batch.captured.copy(), sheep, "kernel", seconds, track, captured_at=batch.captured_at.copy())

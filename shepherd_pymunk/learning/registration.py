@@ -1,9 +1,21 @@
-"""Registration of the environments with Gymnasium, when Gymnasium is installed (the `rl`
-extra): `import shepherd_pymunk` calls `register_environments`, which does nothing without it."""
+"""What `import shepherd_pymunk` registers of this room, without importing its libraries: the
+environments with Gymnasium when Gymnasium is installed (the `rl` extra), and the learned
+policy as a controller kind that `load_controller` loads from a `.zip`
+(docs/architecture.md#controller-kinds), importing `learning.policy`, and with it Gymnasium,
+stable-baselines3 and torch, only when it loads one."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
+from ..controllers.kinds import Controller
+from ..controllers.loading import register_file_kind
+from ..scenario.schema import Scenario
+from .extras import missing_extra
+
 ENV_ID = "shepherd_pymunk/Herding-v0"
+#: A learned policy's file suffix: stable-baselines3's zip (`learning.policy.save_policy`).
+POLICY_SUFFIX = ".zip"
 
 
 def register_environments() -> bool:
@@ -21,3 +33,18 @@ def register_environments() -> bool:
             disable_env_checker=False,
         )
     return True
+
+
+def register_policy_kind() -> None:
+    """Have `load_controller` load a POLICY_SUFFIX file as a learned policy (`load_learned_policy`)."""
+    register_file_kind(POLICY_SUFFIX, load_learned_policy)
+
+
+def load_learned_policy(path: Path, scenario: Scenario) -> Controller:
+    """The learned policy at `path` for `scenario` (`learning.policy.load_policy`, imported only
+    now); ControllerError in one line, naming the file, if it cannot be used or an extra is missing."""
+    try:
+        from .policy import load_policy
+    except ImportError as error:
+        raise missing_extra(f"{path}: a learned policy", error) from None
+    return load_policy(path, scenario)
