@@ -23,11 +23,9 @@ from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.scenario import load_scenario
 from shepherd_pymunk.scenario.features import feature_index
 from shepherd_pymunk.world.geometry import (
-    ENTRANCE_X,
     HORIZONTAL,
-    OUT_X,
-    STEER_ANCHOR_X,
     VERTICAL,
+    Constant,
     build_world,
     fence_segments,
     inner_fences,
@@ -104,9 +102,9 @@ def test_inner_fences_entrance_and_default_sheep_region(name: str) -> None:
     assert inner_fences(scenario).tolist() == [list(fence) for fence in case["fences"]]
     assert scenario.pen.entrance_midpoint == case["entrance"]
     c = world_constants(scenario)
-    assert tuple(c[ENTRANCE_X : ENTRANCE_X + 2]) == case["entrance"]
-    assert tuple(c[OUT_X : OUT_X + 2]) == case["out"]
-    assert tuple(c[STEER_ANCHOR_X : STEER_ANCHOR_X + 2]) == case["entrance"]
+    assert tuple(c[Constant.ENTRANCE_X : Constant.ENTRANCE_X + 2]) == case["entrance"]
+    assert tuple(c[Constant.OUT_X : Constant.OUT_X + 2]) == case["out"]
+    assert tuple(c[Constant.STEER_ANCHOR_X : Constant.STEER_ANCHOR_X + 2]) == case["entrance"]
     if case["sheep"] is not None:
         region = scenario.sheep_spawn
         assert (region.x.low, region.x.high, region.y.low, region.y.high) == case["sheep"]

@@ -19,15 +19,7 @@ from shepherd_pymunk.pictures.recording import drawn_sheep
 from shepherd_pymunk.pictures.render import PEN, frame_image
 from shepherd_pymunk.scenario import parse_scenario
 from shepherd_pymunk.scenario.features import feature_index
-from shepherd_pymunk.world.geometry import (
-    DOG_X0,
-    PEN_X,
-    PLACEMENTS,
-    SHEEP_X0,
-    STEER_ANCHOR_X,
-    build_world,
-    world_constants,
-)
+from shepherd_pymunk.world.geometry import Constant, build_world, world_constants
 from shepherd_pymunk.world.rng import episode_seeds, uniform
 from shepherd_pymunk.world.rules import dog_features, draw_pen
 
@@ -44,7 +36,7 @@ EXPECTED = [
 
 def test_each_pen_has_its_own_constants_fences_and_regions() -> None:
     world = build_world(SCENARIO)
-    assert world.pen_constants.shape[0] == 3 and (world.pen_constants[:, PLACEMENTS] == 3).all()
+    assert world.pen_constants.shape[0] == 3 and (world.pen_constants[:, Constant.PLACEMENTS] == 3).all()
     assert world.pen_fence_starts.tolist() == [0, 1, 3, 4]
     assert world.pen_fences.tolist() == [
         [0.0, 25.0, -np.inf, 25.0],
@@ -53,11 +45,16 @@ def test_each_pen_has_its_own_constants_fences_and_regions() -> None:
         [1.0, 25.0, 75.0, np.inf],
     ]
     for row, (corner, entrance, sheep) in zip(world.pen_constants, EXPECTED, strict=True):
-        assert tuple(row[PEN_X : PEN_X + 2]) == corner
-        assert tuple(row[STEER_ANCHOR_X : STEER_ANCHOR_X + 2]) == entrance
-        assert tuple(row[SHEEP_X0 : SHEEP_X0 + 4]) == sheep
-        assert tuple(row[DOG_X0 : DOG_X0 + 4]) == (corner[0], corner[0] + 25, corner[1], corner[1] + 25)
-    assert world_constants(make_scenario())[PLACEMENTS] == 0  # the paper's: no draw
+        assert tuple(row[Constant.PEN_X : Constant.PEN_X + 2]) == corner
+        assert tuple(row[Constant.STEER_ANCHOR_X : Constant.STEER_ANCHOR_X + 2]) == entrance
+        assert tuple(row[Constant.SHEEP_X0 : Constant.SHEEP_X0 + 4]) == sheep
+        assert tuple(row[Constant.DOG_X0 : Constant.DOG_X0 + 4]) == (
+            corner[0],
+            corner[0] + 25,
+            corner[1],
+            corner[1] + 25,
+        )
+    assert world_constants(make_scenario())[Constant.PLACEMENTS] == 0  # the paper's: no draw
 
 
 def test_the_pen_is_the_streams_first_draw_and_uniform() -> None:

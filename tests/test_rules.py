@@ -15,10 +15,15 @@ from helpers import MULTI_DOG, make_scenario, rng
 
 from shepherd_pymunk.controllers.forces import controls_workspace, dog_forces
 from shepherd_pymunk.controllers.loading import program_from_text
-from shepherd_pymunk.scenario.features import FEATURE_GROUPS, all_feature_names, feature_group_names, feature_offsets
+from shepherd_pymunk.scenario.features import (
+    FEATURE_GROUPS,
+    SHEEP_FEATURE_GROUPS,
+    all_feature_names,
+    feature_group_names,
+    feature_offsets,
+)
 from shepherd_pymunk.scenario.schema import Scenario
-from shepherd_pymunk.world import geometry
-from shepherd_pymunk.world.geometry import CONSTANTS, N_CONSTANTS, world_constants
+from shepherd_pymunk.world.geometry import CONSTANTS, N_CONSTANTS, Constant, world_constants
 from shepherd_pymunk.world.rng import uniform
 from shepherd_pymunk.world.rules import (
     accelerate,
@@ -484,9 +489,12 @@ def test_steering_point(world_of, overrides: dict, sheep: tuple, steer: tuple) -
     assert (feature(out, 1, "steer_x"), feature(out, 1, "steer_y")) == pytest.approx(steer, rel=1e-12)
 
 
-def test_world_constants_are_plain_ints_in_order() -> None:
-    assert [getattr(geometry, name) for name in CONSTANTS] == list(range(N_CONSTANTS))
-    assert all(type(getattr(geometry, name)) is int for name in CONSTANTS)  # numba folds ints only
+def test_world_constants_are_the_array_s_entries_in_order() -> None:
+    # Each member its own index, none skipped: an alias (two names, one index) fails too.
+    assert [member.value for member in Constant] == list(range(N_CONSTANTS))
+    # The groups' offsets follow the feature table: the dogs' groups, then the sheep's.
+    groups = (*FEATURE_GROUPS, *SHEEP_FEATURE_GROUPS)
+    assert [name for name in CONSTANTS if name.endswith("_AT")] == [f"{group.upper()}_AT" for group in groups]
 
 
 @pytest.mark.parametrize("n_dogs", [1, 2, 3])

@@ -17,7 +17,9 @@ from shepherd_pymunk.controllers.strombom import (
     DETOUR_AUTO,
     DRIVE,
     IDLE,
+    PARAMETERS,
     STROMBOM_TUNED,
+    Parameter,
     sheep_spacing,
     strombom_force,
     strombom_target,
@@ -25,6 +27,7 @@ from shepherd_pymunk.controllers.strombom import (
 )
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.scenario.schema import ScenarioError
+from shepherd_pymunk.scenario.schema import Strombom as StrombomSection
 from shepherd_pymunk.world.geometry import world_constants
 
 ONE_DOG = make_scenario()
@@ -188,3 +191,10 @@ def test_its_recording_shows_each_dog_s_mode_and_target(tmp_path) -> None:
     changes = [t for t in range(41) if t == 0 or modes[t, 0] != modes[t - 1, 0]]  # labels are logged where they change
     assert label_times.tolist() == changes
     assert [label[0] for label in labels] == [f"dog 0: {('collect', 'drive')[modes[t, 0] - 1]}" for t in changes]
+
+
+def test_the_parameters_are_the_strombom_section_s_in_order() -> None:
+    # Each member its own index, none skipped: an alias (two names, one index) fails too.
+    assert [member.value for member in Parameter] == list(range(len(PARAMETERS)))
+    assert tuple(StrombomSection.model_fields) == PARAMETERS
+    assert all(set(tuned) == set(PARAMETERS[1:-1]) for tuned in STROMBOM_TUNED.values())

@@ -9,7 +9,7 @@ import math
 import numpy as np
 
 from ..world.compiled import episode, rule
-from ..world.geometry import SHEEP_MAX_FORCE
+from ..world.geometry import Constant
 from ..world.rules import dog_features, flock_centre, sheep_features
 from .kinds import SHEEP_PROGRAM, STROMBOM
 from .program import evaluate, evaluate_lanes
@@ -145,7 +145,7 @@ def sheep_program_forces(
             lanes[n] = s
             n += 1
     evaluate_lanes(code, code_args, features, n, stack, active, other, saved, marks, rng_state)
-    cap = c[SHEEP_MAX_FORCE]
+    cap = c[Constant.SHEEP_MAX_FORCE]
     for lane in range(n):
         fx, fy = capped(stack[0, lane], stack[1, lane], cap)
         s = lanes[lane]

@@ -22,44 +22,37 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from enum import IntEnum
 from typing import ClassVar
 
 import numpy as np
 
 from ..scenario.schema import Scenario
 from ..world.compiled import rule
-from ..world.geometry import (
-    DT,
-    ENTRANCE_X,
-    ENTRANCE_Y,
-    HEIGHT,
-    OUT_X,
-    OUT_Y,
-    PEN_SIZE,
-    PEN_X,
-    PEN_Y,
-    V_DOG,
-    VISION2,
-    WIDTH,
-)
+from ..world.geometry import Constant
 from .kinds import STROMBOM
 
-#: The parameter array's entries (the program's code_args), in the order of the
-#: `strombom:` scenario section; each name is also a module-level int, its index.
-PARAMETERS = (
-    "spacing",
-    "cohesion",
-    "drive_distance",
-    "collect_distance",
-    "slow_radius",
-    "slow_speed",
-    "gain",
-    "damping",
-    "entrance_depth",
-    "funnel",
-    "detour",
-)
-globals().update({name.upper(): index for index, name in enumerate(PARAMETERS)})
+
+class Parameter(IntEnum):
+    """The parameter array's entries (the program's code_args), in the order of the
+    `strombom:` scenario section: each member is its index, a compile-time constant to numba
+    as `geometry.Constant`'s are. `tests/test_strombom.py` checks the order against the section's."""
+
+    SPACING = 0
+    COHESION = 1
+    DRIVE_DISTANCE = 2
+    COLLECT_DISTANCE = 3
+    SLOW_RADIUS = 4
+    SLOW_SPEED = 5
+    GAIN = 6
+    DAMPING = 7
+    ENTRANCE_DEPTH = 8
+    FUNNEL = 9
+    DETOUR = 10
+
+
+#: The parameters' names, as the `strombom:` scenario section spells them.
+PARAMETERS = tuple(name.lower() for name in Parameter.__members__)
 
 #: The controller's parameters as tuned for one dog and for several
 #: (tools/tune_strombom.py, docs/world.md#strombom): a key the scenario leaves out takes
@@ -158,7 +151,7 @@ def _nearest_dog(dogs: np.ndarray, x: float, y: float) -> int:
 def _sees(c: np.ndarray, dogs: np.ndarray, dog: int, sheep: np.ndarray, s: int) -> bool:
     """Whether dog `dog` sees sheep `s`: within dogs.vision of it (always, without vision)."""
     dx, dy = sheep[s, 0] - dogs[dog, 0], sheep[s, 1] - dogs[dog, 1]
-    return dx * dx + dy * dy <= c[VISION2]
+    return dx * dx + dy * dy <= c[Constant.VISION2]
 
 
 @rule
@@ -174,8 +167,8 @@ def _herded(c: np.ndarray, dogs: np.ndarray, dog: int, sheep: np.ndarray, free: 
 def _search_target(c: np.ndarray, x: float, y: float) -> tuple[float, float]:
     """Where a dog that sees no free sheep heads (docs/world.md#strombom): SEARCH_LEAD ahead
     of it on the circle round the field's centre of radius max(R, min(W, H)/2 - R)."""
-    cx, cy = c[WIDTH] / 2.0, c[HEIGHT] / 2.0
-    vision = math.sqrt(c[VISION2])
+    cx, cy = c[Constant.WIDTH] / 2.0, c[Constant.HEIGHT] / 2.0
+    vision = math.sqrt(c[Constant.VISION2])
     radius = max(vision, min(cx, cy) - vision)
     dx, dy = x - cx, y - cy
     length = math.sqrt(dx * dx + dy * dy)
@@ -193,9 +186,12 @@ def _clamp(value: float, low: float, high: float) -> float:
 def _in_pen(c: np.ndarray, x: float, y: float) -> bool:
     """Whether (x, y) is in the pen: within its square, its fenced sides included, and
     strictly behind its entrance line."""
-    pen_x, pen_y, size = c[PEN_X], c[PEN_Y], c[PEN_SIZE]
+    pen_x, pen_y, size = c[Constant.PEN_X], c[Constant.PEN_Y], c[Constant.PEN_SIZE]
     inside = pen_x <= x <= pen_x + size and pen_y <= y <= pen_y + size
-    return inside and (x - c[ENTRANCE_X]) * c[OUT_X] + (y - c[ENTRANCE_Y]) * c[OUT_Y] < 0.0
+    return (
+        inside
+        and (x - c[Constant.ENTRANCE_X]) * c[Constant.OUT_X] + (y - c[Constant.ENTRANCE_Y]) * c[Constant.OUT_Y] < 0.0
+    )
 
 
 @rule
@@ -233,25 +229,25 @@ def strombom_target(
             dx, dy = sheep[s, 0] - gx, sheep[s, 1] - gy
             if dx * dx + dy * dy > furthest:
                 furthest, fx, fy = dx * dx + dy * dy, sheep[s, 0], sheep[s, 1]
-    r_a = p[SPACING]
-    f_n = p[COHESION] * r_a * n ** (2.0 / 3.0)
-    pen_x, pen_y, size = c[PEN_X], c[PEN_Y], c[PEN_SIZE]
-    ex, ey, ox, oy = c[ENTRANCE_X], c[ENTRANCE_Y], c[OUT_X], c[OUT_Y]
+    r_a = p[Parameter.SPACING]
+    f_n = p[Parameter.COHESION] * r_a * n ** (2.0 / 3.0)
+    pen_x, pen_y, size = c[Constant.PEN_X], c[Constant.PEN_Y], c[Constant.PEN_SIZE]
+    ex, ey, ox, oy = c[Constant.ENTRANCE_X], c[Constant.ENTRANCE_Y], c[Constant.OUT_X], c[Constant.OUT_Y]
     across_x = ox == 0.0  # the entrance's line runs along x (a bottom or top entrance)
     if furthest > f_n * f_n:
-        mode, ax, ay, distance = COLLECT, fx, fy, p[COLLECT_DISTANCE] * r_a
+        mode, ax, ay, distance = COLLECT, fx, fy, p[Parameter.COLLECT_DISTANCE] * r_a
         ux, uy = fx - gx, fy - gy
     else:
-        mode, ax, ay, distance = DRIVE, gx, gy, p[DRIVE_DISTANCE] * r_a * math.sqrt(n)
+        mode, ax, ay, distance = DRIVE, gx, gy, p[Parameter.DRIVE_DISTANCE] * r_a * math.sqrt(n)
         offset = gx - ex if across_x else gy - ey  # G's offset along the entrance's line
-        depth = p[ENTRANCE_DEPTH]
+        depth = p[Parameter.ENTRANCE_DEPTH]
         behind = _detours(c, p) and (gx - ex) * ox + (gy - ey) * oy <= 0.0 and not _in_pen(c, gx, gy)
         if behind:  # round the pen's side first: out of the entrance's end on G's side
             side = 1.0 if offset >= 0.0 else -1.0
             lateral = side * (size / 2.0 + depth)
             goal_x = ex + ox * depth + (lateral if across_x else 0.0)
             goal_y = ey + oy * depth + (0.0 if across_x else lateral)
-        elif abs(offset) <= p[FUNNEL] * size / 2.0:  # in front of the entrance: the pen's centre
+        elif abs(offset) <= p[Parameter.FUNNEL] * size / 2.0:  # in front of the entrance: the pen's centre
             goal_x, goal_y = pen_x + size / 2.0, pen_y + size / 2.0
         else:  # entrance_depth out of the entrance
             goal_x, goal_y = ex + ox * depth, ey + oy * depth
@@ -267,10 +263,10 @@ def strombom_target(
 def _detours(c: np.ndarray, p: np.ndarray) -> bool:
     """Whether the dog steers round the pen: `detour`, or when it is left out, whether the
     pen is free-standing, clear of every field fence (docs/world.md#strombom says why)."""
-    if p[DETOUR] != DETOUR_AUTO:
-        return p[DETOUR] != 0.0
-    pen_x, pen_y, size = c[PEN_X], c[PEN_Y], c[PEN_SIZE]
-    return pen_x > 0.0 and pen_y > 0.0 and pen_x + size < c[WIDTH] and pen_y + size < c[HEIGHT]
+    if p[Parameter.DETOUR] != DETOUR_AUTO:
+        return p[Parameter.DETOUR] != 0.0
+    pen_x, pen_y, size = c[Constant.PEN_X], c[Constant.PEN_Y], c[Constant.PEN_SIZE]
+    return pen_x > 0.0 and pen_y > 0.0 and pen_x + size < c[Constant.WIDTH] and pen_y + size < c[Constant.HEIGHT]
 
 
 @rule
@@ -280,10 +276,10 @@ def _crosses_pen(c: np.ndarray, clearance: float, x0: float, y0: float, x1: floa
     low, high = 0.0, 1.0
     dx, dy = x1 - x0, y1 - y0
     edges = (
-        (-dx, x0 - (c[PEN_X] - clearance)),
-        (dx, c[PEN_X] + c[PEN_SIZE] + clearance - x0),
-        (-dy, y0 - (c[PEN_Y] - clearance)),
-        (dy, c[PEN_Y] + c[PEN_SIZE] + clearance - y0),
+        (-dx, x0 - (c[Constant.PEN_X] - clearance)),
+        (dx, c[Constant.PEN_X] + c[Constant.PEN_SIZE] + clearance - x0),
+        (-dy, y0 - (c[Constant.PEN_Y] - clearance)),
+        (dy, c[Constant.PEN_Y] + c[Constant.PEN_SIZE] + clearance - y0),
     )
     for direction, room in edges:
         if direction == 0.0:
@@ -311,9 +307,9 @@ def _round_the_pen(c: np.ndarray, x: float, y: float, target: np.ndarray) -> Non
     best, bx, by = np.inf, target[0], target[1]
     grown = 2.0 * MARGIN
     for corner in range(4):
-        cx = c[PEN_X] - grown if corner % 2 == 0 else c[PEN_X] + c[PEN_SIZE] + grown
-        cy = c[PEN_Y] - grown if corner < 2 else c[PEN_Y] + c[PEN_SIZE] + grown
-        inside = MARGIN <= cx <= c[WIDTH] - MARGIN and MARGIN <= cy <= c[HEIGHT] - MARGIN
+        cx = c[Constant.PEN_X] - grown if corner % 2 == 0 else c[Constant.PEN_X] + c[Constant.PEN_SIZE] + grown
+        cy = c[Constant.PEN_Y] - grown if corner < 2 else c[Constant.PEN_Y] + c[Constant.PEN_SIZE] + grown
+        inside = MARGIN <= cx <= c[Constant.WIDTH] - MARGIN and MARGIN <= cy <= c[Constant.HEIGHT] - MARGIN
         if inside and not _crosses_pen(c, 0.0, x, y, cx, cy):
             way = math.hypot(cx - x, cy - y) + math.hypot(target[0] - cx, target[1] - cy)
             if way < best:
@@ -326,10 +322,10 @@ def _keep_out_of_the_pen(c: np.ndarray, p: np.ndarray, x: float, y: float, targe
     """Clamp the target of a dog at (x, y) inside the field's fences, send it through the
     entrance if exactly one of the dog and the target is in the pen, and with `detour`
     round the pen when both are outside it and the way between crosses it."""
-    pen_x, pen_y, size = c[PEN_X], c[PEN_Y], c[PEN_SIZE]
-    ex, ey, ox, oy = c[ENTRANCE_X], c[ENTRANCE_Y], c[OUT_X], c[OUT_Y]
-    tx = _clamp(target[0], MARGIN, c[WIDTH] - MARGIN)
-    ty = _clamp(target[1], MARGIN, c[HEIGHT] - MARGIN)
+    pen_x, pen_y, size = c[Constant.PEN_X], c[Constant.PEN_Y], c[Constant.PEN_SIZE]
+    ex, ey, ox, oy = c[Constant.ENTRANCE_X], c[Constant.ENTRANCE_Y], c[Constant.OUT_X], c[Constant.OUT_Y]
+    tx = _clamp(target[0], MARGIN, c[Constant.WIDTH] - MARGIN)
+    ty = _clamp(target[1], MARGIN, c[Constant.HEIGHT] - MARGIN)
     if _in_pen(c, x, y) != _in_pen(c, tx, ty):  # the pen's fences are in the way: through the entrance
         if ox == 0.0:
             tx, ty = _clamp(tx, pen_x + MARGIN, pen_x + size - MARGIN), ey + oy * MARGIN
@@ -357,16 +353,16 @@ def strombom_force(
     strombom_target(c, p, dog, dogs, sheep, free, target)
     x, y = dogs[dog, 0], dogs[dog, 1]
     vx, vy = dog_velocity[dog, 0], dog_velocity[dog, 1]
-    dt = c[DT]
-    fx = p[GAIN] * (target[0] - x) - p[DAMPING] * vx
-    fy = p[GAIN] * (target[1] - y) - p[DAMPING] * vy
-    slow = p[SLOW_RADIUS] * p[SPACING]
-    speed = c[V_DOG]
+    dt = c[Constant.DT]
+    fx = p[Parameter.GAIN] * (target[0] - x) - p[Parameter.DAMPING] * vx
+    fy = p[Parameter.GAIN] * (target[1] - y) - p[Parameter.DAMPING] * vy
+    slow = p[Parameter.SLOW_RADIUS] * p[Parameter.SPACING]
+    speed = c[Constant.V_DOG]
     for s in range(sheep.shape[0]):
         if free[s] and _sees(c, dogs, dog, sheep, s):
             dx, dy = sheep[s, 0] - x, sheep[s, 1] - y
             if dx * dx + dy * dy < slow * slow:
-                speed = p[SLOW_SPEED] * c[V_DOG]
+                speed = p[Parameter.SLOW_SPEED] * c[Constant.V_DOG]
                 break
     nx, ny = vx + fx * dt, vy + fy * dt
     speed2 = nx * nx + ny * ny

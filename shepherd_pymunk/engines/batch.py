@@ -29,7 +29,7 @@ from ..controllers.forces import controller_forces, controls_workspace, sheep_wo
 from ..controllers.kinds import Controller, PaperSheep
 from ..scenario.schema import Scenario
 from ..world.compiled import episode, kernel, rule
-from ..world.geometry import DT, ENTRANCE_X, ENTRANCE_Y, RELATIVE_FRAME, STEERING_POINT_AT, V_DOG, World
+from ..world.geometry import Constant, World
 from ..world.rules import accelerate, dog_features, draw_pen, forces_workspace, spawn
 from .step import world_step
 
@@ -65,10 +65,10 @@ NO_SHAPING = np.zeros(3)
 def _dogs_to_steering_points(c: np.ndarray, dogs: np.ndarray, features: np.ndarray) -> float:
     """The sum over the dogs of each one's distance to its steering point, read from its
     features (`rules.dog_features`, already relative to the dog with `feature_frame: relative`)."""
-    at, total = int(c[STEERING_POINT_AT]), 0.0
+    at, total = int(c[Constant.STEERING_POINT_AT]), 0.0
     for d in range(dogs.shape[0]):
         dx, dy = features[d, at], features[d, at + 1]
-        if not c[RELATIVE_FRAME]:
+        if not c[Constant.RELATIVE_FRAME]:
             dx, dy = dx - dogs[d, 0], dy - dogs[d, 1]
         total += math.sqrt(dx * dx + dy * dy)
     return total
@@ -87,7 +87,7 @@ def flock_potential(
     for s in range(sheep.shape[0]):
         if free[s]:
             x, y = sheep[s, 0], sheep[s, 1]
-            gx, gy = x - c[ENTRANCE_X], y - c[ENTRANCE_Y]
+            gx, gy = x - c[Constant.ENTRANCE_X], y - c[Constant.ENTRANCE_Y]
             goal += math.sqrt(gx * gx + gy * gy)  # sqrt, not hypot: a tenth of the cost
             count += 1
             sx += x
@@ -391,10 +391,10 @@ def _controller_forces(
             kind, c, code, code_args, dogs[e], dog_velocity[e], sheep[e], free[e], rng_state[e], forces[e], controls
         )
         velocity[:] = dog_velocity[e]
-        accelerate(c, velocity, forces[e], all_dogs, c[V_DOG])
+        accelerate(c, velocity, forces[e], all_dogs, c[Constant.V_DOG])
         for d in range(dogs.shape[1]):
-            actions[e, d, 0] = (velocity[d, 0] - dog_velocity[e, d, 0]) / c[DT]
-            actions[e, d, 1] = (velocity[d, 1] - dog_velocity[e, d, 1]) / c[DT]
+            actions[e, d, 0] = (velocity[d, 0] - dog_velocity[e, d, 0]) / c[Constant.DT]
+            actions[e, d, 1] = (velocity[d, 1] - dog_velocity[e, d, 1]) / c[Constant.DT]
 
 
 def controller_forces_of(world: World, batch: EpisodeBatch, controller: Controller) -> tuple[np.ndarray, np.ndarray]:

@@ -17,7 +17,7 @@ from numba import prange
 from ..controllers.forces import controls_workspace, dog_forces, sheep_program_forces, sheep_workspace, strombom_forces
 from ..controllers.kinds import SHEEP_PROGRAM, STROMBOM, ControllerBatch, PaperSheep
 from ..world.compiled import episode, kernel
-from ..world.geometry import V_DOG, V_SHEEP, World
+from ..world.geometry import Constant, World
 from ..world.rules import accelerate, capture, draw_pen, forces_workspace, move, sheep_forces, spawn
 from .episodes import EpisodeResults, Trajectories
 
@@ -82,9 +82,9 @@ def _episode(
             sheep_program_forces(
                 c, sheep_code, sheep_code_args, sheep, free, dogs, rng_state, sheep_force, sheep_controls
             )
-        accelerate(c, dog_velocity, dog_force, all_dogs, c[V_DOG])
+        accelerate(c, dog_velocity, dog_force, all_dogs, c[Constant.V_DOG])
         move(c, fences, dogs, dog_velocity, all_dogs, rng_state)
-        accelerate(c, sheep_velocity, sheep_force, free, c[V_SHEEP])
+        accelerate(c, sheep_velocity, sheep_force, free, c[Constant.V_SHEEP])
         move(c, fences, sheep, sheep_velocity, free, rng_state)
         n_captured += capture(c, sheep, sheep_velocity, free, captured_at, step + 1)
         if record:

@@ -18,7 +18,7 @@ import numpy as np
 
 from ..controllers.forces import sheep_controller_forces
 from ..world.compiled import rule
-from ..world.geometry import V_DOG, V_SHEEP
+from ..world.geometry import Constant
 from ..world.rules import accelerate, capture, move, sheep_forces
 
 
@@ -48,8 +48,8 @@ def push(
     sheep_forces(c, fences, sheep, free, dogs, sheep_force, workspace)
     kind, code, code_args = sheep_controller
     sheep_controller_forces(kind, c, code, code_args, sheep, free, dogs, rng_state, sheep_force, sheep_workspace)
-    accelerate(c, dog_velocity, dog_force, all_dogs, c[V_DOG])
-    accelerate(c, sheep_velocity, sheep_force, free, c[V_SHEEP])
+    accelerate(c, dog_velocity, dog_force, all_dogs, c[Constant.V_DOG])
+    accelerate(c, sheep_velocity, sheep_force, free, c[Constant.V_SHEEP])
 
 
 @rule

@@ -1,8 +1,8 @@
 """The world's geometry and constants, derived from a Scenario, in the flat form the
 compiled rules read.
 
-`world_constants` packs every number a rule needs into one float64 array; the index
-names below are the only way the rules address it. `inner_fences` lists the pen's fence
+`world_constants` packs every number a rule needs into one float64 array; the members of
+`Constant` are the only way the rules address it. `inner_fences` lists the pen's fence
 segments that are not part of the field's own fence (for the paper's pen: its right side;
 the entrance may open on any side).
 """
@@ -10,12 +10,11 @@ the entrance may open on any side).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from enum import IntEnum
 
 import numpy as np
 
 from ..scenario.features import (
-    FEATURE_GROUPS,
-    SHEEP_FEATURE_GROUPS,
     Agent,
     all_feature_names,
     feature_offsets,
@@ -30,57 +29,73 @@ def _offset_name(group: str) -> str:
     return f"{group.upper()}_AT"
 
 
-#: The world-constants array, entry by entry. Each name is also a module-level int, its
-#: index: plain ints, which numba reads as compile-time constants.
-CONSTANTS = (
-    "WIDTH",
-    "HEIGHT",
-    "PEN_X",
-    "PEN_Y",
-    "PEN_SIZE",
-    "F_A",
-    "F_R",
-    "F_D",
-    "F_F",
-    "D_S",
-    "D_D",
-    "D_F",
-    "V_SHEEP",
-    "V_DOG",
-    "DT",
-    "JITTER",
-    "STEER_DISTANCE",
-    "SHEEP_X0",
-    "SHEEP_X1",
-    "SHEEP_Y0",
-    "SHEEP_Y1",
-    "DOG_X0",
-    "DOG_X1",
-    "DOG_Y0",
-    "DOG_Y1",
-    "STEER_ANCHOR_X",
-    "STEER_ANCHOR_Y",
-    "ENTRANCE_X",
-    "ENTRANCE_Y",
-    "OUT_X",
-    "OUT_Y",
-    "VISION2",
-    "LIMITED_VISION",
-    "PLACEMENTS",
-    "MASS_OF_ALL_SHEEP",
-    "RELATIVE_FRAME",
-    "RELATIVE_FROM",
-    "RELATIVE_TO",
-    *(_offset_name(group) for group in FEATURE_GROUPS),  # POSITION_AT, ..., STEERING_POINT_AT
+class Constant(IntEnum):
+    """The world-constants array, entry by entry: each member is its index. numba reads an
+    IntEnum member as a compile-time constant: the same machine code as a plain int.
+    `tests/test_rules.py` checks the feature groups' offsets against the feature table."""
+
+    WIDTH = 0
+    HEIGHT = 1
+    PEN_X = 2
+    PEN_Y = 3
+    PEN_SIZE = 4
+    F_A = 5
+    F_R = 6
+    F_D = 7
+    F_F = 8
+    D_S = 9
+    D_D = 10
+    D_F = 11
+    V_SHEEP = 12
+    V_DOG = 13
+    DT = 14
+    JITTER = 15
+    STEER_DISTANCE = 16
+    SHEEP_X0 = 17
+    SHEEP_X1 = 18
+    SHEEP_Y0 = 19
+    SHEEP_Y1 = 20
+    DOG_X0 = 21
+    DOG_X1 = 22
+    DOG_Y0 = 23
+    DOG_Y1 = 24
+    STEER_ANCHOR_X = 25
+    STEER_ANCHOR_Y = 26
+    ENTRANCE_X = 27
+    ENTRANCE_Y = 28
+    OUT_X = 29
+    OUT_Y = 30
+    VISION2 = 31
+    LIMITED_VISION = 32
+    PLACEMENTS = 33
+    MASS_OF_ALL_SHEEP = 34
+    RELATIVE_FRAME = 35
+    RELATIVE_FROM = 36
+    RELATIVE_TO = 37
+    # Where each of the dogs' feature groups starts in a dog's features, in the feature
+    # table's order (`_offset_name`).
+    POSITION_AT = 38
+    OTHER_DOGS_AT = 39
+    NEAREST_FREE_SHEEP_AT = 40
+    CENTRE_OF_MASS_AT = 41
+    STEERING_POINT_AT = 42
+    PEN_AT = 43
+    RANK_AT = 44
+    VISION_AT = 45
     # The sheep program's (docs/world.md#sheep-program): its force's cap, its frame, and its
     # layout, like the dogs' above.
-    "SHEEP_MAX_FORCE",
-    "SHEEP_RELATIVE_FRAME",
-    "SHEEP_RELATIVE_FROM",
-    "SHEEP_RELATIVE_TO",
-    *(_offset_name(group) for group in SHEEP_FEATURE_GROUPS),  # SHEEP_POSITION_AT, ..., ENTRANCE_AT
-)
-globals().update({name: index for index, name in enumerate(CONSTANTS)})
+    SHEEP_MAX_FORCE = 46
+    SHEEP_RELATIVE_FRAME = 47
+    SHEEP_RELATIVE_FROM = 48
+    SHEEP_RELATIVE_TO = 49
+    SHEEP_POSITION_AT = 50
+    NEAREST_DOG_AT = 51
+    FLOCK_CENTRE_AT = 52
+    ENTRANCE_AT = 53
+
+
+#: The constants' names, in their order in the array.
+CONSTANTS = tuple(Constant.__members__)
 N_CONSTANTS = len(CONSTANTS)
 
 # Columns of the inner-fence array: orientation (0: vertical x = at, 1: horizontal y = at),
@@ -145,30 +160,41 @@ def world_constants(scenario: Scenario) -> np.ndarray:
     placements = scenario.pen.placements
     scenario = scenario.placed(0)
     c = np.zeros(N_CONSTANTS)
-    c[PLACEMENTS] = 0 if placements is None else len(placements)
+    c[Constant.PLACEMENTS] = 0 if placements is None else len(placements)
     f, pen, forces, sim = scenario.field, scenario.pen, scenario.forces, scenario.simulation
-    c[[WIDTH, HEIGHT, PEN_X, PEN_Y, PEN_SIZE]] = f.width, f.height, pen.x, pen.y, pen.size
-    c[[F_A, F_R, F_D, F_F]] = forces.F_a, forces.F_r, forces.F_d, forces.F_f
-    c[[D_S, D_D, D_F]] = forces.d_s, forces.d_d, forces.d_f
-    c[[V_SHEEP, V_DOG, DT, JITTER]] = scenario.sheep.v_max, scenario.dogs.v_max, sim.dt, sim.fence_jitter
-    c[STEER_DISTANCE] = scenario.steering_distance
-    c[[STEER_ANCHOR_X, STEER_ANCHOR_Y]] = steering_anchor(scenario)
-    c[[ENTRANCE_X, ENTRANCE_Y]] = pen.entrance_midpoint
-    c[[OUT_X, OUT_Y]] = pen.outward
+    c[[Constant.WIDTH, Constant.HEIGHT, Constant.PEN_X, Constant.PEN_Y, Constant.PEN_SIZE]] = (
+        f.width,
+        f.height,
+        pen.x,
+        pen.y,
+        pen.size,
+    )
+    c[[Constant.F_A, Constant.F_R, Constant.F_D, Constant.F_F]] = forces.F_a, forces.F_r, forces.F_d, forces.F_f
+    c[[Constant.D_S, Constant.D_D, Constant.D_F]] = forces.d_s, forces.d_d, forces.d_f
+    c[[Constant.V_SHEEP, Constant.V_DOG, Constant.DT, Constant.JITTER]] = (
+        scenario.sheep.v_max,
+        scenario.dogs.v_max,
+        sim.dt,
+        sim.fence_jitter,
+    )
+    c[Constant.STEER_DISTANCE] = scenario.steering_distance
+    c[[Constant.STEER_ANCHOR_X, Constant.STEER_ANCHOR_Y]] = steering_anchor(scenario)
+    c[[Constant.ENTRANCE_X, Constant.ENTRANCE_Y]] = pen.entrance_midpoint
+    c[[Constant.OUT_X, Constant.OUT_Y]] = pen.outward
     vision = scenario.dogs.vision
-    c[[VISION2, LIMITED_VISION]] = (np.inf, 0.0) if vision is None else (vision * vision, 1.0)
-    c[MASS_OF_ALL_SHEEP] = scenario.centre_of_mass_over == "all"
-    c[RELATIVE_FRAME] = scenario.feature_frame == "relative"
-    for first, region in ((SHEEP_X0, scenario.sheep_spawn), (DOG_X0, scenario.dog_spawn)):
+    c[[Constant.VISION2, Constant.LIMITED_VISION]] = (np.inf, 0.0) if vision is None else (vision * vision, 1.0)
+    c[Constant.MASS_OF_ALL_SHEEP] = scenario.centre_of_mass_over == "all"
+    c[Constant.RELATIVE_FRAME] = scenario.feature_frame == "relative"
+    for first, region in ((Constant.SHEEP_X0, scenario.sheep_spawn), (Constant.DOG_X0, scenario.dog_spawn)):
         c[first : first + 4] = region.x.low, region.x.high, region.y.low, region.y.high
-    c[[RELATIVE_FROM, RELATIVE_TO]] = relative_span(scenario.dogs.count)
+    c[[Constant.RELATIVE_FROM, Constant.RELATIVE_TO]] = relative_span(scenario.dogs.count)
     for group, offset in feature_offsets(scenario.dogs.count).items():
-        c[CONSTANTS.index(_offset_name(group))] = offset
-    c[SHEEP_MAX_FORCE] = scenario.sheep_program.max_force
-    c[SHEEP_RELATIVE_FRAME] = scenario.sheep_program.frame == "relative"
-    c[[SHEEP_RELATIVE_FROM, SHEEP_RELATIVE_TO]] = relative_span(scenario.dogs.count, "sheep")
+        c[Constant[_offset_name(group)]] = offset
+    c[Constant.SHEEP_MAX_FORCE] = scenario.sheep_program.max_force
+    c[Constant.SHEEP_RELATIVE_FRAME] = scenario.sheep_program.frame == "relative"
+    c[[Constant.SHEEP_RELATIVE_FROM, Constant.SHEEP_RELATIVE_TO]] = relative_span(scenario.dogs.count, "sheep")
     for group, offset in feature_offsets(scenario.dogs.count, "sheep").items():
-        c[CONSTANTS.index(_offset_name(group))] = offset
+        c[Constant[_offset_name(group)]] = offset
     return c
 
 
@@ -221,7 +247,7 @@ def pen_constants(scenario: Scenario) -> np.ndarray:
     `pen.placements`): its pen, entrance, steering anchor and spawn regions."""
     count = 1 if scenario.pen.placements is None else len(scenario.pen.placements)
     rows = np.array([world_constants(scenario.placed(i)) for i in range(count)])
-    rows[:, PLACEMENTS] = world_constants(scenario)[PLACEMENTS]
+    rows[:, Constant.PLACEMENTS] = world_constants(scenario)[Constant.PLACEMENTS]
     return rows
 
 

@@ -13,59 +13,7 @@ import math
 import numpy as np
 
 from .compiled import episode, rule
-from .geometry import (
-    CENTRE_OF_MASS_AT,
-    D_D,
-    D_F,
-    D_S,
-    DOG_X0,
-    DT,
-    ENTRANCE_AT,
-    ENTRANCE_X,
-    ENTRANCE_Y,
-    F_A,
-    F_D,
-    F_F,
-    F_R,
-    FENCE_AT,
-    FENCE_AXIS,
-    FENCE_HIGH,
-    FENCE_LOW,
-    FLOCK_CENTRE_AT,
-    HEIGHT,
-    JITTER,
-    LIMITED_VISION,
-    MASS_OF_ALL_SHEEP,
-    NEAREST_DOG_AT,
-    NEAREST_FREE_SHEEP_AT,
-    OTHER_DOGS_AT,
-    OUT_X,
-    OUT_Y,
-    PEN_AT,
-    PEN_SIZE,
-    PEN_X,
-    PEN_Y,
-    PLACEMENTS,
-    POSITION_AT,
-    RANK_AT,
-    RELATIVE_FRAME,
-    RELATIVE_FROM,
-    RELATIVE_TO,
-    SHEEP_POSITION_AT,
-    SHEEP_RELATIVE_FRAME,
-    SHEEP_RELATIVE_FROM,
-    SHEEP_RELATIVE_TO,
-    SHEEP_X0,
-    STEER_ANCHOR_X,
-    STEER_ANCHOR_Y,
-    STEER_DISTANCE,
-    STEERING_POINT_AT,
-    V_SHEEP,
-    VERTICAL,
-    VISION2,
-    VISION_AT,
-    WIDTH,
-)
+from .geometry import FENCE_AT, FENCE_AXIS, FENCE_HIGH, FENCE_LOW, VERTICAL, Constant
 from .rng import uniform
 
 
@@ -73,7 +21,7 @@ from .rng import uniform
 def draw_pen(c: np.ndarray, rng_state: np.ndarray) -> int:
     """The pen of the episode (docs/world.md#placements): with pen.placements, placement
     floor(P u) of the P, u the stream's first draw; without, pen 0 and no draw."""
-    count = int(c[PLACEMENTS])
+    count = int(c[Constant.PLACEMENTS])
     if count == 0:
         return 0
     return min(int(uniform(rng_state, 0.0, count)), count - 1)
@@ -91,14 +39,14 @@ def spawn(
     """Draw the episode's start: dogs uniform in their region at rest, then sheep uniform in
     theirs with velocity components ~ U(-v_s/2, v_s/2)."""
     for d in range(dogs.shape[0]):
-        dogs[d, 0] = uniform(rng_state, c[DOG_X0], c[DOG_X0 + 1])
-        dogs[d, 1] = uniform(rng_state, c[DOG_X0 + 2], c[DOG_X0 + 3])
+        dogs[d, 0] = uniform(rng_state, c[Constant.DOG_X0], c[Constant.DOG_X0 + 1])
+        dogs[d, 1] = uniform(rng_state, c[Constant.DOG_X0 + 2], c[Constant.DOG_X0 + 3])
         dog_velocity[d, 0] = 0.0
         dog_velocity[d, 1] = 0.0
-    half = c[V_SHEEP] / 2.0
+    half = c[Constant.V_SHEEP] / 2.0
     for s in range(sheep.shape[0]):
-        sheep[s, 0] = uniform(rng_state, c[SHEEP_X0], c[SHEEP_X0 + 1])
-        sheep[s, 1] = uniform(rng_state, c[SHEEP_X0 + 2], c[SHEEP_X0 + 3])
+        sheep[s, 0] = uniform(rng_state, c[Constant.SHEEP_X0], c[Constant.SHEEP_X0 + 1])
+        sheep[s, 1] = uniform(rng_state, c[Constant.SHEEP_X0 + 2], c[Constant.SHEEP_X0 + 3])
         sheep_velocity[s, 0] = uniform(rng_state, -half, half)
         sheep_velocity[s, 1] = uniform(rng_state, -half, half)
 
@@ -123,15 +71,15 @@ def dog_features(
     the dog (point - own position).
     """
     x, y = dogs[dog, 0], dogs[dog, 1]
-    at = int(c[POSITION_AT])
+    at = int(c[Constant.POSITION_AT])
     out[at], out[at + 1] = x, y
-    at = int(c[OTHER_DOGS_AT])
+    at = int(c[Constant.OTHER_DOGS_AT])
     for other in range(dogs.shape[0]):
         if other != dog:
             out[at], out[at + 1] = dogs[other, 0], dogs[other, 1]
             at += 2
-    unseen_x, unseen_y = (x, y) if c[LIMITED_VISION] else (c[WIDTH], c[HEIGHT])
-    sight = c[VISION2]  # infinite: the whole field
+    unseen_x, unseen_y = (x, y) if c[Constant.LIMITED_VISION] else (c[Constant.WIDTH], c[Constant.HEIGHT])
+    sight = c[Constant.VISION2]  # infinite: the whole field
     nearest_x, nearest_y = unseen_x, unseen_y
     best = np.inf
     sum_x = sum_y = 0.0
@@ -147,10 +95,10 @@ def dog_features(
                 sum_x += sheep[s, 0]
                 sum_y += sheep[s, 1]
                 n_free += 1
-    at = int(c[NEAREST_FREE_SHEEP_AT])
+    at = int(c[Constant.NEAREST_FREE_SHEEP_AT])
     out[at], out[at + 1] = nearest_x, nearest_y
-    at = int(c[CENTRE_OF_MASS_AT])
-    if c[MASS_OF_ALL_SHEEP]:
+    at = int(c[Constant.CENTRE_OF_MASS_AT])
+    if c[Constant.MASS_OF_ALL_SHEEP]:
         all_x = all_y = 0.0
         n_all = 0
         for s in range(sheep.shape[0]):
@@ -164,18 +112,23 @@ def dog_features(
         out[at], out[at + 1] = sum_x / n_free, sum_y / n_free
     else:
         out[at], out[at + 1] = unseen_x, unseen_y
-    rx, ry = nearest_x - c[STEER_ANCHOR_X], nearest_y - c[STEER_ANCHOR_Y]
+    rx, ry = nearest_x - c[Constant.STEER_ANCHOR_X], nearest_y - c[Constant.STEER_ANCHOR_Y]
     length = math.sqrt(rx * rx + ry * ry)
-    scale = c[STEER_DISTANCE] / length if length > 0.0 else 0.0
-    at = int(c[STEERING_POINT_AT])
+    scale = c[Constant.STEER_DISTANCE] / length if length > 0.0 else 0.0
+    at = int(c[Constant.STEERING_POINT_AT])
     out[at], out[at + 1] = nearest_x + scale * rx, nearest_y + scale * ry
-    at = int(c[PEN_AT])  # the entrance, and the way in (0 - out: never -0.0)
-    out[at], out[at + 1], out[at + 2], out[at + 3] = c[ENTRANCE_X], c[ENTRANCE_Y], 0.0 - c[OUT_X], 0.0 - c[OUT_Y]
-    out[int(c[RANK_AT])] = dog
-    at = int(c[VISION_AT])
+    at = int(c[Constant.PEN_AT])  # the entrance, and the way in (0 - out: never -0.0)
+    out[at], out[at + 1], out[at + 2], out[at + 3] = (
+        c[Constant.ENTRANCE_X],
+        c[Constant.ENTRANCE_Y],
+        0.0 - c[Constant.OUT_X],
+        0.0 - c[Constant.OUT_Y],
+    )
+    out[int(c[Constant.RANK_AT])] = dog
+    at = int(c[Constant.VISION_AT])
     out[at], out[at + 1] = 1.0 if n_free else 0.0, n_free
-    if c[RELATIVE_FRAME]:  # every point in the scenario's frame, from the dog
-        for at in range(int(c[RELATIVE_FROM]), int(c[RELATIVE_TO]), 2):
+    if c[Constant.RELATIVE_FRAME]:  # every point in the scenario's frame, from the dog
+        for at in range(int(c[Constant.RELATIVE_FROM]), int(c[Constant.RELATIVE_TO]), 2):
             out[at] -= x
             out[at + 1] -= y
 
@@ -206,7 +159,7 @@ def sheep_features(
     `sheep_program.frame: relative` every point but its own position is given relative to
     the sheep (point - own position)."""
     x, y = sheep[s, 0], sheep[s, 1]
-    at = int(c[SHEEP_POSITION_AT])
+    at = int(c[Constant.SHEEP_POSITION_AT])
     out[at], out[at + 1] = x, y
     best = np.inf
     nearest_x, nearest_y = dogs[0, 0], dogs[0, 1]
@@ -216,14 +169,14 @@ def sheep_features(
         if distance2 < best:
             best = distance2
             nearest_x, nearest_y = dogs[d, 0], dogs[d, 1]
-    at = int(c[NEAREST_DOG_AT])
+    at = int(c[Constant.NEAREST_DOG_AT])
     out[at], out[at + 1] = nearest_x, nearest_y
-    at = int(c[FLOCK_CENTRE_AT])
+    at = int(c[Constant.FLOCK_CENTRE_AT])
     out[at], out[at + 1] = centre
-    at = int(c[ENTRANCE_AT])
-    out[at], out[at + 1] = c[ENTRANCE_X], c[ENTRANCE_Y]
-    if c[SHEEP_RELATIVE_FRAME]:
-        for at in range(int(c[SHEEP_RELATIVE_FROM]), int(c[SHEEP_RELATIVE_TO]), 2):
+    at = int(c[Constant.ENTRANCE_AT])
+    out[at], out[at + 1] = c[Constant.ENTRANCE_X], c[Constant.ENTRANCE_Y]
+    if c[Constant.SHEEP_RELATIVE_FRAME]:
+        for at in range(int(c[Constant.SHEEP_RELATIVE_FROM]), int(c[Constant.SHEEP_RELATIVE_TO]), 2):
             out[at] -= x
             out[at + 1] -= y
 
@@ -277,8 +230,8 @@ def _clustering(c: np.ndarray, n_free: int, padded: int, single: np.ndarray) -> 
     sum across a vector, so that the loop vectorises and each sum keeps its order.
     """
     xs, ys, fxs, fys = single[0], single[1], single[2], single[3]
-    attract, repel = np.float32(c[F_A]), np.float32(c[F_R])
-    reach2, one, zero = np.float32(c[D_S] * c[D_S]), np.float32(1.0), np.float32(0.0)
+    attract, repel = np.float32(c[Constant.F_A]), np.float32(c[Constant.F_R])
+    reach2, one, zero = np.float32(c[Constant.D_S] * c[Constant.D_S]), np.float32(1.0), np.float32(0.0)
     for k in range(n_free):
         xk, yk = xs[k], ys[k]
         for i in range(padded):
@@ -295,7 +248,7 @@ def _clustering(c: np.ndarray, n_free: int, padded: int, single: np.ndarray) -> 
 def _dog_avoidance(c: np.ndarray, dogs: np.ndarray, padded: int, double: np.ndarray) -> None:
     """Add to double[2], double[3] every dog's push on every gathered sheep."""
     xs, ys, fxs, fys = double[0], double[1], double[2], double[3]
-    f_d, d_d2 = c[F_D], c[D_D] * c[D_D]
+    f_d, d_d2 = c[Constant.F_D], c[Constant.D_D] * c[Constant.D_D]
     for d in range(dogs.shape[0]):
         xd, yd = dogs[d, 0], dogs[d, 1]
         for i in range(padded):
@@ -312,8 +265,8 @@ def _dog_avoidance(c: np.ndarray, dogs: np.ndarray, padded: int, double: np.ndar
 def _fence_avoidance(c: np.ndarray, fences: np.ndarray, padded: int, double: np.ndarray) -> None:
     """Add to double[2], double[3] the push of the field's fences, then of the inner ones."""
     xs, ys, fxs, fys = double[0], double[1], double[2], double[3]
-    d_f, width, height = c[D_F], c[WIDTH], c[HEIGHT]
-    slope = c[F_F] / d_f  # a multiplication in the loops: they compute every branch
+    d_f, width, height = c[Constant.D_F], c[Constant.WIDTH], c[Constant.HEIGHT]
+    slope = c[Constant.F_F] / d_f  # a multiplication in the loops: they compute every branch
     for i in range(padded):
         x, y = xs[i], ys[i]
         fx, fy = fxs[i], fys[i]
@@ -370,7 +323,7 @@ def sheep_forces(
 @rule
 def accelerate(c: np.ndarray, velocities: np.ndarray, forces: np.ndarray, active: np.ndarray, v_max: float) -> None:
     """Step 3 for every active agent: v += F dt, then rescale v to length v_max if longer."""
-    dt = c[DT]
+    dt = c[Constant.DT]
     for agent in range(velocities.shape[0]):
         if active[agent]:
             vx = velocities[agent, 0] + forces[agent, 0] * dt
@@ -433,7 +386,7 @@ def move(
     the agent came from and that velocity component is zeroed. Then the outer fences: a
     coordinate past one is reset to U(0, jitter) inside it, with that component zeroed.
     """
-    dt, jitter, width, height = c[DT], c[JITTER], c[WIDTH], c[HEIGHT]
+    dt, jitter, width, height = c[Constant.DT], c[Constant.JITTER], c[Constant.WIDTH], c[Constant.HEIGHT]
     for agent in range(positions.shape[0]):
         if not active[agent]:
             continue
@@ -474,9 +427,13 @@ def _capture_one(
     """Step 5 for sheep `s`: if free and inside the pen, fix it at the pen's corner at rest,
     no longer free, with `captured_at` `frame`. Returns whether it was captured."""
     x, y = positions[s, 0], positions[s, 1]
-    if not (free[s] and c[PEN_X] <= x < c[PEN_X] + c[PEN_SIZE] and c[PEN_Y] <= y < c[PEN_Y] + c[PEN_SIZE]):
+    if not (
+        free[s]
+        and c[Constant.PEN_X] <= x < c[Constant.PEN_X] + c[Constant.PEN_SIZE]
+        and c[Constant.PEN_Y] <= y < c[Constant.PEN_Y] + c[Constant.PEN_SIZE]
+    ):
         return False
-    positions[s, 0], positions[s, 1] = c[PEN_X], c[PEN_Y]
+    positions[s, 0], positions[s, 1] = c[Constant.PEN_X], c[Constant.PEN_Y]
     velocities[s, 0] = velocities[s, 1] = 0.0
     free[s] = False
     captured_at[s] = frame
