@@ -14,6 +14,7 @@ from test_scenario import rejection
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
 from shepherd_pymunk.controllers.program import ProgramError
 from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.engines.step import start_episode
 from shepherd_pymunk.learning.env import HerdingEnv, HerdingVectorEnv
 from shepherd_pymunk.pictures.recording import drawn_sheep
 from shepherd_pymunk.pictures.render import PEN, frame_image
@@ -65,6 +66,27 @@ def test_the_pen_is_the_streams_first_draw_and_uniform() -> None:
     assert np.bincount(drawn).tolist() == pytest.approx([1000, 1000, 1000], abs=90)
     state = rng(5)
     assert draw_pen(world_constants(make_scenario()), state) == 0 and state[0] == 5  # no draw without placements
+
+
+@pytest.mark.parametrize("scenario", [SCENARIO, make_scenario()], ids=["placements", "one pen"])
+def test_an_episode_starts_with_its_pen_then_two_draws_a_dog_and_four_a_sheep(scenario) -> None:
+    world = build_world(scenario)
+    seed = np.uint64(2**63 + 12345)
+    rng_state, free = np.empty(1, dtype=np.uint64), np.zeros(world.sheep, dtype=np.bool_)
+    sheep, sheep_velocity = np.empty((world.sheep, 2)), np.empty((world.sheep, 2))
+    dogs, dog_velocity = np.full((world.dogs, 2), np.nan), np.full((world.dogs, 2), np.nan)
+    pen = start_episode(world.pen_constants, seed, rng_state, sheep, sheep_velocity, dogs, dog_velocity, free)
+    assert pen == draw_pen(world.constants, rng(int(seed)))
+    # SplitMix64 adds its constant once a draw: the pen's (with placements), then x, y of
+    # each dog and x, y, vx, vy of each sheep.
+    draws = (scenario.pen.placements is not None) + 2 * world.dogs + 4 * world.sheep
+    assert int(rng_state[0]) == (int(seed) + draws * 0x9E3779B97F4A7C15) % 2**64
+    c = world.pen_constants[pen]
+    x0, x1, y0, y1 = c[Constant.DOG_X0 : Constant.DOG_X0 + 4]
+    assert ((dogs >= (x0, y0)) & (dogs < (x1, y1))).all() and (dog_velocity == 0.0).all()
+    x0, x1, y0, y1 = c[Constant.SHEEP_X0 : Constant.SHEEP_X0 + 4]
+    assert ((sheep >= (x0, y0)) & (sheep < (x1, y1))).all()
+    assert (np.abs(sheep_velocity) <= c[Constant.V_SHEEP] / 2).all() and free.all()
 
 
 @pytest.mark.parametrize("engine", ["kernel", "pymunk"])

@@ -30,8 +30,8 @@ from ..controllers.kinds import Controller, PaperSheep
 from ..scenario.schema import Scenario
 from ..world.compiled import episode, kernel, rule
 from ..world.geometry import Constant, World
-from ..world.rules import accelerate, dog_features, draw_pen, forces_workspace, spawn
-from .step import world_step
+from ..world.rules import accelerate, dog_features, forces_workspace
+from .step import start_episode, world_step
 
 
 @rule
@@ -224,11 +224,8 @@ def _reset_one(
     sheep_marks,
     sheep_lanes,
 ):
-    rng_state[e, 0] = seed
-    pen[e] = draw_pen(pens[0], rng_state[e])  # the stream's first draw, with pen.placements only
+    pen[e] = start_episode(pens, seed, rng_state[e], sheep[e], sheep_velocity[e], dogs[e], dog_velocity[e], free[e])
     c = pens[pen[e]]
-    spawn(c, rng_state[e], sheep[e], sheep_velocity[e], dogs[e], dog_velocity[e])
-    free[e, :] = True
     captured_at[e, :] = -1
     frame[e] = captured[e] = newly[e] = 0
     all_features(c, dogs[e], sheep[e], free[e], features[e])

@@ -18,8 +18,9 @@ from ..controllers.forces import controls_workspace, dog_forces, sheep_program_f
 from ..controllers.kinds import SHEEP_PROGRAM, STROMBOM, ControllerBatch, PaperSheep
 from ..world.compiled import episode, kernel
 from ..world.geometry import Constant, World
-from ..world.rules import accelerate, capture, draw_pen, forces_workspace, move, sheep_forces, spawn
+from ..world.rules import accelerate, capture, forces_workspace, move, sheep_forces
 from .episodes import EpisodeResults, Trajectories
+from .step import start_episode
 
 
 @episode
@@ -47,16 +48,15 @@ def _episode(
     dog_velocity_track,
     captured_at,
 ):
-    rng_state = np.array([seed], dtype=np.uint64)
-    pen = draw_pen(pens[0], rng_state)  # the episode's first draw, with pen.placements only
-    c = pens[pen]
-    fences = pen_fences[pen_fence_starts[pen] : pen_fence_starts[pen + 1]]
+    rng_state = np.empty(1, dtype=np.uint64)
     sheep = np.empty((n_sheep, 2))
     sheep_velocity = np.empty((n_sheep, 2))
     dogs = np.empty((n_dogs, 2))
     dog_velocity = np.empty((n_dogs, 2))
-    spawn(c, rng_state, sheep, sheep_velocity, dogs, dog_velocity)
-    free = np.ones(n_sheep, dtype=np.bool_)
+    free = np.empty(n_sheep, dtype=np.bool_)
+    pen = start_episode(pens, seed, rng_state, sheep, sheep_velocity, dogs, dog_velocity, free)
+    c = pens[pen]
+    fences = pen_fences[pen_fence_starts[pen] : pen_fence_starts[pen + 1]]
     all_dogs = np.ones(n_dogs, dtype=np.bool_)
     controls = controls_workspace(n_features, stack_size)
     sheep_controls = sheep_workspace(n_sheep, n_sheep_features, sheep_stack_size, sheep_code.shape[0])

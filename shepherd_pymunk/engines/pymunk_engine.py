@@ -31,9 +31,9 @@ from ..controllers.kinds import Controller, PaperSheep
 from ..scenario.schema import Scenario, ScenarioError
 from ..world.compiled import rule
 from ..world.geometry import World, build_world, fence_segments
-from ..world.rules import capture_among, draw_pen, forces_workspace, spawn
+from ..world.rules import capture_among, forces_workspace
 from .episodes import EpisodeResults, Trajectories
-from .step import push
+from .step import push, start_episode
 
 # Shape-filter categories: fences stop dogs and sheep, the pen sensor sees sheep only.
 _FENCE, _PEN, _DOG, _SHEEP = 1, 2, 4, 8
@@ -213,20 +213,28 @@ class PymunkEpisode:
         forces plus `sheep_controller`'s (default: the paper's sheep, nothing more)."""
         self.world, self.captured_at = world, captured_at
         n_dogs, n_sheep = world.dogs, world.sheep
-        self.rng_state = np.array([seed], dtype=np.uint64)
-        self.pen = pen = draw_pen(world.constants, self.rng_state)
-        self.c = world.pen_constants[pen]
-        self.fences = world.pen_fences[world.pen_fence_starts[pen] : world.pen_fence_starts[pen + 1]]
+        self.rng_state = np.empty(1, dtype=np.uint64)
         self.positions = np.empty((n_dogs + n_sheep, 2))
         self.velocities = np.empty((n_dogs + n_sheep, 2))
         self.dogs, self.sheep = self.positions[:n_dogs], self.positions[n_dogs:]
         self.dog_velocity, self.sheep_velocity = self.velocities[:n_dogs], self.velocities[n_dogs:]
-        spawn(self.c, self.rng_state, self.sheep, self.sheep_velocity, self.dogs, self.dog_velocity)
+        self.free = np.empty(n_sheep, dtype=np.bool_)
+        self.pen = pen = start_episode(
+            world.pen_constants,
+            seed,
+            self.rng_state,
+            self.sheep,
+            self.sheep_velocity,
+            self.dogs,
+            self.dog_velocity,
+            self.free,
+        )
+        self.c = world.pen_constants[pen]
+        self.fences = world.pen_fences[world.pen_fence_starts[pen] : world.pen_fence_starts[pen + 1]]
         self._space = _Space(scenario.placed(pen), self.positions, n_dogs)
         self._substep_dt = scenario.simulation.dt / scenario.pymunk.substeps
         self._space.settle(self._substep_dt)
         self._substeps = range(scenario.pymunk.substeps)
-        self.free = np.ones(n_sheep, dtype=np.bool_)
         self._captured = np.empty(n_sheep, dtype=np.intp)
         self._all_dogs = np.ones(n_dogs, dtype=np.bool_)
         self._sheep_force = np.empty((n_sheep, 2))

@@ -1,4 +1,8 @@
-"""The step order (docs/world.md#step-order), written once: every engine calls these.
+"""The episode's start and the step order (docs/world.md#step-order), written once: every
+engine calls these.
+
+`start_episode` seeds the episode's stream, draws its pen and spawns its agents: the kernel,
+the stepped batch and the pymunk engine start every episode with it.
 
 A step is: the dogs' forces from their controller (`controllers.forces.controller_forces`,
 or forces given from outside in the environments); `push`, the sheep's forces (the paper's,
@@ -19,7 +23,28 @@ import numpy as np
 from ..controllers.forces import sheep_controller_forces
 from ..world.compiled import rule
 from ..world.geometry import Constant
-from ..world.rules import accelerate, capture, move, sheep_forces
+from ..world.rules import accelerate, capture, draw_pen, move, sheep_forces, spawn
+
+
+@rule
+def start_episode(
+    pens: np.ndarray,
+    seed: np.uint64,
+    rng_state: np.ndarray,
+    sheep: np.ndarray,
+    sheep_velocity: np.ndarray,
+    dogs: np.ndarray,
+    dog_velocity: np.ndarray,
+    free: np.ndarray,
+) -> int:
+    """Start an episode from `seed`: its stream `rng_state` (uint64 (1,)) seeded, its pen drawn
+    (the stream's first draw, with pen.placements only: `rules.draw_pen`), its agents spawned
+    in that pen's regions (`rules.spawn`) and every sheep free; the pen, a row of `pens`."""
+    rng_state[0] = seed
+    pen = draw_pen(pens[0], rng_state)
+    spawn(pens[pen], rng_state, sheep, sheep_velocity, dogs, dog_velocity)
+    free[:] = True
+    return pen
 
 
 @rule
