@@ -1,4 +1,8 @@
-"""The step order (docs/world.md#step-order), written once: every engine calls these.
+"""The episode's start and the step order (docs/world.md#step-order), written once: every
+engine calls these.
+
+`start_episode` seeds the episode's stream, draws its pen and spawns its agents: the kernel,
+the stepped batch and the pymunk engine start every episode with it.
 
 A step is: the dogs' forces from their controller (`controllers.forces.controller_forces`,
 or forces given from outside in the environments); `push`, the sheep's forces (the paper's,
@@ -18,8 +22,29 @@ import numpy as np
 
 from ..controllers.forces import sheep_controller_forces
 from ..world.compiled import rule
-from ..world.geometry import V_DOG, V_SHEEP
-from ..world.rules import accelerate, capture, move, sheep_forces
+from ..world.geometry import Constant
+from ..world.rules import accelerate, capture, draw_pen, move, sheep_forces, spawn
+
+
+@rule
+def start_episode(
+    pens: np.ndarray,
+    seed: np.uint64,
+    rng_state: np.ndarray,
+    sheep: np.ndarray,
+    sheep_velocity: np.ndarray,
+    dogs: np.ndarray,
+    dog_velocity: np.ndarray,
+    free: np.ndarray,
+) -> int:
+    """Start an episode from `seed`: its stream `rng_state` (uint64 (1,)) seeded, its pen drawn
+    (the stream's first draw, with pen.placements only: `rules.draw_pen`), its agents spawned
+    in that pen's regions (`rules.spawn`) and every sheep free; the pen, a row of `pens`."""
+    rng_state[0] = seed
+    pen = draw_pen(pens[0], rng_state)
+    spawn(pens[pen], rng_state, sheep, sheep_velocity, dogs, dog_velocity)
+    free[:] = True
+    return pen
 
 
 @rule
@@ -48,8 +73,8 @@ def push(
     sheep_forces(c, fences, sheep, free, dogs, sheep_force, workspace)
     kind, code, code_args = sheep_controller
     sheep_controller_forces(kind, c, code, code_args, sheep, free, dogs, rng_state, sheep_force, sheep_workspace)
-    accelerate(c, dog_velocity, dog_force, all_dogs, c[V_DOG])
-    accelerate(c, sheep_velocity, sheep_force, free, c[V_SHEEP])
+    accelerate(c, dog_velocity, dog_force, all_dogs, c[Constant.V_DOG])
+    accelerate(c, sheep_velocity, sheep_force, free, c[Constant.V_SHEEP])
 
 
 @rule

@@ -1,13 +1,24 @@
-"""Registration of the environments with Gymnasium, when Gymnasium is installed (the `rl`
-extra): `import shepherd_pymunk` calls `register_environments`, which does nothing without it.
-`make` and `make_vec` make them as Gymnasium's own functions do, wrappers included, for code
-outside this room (which does not import Gymnasium itself: tools/bench.py)."""
+"""What `import shepherd_pymunk` registers of this room, without importing its libraries: the
+environments with Gymnasium when Gymnasium is installed (the `rl` extra), and the learned
+policy as a controller kind that `load_controller` loads from a `.zip`
+(docs/architecture.md#controller-kinds), importing `learning.policy`, and with it Gymnasium,
+stable-baselines3 and torch, only when it loads one. `make` and `make_vec` make the
+environments as Gymnasium's own functions do, wrappers included, for code outside this room
+(which does not import Gymnasium itself: tools/bench.py)."""
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
+from ..controllers.kinds import Controller
+from ..controllers.loading import register_file_kind
+from ..scenario.schema import Scenario
+from .extras import missing_extra
+
 ENV_ID = "shepherd_pymunk/Herding-v0"
+#: A learned policy's file suffix: stable-baselines3's zip (`learning.policy.save_policy`).
+POLICY_SUFFIX = ".zip"
 
 
 def register_environments() -> bool:
@@ -41,3 +52,18 @@ def make_vec(count: int, **settings: Any) -> Any:
 
     register_environments()
     return gymnasium.make_vec(ENV_ID, num_envs=count, vectorization_mode="vector_entry_point", **settings)
+
+
+def register_policy_kind() -> None:
+    """Have `load_controller` load a POLICY_SUFFIX file as a learned policy (`load_learned_policy`)."""
+    register_file_kind(POLICY_SUFFIX, load_learned_policy)
+
+
+def load_learned_policy(path: Path, scenario: Scenario) -> Controller:
+    """The learned policy at `path` for `scenario` (`learning.policy.load_policy`, imported only
+    now); ControllerError in one line, naming the file, if it cannot be used or an extra is missing."""
+    try:
+        from .policy import load_policy
+    except ImportError as error:
+        raise missing_extra(f"{path}: a learned policy", error) from None
+    return load_policy(path, scenario)

@@ -19,13 +19,14 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from ..controllers.kinds import Controller
 from ..controllers.loading import load_controller
 from ..controllers.program import ProgramError
+from ..engines.simulate import run_episodes
 from ..outputs.atomic import OutputError, check_writable, write_text_atomic
 from ..scenario.loading import load_scenario
 from ..scenario.schema import Scenario, ScenarioError
 from .cloning import Cloned, clone
 from .demonstrations import demonstrate
 from .env import HerdingEnv, HerdingEnvError
-from .policy import Policy, load_policy, run_policy, save_policy
+from .policy import Policy, load_policy, save_policy
 from .recipe import CHECKPOINTS, HYPERPARAMETERS, OBSERVATION, TRAINING_SEED, build_parser
 from .sb3 import HerdingSB3VecEnv
 
@@ -180,7 +181,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     trained, cpu_seconds = time.perf_counter() - started, time.process_time() - cpu
     save_policy(model, args.out, scenario, OBSERVATION)
     policy = load_policy(args.out, scenario)
-    results = run_policy(scenario, policy, args.episodes)
+    results = run_episodes(scenario, policy, args.episodes)
     if args.record:
         record(scenario, policy, Path(args.record), 3)
     summary = {
