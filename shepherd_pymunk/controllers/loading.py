@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ..inputs.reading import PROGRAM, InputError, read_text
 from ..scenario.features import Agent, all_feature_names, sheep_feature_names
 from ..scenario.schema import Scenario
 from .kinds import Controller, PaperSheep
@@ -137,9 +138,9 @@ def agent_program_from_text(text: str, scenario: Scenario, agent: Agent = "dog")
 def _read_program_file(path: Path, expected: str) -> str:
     """The text of program file `path`; ProgramError naming it (and `expected`) if unreadable."""
     try:
-        return path.read_text(encoding="utf-8")
-    except OSError as error:
-        raise ProgramError(f"{path}: cannot read program ({error.strerror}); expected {expected}") from None
+        return read_text(path, PROGRAM)
+    except InputError as error:
+        raise ProgramError(f"{error}; expected {expected}") from None
 
 
 def load_sheep(spec: str) -> Controller:

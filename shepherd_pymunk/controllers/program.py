@@ -36,6 +36,13 @@ _TOKEN = re.compile(
 )
 
 
+#: The deepest a program's functions may nest (`pair(neg(x), 0.0)` nests 2 deep): every
+#: command refuses a deeper program as it reads it, so that everything that reads programs
+#: (the engines, the simplifier, the readable form) takes every program it is given. The
+#: evolution's trees are at most gp.max_depth (30) deep.
+MAX_PROGRAM_DEPTH = 200
+
+
 class ProgramError(ValueError):
     """A program text that cannot be a controller for the scenario; one line, with the reason."""
 
@@ -102,6 +109,7 @@ def parse_program(text: str, feature_index: dict[str, int], program_class: type[
     tokens = _tokens(text)
     if not tokens:
         raise ProgramError("the program is empty")
+    _check_depth(tokens)
     ops: list[int] = []
     args: list[float] = []
     position = 0
@@ -163,13 +171,21 @@ def parse_program(text: str, feature_index: dict[str, int], program_class: type[
             raise ProgramError(f"{value!r} takes {arity} arguments, got more")
         expect(")")
 
-    try:
-        node(0)
-        if position != len(tokens):
-            raise ProgramError(f"unexpected {tokens[position][1]!r} after the end of the program")
-        return program_class.of(text.strip(), np.array(ops, dtype=np.int8), np.array(args, dtype=np.float64))
-    except RecursionError:  # reading or compiling it
-        raise ProgramError("the program is nested too deeply to read") from None
+    node(0)
+    if position != len(tokens):
+        raise ProgramError(f"unexpected {tokens[position][1]!r} after the end of the program")
+    return program_class.of(text.strip(), np.array(ops, dtype=np.int8), np.array(args, dtype=np.float64))
+
+
+def _check_depth(tokens: list[tuple[str, str]]) -> None:
+    """ProgramError if the tokens' parentheses nest deeper than MAX_PROGRAM_DEPTH (counted
+    before the program is read, which recurses once a level)."""
+    depth = 0
+    for kind, value in tokens:
+        if kind == "punct" and value in "()":
+            depth += 1 if value == "(" else -1
+            if depth > MAX_PROGRAM_DEPTH:
+                raise ProgramError(f"the program nests deeper than {MAX_PROGRAM_DEPTH} levels, the most a program may")
 
 
 _ARITY = {opcode: arity for opcode, arity in FUNCTION_OPCODES.values()} | {OP_PAIR: ROOT_ARITY}

@@ -9,15 +9,57 @@ from typing import Any
 
 import yaml
 
+from ..inputs.reading import SCENARIO, InputError, read_text
 from .schema import NOT_A_MAPPING, Scenario, ScenarioError, parse_scenario
 
+#: The deepest a scenario's YAML may nest: its own keys nest four deep.
+MAX_YAML_DEPTH = 32
+#: The most nodes a scenario's YAML may stand for, each alias counted as the nodes it
+#: repeats: an alias bomb ("billion laughs") is refused while it is read, before it expands.
+MAX_YAML_NODES = 100_000
 
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """YAML's safe loader, refusing a mapping that repeats a key (YAML keeps the last silently)."""
+
+class _ScenarioLoader(yaml.SafeLoader):
+    """YAML's safe loader, refusing a mapping that repeats a key (YAML keeps the last
+    silently), a key that is not a plain value, and YAML nested deeper than MAX_YAML_DEPTH
+    or standing for more than MAX_YAML_NODES nodes."""
+
+    def __init__(self, stream: str) -> None:
+        super().__init__(stream)
+        self._depth = 0
+        self._nodes: dict[int, int] = {}  # id(node) -> the nodes it stands for, its aliases expanded
+
+    def compose_node(self, parent: yaml.Node | None, index: object) -> yaml.Node:
+        mark = self.peek_event().start_mark
+        if self._depth >= MAX_YAML_DEPTH:
+            raise yaml.composer.ComposerError(None, None, f"nested more than {MAX_YAML_DEPTH} levels deep", mark)
+        alias = self.check_event(yaml.AliasEvent)
+        self._depth += 1
+        try:
+            node = super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+        if alias:
+            if id(node) not in self._nodes:  # still being composed: the alias is inside its anchor
+                raise yaml.composer.ComposerError(None, None, "an alias inside the node it names", mark)
+            return node
+        children = node.value if isinstance(node, yaml.SequenceNode) else ()
+        if isinstance(node, yaml.MappingNode):
+            children = [child for pair in node.value for child in pair]
+        count = self._nodes[id(node)] = 1 + sum(self._nodes[id(child)] for child in children)
+        if count > MAX_YAML_NODES:
+            raise yaml.composer.ComposerError(
+                None, None, f"more than {MAX_YAML_NODES:,} nodes with its aliases expanded", mark
+            )
+        return node
 
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
         seen = set()
         for key_node, _ in node.value:
+            if not isinstance(key_node, yaml.ScalarNode):
+                raise yaml.constructor.ConstructorError(
+                    None, None, "a key must be a plain value, not a list or mapping", key_node.start_mark
+                )
             key = self.construct_object(key_node, deep=deep)
             if key in seen:
                 raise yaml.constructor.ConstructorError(
@@ -64,13 +106,13 @@ def _scenario_data(chain: tuple[Path, ...]) -> dict[str, Any]:
 def _read_mapping(path: Path, where: str) -> dict[str, Any]:
     """The YAML mapping in one file (an empty file is an empty mapping); errors name `where`."""
     try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as error:
-        raise ScenarioError(f"{where}: cannot read scenario ({error.strerror})") from None
-    except UnicodeDecodeError as error:
-        raise ScenarioError(f"{where}: not UTF-8 text (byte {error.start})") from None
+        text = read_text(path, SCENARIO, where)
+    except InputError as error:
+        raise ScenarioError(str(error)) from None
     try:
-        data = yaml.load(text, Loader=_UniqueKeyLoader)
+        data = yaml.load(text, Loader=_ScenarioLoader)
+    except ValueError as error:  # a date out of range, or an integer of more digits than Python reads
+        raise ScenarioError(f"{where}: malformed YAML: {str(error).split(';')[0]}") from None
     except yaml.YAMLError as error:
         mark = getattr(error, "problem_mark", None)
         at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""

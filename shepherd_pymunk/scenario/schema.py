@@ -8,6 +8,7 @@ validated :class:`Scenario`.
 from __future__ import annotations
 
 import re
+import reprlib
 from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
@@ -28,7 +29,8 @@ class ScenarioError(ValueError):
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
+    # No float key takes NaN or an infinity: each says "must be a finite number" for them.
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
 
 
 class Interval(_Strict):
@@ -604,12 +606,40 @@ def _describe(error: ValidationError) -> str:
     for pydantic_words, ours in _PLAIN_WORDS:
         message = message.replace(pydantic_words, ours)
     if first["type"].endswith(("_type", "_parsing", "literal_error", "finite_number")):
-        message = f"{message} (got {first['input']!r})"
+        message = f"{message} (got {_SHOWN.repr(first['input'])}){_number_hint(first['input'])}"
     keyed = _KEYED_MESSAGE.match(message)
     if keyed:  # a model validator named the key inside its own section
         location = ".".join(part for part in (location, keyed.group(1)) if part)
         message = keyed.group(2)
     return f"{location}: {message}" if location else message
+
+
+# A value in a message, cut short: a large list (or an alias repeated many times) is not
+# written out whole.
+_SHOWN = reprlib.Repr()
+_SHOWN.maxlevel, _SHOWN.maxlist, _SHOWN.maxdict, _SHOWN.maxstring, _SHOWN.maxother = 2, 6, 6, 60, 60
+
+
+def _number_hint(value: Any) -> str:
+    """How to write `value` as a YAML number, when it is text that Python reads as a number
+    with an exponent but YAML 1.1 does not (`1.0e300`, `1e+3`); nothing for anything else."""
+    if not isinstance(value, str):
+        return ""
+    try:
+        number = float(value)
+    except ValueError:
+        return ""
+    if not re.fullmatch(r"\s*[-+]?[\d_]*\.?\d*[eE][-+]?\d+\s*", value):
+        return ""
+    return f": YAML reads this as text (a number with an exponent needs a dot and a signed exponent); write {_yaml_number(number)}"
+
+
+def _yaml_number(number: float) -> str:
+    """`number` as YAML 1.1 reads a float: with a dot, and a sign on its exponent (1.0e+300)."""
+    mantissa, exponent, power = repr(number).partition("e")  # repr's exponent has its sign
+    if not exponent:
+        return mantissa
+    return f"{mantissa if '.' in mantissa else mantissa + '.0'}e{power}"
 
 
 NOT_A_MAPPING = "the scenario must be a mapping of keys to values"
