@@ -16,7 +16,15 @@ from shepherd_pymunk.engines.episodes import EpisodeResults, Trajectories
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.outputs.atomic import OutputError
 from shepherd_pymunk.scenario.loading import load_scenario
-from shepherd_pymunk.scenario.schema import ENGINES, Scenario, ScenarioError
+from shepherd_pymunk.scenario.schema import (
+    ENGINES,
+    GP,
+    MAX_EPISODES,
+    SEED_LIMIT,
+    Scenario,
+    ScenarioError,
+    int_bounds,
+)
 
 from .runs.errors import RunError
 
@@ -46,33 +54,47 @@ def add_engine_argument(parser: argparse.ArgumentParser, purpose: str = "engine"
 
 def add_seed_argument(parser: argparse.ArgumentParser, help_text: str) -> None:
     """--seed S, checked by `checked_seed`."""
-    parser.add_argument("--seed", type=int, metavar="S", help=help_text)
+    parser.add_argument("--seed", type=int, metavar="S", help=f"{help_text}; 0 to 2^63 - 1")
 
 
-def checked_seed(seed: int | None) -> int | None:
-    """`seed` if absent or >= 0; UserError otherwise."""
-    if seed is not None and seed < 0:
-        raise UserError(f"--seed: must be >= 0 (got {seed})")
-    return seed
+def checked_count(option: str, value: int, least: int, most: int) -> int:
+    """`value` if `least` <= value <= `most`; UserError naming `option` and the bounds
+    otherwise. Every count a command takes is checked so, before anything is allocated."""
+    if not least <= value <= most:
+        raise UserError(f"{option}: must be {least:,} to {most:,} (got {value})")
+    return value
+
+
+def checked_seed(seed: int | None, option: str = "--seed") -> int | None:
+    """`seed` if absent or a seed the scenario's `seed` takes (0 to SEED_LIMIT - 1); UserError otherwise."""
+    return None if seed is None else checked_count(option, seed, 0, SEED_LIMIT - 1)
 
 
 def add_episodes_argument(parser: argparse.ArgumentParser, default: int | None, help_text: str) -> None:
     """--episodes N, checked by `checked_episodes`."""
-    parser.add_argument("--episodes", type=int, default=default, metavar="N", help=help_text)
+    parser.add_argument(
+        "--episodes", type=int, default=default, metavar="N", help=f"{help_text}; at most {MAX_EPISODES:,}"
+    )
 
 
-def checked_episodes(episodes: int) -> int:
-    """`episodes` if >= 1; UserError otherwise."""
-    if episodes < 1:
-        raise UserError(f"--episodes: must be >= 1 (got {episodes})")
-    return episodes
+def checked_episodes(episodes: int, most: int = MAX_EPISODES) -> int:
+    """`episodes` if 1 to `most` (a measurement's MAX_EPISODES); UserError otherwise."""
+    return checked_count("--episodes", episodes, 1, most)
 
 
 def add_search_arguments(parser: argparse.ArgumentParser, *, dask: str) -> None:
     """--generations G, --population P, --workers N and --dask ADDRESS (what `dask` says it
     does there): how big a search is and where it runs. `search_overrides` reads the first two."""
-    parser.add_argument("--generations", type=int, metavar="G", help="generations of a run, the initial one included")
-    parser.add_argument("--population", type=int, metavar="P", help="population of a run")
+    generations, population = (int_bounds(GP, key) for key in ("generations", "population"))
+    parser.add_argument(
+        "--generations",
+        type=int,
+        metavar="G",
+        help=f"generations of a run, the initial one included ({generations[0]:,} to {generations[1]:,})",
+    )
+    parser.add_argument(
+        "--population", type=int, metavar="P", help=f"population of a run ({population[0]:,} to {population[1]:,})"
+    )
     parser.add_argument(
         "--workers",
         type=int,
@@ -84,9 +106,14 @@ def add_search_arguments(parser: argparse.ArgumentParser, *, dask: str) -> None:
 
 
 def search_overrides(args: argparse.Namespace) -> dict[str, Any]:
-    """The scenario overrides of --generations and --population, those given."""
-    named = {"gp.generations": args.generations, "gp.population": args.population}
-    return {key: value for key, value in named.items() if value is not None}
+    """The scenario overrides of --generations and --population, those given, each within
+    the bounds of its scenario key."""
+    overrides = {}
+    for key in ("generations", "population"):
+        value = getattr(args, key)
+        if value is not None:
+            overrides[f"gp.{key}"] = checked_count(f"--{key}", value, *int_bounds(GP, key))
+    return overrides
 
 
 def add_controller_arguments(parser: argparse.ArgumentParser) -> None:

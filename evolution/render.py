@@ -15,11 +15,14 @@ from pathlib import Path
 
 from shepherd_pymunk.outputs.atomic import check_writable
 from shepherd_pymunk.pictures.render import FORMATS, RenderError, check_output, render_episode
+from shepherd_pymunk.scenario.schema import Simulation, int_bounds
 
-from .cli import ControllerRequest, UserError, add_controller_arguments, run_command
+from .cli import ControllerRequest, UserError, add_controller_arguments, checked_count, run_command
 
 DEFAULT_SIZE = "600x600"
 MAX_SIDE = 4096
+#: The most animation frames a second (a GIF's frames last whole hundredths of a second).
+MAX_FPS = 100
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -31,7 +34,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     add_controller_arguments(parser)
     parser.add_argument("--size", default=DEFAULT_SIZE, metavar="WxH", help=f"pixels (default {DEFAULT_SIZE})")
-    parser.add_argument("--fps", type=int, default=25, metavar="N", help="animation frames a second (default 25)")
+    parser.add_argument("--fps", type=int, default=25, metavar="N", help=f"animation frames a second, 1 to {MAX_FPS} (default 25)")
     parser.add_argument(
         "--stride", type=int, default=1, metavar="K", help="animate every K-th step (default 1: every step)"
     )
@@ -52,8 +55,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run one episode and draw it to --out; 0 on success."""
     args = build_parser().parse_args(argv)
     size = parse_size(args.size)
-    if args.fps < 1 or args.stride < 1:
-        raise UserError(f"--fps and --stride: must be >= 1 (got {args.fps} and {args.stride})")
+    checked_count("--fps", args.fps, 1, MAX_FPS)
+    checked_count("--stride", args.stride, 1, int_bounds(Simulation, "steps")[1])  # at most an episode's steps
     try:
         check_output(args.out, size)
         check_writable(args.out)

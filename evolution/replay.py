@@ -18,8 +18,9 @@ from pathlib import Path
 
 from shepherd_pymunk.outputs.atomic import check_writable
 from shepherd_pymunk.pictures.recording import RecordingError, record_episodes
+from shepherd_pymunk.scenario.schema import MAX_RECORDED_EPISODES
 
-from .cli import ControllerRequest, UserError, add_controller_arguments, run_command
+from .cli import ControllerRequest, UserError, add_controller_arguments, checked_episodes, run_command
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -30,7 +31,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     add_controller_arguments(parser)
     parser.add_argument(
-        "--episodes", type=int, metavar="N", help="episodes to record (default: the scenario's recording.best_episodes)"
+        "--episodes", type=int, metavar="N", help=f"episodes to record, 1 to {MAX_RECORDED_EPISODES} (default: the scenario's recording.best_episodes)"
     )
     parser.add_argument(
         "--out", metavar="FILE.rrd", help="where to write (default: <controller>-<scenario>.rrd in the current folder)"
@@ -43,10 +44,10 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Record the episodes, print where they are and how to open them; 0 on success."""
     args = build_parser().parse_args(argv)
+    if args.episodes is not None:
+        checked_episodes(args.episodes, MAX_RECORDED_EPISODES)
     request = ControllerRequest.from_arguments(args)
     episodes = request.scenario.recording.best_episodes if args.episodes is None else args.episodes
-    if episodes < 1:
-        raise UserError(f"--episodes: must be >= 1 (got {episodes})")
     out = Path(args.out) if args.out else Path(f"{Path(args.controller).stem}-{request.scenario.name}.rrd")
     if out.suffix != ".rrd":
         raise UserError(f"--out: {out}: a Rerun recording must end in .rrd")

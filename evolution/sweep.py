@@ -25,6 +25,8 @@ from .cli import (
     UserError,
     add_scenario_argument,
     add_search_arguments,
+    checked_count,
+    checked_seed,
     run_command,
     search_overrides,
     study_status,
@@ -33,14 +35,23 @@ from .runs.runner import RunInterrupted
 from .studies.sweeps import run_sweep
 
 
+#: The most seeds one sweep runs (each is a whole evolution).
+MAX_SEEDS = 1000
+
+
 def parse_seeds(text: str) -> list[int]:
-    """`0-7`, `0,2,5` or `3` as a list of seeds; UserError otherwise."""
-    seeds: list[int] = []
+    """`0-7`, `0,2,5` or `3` as a list of at most MAX_SEEDS seeds, each one `--seed` takes;
+    UserError otherwise, before the list is made."""
+    ranges = []
     for part in text.split(","):
-        match = re.fullmatch(r"\s*(\d+)\s*(?:-\s*(\d+)\s*)?", part)
+        match = re.fullmatch(r"\s*(\d{1,30})\s*(?:-\s*(\d{1,30})\s*)?", part)
         if not match or (match.group(2) and int(match.group(2)) < int(match.group(1))):
             raise UserError(f"--seeds: expected seeds like 0-7 or 0,2,5 (got {text!r})")
-        seeds.extend(range(int(match.group(1)), int(match.group(2) or match.group(1)) + 1))
+        first = int(match.group(1))
+        last = checked_seed(int(match.group(2) or first), "--seeds")
+        ranges.append(range(first, last + 1))
+    checked_count("--seeds: the number of seeds", sum(map(len, ranges)), 1, MAX_SEEDS)
+    seeds = [seed for seeds in ranges for seed in seeds]
     if len(set(seeds)) != len(seeds):
         raise UserError(f"--seeds: a seed is named twice ({text!r})")
     return seeds
@@ -52,7 +63,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="python -m evolution.sweep", description="Evolve once per seed and report how the results spread."
     )
     add_scenario_argument(parser)
-    parser.add_argument("--seeds", default="0-7", help="seeds, e.g. 0-7 or 0,2,5 (default 0-7)")
+    parser.add_argument("--seeds", default="0-7", help=f"seeds, e.g. 0-7 or 0,2,5 (default 0-7; at most {MAX_SEEDS:,} seeds, each 0 to 2^63 - 1)")
     parser.add_argument("--out", metavar="DIR", help="sweep folder (default: sweeps/<scenario-name>)")
     add_search_arguments(parser, dask="run the seeds side by side on the Dask scheduler at ADDRESS")
     parser.add_argument("--resume", action="store_true", help="continue the sweep in --out")

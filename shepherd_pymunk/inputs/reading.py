@@ -15,6 +15,7 @@ import stat
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
+from typing import BinaryIO
 
 
 class InputError(ValueError):
@@ -38,28 +39,33 @@ SCENARIO = InputKind("scenario", 1 << 20)
 POLICY_METADATA = InputKind("policy metadata", 1 << 20)
 
 
-def read_text(path: str | Path, kind: InputKind, where: str | None = None) -> str:
-    """The text of the file at `path`, a `kind` of input; InputError naming `where`
-    (default: the path) if it is not a regular file, cannot be opened, holds more than
-    `kind.limit` bytes, or is not text."""
+def open_regular(path: str | Path, name: str, where: str | None = None) -> BinaryIO:
+    """The file at `path` open for reading bytes; InputError naming `where` (default: the
+    path) and `name`, what the file should be, if it cannot be opened or is not a regular file."""
     where = str(path) if where is None else where
     try:
         # Non-blocking, so that opening a pipe nobody writes to does not wait for a writer.
         descriptor = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
     except OSError as error:
-        raise InputError(f"{where}: cannot read {kind.name} ({error.strerror})") from None
-    try:
-        mode = os.fstat(descriptor).st_mode
-        if stat.S_ISDIR(mode):
-            raise InputError(f"{where}: cannot read {kind.name} (a folder, not a file)")
-        if not stat.S_ISREG(mode):
-            raise InputError(f"{where}: cannot read {kind.name} (not a regular file: a device, pipe or socket)")
-        with os.fdopen(os.dup(descriptor), "rb") as handle:
-            data = handle.read(kind.limit + 1)
-    except OSError as error:
-        raise InputError(f"{where}: cannot read {kind.name} ({error.strerror})") from None
-    finally:
+        raise InputError(f"{where}: cannot read {name} ({error.strerror})") from None
+    mode = os.fstat(descriptor).st_mode
+    if not stat.S_ISREG(mode):
         os.close(descriptor)
+        what = "a folder, not a file" if stat.S_ISDIR(mode) else "not a regular file: a device, pipe or socket"
+        raise InputError(f"{where}: cannot read {name} ({what})")
+    return os.fdopen(descriptor, "rb")
+
+
+def read_text(path: str | Path, kind: InputKind, where: str | None = None) -> str:
+    """The text of the file at `path`, a `kind` of input; InputError naming `where`
+    (default: the path) if it is not a regular file, cannot be opened, holds more than
+    `kind.limit` bytes, or is not text."""
+    where = str(path) if where is None else where
+    with open_regular(path, kind.name, where) as handle:
+        try:
+            data = handle.read(kind.limit + 1)
+        except OSError as error:
+            raise InputError(f"{where}: cannot read {kind.name} ({error.strerror})") from None
     return decoded(data, kind, where)
 
 

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import io
 import json
+import reprlib
 import time
 import zipfile
 from dataclasses import dataclass
@@ -30,13 +31,17 @@ import numpy as np
 
 from ..engines.batch import EpisodeBatch, reset, step
 from ..engines.episodes import EpisodeResults, Trajectories
+from ..inputs.reading import POLICY_METADATA, InputError, open_regular, read_member
 from ..outputs.atomic import atomic_output
 from ..scenario.schema import Scenario
 from ..world.geometry import build_world
 from ..world.rng import episode_seeds
-from .env import Layout
+from .env import OBSERVATIONS, Layout
 
 METADATA = "shepherd.json"
+# A wrong value in a message, cut short.
+_SHOWN = reprlib.Repr()
+_SHOWN.maxstring = _SHOWN.maxother = 60
 EXTRA = "the rl-train extra (pip install 'shepherd-gp[rl-train]': stable-baselines3 and torch)"
 
 
@@ -99,13 +104,7 @@ def load_policy(path: str | Path, scenario: Scenario) -> Policy:
     """The policy saved at `path` by `save_policy`, for `scenario`; PolicyError naming the
     file if it cannot be read, was trained on other features, or the extra is missing."""
     path = Path(path)
-    try:
-        with zipfile.ZipFile(path) as archive:
-            metadata = json.loads(archive.read(METADATA))
-    except (OSError, zipfile.BadZipFile, KeyError, ValueError) as error:
-        unreadable = isinstance(error, OSError) and error.strerror
-        reason = error.strerror if unreadable else "not a policy saved by save_policy"
-        raise PolicyError(f"{path}: cannot read the policy ({reason})") from None
+    metadata = read_metadata(path)
     trained = (metadata.get("dogs"), metadata.get("features"), metadata.get("feature_frame"))
     wanted = (scenario.dogs.count, scenario.feature_names(), scenario.feature_frame)
     if trained != wanted:
@@ -122,6 +121,45 @@ def load_policy(path: str | Path, scenario: Scenario) -> Policy:
         raise PolicyError(f"{path}: unknown stable-baselines3 algorithm {metadata.get('algorithm')!r}")
     model = algorithm.load(path, device="cpu")
     return Policy(path, model, metadata["observation"], Layout(scenario, metadata["observation"]))
+
+
+#: Each field of a policy's metadata, and the type its value must be.
+_FIELDS: dict[str, type] = {
+    "algorithm": str,
+    "observation": str,
+    "scenario": str,
+    "dogs": int,
+    "features": list,
+    "feature_frame": str,
+}
+
+
+def read_metadata(path: Path) -> dict[str, Any]:
+    """The metadata that `save_policy` wrote into the archive at `path`, every field of the
+    right type (`observation` one of the environments' modes); PolicyError naming the file
+    and what is wrong otherwise."""
+    try:
+        with open_regular(path, "the policy") as handle, zipfile.ZipFile(handle) as archive:
+            metadata = json.loads(read_member(archive, METADATA, POLICY_METADATA, str(path)))
+    except InputError as error:
+        raise PolicyError(str(error)) from None
+    except (OSError, zipfile.BadZipFile, ValueError) as error:  # ValueError: json's JSONDecodeError
+        reason = error.strerror if isinstance(error, OSError) and error.strerror else "not a policy saved by save_policy"
+        raise PolicyError(f"{path}: cannot read the policy ({reason})") from None
+    where = f"{path}: {METADATA}"
+    if not isinstance(metadata, dict):
+        raise PolicyError(f"{where}: must be a JSON object of the policy's fields (got a {type(metadata).__name__})")
+    for field, kind in _FIELDS.items():
+        if field not in metadata:
+            raise PolicyError(f"{where}: has no {field!r}")
+        value = metadata[field]
+        if not isinstance(value, kind) or isinstance(value, bool):
+            raise PolicyError(f"{where}: {field!r} must be a {kind.__name__} (got {_SHOWN.repr(value)})")
+    if not all(isinstance(name, str) for name in metadata["features"]):
+        raise PolicyError(f"{where}: 'features' must be a list of feature names")
+    if metadata["observation"] not in OBSERVATIONS:
+        raise PolicyError(f"{where}: 'observation' must be one of {', '.join(OBSERVATIONS)}")
+    return metadata
 
 
 def run_policy(

@@ -13,12 +13,21 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
+from . import trees
 from .features import FEATURE_GROUPS, enabled_features
 from .language import FUNCTIONS, PAPER_FUNCTIONS
 
 PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+
+#: Seeds are integers 0 <= seed < SEED_LIMIT: the scenario's `seed` and every command's --seed.
+SEED_LIMIT = 2**63
+#: The most episodes one measurement runs: gp.final_episodes, gp.validation_episodes, ...,
+#: and the --episodes of evaluate and explain.
+MAX_EPISODES = 1_000_000
+#: The most episodes one recording holds: recording.best_episodes and replay's --episodes.
+MAX_RECORDED_EPISODES = 100
 
 #: The engines a scenario may run on.
 ENGINES = ("kernel", "pymunk")
@@ -217,16 +226,6 @@ class Strombom(_Strict):
     detour: bool | None = None
 
 
-def _smallest_full_tree(functions: list[str], depth: int) -> int:
-    """The nodes of the smallest tree whose leaves all sit at `depth`: `pair` over two chains
-    of the function with the fewest arguments."""
-    fewest = min(FUNCTIONS[name] for name in functions)
-    subtree = 1
-    for _ in range(depth - 1):
-        subtree = 1 + fewest * subtree
-    return 1 + 2 * subtree
-
-
 # What the one-sided search does with these gp settings and coevolution does not (coevolve.py).
 _ONE_SIDED = {
     "race": "race its fittest on more episodes",
@@ -249,13 +248,13 @@ class GP(_Strict):
     functions: list[Literal[tuple(FUNCTIONS)]] = list(PAPER_FUNCTIONS)  # type: ignore[valid-type]
     constant_sigma: PositiveFloat = 10.0
     tournament_size: Annotated[int, Field(ge=1, le=1000)] = 2
-    elites: Annotated[int, Field(ge=0)] = 1
+    elites: Annotated[int, Field(ge=0, le=1_000_000)] = 1
     hall_of_fame: Annotated[int, Field(ge=1, le=1000)] = 10
-    final_episodes: Annotated[int, Field(ge=1)] = 10_000
+    final_episodes: Annotated[int, Field(ge=1, le=MAX_EPISODES)] = 10_000
     # The run's best: the hall of fame and the last generation's fittest, each re-measured on
     # this many episodes, the best of them; 0: the hall of fame's first (the luckiest
     # 10-episode fitness, often far from the truest). The paper does not say how it chose.
-    validation_episodes: Annotated[int, Field(ge=0, le=1_000_000)] = 1000
+    validation_episodes: Annotated[int, Field(ge=0, le=MAX_EPISODES)] = 1000
     # Search options beyond the paper's algorithm (docs/world.md#search-options); each
     # default is the paper's behaviour.
     shared_episodes: bool = False
@@ -263,15 +262,15 @@ class GP(_Strict):
     parsimony_size: Annotated[float, Field(ge=1, le=2)] = 1.4
     p_constant_mutation: Annotated[float, Field(ge=0, le=1)] = 0.0
     islands: Annotated[int, Field(ge=1, le=1000)] = 1
-    migration_interval: Annotated[int, Field(ge=1)] = 10
-    migrants: Annotated[int, Field(ge=0)] = 5
+    migration_interval: Annotated[int, Field(ge=1, le=100_000)] = 10
+    migrants: Annotated[int, Field(ge=0, le=1_000_000)] = 5
     # The run also writes its readable dog: the smallest program within one standard error
     # of the best on the validation episodes (docs/world.md#search-options).
     readable: bool = False
     # Racing: each generation's `race` fittest programs are measured on `race_episodes` more
     # episodes, and their fitness is their mean over all of theirs (docs/world.md#search-options).
     race: Annotated[int, Field(ge=0, le=1_000_000)] = 0
-    race_episodes: Annotated[int, Field(ge=1, le=1_000_000)] = 40
+    race_episodes: Annotated[int, Field(ge=1, le=MAX_EPISODES)] = 40
     # Restarts: a population whose best training fitness has not risen for this many
     # generations starts again from a new initial population; 0: never.
     restart_after: Annotated[int, Field(ge=0, le=100_000)] = 0
@@ -279,7 +278,7 @@ class GP(_Strict):
     # same `stop_episodes` validation starts) has not risen by more than `stop_min_delta`
     # for this many generations; 0: never, every run has `generations` generations.
     stop_after: Annotated[int, Field(ge=0, le=100_000)] = 0
-    stop_episodes: Annotated[int, Field(ge=1, le=1_000_000)] = 200
+    stop_episodes: Annotated[int, Field(ge=1, le=MAX_EPISODES)] = 200
     stop_min_delta: Annotated[float, Field(ge=0, le=1)] = 0.0
     # What decides between equal captured fractions wherever fitnesses compare (tournaments,
     # elites, hall of fame, migration): nothing, as in the paper, or `pen_time`, the share of
@@ -316,9 +315,7 @@ class GP(_Strict):
             raise ValueError(
                 "screen_episodes: screening compares programs on the same starts, so it needs shared_episodes: true"
             )
-        smallest = _smallest_full_tree(self.functions, self.ramp_depth)
-        if self.max_size is not None and self.max_size < smallest:
-            raise ValueError(f"max_size: must be >= {smallest}, the smallest full tree of ramp_depth {self.ramp_depth}")
+        self._drawable()
         if self.population % self.islands:
             raise ValueError(f"islands: must divide the population ({self.population})")
         if self.elites >= self.population // self.islands:
@@ -326,6 +323,40 @@ class GP(_Strict):
         if self.migrants >= self.population // self.islands:
             raise ValueError("migrants: must be < the population of an island")
         return self
+
+
+    def _drawable(self) -> None:
+        """ValueError unless the initial population can be drawn (scenario/trees.py): its
+        trees average at most MAX_MEAN_SIZE nodes, and with max_size, at least
+        MIN_SHARE_WITHIN of them keep to it (the rest are drawn again)."""
+        full, grown = trees.leaf_chances(self.ramp_depth, 0.0), trees.leaf_chances(self.max_depth, self.grow_leaf_probability)
+        smallest = trees.smallest_size(self.functions, full)
+        if self.max_size is not None and self.max_size < smallest:
+            raise ValueError(f"max_size: must be >= {smallest}, the smallest full tree of ramp_depth {self.ramp_depth}")
+        for key, what, leaf, remedy in (
+            ("ramp_depth", f"full trees of ramp_depth {self.ramp_depth}", full, "lower gp.ramp_depth"),
+            (
+                "max_depth",
+                f"grown trees of max_depth {self.max_depth} (grow_leaf_probability {self.grow_leaf_probability})",
+                grown,
+                "lower gp.max_depth or raise gp.grow_leaf_probability",
+            ),
+        ):
+            mean = trees.mean_size(self.functions, leaf)
+            if mean > trees.MAX_MEAN_SIZE:
+                raise ValueError(
+                    f"{key}: the {what} average {mean:.3g} nodes with these functions, more than an initial "
+                    f"tree may ({trees.MAX_MEAN_SIZE:,}); {remedy}"
+                )
+            if self.max_size is None:
+                continue
+            share = trees.share_within(tuple(self.functions), tuple(leaf), self.max_size)
+            if share < trees.MIN_SHARE_WITHIN:
+                raise ValueError(
+                    f"max_size: only {share:.2g} of the {what} have at most {self.max_size} nodes (they average "
+                    f"{mean:.0f}), so drawing the initial population would take about {1 / max(share, 1e-300):.2g} "
+                    f"draws a tree; raise gp.max_size or {remedy}"
+                )
 
 
 class Parallel(_Strict):
@@ -354,7 +385,7 @@ class Coevolution(_Strict):
     sheep_opponents: Annotated[int, Field(ge=1, le=50)] = 2
     dog_opponents: Annotated[int, Field(ge=1, le=50)] = 2
     hall_of_fame: Annotated[int, Field(ge=1, le=1000)] = 10
-    ciao_every: Annotated[int, Field(ge=1)] = 10
+    ciao_every: Annotated[int, Field(ge=1, le=100_000)] = 10
     ciao_episodes: Annotated[int, Field(ge=1, le=100_000)] = 200
 
     @model_validator(mode="after")
@@ -371,15 +402,15 @@ class Coevolution(_Strict):
 class Recording(_Strict):
     """What evolution records: the best-of-generation replay every `every` generations."""
 
-    every: Annotated[int, Field(ge=1)] = 10
-    best_episodes: Annotated[int, Field(ge=1, le=100)] = 3
+    every: Annotated[int, Field(ge=1, le=100_000)] = 10
+    best_episodes: Annotated[int, Field(ge=1, le=MAX_RECORDED_EPISODES)] = 3
 
 
 class Scenario(_Strict):
     """One experiment, completely: world, agents, forces, engine, evaluation and evolution."""
 
     name: Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z0-9_.-]+$")] = "scenario"
-    seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
+    seed: Annotated[int, Field(ge=0, lt=SEED_LIMIT)] = 0
     engine: Literal[ENGINES] = "kernel"  # type: ignore[valid-type]
     episodes: Annotated[int, Field(ge=1, le=100_000)] = 10
     field: FieldSize = FieldSize()
@@ -539,6 +570,16 @@ class Scenario(_Strict):
                     )
             target[leaf] = value
         return parse_scenario(data, source="<overrides>")
+
+
+def int_bounds(model: type[BaseModel], key: str) -> tuple[int, int]:
+    """The least and the greatest value the integer key `key` of `model` takes, as its Field says."""
+    found = {}
+    for constraint in model.model_fields[key].metadata:  # annotated_types' Ge, Gt, Le, Lt
+        found.update({name: getattr(constraint, name) for name in ("ge", "gt", "le", "lt") if hasattr(constraint, name)})
+    least = found["ge"] if "ge" in found else found["gt"] + 1
+    most = found["le"] if "le" in found else found["lt"] - 1
+    return least, most
 
 
 class _KeyedValueError(ValueError):
