@@ -34,7 +34,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     add_controller_arguments(parser)
     parser.add_argument("--size", default=DEFAULT_SIZE, metavar="WxH", help=f"pixels (default {DEFAULT_SIZE})")
-    parser.add_argument("--fps", type=int, default=25, metavar="N", help=f"animation frames a second, 1 to {MAX_FPS} (default 25)")
+    parser.add_argument(
+        "--fps", type=int, default=25, metavar="N", help=f"animation frames a second, 1 to {MAX_FPS} (default 25)"
+    )
     parser.add_argument(
         "--stride", type=int, default=1, metavar="K", help="animate every K-th step (default 1: every step)"
     )

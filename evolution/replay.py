@@ -31,7 +31,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     add_controller_arguments(parser)
     parser.add_argument(
-        "--episodes", type=int, metavar="N", help=f"episodes to record, 1 to {MAX_RECORDED_EPISODES} (default: the scenario's recording.best_episodes)"
+        "--episodes",
+        type=int,
+        metavar="N",
+        help=f"episodes to record, 1 to {MAX_RECORDED_EPISODES} (default: the scenario's recording.best_episodes)",
     )
     parser.add_argument(
         "--out", metavar="FILE.rrd", help="where to write (default: <controller>-<scenario>.rrd in the current folder)"

@@ -34,7 +34,6 @@ from .cli import (
 from .runs.runner import RunInterrupted
 from .studies.sweeps import run_sweep
 
-
 #: The most seeds one sweep runs (each is a whole evolution).
 MAX_SEEDS = 1000
 
@@ -63,7 +62,11 @@ def build_parser() -> argparse.ArgumentParser:
         prog="python -m evolution.sweep", description="Evolve once per seed and report how the results spread."
     )
     add_scenario_argument(parser)
-    parser.add_argument("--seeds", default="0-7", help=f"seeds, e.g. 0-7 or 0,2,5 (default 0-7; at most {MAX_SEEDS:,} seeds, each 0 to 2^63 - 1)")
+    parser.add_argument(
+        "--seeds",
+        default="0-7",
+        help=f"seeds, e.g. 0-7 or 0,2,5 (default 0-7; at most {MAX_SEEDS:,} seeds, each 0 to 2^63 - 1)",
+    )
     parser.add_argument("--out", metavar="DIR", help="sweep folder (default: sweeps/<scenario-name>)")
     add_search_arguments(parser, dask="run the seeds side by side on the Dask scheduler at ADDRESS")
     parser.add_argument("--resume", action="store_true", help="continue the sweep in --out")

@@ -17,7 +17,17 @@ REPOSITORY = Path(__file__).resolve().parent.parent
 
 #: Each package's rooms, lowest first.
 ROOMS = {
-    "shepherd_pymunk": ("inputs", "outputs", "scenario", "world", "controllers", "engines", "analysis", "pictures", "learning"),
+    "shepherd_pymunk": (
+        "inputs",
+        "outputs",
+        "scenario",
+        "world",
+        "controllers",
+        "engines",
+        "analysis",
+        "pictures",
+        "learning",
+    ),
     "evolution": ("gp", "runs", "studies"),
 }
 #: Third-party packages only one room may import.

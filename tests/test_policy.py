@@ -7,6 +7,8 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+import zipfile
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,7 +19,8 @@ pytest.importorskip("stable_baselines3")
 from stable_baselines3 import PPO
 
 from evolution import evaluate, render, replay
-from shepherd_pymunk.learning.policy import load_policy, policy_input, run_policy, save_policy
+from shepherd_pymunk.inputs.reading import POLICY_METADATA
+from shepherd_pymunk.learning.policy import METADATA, PolicyError, load_policy, policy_input, run_policy, save_policy
 from shepherd_pymunk.learning.sb3 import HerdingSB3VecEnv
 from shepherd_pymunk.scenario.loading import load_scenario
 
@@ -153,3 +156,83 @@ def test_explain_refuses_a_policy_in_one_line(policy_file, tmp_path) -> None:
     command = [sys.executable, "-m", "evolution.explain", str(scenario_file), "--controller", str(path)]
     result = subprocess.run([*command, "--out", str(tmp_path / "x")], capture_output=True, text=True)
     assert result.returncode == 2 and "a learned policy controller, not a program tree" in result.stderr
+
+
+#: The metadata save_policy writes for a one-dog scenario.
+GOOD_METADATA = {
+    "algorithm": "PPO",
+    "observation": "normalised",
+    "scenario": "one_dog",
+    "dogs": 1,
+    "features": ["dog_x", "dog_y", "nfs_x", "nfs_y"],
+    "feature_frame": "absolute",
+}
+
+
+def archive_with(folder: Path, metadata: bytes) -> Path:
+    """A zip archive holding `metadata` as its shepherd.json (and nothing else)."""
+    path = folder / "policy.zip"
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as archive:
+        archive.writestr(METADATA, metadata)
+    return path
+
+
+@pytest.mark.parametrize(
+    ("metadata", "message"),
+    [
+        ([1, 2], "shepherd.json: must be a JSON object of the policy's fields (got a list)"),
+        ("PPO", "must be a JSON object of the policy's fields (got a str)"),
+        (None, "must be a JSON object of the policy's fields (got a NoneType)"),
+        ({**GOOD_METADATA, "dogs": "1"}, "'dogs' must be an integer (got '1')"),
+        ({**GOOD_METADATA, "dogs": True}, "'dogs' must be an integer (got True)"),
+        ({**GOOD_METADATA, "features": "dog_x"}, "'features' must be a list (got 'dog_x')"),
+        ({**GOOD_METADATA, "features": [1, 2]}, "'features' must be a list of feature names"),
+        ({**GOOD_METADATA, "algorithm": 3}, "'algorithm' must be a string (got 3)"),
+        ({**GOOD_METADATA, "observation": "pixels"}, "'observation' must be one of features, normalised, state"),
+        ({key: value for key, value in GOOD_METADATA.items() if key != "observation"}, "has no 'observation'"),
+        ({}, "has no 'algorithm'"),
+    ],
+)
+def test_a_policy_with_malformed_metadata_is_refused_in_one_line(metadata, message: str, tmp_path: Path) -> None:
+    path = archive_with(tmp_path, json.dumps(metadata).encode())
+    with pytest.raises(PolicyError) as error:
+        load_policy(path, load_scenario(SCENARIOS / "one_dog.yaml"))
+    assert str(error.value).startswith(f"{path}: ") and message in str(error.value) and "\n" not in str(error.value)
+
+
+@pytest.mark.parametrize(
+    ("metadata", "message"),
+    [
+        (b"{not json", "cannot read the policy (not a policy saved by save_policy)"),
+        (b"\xff\xfe{}", "shepherd.json: not UTF-8 text"),
+        (b" " * (POLICY_METADATA.limit + 1), f"shepherd.json: larger than {POLICY_METADATA.limit:,} bytes"),
+    ],
+)
+def test_policy_metadata_that_is_not_json_text_or_too_large_is_refused(metadata: bytes, message: str, tmp_path) -> None:
+    path = archive_with(tmp_path, metadata)
+    with pytest.raises(PolicyError, match=f"^{path}: .*") as error:
+        load_policy(path, load_scenario(SCENARIOS / "one_dog.yaml"))
+    assert message in str(error.value)
+
+
+def test_a_policy_that_is_no_archive_is_refused_without_reading_it(tmp_path: Path) -> None:
+    scenario = load_scenario(SCENARIOS / "one_dog.yaml")
+    no_zip = tmp_path / "text.zip"
+    no_zip.write_text("not an archive", encoding="utf-8")
+    (tmp_path / "folder.zip").mkdir()
+    for path, reason in (
+        (no_zip, "not a policy saved by save_policy"),
+        (tmp_path / "folder.zip", "a folder"),
+        ("/dev/zero", "not a regular file"),
+    ):
+        with pytest.raises(PolicyError, match=f"{path}: cannot read the policy") as error:
+            load_policy(path, scenario)
+        assert reason in str(error.value)
+
+
+def test_evaluate_refuses_malformed_policy_metadata_with_exit_2(tmp_path: Path) -> None:
+    path = archive_with(tmp_path, json.dumps({**GOOD_METADATA, "dogs": [1]}).encode())
+    result = evaluate_command(SCENARIOS / "one_dog.yaml", "--controller", path, "--episodes", "2")
+    assert (
+        result.returncode == 2 and "'dogs' must be an integer" in result.stderr and len(result.stderr.splitlines()) == 1
+    )

@@ -132,6 +132,7 @@ _FIELDS: dict[str, type] = {
     "features": list,
     "feature_frame": str,
 }
+_TYPE_NAMES = {str: "a string", int: "an integer", list: "a list"}
 
 
 def read_metadata(path: Path) -> dict[str, Any]:
@@ -144,7 +145,9 @@ def read_metadata(path: Path) -> dict[str, Any]:
     except InputError as error:
         raise PolicyError(str(error)) from None
     except (OSError, zipfile.BadZipFile, ValueError) as error:  # ValueError: json's JSONDecodeError
-        reason = error.strerror if isinstance(error, OSError) and error.strerror else "not a policy saved by save_policy"
+        reason = (
+            error.strerror if isinstance(error, OSError) and error.strerror else "not a policy saved by save_policy"
+        )
         raise PolicyError(f"{path}: cannot read the policy ({reason})") from None
     where = f"{path}: {METADATA}"
     if not isinstance(metadata, dict):
@@ -154,7 +157,7 @@ def read_metadata(path: Path) -> dict[str, Any]:
             raise PolicyError(f"{where}: has no {field!r}")
         value = metadata[field]
         if not isinstance(value, kind) or isinstance(value, bool):
-            raise PolicyError(f"{where}: {field!r} must be a {kind.__name__} (got {_SHOWN.repr(value)})")
+            raise PolicyError(f"{where}: {field!r} must be {_TYPE_NAMES[kind]} (got {_SHOWN.repr(value)})")
     if not all(isinstance(name, str) for name in metadata["features"]):
         raise PolicyError(f"{where}: 'features' must be a list of feature names")
     if metadata["observation"] not in OBSERVATIONS:

@@ -55,18 +55,31 @@ class _ScenarioLoader(yaml.SafeLoader):
 
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
         seen = set()
-        for key_node, _ in node.value:
+        for key_node, value_node in node.value:
             if not isinstance(key_node, yaml.ScalarNode):
                 raise yaml.constructor.ConstructorError(
                     None, None, "a key must be a plain value, not a list or mapping", key_node.start_mark
                 )
             key = self.construct_object(key_node, deep=deep)
+            if _is_empty(value_node):  # `coevolution:` alone would silently mean no coevolution
+                raise yaml.constructor.ConstructorError(
+                    None,
+                    None,
+                    f"{key}: has no value; give one ({key}: {{}} for a section of defaults), null for none, "
+                    "or leave the key out",
+                    value_node.start_mark,
+                )
             if key in seen:
                 raise yaml.constructor.ConstructorError(
                     None, None, f"key {key!r} appears twice in one mapping", key_node.start_mark
                 )
             seen.add(key)
         return super().construct_mapping(node, deep=deep)
+
+
+def _is_empty(node: yaml.Node) -> bool:
+    """Whether a mapping's value is left empty (`key:` and nothing after it), not `null`."""
+    return isinstance(node, yaml.ScalarNode) and node.tag == "tag:yaml.org,2002:null" and node.value == ""
 
 
 def load_scenario(path: str | Path) -> Scenario:

@@ -324,12 +324,14 @@ class GP(_Strict):
             raise ValueError("migrants: must be < the population of an island")
         return self
 
-
     def _drawable(self) -> None:
         """ValueError unless the initial population can be drawn (scenario/trees.py): its
         trees average at most MAX_MEAN_SIZE nodes, and with max_size, at least
         MIN_SHARE_WITHIN of them keep to it (the rest are drawn again)."""
-        full, grown = trees.leaf_chances(self.ramp_depth, 0.0), trees.leaf_chances(self.max_depth, self.grow_leaf_probability)
+        full, grown = (
+            trees.leaf_chances(self.ramp_depth, 0.0),
+            trees.leaf_chances(self.max_depth, self.grow_leaf_probability),
+        )
         smallest = trees.smallest_size(self.functions, full)
         if self.max_size is not None and self.max_size < smallest:
             raise ValueError(f"max_size: must be >= {smallest}, the smallest full tree of ramp_depth {self.ramp_depth}")
@@ -576,7 +578,9 @@ def int_bounds(model: type[BaseModel], key: str) -> tuple[int, int]:
     """The least and the greatest value the integer key `key` of `model` takes, as its Field says."""
     found = {}
     for constraint in model.model_fields[key].metadata:  # annotated_types' Ge, Gt, Le, Lt
-        found.update({name: getattr(constraint, name) for name in ("ge", "gt", "le", "lt") if hasattr(constraint, name)})
+        found.update(
+            {name: getattr(constraint, name) for name in ("ge", "gt", "le", "lt") if hasattr(constraint, name)}
+        )
     least = found["ge"] if "ge" in found else found["gt"] + 1
     most = found["le"] if "le" in found else found["lt"] - 1
     return least, most
@@ -672,7 +676,10 @@ def _number_hint(value: Any) -> str:
         return ""
     if not re.fullmatch(r"\s*[-+]?[\d_]*\.?\d*[eE][-+]?\d+\s*", value):
         return ""
-    return f": YAML reads this as text (a number with an exponent needs a dot and a signed exponent); write {_yaml_number(number)}"
+    return (
+        ": YAML reads this as text (a number with an exponent needs a dot and a signed exponent); "
+        f"write {_yaml_number(number)}"
+    )
 
 
 def _yaml_number(number: float) -> str:
