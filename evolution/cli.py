@@ -197,7 +197,11 @@ class ControllerRequest:
         return getattr(controller, "text", None)
 
     def run(self, episodes: int, trajectories: bool = False) -> EpisodeResults:
-        """Run `episodes` fresh episodes (keeping their trajectories if asked)."""
+        """Run `episodes` fresh episodes (keeping their trajectories if asked); UserError,
+        before anything is allocated, if they would keep too much (Scenario.too_many_values)."""
+        too_many = self.scenario.too_many_values(episodes, trajectories)
+        if too_many:
+            raise UserError(f"--episodes: {too_many}")
         if self.policy is not None:
             from shepherd_pymunk.learning.policy import run_policy
 

@@ -35,7 +35,7 @@ from shepherd_pymunk.controllers.program import MAX_PROGRAM_DEPTH, ProgramError
 from shepherd_pymunk.inputs.reading import PROGRAM, SCENARIO, InputError, read_text
 from shepherd_pymunk.scenario import trees
 from shepherd_pymunk.scenario.loading import MAX_YAML_DEPTH, MAX_YAML_NODES, load_scenario
-from shepherd_pymunk.scenario.schema import SEED_LIMIT, Scenario, ScenarioError, int_bounds, parse_scenario
+from shepherd_pymunk.scenario.schema import MAX_VALUES, SEED_LIMIT, Scenario, ScenarioError, int_bounds, parse_scenario
 
 ONE_DOG = SCENARIOS / "one_dog.yaml"
 
@@ -264,6 +264,42 @@ def test_explain_explains_a_program_at_the_depth_limit(tmp_path: Path, capsys, c
 # -- Bounds on every count a command takes (class 8; evaluate's --seed, 12c) ----------------------
 
 HUGE = str(10**15)
+
+
+@pytest.mark.parametrize(
+    ("main", "scenario", "argv"),
+    [
+        (evaluate.main, {"sheep": {"count": 1000}}, ["--episodes", "1000000"]),
+        (replay.main, {"sheep": {"count": 100}, "simulation": {"steps": 100_000}}, ["--episodes", "100"]),
+    ],
+)
+def test_counts_within_their_bounds_whose_product_is_too_large_are_refused(
+    main: Any, scenario: dict[str, Any], argv: list[str], capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    path = write_scenario(tmp_path, scenario)
+    argv = [
+        str(path),
+        "--controller",
+        "simple-dog",
+        *argv,
+        *(["--out", str(tmp_path / "x.rrd")] if main is replay.main else []),
+    ]
+    status, error = command_status(main, argv, capsys)
+    assert status == 2 and f"numbers in memory, more than {MAX_VALUES:,}" in error
+    assert sorted(p.name for p in tmp_path.iterdir()) == [path.name]
+
+
+@pytest.mark.parametrize(
+    ("data", "key"),
+    [
+        ({"sheep": {"count": 10_000}, "simulation": {"steps": 1_000_000}}, "recording.best_episodes"),
+        ({"gp": {"population": 1_000_000}, "episodes": 100_000}, "gp.population: a generation, 1,000,000 programs"),
+        ({"gp": {"final_episodes": 1_000_000}, "sheep": {"count": 1000}}, "gp.final_episodes"),
+    ],
+)
+def test_a_scenario_whose_counts_multiply_beyond_memory_is_refused(data: dict[str, Any], key: str) -> None:
+    with pytest.raises(ScenarioError, match=f"{key}.* numbers in memory, more than {MAX_VALUES:,}"):
+        parse_scenario(data)
 
 
 @pytest.mark.parametrize(

@@ -29,6 +29,10 @@ MAX_EPISODES = 1_000_000
 #: The most episodes one recording holds: recording.best_episodes and replay's --episodes.
 MAX_RECORDED_EPISODES = 100
 
+#: The most numbers the episodes of one call of the engines may keep, 2 GiB of 8-byte
+#: numbers (`episode_values`): each count may be within its bound and their product not.
+MAX_VALUES = 1 << 28
+
 #: The engines a scenario may run on.
 ENGINES = ("kernel", "pymunk")
 
@@ -499,6 +503,32 @@ class Scenario(_Strict):
                         "opponents in turn on the generation's episodes",
                     )
         return self
+
+    @model_validator(mode="after")
+    def _sizes(self) -> Scenario:
+        # What one generation, the final measurement and one recording keep, each in one call.
+        for key, episodes, recorded in (
+            ("gp.population", self.gp.population * self.episodes, False),
+            ("gp.final_episodes", self.gp.final_episodes, False),
+            ("recording.best_episodes", self.recording.best_episodes, True),
+        ):
+            message = self.too_many_values(episodes, recorded)
+            if message and key == "gp.population":
+                message = f"a generation, {self.gp.population:,} programs on {self.episodes:,} episodes each: {message}"
+            if message:
+                raise _KeyedValueError(key, message)
+        return self
+
+    def too_many_values(self, episodes: int, recorded: bool = False) -> str | None:
+        """Why `episodes` episodes (`recorded`: with every frame) cannot run in one call of
+        the engines, if they would keep more than MAX_VALUES numbers; None if they can."""
+        sheep, dogs, steps = self.sheep.count, self.dogs.count, self.simulation.steps
+        frames = (steps + 1) * (sheep + 2 * dogs) * 2 if recorded else 0  # positions and velocities
+        values = episodes * (sheep + 1 + frames)  # when each sheep was captured, and the pen drawn
+        if values <= MAX_VALUES:
+            return None
+        what = f"{episodes:,} episodes{' recorded' if recorded else ''} of {sheep:,} sheep"
+        return f"{what} over {steps:,} steps would keep {values:,} numbers in memory, more than {MAX_VALUES:,}"
 
     @property
     def pens(self) -> list[Pen]:
