@@ -79,6 +79,19 @@ status 2, and nothing written. Outputs are written atomically: a failure leaves 
 whole or untouched. `evaluate`, `replay`, `render` and `explain` take the same controller
 arguments: `SCENARIO --controller X [--seed S] [--engine E]`, where X is a program file or
 one of the baselines `simple-dog`, `rand-dog`, `strombom` ([programs.md](programs.md)).
+
+Every input file is read by one reader (`shepherd_pymunk/inputs`), with a limit each: a
+program at most 16 MiB and nested at most 200 levels deep ([programs.md](programs.md), Limits),
+a scenario file at most 1 MiB, nested at most 32 levels and standing for at most 100,000 YAML
+nodes with its aliases expanded ([scenarios.md](scenarios.md), Limits), and a policy's
+`shepherd.json` at most 1 MiB. Only a regular file is read (a folder, a device such as
+`/dev/zero` or a pipe is refused unread), and only UTF-8 text without NUL characters. Every
+count has a bound, the scenario key's where there is one: `--episodes` 1 to 1,000,000
+(replay's 1 to 100, as `recording.best_episodes`), `--seed` and each of `--seeds` 0 to
+2^63 - 1 (as `seed`), at most 1,000 seeds a sweep, `--generations` and `--population` as
+`gp.generations` and `gp.population`, `--fps` 1 to 100; and episodes that would keep more than
+2^28 numbers in memory at once (episodes times sheep, times steps when they are recorded) are
+refused before anything is allocated.
 """
 
 # ---------------------------------------------------------------------------------------
