@@ -112,7 +112,7 @@ def search_overrides(args: argparse.Namespace) -> dict[str, Any]:
     for key in ("generations", "population"):
         value = getattr(args, key)
         if value is not None:
-            overrides[f"gp.{key}"] = checked_count(f"--{key}", value, *int_bounds(GP, key))
+            overrides[f"gp.{key}"] = checked_count(f"--{key} (gp.{key})", value, *int_bounds(GP, key))
     return overrides
 
 

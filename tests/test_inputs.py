@@ -330,8 +330,8 @@ def test_a_scenario_whose_counts_multiply_beyond_memory_is_refused(data: dict[st
             [str(ONE_DOG), "--controller", "simple-dog", "--stride", HUGE, "--out", "x.gif"],
             "--stride: must be 1 to 1,000,000",
         ),
-        (run.main, [str(ONE_DOG), "--generations", HUGE], "--generations: must be 1 to 100,000"),
-        (run.main, [str(ONE_DOG), "--population", HUGE], "--population: must be 2 to 1,000,000"),
+        (run.main, [str(ONE_DOG), "--generations", HUGE], "--generations (gp.generations): must be 1 to 100,000"),
+        (run.main, [str(ONE_DOG), "--population", HUGE], "--population (gp.population): must be 2 to 1,000,000"),
         (run.main, [str(ONE_DOG), "--seed", str(SEED_LIMIT)], f"--seed: must be 0 to {SEED_LIMIT - 1:,}"),
         (
             evaluate.main,

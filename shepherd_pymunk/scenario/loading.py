@@ -61,7 +61,8 @@ class _ScenarioLoader(yaml.SafeLoader):
                     None, None, "a key must be a plain value, not a list or mapping", key_node.start_mark
                 )
             key = self.construct_object(key_node, deep=deep)
-            if _is_empty(value_node):  # `coevolution:` alone would silently mean no coevolution
+            # `coevolution:` alone would silently mean no coevolution (`extends:` says what it wants itself)
+            if _is_empty(value_node) and key != "extends":
                 raise yaml.constructor.ConstructorError(
                     None,
                     None,
