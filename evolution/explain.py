@@ -95,6 +95,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return explain_sheep(request, request.sheep, args.episodes, out)
     out = check_writable(Path(args.out or f"explain-{Path(args.controller).stem}"), folder=True)
     scenario = request.scenario
+    too_many = scenario.too_many_values(min(BEHAVIOUR_EPISODES, args.episodes), recorded=True)
+    if too_many:  # the pictures and the pruning record these episodes whole
+        raise UserError(f"--episodes: the pictures' {too_many}")
     if not isinstance(request.program, Program):
         kind = "learned policy" if request.program is None else KIND_NAMES[request.program.kind]
         raise UserError(f"{request.name}: a {kind} controller, not a program tree: nothing to explain")

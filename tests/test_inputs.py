@@ -270,7 +270,8 @@ HUGE = str(10**15)
     ("main", "scenario", "argv"),
     [
         (evaluate.main, {"sheep": {"count": 1000}}, ["--episodes", "1000000"]),
-        (replay.main, {"sheep": {"count": 100}, "simulation": {"steps": 100_000}}, ["--episodes", "100"]),
+        (replay.main, {"sheep": {"count": 100}, "simulation": {"steps": 100_000}}, ["--episodes", "100", "--out"]),
+        (explain.main, {"sheep": {"count": 100}, "simulation": {"steps": 100_000}}, ["--episodes", "300", "--out"]),
     ],
 )
 def test_counts_within_their_bounds_whose_product_is_too_large_are_refused(
@@ -282,7 +283,7 @@ def test_counts_within_their_bounds_whose_product_is_too_large_are_refused(
         "--controller",
         "simple-dog",
         *argv,
-        *(["--out", str(tmp_path / "x.rrd")] if main is replay.main else []),
+        *([str(tmp_path / "x.rrd")] if argv[-1] == "--out" else []),
     ]
     status, error = command_status(main, argv, capsys)
     assert status == 2 and f"numbers in memory, more than {MAX_VALUES:,}" in error
