@@ -180,9 +180,9 @@ def archive_with(folder: Path, metadata: bytes) -> Path:
 @pytest.mark.parametrize(
     ("metadata", "message"),
     [
-        ([1, 2], "shepherd.json: must be a JSON object of the policy's fields (got a list)"),
-        ("PPO", "must be a JSON object of the policy's fields (got a str)"),
-        (None, "must be a JSON object of the policy's fields (got a NoneType)"),
+        ([1, 2], "shepherd.json: must be a JSON object of the policy's fields (got an array)"),
+        ("PPO", "must be a JSON object of the policy's fields (got a string)"),
+        (None, "must be a JSON object of the policy's fields (got null)"),
         ({**GOOD_METADATA, "dogs": "1"}, "'dogs' must be an integer (got '1')"),
         ({**GOOD_METADATA, "dogs": True}, "'dogs' must be an integer (got True)"),
         ({**GOOD_METADATA, "features": "dog_x"}, "'features' must be a list (got 'dog_x')"),
@@ -204,6 +204,7 @@ def test_a_policy_with_malformed_metadata_is_refused_in_one_line(metadata, messa
     ("metadata", "message"),
     [
         (b"{not json", "cannot read the policy (not a policy saved by save_policy)"),
+        (b"[" * 100_000 + b"]" * 100_000, "cannot read the policy (not a policy saved by save_policy)"),
         (b"\xff\xfe{}", "shepherd.json: not UTF-8 text"),
         (b" " * (POLICY_METADATA.limit + 1), f"shepherd.json: larger than {POLICY_METADATA.limit:,} bytes"),
     ],

@@ -133,6 +133,14 @@ _FIELDS: dict[str, type] = {
     "feature_frame": str,
 }
 _TYPE_NAMES = {str: "a string", int: "an integer", list: "a list"}
+_JSON_NAMES = {
+    list: "an array",
+    str: "a string",
+    int: "a number",
+    float: "a number",
+    bool: "a boolean",
+    type(None): "null",
+}
 
 
 def read_metadata(path: Path) -> dict[str, Any]:
@@ -144,14 +152,15 @@ def read_metadata(path: Path) -> dict[str, Any]:
             metadata = json.loads(read_member(archive, METADATA, POLICY_METADATA, str(path)))
     except InputError as error:
         raise PolicyError(str(error)) from None
-    except (OSError, zipfile.BadZipFile, ValueError) as error:  # ValueError: json's JSONDecodeError
+    except (OSError, zipfile.BadZipFile, ValueError, RecursionError) as error:  # json: not JSON, or nested too deep
         reason = (
             error.strerror if isinstance(error, OSError) and error.strerror else "not a policy saved by save_policy"
         )
         raise PolicyError(f"{path}: cannot read the policy ({reason})") from None
     where = f"{path}: {METADATA}"
     if not isinstance(metadata, dict):
-        raise PolicyError(f"{where}: must be a JSON object of the policy's fields (got a {type(metadata).__name__})")
+        got = _JSON_NAMES.get(type(metadata), "a value")
+        raise PolicyError(f"{where}: must be a JSON object of the policy's fields (got {got})")
     for field, kind in _FIELDS.items():
         if field not in metadata:
             raise PolicyError(f"{where}: has no {field!r}")
