@@ -13,9 +13,9 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from . import trees
 from .features import FEATURE_GROUPS, enabled_features
 from .language import FUNCTIONS, PAPER_FUNCTIONS
+from .trees import MAX_MEAN_SIZE, MIN_SHARE_WITHIN, leaf_chances, mean_size, share_within, smallest_size
 
 PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
@@ -333,10 +333,10 @@ class GP(_Strict):
         trees average at most MAX_MEAN_SIZE nodes, and with max_size, at least
         MIN_SHARE_WITHIN of them keep to it (the rest are drawn again)."""
         full, grown = (
-            trees.leaf_chances(self.ramp_depth, 0.0),
-            trees.leaf_chances(self.max_depth, self.grow_leaf_probability),
+            leaf_chances(self.ramp_depth, 0.0),
+            leaf_chances(self.max_depth, self.grow_leaf_probability),
         )
-        smallest = trees.smallest_size(self.functions, full)
+        smallest = smallest_size(self.functions, full)
         if self.max_size is not None and self.max_size < smallest:
             raise ValueError(f"max_size: must be >= {smallest}, the smallest full tree of ramp_depth {self.ramp_depth}")
         for key, what, leaf, remedy in (
@@ -348,16 +348,16 @@ class GP(_Strict):
                 "lower gp.max_depth or raise gp.grow_leaf_probability",
             ),
         ):
-            mean = trees.mean_size(self.functions, leaf)
-            if mean > trees.MAX_MEAN_SIZE:
+            mean = mean_size(self.functions, leaf)
+            if mean > MAX_MEAN_SIZE:
                 raise ValueError(
                     f"{key}: the {what} average {mean:.3g} nodes with these functions, more than an initial "
-                    f"tree may ({trees.MAX_MEAN_SIZE:,}); {remedy}"
+                    f"tree may ({MAX_MEAN_SIZE:,}); {remedy}"
                 )
             if self.max_size is None:
                 continue
-            share = trees.share_within(tuple(self.functions), tuple(leaf), self.max_size)
-            if share < trees.MIN_SHARE_WITHIN:
+            share = share_within(tuple(self.functions), tuple(leaf), self.max_size)
+            if share < MIN_SHARE_WITHIN:
                 raise ValueError(
                     f"max_size: only {share:.2g} of the {what} have at most {self.max_size} nodes (they average "
                     f"{mean:.0f}), so drawing the initial population would take about {1 / max(share, 1e-300):.2g} "
