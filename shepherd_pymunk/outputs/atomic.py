@@ -3,10 +3,15 @@
 from __future__ import annotations
 
 import os
+import re
 import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
+
+
+# The temporary files of `atomic_output`: `.<name>.<mkstemp's 8 characters>.tmp`.
+TEMPORARY = re.compile(r"\..+\.[A-Za-z0-9_]{8}\.tmp")
 
 
 class OutputError(OSError):
@@ -96,3 +101,17 @@ def write_text_atomic(path: str | Path, text: str) -> None:
     """Write `text` (UTF-8) to `path` atomically."""
     with atomic_output(path) as temporary:
         temporary.write_text(text, encoding="utf-8")
+
+
+def is_temporary(path: Path) -> bool:
+    """Whether `path` is a temporary file of `atomic_output` (left behind if its writer was killed)."""
+    return path.is_file() and TEMPORARY.fullmatch(path.name) is not None
+
+
+def remove_temporaries(folder: Path) -> None:
+    """Remove the temporary files a killed writer left in `folder` (one that holds a single
+    writer's outputs, such as a run directory), so that they do not pile up."""
+    if folder.is_dir():
+        for path in folder.iterdir():
+            if is_temporary(path):
+                path.unlink(missing_ok=True)

@@ -3,7 +3,8 @@
 A recording is built from the trajectories an engine returned (the ones the fitness
 measured), never from a re-simulation. Every per-step quantity goes out as whole columns,
 one `send_columns` call per entity, so the cost grows with the data and not with calls.
-Files are written atomically: the `.rrd` appears complete or not at all.
+Files are written atomically, and read back before they take their place: the `.rrd` appears
+complete or not at all.
 
 Entity paths (field units; origin top-left, y down, as in docs/world.md#coordinates and
 Rerun's 2D views):
@@ -50,6 +51,7 @@ its generation on the `generation` timeline, so the default view shows how it en
 from __future__ import annotations
 
 import uuid
+import warnings
 from collections.abc import Iterator, Mapping
 from contextlib import ExitStack, contextmanager
 from pathlib import Path
@@ -57,13 +59,14 @@ from pathlib import Path
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
+from rerun.chunk import RrdReader
 
 from ..controllers.forces import sheep_program_forces, sheep_workspace
 from ..controllers.kinds import Controller
 from ..controllers.program import SheepProgram
 from ..controllers.strombom import MODES, Strombom, strombom_target
 from ..engines.episodes import Trajectories
-from ..outputs.atomic import atomic_output
+from ..outputs.atomic import OutputError, atomic_output
 from ..scenario.features import feature_offsets
 from ..scenario.loading import dump_scenario
 from ..scenario.schema import Scenario
@@ -298,17 +301,33 @@ class EvolutionRecording:
 
 @contextmanager
 def _rrd_file(path: str | Path) -> Iterator[rr.RecordingStream]:
-    """A fresh recording stream saving to a temporary file that replaces `path` when the block succeeds."""
+    """A fresh recording stream; when the block succeeds, what it logged replaces `path`
+    (`write_rrd`). The stream writes to memory, not to a file: rerun's file writer reports a
+    full disk only in its own log, so Python writes the bytes and sees every error."""
+    recording = rr.RecordingStream(APPLICATION_ID, recording_id=uuid.uuid4())
+    if not recording.is_enabled():
+        raise RecordingError("Rerun logging is disabled (the environment sets RERUN=off)")
+    memory = recording.memory_recording()
+    try:
+        yield recording
+        recording.flush()
+        data = memory.drain_as_bytes()  # the whole file, its footer included
+    finally:
+        recording.disconnect()
+    write_rrd(path, data)
+
+
+def write_rrd(path: str | Path, data: bytes) -> None:
+    """Write the recording `data` to `path` atomically, after reading it back: OutputError,
+    naming the path and why, if it cannot be written or does not read back whole."""
     with atomic_output(path) as temporary:
-        recording = rr.RecordingStream(APPLICATION_ID, recording_id=uuid.uuid4())
-        if not recording.is_enabled():
-            raise RecordingError("Rerun logging is disabled (the environment sets RERUN=off)")
-        recording.save(temporary)
+        temporary.write_bytes(data)
         try:
-            yield recording
-        finally:
-            recording.flush()
-            recording.disconnect()  # closes the file and writes its footer
+            with warnings.catch_warnings():  # a file without a footer warns before it fails
+                warnings.simplefilter("ignore")
+                RrdReader(temporary).store()  # reads the footer's manifest: the file is whole
+        except (RuntimeError, ValueError) as error:
+            raise OutputError(f"{path}: the recording does not read back whole ({error})") from None
 
 
 def _describe(scenario: Scenario, title: str, summary: str, program_text: str | None) -> str:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import re
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from .features import FEATURE_GROUPS, enabled_features
 from .language import FUNCTIONS, PAPER_FUNCTIONS
@@ -373,10 +373,21 @@ class Recording(_Strict):
     best_episodes: Annotated[int, Field(ge=1, le=100)] = 3
 
 
+NAME = re.compile(r"[A-Za-z0-9_.-]+")
+
+
+def _plain_file_name(name: str) -> str:
+    """A scenario's name names folders (runs/<name>-..., sweeps/<name>): a plain file name,
+    never a path (a separator) nor `.` or `..`, which would lead out of the folder."""
+    if not NAME.fullmatch(name) or not name.strip("."):
+        raise ValueError(f"must be a plain file name of letters, digits, '_', '.' and '-', not only dots (got {name!r})")
+    return name
+
+
 class Scenario(_Strict):
     """One experiment, completely: world, agents, forces, engine, evaluation and evolution."""
 
-    name: Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z0-9_.-]+$")] = "scenario"
+    name: Annotated[str, Field(min_length=1), AfterValidator(_plain_file_name)] = "scenario"
     seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
     engine: Literal[ENGINES] = "kernel"  # type: ignore[valid-type]
     episodes: Annotated[int, Field(ge=1, le=100_000)] = 10
