@@ -44,7 +44,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Evolve a sheep-herding dog with the paper's genetic program. Defaults come from the scenario; "
         "with a coevolution: section, dogs and sheep programs evolve together (docs/world.md#coevolution).",
     )
-    add_scenario_argument(parser, optional=True, extra=" (optional with --resume: the run's own scenario.yaml)")
+    add_scenario_argument(parser, optional=True, extra=" (optional with --resume: the one its checkpoint recorded)")
     parser.add_argument("--out", metavar="DIR", help="run directory (default: runs/<scenario-name>-<timestamp>)")
     add_seed_argument(parser, "the run's seed")
     add_engine_argument(parser, "the engine that evaluates fitness")
@@ -68,8 +68,8 @@ def _request(args: argparse.Namespace) -> tuple[Scenario, Path | None, bool]:
     """The scenario to run, the run directory (None: the default) and whether to resume.
 
     `--resume DIR` names the run; `--resume` alone resumes --out; `--resume SCENARIO --out
-    DIR` is read as SCENARIO with `--resume --out DIR`. Without SCENARIO, a resumed run
-    uses its own scenario.yaml.
+    DIR` is read as SCENARIO with `--resume --out DIR`; `--resume DIR` with another `--out`
+    is refused. Without SCENARIO, a resumed run uses the scenario its checkpoint recorded.
     """
     scenario_file, resume = args.scenario, args.resume
     if isinstance(resume, str) and scenario_file is None and Path(resume).is_file():
@@ -77,6 +77,8 @@ def _request(args: argparse.Namespace) -> tuple[Scenario, Path | None, bool]:
     if resume:
         if resume is True and not args.out:
             raise UserError("--resume: name the run directory (--resume DIR)")
+        if resume is not True and args.out and Path(args.out) != Path(resume):
+            raise UserError(f"--out {args.out}: a resumed run stays in its own folder ({resume}); leave --out out")
         run = Path(args.out if resume is True else resume)
         base = load_scenario(scenario_file) if scenario_file else read_scenario(run)
     else:

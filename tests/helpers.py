@@ -71,3 +71,24 @@ def untimed(logbook: list[dict[str, Any]]) -> list[dict[str, Any]]:
 def trace(state: Any) -> tuple[list[dict[str, Any]], list[str]]:
     """What a run computed (an `evolution.State`): its logbook without timings, and its hall of fame."""
     return untimed(state.logbook), [str(individual) for individual in state.hall_of_fame]
+
+
+def rrd_contents(path: Path) -> dict[tuple[str, str, str], list[tuple[Any, str]]]:
+    """What a Rerun recording holds, as {(entity, timeline or "static", component): sorted
+    (time, value) pairs}: the data of its recording store, without what rerun stamps on
+    it (row ids, the start time), so that two recordings of the same data compare equal."""
+    from rerun.chunk import RrdReader
+
+    contents: dict[tuple[str, str, str], list[tuple[Any, str]]] = {}
+    for chunk in RrdReader(path).stream().to_chunks():
+        if chunk.entity_path == "/__properties":  # the recording's start time
+            continue
+        batch = chunk.to_record_batch()
+        names = [name for name in batch.schema.names if not name.startswith("rerun.")]
+        timelines = [name for name in names if ":" not in name] or ["static"]
+        for timeline in timelines:
+            times = [None] * batch.num_rows if timeline == "static" else batch.column(timeline).to_pylist()
+            for component in (name for name in names if ":" in name):
+                pairs = contents.setdefault((chunk.entity_path, timeline, component), [])
+                pairs += [(t, repr(v)) for t, v in zip(times, batch.column(component).to_pylist()) if v is not None]
+    return {key: sorted(pairs, key=lambda pair: (pair[0] is not None, pair)) for key, pairs in contents.items()}

@@ -254,7 +254,7 @@ def stop_midway(
     assert not (run / "summary.json").exists()
     return subprocess.CompletedProcess(process.args, process.returncode, stdout, stderr), load_checkpoint(
         run, kind
-    ).generation
+    ).state.generation
 
 
 def uninterrupted(folder: Path, generations: int, data: dict = ENDLESS) -> Path:
@@ -310,7 +310,7 @@ def test_an_interrupted_run_keeps_what_it_saved(tmp_path: Path) -> None:
     with pytest.raises(RunInterrupted) as stopped:
         evolve_run(scenario, tmp_path / "run", on_generation=[interrupt_at_two])
     assert (stopped.value.generation, stopped.value.run) == (2, tmp_path / "run")
-    assert load_checkpoint(tmp_path / "run").generation == 2 and not (tmp_path / "run" / "summary.json").exists()
+    assert load_checkpoint(tmp_path / "run").state.generation == 2 and not (tmp_path / "run" / "summary.json").exists()
 
 
 def test_a_finished_run_can_be_extended(tmp_path: Path) -> None:
@@ -376,7 +376,7 @@ def test_a_checkpoint_of_an_earlier_version_is_refused_in_one_line(
     scenario = write_scenario(tmp_path, SMALL | {"gp": SMALL["gp"] | {"generations": 2}})
     assert main([str(scenario), "--out", str(tmp_path / "run"), "--quiet"]) == 0
     checkpoint = tmp_path / "run" / "checkpoint.pkl"
-    state = pickle.loads(checkpoint.read_bytes())
+    state = pickle.loads(checkpoint.read_bytes()).state  # an earlier version's checkpoint: the state alone
     state.population[0].fitness.wvalues = state.population[0].fitness.wvalues[:1]  # as before gp.tie_break
     checkpoint.write_bytes(pickle.dumps(state))
     with pytest.raises(SystemExit) as exit_:

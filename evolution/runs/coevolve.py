@@ -13,6 +13,7 @@ program's force drawn.
 
 from __future__ import annotations
 
+import csv
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -30,10 +31,11 @@ from ..gp.fitness import Backend
 from ..gp.primitives import Individual
 from ..gp.streams import FINAL_STREAM
 from .errors import RunInterrupted
-from .measures import ciao_table, quarter_means, recorded_generations, write_ciao, write_master
+from .measures import CIAO_CSV, ciao_table, quarter_means, recorded_generations, write_ciao, write_master
+from .plain import from_plain
 from .progress import RunProgress
 from .recording import record_pair
-from .rundir import save_checkpoint, write_logbook, write_summary
+from .rundir import Checkpoint, finished_summary, save_run, write_logbook, write_summary
 from .versions import versions
 
 BEST = {"dog": "best_dog.txt", "sheep": "best_sheep.txt"}
@@ -87,18 +89,32 @@ class _Shown:
 class CoRun:
     """One session of a coevolution run: from the saved state (or from scratch) to the end."""
 
-    def __init__(self, run: Path, scenario: Scenario, backend: Backend, state: CoState | None, quiet: bool) -> None:
-        self.run, self.scenario, self.backend, self.state, self.quiet = run, scenario, backend, state, quiet
+    def __init__(
+        self, run: Path, scenario: Scenario, backend: Backend, checkpoint: Checkpoint | None, quiet: bool
+    ) -> None:
+        self.run, self.scenario, self.backend, self.quiet = run, scenario, backend, quiet
+        self.state: CoState | None = None if checkpoint is None else checkpoint.state
         self.coevolution = Coevolution(scenario, backend)
-        self.saved = -1 if state is None else state.generation
+        self.saved = -1 if self.state is None else self.state.generation
 
     def _save(self, state: CoState) -> None:
-        save_checkpoint(self.run, state)
+        save_run(self.run, self.scenario, state)
         self.saved = state.generation
         write_logbook(self.run, state, COLUMNS)
         for side in SIDES:
             size = self.coevolution.settings.hall_of_fame
             write_text_atomic(self.run / HALL_OF_FAME[side], "".join(f"{t}\n" for t in state.hall_of_fame(side, size)))
+
+    def finished(self) -> CoRunResult | None:
+        """The run's result as its files hold it (the CIAO table as ciao.csv rounds it), if it
+        is finished (nothing to evolve or write); None otherwise."""
+        summary = finished_summary(self.run, self.state)
+        if summary is None or self.state is None or self.state.generation + 1 < self.scenario.gp.generations:
+            return None
+        with open(self.run / CIAO_CSV, encoding="utf-8", newline="") as handle:
+            table = np.array([[float(value) for value in row[1:]] for row in list(csv.reader(handle))[1:]])
+        logbook = [dict(row) for row in self.state.logbook]
+        return CoRunResult(self.run, from_plain(CoSummary, summary), logbook, table)
 
     def execute(self, on_generation: tuple[CoCallback, ...] = ()) -> CoRunResult:
         """Run the remaining generations and finish."""

@@ -12,12 +12,13 @@ from __future__ import annotations
 from pathlib import Path
 
 from shepherd_pymunk.controllers.kinds import Controller
+from shepherd_pymunk.controllers.loading import program_from_text
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.pictures.recording import EvolutionRecording, record_episodes
 from shepherd_pymunk.scenario.schema import Scenario
 
-from ..gp.algorithm import Evolution, State
-from ..gp.primitives import Individual, encode
+from ..gp.algorithm import State
+from ..gp.primitives import Individual, encode, language
 from ..gp.streams import REPLAY_STREAM
 
 EVOLUTION_RECORDING = "evolution.rrd"
@@ -26,47 +27,52 @@ STATISTICS = ("max", "mean", "size_mean", "size_max")
 
 
 class RunRecording:
-    """A run directory's recordings; call it after every generation, then `finish`."""
+    """A run directory's recordings. Called after every generation (before the checkpoint is
+    saved), it notes the generation's best program; `write_evolution` then writes
+    evolution.rrd whole from the noted programs and the logbook, so that a run resumed
+    any number of times records what an uninterrupted one does. `finish` adds best.rrd."""
 
-    def __init__(self, run: Path, scenario: Scenario, evolution: Evolution, resumed: State | None) -> None:
-        self.run, self.scenario, self.lang = run, scenario, evolution.language
-        self.finished = evolution.finished
-        self.evolution = EvolutionRecording(scenario, run / EVOLUTION_RECORDING, title=f"{scenario.name} evolution")
-        for row in resumed.logbook if resumed else ():  # earlier generations' statistics; their replays are gone
-            self._statistics(row)
+    def __init__(self, run: Path, scenario: Scenario, bests: tuple[str, ...]) -> None:
+        self.run, self.scenario = run, scenario
+        self.bests = list(bests)  # the best program of each generation so far (the checkpoint's)
 
     def __call__(self, state: State) -> None:
-        """Record the generation just evaluated."""
-        self._statistics(state.row)
-        generation = state.generation
-        if generation % self.scenario.recording.every == 0 or self.finished(state):
-            best = state.best
-            replay = run_episodes(self.scenario, encode(best, self.lang), 1, stream=REPLAY_STREAM, trajectories=True)
-            self.evolution.log_replay(generation, str(best), replay.trajectories)  # type: ignore[arg-type]
+        """Note the best program of the generation just evaluated."""
+        del self.bests[state.generation :]  # generations a killed session had noted, redone
+        self.bests.append(str(state.best))
 
-    def _statistics(self, row: dict) -> None:
-        self.evolution.log_generation(int(row["generation"]), {name: float(row[name]) for name in STATISTICS})
+    def bests_until(self, generation: int) -> tuple[str, ...]:
+        """The noted best programs of generations 0 to `generation`: what the checkpoint keeps."""
+        return tuple(self.bests[: generation + 1])
 
-    def finish(self, best: Individual) -> None:
-        """Write best.rrd for the run's best and close evolution.rrd."""
+    def write_evolution(self, state: State, *, finished: bool) -> None:
+        """evolution.rrd up to `state`: the statistics of every generation and the best of every
+        `recording.every`-th generation replayed (and of the last, once the run is `finished`)."""
+        every, last = self.scenario.recording.every, state.generation
+        with EvolutionRecording(
+            self.scenario, self.run / EVOLUTION_RECORDING, title=f"{self.scenario.name} evolution"
+        ) as recording:
+            for row in state.logbook:
+                recording.log_generation(int(row["generation"]), {name: float(row[name]) for name in STATISTICS})
+            for generation, text in enumerate(self.bests[: last + 1]):
+                if generation % every == 0 or (finished and generation == last):
+                    program = program_from_text(text, self.scenario)
+                    replay = run_episodes(self.scenario, program, 1, stream=REPLAY_STREAM, trajectories=True)
+                    recording.log_replay(generation, text, replay.trajectories)  # type: ignore[arg-type]
+
+    def finish(self, best: Individual, state: State) -> None:
+        """Write best.rrd for the run's best, and evolution.rrd of the finished run."""
         episodes = self.scenario.recording.best_episodes
-        result = run_episodes(self.scenario, encode(best, self.lang), episodes, stream=REPLAY_STREAM, trajectories=True)
+        lang = language(self.scenario)
+        result = run_episodes(self.scenario, encode(best, lang), episodes, stream=REPLAY_STREAM, trajectories=True)
         record_episodes(
             self.scenario,
-            result.trajectories,
-            self.run / BEST_RECORDING,  # type: ignore[arg-type]
+            result.trajectories,  # type: ignore[arg-type]
+            self.run / BEST_RECORDING,
             title=f"{self.scenario.name}: best program",
             program_text=str(best),
         )
-        self.evolution.close()
-
-    def close(self) -> None:
-        """Write evolution.rrd as far as the run got (after an interruption)."""
-        self.evolution.close()
-
-    def abort(self) -> None:
-        """Discard evolution.rrd's new recording (after a failure): the file stays as it was."""
-        self.evolution.abort()
+        self.write_evolution(state, finished=True)
 
 
 def record_pair(run: Path, scenario: Scenario, dog: Controller, sheep: Controller, texts: tuple[str, str]) -> None:

@@ -27,33 +27,39 @@ from shepherd_pymunk.analysis.readable import decision_tree, render
 from shepherd_pymunk.analysis.simplify import Simplified, simplify, verify
 from shepherd_pymunk.controllers.loading import program_from_text
 from shepherd_pymunk.engines.episodes import standard_error
-from shepherd_pymunk.scenario.loading import changed_settings
+from shepherd_pymunk.outputs.atomic import remove_temporaries
 from shepherd_pymunk.scenario.schema import Scenario
 
 from ..gp.algorithm import BestOfRun, Evolution, GenerationCallback, State, last_rise
 from ..gp.coevolution import CoState
 from ..gp.fitness import Backend, DaskBackend, LocalBackend, final_fractions
 from ..gp.operators import Breeding, node_depths
-from ..gp.primitives import Individual, encode
+from ..gp.primitives import Individual, encode, tree_from_text
 from ..gp.readable import choose_readable
 from .cluster import connect
 from .coevolve import CoRun
 from .errors import RunError, RunInterrupted
+from .plain import from_plain
 from .progress import RunProgress
 from .recording import RunRecording
 from .rundir import (
+    CHECKPOINT,
     SUMMARY,
+    Checkpoint,
     check_new_run,
+    checked_scenario,
+    differing_settings,
+    finished_summary,
+    holds_run,
     load_checkpoint,
     plot_fitness,
     read_scenario,
-    save_checkpoint,
+    save_run,
     write_best,
     write_best_simplified,
     write_hall_of_fame,
     write_logbook,
     write_readable,
-    write_scenario,
     write_summary,
 )
 from .versions import versions
@@ -61,9 +67,6 @@ from .versions import versions
 # Episodes on which the simplified best program is checked against the best, bit for bit: at
 # most this many, and no more than the run's final measure (a quick run checks quickly).
 SIMPLIFICATION_EPISODES = 1_000
-# Settings a resumed run may change: where evaluations run (a run may resume elsewhere),
-# and how many generations it runs (the loop never reads it, so a run can be extended).
-RESUMABLE_CHANGES = ("parallel.", "gp.generations")
 
 
 @dataclass(frozen=True)
@@ -205,38 +208,48 @@ def evolve(
         raise RunError("resume: name the run directory to continue")
     run = Path(out) if out is not None else default_run_directory(scenario)
     coevolving = scenario.coevolution is not None
-    state = _resumed_state(run, scenario, CoState if coevolving else State) if resume else None
-    if state is None:
-        check_new_run(run)
+    checkpoint = _resumed(run, scenario, CoState if coevolving else State) if resume else None
+    if checkpoint is None:
+        check_new_run(run)  # nothing is written before the first generation is saved
     with ExitStack() as cleanup:
         if backend is None:
             backend = _scenario_backend(scenario, workers, cleanup)
         # Built before anything is written: a coevolution's fixed dog that cannot be read stops here.
         runner = (
-            CoRun(run, scenario, backend, state, quiet) if coevolving else _Run(run, scenario, backend, state, quiet)
+            CoRun(run, scenario, backend, checkpoint, quiet)
+            if coevolving
+            else _Run(run, scenario, backend, checkpoint, quiet)
         )
-        write_scenario(run, scenario)  # a resumed run's too: it may have changed RESUMABLE_CHANGES
+        remove_temporaries(run)  # those of a killed session: nothing else writes in a run directory
+        finished = runner.finished()
+        if finished is not None:  # its files are its record: nothing to do, nothing rewritten
+            if not quiet:
+                print(
+                    f"{run}: the run there is finished ({finished.summary.generations} generations); nothing to do "
+                    "(extend it with --generations)"
+                )
+            return finished
         return runner.execute(tuple(on_generation))  # type: ignore[arg-type]
 
 
-def _resumed_state(run: Path, scenario: Scenario, kind: type = State) -> Any:
-    """The saved state (a `kind`: State, or CoState for coevolution) of the run in `run`,
-    after checking it was started with `scenario` (but for RESUMABLE_CHANGES)."""
-    stored = read_scenario(run)
-    changes = changed_settings(scenario, stored)
-    refused = [key for key in changes if not key.startswith(RESUMABLE_CHANGES)]
+def _resumed(run: Path, scenario: Scenario, kind: type = State) -> Checkpoint:
+    """The checkpoint (its state a `kind`: State, or CoState for coevolution) of the run in
+    `run`, after checking it was started with `scenario` (but for RESUMABLE_CHANGES)."""
+    if not holds_run(run):
+        raise RunError(f"{run}: no {CHECKPOINT} here, so there is no run to resume")
+    checkpoint = load_checkpoint(run, kind)
+    refused = differing_settings(scenario, checked_scenario(run, checkpoint))
     if refused:
         raise RunError(
             f"{run}: the run there was started with other settings ({', '.join(refused)}); "
             "resume it without changing them"
         )
-    state = load_checkpoint(run, kind)
-    if scenario.gp.generations <= state.generation:
+    if scenario.gp.generations <= checkpoint.state.generation:
         raise RunError(
-            f"{run}: the run there has {state.generation + 1} generations already; "
+            f"{run}: the run there has {checkpoint.state.generation + 1} generations already; "
             f"gp.generations must be at least that (got {scenario.gp.generations})"
         )
-    return state
+    return checkpoint
 
 
 def reanalyse(run: str | Path, workers: int | None = None) -> dict[str, Any]:
@@ -248,13 +261,14 @@ def reanalyse(run: str | Path, workers: int | None = None) -> dict[str, Any]:
     that holds no finished one-sided run."""
     run = Path(run)
     scenario = read_scenario(run)
-    state = load_checkpoint(run)
+    checkpoint = load_checkpoint(run)
+    state = checkpoint.state
     summary_file = run / SUMMARY
     unfinished = RunError(f"{run}: the run there is not finished (no {SUMMARY}); resume it first")
     if not summary_file.is_file():
         raise unfinished
     with ExitStack() as cleanup:
-        finished = _Run(run, scenario, _scenario_backend(scenario, workers, cleanup), state, quiet=True)
+        finished = _Run(run, scenario, _scenario_backend(scenario, workers, cleanup), checkpoint, quiet=True)
         if not finished.evolution.finished(state):  # extended since its summary was written
             raise unfinished
         summary = json.loads(summary_file.read_text(encoding="utf-8"))
@@ -290,30 +304,43 @@ def _scenario_backend(scenario: Scenario, workers: int | None, cleanup: ExitStac
 
 
 class _Run:
-    """One session of a run: evolve from the saved state (or from scratch) to the end."""
+    """One session of a run: evolve from the saved checkpoint (or from scratch) to the end."""
 
-    def __init__(self, run: Path, scenario: Scenario, backend: Backend, state: State | None, quiet: bool) -> None:
-        self.run, self.scenario, self.backend, self.state, self.quiet = run, scenario, backend, state, quiet
+    def __init__(
+        self, run: Path, scenario: Scenario, backend: Backend, checkpoint: Checkpoint | None, quiet: bool
+    ) -> None:
+        self.run, self.scenario, self.backend, self.quiet = run, scenario, backend, quiet
+        self.state: State | None = None if checkpoint is None else checkpoint.state
         self.evolution = Evolution(scenario, backend)
-        self.saved = -1 if state is None else state.generation
+        self.recording = RunRecording(run, scenario, () if checkpoint is None else checkpoint.bests)
+        self.saved = self.state
 
     def _save(self, state: State) -> None:
-        save_checkpoint(self.run, state)
+        save_run(self.run, self.scenario, state, self.recording.bests_until(state.generation))
         write_logbook(self.run, state)
         write_hall_of_fame(self.run, state)
-        self.saved = state.generation
+        self.saved = state
+
+    def finished(self) -> RunResult | None:
+        """The run's result as its files hold it, if it is finished (nothing to evolve or
+        write); None otherwise."""
+        summary = finished_summary(self.run, self.state)
+        if summary is None or not self.evolution.finished(self.state):  # type: ignore[arg-type]
+            return None
+        result = from_plain(RunSummary, summary)
+        best = tree_from_text(result.best_program, self.evolution.language)
+        return RunResult(self.run, result, best, [dict(row) for row in self.state.logbook])  # type: ignore[union-attr]
 
     def execute(self, on_generation: Iterable[GenerationCallback]) -> RunResult:
         """Run the remaining generations and finish; RunInterrupted on Ctrl-C."""
-        scenario, state = self.scenario, self.state
-        recording = RunRecording(self.run, scenario, self.evolution, state)
+        scenario, state, recording = self.scenario, self.state, self.recording
         done = 0 if state is None else state.generation + 1
         try:
             with RunProgress(scenario.gp.generations, done, self.quiet) as progress:
                 progress.message(
                     f"{'resuming' if state else 'evolving'} {scenario.name} (seed {scenario.seed}) in {self.run}"
                 )
-                state = self.evolution.run(state, [self._save, recording, *on_generation, progress])
+                state = self.evolution.run(state, [recording, self._save, *on_generation, progress])
                 if self.evolution.stopped(state):
                     rise = last_rise(state.curve, scenario.gp.stop_min_delta)
                     progress.message(
@@ -324,7 +351,7 @@ class _Run:
                 progress.message(
                     f"choosing the best program and measuring it on {scenario.gp.final_episodes} new episodes"
                 )
-                result = self._finish(state, recording)
+                result = self._finish(state)
                 fitness = result.fitness
                 progress.message(
                     f"best: {fitness.mean:.3f} +- {fitness.sem:.3f} over {fitness.episodes} episodes, "
@@ -332,11 +359,9 @@ class _Run:
                     f"files in {self.run}"
                 )
         except KeyboardInterrupt:
-            recording.close()
-            raise RunInterrupted(self.run, self.saved) from None
-        except BaseException:
-            recording.abort()
-            raise
+            if self.saved is not None:
+                recording.write_evolution(self.saved, finished=False)
+            raise RunInterrupted(self.run, -1 if self.saved is None else self.saved.generation) from None
         return result
 
     def _simplified(self, best: Individual) -> tuple[Simplified, int]:
@@ -385,7 +410,7 @@ class _Run:
             stopped_early=self.evolution.stopped(state),
         )
 
-    def _finish(self, state: State, recording: RunRecording) -> RunResult:
+    def _finish(self, state: State) -> RunResult:
         """Choose the run's best, re-measure it on fresh episodes, write the remaining files."""
         scenario, evolution = self.scenario, self.evolution
         started = time.perf_counter()
@@ -424,7 +449,7 @@ class _Run:
         write_best_simplified(self.run, summary.best_simplified_program)
         if readable is not None:
             write_readable(self.run, readable.program)
-        recording.finish(best)
+        self.recording.finish(best, state)
         write_hall_of_fame(self.run, state)
         write_logbook(self.run, state)
         plot_fitness(self.run, state, f"{scenario.name}, seed {scenario.seed}")

@@ -37,7 +37,7 @@ from ..gp.fitness import Backend, LocalBackend, validation_fitness
 from ..runs.cluster import connect
 from ..runs.errors import RunError
 from ..runs.figures import save_figure
-from ..runs.rundir import SUMMARY, holds_run
+from ..runs.rundir import SUMMARY, differing_settings, holds_run, read_scenario
 from ..runs.runner import evolve
 from ..runs.versions import versions
 from .attempts import Failure, attempt
@@ -340,6 +340,8 @@ def run_sweep(
     started = (out / "sweep.json").exists() or any(holds_run(out / f"seed-{seed}") for seed in seeds)
     if started and not resume:
         raise RunError(f"--out: {out} already holds a sweep; continue it with --resume or choose another folder")
+    if resume:
+        _check_same_scenario(out, scenario)
     with ExitStack() as cleanup:
         client = cleanup.enter_context(connect(dask, workers)) if dask is not None else None
         prepare_folder(out)
@@ -348,6 +350,20 @@ def run_sweep(
     backend = LocalBackend(scenario, workers)
     simple_dog, strombom = baseline_fitness(backend, scenario, scenario.gp.final_episodes, scenario.seed)
     return SweepOutcome(results, simple_dog, write_outputs(out, scenario, results, simple_dog, strombom))
+
+
+def _check_same_scenario(out: Path, scenario: Scenario) -> None:
+    """Refuse, before anything is written, to resume the sweep in `out` with another scenario
+    than the one its runs recorded (but for their seeds and RESUMABLE_CHANGES)."""
+    for run in sorted(out.glob("seed-*")):
+        if holds_run(run):
+            recorded = read_scenario(run)
+            differing = differing_settings(scenario.with_overrides(seed=recorded.seed), recorded)
+            if differing:
+                raise RunError(
+                    f"--resume: {run} runs another scenario (it differs in {', '.join(differing)}); "
+                    "resume the sweep with its own scenario, or choose another folder"
+                )
 
 
 def _seeds_text(seeds: list[int]) -> str:

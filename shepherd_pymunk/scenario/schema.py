@@ -380,7 +380,9 @@ def _plain_file_name(name: str) -> str:
     """A scenario's name names folders (runs/<name>-..., sweeps/<name>): a plain file name,
     never a path (a separator) nor `.` or `..`, which would lead out of the folder."""
     if not NAME.fullmatch(name) or not name.strip("."):
-        raise ValueError(f"must be a plain file name of letters, digits, '_', '.' and '-', not only dots (got {name!r})")
+        raise ValueError(
+            f"must be a plain file name of letters, digits, '_', '.' and '-', not only dots (got {name!r})"
+        )
     return name
 
 

@@ -1,0 +1,252 @@
+"""A run directory is the run's record: kill -9 at random points and resume gives the
+uninterrupted run's files, recordings included; a finished run resumed changes nothing; an
+edited scenario.yaml, another --out, a user's folder are refused in one line; temporary
+files of a killed session are removed; no command writes outside its folder."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import pickle
+import subprocess
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import pytest
+import yaml
+from helpers import TINY, rrd_contents, trace, untimed, write_scenario
+
+from evolution import evaluate, explain, render, replay, run, sweep
+from evolution.cli import run_command
+from evolution.gp.algorithm import Evolution
+from evolution.runs.rundir import Checkpoint
+from shepherd_pymunk.outputs import atomic
+from shepherd_pymunk.scenario.schema import ScenarioError
+
+pytestmark = pytest.mark.usefixtures("compiled")  # every test here runs compiled code
+
+REPOSITORY = Path(__file__).resolve().parent.parent
+# TINY for 6 generations, replaying every second one: evolution.rrd replays 0, 2, 4 and 5.
+RECORDED = TINY | {"gp": TINY["gp"] | {"generations": 6}, "recording": {"every": 2, "best_episodes": 1}}
+TIMES = ("seconds", "evolution_seconds", "final_seconds")
+
+
+def failure(main: Callable[[Sequence[str] | None], int], argv: list[str], capsys: pytest.CaptureFixture[str]) -> str:
+    """The one error line a command prints as it exits with status 2."""
+    with pytest.raises(SystemExit) as exit_:
+        run_command(main, argv)
+    error = capsys.readouterr().err
+    assert exit_.value.code == 2, error
+    assert error.startswith("error: ") and error.count("\n") == 1 and "Traceback" not in error, error
+    return error
+
+
+def snapshot(folder: Path) -> dict[str, tuple[int, bytes]]:
+    """Every file below `folder`: its modification time (ns) and its bytes."""
+    return {
+        str(path.relative_to(folder)): (path.stat().st_mtime_ns, path.read_bytes())
+        for path in sorted(folder.rglob("*"))
+        if path.is_file()
+    }
+
+
+def _untimed_csv(text: str) -> list[dict[str, str]]:
+    return untimed(list(csv.DictReader(io.StringIO(text))))
+
+
+def assert_same_outputs(run_folder: Path, reference: Path) -> None:
+    """Every file of `run_folder` equals `reference`'s, but for the times a run measures:
+    the recordings hold the same entities with the same data at each step."""
+    names = sorted(path.name for path in run_folder.iterdir())
+    assert names == sorted(path.name for path in reference.iterdir())
+    for name in names:
+        mine, theirs = run_folder / name, reference / name
+        if name.endswith(".rrd"):
+            assert rrd_contents(mine) == rrd_contents(theirs), name
+        elif name == "logbook.json":
+            assert untimed(json.loads(mine.read_text())) == untimed(json.loads(theirs.read_text()))
+        elif name == "logbook.csv":
+            assert _untimed_csv(mine.read_text()) == _untimed_csv(theirs.read_text())
+        elif name == "summary.json":
+            summaries = [json.loads(path.read_text()) for path in (mine, theirs)]
+            assert [{k: v for k, v in s.items() if k not in TIMES} for s in summaries[:1]] == [
+                {k: v for k, v in summaries[1].items() if k not in TIMES}
+            ]
+        elif name == "checkpoint.pkl":
+            kept: list[Checkpoint] = [pickle.loads(path.read_bytes()) for path in (mine, theirs)]
+            assert (kept[0].scenario, kept[0].bests) == (kept[1].scenario, kept[1].bests)
+            assert trace(kept[0].state) == trace(kept[1].state)
+        else:
+            assert mine.read_bytes() == theirs.read_bytes(), name
+
+
+def replayed_generations(path: Path) -> set[int]:
+    return {int(entity.split("/")[2]) for entity, _, _ in rrd_contents(path) if entity.startswith("/replay/")}
+
+
+@pytest.mark.slow
+def test_kill_9_at_20_random_points_then_resume_gives_the_uninterrupted_runs_files(tmp_path: Path) -> None:
+    scenario = write_scenario(tmp_path, RECORDED)
+    killed, reference = tmp_path / "killed", tmp_path / "reference"
+    killing = [str(REPOSITORY / "tests" / "killing.py"), str(scenario), str(killed), str(reference), "20", "4"]
+    driver = subprocess.run(
+        [sys.executable, *killing],
+        cwd=REPOSITORY,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert driver.returncode == 0, driver.stderr
+    sessions = json.loads(driver.stdout)
+    print(sessions)  # how each session ended, the generation then saved, whether the run had finished
+    assert all(ending in ("killed", "0") for ending, _, _ in sessions[:20])
+    assert [ending for ending, _, _ in sessions[20:]] == ["0", "0"] and sessions[20][2]
+    assert replayed_generations(killed / "evolution.rrd") == {0, 2, 4, 5}
+    assert_same_outputs(killed, reference)
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A finished run of RECORDED."""
+    folder = tmp_path_factory.mktemp("finished")
+    out = folder / "run"
+    assert run.main([str(write_scenario(folder, RECORDED)), "--out", str(out), "--quiet"]) == 0
+    return out
+
+
+def test_resuming_a_finished_run_says_so_and_changes_nothing(
+    finished: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    before = snapshot(finished)
+    assert run.main(["--resume", str(finished)]) == 0
+    assert "the run there is finished (6 generations); nothing to do" in capsys.readouterr().out
+    assert snapshot(finished) == before
+    assert replayed_generations(finished / "evolution.rrd") == {0, 2, 4, 5}
+
+
+def test_a_resumed_run_that_was_killed_keeps_the_replays_it_had_recorded(tmp_path: Path) -> None:
+    """Ctrl-C at generation 3, then resume: evolution.rrd replays 0 and 2 of the first session too."""
+
+    def interrupt_at_three(state) -> None:
+        if state.generation == 3:
+            raise KeyboardInterrupt
+
+    scenario = write_scenario(tmp_path, RECORDED)
+    out = tmp_path / "run"
+    from evolution.runs.runner import RunInterrupted, evolve
+    from shepherd_pymunk.scenario.loading import load_scenario
+
+    with pytest.raises(RunInterrupted):
+        evolve(load_scenario(scenario), out, on_generation=[interrupt_at_three])
+    assert replayed_generations(out / "evolution.rrd") == {0, 2}  # as far as it got
+    assert run.main(["--resume", str(out), "--quiet"]) == 0
+    assert replayed_generations(out / "evolution.rrd") == {0, 2, 4, 5}
+
+
+@pytest.mark.parametrize(
+    "edit, words",
+    [
+        ({"seed": 9}, "differs from the scenario its checkpoint.pkl recorded (seed)"),
+        ({"sheep": {"count": 3}}, "(sheep.count)"),
+        ({"name": "other"}, "(name)"),
+    ],
+)
+def test_an_edited_scenario_yaml_is_refused_and_nothing_changes(
+    tmp_path: Path, finished: Path, capsys: pytest.CaptureFixture[str], edit: dict, words: str
+) -> None:
+    out = tmp_path / "run"
+    os.system(f"cp -a {finished} {out}")  # keeps the times, for the snapshot
+    data = yaml.safe_load((out / "scenario.yaml").read_text())
+    for key, value in edit.items():
+        data[key] = data[key] | value if isinstance(value, dict) else value
+    (out / "scenario.yaml").write_text(yaml.safe_dump(data, sort_keys=False))
+    before = snapshot(out)
+    error = failure(run.main, ["--resume", str(out), "--generations", "8"], capsys)
+    assert f"{out / 'scenario.yaml'}: {words}" in error or words in error
+    assert snapshot(out) == before
+
+
+def test_resume_with_another_out_is_refused(tmp_path: Path, finished: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    error = failure(run.main, ["--resume", str(finished), "--out", str(tmp_path / "elsewhere")], capsys)
+    assert "a resumed run stays in its own folder" in error
+    assert not (tmp_path / "elsewhere").exists()
+
+
+@pytest.mark.parametrize("case", ["a user's best.txt", "a run without its checkpoint"])
+def test_a_folder_that_holds_something_else_is_not_written(
+    case: str, tmp_path: Path, finished: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "folder"
+    if case == "a user's best.txt":
+        out.mkdir()
+        (out / "best.txt").write_text("add(1.0, 2.0)\n")
+    else:
+        os.system(f"cp -a {finished} {out}")
+        (out / "checkpoint.pkl").unlink()
+    before = snapshot(out)
+    error = failure(run.main, [str(write_scenario(tmp_path, TINY)), "--out", str(out), "--quiet"], capsys)
+    assert f"{out}: holds files that are not a run's checkpoint (best" in error
+    assert snapshot(out) == before
+
+
+def test_a_run_refused_in_its_first_generation_leaves_no_folder(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    def refuse(self: Evolution) -> None:
+        raise ScenarioError("<test>: refused in generation 0")
+
+    monkeypatch.setattr(Evolution, "start", refuse)
+    failure(run.main, [str(write_scenario(tmp_path, TINY)), "--out", str(tmp_path / "run"), "--quiet"], capsys)
+    assert not (tmp_path / "run").exists()
+
+
+def test_the_temporary_files_of_a_killed_session_are_removed(tmp_path: Path) -> None:
+    scenario = write_scenario(tmp_path, TINY)
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / ".checkpoint.pkl.k95v7kkw.tmp").write_bytes(b"half a checkpoint")  # killed before it saved
+    assert run.main([str(scenario), "--out", str(out), "--quiet", "--generations", "2"]) == 0
+    (out / ".evolution.rrd.a1b2c3d4.tmp").write_bytes(b"half a recording")  # killed while it finished
+    (out / "summary.json").unlink()
+    assert run.main(["--resume", str(out), "--quiet"]) == 0
+    assert not [path.name for path in out.iterdir() if path.name.endswith(".tmp")]
+
+
+def test_no_command_writes_outside_its_folder(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Every file each command writes, in a folder of its own, lies in that folder."""
+    scenario = write_scenario(tmp_path, TINY)
+    work = tmp_path / "work"
+    work.mkdir()
+    monkeypatch.chdir(work)  # where a default would go
+    written: list[Path] = []
+    real = atomic.os.replace
+
+    def replace(source: str, target: str) -> None:
+        written.append(Path(target).absolute())
+        real(source, target)
+
+    monkeypatch.setattr(atomic.os, "replace", replace)
+    best = str(tmp_path / "best.txt")
+    Path(best).write_text("pair(sub(nfs_x, dog_x), sub(nfs_y, dog_y))\n")
+    commands = {
+        "run": (run.main, [str(scenario), "--out", "out/run", "--quiet"]),
+        "sweep": (sweep.main, [str(scenario), "--seeds", "1", "--out", "out/sweep"]),
+        "replay": (replay.main, [str(scenario), "--controller", best, "--out", "out/replay/x.rrd"]),
+        "render": (render.main, [str(scenario), "--controller", best, "--out", "out/render/x.png"]),
+        "explain": (explain.main, [str(scenario), "--controller", best, "--episodes", "20", "--out", "out/explain"]),
+        "evaluate": (evaluate.main, [str(scenario), "--controller", best, "--episodes", "2"]),
+    }
+    for name, (main, argv) in commands.items():
+        written.clear()
+        assert main(argv) == 0, name
+        folder = (work / "out" / name).absolute()
+        outside = [path for path in written if not path.is_relative_to(folder)]
+        assert not outside, (name, outside)
+        assert [path.name for path in work.iterdir()] == ["out"], name
+    capsys.readouterr()
+    assert sorted(path.name for path in (work / "out").iterdir()) == sorted(set(commands) - {"evaluate"})
