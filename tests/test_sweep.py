@@ -111,3 +111,38 @@ def test_a_sweep_on_dask_is_the_local_sweep(tiny_file: Path, tmp_path: Path) -> 
     here, there = (json.loads((out / "sweep.json").read_text())["seeds"] for out in (local, remote))
     assert [entry["best_program"] for entry in there] == [entry["best_program"] for entry in here]
     assert [entry["curve"] for entry in there] == [entry["curve"] for entry in here]
+
+
+@pytest.mark.parametrize("name", ["..", ".", "a/b", "../up"])
+def test_a_name_that_is_not_a_plain_file_name_is_refused(
+    name: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The name names the sweep's folder (sweeps/<name>) and its runs': it may not lead out of them."""
+    scenario = tmp_path / "named.yaml"
+    scenario.write_text(f"name: {json.dumps(name)}\n", encoding="utf-8")
+    work = tmp_path / "work"
+    work.mkdir()
+    with pytest.MonkeyPatch.context() as patch:
+        patch.chdir(work)
+        with pytest.raises(SystemExit) as exit_:
+            run_command(sweep.main, [str(scenario), "--seeds", "0"])
+    error = capsys.readouterr().err
+    assert exit_.value.code == 2 and error.count("\n") == 1 and "name: must be a plain file name" in error
+    assert sorted(path.name for path in tmp_path.rglob("*")) == ["named.yaml", "work"]
+
+
+def test_resume_with_another_scenario_is_refused_and_touches_nothing(
+    tiny_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "sweep"
+    assert sweep.main([str(tiny_file), "--seeds", "1", "--out", str(out)]) == 0
+    capsys.readouterr()
+    before = {str(path): (path.stat().st_mtime_ns, path.read_bytes()) for path in out.rglob("*") if path.is_file()}
+    other = tmp_path / "other.yaml"
+    other.write_text(tiny_file.read_text().replace("steps: 60", "steps: 70"), encoding="utf-8")
+    with pytest.raises(SystemExit) as exit_:
+        run_command(sweep.main, [str(other), "--seeds", "1-2", "--out", str(out), "--resume"])
+    printed = capsys.readouterr()
+    assert exit_.value.code == 2 and printed.out == "" and printed.err.count("\n") == 1
+    assert f"{out / 'seed-1'} runs another scenario (it differs in simulation.steps)" in printed.err
+    assert before == {str(p): (p.stat().st_mtime_ns, p.read_bytes()) for p in out.rglob("*") if p.is_file()}
