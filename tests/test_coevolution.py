@@ -145,6 +145,11 @@ def test_the_seed_decides_and_resume_and_workers_do_not(tmp_path: Path) -> None:
     resumed = evolve(scenario, tmp_path / "resumed", resume=True, workers=2)
     assert co_trace(again) == co_trace(whole) == co_trace(resumed)
     np.testing.assert_array_equal(resumed.ciao, whole.ciao)
+    kept = {path.name: (path.stat().st_mtime_ns, path.read_bytes()) for path in resumed.run.iterdir()}
+    finished = evolve(scenario, resumed.run, resume=True)  # finished: read back, nothing written
+    assert finished.summary == resumed.summary and finished.logbook == resumed.logbook
+    np.testing.assert_allclose(finished.ciao, resumed.ciao, atol=5e-7)  # as ciao.csv rounds it
+    assert kept == {path.name: (path.stat().st_mtime_ns, path.read_bytes()) for path in resumed.run.iterdir()}
     other = evolve(scenario.with_overrides(seed=1), tmp_path / "other")
     assert co_trace(other) != co_trace(whole)
 

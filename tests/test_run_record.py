@@ -17,12 +17,13 @@ from pathlib import Path
 
 import pytest
 import yaml
-from helpers import TINY, rrd_contents, trace, untimed, write_scenario
+from helpers import TINY, make_scenario, rrd_contents, trace, untimed, write_scenario
 
 from evolution import evaluate, explain, render, replay, run, sweep
 from evolution.cli import run_command
 from evolution.gp.algorithm import Evolution
 from evolution.runs.rundir import Checkpoint
+from evolution.runs.runner import RunInterrupted, evolve
 from shepherd_pymunk.outputs import atomic
 from shepherd_pymunk.scenario.schema import ScenarioError
 
@@ -127,6 +128,16 @@ def test_resuming_a_finished_run_says_so_and_changes_nothing(
     assert replayed_generations(finished / "evolution.rrd") == {0, 2, 4, 5}
 
 
+def test_a_finished_run_resumed_gives_its_result_as_its_files_hold_it(tmp_path: Path) -> None:
+    """Every part of the summary (the readable dog, the validation curve) read back as it was made."""
+    options = {"readable": True, "stop_after": 5, "stop_episodes": 4, "restart_after": 2}
+    scenario = make_scenario(**TINY | {"gp": TINY["gp"] | options})
+    made = evolve(scenario, tmp_path / "run")
+    assert made.summary.readable is not None and made.summary.validation_curve is not None
+    again = evolve(scenario, tmp_path / "run", resume=True)
+    assert again.summary == made.summary and again.logbook == made.logbook and str(again.best) == str(made.best)
+
+
 def test_a_resumed_run_that_was_killed_keeps_the_replays_it_had_recorded(tmp_path: Path) -> None:
     """Ctrl-C at generation 3, then resume: evolution.rrd replays 0 and 2 of the first session too."""
 
@@ -134,13 +145,9 @@ def test_a_resumed_run_that_was_killed_keeps_the_replays_it_had_recorded(tmp_pat
         if state.generation == 3:
             raise KeyboardInterrupt
 
-    scenario = write_scenario(tmp_path, RECORDED)
     out = tmp_path / "run"
-    from evolution.runs.runner import RunInterrupted, evolve
-    from shepherd_pymunk.scenario.loading import load_scenario
-
     with pytest.raises(RunInterrupted):
-        evolve(load_scenario(scenario), out, on_generation=[interrupt_at_three])
+        evolve(make_scenario(**RECORDED), out, on_generation=[interrupt_at_three])
     assert replayed_generations(out / "evolution.rrd") == {0, 2}  # as far as it got
     assert run.main(["--resume", str(out), "--quiet"]) == 0
     assert replayed_generations(out / "evolution.rrd") == {0, 2, 4, 5}

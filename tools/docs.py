@@ -106,7 +106,8 @@ SECTIONS = {
 }
 
 DESCRIPTIONS = {
-    "name": "the scenario's name, used for run folders; default: the file's name (not inherited by `extends`)",
+    "name": "the scenario's name, used for run and sweep folders: a plain file name of letters, digits, `_ . -`, "
+    "not only dots; default: the file's name (not inherited by `extends`)",
     "seed": "seed of every random draw of a run",
     "engine": "`kernel` (the compiled batch engine) or `pymunk`",
     "episodes": "episodes per fitness evaluation",
@@ -441,8 +442,6 @@ def type_text(prop: dict[str, Any]) -> str:
             return "list of " + ", ".join(f"`{value}`" for value in items["enum"])
         return "list of " + type_text(items)
     name = {"number": "number", "integer": "integer", "string": "text", "boolean": "true or false"}.get(kind, kind)
-    if "pattern" in prop:
-        name += " of letters, digits, `_ . -`"
     bounds = _bounds(prop)
     return f"{name} {bounds}" if bounds else name
 

@@ -2,12 +2,13 @@
 
 `python -m evolution.run` and `python -m evolution.paper` both call `evolve`, and so can a
 notebook. A run evaluates through a backend (this machine's threads, or a Dask cluster),
-saves a checkpoint and the logbook after every generation in its run directory
-(rundir.py), records evolution.rrd as it goes, and at the end chooses the run's best
-(`Evolution.best_of_run`: by default the best of the hall of fame and the last
-generation's fittest on `gp.validation_episodes` episodes), re-measures it on
-`gp.final_episodes` episodes that nothing else has seen, and writes the remaining files.
-`resume=True` continues the run in `out` and ends exactly where an uninterrupted run does.
+saves a checkpoint (the run's record: its state, scenario and each generation's best) and
+the logbook after every generation in its run directory (rundir.py), and at the end
+chooses the run's best (`Evolution.best_of_run`: by default the best of the hall of fame
+and the last generation's fittest on `gp.validation_episodes` episodes), re-measures it on
+`gp.final_episodes` episodes that nothing else has seen, and writes the remaining files,
+evolution.rrd whole from the record. `resume=True` continues the run in `out` and ends
+exactly where an uninterrupted run does, with the same files; a finished run is left as it is.
 """
 
 from __future__ import annotations
@@ -196,7 +197,8 @@ def evolve(
     scenario's `parallel` section asks for (e.g. a `DaskBackend` on your own client).
     Neither changes the result. `resume=True` continues the run saved in `out`, whose
     scenario must equal `scenario` but for `parallel` and `gp.generations` (more
-    generations extend the run; the first ones stay what they were). `quiet=False` shows
+    generations extend the run; the first ones stay what they were); a finished run is
+    returned as its files hold it, nothing written. `quiet=False` shows
     progress on stdout. Every callback of `on_generation` is called with the State after
     each generation. Raises RunError (or OutputError) for a run directory that cannot be
     used as asked, before anything is written, and RunInterrupted on Ctrl-C, after saving
