@@ -78,7 +78,7 @@ def main() -> None:
         return [*start, "--quiet"]
 
     def saved() -> int:
-        return load_checkpoint(run_folder).state.generation if holds_run(run_folder) else -1
+        return load_checkpoint(run_folder, None).state.generation if holds_run(run_folder) else -1
 
     rows = []
     for kill in range(int(kills)):

@@ -22,6 +22,7 @@ from helpers import TINY, make_scenario, rrd_contents, trace, untimed, write_sce
 from evolution import evaluate, explain, render, replay, run, sweep
 from evolution.cli import run_command
 from evolution.gp.algorithm import Evolution
+from evolution.gp.coevolution import CoState
 from evolution.runs.rundir import Checkpoint
 from evolution.runs.runner import RunInterrupted, evolve
 from shepherd_pymunk.outputs import atomic
@@ -32,6 +33,8 @@ pytestmark = pytest.mark.usefixtures("compiled")  # every test here runs compile
 REPOSITORY = Path(__file__).resolve().parent.parent
 # TINY for 6 generations, replaying every second one: evolution.rrd replays 0, 2, 4 and 5.
 RECORDED = TINY | {"gp": TINY["gp"] | {"generations": 6}, "recording": {"every": 2, "best_episodes": 1}}
+# A coevolution run of TINY's size, its CIAO table of every generation's champions.
+COEVOLVING = TINY | {"gp": TINY["gp"] | {"generations": 4}, "coevolution": {"ciao_every": 1, "ciao_episodes": 10}}
 TIMES = ("seconds", "evolution_seconds", "final_seconds")
 
 
@@ -79,7 +82,11 @@ def assert_same_outputs(run_folder: Path, reference: Path) -> None:
         elif name == "checkpoint.pkl":
             kept: list[Checkpoint] = [pickle.loads(path.read_bytes()) for path in (mine, theirs)]
             assert (kept[0].scenario, kept[0].bests) == (kept[1].scenario, kept[1].bests)
-            assert trace(kept[0].state) == trace(kept[1].state)
+            if isinstance(kept[0].state, CoState):
+                assert [untimed(k.state.logbook) for k in kept[:1]] == [untimed(kept[1].state.logbook)]
+                assert kept[0].state.champions == kept[1].state.champions
+            else:
+                assert trace(kept[0].state) == trace(kept[1].state)
         else:
             assert mine.read_bytes() == theirs.read_bytes(), name
 
@@ -88,11 +95,12 @@ def replayed_generations(path: Path) -> set[int]:
     return {int(entity.split("/")[2]) for entity, _, _ in rrd_contents(path) if entity.startswith("/replay/")}
 
 
-@pytest.mark.slow
-def test_kill_9_at_20_random_points_then_resume_gives_the_uninterrupted_runs_files(tmp_path: Path) -> None:
-    scenario = write_scenario(tmp_path, RECORDED)
+def killed_and_resumed(tmp_path: Path, data: dict, kills: int) -> tuple[Path, Path, list]:
+    """The run of `data` killed `kills` times (tests/killing.py) and resumed to its end, an
+    uninterrupted one, and how each session ended."""
+    scenario = write_scenario(tmp_path, data)
     killed, reference = tmp_path / "killed", tmp_path / "reference"
-    killing = [str(REPOSITORY / "tests" / "killing.py"), str(scenario), str(killed), str(reference), "20", "4"]
+    killing = [str(REPOSITORY / "tests" / "killing.py"), str(scenario), str(killed), str(reference), str(kills), "4"]
     driver = subprocess.run(
         [sys.executable, *killing],
         cwd=REPOSITORY,
@@ -103,9 +111,22 @@ def test_kill_9_at_20_random_points_then_resume_gives_the_uninterrupted_runs_fil
     assert driver.returncode == 0, driver.stderr
     sessions = json.loads(driver.stdout)
     print(sessions)  # how each session ended, the generation then saved, whether the run had finished
-    assert all(ending in ("killed", "0") for ending, _, _ in sessions[:20])
-    assert [ending for ending, _, _ in sessions[20:]] == ["0", "0"] and sessions[20][2]
+    assert all(ending in ("killed", "0") for ending, _, _ in sessions[:kills])
+    assert [ending for ending, _, _ in sessions[kills:]] == ["0", "0"] and sessions[kills][2]
+    return killed, reference, sessions
+
+
+@pytest.mark.slow
+def test_kill_9_at_20_random_points_then_resume_gives_the_uninterrupted_runs_files(tmp_path: Path) -> None:
+    killed, reference, _ = killed_and_resumed(tmp_path, RECORDED, 20)
     assert replayed_generations(killed / "evolution.rrd") == {0, 2, 4, 5}
+    assert_same_outputs(killed, reference)
+
+
+@pytest.mark.slow
+def test_a_coevolution_killed_at_random_points_gives_the_uninterrupted_runs_files(tmp_path: Path) -> None:
+    killed, reference, _ = killed_and_resumed(tmp_path, COEVOLVING, 8)
+    assert {"ciao.csv", "master.png", "best_sheep.txt"} <= {path.name for path in killed.iterdir()}
     assert_same_outputs(killed, reference)
 
 

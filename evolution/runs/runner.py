@@ -315,13 +315,13 @@ class _Run:
         self.state: State | None = None if checkpoint is None else checkpoint.state
         self.evolution = Evolution(scenario, backend)
         self.recording = RunRecording(run, scenario, () if checkpoint is None else checkpoint.bests)
-        self.saved = self.state
+        self.saved = -1 if self.state is None else self.state.generation
 
     def _save(self, state: State) -> None:
         save_run(self.run, self.scenario, state, self.recording.bests_until(state.generation))
         write_logbook(self.run, state)
         write_hall_of_fame(self.run, state)
-        self.saved = state
+        self.saved = state.generation
 
     def finished(self) -> RunResult | None:
         """The run's result as its files hold it, if it is finished (nothing to evolve or
@@ -361,9 +361,10 @@ class _Run:
                     f"files in {self.run}"
                 )
         except KeyboardInterrupt:
-            if self.saved is not None:
-                recording.write_evolution(self.saved, finished=False)
-            raise RunInterrupted(self.run, -1 if self.saved is None else self.saved.generation) from None
+            if self.saved >= 0:  # evolution.rrd as far as the run got: the saved record (the state may be half-bred)
+                saved = load_checkpoint(self.run)
+                RunRecording(self.run, scenario, saved.bests).write_evolution(saved.state, finished=False)
+            raise RunInterrupted(self.run, self.saved) from None
         return result
 
     def _simplified(self, best: Individual) -> tuple[Simplified, int]:
