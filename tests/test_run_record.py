@@ -269,6 +269,7 @@ def test_no_command_writes_outside_its_folder(
         "explain": (explain.main, [str(scenario), "--controller", best, "--episodes", "20", "--out", "out/explain"]),
         "evaluate": (evaluate.main, [str(scenario), "--controller", best, "--episodes", "2"]),
     }
+    around = sorted(path.name for path in tmp_path.iterdir())
     for name, (main, argv) in commands.items():
         written.clear()
         assert main(argv) == 0, name
@@ -276,5 +277,6 @@ def test_no_command_writes_outside_its_folder(
         outside = [path for path in written if not path.is_relative_to(folder)]
         assert not outside, (name, outside)
         assert [path.name for path in work.iterdir()] == ["out"], name
+        assert sorted(path.name for path in tmp_path.iterdir()) == around, name
     capsys.readouterr()
     assert sorted(path.name for path in (work / "out").iterdir()) == sorted(set(commands) - {"evaluate"})
