@@ -8,8 +8,8 @@ from __future__ import annotations
 import csv
 import io
 import json
-import os
 import pickle
+import shutil
 import subprocess
 import sys
 from collections.abc import Callable, Sequence
@@ -174,26 +174,34 @@ def test_a_resumed_run_that_was_killed_keeps_the_replays_it_had_recorded(tmp_pat
     assert replayed_generations(out / "evolution.rrd") == {0, 2, 4, 5}
 
 
+def test_a_checkpoint_of_an_earlier_version_resumes_with_its_scenario_yaml(tmp_path: Path) -> None:
+    """The state alone, as an earlier version saved it: scenario.yaml is its scenario, and
+    evolution.rrd replays the generations evolved since."""
+    out = tmp_path / "run"
+    evolve(make_scenario(**RECORDED).with_overrides(**{"gp.generations": 3}), out)
+    checkpoint = out / "checkpoint.pkl"
+    checkpoint.write_bytes(pickle.dumps(pickle.loads(checkpoint.read_bytes()).state))
+    assert run.main(["--resume", str(out), "--generations", "6", "--quiet"]) == 0
+    assert replayed_generations(out / "evolution.rrd") == {4, 5}
+    assert pickle.loads(checkpoint.read_bytes()).bests[:3] == ("", "", "")
+
+
 @pytest.mark.parametrize(
-    "edit, words",
-    [
-        ({"seed": 9}, "differs from the scenario its checkpoint.pkl recorded (seed)"),
-        ({"sheep": {"count": 3}}, "(sheep.count)"),
-        ({"name": "other"}, "(name)"),
-    ],
+    "edit, key",
+    [({"seed": 9}, "seed"), ({"sheep": {"count": 3}}, "sheep.count"), ({"name": "other"}, "name")],
 )
 def test_an_edited_scenario_yaml_is_refused_and_nothing_changes(
-    tmp_path: Path, finished: Path, capsys: pytest.CaptureFixture[str], edit: dict, words: str
+    tmp_path: Path, finished: Path, capsys: pytest.CaptureFixture[str], edit: dict, key: str
 ) -> None:
     out = tmp_path / "run"
-    os.system(f"cp -a {finished} {out}")  # keeps the times, for the snapshot
+    shutil.copytree(finished, out)  # copy2: the times kept, for the snapshot
     data = yaml.safe_load((out / "scenario.yaml").read_text())
-    for key, value in edit.items():
-        data[key] = data[key] | value if isinstance(value, dict) else value
+    for section, value in edit.items():
+        data[section] = data[section] | value if isinstance(value, dict) else value
     (out / "scenario.yaml").write_text(yaml.safe_dump(data, sort_keys=False))
     before = snapshot(out)
     error = failure(run.main, ["--resume", str(out), "--generations", "8"], capsys)
-    assert f"{out / 'scenario.yaml'}: {words}" in error or words in error
+    assert f"{out / 'scenario.yaml'}: differs from the scenario its checkpoint.pkl recorded ({key})" in error
     assert snapshot(out) == before
 
 
@@ -212,7 +220,7 @@ def test_a_folder_that_holds_something_else_is_not_written(
         out.mkdir()
         (out / "best.txt").write_text("add(1.0, 2.0)\n")
     else:
-        os.system(f"cp -a {finished} {out}")
+        shutil.copytree(finished, out)
         (out / "checkpoint.pkl").unlink()
     before = snapshot(out)
     error = failure(run.main, [str(write_scenario(tmp_path, TINY)), "--out", str(out), "--quiet"], capsys)

@@ -34,7 +34,7 @@ class RunRecording:
 
     def __init__(self, run: Path, scenario: Scenario, bests: tuple[str, ...]) -> None:
         self.run, self.scenario = run, scenario
-        self.bests = list(bests)  # the best program of each generation so far (the checkpoint's)
+        self.bests = list(bests)  # the best program of each generation so far ("": unknown)
 
     def __call__(self, state: State) -> None:
         """Note the best program of the generation just evaluated."""
@@ -55,7 +55,7 @@ class RunRecording:
             for row in state.logbook:
                 recording.log_generation(int(row["generation"]), {name: float(row[name]) for name in STATISTICS})
             for generation, text in enumerate(self.bests[: last + 1]):
-                if generation % every == 0 or (finished and generation == last):
+                if text and (generation % every == 0 or (finished and generation == last)):
                     program = program_from_text(text, self.scenario)
                     replay = run_episodes(self.scenario, program, 1, stream=REPLAY_STREAM, trajectories=True)
                     recording.log_replay(generation, text, replay.trajectories)  # type: ignore[arg-type]

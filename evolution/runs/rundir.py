@@ -121,8 +121,12 @@ def save_run(run: Path, scenario: Scenario, state: State | CoState, bests: tuple
     resolved = scenario.resolved()
     with atomic_output(run / CHECKPOINT) as temporary, open(temporary, "wb") as handle:
         pickle.dump(Checkpoint(resolved, state, bests), handle, protocol=pickle.HIGHEST_PROTOCOL)
-    text = dump_scenario(scenario)
-    path = run / SCENARIO
+    write_scenario(run, scenario)
+
+
+def write_scenario(run: Path, scenario: Scenario) -> None:
+    """scenario.yaml, the fully resolved scenario, unless the file already says it."""
+    text, path = dump_scenario(scenario), run / SCENARIO
     if not path.is_file() or path.read_text(encoding="utf-8") != text:
         write_text_atomic(path, text)
 
@@ -149,12 +153,14 @@ def load_checkpoint(run: Path, kind: type | None = State) -> Checkpoint:
 
 
 def _earlier_checkpoint(run: Path, state: Any) -> Checkpoint:
-    """A checkpoint of an earlier version (the state alone): its scenario is scenario.yaml's."""
+    """A checkpoint of an earlier version (the state alone): its scenario is scenario.yaml's,
+    and its generations' bests are unknown (empty: evolution.rrd replays none of them)."""
     try:
         scenario = load_scenario(run / SCENARIO)
     except ScenarioError as error:
         raise RunError(f"cannot resume: {error}") from None
-    return Checkpoint(scenario.resolved(), state)
+    unknown = ("",) * (state.generation + 1) if isinstance(state, State) else ()  # its bests were not kept
+    return Checkpoint(scenario.resolved(), state, unknown)
 
 
 def write_logbook(run: Path, state: State | CoState, columns: tuple[str, ...] = COLUMNS) -> None:
