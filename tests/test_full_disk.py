@@ -7,7 +7,6 @@ from __future__ import annotations
 import errno
 import os
 import subprocess
-import sys
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -20,7 +19,6 @@ from shepherd_pymunk.pictures import recording
 
 pytestmark = pytest.mark.usefixtures("compiled")  # every test here runs compiled code
 
-REPOSITORY = Path(__file__).resolve().parent.parent
 FULL = "No space left on device"
 
 
@@ -36,23 +34,19 @@ def small_disk(tmp_path: Path) -> Iterator[Path]:
     subprocess.run(["umount", str(disk)], check=True)
 
 
-def command(*arguments: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, *arguments], cwd=REPOSITORY, capture_output=True, text=True, timeout=300)
-
-
 @pytest.mark.parametrize("which", ["replay", "run"])
-def test_a_full_tmpfs(which: str, small_disk: Path, tmp_path: Path) -> None:
+def test_a_full_tmpfs(which: str, small_disk: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     scenario = str(write_scenario(tmp_path, TINY))
     if which == "replay":  # 20 episodes: a recording larger than the disk
-        out = small_disk / "x.rrd"
-        episodes = ["--controller", "simple-dog", "--episodes", "20"]
-        done = command("-m", "evolution.replay", scenario, *episodes, "--out", str(out))
+        argv = [scenario, "--controller", "simple-dog", "--episodes", "20", "--out", str(small_disk / "x.rrd")]
     else:  # the checkpoints fit, evolution.rrd does not
-        out = small_disk / "run"
-        done = command("-m", "evolution.run", scenario, "--out", str(out), "--quiet")
-    assert done.returncode == 2, done.stderr
-    assert done.stderr.count("\n") == 1 and done.stderr.startswith("error: ") and FULL in done.stderr, done.stderr
-    assert str(small_disk) in done.stderr and ".rrd" in done.stderr and "wrote" not in done.stdout
+        argv = [scenario, "--out", str(small_disk / "run"), "--quiet"]
+    with pytest.raises(SystemExit) as exit_:
+        run_command(replay.main if which == "replay" else run.main, argv)
+    done = capsys.readouterr()
+    assert exit_.value.code == 2, done.err
+    assert done.err.count("\n") == 1 and done.err.startswith("error: ") and FULL in done.err, done.err
+    assert str(small_disk) in done.err and ".rrd: cannot write" in done.err and "wrote" not in done.out
     left = [path.name for path in small_disk.rglob("*")]
     assert not [name for name in left if name.endswith((".tmp", ".rrd"))], left
 
