@@ -54,3 +54,18 @@ def test_best_recording_replays_the_best_program(recorded_run: Path) -> None:
         np.testing.assert_allclose(positions[-1], drawn[-1], atol=0.01)
         _, captured = temporal(chunks, f"/episode/{episode}/captured", "Scalars:scalars")
         assert captured[-1][0] == expected.captured[episode]
+
+
+def test_a_run_with_rerun_logging_off_says_so_in_one_line(tmp_path: Path) -> None:
+    """RERUN=off makes Rerun drop every log call, so no recording can be written: the run
+    stops with one line and exit status 2, not a traceback."""
+    import os
+    import subprocess
+    import sys
+
+    (tmp_path / "recorded.yaml").write_text(SCENARIO)
+    command = [sys.executable, "-m", "evolution.run", str(tmp_path / "recorded.yaml"), "--out", str(tmp_path / "out")]
+    done = subprocess.run(command, capture_output=True, text=True, env={**os.environ, "RERUN": "off"}, timeout=600)
+    assert done.returncode == 2, done.stderr
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "RERUN=off" in lines[0] and "Traceback" not in done.stderr

@@ -50,6 +50,7 @@ its generation on the `generation` timeline, so the default view shows how it en
 
 from __future__ import annotations
 
+import os
 import uuid
 import warnings
 from collections.abc import Iterator, Mapping
@@ -135,8 +136,13 @@ class _Sizes:
         self.margin = FIELD_MARGIN * scale
 
 
-class RecordingError(RuntimeError):
-    """A recording that cannot be written; the message says why, in one line."""
+#: The values of the environment variable RERUN with which rerun-sdk logs nothing.
+RERUN_OFF = ("0", "false", "no", "off")
+
+
+class RecordingError(OutputError):
+    """A recording that cannot be written; the message says why, in one line (an output
+    error, so every command reports it as one line with exit status 2)."""
 
 
 def record_episodes(
@@ -304,6 +310,9 @@ def _rrd_file(path: str | Path) -> Iterator[rr.RecordingStream]:
     """A fresh recording stream; when the block succeeds, what it logged replaces `path`
     (`write_rrd`). The stream writes to memory, not to a file: rerun's file writer reports a
     full disk only in its own log, so Python writes the bytes and sees every error."""
+    # Asked before a stream exists: a disabled stream warns on stderr when it is dropped.
+    if os.environ.get("RERUN", "").strip().lower() in RERUN_OFF:
+        raise RecordingError("Rerun logging is disabled (the environment sets RERUN=off)")
     recording = rr.RecordingStream(APPLICATION_ID, recording_id=uuid.uuid4())
     if not recording.is_enabled():
         raise RecordingError("Rerun logging is disabled (the environment sets RERUN=off)")
