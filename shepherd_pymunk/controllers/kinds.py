@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import ClassVar, Protocol
+from typing import ClassVar, NamedTuple, Protocol
 
 import numpy as np
 
@@ -63,10 +63,10 @@ class PaperSheep:
         return np.empty(0, dtype=np.int8), np.empty(0, dtype=np.float64)
 
 
-@dataclass(frozen=True)
-class ControllerBatch:
+class ControllerBatch(NamedTuple):
     """Several controllers packed for one engine call: controller i is of kind `kinds[i]`,
-    its code `code[code_starts[i]:code_starts[i + 1]]` and its arguments likewise."""
+    its code `code[code_starts[i]:code_starts[i + 1]]` and its arguments likewise. A named
+    tuple, so that the kernel's compiled loop takes it whole and reads its fields by name."""
 
     kinds: np.ndarray  # int64 (n,)
     code: np.ndarray  # int8

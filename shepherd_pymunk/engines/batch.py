@@ -20,7 +20,7 @@ effect: what behaviour cloning records (`learning/demonstrations.py`).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from typing import NamedTuple
 
 import numpy as np
 from numba import prange
@@ -112,9 +112,10 @@ def _shaped(
     return flock_potential(c, shaping, sheep, free, dogs, features)
 
 
-@dataclass(frozen=True)
-class EpisodeBatch:
-    """The state of `n` episodes of one world, row e being episode e."""
+class EpisodeBatch(NamedTuple):
+    """The state of `n` episodes of one world, row e being episode e. A named tuple, so the
+    compiled calls read its fields by name; it is passed to them unpacked (`*batch`), since
+    numba takes 31 arrays as arguments in 10 us a call and as one named tuple in 24."""
 
     sheep: np.ndarray  # (n, sheep, 2)
     sheep_velocity: np.ndarray
@@ -180,132 +181,67 @@ class EpisodeBatch:
             ),
         )
 
-    def __post_init__(self) -> None:
-        # Built once: a step passes them to a compiled call, and rebuilding the tuple from
-        # the dataclass's fields cost 40% of a one-episode step.
-        object.__setattr__(self, "_arrays", tuple(getattr(self, field.name) for field in fields(self)))
-
-    def arrays(self) -> tuple[np.ndarray, ...]:
-        """Every array, in field order: the compiled calls' trailing arguments."""
-        return self._arrays  # type: ignore[attr-defined]
-
 
 @rule
-def _reset_one(
-    pens,
-    shaping,
-    e,
-    seed,
-    sheep,
-    sheep_velocity,
-    dogs,
-    dog_velocity,
-    free,
-    rng_state,
-    captured_at,
-    frame,
-    captured,
-    newly,
-    features,
-    potential,
-    sheep_force,
-    double,
-    single,
-    all_dogs,
-    pen,
-    sheep_kind,
-    sheep_code,
-    sheep_code_args,
-    sheep_features,
-    sheep_stack,
-    sheep_active,
-    sheep_other,
-    sheep_saved,
-    sheep_marks,
-    sheep_lanes,
-):
-    pen[e] = start_episode(pens, seed, rng_state[e], sheep[e], sheep_velocity[e], dogs[e], dog_velocity[e], free[e])
-    c = pens[pen[e]]
-    captured_at[e, :] = -1
-    frame[e] = captured[e] = newly[e] = 0
-    all_features(c, dogs[e], sheep[e], free[e], features[e])
-    potential[e] = _shaped(c, shaping, sheep[e], free[e], dogs[e], features[e])
+def _reset_one(pens, shaping, e, seed, batch):
+    batch.pen[e] = start_episode(
+        pens,
+        seed,
+        batch.rng_state[e],
+        batch.sheep[e],
+        batch.sheep_velocity[e],
+        batch.dogs[e],
+        batch.dog_velocity[e],
+        batch.free[e],
+    )
+    c = pens[batch.pen[e]]
+    batch.captured_at[e, :] = -1
+    batch.frame[e] = batch.captured[e] = batch.newly[e] = 0
+    all_features(c, batch.dogs[e], batch.sheep[e], batch.free[e], batch.features[e])
+    batch.potential[e] = _shaped(c, shaping, batch.sheep[e], batch.free[e], batch.dogs[e], batch.features[e])
 
 
 @episode
 def _reset(pens, shaping, episodes, seeds, *state):
+    batch = EpisodeBatch(*state)
     for i in range(episodes.shape[0]):
-        _reset_one(pens, shaping, episodes[i], seeds[i], *state)
+        _reset_one(pens, shaping, episodes[i], seeds[i], batch)
 
 
 @rule
-def _step_one(
-    pens,
-    pen_fences,
-    fence_starts,
-    shaping,
-    e,
-    force,
-    sheep,
-    sheep_velocity,
-    dogs,
-    dog_velocity,
-    free,
-    rng_state,
-    captured_at,
-    frame,
-    captured,
-    newly,
-    features,
-    potential,
-    sheep_force,
-    double,
-    single,
-    all_dogs,
-    pen,
-    sheep_kind,
-    sheep_code,
-    sheep_code_args,
-    sheep_features,
-    sheep_stack,
-    sheep_active,
-    sheep_other,
-    sheep_saved,
-    sheep_marks,
-    sheep_lanes,
-):
-    c = pens[pen[e]]
-    fences = pen_fences[fence_starts[pen[e]] : fence_starts[pen[e] + 1]]
-    frame[e] += 1
-    newly[e] = world_step(
+def _step_one(pens, pen_fences, fence_starts, shaping, e, force, batch):
+    c = pens[batch.pen[e]]
+    fences = pen_fences[fence_starts[batch.pen[e]] : fence_starts[batch.pen[e] + 1]]
+    batch.frame[e] += 1
+    batch.newly[e] = world_step(
         c,
         fences,
-        dogs[e],
-        dog_velocity[e],
+        batch.dogs[e],
+        batch.dog_velocity[e],
         force[e],
-        sheep[e],
-        sheep_velocity[e],
-        free[e],
-        all_dogs,
-        sheep_force[e],
-        (double[e], single[e]),
-        (sheep_kind[0], sheep_code, sheep_code_args),
+        batch.sheep[e],
+        batch.sheep_velocity[e],
+        batch.free[e],
+        batch.all_dogs,
+        batch.sheep_force[e],
+        (batch.double[e], batch.single[e]),
+        (batch.sheep_kind[0], batch.sheep_code, batch.sheep_code_args),
         (
-            sheep_features[e],
-            sheep_stack[e],
-            sheep_active[e],
-            sheep_other[e],
-            sheep_saved[e],
-            sheep_marks[e],
-            sheep_lanes[e],
+            batch.sheep_features[e],
+            batch.sheep_stack[e],
+            batch.sheep_active[e],
+            batch.sheep_other[e],
+            batch.sheep_saved[e],
+            batch.sheep_marks[e],
+            batch.sheep_lanes[e],
         ),
-        rng_state[e],
-        captured_at[e],
-        frame[e],
+        batch.rng_state[e],
+        batch.captured_at[e],
+        batch.frame[e],
     )
-    captured[e] += newly[e]
-    all_features(c, dogs[e], sheep[e], free[e], features[e])
-    potential[e] = _shaped(c, shaping, sheep[e], free[e], dogs[e], features[e])
+    batch.captured[e] += batch.newly[e]
+    all_features(c, batch.dogs[e], batch.sheep[e], batch.free[e], batch.features[e])
+    batch.potential[e] = _shaped(c, shaping, batch.sheep[e], batch.free[e], batch.dogs[e], batch.features[e])
 
 
 @rule
@@ -322,15 +258,17 @@ def _step_serial(pens, pen_fences, fence_starts, shaping, force, *state):
     """Every episode on this thread, unless a force is not finite: then nothing, and False."""
     if not _finite(force):
         return False
+    batch = EpisodeBatch(*state)
     for e in range(force.shape[0]):
-        _step_one(pens, pen_fences, fence_starts, shaping, e, force, *state)
+        _step_one(pens, pen_fences, fence_starts, shaping, e, force, batch)
     return True
 
 
 @kernel
 def _step_parallel(pens, pen_fences, fence_starts, shaping, force, *state):
+    batch = EpisodeBatch(*state)
     for e in prange(force.shape[0]):
-        _step_one(pens, pen_fences, fence_starts, shaping, e, force, *state)
+        _step_one(pens, pen_fences, fence_starts, shaping, e, force, batch)
 
 
 def reset(
@@ -344,7 +282,7 @@ def reset(
         shaping,
         np.ascontiguousarray(episodes, dtype=np.int64),
         np.ascontiguousarray(seeds, dtype=np.uint64),
-        *batch.arrays(),
+        *batch,
     )
 
 
@@ -357,9 +295,9 @@ def step(
     False (checked in the compiled call); in parallel the caller checks."""
     pens = (world.pen_constants, world.pen_fences, world.pen_fence_starts)
     if parallel:
-        _step_parallel(*pens, shaping, forces, *batch.arrays())
+        _step_parallel(*pens, shaping, forces, *batch)
         return True
-    return _step_serial(*pens, shaping, forces, *batch.arrays())
+    return _step_serial(*pens, shaping, forces, *batch)
 
 
 @episode

@@ -10,6 +10,7 @@ whose constants and fences it then runs on.
 from __future__ import annotations
 
 import time
+from typing import NamedTuple
 
 import numpy as np
 from numba import prange
@@ -21,6 +22,16 @@ from ..world.geometry import Constant, World
 from ..world.rules import accelerate, capture, forces_workspace, move, sheep_forces
 from .episodes import EpisodeResults, Trajectories
 from .step import start_episode
+
+
+class Sizes(NamedTuple):
+    """The sizes of every episode of a batch: its agents, their features and its steps."""
+
+    sheep: int
+    dogs: int
+    features: int  # a dog's, every group
+    sheep_features: int  # a sheep program's
+    steps: int
 
 
 @episode
@@ -97,59 +108,38 @@ def _episode(
 
 
 @kernel
-def _batch(
-    pens,
-    pen_fences,
-    pen_fence_starts,
-    kinds,
-    code,
-    code_starts,
-    arguments,
-    argument_starts,
-    stack_size,
-    sheep_kinds,
-    sheep_code,
-    sheep_code_starts,
-    sheep_arguments,
-    sheep_argument_starts,
-    sheep_stack_size,
-    episode_controller,
-    episode_sheep,
-    episode_seed,
-    n_sheep,
-    n_dogs,
-    n_features,
-    n_sheep_features,
-    steps,
-    record,
-    sheep_track,
-    dog_track,
-    dog_velocity_track,
-    captured_at,
-    captured,
-):
+def _batch(pens, controllers, flocks, episodes, sizes, record, tracks, captured):
+    """Episode e of `episodes` (each episode's controller, sheep controller and seed) with
+    `controllers[...]` and `flocks[...]` (`ControllerBatch`es), in parallel; `pens` the world's
+    (`World.pen_constants`, `.pen_fences`, `.pen_fence_starts`); `tracks` the frames (sheep,
+    dogs, dog velocities, capture frames) of every episode with `record`. `_episode` keeps its
+    arguments one by one: taking them in tuples made an evolved dog's episode 6% slower
+    (tools/compare_kernel.py, 7 rounds)."""
+    pen_constants, pen_fences, pen_fence_starts = pens
+    episode_controller, episode_sheep, episode_seed = episodes
+    sheep_track, dog_track, dog_velocity_track, captured_at = tracks
     for e in prange(episode_seed.shape[0]):
         p = episode_controller[e]
         q = episode_sheep[e]
         track = np.int64(e) if record else np.int64(0)
         captured[e] = _episode(
-            pens,
+            pen_constants,
             pen_fences,
             pen_fence_starts,
-            kinds[p],
-            code[code_starts[p] : code_starts[p + 1]],
-            arguments[argument_starts[p] : argument_starts[p + 1]],
-            stack_size,
-            sheep_kinds[q],
-            sheep_code[sheep_code_starts[q] : sheep_code_starts[q + 1]],
-            sheep_arguments[sheep_argument_starts[q] : sheep_argument_starts[q + 1]],
-            sheep_stack_size,
+            controllers.kinds[p],
+            controllers.code[controllers.code_starts[p] : controllers.code_starts[p + 1]],
+            controllers.arguments[controllers.argument_starts[p] : controllers.argument_starts[p + 1]],
+            controllers.stack_size,
+            flocks.kinds[q],
+            flocks.code[flocks.code_starts[q] : flocks.code_starts[q + 1]],
+            flocks.arguments[flocks.argument_starts[q] : flocks.argument_starts[q + 1]],
+            flocks.stack_size,
             episode_seed[e],
-            n_sheep,
-            n_dogs,
-            n_features,
-            n_sheep_features,
-            steps,
+            sizes.sheep,
+            sizes.dogs,
+            sizes.features,
+            sizes.sheep_features,
+            sizes.steps,
             record,
             sheep_track[track],
             dog_track[track],
@@ -181,36 +171,21 @@ def run_kernel(
         sheep, episode_sheep = ControllerBatch.of([PaperSheep()]), None
     if episode_sheep is None:
         episode_sheep = np.zeros(n, dtype=np.int64)
-    started = time.perf_counter()
-    _batch(
-        world.pen_constants,
-        world.pen_fences,
-        world.pen_fence_starts,
-        controllers.kinds,
-        controllers.code,
-        controllers.code_starts,
-        controllers.arguments,
-        controllers.argument_starts,
-        controllers.stack_size,
-        sheep.kinds,
-        sheep.code,
-        sheep.code_starts,
-        sheep.arguments,
-        sheep.argument_starts,
-        sheep.stack_size,
+    episodes = (
         np.ascontiguousarray(episode_controller, dtype=np.int64),
         np.ascontiguousarray(episode_sheep, dtype=np.int64),
         np.ascontiguousarray(episode_seeds, dtype=np.uint64),
-        world.sheep,
-        world.dogs,
-        world.feature_count,
-        world.sheep_feature_count,
-        world.steps,
+    )
+    sizes = Sizes(world.sheep, world.dogs, world.feature_count, world.sheep_feature_count, world.steps)
+    started = time.perf_counter()
+    _batch(
+        (world.pen_constants, world.pen_fences, world.pen_fence_starts),
+        controllers,
+        sheep,
+        episodes,
+        sizes,
         record,
-        out.sheep,
-        out.dogs,
-        out.dog_velocity,
-        out.captured_at,
+        (out.sheep, out.dogs, out.dog_velocity, out.captured_at),
         captured,
     )
     seconds = time.perf_counter() - started
