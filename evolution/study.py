@@ -24,6 +24,7 @@ from .studies.command import PROG, summary
 
 #: Each study's name on the command line and its module.
 STUDIES = {
+    "baselines": "evolution.studies.baselines",
     "future": "evolution.studies.future",
     "learning": "evolution.studies.learning",
     "sheep-caps": "evolution.studies.sheep_caps",

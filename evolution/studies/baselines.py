@@ -21,6 +21,8 @@ from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.outputs.atomic import write_text_atomic
 from shepherd_pymunk.scenario.loading import load_scenario
 
+from .command import study_parser
+
 REPOSITORY = Path(__file__).resolve().parents[2]
 DATA = REPOSITORY / "docs" / "results" / "data" / "baselines.json"
 EPISODES = 10_000
@@ -90,10 +92,7 @@ def missing(rows: list[dict]) -> list[Row]:
 
 def build_parser() -> argparse.ArgumentParser:
     """The study's arguments."""
-    parser = argparse.ArgumentParser(
-        prog="python -m evolution.study baselines",
-        description="Measure the hand-written controllers in the paper's worlds (docs/results/baselines.md).",
-    )
+    parser = study_parser("baselines", __doc__)
     parser.add_argument("--check", action="store_true", help="measure nothing: exit 1 if a row is missing")
     parser.add_argument("--out", type=Path, default=DATA, help=f"the json to write (default {DATA.name})")
     return parser

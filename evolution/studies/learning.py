@@ -98,14 +98,14 @@ def _ppo(reward: str, warm: bool, scenario: str, colour: str) -> Method:
     return Method(label, folder, scenario, arguments, colour)
 
 
-def _world(name: str, searched: str) -> World:
+def _world(name: str, searched: str, label: str) -> World:
     """The study of the paper's world `name`: GP with the search `searched` (a file under
-    scenarios/) at its budget, PPO on the paper's features (where simple-dog's clone herds)."""
+    scenarios/, named `label`) at its budget, PPO on the paper's features (where simple-dog's
+    clone herds)."""
     paper, shipped = f"scenarios/paper/{name}.yaml", f"scenarios/{searched}"
     search = load_scenario(ROOT / shipped).gp
     budget = f"{'up to ' if search.stop_after else ''}{search.generations} generations"
-    # The label the committed results carry: the search was the shipped one when they were measured.
-    gp = Method(f"GP, shipped search ({budget})", "gp", shipped, (), "tab:blue")
+    gp = Method(f"GP, {label} (`{searched}`, {budget})", "gp", shipped, (), "tab:blue")
     ppo = (
         _ppo("captured", False, paper, "tab:grey"),
         _ppo("shaped", False, paper, "tab:orange"),
@@ -116,7 +116,10 @@ def _world(name: str, searched: str) -> World:
 
 #: The searches the committed results were measured with (scenarios/one_dog.yaml and
 #: three_dogs.yaml then; they have since changed): a rerun runs what the page reports.
-WORLDS = {"one_dog": _world("one_dog", MEASURED_ONE_DOG), "three_dogs": _world("three_dogs", MEASURED_THREE_DOGS)}
+WORLDS = {
+    "one_dog": _world("one_dog", MEASURED_ONE_DOG, "relative features"),
+    "three_dogs": _world("three_dogs", MEASURED_THREE_DOGS, "relative rank"),
+}
 
 
 def run_folder(out: Path, world: str, method: Method, seed: int) -> Path:
