@@ -116,3 +116,110 @@ def test_the_scenarios_pages_examples_are_valid(tmp_path: Path) -> None:
         path = tmp_path / f"example{index}.yaml"
         path.write_text(block, encoding="utf-8")
         load_scenario(path)
+
+
+#: The pages whose tables hold measured numbers.
+RESULT_PAGES = ["README.md", *sorted(f"docs/results/{p.name}" for p in (REPOSITORY / "docs" / "results").glob("*.md"))]
+_RESTARTS = "the generations a run restarted at are in its logbook only; no committed file holds them"
+_ORIGIN = (
+    "where the readable dog came from (candidate, archive, pruned at a share) is in the run's folder only, "
+    "and the tuning sweeps' sweep.json predate the readable dog's fitness"
+)
+#: The tables that keep a measured number by hand, by page and header row, each with why its
+#: numbers can be neither read from committed data nor measured again in minutes.
+HAND_WRITTEN = {
+    (
+        "docs/results/search.md",
+        "| seed | best: fitness | best: size | readable dog: fitness | readable dog: size | its lines "
+        "| where it came from | evolution's CPU s |",
+    ): _ORIGIN + "; evolution's CPU seconds without the readable dog's choice are not committed",
+    (
+        "docs/results/search.md",
+        "| seed | best: fitness | best: size (simplified) | readable dog: fitness | its size | its lines "
+        "| where it came from | evolution's CPU s |",
+    ): _ORIGIN + "; evolution's CPU seconds without the readable dog's choice are not committed",
+    (
+        "docs/results/search.md",
+        "| search | seed 8: best | seed 8: readable dog | seed 9: best | seed 9: readable dog |",
+    ): "the tuning readable dogs' fitness, size and lines are in no committed sweep.json",
+    (
+        "docs/results/search.md",
+        "| seed | `search/one_dog_relative_features.yaml`'s best (shipped then) | best: fitness | best: size "
+        "| readable dog: fitness | its size | its lines | where it came from | CPU s |",
+    ): _ORIGIN,
+    (
+        "docs/results/search.md",
+        "| tuning seed | the size limit alone: readable dog | with racing and restarts: best | its size (simplified) "
+        "| readable dog: fitness | its size | its lines | restarts at | CPU s "
+        "| `search/one_dog_race_restarts.yaml`'s best (shipped then) |",
+    ): _RESTARTS,
+    (
+        "docs/results/search.md",
+        "| seed | the size limit alone: readable dog | with racing and restarts: best | its size (simplified) "
+        "| readable dog: fitness | its size | its lines | restarts at | CPU s "
+        "| `search/one_dog_race_restarts.yaml`'s best (shipped then) |",
+    ): _RESTARTS,
+    (
+        "docs/results/search.md",
+        "| seed | before (`one_dog_relative_features.yaml`) "
+        "| racing and restarts (`search/one_dog_race_restarts.yaml`, shipped then) | restarts at generation "
+        "| best's size (simplified) | CPU s | CPU s until it beat Strömbom |",
+    ): _RESTARTS,
+    (
+        "docs/results/search.md",
+        "| seed | `search/one_dog_race_restarts.yaml` (population 250, shipped then) | population 200 "
+        "| its restarts at | CPU s |",
+    ): _RESTARTS,
+    (
+        "docs/results/search.md",
+        "| seed | `search/three_dogs_relative_rank.yaml` (shipped then) | best: fitness | its size (simplified) "
+        "| readable dog: fitness | its size | its lines | where it came from | beat Strömbom's 0.950 | CPU s |",
+    ): _ORIGIN,
+    (
+        "docs/results/performance.md",
+        "| the kernel's loop | simple-dog | evolved one-dog | Strömbom | evolved three-dog |",
+    ): "the loops it compares were written for the measurement and are in no revision of the code",
+    ("docs/results/performance.md", "| what | figure |"): (
+        "its rows compare against code and machines that no longer exist (the code before the arrays tuple "
+        "was cached, an earlier evaluator) and include a 35-minute reproduction"
+    ),
+}
+
+
+def hand_written_tables(text: str) -> list[str]:
+    """The header rows of the markdown tables outside generated blocks that hold a digit (a
+    separator row does not count)."""
+    headers, in_block, header, has_digit = [], False, None, False
+    for line in [*text.splitlines(), ""]:
+        in_block = (in_block or line.startswith("<!-- generated:")) and not line.startswith("<!-- end generated")
+        if line.startswith("|") and not in_block:
+            header = header or line
+            has_digit = has_digit or (re.search(r"\d", line) is not None and not line.startswith("| ---"))
+            continue
+        if header and has_digit:
+            headers.append(header)
+        header, has_digit = None, False
+    return headers
+
+
+def test_a_table_outside_a_generated_block_is_found_only_with_a_digit() -> None:
+    page = (
+        "| a | b |\n| --- | --- |\n| x | 0.5 |\n\n"
+        "<!-- generated: t -->\n| c |\n| --- |\n| 7 |\n<!-- end generated -->\n"
+        "| words | only |\n| --- | --- |\n| yes | no |\n\n"
+        "| seed 8 |\n| --- |\n| no |"
+    )
+    assert hand_written_tables(page) == ["| a | b |", "| seed 8 |"]
+
+
+def test_no_measured_number_is_copied_into_a_table_by_hand() -> None:
+    """Every table of the README and docs/results/ that holds a number is generated from the
+    committed data (evolution/studies/tables.py), except the few listed with their reason; a
+    listed table that is gone or generated now must leave the list."""
+    found = {
+        (page, header)
+        for page in RESULT_PAGES
+        for header in hand_written_tables((REPOSITORY / page).read_text(encoding="utf-8"))
+    }
+    assert sorted(found - set(HAND_WRITTEN)) == [], "generate these tables (evolution/studies/tables.py)"
+    assert sorted(set(HAND_WRITTEN) - found) == [], "these tables are no longer hand-written: unlist them"

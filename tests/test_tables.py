@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from evolution.studies import tables
+from evolution.studies import sweep_table, tables
 
 
 def test_a_spread_is_the_median_and_range() -> None:
@@ -40,7 +40,7 @@ def _row(seed: int, mean: float, status: str = "ok") -> dict:
 
 
 def test_a_sweep_is_read_from_its_seed_folders_in_seed_order(tmp_path: Path, monkeypatch) -> None:
-    monkeypatch.setattr(tables, "SWEEPS", tmp_path)
+    monkeypatch.setattr(sweep_table, "SWEEPS", tmp_path)
     _sweep(tmp_path / "s" / "seed-2", [_row(2, 0.5)])
     _sweep(tmp_path / "s" / "seed-0", [_row(0, 0.7)])
     _sweep(tmp_path / "s" / "seed-1", [_row(1, 0.0, "failed: out of memory")])
@@ -50,14 +50,14 @@ def test_a_sweep_is_read_from_its_seed_folders_in_seed_order(tmp_path: Path, mon
 
 
 def test_a_missing_sweep_is_named_not_dropped(tmp_path: Path, monkeypatch) -> None:
-    monkeypatch.setattr(tables, "SWEEPS", tmp_path)
-    monkeypatch.setattr(tables, "REPOSITORY", tmp_path)
+    monkeypatch.setattr(sweep_table, "SWEEPS", tmp_path)
+    monkeypatch.setattr(sweep_table, "REPOSITORY", tmp_path)
     with pytest.raises(tables.MissingData, match=r"gone: no sweep\.json"):
         tables.sweep_seeds("gone")
 
 
 def test_readable_rows_need_the_readable_dogs_fitness(tmp_path: Path, monkeypatch) -> None:
-    monkeypatch.setattr(tables, "SWEEPS", tmp_path)
+    monkeypatch.setattr(sweep_table, "SWEEPS", tmp_path)
     _sweep(tmp_path / "r", [_row(0, 0.9)])
     with pytest.raises(tables.MissingData, match=r"seeds \[0\] have no readable dog's fitness"):
         tables._readables("r")
@@ -86,3 +86,93 @@ def test_the_readme_table_follows_its_data(monkeypatch) -> None:
     after = tables.readme_results()
     changed = [line for line in after.splitlines() if line not in before.splitlines()]
     assert len(changed) == 1 and "0.500 (0.500-0.500); above the paper 0/8, above Strömbom 0/8" in changed[0]
+
+
+def _run(seed: int, mean: float, cpu: float, **fields: object) -> dict:
+    return {"seed": seed, "status": "ok", "mean": mean, "sem": 0.001, "cpu_seconds": cpu, **fields}
+
+
+def test_a_declared_table_reads_each_cell_from_its_folder_and_seed(tmp_path: Path, monkeypatch) -> None:
+    """Seeds as rows: a column's second folder serves a seed its first lacks, a search that did
+    not run a seed shows its `missing` text, and the cells format their fields."""
+    monkeypatch.setattr(sweep_table, "SWEEPS", tmp_path)
+    _sweep(tmp_path / "a", [_run(0, 0.91234, 1234.4)])
+    _sweep(tmp_path / "tuning" / "a" / "seed-9", [_run(9, 0.5, 99.6)])
+    _sweep(tmp_path / "b", [_run(0, 0.25, 10.0), _run(9, 0.75, 20.0, status="failed: killed")])
+    table = sweep_table.Table(
+        ("seed",),
+        (
+            sweep_table.Column("a", sweep_table.fitness(4), ("a", "tuning/a")),
+            sweep_table.Column("CPU s", sweep_table.cpu, ("a", "tuning/a")),
+            sweep_table.Column("b", sweep_table.fitness(bold_below=0.3), ("b",), missing={9: "stopped"}),
+        ),
+        tuple(sweep_table.Row((str(seed),), seed=seed) for seed in (9, 0)),
+    )
+    assert table.render() == (
+        "| seed | a | CPU s | b |\n| --- | --- | --- | --- |\n| 9 | 0.5000 | 100 | stopped |\n"
+        "| 0 | 0.9123 | 1,234 | **0.250** |\n"
+    )
+
+
+def test_a_seed_no_column_accounts_for_is_named(tmp_path: Path, monkeypatch) -> None:
+    monkeypatch.setattr(sweep_table, "SWEEPS", tmp_path)
+    _sweep(tmp_path / "a", [_run(0, 0.9, 1.0)])
+    table = sweep_table.Table(
+        ("seed",), (sweep_table.Column("a", sweep_table.cpu, ("a",), missing={}),), (sweep_table.Row(("3",), seed=3),)
+    )
+    with pytest.raises(sweep_table.MissingData, match=r"docs/sweeps/a: no seed 3"):
+        table.render()
+
+
+def test_searches_as_rows_and_a_folders_aggregates(tmp_path: Path, monkeypatch) -> None:
+    """Searches as rows, seeds as columns; without a seed a cell sees all of the folder's runs."""
+    monkeypatch.setattr(sweep_table, "SWEEPS", tmp_path)
+    _sweep(tmp_path / "s", [_run(1, 0.84, 884.0), _run(2, 0.86, 1015.0), _run(3, 0.95, 960.0)])
+    by_seed = sweep_table.Table(
+        ("search",),
+        tuple(sweep_table.Column(f"seed {seed}", sweep_table.fitness(), seed=seed) for seed in (3, 1)),
+        (sweep_table.Row(("mine",), "s"),),
+    )
+    assert by_seed.render().splitlines()[-1] == "| mine | 0.950 | 0.840 |"
+    summary = sweep_table.Table(
+        ("search",),
+        (
+            sweep_table.Column("median", sweep_table.median_of("mean", 3)),
+            sweep_table.Column("lowest", sweep_table.extreme(min)),
+            sweep_table.Column("at or above 0.85", sweep_table.share_at_least(0.85)),
+            sweep_table.Column("CPU s", sweep_table.median_range("cpu_seconds")),
+            sweep_table.Column("each", sweep_table.each(sweep_table.value("seed"))),
+        ),
+        (sweep_table.Row(("mine",), "s"),),
+    )
+    assert summary.render().splitlines()[-1] == "| mine | 0.860 | 0.840 | 2/3 | 960 (884-1,015) | 1, 2, 3 |"
+
+
+def test_when_a_run_beat_a_level() -> None:
+    run = {"beat_paper": 117, "cpu_to_paper": 448.8, "beat_strombom": None, "cpu_to_strombom": None}
+    assert sweep_table.beat("paper")([run]) == "449 (generation 117)"
+    assert sweep_table.beat("paper", generation_first=True)([run]) == "generation 117 (449)"
+    assert sweep_table.beat("strombom")([run]) == "never"
+
+
+def test_the_stop_rule_table_stops_where_the_rule_does(tmp_path: Path, monkeypatch) -> None:
+    """A curve that last rises (by 0.09) at generation 2 and then stays: a rule of patience 30
+    stops it after generation 32, with the curve at its highest then, in bold below Strömbom's
+    0.950, and the CPU seconds of that generation; a rule whose min_delta no rise exceeds stops
+    after 30, and one of patience 60 never."""
+    from evolution.studies import search_tables
+
+    monkeypatch.setattr(sweep_table, "SWEEPS", tmp_path)
+    curve = [0.8, 0.85, 0.94] + [0.94] * 47
+    curves = tmp_path / search_tables.STOP_CURVES
+    curves.parent.mkdir(parents=True)
+    curves.write_text(json.dumps([{"run": "r", "seed": 9, "curve": curve, "cpu": list(range(50))}]))
+    _sweep(tmp_path / search_tables.TUNING / search_tables.SHIPPED_THREE, [_run(9, 0.9612, 1077.6, curve=curve)])
+    monkeypatch.setattr(search_tables, "STOP_RULES", ((0.01, 30), (0.2, 30), (0.01, 60)))
+    lines = search_tables.stop_rules().splitlines()
+    assert lines[2] == "| never (200 generations; the 10,000-episode fitness) | 49 | 0.961 | 1,078 | 1,078 |"
+    assert lines[3:] == [
+        "| **0.01, 30 (chosen)** | 32 | **0.940** | 32 | **32** |",
+        "| 0.2, 30 | 30 | **0.940** | 30 | 30 |",
+        "| 0.01, 60 | never | **0.940** | 49 | 49 |",
+    ]

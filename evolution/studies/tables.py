@@ -23,9 +23,9 @@ from typing import Any
 
 from . import baselines, future, learning
 from .experiments import BY_NAME, PAPER_ONE_DOG, PAPER_THREE_DOGS
+from .search_tables import SEARCH_TABLES
+from .sweep_table import REPOSITORY, MissingData, runs
 
-REPOSITORY = Path(__file__).resolve().parents[2]
-SWEEPS = REPOSITORY / "docs" / "sweeps"
 REPRODUCTION = REPOSITORY / "docs" / "reproduction" / "results.json"
 LEARNING = REPOSITORY / "docs" / "results" / "learning"
 CAPS = REPOSITORY / "docs" / "results" / "coevolution" / "caps" / "caps.json"
@@ -36,8 +36,10 @@ MARGIN = 2.0
 PPO_RECIPE = "PPO, shaped reward, simple-dog's warm start"
 
 
-class MissingData(LookupError):
-    """A table names committed data that do not exist: one line, naming the path."""
+def _read_json(path: Path) -> Any:
+    if not path.is_file():
+        raise MissingData(f"{path.relative_to(REPOSITORY)}: no such committed data")
+    return json.loads(path.read_text(encoding="utf-8"))
 
 
 @dataclass(frozen=True)
@@ -53,33 +55,19 @@ class SeedBest:
     readable_size: int | None
 
 
-def _read_json(path: Path) -> Any:
-    if not path.is_file():
-        raise MissingData(f"{path.relative_to(REPOSITORY)}: no such committed data")
-    return json.loads(path.read_text(encoding="utf-8"))
-
-
 def sweep_seeds(folder: str) -> list[SeedBest]:
-    """Every finished seed of the sweep in docs/sweeps/`folder`: its own sweep.json, or one
-    sweep.json per seed folder (seeds run side by side), in seed order."""
-    root = SWEEPS / folder
-    files = sorted(root.glob("sweep.json")) + sorted(root.glob("seed-*/sweep.json"))
-    if not files:
-        raise MissingData(f"{root.relative_to(REPOSITORY)}: no sweep.json")
-    seeds = [
+    """Every finished seed of the sweep in docs/sweeps/`folder`, in seed order."""
+    return [
         SeedBest(
-            row["seed"],
+            seed,
             row["mean"],
             row["sem"],
             row.get("readable_mean"),
             row.get("readable_sem"),
             row.get("readable_size"),
         )
-        for path in files
-        for row in _read_json(path)["seeds"]
-        if row["status"] == "ok"
+        for seed, row in sorted(runs(folder).items())
     ]
-    return sorted(seeds, key=lambda seed: seed.seed)
 
 
 def seeds_text(seeds: Sequence[int]) -> str:
@@ -384,4 +372,5 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
         "docs/results/learning.md",
         lambda: learning.table(_read_json(LEARNING / "three_dogs.json")),
     ),
+    **{name: ("docs/results/search.md", render) for name, render in SEARCH_TABLES.items()},
 }
