@@ -176,3 +176,81 @@ def test_the_stop_rule_table_stops_where_the_rule_does(tmp_path: Path, monkeypat
         "| 0.2, 30 | 30 | **0.940** | 30 | 30 |",
         "| 0.01, 60 | never | **0.940** | 49 | 49 |",
     ]
+
+
+BENCH_RUN = """worlds: CPU ms per episode, 1 thread, 400 episodes a call, median of 7, interleaved
+  rand-dog  paper                              0.400 ms/episode  x1.00   0.800 ms/1000 steps  x1.00
+  rand-dog  centre_open_up_one_dog             0.480 ms/episode  x{ratio}   0.960 ms/1000 steps  x1.20
+sheep: CPU ms per episode, 1 thread, 400 episodes a call, median of 7, interleaved
+  the sheep program: 48 nodes
+  rand-dog   paper sheep    0.430 ms/episode  x1.00
+  rand-dog   sheep program  0.946 ms/episode  x{sheep}
+"""
+
+
+def test_the_benchmarks_figures_are_read_with_their_range_over_runs() -> None:
+    from evolution.studies import bench_tables
+
+    worlds, sheep = bench_tables.parse(
+        [BENCH_RUN.format(ratio="1.20", sheep="2.20"), BENCH_RUN.format(ratio="1.13", sheep="2.32")]
+    )
+    assert worlds["rand-dog", "centre_open_up_one_dog", "ratio"] == [1.20, 1.13]
+    assert worlds["rand-dog", "paper", "per_steps"] == [0.8, 0.8]
+    assert sheep["rand-dog", "sheep program", "ratio"] == [2.20, 2.32]
+    assert bench_tables.span([1.20, 1.13, 1.17], 2) == "1.13-1.20"
+    assert bench_tables.span([0.8, 0.8], 3) == "0.800"
+
+
+def test_the_future_targets_are_judged_from_their_numbers() -> None:
+    """Two pens, one that meets Strömbom and one that does not; a vision radius that ran fewer
+    generations than the paper's search says so; the cost target reads the dearest world."""
+    from evolution.studies import future_targets
+
+    def evolved(median: float, generations: int = 220, low: float = 0.1, high: float = 0.9) -> dict:
+        return {"median": median, "minimum": low, "maximum": high, "generations": generations}
+
+    def pen(median: float, strombom: float) -> dict:
+        return {"evolved": evolved(median, 100), "strombom": {"mean": strombom, "sem": 0.001}}
+
+    results = {
+        "pens": {
+            "corner (the paper's) / one dog": {"evolved": evolved(0.9), "strombom": {"mean": 0.84, "sem": 0.001}},
+            "corner (the paper's) / three dogs": pen(0.97, 0.95),
+            "left fence, open right / three dogs": pen(0.85, 0.988),
+        },
+        "generalist": {
+            "tests": {
+                "corner (the paper's)": {
+                    "generalist": [0.7, 0.8, 0.1],
+                    "specialist_median": 0.9,
+                    "strombom": {"mean": 0.8},
+                },
+                "bottom fence, open up": {
+                    "generalist": [0.2, 0.3, 0.4],
+                    "specialist_median": None,
+                    "strombom": {"mean": 0.6},
+                },
+            }
+        },
+        "vision": {
+            "10 / one dog": {"evolved": evolved(0.177, 60), "strombom": {"mean": 0.299}},
+            "50 / one dog": {"evolved": evolved(0.873, 220), "strombom": {"mean": 0.852}},
+            "30 / three dogs": {"evolved": evolved(0.751, 100, 0.305, 0.828), "strombom": {"mean": 0.96}},
+        },
+    }
+    rows = future_targets.targets_table(results, {"a": 1.05, "b": 1.12}).splitlines()
+    assert (
+        rows[3]
+        == "| in each fixed pen, the evolved median at least Strömbom's, one dog | yes | corner 0.900 against 0.840 |"
+    )
+    assert rows[4] == (
+        "| the same, three dogs | no: only in the corner | corner 0.970 against 0.950, left fence 0.850 against 0.988 |"
+    )
+    assert rows[5] == "| the generalist within 0.05 of each specialist | no | 0.20 to 0.20 below |"
+    assert rows[6] == "| the generalist above Strömbom on the one unseen placement | no | 0.300 against 0.600 |"
+    assert rows[7] == (
+        "| evolved at least Strömbom's local version at every R, one dog | no: only at R = 50 | "
+        "R = 10: 0.177 (60 generations) against 0.299; R = 50: 0.873 against 0.852 |"
+    )
+    assert rows[9] == "| three dogs keep at least 0.80 at R = 30 | no | median 0.751 (0.305-0.828) |"
+    assert "| yes | at most 1.12 times, rand-dog's episodes" in rows[11]

@@ -108,7 +108,8 @@ def targets_table(results: dict[str, Any], world_costs: dict[str, float]) -> str
             f"{min(gaps):.2f} to {max(gaps):.2f} below",
         ),
         (
-            f"the generalist above Strömbom on the {NUMBERS.get(len(unseen), len(unseen))} unseen placements",
+            f"the generalist above Strömbom on the {NUMBERS.get(len(unseen), len(unseen))} unseen "
+            + ("placement" if len(unseen) == 1 else "placements"),
             "yes" if all(m > s for m, s in zip(unseen_medians, unseen_strombom, strict=True)) else "no",
             " and ".join(f"{m:.3f}" for m in unseen_medians)
             + " against "

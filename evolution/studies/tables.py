@@ -21,8 +21,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from . import baselines, future, learning
+from . import baselines, bench_tables, future, learning
 from .experiments import BY_NAME, PAPER_ONE_DOG, PAPER_THREE_DOGS
+from .future_targets import targets_table
 from .search_tables import SEARCH_TABLES
 from .sweep_table import REPOSITORY, MissingData, runs
 
@@ -367,6 +368,12 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
     "future-pens": ("docs/results/future.md", lambda: future.pens_table(_read_json(FUTURE))),
     "future-generalist": ("docs/results/future.md", lambda: future.generalist_table(_read_json(FUTURE))),
     "future-vision": ("docs/results/future.md", lambda: future.vision_table(_read_json(FUTURE))),
+    "future-targets": (
+        "docs/results/future.md",
+        lambda: targets_table(_read_json(FUTURE), bench_tables.world_costs()),
+    ),
+    "performance-worlds": ("docs/results/performance.md", bench_tables.worlds_table),
+    "performance-sheep": ("docs/results/performance.md", bench_tables.sheep_table),
     "learning-one-dog": ("docs/results/learning.md", lambda: learning.table(_read_json(LEARNING / "one_dog.json"))),
     "learning-three-dogs": (
         "docs/results/learning.md",
