@@ -179,10 +179,6 @@ HAND_WRITTEN = {
         "docs/results/performance.md",
         "| the kernel's loop | simple-dog | evolved one-dog | Strömbom | evolved three-dog |",
     ): "the loops it compares were written for the measurement and are in no revision of the code",
-    ("docs/results/performance.md", "| what | figure |"): (
-        "its rows compare against code and machines that no longer exist (the code before the arrays tuple "
-        "was cached, an earlier evaluator) and include a 35-minute reproduction"
-    ),
 }
 
 

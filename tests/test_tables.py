@@ -254,3 +254,41 @@ def test_the_future_targets_are_judged_from_their_numbers() -> None:
     )
     assert rows[9] == "| three dogs keep at least 0.80 at R = 30 | no | median 0.751 (0.305-0.828) |"
     assert "| yes | at most 1.12 times, rand-dog's episodes" in rows[11]
+
+
+ENGINES_RUN = (
+    "kernel engine: 4000 episodes a call, median of 5; wall (CPU per thread)\n"
+    "  simple-dog       2.353 (0.433) ms/episode on 1 thread, 2.281 (0.216) ms/episode on 2 threads "
+    "(x1.03 with 2 threads)  [139 nodes]\n"
+    """pymunk engine: 20 episodes a call, median of 5
+  simple-dog       75.70 ms/episode (x40 the kernel on one thread)
+generation: population 250 x 10 episodes, median of 5 generations (1 to 5)
+  4.19 s per generation -> 15.4 min for 220 generations; 98% of it in the engine, the rest breeding and encoding
+recording: median of 5
+  best.rrd (3 episodes x 500 steps): 0.320 s
+  evolution.rrd: 0.00 ms per generation's statistics, 34.2 ms per replayed episode (every 10 generations)
+env: median (range) of 5, the rewards taking turns; a dog at rest, 500 steps an episode
+  one environment, steps/s:
+  captured   39,133 (16,717 to 55,571); 103,803 per CPU second
+  shaped     22,419 (13,937 to 39,186); 104,461 per CPU second; x0.579 of captured (wall), x0.990 (CPU)
+  vector, 256 episodes, 2 thread(s), episode-steps/s:
+  captured   149,523 (138,921 to 171,059); 651,254 per CPU second
+"""
+)
+
+
+def test_the_engines_benchmark_is_read_figure_by_figure() -> None:
+    """Each printed figure lands under its section and row; the environments' rates lose their
+    thousands separators, and the two vector sections are told apart by their threads."""
+    from evolution.studies import bench_engines
+
+    figures = bench_engines.parse([ENGINES_RUN])
+    assert figures["kernel", "simple-dog", "wall_n"] == [2.281]
+    assert figures["kernel", "simple-dog", "cpu_1"] == [0.433]
+    assert figures["pymunk", "simple-dog", "times"] == [40.0]
+    assert figures["generation", "", "engine"] == [98.0]
+    assert figures["recording", "", "replay"] == [34.2]
+    assert figures["env", "captured", "wall"] == [39133.0]
+    assert figures["env", "shaped", "cpu_ratio"] == [0.99]
+    assert figures["vector 2", "captured", "cpu"] == [651254.0]
+    assert ("vector 2", "shaped", "wall") not in figures

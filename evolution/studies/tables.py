@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from . import baselines, bench_tables, future, learning
+from . import baselines, bench_engines, bench_tables, future, learning
 from .experiments import BY_NAME, PAPER_ONE_DOG, PAPER_THREE_DOGS
 from .future_targets import targets_table
 from .search_tables import SEARCH_TABLES
@@ -372,6 +372,7 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
         "docs/results/future.md",
         lambda: targets_table(_read_json(FUTURE), bench_tables.world_costs()),
     ),
+    "performance-engines": ("docs/results/performance.md", bench_engines.engines_table),
     "performance-worlds": ("docs/results/performance.md", bench_tables.worlds_table),
     "performance-sheep": ("docs/results/performance.md", bench_tables.sheep_table),
     "learning-one-dog": ("docs/results/learning.md", lambda: learning.table(_read_json(LEARNING / "one_dog.json"))),
