@@ -8,15 +8,12 @@ committed runs where they differ.
 
 from __future__ import annotations
 
-import json
 import re
 from collections import defaultdict
 from collections.abc import Sequence
-from pathlib import Path
-from typing import Any
 
 from .bench_tables import BENCH, span
-from .sweep_table import REPOSITORY, MissingData, runs, seconds
+from .sweep_table import REPOSITORY, MissingData, read_json, runs, seconds
 
 REPRODUCTION = REPOSITORY / "docs" / "reproduction" / "results.json"
 QUICK = REPOSITORY / "docs" / "results" / "data" / "paper_quick.json"
@@ -86,12 +83,6 @@ def _rate(values: Sequence[float], scale: float = 1.0, digits: int = 0) -> str:
     return low if low == high else f"{low}-{high}"
 
 
-def _json(path: Path) -> dict[str, Any]:
-    if not path.is_file():
-        raise MissingData(f"{path.relative_to(REPOSITORY)}: no such committed data")
-    return json.loads(path.read_text(encoding="utf-8"))
-
-
 def engines_table() -> str:
     """The benchmarks' table: the engines, a generation, a run, the reproduction, a recording
     and the environments."""
@@ -109,7 +100,7 @@ def engines_table() -> str:
     later = [run for seed, run in paper.items() if seed != first]
     walls, cpus = [run["wall_seconds"] for run in later], [run["cpu_seconds"] for run in paper.values()]
     later_seeds = f"{min(run['seed'] for run in later)}-{max(run['seed'] for run in later)}"
-    reproduction, quick = _json(REPRODUCTION), _json(QUICK)
+    reproduction, quick = read_json(REPRODUCTION), read_json(QUICK)
     generation = f["generation", "", "seconds"]
     every = f["recording", "", "every"][0]
     per_generation = [s + r / every for s, r in zip(f["recording", "", "statistics"], f["recording", "", "replay"])]

@@ -228,34 +228,31 @@ def early_stopping() -> str:
     ).render()
 
 
-def _cheaper(seeds: tuple[int, ...], digits: int, time: Cell, missing: dict[str, dict[int, str]]) -> tuple[Column, ...]:
-    """The shipped search, 5 episodes and a population of 150, each with its cost."""
-    folder = TUNING if seeds[0] >= 8 else CONFIRMATION
+def _cheaper(
+    folder: str, digits: int, cost: tuple[str, Cell], missing: dict[str, dict[int, str]]
+) -> tuple[Column, ...]:
+    """The shipped search, 5 episodes and a population of 150 in `folder` (tuning or
+    confirmation), each with its cost column (header, cell)."""
     columns = [Column("shipped (200 generations, 10 episodes)", fitness(), (folder + SHIPPED_THREE,))]
     for label, name in (("5 episodes", "three_dogs_episodes_5"), ("population 150", "three_dogs_population_150")):
         gaps = missing.get(name, {})
         columns.append(Column(label, fitness(digits, STROMBOM_THREE), (folder + name,), missing=gaps))
-        columns.append(
-            Column(
-                "CPU s (wall s)" if time is cpu_wall else "CPU s",
-                time,
-                (folder + name,),
-                missing=dict.fromkeys(gaps, ""),
-            )
-        )
+        columns.append(Column(*cost, (folder + name,), missing=dict.fromkeys(gaps, "")))
     return tuple(columns)
 
 
 def cheaper_tuning() -> str:
     """5 episodes and a population of 150 on tuning seeds 10 and 12."""
-    return Table(("tuning seed",), _cheaper((10, 12), 3, cpu, {}), _seeds(10, 12)).render()
+    return Table(("tuning seed",), _cheaper(TUNING, 3, ("CPU s", cpu), {}), _seeds(10, 12)).render()
 
 
 def cheaper_confirmation() -> str:
     """5 episodes and a population of 150 on seeds 0-3, beside the paper's configuration."""
     missing = {"three_dogs_episodes_5": {2: "stopped", 3: "not run"}, "three_dogs_population_150": {3: "stopped"}}
     paper = Column("the paper's configuration: CPU s (wall s)", cpu_wall, (COST + "paper_three_dogs_beside_cheaper",))
-    return Table(("seed",), (*_cheaper((0, 1, 2, 3), 4, cpu_wall, missing), paper), _seeds(0, 1, 2, 3)).render()
+    return Table(
+        ("seed",), (*_cheaper(CONFIRMATION, 4, ("CPU s (wall s)", cpu_wall), missing), paper), _seeds(0, 1, 2, 3)
+    ).render()
 
 
 def tie_break_tuning() -> str:

@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 import statistics
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -26,6 +26,13 @@ Cell = Callable[[Sequence[Run]], str]
 
 class MissingData(LookupError):
     """A table names committed data that do not exist: one line, naming the path."""
+
+
+def read_json(path: Path) -> Any:
+    """A committed json file; MissingData naming it if it is not there."""
+    if not path.is_file():
+        raise MissingData(f"{path.relative_to(REPOSITORY)}: no such committed data")
+    return json.loads(path.read_text(encoding="utf-8"))
 
 
 def runs(folder: str) -> dict[int, Run]:
@@ -72,7 +79,7 @@ class Table:
 
     label_headers: tuple[str, ...]
     columns: tuple[Column, ...]
-    rows: tuple[Row, ...] = field(default=())
+    rows: tuple[Row, ...] = ()
 
     def render(self) -> str:
         """The table in markdown."""
@@ -145,18 +152,6 @@ def cpu_wall(runs_: Sequence[Run]) -> str:
     return f"{cpu(runs_)} ({wall(runs_)})"
 
 
-def fitness_size(runs_: Sequence[Run]) -> str:
-    """The best with its size: `0.923 (106 raw)`."""
-    run = _one(runs_)
-    return f"{run['mean']:.3f} ({run['best_size']} raw)"
-
-
-def readable(runs_: Sequence[Run]) -> str:
-    """The readable dog: `0.802 (23 nodes, 4 lines)`."""
-    run = _one(runs_)
-    return f"{run['readable_mean']:.3f} ({run['readable_size']} nodes, {run['readable_lines']} lines)"
-
-
 def beat(target: str, generation_first: bool = False) -> Cell:
     """When the run first beat `target` (paper, strombom): `449 (generation 117)`, or with
     `generation_first` `generation 117 (449)`; `never` if it did not."""
@@ -173,14 +168,9 @@ def beat(target: str, generation_first: bool = False) -> Cell:
     return cell
 
 
-def median_of(key: str, digits: int | None = None) -> Cell:
-    """The median of a field over the folder's runs (seconds, or `digits` decimals)."""
-
-    def cell(runs_: Sequence[Run]) -> str:
-        middle = statistics.median(run[key] for run in runs_)
-        return seconds(middle) if digits is None else f"{middle:.{digits}f}"
-
-    return cell
+def median_of(key: str, digits: int = 3) -> Cell:
+    """The median of a field over the folder's runs."""
+    return lambda runs_: f"{statistics.median(run[key] for run in runs_):.{digits}f}"
 
 
 def extreme(pick: Callable[..., float]) -> Cell:
@@ -203,6 +193,6 @@ def median_range(key: str) -> Cell:
     return cell
 
 
-def each(*cells: Cell, joined: str = ", ") -> Cell:
-    """Several cells of the same runs in one: `0.450, 0.889` over a folder's seeds."""
-    return lambda runs_: joined.join(cell([run]) for run in runs_ for cell in cells)
+def each(cell: Cell) -> Cell:
+    """A cell of each of the folder's runs, in one: `0.450, 0.889` over its seeds."""
+    return lambda runs_: ", ".join(cell([run]) for run in runs_)

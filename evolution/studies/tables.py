@@ -13,19 +13,17 @@ its mean is more than two standard errors of the difference above it.
 
 from __future__ import annotations
 
-import json
 import math
 import statistics
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 from . import baselines, bench_engines, bench_tables, future, learning
 from .experiments import BY_NAME, PAPER_ONE_DOG, PAPER_THREE_DOGS
 from .future_targets import targets_table
 from .search_tables import SEARCH_TABLES
-from .sweep_table import REPOSITORY, MissingData, runs
+from .sweep_table import REPOSITORY, MissingData, read_json, runs
 
 REPRODUCTION = REPOSITORY / "docs" / "reproduction" / "results.json"
 LEARNING = REPOSITORY / "docs" / "results" / "learning"
@@ -35,12 +33,6 @@ FUTURE = REPOSITORY / "docs" / "results" / "future" / "future.json"
 MARGIN = 2.0
 #: The PPO recipe of the README's row (docs/results/learning.md).
 PPO_RECIPE = "PPO, shaped reward, simple-dog's warm start"
-
-
-def _read_json(path: Path) -> Any:
-    if not path.is_file():
-        raise MissingData(f"{path.relative_to(REPOSITORY)}: no such committed data")
-    return json.loads(path.read_text(encoding="utf-8"))
 
 
 @dataclass(frozen=True)
@@ -136,7 +128,7 @@ def _readables(folder: str) -> list[tuple[float, float]]:
 
 def learned_ends(world: str, method: str = PPO_RECIPE) -> list[float]:
     """Each seed's end of a learning study's method (10,000 episodes)."""
-    runs = _read_json(LEARNING / f"{world}.json")["methods"][method]["runs"]
+    runs = read_json(LEARNING / f"{world}.json")["methods"][method]["runs"]
     return [points[-1]["mean"] for _, points in sorted(runs.items())]
 
 
@@ -305,7 +297,7 @@ REPRODUCTION_ROWS = (
 def reproduction_table() -> str:
     """The reproduction page's table: results.json's controllers beside the paper's numbers,
     and what the shipped searches give on the reproduction's seed."""
-    data = _read_json(REPRODUCTION)
+    data = read_json(REPRODUCTION)
     seed = data["seed"]
     lines = ["| controller | paper | ours (10,000 episodes) |", "| --- | --- | --- |"]
     for name, label in REPRODUCTION_ROWS:
@@ -326,7 +318,7 @@ def reproduction_table() -> str:
 
 def learning_ends(world: str) -> str:
     """Each learning method's end per seed, in `world` (10,000 episodes)."""
-    methods = _read_json(LEARNING / f"{world}.json")["methods"]
+    methods = read_json(LEARNING / f"{world}.json")["methods"]
     seeds = sorted({seed for method in methods.values() for seed in method["runs"]}, key=int)
     lines = ["| method | " + " | ".join(f"seed {seed}" for seed in seeds) + " |", "| --- |" + " --- |" * len(seeds)]
     for label, method in methods.items():
@@ -341,7 +333,7 @@ def learning_ends(world: str) -> str:
 def coevolution_caps() -> str:
     """The caps table: one dog against the paper's sheep and against sheep evolved under each
     cap, on the run's final episodes (caps.json)."""
-    rows = _read_json(CAPS)
+    rows = read_json(CAPS)
     dogs = sorted({row["dog"] for row in rows})
     lines = [
         "| cap (`sheep_program.max_force`) | seed | the dog against the paper's sheep | against the evolved sheep |",
@@ -365,20 +357,20 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
     "learning-one-dog-ends": ("docs/results/learning.md", lambda: learning_ends("one_dog")),
     "learning-three-dogs-ends": ("docs/results/learning.md", lambda: learning_ends("three_dogs")),
     "coevolution-caps": ("docs/results/coevolution.md", coevolution_caps),
-    "future-pens": ("docs/results/future.md", lambda: future.pens_table(_read_json(FUTURE))),
-    "future-generalist": ("docs/results/future.md", lambda: future.generalist_table(_read_json(FUTURE))),
-    "future-vision": ("docs/results/future.md", lambda: future.vision_table(_read_json(FUTURE))),
+    "future-pens": ("docs/results/future.md", lambda: future.pens_table(read_json(FUTURE))),
+    "future-generalist": ("docs/results/future.md", lambda: future.generalist_table(read_json(FUTURE))),
+    "future-vision": ("docs/results/future.md", lambda: future.vision_table(read_json(FUTURE))),
     "future-targets": (
         "docs/results/future.md",
-        lambda: targets_table(_read_json(FUTURE), bench_tables.world_costs()),
+        lambda: targets_table(read_json(FUTURE), bench_tables.world_costs()),
     ),
     "performance-engines": ("docs/results/performance.md", bench_engines.engines_table),
     "performance-worlds": ("docs/results/performance.md", bench_tables.worlds_table),
     "performance-sheep": ("docs/results/performance.md", bench_tables.sheep_table),
-    "learning-one-dog": ("docs/results/learning.md", lambda: learning.table(_read_json(LEARNING / "one_dog.json"))),
+    "learning-one-dog": ("docs/results/learning.md", lambda: learning.table(read_json(LEARNING / "one_dog.json"))),
     "learning-three-dogs": (
         "docs/results/learning.md",
-        lambda: learning.table(_read_json(LEARNING / "three_dogs.json")),
+        lambda: learning.table(read_json(LEARNING / "three_dogs.json")),
     ),
     **{name: ("docs/results/search.md", render) for name, render in SEARCH_TABLES.items()},
 }
