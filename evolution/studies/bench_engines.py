@@ -135,7 +135,7 @@ def engines_table() -> str:
         (
             "full reproduction, `python -m evolution.paper`",
             f"{seconds(reproduction['seconds'])} s, built in parts, partly on a heavily loaded machine "
-            "([reproduction.md](reproduction.md#cost))",
+            f"(finished {reproduction['finished'][:10]})",
         ),
         (
             "`python -m evolution.paper --quick`",
