@@ -378,7 +378,10 @@ def _invocation(action: argparse.Action) -> str:
 def _default(action: argparse.Action) -> str:
     if action.nargs == 0 or action.default in (None, argparse.SUPPRESS):
         return ""
-    return f"`{action.default}`"
+    default = action.default
+    if isinstance(default, Path) and default.is_relative_to(REPOSITORY):  # the same page wherever it is checked out
+        default = default.relative_to(REPOSITORY)
+    return f"`{default}`"
 
 
 def command_section(name: str) -> str:
