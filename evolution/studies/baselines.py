@@ -3,6 +3,7 @@ behind docs/results/baselines.md and the README's baseline rows.
 
     python -m evolution.study baselines            # measure, write docs/results/data/baselines.json
     python -m evolution.study baselines --check    # measure nothing: verify the committed file covers every row
+    python -m evolution.study baselines --missing  # measure only the rows the committed file lacks
 
 Each row is one controller in one scenario on one seed's fresh episodes (stream 0 of the
 scenario's seed with that seed, as `python -m evolution.evaluate` measures it), in the kernel.
@@ -13,7 +14,7 @@ from __future__ import annotations
 import argparse
 import json
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, astuple, dataclass
 from pathlib import Path
 
 from shepherd_pymunk.controllers.loading import load_controller
@@ -38,8 +39,12 @@ class Row:
     seed: int
 
 
+#: The learned policies committed beside the learning study (docs/results/learning.md),
+#: measured here from their files like any controller (they need the rl-train extra).
+POLICIES = {world: f"docs/results/learning/{world}_policy.zip" for world in ("one_dog", "three_dogs")}
+
 #: Every measured row. The paper reports rand-dog and simple-dog with one dog; Strömbom's
-#: heuristic is not in the paper.
+#: heuristic and the learned policies are not in the paper.
 ROWS = tuple(
     Row(controller, f"scenarios/paper/{world}.yaml", seed)
     for world, controllers in (
@@ -48,7 +53,7 @@ ROWS = tuple(
     )
     for controller in controllers
     for seed in (0, 1)
-)
+) + tuple(Row(policy, f"scenarios/paper/{world}.yaml", 0) for world, policy in POLICIES.items())
 
 
 @dataclass(frozen=True)
@@ -67,7 +72,8 @@ class Measured:
 def measure(row: Row, episodes: int = EPISODES) -> Measured:
     """The row's captured fraction on `episodes` fresh episodes of its seed."""
     scenario = load_scenario(REPOSITORY / row.scenario).with_overrides(seed=row.seed)
-    result = run_episodes(scenario, load_controller(row.controller, scenario), episodes=episodes, seed=row.seed)
+    spec = str(REPOSITORY / row.controller) if row.controller.endswith(".zip") else row.controller
+    result = run_episodes(scenario, load_controller(spec, scenario), episodes=episodes, seed=row.seed)
     return Measured(row.controller, row.scenario, row.seed, ENGINE, episodes, result.mean, result.sem)
 
 
@@ -94,6 +100,9 @@ def build_parser() -> argparse.ArgumentParser:
     """The study's arguments."""
     parser = study_parser("baselines", __doc__)
     parser.add_argument("--check", action="store_true", help="measure nothing: exit 1 if a row is missing")
+    parser.add_argument(
+        "--missing", action="store_true", help="measure only the rows the json lacks, keeping the others"
+    )
     parser.add_argument("--out", type=Path, default=DATA, help=f"the json to write (default {DATA.name})")
     return parser
 
@@ -106,8 +115,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         for row in absent:
             print(f"{args.out}: no row for {row.controller} in {row.scenario}, seed {row.seed}")
         return 1 if absent else 0
+    kept = load(args.out) if args.missing and args.out.is_file() else []
     measured = []
     for row in ROWS:
+        known = [entry for entry in kept if (entry["controller"], entry["scenario"], entry["seed"]) == astuple(row)]
+        if known:
+            measured.append(known[0])
+            continue
         entry = measure(row)
         print(f"{row.controller:>10} {row.scenario} seed {row.seed}: {entry.mean:.4f} +- {entry.sem:.4f}")
         measured.append(asdict(entry))
