@@ -19,18 +19,20 @@ import argparse
 import json
 import math
 import multiprocessing
+import sys
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text
+from shepherd_pymunk.controllers.program import ProgramError
 from shepherd_pymunk.engines.simulate import run_episodes
-from shepherd_pymunk.outputs.atomic import check_writable, write_text_atomic
+from shepherd_pymunk.outputs.atomic import OutputError, check_writable, write_text_atomic
 from shepherd_pymunk.scenario.loading import load_scenario
-from shepherd_pymunk.scenario.schema import Scenario
+from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
 
-from ..cli import USER_ERRORS, UserError, add_episodes_argument, checked_episodes, run_command
+from ..runs.errors import RunError
 from ..runs.versions import versions
 from .experiments import BY_NAME, REPOSITORY, SCENARIOS, VIEW_KEYS
 
@@ -132,7 +134,7 @@ def _refusal(scenario: Scenario, controller: str, program: str | None) -> str | 
         _controller(scenario, controller, program)
         for thin in (False, True):
             _scenario_for(scenario, thin)
-    except USER_ERRORS as error:
+    except (ScenarioError, ProgramError) as error:
         return str(error)
     return None
 
@@ -252,16 +254,21 @@ def uncovered(data: dict[str, Any]) -> list[str]:
 
 def check(path: Path) -> int:
     """0 if the json at `path` covers every shipped scenario and the page shows its table;
-    1 after a line naming what is missing or stale."""
-    data = json.loads(path.read_text(encoding="utf-8"))
+    1 after a line naming what is missing or stale. RunError if `path` holds no study."""
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as error:
+        raise RunError(f"{path}: cannot be read as json ({error})") from None
+    if not isinstance(data, dict) or not {"cells", "skipped"} <= data.keys():
+        raise RunError(f"{path}: not the parity study's json (no cells and skipped)")
     missing = uncovered(data)
     if missing:
-        print(f"{path.relative_to(REPOSITORY)}: does not cover {', '.join(missing)}; rerun the study")
+        print(f"{path}: does not cover {', '.join(missing)}; rerun the study")
         return 1
     if not PAGE.is_file() or parity_table(data) not in PAGE.read_text(encoding="utf-8"):
         print(f"{PAGE.relative_to(REPOSITORY)}: its parity table is not the json's; regenerate it")
         return 1
-    print(f"{path.relative_to(REPOSITORY)}: covers all {len(shipped_scenarios())} shipped scenarios")
+    print(f"{path}: covers all {len(shipped_scenarios())} shipped scenarios")
     return 0
 
 
@@ -271,8 +278,12 @@ def build_parser() -> argparse.ArgumentParser:
         prog="python -m evolution.study parity",
         description="Measure the batch kernel against the pymunk engine on every shipped scenario.",
     )
-    add_episodes_argument(
-        parser, DEFAULT_EPISODES, f"episodes per engine and cell (default {DEFAULT_EPISODES}: about 25 min on 2 cores)"
+    parser.add_argument(
+        "--episodes",
+        type=int,
+        default=DEFAULT_EPISODES,
+        metavar="N",
+        help=f"episodes per engine and cell (default {DEFAULT_EPISODES}: about 25 min on 2 cores)",
     )
     parser.add_argument("--workers", type=int, default=2, help="worker processes, one cell each (default 2)")
     parser.add_argument("--out", type=Path, default=DATA, help="the json to write (default docs/results/data/)")
@@ -285,15 +296,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     if args.check:
         return check(args.out)
-    episodes = checked_episodes(args.episodes)
-    if args.workers < 1:
-        raise UserError(f"--workers: must be >= 1 (got {args.workers})")
+    for option, value in (("--episodes", args.episodes), ("--workers", args.workers)):
+        if value < 1:
+            raise RunError(f"{option}: must be >= 1 (got {value})")
     check_writable(args.out)
-    data = run_study(episodes, args.workers)
+    data = run_study(args.episodes, args.workers)
     write_text_atomic(args.out, json.dumps(data, indent=1) + "\n")
     print(parity_table(data), end="")
     return 0
 
 
-if __name__ == "__main__":
-    run_command(main)
+if __name__ == "__main__":  # until `python -m evolution.study parity` runs it
+    try:
+        raise SystemExit(main())
+    except (RunError, OutputError) as error:
+        print(f"error: {error}", file=sys.stderr)
+        raise SystemExit(2) from None
