@@ -5,6 +5,7 @@ once pymunk's fences are as thin as the kernel's rule (docs/world.md#the-pymunk-
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -136,7 +137,7 @@ def test_fence_distance_counts_the_field_sides_and_the_pen_fence_as_a_segment() 
     assert divergence.fence_distance(paper, np.array([3.0, 50.0])) == pytest.approx(3.0)
     assert divergence.fence_distance(paper, np.array([26.0, 10.0])) == pytest.approx(1.0)
     assert divergence.fence_distance(paper, np.array([25.3, 25.4])) == pytest.approx(0.5)  # past its end
-    assert divergence.fence_distance(paper, np.array([40.0, 60.0])) == pytest.approx(40.0)
+    assert divergence.fence_distance(paper, np.array([40.0, 60.0])) == pytest.approx(math.hypot(15.0, 35.0))  # its end
 
 
 def test_the_engines_play_alike_until_pymunk_meets_a_fence() -> None:
