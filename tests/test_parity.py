@@ -145,3 +145,29 @@ def test_the_engines_play_alike_until_pymunk_meets_a_fence() -> None:
     paper = scenario("scenarios/paper/three_dogs.yaml")
     found = divergence.partings(paper, "strombom", 4, seed=5)
     assert all(p is not None and p.frame >= 1 and p.fence <= p.reach for p in found), found
+
+
+@pytest.mark.parametrize(
+    ("pymunk", "thin_mean", "cause"),
+    [
+        (0.905, None, None),  # 1 SE apart: no third measurement
+        (0.95, 0.902, parity.FENCE_THICKNESS),  # 10 SE apart, thin fences 0.4 SE: the cause is named
+        (0.95, 0.95, None),  # thin fences do not close it: no cause named
+    ],
+)
+def test_a_cell_beyond_three_se_is_measured_with_thin_fences(
+    pymunk: float, thin_mean: float | None, cause: str | None, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    calls = []
+
+    def measured(_scenario, _cell, engine: str, _episodes: int, thin: bool = False) -> dict:
+        calls.append((engine, thin))
+        mean = 0.9 if engine == "kernel" else thin_mean if thin else pymunk
+        return {"mean": mean, "sem": 0.003 if engine == "kernel" else 0.004, "seconds": 1.0}
+
+    monkeypatch.setattr(parity, "_measure", measured)
+    row = parity.measure_cell(parity.Cell(("scenarios/paper/one_dog.yaml",), "strombom", "baseline"), 10)
+    assert calls == [("kernel", False), ("pymunk", False)] + ([("pymunk", True)] if thin_mean is not None else [])
+    assert row["apart"] == pytest.approx((pymunk - 0.9) / 0.005)
+    assert row["cause"] == cause
+    assert (row["thin_fences"] is None) == (thin_mean is None)

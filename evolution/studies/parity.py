@@ -170,9 +170,6 @@ def apart(a: dict[str, float], b: dict[str, float]) -> float:
 
 def measure_cell(cell: Cell, episodes: int) -> dict[str, Any]:
     """Both engines on `cell`, and for a cell beyond FLAGGED the thin-fence pymunk too."""
-    import numba
-
-    numba.set_num_threads(1)  # one cell per worker process, one core each
     scenario = load_scenario(REPOSITORY / cell.scenarios[0])
     kernel = _measure(scenario, cell, "kernel", episodes)
     pymunk = _measure(scenario, cell, "pymunk", episodes)
@@ -187,11 +184,18 @@ def measure_cell(cell: Cell, episodes: int) -> dict[str, Any]:
     return row
 
 
+def _one_thread() -> None:
+    """A worker's numba runs on one thread: one cell per worker process, one core each."""
+    import numba
+
+    numba.set_num_threads(1)
+
+
 def run_study(episodes: int, workers: int) -> dict[str, Any]:
     """Every cell of `plan`, measured by `workers` processes; the study's json data."""
     cells, skipped = plan()
     context = multiprocessing.get_context("spawn")  # no forked numba threads
-    with context.Pool(workers) as pool:
+    with context.Pool(workers, initializer=_one_thread) as pool:
         rows = pool.starmap(measure_cell, [(cell, episodes) for cell in cells])
     return {
         "episodes": episodes,
