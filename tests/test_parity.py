@@ -171,3 +171,9 @@ def test_a_cell_beyond_three_se_is_measured_with_thin_fences(
     assert row["apart"] == pytest.approx((pymunk - 0.9) / 0.005)
     assert row["cause"] == cause
     assert (row["thin_fences"] is None) == (thin_mean is None)
+
+
+def test_the_departure_table_lists_the_cells_beyond_the_flag() -> None:
+    rows = [_row(["a.yaml"], "strombom", 0.947, 0.977, 0.950), _row(["c.yaml"], "simple-dog", 0.60, 0.61, None)]
+    lines = parity.departure_table(_data(rows)).splitlines()
+    assert lines[2:] == ["| a.yaml | strombom | 0.947 | 0.977 | +0.030 | +6.0 | +0.6 |"]

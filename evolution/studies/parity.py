@@ -37,7 +37,8 @@ from ..runs.versions import versions
 from .experiments import BY_NAME, REPOSITORY, SCENARIOS, VIEW_KEYS
 
 DATA = REPOSITORY / "docs" / "results" / "data" / "parity.json"
-PAGE = REPOSITORY / "docs" / "results" / "parity.md"
+PAGE = REPOSITORY / "docs" / "results" / "parity.md"  # parity_table, in its `parity` block
+WORLD = REPOSITORY / "docs" / "world.md"  # departure_table, in its `parity-departure` block
 DEFAULT_EPISODES = 400
 SEED = 0  # evolution.evaluate's stream 0: `--seed 0` repeats any cell
 FLAGGED = 3.0  # standard errors apart beyond which a cell needs a named cause
@@ -249,6 +250,24 @@ def parity_table(data: dict[str, Any]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def departure_table(data: dict[str, Any]) -> str:
+    """The markdown of the cells beyond the flag (docs/world.md#the-pymunk-engine): scenario,
+    controller, both engines' means, pymunk's difference, and with thin fences how far apart."""
+    lines = [
+        "| scenario | controller | kernel | pymunk | pymunk - kernel | apart (SE) | apart with thin fences (SE) |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for row in data["cells"]:
+        if abs(row["apart"]) > data["flagged"]:
+            controller = row["controller"] if row["program"] is None else "best program"
+            thin = row["thin_fences"]
+            lines.append(
+                f"| {row['scenarios'][0]} | {controller} | {row['kernel']['mean']:.3f} | {row['pymunk']['mean']:.3f} | "
+                f"{row['pymunk']['mean'] - row['kernel']['mean']:+.3f} | {row['apart']:+.1f} | {thin['apart']:+.1f} |"
+            )
+    return "\n".join(lines) + "\n"
+
+
 def uncovered(data: dict[str, Any]) -> list[str]:
     """The shipped scenarios that neither a cell nor a skip of `data` names."""
     named = {path for row in data["cells"] for path in row["scenarios"]}
@@ -257,7 +276,7 @@ def uncovered(data: dict[str, Any]) -> list[str]:
 
 
 def check(path: Path) -> int:
-    """0 if the json at `path` covers every shipped scenario and the page shows its table;
+    """0 if the json at `path` covers every shipped scenario and both pages show its tables;
     1 after a line naming what is missing or stale. RunError if `path` holds no study."""
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
@@ -269,9 +288,10 @@ def check(path: Path) -> int:
     if missing:
         print(f"{path}: does not cover {', '.join(missing)}; rerun the study")
         return 1
-    if not PAGE.is_file() or parity_table(data) not in PAGE.read_text(encoding="utf-8"):
-        print(f"{PAGE.relative_to(REPOSITORY)}: its parity table is not the json's; regenerate it")
-        return 1
+    for page, table in ((PAGE, parity_table(data)), (WORLD, departure_table(data))):
+        if not page.is_file() or table not in page.read_text(encoding="utf-8"):
+            print(f"{page.relative_to(REPOSITORY)}: its parity table is not the json's; regenerate it")
+            return 1
     print(f"{path}: covers all {len(shipped_scenarios())} shipped scenarios")
     return 0
 
