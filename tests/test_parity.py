@@ -113,11 +113,11 @@ def test_the_committed_json_covers_every_shipped_scenario_and_the_page_shows_it(
 # Fence-heavy worlds, with episodes enough that the gap between the kernel and pymunk with its
 # default fences fails 3 SE (the study's, docs/results/parity.md), while with thin fences the
 # engines agree: three Strömbom dogs (kernel 0.945, pymunk 0.977), vision 20 (0.49 against
-# 0.61), and the pen moved to the top fence.
+# 0.61), and the pen moved to the middle of the left fence.
 FENCE_HEAVY = (
     ("scenarios/paper/three_dogs.yaml", 200),
     ("scenarios/future/vision/vision_20_one_dog.yaml", 300),
-    ("scenarios/future/pens/top_fence_open_down_three_dogs.yaml", 200),
+    ("scenarios/future/pens/left_fence_open_right_three_dogs.yaml", 200),
 )
 
 

@@ -172,6 +172,19 @@ def test_a_free_standing_pen_s_fences_end_at_its_corners_and_close_them() -> Non
     assert 37.3 <= x < 37.5 and y == 50.0
 
 
+def test_a_move_out_through_a_shared_corner_is_stopped_by_both_sides() -> None:
+    # From (62.3, 62.3) inside the free-standing pen by (1.5, 1.6) to (63.8, 63.9): the move
+    # meets x = 62.5 at y = 62.3 + 0.2 / 1.5 * 1.6 = 62.513, past the right side's end, and
+    # y = 62.5 at x = 62.3 + 0.2 / 1.6 * 1.5 = 62.4875, on the bottom side, which resets y to
+    # 62.5 - U(0, 0.2). That leaves (63.8, 62.5 - u), beyond the right side's line: checked again,
+    # the move from (62.3, 62.3) meets x = 62.5 at y <= 62.327, on the right side, and x is
+    # reset too. The agent stays in the pen, at rest.
+    scenario = pen_scenario("free-standing, open up")
+    for seed in range(50):
+        (x, y), (vx, vy) = moved(scenario, (62.3, 62.3), (1.5, 1.6), seed)
+        assert 62.3 <= x < 62.5 and 62.3 <= y < 62.5 and vx == vy == 0.0
+
+
 @pytest.mark.parametrize("name", PENS)
 def test_capture_is_inside_the_pen_square(name: str) -> None:
     scenario = pen_scenario(name)

@@ -430,7 +430,9 @@ def move(
 
     A move that crosses an inner (pen) fence within its extent is undone across that
     fence: the coordinate is reset to the fence minus (or plus) U(0, jitter) on the side
-    the agent came from and that velocity component is zeroed. Then the outer fences: a
+    the agent came from and that velocity component is zeroed; after a reset the inner
+    fences are checked again against the move from the old position to the reset one,
+    until a pass resets nothing. Then the outer fences: a
     coordinate past one is reset to U(0, jitter) inside it, with that component zeroed.
     """
     dt, jitter, width, height = c[DT], c[JITTER], c[WIDTH], c[HEIGHT]
@@ -440,18 +442,30 @@ def move(
         old_x, old_y = positions[agent, 0], positions[agent, 1]
         x = old_x + velocities[agent, 0] * dt
         y = old_y + velocities[agent, 1] * dt
-        for j in range(fences.shape[0]):
-            at, low, high = fences[j, FENCE_AT], fences[j, FENCE_LOW], fences[j, FENCE_HIGH]
-            if fences[j, FENCE_AXIS] == VERTICAL:
-                reset = _fence_reset(old_x, x, old_y, y, at, low, high, jitter, rng_state)
-                if reset == reset:  # not NaN: the fence was hit
-                    x = reset
-                    velocities[agent, 0] = 0.0
-            else:
-                reset = _fence_reset(old_y, y, old_x, x, at, low, high, jitter, rng_state)
-                if reset == reset:
-                    y = reset
-                    velocities[agent, 1] = 0.0
+        # A reset can carry the move across a fence already checked: leaving a free-standing pen
+        # through a corner, the move crosses one side within its extent and the other just past
+        # its end, and the first reset leaves the agent beyond the other's line. So the fences
+        # are checked again, from the old position to the reset one, until a pass resets
+        # nothing. A fence crossed in one pass is not crossed in the next, so without such a
+        # corner the second pass draws nothing and every other pen keeps its episodes.
+        for _ in range(fences.shape[0]):
+            crossed = False
+            for j in range(fences.shape[0]):
+                at, low, high = fences[j, FENCE_AT], fences[j, FENCE_LOW], fences[j, FENCE_HIGH]
+                if fences[j, FENCE_AXIS] == VERTICAL:
+                    reset = _fence_reset(old_x, x, old_y, y, at, low, high, jitter, rng_state)
+                    if reset == reset:  # not NaN: the fence was hit
+                        x = reset
+                        velocities[agent, 0] = 0.0
+                        crossed = True
+                else:
+                    reset = _fence_reset(old_y, y, old_x, x, at, low, high, jitter, rng_state)
+                    if reset == reset:
+                        y = reset
+                        velocities[agent, 1] = 0.0
+                        crossed = True
+            if not crossed:
+                break
         if not 0.0 <= x <= width:
             x = _outer_reset(x, width, jitter, rng_state)
             velocities[agent, 0] = 0.0
