@@ -110,14 +110,14 @@ def test_the_committed_json_covers_every_shipped_scenario_and_the_page_shows_it(
     assert parity.check(parity.DATA) == 0
 
 
-# Fence-heavy worlds, with episodes enough that the gap between the kernel and pymunk with its
-# default fences fails 3 SE (the study's, docs/results/parity.md), while with thin fences the
-# engines agree: three Strömbom dogs (kernel 0.945, pymunk 0.977), vision 20 (0.49 against
-# 0.61), and the pen moved to the middle of the left fence.
+# Fence-heavy worlds, with episodes enough that the present gap between the kernel and pymunk
+# with its default fences fails 3 SE, while with thin fences the engines agree (seed 31: three
+# Strömbom dogs +6.2 SE by default, -2.4 thin; vision 20 +4.3, +0.0; three dogs in pens moved
+# per episode, the placements, +5.8, +0.1; docs/results/parity.md).
 FENCE_HEAVY = (
     ("scenarios/paper/three_dogs.yaml", 200),
     ("scenarios/future/vision/vision_20_one_dog.yaml", 300),
-    ("scenarios/future/pens/left_fence_open_right_three_dogs.yaml", 200),
+    ("scenarios/future/placements/placements_three_dogs.yaml", 300),
 )
 
 
