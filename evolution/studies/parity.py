@@ -307,7 +307,7 @@ def build_parser() -> argparse.ArgumentParser:
         type=int,
         default=DEFAULT_EPISODES,
         metavar="N",
-        help=f"episodes per engine and cell (default {DEFAULT_EPISODES}: about 25 min on 2 cores)",
+        help=f"episodes per engine and cell (default {DEFAULT_EPISODES}: 21 CPU minutes, 11 on 2 idle cores)",
     )
     parser.add_argument("--workers", type=int, default=2, help="worker processes, one cell each (default 2)")
     parser.add_argument("--out", type=Path, default=DATA, help="the json to write (default docs/results/data/)")
