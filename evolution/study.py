@@ -25,7 +25,9 @@ from .studies.command import PROG, summary
 #: Each study's name on the command line and its module.
 STUDIES = {
     "baselines": "evolution.studies.baselines",
+    "divergence": "evolution.studies.divergence",
     "future": "evolution.studies.future",
+    "parity": "evolution.studies.parity",
     "learning": "evolution.studies.learning",
     "sheep-caps": "evolution.studies.sheep_caps",
     "stop-rule": "evolution.studies.stop_rule",

@@ -69,7 +69,12 @@ EXAMPLES = {
     "paper": ("python -m evolution.paper --out paper-report", "a-reproduction"),
     "study": ("python -m evolution.study future --check", None),
     "study baselines": ("python -m evolution.study baselines --check", None),
+    "study divergence": (
+        "python -m evolution.study divergence scenarios/paper/three_dogs.yaml --controller strombom --episodes 40",
+        None,
+    ),
     "study future": ("python -m evolution.study future --check", None),
+    "study parity": ("python -m evolution.study parity --check", None),
     "study learning": ("python -m evolution.study learning measure one_dog --out learning-study", None),
     "study sheep-caps": ("python -m evolution.study sheep-caps --caps 0.005,0.01 --seeds 0 --out caps", None),
     "study stop-rule": (

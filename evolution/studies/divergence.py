@@ -1,7 +1,7 @@
-"""Where the two engines' episodes part (`python -m evolution.studies.divergence`): each
+"""Where the two engines' episodes part (`python -m evolution.study divergence`): each
 episode run from the same seed in the kernel and in pymunk, compared frame by frame.
 
-    python -m evolution.studies.divergence scenarios/paper/three_dogs.yaml --controller strombom
+    python -m evolution.study divergence scenarios/paper/three_dogs.yaml --controller strombom
 
 For each episode it prints the first frame at which an agent's position differs between the
 engines by more than `NOISE` (the engines share every rule but fence contact, so until then
@@ -29,6 +29,7 @@ from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
 from shepherd_pymunk.world.geometry import FENCE_AT, FENCE_AXIS, FENCE_HIGH, FENCE_LOW, VERTICAL, pen_fences
 
 from ..runs.errors import RunError
+from .command import study_parser
 
 NOISE = 1e-9  # far above float noise, far below any move: positions agree bit for bit until contact
 
@@ -122,10 +123,7 @@ def _point(p: np.ndarray) -> str:
 
 def build_parser() -> argparse.ArgumentParser:
     """The tool's arguments."""
-    parser = argparse.ArgumentParser(
-        prog="python -m evolution.studies.divergence",
-        description="Find the first frame at which the kernel's and pymunk's episodes part, and why.",
-    )
+    parser = study_parser("divergence", __doc__)
     parser.add_argument("scenario", type=Path, metavar="SCENARIO", help="scenario YAML file")
     parser.add_argument(
         "--controller", default="strombom", help="a baseline's name or a program file (default strombom)"

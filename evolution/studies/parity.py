@@ -1,4 +1,4 @@
-"""The engines measured against each other (`python -m evolution.studies.parity`): for every
+"""The engines measured against each other (`python -m evolution.study parity`): for every
 shipped scenario, the batch kernel's captured fraction against the pymunk engine's, on the
 same seeds, for Strömbom, simple-dog and the scenario's committed best program.
 
@@ -9,8 +9,8 @@ fences (`THIN_FENCES`): if that closes the gap, the cell's cause is the thicknes
 pymunk's fences (docs/world.md#the-pymunk-engine), shown on its own episodes. Cells run in
 worker processes, each from its own seeds, so the results do not depend on how many.
 
-    python -m evolution.studies.parity                  # measure, write docs/results/data/parity.json
-    python -m evolution.studies.parity --check          # does the committed json cover every scenario?
+    python -m evolution.study parity                  # measure, write docs/results/data/parity.json
+    python -m evolution.study parity --check          # does the committed json cover every scenario?
 """
 
 from __future__ import annotations
@@ -34,6 +34,7 @@ from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
 
 from ..runs.errors import RunError
 from ..runs.versions import versions
+from .command import study_parser
 from .experiments import BY_NAME, REPOSITORY, SCENARIOS, VIEW_KEYS
 
 DATA = REPOSITORY / "docs" / "results" / "data" / "parity.json"
@@ -298,10 +299,7 @@ def check(path: Path) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     """The study's arguments."""
-    parser = argparse.ArgumentParser(
-        prog="python -m evolution.study parity",
-        description="Measure the batch kernel against the pymunk engine on every shipped scenario.",
-    )
+    parser = study_parser("parity", __doc__)
     parser.add_argument(
         "--episodes",
         type=int,

@@ -19,7 +19,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from . import baselines, bench_engines, bench_tables, future, learning
+from . import baselines, bench_engines, bench_tables, future, learning, parity
 from .experiments import BY_NAME, PAPER_ONE_DOG, PAPER_THREE_DOGS
 from .future_targets import targets_table
 from .search_tables import SEARCH_TABLES
@@ -357,6 +357,8 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
     "learning-one-dog-ends": ("docs/results/learning.md", lambda: learning_ends("one_dog")),
     "learning-three-dogs-ends": ("docs/results/learning.md", lambda: learning_ends("three_dogs")),
     "coevolution-caps": ("docs/results/coevolution.md", coevolution_caps),
+    "parity": ("docs/results/parity.md", lambda: parity.parity_table(read_json(parity.DATA))),
+    "parity-departure": ("docs/world.md", lambda: parity.departure_table(read_json(parity.DATA))),
     "future-pens": ("docs/results/future.md", lambda: future.pens_table(read_json(FUTURE))),
     "future-generalist": ("docs/results/future.md", lambda: future.generalist_table(read_json(FUTURE))),
     "future-vision": ("docs/results/future.md", lambda: future.vision_table(read_json(FUTURE))),
