@@ -9,14 +9,22 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, NoReturn
 
-from shepherd_pymunk.controllers.kinds import Controller
+from shepherd_pymunk.controllers.kinds import Controller, ControllerError
 from shepherd_pymunk.controllers.loading import BASELINES, PAPER_SHEEP_NAME, load_controller, load_sheep
-from shepherd_pymunk.controllers.program import ProgramError
 from shepherd_pymunk.engines.episodes import EpisodeResults, Trajectories
 from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.learning.registration import POLICY_SUFFIX
 from shepherd_pymunk.outputs.atomic import OutputError
 from shepherd_pymunk.scenario.loading import load_scenario
-from shepherd_pymunk.scenario.schema import ENGINES, Scenario, ScenarioError
+from shepherd_pymunk.scenario.schema import (
+    ENGINES,
+    GP,
+    MAX_EPISODES,
+    SEED_LIMIT,
+    Scenario,
+    ScenarioError,
+    int_bounds,
+)
 
 from .runs.errors import RunError
 
@@ -29,7 +37,7 @@ class UserError(Exception):
 
 
 # Everything a user can get wrong: a command prints these as one line and exits 2.
-USER_ERRORS = (ScenarioError, ProgramError, UserError, RunError, OutputError)
+USER_ERRORS = (ScenarioError, ControllerError, UserError, RunError, OutputError)
 
 
 def add_scenario_argument(parser: argparse.ArgumentParser, *, optional: bool = False, extra: str = "") -> None:
@@ -46,33 +54,47 @@ def add_engine_argument(parser: argparse.ArgumentParser, purpose: str = "engine"
 
 def add_seed_argument(parser: argparse.ArgumentParser, help_text: str) -> None:
     """--seed S, checked by `checked_seed`."""
-    parser.add_argument("--seed", type=int, metavar="S", help=help_text)
+    parser.add_argument("--seed", type=int, metavar="S", help=f"{help_text}; 0 to 2^63 - 1")
 
 
-def checked_seed(seed: int | None) -> int | None:
-    """`seed` if absent or >= 0; UserError otherwise."""
-    if seed is not None and seed < 0:
-        raise UserError(f"--seed: must be >= 0 (got {seed})")
-    return seed
+def checked_count(option: str, value: int, least: int, most: int) -> int:
+    """`value` if `least` <= value <= `most`; UserError naming `option` and the bounds
+    otherwise. Every count a command takes is checked so, before anything is allocated."""
+    if not least <= value <= most:
+        raise UserError(f"{option}: must be {least:,} to {most:,} (got {value})")
+    return value
+
+
+def checked_seed(seed: int | None, option: str = "--seed") -> int | None:
+    """`seed` if absent or a seed the scenario's `seed` takes (0 to SEED_LIMIT - 1); UserError otherwise."""
+    return None if seed is None else checked_count(option, seed, 0, SEED_LIMIT - 1)
 
 
 def add_episodes_argument(parser: argparse.ArgumentParser, default: int | None, help_text: str) -> None:
     """--episodes N, checked by `checked_episodes`."""
-    parser.add_argument("--episodes", type=int, default=default, metavar="N", help=help_text)
+    parser.add_argument(
+        "--episodes", type=int, default=default, metavar="N", help=f"{help_text}; at most {MAX_EPISODES:,}"
+    )
 
 
-def checked_episodes(episodes: int) -> int:
-    """`episodes` if >= 1; UserError otherwise."""
-    if episodes < 1:
-        raise UserError(f"--episodes: must be >= 1 (got {episodes})")
-    return episodes
+def checked_episodes(episodes: int, most: int = MAX_EPISODES) -> int:
+    """`episodes` if 1 to `most` (a measurement's MAX_EPISODES); UserError otherwise."""
+    return checked_count("--episodes", episodes, 1, most)
 
 
 def add_search_arguments(parser: argparse.ArgumentParser, *, dask: str) -> None:
     """--generations G, --population P, --workers N and --dask ADDRESS (what `dask` says it
     does there): how big a search is and where it runs. `search_overrides` reads the first two."""
-    parser.add_argument("--generations", type=int, metavar="G", help="generations of a run, the initial one included")
-    parser.add_argument("--population", type=int, metavar="P", help="population of a run")
+    generations, population = (int_bounds(GP, key) for key in ("generations", "population"))
+    parser.add_argument(
+        "--generations",
+        type=int,
+        metavar="G",
+        help=f"generations of a run, the initial one included ({generations[0]:,} to {generations[1]:,})",
+    )
+    parser.add_argument(
+        "--population", type=int, metavar="P", help=f"population of a run ({population[0]:,} to {population[1]:,})"
+    )
     parser.add_argument(
         "--workers",
         type=int,
@@ -84,9 +106,14 @@ def add_search_arguments(parser: argparse.ArgumentParser, *, dask: str) -> None:
 
 
 def search_overrides(args: argparse.Namespace) -> dict[str, Any]:
-    """The scenario overrides of --generations and --population, those given."""
-    named = {"gp.generations": args.generations, "gp.population": args.population}
-    return {key: value for key, value in named.items() if value is not None}
+    """The scenario overrides of --generations and --population, those given, each within
+    the bounds of its scenario key."""
+    overrides = {}
+    for key in ("generations", "population"):
+        value = getattr(args, key)
+        if value is not None:
+            overrides[f"gp.{key}"] = checked_count(f"--{key} (gp.{key})", value, *int_bounds(GP, key))
+    return overrides
 
 
 def add_controller_arguments(parser: argparse.ArgumentParser) -> None:
@@ -97,7 +124,7 @@ def add_controller_arguments(parser: argparse.ArgumentParser) -> None:
         required=True,
         metavar="PROGRAM_OR_BASELINE",
         help=f"a program file (e.g. runs/.../best.txt), a learned policy ({POLICY_SUFFIX}, saved by "
-        f"tools/train_ppo.py; needs the rl-train extra), or one of {', '.join(BASELINES)}",
+        f"python -m evolution.train_ppo; needs the rl-train extra), or one of {', '.join(BASELINES)}",
     )
     parser.add_argument(
         "--sheep",
@@ -111,38 +138,17 @@ def add_controller_arguments(parser: argparse.ArgumentParser) -> None:
     add_engine_argument(parser)
 
 
-POLICY_SUFFIX = ".zip"
-
-
-def load_learned_policy(path: str, scenario: Scenario) -> Any:
-    """The learned policy at `path` for `scenario` (`shepherd_pymunk.learning.policy`, imported
-    only now: it needs the rl extras); UserError in one line if it cannot be used."""
-    try:
-        from shepherd_pymunk.learning.policy import PolicyError, load_policy
-    except ImportError as error:
-        raise UserError(
-            f"{path}: a learned policy needs the rl-train extra (pip install 'shepherd-gp[rl-train]'); "
-            f"{error.name or 'it'} cannot be imported"
-        ) from None
-    try:
-        return load_policy(path, scenario)
-    except PolicyError as error:
-        raise UserError(str(error)) from None
-
-
 @dataclass(frozen=True)
 class ControllerRequest:
     """A controller to run on a scenario, from a seed, with an engine: what the arguments
-    of `add_controller_arguments` ask for. The controller is a compiled kind (`program`)
-    or a learned policy (`policy`, a `.zip` file), which runs through the stepped batch
-    engine (`shepherd_pymunk.learning.policy.run_policy`) on the same episodes."""
+    of `add_controller_arguments` ask for. The controller (`program`) is of any kind, a
+    learned policy's `.zip` included (`load_controller`); the engines dispatch on it."""
 
     name: str
     scenario: Scenario
-    program: Controller | None
+    program: Controller
     seed: int
     engine: str
-    policy: Any = None  # shepherd_pymunk.learning.policy.Policy, when the controller is one
     sheep: Controller | None = None  # the sheep's controller (None: the paper's sheep)
     sheep_name: str = PAPER_SHEEP_NAME
 
@@ -154,28 +160,20 @@ class ControllerRequest:
         engine = args.engine or scenario.engine
         seed = scenario.seed if seed is None else seed
         sheep = load_sheep(args.sheep)
-        if args.controller.endswith(POLICY_SUFFIX):
-            if engine != "kernel":
-                raise UserError(f"--engine {engine}: a learned policy runs on the kernel engine's rules only")
-            if args.sheep != PAPER_SHEEP_NAME:
-                raise UserError(f"--sheep {args.sheep}: a learned policy runs against the paper's sheep only")
-            return cls(args.controller, scenario, None, seed, engine, load_learned_policy(args.controller, scenario))
         program = load_controller(args.controller, scenario)
         return cls(args.controller, scenario, program, seed, engine, sheep=sheep, sheep_name=args.sheep)
 
     @property
     def text(self) -> str | None:
         """The controller's text: a program's, or a line describing a policy."""
-        controller = self.policy if self.policy is not None else self.program
-        return getattr(controller, "text", None)
+        return getattr(self.program, "text", None)
 
     def run(self, episodes: int, trajectories: bool = False) -> EpisodeResults:
-        """Run `episodes` fresh episodes (keeping their trajectories if asked)."""
-        if self.policy is not None:
-            from shepherd_pymunk.learning.policy import run_policy
-
-            return run_policy(self.scenario, self.policy, episodes, self.seed, trajectories)
-        assert self.program is not None
+        """Run `episodes` fresh episodes (keeping their trajectories if asked); UserError,
+        before anything is allocated, if they would keep too much (Scenario.too_many_values)."""
+        too_many = self.scenario.too_many_values(episodes, trajectories)
+        if too_many:
+            raise UserError(f"--episodes: {too_many}")
         return run_episodes(
             self.scenario,
             self.program,

@@ -17,16 +17,15 @@ from test_strombom import R_A, target_of
 
 from evolution.cli import EXIT_USAGE, run_command
 from evolution.evaluate import main as evaluate_main
-from shepherd_pymunk.controllers.loading import feature_index, load_controller, program_from_text, simple_dog_text
+from shepherd_pymunk.controllers.loading import load_controller, program_from_text, simple_dog_text
 from shepherd_pymunk.controllers.strombom import DRIVE
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.scenario import load_scenario
+from shepherd_pymunk.scenario.features import feature_index
 from shepherd_pymunk.world.geometry import (
-    ENTRANCE_X,
     HORIZONTAL,
-    OUT_X,
-    STEER_ANCHOR_X,
     VERTICAL,
+    Constant,
     build_world,
     fence_segments,
     inner_fences,
@@ -103,9 +102,9 @@ def test_inner_fences_entrance_and_default_sheep_region(name: str) -> None:
     assert inner_fences(scenario).tolist() == [list(fence) for fence in case["fences"]]
     assert scenario.pen.entrance_midpoint == case["entrance"]
     c = world_constants(scenario)
-    assert tuple(c[ENTRANCE_X : ENTRANCE_X + 2]) == case["entrance"]
-    assert tuple(c[OUT_X : OUT_X + 2]) == case["out"]
-    assert tuple(c[STEER_ANCHOR_X : STEER_ANCHOR_X + 2]) == case["entrance"]
+    assert tuple(c[Constant.ENTRANCE_X : Constant.ENTRANCE_X + 2]) == case["entrance"]
+    assert tuple(c[Constant.OUT_X : Constant.OUT_X + 2]) == case["out"]
+    assert tuple(c[Constant.STEER_ANCHOR_X : Constant.STEER_ANCHOR_X + 2]) == case["entrance"]
     if case["sheep"] is not None:
         region = scenario.sheep_spawn
         assert (region.x.low, region.x.high, region.y.low, region.y.high) == case["sheep"]
@@ -170,6 +169,19 @@ def test_a_free_standing_pen_s_fences_end_at_its_corners_and_close_them() -> Non
     assert x == 50.0 and 62.5 < y <= 62.7
     (x, y), _ = moved(scenario, (37.0, 50.0), (1.0, 0.0))
     assert 37.3 <= x < 37.5 and y == 50.0
+
+
+def test_a_move_out_through_a_shared_corner_is_stopped_by_both_sides() -> None:
+    # From (62.3, 62.3) inside the free-standing pen by (1.5, 1.6) to (63.8, 63.9): the move
+    # meets x = 62.5 at y = 62.3 + 0.2 / 1.5 * 1.6 = 62.513, past the right side's end, and
+    # y = 62.5 at x = 62.3 + 0.2 / 1.6 * 1.5 = 62.4875, on the bottom side, which resets y to
+    # 62.5 - U(0, 0.2). That leaves (63.8, 62.5 - u), beyond the right side's line: checked again,
+    # the move from (62.3, 62.3) meets x = 62.5 at y <= 62.327, on the right side, and x is
+    # reset too. The agent stays in the pen, at rest.
+    scenario = pen_scenario("free-standing, open up")
+    for seed in range(50):
+        (x, y), (vx, vy) = moved(scenario, (62.3, 62.3), (1.5, 1.6), seed)
+        assert 62.3 <= x < 62.5 and 62.3 <= y < 62.5 and vx == vy == 0.0
 
 
 @pytest.mark.parametrize("name", PENS)

@@ -37,7 +37,7 @@ from ..gp.fitness import Backend, LocalBackend, validation_fitness
 from ..runs.cluster import connect
 from ..runs.errors import RunError
 from ..runs.figures import save_figure
-from ..runs.rundir import SUMMARY, holds_run
+from ..runs.rundir import SUMMARY, differing_settings, holds_run, read_scenario
 from ..runs.runner import evolve
 from ..runs.versions import versions
 from .attempts import Failure, attempt
@@ -65,6 +65,10 @@ COLUMNS = (
     "cpu_seconds",
     "best_size",
     "best_program",
+    "readable_mean",
+    "readable_sem",
+    "readable_size",
+    "readable_lines",
 )
 
 
@@ -92,6 +96,11 @@ class SeedResult:
     cpu_seconds: float | None = None
     best_size: int | None = None
     best_program: str | None = None
+    # With gp.readable: the run's readable dog (readable.txt), measured on the best's final episodes.
+    readable_mean: float | None = None
+    readable_sem: float | None = None
+    readable_size: int | None = None
+    readable_lines: int | None = None
     curve: list[float] | None = None  # each generation's best on CURVE_EPISODES episodes
     curve_cpu: list[float] | None = None  # the run's CPU seconds when each generation ended
 
@@ -166,6 +175,7 @@ def run_seed(scenario: Scenario, seed: int, out: Path, workers: int | None) -> S
     for target, generation in firsts.items():
         times[f"wall_to_{target}"], times[f"cpu_to_{target}"] = notes.time_at(generation)
     fitness = result.fitness
+    readable = result.summary.readable
     return SeedResult(
         seed,
         "ok",
@@ -179,6 +189,10 @@ def run_seed(scenario: Scenario, seed: int, out: Path, workers: int | None) -> S
         cpu_seconds=notes.cpu,
         best_size=result.summary.best_size,
         best_program=result.best_text,
+        readable_mean=None if readable is None else readable.fitness.mean,
+        readable_sem=None if readable is None else readable.fitness.sem,
+        readable_size=None if readable is None else readable.size,
+        readable_lines=None if readable is None else readable.lines,
         curve=curve,
         curve_cpu=[cpu for _, cpu in notes.generations] if len(notes.generations) == len(curve) else None,
     )
@@ -340,6 +354,8 @@ def run_sweep(
     started = (out / "sweep.json").exists() or any(holds_run(out / f"seed-{seed}") for seed in seeds)
     if started and not resume:
         raise RunError(f"--out: {out} already holds a sweep; continue it with --resume or choose another folder")
+    if resume:
+        _check_same_scenario(out, scenario)
     with ExitStack() as cleanup:
         client = cleanup.enter_context(connect(dask, workers)) if dask is not None else None
         prepare_folder(out)
@@ -348,6 +364,20 @@ def run_sweep(
     backend = LocalBackend(scenario, workers)
     simple_dog, strombom = baseline_fitness(backend, scenario, scenario.gp.final_episodes, scenario.seed)
     return SweepOutcome(results, simple_dog, write_outputs(out, scenario, results, simple_dog, strombom))
+
+
+def _check_same_scenario(out: Path, scenario: Scenario) -> None:
+    """Refuse, before anything is written, to resume the sweep in `out` with another scenario
+    than the one its runs recorded (but for their seeds and RESUMABLE_CHANGES)."""
+    for run in sorted(out.glob("seed-*")):
+        if holds_run(run):
+            recorded = read_scenario(run)
+            differing = differing_settings(scenario.with_overrides(seed=recorded.seed), recorded)
+            if differing:
+                raise RunError(
+                    f"--resume: {run} runs another scenario (it differs in {', '.join(differing)}); "
+                    "resume the sweep with its own scenario, or choose another folder"
+                )
 
 
 def _seeds_text(seeds: list[int]) -> str:

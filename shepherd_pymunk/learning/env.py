@@ -48,7 +48,7 @@ from ..engines.batch import (
     step,
 )
 from ..engines.episodes import Trajectories
-from ..scenario.features import enabled_features, feature_bounds
+from ..scenario.features import enabled_features, feature_bounds, feature_index
 from ..scenario.loading import load_scenario
 from ..scenario.schema import ENGINES, Scenario, ScenarioError, parse_scenario
 from ..world.geometry import build_world
@@ -60,7 +60,7 @@ REWARDS = ("captured", "shaped")
 #: entrance's midpoint and to their centre of mass (docs/environments.md#rewards).
 GOAL_WEIGHT, SPREAD_WEIGHT = 1.0, 1.0
 #: The default weight of its dog term, each dog's distance to its steering point (`dog_weight`):
-#: 0, the potential without it; tools/train_ppo.py's recipe uses 1.
+#: 0, the potential without it; the PPO recipe (learning/recipe.py) uses 1.
 DOG_WEIGHT = 0.0
 DEFAULT_GAMMA = 0.99  # stable-baselines3 PPO's default discount
 RENDER_FPS = 25
@@ -146,8 +146,6 @@ class Layout:
         are captured)."""
         self.mode = _choice("observation", observation, OBSERVATIONS)
         self.scenario = scenario
-        from ..controllers.loading import feature_index
-
         self.feature_names = scenario.feature_names()
         self.selected = np.array(list(feature_index(scenario).values()), dtype=np.intp)
         first = int(self.selected[0]) if len(self.selected) else 0

@@ -1,14 +1,14 @@
-"""A learned policy as a controller: saved with what it observes, loaded for a scenario, and
-run on the same episodes as the kernel runs a program (the `rl-train` extra for loading).
+"""A learned policy as a controller kind (`controllers.kinds.LEARNED_POLICY`): saved with what
+it observes, loaded for a scenario (`load_controller` loads a `.zip` through
+`learning.registration`), and run by `run_episodes` as every kind is (the `rl-train` extra
+for loading).
 
-A policy is not a compiled controller kind: its network runs in torch, not in the kernel's
-compiled loop, and evaluating it there one episode at a time would put the hot loop in
-Python. So `run_policy` runs every episode through the stepped batch engine
-(`engines/batch.py`, the world's compiled rules), and at each step evaluates the network
-once on all the episodes' observations together (one batched forward pass, deterministic
-actions). Episode e starts from the seed the kernel gives episode e of
-`run_episodes(scenario, controller, n, seed)`, as the environments' `reset(seed)` does, and
-the results are `run_episodes`'s: an `EpisodeResults`, with `Trajectories` if asked.
+Its network runs in torch, not in the kernel's compiled loop, and evaluating it there one
+episode at a time would put the hot loop in Python. So the engines run it on the stepped
+batch engine (`engines.stepped`, the world's compiled rules), and at each step it evaluates
+the network once on all the episodes' observations together (`Policy.step_forces`: one
+batched forward pass, deterministic actions). Episode e starts from the seed the kernel
+gives episode e, as the environments' `reset(seed)` does.
 
 A policy file is stable-baselines3's zip with one more member, `shepherd.json`: the
 observation mode, the dogs and the feature names it was trained on, so that a policy is
@@ -20,33 +20,30 @@ from __future__ import annotations
 
 import io
 import json
-import time
+import reprlib
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
-from ..engines.batch import EpisodeBatch, reset, step
-from ..engines.episodes import EpisodeResults, Trajectories
+from ..controllers.kinds import LEARNED_POLICY, ControllerError
+from ..engines.batch import EpisodeBatch
+from ..inputs.reading import POLICY_METADATA, InputError, open_regular, read_member
 from ..outputs.atomic import atomic_output
 from ..scenario.schema import Scenario
-from ..world.geometry import build_world
-from ..world.rng import episode_seeds
-from .env import Layout
+from .env import OBSERVATIONS, Layout
+from .extras import missing_extra
 
 METADATA = "shepherd.json"
-EXTRA = "the rl-train extra (pip install 'shepherd-gp[rl-train]': stable-baselines3 and torch)"
+# A wrong value in a message, cut short.
+_SHOWN = reprlib.Repr()
+_SHOWN.maxstring = _SHOWN.maxother = 60
 
 
-class PolicyError(ValueError):
-    """A policy file that cannot be used on a scenario, or a missing extra; one line."""
-
-
-def missing_extra(what: str, error: ImportError) -> PolicyError:
-    """The one-line error for `what` needing the rl-train extra that is not installed."""
-    return PolicyError(f"{what} needs {EXTRA}; {error.name or 'it'} cannot be imported")
+class PolicyError(ControllerError):
+    """A policy file that cannot be used on a scenario; one line."""
 
 
 def policy_input(observation: np.ndarray) -> np.ndarray:
@@ -78,6 +75,9 @@ def save_policy(model: Any, path: str | Path, scenario: Scenario, observation: s
 class Policy:
     """A loaded policy: its network and what it observes, checked against a scenario."""
 
+    kind: ClassVar[int] = LEARNED_POLICY
+    stack_size: ClassVar[int] = 0
+
     path: Path
     model: Any  # a stable-baselines3 algorithm
     observation: str
@@ -89,6 +89,18 @@ class Policy:
         actions, _ = self.model.predict(policy_input(observation), deterministic=True)
         return np.ascontiguousarray(actions, dtype=np.float64).reshape(observation.shape[0], -1, 2)
 
+    def step_forces(self, batch: EpisodeBatch) -> np.ndarray:
+        """The forces (episodes, dogs, 2) of the policy's actions in `batch`'s current state,
+        as the environments apply them: what the stepped batch engine asks each step."""
+        observation = self.layout.observe(
+            batch.features, batch.dogs, batch.dog_velocity, batch.sheep, batch.sheep_velocity, batch.free
+        )
+        return self.layout.forces(self.forces(observation), (observation.shape[0],))
+
+    def engine_arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """None: a policy is not compiled, the stepped batch engine runs it (`engines.stepped`)."""
+        raise ControllerError(f"{self.path}: a learned policy has no compiled code; run it with run_episodes")
+
     @property
     def text(self) -> str:
         """A line describing the policy (where a program would show its text)."""
@@ -99,13 +111,7 @@ def load_policy(path: str | Path, scenario: Scenario) -> Policy:
     """The policy saved at `path` by `save_policy`, for `scenario`; PolicyError naming the
     file if it cannot be read, was trained on other features, or the extra is missing."""
     path = Path(path)
-    try:
-        with zipfile.ZipFile(path) as archive:
-            metadata = json.loads(archive.read(METADATA))
-    except (OSError, zipfile.BadZipFile, KeyError, ValueError) as error:
-        unreadable = isinstance(error, OSError) and error.strerror
-        reason = error.strerror if unreadable else "not a policy saved by save_policy"
-        raise PolicyError(f"{path}: cannot read the policy ({reason})") from None
+    metadata = read_metadata(path)
     trained = (metadata.get("dogs"), metadata.get("features"), metadata.get("feature_frame"))
     wanted = (scenario.dogs.count, scenario.feature_names(), scenario.feature_frame)
     if trained != wanted:
@@ -124,36 +130,52 @@ def load_policy(path: str | Path, scenario: Scenario) -> Policy:
     return Policy(path, model, metadata["observation"], Layout(scenario, metadata["observation"]))
 
 
-def run_policy(
-    scenario: Scenario, policy: Policy, episodes: int, seed: int | None = None, trajectories: bool = False
-) -> EpisodeResults:
-    """`episodes` fresh episodes driven by `policy`, from the starts of `run_episodes(scenario,
-    ..., episodes, seed)` (default seed: the scenario's), stepped together on the batch
-    engine; as the kernel, an episode whose sheep are all penned stops counting, and with
-    `trajectories` every frame of every episode is kept."""
-    started = time.perf_counter()
-    seed = scenario.seed if seed is None else seed
-    world = build_world(scenario)
-    batch = EpisodeBatch.allocate(world, episodes)
-    reset(world, batch, np.arange(episodes), episode_seeds(seed, episodes, 0))
-    steps, sheep = scenario.simulation.steps, scenario.sheep.count
-    track = Trajectories.allocate(episodes, episodes, steps + 1, sheep, world.dogs) if trajectories else None
-    layout = policy.layout
-    for frame in range(steps + 1):
-        if track is not None:
-            track.sheep[:, frame], track.dogs[:, frame], track.dog_velocity[:, frame] = (
-                batch.sheep,
-                batch.dogs,
-                batch.dog_velocity,
-            )
-        if frame == steps or (track is None and (batch.captured == sheep).all()):
-            break
-        observation = layout.observe(
-            batch.features, batch.dogs, batch.dog_velocity, batch.sheep, batch.sheep_velocity, batch.free
+#: Each field of a policy's metadata, and the type its value must be.
+_FIELDS: dict[str, type] = {
+    "algorithm": str,
+    "observation": str,
+    "scenario": str,
+    "dogs": int,
+    "features": list,
+    "feature_frame": str,
+}
+_TYPE_NAMES = {str: "a string", int: "an integer", list: "a list"}
+_JSON_NAMES = {
+    list: "an array",
+    str: "a string",
+    int: "a number",
+    float: "a number",
+    bool: "a boolean",
+    type(None): "null",
+}
+
+
+def read_metadata(path: Path) -> dict[str, Any]:
+    """The metadata that `save_policy` wrote into the archive at `path`, every field of the
+    right type (`observation` one of the environments' modes); PolicyError naming the file
+    and what is wrong otherwise."""
+    try:
+        with open_regular(path, "the policy") as handle, zipfile.ZipFile(handle) as archive:
+            metadata = json.loads(read_member(archive, METADATA, POLICY_METADATA, str(path)))
+    except InputError as error:
+        raise PolicyError(str(error)) from None
+    except (OSError, zipfile.BadZipFile, ValueError, RecursionError) as error:  # json: not JSON, or nested too deep
+        reason = (
+            error.strerror if isinstance(error, OSError) and error.strerror else "not a policy saved by save_policy"
         )
-        forces = layout.forces(policy.forces(observation), (episodes,))
-        step(world, batch, forces, parallel=True)
-    if track is not None:
-        track.captured_at[:] = batch.captured_at
-    seconds = time.perf_counter() - started
-    return EpisodeResults(batch.captured.copy(), sheep, "kernel", seconds, track, captured_at=batch.captured_at.copy())
+        raise PolicyError(f"{path}: cannot read the policy ({reason})") from None
+    where = f"{path}: {METADATA}"
+    if not isinstance(metadata, dict):
+        got = _JSON_NAMES.get(type(metadata), "a value")
+        raise PolicyError(f"{where}: must be a JSON object of the policy's fields (got {got})")
+    for field, kind in _FIELDS.items():
+        if field not in metadata:
+            raise PolicyError(f"{where}: has no {field!r}")
+        value = metadata[field]
+        if not isinstance(value, kind) or isinstance(value, bool):
+            raise PolicyError(f"{where}: {field!r} must be {_TYPE_NAMES[kind]} (got {_SHOWN.repr(value)})")
+    if not all(isinstance(name, str) for name in metadata["features"]):
+        raise PolicyError(f"{where}: 'features' must be a list of feature names")
+    if metadata["observation"] not in OBSERVATIONS:
+        raise PolicyError(f"{where}: 'observation' must be one of {', '.join(OBSERVATIONS)}")
+    return metadata
