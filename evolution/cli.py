@@ -132,7 +132,7 @@ class ControllerRequest:
         scenario = load_scenario(args.scenario)
         engine = args.engine or scenario.engine
         seed = scenario.seed if seed is None else seed
-        sheep = load_sheep(args.sheep)
+        sheep = load_sheep(args.sheep, scenario)
         program = load_controller(args.controller, scenario)
         return cls(args.controller, scenario, program, seed, engine, sheep=sheep, sheep_name=args.sheep)
 

@@ -55,7 +55,7 @@ def all_threads() -> Iterator[None]:
 def test_pairing_fractions_are_the_engines_episodes() -> None:
     scenario = scenario_of({**TINY, "simulation": {"steps": 300}})
     dog = load_controller("simple-dog", scenario)
-    flee = sheep_program_from_text("pair(neg(ndog_x), neg(ndog_y))")
+    flee = sheep_program_from_text("pair(neg(ndog_x), neg(ndog_y))", scenario)
     seeds = episode_seeds(3, 6)
     fractions = pairing_fractions(
         LocalBackend(scenario), scenario, [dog], [PaperSheep(), flee], [(0, 1), (0, 0)], seeds

@@ -126,7 +126,7 @@ def test_the_engines_refuse_a_policy_where_it_cannot_run(policy_file) -> None:
     with pytest.raises(ControllerError, match="runs alone"):
         simulate(scenario, [policy, load_controller("strombom", scenario)], np.array([0, 1]), seeds)
     with pytest.raises(ControllerError, match="against the paper's sheep only"):
-        run_episodes(scenario, policy, 2, sheep=sheep_program_from_text("pair(0.0, 0.0)"))
+        run_episodes(scenario, policy, 2, sheep=sheep_program_from_text("pair(0.0, 0.0)", scenario))
     with pytest.raises(ControllerError, match="no compiled code"):
         ControllerBatch.of([policy])
 

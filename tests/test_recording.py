@@ -285,7 +285,7 @@ def test_a_sheep_programs_force_is_drawn_as_the_rule_computes_it(tmp_path: Path)
     from shepherd_pymunk.pictures.recording import SHEEP_FORCE_ARROW
 
     scenario = parse_scenario(NEAR_PEN)
-    flee = sheep_program_from_text("pair(neg(ndog_x), neg(ndog_y))")  # away from the dog, capped at 0.5
+    flee = sheep_program_from_text("pair(neg(ndog_x), neg(ndog_y))", scenario)  # away from the dog, capped at 0.5
     trajectories = run_episodes(
         scenario, load_controller("simple-dog", scenario), 1, seed=1, trajectories=True, sheep=flee
     ).trajectories

@@ -49,7 +49,9 @@ def test_evaluate_runs_the_dog_against_the_sheep(files: tuple[Path, Path], capsy
     assert run(evaluate.main, argv) == 0
     report = json.loads(capsys.readouterr().out)
     scenario = load_scenario(scenario_path)
-    expected = run_episodes(scenario, load_controller("simple-dog", scenario), 40, sheep=sheep_program_from_text(SHEEP))
+    expected = run_episodes(
+        scenario, load_controller("simple-dog", scenario), 40, sheep=sheep_program_from_text(SHEEP, scenario)
+    )
     assert report["sheep"] == str(sheep)
     assert report["mean"] == expected.mean
     assert expected.mean != run_episodes(scenario, load_controller("simple-dog", scenario), 40).mean

@@ -91,8 +91,9 @@ def test_capped(force: tuple[float, float], cap: float, expected: tuple[float, f
 
 def dispatched(kind: int, text: str, max_force: float = 0.5) -> np.ndarray:
     """What sheep_controller_forces of `kind`, with `text`'s code, adds to forces of 1."""
-    c = world_constants(make_scenario(dogs={"count": 2}, sheep_program={"max_force": max_force}))
-    program = sheep_program_from_text(text)
+    scenario = make_scenario(dogs={"count": 2}, sheep_program={"max_force": max_force})
+    c = world_constants(scenario)
+    program = sheep_program_from_text(text, scenario)
     out = np.ones((3, 2))
     workspace = sheep_workspace(3, 8, program.stack_size, len(program.code))
     sheep_controller_forces(kind, c, program.code, program.code_args, SHEEP, FREE, DOGS, rng(1), out, workspace)
@@ -141,7 +142,7 @@ def test_one_step_moves_each_sheep_by_its_capped_force(engine: str, text: str, l
     dog = program_from_text(STILL_DOG, scenario)
     paper = run_episodes(scenario, dog, 3, seed=5, engine=engine, trajectories=True).trajectories
     evolved = run_episodes(
-        scenario, dog, 3, seed=5, engine=engine, trajectories=True, sheep=sheep_program_from_text(text)
+        scenario, dog, 3, seed=5, engine=engine, trajectories=True, sheep=sheep_program_from_text(text, scenario)
     ).trajectories
     assert paper is not None and evolved is not None
     assert np.array_equal(paper.sheep[:, 0], evolved.sheep[:, 0])  # the same start
@@ -156,7 +157,9 @@ def test_the_stepped_batch_plays_the_kernels_episodes_with_a_sheep_program() -> 
     scenario = make_scenario(simulation={"steps": 120})
     world = build_world(scenario)
     dog = load_controller("simple-dog", scenario)
-    flock = sheep_program_from_text("pair(qif(ndog_x, 0.0, 0.3, uniform_noise), sub(flock_y, mul(0.1, ndog_y)))")
+    flock = sheep_program_from_text(
+        "pair(qif(ndog_x, 0.0, 0.3, uniform_noise), sub(flock_y, mul(0.1, ndog_y)))", scenario
+    )
     n = 3
     seeds = episode_seeds(4, n)
     kernel = simulate(scenario, [dog], np.zeros(n, dtype=np.int64), seeds, "kernel", True, [flock])
@@ -189,7 +192,7 @@ def test_the_paper_sheep_are_the_default_and_the_sheep_matter() -> None:
     dog = load_controller("simple-dog", scenario)
     default = run_episodes(scenario, dog, 100, seed=2)
     paper = run_episodes(scenario, dog, 100, seed=2, sheep=PaperSheep())
-    flee = sheep_program_from_text("pair(neg(ndog_x), neg(ndog_y))")
+    flee = sheep_program_from_text("pair(neg(ndog_x), neg(ndog_y))", scenario)
     fleeing = run_episodes(scenario, dog, 100, seed=2, sheep=flee)
     assert default.captured.tolist() == paper.captured.tolist()
     assert fleeing.mean < default.mean - 5 * math.hypot(fleeing.sem, default.sem)  # about 0.28 against 0.66
@@ -198,7 +201,7 @@ def test_the_paper_sheep_are_the_default_and_the_sheep_matter() -> None:
 def test_several_sheep_programs_in_one_call_are_each_its_own_run() -> None:
     scenario = make_scenario(simulation={"steps": 150})
     dog = load_controller("simple-dog", scenario)
-    flocks = [PaperSheep(), sheep_program_from_text("pair(neg(ndog_x), neg(ndog_y))")]
+    flocks = [PaperSheep(), sheep_program_from_text("pair(neg(ndog_x), neg(ndog_y))", scenario)]
     seeds = episode_seeds(9, 8)
     dogs = np.zeros(8, dtype=np.int64)
     together = simulate(scenario, [dog], dogs, seeds, sheep=flocks, episode_sheep=np.arange(8) % 2)
@@ -221,8 +224,8 @@ def test_sheep_feature_ranges(frame: str, low: float) -> None:
 def test_load_sheep(tmp_path: Path) -> None:
     path = tmp_path / "sheep.txt"
     path.write_text("pair(ndog_x, 1.0)\n", encoding="utf-8")
-    assert isinstance(load_sheep(str(path)), SheepProgram)
-    assert isinstance(load_sheep("paper"), PaperSheep)
+    assert isinstance(load_sheep(str(path), make_scenario()), SheepProgram)
+    assert isinstance(load_sheep("paper", make_scenario()), PaperSheep)
 
 
 @pytest.mark.parametrize(
@@ -236,7 +239,7 @@ def test_a_sheep_program_with_a_dogs_terminal_is_refused(tmp_path: Path, text: s
     path = tmp_path / "sheep.txt"
     path.write_text(text, encoding="utf-8")
     with pytest.raises(ProgramError, match=f"^{path}: {message}"):
-        load_sheep(str(path))
+        load_sheep(str(path), make_scenario())
 
 
 def test_a_dog_program_with_a_sheep_terminal_is_refused() -> None:
@@ -246,15 +249,20 @@ def test_a_dog_program_with_a_sheep_terminal_is_refused() -> None:
 
 def test_a_missing_sheep_file_is_refused(tmp_path: Path) -> None:
     with pytest.raises(ProgramError, match=r"cannot read program .*expected a sheep-program file or 'paper'"):
-        load_sheep(str(tmp_path / "none.txt"))
+        load_sheep(str(tmp_path / "none.txt"), make_scenario())
 
 
 @pytest.mark.parametrize(
     ("data", "message"),
     [
-        ({"sheep_program": {"max_force": -1.0}}, r"sheep_program.max_force: must be >= 0"),
+        ({"sheep_program": {"max_force": -1.0}}, r"sheep_program.max_force: must be > 0"),
         ({"sheep_program": {"frame": "dog"}}, r"sheep_program.frame: must be 'absolute' or 'relative'"),
         ({"sheep_program": {"cap": 1.0}}, r"sheep_program.cap: unknown key"),
+        ({"sheep_program": {"max_force": 0.0}}, r"sheep_program.max_force: must be > 0"),
+        ({"sheep_program": {"max_force": float("inf")}}, r"sheep_program.max_force: .*finite"),
+        ({"sheep_program": {"max_force": float("nan")}}, r"sheep_program.max_force: .*finite"),
+        ({"sheep_program": {"senses": ["smell"]}}, r"sheep_program.senses.0: must be 'sheep_position'"),
+        ({"sheep_program": {"senses": ["flock_centre", "flock_centre"]}}, r"senses: each group at most once"),
     ],
 )
 def test_bad_sheep_program_settings_are_refused(data: dict, message: str) -> None:
@@ -286,3 +294,33 @@ def test_the_lanes_evaluate_each_sheep_as_the_program_does(seed: int) -> None:
         for lane in range(n):
             expected = evaluate(program.code, program.code_args, features[lane], alone, rng(1))
             assert np.array_equal([stack[0, lane], stack[1, lane]], expected, equal_nan=True), program.text
+
+
+def test_sheep_sense_every_group_but_under_coevolution_not_the_pen() -> None:
+    """Issue 18's decision: sheep evolved in a coevolution do not know where the pen is,
+    unless the scenario lists `entrance` (the escape game)."""
+    assert make_scenario().sheep_senses == ["sheep_position", "nearest_dog", "flock_centre", "entrance"]
+    assert make_scenario(coevolution={}).sheep_senses == ["sheep_position", "nearest_dog", "flock_centre"]
+    escape = make_scenario(coevolution={}, sheep_program={"senses": ["nearest_dog", "entrance"]})
+    assert escape.sheep_senses == ["nearest_dog", "entrance"]
+    assert make_scenario(coevolution={}).resolved()["sheep_program"]["senses"] == [
+        "sheep_position",
+        "nearest_dog",
+        "flock_centre",
+    ]
+
+
+def test_a_sheep_program_reads_only_what_its_sheep_sense(tmp_path: Path) -> None:
+    scenario = make_scenario(coevolution={})
+    reads_the_pen = "pair(entrance_x, ndog_y)"
+    with pytest.raises(ProgramError, match=r"reads entrance_x, which sheep_program.senses does not give"):
+        sheep_program_from_text(reads_the_pen, scenario)
+    path = tmp_path / "sheep.txt"
+    path.write_text(reads_the_pen, encoding="utf-8")
+    with pytest.raises(ProgramError, match=rf"{path}: the sheep program reads entrance_x"):
+        load_sheep(str(path), scenario)
+    # The same program where the sheep sense the pen, and its layout is the same: entrance_x
+    # has the same index whether or not it is sensed.
+    assert isinstance(sheep_program_from_text(reads_the_pen, make_scenario()), SheepProgram)
+    sensed = sheep_program_from_text("pair(flock_x, ndog_y)", scenario)
+    assert np.array_equal(sensed.args, sheep_program_from_text("pair(flock_x, ndog_y)", make_scenario()).args)

@@ -121,8 +121,8 @@ def main() -> None:
     args = parser.parse_args()
     for scenario, controller, engine in CONFIGURATIONS:
         print(fingerprint(scenario, controller, engine, args.recorded, args.counted), scenario, controller, engine)
-    sheep = sheep_program_from_text(SHEEP_PROGRAM)
     for scenario, controller, engine in SHEEP_CONFIGURATIONS:
+        sheep = sheep_program_from_text(SHEEP_PROGRAM, load_scenario(REPOSITORY / scenario))
         digest = fingerprint(scenario, controller, engine, args.recorded, args.counted, sheep)
         print(digest, scenario, controller, engine, "against the SHEEP_PROGRAM")
     with tempfile.TemporaryDirectory() as folder:

@@ -4,11 +4,16 @@
 # then the shipped search, whose world this keeps). Only the sheep evolve; each meets that one dog on the generation's
 # shared starts and scores one minus the captured fraction. Run it from the repository's
 # folder: the dog's path is relative to the current folder, as a command's --controller.
+# The fixed dog was evolved for the corner pen and cannot follow a pen drawn per episode, so the
+# pen stays the paper's; as issue 18 decided, the sheep do not sense it (senses left out: their
+# own position, the nearest dog and the flock's centre) and their force is capped at 0.01.
 # The section is new as a whole, so each of its keys counts as changed:
-# changes: coevolution.mode, coevolution.dog, coevolution.sheep_opponents, coevolution.dog_opponents, coevolution.hall_of_fame, coevolution.ciao_every, coevolution.ciao_episodes
+# changes: coevolution.mode, coevolution.dog, coevolution.sheep_opponents, coevolution.dog_opponents, coevolution.hall_of_fame, coevolution.ciao_every, coevolution.ciao_episodes, sheep_program.max_force, sheep_program.senses
 extends: ../search/one_dog_relative_features.yaml
 name: sheep_vs_shipped_dog
 coevolution:
   mode: sheep
   dog: docs/reproduction/one_dog_improved_best.txt
   dog_opponents: 1
+sheep_program:
+  max_force: 0.01

@@ -13,10 +13,11 @@ loader that room registers (`register_file_kind`): a learned policy's `.zip`
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 from pathlib import Path
 
-from ..scenario.features import Agent, feature_index, sheep_terminal_index
+from ..scenario.features import Agent, feature_index, sheep_feature_names, sheep_terminal_index
 from ..scenario.schema import Scenario
 from .kinds import Controller, PaperSheep
 from .program import NOISE, Program, ProgramError, SheepProgram, parse_program
@@ -115,21 +116,34 @@ def _number(value: float) -> str:
     return repr(float(value))
 
 
+#: A name in program text: a function or a terminal.
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+
+
 def program_from_text(text: str, scenario: Scenario) -> Program:
     """Parse program text against the scenario's features; ProgramError if it does not fit."""
     return parse_program(text, feature_index(scenario))
 
 
-def sheep_program_from_text(text: str) -> SheepProgram:
-    """Parse sheep-program text against the sheep's terminals; ProgramError if it does not fit."""
-    program = parse_program(text, sheep_terminal_index(), SheepProgram)
+def sheep_program_from_text(text: str, scenario: Scenario) -> SheepProgram:
+    """Parse sheep-program text against the terminals the scenario's sheep sense
+    (`Scenario.sheep_senses`); ProgramError if it does not fit, naming a terminal that a group
+    left out of `sheep_program.senses` holds."""
+    sensed = sheep_terminal_index(scenario)
+    unsensed = sorted(set(_NAME.findall(text)) & (set(sheep_feature_names()) - set(sensed)))
+    if unsensed:
+        raise ProgramError(
+            f"the sheep program reads {', '.join(unsensed)}, which sheep_program.senses does not give "
+            f"(senses: {', '.join(scenario.sheep_senses) or 'none'})"
+        )
+    program = parse_program(text, sensed, SheepProgram)
     assert isinstance(program, SheepProgram)
     return program
 
 
 def agent_program_from_text(text: str, scenario: Scenario, agent: Agent = "dog") -> Program:
     """Parse a dog's program (`program_from_text`) or, with `agent` "sheep", a sheep program."""
-    return sheep_program_from_text(text) if agent == "sheep" else program_from_text(text, scenario)
+    return sheep_program_from_text(text, scenario) if agent == "sheep" else program_from_text(text, scenario)
 
 
 def _read_program_file(path: Path, expected: str) -> str:
@@ -140,17 +154,18 @@ def _read_program_file(path: Path, expected: str) -> str:
         raise ProgramError(f"{path}: cannot read program ({error.strerror}); expected {expected}") from None
 
 
-def load_sheep(spec: str) -> Controller:
-    """A sheep controller: `paper` (the paper's sheep) or a sheep-program file's path.
+def load_sheep(spec: str, scenario: Scenario) -> Controller:
+    """A sheep controller: `paper` (the paper's sheep) or a sheep-program file's path, whose
+    program may read what the scenario's sheep sense.
 
     Raises ProgramError, naming the file, if the file is missing or its program malformed
-    (a dog's terminal among them)."""
+    (a dog's terminal among them, or a sense the scenario does not give)."""
     if spec == PAPER_SHEEP_NAME:
         return PaperSheep()
     path = Path(spec)
     text = _read_program_file(path, f"a sheep-program file or {PAPER_SHEEP_NAME!r}")
     try:
-        return sheep_program_from_text(text)
+        return sheep_program_from_text(text, scenario)
     except ProgramError as error:
         raise ProgramError(f"{path}: {error}") from None
 

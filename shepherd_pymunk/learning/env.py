@@ -99,13 +99,14 @@ def _widened(low: np.ndarray, high: np.ndarray) -> spaces.Box:
     return spaces.Box(low - slack, high + slack, dtype=np.float64)
 
 
-def as_sheep(sheep: str | Controller | None) -> Controller | None:
+def as_sheep(sheep: str | Controller | None, scenario: Scenario) -> Controller | None:
     """The sheep controller an environment's `sheep` names: None or `paper` (the paper's
-    sheep), a sheep-program file, or a sheep controller; HerdingEnvError if it cannot be read."""
+    sheep), a sheep-program file (reading what the scenario's sheep sense), or a sheep
+    controller; HerdingEnvError if it cannot be read."""
     if sheep is None or not isinstance(sheep, str):
         return sheep
     try:
-        return load_sheep(sheep)
+        return load_sheep(sheep, scenario)
     except ProgramError as error:
         raise HerdingEnvError(f"sheep: {error}") from None
 
@@ -356,7 +357,7 @@ class HerdingEnv(gym.Env):
         `sheep`: the sheep, a sheep-program file or controller (docs/world.md#sheep-program;
         default: the paper's)."""
         self.scenario = as_scenario(scenario)
-        self.sheep = as_sheep(sheep)
+        self.sheep = as_sheep(sheep, self.scenario)
         self.layout = Layout(self.scenario, observation)
         self.reward = Reward(self.scenario, reward, gamma, dog_weight)
         self.engine = _choice("engine", engine or self.scenario.engine, ENGINES)
@@ -497,7 +498,7 @@ class HerdingVectorEnv(VectorEnv):
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)
         self.world = build_world(self.scenario)
-        self.batch = EpisodeBatch.allocate(self.world, num_envs, as_sheep(sheep))
+        self.batch = EpisodeBatch.allocate(self.world, num_envs, as_sheep(sheep, self.scenario))
         self._seeds = EpisodeSeeds(self.scenario.seed)
         self._sheep, self._steps = self.scenario.sheep.count, self.scenario.simulation.steps
 

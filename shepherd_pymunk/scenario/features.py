@@ -69,6 +69,9 @@ class ScenarioSettings(Protocol):
     def features(self) -> list[str]: ...
 
     @property
+    def sheep_senses(self) -> list[str]: ...
+
+    @property
     def feature_frame(self) -> str: ...
 
     @property
@@ -181,6 +184,8 @@ FEATURE_TABLE: tuple[FeatureGroup, ...] = (
 FEATURE_GROUPS = tuple(group.name for group in FEATURE_TABLE if group.agent == "dog")
 #: The sheep program's group names, in its layout order.
 SHEEP_FEATURE_GROUPS = tuple(group.name for group in FEATURE_TABLE if group.agent == "sheep")
+#: What a sheep senses by default under coevolution: not where the pen is (issue 18's decision).
+COEVOLUTION_SENSES = tuple(name for name in SHEEP_FEATURE_GROUPS if name != "entrance")
 _BY_NAME = {group.name: group for group in FEATURE_TABLE}
 
 
@@ -245,7 +250,8 @@ def enabled_features(scenario: ScenarioSettings, agent: Agent = "dog") -> list[F
     """The features the scenario's dogs read (with `agent` "sheep": a sheep program, every
     one of its layout), in layout order (their index is the layout's)."""
     if agent == "sheep":
-        return layout(scenario.dogs.count, "sheep")
+        senses = set(scenario.sheep_senses)
+        return [feature for feature in layout(scenario.dogs.count, "sheep") if feature.group.name in senses]
     enabled = set(scenario.features)
     return [feature for feature in layout(scenario.dogs.count) if feature.group.name in enabled]
 
@@ -258,12 +264,13 @@ def feature_index(scenario: ScenarioSettings) -> dict[str, int]:
 def terminal_index(scenario: ScenarioSettings, agent: Agent = "dog") -> dict[str, int]:
     """The terminals a program of `agent`'s may read in the scenario, mapped to their index in
     the engines' layout: the dogs' enabled features (`feature_index`), or every sheep terminal."""
-    return sheep_terminal_index() if agent == "sheep" else feature_index(scenario)
+    return sheep_terminal_index(scenario) if agent == "sheep" else feature_index(scenario)
 
 
-def sheep_terminal_index() -> dict[str, int]:
-    """Every sheep-program terminal, mapped to its index in the engines' layout."""
-    return {name: i for i, name in enumerate(sheep_feature_names())}
+def sheep_terminal_index(scenario: ScenarioSettings) -> dict[str, int]:
+    """The sheep-program terminals the scenario's sheep sense, mapped to their index in the
+    engines' layout (which holds every sheep terminal, sensed or not)."""
+    return {feature.name: feature.index for feature in enabled_features(scenario, "sheep")}
 
 
 def is_relative(feature: Feature, scenario: ScenarioSettings) -> bool:

@@ -12,7 +12,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from .features import FEATURE_GROUPS, enabled_features
+from .features import COEVOLUTION_SENSES, FEATURE_GROUPS, SHEEP_FEATURE_GROUPS, enabled_features
 from .language import FUNCTIONS, PAPER_FUNCTIONS
 
 PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
@@ -164,8 +164,18 @@ class SheepProgram(_Strict):
     its points (relative: each point minus the sheep's own position). Without a sheep
     program (`--sheep paper`, the default) neither matters."""
 
-    max_force: NonNegativeFloat = 0.5
+    max_force: PositiveFloat = 0.5
     frame: Literal["absolute", "relative"] = "relative"
+    # What a sheep program may read, by terminal group (docs/world.md#sheep-program). Left out:
+    # every group, but without `entrance` under `coevolution:` (real sheep do not know where
+    # the pen is; a scenario that lists `entrance` there plays the escape game).
+    senses: list[Literal[SHEEP_FEATURE_GROUPS]] | None = None  # type: ignore[valid-type]
+
+    @model_validator(mode="after")
+    def _distinct_senses(self) -> SheepProgram:
+        if self.senses is not None and len(set(self.senses)) != len(self.senses):
+            raise ValueError(f"senses: each group at most once (got {', '.join(self.senses)})")
+        return self
 
 
 class Forces(_Strict):
@@ -504,6 +514,14 @@ class Scenario(_Strict):
             return self.dogs.spawn
         return _square(pen)
 
+    @property
+    def sheep_senses(self) -> list[str]:
+        """The terminal groups a sheep program may read: `sheep_program.senses`, or by default
+        every group, less the pen's entrance under `coevolution:` (docs/world.md#sheep-program)."""
+        if self.sheep_program.senses is not None:
+            return list(self.sheep_program.senses)
+        return list(COEVOLUTION_SENSES if self.coevolution is not None else SHEEP_FEATURE_GROUPS)
+
     def feature_names(self) -> list[str]:
         """The terminal names a controller may read, in the order docs/world.md#dog-features lists them."""
         return [feature.name for feature in enabled_features(self)]
@@ -511,6 +529,7 @@ class Scenario(_Strict):
     def resolved(self) -> dict[str, Any]:
         """Every setting, defaults included, as plain data (what `scenario.yaml` in a run holds)."""
         data = self.model_dump(mode="json")
+        data["sheep_program"]["senses"] = self.sheep_senses
         if self.pen.placements is not None:  # the regions follow the pen drawn
             return data
         data["sheep"]["spawn"] = self.sheep_spawn.model_dump(mode="json")
