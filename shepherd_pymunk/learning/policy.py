@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import io
 import json
+import reprlib
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,12 +30,16 @@ import numpy as np
 
 from ..controllers.kinds import LEARNED_POLICY, ControllerError
 from ..engines.batch import EpisodeBatch
+from ..inputs.reading import POLICY_METADATA, InputError, open_regular, read_member
 from ..outputs.atomic import atomic_output
 from ..scenario.schema import Scenario
-from .env import Layout
+from .env import OBSERVATIONS, Layout
 from .extras import missing_extra
 
 METADATA = "shepherd.json"
+# A wrong value in a message, cut short.
+_SHOWN = reprlib.Repr()
+_SHOWN.maxstring = _SHOWN.maxother = 60
 
 
 class PolicyError(ControllerError):
@@ -106,13 +111,7 @@ def load_policy(path: str | Path, scenario: Scenario) -> Policy:
     """The policy saved at `path` by `save_policy`, for `scenario`; PolicyError naming the
     file if it cannot be read, was trained on other features, or the extra is missing."""
     path = Path(path)
-    try:
-        with zipfile.ZipFile(path) as archive:
-            metadata = json.loads(archive.read(METADATA))
-    except (OSError, zipfile.BadZipFile, KeyError, ValueError) as error:
-        unreadable = isinstance(error, OSError) and error.strerror
-        reason = error.strerror if unreadable else "not a policy saved by save_policy"
-        raise PolicyError(f"{path}: cannot read the policy ({reason})") from None
+    metadata = read_metadata(path)
     trained = (metadata.get("dogs"), metadata.get("features"), metadata.get("feature_frame"))
     wanted = (scenario.dogs.count, scenario.feature_names(), scenario.feature_frame)
     if trained != wanted:
@@ -129,3 +128,54 @@ def load_policy(path: str | Path, scenario: Scenario) -> Policy:
         raise PolicyError(f"{path}: unknown stable-baselines3 algorithm {metadata.get('algorithm')!r}")
     model = algorithm.load(path, device="cpu")
     return Policy(path, model, metadata["observation"], Layout(scenario, metadata["observation"]))
+
+
+#: Each field of a policy's metadata, and the type its value must be.
+_FIELDS: dict[str, type] = {
+    "algorithm": str,
+    "observation": str,
+    "scenario": str,
+    "dogs": int,
+    "features": list,
+    "feature_frame": str,
+}
+_TYPE_NAMES = {str: "a string", int: "an integer", list: "a list"}
+_JSON_NAMES = {
+    list: "an array",
+    str: "a string",
+    int: "a number",
+    float: "a number",
+    bool: "a boolean",
+    type(None): "null",
+}
+
+
+def read_metadata(path: Path) -> dict[str, Any]:
+    """The metadata that `save_policy` wrote into the archive at `path`, every field of the
+    right type (`observation` one of the environments' modes); PolicyError naming the file
+    and what is wrong otherwise."""
+    try:
+        with open_regular(path, "the policy") as handle, zipfile.ZipFile(handle) as archive:
+            metadata = json.loads(read_member(archive, METADATA, POLICY_METADATA, str(path)))
+    except InputError as error:
+        raise PolicyError(str(error)) from None
+    except (OSError, zipfile.BadZipFile, ValueError, RecursionError) as error:  # json: not JSON, or nested too deep
+        reason = (
+            error.strerror if isinstance(error, OSError) and error.strerror else "not a policy saved by save_policy"
+        )
+        raise PolicyError(f"{path}: cannot read the policy ({reason})") from None
+    where = f"{path}: {METADATA}"
+    if not isinstance(metadata, dict):
+        got = _JSON_NAMES.get(type(metadata), "a value")
+        raise PolicyError(f"{where}: must be a JSON object of the policy's fields (got {got})")
+    for field, kind in _FIELDS.items():
+        if field not in metadata:
+            raise PolicyError(f"{where}: has no {field!r}")
+        value = metadata[field]
+        if not isinstance(value, kind) or isinstance(value, bool):
+            raise PolicyError(f"{where}: {field!r} must be {_TYPE_NAMES[kind]} (got {_SHOWN.repr(value)})")
+    if not all(isinstance(name, str) for name in metadata["features"]):
+        raise PolicyError(f"{where}: 'features' must be a list of feature names")
+    if metadata["observation"] not in OBSERVATIONS:
+        raise PolicyError(f"{where}: 'observation' must be one of {', '.join(OBSERVATIONS)}")
+    return metadata
