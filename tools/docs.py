@@ -68,7 +68,13 @@ EXAMPLES = {
     ),
     "paper": ("python -m evolution.paper --out paper-report", "a-reproduction"),
     "study": ("python -m evolution.study future --check", None),
+    "study baselines": ("python -m evolution.study baselines --check", None),
+    "study divergence": (
+        "python -m evolution.study divergence scenarios/paper/three_dogs.yaml --controller strombom --episodes 40",
+        None,
+    ),
     "study future": ("python -m evolution.study future --check", None),
+    "study parity": ("python -m evolution.study parity --check", None),
     "study learning": ("python -m evolution.study learning measure one_dog --out learning-study", None),
     "study sheep-caps": ("python -m evolution.study sheep-caps --caps 0.005,0.01 --seeds 0 --out caps", None),
     "study stop-rule": (
@@ -146,7 +152,8 @@ SECTIONS = {
 }
 
 DESCRIPTIONS = {
-    "name": "the scenario's name, used for run folders; default: the file's name (not inherited by `extends`)",
+    "name": "the scenario's name, used for run and sweep folders: a plain file name of letters, digits, `_ . -`, "
+    "not only dots; default: the file's name (not inherited by `extends`)",
     "seed": "seed of every random draw of a run",
     "engine": "`kernel` (the compiled batch engine) or `pymunk`",
     "episodes": "episodes per fitness evaluation",
@@ -376,7 +383,10 @@ def _invocation(action: argparse.Action) -> str:
 def _default(action: argparse.Action) -> str:
     if action.nargs == 0 or action.default in (None, argparse.SUPPRESS):
         return ""
-    return f"`{action.default}`"
+    default = action.default
+    if isinstance(default, Path) and default.is_relative_to(REPOSITORY):  # the same page wherever it is checked out
+        default = default.relative_to(REPOSITORY)
+    return f"`{default}`"
 
 
 def command_section(name: str) -> str:
@@ -493,8 +503,6 @@ def type_text(prop: dict[str, Any]) -> str:
             return "list of " + ", ".join(f"`{value}`" for value in items["enum"])
         return "list of " + type_text(items)
     name = {"number": "number", "integer": "integer", "string": "text", "boolean": "true or false"}.get(kind, kind)
-    if "pattern" in prop:
-        name += " of letters, digits, `_ . -`"
     bounds = _bounds(prop)
     return f"{name} {bounds}" if bounds else name
 

@@ -2,12 +2,13 @@
 
 `python -m evolution.run` and `python -m evolution.paper` both call `evolve`, and so can a
 notebook. A run evaluates through a backend (this machine's threads, or a Dask cluster),
-saves a checkpoint and the logbook after every generation in its run directory
-(rundir.py), records evolution.rrd as it goes, and at the end chooses the run's best
-(`Evolution.best_of_run`: by default the best of the hall of fame and the last
-generation's fittest on `gp.validation_episodes` episodes), re-measures it on
-`gp.final_episodes` episodes that nothing else has seen, and writes the remaining files.
-`resume=True` continues the run in `out` and ends exactly where an uninterrupted run does.
+saves a checkpoint (the run's record: its state, scenario and each generation's best) and
+the logbook after every generation in its run directory (rundir.py), and at the end
+chooses the run's best (`Evolution.best_of_run`: by default the best of the hall of fame
+and the last generation's fittest on `gp.validation_episodes` episodes), re-measures it on
+`gp.final_episodes` episodes that nothing else has seen, and writes the remaining files,
+evolution.rrd whole from the record. `resume=True` continues the run in `out` and ends
+exactly where an uninterrupted run does, with the same files; a finished run is left as it is.
 """
 
 from __future__ import annotations
@@ -27,33 +28,39 @@ from shepherd_pymunk.analysis.readable import decision_tree, render
 from shepherd_pymunk.analysis.simplify import Simplified, simplify, verify
 from shepherd_pymunk.controllers.loading import program_from_text
 from shepherd_pymunk.engines.episodes import standard_error
-from shepherd_pymunk.scenario.loading import changed_settings
+from shepherd_pymunk.outputs.atomic import remove_temporaries
 from shepherd_pymunk.scenario.schema import Scenario
 
 from ..gp.algorithm import BestOfRun, Evolution, GenerationCallback, State, last_rise
 from ..gp.coevolution import CoState
 from ..gp.fitness import Backend, DaskBackend, LocalBackend, final_fractions
 from ..gp.operators import Breeding, node_depths
-from ..gp.primitives import Individual, encode
+from ..gp.primitives import Individual, encode, tree_from_text
 from ..gp.readable import choose_readable
 from .cluster import connect
 from .coevolve import CoRun
 from .errors import RunError, RunInterrupted
+from .plain import from_plain
 from .progress import RunProgress
 from .recording import RunRecording
 from .rundir import (
+    CHECKPOINT,
     SUMMARY,
+    Checkpoint,
     check_new_run,
+    checked_scenario,
+    differing_settings,
+    finished_summary,
+    holds_run,
     load_checkpoint,
     plot_fitness,
     read_scenario,
-    save_checkpoint,
+    save_run,
     write_best,
     write_best_simplified,
     write_hall_of_fame,
     write_logbook,
     write_readable,
-    write_scenario,
     write_summary,
 )
 from .versions import versions
@@ -61,9 +68,6 @@ from .versions import versions
 # Episodes on which the simplified best program is checked against the best, bit for bit: at
 # most this many, and no more than the run's final measure (a quick run checks quickly).
 SIMPLIFICATION_EPISODES = 1_000
-# Settings a resumed run may change: where evaluations run (a run may resume elsewhere),
-# and how many generations it runs (the loop never reads it, so a run can be extended).
-RESUMABLE_CHANGES = ("parallel.", "gp.generations")
 
 
 @dataclass(frozen=True)
@@ -193,7 +197,8 @@ def evolve(
     scenario's `parallel` section asks for (e.g. a `DaskBackend` on your own client).
     Neither changes the result. `resume=True` continues the run saved in `out`, whose
     scenario must equal `scenario` but for `parallel` and `gp.generations` (more
-    generations extend the run; the first ones stay what they were). `quiet=False` shows
+    generations extend the run; the first ones stay what they were); a finished run is
+    returned as its files hold it, nothing written. `quiet=False` shows
     progress on stdout. Every callback of `on_generation` is called with the State after
     each generation. Raises RunError (or OutputError) for a run directory that cannot be
     used as asked, before anything is written, and RunInterrupted on Ctrl-C, after saving
@@ -205,38 +210,48 @@ def evolve(
         raise RunError("resume: name the run directory to continue")
     run = Path(out) if out is not None else default_run_directory(scenario)
     coevolving = scenario.coevolution is not None
-    state = _resumed_state(run, scenario, CoState if coevolving else State) if resume else None
-    if state is None:
-        check_new_run(run)
+    checkpoint = _resumed(run, scenario, CoState if coevolving else State) if resume else None
+    if checkpoint is None:
+        check_new_run(run)  # nothing is written before the first generation is saved
     with ExitStack() as cleanup:
         if backend is None:
             backend = _scenario_backend(scenario, workers, cleanup)
         # Built before anything is written: a coevolution's fixed dog that cannot be read stops here.
         runner = (
-            CoRun(run, scenario, backend, state, quiet) if coevolving else _Run(run, scenario, backend, state, quiet)
+            CoRun(run, scenario, backend, checkpoint, quiet)
+            if coevolving
+            else _Run(run, scenario, backend, checkpoint, quiet)
         )
-        write_scenario(run, scenario)  # a resumed run's too: it may have changed RESUMABLE_CHANGES
+        remove_temporaries(run)  # those of a killed session: nothing else writes in a run directory
+        finished = runner.finished()
+        if finished is not None:  # its files are its record: nothing to do, nothing rewritten
+            if not quiet:
+                print(
+                    f"{run}: the run there is finished ({finished.summary.generations} generations); nothing to do "
+                    "(extend it with --generations)"
+                )
+            return finished
         return runner.execute(tuple(on_generation))  # type: ignore[arg-type]
 
 
-def _resumed_state(run: Path, scenario: Scenario, kind: type = State) -> Any:
-    """The saved state (a `kind`: State, or CoState for coevolution) of the run in `run`,
-    after checking it was started with `scenario` (but for RESUMABLE_CHANGES)."""
-    stored = read_scenario(run)
-    changes = changed_settings(scenario, stored)
-    refused = [key for key in changes if not key.startswith(RESUMABLE_CHANGES)]
+def _resumed(run: Path, scenario: Scenario, kind: type = State) -> Checkpoint:
+    """The checkpoint (its state a `kind`: State, or CoState for coevolution) of the run in
+    `run`, after checking it was started with `scenario` (but for RESUMABLE_CHANGES)."""
+    if not holds_run(run):
+        raise RunError(f"{run}: no {CHECKPOINT} here, so there is no run to resume")
+    checkpoint = load_checkpoint(run, kind)
+    refused = differing_settings(scenario, checked_scenario(run, checkpoint))
     if refused:
         raise RunError(
             f"{run}: the run there was started with other settings ({', '.join(refused)}); "
             "resume it without changing them"
         )
-    state = load_checkpoint(run, kind)
-    if scenario.gp.generations <= state.generation:
+    if scenario.gp.generations <= checkpoint.state.generation:
         raise RunError(
-            f"{run}: the run there has {state.generation + 1} generations already; "
+            f"{run}: the run there has {checkpoint.state.generation + 1} generations already; "
             f"gp.generations must be at least that (got {scenario.gp.generations})"
         )
-    return state
+    return checkpoint
 
 
 def reanalyse(run: str | Path, workers: int | None = None) -> dict[str, Any]:
@@ -248,13 +263,14 @@ def reanalyse(run: str | Path, workers: int | None = None) -> dict[str, Any]:
     that holds no finished one-sided run."""
     run = Path(run)
     scenario = read_scenario(run)
-    state = load_checkpoint(run)
+    checkpoint = load_checkpoint(run)
+    state = checkpoint.state
     summary_file = run / SUMMARY
     unfinished = RunError(f"{run}: the run there is not finished (no {SUMMARY}); resume it first")
     if not summary_file.is_file():
         raise unfinished
     with ExitStack() as cleanup:
-        finished = _Run(run, scenario, _scenario_backend(scenario, workers, cleanup), state, quiet=True)
+        finished = _Run(run, scenario, _scenario_backend(scenario, workers, cleanup), checkpoint, quiet=True)
         if not finished.evolution.finished(state):  # extended since its summary was written
             raise unfinished
         summary = json.loads(summary_file.read_text(encoding="utf-8"))
@@ -290,30 +306,43 @@ def _scenario_backend(scenario: Scenario, workers: int | None, cleanup: ExitStac
 
 
 class _Run:
-    """One session of a run: evolve from the saved state (or from scratch) to the end."""
+    """One session of a run: evolve from the saved checkpoint (or from scratch) to the end."""
 
-    def __init__(self, run: Path, scenario: Scenario, backend: Backend, state: State | None, quiet: bool) -> None:
-        self.run, self.scenario, self.backend, self.state, self.quiet = run, scenario, backend, state, quiet
+    def __init__(
+        self, run: Path, scenario: Scenario, backend: Backend, checkpoint: Checkpoint | None, quiet: bool
+    ) -> None:
+        self.run, self.scenario, self.backend, self.quiet = run, scenario, backend, quiet
+        self.state: State | None = None if checkpoint is None else checkpoint.state
         self.evolution = Evolution(scenario, backend)
-        self.saved = -1 if state is None else state.generation
+        self.recording = RunRecording(run, scenario, () if checkpoint is None else checkpoint.bests)
+        self.saved = -1 if self.state is None else self.state.generation
 
     def _save(self, state: State) -> None:
-        save_checkpoint(self.run, state)
+        save_run(self.run, self.scenario, state, self.recording.bests_until(state.generation))
         write_logbook(self.run, state)
         write_hall_of_fame(self.run, state)
         self.saved = state.generation
 
+    def finished(self) -> RunResult | None:
+        """The run's result as its files hold it, if it is finished (nothing to evolve or
+        write); None otherwise."""
+        summary = finished_summary(self.run, self.state)
+        if summary is None or not self.evolution.finished(self.state):  # type: ignore[arg-type]
+            return None
+        result = from_plain(RunSummary, summary)
+        best = tree_from_text(result.best_program, self.evolution.language)
+        return RunResult(self.run, result, best, [dict(row) for row in self.state.logbook])  # type: ignore[union-attr]
+
     def execute(self, on_generation: Iterable[GenerationCallback]) -> RunResult:
         """Run the remaining generations and finish; RunInterrupted on Ctrl-C."""
-        scenario, state = self.scenario, self.state
-        recording = RunRecording(self.run, scenario, self.evolution, state)
+        scenario, state, recording = self.scenario, self.state, self.recording
         done = 0 if state is None else state.generation + 1
         try:
             with RunProgress(scenario.gp.generations, done, self.quiet) as progress:
                 progress.message(
                     f"{'resuming' if state else 'evolving'} {scenario.name} (seed {scenario.seed}) in {self.run}"
                 )
-                state = self.evolution.run(state, [self._save, recording, *on_generation, progress])
+                state = self.evolution.run(state, [recording, self._save, *on_generation, progress])
                 if self.evolution.stopped(state):
                     rise = last_rise(state.curve, scenario.gp.stop_min_delta)
                     progress.message(
@@ -324,7 +353,7 @@ class _Run:
                 progress.message(
                     f"choosing the best program and measuring it on {scenario.gp.final_episodes} new episodes"
                 )
-                result = self._finish(state, recording)
+                result = self._finish(state)
                 fitness = result.fitness
                 progress.message(
                     f"best: {fitness.mean:.3f} +- {fitness.sem:.3f} over {fitness.episodes} episodes, "
@@ -332,11 +361,10 @@ class _Run:
                     f"files in {self.run}"
                 )
         except KeyboardInterrupt:
-            recording.close()
+            if self.saved >= 0:  # evolution.rrd as far as the run got: the saved record (the state may be half-bred)
+                saved = load_checkpoint(self.run)
+                RunRecording(self.run, scenario, saved.bests).write_evolution(saved.state, finished=False)
             raise RunInterrupted(self.run, self.saved) from None
-        except BaseException:
-            recording.abort()
-            raise
         return result
 
     def _simplified(self, best: Individual) -> tuple[Simplified, int]:
@@ -385,7 +413,7 @@ class _Run:
             stopped_early=self.evolution.stopped(state),
         )
 
-    def _finish(self, state: State, recording: RunRecording) -> RunResult:
+    def _finish(self, state: State) -> RunResult:
         """Choose the run's best, re-measure it on fresh episodes, write the remaining files."""
         scenario, evolution = self.scenario, self.evolution
         started = time.perf_counter()
@@ -424,7 +452,7 @@ class _Run:
         write_best_simplified(self.run, summary.best_simplified_program)
         if readable is not None:
             write_readable(self.run, readable.program)
-        recording.finish(best)
+        self.recording.finish(best, state)
         write_hall_of_fame(self.run, state)
         write_logbook(self.run, state)
         plot_fitness(self.run, state, f"{scenario.name}, seed {scenario.seed}")
