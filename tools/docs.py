@@ -181,7 +181,9 @@ DESCRIPTIONS = {
     "forces.d_d": "reach of dog avoidance",
     "forces.d_f": "reach of fence avoidance",
     "sheep_program.max_force": "the cap on the magnitude of the force a sheep program adds to a sheep's "
-    "(0: none); only with `--sheep PROGRAM` or coevolution",
+    "(positive and finite); only with `--sheep PROGRAM` or coevolution",
+    "sheep_program.senses": "the terminal groups a sheep program may read (docs/world.md#sheep-program): "
+    "`sheep_position`, `nearest_dog`, `flock_centre`, `entrance`; a program reading another is refused",
     "sheep_program.frame": "`relative` (each point a sheep program reads but its own position, relative to "
     "the sheep) or `absolute`",
     "simulation.dt": "time step",
@@ -275,6 +277,7 @@ NONE_DEFAULTS = {
     "sheep.spawn": "the half of the field clear of the pen (for the paper's pen: the right half)",
     "dogs.spawn": "the pen",
     "dogs.vision": "the whole field",
+    "sheep_program.senses": "every group; under `coevolution:` all but `entrance` (the sheep do not sense the pen)",
     "pen.placements": "none: the one pen of x, y, size, entrance",
     "strombom.spacing": "where clustering balances, d_s / sqrt(1 + F_a / F_r)",
     "strombom.detour": "on for a free-standing pen, off for one against a fence",

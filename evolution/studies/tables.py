@@ -13,6 +13,7 @@ its mean is more than two standard errors of the difference above it.
 
 from __future__ import annotations
 
+import csv
 import math
 import statistics
 from collections.abc import Callable, Sequence
@@ -348,6 +349,39 @@ def coevolution_caps() -> str:
     return "\n".join(lines) + "\n"
 
 
+CALIBRATION = REPOSITORY / "docs" / "results" / "coevolution" / "calibration"
+#: A game is contested in a generation when both sides' best lies strictly inside these bounds.
+CONTESTED = (0.05, 0.95)
+
+
+def coevolution_calibration() -> str:
+    """Each calibration run of the shipped coevolution scenario (one cap each): in how many
+    generations both sides' best was inside CONTESTED, the dogs' best at the first and last
+    generation, and the run's best dog on 10,000 fresh episodes against the paper's sheep and
+    against the run's best sheep (its logbook.csv and summary.json)."""
+    lines = [
+        "| cap | generations contested | dogs' best, first and last generation | sheep's best, lowest and highest "
+        "| best dog against the paper's sheep | against the run's best sheep |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    folders = sorted(CALIBRATION.glob("cap-*"), key=lambda folder: float(folder.name.removeprefix("cap-")))
+    if not folders:
+        raise MissingData(f"{CALIBRATION.relative_to(REPOSITORY)}: no calibration runs")
+    low, high = CONTESTED
+    for folder in folders:
+        with (folder / "logbook.csv").open(encoding="utf-8") as handle:
+            rows = list(csv.DictReader(handle))
+        dogs, sheep = [float(row["dog_max"]) for row in rows], [float(row["sheep_max"]) for row in rows]
+        contested = sum(low < dog < high and low < flock < high for dog, flock in zip(dogs, sheep))
+        summary = read_json(folder / "summary.json")
+        lines.append(
+            f"| {folder.name.removeprefix('cap-')} | {contested} of {len(rows)} | {dogs[0]:.3f}, {dogs[-1]:.3f} | "
+            f"{min(sheep):.3f}, {max(sheep):.3f} | {measured(*summary['dog_vs_paper_sheep'])} | "
+            f"{measured(*summary['dog_vs_best_sheep'])} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
 #: Every generated table: block name -> (page, function).
 TABLES: dict[str, tuple[str, Callable[[], str]]] = {
     "results": ("README.md", readme_results),
@@ -357,6 +391,7 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
     "learning-one-dog-ends": ("docs/results/learning.md", lambda: learning_ends("one_dog")),
     "learning-three-dogs-ends": ("docs/results/learning.md", lambda: learning_ends("three_dogs")),
     "coevolution-caps": ("docs/results/coevolution.md", coevolution_caps),
+    "coevolution-calibration": ("docs/results/coevolution.md", coevolution_calibration),
     "parity": ("docs/results/parity.md", lambda: parity.parity_table(read_json(parity.DATA))),
     "parity-departure": ("docs/world.md", lambda: parity.departure_table(read_json(parity.DATA))),
     "future-pens": ("docs/results/future.md", lambda: future.pens_table(read_json(FUTURE))),
