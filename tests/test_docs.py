@@ -129,6 +129,16 @@ _ORIGIN = (
 #: numbers can be neither read from committed data nor measured again in minutes.
 HAND_WRITTEN = {
     (
+        "docs/results/parity.md",
+        "| world | kernel | pymunk, rests 0.79 from a fence (the default) | pymunk, 40 substeps only "
+        "| pymunk, rests 0.39 | pymunk, rests 0.09 |",
+    ): "the cause experiment: evaluations with pymunk's fence radii changed by hand, not a shipped study; "
+    "its json is not committed",
+    (
+        "docs/results/parity.md",
+        "| world | kernel, clamp 1 (2,000 episodes) | kernel, clamp 0.2 (2,000) | pymunk, clamp 0.2 (400) |",
+    ): "an experiment on a code change that is not shipped (Strömbom's field clamp at 0.2)",
+    (
         "docs/results/search.md",
         "| seed | best: fitness | best: size | readable dog: fitness | readable dog: size | its lines "
         "| where it came from | evolution's CPU s |",

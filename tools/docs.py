@@ -33,6 +33,8 @@ from pathlib import Path
 from typing import Any
 
 REPOSITORY = Path(__file__).resolve().parent.parent
+#: Where the documented code lives (REPOSITORY is where the pages are written, which a test moves).
+SOURCE = REPOSITORY
 if str(REPOSITORY) not in sys.path:  # document this working tree, not an installed copy
     sys.path.insert(0, str(REPOSITORY))
 
@@ -387,8 +389,8 @@ def _default(action: argparse.Action) -> str:
     if action.nargs == 0 or action.default in (None, argparse.SUPPRESS):
         return ""
     default = action.default
-    if isinstance(default, Path) and default.is_relative_to(REPOSITORY):  # the same page wherever it is checked out
-        default = default.relative_to(REPOSITORY)
+    if isinstance(default, Path) and default.is_relative_to(SOURCE):  # the same page wherever it is checked out
+        default = default.relative_to(SOURCE)
     return f"`{default}`"
 
 
