@@ -14,6 +14,7 @@ its mean is more than two standard errors of the difference above it.
 from __future__ import annotations
 
 import csv
+import json
 import math
 import statistics
 from collections.abc import Callable, Sequence
@@ -349,6 +350,29 @@ def coevolution_caps() -> str:
     return "\n".join(lines) + "\n"
 
 
+def learned_policies() -> str:
+    """The learned policies committed beside the learning study: how each was trained (the
+    last line of its training log, `python -m evolution.train_ppo`'s summary) and what it
+    captures, measured from its file by the baselines study."""
+    rows = baselines.load()
+    lines = [
+        "| world | policy file | training | captured (10,000 episodes, seed 0) |",
+        "| --- | --- | --- | --- |",
+    ]
+    for world, policy in baselines.POLICIES.items():
+        log = REPOSITORY / policy.replace(".zip", ".log")
+        if not log.is_file():
+            raise MissingData(f"{log.relative_to(REPOSITORY)}: no such committed data")
+        trained = json.loads(log.read_text(encoding="utf-8").strip().splitlines()[-1])
+        row = baselines.lookup(rows, policy, f"scenarios/paper/{world}.yaml")
+        training = (
+            f"seed {trained['seed']}, {trained['reward']} reward, warm start from "
+            f"{trained['warm_start']['expert']}: {trained['steps']:,} steps, {trained['cpu_seconds']:.0f} CPU s"
+        )
+        lines.append(f"| {world.replace('_', ' ')} | `{policy}` | {training} | {measured(row['mean'], row['sem'])} |")
+    return "\n".join(lines) + "\n"
+
+
 CALIBRATION = REPOSITORY / "docs" / "results" / "coevolution" / "calibration"
 #: A game is contested in a generation when both sides' best lies strictly inside these bounds.
 CONTESTED = (0.05, 0.95)
@@ -392,6 +416,7 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
     "learning-three-dogs-ends": ("docs/results/learning.md", lambda: learning_ends("three_dogs")),
     "coevolution-caps": ("docs/results/coevolution.md", coevolution_caps),
     "coevolution-calibration": ("docs/results/coevolution.md", coevolution_calibration),
+    "learned-policies": ("docs/results/learning.md", learned_policies),
     "parity": ("docs/results/parity.md", lambda: parity.parity_table(read_json(parity.DATA))),
     "parity-departure": ("docs/world.md", lambda: parity.departure_table(read_json(parity.DATA))),
     "future-pens": ("docs/results/future.md", lambda: future.pens_table(read_json(FUTURE))),
