@@ -6,12 +6,15 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pytest
 import yaml
 
+from evolution.cli import run_command
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario, parse_scenario
 
@@ -92,3 +95,13 @@ def rrd_contents(path: Path) -> dict[tuple[str, str, str], list[tuple[Any, str]]
                 pairs = contents.setdefault((chunk.entity_path, timeline, component), [])
                 pairs += [(t, repr(v)) for t, v in zip(times, batch.column(component).to_pylist()) if v is not None]
     return {key: sorted(pairs, key=lambda pair: (pair[0] is not None, pair)) for key, pairs in contents.items()}
+
+
+def failure(main: Callable[[Sequence[str] | None], int], argv: list[str], capsys: pytest.CaptureFixture[str]) -> str:
+    """The one error line a command prints as it exits with status 2."""
+    with pytest.raises(SystemExit) as exit_:
+        run_command(main, argv)
+    error = capsys.readouterr().err
+    assert exit_.value.code == 2, error
+    assert error.startswith("error: ") and error.count("\n") == 1 and "Traceback" not in error, error
+    return error

@@ -5,29 +5,18 @@ from __future__ import annotations
 
 import errno
 import os
-from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import pytest
+from helpers import failure
 
 from evolution import paper, render, replay, run
-from evolution.cli import run_command
 from shepherd_pymunk.outputs import atomic
 
 pytestmark = pytest.mark.usefixtures("compiled")  # every test here runs compiled code
 
 # A folder nobody may create anything in, not even root.
 UNWRITABLE = Path("/sys/shepherd-gp-test")
-
-
-def failure(main: Callable[[Sequence[str] | None], int], argv: list[str], capsys: pytest.CaptureFixture[str]) -> str:
-    """The one error line a command prints as it exits with status 2."""
-    with pytest.raises(SystemExit) as exit_:
-        run_command(main, argv)
-    error = capsys.readouterr().err
-    assert exit_.value.code == 2, error
-    assert error.startswith("error: ") and error.count("\n") == 1 and "Traceback" not in error, error
-    return error
 
 
 def files_below(folder: Path) -> set[str]:

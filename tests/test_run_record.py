@@ -12,15 +12,13 @@ import pickle
 import shutil
 import subprocess
 import sys
-from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import pytest
 import yaml
-from helpers import TINY, make_scenario, rrd_contents, trace, untimed, write_scenario
+from helpers import TINY, failure, make_scenario, rrd_contents, trace, untimed, write_scenario
 
 from evolution import evaluate, explain, render, replay, run, sweep
-from evolution.cli import run_command
 from evolution.gp.algorithm import Evolution
 from evolution.gp.coevolution import CoState
 from evolution.runs.rundir import Checkpoint
@@ -36,16 +34,6 @@ RECORDED = TINY | {"gp": TINY["gp"] | {"generations": 6}, "recording": {"every":
 # A coevolution run of TINY's size, its CIAO table of every generation's champions.
 COEVOLVING = TINY | {"gp": TINY["gp"] | {"generations": 4}, "coevolution": {"ciao_every": 1, "ciao_episodes": 10}}
 TIMES = ("seconds", "evolution_seconds", "final_seconds")
-
-
-def failure(main: Callable[[Sequence[str] | None], int], argv: list[str], capsys: pytest.CaptureFixture[str]) -> str:
-    """The one error line a command prints as it exits with status 2."""
-    with pytest.raises(SystemExit) as exit_:
-        run_command(main, argv)
-    error = capsys.readouterr().err
-    assert exit_.value.code == 2, error
-    assert error.startswith("error: ") and error.count("\n") == 1 and "Traceback" not in error, error
-    return error
 
 
 def snapshot(folder: Path) -> dict[str, tuple[int, bytes]]:
