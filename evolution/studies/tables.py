@@ -13,6 +13,8 @@ its mean is more than two standard errors of the difference above it.
 
 from __future__ import annotations
 
+import csv
+import json
 import math
 import statistics
 from collections.abc import Callable, Sequence
@@ -348,6 +350,62 @@ def coevolution_caps() -> str:
     return "\n".join(lines) + "\n"
 
 
+def learned_policies() -> str:
+    """The learned policies committed beside the learning study: how each was trained (the
+    last line of its training log, `python -m evolution.train_ppo`'s summary) and what it
+    captures, measured from its file by the baselines study."""
+    rows = baselines.load()
+    lines = [
+        "| world | policy file | training | captured (10,000 episodes, seed 0) |",
+        "| --- | --- | --- | --- |",
+    ]
+    for world, policy in baselines.POLICIES.items():
+        log = REPOSITORY / policy.replace(".zip", ".log")
+        if not log.is_file():
+            raise MissingData(f"{log.relative_to(REPOSITORY)}: no such committed data")
+        trained = json.loads(log.read_text(encoding="utf-8").strip().splitlines()[-1])
+        row = baselines.lookup(rows, policy, f"scenarios/paper/{world}.yaml")
+        training = (
+            f"seed {trained['seed']}, {trained['reward']} reward, warm start from "
+            f"{trained['warm_start']['expert']}: {trained['steps']:,} steps, {trained['cpu_seconds']:.0f} CPU s"
+        )
+        lines.append(f"| {world.replace('_', ' ')} | `{policy}` | {training} | {measured(row['mean'], row['sem'])} |")
+    return "\n".join(lines) + "\n"
+
+
+CALIBRATION = REPOSITORY / "docs" / "results" / "coevolution" / "calibration"
+#: A game is contested in a generation when both sides' best lies strictly inside these bounds.
+CONTESTED = (0.05, 0.95)
+
+
+def coevolution_calibration() -> str:
+    """Each calibration run of the shipped coevolution scenario (one cap each): in how many
+    generations both sides' best was inside CONTESTED, the dogs' best at the first and last
+    generation, and the run's best dog on 10,000 fresh episodes against the paper's sheep and
+    against the run's best sheep (its logbook.csv and summary.json)."""
+    lines = [
+        "| cap | generations contested | dogs' best, first and last generation | sheep's best, lowest and highest "
+        "| best dog against the paper's sheep | against the run's best sheep |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    folders = sorted(CALIBRATION.glob("cap-*"), key=lambda folder: float(folder.name.removeprefix("cap-")))
+    if not folders:
+        raise MissingData(f"{CALIBRATION.relative_to(REPOSITORY)}: no calibration runs")
+    low, high = CONTESTED
+    for folder in folders:
+        with (folder / "logbook.csv").open(encoding="utf-8") as handle:
+            rows = list(csv.DictReader(handle))
+        dogs, sheep = [float(row["dog_max"]) for row in rows], [float(row["sheep_max"]) for row in rows]
+        contested = sum(low < dog < high and low < flock < high for dog, flock in zip(dogs, sheep))
+        summary = read_json(folder / "summary.json")
+        lines.append(
+            f"| {folder.name.removeprefix('cap-')} | {contested} of {len(rows)} | {dogs[0]:.3f}, {dogs[-1]:.3f} | "
+            f"{min(sheep):.3f}, {max(sheep):.3f} | {measured(*summary['dog_vs_paper_sheep'])} | "
+            f"{measured(*summary['dog_vs_best_sheep'])} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
 #: Every generated table: block name -> (page, function).
 TABLES: dict[str, tuple[str, Callable[[], str]]] = {
     "results": ("README.md", readme_results),
@@ -357,6 +415,8 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
     "learning-one-dog-ends": ("docs/results/learning.md", lambda: learning_ends("one_dog")),
     "learning-three-dogs-ends": ("docs/results/learning.md", lambda: learning_ends("three_dogs")),
     "coevolution-caps": ("docs/results/coevolution.md", coevolution_caps),
+    "coevolution-calibration": ("docs/results/coevolution.md", coevolution_calibration),
+    "learned-policies": ("docs/results/learning.md", learned_policies),
     "parity": ("docs/results/parity.md", lambda: parity.parity_table(read_json(parity.DATA))),
     "parity-departure": ("docs/world.md", lambda: parity.departure_table(read_json(parity.DATA))),
     "future-pens": ("docs/results/future.md", lambda: future.pens_table(read_json(FUTURE))),
