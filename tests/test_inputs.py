@@ -78,7 +78,7 @@ def test_every_input_file_that_is_not_text_is_refused_in_one_line_naming_it(data
     base.write_text(f"extends: {path.name}\n", encoding="utf-8")
     for read, refused in (
         (lambda: load_controller(str(path), scenario), ProgramError),
-        (lambda: load_sheep(str(path)), ProgramError),
+        (lambda: load_sheep(str(path), Scenario()), ProgramError),
         (lambda: load_scenario(path), ScenarioError),
         (lambda: load_scenario(base), ScenarioError),
     ):
@@ -97,7 +97,11 @@ def test_a_folder_a_missing_file_a_device_and_a_pipe_are_refused_without_reading
         str(pipe): "not a regular file",
     }
     for path, reason in cases.items():
-        for read in (lambda: load_controller(path, Scenario()), lambda: load_sheep(path), lambda: load_scenario(path)):
+        for read in (
+            lambda: load_controller(path, Scenario()),
+            lambda: load_sheep(path, Scenario()),
+            lambda: load_scenario(path),
+        ):
             with pytest.raises((ProgramError, ScenarioError)) as error:
                 read()
             assert one_line(error.value).startswith(f"{path}: cannot read") and reason in str(error.value)
@@ -246,7 +250,7 @@ def test_a_program_deeper_than_the_limit_is_refused_as_it_is_read(depth: int, tm
     path.write_text(nested(depth, "qif then"), encoding="utf-8")
     sheep = tmp_path / "deep_sheep.txt"
     sheep.write_text(nested(depth, "neg").replace("dog_x", "own_x"), encoding="utf-8")
-    for read in (lambda: load_controller(str(path), Scenario()), lambda: load_sheep(str(sheep))):
+    for read in (lambda: load_controller(str(path), Scenario()), lambda: load_sheep(str(sheep), Scenario())):
         with pytest.raises(ProgramError) as error:
             read()
         assert f"nests deeper than {MAX_PROGRAM_DEPTH} levels" in one_line(error.value)

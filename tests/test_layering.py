@@ -140,7 +140,13 @@ def test_every_room_imports_only_the_rooms_below_it() -> None:
 def test_the_rule_reads_every_module_of_the_repository() -> None:
     """Both packages, tools/ and tests/: every Python file the repository holds but none elsewhere."""
     read = {path for _, path in modules()}
-    hidden = [path for path in REPOSITORY.rglob("*.py") if any(part.startswith(".") for part in path.parts)]
+    # Hidden folders (virtual environments, caches) and a build's copies are not the repository's.
+    built = {REPOSITORY / "build", REPOSITORY / "dist"}
+    hidden = [
+        path
+        for path in REPOSITORY.rglob("*.py")
+        if any(part.startswith(".") for part in path.relative_to(REPOSITORY).parts) or built & set(path.parents)
+    ]
     assert read == set(REPOSITORY.rglob("*.py")) - set(hidden)
     names = {name for name, _ in modules()}
     assert {"evolution.studies.future", "evolution.study", "tools.bench", "tests.test_layering"} <= names

@@ -25,7 +25,10 @@ def scenario(path: str):
 def test_scenarios_that_differ_only_in_search_or_view_share_a_world() -> None:
     paper = parity.world_key(scenario("scenarios/paper/one_dog.yaml"))
     assert parity.world_key(scenario("scenarios/one_dog.yaml")) == paper  # racing, restarts, relative features
-    assert parity.world_key(scenario("scenarios/coevolution/one_dog.yaml")) == paper  # the sheep program: unused
+    # The coevolution scenario's world is the placements' (issue 18's decision: the pen drawn per
+    # episode); its sheep program settings are unused by the baselines.
+    placements = parity.world_key(scenario("scenarios/future/placements/placements_one_dog.yaml"))
+    assert parity.world_key(scenario("scenarios/coevolution/one_dog.yaml")) == placements != paper
     assert parity.world_key(scenario("scenarios/future/vision/vision_20_one_dog.yaml")) != paper
     assert parity.world_key(scenario("scenarios/future/pens/top_fence_open_down_one_dog.yaml")) != paper
     assert parity.world_key(scenario("scenarios/paper/three_dogs.yaml")) != paper

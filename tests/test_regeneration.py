@@ -25,6 +25,8 @@ PREFIX = "python -m evolution.study"
 #: How each study is run without its cost: the arguments added (a dry mode reads the committed
 #: data and says what it would write; tune-strombom's search runs on 2 episodes, one round).
 DRY = {
+    "baselines": ["--check"],
+    "parity": ["--check"],
     "future": ["--check"],
     "learning": ["--check"],
     "sheep-caps": ["--check"],

@@ -303,11 +303,10 @@ def test_sheep_sense_every_group_but_under_coevolution_not_the_pen() -> None:
     assert make_scenario(coevolution={}).sheep_senses == ["sheep_position", "nearest_dog", "flock_centre"]
     escape = make_scenario(coevolution={}, sheep_program={"senses": ["nearest_dog", "entrance"]})
     assert escape.sheep_senses == ["nearest_dog", "entrance"]
-    assert make_scenario(coevolution={}).resolved()["sheep_program"]["senses"] == [
-        "sheep_position",
-        "nearest_dog",
-        "flock_centre",
-    ]
+    # The resolved scenario keeps the rule, not its value, so that it reloads as the same scenario.
+    resolved = make_scenario(coevolution={}).resolved()
+    assert resolved["sheep_program"]["senses"] is None
+    assert make_scenario(**resolved).sheep_senses == ["sheep_position", "nearest_dog", "flock_centre"]
 
 
 def test_a_sheep_program_reads_only_what_its_sheep_sense(tmp_path: Path) -> None:

@@ -114,6 +114,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         absent = missing(load(args.out))
         for row in absent:
             print(f"{args.out}: no row for {row.controller} in {row.scenario}, seed {row.seed}")
+        if not absent:
+            print(f"{args.out}: every one of the {len(ROWS)} rows is measured")
         return 1 if absent else 0
     kept = load(args.out) if args.missing and args.out.is_file() else []
     measured = []

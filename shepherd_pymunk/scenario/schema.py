@@ -607,7 +607,6 @@ class Scenario(_Strict):
     def resolved(self) -> dict[str, Any]:
         """Every setting, defaults included, as plain data (what `scenario.yaml` in a run holds)."""
         data = self.model_dump(mode="json")
-        data["sheep_program"]["senses"] = self.sheep_senses
         if self.pen.placements is not None:  # the regions follow the pen drawn
             return data
         data["sheep"]["spawn"] = self.sheep_spawn.model_dump(mode="json")
