@@ -11,7 +11,7 @@
 # - the sheep's added force is capped at 0.01 (sheep_program.max_force), a fiftieth of the
 #   default: at the default cap evolved sheep escape every dog from the first generation.
 # The section is new as a whole, so each of its keys counts as changed:
-# changes: coevolution.mode, coevolution.dog, coevolution.sheep_opponents, coevolution.dog_opponents, coevolution.hall_of_fame, coevolution.ciao_every, coevolution.ciao_episodes, sheep_program.max_force, sheep_program.senses
+# changes: coevolution.mode, coevolution.dog, coevolution.sheep_opponents, coevolution.dog_opponents, coevolution.hall_of_fame, coevolution.ciao_every, coevolution.ciao_episodes, sheep_program.max_force
 extends: ../future/placements/placements_one_dog.yaml
 name: coevolution_one_dog
 coevolution: {}
