@@ -220,19 +220,26 @@ def study(sweeps: list[Path], episodes: int, baseline: Measurements) -> dict[str
     }
 
 
+def _evolved_table(rows: dict[str, Any], first: str, baselines: tuple[str, ...]) -> str:
+    """A table of worlds (`first` names the key's first part; the second is the dogs): the
+    evolved seeds' median (range), their generations, and each baseline of `baselines`."""
+    names = {"strombom": "Strömbom", "simple-dog": "simple-dog"}
+    lines = [
+        f"| {first} | dogs | evolved, seeds 0-3: median (range) | generations | "
+        + " | ".join(names[name] for name in baselines)
+        + " |",
+        "|" + " --- |" * (4 + len(baselines)),
+    ]
+    for key, row in rows.items():
+        world, dogs = key.split(" / ")
+        cells = " | ".join(one(row[name]) for name in baselines)
+        lines.append(f"| {world} | {dogs} | {spread(row['evolved'])} | {generations(row['evolved'])} | {cells} |")
+    return "\n".join(lines) + "\n"
+
+
 def pens_table(results: dict[str, Any]) -> str:
     """docs/results/future.md's table of the fixed pens: evolved, Strömbom and simple-dog in each."""
-    lines = [
-        "| pen | dogs | evolved, seeds 0-3: median (range) | generations | Strömbom | simple-dog |",
-        "| --- | --- | --- | --- | --- | --- |",
-    ]
-    for key, row in results["pens"].items():
-        label, dogs = key.split(" / ")
-        lines.append(
-            f"| {label} | {dogs} | {spread(row['evolved'])} | {generations(row['evolved'])} | "
-            f"{one(row['strombom'])} | {one(row['simple-dog'])} |"
-        )
-    return "\n".join(lines) + "\n"
+    return _evolved_table(results["pens"], "pen", ("strombom", "simple-dog"))
 
 
 def generalist_table(results: dict[str, Any]) -> str:
@@ -254,16 +261,7 @@ def generalist_table(results: dict[str, Any]) -> str:
 
 def vision_table(results: dict[str, Any]) -> str:
     """docs/results/future.md's table of evolved dogs and Strömbom by vision radius."""
-    lines = [
-        "| vision R | dogs | evolved, seeds 0-3: median (range) | generations | Strömbom |",
-        "| --- | --- | --- | --- | --- |",
-    ]
-    for key, row in results["vision"].items():
-        radius, dogs = key.split(" / ")
-        lines.append(
-            f"| {radius} | {dogs} | {spread(row['evolved'])} | {generations(row['evolved'])} | {one(row['strombom'])} |"
-        )
-    return "\n".join(lines) + "\n"
+    return _evolved_table(results["vision"], "vision R", ("strombom",))
 
 
 def draw_vision(results: dict[str, Any], path: Path) -> None:
