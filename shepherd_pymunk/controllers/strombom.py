@@ -30,6 +30,7 @@ import numpy as np
 from ..scenario.schema import Scenario
 from ..world.compiled import rule
 from ..world.geometry import Constant
+from ..world.sight import clear, clear_of_obstacles, next_waypoint, way_to
 from .kinds import STROMBOM
 
 
@@ -220,6 +221,7 @@ def strombom_target(
             if free[s]:  # there are sheep, out of sight
                 out[0], out[1] = _search_target(c, x, y)
                 _keep_out_of_the_pen(c, p, x, y, out)
+                _round_the_fences(c, x, y, out)
                 return SEARCH
         return IDLE
     gx, gy = gx / n, gy / n
@@ -242,7 +244,9 @@ def strombom_target(
         offset = gx - ex if across_x else gy - ey  # G's offset along the entrance's line
         depth = p[Parameter.ENTRANCE_DEPTH]
         behind = _detours(c, p) and (gx - ex) * ox + (gy - ey) * oy <= 0.0 and not _in_pen(c, gx, gy)
-        if behind:  # round the pen's side first: out of the entrance's end on G's side
+        if c[Constant.HAS_FENCES] and not clear(c, gx, gy, ex, ey):  # fences in the way: the path's next waypoint
+            goal_x, goal_y = next_waypoint(c, gx, gy)
+        elif behind:  # round the pen's side first: out of the entrance's end on G's side
             side = 1.0 if offset >= 0.0 else -1.0
             lateral = side * (size / 2.0 + depth)
             goal_x = ex + ox * depth + (lateral if across_x else 0.0)
@@ -256,7 +260,19 @@ def strombom_target(
     scale = distance / length if length > 0.0 else 0.0
     out[0], out[1] = ax + scale * ux, ay + scale * uy
     _keep_out_of_the_pen(c, p, x, y, out)
+    _round_the_fences(c, x, y, out)
     return mode
+
+
+@rule
+def _round_the_fences(c: np.ndarray, x: float, y: float, target: np.ndarray) -> None:
+    """In a world with fences or obstacles of its own: a target inside an obstacle moves
+    path_margin beyond its nearest side (`sight.clear_of_obstacles`), and a dog at (x, y)
+    whose way there meets a fence heads for the first waypoint of its path instead."""
+    if not c[Constant.HAS_FENCES]:
+        return
+    tx, ty = clear_of_obstacles(c, target[0], target[1])
+    target[0], target[1] = way_to(c, x, y, tx, ty)
 
 
 @rule

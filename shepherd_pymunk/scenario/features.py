@@ -96,13 +96,19 @@ class FeatureGroup:
     # point group's point, always absolute.
     numbers: tuple[tuple[str, Reach], ...] = ()
     agent: Agent = "dog"
+    # More points of the group, each named <prefix>_x and <prefix>_y, after its first.
+    more_points: tuple[str, ...] = ()
 
     def names(self, dog_count: int) -> list[str]:
         """The group's terminal names in a world of `dog_count` dogs (empty: no other dog)."""
         numbers = [name for name, _ in self.numbers]
         if not self.point:
             return numbers or [self.prefix]
-        prefixes = [f"{self.prefix}{i}" for i in range(1, dog_count)] if self.per_other_dog else [self.prefix]
+        prefixes = (
+            [f"{self.prefix}{i}" for i in range(1, dog_count)]
+            if self.per_other_dog
+            else [self.prefix, *self.more_points]
+        )
         return [f"{prefix}_{axis}" for prefix in prefixes for axis in "xy"] + numbers
 
 
@@ -139,6 +145,18 @@ FEATURE_TABLE: tuple[FeatureGroup, ...] = (
         "steering_distance beyond the nearest free sheep, on the ray from the steering anchor",
         sighted=True,
     ),
+    FeatureGroup(
+        "path",
+        "way",
+        True,
+        "scenario",
+        "steering",
+        False,
+        "the next waypoint of the shortest path from the centre of mass to the pen's entrance round the fences "
+        "and obstacles, and the steering point with that waypoint as its anchor (waysteer_x, waysteer_y)",
+        more_points=("waysteer",),
+    ),
+    FeatureGroup("fence", "fence", True, "scenario", "field", False, "the nearest point of any fence or obstacle"),
     FeatureGroup(
         "pen",
         "pen",

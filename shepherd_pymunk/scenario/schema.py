@@ -15,6 +15,17 @@ from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationErr
 
 from .features import COEVOLUTION_SENSES, FEATURE_GROUPS, SHEEP_FEATURE_GROUPS, enabled_features
 from .language import FUNCTIONS, PAPER_FUNCTIONS
+from .obstacles import (
+    MAX_SEGMENTS,
+    Fence,
+    Obstacle,
+    clipped_area,
+    outside_field,
+    polygon_meets_rectangle,
+    polygons_overlap,
+    segment_meets_open_rectangle,
+    segments_meet,
+)
 from .trees import MAX_MEAN_SIZE, MIN_SHARE_WITHIN, leaf_chances, mean_size, share_within, smallest_size
 
 PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
@@ -464,6 +475,11 @@ class Scenario(_Strict):
     recording: Recording = Recording()
     # None: the dogs evolve against the paper's sheep, the paper's experiment.
     coevolution: Coevolution | None = None
+    # Fences and obstacles inside the field (docs/world.md#fences-and-obstacles), and how far
+    # the paths round them keep from their corners (docs/world.md#paths).
+    fences: Annotated[list[Fence], Field(max_length=MAX_SEGMENTS)] = []
+    obstacles: Annotated[list[Obstacle], Field(max_length=MAX_SEGMENTS)] = []
+    path_margin: PositiveFloat = 2.0
 
     @model_validator(mode="after")
     def _geometry(self) -> Scenario:
@@ -525,6 +541,54 @@ class Scenario(_Strict):
                         f"must be at most gp.population and episodes ({most}): each individual meets its "
                         "opponents in turn on the generation's episodes",
                     )
+        return self
+
+    @model_validator(mode="after")
+    def _fences_and_obstacles(self) -> Scenario:
+        """Fences and obstacles lie in the field, clear of every pen, its entrance's apron and
+        each other (obstacles), and leave every spawn region room (docs/world.md#fences-and-obstacles)."""
+        width, height = self.field.width, self.field.height
+        if sum(len(obstacle.points) for obstacle in self.obstacles) + len(self.fences) > MAX_SEGMENTS:
+            raise _KeyedValueError("obstacles", f"fences and obstacle sides must number at most {MAX_SEGMENTS}")
+        for index, fence in enumerate(self.fences):
+            for end, point in (("from", fence.start), ("to", fence.to)):
+                if outside_field([point], width, height) is not None:
+                    raise _KeyedValueError(f"fences.{index}.{end}", f"{point} lies outside the field")
+        for index, obstacle in enumerate(self.obstacles):
+            corner = outside_field(obstacle.points, width, height)
+            if corner is not None:
+                raise _KeyedValueError(
+                    f"obstacles.{index}.points.{corner}", f"{obstacle.points[corner]} lies outside the field"
+                )
+            for other, earlier in enumerate(self.obstacles[:index]):
+                if polygons_overlap(earlier.corners, obstacle.corners):
+                    raise _KeyedValueError(f"obstacles.{index}", f"overlaps obstacles.{other}")
+        placements = self.pen.placements
+        for p, pen in enumerate(self.pens):
+            where = "the pen" if placements is None else f"pen.placements.{p}"
+            keep_clear = (("", pen_area(pen)), (" entrance's apron", entrance_apron(pen)))
+            for index, fence in enumerate(self.fences):
+                for what, area in keep_clear:
+                    if segment_meets_open_rectangle(fence.segment, *area):
+                        raise _KeyedValueError(f"fences.{index}", f"crosses {where}{what}")
+            for index, obstacle in enumerate(self.obstacles):
+                for what, area in keep_clear:
+                    if polygon_meets_rectangle(obstacle.corners, *area):
+                        raise _KeyedValueError(f"obstacles.{index}", f"lies over {where}{what}")
+            for key, region in (("sheep.spawn", self.sheep_spawn_of(pen)), ("dogs.spawn", self.dog_spawn_of(pen))):
+                box = region.x.low, region.y.low, region.x.high, region.y.high
+                area = (box[2] - box[0]) * (box[3] - box[1])
+                covered = sum(clipped_area(obstacle.corners, *box) for obstacle in self.obstacles)
+                if self.obstacles and covered > (1.0 - MIN_CLEAR_SPAWN) * area:
+                    raise _KeyedValueError(
+                        key,
+                        f"obstacles cover {covered / area:.0%} of it ({where}); at least "
+                        f"{MIN_CLEAR_SPAWN:.0%} must be clear to spawn in",
+                    )
+        for index, fence in enumerate(self.fences):
+            for other, obstacle in enumerate(self.obstacles):
+                if any(segments_meet(fence.segment, side) for side in obstacle.segments):
+                    raise _KeyedValueError(f"fences.{index}", f"meets obstacles.{other}: an obstacle's sides are fences")
         return self
 
     @model_validator(mode="after")
@@ -677,6 +741,25 @@ def default_sheep_region(field: FieldSize, pen: PenPlacement) -> Region | None:
         if len(clear) == 1:
             return clear[0]
     return None
+
+
+#: The share of a spawn region that must lie outside every obstacle (docs/world.md#spawn):
+#: agents are drawn again until clear, so a region almost covered would take long to fill.
+MIN_CLEAR_SPAWN = 0.01
+
+
+def pen_area(pen: PenPlacement) -> tuple[float, float, float, float]:
+    """The pen's square as (x0, y0, x1, y1)."""
+    return pen.x, pen.y, pen.x + pen.size, pen.y + pen.size
+
+
+def entrance_apron(pen: PenPlacement) -> tuple[float, float, float, float]:
+    """The square the pen's size wide and half of it deep in front of the entrance, which
+    fences and obstacles must leave open (docs/world.md#fences-and-obstacles), as (x0, y0, x1, y1)."""
+    (a, b), (ox, oy), depth = pen.entrance_ends, pen.outward, pen.size / 2.0
+    xs = (a[0], b[0], a[0] + ox * depth, b[0] + ox * depth)
+    ys = (a[1], b[1], a[1] + oy * depth, b[1] + oy * depth)
+    return min(xs), min(ys), max(xs), max(ys)
 
 
 def _square(pen: PenPlacement) -> Region:

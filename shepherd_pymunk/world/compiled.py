@@ -30,6 +30,8 @@ _COMPILED_SOURCES = (
     "engines/step.py",
     "world/compiled.py",
     "world/geometry.py",
+    "world/paths.py",
+    "world/sight.py",
     "world/rng.py",
     "world/rules.py",
     "controllers/program.py",

@@ -2,13 +2,16 @@
 compiled rules read.
 
 `world_constants` packs every number a rule needs into one float64 array; the members of
-`Constant` are the only way the rules address it. `inner_fences` lists the pen's fence
-segments that are not part of the field's own fence (for the paper's pen: its right side;
-the entrance may open on any side).
+`Constant` are the only way the rules address it, and after them comes the pen's sight block
+(`paths`: the fences a dog sees and the waypoints of its paths). `inner_fences` lists the
+pen's fence segments that are not part of the field's own fence (for the paper's pen: its
+right side; the entrance may open on any side); `fence_rows` puts them, the scenario's
+fences and its obstacles' sides in the one form the fence rule reads (docs/world.md#fence-rule).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from enum import IntEnum
 
@@ -22,6 +25,7 @@ from ..scenario.features import (
     sheep_feature_names,
 )
 from ..scenario.schema import Scenario
+from .paths import SEGMENT_COLUMNS, WAYPOINT_COLUMNS, build_sight
 
 
 def _offset_name(group: str) -> str:
@@ -92,24 +96,47 @@ class Constant(IntEnum):
     NEAREST_DOG_AT = 51
     FLOCK_CENTRE_AT = 52
     ENTRANCE_AT = 53
+    # The feature groups of fences and paths (docs/world.md#paths), like the dogs' above.
+    PATH_AT = 54
+    FENCE_AT = 55
+    # The sight block after the constants (`paths`): how many sight segments and waypoints
+    # it holds; whether the world has fences or obstacles of its own (then Strombom follows
+    # the paths); whether it has obstacles (then spawning keeps clear of them).
+    SIGHT_SEGMENTS = 56
+    WAYPOINTS = 57
+    HAS_FENCES = 58
+    HAS_OBSTACLES = 59
+    PATH_MARGIN = 60
 
 
 #: The constants' names, in their order in the array.
 CONSTANTS = tuple(Constant.__members__)
 N_CONSTANTS = len(CONSTANTS)
+#: Where the sight block starts in a pen's constants: its segments, then its waypoints, then
+#: the waypoints' path lengths to one another (`paths.Sight.block`).
+SIGHT_AT = N_CONSTANTS
 
-# Columns of the inner-fence array: orientation (0: vertical x = at, 1: horizontal y = at),
-# the fence's coordinate, and the extent [low, high) along the fence.
-FENCE_AXIS, FENCE_AT, FENCE_LOW, FENCE_HIGH = 0, 1, 2, 3
+# Columns of the inner-fence array (`inner_fences`): orientation (0: vertical x = at, 1:
+# horizontal y = at), the fence's coordinate, and the extent [low, high) along the fence.
+FENCE_AXIS, FENCE_LINE, FENCE_LOW, FENCE_HIGH = 0, 1, 2, 3
 VERTICAL, HORIZONTAL = 0.0, 1.0
+
+# Columns of a fence row (`fence_rows`), what the fence rule reads: the unit normal n and the
+# unit direction t of the fence's line, the line n.p = line, and the extent [low, high) of
+# t.p along it (docs/world.md#fence-rule).
+NORMAL_X, NORMAL_Y, ALONG_X, ALONG_Y, LINE, LOW, HIGH = range(7)
+FENCE_COLUMNS = 7
+#: How far an end of a fence's extent reaches past its end point, relative to the field's
+#: size: a move through the end point, computed in floating point, still meets it.
+END_REACH = 1e-9
 
 
 @dataclass(frozen=True)
 class World:
     """What the engines need to know of a scenario, in arrays."""
 
-    constants: np.ndarray  # float64 (N_CONSTANTS,): those of the first pen
-    inner_fences: np.ndarray  # float64 (n, 4): those of the first pen
+    constants: np.ndarray  # float64 (N_CONSTANTS + its sight block,): those of the first pen
+    inner_fences: np.ndarray  # float64 (n, FENCE_COLUMNS): the fence rows of the first pen
     sheep: int
     dogs: int
     steps: int
@@ -195,7 +222,13 @@ def world_constants(scenario: Scenario) -> np.ndarray:
     c[[Constant.SHEEP_RELATIVE_FROM, Constant.SHEEP_RELATIVE_TO]] = relative_span(scenario.dogs.count, "sheep")
     for group, offset in feature_offsets(scenario.dogs.count, "sheep").items():
         c[Constant[_offset_name(group)]] = offset
-    return c
+    sight = build_sight(scenario, inner_segments(scenario))
+    c[[Constant.SIGHT_SEGMENTS, Constant.WAYPOINTS]] = len(sight.segments), len(sight.points)
+    c[[Constant.HAS_FENCES, Constant.HAS_OBSTACLES]] = bool(scenario.fences or scenario.obstacles), bool(
+        scenario.obstacles
+    )
+    c[Constant.PATH_MARGIN] = scenario.path_margin
+    return np.concatenate([c, sight.block])
 
 
 def inner_fences(scenario: Scenario) -> np.ndarray:
@@ -229,11 +262,11 @@ def inner_fences(scenario: Scenario) -> np.ndarray:
     return np.array(segments, dtype=np.float64).reshape(-1, 4)
 
 
-def fence_segments(scenario: Scenario) -> list[tuple[tuple[float, float], tuple[float, float]]]:
-    """Every fence as a finite line segment ((x0, y0), (x1, y1)): the field's four, then the
-    pen's (with `pen.placements`, the first placement's: see `Scenario.placed`)."""
+def inner_segments(scenario: Scenario) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+    """The pen's inner fences (`inner_fences`) as finite segments ((x0, y0), (x1, y1)), cut
+    at the field's fence."""
     w, h = scenario.field.width, scenario.field.height
-    segments = [((0.0, 0.0), (w, 0.0)), ((w, 0.0), (w, h)), ((w, h), (0.0, h)), ((0.0, h), (0.0, 0.0))]
+    segments = []
     for axis, at, low, high in inner_fences(scenario):
         if axis == VERTICAL:
             segments.append(((at, max(low, 0.0)), (at, min(high, h))))
@@ -242,20 +275,76 @@ def fence_segments(scenario: Scenario) -> list[tuple[tuple[float, float], tuple[
     return segments
 
 
+def fence_segments(scenario: Scenario) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+    """Every fence as a finite line segment ((x0, y0), (x1, y1)): the field's four, the pen's
+    (with `pen.placements`, the first placement's: see `Scenario.placed`), the scenario's
+    fences, then each obstacle's sides."""
+    w, h = scenario.field.width, scenario.field.height
+    segments = [((0.0, 0.0), (w, 0.0)), ((w, 0.0), (w, h)), ((w, h), (0.0, h)), ((0.0, h), (0.0, 0.0))]
+    segments += inner_segments(scenario)
+    segments += [fence.segment for fence in scenario.fences]
+    return segments + [side for obstacle in scenario.obstacles for side in obstacle.segments]
+
+
+def fence_rows(scenario: Scenario) -> np.ndarray:
+    """float64 (n, FENCE_COLUMNS): every fence the fence rule checks before the field's own
+    (docs/world.md#fence-rule): the pen's inner fences, the scenario's fences, then each
+    obstacle's sides, each as its line and extent.
+
+    An inner fence x = at is n = (1, 0), t = (0, 1); y = at is n = (0, 1), t = (1, 0), with
+    `inner_fences`' extent: for these the rule is the paper's, operation for operation. A
+    segment from a to b has t = (b - a) / |b - a|, n = (-t_y, t_x), and the extent
+    [t.a, t.b] reaching END_REACH past each end, or to infinity at an end on the field's
+    fence, so that nothing slips round it there.
+    """
+    rows = []
+    for axis, at, low, high in inner_fences(scenario):
+        normal, along = ((1.0, 0.0), (0.0, 1.0)) if axis == VERTICAL else ((0.0, 1.0), (1.0, 0.0))
+        rows.append((*normal, *along, at, low, high))
+    w, h = scenario.field.width, scenario.field.height
+    reach = END_REACH * max(w, h)
+    free = [fence.segment for fence in scenario.fences]
+    for a, b in free + [side for obstacle in scenario.obstacles for side in obstacle.segments]:
+        length = math.hypot(b[0] - a[0], b[1] - a[1])
+        tx, ty = (b[0] - a[0]) / length, (b[1] - a[1]) / length
+        nx, ny = -ty, tx
+        low, high = tx * a[0] + ty * a[1] - reach, tx * b[0] + ty * b[1] + reach
+        rows.append(
+            (
+                nx,
+                ny,
+                tx,
+                ty,
+                nx * a[0] + ny * a[1],
+                -np.inf if _on_field_fence(a, w, h) else low,
+                np.inf if _on_field_fence(b, w, h) else high,
+            )
+        )
+    return np.array(rows, dtype=np.float64).reshape(-1, FENCE_COLUMNS)
+
+
+def _on_field_fence(point: tuple[float, float], width: float, height: float) -> bool:
+    x, y = point
+    return x in (0.0, width) or y in (0.0, height)
+
+
 def pen_constants(scenario: Scenario) -> np.ndarray:
     """The world constants of each pen an episode may meet, one row each (one row without
     `pen.placements`): its pen, entrance, steering anchor and spawn regions."""
     count = 1 if scenario.pen.placements is None else len(scenario.pen.placements)
-    rows = np.array([world_constants(scenario.placed(i)) for i in range(count)])
-    rows[:, Constant.PLACEMENTS] = world_constants(scenario)[Constant.PLACEMENTS]
+    each = [world_constants(scenario.placed(i)) for i in range(count)]
+    rows = np.zeros((count, max(len(row) for row in each)))  # sight blocks differ in length
+    for row, constants in zip(rows, each, strict=True):
+        row[: len(constants)] = constants
+    rows[:, Constant.PLACEMENTS] = 0 if scenario.pen.placements is None else count
     return rows
 
 
 def pen_fences(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
-    """The inner fences of each pen an episode may meet, one after the other, and where
+    """The fence rows of each pen an episode may meet (`fence_rows`), one after the other, and where
     each pen's start (pen p's are rows starts[p] to starts[p + 1])."""
     count = 1 if scenario.pen.placements is None else len(scenario.pen.placements)
-    each = [inner_fences(scenario.placed(i)) for i in range(count)]
+    each = [fence_rows(scenario.placed(i)) for i in range(count)]
     starts = np.cumsum([0, *(len(fences) for fences in each)]).astype(np.int64)
     return np.ascontiguousarray(np.concatenate(each)), starts
 
@@ -265,7 +354,7 @@ def build_world(scenario: Scenario) -> World:
     fences, starts = pen_fences(scenario)
     return World(
         world_constants(scenario),
-        inner_fences(scenario),
+        fence_rows(scenario),
         scenario.sheep.count,
         scenario.dogs.count,
         scenario.simulation.steps,

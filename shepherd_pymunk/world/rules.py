@@ -13,8 +13,9 @@ import math
 import numpy as np
 
 from .compiled import episode, rule
-from .geometry import FENCE_AT, FENCE_AXIS, FENCE_HIGH, FENCE_LOW, VERTICAL, Constant
+from .geometry import ALONG_X, ALONG_Y, HIGH, LINE, LOW, NORMAL_X, NORMAL_Y, Constant
 from .rng import uniform
+from .sight import in_obstacle, nearest_fence, next_waypoint
 
 
 @rule
@@ -28,6 +29,17 @@ def draw_pen(c: np.ndarray, rng_state: np.ndarray) -> int:
 
 
 @rule
+def _spawn_point(c: np.ndarray, rng_state: np.ndarray, first: int) -> tuple[float, float]:
+    """A point uniform in the spawn region whose constants start at `first`, x drawn then y,
+    drawn again while it lies inside an obstacle (docs/world.md#spawn)."""
+    while True:
+        x = uniform(rng_state, c[first], c[first + 1])
+        y = uniform(rng_state, c[first + 2], c[first + 3])
+        if not in_obstacle(c, x, y):
+            return x, y
+
+
+@rule
 def spawn(
     c: np.ndarray,
     rng_state: np.ndarray,
@@ -37,16 +49,14 @@ def spawn(
     dog_velocity: np.ndarray,
 ) -> None:
     """Draw the episode's start: dogs uniform in their region at rest, then sheep uniform in
-    theirs with velocity components ~ U(-v_s/2, v_s/2)."""
+    theirs with velocity components ~ U(-v_s/2, v_s/2); a point inside an obstacle is drawn again."""
     for d in range(dogs.shape[0]):
-        dogs[d, 0] = uniform(rng_state, c[Constant.DOG_X0], c[Constant.DOG_X0 + 1])
-        dogs[d, 1] = uniform(rng_state, c[Constant.DOG_X0 + 2], c[Constant.DOG_X0 + 3])
+        dogs[d, 0], dogs[d, 1] = _spawn_point(c, rng_state, Constant.DOG_X0)
         dog_velocity[d, 0] = 0.0
         dog_velocity[d, 1] = 0.0
     half = c[Constant.V_SHEEP] / 2.0
     for s in range(sheep.shape[0]):
-        sheep[s, 0] = uniform(rng_state, c[Constant.SHEEP_X0], c[Constant.SHEEP_X0 + 1])
-        sheep[s, 1] = uniform(rng_state, c[Constant.SHEEP_X0 + 2], c[Constant.SHEEP_X0 + 3])
+        sheep[s, 0], sheep[s, 1] = _spawn_point(c, rng_state, Constant.SHEEP_X0)
         sheep_velocity[s, 0] = uniform(rng_state, -half, half)
         sheep_velocity[s, 1] = uniform(rng_state, -half, half)
 
@@ -62,7 +72,9 @@ def dog_features(
     the free sheep's centre of mass (or every sheep's, captured ones at the pen's corner,
     with `centre_of_mass_over: all`); the steering point, `steering_distance` beyond the
     nearest free sheep on the ray from the steering anchor (the pen entrance's midpoint, or
-    the pen's centre); the pen entrance's midpoint and the unit vector into the pen; the
+    the pen's centre); the next waypoint of the path from the centre of mass to the pen's
+    entrance, and the steering point with that waypoint as its anchor; the nearest point of
+    any fence (docs/world.md#paths); the pen entrance's midpoint and the unit vector into the pen; the
     dog's rank, its index among the dogs; whether it sees a free
     sheep and how many. With no free sheep, the nearest sheep and the free sheep's centre of
     mass read (W, H). With `dogs.vision` R the sheep are those within R of the dog
@@ -117,6 +129,14 @@ def dog_features(
     scale = c[Constant.STEER_DISTANCE] / length if length > 0.0 else 0.0
     at = int(c[Constant.STEERING_POINT_AT])
     out[at], out[at + 1] = nearest_x + scale * rx, nearest_y + scale * ry
+    at = int(c[Constant.PATH_AT])  # the path from the centre of mass, and its steering point
+    way_x, way_y = next_waypoint(c, out[int(c[Constant.CENTRE_OF_MASS_AT])], out[int(c[Constant.CENTRE_OF_MASS_AT]) + 1])
+    rx, ry = nearest_x - way_x, nearest_y - way_y
+    length = math.sqrt(rx * rx + ry * ry)
+    scale = c[Constant.STEER_DISTANCE] / length if length > 0.0 else 0.0
+    out[at], out[at + 1], out[at + 2], out[at + 3] = way_x, way_y, nearest_x + scale * rx, nearest_y + scale * ry
+    at = int(c[Constant.FENCE_AT])
+    out[at], out[at + 1] = nearest_fence(c, x, y)
     at = int(c[Constant.PEN_AT])  # the entrance, and the way in (0 - out: never -0.0)
     out[at], out[at + 1], out[at + 2], out[at + 3] = (
         c[Constant.ENTRANCE_X],
@@ -263,7 +283,7 @@ def _dog_avoidance(c: np.ndarray, dogs: np.ndarray, padded: int, double: np.ndar
 
 @rule
 def _fence_avoidance(c: np.ndarray, fences: np.ndarray, padded: int, double: np.ndarray) -> None:
-    """Add to double[2], double[3] the push of the field's fences, then of the inner ones."""
+    """Add to double[2], double[3] the push of the field's fences, then of the fence rows."""
     xs, ys, fxs, fys = double[0], double[1], double[2], double[3]
     d_f, width, height = c[Constant.D_F], c[Constant.WIDTH], c[Constant.HEIGHT]
     slope = c[Constant.F_F] / d_f  # a multiplication in the loops: they compute every branch
@@ -276,12 +296,15 @@ def _fence_avoidance(c: np.ndarray, fences: np.ndarray, padded: int, double: np.
         fy = fy - slope * (y - (height - d_f)) if y > height - d_f else fy
         fxs[i], fys[i] = fx, fy
     for j in range(fences.shape[0]):
-        at, low, high = fences[j, FENCE_AT], fences[j, FENCE_LOW], fences[j, FENCE_HIGH]
-        across, along, force = (xs, ys, fxs) if fences[j, FENCE_AXIS] == VERTICAL else (ys, xs, fys)
+        nx, ny, tx, ty = fences[j, NORMAL_X], fences[j, NORMAL_Y], fences[j, ALONG_X], fences[j, ALONG_Y]
+        at, low, high = fences[j, LINE], fences[j, LOW], fences[j, HIGH]
         for i in range(padded):
-            near = low <= along[i] < high and at - d_f < across[i] < at + d_f
-            target = at - d_f if across[i] < at else at + d_f
-            force[i] = force[i] + slope * (target - across[i]) if near else force[i]
+            across = nx * xs[i] + ny * ys[i]
+            along = tx * xs[i] + ty * ys[i]
+            near = low <= along < high and at - d_f < across < at + d_f
+            push = slope * ((at - d_f if across < at else at + d_f) - across)
+            fxs[i] = fxs[i] + nx * push if near else fxs[i]
+            fys[i] = fys[i] + ny * push if near else fys[i]
 
 
 @rule
@@ -338,23 +361,20 @@ def accelerate(c: np.ndarray, velocities: np.ndarray, forces: np.ndarray, active
 
 @rule
 def _fence_reset(
-    old_across: float,
-    new_across: float,
-    old_along: float,
-    new_along: float,
-    at: float,
-    low: float,
-    high: float,
-    jitter: float,
-    rng_state: np.ndarray,
+    fences: np.ndarray, j: int, old_x: float, old_y: float, x: float, y: float, jitter: float, rng_state: np.ndarray
 ) -> float:
-    """If the move crosses the line `across = at` within [low, high), the across-coordinate
-    reset to `at` -/+ U(0, jitter) on the side it came from; otherwise NaN (no crossing)."""
+    """If the move from (old_x, old_y) to (x, y) crosses fence row `j`'s line n.p = line
+    within its extent [low, high) of t.p, the across-coordinate n.p reset to the line
+    -/+ U(0, jitter) on the side it came from; otherwise NaN (no crossing)."""
+    nx, ny, tx, ty = fences[j, NORMAL_X], fences[j, NORMAL_Y], fences[j, ALONG_X], fences[j, ALONG_Y]
+    at = fences[j, LINE]
+    old_across, new_across = nx * old_x + ny * old_y, nx * x + ny * y
     before = old_across < at
     if before == (new_across < at):
         return np.nan
+    old_along, new_along = tx * old_x + ty * old_y, tx * x + ty * y
     crossing = old_along + (at - old_across) / (new_across - old_across) * (new_along - old_along)
-    if not low <= crossing < high:
+    if not fences[j, LOW] <= crossing < fences[j, HIGH]:
         return np.nan
     offset = uniform(rng_state, 0.0, jitter)
     return at - offset if before else at + offset
@@ -379,16 +399,19 @@ def move(
     active: np.ndarray,
     rng_state: np.ndarray,
 ) -> None:
-    """Step 4 for every active agent: p += v dt, then the paper's fence rule.
+    """Step 4 for every active agent: p += v dt, then the fence rule (docs/world.md#fence-rule).
 
-    A move that crosses an inner (pen) fence within its extent is undone across that
-    fence: the coordinate is reset to the fence minus (or plus) U(0, jitter) on the side
-    the agent came from and that velocity component is zeroed; after a reset the inner
-    fences are checked again against the move from the old position to the reset one,
-    until a pass resets nothing. Then the outer fences: a
-    coordinate past one is reset to U(0, jitter) inside it, with that component zeroed.
+    A move that crosses a fence row within its extent is undone across that fence: the
+    across-coordinate n.p is reset to the fence's line minus (or plus) U(0, jitter) on the
+    side the agent came from, its along-coordinate t.p kept, and the velocity's component
+    along n zeroed; after a reset the rows are checked again against the move from the old
+    position to the reset one, until a pass resets nothing. If the last of (rows + 1)
+    passes still resets, or rounding leaves a reset point of a slanted fence on the far
+    side, the agent stays where it was. Then the outer fences: a coordinate past one is
+    reset to U(0, jitter) inside it, with that component zeroed.
     """
     dt, jitter, width, height = c[Constant.DT], c[Constant.JITTER], c[Constant.WIDTH], c[Constant.HEIGHT]
+    rows = fences.shape[0]
     for agent in range(positions.shape[0]):
         if not active[agent]:
             continue
@@ -401,24 +424,23 @@ def move(
         # are checked again, from the old position to the reset one, until a pass resets
         # nothing. A fence crossed in one pass is not crossed in the next, so without such a
         # corner the second pass draws nothing and every other pen keeps its episodes.
-        for _ in range(fences.shape[0]):
+        crossed = False
+        for _ in range(rows + 1):
             crossed = False
-            for j in range(fences.shape[0]):
-                at, low, high = fences[j, FENCE_AT], fences[j, FENCE_LOW], fences[j, FENCE_HIGH]
-                if fences[j, FENCE_AXIS] == VERTICAL:
-                    reset = _fence_reset(old_x, x, old_y, y, at, low, high, jitter, rng_state)
-                    if reset == reset:  # not NaN: the fence was hit
-                        x = reset
-                        velocities[agent, 0] = 0.0
-                        crossed = True
-                else:
-                    reset = _fence_reset(old_y, y, old_x, x, at, low, high, jitter, rng_state)
-                    if reset == reset:
-                        y = reset
-                        velocities[agent, 1] = 0.0
-                        crossed = True
+            for j in range(rows):
+                reset = _fence_reset(fences, j, old_x, old_y, x, y, jitter, rng_state)
+                if reset == reset:  # not NaN: the fence was hit
+                    x, y = _onto(fences, j, reset, x, y)
+                    if (fences[j, NORMAL_X] * x + fences[j, NORMAL_Y] * y < fences[j, LINE]) != (
+                        fences[j, NORMAL_X] * old_x + fences[j, NORMAL_Y] * old_y < fences[j, LINE]
+                    ):
+                        x, y = old_x, old_y  # rounding put it across: it stays
+                    _stop_across(fences, j, velocities, agent)
+                    crossed = True
             if not crossed:
                 break
+        if crossed:
+            x, y = old_x, old_y
         if not 0.0 <= x <= width:
             x = _outer_reset(x, width, jitter, rng_state)
             velocities[agent, 0] = 0.0
@@ -426,6 +448,24 @@ def move(
             y = _outer_reset(y, height, jitter, rng_state)
             velocities[agent, 1] = 0.0
         positions[agent, 0], positions[agent, 1] = x, y
+
+
+@rule
+def _onto(fences: np.ndarray, j: int, across: float, x: float, y: float) -> tuple[float, float]:
+    """The point with across-coordinate `across` of fence row `j` and the along-coordinate
+    of (x, y): for a fence x = at, (across, y) exactly."""
+    nx, ny, tx, ty = fences[j, NORMAL_X], fences[j, NORMAL_Y], fences[j, ALONG_X], fences[j, ALONG_Y]
+    along = tx * x + ty * y
+    return nx * across + tx * along, ny * across + ty * along
+
+
+@rule
+def _stop_across(fences: np.ndarray, j: int, velocities: np.ndarray, agent: int) -> None:
+    """Zero the component of the agent's velocity along fence row `j`'s normal."""
+    nx, ny = fences[j, NORMAL_X], fences[j, NORMAL_Y]
+    vx, vy = velocities[agent, 0], velocities[agent, 1]
+    normal = vx * nx + vy * ny
+    velocities[agent, 0], velocities[agent, 1] = vx - normal * nx, vy - normal * ny
 
 
 @rule

@@ -1,0 +1,230 @@
+"""Paths round fences and obstacles, and the nearest fence (docs/world.md#paths): built once
+per pen when a scenario loads, read each step by the rules.
+
+The world constants of a pen (`geometry.world_constants`) end in its *sight block*, from
+index `N_CONSTANTS` on:
+
+- the sight segments, SEGMENT_COLUMNS numbers each: every fence inside the field (the pen's
+  sides that the field's fence does not provide, the scenario's `fences`, each obstacle's
+  sides), with the obstacle it bounds (-1 for a fence);
+- the waypoints, WAYPOINT_COLUMNS each: a point off every corner and free end of that
+  geometry (`waypoints`), and its path length to the pen's entrance;
+- the waypoints' path lengths to one another (Floyd-Warshall over the visibility graph).
+
+A straight way between two points is *clear* when it meets no sight segment. The next
+waypoint from a point to a target is the target itself when the way is clear, else the
+waypoint that starts the shortest path of clear legs (a visibility graph).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..scenario.obstacles import inside_polygon
+from .compiled import rule
+
+if TYPE_CHECKING:
+    from ..scenario.schema import Scenario
+
+#: Columns of a sight segment: its two ends and the obstacle it bounds (-1: a fence).
+AX, AY, BX, BY, OWNER = range(5)
+SEGMENT_COLUMNS = 5
+#: Columns of a waypoint: its position and its path length to the entrance (inf: none).
+WX, WY, TO_ENTRANCE = range(3)
+WAYPOINT_COLUMNS = 3
+#: The least factor sin(half the angle the geometry leaves) that a waypoint's distance from
+#: its corner divides the margin by: a free end's or a sharp corner's waypoint lies
+#: margin / sin 45 degrees out, as a right-angled corner's does.
+LEAST_SINE = math.sin(math.pi / 4.0)
+#: Two points closer than this (relative to the field's size) are one corner.
+SAME_POINT = 1e-9
+
+
+def sight_segments(scenario: Scenario, inner: list[tuple[tuple[float, float], tuple[float, float]]]) -> np.ndarray:
+    """float64 (n, SEGMENT_COLUMNS): the pen's `inner` sides, the scenario's fences, then each
+    obstacle's sides with its index."""
+    rows = [(*a, *b, -1.0) for a, b in inner]
+    rows += [(*fence.segment[0], *fence.segment[1], -1.0) for fence in scenario.fences]
+    for index, obstacle in enumerate(scenario.obstacles):
+        rows += [(*a, *b, float(index)) for a, b in obstacle.segments]
+    return np.array(rows, dtype=np.float64).reshape(-1, SEGMENT_COLUMNS)
+
+
+def waypoints(scenario: Scenario, segments: np.ndarray) -> np.ndarray:
+    """float64 (v, 2): the paths' waypoints (docs/world.md#paths).
+
+    At every end point of a sight segment, the segments there (and the field's fence, and
+    any segment passing through it) leave gaps of angle between them; in each gap wider than
+    180 degrees, the side a path goes round, a waypoint lies on the gap's bisector at
+    distance margin / max(sin((360 - gap) / 2), sin 45) from the point: `path_margin` from
+    both segments at a corner, margin / sin 45 beyond a free end. Waypoints outside the
+    field, inside the pen or inside an obstacle are left out.
+    """
+    width, height, margin = scenario.field.width, scenario.field.height, scenario.path_margin
+    tolerance = SAME_POINT * max(width, height)
+    border = [((0.0, 0.0), (width, 0.0)), ((width, 0.0), (width, height)), ((width, height), (0.0, height))]
+    border.append(((0.0, height), (0.0, 0.0)))
+    lines = [((r[AX], r[AY]), (r[BX], r[BY])) for r in segments] + border
+    ends = [end for row in segments for end in ((row[AX], row[AY]), (row[BX], row[BY]))]
+    corners: list[tuple[float, float]] = []
+    for end in ends:
+        if not any(math.dist(end, seen) <= tolerance for seen in corners):
+            corners.append(end)
+    points: list[tuple[float, float]] = []
+    for corner in corners:
+        angles = sorted(_directions_at(corner, lines, tolerance))
+        for i, angle in enumerate(angles):
+            following = angles[(i + 1) % len(angles)] + (2.0 * math.pi if i + 1 == len(angles) else 0.0)
+            gap = following - angle
+            if gap <= math.pi + 1e-12:
+                continue
+            bisector = angle + gap / 2.0
+            distance = margin / max(math.sin((2.0 * math.pi - gap) / 2.0), LEAST_SINE)
+            point = (corner[0] + distance * math.cos(bisector), corner[1] + distance * math.sin(bisector))
+            if _open_ground(scenario, point):
+                points.append(point)
+    return np.array(points, dtype=np.float64).reshape(-1, 2)
+
+
+def _directions_at(
+    corner: tuple[float, float], lines: list[tuple[tuple[float, float], tuple[float, float]]], tolerance: float
+) -> list[float]:
+    """The angles of the segments leaving `corner`: from an end, one; through it, two."""
+    angles = []
+    for a, b in lines:
+        at_a, at_b = math.dist(corner, a) <= tolerance, math.dist(corner, b) <= tolerance
+        towards_b, towards_a = math.atan2(b[1] - a[1], b[0] - a[0]), math.atan2(a[1] - b[1], a[0] - b[0])
+        if at_a:
+            angles.append(towards_b)
+        elif at_b:
+            angles.append(towards_a)
+        elif _distance_to_segment(corner, a, b) <= tolerance:
+            angles += [towards_a, towards_b]
+    return [angle % (2.0 * math.pi) for angle in angles]
+
+
+def _distance_to_segment(p: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    t = max(0.0, min(1.0, ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / (dx * dx + dy * dy)))
+    return math.dist(p, (a[0] + t * dx, a[1] + t * dy))
+
+
+def _open_ground(scenario: Scenario, point: tuple[float, float]) -> bool:
+    """Whether `point` is inside the field, outside the pen and outside every obstacle."""
+    x, y = point
+    pen = scenario.pen
+    if not (0.0 < x < scenario.field.width and 0.0 < y < scenario.field.height):
+        return False
+    if pen.x < x < pen.x + pen.size and pen.y < y < pen.y + pen.size:
+        return False
+    return not any(inside_polygon(obstacle.corners, point) for obstacle in scenario.obstacles)
+
+
+def path_lengths(segments: np.ndarray, points: np.ndarray, goal: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
+    """The waypoints' shortest path lengths to one another over clear legs (v, v), and each
+    one's to `goal` (v,): inf where no path exists."""
+    flat, count = segments.ravel(), len(segments)
+    n = len(points)
+    between = np.full((n, n), np.inf)
+    for i in range(n):
+        between[i, i] = 0.0
+        for j in range(i + 1, n):
+            if clear_way(flat, 0, count, points[i, 0], points[i, 1], points[j, 0], points[j, 1]):
+                between[i, j] = between[j, i] = math.dist(points[i], points[j])
+    for k in range(n):  # Floyd-Warshall
+        between = np.minimum(between, between[:, k : k + 1] + between[k : k + 1, :])
+    last_leg = np.array(
+        [math.dist(p, goal) if clear_way(flat, 0, count, p[0], p[1], goal[0], goal[1]) else np.inf for p in points]
+    )
+    to_goal = (between + last_leg[None, :]).min(axis=1) if n else np.empty(0)
+    return between, to_goal
+
+
+@dataclass(frozen=True)
+class Sight:
+    """What the paths of one pen are made of (docs/world.md#paths)."""
+
+    segments: np.ndarray  # (s, SEGMENT_COLUMNS)
+    points: np.ndarray  # (v, 2): the waypoints
+    between: np.ndarray  # (v, v): their path lengths to one another
+    to_entrance: np.ndarray  # (v,): their path lengths to the entrance's midpoint
+
+    @property
+    def block(self) -> np.ndarray:
+        """The sight block, flat: segments, waypoints with their lengths to the entrance, `between`."""
+        rows = np.column_stack([self.points, self.to_entrance]) if len(self.points) else np.empty((0, 3))
+        return np.concatenate([self.segments.ravel(), rows.ravel(), self.between.ravel()])
+
+
+def build_sight(scenario: Scenario, inner: list[tuple[tuple[float, float], tuple[float, float]]]) -> Sight:
+    """The sight of the scenario's pen (without placements: see `Scenario.placed`), whose
+    sides inside the field are `inner`."""
+    segments = sight_segments(scenario, inner)
+    points = waypoints(scenario, segments)
+    return Sight(segments, points, *path_lengths(segments, points, scenario.pen.entrance_midpoint))
+
+
+def unreachable_from(scenario: Scenario, sight: Sight, samples: int = 9) -> tuple[float, float] | None:
+    """A point of a grid of `samples` x `samples` over the sheep's spawn region, outside the
+    obstacles, from which no path reaches the pen's entrance; None if there is none."""
+    flat, count = sight.segments.ravel(), len(sight.segments)
+    (gx, gy), region = scenario.pen.entrance_midpoint, scenario.sheep_spawn
+    for i in range(samples):
+        for j in range(samples):
+            x = region.x.low + (region.x.high - region.x.low) * (i + 0.5) / samples
+            y = region.y.low + (region.y.high - region.y.low) * (j + 0.5) / samples
+            if any(inside_polygon(obstacle.corners, (x, y)) for obstacle in scenario.obstacles):
+                continue
+            if clear_way(flat, 0, count, x, y, gx, gy):
+                continue
+            if not any(
+                length < np.inf and clear_way(flat, 0, count, x, y, px, py)
+                for (px, py), length in zip(sight.points, sight.to_entrance, strict=True)
+            ):
+                return x, y
+    return None
+
+
+@rule
+def _turn(ax: float, ay: float, bx: float, by: float, px: float, py: float) -> float:
+    """The sign of the turn a -> b -> p: 1 left, -1 right, 0 on the line."""
+    cross = (bx - ax) * (py - ay) - (by - ay) * (px - ax)
+    return 1.0 if cross > 0.0 else -1.0 if cross < 0.0 else 0.0
+
+
+@rule
+def _between(ax: float, ay: float, bx: float, by: float, px: float, py: float) -> bool:
+    """Whether p, on the line through a and b, lies between them."""
+    return min(ax, bx) <= px <= max(ax, bx) and min(ay, by) <= py <= max(ay, by)
+
+
+@rule
+def segments_cross(
+    ax: float, ay: float, bx: float, by: float, cx: float, cy: float, dx: float, dy: float
+) -> bool:
+    """Whether the closed segments a-b and c-d share a point."""
+    o1, o2 = _turn(ax, ay, bx, by, cx, cy), _turn(ax, ay, bx, by, dx, dy)
+    o3, o4 = _turn(cx, cy, dx, dy, ax, ay), _turn(cx, cy, dx, dy, bx, by)
+    if o1 != o2 and o3 != o4:
+        return True
+    return (
+        (o1 == 0.0 and _between(ax, ay, bx, by, cx, cy))
+        or (o2 == 0.0 and _between(ax, ay, bx, by, dx, dy))
+        or (o3 == 0.0 and _between(cx, cy, dx, dy, ax, ay))
+        or (o4 == 0.0 and _between(cx, cy, dx, dy, bx, by))
+    )
+
+
+@rule
+def clear_way(block: np.ndarray, start: int, count: int, px: float, py: float, qx: float, qy: float) -> bool:
+    """Whether the way from p to q meets none of the `count` sight segments that `block`
+    holds from index `start` on (SEGMENT_COLUMNS numbers each)."""
+    for j in range(count):
+        at = start + j * SEGMENT_COLUMNS
+        if segments_cross(px, py, qx, qy, block[at + AX], block[at + AY], block[at + BX], block[at + BY]):
+            return False
+    return True

@@ -1,0 +1,132 @@
+"""What an agent knows of the fences and obstacles, read from a pen's sight block
+(`paths`, docs/world.md#paths): the next waypoint of a path, the nearest fence, whether a
+point lies inside an obstacle. Compiled; every engine calls these.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .compiled import rule
+from .geometry import SIGHT_AT, Constant
+from .paths import AX, AY, BX, BY, OWNER, SEGMENT_COLUMNS, TO_ENTRANCE, WAYPOINT_COLUMNS, WX, WY, clear_way
+
+
+@rule
+def _waypoints_at(c: np.ndarray) -> int:
+    """Where the waypoints start in `c`."""
+    return SIGHT_AT + int(c[Constant.SIGHT_SEGMENTS]) * SEGMENT_COLUMNS
+
+
+@rule
+def clear(c: np.ndarray, px: float, py: float, qx: float, qy: float) -> bool:
+    """Whether the straight way from p to q meets no fence or obstacle inside the field."""
+    return clear_way(c, SIGHT_AT, int(c[Constant.SIGHT_SEGMENTS]), px, py, qx, qy)
+
+
+@rule
+def next_waypoint(c: np.ndarray, px: float, py: float) -> tuple[float, float]:
+    """The next point of the shortest path from p to the pen entrance's midpoint: the
+    midpoint itself when the way is clear, else the waypoint in clear sight of p with the
+    shortest path on (the lowest index on a tie); the midpoint when no path exists."""
+    ex, ey = c[Constant.ENTRANCE_X], c[Constant.ENTRANCE_Y]
+    if clear(c, px, py, ex, ey):
+        return ex, ey
+    best, bx, by = np.inf, ex, ey
+    at = _waypoints_at(c)
+    for k in range(int(c[Constant.WAYPOINTS])):
+        row = at + k * WAYPOINT_COLUMNS
+        wx, wy = c[row + WX], c[row + WY]
+        length = math.hypot(wx - px, wy - py) + c[row + TO_ENTRANCE]
+        if length < best and clear(c, px, py, wx, wy):
+            best, bx, by = length, wx, wy
+    return bx, by
+
+
+@rule
+def way_to(c: np.ndarray, px: float, py: float, tx: float, ty: float) -> tuple[float, float]:
+    """The next point of the shortest path from p to t: t itself when the way is clear (or
+    no path exists), else the first waypoint of the path."""
+    if clear(c, px, py, tx, ty):
+        return tx, ty
+    count, at = int(c[Constant.WAYPOINTS]), _waypoints_at(c)
+    between = at + count * WAYPOINT_COLUMNS
+    best, bx, by = np.inf, tx, ty
+    for v in range(count):  # the last waypoint before t
+        vx, vy = c[at + v * WAYPOINT_COLUMNS + WX], c[at + v * WAYPOINT_COLUMNS + WY]
+        if not clear(c, vx, vy, tx, ty):
+            continue
+        last = math.hypot(tx - vx, ty - vy)
+        for u in range(count):  # the first after p
+            ux, uy = c[at + u * WAYPOINT_COLUMNS + WX], c[at + u * WAYPOINT_COLUMNS + WY]
+            length = math.hypot(ux - px, uy - py) + c[between + u * count + v] + last
+            if length < best and clear(c, px, py, ux, uy):
+                best, bx, by = length, ux, uy
+    return bx, by
+
+
+@rule
+def nearest_fence(c: np.ndarray, px: float, py: float) -> tuple[float, float]:
+    """The nearest point to p of any fence: the field's four, then the sight segments (the
+    first on a tie)."""
+    width, height = c[Constant.WIDTH], c[Constant.HEIGHT]
+    cx, cy = min(max(px, 0.0), width), min(max(py, 0.0), height)
+    best, bx, by = np.inf, px, py
+    for fx, fy in ((cx, 0.0), (width, cy), (cx, height), (0.0, cy)):
+        distance2 = (fx - px) * (fx - px) + (fy - py) * (fy - py)
+        if distance2 < best:
+            best, bx, by = distance2, fx, fy
+    for j in range(int(c[Constant.SIGHT_SEGMENTS])):
+        fx, fy = _nearest_on(c, SIGHT_AT + j * SEGMENT_COLUMNS, px, py)
+        distance2 = (fx - px) * (fx - px) + (fy - py) * (fy - py)
+        if distance2 < best:
+            best, bx, by = distance2, fx, fy
+    return bx, by
+
+
+@rule
+def _nearest_on(c: np.ndarray, row: int, px: float, py: float) -> tuple[float, float]:
+    """The point of sight segment `row` (its index in `c`) nearest to p."""
+    ax, ay, bx, by = c[row + AX], c[row + AY], c[row + BX], c[row + BY]
+    dx, dy = bx - ax, by - ay
+    t = ((px - ax) * dx + (py - ay) * dy) / (dx * dx + dy * dy)
+    t = min(max(t, 0.0), 1.0)
+    return ax + t * dx, ay + t * dy
+
+
+@rule
+def in_obstacle(c: np.ndarray, x: float, y: float) -> bool:
+    """Whether (x, y) lies inside an obstacle (even-odd rule over every obstacle's sides;
+    obstacles do not overlap)."""
+    inside = False
+    if not c[Constant.HAS_OBSTACLES]:
+        return inside
+    for j in range(int(c[Constant.SIGHT_SEGMENTS])):
+        row = SIGHT_AT + j * SEGMENT_COLUMNS
+        if c[row + OWNER] < 0.0:
+            continue
+        ax, ay, bx, by = c[row + AX], c[row + AY], c[row + BX], c[row + BY]
+        if (ay > y) != (by > y) and x < ax + (y - ay) * (bx - ax) / (by - ay):
+            inside = not inside
+    return inside
+
+
+@rule
+def clear_of_obstacles(c: np.ndarray, x: float, y: float) -> tuple[float, float]:
+    """(x, y), or if it lies inside an obstacle, the point `path_margin` beyond the nearest
+    point of that obstacle's sides, on the line from (x, y) through it."""
+    if not in_obstacle(c, x, y):
+        return x, y
+    best, nx, ny = np.inf, x, y
+    for j in range(int(c[Constant.SIGHT_SEGMENTS])):
+        row = SIGHT_AT + j * SEGMENT_COLUMNS
+        if c[row + OWNER] >= 0.0:
+            fx, fy = _nearest_on(c, row, x, y)
+            distance2 = (fx - x) * (fx - x) + (fy - y) * (fy - y)
+            if distance2 < best:
+                best, nx, ny = distance2, fx, fy
+    length = math.sqrt(best)
+    scale = c[Constant.PATH_MARGIN] / length if length > 0.0 else 0.0
+    return nx + (nx - x) * scale, ny + (ny - y) * scale
