@@ -17,7 +17,7 @@ from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario
-from shepherd_pymunk.world.geometry import inner_fences, world_constants
+from shepherd_pymunk.world.geometry import fence_rows, world_constants
 
 
 @pytest.fixture(scope="session")
@@ -53,7 +53,7 @@ def c(scenario: Scenario, compiled: None) -> np.ndarray:
 @pytest.fixture(scope="session")
 def fences(scenario: Scenario) -> np.ndarray:
     """Inner (pen) fences of the default scenario."""
-    return inner_fences(scenario)
+    return fence_rows(scenario)
 
 
 @pytest.fixture(scope="session")
@@ -61,7 +61,7 @@ def world_of() -> Callable[[Scenario], tuple[np.ndarray, np.ndarray]]:
     """A function giving (constants, inner fences) of any scenario."""
 
     def world(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
-        return world_constants(scenario), inner_fences(scenario)
+        return world_constants(scenario), fence_rows(scenario)
 
     return world
 

@@ -19,7 +19,7 @@ from shepherd_pymunk.engines.episodes import EpisodeResults
 from shepherd_pymunk.engines.simulate import run_episodes, simulate
 from shepherd_pymunk.scenario.features import all_feature_names
 from shepherd_pymunk.scenario.schema import Scenario
-from shepherd_pymunk.world.geometry import inner_fences, world_constants
+from shepherd_pymunk.world.geometry import fence_rows, world_constants
 from shepherd_pymunk.world.rng import episode_seeds
 from shepherd_pymunk.world.rules import (
     accelerate,
@@ -62,7 +62,7 @@ def reference_episode(
 
     Returns the sheep and dog positions of every frame and each sheep's capture frame.
     """
-    c, fences = world_constants(scenario), inner_fences(scenario)
+    c, fences = world_constants(scenario), fence_rows(scenario)
     state = rng(seed)
     n_sheep, n_dogs = scenario.sheep.count, scenario.dogs.count
     sheep, sheep_v = np.empty((n_sheep, 2)), np.empty((n_sheep, 2))

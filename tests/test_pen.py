@@ -27,6 +27,7 @@ from shepherd_pymunk.world.geometry import (
     VERTICAL,
     Constant,
     build_world,
+    fence_rows,
     fence_segments,
     inner_fences,
     world_constants,
@@ -134,7 +135,7 @@ def moved(scenario, position: tuple, velocity: tuple, seed: int = 0) -> tuple[np
     """One agent's (position, velocity) after `move` in `scenario`."""
     positions, velocities = np.array([position], dtype=float), np.array([velocity], dtype=float)
     move(
-        world_constants(scenario), inner_fences(scenario), positions, velocities, np.ones(1, dtype=np.bool_), rng(seed)
+        world_constants(scenario), fence_rows(scenario), positions, velocities, np.ones(1, dtype=np.bool_), rng(seed)
     )
     return positions[0], velocities[0]
 

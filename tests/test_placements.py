@@ -39,11 +39,12 @@ def test_each_pen_has_its_own_constants_fences_and_regions() -> None:
     world = build_world(SCENARIO)
     assert world.pen_constants.shape[0] == 3 and (world.pen_constants[:, Constant.PLACEMENTS] == 3).all()
     assert world.pen_fence_starts.tolist() == [0, 1, 3, 4]
+    # each row: the normal, the direction along, the line and the extent (x = 25: n = (1, 0))
     assert world.pen_fences.tolist() == [
-        [0.0, 25.0, -np.inf, 25.0],
-        [1.0, 37.5, -np.inf, 25.0],
-        [1.0, 62.5, -np.inf, 25.0],
-        [1.0, 25.0, 75.0, np.inf],
+        [1.0, 0.0, 0.0, 1.0, 25.0, -np.inf, 25.0],
+        [0.0, 1.0, 1.0, 0.0, 37.5, -np.inf, 25.0],
+        [0.0, 1.0, 1.0, 0.0, 62.5, -np.inf, 25.0],
+        [0.0, 1.0, 1.0, 0.0, 25.0, 75.0, np.inf],
     ]
     for row, (corner, entrance, sheep) in zip(world.pen_constants, EXPECTED, strict=True):
         assert tuple(row[Constant.PEN_X : Constant.PEN_X + 2]) == corner

@@ -441,6 +441,14 @@ def test_multi_dog_features(multi_dog: Scenario, world_of) -> None:
         # from the entrance midpoint (12.5, 25) to the sheep: (24, 32), length 40; 10 further
         "steer_x": 36.5 + 10 * 24 / 40,
         "steer_y": 57.0 + 10 * 32 / 40,
+        # the centre of mass sees the entrance past the pen's right fence (it crosses x = 25 at
+        # y = 32.2 > 25): the path's waypoint is the entrance, its steering point the steering point's
+        "way_x": 12.5,
+        "way_y": 25.0,
+        "waysteer_x": 36.5 + 10 * 24 / 40,
+        "waysteer_y": 57.0 + 10 * 32 / 40,
+        "fence_x": 0.0,  # the left fence, 10 away (the pen's right fence is 15, the top 20)
+        "fence_y": 20.0,
         "pen_x": 12.5,  # the entrance's midpoint, and the way in: up
         "pen_y": 25.0,
         "into_x": 0.0,
@@ -522,6 +530,15 @@ def test_features_land_under_their_names(world_of, n_dogs: int) -> None:
             "com_x": 70.0,
             "com_y": 50.0,
             **steer,
+            # (70, 50) sees the entrance past the pen's fence: the waypoint is the entrance
+            "way_x": 12.5,
+            "way_y": 25.0,
+            "waysteer_x": steer["steer_x"],
+            "waysteer_y": steer["steer_y"],
+            # the nearest fence: of dog 0 at (10, 40) the left one (10 away); of dogs 1 and 2
+            # at (17, 37) and (24, 34) the pen's right fence's end (25, 25), 14.4 and 9.1 away
+            "fence_x": 0.0 if dog == 0 else 25.0,
+            "fence_y": 40.0 if dog == 0 else 25.0,
             "pen_x": 12.5,
             "pen_y": 25.0,
             "into_x": 0.0,

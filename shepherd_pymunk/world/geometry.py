@@ -83,22 +83,21 @@ class Constant(IntEnum):
     NEAREST_FREE_SHEEP_AT = 40
     CENTRE_OF_MASS_AT = 41
     STEERING_POINT_AT = 42
-    PEN_AT = 43
-    RANK_AT = 44
-    VISION_AT = 45
+    PATH_AT = 43
+    FENCE_AT = 44
+    PEN_AT = 45
+    RANK_AT = 46
+    VISION_AT = 47
     # The sheep program's (docs/world.md#sheep-program): its force's cap, its frame, and its
     # layout, like the dogs' above.
-    SHEEP_MAX_FORCE = 46
-    SHEEP_RELATIVE_FRAME = 47
-    SHEEP_RELATIVE_FROM = 48
-    SHEEP_RELATIVE_TO = 49
-    SHEEP_POSITION_AT = 50
-    NEAREST_DOG_AT = 51
-    FLOCK_CENTRE_AT = 52
-    ENTRANCE_AT = 53
-    # The feature groups of fences and paths (docs/world.md#paths), like the dogs' above.
-    PATH_AT = 54
-    FENCE_AT = 55
+    SHEEP_MAX_FORCE = 48
+    SHEEP_RELATIVE_FRAME = 49
+    SHEEP_RELATIVE_FROM = 50
+    SHEEP_RELATIVE_TO = 51
+    SHEEP_POSITION_AT = 52
+    NEAREST_DOG_AT = 53
+    FLOCK_CENTRE_AT = 54
+    ENTRANCE_AT = 55
     # The sight block after the constants (`paths`): how many sight segments and waypoints
     # it holds; whether the world has fences or obstacles of its own (then Strombom follows
     # the paths); whether it has obstacles (then spawning keeps clear of them).

@@ -405,7 +405,8 @@ def move(
     across-coordinate n.p is reset to the fence's line minus (or plus) U(0, jitter) on the
     side the agent came from, its along-coordinate t.p kept, and the velocity's component
     along n zeroed; after a reset the rows are checked again against the move from the old
-    position to the reset one, until a pass resets nothing. If the last of (rows + 1)
+    position to the reset one, until a pass resets nothing (a reset onto a fence's line,
+    with no jitter, stays there). If the last of (rows + 1)
     passes still resets, or rounding leaves a reset point of a slanted fence on the far
     side, the agent stays where it was. Then the outer fences: a coordinate past one is
     reset to U(0, jitter) inside it, with that component zeroed.
@@ -425,15 +426,15 @@ def move(
         # nothing. A fence crossed in one pass is not crossed in the next, so without such a
         # corner the second pass draws nothing and every other pen keeps its episodes.
         crossed = False
-        for _ in range(rows + 1):
+        for check in range(rows + 1):
             crossed = False
             for j in range(rows):
+                if check and fences[j, NORMAL_X] * x + fences[j, NORMAL_Y] * y == fences[j, LINE]:
+                    continue  # reset onto the line itself (no jitter): where the rule leaves it
                 reset = _fence_reset(fences, j, old_x, old_y, x, y, jitter, rng_state)
                 if reset == reset:  # not NaN: the fence was hit
                     x, y = _onto(fences, j, reset, x, y)
-                    if (fences[j, NORMAL_X] * x + fences[j, NORMAL_Y] * y < fences[j, LINE]) != (
-                        fences[j, NORMAL_X] * old_x + fences[j, NORMAL_Y] * old_y < fences[j, LINE]
-                    ):
+                    if _slanted(fences, j) and _past(fences, j, old_x, old_y, x, y):
                         x, y = old_x, old_y  # rounding put it across: it stays
                     _stop_across(fences, j, velocities, agent)
                     crossed = True
@@ -448,6 +449,20 @@ def move(
             y = _outer_reset(y, height, jitter, rng_state)
             velocities[agent, 1] = 0.0
         positions[agent, 0], positions[agent, 1] = x, y
+
+
+@rule
+def _slanted(fences: np.ndarray, j: int) -> bool:
+    """Whether fence row `j` is neither vertical nor horizontal (its reset point is rounded)."""
+    return fences[j, NORMAL_X] != 0.0 and fences[j, NORMAL_Y] != 0.0
+
+
+@rule
+def _past(fences: np.ndarray, j: int, old_x: float, old_y: float, x: float, y: float) -> bool:
+    """Whether (x, y) lies strictly beyond fence row `j`'s line from (old_x, old_y)."""
+    nx, ny, at = fences[j, NORMAL_X], fences[j, NORMAL_Y], fences[j, LINE]
+    across = nx * x + ny * y
+    return across > at if nx * old_x + ny * old_y < at else across < at
 
 
 @rule
