@@ -134,9 +134,7 @@ def test_fence_segments_run_corner_to_corner_or_to_the_field_fence() -> None:
 def moved(scenario, position: tuple, velocity: tuple, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
     """One agent's (position, velocity) after `move` in `scenario`."""
     positions, velocities = np.array([position], dtype=float), np.array([velocity], dtype=float)
-    move(
-        world_constants(scenario), fence_rows(scenario), positions, velocities, np.ones(1, dtype=np.bool_), rng(seed)
-    )
+    move(world_constants(scenario), fence_rows(scenario), positions, velocities, np.ones(1, dtype=np.bool_), rng(seed))
     return positions[0], velocities[0]
 
 

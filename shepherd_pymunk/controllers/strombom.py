@@ -30,7 +30,7 @@ import numpy as np
 from ..scenario.schema import Scenario
 from ..world.compiled import rule
 from ..world.geometry import Constant
-from ..world.sight import clear, clear_of_obstacles, next_waypoint, way_to
+from ..world.sight import clear_of_obstacles, way_to
 from .kinds import STROMBOM
 
 
@@ -244,9 +244,7 @@ def strombom_target(
         offset = gx - ex if across_x else gy - ey  # G's offset along the entrance's line
         depth = p[Parameter.ENTRANCE_DEPTH]
         behind = _detours(c, p) and (gx - ex) * ox + (gy - ey) * oy <= 0.0 and not _in_pen(c, gx, gy)
-        if c[Constant.HAS_FENCES] and not clear(c, gx, gy, ex, ey):  # fences in the way: the path's next waypoint
-            goal_x, goal_y = next_waypoint(c, gx, gy)
-        elif behind:  # round the pen's side first: out of the entrance's end on G's side
+        if behind:  # round the pen's side first: out of the entrance's end on G's side
             side = 1.0 if offset >= 0.0 else -1.0
             lateral = side * (size / 2.0 + depth)
             goal_x = ex + ox * depth + (lateral if across_x else 0.0)
@@ -255,6 +253,8 @@ def strombom_target(
             goal_x, goal_y = pen_x + size / 2.0, pen_y + size / 2.0
         else:  # entrance_depth out of the entrance
             goal_x, goal_y = ex + ox * depth, ey + oy * depth
+        if c[Constant.HAS_FENCES]:  # fences or obstacles in the way: the next waypoint of G's path there
+            goal_x, goal_y = way_to(c, gx, gy, goal_x, goal_y)
         ux, uy = gx - goal_x, gy - goal_y
     length = math.sqrt(ux * ux + uy * uy)
     scale = distance / length if length > 0.0 else 0.0

@@ -26,6 +26,7 @@ from .obstacles import (
     segment_meets_open_rectangle,
     segments_meet,
 )
+from .paths import build_sight, unreachable_from
 from .trees import MAX_MEAN_SIZE, MIN_SHARE_WITHIN, leaf_chances, mean_size, share_within, smallest_size
 
 PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
@@ -130,6 +131,19 @@ class PenPlacement(_Strict):
         """The open side's two ends, as a segment."""
         (ex, ey), (ox, oy), half = self.entrance_midpoint, self.outward, self.size / 2.0
         return (ex - oy * half, ey - ox * half), (ex + oy * half, ey + ox * half)
+
+    def inner_sides(self, width: float, height: float) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+        """The pen's fenced sides that the field's fence does not provide, corner to corner,
+        in the order right, left, top, bottom."""
+        x0, y0, x1, y1 = self.x, self.y, self.x + self.size, self.y + self.size
+        sides = {
+            "right": ((x1, y0), (x1, y1)),
+            "left": ((x0, y0), (x0, y1)),
+            "top": ((x0, y0), (x1, y0)),
+            "bottom": ((x0, y1), (x1, y1)),
+        }
+        on_fence = self.sides_on_fence(width, height)
+        return [segment for side, segment in sides.items() if not on_fence[side] and side != self.entrance]
 
     def sides_on_fence(self, width: float, height: float) -> dict[str, bool]:
         """For each side of the pen, whether it lies on the field's fence."""
@@ -588,8 +602,36 @@ class Scenario(_Strict):
         for index, fence in enumerate(self.fences):
             for other, obstacle in enumerate(self.obstacles):
                 if any(segments_meet(fence.segment, side) for side in obstacle.segments):
-                    raise _KeyedValueError(f"fences.{index}", f"meets obstacles.{other}: an obstacle's sides are fences")
+                    raise _KeyedValueError(
+                        f"fences.{index}", f"meets obstacles.{other}: an obstacle's sides are fences"
+                    )
+        if self.fences or self.obstacles:
+            for p in range(len(self.pens)):
+                placed = self.placed(p)
+                point = unreachable_from(placed, build_sight(placed, placed.fences_inside()))
+                if point is not None:
+                    key = "pen" if placements is None else f"pen.placements.{p}"
+                    raise _KeyedValueError(
+                        key,
+                        f"no path reaches its entrance from ({point[0]:g}, {point[1]:g}) in sheep.spawn, "
+                        "round the fences and obstacles",
+                    )
         return self
+
+    def own_fences(self) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+        """The `fences` that do not lie along the field's fence: one that does is part of that
+        fence, which the world holds once (docs/world.md#fences-and-obstacles)."""
+        w, h = self.field.width, self.field.height
+
+        def along(a: tuple[float, float], b: tuple[float, float]) -> bool:
+            return (a[0] == b[0] and a[0] in (0.0, w)) or (a[1] == b[1] and a[1] in (0.0, h))
+
+        return [fence.segment for fence in self.fences if not along(*fence.segment)]
+
+    def fences_inside(self) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+        """Every fence inside the field but the obstacles' sides: the pen's inner sides (the
+        first placement's, with placements), then the scenario's own fences."""
+        return self.pens[0].inner_sides(self.field.width, self.field.height) + self.own_fences()
 
     @model_validator(mode="after")
     def _sizes(self) -> Scenario:

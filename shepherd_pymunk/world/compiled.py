@@ -30,7 +30,6 @@ _COMPILED_SOURCES = (
     "engines/step.py",
     "world/compiled.py",
     "world/geometry.py",
-    "world/paths.py",
     "world/sight.py",
     "world/rng.py",
     "world/rules.py",

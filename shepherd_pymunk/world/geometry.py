@@ -3,7 +3,7 @@ compiled rules read.
 
 `world_constants` packs every number a rule needs into one float64 array; the members of
 `Constant` are the only way the rules address it, and after them comes the pen's sight block
-(`paths`: the fences a dog sees and the waypoints of its paths). `inner_fences` lists the
+(`scenario.paths`: the fences a dog sees and the waypoints of its paths). `inner_fences` lists the
 pen's fence segments that are not part of the field's own fence (for the paper's pen: its
 right side; the entrance may open on any side); `fence_rows` puts them, the scenario's
 fences and its obstacles' sides in the one form the fence rule reads (docs/world.md#fence-rule).
@@ -24,8 +24,8 @@ from ..scenario.features import (
     layout,
     sheep_feature_names,
 )
+from ..scenario.paths import build_sight
 from ..scenario.schema import Scenario
-from .paths import SEGMENT_COLUMNS, WAYPOINT_COLUMNS, build_sight
 
 
 def _offset_name(group: str) -> str:
@@ -98,7 +98,7 @@ class Constant(IntEnum):
     NEAREST_DOG_AT = 53
     FLOCK_CENTRE_AT = 54
     ENTRANCE_AT = 55
-    # The sight block after the constants (`paths`): how many sight segments and waypoints
+    # The sight block after the constants (`scenario.paths`): how many sight segments and waypoints
     # it holds; whether the world has fences or obstacles of its own (then Strombom follows
     # the paths); whether it has obstacles (then spawning keeps clear of them).
     SIGHT_SEGMENTS = 56
@@ -112,7 +112,7 @@ class Constant(IntEnum):
 CONSTANTS = tuple(Constant.__members__)
 N_CONSTANTS = len(CONSTANTS)
 #: Where the sight block starts in a pen's constants: its segments, then its waypoints, then
-#: the waypoints' path lengths to one another (`paths.Sight.block`).
+#: the waypoints' path lengths to one another (`scenario.paths.Sight.block`).
 SIGHT_AT = N_CONSTANTS
 
 # Columns of the inner-fence array (`inner_fences`): orientation (0: vertical x = at, 1:
@@ -221,11 +221,10 @@ def world_constants(scenario: Scenario) -> np.ndarray:
     c[[Constant.SHEEP_RELATIVE_FROM, Constant.SHEEP_RELATIVE_TO]] = relative_span(scenario.dogs.count, "sheep")
     for group, offset in feature_offsets(scenario.dogs.count, "sheep").items():
         c[Constant[_offset_name(group)]] = offset
-    sight = build_sight(scenario, inner_segments(scenario))
+    sight = build_sight(scenario, scenario.fences_inside())
     c[[Constant.SIGHT_SEGMENTS, Constant.WAYPOINTS]] = len(sight.segments), len(sight.points)
-    c[[Constant.HAS_FENCES, Constant.HAS_OBSTACLES]] = bool(scenario.fences or scenario.obstacles), bool(
-        scenario.obstacles
-    )
+    c[Constant.HAS_FENCES] = bool(scenario.own_fences() or scenario.obstacles)
+    c[Constant.HAS_OBSTACLES] = bool(scenario.obstacles)
     c[Constant.PATH_MARGIN] = scenario.path_margin
     return np.concatenate([c, sight.block])
 
@@ -261,27 +260,18 @@ def inner_fences(scenario: Scenario) -> np.ndarray:
     return np.array(segments, dtype=np.float64).reshape(-1, 4)
 
 
-def inner_segments(scenario: Scenario) -> list[tuple[tuple[float, float], tuple[float, float]]]:
-    """The pen's inner fences (`inner_fences`) as finite segments ((x0, y0), (x1, y1)), cut
-    at the field's fence."""
-    w, h = scenario.field.width, scenario.field.height
-    segments = []
-    for axis, at, low, high in inner_fences(scenario):
-        if axis == VERTICAL:
-            segments.append(((at, max(low, 0.0)), (at, min(high, h))))
-        else:
-            segments.append(((max(low, 0.0), at), (min(high, w), at)))
-    return segments
-
-
 def fence_segments(scenario: Scenario) -> list[tuple[tuple[float, float], tuple[float, float]]]:
     """Every fence as a finite line segment ((x0, y0), (x1, y1)): the field's four, the pen's
     (with `pen.placements`, the first placement's: see `Scenario.placed`), the scenario's
     fences, then each obstacle's sides."""
     w, h = scenario.field.width, scenario.field.height
     segments = [((0.0, 0.0), (w, 0.0)), ((w, 0.0), (w, h)), ((w, h), (0.0, h)), ((0.0, h), (0.0, 0.0))]
-    segments += inner_segments(scenario)
-    segments += [fence.segment for fence in scenario.fences]
+    for axis, at, low, high in inner_fences(scenario):  # the fence rule's extents, cut at the field's fence
+        if axis == VERTICAL:
+            segments.append(((at, max(low, 0.0)), (at, min(high, h))))
+        else:
+            segments.append(((max(low, 0.0), at), (min(high, w), at)))
+    segments += scenario.own_fences()
     return segments + [side for obstacle in scenario.obstacles for side in obstacle.segments]
 
 
@@ -302,8 +292,7 @@ def fence_rows(scenario: Scenario) -> np.ndarray:
         rows.append((*normal, *along, at, low, high))
     w, h = scenario.field.width, scenario.field.height
     reach = END_REACH * max(w, h)
-    free = [fence.segment for fence in scenario.fences]
-    for a, b in free + [side for obstacle in scenario.obstacles for side in obstacle.segments]:
+    for a, b in scenario.own_fences() + [side for obstacle in scenario.obstacles for side in obstacle.segments]:
         length = math.hypot(b[0] - a[0], b[1] - a[1])
         tx, ty = (b[0] - a[0]) / length, (b[1] - a[1]) / length
         nx, ny = -ty, tx

@@ -130,7 +130,8 @@ def dog_features(
     at = int(c[Constant.STEERING_POINT_AT])
     out[at], out[at + 1] = nearest_x + scale * rx, nearest_y + scale * ry
     at = int(c[Constant.PATH_AT])  # the path from the centre of mass, and its steering point
-    way_x, way_y = next_waypoint(c, out[int(c[Constant.CENTRE_OF_MASS_AT])], out[int(c[Constant.CENTRE_OF_MASS_AT]) + 1])
+    com = int(c[Constant.CENTRE_OF_MASS_AT])
+    way_x, way_y = next_waypoint(c, out[com], out[com + 1])
     rx, ry = nearest_x - way_x, nearest_y - way_y
     length = math.sqrt(rx * rx + ry * ry)
     scale = c[Constant.STEER_DISTANCE] / length if length > 0.0 else 0.0

@@ -1,6 +1,7 @@
 """What an agent knows of the fences and obstacles, read from a pen's sight block
-(`paths`, docs/world.md#paths): the next waypoint of a path, the nearest fence, whether a
-point lies inside an obstacle. Compiled; every engine calls these.
+(`scenario.paths`, docs/world.md#paths): whether a way is clear, the next waypoint of a
+path, the nearest fence, whether a point lies inside an obstacle. Compiled; every engine
+calls these.
 """
 
 from __future__ import annotations
@@ -9,9 +10,37 @@ import math
 
 import numpy as np
 
+from ..scenario.paths import AX, AY, BX, BY, OWNER, SEGMENT_COLUMNS, TO_ENTRANCE, WAYPOINT_COLUMNS, WX, WY
 from .compiled import rule
 from .geometry import SIGHT_AT, Constant
-from .paths import AX, AY, BX, BY, OWNER, SEGMENT_COLUMNS, TO_ENTRANCE, WAYPOINT_COLUMNS, WX, WY, clear_way
+
+
+@rule
+def _turn(ax: float, ay: float, bx: float, by: float, px: float, py: float) -> float:
+    """The sign of the turn a -> b -> p: 1 left, -1 right, 0 on the line."""
+    cross = (bx - ax) * (py - ay) - (by - ay) * (px - ax)
+    return 1.0 if cross > 0.0 else -1.0 if cross < 0.0 else 0.0
+
+
+@rule
+def _between(ax: float, ay: float, bx: float, by: float, px: float, py: float) -> bool:
+    """Whether p, on the line through a and b, lies between them."""
+    return min(ax, bx) <= px <= max(ax, bx) and min(ay, by) <= py <= max(ay, by)
+
+
+@rule
+def segments_cross(ax: float, ay: float, bx: float, by: float, cx: float, cy: float, dx: float, dy: float) -> bool:
+    """Whether the closed segments a-b and c-d share a point."""
+    o1, o2 = _turn(ax, ay, bx, by, cx, cy), _turn(ax, ay, bx, by, dx, dy)
+    o3, o4 = _turn(cx, cy, dx, dy, ax, ay), _turn(cx, cy, dx, dy, bx, by)
+    if o1 != o2 and o3 != o4:
+        return True
+    return (
+        (o1 == 0.0 and _between(ax, ay, bx, by, cx, cy))
+        or (o2 == 0.0 and _between(ax, ay, bx, by, dx, dy))
+        or (o3 == 0.0 and _between(cx, cy, dx, dy, ax, ay))
+        or (o4 == 0.0 and _between(cx, cy, dx, dy, bx, by))
+    )
 
 
 @rule
@@ -22,8 +51,13 @@ def _waypoints_at(c: np.ndarray) -> int:
 
 @rule
 def clear(c: np.ndarray, px: float, py: float, qx: float, qy: float) -> bool:
-    """Whether the straight way from p to q meets no fence or obstacle inside the field."""
-    return clear_way(c, SIGHT_AT, int(c[Constant.SIGHT_SEGMENTS]), px, py, qx, qy)
+    """Whether the straight way from p to q meets no fence or obstacle inside the field (no
+    sight segment: `scenario.paths._clear`'s test)."""
+    for j in range(int(c[Constant.SIGHT_SEGMENTS])):
+        at = SIGHT_AT + j * SEGMENT_COLUMNS
+        if segments_cross(px, py, qx, qy, c[at + AX], c[at + AY], c[at + BX], c[at + BY]):
+            return False
+    return True
 
 
 @rule

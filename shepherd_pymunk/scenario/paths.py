@@ -1,8 +1,8 @@
-"""Paths round fences and obstacles, and the nearest fence (docs/world.md#paths): built once
-per pen when a scenario loads, read each step by the rules.
+"""Paths round fences and obstacles (docs/world.md#paths): built once per pen when a
+scenario loads (here, in plain Python), read each step by the compiled rules (`world.sight`).
 
-The world constants of a pen (`geometry.world_constants`) end in its *sight block*, from
-index `N_CONSTANTS` on:
+The world constants of a pen (`world.geometry.world_constants`) end in its *sight block*,
+from index `N_CONSTANTS` on:
 
 - the sight segments, SEGMENT_COLUMNS numbers each: every fence inside the field (the pen's
   sides that the field's fence does not provide, the scenario's `fences`, each obstacle's
@@ -24,11 +24,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..scenario.obstacles import inside_polygon
-from .compiled import rule
+from .obstacles import inside_polygon, segments_meet
 
 if TYPE_CHECKING:
-    from ..scenario.schema import Scenario
+    from .schema import Scenario
 
 #: Columns of a sight segment: its two ends and the obstacle it bounds (-1: a fence).
 AX, AY, BX, BY, OWNER = range(5)
@@ -44,11 +43,10 @@ LEAST_SINE = math.sin(math.pi / 4.0)
 SAME_POINT = 1e-9
 
 
-def sight_segments(scenario: Scenario, inner: list[tuple[tuple[float, float], tuple[float, float]]]) -> np.ndarray:
-    """float64 (n, SEGMENT_COLUMNS): the pen's `inner` sides, the scenario's fences, then each
-    obstacle's sides with its index."""
-    rows = [(*a, *b, -1.0) for a, b in inner]
-    rows += [(*fence.segment[0], *fence.segment[1], -1.0) for fence in scenario.fences]
+def sight_segments(scenario: Scenario, fences: list[tuple[tuple[float, float], tuple[float, float]]]) -> np.ndarray:
+    """float64 (n, SEGMENT_COLUMNS): the `fences` inside the field (the pen's inner sides and
+    the scenario's own fences), then each obstacle's sides with its index."""
+    rows = [(*a, *b, -1.0) for a, b in fences]
     for index, obstacle in enumerate(scenario.obstacles):
         rows += [(*a, *b, float(index)) for a, b in obstacle.segments]
     return np.array(rows, dtype=np.float64).reshape(-1, SEGMENT_COLUMNS)
@@ -127,18 +125,17 @@ def _open_ground(scenario: Scenario, point: tuple[float, float]) -> bool:
 def path_lengths(segments: np.ndarray, points: np.ndarray, goal: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
     """The waypoints' shortest path lengths to one another over clear legs (v, v), and each
     one's to `goal` (v,): inf where no path exists."""
-    flat, count = segments.ravel(), len(segments)
     n = len(points)
     between = np.full((n, n), np.inf)
     for i in range(n):
         between[i, i] = 0.0
         for j in range(i + 1, n):
-            if clear_way(flat, 0, count, points[i, 0], points[i, 1], points[j, 0], points[j, 1]):
+            if _clear(segments, points[i, 0], points[i, 1], points[j, 0], points[j, 1]):
                 between[i, j] = between[j, i] = math.dist(points[i], points[j])
     for k in range(n):  # Floyd-Warshall
         between = np.minimum(between, between[:, k : k + 1] + between[k : k + 1, :])
     last_leg = np.array(
-        [math.dist(p, goal) if clear_way(flat, 0, count, p[0], p[1], goal[0], goal[1]) else np.inf for p in points]
+        [math.dist(p, goal) if _clear(segments, p[0], p[1], goal[0], goal[1]) else np.inf for p in points]
     )
     to_goal = (between + last_leg[None, :]).min(axis=1) if n else np.empty(0)
     return between, to_goal
@@ -160,10 +157,10 @@ class Sight:
         return np.concatenate([self.segments.ravel(), rows.ravel(), self.between.ravel()])
 
 
-def build_sight(scenario: Scenario, inner: list[tuple[tuple[float, float], tuple[float, float]]]) -> Sight:
+def build_sight(scenario: Scenario, fences: list[tuple[tuple[float, float], tuple[float, float]]]) -> Sight:
     """The sight of the scenario's pen (without placements: see `Scenario.placed`), whose
-    sides inside the field are `inner`."""
-    segments = sight_segments(scenario, inner)
+    fences inside the field, the pen's and the scenario's own, are `fences`."""
+    segments = sight_segments(scenario, fences)
     points = waypoints(scenario, segments)
     return Sight(segments, points, *path_lengths(segments, points, scenario.pen.entrance_midpoint))
 
@@ -171,7 +168,7 @@ def build_sight(scenario: Scenario, inner: list[tuple[tuple[float, float], tuple
 def unreachable_from(scenario: Scenario, sight: Sight, samples: int = 9) -> tuple[float, float] | None:
     """A point of a grid of `samples` x `samples` over the sheep's spawn region, outside the
     obstacles, from which no path reaches the pen's entrance; None if there is none."""
-    flat, count = sight.segments.ravel(), len(sight.segments)
+    segments = sight.segments
     (gx, gy), region = scenario.pen.entrance_midpoint, scenario.sheep_spawn
     for i in range(samples):
         for j in range(samples):
@@ -179,52 +176,18 @@ def unreachable_from(scenario: Scenario, sight: Sight, samples: int = 9) -> tupl
             y = region.y.low + (region.y.high - region.y.low) * (j + 0.5) / samples
             if any(inside_polygon(obstacle.corners, (x, y)) for obstacle in scenario.obstacles):
                 continue
-            if clear_way(flat, 0, count, x, y, gx, gy):
+            if _clear(segments, x, y, gx, gy):
                 continue
             if not any(
-                length < np.inf and clear_way(flat, 0, count, x, y, px, py)
+                length < np.inf and _clear(segments, x, y, px, py)
                 for (px, py), length in zip(sight.points, sight.to_entrance, strict=True)
             ):
                 return x, y
     return None
 
 
-@rule
-def _turn(ax: float, ay: float, bx: float, by: float, px: float, py: float) -> float:
-    """The sign of the turn a -> b -> p: 1 left, -1 right, 0 on the line."""
-    cross = (bx - ax) * (py - ay) - (by - ay) * (px - ax)
-    return 1.0 if cross > 0.0 else -1.0 if cross < 0.0 else 0.0
-
-
-@rule
-def _between(ax: float, ay: float, bx: float, by: float, px: float, py: float) -> bool:
-    """Whether p, on the line through a and b, lies between them."""
-    return min(ax, bx) <= px <= max(ax, bx) and min(ay, by) <= py <= max(ay, by)
-
-
-@rule
-def segments_cross(
-    ax: float, ay: float, bx: float, by: float, cx: float, cy: float, dx: float, dy: float
-) -> bool:
-    """Whether the closed segments a-b and c-d share a point."""
-    o1, o2 = _turn(ax, ay, bx, by, cx, cy), _turn(ax, ay, bx, by, dx, dy)
-    o3, o4 = _turn(cx, cy, dx, dy, ax, ay), _turn(cx, cy, dx, dy, bx, by)
-    if o1 != o2 and o3 != o4:
-        return True
-    return (
-        (o1 == 0.0 and _between(ax, ay, bx, by, cx, cy))
-        or (o2 == 0.0 and _between(ax, ay, bx, by, dx, dy))
-        or (o3 == 0.0 and _between(cx, cy, dx, dy, ax, ay))
-        or (o4 == 0.0 and _between(cx, cy, dx, dy, bx, by))
-    )
-
-
-@rule
-def clear_way(block: np.ndarray, start: int, count: int, px: float, py: float, qx: float, qy: float) -> bool:
-    """Whether the way from p to q meets none of the `count` sight segments that `block`
-    holds from index `start` on (SEGMENT_COLUMNS numbers each)."""
-    for j in range(count):
-        at = start + j * SEGMENT_COLUMNS
-        if segments_cross(px, py, qx, qy, block[at + AX], block[at + AY], block[at + BX], block[at + BY]):
-            return False
-    return True
+def _clear(segments: np.ndarray, px: float, py: float, qx: float, qy: float) -> bool:
+    """Whether the way from p to q meets none of `segments` (`world.sight.clear` in the
+    engines: the same test, compiled; tests/test_obstacles.py checks that they agree)."""
+    way = ((float(px), float(py)), (float(qx), float(qy)))
+    return not any(segments_meet(way, ((r[AX], r[AY]), (r[BX], r[BY]))) for r in segments)
