@@ -167,14 +167,15 @@ def build_sight(scenario: Scenario, fences: list[tuple[tuple[float, float], tupl
 
 def unreachable_from(scenario: Scenario, sight: Sight, samples: int = 9) -> tuple[float, float] | None:
     """A point of a grid of `samples` x `samples` over the sheep's spawn region, outside the
-    obstacles, from which no path reaches the pen's entrance; None if there is none."""
+    obstacles and off every fence, from which no path reaches the pen's entrance; None if
+    there is none."""
     segments = sight.segments
     (gx, gy), region = scenario.pen.entrance_midpoint, scenario.sheep_spawn
     for i in range(samples):
         for j in range(samples):
             x = region.x.low + (region.x.high - region.x.low) * (i + 0.5) / samples
             y = region.y.low + (region.y.high - region.y.low) * (j + 0.5) / samples
-            if any(inside_polygon(obstacle.corners, (x, y)) for obstacle in scenario.obstacles):
+            if _blocked_at(scenario, sight.segments, (x, y)):
                 continue
             if _clear(segments, x, y, gx, gy):
                 continue
@@ -184,6 +185,13 @@ def unreachable_from(scenario: Scenario, sight: Sight, samples: int = 9) -> tupl
             ):
                 return x, y
     return None
+
+
+def _blocked_at(scenario: Scenario, segments: np.ndarray, point: tuple[float, float]) -> bool:
+    """Whether `point` lies inside an obstacle or on a sight segment (where no agent stays)."""
+    if any(inside_polygon(obstacle.corners, point) for obstacle in scenario.obstacles):
+        return True
+    return not _clear(segments, point[0], point[1], point[0], point[1])
 
 
 def _clear(segments: np.ndarray, px: float, py: float, qx: float, qy: float) -> bool:
