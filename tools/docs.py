@@ -200,6 +200,12 @@ DESCRIPTIONS = {
     "the pen's corner)",
     "feature_frame": "`absolute` (the paper's) or `relative`: every point a dog sees but its own position, "
     "relative to the dog",
+    "fences": "straight fences inside the field, at any angle, at most 400 with the obstacles' sides "
+    "([Fences and obstacles](world:fences-and-obstacles))",
+    "obstacles": "closed polygons, the last point joined to the first, that agents stay outside of "
+    "([Fences and obstacles](world:fences-and-obstacles))",
+    "path_margin": "how far the paths' waypoints keep from the corners and ends of fences and obstacles "
+    "([Paths](world:paths))",
     "pymunk.substeps": "physics substeps per step",
     "pymunk.fence_radius": "half the thickness of a fence segment",
     "pymunk.agent_radius": "radius of an agent's circle",
@@ -499,6 +505,10 @@ def type_text(prop: dict[str, Any]) -> str:
         return "region `{x: [low, high], y: [low, high]}`"
     if prop.get("$ref", "").endswith("/PenPlacement"):
         return "pen `{x, y, size, entrance}`"
+    if prop.get("$ref", "").endswith("/Fence"):
+        return "fence `{from: [x, y], to: [x, y]}`"
+    if prop.get("$ref", "").endswith("/Obstacle"):
+        return "polygon `{points: [[x, y], ...]}`"
     if "enum" in prop:
         return "one of " + ", ".join(f"`{value}`" for value in prop["enum"])
     kind = prop.get("type", "")

@@ -26,7 +26,7 @@ from shepherd_pymunk.controllers.program import ProgramError
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
-from shepherd_pymunk.world.geometry import FENCE_AT, FENCE_AXIS, FENCE_HIGH, FENCE_LOW, VERTICAL, pen_fences
+from shepherd_pymunk.world.geometry import ALONG_X, ALONG_Y, HIGH, LINE, LOW, NORMAL_X, NORMAL_Y, pen_fences
 
 from ..runs.errors import RunError
 from .command import study_parser
@@ -52,15 +52,15 @@ class Parting:
 
 
 def fence_distance(scenario: Scenario, point: np.ndarray) -> float:
-    """The distance from `point` to the nearest fence: the field's sides, and each inner fence
+    """The distance from `point` to the nearest fence: the field's sides, and each fence row
     of the (first) pen as the segment its extent spans (its ends count: pymunk's are round)."""
     x, y = float(point[0]), float(point[1])
     nearest = min(x, scenario.field.width - x, y, scenario.field.height - y)
     fences, starts = pen_fences(scenario)
     for row in fences[starts[0] : starts[1]]:
-        across, along = (x, y) if row[FENCE_AXIS] == VERTICAL else (y, x)
-        beyond = along - min(max(along, row[FENCE_LOW]), row[FENCE_HIGH])
-        nearest = min(nearest, math.hypot(across - row[FENCE_AT], beyond))
+        across, along = row[NORMAL_X] * x + row[NORMAL_Y] * y, row[ALONG_X] * x + row[ALONG_Y] * y
+        beyond = along - min(max(along, row[LOW]), row[HIGH])
+        nearest = min(nearest, math.hypot(across - row[LINE], beyond))
     return nearest
 
 
