@@ -28,6 +28,7 @@ STUDIES = {
     "divergence": "evolution.studies.divergence",
     "future": "evolution.studies.future",
     "parity": "evolution.studies.parity",
+    "obstacles": "evolution.studies.obstacles",
     "learning": "evolution.studies.learning",
     "sheep-caps": "evolution.studies.sheep_caps",
     "stop-rule": "evolution.studies.stop_rule",

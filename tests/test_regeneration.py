@@ -27,6 +27,7 @@ PREFIX = "python -m evolution.study"
 DRY = {
     "baselines": ["--check"],
     "parity": ["--check"],
+    "obstacles": ["--check"],
     "future": ["--check"],
     "learning": ["--check"],
     "sheep-caps": ["--check"],

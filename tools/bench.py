@@ -16,7 +16,8 @@ their ratio; the dog at rest, so no episode ends early), worlds (CPU ms per epis
 thread of each world of scenarios/future/ against the paper's, interleaved, with rand-dog,
 whose episodes all run their 500 steps, and strombom), sheep (CPU ms per episode on 1
 thread of the paper's sheep against a random depth-10 sheep program, interleaved, with
-rand-dog and simple-dog).
+rand-dog and simple-dog), obstacles (CPU ms per episode on 1 thread of each one-dog world of
+scenarios/obstacles/ against the paper's, interleaved, with rand-dog).
 """
 
 from __future__ import annotations
@@ -40,6 +41,7 @@ from shepherd_pymunk.controllers.program import Program
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario
+from shepherd_pymunk.world.geometry import fence_rows
 
 REPOSITORY = Path(__file__).resolve().parent.parent
 ONE_DOG = REPOSITORY / "scenarios" / "one_dog.yaml"
@@ -311,6 +313,26 @@ def bench_worlds(scenario: Scenario, repeats: int) -> None:
     numba.set_num_threads(threads)
 
 
+def bench_obstacles(scenario: Scenario, repeats: int) -> None:
+    """CPU ms per episode on one thread of the one-dog worlds of scenarios/obstacles/ against
+    the paper's, the worlds taking turns in every repeat, with rand-dog (every episode runs
+    its 500 steps, so the figure is the world's cost, features and paths included) and each
+    one's ratio to the paper's."""
+    episodes = 400
+    worlds = {"paper": load_scenario(REPOSITORY / "scenarios" / "paper" / "one_dog.yaml")}
+    for path in sorted((REPOSITORY / "scenarios" / "obstacles").glob("*one_dog.yaml")):
+        worlds[path.stem] = load_scenario(path)
+    threads = numba.config.NUMBA_NUM_THREADS
+    numba.set_num_threads(1)
+    print(f"obstacles: CPU ms per episode, 1 thread, {episodes} episodes a call, median of {repeats}, interleaved")
+    runs = {world: partial(run_episodes, s, load_controller("rand-dog", s), seed=3) for world, s in worlds.items()}
+    medians = interleaved_cpu_ms(runs, episodes, repeats)
+    for world, ms in medians.items():
+        segments = len(fence_rows(worlds[world]))
+        print(f"  rand-dog {world:20s} {segments:3d} fence rows {ms:.3f} ms/episode  x{ms / medians['paper']:.2f}")
+    numba.set_num_threads(threads)
+
+
 def bench_sheep(scenario: Scenario, repeats: int) -> None:
     """CPU ms per episode on one thread of the paper's sheep and of a random depth-10 sheep
     program (docs/world.md#sheep-program), taking turns in every repeat, and the ratio.
@@ -340,6 +362,7 @@ SECTIONS = {
     "env": bench_env,
     "worlds": bench_worlds,
     "sheep": bench_sheep,
+    "obstacles": bench_obstacles,
 }
 
 

@@ -21,7 +21,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from . import baselines, bench_engines, bench_tables, future, learning, parity
+from . import baselines, bench_engines, bench_tables, future, learning, obstacles, parity
 from .experiments import BY_NAME, PAPER_ONE_DOG, PAPER_THREE_DOGS
 from .future_targets import targets_table
 from .search_tables import SEARCH_TABLES
@@ -419,6 +419,8 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
     "learned-policies": ("docs/results/learning.md", learned_policies),
     "parity": ("docs/results/parity.md", lambda: parity.parity_table(read_json(parity.DATA))),
     "parity-departure": ("docs/world.md", lambda: parity.departure_table(read_json(parity.DATA))),
+    "obstacles": ("docs/results/obstacles.md", lambda: obstacles.results_table(obstacles.load())),
+    "obstacles-parity": ("docs/results/obstacles.md", lambda: obstacles.parity_table(obstacles.load())),
     "future-pens": ("docs/results/future.md", lambda: future.pens_table(read_json(FUTURE))),
     "future-generalist": ("docs/results/future.md", lambda: future.generalist_table(read_json(FUTURE))),
     "future-vision": ("docs/results/future.md", lambda: future.vision_table(read_json(FUTURE))),
