@@ -80,6 +80,7 @@ from .palette import (
     FIELD,
     FREE_SHEEP,
     NEAREST_FREE_SHEEP,
+    PATH,
     SHEEP_PROGRAM_FORCE,
     STEERING_POINT,
 )
@@ -114,8 +115,10 @@ LEGEND = (
     f"Dogs: large discs, each its own colour; arrows: velocity, drawn {VELOCITY_ARROW_STEPS:g} steps long. "
     "Above the field: the captured count at this step and the episode's outcome. "
     "Features (the groups the scenario enables): yellow line to the nearest free sheep, "
-    "cyan centre of mass, magenta steering point. Dashed green line between two posts: the "
-    "pen's open entrance. A strombom dog's target: pink while it collects a straggler, "
+    "cyan centre of mass, magenta steering point, teal line from the centre of mass to the next "
+    "waypoint of its path round the fences. Brown lines: fences, obstacles' sides among them. "
+    "Dashed green line between two posts: the pen's open entrance. "
+    "A strombom dog's target: pink while it collects a straggler, "
     "violet while it drives the flock, amber while it searches for sheep it cannot see. With `dogs.vision`, "
     "a circle in each dog's colour is what it sees. With a sheep program, red arrows: the force it adds "
     f"to each free sheep next step, {SHEEP_FORCE_ARROW:g} field units long per unit of force."
@@ -608,6 +611,12 @@ def _log_features(
         recording.log(entity, rr.Points2D.from_fields(colors=CENTRE_OF_MASS, radii=sizes.mark), static=True)
         centres = rr.Points2D.columns(positions=at("centre_of_mass")[:, 0])
         recording.send_columns(entity, steps, centres.partition(shown.astype(np.int64)))
+    if "path" in scenario.features:  # the leg from the centre of mass to the path's next waypoint
+        centres, ways = at("centre_of_mass"), at("path")
+        strips = _quantised(np.stack([centres, ways], axis=2).reshape(-1, 2, 2))
+        entity = f"{prefix}/features/path"
+        recording.log(entity, rr.LineStrips2D.from_fields(colors=PATH, radii=sizes.line), static=True)
+        recording.send_columns(entity, steps, rr.LineStrips2D.columns(strips=strips).partition(per_dog))
     if "steering_point" in scenario.features:
         entity = f"{prefix}/features/steering_point"
         recording.log(entity, rr.Points2D.from_fields(colors=STEERING_POINT, radii=sizes.mark), static=True)

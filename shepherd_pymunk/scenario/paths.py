@@ -19,15 +19,60 @@ waypoint that starts the shortest path of clear legs (a visibility graph).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 
-from .obstacles import inside_polygon, segments_meet
+from .obstacles import Obstacle, inside_polygon, segments_meet
 
-if TYPE_CHECKING:
-    from .schema import Scenario
+
+class _Field(Protocol):
+    @property
+    def width(self) -> float: ...
+
+    @property
+    def height(self) -> float: ...
+
+
+class _Pen(Protocol):
+    x: float
+    y: float
+    size: float
+
+    @property
+    def entrance_midpoint(self) -> tuple[float, float]: ...
+
+
+class _Interval(Protocol):
+    low: float
+    high: float
+
+
+class _Region(Protocol):
+    x: _Interval
+    y: _Interval
+
+
+class Scenario(Protocol):
+    """What the paths read of a scenario (`schema.Scenario`, which imports this module)."""
+
+    @property
+    def field(self) -> _Field: ...
+
+    @property
+    def pen(self) -> _Pen: ...
+
+    @property
+    def obstacles(self) -> Sequence[Obstacle]: ...
+
+    @property
+    def path_margin(self) -> float: ...
+
+    @property
+    def sheep_spawn(self) -> _Region: ...
+
 
 #: Columns of a sight segment: its two ends and the obstacle it bounds (-1: a fence).
 AX, AY, BX, BY, OWNER = range(5)
