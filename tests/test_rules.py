@@ -420,7 +420,7 @@ def features_of(c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, fr
 
 
 def test_multi_dog_features(multi_dog: Scenario, world_of) -> None:
-    c, _ = world_of(multi_dog)
+    c, _ = world_of(multi_dog.with_overrides(features=[*multi_dog.features, "path", "fence"]))
     dogs = points((5.0, 5.0), (10.0, 20.0), (15.0, 3.0))
     # the captured sheep at (11, 21) is nearest to dog 1 but does not count
     sheep = points((90.0, 90.0), (11.0, 21.0), (36.5, 57.0), (70.0, 20.0))
@@ -497,6 +497,14 @@ def test_steering_point(world_of, overrides: dict, sheep: tuple, steer: tuple) -
     assert (feature(out, 1, "steer_x"), feature(out, 1, "steer_y")) == pytest.approx(steer, rel=1e-12)
 
 
+def test_without_the_path_or_fence_group_their_features_are_not_computed(world_of) -> None:
+    c, _ = world_of(make_scenario())
+    out = features_of(c, 0, points((80.0, 80.0)), points((60.0, 30.0)), [True])
+    names = dict(zip(all_feature_names(1), out, strict=True))
+    assert all(math.isnan(names[name]) for name in ("way_x", "way_y", "waysteer_x", "waysteer_y", "fence_x", "fence_y"))
+    assert names["steer_x"] == names["steer_x"] and names["pen_x"] == 12.5  # the others are
+
+
 def test_world_constants_are_the_array_s_entries_in_order() -> None:
     # Each member its own index, none skipped: an alias (two names, one index) fails too.
     assert [member.value for member in Constant] == list(range(N_CONSTANTS))
@@ -515,7 +523,7 @@ def test_feature_offsets_are_where_the_names_put_each_group(n_dogs: int) -> None
 
 @pytest.mark.parametrize("n_dogs", [1, 2, 3])
 def test_features_land_under_their_names(world_of, n_dogs: int) -> None:
-    c, _ = world_of(make_scenario(dogs={"count": n_dogs}))
+    c, _ = world_of(make_scenario(dogs={"count": n_dogs}, features=["position", "path", "fence"]))
     dogs = points(*[(10.0 + 7 * d, 40.0 - 3 * d) for d in range(n_dogs)])
     sheep = points((60.0, 30.0), (80.0, 70.0))  # the first is the nearest to every dog
     # from the entrance midpoint (12.5, 25) to the nearest sheep: (47.5, 5); 10 further

@@ -193,12 +193,23 @@ def _one_thread() -> None:
     numba.set_num_threads(1)
 
 
-def run_study(episodes: int, workers: int) -> dict[str, Any]:
-    """Every cell of `plan`, measured by `workers` processes; the study's json data."""
+def run_study(episodes: int, workers: int, kept: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Every cell of `plan`, measured by `workers` processes; the study's json data. With
+    `kept` (the committed data, measured with as many episodes), only the cells of scenarios
+    it does not cover are measured, and its own are kept."""
     cells, skipped = plan()
+    rows: list[dict[str, Any]] = []
+    if kept is not None:
+        if kept["episodes"] != episodes:
+            raise RunError(
+                f"--missing: the json was measured on {kept['episodes']} episodes: give --episodes {kept['episodes']}"
+            )
+        covered = {path for row in kept["cells"] for path in row["scenarios"]}
+        rows = list(kept["cells"])
+        cells = [cell for cell in cells if not covered & set(cell.scenarios)]
     context = multiprocessing.get_context("spawn")  # no forked numba threads
     with context.Pool(workers, initializer=_one_thread) as pool:
-        rows = pool.starmap(measure_cell, [(cell, episodes) for cell in cells])
+        rows += pool.starmap(measure_cell, [(cell, episodes) for cell in cells])
     return {
         "episodes": episodes,
         "seed": SEED,
@@ -310,6 +321,11 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--workers", type=int, default=2, help="worker processes, one cell each (default 2)")
     parser.add_argument("--out", type=Path, default=DATA, help="the json to write (default docs/results/data/)")
     parser.add_argument("--check", action="store_true", help="measure nothing: check the committed json and page")
+    parser.add_argument(
+        "--missing",
+        action="store_true",
+        help="measure only the cells of scenarios the json does not cover yet, keeping the others",
+    )
     return parser
 
 
@@ -322,7 +338,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         if value < 1:
             raise RunError(f"{option}: must be >= 1 (got {value})")
     check_writable(args.out)
-    data = run_study(args.episodes, args.workers)
+    kept = json.loads(args.out.read_text(encoding="utf-8")) if args.missing and args.out.is_file() else None
+    data = run_study(args.episodes, args.workers, kept)
     write_text_atomic(args.out, json.dumps(data, indent=1) + "\n")
     print(parity_table(data), end="")
     return 0

@@ -3,7 +3,7 @@
 # paper's, in the top-left corner, so the flock must be driven through the gate. The dog also
 # reads the path's next waypoint round the fences and the nearest fence (features path and
 # fence, docs/world.md#paths). Otherwise the shipped one-dog search (scenarios/one_dog.yaml).
-# changes: features, fences, sheep.spawn.x, sheep.spawn.y
+# changes: features, fences, sheep.spawn.x
 extends: ../one_dog.yaml
 name: gate_one_dog
 fences:

@@ -3,7 +3,7 @@
 # paper's, in the top-left corner, so the flock must be driven through the gate. Each dog also
 # reads the path's next waypoint round the fences and the nearest fence (features path and
 # fence, docs/world.md#paths). Three dogs; otherwise the shipped three-dog search (scenarios/three_dogs.yaml).
-# changes: features, fences, sheep.spawn.x, sheep.spawn.y
+# changes: features, fences, sheep.spawn.x
 extends: ../three_dogs.yaml
 name: gate_three_dogs
 fences:

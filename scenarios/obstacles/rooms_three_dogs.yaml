@@ -4,7 +4,7 @@
 # door and along the top room. Each dog also reads the path's next waypoint and the nearest
 # fence (features path and fence, docs/world.md#paths). Three dogs; otherwise the shipped three-dog
 # search (scenarios/three_dogs.yaml).
-# changes: dogs.spawn.x, dogs.spawn.y, features, fences, sheep.spawn.x, sheep.spawn.y
+# changes: features, fences, sheep.spawn.x, sheep.spawn.y
 extends: ../three_dogs.yaml
 name: rooms_three_dogs
 fences:
@@ -14,8 +14,4 @@ sheep:
   spawn:
     x: [0.0, 100.0]
     y: [55.0, 100.0]
-dogs:
-  spawn:
-    x: [0.0, 25.0]
-    y: [0.0, 25.0]
 features: [position, other_dogs, nearest_free_sheep, centre_of_mass, steering_point, path, fence, rank]

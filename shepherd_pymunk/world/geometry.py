@@ -106,6 +106,8 @@ class Constant(IntEnum):
     HAS_FENCES = 58
     HAS_OBSTACLES = 59
     PATH_MARGIN = 60
+    # Whether the dogs read the path or fence group: only then are the two computed.
+    SIGHT_FEATURES = 61
 
 
 #: The constants' names, in their order in the array.
@@ -226,6 +228,7 @@ def world_constants(scenario: Scenario) -> np.ndarray:
     c[Constant.HAS_FENCES] = bool(scenario.own_fences() or scenario.obstacles)
     c[Constant.HAS_OBSTACLES] = bool(scenario.obstacles)
     c[Constant.PATH_MARGIN] = scenario.path_margin
+    c[Constant.SIGHT_FEATURES] = bool({"path", "fence"} & set(scenario.features))
     return np.concatenate([c, sight.block])
 
 

@@ -72,9 +72,8 @@ def dog_features(
     the free sheep's centre of mass (or every sheep's, captured ones at the pen's corner,
     with `centre_of_mass_over: all`); the steering point, `steering_distance` beyond the
     nearest free sheep on the ray from the steering anchor (the pen entrance's midpoint, or
-    the pen's centre); the next waypoint of the path from the centre of mass to the pen's
-    entrance, and the steering point with that waypoint as its anchor; the nearest point of
-    any fence (docs/world.md#paths); the pen entrance's midpoint and the unit vector into the pen; the
+    the pen's centre); the path and fence groups (`_sight_features`); the pen entrance's
+    midpoint and the unit vector into the pen; the
     dog's rank, its index among the dogs; whether it sees a free
     sheep and how many. With no free sheep, the nearest sheep and the free sheep's centre of
     mass read (W, H). With `dogs.vision` R the sheep are those within R of the dog
@@ -129,15 +128,7 @@ def dog_features(
     scale = c[Constant.STEER_DISTANCE] / length if length > 0.0 else 0.0
     at = int(c[Constant.STEERING_POINT_AT])
     out[at], out[at + 1] = nearest_x + scale * rx, nearest_y + scale * ry
-    at = int(c[Constant.PATH_AT])  # the path from the centre of mass, and its steering point
-    com = int(c[Constant.CENTRE_OF_MASS_AT])
-    way_x, way_y = next_waypoint(c, out[com], out[com + 1])
-    rx, ry = nearest_x - way_x, nearest_y - way_y
-    length = math.sqrt(rx * rx + ry * ry)
-    scale = c[Constant.STEER_DISTANCE] / length if length > 0.0 else 0.0
-    out[at], out[at + 1], out[at + 2], out[at + 3] = way_x, way_y, nearest_x + scale * rx, nearest_y + scale * ry
-    at = int(c[Constant.FENCE_AT])
-    out[at], out[at + 1] = nearest_fence(c, x, y)
+    _sight_features(c, x, y, nearest_x, nearest_y, out)
     at = int(c[Constant.PEN_AT])  # the entrance, and the way in (0 - out: never -0.0)
     out[at], out[at + 1], out[at + 2], out[at + 3] = (
         c[Constant.ENTRANCE_X],
@@ -152,6 +143,28 @@ def dog_features(
         for at in range(int(c[Constant.RELATIVE_FROM]), int(c[Constant.RELATIVE_TO]), 2):
             out[at] -= x
             out[at + 1] -= y
+
+
+@rule
+def _sight_features(c: np.ndarray, x: float, y: float, nearest_x: float, nearest_y: float, out: np.ndarray) -> None:
+    """The path and fence groups of a dog at (x, y) whose nearest free sheep is at
+    (nearest_x, nearest_y) (docs/world.md#paths): the next waypoint from its centre of mass
+    (already in `out`) and the steering point with that waypoint as its anchor, then the
+    nearest point of any fence. Computed only when the scenario enables one of the two;
+    otherwise both read NaN, as no program can read them."""
+    path, fence = int(c[Constant.PATH_AT]), int(c[Constant.FENCE_AT])
+    if not c[Constant.SIGHT_FEATURES]:
+        for at in range(path, fence + 2):
+            out[at] = np.nan
+        return
+    com = int(c[Constant.CENTRE_OF_MASS_AT])
+    way_x, way_y = next_waypoint(c, out[com], out[com + 1])
+    rx, ry = nearest_x - way_x, nearest_y - way_y
+    length = math.sqrt(rx * rx + ry * ry)
+    scale = c[Constant.STEER_DISTANCE] / length if length > 0.0 else 0.0
+    out[path], out[path + 1] = way_x, way_y
+    out[path + 2], out[path + 3] = nearest_x + scale * rx, nearest_y + scale * ry
+    out[fence], out[fence + 1] = nearest_fence(c, x, y)
 
 
 @rule
