@@ -40,7 +40,7 @@ def test_each_pen_has_its_own_constants_fences_and_regions() -> None:
     assert world.pen_constants.shape[0] == 3 and (world.pen_constants[:, Constant.PLACEMENTS] == 3).all()
     assert world.pen_fence_starts.tolist() == [0, 1, 3, 4]
     # each row: the normal, the direction along, the line and the extent (x = 25: n = (1, 0))
-    assert world.pen_fences.tolist() == [
+    assert world.pen_fences[:, :7].tolist() == [
         [1.0, 0.0, 0.0, 1.0, 25.0, -np.inf, 25.0],
         [0.0, 1.0, 1.0, 0.0, 37.5, -np.inf, 25.0],
         [0.0, 1.0, 1.0, 0.0, 62.5, -np.inf, 25.0],

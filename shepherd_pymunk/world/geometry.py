@@ -124,9 +124,11 @@ VERTICAL, HORIZONTAL = 0.0, 1.0
 
 # Columns of a fence row (`fence_rows`), what the fence rule reads: the unit normal n and the
 # unit direction t of the fence's line, the line n.p = line, and the extent [low, high) of
-# t.p along it (docs/world.md#fence-rule).
-NORMAL_X, NORMAL_Y, ALONG_X, ALONG_Y, LINE, LOW, HIGH = range(7)
-FENCE_COLUMNS = 7
+# t.p along it (docs/world.md#fence-rule); then the box [x0, x1] x [y0, y1] round the segment
+# its extent spans, a little wider, which a move or a flock must reach to meet the fence (the
+# rules skip a fence whose box they miss: a saving, never a change of outcome).
+NORMAL_X, NORMAL_Y, ALONG_X, ALONG_Y, LINE, LOW, HIGH, BOX_X0, BOX_X1, BOX_Y0, BOX_Y1 = range(11)
+FENCE_COLUMNS = 11
 #: How far an end of a fence's extent reaches past its end point, relative to the field's
 #: size: a move through the end point, computed in floating point, still meets it.
 END_REACH = 1e-9
@@ -289,10 +291,10 @@ def fence_rows(scenario: Scenario) -> np.ndarray:
     [t.a, t.b] reaching END_REACH past each end, or to infinity at an end on the field's
     fence, so that nothing slips round it there.
     """
-    rows = []
+    lines = []
     for axis, at, low, high in inner_fences(scenario):
         normal, along = ((1.0, 0.0), (0.0, 1.0)) if axis == VERTICAL else ((0.0, 1.0), (1.0, 0.0))
-        rows.append((*normal, *along, at, low, high))
+        lines.append((*normal, *along, at, low, high))
     w, h = scenario.field.width, scenario.field.height
     reach = END_REACH * max(w, h)
     for a, b in scenario.own_fences() + [side for obstacle in scenario.obstacles for side in obstacle.segments]:
@@ -300,7 +302,7 @@ def fence_rows(scenario: Scenario) -> np.ndarray:
         tx, ty = (b[0] - a[0]) / length, (b[1] - a[1]) / length
         nx, ny = -ty, tx
         low, high = tx * a[0] + ty * a[1] - reach, tx * b[0] + ty * b[1] + reach
-        rows.append(
+        lines.append(
             (
                 nx,
                 ny,
@@ -311,7 +313,18 @@ def fence_rows(scenario: Scenario) -> np.ndarray:
                 np.inf if _on_field_fence(b, w, h) else high,
             )
         )
+    rows = [(*line, *_box(*line, reach)) for line in lines]
     return np.array(rows, dtype=np.float64).reshape(-1, FENCE_COLUMNS)
+
+
+def _box(
+    nx: float, ny: float, tx: float, ty: float, at: float, low: float, high: float, margin: float
+) -> tuple[float, float, float, float]:
+    """(x0, x1, y0, y1): the box round the points of the line n.p = at with t.p in [low, high]
+    (infinite towards an infinite end), `margin` wider on every side."""
+    ends = [(at * nx + (along * tx if tx else 0.0), at * ny + (along * ty if ty else 0.0)) for along in (low, high)]
+    xs, ys = [x for x, _ in ends], [y for _, y in ends]
+    return min(xs) - margin, max(xs) + margin, min(ys) - margin, max(ys) + margin
 
 
 def _on_field_fence(point: tuple[float, float], width: float, height: float) -> bool:

@@ -13,7 +13,20 @@ import math
 import numpy as np
 
 from .compiled import episode, rule
-from .geometry import ALONG_X, ALONG_Y, HIGH, LINE, LOW, NORMAL_X, NORMAL_Y, Constant
+from .geometry import (
+    ALONG_X,
+    ALONG_Y,
+    BOX_X0,
+    BOX_X1,
+    BOX_Y0,
+    BOX_Y1,
+    HIGH,
+    LINE,
+    LOW,
+    NORMAL_X,
+    NORMAL_Y,
+    Constant,
+)
 from .rng import uniform
 from .sight import in_obstacle, nearest_fence, next_waypoint
 
@@ -309,7 +322,22 @@ def _fence_avoidance(c: np.ndarray, fences: np.ndarray, padded: int, double: np.
         fy = fy + slope * (d_f - y) if y < d_f else fy
         fy = fy - slope * (y - (height - d_f)) if y > height - d_f else fy
         fxs[i], fys[i] = fx, fy
+    if fences.shape[0] == 0:
+        return
+    x0 = y0 = np.inf  # the free sheep's box: a fence further than d_f from it pushes none
+    x1 = y1 = -np.inf
+    for i in range(padded):
+        if xs[i] < np.inf:
+            x0, x1 = min(x0, xs[i]), max(x1, xs[i])
+            y0, y1 = min(y0, ys[i]), max(y1, ys[i])
     for j in range(fences.shape[0]):
+        if (
+            x1 < fences[j, BOX_X0] - d_f
+            or x0 > fences[j, BOX_X1] + d_f
+            or y1 < fences[j, BOX_Y0] - d_f
+            or y0 > fences[j, BOX_Y1] + d_f
+        ):
+            continue
         nx, ny, tx, ty = fences[j, NORMAL_X], fences[j, NORMAL_Y], fences[j, ALONG_X], fences[j, ALONG_Y]
         at, low, high = fences[j, LINE], fences[j, LOW], fences[j, HIGH]
         for i in range(padded):
@@ -380,6 +408,13 @@ def _fence_reset(
     """If the move from (old_x, old_y) to (x, y) crosses fence row `j`'s line n.p = line
     within its extent [low, high) of t.p, the across-coordinate n.p reset to the line
     -/+ U(0, jitter) on the side it came from; otherwise NaN (no crossing)."""
+    if (
+        max(old_x, x) < fences[j, BOX_X0]
+        or min(old_x, x) > fences[j, BOX_X1]
+        or max(old_y, y) < fences[j, BOX_Y0]
+        or min(old_y, y) > fences[j, BOX_Y1]
+    ):
+        return np.nan  # the move's box misses the fence's
     nx, ny, tx, ty = fences[j, NORMAL_X], fences[j, NORMAL_Y], fences[j, ALONG_X], fences[j, ALONG_Y]
     at = fences[j, LINE]
     old_across, new_across = nx * old_x + ny * old_y, nx * x + ny * y
