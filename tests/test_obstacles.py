@@ -335,3 +335,31 @@ def test_every_shipped_obstacle_world_loads_and_runs(path: Path) -> None:
     assert {"path", "fence"} <= set(scenario.features)
     result = run_episodes(scenario, load_controller("strombom", scenario), 20, seed=1)
     assert 0.0 <= result.mean <= 1.0
+
+
+def test_the_commands_take_an_obstacle_world(tmp_path: Path) -> None:
+    """evaluate, replay, render and explain run a world with fences and obstacles; the
+    recording holds its fences and each dog's path leg, the picture is written."""
+    from evolution import evaluate, explain, render, replay
+
+    world = str(REPOSITORY / "scenarios" / "obstacles" / "posts_one_dog.yaml")
+    program = tmp_path / "dog.txt"
+    program.write_text("pair(waysteer_x, waysteer_y)\n", encoding="utf-8")
+    assert evaluate.main([world, "--controller", "strombom", "--episodes", "3"]) == 0
+    assert replay.main([world, "--controller", str(program), "--episodes", "1", "--out", str(tmp_path / "r.rrd")]) == 0
+    assert (tmp_path / "r.rrd").stat().st_size > 0
+    assert render.main([world, "--controller", "strombom", "--out", str(tmp_path / "r.png")]) == 0
+    assert explain.main([world, "--controller", str(program), "--episodes", "5", "--out", str(tmp_path / "x")]) == 0
+
+
+@pytest.mark.parametrize("engine", ["kernel", "pymunk"])
+def test_the_environments_observe_the_path_and_fence_groups(engine: str) -> None:
+    from shepherd_pymunk.learning.env import HerdingEnv
+
+    scenario = load_scenario(REPOSITORY / "scenarios" / "obstacles" / "rooms_one_dog.yaml").with_overrides(
+        engine=engine
+    )
+    env = HerdingEnv(scenario)
+    observation, _ = env.reset(seed=3)
+    assert observation.shape[-1] == len(scenario.feature_names()) == 14
+    assert np.isfinite(observation).all() and env.observation_space.contains(observation)
