@@ -20,8 +20,8 @@ SHEEP = np.array([[50.0, 60.0], [0.0, 0.0], [70.0, 80.0]])  # sheep 1 is capture
 FREE = np.array([True, False, True])
 
 
-def features(compiled: None, **options: str) -> dict[str, float]:
-    scenario = make_scenario(**MULTI_DOG, **options)
+def features(compiled: None, **options: object) -> dict[str, float]:
+    scenario = make_scenario(**{**MULTI_DOG, **options})
     world = build_world(scenario)
     out = np.empty(world.feature_count)
     dog_features(world.constants, 0, DOGS, SHEEP, FREE, out)
@@ -61,7 +61,9 @@ def test_the_rank_is_the_dogs_index(compiled: None) -> None:
 
 
 def test_the_relative_frame_gives_every_point_from_the_dog(compiled: None) -> None:
-    absolute, relative = features(compiled), features(compiled, feature_frame="relative")
+    every = [*MULTI_DOG["features"], "path", "fence"]  # those two are computed only when read
+    absolute = features(compiled, features=every)
+    relative = features(compiled, features=every, feature_frame="relative")
     x, y = DOGS[0]
     for name, value in absolute.items():
         if name in ("dog_x", "dog_y", "dog_rank", "sees", "seen", "into_x", "into_y"):  # never relative
