@@ -125,8 +125,8 @@ VERTICAL, HORIZONTAL = 0.0, 1.0
 # Columns of a fence row (`fence_rows`), what the fence rule reads: the unit normal n and the
 # unit direction t of the fence's line, the line n.p = line, and the extent [low, high) of
 # t.p along it (docs/world.md#fence-rule); then the box [x0, x1] x [y0, y1] round the segment
-# its extent spans, a little wider, which a move or a flock must reach to meet the fence (the
-# rules skip a fence whose box they miss: a saving, never a change of outcome).
+# its extent spans, a little wider, which a move must reach to cross the fence (the fence rule
+# skips a fence whose box the move's misses: a saving, never a change of outcome).
 NORMAL_X, NORMAL_Y, ALONG_X, ALONG_Y, LINE, LOW, HIGH, BOX_X0, BOX_X1, BOX_Y0, BOX_Y1 = range(11)
 FENCE_COLUMNS = 11
 #: How far an end of a fence's extent reaches past its end point, relative to the field's

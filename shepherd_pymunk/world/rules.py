@@ -322,22 +322,7 @@ def _fence_avoidance(c: np.ndarray, fences: np.ndarray, padded: int, double: np.
         fy = fy + slope * (d_f - y) if y < d_f else fy
         fy = fy - slope * (y - (height - d_f)) if y > height - d_f else fy
         fxs[i], fys[i] = fx, fy
-    if fences.shape[0] == 0:
-        return
-    x0 = y0 = np.inf  # the free sheep's box: a fence further than d_f from it pushes none
-    x1 = y1 = -np.inf
-    for i in range(padded):
-        if xs[i] < np.inf:
-            x0, x1 = min(x0, xs[i]), max(x1, xs[i])
-            y0, y1 = min(y0, ys[i]), max(y1, ys[i])
     for j in range(fences.shape[0]):
-        if (
-            x1 < fences[j, BOX_X0] - d_f
-            or x0 > fences[j, BOX_X1] + d_f
-            or y1 < fences[j, BOX_Y0] - d_f
-            or y0 > fences[j, BOX_Y1] + d_f
-        ):
-            continue
         nx, ny, tx, ty = fences[j, NORMAL_X], fences[j, NORMAL_Y], fences[j, ALONG_X], fences[j, ALONG_Y]
         at, low, high = fences[j, LINE], fences[j, LOW], fences[j, HIGH]
         for i in range(padded):
