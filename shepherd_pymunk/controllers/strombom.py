@@ -30,6 +30,7 @@ import numpy as np
 from ..scenario.schema import Scenario
 from ..world.compiled import rule
 from ..world.geometry import Constant
+from ..world.sight import clear_of_obstacles, way_to
 from .kinds import STROMBOM
 
 
@@ -220,6 +221,7 @@ def strombom_target(
             if free[s]:  # there are sheep, out of sight
                 out[0], out[1] = _search_target(c, x, y)
                 _keep_out_of_the_pen(c, p, x, y, out)
+                _round_the_fences(c, x, y, out)
                 return SEARCH
         return IDLE
     gx, gy = gx / n, gy / n
@@ -251,12 +253,26 @@ def strombom_target(
             goal_x, goal_y = pen_x + size / 2.0, pen_y + size / 2.0
         else:  # entrance_depth out of the entrance
             goal_x, goal_y = ex + ox * depth, ey + oy * depth
+        if c[Constant.HAS_FENCES]:  # fences or obstacles in the way: the next waypoint of G's path there
+            goal_x, goal_y = way_to(c, gx, gy, goal_x, goal_y)
         ux, uy = gx - goal_x, gy - goal_y
     length = math.sqrt(ux * ux + uy * uy)
     scale = distance / length if length > 0.0 else 0.0
     out[0], out[1] = ax + scale * ux, ay + scale * uy
     _keep_out_of_the_pen(c, p, x, y, out)
+    _round_the_fences(c, x, y, out)
     return mode
+
+
+@rule
+def _round_the_fences(c: np.ndarray, x: float, y: float, target: np.ndarray) -> None:
+    """In a world with fences or obstacles of its own: a target inside an obstacle moves
+    path_margin beyond its nearest side (`sight.clear_of_obstacles`), and a dog at (x, y)
+    whose way there meets a fence heads for the first waypoint of its path instead."""
+    if not c[Constant.HAS_FENCES]:
+        return
+    tx, ty = clear_of_obstacles(c, target[0], target[1])
+    target[0], target[1] = way_to(c, x, y, tx, ty)
 
 
 @rule

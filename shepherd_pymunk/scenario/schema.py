@@ -15,6 +15,18 @@ from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationErr
 
 from .features import COEVOLUTION_SENSES, FEATURE_GROUPS, SHEEP_FEATURE_GROUPS, enabled_features
 from .language import FUNCTIONS, PAPER_FUNCTIONS
+from .obstacles import (
+    MAX_SEGMENTS,
+    Fence,
+    Obstacle,
+    clipped_area,
+    outside_field,
+    polygon_meets_rectangle,
+    polygons_overlap,
+    segment_meets_open_rectangle,
+    segments_meet,
+)
+from .paths import build_sight, unreachable_from
 from .trees import MAX_MEAN_SIZE, MIN_SHARE_WITHIN, leaf_chances, mean_size, share_within, smallest_size
 
 PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
@@ -119,6 +131,19 @@ class PenPlacement(_Strict):
         """The open side's two ends, as a segment."""
         (ex, ey), (ox, oy), half = self.entrance_midpoint, self.outward, self.size / 2.0
         return (ex - oy * half, ey - ox * half), (ex + oy * half, ey + ox * half)
+
+    def inner_sides(self, width: float, height: float) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+        """The pen's fenced sides that the field's fence does not provide, corner to corner,
+        in the order right, left, top, bottom."""
+        x0, y0, x1, y1 = self.x, self.y, self.x + self.size, self.y + self.size
+        sides = {
+            "right": ((x1, y0), (x1, y1)),
+            "left": ((x0, y0), (x0, y1)),
+            "top": ((x0, y0), (x1, y0)),
+            "bottom": ((x0, y1), (x1, y1)),
+        }
+        on_fence = self.sides_on_fence(width, height)
+        return [segment for side, segment in sides.items() if not on_fence[side] and side != self.entrance]
 
     def sides_on_fence(self, width: float, height: float) -> dict[str, bool]:
         """For each side of the pen, whether it lies on the field's fence."""
@@ -464,6 +489,11 @@ class Scenario(_Strict):
     recording: Recording = Recording()
     # None: the dogs evolve against the paper's sheep, the paper's experiment.
     coevolution: Coevolution | None = None
+    # Fences and obstacles inside the field (docs/world.md#fences-and-obstacles), and how far
+    # the paths round them keep from their corners (docs/world.md#paths).
+    fences: Annotated[list[Fence], Field(max_length=MAX_SEGMENTS)] = []
+    obstacles: Annotated[list[Obstacle], Field(max_length=MAX_SEGMENTS)] = []
+    path_margin: PositiveFloat = 2.0
 
     @model_validator(mode="after")
     def _geometry(self) -> Scenario:
@@ -526,6 +556,82 @@ class Scenario(_Strict):
                         "opponents in turn on the generation's episodes",
                     )
         return self
+
+    @model_validator(mode="after")
+    def _fences_and_obstacles(self) -> Scenario:
+        """Fences and obstacles lie in the field, clear of every pen, its entrance's apron and
+        each other (obstacles), and leave every spawn region room (docs/world.md#fences-and-obstacles)."""
+        width, height = self.field.width, self.field.height
+        if sum(len(obstacle.points) for obstacle in self.obstacles) + len(self.fences) > MAX_SEGMENTS:
+            raise _KeyedValueError("obstacles", f"fences and obstacle sides must number at most {MAX_SEGMENTS}")
+        for index, fence in enumerate(self.fences):
+            for end, point in (("from", fence.start), ("to", fence.to)):
+                if outside_field([point], width, height) is not None:
+                    raise _KeyedValueError(f"fences.{index}.{end}", f"{point} lies outside the field")
+        for index, obstacle in enumerate(self.obstacles):
+            corner = outside_field(obstacle.points, width, height)
+            if corner is not None:
+                raise _KeyedValueError(
+                    f"obstacles.{index}.points.{corner}", f"{obstacle.points[corner]} lies outside the field"
+                )
+            for other, earlier in enumerate(self.obstacles[:index]):
+                if polygons_overlap(earlier.corners, obstacle.corners):
+                    raise _KeyedValueError(f"obstacles.{index}", f"overlaps obstacles.{other}")
+        placements = self.pen.placements
+        for p, pen in enumerate(self.pens):
+            where = "the pen" if placements is None else f"pen.placements.{p}"
+            keep_clear = (("", pen_area(pen)), (" entrance's apron", entrance_apron(pen)))
+            for index, fence in enumerate(self.fences):
+                for what, area in keep_clear:
+                    if segment_meets_open_rectangle(fence.segment, *area):
+                        raise _KeyedValueError(f"fences.{index}", f"crosses {where}{what}")
+            for index, obstacle in enumerate(self.obstacles):
+                for what, area in keep_clear:
+                    if polygon_meets_rectangle(obstacle.corners, *area):
+                        raise _KeyedValueError(f"obstacles.{index}", f"lies over {where}{what}")
+            for key, region in (("sheep.spawn", self.sheep_spawn_of(pen)), ("dogs.spawn", self.dog_spawn_of(pen))):
+                box = region.x.low, region.y.low, region.x.high, region.y.high
+                area = (box[2] - box[0]) * (box[3] - box[1])
+                covered = sum(clipped_area(obstacle.corners, *box) for obstacle in self.obstacles)
+                if self.obstacles and covered > (1.0 - MIN_CLEAR_SPAWN) * area:
+                    raise _KeyedValueError(
+                        key,
+                        f"obstacles cover {covered / area:.0%} of it ({where}); at least "
+                        f"{MIN_CLEAR_SPAWN:.0%} must be clear to spawn in",
+                    )
+        for index, fence in enumerate(self.fences):
+            for other, obstacle in enumerate(self.obstacles):
+                if any(segments_meet(fence.segment, side) for side in obstacle.segments):
+                    raise _KeyedValueError(
+                        f"fences.{index}", f"meets obstacles.{other}: an obstacle's sides are fences"
+                    )
+        if self.fences or self.obstacles:
+            for p in range(len(self.pens)):
+                placed = self.placed(p)
+                point = unreachable_from(placed, build_sight(placed, placed.fences_inside()))
+                if point is not None:
+                    key = "pen" if placements is None else f"pen.placements.{p}"
+                    raise _KeyedValueError(
+                        key,
+                        f"no path reaches its entrance from ({point[0]:g}, {point[1]:g}) in sheep.spawn, "
+                        "round the fences and obstacles",
+                    )
+        return self
+
+    def own_fences(self) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+        """The `fences` that do not lie along the field's fence: one that does is part of that
+        fence, which the world holds once (docs/world.md#fences-and-obstacles)."""
+        w, h = self.field.width, self.field.height
+
+        def along(a: tuple[float, float], b: tuple[float, float]) -> bool:
+            return (a[0] == b[0] and a[0] in (0.0, w)) or (a[1] == b[1] and a[1] in (0.0, h))
+
+        return [fence.segment for fence in self.fences if not along(*fence.segment)]
+
+    def fences_inside(self) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+        """Every fence inside the field but the obstacles' sides: the pen's inner sides (the
+        first placement's, with placements), then the scenario's own fences."""
+        return self.pens[0].inner_sides(self.field.width, self.field.height) + self.own_fences()
 
     @model_validator(mode="after")
     def _sizes(self) -> Scenario:
@@ -677,6 +783,25 @@ def default_sheep_region(field: FieldSize, pen: PenPlacement) -> Region | None:
         if len(clear) == 1:
             return clear[0]
     return None
+
+
+#: The share of a spawn region that must lie outside every obstacle (docs/world.md#spawn):
+#: agents are drawn again until clear, so a region almost covered would take long to fill.
+MIN_CLEAR_SPAWN = 0.01
+
+
+def pen_area(pen: PenPlacement) -> tuple[float, float, float, float]:
+    """The pen's square as (x0, y0, x1, y1)."""
+    return pen.x, pen.y, pen.x + pen.size, pen.y + pen.size
+
+
+def entrance_apron(pen: PenPlacement) -> tuple[float, float, float, float]:
+    """The square the pen's size wide and half of it deep in front of the entrance, which
+    fences and obstacles must leave open (docs/world.md#fences-and-obstacles), as (x0, y0, x1, y1)."""
+    (a, b), (ox, oy), depth = pen.entrance_ends, pen.outward, pen.size / 2.0
+    xs = (a[0], b[0], a[0] + ox * depth, b[0] + ox * depth)
+    ys = (a[1], b[1], a[1] + oy * depth, b[1] + oy * depth)
+    return min(xs), min(ys), max(xs), max(ys)
 
 
 def _square(pen: PenPlacement) -> Region:
