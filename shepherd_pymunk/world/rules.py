@@ -167,8 +167,8 @@ def _sight_features(c: np.ndarray, x: float, y: float, nearest_x: float, nearest
     otherwise both read NaN, as no program can read them."""
     path, fence = int(c[Constant.PATH_AT]), int(c[Constant.FENCE_AT])
     if not c[Constant.SIGHT_FEATURES]:
-        for at in range(path, fence + 2):
-            out[at] = np.nan
+        out[path] = out[path + 1] = out[path + 2] = out[path + 3] = np.nan
+        out[fence] = out[fence + 1] = np.nan
         return
     com = int(c[Constant.CENTRE_OF_MASS_AT])
     way_x, way_y = next_waypoint(c, out[com], out[com + 1])
