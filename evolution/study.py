@@ -29,6 +29,7 @@ STUDIES = {
     "future": "evolution.studies.future",
     "parity": "evolution.studies.parity",
     "obstacles": "evolution.studies.obstacles",
+    "coevolution": "evolution.studies.coevolution",
     "learning": "evolution.studies.learning",
     "sheep-caps": "evolution.studies.sheep_caps",
     "stop-rule": "evolution.studies.stop_rule",

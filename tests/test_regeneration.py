@@ -28,6 +28,7 @@ DRY = {
     "baselines": ["--check"],
     "parity": ["--check"],
     "obstacles": ["--check"],
+    "coevolution": ["--check"],
     "future": ["--check"],
     "learning": ["--check"],
     "sheep-caps": ["--check"],

@@ -78,6 +78,7 @@ EXAMPLES = {
     "study future": ("python -m evolution.study future --check", None),
     "study parity": ("python -m evolution.study parity --check", None),
     "study obstacles": ("python -m evolution.study obstacles --check", None),
+    "study coevolution": ("python -m evolution.study coevolution --check", None),
     "study learning": ("python -m evolution.study learning measure one_dog --out learning-study", None),
     "study sheep-caps": ("python -m evolution.study sheep-caps --caps 0.005,0.01 --seeds 0 --out caps", None),
     "study stop-rule": (

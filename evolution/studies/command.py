@@ -43,3 +43,10 @@ def numbers(text: str, kind: Callable[[str], T], option: str) -> list[T]:
         raise RunError(
             f"{option}: not a comma-separated list of {getattr(kind, '__name__', kind)}s: {text!r}"
         ) from None
+
+
+def one_thread() -> None:
+    """A study worker's numba runs on one thread: one cell per worker process, one core each."""
+    import numba
+
+    numba.set_num_threads(1)

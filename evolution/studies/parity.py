@@ -34,7 +34,7 @@ from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
 
 from ..runs.errors import RunError
 from ..runs.versions import versions
-from .command import study_parser
+from .command import one_thread, study_parser
 from .experiments import BY_NAME, REPOSITORY, SCENARIOS, VIEW_KEYS
 
 DATA = REPOSITORY / "docs" / "results" / "data" / "parity.json"
@@ -186,13 +186,6 @@ def measure_cell(cell: Cell, episodes: int) -> dict[str, Any]:
     return row
 
 
-def _one_thread() -> None:
-    """A worker's numba runs on one thread: one cell per worker process, one core each."""
-    import numba
-
-    numba.set_num_threads(1)
-
-
 def run_study(episodes: int, workers: int, kept: dict[str, Any] | None = None) -> dict[str, Any]:
     """Every cell of `plan`, measured by `workers` processes; the study's json data. With
     `kept` (the committed data, measured with as many episodes), only the cells of scenarios
@@ -208,7 +201,7 @@ def run_study(episodes: int, workers: int, kept: dict[str, Any] | None = None) -
         rows = list(kept["cells"])
         cells = [cell for cell in cells if not covered & set(cell.scenarios)]
     context = multiprocessing.get_context("spawn")  # no forked numba threads
-    with context.Pool(workers, initializer=_one_thread) as pool:
+    with context.Pool(workers, initializer=one_thread) as pool:
         rows += pool.starmap(measure_cell, [(cell, episodes) for cell in cells])
     return {
         "episodes": episodes,

@@ -13,7 +13,6 @@ its mean is more than two standard errors of the difference above it.
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 import statistics
@@ -21,7 +20,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from . import baselines, bench_engines, bench_tables, future, learning, obstacles, parity
+from . import baselines, bench_engines, bench_tables, coevolution, future, learning, obstacles, parity
 from .experiments import BY_NAME, PAPER_ONE_DOG, PAPER_THREE_DOGS
 from .future_targets import targets_table
 from .search_tables import SEARCH_TABLES
@@ -374,8 +373,6 @@ def learned_policies() -> str:
 
 
 CALIBRATION = REPOSITORY / "docs" / "results" / "coevolution" / "calibration"
-#: A game is contested in a generation when both sides' best lies strictly inside these bounds.
-CONTESTED = (0.05, 0.95)
 
 
 def coevolution_calibration() -> str:
@@ -391,15 +388,11 @@ def coevolution_calibration() -> str:
     folders = sorted(CALIBRATION.glob("cap-*"), key=lambda folder: float(folder.name.removeprefix("cap-")))
     if not folders:
         raise MissingData(f"{CALIBRATION.relative_to(REPOSITORY)}: no calibration runs")
-    low, high = CONTESTED
     for folder in folders:
-        with (folder / "logbook.csv").open(encoding="utf-8") as handle:
-            rows = list(csv.DictReader(handle))
-        dogs, sheep = [float(row["dog_max"]) for row in rows], [float(row["sheep_max"]) for row in rows]
-        contested = sum(low < dog < high and low < flock < high for dog, flock in zip(dogs, sheep))
+        count, dogs, sheep = coevolution.contested(folder)
         summary = read_json(folder / "summary.json")
         lines.append(
-            f"| {folder.name.removeprefix('cap-')} | {contested} of {len(rows)} | {dogs[0]:.3f}, {dogs[-1]:.3f} | "
+            f"| {folder.name.removeprefix('cap-')} | {count} of {len(dogs)} | {dogs[0]:.3f}, {dogs[-1]:.3f} | "
             f"{min(sheep):.3f}, {max(sheep):.3f} | {measured(*summary['dog_vs_paper_sheep'])} | "
             f"{measured(*summary['dog_vs_best_sheep'])} |"
         )
