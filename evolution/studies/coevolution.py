@@ -295,7 +295,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.runs is not None:
         gather(args.runs)
     absent = [group for group in groups if not coevolution_seeds(group)]
-    if absent:
+    if absent and "cross" in parts:
         raise RunError(f"{STUDY}: no runs of {', '.join(absent)}; give --runs DIR")
     measured = measure(groups, parts, numbers(args.seeds, int, "--seeds"), args.workers, args.scratch, args.episodes)
     data = {"episodes": args.episodes, "seed": SEED, "groups": kept["groups"]}
