@@ -52,6 +52,8 @@ from .sweep_table import runs as sweep_runs
 GROUPS = ("one_dog", "three_dogs")
 STUDY = REPOSITORY / "docs" / "results" / "coevolution" / "study"
 DATA = REPOSITORY / "docs" / "results" / "data" / "coevolution.json"
+#: Each run's CPU seconds (user time, as /usr/bin/time measured the run's process): group -> seed -> seconds.
+COST = STUDY / "cost.json"
 RUN_FILES = (
     "summary.json",
     "logbook.csv",
@@ -385,10 +387,10 @@ def _median_of(rows: list[dict[str, Any]], dog: str, flocks: Sequence[str]) -> f
     return statistics.median(row["mean"] for row in rows if row["dog"] == dog and row["sheep"] in flocks)
 
 
-def targets_table(data: dict[str, Any], shipped_cpu: dict[str, float]) -> str:
+def targets_table(data: dict[str, Any]) -> str:
     """Issue 38's targets, each measured: a contested game in every run at the shipped cap,
-    dogs that adapt (never-met sheep; the paper's sheep) and the cost of a run against a
-    shipped one-dog run's CPU seconds (`shipped_cpu`: group -> the committed sweep's median)."""
+    dogs that adapt (never-met sheep; the paper's sheep) and the cost of a run (COST) against
+    the CPU seconds of the shipped dogs' sweep's runs."""
     lines = ["| target | group | measured | met |", "| --- | --- | --- | --- |"]
     low, high = CONTESTED
     for group in GROUPS:
@@ -421,14 +423,12 @@ def targets_table(data: dict[str, Any], shipped_cpu: dict[str, float]) -> str:
                 f"| on the paper's sheep, at most 0.05 below {fixed} (median) | {group} | {paper:.3f} against "
                 f"{theirs:.3f} | {'yes' if paper >= theirs - 0.05 else 'no'} |"
             )
-    seconds = [
-        json.loads((run_folder("one_dog", seed) / "summary.json").read_text(encoding="utf-8"))["seconds"]
-        for seed in coevolution_seeds("one_dog")
-    ]
-    if seconds and "one_dog" in shipped_cpu:
-        ratio = statistics.median(seconds) / shipped_cpu["one_dog"]
+    cost = json.loads(COST.read_text(encoding="utf-8")) if COST.is_file() else {}
+    for group, runs in cost.items():
+        mine = statistics.median(runs.values())
+        shipped = statistics.median(row["cpu_seconds"] for row in sweep_runs(FIXED_DOGS[group]["shipped"]).values())
         lines.append(
-            f"| a run at most 2 times a shipped one-dog run | one_dog | {statistics.median(seconds):.0f} s (median, "
-            f"one thread) against {shipped_cpu['one_dog']:.0f} CPU s: {ratio:.2f} | {'yes' if ratio <= 2 else 'no'} |"
+            f"| a run at most 2 times a shipped run (CPU seconds, medians; not side by side) | {group} | "
+            f"{mine:.0f} against {shipped:.0f}: {mine / shipped:.2f} | {'yes' if mine <= 2 * shipped else 'no'} |"
         )
     return "\n".join(lines) + "\n"
