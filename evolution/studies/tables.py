@@ -409,6 +409,19 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
     "learning-three-dogs-ends": ("docs/results/learning.md", lambda: learning_ends("three_dogs")),
     "coevolution-caps": ("docs/results/coevolution.md", coevolution_caps),
     "coevolution-calibration": ("docs/results/coevolution.md", coevolution_calibration),
+    **{
+        f"coevolution-{part}-{group.replace('_', '-')}": ("docs/results/coevolution.md", table)
+        for group in coevolution.GROUPS
+        for part, table in (
+            ("runs", lambda group=group: coevolution.game_table(group)),
+            ("fixed", lambda group=group: coevolution.fixed_table(read_json(coevolution.DATA), group)),
+            ("cross", lambda group=group: coevolution.cross_table(read_json(coevolution.DATA), group)),
+        )
+    },
+    "coevolution-targets": (
+        "docs/results/coevolution.md",
+        lambda: coevolution.targets_table(read_json(coevolution.DATA)),
+    ),
     "learned-policies": ("docs/results/learning.md", learned_policies),
     "parity": ("docs/results/parity.md", lambda: parity.parity_table(read_json(parity.DATA))),
     "parity-departure": ("docs/world.md", lambda: parity.departure_table(read_json(parity.DATA))),

@@ -1,0 +1,55 @@
+"""The coevolution study's arithmetic (evolution/studies/coevolution.py): which flocks a dog
+never met, the cross table's medians, what a fixed dog lost, and a run's contested generations."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from evolution.studies import coevolution
+
+
+def cell(dog: str, sheep: str, mean: float) -> dict:
+    return {"dog": dog, "sheep": sheep, "mean": mean, "sem": 0.001}
+
+
+ROWS = [
+    cell("coevolved, seed 0", "paper", 0.9),
+    cell("coevolved, seed 0", "seed 0", 0.1),  # its own run's flock: met
+    cell("coevolved, seed 0", "seed 1", 0.5),
+    cell("coevolved, seed 0", "seed 2", 0.7),
+    cell("strombom", "paper", 0.8),
+    cell("strombom", "seed 0", 0.2),
+    cell("strombom", "seed 1", 0.3),
+    cell("strombom", "seed 2", 0.4),
+]
+
+
+def test_a_coevolved_dog_never_met_the_other_runs_flocks_a_fixed_dog_never_met_any() -> None:
+    assert coevolution.never_met(ROWS, "coevolved, seed 0") == [0.5, 0.7]
+    assert coevolution.never_met(ROWS, "strombom") == [0.2, 0.3, 0.4]
+
+
+def test_the_cross_table_gives_each_dog_its_median_over_the_flocks_it_never_met() -> None:
+    table = coevolution.cross_table({"groups": {"one_dog": {"cross": ROWS}}}, "one_dog").splitlines()
+    assert (
+        table[0]
+        == "| dog | paper's sheep | sheep of seed 0 | sheep of seed 1 | sheep of seed 2 | median, sheep never met |"
+    )
+    assert table[2].endswith("| 0.600 |") and table[3].endswith("| 0.300 |")
+
+
+def test_a_fixed_dog_loses_the_difference_between_the_paper_s_sheep_and_its_evolved_ones() -> None:
+    row = {"dog": "strombom", "cap": 0.01, "seed": 2, "paper_sheep": {"mean": 0.8, "sem": 0.01}}
+    row["evolved_sheep"] = {"mean": 0.55, "sem": 0.01}
+    table = coevolution.fixed_table({"groups": {"one_dog": {"fixed": [row]}}}, "one_dog")
+    assert table.splitlines()[2] == "| strombom | 0.01 | 2 | 0.800 +- 0.010 | 0.550 +- 0.010 | 0.250 |"
+
+
+def test_a_generation_is_contested_when_both_sides_best_lie_inside_the_bounds(tmp_path: Path) -> None:
+    lines = ["generation,dog_max,sheep_max"] + [
+        f"{g},{dog},{sheep}"
+        for g, (dog, sheep) in enumerate([(0.0, 1.0), (0.3, 0.96), (0.3, 0.7), (0.05, 0.5), (0.6, 0.6)])
+    ]
+    (tmp_path / "logbook.csv").write_text("\n".join(lines) + "\n", encoding="utf-8")
+    count, dogs, sheep = coevolution.contested(tmp_path)
+    assert count == 2 and dogs[0] == 0.0 and sheep[-1] == 0.6  # generations 2 and 4; the bounds are open
