@@ -104,9 +104,9 @@ def coevolution_seeds(group: str) -> list[int]:
     return sorted(int(path.parent.name.removeprefix("seed-")) for path in (STUDY / group).glob("seed-*/summary.json"))
 
 
-def gather(runs: Path) -> None:
-    """Copy every run's RUN_FILES from runs/GROUP/seed-N; RunError if a run is unfinished."""
-    for group in GROUPS:
+def gather(runs: Path, groups: Sequence[str]) -> None:
+    """Copy every run's RUN_FILES from runs/GROUP/seed-N of `groups`; RunError if one is unfinished."""
+    for group in groups:
         for source in sorted((runs / group).glob("seed-*")):
             missing = [name for name in RUN_FILES if not (source / name).is_file()]
             if missing:
@@ -295,7 +295,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.workers < 1:
         raise RunError(f"--workers: {args.workers}: give at least 1")
     if args.runs is not None:
-        gather(args.runs)
+        gather(args.runs, groups)
     absent = [group for group in groups if not coevolution_seeds(group)]
     if absent and "cross" in parts:
         raise RunError(f"{STUDY}: no runs of {', '.join(absent)}; give --runs DIR")
