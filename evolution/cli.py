@@ -116,9 +116,10 @@ def search_overrides(args: argparse.Namespace) -> dict[str, Any]:
     return overrides
 
 
-def add_controller_arguments(parser: argparse.ArgumentParser) -> None:
-    """SCENARIO --controller X [--sheep Y] [--seed S] [--engine E]: what evaluate, replay and render run."""
-    add_scenario_argument(parser)
+def add_controller_arguments(parser: argparse.ArgumentParser, *, scenario_optional: bool = False) -> None:
+    """SCENARIO --controller X [--sheep Y] [--seed S] [--engine E]: what evaluate, replay and
+    render run (SCENARIO optional where the command has another way to name worlds)."""
+    add_scenario_argument(parser, optional=scenario_optional)
     parser.add_argument(
         "--controller",
         required=True,

@@ -1,6 +1,8 @@
-"""`python -m evolution.evaluate`: measure a controller's captured fraction over many episodes.
+"""`python -m evolution.evaluate`: measure a controller's captured fraction over many episodes,
+in one scenario or on every world of a suite.
 
 python -m evolution.evaluate scenarios/one_dog.yaml --controller simple-dog --episodes 10000
+python -m evolution.evaluate --suite scenarios/suite/one_dog --controller strombom --episodes 2000
 """
 
 from __future__ import annotations
@@ -8,8 +10,18 @@ from __future__ import annotations
 import argparse
 import json
 from collections.abc import Sequence
+from pathlib import Path
 
-from .cli import ControllerRequest, add_controller_arguments, add_episodes_argument, checked_episodes, run_command
+from . import suite
+from .cli import (
+    ControllerRequest,
+    UserError,
+    add_controller_arguments,
+    add_episodes_argument,
+    checked_episodes,
+    checked_seed,
+    run_command,
+)
 
 DEFAULT_EPISODES = 10_000
 
@@ -18,28 +30,44 @@ def build_parser() -> argparse.ArgumentParser:
     """The command's arguments."""
     parser = argparse.ArgumentParser(
         prog="python -m evolution.evaluate",
-        description="Run a controller for many episodes and report its mean captured fraction.",
+        description="Run a controller for many episodes and report its mean captured fraction, in one "
+        "scenario or, with --suite, in every world of a suite beside Strömbom.",
     )
-    add_controller_arguments(parser)
-    add_episodes_argument(parser, DEFAULT_EPISODES, f"episodes to run (default {DEFAULT_EPISODES})")
+    add_controller_arguments(parser, scenario_optional=True)
+    add_episodes_argument(
+        parser, DEFAULT_EPISODES, f"episodes to run (a world, with --suite; default {DEFAULT_EPISODES})"
+    )
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of text")
+    parser.add_argument(
+        "--suite", type=Path, metavar="DIR", help="score every world file under DIR instead of one SCENARIO"
+    )
+    parser.add_argument(
+        "--view",
+        type=Path,
+        metavar="SCENARIO",
+        help="with --suite: the controller sees each world as SCENARIO's dogs do (its features, feature frame "
+        "and steering settings; default: each world's own)",
+    )
+    parser.add_argument(
+        "--out",
+        type=Path,
+        metavar="FILE.json",
+        help="with --suite: where to write the json (and the csv beside it; default: <suite>-<controller>.json)",
+    )
     return parser
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Evaluate the controller and print the mean, its standard error and the wall time."""
-    args = build_parser().parse_args(argv)
-    episodes = checked_episodes(args.episodes)
+def evaluate_scenario(args: argparse.Namespace, episodes: int) -> int:
+    """One scenario: the mean, its standard error and the wall time."""
     request = ControllerRequest.from_arguments(args)
-    scenario, engine, seed = request.scenario, request.engine, request.seed
     result = request.run(episodes)
     report = {
-        "scenario": scenario.name,
+        "scenario": request.scenario.name,
         "controller": args.controller,
         "sheep": args.sheep,
-        "engine": engine,
-        "episodes": args.episodes,
-        "seed": seed,
+        "engine": request.engine,
+        "episodes": episodes,
+        "seed": request.seed,
         "mean": result.mean,
         "sem": result.sem,
         "none_captured": result.none_captured,
@@ -48,11 +76,53 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.json:
         print(json.dumps(report))
     else:
-        print(f"{request.title(args.episodes)}")
+        print(f"{request.title(episodes)}")
         print(f"  captured fraction  {result.mean:.4f} +- {result.sem:.4f} (standard error)")
         print(f"  nothing captured   {result.none_captured:.1%} of episodes")
-        print(f"  wall time          {result.seconds:.2f} s ({1000 * result.seconds / args.episodes:.3f} ms/episode)")
+        print(f"  wall time          {result.seconds:.2f} s ({1000 * result.seconds / episodes:.3f} ms/episode)")
     return 0
+
+
+def evaluate_suite(args: argparse.Namespace, episodes: int) -> int:
+    """Every world of the suite: print the table, write the json and csv."""
+    if args.scenario is not None:
+        raise UserError(f"{args.scenario}: give either SCENARIO or --suite, not both")
+    seed = checked_seed(args.seed)
+    scores = suite.score_suite(
+        args.suite, args.controller, args.view, sheep=args.sheep, episodes=episodes, seed=seed, engine=args.engine
+    )
+    request = {
+        "suite": str(args.suite),
+        "controller": args.controller,
+        "view": None if args.view is None else str(args.view),
+        "sheep": args.sheep,
+        "episodes": episodes,
+        "seed": seed,
+        "engine": args.engine,
+    }
+    out = args.out or Path(f"{args.suite.resolve().name}-{Path(args.controller).stem}.json")
+    written = suite.write_outputs(out, scores, request)
+    if args.json:
+        print(json.dumps(suite.report(scores, request)))
+    else:
+        print(f"{args.controller} on the suite {args.suite}: {episodes} episode(s) a world")
+        print(suite.table(scores))
+        print(f"wrote {written[0]} and {written[1]}")
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Evaluate the controller in the scenario, or on the suite."""
+    args = build_parser().parse_args(argv)
+    episodes = checked_episodes(args.episodes)
+    if args.suite is not None:
+        return evaluate_suite(args, episodes)
+    for option in ("view", "out"):
+        if getattr(args, option) is not None:
+            raise UserError(f"--{option}: only with --suite")
+    if args.scenario is None:
+        raise UserError("SCENARIO: give a scenario file, or --suite DIR")
+    return evaluate_scenario(args, episodes)
 
 
 if __name__ == "__main__":

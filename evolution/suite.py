@@ -1,0 +1,200 @@
+"""Score one controller on every world of a suite, beside Strömbom in the same worlds
+(`python -m evolution.evaluate --suite DIR`, docs/results/generalisation.md).
+
+A suite is a folder of world files (`scenarios/suite/`; its subfolders' files too, named by
+their path within it). Each world runs the controller and Strömbom, with the world's own
+`strombom:` parameters (the suite's worlds keep the schema's: one rule for every world), on
+the same episodes. What the controller sees is each world's own view, or with `view` that of
+another scenario (its features, feature frame and steering settings: the scenario a program
+was evolved on), so that a program means in every world what it meant there. A world the
+controller cannot run (a program reading what the world does not give, simple-dog with pen
+placements) is a skipped row with the reason, not an error; a world file that is not a valid
+scenario is an error naming it.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+from shepherd_pymunk.controllers.kinds import ControllerError
+from shepherd_pymunk.controllers.loading import PAPER_SHEEP_NAME, load_controller, load_sheep
+from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.outputs.atomic import write_text_atomic
+from shepherd_pymunk.scenario.loading import load_scenario
+from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
+
+from .cli import UserError
+from .runs.versions import versions
+from .studies.experiments import dog_view
+
+BASELINE = "strombom"
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """A mean captured fraction and its standard error."""
+
+    mean: float
+    sem: float
+
+    def __str__(self) -> str:
+        return f"{self.mean:.3f} +- {self.sem:.3f}"
+
+
+@dataclass(frozen=True)
+class WorldScore:
+    """One world's row: the controller's and Strömbom's captured fractions, or why it was skipped."""
+
+    world: str
+    dogs: int
+    sheep: int
+    controller: Estimate | None
+    strombom: Estimate | None
+    skipped: str | None
+    seconds: float
+
+
+def suite_worlds(folder: Path) -> dict[str, Path]:
+    """The suite's world files by name (path within `folder`, without `.yaml`), in name order;
+    UserError if the folder is missing or holds none."""
+    if not folder.is_dir():
+        raise UserError(f"--suite: {folder}: no such folder")
+    worlds = {path.relative_to(folder).with_suffix("").as_posix(): path for path in sorted(folder.rglob("*.yaml"))}
+    if not worlds:
+        raise UserError(f"--suite: {folder}: holds no world file (*.yaml)")
+    return worlds
+
+
+def _measure(
+    scenario: Scenario, spec: str, sheep: str, episodes: int, seed: int | None, engine: str | None
+) -> Estimate:
+    flock = None if sheep == PAPER_SHEEP_NAME else load_sheep(sheep, scenario)
+    result = run_episodes(scenario, load_controller(spec, scenario), episodes, seed=seed, engine=engine, sheep=flock)
+    return Estimate(result.mean, result.sem)
+
+
+def score_world(
+    name: str,
+    path: Path,
+    spec: str,
+    view: dict[str, Any] | None,
+    *,
+    sheep: str = PAPER_SHEEP_NAME,
+    episodes: int,
+    seed: int | None = None,
+    engine: str | None = None,
+) -> WorldScore:
+    """The controller `spec` and Strömbom in one world, on the same episodes."""
+    world = load_scenario(path)  # a broken world file is the user's error, not a skip
+    too_many = world.too_many_values(episodes, False)
+    if too_many:
+        raise UserError(f"--episodes: {name}: {too_many}")
+    counts = {"dogs": world.dogs.count, "sheep": world.sheep.count}
+    scores: dict[str, Estimate | None] = {"controller": None, "strombom": None}
+    skipped, start = None, time.perf_counter()
+    try:
+        seen = world if view is None else world.with_overrides(**view)
+        scores["controller"] = _measure(seen, spec, sheep, episodes, seed, engine)
+        scores["strombom"] = _measure(world, BASELINE, sheep, episodes, seed, engine)
+    except (ScenarioError, ControllerError) as error:
+        skipped = str(error)
+    seconds = time.perf_counter() - start
+    return WorldScore(name, counts["dogs"], counts["sheep"], scores["controller"], scores["strombom"], skipped, seconds)
+
+
+def score_suite(
+    folder: Path,
+    spec: str,
+    view_path: Path | None = None,
+    *,
+    sheep: str = PAPER_SHEEP_NAME,
+    episodes: int,
+    seed: int | None = None,
+    engine: str | None = None,
+) -> list[WorldScore]:
+    """Every world of the suite in `folder`, in name order."""
+    worlds = suite_worlds(folder)
+    view = None if view_path is None else dog_view(load_scenario(view_path))
+    return [
+        score_world(name, path, spec, view, sheep=sheep, episodes=episodes, seed=seed, engine=engine)
+        for name, path in worlds.items()
+    ]
+
+
+def overall(scores: Sequence[WorldScore]) -> dict[str, Any]:
+    """The mean and the worst over the worlds both ran, for the controller and for Strömbom."""
+    ran = [score for score in scores if score.skipped is None]
+    summary: dict[str, Any] = {"worlds": len(scores), "ran": len(ran)}
+    for who in ("controller", "strombom"):
+        means = {score.world: getattr(score, who).mean for score in ran}
+        worst = min(means, key=means.__getitem__) if means else None
+        summary[who] = {
+            "mean": sum(means.values()) / len(means) if means else math.nan,
+            "worst": means[worst] if worst else math.nan,
+            "worst_world": worst,
+        }
+    return summary
+
+
+def report(scores: Sequence[WorldScore], request: dict[str, Any]) -> dict[str, Any]:
+    """The json a suite run writes: what was asked, every world's row, the mean and worst."""
+    return {**request, "rows": [asdict(score) for score in scores], "overall": overall(scores), "versions": versions()}
+
+
+CSV_COLUMNS = ("world", "dogs", "sheep", "mean", "sem", "strombom_mean", "strombom_sem", "skipped", "seconds")
+
+
+def csv_text(scores: Sequence[WorldScore]) -> str:
+    """One row a world, CSV_COLUMNS (empty cells for a skipped world's measures)."""
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(CSV_COLUMNS)
+    for score in scores:
+        own, base = score.controller, score.strombom
+        writer.writerow(
+            [score.world, score.dogs, score.sheep]
+            + ([own.mean, own.sem] if own else ["", ""])
+            + ([base.mean, base.sem] if base else ["", ""])
+            + [score.skipped or "", f"{score.seconds:.2f}"]
+        )
+    return out.getvalue()
+
+
+def table(scores: Sequence[WorldScore]) -> str:
+    """The printed table: a row a world, then the mean and worst over the worlds that ran."""
+    lines = ["| world | dogs | sheep | captured | Strömbom | difference |", "| --- | --- | --- | --- | --- | --- |"]
+    for score in scores:
+        if score.skipped is not None:
+            lines.append(f"| {score.world} | {score.dogs} | {score.sheep} | skipped: {score.skipped} | | |")
+            continue
+        assert score.controller is not None and score.strombom is not None
+        difference = score.controller.mean - score.strombom.mean
+        lines.append(
+            f"| {score.world} | {score.dogs} | {score.sheep} | {score.controller} | {score.strombom} | "
+            f"{difference:+.3f} |"
+        )
+    summary = overall(scores)
+    own, base = summary["controller"], summary["strombom"]
+    lines.append(
+        f"| mean over {summary['ran']} of {summary['worlds']} worlds | | | {own['mean']:.3f} | {base['mean']:.3f} | |"
+    )
+    lines.append(
+        f"| worst | | | {own['worst']:.3f} ({own['worst_world']}) | {base['worst']:.3f} ({base['worst_world']}) | |"
+    )
+    return "\n".join(lines)
+
+
+def write_outputs(out: Path, scores: Sequence[WorldScore], request: dict[str, Any]) -> tuple[Path, Path]:
+    """`out` (json) and the csv beside it, each written atomically."""
+    json_path, csv_path = out.with_suffix(".json"), out.with_suffix(".csv")
+    write_text_atomic(json_path, json.dumps(report(scores, request), indent=1) + "\n")
+    write_text_atomic(csv_path, csv_text(scores))
+    return json_path, csv_path

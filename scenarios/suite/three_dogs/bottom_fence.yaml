@@ -1,0 +1,9 @@
+# A world of the three dogs suite (docs/results/generalisation.md): the pen against the middle of the bottom fence, open upwards.
+# Otherwise the shipped three-dogs world; Strömbom keeps the schema's parameters (the one rule).
+# changes: dogs.spawn.x, dogs.spawn.y, pen.entrance, pen.x, pen.y, sheep.spawn.x, sheep.spawn.y
+extends: ../../three_dogs.yaml
+name: suite_three_dogs_bottom_fence
+pen:
+  x: 37.5
+  y: 75.0
+  entrance: top

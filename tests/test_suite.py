@@ -1,0 +1,155 @@
+"""The suite command (`python -m evolution.evaluate --suite DIR`): every world scored the way
+`evaluate` scores it alone, Strömbom beside it on the same episodes, worlds a controller
+cannot run skipped with the reason, the json and csv it writes, and every bad input in one
+line with exit status 2."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+from helpers import write_scenario
+from test_inputs import command_status
+
+from evolution import evaluate
+from evolution.suite import suite_worlds
+from shepherd_pymunk.controllers.loading import load_controller
+from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.scenario.loading import load_scenario
+
+REPOSITORY = Path(__file__).resolve().parents[1]
+SMALL = {"simulation": {"steps": 80}, "sheep": {"count": 6}}
+EPISODES = 12
+
+
+@pytest.fixture
+def small_suite(tmp_path: Path) -> Path:
+    """Two fixed-pen worlds (one in a subfolder) and one with pens drawn per episode."""
+    folder = tmp_path / "suite"
+    (folder / "moved").mkdir(parents=True)
+    write_scenario(folder, {"name": "corner", **SMALL})
+    write_scenario(folder / "moved", {"name": "left", **SMALL, "pen": {"x": 0.0, "y": 37.5, "entrance": "right"}})
+    placements = [{"x": 0.0, "y": 0.0}, {"x": 75.0, "y": 75.0, "entrance": "top"}]
+    write_scenario(folder, {"name": "drawn", **SMALL, "pen": {"placements": placements}})
+    return folder
+
+
+def suite_run(folder: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], *extra: str) -> dict:
+    out = tmp_path / "scores.json"
+    argv = ["--suite", str(folder), "--controller", "simple-dog", "--episodes", str(EPISODES), "--out", str(out)]
+    assert evaluate.main([*argv, *extra]) == 0
+    capsys.readouterr()
+    return json.loads(out.read_text(encoding="utf-8"))
+
+
+def test_each_world_scores_what_evaluate_gives_it_alone_with_strombom_on_the_same_episodes(
+    small_suite: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    data = suite_run(small_suite, tmp_path, capsys, "--seed", "5")
+    rows = {row["world"]: row for row in data["rows"]}
+    assert list(rows) == ["corner", "drawn", "moved/left"]
+    for world, path in (("corner", small_suite / "corner.yaml"), ("moved/left", small_suite / "moved" / "left.yaml")):
+        scenario = load_scenario(path)
+        for spec, key in (("simple-dog", "controller"), ("strombom", "strombom")):
+            alone = run_episodes(scenario, load_controller(spec, scenario), EPISODES, seed=5)
+            assert rows[world][key] == {"mean": alone.mean, "sem": alone.sem}
+
+
+def test_a_world_the_controller_cannot_run_is_skipped_with_the_reason_and_left_out_of_the_mean(
+    small_suite: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    data = suite_run(small_suite, tmp_path, capsys)
+    drawn = next(row for row in data["rows"] if row["world"] == "drawn")
+    assert drawn["controller"] is None and "placements" in drawn["skipped"]
+    ran = [row for row in data["rows"] if row["skipped"] is None]
+    means = [row["controller"]["mean"] for row in ran]
+    strombom = [row["strombom"]["mean"] for row in ran]
+    overall = data["overall"]
+    assert (overall["worlds"], overall["ran"]) == (3, 2)
+    assert overall["controller"]["mean"] == pytest.approx(sum(means) / 2)
+    assert overall["controller"]["worst"] == min(means)
+    assert overall["strombom"]["worst"] == min(strombom)
+    assert overall["controller"]["worst_world"] == ran[means.index(min(means))]["world"]
+
+
+def test_the_csv_holds_the_json_rows_and_the_printed_table_every_world(
+    small_suite: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "scores.json"
+    argv = ["--suite", str(small_suite), "--controller", "simple-dog", "--episodes", str(EPISODES), "--out", str(out)]
+    assert evaluate.main(argv) == 0
+    printed = capsys.readouterr().out
+    data = json.loads(out.read_text(encoding="utf-8"))
+    with out.with_suffix(".csv").open(encoding="utf-8") as handle:
+        rows = list(csv.DictReader(handle))
+    assert [row["world"] for row in rows] == [row["world"] for row in data["rows"]]
+    for row, kept in zip(rows, data["rows"]):
+        if kept["controller"] is None:
+            assert row["mean"] == "" and row["skipped"] == kept["skipped"]
+        else:
+            assert float(row["mean"]) == kept["controller"]["mean"]
+            assert float(row["strombom_mean"]) == kept["strombom"]["mean"]
+    for world in ("corner", "drawn", "moved/left", "mean over 2 of 3 worlds", "worst"):
+        assert f"| {world} |" in printed
+
+
+def test_a_view_gives_the_program_the_features_it_was_evolved_with(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A program reading the pen group: skipped in a world whose dogs do not read it, scored
+    there with --view of a scenario whose dogs do."""
+    folder = tmp_path / "suite"
+    folder.mkdir()
+    write_scenario(folder, {"name": "plain", **SMALL})
+    program = tmp_path / "pen_reader.txt"
+    program.write_text("pair(sub(pen_x, dog_x), sub(pen_y, dog_y))\n", encoding="utf-8")
+    view = write_scenario(tmp_path, {"name": "view", "features": ["position", "pen"]})
+    out = tmp_path / "scores.json"
+    argv = ["--suite", str(folder), "--controller", str(program), "--episodes", "4", "--out", str(out)]
+    assert evaluate.main(argv) == 0
+    assert "pen_x" in json.loads(out.read_text(encoding="utf-8"))["rows"][0]["skipped"]
+    assert evaluate.main([*argv, "--view", str(view)]) == 0
+    assert json.loads(out.read_text(encoding="utf-8"))["rows"][0]["controller"] is not None
+    capsys.readouterr()
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--suite", "{tmp}/absent"], "--suite: {tmp}/absent: no such folder"),
+        (["--suite", "{tmp}/empty"], "--suite: {tmp}/empty: holds no world file"),
+        (["{tmp}/x.yaml", "--suite", "{tmp}/empty"], "{tmp}/x.yaml: give either SCENARIO or --suite, not both"),
+        (["{tmp}/world.yaml", "--view", "{tmp}/world.yaml"], "--view: only with --suite"),
+        (["{tmp}/world.yaml", "--out", "{tmp}/o.json"], "--out: only with --suite"),
+        ([], "SCENARIO: give a scenario file, or --suite DIR"),
+        (["--suite", "{tmp}/broken"], "{tmp}/broken/w.yaml: sheep.count: must be >= 1"),
+    ],
+)
+def test_bad_suite_input_is_one_line_and_exit_status_2(
+    argv: list[str], message: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    (tmp_path / "empty").mkdir()
+    (tmp_path / "broken").mkdir()
+    (tmp_path / "broken" / "w.yaml").write_text("sheep: {count: -3}\n", encoding="utf-8")
+    write_scenario(tmp_path, {"name": "world", **SMALL})
+    words = [word.format(tmp=tmp_path) for word in argv]
+    status, error = command_status(evaluate.main, [*words, "--controller", "simple-dog", "--episodes", "2"], capsys)
+    assert status == 2 and error.startswith("error: " + message.format(tmp=tmp_path)), error
+    assert not list(tmp_path.glob("*.json")), "nothing written"
+
+
+def test_the_shipped_suites_have_twelve_worlds_each_mixing_pens_flocks_vision_and_obstacles() -> None:
+    for group, dogs in (("one_dog", 1), ("three_dogs", 3)):
+        worlds = {
+            name: load_scenario(path) for name, path in suite_worlds(REPOSITORY / "scenarios" / "suite" / group).items()
+        }
+        assert len(worlds) >= 12
+        assert {world.dogs.count for world in worlds.values()} == {dogs}
+        assert {world.pen.entrance for world in worlds.values()} == {"top", "bottom", "left", "right"}
+        assert min(world.sheep.count for world in worlds.values()) == 10
+        assert max(world.sheep.count for world in worlds.values()) == 50
+        visions = {world.dogs.vision for world in worlds.values()}
+        assert None in visions and min(v for v in visions if v is not None) == 15
+        assert sum(bool(world.fences or world.obstacles) for world in worlds.values()) >= 2
