@@ -12,7 +12,6 @@ import json
 from collections.abc import Sequence
 from pathlib import Path
 
-from . import suite
 from .cli import (
     ControllerRequest,
     UserError,
@@ -22,6 +21,7 @@ from .cli import (
     checked_seed,
     run_command,
 )
+from .studies import suite
 
 DEFAULT_EPISODES = 10_000
 

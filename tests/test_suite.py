@@ -14,7 +14,7 @@ from helpers import write_scenario
 from test_inputs import command_status
 
 from evolution import evaluate
-from evolution.suite import suite_worlds
+from evolution.studies.suite import suite_worlds
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.scenario.loading import load_scenario

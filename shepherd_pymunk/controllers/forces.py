@@ -10,7 +10,7 @@ import numpy as np
 
 from ..world.compiled import episode, rule
 from ..world.geometry import Constant
-from ..world.rules import dog_features, flock_centre, sheep_features
+from ..world.rules import dog_features, flock_centre, pen_frame_force, sheep_features
 from .kinds import SHEEP_PROGRAM, STROMBOM
 from .program import evaluate, evaluate_lanes
 from .strombom import strombom_force
@@ -43,8 +43,10 @@ def dog_forces(
     for d in range(dogs.shape[0]):
         dog_features(c, d, dogs, sheep, free, features)
         fx, fy = evaluate(code, code_args, features, stack, rng_state)
-        out[d, 0] = fx if np.isfinite(fx) else 0.0
-        out[d, 1] = fy if np.isfinite(fy) else 0.0
+        fx, fy = (fx if np.isfinite(fx) else 0.0), (fy if np.isfinite(fy) else 0.0)
+        if c[Constant.PEN_FRAME]:
+            fx, fy = pen_frame_force(c, fx, fy)
+        out[d, 0], out[d, 1] = fx, fy
 
 
 @rule

@@ -179,6 +179,8 @@ def load_controller(spec: str, scenario: Scenario) -> Controller:
     (ControllerError from a registered kind's loader likewise).
     """
     if spec == "simple-dog":
+        if scenario.feature_frame == "pen":
+            raise ProgramError("simple-dog: written in the field's frame, it cannot read feature_frame: pen")
         if scenario.pen.placements is not None:
             raise ProgramError("simple-dog: written for one pen, it cannot follow pen.placements; give one pen")
         return program_from_text(simple_dog_text(scenario), scenario)

@@ -68,8 +68,8 @@ def _dogs_to_steering_points(c: np.ndarray, dogs: np.ndarray, features: np.ndarr
     at, total = int(c[Constant.STEERING_POINT_AT]), 0.0
     for d in range(dogs.shape[0]):
         dx, dy = features[d, at], features[d, at + 1]
-        if not c[Constant.RELATIVE_FRAME]:
-            dx, dy = dx - dogs[d, 0], dy - dogs[d, 1]
+        if not c[Constant.RELATIVE_FRAME]:  # the dog's own position, in the features' frame
+            dx, dy = dx - features[d, int(c[Constant.POSITION_AT])], dy - features[d, int(c[Constant.POSITION_AT]) + 1]
         total += math.sqrt(dx * dx + dy * dy)
     return total
 

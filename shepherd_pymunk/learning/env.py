@@ -76,14 +76,20 @@ ScenarioLike = str | Path | Scenario | Mapping[str, Any] | None
 
 
 def as_scenario(scenario: ScenarioLike) -> Scenario:
-    """The Scenario `scenario` names; ScenarioError naming the file or key if it is invalid."""
+    """The Scenario `scenario` names; ScenarioError naming the file or key if it is invalid,
+    HerdingEnvError for a world the environments do not step (`feature_frame: pen`, whose
+    forces are read in the pen's frame: an action is a force in the field's)."""
     if scenario is None:
         return Scenario()
-    if isinstance(scenario, Scenario):
-        return scenario
     if isinstance(scenario, (str, Path)):
-        return load_scenario(scenario)
-    return parse_scenario(scenario, source="<environment scenario>")
+        scenario = load_scenario(scenario)
+    elif not isinstance(scenario, Scenario):
+        scenario = parse_scenario(scenario, source="<environment scenario>")
+    if scenario.feature_frame == "pen":
+        raise HerdingEnvError(
+            "feature_frame: pen: an action is a force in the field's frame; give absolute or relative"
+        )
+    return scenario
 
 
 def _choice(name: str, value: str, allowed: tuple[str, ...]) -> str:

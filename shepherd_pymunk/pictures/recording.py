@@ -71,7 +71,7 @@ from ..outputs.atomic import OutputError, atomic_output
 from ..scenario.features import feature_offsets
 from ..scenario.loading import dump_scenario
 from ..scenario.schema import Scenario
-from ..world.geometry import build_world, fence_segments
+from ..world.geometry import build_world, fence_segments, field_points
 from ..world.rules import dog_features
 from .palette import (
     CAPTURED_SHEEP,
@@ -596,10 +596,12 @@ def _log_features(
     per_dog = np.where(shown, n_dogs, 0)
 
     origin = dogs[shown] if scenario.feature_frame == "relative" else 0.0  # relative points: from the dog
+    c = build_world(scenario).constants
 
     def at(group: str) -> np.ndarray:
         """The point feature `group` where it lies in the field, at the shown frames: (shown frames, dogs, 2)."""
-        return track[shown][:, :, offsets[group] : offsets[group] + 2] + origin
+        points = track[shown][:, :, offsets[group] : offsets[group] + 2]
+        return field_points(c, points) if scenario.feature_frame == "pen" else points + origin
 
     if "nearest_free_sheep" in scenario.features:
         strips = _quantised(np.stack([dogs[shown], at("nearest_free_sheep")], axis=2).reshape(-1, 2, 2))

@@ -164,7 +164,7 @@ FEATURE_TABLE: tuple[FeatureGroup, ...] = (
         "scenario",
         "field",
         False,
-        "the pen entrance's midpoint, and the unit vector into the pen (into_x, into_y, always absolute)",
+        "the pen entrance's midpoint, and the unit vector into the pen (into_x, into_y; (1, 0) in the pen frame)",
         numbers=(("into_x", "unit"), ("into_y", "unit")),
     ),
     FeatureGroup("rank", "dog_rank", False, "absolute", "rank", False, "the dog's index among the dogs"),
@@ -300,12 +300,24 @@ def is_relative(feature: Feature, scenario: ScenarioSettings) -> bool:
     return feature.group.frame == "scenario" and scenario.feature_frame == "relative"
 
 
+def in_pen_frame(feature: Feature, scenario: ScenarioSettings) -> bool:
+    """Whether the feature is a point given in the pen's frame (`feature_frame: pen`): the
+    dog's own position and every point in the scenario's frame."""
+    return (
+        scenario.feature_frame == "pen"
+        and feature.group.agent == "dog"
+        and feature.axis is not None
+        and feature.group.frame in ("scenario", "absolute")
+    )
+
+
 def feature_bounds(feature: Feature, scenario: ScenarioSettings) -> tuple[float, float]:
     """The values the feature can take, as exact bounds before rounding (docs/world.md#feature-ranges).
 
     Positions lie in [0, W] or [0, H]; the steering point s further out on either side; the
     rank in [0, dogs - 1]; a flag in [0, 1]; a count of sheep in [0, N_s]; a unit vector's
-    component in [-1, 1]. A relative point
+    component in [-1, 1]. A point in the pen frame lies within the field's larger side of
+    the entrance ([-M, M], M that side, plus s for the steering point). A relative point
     p - d lies in [low - extent, high]; one computed from the sheep a dog sees within
     dogs.vision R also in [-R, R] ([-R - s, R + s] for the steering point).
     """
@@ -319,6 +331,9 @@ def feature_bounds(feature: Feature, scenario: ScenarioSettings) -> tuple[float,
         return whole[feature.reach]
     extent = scenario.field.width if feature.axis == "x" else scenario.field.height
     s = scenario.steering_distance
+    if in_pen_frame(feature, scenario):
+        reach = max(scenario.field.width, scenario.field.height) + (s if feature.reach == "steering" else 0.0)
+        return -reach, reach
     low, high = (-s, extent + s) if feature.reach == "steering" else (0.0, extent)
     if is_relative(feature, scenario):
         low -= extent

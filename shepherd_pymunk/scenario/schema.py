@@ -480,8 +480,9 @@ class Scenario(_Strict):
     # ray starts, and which sheep the centre of mass averages.
     steering_anchor: Literal["entrance", "pen_centre"] = "entrance"
     centre_of_mass_over: Literal["free", "all"] = "free"
-    # The points a dog sees as they are (the paper's), or relative to the dog itself.
-    feature_frame: Literal["absolute", "relative"] = "absolute"
+    # The points a dog sees as they are (the paper's), relative to the dog itself, or in the
+    # pen's frame (docs/world.md#pen-frame), where its force is read too.
+    feature_frame: Literal["absolute", "relative", "pen"] = "absolute"
     pymunk: Pymunk = Pymunk()
     strombom: Strombom = Strombom()
     gp: GP = GP()

@@ -25,7 +25,7 @@ from ..scenario.features import (
     sheep_feature_names,
 )
 from ..scenario.paths import build_sight
-from ..scenario.schema import Scenario
+from ..scenario.schema import PenPlacement, Scenario
 
 
 def _offset_name(group: str) -> str:
@@ -108,6 +108,13 @@ class Constant(IntEnum):
     PATH_MARGIN = 60
     # Whether the dogs read the path or fence group: only then are the two computed.
     SIGHT_FEATURES = 61
+    # `feature_frame: pen` (docs/world.md#pen-frame): whether it is on, and the pen's axes:
+    # the axis (0: x, 1: y) and sign of the direction into the pen, and the sign of the side
+    # axis (the other one).
+    PEN_FRAME = 62
+    IN_AXIS = 63
+    IN_SIGN = 64
+    SIDE_SIGN = 65
 
 
 #: The constants' names, in their order in the array.
@@ -184,6 +191,23 @@ def steering_anchor(scenario: Scenario) -> tuple[float, float]:
     return pen.entrance_midpoint if scenario.steering_anchor == "entrance" else pen.centre
 
 
+def pen_axes(pen: PenPlacement, width: float, height: float) -> tuple[int, float, float]:
+    """The pen frame's axes (docs/world.md#pen-frame): the axis (0: x, 1: y) and sign of the
+    unit vector into the pen, and the sign of the side axis along the other one. The side
+    axis points away from the field fence the pen stands against along its sides (the left
+    fence for the paper's pen: (1, 0)); for a pen against neither or both, it is the
+    direction into the pen turned as the paper's is, (x, y) -> (-y, x)."""
+    out_x, out_y = pen.outward
+    axis = 0 if out_x else 1
+    in_sign = -(out_x or out_y)
+    low, high = (pen.y, pen.y + pen.size) if axis == 0 else (pen.x, pen.x + pen.size)
+    extent = height if axis == 0 else width
+    against_low, against_high = low == 0.0, high == extent
+    if against_low != against_high:
+        return axis, in_sign, 1.0 if against_low else -1.0
+    return axis, in_sign, in_sign if axis == 0 else -in_sign
+
+
 def world_constants(scenario: Scenario) -> np.ndarray:
     """Every number the rules read, packed in the order of CONSTANTS; with pen.placements,
     those of the first placement (`pen_constants` gives each)."""
@@ -231,6 +255,8 @@ def world_constants(scenario: Scenario) -> np.ndarray:
     c[Constant.HAS_OBSTACLES] = bool(scenario.obstacles)
     c[Constant.PATH_MARGIN] = scenario.path_margin
     c[Constant.SIGHT_FEATURES] = bool({"path", "fence"} & set(scenario.features))
+    c[Constant.PEN_FRAME] = scenario.feature_frame == "pen"
+    c[[Constant.IN_AXIS, Constant.IN_SIGN, Constant.SIDE_SIGN]] = pen_axes(pen, f.width, f.height)
     return np.concatenate([c, sight.block])
 
 
@@ -366,3 +392,14 @@ def build_world(scenario: Scenario) -> World:
         fences,
         starts,
     )
+
+
+def field_points(c: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Points (..., 2) given in the pen frame of the pen whose constants are `c`, in the
+    field's frame: the inverse of `rules._into_pen_frame`, for drawing them."""
+    axis = int(c[Constant.IN_AXIS])
+    field = np.empty_like(points)
+    entrance = c[[Constant.ENTRANCE_X, Constant.ENTRANCE_Y]]
+    field[..., axis] = entrance[axis] + c[Constant.IN_SIGN] * points[..., 0]
+    field[..., 1 - axis] = entrance[1 - axis] + c[Constant.SIDE_SIGN] * points[..., 1]
+    return field

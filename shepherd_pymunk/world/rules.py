@@ -156,6 +156,44 @@ def dog_features(
         for at in range(int(c[Constant.RELATIVE_FROM]), int(c[Constant.RELATIVE_TO]), 2):
             out[at] -= x
             out[at + 1] -= y
+    elif c[Constant.PEN_FRAME]:
+        _into_pen_frame(c, out)
+
+
+@rule
+def _along(sign: float, value: float, origin: float) -> float:
+    """sign (value - origin) for a sign of +-1, never -0.0 (origin - value for -1)."""
+    return value - origin if sign > 0.0 else origin - value
+
+
+@rule
+def _into_pen_frame(c: np.ndarray, out: np.ndarray) -> None:
+    """Every point feature (the dog's own position and the scenario-frame points) as
+    (along the way into the pen, along the side axis) from the entrance's midpoint, and the
+    unit vector into the pen, which reads (1, 0) there (docs/world.md#pen-frame)."""
+    _point_into_pen_frame(c, out, int(c[Constant.POSITION_AT]))
+    for at in range(int(c[Constant.RELATIVE_FROM]), int(c[Constant.RELATIVE_TO]), 2):
+        _point_into_pen_frame(c, out, at)
+    into = int(c[Constant.PEN_AT]) + 2
+    out[into], out[into + 1] = 1.0, 0.0
+
+
+@rule
+def _point_into_pen_frame(c: np.ndarray, out: np.ndarray, at: int) -> None:
+    """The point out[at], out[at + 1] in the pen frame (`_into_pen_frame`)."""
+    x, y = out[at], out[at + 1]
+    ex, ey = c[Constant.ENTRANCE_X], c[Constant.ENTRANCE_Y]
+    if c[Constant.IN_AXIS] == 0.0:
+        out[at], out[at + 1] = _along(c[Constant.IN_SIGN], x, ex), _along(c[Constant.SIDE_SIGN], y, ey)
+    else:
+        out[at], out[at + 1] = _along(c[Constant.IN_SIGN], y, ey), _along(c[Constant.SIDE_SIGN], x, ex)
+
+
+@rule
+def pen_frame_force(c: np.ndarray, fx: float, fy: float) -> tuple[float, float]:
+    """A force read in the pen frame (fx into the pen, fy along the side axis), in the field's."""
+    along, side = c[Constant.IN_SIGN] * fx, c[Constant.SIDE_SIGN] * fy
+    return (along, side) if c[Constant.IN_AXIS] == 0.0 else (side, along)
 
 
 @rule

@@ -31,9 +31,9 @@ from shepherd_pymunk.outputs.atomic import write_text_atomic
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
 
-from .cli import UserError
-from .runs.versions import versions
-from .studies.experiments import dog_view
+from ..runs.errors import RunError
+from ..runs.versions import versions
+from .experiments import dog_view
 
 BASELINE = "strombom"
 
@@ -64,12 +64,12 @@ class WorldScore:
 
 def suite_worlds(folder: Path) -> dict[str, Path]:
     """The suite's world files by name (path within `folder`, without `.yaml`), in name order;
-    UserError if the folder is missing or holds none."""
+    RunError if the folder is missing or holds none."""
     if not folder.is_dir():
-        raise UserError(f"--suite: {folder}: no such folder")
+        raise RunError(f"--suite: {folder}: no such folder")
     worlds = {path.relative_to(folder).with_suffix("").as_posix(): path for path in sorted(folder.rglob("*.yaml"))}
     if not worlds:
-        raise UserError(f"--suite: {folder}: holds no world file (*.yaml)")
+        raise RunError(f"--suite: {folder}: holds no world file (*.yaml)")
     return worlds
 
 
@@ -96,7 +96,7 @@ def score_world(
     world = load_scenario(path)  # a broken world file is the user's error, not a skip
     too_many = world.too_many_values(episodes, False)
     if too_many:
-        raise UserError(f"--episodes: {name}: {too_many}")
+        raise RunError(f"--episodes: {name}: {too_many}")
     counts = {"dogs": world.dogs.count, "sheep": world.sheep.count}
     scores: dict[str, Estimate | None] = {"controller": None, "strombom": None}
     skipped, start = None, time.perf_counter()
