@@ -28,6 +28,11 @@ MULTI_DOG: dict[str, Any] = load_scenario(SCENARIOS / "paper" / "three_dogs.yaml
 )
 
 
+#: The dogs' memory (`rules.dog_features`' argument) for calls in a world that does not read
+#: it, rows for up to 16 dogs.
+NO_MEMORY = np.zeros((16, 3))
+
+
 def make_scenario(**data: Any) -> Scenario:
     """A validated scenario from keyword data (nested dicts), the paper's defaults elsewhere."""
     return parse_scenario(data, source="<test>")

@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from helpers import MULTI_DOG, make_scenario
+from helpers import MULTI_DOG, NO_MEMORY, make_scenario
 
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.engines.simulate import run_episodes
@@ -24,7 +24,7 @@ def features(compiled: None, **options: object) -> dict[str, float]:
     scenario = make_scenario(**{**MULTI_DOG, **options})
     world = build_world(scenario)
     out = np.empty(world.feature_count)
-    dog_features(world.constants, 0, DOGS, SHEEP, FREE, out)
+    dog_features(world.constants, 0, DOGS, SHEEP, FREE, NO_MEMORY, out)
     return dict(zip(all_feature_names(3), out))
 
 
@@ -55,18 +55,18 @@ def test_the_rank_is_the_dogs_index(compiled: None) -> None:
     world = build_world(scenario)
     out = np.empty(world.feature_count)
     for dog in range(3):
-        dog_features(world.constants, dog, DOGS, SHEEP, FREE, out)
+        dog_features(world.constants, dog, DOGS, SHEEP, FREE, NO_MEMORY, out)
         assert dict(zip(all_feature_names(3), out))["dog_rank"] == dog
     assert scenario.feature_names()[-1] == "dog_rank"
 
 
 def test_the_relative_frame_gives_every_point_from_the_dog(compiled: None) -> None:
-    every = [*MULTI_DOG["features"], "path", "fence"]  # those two are computed only when read
+    every = [*MULTI_DOG["features"], "path", "fence", "memory"]  # computed only when read
     absolute = features(compiled, features=every)
     relative = features(compiled, features=every, feature_frame="relative")
     x, y = DOGS[0]
     for name, value in absolute.items():
-        if name in ("dog_x", "dog_y", "dog_rank", "sees", "seen", "into_x", "into_y"):  # never relative
+        if name in ("dog_x", "dog_y", "dog_rank", "sees", "seen", "into_x", "into_y", "mem_age"):  # never relative
             assert relative[name] == value
         else:
             assert relative[name] == value - (x if name.endswith("_x") else y), name

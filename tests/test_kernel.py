@@ -70,7 +70,7 @@ def reference_episode(
     spawn(c, state, sheep, sheep_v, dogs, dog_v)
     free, all_dogs = np.ones(n_sheep, dtype=np.bool_), np.ones(n_dogs, dtype=np.bool_)
     captured_at = np.full(n_sheep, -1, dtype=np.int64)
-    controls = controls_workspace(len(all_feature_names(n_dogs)), program.stack_size)
+    controls = controls_workspace(len(all_feature_names(n_dogs)), program.stack_size, n_dogs)
     sheep_track, dog_track = [sheep.copy()], [dogs.copy()]
     for step in range(steps):
         dog_force = np.empty((n_dogs, 2))  # 1. controllers, on the positions at the start of the step

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import make_scenario, rng
+from helpers import NO_MEMORY, make_scenario, rng
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -278,7 +278,7 @@ def test_path_and_fence_features() -> None:
     c = world_constants(scenario)
     dogs, sheep = np.array([[60.0, 30.0]]), np.array([[80.0, 20.0], [90.0, 20.0]])
     out = np.full(len(scenario.feature_names()) + 30, np.nan)
-    dog_features(c, 0, dogs, sheep, np.array([True, True]), out)
+    dog_features(c, 0, dogs, sheep, np.array([True, True]), NO_MEMORY, out)
     names = dict(zip(all_feature_names(1), out, strict=False))
     way = (50.0, 60.0 + 2.0 * math.sqrt(2.0))  # the centre (85, 20) is behind the gate
     assert (names["way_x"], names["way_y"]) == pytest.approx(way)

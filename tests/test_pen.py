@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from helpers import SCENARIOS, make_scenario, rng
+from helpers import NO_MEMORY, SCENARIOS, make_scenario, rng
 from test_scenario import rejection
 from test_strombom import R_A, target_of
 
@@ -203,7 +203,9 @@ def test_the_steering_point_is_beyond_the_sheep_from_the_entrance(name: str) -> 
     ex, ey = PENS[name]["entrance"]
     sheep = np.array([[ex + (30.0 if ex <= 70.0 else -30.0), ey + (40.0 if ey <= 60.0 else -40.0)]])
     out = np.empty(build_world(scenario).feature_count)
-    dog_features(world_constants(scenario), 0, np.array([[5.0, 5.0]]), sheep, np.ones(1, dtype=np.bool_), out)
+    dog_features(
+        world_constants(scenario), 0, np.array([[5.0, 5.0]]), sheep, np.ones(1, dtype=np.bool_), NO_MEMORY, out
+    )
     index = feature_index(scenario)
     steer = out[[index["steer_x"], index["steer_y"]]]
     # 10 beyond the sheep on the ray from the entrance: (30, +-40) / 50 * 10

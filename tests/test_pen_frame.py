@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from helpers import SCENARIOS, make_scenario
+from helpers import NO_MEMORY, SCENARIOS, make_scenario
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -44,7 +44,9 @@ def test_the_pen_axes_by_the_rule(pen: dict, axes: tuple[int, float, float]) -> 
 def features_of(scenario, dogs, sheep) -> dict[str, float]:
     world = build_world(scenario)
     out = np.zeros(world.feature_count)
-    dog_features(world.constants, 0, np.array(dogs), np.array(sheep), np.ones(len(sheep), dtype=np.bool_), out)
+    dog_features(
+        world.constants, 0, np.array(dogs), np.array(sheep), np.ones(len(sheep), dtype=np.bool_), NO_MEMORY, out
+    )
     return dict(zip(all_feature_names(scenario.dogs.count), out.tolist()))
 
 

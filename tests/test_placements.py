@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from helpers import make_scenario, rng
+from helpers import NO_MEMORY, make_scenario, rng
 from matplotlib.colors import to_rgb
 from test_env import ProgramPolicy, play
 from test_scenario import rejection
@@ -135,7 +135,7 @@ def test_the_pen_group_gives_the_entrance_and_the_way_in() -> None:
     out = np.empty(world.feature_count)
     into = [(0.0, -1.0), (-1.0, 0.0), (1.0, 0.0)]
     for row, (_, (ex, ey), _), way in zip(world.pen_constants, EXPECTED, into, strict=True):
-        dog_features(row, 0, np.array([[40.0, 30.0]]), np.array([[60.0, 60.0]]), np.array([True]), out)
+        dog_features(row, 0, np.array([[40.0, 30.0]]), np.array([[60.0, 60.0]]), np.array([True]), NO_MEMORY, out)
         values = [out[index[name]] for name in ("pen_x", "pen_y", "into_x", "into_y")]
         assert values == [ex - 40.0, ey - 30.0, *way]  # the entrance from the dog; the way in absolute
     assert scenario.feature_names() == ["dog_x", "dog_y", "pen_x", "pen_y", "into_x", "into_y"]

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 import pytest
-from helpers import MULTI_DOG, make_scenario, rng
+from helpers import MULTI_DOG, NO_MEMORY, make_scenario, rng
 
 from shepherd_pymunk.controllers.forces import controls_workspace, dog_forces
 from shepherd_pymunk.controllers.loading import program_from_text
@@ -415,7 +415,7 @@ def feature(out: np.ndarray, dogs: int, name: str) -> float:
 def features_of(c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, free: list[bool]) -> np.ndarray:
     """dog_features of one dog."""
     out = np.full(len(all_feature_names(len(dogs))), np.nan)
-    dog_features(c, dog, dogs, sheep, np.array(free, dtype=np.bool_), out)
+    dog_features(c, dog, dogs, sheep, np.array(free, dtype=np.bool_), NO_MEMORY, out)
     return out
 
 
@@ -457,7 +457,9 @@ def test_multi_dog_features(multi_dog: Scenario, world_of) -> None:
         "sees": 1.0,  # it sees the whole field: the three free sheep
         "seen": 3.0,
     }
-    assert dict(zip(names, out)) == pytest.approx(expected, rel=1e-12)
+    read = dict(zip(names, out))
+    assert [read.pop(name) for name in ("mem_x", "mem_y", "mem_age")] == [pytest.approx(np.nan, nan_ok=True)] * 3
+    assert read == pytest.approx(expected, rel=1e-12)  # the memory reads NaN: the scenario does not read it
     out = features_of(c, 2, dogs, sheep, [True, False, True, True])
     assert [feature(out, 3, n) for n in ("dog_x", "other1_x", "other1_y", "other2_x", "other2_y")] == [
         15.0,
@@ -523,7 +525,8 @@ def test_feature_offsets_are_where_the_names_put_each_group(n_dogs: int) -> None
 
 @pytest.mark.parametrize("n_dogs", [1, 2, 3])
 def test_features_land_under_their_names(world_of, n_dogs: int) -> None:
-    c, _ = world_of(make_scenario(dogs={"count": n_dogs}, features=["position", "path", "fence"]))
+    c, _ = world_of(make_scenario(dogs={"count": n_dogs}, features=["position", "path", "fence", "memory"]))
+    memory = np.array([[1.0 + d, 2.0 + d, 3.0 + d] for d in range(n_dogs)])  # each dog's own row
     dogs = points(*[(10.0 + 7 * d, 40.0 - 3 * d) for d in range(n_dogs)])
     sheep = points((60.0, 30.0), (80.0, 70.0))  # the first is the nearest to every dog
     # from the entrance midpoint (12.5, 25) to the nearest sheep: (47.5, 5); 10 further
@@ -554,10 +557,14 @@ def test_features_land_under_their_names(world_of, n_dogs: int) -> None:
             "dog_rank": dog,
             "sees": 1.0,
             "seen": 2.0,
+            "mem_x": 1.0 + dog,
+            "mem_y": 2.0 + dog,
+            "mem_age": 3.0 + dog,
         }
         for i, other in enumerate([d for d in range(n_dogs) if d != dog], start=1):
             expected[f"other{i}_x"], expected[f"other{i}_y"] = dogs[other]
-        out = features_of(c, dog, dogs, sheep, [True, True])
+        out = np.full(len(all_feature_names(n_dogs)), np.nan)
+        dog_features(c, dog, dogs, sheep, np.ones(2, dtype=np.bool_), memory, out)
         assert dict(zip(all_feature_names(n_dogs), out)) == pytest.approx(expected, rel=1e-12)
 
 
@@ -571,7 +578,7 @@ def dog_forces_of(text: str, state: np.ndarray) -> np.ndarray:
     at (60, 30) captured, the one at (80, 70) free."""
     program = program_from_text(text, TWO_DOGS)
     out = np.full((2, 2), np.nan)
-    workspace = controls_workspace(len(all_feature_names(2)), program.stack_size)
+    workspace = controls_workspace(len(all_feature_names(2)), program.stack_size, 2)
     dog_forces(
         world_constants(TWO_DOGS),
         program.code,

@@ -167,7 +167,7 @@ def test_the_stepped_batch_plays_the_kernels_episodes_with_a_sheep_program() -> 
     batch = EpisodeBatch.allocate(world, n, flock)
     reset(world, batch, np.arange(n), seeds)
     forces = np.empty((n, world.dogs, 2))
-    workspace = controls_workspace(world.feature_count, dog.stack_size)
+    workspace = controls_workspace(world.feature_count, dog.stack_size, world.dogs)
     for frame in range(1, scenario.simulation.steps + 1):
         for e in range(n):
             dog_forces(

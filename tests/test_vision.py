@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from helpers import SCENARIOS, make_scenario
+from helpers import NO_MEMORY, SCENARIOS, make_scenario
 from test_scenario import rejection
 from test_strombom import R_A, target_of
 
@@ -28,7 +28,13 @@ def features(scenario, dog: tuple, sheep: list, free: list) -> dict[str, float]:
     """Dog 0's features at `dog` among `sheep`, by name."""
     out = np.empty(build_world(scenario).feature_count)
     dog_features(
-        world_constants(scenario), 0, np.array([dog], dtype=float), np.array(sheep, dtype=float), np.array(free), out
+        world_constants(scenario),
+        0,
+        np.array([dog], dtype=float),
+        np.array(sheep, dtype=float),
+        np.array(free),
+        NO_MEMORY,
+        out,
     )
     return dict(zip(all_feature_names(1), out.tolist()))
 
@@ -81,7 +87,7 @@ def test_other_dogs_are_seen_at_any_distance() -> None:
     scenario = make_scenario(dogs={"count": 2, "vision": 1.0}, features=["position", "other_dogs"])
     out = np.empty(build_world(scenario).feature_count)
     dogs = np.array([[1.0, 1.0], [99.0, 99.0]])
-    dog_features(world_constants(scenario), 0, dogs, np.array([[50.0, 50.0]]), np.array([True]), out)
+    dog_features(world_constants(scenario), 0, dogs, np.array([[50.0, 50.0]]), np.array([True]), NO_MEMORY, out)
     index = feature_index(scenario)
     assert (out[index["other1_x"]], out[index["other1_y"]]) == (99.0, 99.0)
 
@@ -120,7 +126,7 @@ def test_every_feature_stays_in_its_range_in_episodes_with_vision() -> None:
             free = tr.captured_at[episode] < 0
             free |= tr.captured_at[episode] > frame
             for dog in range(2):
-                dog_features(c, dog, tr.dogs[episode, frame], tr.sheep[episode, frame], free, out)
+                dog_features(c, dog, tr.dogs[episode, frame], tr.sheep[episode, frame], free, NO_MEMORY, out)
                 for name, at in index.items():
                     assert ranges[name].contains(out[at]), (name, out[at])
 

@@ -616,6 +616,7 @@ def feature_table_block(agent: str = "dog") -> str:
         "flag": "{0, 1}",
         "flock": "[0, N_s]",
         "unit": "{-1, 0, 1}",
+        "steps": "[0, steps]",
     }
     frame = {
         "absolute": "absolute",

@@ -19,7 +19,7 @@ from ..engines.episodes import Trajectories
 from ..scenario.features import enabled_features
 from ..scenario.schema import Scenario
 from ..world.geometry import build_world
-from ..world.rules import dog_features
+from ..world.rules import dog_features, forget, remember
 from .expression import CONST, FEATURE, Forest, Node, to_text
 from .simplify import simplify
 
@@ -39,12 +39,15 @@ def observed_features(scenario: Scenario, trajectories: Trajectories) -> np.ndar
     columns = [feature.index for feature in enabled_features(scenario)]
     everything = np.empty(world.feature_count)
     rows = []
+    memory = np.empty((world.dogs, 3))
     for episode in range(trajectories.sheep.shape[0]):
+        forget(world.constants, memory)
         for frame in range(trajectories.frames - 1):
             free = trajectories.free(episode, frame)
             dogs, sheep = trajectories.dogs[episode, frame], trajectories.sheep[episode, frame]
+            remember(world.constants, dogs, sheep, free, memory)
             for dog in range(world.dogs):
-                dog_features(world.constants, dog, dogs, sheep, free, everything)
+                dog_features(world.constants, dog, dogs, sheep, free, memory, everything)
                 rows.append(everything[columns].copy())
     return np.array(rows).reshape(-1, len(columns))
 

@@ -17,9 +17,10 @@ from .strombom import strombom_force
 
 
 @episode
-def controls_workspace(n_features: int, stack_size: int) -> tuple[np.ndarray, np.ndarray]:
-    """The scratch arrays `dog_forces` needs: one dog's features and the program's stack."""
-    return np.empty(n_features), np.empty(stack_size)
+def controls_workspace(n_features: int, stack_size: int, n_dogs: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """What `dog_forces` needs: scratch for one dog's features and the program's stack, and
+    the dogs' memory (`rules.forget` fills it at an episode's start, `rules.remember` each step)."""
+    return np.empty(n_features), np.empty(stack_size), np.zeros((n_dogs, 3))
 
 
 @rule
@@ -32,16 +33,16 @@ def dog_forces(
     free: np.ndarray,
     rng_state: np.ndarray,
     out: np.ndarray,
-    workspace: tuple[np.ndarray, np.ndarray],
+    workspace: tuple[np.ndarray, np.ndarray, np.ndarray],
 ) -> None:
     """Step 1: every dog's force, in dog order, from the program (compiled code) reading
     that dog's features; a non-finite component is no force (0). A program's noise leaves
     draw from `rng_state`. `workspace` comes from `controls_workspace(feature count, the
     program's stack size)`.
     """
-    features, stack = workspace
+    features, stack, memory = workspace
     for d in range(dogs.shape[0]):
-        dog_features(c, d, dogs, sheep, free, features)
+        dog_features(c, d, dogs, sheep, free, memory, features)
         fx, fy = evaluate(code, code_args, features, stack, rng_state)
         fx, fy = (fx if np.isfinite(fx) else 0.0), (fy if np.isfinite(fy) else 0.0)
         if c[Constant.PEN_FRAME]:
@@ -61,7 +62,7 @@ def controller_forces(
     free: np.ndarray,
     rng_state: np.ndarray,
     out: np.ndarray,
-    workspace: tuple[np.ndarray, np.ndarray],
+    workspace: tuple[np.ndarray, np.ndarray, np.ndarray],
 ) -> None:
     """Step 1 for a controller of any kind (`kinds`): a program's `dog_forces`, or every
     dog's `strombom_force` (its parameters the arguments; the program stack of `workspace`

@@ -30,15 +30,19 @@ from ..controllers.kinds import Controller, PaperSheep
 from ..scenario.schema import Scenario
 from ..world.compiled import episode, kernel, rule
 from ..world.geometry import Constant, World
-from ..world.rules import accelerate, dog_features, forces_workspace
+from ..world.rules import accelerate, dog_features, forces_workspace, forget, remember
 from .step import start_episode, world_step
 
 
 @rule
-def all_features(c: np.ndarray, dogs: np.ndarray, sheep: np.ndarray, free: np.ndarray, out: np.ndarray) -> None:
-    """out[d] = every feature of dog d (`rules.dog_features`), for every dog."""
+def all_features(
+    c: np.ndarray, dogs: np.ndarray, sheep: np.ndarray, free: np.ndarray, memory: np.ndarray, out: np.ndarray
+) -> None:
+    """The dogs' memory updated for this state (`rules.remember`), then out[d] = every
+    feature of dog d (`rules.dog_features`), for every dog: once a step."""
+    remember(c, dogs, sheep, free, memory)
     for d in range(dogs.shape[0]):
-        dog_features(c, d, dogs, sheep, free, out[d])
+        dog_features(c, d, dogs, sheep, free, memory, out[d])
 
 
 #: The shaping constants' layout: the weights of the goal and spread terms, each already
@@ -128,6 +132,7 @@ class EpisodeBatch(NamedTuple):
     captured: np.ndarray  # int64 (n,)
     newly: np.ndarray  # int64 (n,): captured by the last step
     features: np.ndarray  # (n, dogs, every feature): after the last step
+    memory: np.ndarray  # (n, dogs, 3): each dog's memory (docs/world.md#memory), after the last step
     potential: np.ndarray  # (n,): the shaping potential after the last step (0 without shaping)
     sheep_force: np.ndarray  # scratch, as the two below
     double: np.ndarray
@@ -166,6 +171,7 @@ class EpisodeBatch(NamedTuple):
             np.zeros(n, dtype=np.int64),
             np.zeros(n, dtype=np.int64),
             np.zeros((n, world.dogs, world.feature_count)),
+            np.zeros((n, world.dogs, 3)),
             np.zeros(n),
             np.zeros(sheep),
             np.zeros((n, *double.shape)),
@@ -197,7 +203,8 @@ def _reset_one(pens, shaping, e, seed, batch):
     c = pens[batch.pen[e]]
     batch.captured_at[e, :] = -1
     batch.frame[e] = batch.captured[e] = batch.newly[e] = 0
-    all_features(c, batch.dogs[e], batch.sheep[e], batch.free[e], batch.features[e])
+    forget(c, batch.memory[e])
+    all_features(c, batch.dogs[e], batch.sheep[e], batch.free[e], batch.memory[e], batch.features[e])
     batch.potential[e] = _shaped(c, shaping, batch.sheep[e], batch.free[e], batch.dogs[e], batch.features[e])
 
 
@@ -240,7 +247,7 @@ def _step_one(pens, pen_fences, fence_starts, shaping, e, force, batch):
         batch.frame[e],
     )
     batch.captured[e] += batch.newly[e]
-    all_features(c, batch.dogs[e], batch.sheep[e], batch.free[e], batch.features[e])
+    all_features(c, batch.dogs[e], batch.sheep[e], batch.free[e], batch.memory[e], batch.features[e])
     batch.potential[e] = _shaped(c, shaping, batch.sheep[e], batch.free[e], batch.dogs[e], batch.features[e])
 
 
@@ -313,15 +320,17 @@ def _controller_forces(
     dog_velocity,
     sheep,
     free,
+    memory,
     rng_state,
     forces,
     actions,
 ):
-    controls = controls_workspace(n_features, stack_size)
+    controls = controls_workspace(n_features, stack_size, dogs.shape[1])
     all_dogs = np.ones(dogs.shape[1], dtype=np.bool_)
     velocity = np.empty((dogs.shape[1], 2))
     for e in range(dogs.shape[0]):
         c = pens[pen[e]]
+        controls[2][:] = memory[e]  # as the last step left it: read, not updated again
         controller_forces(
             kind, c, code, code_args, dogs[e], dog_velocity[e], sheep[e], free[e], rng_state[e], forces[e], controls
         )
@@ -353,6 +362,7 @@ def controller_forces_of(world: World, batch: EpisodeBatch, controller: Controll
         batch.dog_velocity,
         batch.sheep,
         batch.free,
+        batch.memory,
         batch.rng_state,
         forces,
         actions,

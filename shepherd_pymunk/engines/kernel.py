@@ -19,7 +19,7 @@ from ..controllers.forces import controls_workspace, dog_forces, sheep_program_f
 from ..controllers.kinds import SHEEP_PROGRAM, STROMBOM, ControllerBatch, PaperSheep
 from ..world.compiled import episode, kernel
 from ..world.geometry import Constant, World
-from ..world.rules import accelerate, capture, forces_workspace, move, sheep_forces
+from ..world.rules import accelerate, capture, forces_workspace, forget, move, remember, sheep_forces
 from .episodes import EpisodeResults, Trajectories
 from .step import start_episode
 
@@ -69,7 +69,8 @@ def _episode(
     c = pens[pen]
     fences = pen_fences[pen_fence_starts[pen] : pen_fence_starts[pen + 1]]
     all_dogs = np.ones(n_dogs, dtype=np.bool_)
-    controls = controls_workspace(n_features, stack_size)
+    controls = controls_workspace(n_features, stack_size, n_dogs)
+    forget(c, controls[2])
     sheep_controls = sheep_workspace(n_sheep, n_sheep_features, sheep_stack_size, sheep_code.shape[0])
     dog_force = np.empty((n_dogs, 2))
     sheep_force = np.empty((n_sheep, 2))
@@ -84,6 +85,7 @@ def _episode(
         # 6-10% of an episode (CPU per episode, interleaved: docs/results/performance.md#the-step-order),
         # and writing them out gives the speed back. tests/test_env.py checks that the stepped
         # batch (step.world_step) plays the kernel's episodes exactly.
+        remember(c, dogs, sheep, free, controls[2])
         if kind == STROMBOM:
             strombom_forces(c, code_args, dogs, dog_velocity, sheep, free, dog_force, controls[1])
         else:

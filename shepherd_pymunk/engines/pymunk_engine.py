@@ -31,7 +31,7 @@ from ..controllers.kinds import Controller, PaperSheep
 from ..scenario.schema import Scenario, ScenarioError
 from ..world.compiled import rule
 from ..world.geometry import World, build_world, fence_segments
-from ..world.rules import capture_among, forces_workspace
+from ..world.rules import capture_among, forces_workspace, forget, remember
 from .episodes import EpisodeResults, Trajectories
 from .step import push, start_episode
 
@@ -296,7 +296,8 @@ def _episode(
     run = PymunkEpisode(scenario, world, seed, captured_at, sheep_controller)
     c = run.c
     dogs, sheep, dog_velocity, free, rng_state = run.dogs, run.sheep, run.dog_velocity, run.free, run.rng_state
-    controls = controls_workspace(world.feature_count, controller.stack_size)
+    controls = controls_workspace(world.feature_count, controller.stack_size, world.dogs)
+    forget(c, controls[2])
     kind, (code, code_args) = controller.kind, controller.engine_arrays()
     dog_force = np.empty((world.dogs, 2))
     if tracks is not None:
@@ -304,6 +305,7 @@ def _episode(
         sheep_track[0], dog_track[0], dog_velocity_track[0] = sheep, dogs, dog_velocity
     n_captured = 0
     for step in range(world.steps):
+        remember(c, dogs, sheep, free, controls[2])
         controller_forces(kind, c, code, code_args, dogs, dog_velocity, sheep, free, rng_state, dog_force, controls)
         n_captured += run.step(dog_force)
         if tracks is not None:

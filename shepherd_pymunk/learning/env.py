@@ -53,6 +53,7 @@ from ..scenario.loading import load_scenario
 from ..scenario.schema import ENGINES, Scenario, ScenarioError, parse_scenario
 from ..world.geometry import build_world
 from ..world.rng import EpisodeSeeds
+from ..world.rules import forget
 
 OBSERVATIONS = ("features", "normalised", "state")
 REWARDS = ("captured", "shaped")
@@ -291,6 +292,8 @@ class _PymunkRun:
         self.dogs, self.dog_velocity, self.sheep = episode.dogs, episode.dog_velocity, episode.sheep
         self.sheep_velocity, self.free = episode.sheep_velocity, episode.free
         self.features = np.empty((world.dogs, world.feature_count))
+        self.memory = np.empty((world.dogs, 3))
+        forget(episode.c, self.memory)
         self._observed()
 
     @property
@@ -300,7 +303,7 @@ class _PymunkRun:
 
     def _observed(self) -> None:
         c = self.episode.c  # the constants of the pen drawn
-        all_features(c, self.dogs, self.sheep, self.free, self.features)
+        all_features(c, self.dogs, self.sheep, self.free, self.memory, self.features)
         if self.shaping is not NO_SHAPING:
             self.potential[0] = flock_potential(c, self.shaping, self.sheep, self.free, self.dogs, self.features)
 

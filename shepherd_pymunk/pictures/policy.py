@@ -29,7 +29,7 @@ from ..engines.episodes import Trajectories
 from ..engines.simulate import run_episodes
 from ..scenario.schema import Scenario
 from ..world.geometry import build_world
-from ..world.rules import dog_features
+from ..world.rules import dog_features, forget, remember
 from .palette import CENTRE_OF_MASS, dog_colour, rgb
 from .png import save_png
 from .render import DPI, SHEEP_EDGE, draw_field
@@ -122,7 +122,7 @@ def policy_arrows(
     field, one sheep at `sheep_at`, the other dogs at `others`: the force as the engines'
     rule computes it (`rules.dog_forces`), and the case the dog's features reach."""
     world = build_world(scenario)
-    workspace = controls_workspace(world.feature_count, program.stack_size)
+    workspace = controls_workspace(world.feature_count, program.stack_size, world.dogs)
     features, force = np.zeros(world.feature_count), np.zeros((world.dogs, 2))
     rng_state = np.zeros(1, dtype=np.uint64)
     sheep, free = np.array([sheep_at]), np.ones(1, dtype=np.bool_)
@@ -130,8 +130,10 @@ def policy_arrows(
     for x in (np.arange(GRID) + 0.5) * scenario.field.width / GRID:
         for y in (np.arange(GRID) + 0.5) * scenario.field.height / GRID:
             dogs = np.vstack([[x, y], others])
+            forget(world.constants, workspace[2])  # a dog placed here: what it sees now is all it knows
+            remember(world.constants, dogs, sheep, free, workspace[2])
             dog_forces(world.constants, program.code, program.code_args, dogs, sheep, free, rng_state, force, workspace)
-            dog_features(world.constants, 0, dogs, sheep, free, features)
+            dog_features(world.constants, 0, dogs, sheep, free, workspace[2], features)
             rows.append((x, y, force[0, 0], force[0, 1], case_of(tree, features)))
     return np.array(rows)
 

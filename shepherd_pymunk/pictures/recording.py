@@ -72,7 +72,7 @@ from ..scenario.features import feature_offsets
 from ..scenario.loading import dump_scenario
 from ..scenario.schema import Scenario
 from ..world.geometry import build_world, fence_segments, field_points
-from ..world.rules import dog_features
+from ..world.rules import dog_features, forget, remember
 from .palette import (
     CAPTURED_SHEEP,
     CENTRE_OF_MASS,
@@ -633,9 +633,12 @@ def _feature_track(scenario: Scenario, trajectories: Trajectories, episode: int,
     world = build_world(scenario)
     dogs, sheep = trajectories.dogs[episode], trajectories.sheep[episode]
     track = np.empty((trajectories.frames, dogs.shape[1], world.feature_count))
+    memory = np.empty((dogs.shape[1], 3))
+    forget(world.constants, memory)
     for frame in range(trajectories.frames):
+        remember(world.constants, dogs[frame], sheep[frame], free[frame], memory)
         for dog in range(dogs.shape[1]):
-            dog_features(world.constants, dog, dogs[frame], sheep[frame], free[frame], track[frame, dog])
+            dog_features(world.constants, dog, dogs[frame], sheep[frame], free[frame], memory, track[frame, dog])
     return track
 
 

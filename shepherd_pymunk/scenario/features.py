@@ -22,9 +22,12 @@ Agent = Literal["dog", "sheep"]
 #: What bounds a value: the field, the field widened by the steering distance, the dog's
 #: index among the dogs, a flag (0 or 1), a count of sheep (0 to N_s), or a component of
 #: an axis' unit vector (-1, 0 or 1).
-Reach = Literal["field", "steering", "rank", "flag", "flock", "unit"]
+Reach = Literal["field", "steering", "rank", "flag", "flock", "unit", "steps"]
 #: The reaches of whole numbers: bounds that no rounding passes.
-WHOLE_NUMBER_REACHES = ("rank", "flag", "flock", "unit")
+WHOLE_NUMBER_REACHES = ("rank", "flag", "flock", "unit", "steps")
+#: The group whose point is the dog's memory (docs/world.md#memory): in the scenario's frame,
+#: but after the numbers of the groups before it, so outside `relative_span`'s run of points.
+MEMORY = "memory"
 
 
 class _Count(Protocol):
@@ -35,6 +38,11 @@ class _Count(Protocol):
 class _Dogs(_Count, Protocol):
     @property
     def vision(self) -> float | None: ...
+
+
+class _Simulation(Protocol):
+    @property
+    def steps(self) -> int: ...
 
 
 class _SheepProgram(Protocol):
@@ -61,6 +69,9 @@ class ScenarioSettings(Protocol):
 
     @property
     def sheep_program(self) -> _SheepProgram: ...
+
+    @property
+    def simulation(self) -> _Simulation: ...
 
     @property
     def field(self) -> _Field: ...
@@ -177,6 +188,17 @@ FEATURE_TABLE: tuple[FeatureGroup, ...] = (
         False,
         "whether the dog sees a free sheep (1 or 0), and how many it sees",
         numbers=(("sees", "flag"), ("seen", "flock")),
+    ),
+    FeatureGroup(
+        MEMORY,
+        "mem",
+        True,
+        "scenario",
+        "field",
+        False,
+        "where the dog last saw the centre of mass of the free sheep it sees, and how many steps ago (mem_age); "
+        "before it has seen any, the centre of the sheep's spawn region (docs/world.md#memory)",
+        numbers=(("mem_age", "steps"),),
     ),
     # The sheep program's terminals (docs/world.md#sheep-program), always all of them.
     FeatureGroup(
@@ -326,6 +348,7 @@ def feature_bounds(feature: Feature, scenario: ScenarioSettings) -> tuple[float,
         "flag": (0.0, 1.0),
         "flock": (0.0, float(scenario.sheep.count)),
         "unit": (-1.0, 1.0),
+        "steps": (0.0, float(scenario.simulation.steps)),
     }
     if feature.reach in whole:
         return whole[feature.reach]

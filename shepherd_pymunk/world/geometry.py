@@ -18,6 +18,7 @@ from enum import IntEnum
 import numpy as np
 
 from ..scenario.features import (
+    MEMORY,
     Agent,
     all_feature_names,
     feature_offsets,
@@ -88,33 +89,36 @@ class Constant(IntEnum):
     PEN_AT = 45
     RANK_AT = 46
     VISION_AT = 47
+    MEMORY_AT = 48
     # The sheep program's (docs/world.md#sheep-program): its force's cap, its frame, and its
     # layout, like the dogs' above.
-    SHEEP_MAX_FORCE = 48
-    SHEEP_RELATIVE_FRAME = 49
-    SHEEP_RELATIVE_FROM = 50
-    SHEEP_RELATIVE_TO = 51
-    SHEEP_POSITION_AT = 52
-    NEAREST_DOG_AT = 53
-    FLOCK_CENTRE_AT = 54
-    ENTRANCE_AT = 55
+    SHEEP_MAX_FORCE = 49
+    SHEEP_RELATIVE_FRAME = 50
+    SHEEP_RELATIVE_FROM = 51
+    SHEEP_RELATIVE_TO = 52
+    SHEEP_POSITION_AT = 53
+    NEAREST_DOG_AT = 54
+    FLOCK_CENTRE_AT = 55
+    ENTRANCE_AT = 56
     # The sight block after the constants (`scenario.paths`): how many sight segments and waypoints
     # it holds; whether the world has fences or obstacles of its own (then Strombom follows
     # the paths); whether it has obstacles (then spawning keeps clear of them).
-    SIGHT_SEGMENTS = 56
-    WAYPOINTS = 57
-    HAS_FENCES = 58
-    HAS_OBSTACLES = 59
-    PATH_MARGIN = 60
+    SIGHT_SEGMENTS = 57
+    WAYPOINTS = 58
+    HAS_FENCES = 59
+    HAS_OBSTACLES = 60
+    PATH_MARGIN = 61
     # Whether the dogs read the path or fence group: only then are the two computed.
-    SIGHT_FEATURES = 61
+    SIGHT_FEATURES = 62
     # `feature_frame: pen` (docs/world.md#pen-frame): whether it is on, and the pen's axes:
     # the axis (0: x, 1: y) and sign of the direction into the pen, and the sign of the side
     # axis (the other one).
-    PEN_FRAME = 62
-    IN_AXIS = 63
-    IN_SIGN = 64
-    SIDE_SIGN = 65
+    PEN_FRAME = 63
+    IN_AXIS = 64
+    IN_SIGN = 65
+    SIDE_SIGN = 66
+    # Whether the dogs read the memory group (docs/world.md#memory): only then is it kept.
+    MEMORY = 67
 
 
 #: The constants' names, in their order in the array.
@@ -170,12 +174,13 @@ class World:
 def relative_span(dog_count: int, agent: Agent = "dog") -> tuple[int, int]:
     """The layout's features [from, to) that `feature_frame: relative` gives relative to the
     dog (with `agent` "sheep", that `sheep_program.frame: relative` gives relative to the
-    sheep): the feature table's points in that frame, which lie side by side."""
+    sheep): the feature table's points in that frame, which lie side by side, but the
+    memory's (`rules.dog_features` turns it on its own)."""
     frame = "sheep" if agent == "sheep" else "scenario"
     indices = [
         feature.index
         for feature in layout(dog_count, agent)
-        if feature.group.frame == frame and feature.axis is not None
+        if feature.group.frame == frame and feature.axis is not None and feature.group.name != MEMORY
     ]
     if not indices:
         return 0, 0
@@ -256,6 +261,7 @@ def world_constants(scenario: Scenario) -> np.ndarray:
     c[Constant.PATH_MARGIN] = scenario.path_margin
     c[Constant.SIGHT_FEATURES] = bool({"path", "fence"} & set(scenario.features))
     c[Constant.PEN_FRAME] = scenario.feature_frame == "pen"
+    c[Constant.MEMORY] = MEMORY in scenario.features
     c[[Constant.IN_AXIS, Constant.IN_SIGN, Constant.SIDE_SIGN]] = pen_axes(pen, f.width, f.height)
     return np.concatenate([c, sight.block])
 

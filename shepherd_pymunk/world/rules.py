@@ -75,8 +75,48 @@ def spawn(
 
 
 @rule
+def forget(c: np.ndarray, memory: np.ndarray) -> None:
+    """Every dog's memory (rows x, y, age) at an episode's start (docs/world.md#memory): the
+    centre of the sheep's spawn region, seen 0 steps ago."""
+    for d in range(memory.shape[0]):
+        memory[d, 0] = 0.5 * (c[Constant.SHEEP_X0] + c[Constant.SHEEP_X1])
+        memory[d, 1] = 0.5 * (c[Constant.SHEEP_Y0] + c[Constant.SHEEP_Y1])
+        memory[d, 2] = 0.0
+
+
+@rule
+def remember(c: np.ndarray, dogs: np.ndarray, sheep: np.ndarray, free: np.ndarray, memory: np.ndarray) -> None:
+    """Step 1's first part, when the dogs read the memory group (docs/world.md#memory): a
+    dog that sees a free sheep remembers the centre of mass of those it sees, seen 0 steps
+    ago; one that sees none keeps its memory, a step older."""
+    if not c[Constant.MEMORY]:
+        return
+    sight = c[Constant.VISION2]
+    for d in range(dogs.shape[0]):
+        sum_x = sum_y = 0.0
+        seen = 0
+        for s in range(sheep.shape[0]):
+            if free[s]:
+                dx, dy = sheep[s, 0] - dogs[d, 0], sheep[s, 1] - dogs[d, 1]
+                if dx * dx + dy * dy <= sight:
+                    sum_x += sheep[s, 0]
+                    sum_y += sheep[s, 1]
+                    seen += 1
+        if seen:
+            memory[d, 0], memory[d, 1], memory[d, 2] = sum_x / seen, sum_y / seen, 0.0
+        else:
+            memory[d, 2] += 1.0
+
+
+@rule
 def dog_features(
-    c: np.ndarray, dog: int, dogs: np.ndarray, sheep: np.ndarray, free: np.ndarray, out: np.ndarray
+    c: np.ndarray,
+    dog: int,
+    dogs: np.ndarray,
+    sheep: np.ndarray,
+    free: np.ndarray,
+    memory: np.ndarray,
+    out: np.ndarray,
 ) -> None:
     """Fill `out` with every feature of dog `dog`, each group where the world constants
     place it (`geometry.world_constants`, the layout of the feature table `scenario.features`).
@@ -92,7 +132,8 @@ def dog_features(
     mass read (W, H). With `dogs.vision` R the sheep are those within R of the dog
     (docs/world.md#vision), and a dog that sees none reads its own position for both. With
     `feature_frame: relative` every point but the dog's own position is given relative to
-    the dog (point - own position).
+    the dog (point - own position). The memory group reads the dog's row of `memory`
+    (`remember`; NaN unless the scenario reads it, as no program can then).
     """
     x, y = dogs[dog, 0], dogs[dog, 1]
     at = int(c[Constant.POSITION_AT])
@@ -152,10 +193,17 @@ def dog_features(
     out[int(c[Constant.RANK_AT])] = dog
     at = int(c[Constant.VISION_AT])
     out[at], out[at + 1] = 1.0 if n_free else 0.0, n_free
+    at = int(c[Constant.MEMORY_AT])
+    if c[Constant.MEMORY]:
+        out[at], out[at + 1], out[at + 2] = memory[dog, 0], memory[dog, 1], memory[dog, 2]
+    else:
+        out[at] = out[at + 1] = out[at + 2] = np.nan
     if c[Constant.RELATIVE_FRAME]:  # every point in the scenario's frame, from the dog
         for at in range(int(c[Constant.RELATIVE_FROM]), int(c[Constant.RELATIVE_TO]), 2):
             out[at] -= x
             out[at + 1] -= y
+        out[int(c[Constant.MEMORY_AT])] -= x
+        out[int(c[Constant.MEMORY_AT]) + 1] -= y
     elif c[Constant.PEN_FRAME]:
         _into_pen_frame(c, out)
 
@@ -174,6 +222,7 @@ def _into_pen_frame(c: np.ndarray, out: np.ndarray) -> None:
     _point_into_pen_frame(c, out, int(c[Constant.POSITION_AT]))
     for at in range(int(c[Constant.RELATIVE_FROM]), int(c[Constant.RELATIVE_TO]), 2):
         _point_into_pen_frame(c, out, at)
+    _point_into_pen_frame(c, out, int(c[Constant.MEMORY_AT]))
     into = int(c[Constant.PEN_AT]) + 2
     out[into], out[into + 1] = 1.0, 0.0
 
