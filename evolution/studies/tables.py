@@ -406,6 +406,24 @@ def coevolution_calibration() -> str:
     return "\n".join(lines) + "\n"
 
 
+PEN_FRAME = REPOSITORY / "docs" / "results" / "data" / "pen_frame.json"
+
+
+def pen_frame_check() -> str:
+    """One program in the paper's world in the pen frame, in its rotation and in its
+    reflection (docs/results/data/pen_frame.json, from `python -m evolution.evaluate --json`):
+    each world's captured fraction, and how far from the paper's world in standard errors."""
+    rows = read_json(PEN_FRAME)["rows"]
+    paper = rows[0]
+    lines = ["| world | episodes | captured | from the paper's world |", "| --- | --- | --- | --- |"]
+    for row in rows:
+        apart = (row["mean"] - paper["mean"]) / math.hypot(row["sem"], paper["sem"])
+        lines.append(
+            f"| `{row['scenario']}` | {row['episodes']:,} | {measured(row['mean'], row['sem'])} | {apart:+.1f} SE |"
+        )
+    return "\n".join(lines) + "\n"
+
+
 #: Every generated table: block name -> (page, function).
 TABLES: dict[str, tuple[str, Callable[[], str]]] = {
     "results": ("README.md", readme_results),
@@ -416,6 +434,7 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
     "learning-three-dogs-ends": ("docs/results/learning.md", lambda: learning_ends("three_dogs")),
     "coevolution-caps": ("docs/results/coevolution.md", coevolution_caps),
     "coevolution-calibration": ("docs/results/coevolution.md", coevolution_calibration),
+    "pen-frame": ("docs/results/generalisation.md", pen_frame_check),
     "learned-policies": ("docs/results/learning.md", learned_policies),
     "parity": ("docs/results/parity.md", lambda: parity.parity_table(read_json(parity.DATA))),
     "parity-departure": ("docs/world.md", lambda: parity.departure_table(read_json(parity.DATA))),
