@@ -175,7 +175,8 @@ DESCRIPTIONS = {
     "dogs.count": "number of dogs N_d (3 in the paper's multi-dog experiment)",
     "dogs.v_max": "top speed of a dog v_d",
     "dogs.spawn": "where dogs start: inside the field ([Spawn](world:spawn))",
-    "dogs.vision": "how far a dog sees sheep, R > 0; none: the whole field, the paper's ([Vision](world:vision))",
+    "dogs.vision": "how far a dog sees sheep, R > 0, or [low, high]: R drawn per episode; none: the whole field, "
+    "the paper's ([Vision](world:vision))",
     "forces.F_a": "constant attraction between sheep",
     "forces.F_r": "scale of the repulsion between sheep",
     "forces.F_d": "scale of a dog's push on a sheep",

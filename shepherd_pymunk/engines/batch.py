@@ -30,7 +30,7 @@ from ..controllers.kinds import Controller, PaperSheep
 from ..scenario.schema import Scenario
 from ..world.compiled import episode, kernel, rule
 from ..world.geometry import Constant, World
-from ..world.rules import accelerate, dog_features, forces_workspace, forget, remember
+from ..world.rules import accelerate, dog_features, episode_constants, forces_workspace, forget, remember
 from .step import start_episode, world_step
 
 
@@ -139,6 +139,7 @@ class EpisodeBatch(NamedTuple):
     single: np.ndarray
     all_dogs: np.ndarray
     pen: np.ndarray  # int64 (n,): the placement each episode drew (0 without pen.placements)
+    constants: np.ndarray  # (n, constants): each episode's: its pen's, its vision radius drawn
     sheep_kind: np.ndarray  # int64 (1,): the sheep controller's kind (controllers.kinds)
     sheep_code: np.ndarray  # its code and arguments (`engine_arrays`)
     sheep_code_args: np.ndarray
@@ -178,6 +179,7 @@ class EpisodeBatch(NamedTuple):
             np.zeros((n, *single.shape), dtype=np.float32),
             np.ones(world.dogs, dtype=np.bool_),
             np.zeros(n, dtype=np.int64),
+            np.zeros((n, world.pen_constants.shape[1])),
             np.array([flock.kind], dtype=np.int64),
             np.ascontiguousarray(code, dtype=np.int8),
             np.ascontiguousarray(code_args, dtype=np.float64),
@@ -200,7 +202,8 @@ def _reset_one(pens, shaping, e, seed, batch):
         batch.dog_velocity[e],
         batch.free[e],
     )
-    c = pens[batch.pen[e]]
+    episode_constants(pens[batch.pen[e]], batch.rng_state[e], batch.constants[e])
+    c = batch.constants[e]
     batch.captured_at[e, :] = -1
     batch.frame[e] = batch.captured[e] = batch.newly[e] = 0
     forget(c, batch.memory[e])
@@ -217,7 +220,7 @@ def _reset(pens, shaping, episodes, seeds, *state):
 
 @rule
 def _step_one(pens, pen_fences, fence_starts, shaping, e, force, batch):
-    c = pens[batch.pen[e]]
+    c = batch.constants[e]
     fences = pen_fences[fence_starts[batch.pen[e]] : fence_starts[batch.pen[e] + 1]]
     batch.frame[e] += 1
     batch.newly[e] = world_step(
@@ -309,13 +312,12 @@ def step(
 
 @episode
 def _controller_forces(
-    pens,
+    constants,
     kind,
     code,
     code_args,
     stack_size,
     n_features,
-    pen,
     dogs,
     dog_velocity,
     sheep,
@@ -329,7 +331,7 @@ def _controller_forces(
     all_dogs = np.ones(dogs.shape[1], dtype=np.bool_)
     velocity = np.empty((dogs.shape[1], 2))
     for e in range(dogs.shape[0]):
-        c = pens[pen[e]]
+        c = constants[e]
         controls[2][:] = memory[e]  # as the last step left it: read, not updated again
         controller_forces(
             kind, c, code, code_args, dogs[e], dog_velocity[e], sheep[e], free[e], rng_state[e], forces[e], controls
@@ -351,13 +353,12 @@ def controller_forces_of(world: World, batch: EpisodeBatch, controller: Controll
     code, code_args = controller.engine_arrays()
     forces, actions = np.empty_like(batch.dogs), np.empty_like(batch.dogs)
     _controller_forces(
-        world.pen_constants,
+        batch.constants,
         controller.kind,
         np.ascontiguousarray(code, dtype=np.int8),
         np.ascontiguousarray(code_args, dtype=np.float64),
         controller.stack_size,
         world.feature_count,
-        batch.pen,
         batch.dogs,
         batch.dog_velocity,
         batch.sheep,

@@ -20,6 +20,7 @@ class Trajectories:
     Frame 0 is the start; frame t is the state after step t. `captured_at[e, s]` is the
     first frame at which sheep s of episode e is in the pen, or -1 if it never is.
     `pens[e]` is the placement episode e drew (docs/world.md#placements); None: pen 0 for all.
+    `visions[e]` is the radius its dogs saw within (docs/world.md#vision; inf: the whole field).
     """
 
     sheep: np.ndarray  # float64 (episodes, steps + 1, sheep, 2)
@@ -27,6 +28,7 @@ class Trajectories:
     dog_velocity: np.ndarray  # float64 (episodes, steps + 1, dogs, 2)
     captured_at: np.ndarray  # int64 (episodes, sheep)
     pens: np.ndarray | None = None  # int64 (episodes,)
+    visions: np.ndarray | None = None  # float64 (episodes,)
 
     @classmethod
     def allocate(cls, episodes: int, tracked: int, frames: int, sheep: int, dogs: int) -> Trajectories:
@@ -38,11 +40,17 @@ class Trajectories:
             np.zeros((tracked, frames, dogs, 2)),
             np.full((episodes, sheep), -1, dtype=np.int64),
             np.zeros(episodes, dtype=np.int64),
+            np.full(episodes, np.inf),
         )
 
     def pen(self, episode: int) -> int:
         """The placement `episode` drew: the index for `Scenario.placed`."""
         return 0 if self.pens is None else int(self.pens[episode])
+
+    def vision(self, episode: int) -> float | None:
+        """The radius `episode`'s dogs saw within; None: the whole field."""
+        radius = np.inf if self.visions is None else float(self.visions[episode])
+        return None if radius == np.inf else radius
 
     @property
     def frames(self) -> int:

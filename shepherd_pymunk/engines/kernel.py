@@ -19,7 +19,16 @@ from ..controllers.forces import controls_workspace, dog_forces, sheep_program_f
 from ..controllers.kinds import SHEEP_PROGRAM, STROMBOM, ControllerBatch, PaperSheep
 from ..world.compiled import episode, kernel
 from ..world.geometry import Constant, World
-from ..world.rules import accelerate, capture, forces_workspace, forget, move, remember, sheep_forces
+from ..world.rules import (
+    accelerate,
+    capture,
+    episode_constants,
+    forces_workspace,
+    forget,
+    move,
+    remember,
+    sheep_forces,
+)
 from .episodes import EpisodeResults, Trajectories
 from .step import start_episode
 
@@ -66,7 +75,8 @@ def _episode(
     dog_velocity = np.empty((n_dogs, 2))
     free = np.empty(n_sheep, dtype=np.bool_)
     pen = start_episode(pens, seed, rng_state, sheep, sheep_velocity, dogs, dog_velocity, free)
-    c = pens[pen]
+    c = np.empty(pens.shape[1])
+    episode_constants(pens[pen], rng_state, c)
     fences = pen_fences[pen_fence_starts[pen] : pen_fence_starts[pen + 1]]
     all_dogs = np.ones(n_dogs, dtype=np.bool_)
     controls = controls_workspace(n_features, stack_size, n_dogs)

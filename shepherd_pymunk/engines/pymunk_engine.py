@@ -31,7 +31,7 @@ from ..controllers.kinds import Controller, PaperSheep
 from ..scenario.schema import Scenario, ScenarioError
 from ..world.compiled import rule
 from ..world.geometry import World, build_world, fence_segments
-from ..world.rules import capture_among, forces_workspace, forget, remember
+from ..world.rules import capture_among, episode_constants, forces_workspace, forget, remember
 from .episodes import EpisodeResults, Trajectories
 from .step import push, start_episode
 
@@ -229,7 +229,8 @@ class PymunkEpisode:
             self.dog_velocity,
             self.free,
         )
-        self.c = world.pen_constants[pen]
+        self.c = np.empty(world.pen_constants.shape[1])
+        episode_constants(world.pen_constants[pen], self.rng_state, self.c)
         self.fences = world.pen_fences[world.pen_fence_starts[pen] : world.pen_fence_starts[pen + 1]]
         self._space = _Space(scenario.placed(pen), self.positions, n_dogs)
         self._substep_dt = scenario.simulation.dt / scenario.pymunk.substeps

@@ -3,17 +3,19 @@ where a controller's kind picks what runs it (a learned policy: the stepped batc
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
 
 from ..controllers.kinds import LEARNED_POLICY, Controller, ControllerBatch, ControllerError, PaperSheep
 from ..scenario.schema import Scenario
-from ..world.geometry import build_world, pen_constants
+from ..world.geometry import Constant, build_world, pen_constants
 from ..world.rng import episode_seeds
-from ..world.rules import draw_pen
+from ..world.rules import draw_pen, episode_constants
 from .episodes import EpisodeResults
 from .kernel import run_kernel
+from .step import start_episode
 from .stepped import run_stepped
 
 
@@ -64,6 +66,8 @@ def simulate(
         raise ValueError(f"unknown engine {engine!r}")
     if results.trajectories is not None and results.trajectories.pens is not None:
         results.trajectories.pens[:] = drawn_pens(scenario, seeds)
+    if results.trajectories is not None and results.trajectories.visions is not None:
+        results.trajectories.visions[:] = drawn_visions(scenario, seeds)
     return results
 
 
@@ -72,6 +76,25 @@ def drawn_pens(scenario: Scenario, seeds: np.ndarray) -> np.ndarray:
     draw, as both engines make it (`rules.draw_pen`); all 0 without pen.placements."""
     first = pen_constants(scenario)[0]
     return np.array([draw_pen(first, np.array([seed], dtype=np.uint64)) for seed in seeds], dtype=np.int64)
+
+
+def drawn_visions(scenario: Scenario, seeds: np.ndarray) -> np.ndarray:
+    """The vision radius of each episode started from `seeds` (inf: the whole field): the
+    scenario's, or with a range the radius its start draws (`rules.episode_constants`)."""
+    vision = scenario.dogs.vision_range
+    if vision is None or vision[0] == vision[1]:
+        return np.full(len(seeds), np.inf if vision is None else vision[0])
+    world = build_world(scenario)
+    rng_state, free = np.empty(1, dtype=np.uint64), np.empty(world.sheep, dtype=np.bool_)
+    sheep, dogs = np.empty((world.sheep, 2)), np.empty((world.dogs, 2))
+    radii, c = [], np.empty(world.pen_constants.shape[1])
+    for seed in seeds:
+        pen = start_episode(
+            world.pen_constants, np.uint64(seed), rng_state, sheep, sheep.copy(), dogs, dogs.copy(), free
+        )
+        episode_constants(world.pen_constants[pen], rng_state, c)
+        radii.append(math.sqrt(c[Constant.VISION2]))
+    return np.array(radii)
 
 
 def run_episodes(

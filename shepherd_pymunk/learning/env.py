@@ -23,6 +23,7 @@ starts from the engine's uint64 episode seed u itself.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -51,7 +52,7 @@ from ..engines.episodes import Trajectories
 from ..scenario.features import enabled_features, feature_bounds, feature_index
 from ..scenario.loading import load_scenario
 from ..scenario.schema import ENGINES, Scenario, ScenarioError, parse_scenario
-from ..world.geometry import build_world
+from ..world.geometry import Constant, build_world
 from ..world.rng import EpisodeSeeds
 from ..world.rules import forget
 
@@ -271,6 +272,11 @@ class _KernelRun:
         """The placement the episode drew."""
         return int(self.batch.pen[0])
 
+    @property
+    def vision(self) -> float:
+        """The radius the episode's dogs see within (inf: the whole field)."""
+        return math.sqrt(self.batch.constants[0, Constant.VISION2])
+
     def step(self, forces: np.ndarray) -> int:
         if not step(self.world, self.batch, forces[None], False, self.shaping):
             raise HerdingEnvError(NOT_FINITE)
@@ -300,6 +306,11 @@ class _PymunkRun:
     def pen(self) -> int:
         """The placement the episode drew."""
         return self.episode.pen
+
+    @property
+    def vision(self) -> float:
+        """The radius the episode's dogs see within (inf: the whole field)."""
+        return math.sqrt(self.episode.c[Constant.VISION2])
 
     def _observed(self) -> None:
         c = self.episode.c  # the constants of the pen drawn
@@ -331,7 +342,8 @@ class _History:
         """The current episode, `run`'s, as Trajectories (padded with its last frame to `frames`)."""
         track = self.current + [self.current[-1]] * max(0, (frames or len(self.current)) - len(self.current))
         sheep, dogs, velocity = (np.stack(part)[None] for part in zip(*track))
-        return Trajectories(sheep, dogs, velocity, run.captured_at[None].copy(), np.array([run.pen]))
+        pens, visions = np.array([run.pen]), np.array([run.vision])
+        return Trajectories(sheep, dogs, velocity, run.captured_at[None].copy(), pens, visions)
 
     def finish(self, run: _KernelRun | _PymunkRun) -> None:
         if self.current:
@@ -462,7 +474,7 @@ class HerdingEnv(gym.Env):
             joined = Trajectories(
                 *(
                     np.concatenate([getattr(t, name) for t in played])
-                    for name in ("sheep", "dogs", "dog_velocity", "captured_at", "pens")
+                    for name in ("sheep", "dogs", "dog_velocity", "captured_at", "pens", "visions")
                 )
             )
             record_episodes(self.scenario, joined, self.recording, title=f"{self.scenario.name}: environment")

@@ -460,8 +460,9 @@ def _log_episode(
             np.full(frames, n_dogs)
         ),
     )
-    if scenario.dogs.vision is not None:
-        _log_vision(recording, prefix, scenario.dogs.vision, dogs, dog_colours, steps, sizes.arrow / 2)
+    radius = trajectories.vision(episode)  # the episode's own, drawn with dogs.vision: [low, high]
+    if radius is not None:
+        _log_vision(recording, prefix, radius, dogs, dog_colours, steps, sizes.arrow / 2)
     if features:
         _log_features(recording, prefix, scenario, trajectories, episode, steps, free, sizes)
     count = trajectories.captured_count(episode)

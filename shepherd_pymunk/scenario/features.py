@@ -37,7 +37,7 @@ class _Count(Protocol):
 
 class _Dogs(_Count, Protocol):
     @property
-    def vision(self) -> float | None: ...
+    def sight(self) -> float | None: ...
 
 
 class _Simulation(Protocol):
@@ -360,7 +360,7 @@ def feature_bounds(feature: Feature, scenario: ScenarioSettings) -> tuple[float,
     low, high = (-s, extent + s) if feature.reach == "steering" else (0.0, extent)
     if is_relative(feature, scenario):
         low -= extent
-        vision = scenario.dogs.vision
+        vision = scenario.dogs.sight
         if feature.group.sighted and vision is not None:
             sight = vision + s if feature.reach == "steering" else vision
             low, high = max(low, -sight), min(high, sight)

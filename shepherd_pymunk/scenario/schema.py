@@ -7,11 +7,12 @@ validated :class:`Scenario`.
 
 from __future__ import annotations
 
+import math
 import re
 import reprlib
 from typing import Annotated, Any, Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from .features import COEVOLUTION_SENSES, FEATURE_GROUPS, SHEEP_FEATURE_GROUPS, enabled_features
 from .language import FUNCTIONS, PAPER_FUNCTIONS
@@ -195,7 +196,42 @@ class Dogs(_Strict):
     count: Annotated[int, Field(ge=1, le=16)] = 1
     v_max: PositiveFloat = 3.0
     spawn: Region | None = None
-    vision: PositiveFloat | None = None
+    # One radius, or [low, high]: a radius drawn per episode (docs/world.md#vision).
+    vision: PositiveFloat | tuple[PositiveFloat, PositiveFloat] | None = None
+
+    @field_validator("vision", mode="before")
+    @classmethod
+    def _vision_range(cls, value: Any) -> Any:
+        """One radius, a finite number above 0; or a list [low, high] as the range it is, each
+        such a number, low <= high. Checked here, so that an error names `dogs.vision` itself."""
+        if value is None:
+            return value
+        if not isinstance(value, list):
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ValueError(f"must be a valid number (got {value!r})")
+            if not math.isfinite(value):
+                raise ValueError(f"must be a finite number (got {value})")
+            if value <= 0:
+                raise ValueError("must be > 0")
+            return float(value)
+        numbers = len(value) == 2 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+        if not numbers or not all(math.isfinite(v) and v > 0 for v in value):
+            raise ValueError(f"a radius or [low, high], each a finite number above 0 (got {value})")
+        if value[0] > value[1]:
+            raise ValueError(f"the range [{value[0]:g}, {value[1]:g}] is reversed")
+        return (float(value[0]), float(value[1]))
+
+    @property
+    def vision_range(self) -> tuple[float, float] | None:
+        """The radii an episode's vision is drawn from ([R, R] for one radius); None: the whole field."""
+        if self.vision is None:
+            return None
+        return self.vision if isinstance(self.vision, tuple) else (self.vision, self.vision)
+
+    @property
+    def sight(self) -> float | None:
+        """The farthest any episode's dogs see (the range's top); None: the whole field."""
+        return None if self.vision_range is None else self.vision_range[1]
 
 
 class SheepProgram(_Strict):

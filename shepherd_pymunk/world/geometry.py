@@ -119,6 +119,10 @@ class Constant(IntEnum):
     SIDE_SIGN = 66
     # Whether the dogs read the memory group (docs/world.md#memory): only then is it kept.
     MEMORY = 67
+    # dogs.vision's range (docs/world.md#vision): an episode whose range is wider than a point
+    # draws its radius (`rules.episode_constants`).
+    VISION_LOW = 68
+    VISION_HIGH = 69
 
 
 #: The constants' names, in their order in the array.
@@ -240,8 +244,9 @@ def world_constants(scenario: Scenario) -> np.ndarray:
     c[[Constant.STEER_ANCHOR_X, Constant.STEER_ANCHOR_Y]] = steering_anchor(scenario)
     c[[Constant.ENTRANCE_X, Constant.ENTRANCE_Y]] = pen.entrance_midpoint
     c[[Constant.OUT_X, Constant.OUT_Y]] = pen.outward
-    vision = scenario.dogs.vision
-    c[[Constant.VISION2, Constant.LIMITED_VISION]] = (np.inf, 0.0) if vision is None else (vision * vision, 1.0)
+    vision = scenario.dogs.vision_range
+    c[[Constant.VISION2, Constant.LIMITED_VISION]] = (np.inf, 0.0) if vision is None else (vision[0] * vision[0], 1.0)
+    c[[Constant.VISION_LOW, Constant.VISION_HIGH]] = (np.inf, np.inf) if vision is None else vision
     c[Constant.MASS_OF_ALL_SHEEP] = scenario.centre_of_mass_over == "all"
     c[Constant.RELATIVE_FRAME] = scenario.feature_frame == "relative"
     for first, region in ((Constant.SHEEP_X0, scenario.sheep_spawn), (Constant.DOG_X0, scenario.dog_spawn)):

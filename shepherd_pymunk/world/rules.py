@@ -42,6 +42,18 @@ def draw_pen(c: np.ndarray, rng_state: np.ndarray) -> int:
 
 
 @rule
+def episode_constants(row: np.ndarray, rng_state: np.ndarray, out: np.ndarray) -> None:
+    """`out` = the constants of an episode in the pen whose constants are `row`, after its
+    spawn: the row, whose radius R with `dogs.vision: [low, high]` (low < high) is drawn
+    uniform in [low, high) from the episode's stream (docs/world.md#vision)."""
+    for i in range(row.shape[0]):
+        out[i] = row[i]
+    if row[Constant.VISION_LOW] < row[Constant.VISION_HIGH]:
+        radius = uniform(rng_state, row[Constant.VISION_LOW], row[Constant.VISION_HIGH])
+        out[Constant.VISION2] = radius * radius
+
+
+@rule
 def _spawn_point(c: np.ndarray, rng_state: np.ndarray, first: int) -> tuple[float, float]:
     """A point uniform in the spawn region whose constants start at `first`, x drawn then y,
     drawn again while it lies inside an obstacle (docs/world.md#spawn)."""
