@@ -30,15 +30,19 @@ from ..controllers.kinds import Controller, PaperSheep
 from ..scenario.schema import Scenario
 from ..world.compiled import episode, kernel, rule
 from ..world.geometry import Constant, World
-from ..world.rules import accelerate, dog_features, forces_workspace
+from ..world.rules import accelerate, dog_features, episode_constants, forces_workspace, forget, remember
 from .step import start_episode, world_step
 
 
 @rule
-def all_features(c: np.ndarray, dogs: np.ndarray, sheep: np.ndarray, free: np.ndarray, out: np.ndarray) -> None:
-    """out[d] = every feature of dog d (`rules.dog_features`), for every dog."""
+def all_features(
+    c: np.ndarray, dogs: np.ndarray, sheep: np.ndarray, free: np.ndarray, memory: np.ndarray, out: np.ndarray
+) -> None:
+    """The dogs' memory updated for this state (`rules.remember`), then out[d] = every
+    feature of dog d (`rules.dog_features`), for every dog: once a step."""
+    remember(c, dogs, sheep, free, memory)
     for d in range(dogs.shape[0]):
-        dog_features(c, d, dogs, sheep, free, out[d])
+        dog_features(c, d, dogs, sheep, free, memory, out[d])
 
 
 #: The shaping constants' layout: the weights of the goal and spread terms, each already
@@ -68,8 +72,8 @@ def _dogs_to_steering_points(c: np.ndarray, dogs: np.ndarray, features: np.ndarr
     at, total = int(c[Constant.STEERING_POINT_AT]), 0.0
     for d in range(dogs.shape[0]):
         dx, dy = features[d, at], features[d, at + 1]
-        if not c[Constant.RELATIVE_FRAME]:
-            dx, dy = dx - dogs[d, 0], dy - dogs[d, 1]
+        if not c[Constant.RELATIVE_FRAME]:  # the dog's own position, in the features' frame
+            dx, dy = dx - features[d, int(c[Constant.POSITION_AT])], dy - features[d, int(c[Constant.POSITION_AT]) + 1]
         total += math.sqrt(dx * dx + dy * dy)
     return total
 
@@ -128,12 +132,14 @@ class EpisodeBatch(NamedTuple):
     captured: np.ndarray  # int64 (n,)
     newly: np.ndarray  # int64 (n,): captured by the last step
     features: np.ndarray  # (n, dogs, every feature): after the last step
+    memory: np.ndarray  # (n, dogs, 3): each dog's memory (docs/world.md#memory), after the last step
     potential: np.ndarray  # (n,): the shaping potential after the last step (0 without shaping)
     sheep_force: np.ndarray  # scratch, as the two below
     double: np.ndarray
     single: np.ndarray
     all_dogs: np.ndarray
     pen: np.ndarray  # int64 (n,): the placement each episode drew (0 without pen.placements)
+    constants: np.ndarray  # (n, constants): each episode's: its pen's, its vision radius drawn
     sheep_kind: np.ndarray  # int64 (1,): the sheep controller's kind (controllers.kinds)
     sheep_code: np.ndarray  # its code and arguments (`engine_arrays`)
     sheep_code_args: np.ndarray
@@ -166,12 +172,14 @@ class EpisodeBatch(NamedTuple):
             np.zeros(n, dtype=np.int64),
             np.zeros(n, dtype=np.int64),
             np.zeros((n, world.dogs, world.feature_count)),
+            np.zeros((n, world.dogs, 3)),
             np.zeros(n),
             np.zeros(sheep),
             np.zeros((n, *double.shape)),
             np.zeros((n, *single.shape), dtype=np.float32),
             np.ones(world.dogs, dtype=np.bool_),
             np.zeros(n, dtype=np.int64),
+            np.zeros((n, world.pen_constants.shape[1])),
             np.array([flock.kind], dtype=np.int64),
             np.ascontiguousarray(code, dtype=np.int8),
             np.ascontiguousarray(code_args, dtype=np.float64),
@@ -194,10 +202,12 @@ def _reset_one(pens, shaping, e, seed, batch):
         batch.dog_velocity[e],
         batch.free[e],
     )
-    c = pens[batch.pen[e]]
+    episode_constants(pens[batch.pen[e]], batch.rng_state[e], batch.constants[e])
+    c = batch.constants[e]
     batch.captured_at[e, :] = -1
     batch.frame[e] = batch.captured[e] = batch.newly[e] = 0
-    all_features(c, batch.dogs[e], batch.sheep[e], batch.free[e], batch.features[e])
+    forget(c, batch.memory[e])
+    all_features(c, batch.dogs[e], batch.sheep[e], batch.free[e], batch.memory[e], batch.features[e])
     batch.potential[e] = _shaped(c, shaping, batch.sheep[e], batch.free[e], batch.dogs[e], batch.features[e])
 
 
@@ -210,7 +220,7 @@ def _reset(pens, shaping, episodes, seeds, *state):
 
 @rule
 def _step_one(pens, pen_fences, fence_starts, shaping, e, force, batch):
-    c = pens[batch.pen[e]]
+    c = batch.constants[e]
     fences = pen_fences[fence_starts[batch.pen[e]] : fence_starts[batch.pen[e] + 1]]
     batch.frame[e] += 1
     batch.newly[e] = world_step(
@@ -240,7 +250,7 @@ def _step_one(pens, pen_fences, fence_starts, shaping, e, force, batch):
         batch.frame[e],
     )
     batch.captured[e] += batch.newly[e]
-    all_features(c, batch.dogs[e], batch.sheep[e], batch.free[e], batch.features[e])
+    all_features(c, batch.dogs[e], batch.sheep[e], batch.free[e], batch.memory[e], batch.features[e])
     batch.potential[e] = _shaped(c, shaping, batch.sheep[e], batch.free[e], batch.dogs[e], batch.features[e])
 
 
@@ -302,26 +312,27 @@ def step(
 
 @episode
 def _controller_forces(
-    pens,
+    constants,
     kind,
     code,
     code_args,
     stack_size,
     n_features,
-    pen,
     dogs,
     dog_velocity,
     sheep,
     free,
+    memory,
     rng_state,
     forces,
     actions,
 ):
-    controls = controls_workspace(n_features, stack_size)
+    controls = controls_workspace(n_features, stack_size, dogs.shape[1])
     all_dogs = np.ones(dogs.shape[1], dtype=np.bool_)
     velocity = np.empty((dogs.shape[1], 2))
     for e in range(dogs.shape[0]):
-        c = pens[pen[e]]
+        c = constants[e]
+        controls[2][:] = memory[e]  # as the last step left it: read, not updated again
         controller_forces(
             kind, c, code, code_args, dogs[e], dog_velocity[e], sheep[e], free[e], rng_state[e], forces[e], controls
         )
@@ -342,17 +353,17 @@ def controller_forces_of(world: World, batch: EpisodeBatch, controller: Controll
     code, code_args = controller.engine_arrays()
     forces, actions = np.empty_like(batch.dogs), np.empty_like(batch.dogs)
     _controller_forces(
-        world.pen_constants,
+        batch.constants,
         controller.kind,
         np.ascontiguousarray(code, dtype=np.int8),
         np.ascontiguousarray(code_args, dtype=np.float64),
         controller.stack_size,
         world.feature_count,
-        batch.pen,
         batch.dogs,
         batch.dog_velocity,
         batch.sheep,
         batch.free,
+        batch.memory,
         batch.rng_state,
         forces,
         actions,

@@ -23,6 +23,7 @@ starts from the engine's uint64 episode seed u itself.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -51,8 +52,9 @@ from ..engines.episodes import Trajectories
 from ..scenario.features import enabled_features, feature_bounds, feature_index
 from ..scenario.loading import load_scenario
 from ..scenario.schema import ENGINES, Scenario, ScenarioError, parse_scenario
-from ..world.geometry import build_world
+from ..world.geometry import Constant, build_world
 from ..world.rng import EpisodeSeeds
+from ..world.rules import forget
 
 OBSERVATIONS = ("features", "normalised", "state")
 REWARDS = ("captured", "shaped")
@@ -76,14 +78,20 @@ ScenarioLike = str | Path | Scenario | Mapping[str, Any] | None
 
 
 def as_scenario(scenario: ScenarioLike) -> Scenario:
-    """The Scenario `scenario` names; ScenarioError naming the file or key if it is invalid."""
+    """The Scenario `scenario` names; ScenarioError naming the file or key if it is invalid,
+    HerdingEnvError for a world the environments do not step (`feature_frame: pen`, whose
+    forces are read in the pen's frame: an action is a force in the field's)."""
     if scenario is None:
         return Scenario()
-    if isinstance(scenario, Scenario):
-        return scenario
     if isinstance(scenario, (str, Path)):
-        return load_scenario(scenario)
-    return parse_scenario(scenario, source="<environment scenario>")
+        scenario = load_scenario(scenario)
+    elif not isinstance(scenario, Scenario):
+        scenario = parse_scenario(scenario, source="<environment scenario>")
+    if scenario.feature_frame == "pen":
+        raise HerdingEnvError(
+            "feature_frame: pen: an action is a force in the field's frame; give absolute or relative"
+        )
+    return scenario
 
 
 def _choice(name: str, value: str, allowed: tuple[str, ...]) -> str:
@@ -264,6 +272,11 @@ class _KernelRun:
         """The placement the episode drew."""
         return int(self.batch.pen[0])
 
+    @property
+    def vision(self) -> float:
+        """The radius the episode's dogs see within (inf: the whole field)."""
+        return math.sqrt(self.batch.constants[0, Constant.VISION2])
+
     def step(self, forces: np.ndarray) -> int:
         if not step(self.world, self.batch, forces[None], False, self.shaping):
             raise HerdingEnvError(NOT_FINITE)
@@ -285,6 +298,8 @@ class _PymunkRun:
         self.dogs, self.dog_velocity, self.sheep = episode.dogs, episode.dog_velocity, episode.sheep
         self.sheep_velocity, self.free = episode.sheep_velocity, episode.free
         self.features = np.empty((world.dogs, world.feature_count))
+        self.memory = np.empty((world.dogs, 3))
+        forget(episode.c, self.memory)
         self._observed()
 
     @property
@@ -292,9 +307,14 @@ class _PymunkRun:
         """The placement the episode drew."""
         return self.episode.pen
 
+    @property
+    def vision(self) -> float:
+        """The radius the episode's dogs see within (inf: the whole field)."""
+        return math.sqrt(self.episode.c[Constant.VISION2])
+
     def _observed(self) -> None:
         c = self.episode.c  # the constants of the pen drawn
-        all_features(c, self.dogs, self.sheep, self.free, self.features)
+        all_features(c, self.dogs, self.sheep, self.free, self.memory, self.features)
         if self.shaping is not NO_SHAPING:
             self.potential[0] = flock_potential(c, self.shaping, self.sheep, self.free, self.dogs, self.features)
 
@@ -322,7 +342,8 @@ class _History:
         """The current episode, `run`'s, as Trajectories (padded with its last frame to `frames`)."""
         track = self.current + [self.current[-1]] * max(0, (frames or len(self.current)) - len(self.current))
         sheep, dogs, velocity = (np.stack(part)[None] for part in zip(*track))
-        return Trajectories(sheep, dogs, velocity, run.captured_at[None].copy(), np.array([run.pen]))
+        pens, visions = np.array([run.pen]), np.array([run.vision])
+        return Trajectories(sheep, dogs, velocity, run.captured_at[None].copy(), pens, visions)
 
     def finish(self, run: _KernelRun | _PymunkRun) -> None:
         if self.current:
@@ -453,7 +474,7 @@ class HerdingEnv(gym.Env):
             joined = Trajectories(
                 *(
                     np.concatenate([getattr(t, name) for t in played])
-                    for name in ("sheep", "dogs", "dog_velocity", "captured_at", "pens")
+                    for name in ("sheep", "dogs", "dog_velocity", "captured_at", "pens", "visions")
                 )
             )
             record_episodes(self.scenario, joined, self.recording, title=f"{self.scenario.name}: environment")

@@ -71,8 +71,8 @@ from ..outputs.atomic import OutputError, atomic_output
 from ..scenario.features import feature_offsets
 from ..scenario.loading import dump_scenario
 from ..scenario.schema import Scenario
-from ..world.geometry import build_world, fence_segments
-from ..world.rules import dog_features
+from ..world.geometry import build_world, fence_segments, field_points
+from ..world.rules import dog_features, forget, remember
 from .palette import (
     CAPTURED_SHEEP,
     CENTRE_OF_MASS,
@@ -460,8 +460,9 @@ def _log_episode(
             np.full(frames, n_dogs)
         ),
     )
-    if scenario.dogs.vision is not None:
-        _log_vision(recording, prefix, scenario.dogs.vision, dogs, dog_colours, steps, sizes.arrow / 2)
+    radius = trajectories.vision(episode)  # the episode's own, drawn with dogs.vision: [low, high]
+    if radius is not None:
+        _log_vision(recording, prefix, radius, dogs, dog_colours, steps, sizes.arrow / 2)
     if features:
         _log_features(recording, prefix, scenario, trajectories, episode, steps, free, sizes)
     count = trajectories.captured_count(episode)
@@ -596,10 +597,12 @@ def _log_features(
     per_dog = np.where(shown, n_dogs, 0)
 
     origin = dogs[shown] if scenario.feature_frame == "relative" else 0.0  # relative points: from the dog
+    c = build_world(scenario).constants
 
     def at(group: str) -> np.ndarray:
         """The point feature `group` where it lies in the field, at the shown frames: (shown frames, dogs, 2)."""
-        return track[shown][:, :, offsets[group] : offsets[group] + 2] + origin
+        points = track[shown][:, :, offsets[group] : offsets[group] + 2]
+        return field_points(c, points) if scenario.feature_frame == "pen" else points + origin
 
     if "nearest_free_sheep" in scenario.features:
         strips = _quantised(np.stack([dogs[shown], at("nearest_free_sheep")], axis=2).reshape(-1, 2, 2))
@@ -631,9 +634,12 @@ def _feature_track(scenario: Scenario, trajectories: Trajectories, episode: int,
     world = build_world(scenario)
     dogs, sheep = trajectories.dogs[episode], trajectories.sheep[episode]
     track = np.empty((trajectories.frames, dogs.shape[1], world.feature_count))
+    memory = np.empty((dogs.shape[1], 3))
+    forget(world.constants, memory)
     for frame in range(trajectories.frames):
+        remember(world.constants, dogs[frame], sheep[frame], free[frame], memory)
         for dog in range(dogs.shape[1]):
-            dog_features(world.constants, dog, dogs[frame], sheep[frame], free[frame], track[frame, dog])
+            dog_features(world.constants, dog, dogs[frame], sheep[frame], free[frame], memory, track[frame, dog])
     return track
 
 

@@ -22,9 +22,12 @@ Agent = Literal["dog", "sheep"]
 #: What bounds a value: the field, the field widened by the steering distance, the dog's
 #: index among the dogs, a flag (0 or 1), a count of sheep (0 to N_s), or a component of
 #: an axis' unit vector (-1, 0 or 1).
-Reach = Literal["field", "steering", "rank", "flag", "flock", "unit"]
+Reach = Literal["field", "steering", "rank", "flag", "flock", "unit", "steps"]
 #: The reaches of whole numbers: bounds that no rounding passes.
-WHOLE_NUMBER_REACHES = ("rank", "flag", "flock", "unit")
+WHOLE_NUMBER_REACHES = ("rank", "flag", "flock", "unit", "steps")
+#: The group whose point is the dog's memory (docs/world.md#memory): in the scenario's frame,
+#: but after the numbers of the groups before it, so outside `relative_span`'s run of points.
+MEMORY = "memory"
 
 
 class _Count(Protocol):
@@ -34,7 +37,12 @@ class _Count(Protocol):
 
 class _Dogs(_Count, Protocol):
     @property
-    def vision(self) -> float | None: ...
+    def sight(self) -> float | None: ...
+
+
+class _Simulation(Protocol):
+    @property
+    def steps(self) -> int: ...
 
 
 class _SheepProgram(Protocol):
@@ -61,6 +69,9 @@ class ScenarioSettings(Protocol):
 
     @property
     def sheep_program(self) -> _SheepProgram: ...
+
+    @property
+    def simulation(self) -> _Simulation: ...
 
     @property
     def field(self) -> _Field: ...
@@ -164,7 +175,7 @@ FEATURE_TABLE: tuple[FeatureGroup, ...] = (
         "scenario",
         "field",
         False,
-        "the pen entrance's midpoint, and the unit vector into the pen (into_x, into_y, always absolute)",
+        "the pen entrance's midpoint, and the unit vector into the pen (into_x, into_y; (1, 0) in the pen frame)",
         numbers=(("into_x", "unit"), ("into_y", "unit")),
     ),
     FeatureGroup("rank", "dog_rank", False, "absolute", "rank", False, "the dog's index among the dogs"),
@@ -177,6 +188,17 @@ FEATURE_TABLE: tuple[FeatureGroup, ...] = (
         False,
         "whether the dog sees a free sheep (1 or 0), and how many it sees",
         numbers=(("sees", "flag"), ("seen", "flock")),
+    ),
+    FeatureGroup(
+        MEMORY,
+        "mem",
+        True,
+        "scenario",
+        "field",
+        False,
+        "where the dog last saw the centre of mass of the free sheep it sees, and how many steps ago (mem_age); "
+        "before it has seen any, the centre of the sheep's spawn region (docs/world.md#memory)",
+        numbers=(("mem_age", "steps"),),
     ),
     # The sheep program's terminals (docs/world.md#sheep-program), always all of them.
     FeatureGroup(
@@ -300,12 +322,24 @@ def is_relative(feature: Feature, scenario: ScenarioSettings) -> bool:
     return feature.group.frame == "scenario" and scenario.feature_frame == "relative"
 
 
+def in_pen_frame(feature: Feature, scenario: ScenarioSettings) -> bool:
+    """Whether the feature is a point given in the pen's frame (`feature_frame: pen`): the
+    dog's own position and every point in the scenario's frame."""
+    return (
+        scenario.feature_frame == "pen"
+        and feature.group.agent == "dog"
+        and feature.axis is not None
+        and feature.group.frame in ("scenario", "absolute")
+    )
+
+
 def feature_bounds(feature: Feature, scenario: ScenarioSettings) -> tuple[float, float]:
     """The values the feature can take, as exact bounds before rounding (docs/world.md#feature-ranges).
 
     Positions lie in [0, W] or [0, H]; the steering point s further out on either side; the
     rank in [0, dogs - 1]; a flag in [0, 1]; a count of sheep in [0, N_s]; a unit vector's
-    component in [-1, 1]. A relative point
+    component in [-1, 1]. A point in the pen frame lies within the field's larger side of
+    the entrance ([-M, M], M that side, plus s for the steering point). A relative point
     p - d lies in [low - extent, high]; one computed from the sheep a dog sees within
     dogs.vision R also in [-R, R] ([-R - s, R + s] for the steering point).
     """
@@ -314,15 +348,19 @@ def feature_bounds(feature: Feature, scenario: ScenarioSettings) -> tuple[float,
         "flag": (0.0, 1.0),
         "flock": (0.0, float(scenario.sheep.count)),
         "unit": (-1.0, 1.0),
+        "steps": (0.0, float(scenario.simulation.steps)),
     }
     if feature.reach in whole:
         return whole[feature.reach]
     extent = scenario.field.width if feature.axis == "x" else scenario.field.height
     s = scenario.steering_distance
+    if in_pen_frame(feature, scenario):
+        reach = max(scenario.field.width, scenario.field.height) + (s if feature.reach == "steering" else 0.0)
+        return -reach, reach
     low, high = (-s, extent + s) if feature.reach == "steering" else (0.0, extent)
     if is_relative(feature, scenario):
         low -= extent
-        vision = scenario.dogs.vision
+        vision = scenario.dogs.sight
         if feature.group.sighted and vision is not None:
             sight = vision + s if feature.reach == "steering" else vision
             low, high = max(low, -sight), min(high, sight)

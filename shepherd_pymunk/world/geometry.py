@@ -18,6 +18,7 @@ from enum import IntEnum
 import numpy as np
 
 from ..scenario.features import (
+    MEMORY,
     Agent,
     all_feature_names,
     feature_offsets,
@@ -25,7 +26,7 @@ from ..scenario.features import (
     sheep_feature_names,
 )
 from ..scenario.paths import build_sight
-from ..scenario.schema import Scenario
+from ..scenario.schema import PenPlacement, Scenario
 
 
 def _offset_name(group: str) -> str:
@@ -88,26 +89,40 @@ class Constant(IntEnum):
     PEN_AT = 45
     RANK_AT = 46
     VISION_AT = 47
+    MEMORY_AT = 48
     # The sheep program's (docs/world.md#sheep-program): its force's cap, its frame, and its
     # layout, like the dogs' above.
-    SHEEP_MAX_FORCE = 48
-    SHEEP_RELATIVE_FRAME = 49
-    SHEEP_RELATIVE_FROM = 50
-    SHEEP_RELATIVE_TO = 51
-    SHEEP_POSITION_AT = 52
-    NEAREST_DOG_AT = 53
-    FLOCK_CENTRE_AT = 54
-    ENTRANCE_AT = 55
+    SHEEP_MAX_FORCE = 49
+    SHEEP_RELATIVE_FRAME = 50
+    SHEEP_RELATIVE_FROM = 51
+    SHEEP_RELATIVE_TO = 52
+    SHEEP_POSITION_AT = 53
+    NEAREST_DOG_AT = 54
+    FLOCK_CENTRE_AT = 55
+    ENTRANCE_AT = 56
     # The sight block after the constants (`scenario.paths`): how many sight segments and waypoints
     # it holds; whether the world has fences or obstacles of its own (then Strombom follows
     # the paths); whether it has obstacles (then spawning keeps clear of them).
-    SIGHT_SEGMENTS = 56
-    WAYPOINTS = 57
-    HAS_FENCES = 58
-    HAS_OBSTACLES = 59
-    PATH_MARGIN = 60
+    SIGHT_SEGMENTS = 57
+    WAYPOINTS = 58
+    HAS_FENCES = 59
+    HAS_OBSTACLES = 60
+    PATH_MARGIN = 61
     # Whether the dogs read the path or fence group: only then are the two computed.
-    SIGHT_FEATURES = 61
+    SIGHT_FEATURES = 62
+    # `feature_frame: pen` (docs/world.md#pen-frame): whether it is on, and the pen's axes:
+    # the axis (0: x, 1: y) and sign of the direction into the pen, and the sign of the side
+    # axis (the other one).
+    PEN_FRAME = 63
+    IN_AXIS = 64
+    IN_SIGN = 65
+    SIDE_SIGN = 66
+    # Whether the dogs read the memory group (docs/world.md#memory): only then is it kept.
+    MEMORY = 67
+    # dogs.vision's range (docs/world.md#vision): an episode whose range is wider than a point
+    # draws its radius (`rules.episode_constants`).
+    VISION_LOW = 68
+    VISION_HIGH = 69
 
 
 #: The constants' names, in their order in the array.
@@ -163,12 +178,13 @@ class World:
 def relative_span(dog_count: int, agent: Agent = "dog") -> tuple[int, int]:
     """The layout's features [from, to) that `feature_frame: relative` gives relative to the
     dog (with `agent` "sheep", that `sheep_program.frame: relative` gives relative to the
-    sheep): the feature table's points in that frame, which lie side by side."""
+    sheep): the feature table's points in that frame, which lie side by side, but the
+    memory's (`rules.dog_features` turns it on its own)."""
     frame = "sheep" if agent == "sheep" else "scenario"
     indices = [
         feature.index
         for feature in layout(dog_count, agent)
-        if feature.group.frame == frame and feature.axis is not None
+        if feature.group.frame == frame and feature.axis is not None and feature.group.name != MEMORY
     ]
     if not indices:
         return 0, 0
@@ -182,6 +198,23 @@ def steering_anchor(scenario: Scenario) -> tuple[float, float]:
     midpoint, or the pen's centre."""
     pen = scenario.pen
     return pen.entrance_midpoint if scenario.steering_anchor == "entrance" else pen.centre
+
+
+def pen_axes(pen: PenPlacement, width: float, height: float) -> tuple[int, float, float]:
+    """The pen frame's axes (docs/world.md#pen-frame): the axis (0: x, 1: y) and sign of the
+    unit vector into the pen, and the sign of the side axis along the other one. The side
+    axis points away from the field fence the pen stands against along its sides (the left
+    fence for the paper's pen: (1, 0)); for a pen against neither or both, it is the
+    direction into the pen turned as the paper's is, (x, y) -> (-y, x)."""
+    out_x, out_y = pen.outward
+    axis = 0 if out_x else 1
+    in_sign = -(out_x or out_y)
+    low, high = (pen.y, pen.y + pen.size) if axis == 0 else (pen.x, pen.x + pen.size)
+    extent = height if axis == 0 else width
+    against_low, against_high = low == 0.0, high == extent
+    if against_low != against_high:
+        return axis, in_sign, 1.0 if against_low else -1.0
+    return axis, in_sign, in_sign if axis == 0 else -in_sign
 
 
 def world_constants(scenario: Scenario) -> np.ndarray:
@@ -211,8 +244,9 @@ def world_constants(scenario: Scenario) -> np.ndarray:
     c[[Constant.STEER_ANCHOR_X, Constant.STEER_ANCHOR_Y]] = steering_anchor(scenario)
     c[[Constant.ENTRANCE_X, Constant.ENTRANCE_Y]] = pen.entrance_midpoint
     c[[Constant.OUT_X, Constant.OUT_Y]] = pen.outward
-    vision = scenario.dogs.vision
-    c[[Constant.VISION2, Constant.LIMITED_VISION]] = (np.inf, 0.0) if vision is None else (vision * vision, 1.0)
+    vision = scenario.dogs.vision_range
+    c[[Constant.VISION2, Constant.LIMITED_VISION]] = (np.inf, 0.0) if vision is None else (vision[0] * vision[0], 1.0)
+    c[[Constant.VISION_LOW, Constant.VISION_HIGH]] = (np.inf, np.inf) if vision is None else vision
     c[Constant.MASS_OF_ALL_SHEEP] = scenario.centre_of_mass_over == "all"
     c[Constant.RELATIVE_FRAME] = scenario.feature_frame == "relative"
     for first, region in ((Constant.SHEEP_X0, scenario.sheep_spawn), (Constant.DOG_X0, scenario.dog_spawn)):
@@ -231,6 +265,9 @@ def world_constants(scenario: Scenario) -> np.ndarray:
     c[Constant.HAS_OBSTACLES] = bool(scenario.obstacles)
     c[Constant.PATH_MARGIN] = scenario.path_margin
     c[Constant.SIGHT_FEATURES] = bool({"path", "fence"} & set(scenario.features))
+    c[Constant.PEN_FRAME] = scenario.feature_frame == "pen"
+    c[Constant.MEMORY] = MEMORY in scenario.features
+    c[[Constant.IN_AXIS, Constant.IN_SIGN, Constant.SIDE_SIGN]] = pen_axes(pen, f.width, f.height)
     return np.concatenate([c, sight.block])
 
 
@@ -366,3 +403,14 @@ def build_world(scenario: Scenario) -> World:
         fences,
         starts,
     )
+
+
+def field_points(c: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Points (..., 2) given in the pen frame of the pen whose constants are `c`, in the
+    field's frame: the inverse of `rules._into_pen_frame`, for drawing them."""
+    axis = int(c[Constant.IN_AXIS])
+    field = np.empty_like(points)
+    entrance = c[[Constant.ENTRANCE_X, Constant.ENTRANCE_Y]]
+    field[..., axis] = entrance[axis] + c[Constant.IN_SIGN] * points[..., 0]
+    field[..., 1 - axis] = entrance[1 - axis] + c[Constant.SIDE_SIGN] * points[..., 1]
+    return field
