@@ -180,3 +180,16 @@ def test_the_departure_table_lists_the_cells_beyond_the_flag() -> None:
     rows = [_row(["a.yaml"], "strombom", 0.947, 0.977, 0.950), _row(["c.yaml"], "simple-dog", 0.60, 0.61, None)]
     lines = parity.departure_table(_data(rows)).splitlines()
     assert lines[2:] == ["| a.yaml | strombom | 0.947 | 0.977 | +0.030 | +6.0 | +0.6 |"]
+
+
+def test_missing_names_a_new_scenario_that_shares_a_kept_row_s_world() -> None:
+    """`--missing` measures nothing for a scenario whose world a kept row already measured
+    (only what its dogs see differs), and the row then names it: the json covers it."""
+    kept = {"controller": "strombom", "scenarios": ["scenarios/one_dog.yaml"], "kernel": {}}
+    plan = [
+        parity.Cell(("scenarios/one_dog.yaml", "scenarios/general/frame/paper_one_dog.yaml"), "strombom", "baseline"),
+        parity.Cell(("scenarios/one_dog.yaml",), "simple-dog", "baseline"),
+    ]
+    row = parity._with_its_world(kept, plan)
+    assert row["scenarios"] == ["scenarios/one_dog.yaml", "scenarios/general/frame/paper_one_dog.yaml"]
+    assert parity._with_its_world({**kept, "controller": "rand-dog"}, plan)["scenarios"] == ["scenarios/one_dog.yaml"]

@@ -186,6 +186,15 @@ def measure_cell(cell: Cell, episodes: int) -> dict[str, Any]:
     return row
 
 
+def _with_its_world(row: dict[str, Any], cells: list[Cell]) -> dict[str, Any]:
+    """A kept row whose world a new scenario shares (only what its dogs see differs) names
+    that scenario too: the plan's cell of the same world and controller lists it."""
+    for cell in cells:
+        if cell.controller == row["controller"] and set(cell.scenarios) & set(row["scenarios"]):
+            return {**row, "scenarios": row["scenarios"] + [s for s in cell.scenarios if s not in row["scenarios"]]}
+    return row
+
+
 def run_study(episodes: int, workers: int, kept: dict[str, Any] | None = None) -> dict[str, Any]:
     """Every cell of `plan`, measured by `workers` processes; the study's json data. With
     `kept` (the committed data, measured with as many episodes), only the cells of scenarios
@@ -198,7 +207,7 @@ def run_study(episodes: int, workers: int, kept: dict[str, Any] | None = None) -
                 f"--missing: the json was measured on {kept['episodes']} episodes: give --episodes {kept['episodes']}"
             )
         covered = {path for row in kept["cells"] for path in row["scenarios"]}
-        rows = list(kept["cells"])
+        rows = [_with_its_world(row, cells) for row in kept["cells"]]
         cells = [cell for cell in cells if not covered & set(cell.scenarios)]
     context = multiprocessing.get_context("spawn")  # no forked numba threads
     with context.Pool(workers, initializer=one_thread) as pool:
