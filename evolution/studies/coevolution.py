@@ -121,7 +121,7 @@ def fixed_dog_file(group: str, name: str) -> str:
     """The fixed dog `name` as `--controller` takes it: a baseline's name, or the committed
     file of its sweep's best seed's program (written from the sweep if absent)."""
     source = FIXED_DOGS[group][name]
-    if source in ("strombom",):
+    if source == "strombom":
         return source
     path = STUDY / "dogs" / f"{group}_{name.replace(' ', '_')}.txt"
     if not path.is_file():
