@@ -77,7 +77,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
     except RenderError as error:
         raise UserError(str(error)) from None
-    print(f"{request.title(1)}: captured {int(results.captured[0])}/{request.scenario.sheep.count}")
+    print(f"{request.title(1)}: captured {int(results.captured[0])}/{int(results.flocks[0])}")
     print(f"wrote {path}")
     return 0
 

@@ -28,7 +28,7 @@ def _results(fraction: float, episodes: int) -> EpisodeResults:
     """`episodes` episodes of 20 sheep each capturing `fraction` of them (at the first step)."""
     captured = round(20 * fraction)
     captured_at = np.tile(np.where(np.arange(20) < captured, 1, -1), (episodes, 1))
-    return EpisodeResults(np.full(episodes, captured, dtype=np.int64), 20, "kernel", 0.0, captured_at=captured_at)
+    return EpisodeResults(np.full(episodes, captured, dtype=np.int64), "kernel", 0.0, captured_at=captured_at)
 
 
 def test_the_study_hands_in_the_best_so_far_by_validation_and_measures_each_once() -> None:

@@ -245,7 +245,7 @@ def test_trajectories_have_the_kernels_shapes_and_agree_with_the_counts() -> Non
     kernel = run(BASE, [program], 4, seed=2, engine="kernel")
     tr, ktr = result.trajectories, kernel.trajectories
     assert tr is not None and ktr is not None
-    assert result.engine == "pymunk" and result.sheep == BASE.sheep.count
+    assert result.engine == "pymunk" and (result.flocks == BASE.sheep.count).all()
     for ours, theirs in (
         (tr.sheep, ktr.sheep),
         (tr.dogs, ktr.dogs),

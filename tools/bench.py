@@ -38,6 +38,7 @@ import numpy as np
 from shepherd_pymunk.controllers.kinds import Controller
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.controllers.program import Program
+from shepherd_pymunk.engines.episodes import NEVER
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario
@@ -280,7 +281,7 @@ def episode_steps(scenario: Scenario, controller: Controller, episodes: int, see
     result = run_episodes(scenario, controller, episodes, seed=seed, trajectories=True)
     assert result.trajectories is not None
     captured_at = result.trajectories.captured_at
-    done = (captured_at >= 0).all(axis=1)
+    done = (captured_at != NEVER).all(axis=1)
     return int(np.where(done, captured_at.max(axis=1), scenario.simulation.steps).sum())
 
 

@@ -170,7 +170,8 @@ DESCRIPTIONS = {
     "the four keys above are then left out ([Placements](world:placements))",
     "pen.entrance": "the pen's open side, `bottom` (the paper's), `top`, `left` or `right`; it must face the field "
     "([Field and pen](world:field-and-pen))",
-    "sheep.count": "number of sheep N_s",
+    "sheep.count": "number of sheep N_s, from 1 to 10000, or [low, high]: N_s drawn per episode "
+    "([Flock size](world:flock-size))",
     "sheep.v_max": "top speed of a sheep v_s",
     "sheep.spawn": "where sheep start: inside the field and not over the pen ([Spawn](world:spawn))",
     "dogs.count": "number of dogs N_d (3 in the paper's multi-dog experiment)",
@@ -503,7 +504,10 @@ def type_text(prop: dict[str, Any]) -> str:
     """A property's type as a reader needs it: `integer >= 1 <= 10000`, `one of a, b`, ..."""
     if "anyOf" in prop:
         kinds = [type_text(option) for option in prop["anyOf"] if option.get("type") != "null"]
-        return " or ".join(kinds) + ", or left out"
+        optional = any(option.get("type") == "null" for option in prop["anyOf"])
+        return " or ".join(kinds) + (", or left out" if optional else "")
+    if "prefixItems" in prop:  # a tuple: [low, high]
+        return "[low, high] of " + type_text(prop["prefixItems"][0])
     if prop.get("$ref", "").endswith("/Region"):
         return "region `{x: [low, high], y: [low, high]}`"
     if prop.get("$ref", "").endswith("/PenPlacement"):

@@ -24,6 +24,7 @@ import numpy as np
 
 from shepherd_pymunk.controllers.kinds import Controller
 from shepherd_pymunk.controllers.program import Program
+from shepherd_pymunk.engines.episodes import flock_sizes
 from shepherd_pymunk.engines.simulate import simulate
 from shepherd_pymunk.scenario.schema import Scenario
 from shepherd_pymunk.world.rng import episode_seeds
@@ -128,11 +129,11 @@ def captured_counts(frames: np.ndarray) -> np.ndarray:
 def pen_time(frames: np.ndarray, steps: int) -> np.ndarray:
     """The share of each episode's sheep-steps spent in the pen, from its capture frames (last
     axis: sheep): a sheep penned at frame f of an episode of `steps` steps counts
-    (steps + 1 - f) / steps, one never penned 0; the mean over the sheep. It is 1 only when
+    (steps + 1 - f) / steps, one never penned 0; the mean over its sheep. It is 1 only when
     every sheep is penned by the first step, and, at the same captured count, higher for the
     episode whose sheep went in sooner (`gp.tie_break`)."""
     penned = np.where(frames >= 0, steps + 1 - frames, 0)
-    return penned.sum(axis=-1) / (frames.shape[-1] * steps)
+    return penned.sum(axis=-1) / (flock_sizes(frames) * steps)  # over the episode's own flock
 
 
 def capture_frames(
@@ -169,8 +170,9 @@ def generation_starts(scenario: Scenario, seed: int, generation: int) -> np.ndar
 
 
 def fractions_of(scenario: Scenario, frames: np.ndarray) -> np.ndarray:
-    """The captured fraction of each episode, from its capture frames (last axis: sheep)."""
-    return captured_counts(frames) / scenario.sheep.count
+    """The captured fraction of each episode, of its own flock, from its capture frames (last
+    axis: sheep rows; docs/world.md#flock-size)."""
+    return captured_counts(frames) / flock_sizes(frames)
 
 
 def captured_fractions(

@@ -55,7 +55,7 @@ class WorldScore:
 
     world: str
     dogs: int
-    sheep: int
+    sheep: int | str  # the flock's size, or "low-high" when drawn per episode
     controller: Estimate | None
     strombom: Estimate | None
     skipped: str | None
@@ -97,7 +97,8 @@ def score_world(
     too_many = world.too_many_values(episodes, False)
     if too_many:
         raise RunError(f"--episodes: {name}: {too_many}")
-    counts = {"dogs": world.dogs.count, "sheep": world.sheep.count}
+    low, high = world.sheep.count_range
+    counts = {"dogs": world.dogs.count, "sheep": low if low == high else f"{low}-{high}"}
     scores: dict[str, Estimate | None] = {"controller": None, "strombom": None}
     skipped, start = None, time.perf_counter()
     try:

@@ -133,9 +133,9 @@ def verify(
     if agent == "sheep" and opponent is None:
         raise ValueError("a sheep program is verified against a dog: give opponent")
     seeds = episode_seeds(seed, episodes)
-    per_episode = (scenario.simulation.steps + 1) * (scenario.sheep.count + 2 * scenario.dogs.count) * 2
+    per_episode = (scenario.simulation.steps + 1) * (scenario.sheep.most + 2 * scenario.dogs.count) * 2
     chunk = max(1, _CHUNK_VALUES // per_episode)
-    mismatched, captured, engine_name = 0, 0, engine or scenario.engine
+    mismatched, captured, flocks, engine_name = 0, 0, 0, engine or scenario.engine
     for start in range(0, episodes, chunk):
         part = seeds[start : start + chunk]
         n = len(part)
@@ -159,7 +159,8 @@ def verify(
             differs |= (bits[0] != bits[1]).any(axis=1)
         mismatched += int(differs.sum())
         captured += int(results.captured[:n].sum())
-    return Verification(episodes, seed, engine_name, mismatched, captured / (episodes * scenario.sheep.count))
+        flocks += int(results.flocks[:n].sum())
+    return Verification(episodes, seed, engine_name, mismatched, captured / flocks)
 
 
 @dataclass(frozen=True)

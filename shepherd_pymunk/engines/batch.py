@@ -31,6 +31,7 @@ from ..scenario.schema import Scenario
 from ..world.compiled import episode, kernel, rule
 from ..world.geometry import Constant, World
 from ..world.rules import accelerate, dog_features, episode_constants, forces_workspace, forget, remember
+from .episodes import ABSENT, NEVER
 from .step import start_episode, world_step
 
 
@@ -57,7 +58,7 @@ def shaping_constants(scenario: Scenario, goal_weight: float, spread_weight: flo
     zero turns shaping off."""
     field = scenario.field
     diagonal = math.hypot(field.width, field.height)
-    scale = scenario.sheep.count * diagonal
+    scale = scenario.sheep.most * diagonal  # a drawn flock's too: the weights stay one scale
     weights = (goal_weight / scale, spread_weight / scale, dog_weight / (scenario.dogs.count * diagonal))
     return np.array(weights, dtype=np.float64)
 
@@ -204,11 +205,15 @@ def _reset_one(pens, shaping, e, seed, batch):
     )
     episode_constants(pens[batch.pen[e]], batch.rng_state[e], batch.constants[e])
     c = batch.constants[e]
-    batch.captured_at[e, :] = -1
+    n = int(c[Constant.FLOCK])  # the episode's flock: rows past it are not its sheep, never free
+    batch.free[e, n:] = False
+    batch.captured_at[e, :n] = NEVER
+    batch.captured_at[e, n:] = ABSENT
     batch.frame[e] = batch.captured[e] = batch.newly[e] = 0
     forget(c, batch.memory[e])
-    all_features(c, batch.dogs[e], batch.sheep[e], batch.free[e], batch.memory[e], batch.features[e])
-    batch.potential[e] = _shaped(c, shaping, batch.sheep[e], batch.free[e], batch.dogs[e], batch.features[e])
+    sheep, free = batch.sheep[e, :n], batch.free[e, :n]
+    all_features(c, batch.dogs[e], sheep, free, batch.memory[e], batch.features[e])
+    batch.potential[e] = _shaped(c, shaping, sheep, free, batch.dogs[e], batch.features[e])
 
 
 @episode
@@ -221,6 +226,8 @@ def _reset(pens, shaping, episodes, seeds, *state):
 @rule
 def _step_one(pens, pen_fences, fence_starts, shaping, e, force, batch):
     c = batch.constants[e]
+    n = int(c[Constant.FLOCK])  # every per-sheep array trimmed to the episode's flock, as the kernel's
+    sheep, free = batch.sheep[e, :n], batch.free[e, :n]
     fences = pen_fences[fence_starts[batch.pen[e]] : fence_starts[batch.pen[e] + 1]]
     batch.frame[e] += 1
     batch.newly[e] = world_step(
@@ -229,29 +236,29 @@ def _step_one(pens, pen_fences, fence_starts, shaping, e, force, batch):
         batch.dogs[e],
         batch.dog_velocity[e],
         force[e],
-        batch.sheep[e],
-        batch.sheep_velocity[e],
-        batch.free[e],
+        sheep,
+        batch.sheep_velocity[e, :n],
+        free,
         batch.all_dogs,
-        batch.sheep_force[e],
+        batch.sheep_force[e, :n],
         (batch.double[e], batch.single[e]),
         (batch.sheep_kind[0], batch.sheep_code, batch.sheep_code_args),
         (
-            batch.sheep_features[e],
-            batch.sheep_stack[e],
-            batch.sheep_active[e],
-            batch.sheep_other[e],
-            batch.sheep_saved[e],
+            batch.sheep_features[e, :n],
+            batch.sheep_stack[e, :, :n],
+            batch.sheep_active[e, :, :n],
+            batch.sheep_other[e, :, :n],
+            batch.sheep_saved[e, :, :n],
             batch.sheep_marks[e],
-            batch.sheep_lanes[e],
+            batch.sheep_lanes[e, :n],
         ),
         batch.rng_state[e],
-        batch.captured_at[e],
+        batch.captured_at[e, :n],
         batch.frame[e],
     )
     batch.captured[e] += batch.newly[e]
-    all_features(c, batch.dogs[e], batch.sheep[e], batch.free[e], batch.memory[e], batch.features[e])
-    batch.potential[e] = _shaped(c, shaping, batch.sheep[e], batch.free[e], batch.dogs[e], batch.features[e])
+    all_features(c, batch.dogs[e], sheep, free, batch.memory[e], batch.features[e])
+    batch.potential[e] = _shaped(c, shaping, sheep, free, batch.dogs[e], batch.features[e])
 
 
 @rule
@@ -333,8 +340,19 @@ def _controller_forces(
     for e in range(dogs.shape[0]):
         c = constants[e]
         controls[2][:] = memory[e]  # as the last step left it: read, not updated again
+        n = int(c[Constant.FLOCK])
         controller_forces(
-            kind, c, code, code_args, dogs[e], dog_velocity[e], sheep[e], free[e], rng_state[e], forces[e], controls
+            kind,
+            c,
+            code,
+            code_args,
+            dogs[e],
+            dog_velocity[e],
+            sheep[e, :n],
+            free[e, :n],
+            rng_state[e],
+            forces[e],
+            controls,
         )
         velocity[:] = dog_velocity[e]
         accelerate(c, velocity, forces[e], all_dogs, c[Constant.V_DOG])

@@ -6,6 +6,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+#: `captured_at` of a sheep never captured, and of a row past its episode's flock.
+NEVER, ABSENT = -1, -2
+
+
+def flock_sizes(captured_at: np.ndarray) -> np.ndarray:
+    """How many sheep each episode had, from its capture frames (last axis: sheep rows)."""
+    return (captured_at != ABSENT).sum(axis=-1)
+
 
 def standard_error(values: np.ndarray) -> float:
     """Standard error of the mean of `values` (0 for fewer than two)."""
@@ -21,6 +29,9 @@ class Trajectories:
     first frame at which sheep s of episode e is in the pen, or -1 if it never is.
     `pens[e]` is the placement episode e drew (docs/world.md#placements); None: pen 0 for all.
     `visions[e]` is the radius its dogs saw within (docs/world.md#vision; inf: the whole field).
+    With `sheep.count: [low, high]` an episode's flock is its first rows (docs/world.md#flock-size):
+    the rows past it are not its sheep, stay where they spawned and have `captured_at` ABSENT
+    (`one` gives an episode alone, trimmed to its flock).
     """
 
     sheep: np.ndarray  # float64 (episodes, steps + 1, sheep, 2)
@@ -43,6 +54,22 @@ class Trajectories:
             np.full(episodes, np.inf),
         )
 
+    def flock(self, episode: int) -> int:
+        """How many sheep `episode` had."""
+        return int(flock_sizes(self.captured_at[episode]))
+
+    def one(self, episode: int) -> Trajectories:
+        """`episode` alone, its tracks trimmed to its own flock: episode 0 of the result."""
+        n, keep = self.flock(episode), slice(episode, episode + 1)
+        return Trajectories(
+            self.sheep[keep, :, :n],
+            self.dogs[keep],
+            self.dog_velocity[keep],
+            self.captured_at[keep, :n],
+            None if self.pens is None else self.pens[keep],
+            None if self.visions is None else self.visions[keep],
+        )
+
     def pen(self, episode: int) -> int:
         """The placement `episode` drew: the index for `Scenario.placed`."""
         return 0 if self.pens is None else int(self.pens[episode])
@@ -58,9 +85,13 @@ class Trajectories:
         return self.sheep.shape[1]
 
     def free(self, episode: int, frame: int) -> np.ndarray:
-        """Which sheep of `episode` are still free at `frame`."""
-        captured_at = self.captured_at[episode]
-        return (captured_at < 0) | (captured_at > frame)
+        """Which sheep of `episode` are still free at `frame` (rows past its flock never are)."""
+        return self.free_track(episode)[frame]
+
+    def free_track(self, episode: int) -> np.ndarray:
+        """Which sheep of `episode` are free at each frame: bool (frames, sheep)."""
+        captured_at = self.captured_at[episode][None, :]
+        return (captured_at == NEVER) | (captured_at > np.arange(self.frames)[:, None])
 
     def captured_count(self, episode: int) -> np.ndarray:
         """How many sheep of `episode` are captured at each frame."""
@@ -74,7 +105,6 @@ class EpisodeResults:
     """The outcome of a batch of episodes."""
 
     captured: np.ndarray  # int64 (episodes,): sheep in the pen after the last step
-    sheep: int
     engine: str
     seconds: float
     trajectories: Trajectories | None = None
@@ -82,9 +112,14 @@ class EpisodeResults:
     captured_at: np.ndarray = field(kw_only=True)
 
     @property
+    def flocks(self) -> np.ndarray:
+        """int64 (episodes,): each episode's flock size (docs/world.md#flock-size)."""
+        return flock_sizes(self.captured_at)
+
+    @property
     def fractions(self) -> np.ndarray:
-        """Captured fraction of each episode: the paper's fitness of one episode."""
-        return self.captured / self.sheep
+        """Captured fraction of each episode, of its own flock: the paper's fitness of one episode."""
+        return self.captured / self.flocks
 
     @property
     def mean(self) -> float:

@@ -29,7 +29,7 @@ from ..world.rules import (
     remember,
     sheep_forces,
 )
-from .episodes import EpisodeResults, Trajectories
+from .episodes import ABSENT, EpisodeResults, Trajectories
 from .step import start_episode
 
 
@@ -77,6 +77,12 @@ def _episode(
     pen = start_episode(pens, seed, rng_state, sheep, sheep_velocity, dogs, dog_velocity, free)
     c = np.empty(pens.shape[1])
     episode_constants(pens[pen], rng_state, c)
+    # The episode's flock: the first n_sheep of those spawned; the rest stay where they spawned.
+    n_sheep = int(c[Constant.FLOCK])
+    spawned = sheep
+    sheep, sheep_velocity, free = sheep[:n_sheep], sheep_velocity[:n_sheep], free[:n_sheep]
+    captured_at[n_sheep:] = ABSENT
+    captured_at = captured_at[:n_sheep]
     fences = pen_fences[pen_fence_starts[pen] : pen_fence_starts[pen + 1]]
     all_dogs = np.ones(n_dogs, dtype=np.bool_)
     controls = controls_workspace(n_features, stack_size, n_dogs)
@@ -86,7 +92,7 @@ def _episode(
     sheep_force = np.empty((n_sheep, 2))
     workspace = forces_workspace(n_sheep)  # captured_at comes from Trajectories.allocate: all -1
     if record:
-        sheep_track[0] = sheep
+        sheep_track[0] = spawned
         dog_track[0] = dogs
         dog_velocity_track[0] = dog_velocity
     n_captured = 0
@@ -111,7 +117,7 @@ def _episode(
         move(c, fences, sheep, sheep_velocity, free, rng_state)
         n_captured += capture(c, sheep, sheep_velocity, free, captured_at, step + 1)
         if record:
-            sheep_track[step + 1] = sheep
+            sheep_track[step + 1] = spawned
             dog_track[step + 1] = dogs
             dog_velocity_track[step + 1] = dog_velocity
         elif n_captured == n_sheep:
@@ -202,4 +208,4 @@ def run_kernel(
     )
     seconds = time.perf_counter() - started
     trajectories = out if record else None
-    return EpisodeResults(captured, world.sheep, "kernel", seconds, trajectories, captured_at=out.captured_at)
+    return EpisodeResults(captured, "kernel", seconds, trajectories, captured_at=out.captured_at)

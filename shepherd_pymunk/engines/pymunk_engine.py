@@ -30,9 +30,9 @@ from ..controllers.forces import controller_forces, controls_workspace, sheep_wo
 from ..controllers.kinds import Controller, PaperSheep
 from ..scenario.schema import Scenario, ScenarioError
 from ..world.compiled import rule
-from ..world.geometry import World, build_world, fence_segments
+from ..world.geometry import Constant, World, build_world, fence_segments
 from ..world.rules import capture_among, episode_constants, forces_workspace, forget, remember
-from .episodes import EpisodeResults, Trajectories
+from .episodes import ABSENT, EpisodeResults, Trajectories
 from .step import push, start_episode
 
 # Shape-filter categories: fences stop dogs and sheep, the pen sensor sees sheep only.
@@ -211,26 +211,33 @@ class PymunkEpisode:
         """Draw the pen and spawn from `seed` (as the kernel does) and settle the space;
         `captured_at` (all -1) receives each capture's frame. The sheep feel the paper's
         forces plus `sheep_controller`'s (default: the paper's sheep, nothing more)."""
-        self.world, self.captured_at = world, captured_at
-        n_dogs, n_sheep = world.dogs, world.sheep
+        self.world = world
+        n_dogs = world.dogs
         self.rng_state = np.empty(1, dtype=np.uint64)
-        self.positions = np.empty((n_dogs + n_sheep, 2))
-        self.velocities = np.empty((n_dogs + n_sheep, 2))
-        self.dogs, self.sheep = self.positions[:n_dogs], self.positions[n_dogs:]
-        self.dog_velocity, self.sheep_velocity = self.velocities[:n_dogs], self.velocities[n_dogs:]
-        self.free = np.empty(n_sheep, dtype=np.bool_)
+        positions, velocities = np.empty((n_dogs + world.sheep, 2)), np.empty((n_dogs + world.sheep, 2))
+        free = np.empty(world.sheep, dtype=np.bool_)
         self.pen = pen = start_episode(
             world.pen_constants,
             seed,
             self.rng_state,
-            self.sheep,
-            self.sheep_velocity,
-            self.dogs,
-            self.dog_velocity,
-            self.free,
+            positions[n_dogs:],
+            velocities[n_dogs:],
+            positions[:n_dogs],
+            velocities[:n_dogs],
+            free,
         )
         self.c = np.empty(world.pen_constants.shape[1])
         episode_constants(world.pen_constants[pen], self.rng_state, self.c)
+        # The episode's flock: the first n_sheep of those spawned, the only ones with bodies;
+        # the rest stay where they spawned, never free (the spawned_* views hold every row,
+        # for the tracks and the environments' observations).
+        n_sheep = int(self.c[Constant.FLOCK])
+        free[n_sheep:], captured_at[n_sheep:] = False, ABSENT
+        self.spawned_sheep, self.spawned_velocity, self.spawned_free = positions[n_dogs:], velocities[n_dogs:], free
+        self.positions, self.velocities = positions[: n_dogs + n_sheep], velocities[: n_dogs + n_sheep]
+        self.dogs, self.sheep = self.positions[:n_dogs], self.positions[n_dogs:]
+        self.dog_velocity, self.sheep_velocity = self.velocities[:n_dogs], self.velocities[n_dogs:]
+        self.free, self.captured_at = free[:n_sheep], captured_at[:n_sheep]
         self.fences = world.pen_fences[world.pen_fence_starts[pen] : world.pen_fence_starts[pen + 1]]
         self._space = _Space(scenario.placed(pen), self.positions, n_dogs)
         self._substep_dt = scenario.simulation.dt / scenario.pymunk.substeps
@@ -303,15 +310,19 @@ def _episode(
     dog_force = np.empty((world.dogs, 2))
     if tracks is not None:
         sheep_track, dog_track, dog_velocity_track = tracks
-        sheep_track[0], dog_track[0], dog_velocity_track[0] = sheep, dogs, dog_velocity
+        sheep_track[0], dog_track[0], dog_velocity_track[0] = run.spawned_sheep, dogs, dog_velocity
     n_captured = 0
     for step in range(world.steps):
         remember(c, dogs, sheep, free, controls[2])
         controller_forces(kind, c, code, code_args, dogs, dog_velocity, sheep, free, rng_state, dog_force, controls)
         n_captured += run.step(dog_force)
         if tracks is not None:
-            sheep_track[step + 1], dog_track[step + 1], dog_velocity_track[step + 1] = sheep, dogs, dog_velocity
-        elif n_captured == world.sheep:
+            sheep_track[step + 1], dog_track[step + 1], dog_velocity_track[step + 1] = (
+                run.spawned_sheep,
+                dogs,
+                dog_velocity,
+            )
+        elif n_captured == len(sheep):
             break  # nothing left that can change the episode's outcome
     return n_captured
 
@@ -349,4 +360,4 @@ def run_pymunk(
         captured[e] = _episode(scenario, world, dog, np.uint64(seeds[e]), out.captured_at[e], tracks, flock)
     seconds = time.perf_counter() - started
     trajectories = out if record else None
-    return EpisodeResults(captured, world.sheep, "pymunk", seconds, trajectories, captured_at=out.captured_at)
+    return EpisodeResults(captured, "pymunk", seconds, trajectories, captured_at=out.captured_at)

@@ -17,7 +17,7 @@ import numpy as np
 
 from ..controllers.kinds import PAPER_SHEEP, Controller, ControllerError
 from ..scenario.schema import Scenario
-from ..world.geometry import build_world
+from ..world.geometry import Constant, build_world
 from .batch import EpisodeBatch, reset, step
 from .episodes import EpisodeResults, Trajectories
 
@@ -53,8 +53,8 @@ def run_stepped(
     world = build_world(scenario)
     batch = EpisodeBatch.allocate(world, episodes)
     reset(world, batch, np.arange(episodes), seeds)
-    steps, flock = scenario.simulation.steps, scenario.sheep.count
-    track = Trajectories.allocate(episodes, episodes, steps + 1, flock, world.dogs) if trajectories else None
+    steps, flocks = scenario.simulation.steps, batch.constants[:, Constant.FLOCK].astype(np.int64)
+    track = Trajectories.allocate(episodes, episodes, steps + 1, world.sheep, world.dogs) if trajectories else None
     for frame in range(steps + 1):
         if track is not None:
             track.sheep[:, frame], track.dogs[:, frame], track.dog_velocity[:, frame] = (
@@ -62,10 +62,10 @@ def run_stepped(
                 batch.dogs,
                 batch.dog_velocity,
             )
-        if frame == steps or (track is None and (batch.captured == flock).all()):
+        if frame == steps or (track is None and (batch.captured == flocks).all()):
             break
         step(world, batch, controller.step_forces(batch), parallel=True)
     if track is not None:
         track.captured_at[:] = batch.captured_at
     seconds = time.perf_counter() - started
-    return EpisodeResults(batch.captured.copy(), flock, "kernel", seconds, track, captured_at=batch.captured_at.copy())
+    return EpisodeResults(batch.captured.copy(), "kernel", seconds, track, captured_at=batch.captured_at.copy())

@@ -131,17 +131,17 @@ class Reward:
             raise HerdingEnvError(f"gamma: must be a number in (0, 1] (got {gamma!r})")
         if not (isinstance(dog_weight, (int, float)) and 0.0 <= dog_weight < np.inf):
             raise HerdingEnvError(f"dog_weight: must be a finite number >= 0 (got {dog_weight!r})")
-        self.gamma, self.sheep = float(gamma), scenario.sheep.count
+        self.gamma = float(gamma)
         self.shaped = self.mode == "shaped"
         weights = (GOAL_WEIGHT, SPREAD_WEIGHT, float(dog_weight))
         self.shaping = shaping_constants(scenario, *weights) if self.shaped else NO_SHAPING
 
-    def __call__(self, newly: Any, potential: Any, previous: Any) -> Any:
-        """The reward of a step that captured `newly` and moved the potential from `previous`
-        to `potential` (numbers or arrays alike)."""
+    def __call__(self, newly: Any, flock: Any, potential: Any, previous: Any) -> Any:
+        """The reward of a step that captured `newly` of the episode's `flock` sheep and moved
+        the potential from `previous` to `potential` (numbers or arrays alike)."""
         if self.shaped:
-            return newly / self.sheep + (self.gamma * potential - previous)
-        return newly / self.sheep
+            return newly / flock + (self.gamma * potential - previous)
+        return newly / flock
 
 
 class Layout:
@@ -160,7 +160,7 @@ class Layout:
         first = int(self.selected[0]) if len(self.selected) else 0
         contiguous = np.array_equal(self.selected, np.arange(first, first + len(self.selected)))
         self._columns = slice(first, first + len(self.selected)) if contiguous else self.selected
-        dogs, sheep = scenario.dogs.count, scenario.sheep.count
+        dogs, sheep = scenario.dogs.count, scenario.sheep.most
         v_dog = scenario.dogs.v_max
         self.action_space = spaces.Box(-2 * v_dog, 2 * v_dog, shape=(dogs, 2), dtype=np.float64)
         if self.mode != "state":
@@ -277,6 +277,11 @@ class _KernelRun:
         """The radius the episode's dogs see within (inf: the whole field)."""
         return math.sqrt(self.batch.constants[0, Constant.VISION2])
 
+    @property
+    def flock(self) -> int:
+        """How many sheep the episode has (docs/world.md#flock-size)."""
+        return int(self.batch.constants[0, Constant.FLOCK])
+
     def step(self, forces: np.ndarray) -> int:
         if not step(self.world, self.batch, forces[None], False, self.shaping):
             raise HerdingEnvError(NOT_FINITE)
@@ -295,8 +300,13 @@ class _PymunkRun:
         self.world = world = build_world(scenario)
         self.captured_at = np.full(world.sheep, -1, dtype=np.int64)
         self.episode = episode = PymunkEpisode(scenario, world, seed, self.captured_at, sheep)
-        self.dogs, self.dog_velocity, self.sheep = episode.dogs, episode.dog_velocity, episode.sheep
-        self.sheep_velocity, self.free = episode.sheep_velocity, episode.free
+        self.dogs, self.dog_velocity = episode.dogs, episode.dog_velocity
+        # Every row, as the kernel's batch observes them: past the flock, at its spawn and not free.
+        self.sheep, self.sheep_velocity, self.free = (
+            episode.spawned_sheep,
+            episode.spawned_velocity,
+            episode.spawned_free,
+        )
         self.features = np.empty((world.dogs, world.feature_count))
         self.memory = np.empty((world.dogs, 3))
         forget(episode.c, self.memory)
@@ -312,11 +322,16 @@ class _PymunkRun:
         """The radius the episode's dogs see within (inf: the whole field)."""
         return math.sqrt(self.episode.c[Constant.VISION2])
 
+    @property
+    def flock(self) -> int:
+        """How many sheep the episode has (docs/world.md#flock-size)."""
+        return len(self.episode.sheep)
+
     def _observed(self) -> None:
-        c = self.episode.c  # the constants of the pen drawn
-        all_features(c, self.dogs, self.sheep, self.free, self.memory, self.features)
+        c, sheep, free = self.episode.c, self.episode.sheep, self.episode.free  # the pen drawn, the flock
+        all_features(c, self.dogs, sheep, free, self.memory, self.features)
         if self.shaping is not NO_SHAPING:
-            self.potential[0] = flock_potential(c, self.shaping, self.sheep, self.free, self.dogs, self.features)
+            self.potential[0] = flock_potential(c, self.shaping, sheep, free, self.dogs, self.features)
 
     def step(self, forces: np.ndarray) -> int:
         if not np.isfinite(forces).all():
@@ -392,7 +407,7 @@ class HerdingEnv(gym.Env):
         self.recording = Path(recording or f"{self.scenario.name}-env.rrd")
         self.observation_space, self.action_space = self.layout.observation_space, self.layout.action_space
         self._seeds = EpisodeSeeds(self.scenario.seed)
-        self._steps, self._sheep = self.scenario.simulation.steps, self.scenario.sheep.count
+        self._steps = self.scenario.simulation.steps
         self._run: _KernelRun | _PymunkRun | None = None
         self._history = _History(self._steps + 1) if render_mode else None
 
@@ -428,10 +443,10 @@ class HerdingEnv(gym.Env):
         self._captured += newly
         if self._history is not None:
             self._history.add(run)
-        terminated = self._captured == self._sheep
+        terminated = self._captured == run.flock
         return (
             self._observe(),
-            self.reward(newly, self._potential, previous),
+            self.reward(newly, run.flock, self._potential, previous),
             terminated,
             not terminated and self._frame >= self._steps,
             self._info(),
@@ -444,7 +459,7 @@ class HerdingEnv(gym.Env):
     def _info(self) -> dict[str, Any]:
         info = {
             "captured": self._captured,
-            "captured_fraction": self._captured / self._sheep,
+            "captured_fraction": self._captured / self._run.flock,
             "frame": self._frame,
             "episode_seed": self._episode_seed,
         }
@@ -521,7 +536,7 @@ class HerdingVectorEnv(VectorEnv):
         self.world = build_world(self.scenario)
         self.batch = EpisodeBatch.allocate(self.world, num_envs, as_sheep(sheep, self.scenario))
         self._seeds = EpisodeSeeds(self.scenario.seed)
-        self._sheep, self._steps = self.scenario.sheep.count, self.scenario.simulation.steps
+        self._steps = self.scenario.simulation.steps
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
         """Start a new episode in every sub-environment (see the module docstring for seeds)."""
@@ -537,8 +552,9 @@ class HerdingVectorEnv(VectorEnv):
         batch = self.batch
         previous = batch.potential.copy() if self.reward.shaped else batch.potential
         step(self.world, batch, forces, True, self.reward.shaping)
-        rewards = self.reward(batch.newly, batch.potential, previous)
-        terminated = batch.captured == self._sheep
+        flocks = batch.constants[:, Constant.FLOCK]
+        rewards = self.reward(batch.newly, flocks, batch.potential, previous)
+        terminated = batch.captured == flocks
         truncated = ~terminated & (batch.frame >= self._steps)
         observation = self._observe()
         infos: dict[str, Any] = {"captured": batch.captured.copy()}

@@ -25,7 +25,7 @@ from ..analysis.readable import Tree, case_of
 from ..controllers.forces import controls_workspace, dog_forces
 from ..controllers.kinds import Controller
 from ..controllers.program import Program
-from ..engines.episodes import Trajectories
+from ..engines.episodes import NEVER, Trajectories
 from ..engines.simulate import run_episodes
 from ..scenario.schema import Scenario
 from ..world.geometry import build_world
@@ -215,15 +215,13 @@ def running_frames(trajectories: Trajectories) -> np.ndarray:
     the frame its last sheep is penned, or every frame if a sheep stays free (a recording goes
     on after an episode's end, the dogs moving with no sheep left)."""
     captured = trajectories.captured_at[: trajectories.sheep.shape[0]]
-    ended = np.where((captured >= 0).all(axis=1), captured.max(axis=1), trajectories.frames - 1)
+    ended = np.where((captured != NEVER).all(axis=1), captured.max(axis=1), trajectories.frames - 1)
     return np.arange(trajectories.frames)[None, :] <= ended[:, None]
 
 
 def centre_of_mass_path(trajectories: Trajectories, episode: int) -> np.ndarray:
     """The free sheep's centre of mass at each frame of `episode` (NaN once none is free)."""
-    captured_at = trajectories.captured_at[episode]
-    frames = np.arange(trajectories.frames)[:, None]
-    free = (captured_at[None, :] < 0) | (captured_at[None, :] > frames)
+    free = trajectories.free_track(episode)
     count = free.sum(axis=1)
     total = (trajectories.sheep[episode] * free[:, :, None]).sum(axis=1)
     with np.errstate(invalid="ignore", divide="ignore"):

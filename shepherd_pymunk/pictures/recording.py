@@ -171,19 +171,21 @@ def record_episodes(
     """
     prefixes = [f"episode/{episode}" for episode in range(trajectories.sheep.shape[0])]
     captured = [int(trajectories.captured_count(episode)[-1]) for episode in range(len(prefixes))]
+    flocks = [trajectories.flock(episode) for episode in range(len(prefixes))]
     summary = (
-        f"Captured per episode: {', '.join(f'{n}/{scenario.sheep.count}' for n in captured)} "
-        f"(mean fraction {np.mean(captured) / scenario.sheep.count:.3f})."
+        f"Captured per episode: {', '.join(f'{n}/{flock}' for n, flock in zip(captured, flocks))} "
+        f"(mean fraction {np.mean(np.divide(captured, flocks)):.3f})."
     )
     with _rrd_file(path) as recording:
         _log_text(recording, "scenario", _describe(scenario, title, summary, program_text))
         for episode, prefix in enumerate(prefixes):
-            placed = scenario.placed(trajectories.pen(episode))  # the pen this episode drew
-            _log_episode(recording, prefix, placed, trajectories, episode, features, f"episode {episode}")
+            # The episode alone, in the world it drew: its pen and its flock.
+            placed, one = scenario.drawn(trajectories.pen(episode), flocks[episode]), trajectories.one(episode)
+            _log_episode(recording, prefix, placed, one, 0, features, f"episode {episode}")
             if isinstance(controller, Strombom):
-                _log_strombom(recording, prefix, placed, controller, trajectories, episode)
+                _log_strombom(recording, prefix, placed, controller, one, 0)
             if isinstance(sheep_controller, SheepProgram):
-                _log_sheep_force(recording, prefix, placed, sheep_controller, trajectories, episode)
+                _log_sheep_force(recording, prefix, placed, sheep_controller, one, 0)
         views = [_field_view(prefix, f"episode {i}", scenario) for i, prefix in enumerate(prefixes)]
         recording.send_blueprint(
             _blueprint(
@@ -234,9 +236,9 @@ class EvolutionRecording:
         if trajectories.sheep.shape[0] != 1:
             raise ValueError(f"a replay is one episode, got {trajectories.sheep.shape[0]}")
         prefix = f"replay/{generation}"
-        placed = self.scenario.placed(trajectories.pen(0))
-        _log_episode(self._recording, prefix, placed, trajectories, 0, True, f"generation {generation}")
-        self._log_outcome(prefix, generation, trajectories)
+        placed, one = self.scenario.drawn(trajectories.pen(0), trajectories.flock(0)), trajectories.one(0)
+        _log_episode(self._recording, prefix, placed, one, 0, True, f"generation {generation}")
+        self._log_outcome(prefix, generation, placed, one)
         _log_text(self._recording, f"{prefix}/program", f"```\n{program_text}\n```")
         if generation not in self._replays:
             self._replays.append(generation)
@@ -271,20 +273,21 @@ class EvolutionRecording:
         else:
             self.abort()
 
-    def _log_outcome(self, prefix: str, generation: int, trajectories: Trajectories) -> None:
+    def _log_outcome(self, prefix: str, generation: int, placed: Scenario, trajectories: Trajectories) -> None:
         """The replay's last frame at `generation` on the `generation` timeline: the statistics'
-        timeline then shows how each replay ended (the `step` timeline plays it)."""
+        timeline then shows how each replay ended (the `step` timeline plays it); `placed` the
+        world the episode drew."""
         at = [rr.TimeColumn(GENERATION, sequence=[generation])]
         count = trajectories.captured_count(0)
         free = trajectories.free(0, trajectories.frames - 1)
         sheep = rr.Points2D.columns(
-            positions=drawn_sheep(self.scenario.placed(trajectories.pen(0)), trajectories, 0)[-1],
+            positions=drawn_sheep(placed, trajectories, 0)[-1],
             colors=np.where(free[:, None], np.uint8(FREE_SHEEP), np.uint8(CAPTURED_SHEEP)),
         )
         self._recording.send_columns(f"{prefix}/sheep", at, sheep.partition([len(free)]))
         dogs = trajectories.dogs[0, -1]
         self._recording.send_columns(f"{prefix}/dogs", at, rr.Points2D.columns(positions=dogs).partition([len(dogs)]))
-        label = f"generation {generation}: {_status(count[-1], count[-1], self.scenario.sheep.count)}"
+        label = f"generation {generation}: {_status(count[-1], count[-1], placed.sheep.count)}"
         self._recording.send_columns(f"{prefix}/status", at, rr.Points2D.columns(labels=[label]))
 
     def _blueprint(self) -> rrb.Blueprint:
@@ -343,10 +346,12 @@ def write_rrd(path: str | Path, data: bytes) -> None:
 
 
 def _describe(scenario: Scenario, title: str, summary: str, program_text: str | None) -> str:
+    low, high = scenario.sheep.count_range
+    flock = f"{low}" if low == high else f"{low} to {high} (drawn per episode)"
     parts = [
         f"# {title}",
         "",
-        f"Scenario `{scenario.name}`: {scenario.sheep.count} sheep, {scenario.dogs.count} dog(s), "
+        f"Scenario `{scenario.name}`: {flock} sheep, {scenario.dogs.count} dog(s), "
         f"{scenario.simulation.steps} steps, features {', '.join(scenario.features)}.",
         "",
         summary,
@@ -427,7 +432,7 @@ def _log_episode(
     steps = [rr.TimeColumn(STEP, sequence=np.arange(frames))]
     sheep, dogs = _quantised(drawn_sheep(scenario, trajectories, episode)), _quantised(trajectories.dogs[episode])
     n_sheep, n_dogs = sheep.shape[1], dogs.shape[1]
-    free = _free_track(trajectories, episode)
+    free = trajectories.free_track(episode)
     dog_colours = np.array([DOG_COLOURS[d % len(DOG_COLOURS)] for d in range(n_dogs)], dtype=np.uint8)
 
     _log_field(recording, prefix, scenario, sizes)
@@ -571,13 +576,6 @@ def drawn_sheep(scenario: Scenario, trajectories: Trajectories, episode: int) ->
     return drawn
 
 
-def _free_track(trajectories: Trajectories, episode: int) -> np.ndarray:
-    """Which sheep are free at each frame: bool (frames, sheep)."""
-    captured_at = trajectories.captured_at[episode]
-    frames = np.arange(trajectories.frames)[:, None]
-    return (captured_at[None, :] < 0) | (captured_at[None, :] > frames)
-
-
 def _log_features(
     recording: rr.RecordingStream,
     prefix: str,
@@ -650,7 +648,7 @@ def strombom_track(
     (frames, dogs, 2): what `strombom_target` decides from that frame's positions."""
     c = build_world(scenario).constants
     dogs, sheep = trajectories.dogs[episode], trajectories.sheep[episode]
-    free = _free_track(trajectories, episode)
+    free = trajectories.free_track(episode)
     modes = np.empty(dogs.shape[:2], dtype=np.int64)
     targets = np.empty(dogs.shape)
     for frame in range(trajectories.frames):
@@ -670,7 +668,7 @@ def sheep_force_track(
     not the episode's (evolution never grows one)."""
     world = build_world(scenario)
     dogs, sheep = trajectories.dogs[episode], trajectories.sheep[episode]
-    free = _free_track(trajectories, episode)
+    free = trajectories.free_track(episode)
     workspace = sheep_workspace(world.sheep, world.sheep_feature_count, program.stack_size, len(program.code))
     rng_state = np.zeros(1, dtype=np.uint64)
     forces = np.zeros(sheep.shape)
@@ -768,7 +766,7 @@ def _captured_plot(scenario: Scenario, prefixes: list[str]) -> rrb.TimeSeriesVie
         name="captured sheep",
         origin="/",
         contents=[f"+ /{p}/captured" for p in prefixes],
-        axis_y=rrb.ScalarAxis(range=[0.0, float(scenario.sheep.count)]),
+        axis_y=rrb.ScalarAxis(range=[0.0, float(scenario.sheep.most)]),
     )
 
 

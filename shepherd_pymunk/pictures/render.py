@@ -129,8 +129,9 @@ class _Scene:
     def __init__(
         self, scenario: Scenario, trajectories: Trajectories, episode: int, size: tuple[int, int], title: str
     ) -> None:
-        self.trajectories, self.episode, self.title = trajectories, episode, title
-        scenario = scenario.placed(trajectories.pen(episode))  # the pen this episode drew
+        # The episode alone, in the world it drew: its pen and its flock.
+        scenario = scenario.drawn(trajectories.pen(episode), trajectories.flock(episode))
+        self.trajectories, self.episode, self.title = trajectories.one(episode), 0, title
         self.sheep_count = scenario.sheep.count
         width, height = scenario.field.width, scenario.field.height
         # Half a pixel more, so that matplotlib's truncation to whole pixels gives exactly `size`.
@@ -165,7 +166,7 @@ class _Scene:
         self.sheep_trails = axes.add_collection(LineCollection([], colors=SHEEP_TRAIL, linewidths=0.6, zorder=2))
         self.dog_trails = axes.add_collection(LineCollection([], colors=self.dog_colours, linewidths=1.2, zorder=3))
         self.sheep = axes.scatter([], [], s=area(SHEEP_RADIUS), edgecolors=SHEEP_EDGE, linewidths=0.5, zorder=6)
-        start = trajectories.dogs[episode, 0]  # `show` moves them; one colour per point from the start
+        start = self.trajectories.dogs[0, 0]  # `show` moves them; one colour per point from the start
         self.dogs = axes.scatter(
             start[:, 0],
             start[:, 1],

@@ -346,7 +346,7 @@ def feature_bounds(feature: Feature, scenario: ScenarioSettings) -> tuple[float,
     whole = {
         "rank": (0.0, scenario.dogs.count - 1.0),
         "flag": (0.0, 1.0),
-        "flock": (0.0, float(scenario.sheep.count)),
+        "flock": (0.0, float(scenario.sheep.most)),
         "unit": (-1.0, 1.0),
         "steps": (0.0, float(scenario.simulation.steps)),
     }

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 import re
 import reprlib
+from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
@@ -181,12 +182,59 @@ class Pen(PenPlacement):
         return Pen.model_validate(self.placements[index].model_dump())
 
 
+#: The largest flock a scenario may hold.
+MAX_SHEEP = 10_000
+
+
+@dataclass(frozen=True)
+class CheckedBounds:
+    """The bounds of an integer key that its own validator checks (for a count and for each
+    end of a range alike), where `int_bounds` reads them; pydantic leaves it alone."""
+
+    ge: int
+    le: int
+
+
+def _flock_size(value: Any) -> bool:
+    """Whether `value` is a flock's size: a whole number from 1 to MAX_SHEEP."""
+    return isinstance(value, int) and not isinstance(value, bool) and 1 <= value <= MAX_SHEEP
+
+
 class Sheep(_Strict):
     """The flock: how many, how fast, where they start (default: the field's right half)."""
 
-    count: Annotated[int, Field(ge=1, le=10_000)] = 20
+    # One count, or [low, high]: a flock size drawn per episode (docs/world.md#flock-size).
+    count: Annotated[int | tuple[int, int], CheckedBounds(ge=1, le=MAX_SHEEP)] = 20
     v_max: PositiveFloat = 1.0
     spawn: Region | None = None
+
+    @field_validator("count", mode="before")
+    @classmethod
+    def _count_range(cls, value: Any) -> Any:
+        """One count, a whole number from 1 to MAX_SHEEP; or a list [low, high] as the range
+        it is, each such a number, low <= high. Checked here, so that an error names
+        `sheep.count` itself."""
+        if not isinstance(value, list):
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise ValueError(f"must be a valid integer (got {value!r})")
+            if not 1 <= value <= MAX_SHEEP:
+                raise ValueError("must be >= 1" if value < 1 else f"must be <= {MAX_SHEEP}")
+            return value
+        if len(value) != 2 or not all(_flock_size(v) for v in value):
+            raise ValueError(f"a count or [low, high], each a whole number from 1 to {MAX_SHEEP} (got {value})")
+        if value[0] > value[1]:
+            raise ValueError(f"the range [{value[0]}, {value[1]}] is reversed")
+        return (value[0], value[1])
+
+    @property
+    def count_range(self) -> tuple[int, int]:
+        """The counts an episode's flock is drawn from, both included ([N, N] for one count)."""
+        return self.count if isinstance(self.count, tuple) else (self.count, self.count)
+
+    @property
+    def most(self) -> int:
+        """The largest flock any episode meets (the range's top): what the engines' arrays hold."""
+        return self.count_range[1]
 
 
 class Dogs(_Strict):
@@ -688,7 +736,7 @@ class Scenario(_Strict):
     def too_many_values(self, episodes: int, recorded: bool = False) -> str | None:
         """Why `episodes` episodes (`recorded`: with every frame) cannot run in one call of
         the engines, if they would keep more than MAX_VALUES numbers; None if they can."""
-        sheep, dogs, steps = self.sheep.count, self.dogs.count, self.simulation.steps
+        sheep, dogs, steps = self.sheep.most, self.dogs.count, self.simulation.steps
         frames = (steps + 1) * (sheep + 2 * dogs) * 2 if recorded else 0  # positions and velocities
         values = episodes * (sheep + 1 + frames)  # when each sheep was captured, and the pen drawn
         if values <= MAX_VALUES:
@@ -707,6 +755,14 @@ class Scenario(_Strict):
         if self.pen.placements is None:
             return self
         return self.model_copy(update={"pen": self.pen.placement(index)})
+
+    def drawn(self, pen: int, flock: int) -> Scenario:
+        """The world of one episode's draws: placement `pen` as its one pen (`placed`) and a
+        flock of `flock` sheep (docs/world.md#flock-size), for drawing that episode."""
+        placed = self.placed(pen)
+        if placed.sheep.count == flock:
+            return placed
+        return placed.model_copy(update={"sheep": placed.sheep.model_copy(update={"count": flock})})
 
     @property
     def sheep_spawn(self) -> Region:

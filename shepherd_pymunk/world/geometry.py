@@ -123,6 +123,12 @@ class Constant(IntEnum):
     # draws its radius (`rules.episode_constants`).
     VISION_LOW = 68
     VISION_HIGH = 69
+    # sheep.count's range (docs/world.md#flock-size): an episode whose range holds more than
+    # one count draws its flock (`rules.episode_constants`); FLOCK is the episode's size, its
+    # sheep rows 0 to FLOCK - 1 of the engines' arrays.
+    FLOCK = 70
+    FLOCK_LOW = 71
+    FLOCK_HIGH = 72
 
 
 #: The constants' names, in their order in the array.
@@ -155,7 +161,7 @@ class World:
 
     constants: np.ndarray  # float64 (N_CONSTANTS + its sight block,): those of the first pen
     inner_fences: np.ndarray  # float64 (n, FENCE_COLUMNS): the fence rows of the first pen
-    sheep: int
+    sheep: int  # the largest flock an episode meets (sheep.count's top)
     dogs: int
     steps: int
     # One row of constants per pen an episode may meet (one, or each of pen.placements), and
@@ -247,6 +253,8 @@ def world_constants(scenario: Scenario) -> np.ndarray:
     vision = scenario.dogs.vision_range
     c[[Constant.VISION2, Constant.LIMITED_VISION]] = (np.inf, 0.0) if vision is None else (vision[0] * vision[0], 1.0)
     c[[Constant.VISION_LOW, Constant.VISION_HIGH]] = (np.inf, np.inf) if vision is None else vision
+    low, high = scenario.sheep.count_range
+    c[[Constant.FLOCK, Constant.FLOCK_LOW, Constant.FLOCK_HIGH]] = high, low, high
     c[Constant.MASS_OF_ALL_SHEEP] = scenario.centre_of_mass_over == "all"
     c[Constant.RELATIVE_FRAME] = scenario.feature_frame == "relative"
     for first, region in ((Constant.SHEEP_X0, scenario.sheep_spawn), (Constant.DOG_X0, scenario.dog_spawn)):
@@ -396,7 +404,7 @@ def build_world(scenario: Scenario) -> World:
     return World(
         world_constants(scenario),
         fence_rows(scenario),
-        scenario.sheep.count,
+        scenario.sheep.most,
         scenario.dogs.count,
         scenario.simulation.steps,
         pen_constants(scenario),

@@ -45,12 +45,17 @@ def draw_pen(c: np.ndarray, rng_state: np.ndarray) -> int:
 def episode_constants(row: np.ndarray, rng_state: np.ndarray, out: np.ndarray) -> None:
     """`out` = the constants of an episode in the pen whose constants are `row`, after its
     spawn: the row, whose radius R with `dogs.vision: [low, high]` (low < high) is drawn
-    uniform in [low, high) from the episode's stream (docs/world.md#vision)."""
+    uniform in [low, high) from the episode's stream (docs/world.md#vision), then whose flock
+    size with `sheep.count: [low, high]` (low < high) is floor(u) for u uniform in
+    [low, high + 1) (docs/world.md#flock-size)."""
     for i in range(row.shape[0]):
         out[i] = row[i]
     if row[Constant.VISION_LOW] < row[Constant.VISION_HIGH]:
         radius = uniform(rng_state, row[Constant.VISION_LOW], row[Constant.VISION_HIGH])
         out[Constant.VISION2] = radius * radius
+    if row[Constant.FLOCK_LOW] < row[Constant.FLOCK_HIGH]:
+        drawn = math.floor(uniform(rng_state, row[Constant.FLOCK_LOW], row[Constant.FLOCK_HIGH] + 1.0))
+        out[Constant.FLOCK] = min(drawn, row[Constant.FLOCK_HIGH])  # u < high + 1, even after rounding
 
 
 @rule
