@@ -162,3 +162,10 @@ def test_recordings_and_renders_draw_each_episode_s_own_flock(tmp_path) -> None:
 def test_a_bad_flock_size_is_refused_naming_the_key(count: object, message: str) -> None:
     with pytest.raises(ScenarioError, match="^" + re.escape(message)):
         make_scenario(sheep={"count": count})
+
+
+def test_a_scenario_drawing_its_flock_and_sight_takes_overrides() -> None:
+    """A validated scenario holds its ranges as tuples; re-validating it (with_overrides) keeps them."""
+    scenario = make_scenario(sheep={"count": [4, 12]}, dogs={"vision": [10.0, 30.0]})
+    changed = scenario.with_overrides(**{"gp.population": 10})
+    assert changed.sheep.count == (4, 12) and changed.dogs.vision == (10.0, 30.0) and changed.gp.population == 10

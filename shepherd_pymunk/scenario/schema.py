@@ -214,7 +214,7 @@ class Sheep(_Strict):
         """One count, a whole number from 1 to MAX_SHEEP; or a list [low, high] as the range
         it is, each such a number, low <= high. Checked here, so that an error names
         `sheep.count` itself."""
-        if not isinstance(value, list):
+        if not isinstance(value, (list, tuple)):  # a tuple: a validated scenario dumped
             if isinstance(value, bool) or not isinstance(value, int):
                 raise ValueError(f"must be a valid integer (got {value!r})")
             if not 1 <= value <= MAX_SHEEP:
@@ -254,7 +254,7 @@ class Dogs(_Strict):
         such a number, low <= high. Checked here, so that an error names `dogs.vision` itself."""
         if value is None:
             return value
-        if not isinstance(value, list):
+        if not isinstance(value, (list, tuple)):  # a tuple: a validated scenario dumped
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise ValueError(f"must be a valid number (got {value!r})")
             if not math.isfinite(value):
