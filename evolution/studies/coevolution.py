@@ -52,7 +52,9 @@ from .sweep_table import runs as sweep_runs
 GROUPS = ("one_dog", "three_dogs")
 STUDY = REPOSITORY / "docs" / "results" / "coevolution" / "study"
 DATA = REPOSITORY / "docs" / "results" / "data" / "coevolution.json"
-#: Each run's CPU seconds (user time, as /usr/bin/time measured the run's process): group -> seed -> seconds.
+#: CPU seconds (user time, as /usr/bin/time measured each run's process): "coevolution", group ->
+#: seed -> seconds of each coevolution run; "shipped beside", group -> seed -> seconds of the
+#: shipped scenario's run of that seed, measured on the same machine at the same hour.
 COST = STUDY / "cost.json"
 RUN_FILES = (
     "summary.json",
@@ -424,11 +426,17 @@ def targets_table(data: dict[str, Any]) -> str:
                 f"{theirs:.3f} | {'yes' if paper >= theirs - 0.05 else 'no'} |"
             )
     cost = json.loads(COST.read_text(encoding="utf-8")) if COST.is_file() else {}
-    for group, runs in cost.items():
-        mine = statistics.median(runs.values())
-        shipped = statistics.median(row["cpu_seconds"] for row in sweep_runs(FIXED_DOGS[group]["shipped"]).values())
+    for group, runs in cost.get("coevolution", {}).items():
+        beside = cost.get("shipped beside", {}).get(group)
+        if beside:  # shipped runs of the same seeds, measured beside the coevolution runs
+            mine, shipped = statistics.median(runs[seed] for seed in beside), statistics.median(beside.values())
+            how = f"side by side, seeds {', '.join(beside)}"
+        else:
+            mine = statistics.median(runs.values())
+            shipped = statistics.median(row["cpu_seconds"] for row in sweep_runs(FIXED_DOGS[group]["shipped"]).values())
+            how = "not side by side: the shipped sweep's runs"
         lines.append(
-            f"| a run at most 2 times a shipped run (CPU seconds, medians; not side by side) | {group} | "
+            f"| a run at most 2 times a shipped run (CPU seconds, medians; {how}) | {group} | "
             f"{mine:.0f} against {shipped:.0f}: {mine / shipped:.2f} | {'yes' if mine <= 2 * shipped else 'no'} |"
         )
     return "\n".join(lines) + "\n"
