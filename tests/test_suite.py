@@ -153,3 +153,29 @@ def test_the_shipped_suites_have_twelve_worlds_each_mixing_pens_flocks_vision_an
         visions = {world.dogs.vision for world in worlds.values()}
         assert None in visions and min(v for v in visions if v is not None) == 15
         assert sum(bool(world.fences or world.obstacles) for world in worlds.values()) >= 2
+
+
+def test_the_seeds_table_gives_each_seed_the_median_and_strombom_per_world(tmp_path: Path) -> None:
+    from evolution.studies.generalist import seeds_table
+
+    def report(values: list[float]) -> dict:
+        rows = [
+            {
+                "world": world,
+                "sheep": 20,
+                "controller": {"mean": value, "sem": 0.0},
+                "strombom": {"mean": 0.3, "sem": 0.0},
+            }
+            for world, value in zip(("a", "b"), values)
+        ]
+        return {"rows": rows}
+
+    for seed, values in ((0, [0.5, 0.1]), (1, [0.2, 0.2]), (2, [0.4, 0.0])):
+        (tmp_path / f"one_dog-seed-{seed}.json").write_text(json.dumps(report(values)), encoding="utf-8")
+    (tmp_path / "three_dogs-seed-0.json").write_text(json.dumps(report([1.0, 1.0])), encoding="utf-8")
+    lines = seeds_table("one_dog", tmp_path).splitlines()
+    assert lines[0] == "| world | sheep | seed 0 | seed 1 | seed 2 | median | Strömbom | median above |"
+    assert lines[2] == "| a | 20 | 0.500 | 0.200 | 0.400 | 0.400 | 0.300 | yes |"
+    assert lines[3] == "| b | 20 | 0.100 | 0.200 | 0.000 | 0.100 | 0.300 | no |"
+    assert lines[4] == "| mean over the 2 worlds | | 0.300 | 0.200 | 0.200 | 0.200 | 0.300 | 1 of 2 worlds |"
+    assert lines[5] == "| worst world | | 0.100 | 0.200 | 0.000 | 0.100 | 0.300 | |"

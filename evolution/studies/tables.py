@@ -20,7 +20,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from . import baselines, bench_engines, bench_tables, coevolution, future, learning, obstacles, parity
+from . import baselines, bench_engines, bench_tables, coevolution, future, generalist, learning, obstacles, parity
 from .experiments import BY_NAME, PAPER_ONE_DOG, PAPER_THREE_DOGS
 from .future_targets import targets_table
 from .search_tables import SEARCH_TABLES
@@ -428,6 +428,7 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
     "coevolution-caps": ("docs/results/coevolution.md", coevolution_caps),
     "coevolution-calibration": ("docs/results/coevolution.md", coevolution_calibration),
     "pen-frame": ("docs/results/generalisation.md", pen_frame_check),
+    "generalist-one-dog": ("docs/results/generalisation.md", lambda: generalist.seeds_table("one_dog")),
     **{
         f"coevolution-{part}-{group.replace('_', '-')}": ("docs/results/coevolution.md", table)
         for group in coevolution.GROUPS

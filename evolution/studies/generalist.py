@@ -1,0 +1,69 @@
+"""The generalist's seeds on a suite (docs/results/generalisation.md): one table per group
+from the suite scores of each seed's best program (`python -m evolution.evaluate --suite`),
+committed as docs/results/generalisation/suite/GROUP-seed-S.json.
+
+Per world: every seed's captured fraction, their median, and Strömbom's (one rule, the same
+episodes); then the mean and the worst over the worlds, each seed's own and Strömbom's.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import statistics
+from pathlib import Path
+from typing import Any
+
+from .sweep_table import REPOSITORY, MissingData
+
+SCORES = REPOSITORY / "docs" / "results" / "generalisation" / "suite"
+_SEED_FILE = re.compile(r"(?P<group>.+)-seed-(?P<seed>\d+)\.json")
+
+
+def seed_scores(group: str, folder: Path = SCORES) -> dict[int, dict[str, Any]]:
+    """Each seed's suite report (the suite command's json) for `group`, by seed."""
+    found = {}
+    for path in sorted(folder.glob(f"{group}-seed-*.json")):
+        match = _SEED_FILE.fullmatch(path.name)
+        if match and match["group"] == group:
+            found[int(match["seed"])] = json.loads(path.read_text(encoding="utf-8"))
+    if not found:
+        raise MissingData(f"{folder}: no {group}-seed-S.json (python -m evolution.evaluate --suite ... --out)")
+    return dict(sorted(found.items()))
+
+
+def seeds_table(group: str, folder: Path = SCORES) -> str:
+    """The markdown table of `group`'s seeds on its suite (see the module docstring)."""
+    reports = seed_scores(group, folder)
+    seeds = list(reports)
+    worlds = [row["world"] for row in next(iter(reports.values()))["rows"]]
+    rows = {seed: {row["world"]: row for row in report["rows"]} for seed, report in reports.items()}
+    header = ["world", "sheep", *(f"seed {seed}" for seed in seeds), "median", "Strömbom", "median above"]
+    lines = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
+    means: dict[int, list[float]] = {seed: [] for seed in seeds}
+    strombom_means = []
+    above = 0
+    for world in worlds:
+        scores = {seed: rows[seed][world]["controller"]["mean"] for seed in seeds}
+        strombom = rows[seeds[0]][world]["strombom"]["mean"]
+        median = statistics.median(scores.values())
+        above += median >= strombom
+        for seed, value in scores.items():
+            means[seed].append(value)
+        strombom_means.append(strombom)
+        cells = [f"{scores[seed]:.3f}" for seed in seeds]
+        sheep = rows[seeds[0]][world]["sheep"]
+        verdict = "yes" if median >= strombom else "no"
+        lines.append(f"| {world} | {sheep} | {' | '.join(cells)} | {median:.3f} | {strombom:.3f} | {verdict} |")
+    seed_means = [statistics.fmean(means[seed]) for seed in seeds]
+    strombom_mean = statistics.fmean(strombom_means)
+    lines.append(
+        f"| mean over the {len(worlds)} worlds | | {' | '.join(f'{m:.3f}' for m in seed_means)} | "
+        f"{statistics.median(seed_means):.3f} | {strombom_mean:.3f} | {above} of {len(worlds)} worlds |"
+    )
+    worst = [min(means[seed]) for seed in seeds]
+    lines.append(
+        f"| worst world | | {' | '.join(f'{w:.3f}' for w in worst)} | {statistics.median(worst):.3f} | "
+        f"{min(strombom_means):.3f} | |"
+    )
+    return "\n".join(lines) + "\n"
