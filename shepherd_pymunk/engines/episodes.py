@@ -86,7 +86,8 @@ class Trajectories:
 
     def free(self, episode: int, frame: int) -> np.ndarray:
         """Which sheep of `episode` are still free at `frame` (rows past its flock never are)."""
-        return self.free_track(episode)[frame]
+        captured_at = self.captured_at[episode]
+        return (captured_at == NEVER) | (captured_at > frame)
 
     def free_track(self, episode: int) -> np.ndarray:
         """Which sheep of `episode` are free at each frame: bool (frames, sheep)."""
