@@ -37,6 +37,7 @@ from ..gp.fitness import Backend, DaskBackend, LocalBackend, final_fractions
 from ..gp.operators import Breeding, node_depths
 from ..gp.primitives import Individual, encode, tree_from_text
 from ..gp.readable import choose_readable
+from .baseline import BaselineCheck, baseline_check
 from .cluster import connect
 from .coevolve import CoRun
 from .errors import RunError, RunInterrupted
@@ -147,6 +148,7 @@ class RunSummary:
     readable: ReadableDog | None = None  # with gp.readable: readable.txt, another program
     restarts: tuple[int, ...] = ()  # with gp.restart_after: the generations that started again
     validation_curve: ValidationCurve | None = None  # with gp.stop_after
+    baseline: BaselineCheck | None = None  # Strömbom on the final episodes: did this seed fail? (None: older runs)
 
     def to_json(self) -> dict[str, Any]:
         """The summary as plain data, as summary.json stores it."""
@@ -256,8 +258,9 @@ def _resumed(run: Path, scenario: Scenario, kind: type = State) -> Checkpoint:
 
 def reanalyse(run: str | Path, workers: int | None = None) -> dict[str, Any]:
     """Simplify a finished run's best and choose its readable dog again, with this version's
-    simplifier and readable rule, rewriting best_simplified.txt, readable.txt (with
-    gp.readable) and those entries of summary.json; the summary, as written. Evolution, the
+    simplifier and readable rule, and measure Strömbom beside it (baseline.py), rewriting
+    best_simplified.txt, readable.txt (with gp.readable) and those entries of summary.json
+    (`baseline` too); the summary, as written. Evolution, the
     best and its measurement stay as they are: for runs finished before the simplifier or
     the rule changed, it gives the files a run started now writes. RunError for a folder
     that holds no finished one-sided run."""
@@ -277,8 +280,10 @@ def reanalyse(run: str | Path, workers: int | None = None) -> dict[str, Any]:
         chosen = finished.evolution.best_of_run(state)
         simplified, verified = finished._simplified(chosen.best)
         readable = finished._readable(chosen, state)
+        baseline = finished._baseline(chosen.best, summary["best_fitness"]["mean"])
     summary.update(_simplified_fields(simplified, verified, chosen.best))
     summary["readable"] = None if readable is None else asdict(readable)
+    summary["baseline"] = asdict(baseline)
     write_best_simplified(run, summary["best_simplified_program"])
     if readable is not None:
         write_readable(run, readable.program)
@@ -360,6 +365,7 @@ class _Run:
                     f"size {result.summary.best_size}; {result.summary.seconds:.0f} s; "
                     f"files in {self.run}"
                 )
+                progress.message(result.summary.baseline.verdict())  # type: ignore[union-attr]
         except KeyboardInterrupt:
             if self.saved >= 0:  # evolution.rrd as far as the run got: the saved record (the state may be half-bred)
                 saved = load_checkpoint(self.run)
@@ -400,6 +406,19 @@ class _Run:
             fitness=Measurement(float(fractions.mean()), standard_error(fractions), len(fractions)),
         )
 
+    def _baseline(self, best: Individual, measured: float) -> BaselineCheck:
+        """Strömbom beside the finished run's `best`, whose final measure was `measured`;
+        RunError if this version measures the best otherwise."""
+        scenario = self.scenario
+        program = encode(best, self.evolution.language)
+        fractions = final_fractions(self.backend, scenario, program, scenario.gp.final_episodes, scenario.seed)
+        if float(fractions.mean()) != measured:
+            raise RunError(
+                f"{self.run}: its best measures {fractions.mean()!r} with this version, not the summary's "
+                f"{measured!r}: the run is of another version's world"
+            )
+        return baseline_check(self.backend, scenario, fractions, scenario.seed)
+
     def _curve(self, state: State) -> ValidationCurve | None:
         """With `gp.stop_after`: the run's validation curve, for its summary."""
         if not self.scenario.gp.stop_after:
@@ -424,6 +443,7 @@ class _Run:
         )
         simplified, verified = self._simplified(best)
         readable = self._readable(chosen, state)
+        baseline = baseline_check(self.backend, scenario, fractions, scenario.seed)
         final_seconds = time.perf_counter() - started
         summary = RunSummary(
             scenario=scenario.name,
@@ -442,6 +462,7 @@ class _Run:
             readable=readable,
             restarts=state.restarts,
             validation_curve=self._curve(state),
+            baseline=baseline,
             breeding=state.breeding,
             seconds=state.seconds + final_seconds,
             evolution_seconds=state.seconds,

@@ -1,12 +1,14 @@
-"""Simplify finished runs' best programs and choose their readable dogs again, with this version.
+"""Simplify finished runs' best programs, choose their readable dogs again and measure
+Strömbom beside them, with this version.
 
     python -m evolution.study reanalyse runs/readable_one_dog-seed-9 docs-sweep/seed-8/seed-8
 
-For runs finished before the exact simplifier or the readable dog's rule changed: rewrites
-each run's best_simplified.txt, readable.txt and those entries of summary.json as a run
-started now writes them (`evolution.runs.runner.reanalyse`); evolution, the best and its
-measurement are left as they are. Prints one line a run: the simplified best's size and the
-readable dog's size, lines and fitness, before and after.
+For runs finished before the exact simplifier, the readable dog's rule or the baseline check
+(summary.json `baseline`: did the seed fail?) changed: rewrites each run's best_simplified.txt,
+readable.txt and those entries of summary.json as a run started now writes them
+(`evolution.runs.runner.reanalyse`); evolution, the best and its measurement are left as they
+are. Prints one line a run: the simplified best's size and the
+readable dog's size, lines and fitness, and Strömbom's mean beside the best, before and after.
 """
 
 from __future__ import annotations
@@ -23,8 +25,10 @@ from .command import study_parser
 
 
 def _described(summary: dict[str, Any]) -> str:
-    readable = summary.get("readable")
+    readable, baseline = summary.get("readable"), summary.get("baseline")
     best = f"best simplified {summary['best_simplified_size']} nodes"
+    if baseline:
+        best += f", {'beats' if baseline['beaten'] else 'below'} {baseline['controller']}'s {baseline['mean']:.4f}"
     if not readable:
         return best
     return f"{best}, readable {readable['size']} nodes, {readable['lines']} lines, {readable['fitness']['mean']:.4f}"

@@ -31,11 +31,10 @@ from shepherd_pymunk.outputs.atomic import write_text_atomic
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
 
+from ..runs.baseline import BASELINE
 from ..runs.errors import RunError
 from ..runs.versions import versions
 from .experiments import dog_view
-
-BASELINE = "strombom"
 
 
 @dataclass(frozen=True)
