@@ -1,28 +1,37 @@
 """Tune the `strombom` controller's parameters by coordinate search on tuning episodes.
 
     python -m evolution.study tune-strombom scenarios/one_dog.yaml --episodes 500 --rounds 3
+    python -m evolution.study tune-strombom --suite scenarios/suite/one_dog --out tuned.json
 
 Every candidate is measured on the same episodes of TUNING_STREAM (never the episodes a
 report measures on); each round tries, parameter by parameter, every value of its grid
 with the others at their best so far, and keeps a value only if it raises the mean.
 Prints each improvement and, at the end, the `strombom:` section to paste into a scenario.
+With --suite, tunes every world of a suite (Strömbom tuned per world, beside the one rule of
+the suite's files: `python -m evolution.evaluate --suite DIR --tuned tuned.json`) and writes
+each world's parameters to --out as it finishes it; a rerun keeps the worlds --out holds for
+the same --episodes and --rounds and tunes the rest.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.controllers.strombom import tuned_parameters
 from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.outputs.atomic import write_text_atomic
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario
 
 from ..gp.streams import TUNING_STREAM
 from ..runs.errors import RunError
 from .command import study_parser
+from .suite import suite_worlds
 
 GRID: dict[str, list[float]] = {
     "cohesion": [0.6, 0.8, 1.0, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0, 2.5],
@@ -64,10 +73,33 @@ def coordinate_search(scenario: Scenario, episodes: int, rounds: int) -> tuple[d
     return best, best_score
 
 
+def tune_suite(folder: Path, out: Path, episodes: int, rounds: int) -> dict[str, Any]:
+    """Tune every world of the suite in `folder`, writing `out` after each; the tuned file's
+    contents (`worlds`: each world's `parameters`, `tuning_mean` and the one rule's `one_rule_mean`)."""
+    settings = {"suite": folder.as_posix(), "episodes": episodes, "rounds": rounds}
+    tuned: dict[str, Any] = {**settings, "worlds": {}}
+    if out.is_file():
+        previous = json.loads(out.read_text(encoding="utf-8"))
+        if all(previous.get(key) == value for key, value in settings.items()):
+            tuned["worlds"] = previous["worlds"]
+    for name, path in suite_worlds(folder).items():
+        if name in tuned["worlds"]:
+            continue
+        print(f"{name}:", flush=True)
+        world = load_scenario(path)
+        one_rule = score(world, tuned_parameters(world), episodes)
+        best, best_score = coordinate_search(world, episodes, rounds)
+        tuned["worlds"][name] = {"parameters": best, "tuning_mean": best_score, "one_rule_mean": one_rule}
+        write_text_atomic(out, json.dumps(tuned, indent=1) + "\n")
+    return tuned
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The study's arguments."""
     parser = study_parser("tune-strombom", __doc__)
-    parser.add_argument("scenario", help="the scenario whose strombom: section is tuned")
+    parser.add_argument("scenario", nargs="?", help="the scenario whose strombom: section is tuned")
+    parser.add_argument("--suite", type=Path, metavar="DIR", help="tune every world of the suite in DIR instead")
+    parser.add_argument("--out", type=Path, metavar="FILE.json", help="with --suite: where each world's parameters go")
     parser.add_argument("--episodes", type=int, default=500, help="tuning episodes per candidate (default 500)")
     parser.add_argument("--rounds", type=int, default=3, help="rounds over every parameter at most (default 3)")
     return parser
@@ -78,6 +110,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     if args.episodes < 1 or args.rounds < 1:
         raise RunError(f"--episodes and --rounds must be >= 1 (got {args.episodes}, {args.rounds})")
+    if (args.scenario is None) == (args.suite is None):
+        raise RunError("give either a scenario or --suite DIR")
+    if args.suite is not None:
+        if args.out is None:
+            raise RunError("--suite: name the file for the tuned parameters with --out FILE.json")
+        tuned = tune_suite(args.suite, args.out, args.episodes, args.rounds)
+        print(f"wrote {args.out}: {len(tuned['worlds'])} worlds")
+        return 0
+    if args.out is not None:
+        raise RunError("--out: only with --suite")
     best, best_score = coordinate_search(load_scenario(args.scenario), args.episodes, args.rounds)
     print(f"best {best_score:.4f} on {args.episodes} tuning episodes")
     print("strombom:\n" + "".join(f"  {key}: {value}\n" for key, value in best.items()))
