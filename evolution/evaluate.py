@@ -3,6 +3,8 @@ in one scenario or on every world of a suite.
 
 python -m evolution.evaluate scenarios/one_dog.yaml --controller simple-dog --episodes 10000
 python -m evolution.evaluate --suite scenarios/suite/one_dog --controller strombom --episodes 2000
+python -m evolution.evaluate --suite scenarios/suite/one_dog --controller simple-dog \
+    --tuned docs/results/generalisation/strombom_tuned/one_dog.json
 """
 
 from __future__ import annotations
@@ -49,6 +51,13 @@ def build_parser() -> argparse.ArgumentParser:
         "and steering settings; default: each world's own)",
     )
     parser.add_argument(
+        "--tuned",
+        type=Path,
+        metavar="FILE.json",
+        help="with --suite: Strömbom tuned for each world too, with the parameters of FILE.json "
+        "(python -m evolution.study tune-strombom --suite)",
+    )
+    parser.add_argument(
         "--out",
         type=Path,
         metavar="FILE.json",
@@ -89,12 +98,20 @@ def evaluate_suite(args: argparse.Namespace, episodes: int) -> int:
         raise UserError(f"{args.scenario}: give either SCENARIO or --suite, not both")
     seed = checked_seed(args.seed)
     scores = suite.score_suite(
-        args.suite, args.controller, args.view, sheep=args.sheep, episodes=episodes, seed=seed, engine=args.engine
+        args.suite,
+        args.controller,
+        args.view,
+        sheep=args.sheep,
+        episodes=episodes,
+        seed=seed,
+        engine=args.engine,
+        tuned_path=args.tuned,
     )
     request = {
         "suite": str(args.suite),
         "controller": args.controller,
         "view": None if args.view is None else str(args.view),
+        "tuned": None if args.tuned is None else str(args.tuned),
         "sheep": args.sheep,
         "episodes": episodes,
         "seed": seed,
@@ -117,7 +134,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     episodes = checked_episodes(args.episodes)
     if args.suite is not None:
         return evaluate_suite(args, episodes)
-    for option in ("view", "out"):
+    for option in ("view", "tuned", "out"):
         if getattr(args, option) is not None:
             raise UserError(f"--{option}: only with --suite")
     if args.scenario is None:

@@ -14,6 +14,7 @@ from helpers import write_scenario
 from test_inputs import command_status
 
 from evolution import evaluate
+from evolution.studies import tune_strombom
 from evolution.studies.suite import suite_worlds
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.engines.simulate import run_episodes
@@ -115,6 +116,73 @@ def test_a_view_gives_the_program_the_features_it_was_evolved_with(
     capsys.readouterr()
 
 
+def test_strombom_tuned_per_world_runs_each_worlds_own_parameters_on_the_same_episodes(
+    small_suite: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert (
+        tune_strombom.main(
+            ["--suite", str(small_suite), "--out", str(tmp_path / "tuned.json"), "--episodes", "3", "--rounds", "1"]
+        )
+        == 0
+    )
+    tuned = json.loads((tmp_path / "tuned.json").read_text(encoding="utf-8"))
+    assert sorted(tuned["worlds"]) == ["corner", "drawn", "moved/left"]
+    for world in tuned["worlds"].values():
+        assert world["tuning_mean"] >= world["one_rule_mean"]  # the search keeps a value only if it helps
+    data = suite_run(small_suite, tmp_path, capsys, "--seed", "5", "--tuned", str(tmp_path / "tuned.json"))
+    rows = {row["world"]: row for row in data["rows"]}
+    for world, path in (("corner", small_suite / "corner.yaml"), ("moved/left", small_suite / "moved" / "left.yaml")):
+        settings = tuned["worlds"][world]["parameters"]
+        own = load_scenario(path).with_overrides(**{f"strombom.{key}": value for key, value in settings.items()})
+        alone = run_episodes(own, load_controller("strombom", own), EPISODES, seed=5)
+        assert rows[world]["tuned"] == {"mean": alone.mean, "sem": alone.sem}
+    assert rows["drawn"]["tuned"] is None  # skipped: simple-dog cannot follow placements
+    ran = [rows["corner"], rows["moved/left"]]
+    assert data["overall"]["tuned"]["mean"] == pytest.approx(sum(row["tuned"]["mean"] for row in ran) / 2)
+    with (tmp_path / "scores.csv").open(encoding="utf-8") as handle:
+        assert [row["tuned_mean"] for row in csv.DictReader(handle)] == [
+            "" if rows[name]["tuned"] is None else repr(rows[name]["tuned"]["mean"]) for name in rows
+        ]
+    assert (
+        evaluate.main(
+            [
+                "--suite",
+                str(small_suite),
+                "--controller",
+                "strombom",
+                "--episodes",
+                "2",
+                "--out",
+                str(tmp_path / "s.json"),
+                "--tuned",
+                str(tmp_path / "tuned.json"),
+            ]
+        )
+        == 0
+    )
+    assert "| Strömbom tuned | difference |" in capsys.readouterr().out
+
+
+def test_a_tuned_suite_resumes_with_the_worlds_it_has_and_starts_again_for_other_settings(
+    small_suite: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "tuned.json"
+    argv = ["--suite", str(small_suite), "--out", str(out), "--episodes", "3", "--rounds", "1"]
+    assert tune_strombom.main(argv) == 0
+    kept = json.loads(out.read_text(encoding="utf-8"))
+    kept["worlds"]["corner"]["tuning_mean"] = -1.0  # a mark: a rerun keeps this world as it is
+    del kept["worlds"]["drawn"]
+    out.write_text(json.dumps(kept), encoding="utf-8")
+    capsys.readouterr()
+    assert tune_strombom.main(argv) == 0
+    assert capsys.readouterr().out.startswith("drawn:")  # the one world missing, alone
+    again = json.loads(out.read_text(encoding="utf-8"))
+    assert again["worlds"]["corner"]["tuning_mean"] == -1.0
+    assert sorted(again["worlds"]) == ["corner", "drawn", "moved/left"]
+    assert tune_strombom.main([*argv[:-1], "2"]) == 0  # other settings: every world tuned again
+    assert json.loads(out.read_text(encoding="utf-8"))["worlds"]["corner"]["tuning_mean"] != -1.0
+
+
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
@@ -123,6 +191,10 @@ def test_a_view_gives_the_program_the_features_it_was_evolved_with(
         (["{tmp}/x.yaml", "--suite", "{tmp}/empty"], "{tmp}/x.yaml: give either SCENARIO or --suite, not both"),
         (["{tmp}/world.yaml", "--view", "{tmp}/world.yaml"], "--view: only with --suite"),
         (["{tmp}/world.yaml", "--out", "{tmp}/o.json"], "--out: only with --suite"),
+        (["{tmp}/world.yaml", "--tuned", "{tmp}/t.json"], "--tuned: only with --suite"),
+        (["--suite", "{tmp}/two", "--tuned", "{tmp}/absent.json"], "--tuned: {tmp}/absent.json: not a tuned file"),
+        (["--suite", "{tmp}/two", "--tuned", "{tmp}/world.yaml"], "--tuned: {tmp}/world.yaml: not a tuned file"),
+        (["--suite", "{tmp}/two", "--tuned", "{tmp}/partial.json"], "--tuned: {tmp}/partial.json: no parameters for b"),
         ([], "SCENARIO: give a scenario file, or --suite DIR"),
         (["--suite", "{tmp}/broken"], "{tmp}/broken/w.yaml: sheep.count: must be >= 1"),
     ],
@@ -134,10 +206,15 @@ def test_bad_suite_input_is_one_line_and_exit_status_2(
     (tmp_path / "broken").mkdir()
     (tmp_path / "broken" / "w.yaml").write_text("sheep: {count: -3}\n", encoding="utf-8")
     write_scenario(tmp_path, {"name": "world", **SMALL})
+    (tmp_path / "two").mkdir()
+    for name in ("a", "b"):
+        write_scenario(tmp_path / "two", {"name": name, **SMALL})
+    partial = {"worlds": {"a": {"parameters": {"gain": 0.05}}}}
+    (tmp_path / "partial.json").write_text(json.dumps(partial), encoding="utf-8")
     words = [word.format(tmp=tmp_path) for word in argv]
     status, error = command_status(evaluate.main, [*words, "--controller", "simple-dog", "--episodes", "2"], capsys)
     assert status == 2 and error.startswith("error: " + message.format(tmp=tmp_path)), error
-    assert not list(tmp_path.glob("*.json")), "nothing written"
+    assert not {path.name for path in tmp_path.glob("*.json")} - {"partial.json"}, "nothing written"
 
 
 def test_the_shipped_suites_have_twelve_worlds_each_mixing_pens_flocks_vision_and_obstacles() -> None:

@@ -4,7 +4,8 @@
 A suite is a folder of world files (`scenarios/suite/`; its subfolders' files too, named by
 their path within it). Each world runs the controller and Strömbom, with the world's own
 `strombom:` parameters (the suite's worlds keep the schema's: one rule for every world), on
-the same episodes. What the controller sees is each world's own view, or with `view` that of
+the same episodes; with a tuned file (`python -m evolution.study tune-strombom --suite`),
+Strömbom tuned for each world runs them too. What the controller sees is each world's own view, or with `view` that of
 another scenario (its features, feature frame and steering settings: the scenario a program
 was evolved on), so that a program means in every world what it meant there. A world the
 controller cannot run (a program reading what the world does not give, simple-dog with pen
@@ -59,6 +60,7 @@ class WorldScore:
     strombom: Estimate | None
     skipped: str | None
     seconds: float
+    tuned: Estimate | None = None  # Strömbom tuned for this world, with a tuned file
 
 
 def suite_worlds(folder: Path) -> dict[str, Path]:
@@ -70,6 +72,23 @@ def suite_worlds(folder: Path) -> dict[str, Path]:
     if not worlds:
         raise RunError(f"--suite: {folder}: holds no world file (*.yaml)")
     return worlds
+
+
+def tuned_parameters_of(path: Path, worlds: Sequence[str]) -> dict[str, dict[str, Any]]:
+    """Each world's tuned Strömbom parameters from the tuned file `path`; RunError if it cannot
+    be read or lacks one of `worlds`."""
+    try:
+        tuned = json.loads(path.read_text(encoding="utf-8"))["worlds"]
+        parameters = {name: dict(tuned[name]["parameters"]) for name in tuned}
+    except (OSError, ValueError, KeyError, TypeError) as error:
+        raise RunError(f"--tuned: {path}: not a tuned file of tune-strombom --suite ({error})") from None
+    missing = [name for name in worlds if name not in parameters]
+    if missing:
+        raise RunError(
+            f"--tuned: {path}: no parameters for {', '.join(missing)} "
+            "(python -m evolution.study tune-strombom --suite DIR --out FILE.json)"
+        )
+    return parameters
 
 
 def _measure(
@@ -90,24 +109,38 @@ def score_world(
     episodes: int,
     seed: int | None = None,
     engine: str | None = None,
+    tuned: dict[str, Any] | None = None,
 ) -> WorldScore:
-    """The controller `spec` and Strömbom in one world, on the same episodes."""
+    """The controller `spec` and Strömbom in one world, on the same episodes; with `tuned`
+    (parameters of the `strombom:` section), Strömbom with them too."""
     world = load_scenario(path)  # a broken world file is the user's error, not a skip
     too_many = world.too_many_values(episodes, False)
     if too_many:
         raise RunError(f"--episodes: {name}: {too_many}")
     low, high = world.sheep.count_range
     counts = {"dogs": world.dogs.count, "sheep": low if low == high else f"{low}-{high}"}
-    scores: dict[str, Estimate | None] = {"controller": None, "strombom": None}
+    scores: dict[str, Estimate | None] = {"controller": None, "strombom": None, "tuned": None}
     skipped, start = None, time.perf_counter()
     try:
         seen = world if view is None else world.with_overrides(**view)
         scores["controller"] = _measure(seen, spec, sheep, episodes, seed, engine)
         scores["strombom"] = _measure(world, BASELINE, sheep, episodes, seed, engine)
+        if tuned is not None:
+            own = world.with_overrides(**{f"strombom.{key}": value for key, value in tuned.items()})
+            scores["tuned"] = _measure(own, BASELINE, sheep, episodes, seed, engine)
     except (ScenarioError, ControllerError) as error:
         skipped = str(error)
     seconds = time.perf_counter() - start
-    return WorldScore(name, counts["dogs"], counts["sheep"], scores["controller"], scores["strombom"], skipped, seconds)
+    return WorldScore(
+        name,
+        counts["dogs"],
+        counts["sheep"],
+        scores["controller"],
+        scores["strombom"],
+        skipped,
+        seconds,
+        scores["tuned"],
+    )
 
 
 def score_suite(
@@ -119,21 +152,35 @@ def score_suite(
     episodes: int,
     seed: int | None = None,
     engine: str | None = None,
+    tuned_path: Path | None = None,
 ) -> list[WorldScore]:
-    """Every world of the suite in `folder`, in name order."""
+    """Every world of the suite in `folder`, in name order; with `tuned_path`, beside Strömbom
+    tuned per world too."""
     worlds = suite_worlds(folder)
+    tuned = None if tuned_path is None else tuned_parameters_of(tuned_path, list(worlds))
     view = None if view_path is None else dog_view(load_scenario(view_path))
     return [
-        score_world(name, path, spec, view, sheep=sheep, episodes=episodes, seed=seed, engine=engine)
+        score_world(
+            name,
+            path,
+            spec,
+            view,
+            sheep=sheep,
+            episodes=episodes,
+            seed=seed,
+            engine=engine,
+            tuned=None if tuned is None else tuned[name],
+        )
         for name, path in worlds.items()
     ]
 
 
 def overall(scores: Sequence[WorldScore]) -> dict[str, Any]:
-    """The mean and the worst over the worlds both ran, for the controller and for Strömbom."""
+    """The mean and the worst over the worlds both ran, for the controller and for Strömbom
+    (and Strömbom tuned per world, when measured)."""
     ran = [score for score in scores if score.skipped is None]
     summary: dict[str, Any] = {"worlds": len(scores), "ran": len(ran)}
-    for who in ("controller", "strombom"):
+    for who in _measured(ran):
         means = {score.world: getattr(score, who).mean for score in ran}
         worst = min(means, key=means.__getitem__) if means else None
         summary[who] = {
@@ -149,47 +196,71 @@ def report(scores: Sequence[WorldScore], request: dict[str, Any]) -> dict[str, A
     return {**request, "rows": [asdict(score) for score in scores], "overall": overall(scores), "versions": versions()}
 
 
-CSV_COLUMNS = ("world", "dogs", "sheep", "mean", "sem", "strombom_mean", "strombom_sem", "skipped", "seconds")
+def _measured(ran: Sequence[WorldScore]) -> tuple[str, ...]:
+    """Who was measured in the worlds that ran: the controller, Strömbom, and Strömbom tuned
+    when it was."""
+    tuned = bool(ran) and all(score.tuned is not None for score in ran)
+    return ("controller", "strombom", "tuned") if tuned else ("controller", "strombom")
+
+
+CSV_COLUMNS = (
+    "world",
+    "dogs",
+    "sheep",
+    "mean",
+    "sem",
+    "strombom_mean",
+    "strombom_sem",
+    "tuned_mean",
+    "tuned_sem",
+    "skipped",
+    "seconds",
+)
 
 
 def csv_text(scores: Sequence[WorldScore]) -> str:
-    """One row a world, CSV_COLUMNS (empty cells for a skipped world's measures)."""
+    """One row a world, CSV_COLUMNS (empty cells for a skipped world's measures, and for
+    Strömbom tuned when it was not measured)."""
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow(CSV_COLUMNS)
     for score in scores:
-        own, base = score.controller, score.strombom
-        writer.writerow(
-            [score.world, score.dogs, score.sheep]
-            + ([own.mean, own.sem] if own else ["", ""])
-            + ([base.mean, base.sem] if base else ["", ""])
-            + [score.skipped or "", f"{score.seconds:.2f}"]
-        )
+        cells: list[Any] = [score.world, score.dogs, score.sheep]
+        for estimate in (score.controller, score.strombom, score.tuned):
+            cells += [estimate.mean, estimate.sem] if estimate else ["", ""]
+        writer.writerow([*cells, score.skipped or "", f"{score.seconds:.2f}"])
     return out.getvalue()
 
 
 def table(scores: Sequence[WorldScore]) -> str:
-    """The printed table: a row a world, then the mean and worst over the worlds that ran."""
-    lines = ["| world | dogs | sheep | captured | Strömbom | difference |", "| --- | --- | --- | --- | --- | --- |"]
+    """The printed table: a row a world, then the mean and worst over the worlds that ran;
+    Strömbom tuned per world in two more columns when it was measured."""
+    summary = overall(scores)
+    tuned = "tuned" in summary
+    header = ["world", "dogs", "sheep", "captured", "Strömbom", "difference"]
+    header += ["Strömbom tuned", "difference"] if tuned else []
+    blank = [""] * (len(header) - 4)
+    lines = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
     for score in scores:
         if score.skipped is not None:
-            lines.append(f"| {score.world} | {score.dogs} | {score.sheep} | skipped: {score.skipped} | | |")
+            lines.append(_row([score.world, score.dogs, score.sheep, f"skipped: {score.skipped}", *blank]))
             continue
         assert score.controller is not None and score.strombom is not None
-        difference = score.controller.mean - score.strombom.mean
-        lines.append(
-            f"| {score.world} | {score.dogs} | {score.sheep} | {score.controller} | {score.strombom} | "
-            f"{difference:+.3f} |"
-        )
-    summary = overall(scores)
-    own, base = summary["controller"], summary["strombom"]
-    lines.append(
-        f"| mean over {summary['ran']} of {summary['worlds']} worlds | | | {own['mean']:.3f} | {base['mean']:.3f} | |"
-    )
-    lines.append(
-        f"| worst | | | {own['worst']:.3f} ({own['worst_world']}) | {base['worst']:.3f} ({base['worst_world']}) | |"
-    )
+        cells = [score.world, score.dogs, score.sheep, score.controller]
+        for baseline in (score.strombom, score.tuned) if tuned else (score.strombom,):
+            assert baseline is not None
+            cells += [baseline, f"{score.controller.mean - baseline.mean:+.3f}"]
+        lines.append(_row(cells))
+    who = _measured([score for score in scores if score.skipped is None])
+    means = [f"{summary[name]['mean']:.3f}" for name in who]
+    worst = [f"{summary[name]['worst']:.3f} ({summary[name]['worst_world']})" for name in who]
+    for label, values in ((f"mean over {summary['ran']} of {summary['worlds']} worlds", means), ("worst", worst)):
+        lines.append(_row([label, "", "", values[0], *(cell for value in values[1:] for cell in (value, ""))]))
     return "\n".join(lines)
+
+
+def _row(cells: Sequence[Any]) -> str:
+    return "| " + " | ".join(str(cell) for cell in cells) + " |"
 
 
 def write_outputs(out: Path, scores: Sequence[WorldScore], request: dict[str, Any]) -> tuple[Path, Path]:
