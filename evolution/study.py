@@ -38,6 +38,7 @@ STUDIES = {
     "tune-strombom": "evolution.studies.tune_strombom",
     "gallery": "evolution.studies.gallery",
     "reanalyse": "evolution.studies.reanalyse",
+    "generalisation": "evolution.studies.generalisation",
 }
 
 

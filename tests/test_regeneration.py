@@ -35,6 +35,7 @@ DRY = {
     "time-to-quality": ["--check"],
     "prune": ["--check"],
     "gallery": ["--table"],
+    "generalisation": ["--check"],
     "tune-strombom": ["--episodes", "2", "--rounds", "1"],
 }
 #: The studies whose inputs are not committed (run folders of their time), and the learning

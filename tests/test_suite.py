@@ -256,3 +256,15 @@ def test_the_seeds_table_gives_each_seed_the_median_and_strombom_per_world(tmp_p
     assert lines[3] == "| b | 20 | 0.100 | 0.200 | 0.000 | 0.100 | 0.300 | no |"
     assert lines[4] == "| mean over the 2 worlds | | 0.300 | 0.200 | 0.200 | 0.200 | 0.300 | 1 of 2 worlds |"
     assert lines[5] == "| worst world | | 0.100 | 0.200 | 0.000 | 0.100 | 0.300 | |"
+    baselines = {
+        "rows": [
+            {"world": "a", "controller": {"mean": 0.25, "sem": 0.0}, "tuned": {"mean": 0.6, "sem": 0.0}},
+            {"world": "b", "controller": None, "tuned": {"mean": 0.2, "sem": 0.0}},
+        ]
+    }
+    (tmp_path / "one_dog-baselines.json").write_text(json.dumps(baselines), encoding="utf-8")
+    lines = seeds_table("one_dog", tmp_path).splitlines()
+    assert lines[0].endswith("| median above | Strömbom tuned | simple-dog |")
+    assert lines[2].endswith("| yes | 0.600 | 0.250 |")
+    assert lines[3].endswith("| no | 0.200 | cannot run |")  # simple-dog skipped that world
+    assert lines[4].endswith("| 1 of 2 worlds | 0.400 | |") and lines[5].endswith("| 0.300 | | 0.200 | |")

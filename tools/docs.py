@@ -98,6 +98,7 @@ EXAMPLES = {
     "study tune-strombom": ("python -m evolution.study tune-strombom scenarios/one_dog.yaml --episodes 500", None),
     "study gallery": ("python -m evolution.study gallery --only one_dog:3", None),
     "study reanalyse": ("python -m evolution.study reanalyse runs/one_dog-seed-9", None),
+    "study generalisation": ("python -m evolution.study generalisation --check", None),
     "train_ppo": ("python -m evolution.train_ppo scenarios/paper/one_dog.yaml --minutes 15 --out ppo-dog.zip", None),
 }
 

@@ -32,16 +32,26 @@ def seed_scores(group: str, folder: Path = SCORES) -> dict[int, dict[str, Any]]:
     return dict(sorted(found.items()))
 
 
+def baselines_of(group: str, folder: Path = SCORES) -> dict[str, Any] | None:
+    """The baselines' suite report for `group` (GROUP-baselines.json: simple-dog as the
+    controller, Strömbom with the one rule and tuned per world), if committed."""
+    path = folder / f"{group}-baselines.json"
+    return json.loads(path.read_text(encoding="utf-8")) if path.is_file() else None
+
+
 def seeds_table(group: str, folder: Path = SCORES) -> str:
     """The markdown table of `group`'s seeds on its suite (see the module docstring)."""
     reports = seed_scores(group, folder)
     seeds = list(reports)
     worlds = [row["world"] for row in next(iter(reports.values()))["rows"]]
     rows = {seed: {row["world"]: row for row in report["rows"]} for seed, report in reports.items()}
+    baselines = baselines_of(group, folder)
+    extra = {} if baselines is None else {row["world"]: row for row in baselines["rows"]}
     header = ["world", "sheep", *(f"seed {seed}" for seed in seeds), "median", "Strömbom", "median above"]
+    header += ["Strömbom tuned", "simple-dog"] if extra else []
     lines = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
     means: dict[int, list[float]] = {seed: [] for seed in seeds}
-    strombom_means = []
+    strombom_means, tuned_means = [], []
     above = 0
     for world in worlds:
         scores = {seed: rows[seed][world]["controller"]["mean"] for seed in seeds}
@@ -54,16 +64,23 @@ def seeds_table(group: str, folder: Path = SCORES) -> str:
         cells = [f"{scores[seed]:.3f}" for seed in seeds]
         sheep = rows[seeds[0]][world]["sheep"]
         verdict = "yes" if median >= strombom else "no"
-        lines.append(f"| {world} | {sheep} | {' | '.join(cells)} | {median:.3f} | {strombom:.3f} | {verdict} |")
+        line = f"| {world} | {sheep} | {' | '.join(cells)} | {median:.3f} | {strombom:.3f} | {verdict} |"
+        if extra:
+            tuned_means.append(extra[world]["tuned"]["mean"])
+            dog = extra[world]["controller"]
+            line += f" {tuned_means[-1]:.3f} | {'cannot run' if dog is None else format(dog['mean'], '.3f')} |"
+        lines.append(line)
     seed_means = [statistics.fmean(means[seed]) for seed in seeds]
     strombom_mean = statistics.fmean(strombom_means)
-    lines.append(
+    line = (
         f"| mean over the {len(worlds)} worlds | | {' | '.join(f'{m:.3f}' for m in seed_means)} | "
         f"{statistics.median(seed_means):.3f} | {strombom_mean:.3f} | {above} of {len(worlds)} worlds |"
     )
+    lines.append(line + (f" {statistics.fmean(tuned_means):.3f} | |" if extra else ""))
     worst = [min(means[seed]) for seed in seeds]
-    lines.append(
+    line = (
         f"| worst world | | {' | '.join(f'{w:.3f}' for w in worst)} | {statistics.median(worst):.3f} | "
         f"{min(strombom_means):.3f} | |"
     )
+    lines.append(line + (f" {min(tuned_means):.3f} | |" if extra else ""))
     return "\n".join(lines) + "\n"

@@ -1,0 +1,252 @@
+"""The generalist beyond its suite (docs/results/generalisation.md): each seed's best in the
+four fixed pens of future.md beside each pen's specialist, and at every vision radius of
+future.md's curve, with its memory, beside the dogs evolved there without it.
+
+    python -m evolution.study generalisation
+    python -m evolution.study generalisation --check   # what a rerun would write, measuring nothing
+
+Reads each generalist seed's best (docs/results/generalisation/general_GROUP/seed-S/best.txt,
+every seed committed) and future.json (the specialists', the dogs evolved without memory and
+Strömbom's figures: `python -m evolution.study future`), and measures each best in each world
+as its generalist scenario's dogs see it (scenarios/general/GROUP.yaml: the pen frame, the
+memory), on --episodes (10,000) episodes of its run's final-measure stream. The measurements
+of a previous worlds.json in --out are reused where they measure the same thing. Writes
+worlds.json, vision.png (the curve with memory beside future.md's without) and suite.png (the
+score in every suite world: each seed, their median, Strömbom with the one rule and tuned per
+world, simple-dog: docs/results/generalisation/suite/), and prints the tables.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from matplotlib.figure import Figure
+
+from shepherd_pymunk.outputs.atomic import write_text_atomic
+from shepherd_pymunk.scenario.loading import load_scenario
+
+from ..gp.streams import FINAL_STREAM
+from ..runs.errors import RunError
+from ..runs.figures import save_figure
+from .command import study_parser
+from .experiments import REPOSITORY, SCENARIOS, dog_view
+from .future import DOGS, PENS, RADII, WHOLE_FIELD, Measurements, scenario_of, vision_file
+from .generalist import SCORES, baselines_of, seed_scores
+
+RESULTS = REPOSITORY / "docs" / "results" / "generalisation"
+FUTURE = REPOSITORY / "docs" / "results" / "future" / "future.json"
+#: How close to each pen's specialist the generalist's median should come (issue 37).
+SPECIALIST_MARGIN = 0.03
+
+
+def bests(group: str, folder: Path = RESULTS) -> dict[int, str]:
+    """Each committed seed's best program of the `group` generalist, by seed; RunError if none."""
+    found = {}
+    for path in sorted((folder / f"general_{group}").glob("seed-*/best.txt")):
+        found[int(path.parent.name.removeprefix("seed-"))] = path.read_text(encoding="utf-8").strip()
+    if not found:
+        raise RunError(f"{folder / f'general_{group}'}: no seed-S/best.txt: run and commit the generalist first")
+    return dict(sorted(found.items()))
+
+
+def _generalist(programs: dict[int, str], template: str, dogs: str, measure: Measurements) -> list[float]:
+    """Each seed's best in the world `template` for `dogs`, as its generalist's dogs see it."""
+    view = dog_view(load_scenario(SCENARIOS / "general" / f"{dogs}.yaml"))
+    world = scenario_of(template, dogs).with_overrides(**view)
+    return [measure(world, text, seed, FINAL_STREAM)["mean"] for seed, text in programs.items()]
+
+
+def study(
+    future: dict[str, Any], measure: Measurements, groups_asked: Sequence[str], folder: Path = RESULTS
+) -> dict[str, Any]:
+    """Every number of the study, for each group of `groups_asked` (one_dog, three_dogs)."""
+    groups: dict[str, Any] = {}
+    for dogs_label, dogs in DOGS.items():
+        if dogs not in groups_asked:
+            continue
+        programs = bests(dogs, folder)
+        pens, vision = {}, {}
+        for label, template in PENS.items():
+            print(f"  {dogs_label}: pen {label}", flush=True)
+            specialist = future["pens"][f"{label} / {dogs_label}"]
+            pens[label] = {
+                "generalist": _generalist(programs, template, dogs, measure),
+                "specialist": specialist["evolved"]["median"],
+                "strombom": specialist["strombom"],
+            }
+        for radius in (*RADII, WHOLE_FIELD):
+            print(f"  {dogs_label}: vision {radius}", flush=True)
+            without = future["vision"][f"{radius} / {dogs_label}"]
+            vision[str(radius)] = {
+                "generalist": _generalist(programs, vision_file(radius), dogs, measure),
+                "without_memory": without["evolved"]["means"],
+                "strombom": without["strombom"],
+            }
+        groups[dogs] = {"label": dogs_label, "seeds": list(programs), "pens": pens, "vision": vision}
+    return {"episodes": measure.episodes, "groups": groups, "measurements": measure.measured}
+
+
+def _spread(values: Sequence[float]) -> str:
+    return f"{statistics.median(values):.3f} ({min(values):.3f}-{max(values):.3f})"
+
+
+def pens_table(results: dict[str, Any]) -> str:
+    """The generalist in future.md's four fixed pens, beside each pen's specialist."""
+    lines = [
+        "| pen | dogs | generalist: median (range) | specialist median | within 0.03 | Strömbom tuned for the pen |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    for group in results["groups"].values():
+        for label, row in group["pens"].items():
+            median = statistics.median(row["generalist"])
+            near = (
+                "yes" if median >= row["specialist"] - SPECIALIST_MARGIN else f"no ({median - row['specialist']:+.3f})"
+            )
+            strombom = f"{row['strombom']['mean']:.3f}"
+            lines.append(
+                f"| {label} | {group['label']} | {_spread(row['generalist'])} | {row['specialist']:.3f} | {near} | "
+                f"{strombom} |"
+            )
+    return "\n".join(lines) + "\n"
+
+
+def vision_table(results: dict[str, Any]) -> str:
+    """The generalist (memory) at every vision radius, beside the dogs evolved there without
+    memory (future.md) and Strömbom's local version."""
+    lines = [
+        "| vision R | dogs | generalist with memory: median (range) | evolved at R without memory: median (range) "
+        "| Strömbom (local) | generalist at least Strömbom |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    for group in results["groups"].values():
+        for radius, row in group["vision"].items():
+            median, strombom = statistics.median(row["generalist"]), row["strombom"]["mean"]
+            lines.append(
+                f"| {radius} | {group['label']} | {_spread(row['generalist'])} | {_spread(row['without_memory'])} | "
+                f"{strombom:.3f} | {'yes' if median >= strombom else 'no'} |"
+            )
+    return "\n".join(lines) + "\n"
+
+
+def draw_vision(results: dict[str, Any], path: Path) -> None:
+    """Captured fraction against vision radius, a panel per group: the generalist's seeds
+    (with memory) and their median, the median of the dogs evolved at R without memory, and
+    Strömbom's local version."""
+    figure = Figure(figsize=(10, 4), dpi=110)
+    panels = figure.subplots(1, len(results["groups"]), sharey=True, squeeze=False)[0]
+    for axes, group in zip(panels, results["groups"].values(), strict=True):
+        rows = list(group["vision"].values())
+        x = list(range(len(rows)))
+        for i, row in enumerate(rows):
+            axes.scatter([i] * len(row["generalist"]), row["generalist"], color="tab:blue", s=10, alpha=0.6)
+        axes.plot(
+            x, [statistics.median(r["generalist"]) for r in rows], "o-", color="tab:blue", label="generalist, memory"
+        )
+        axes.plot(
+            x,
+            [statistics.median(r["without_memory"]) for r in rows],
+            "^--",
+            color="tab:green",
+            label="evolved at R, no memory",
+        )
+        strombom = [r["strombom"] for r in rows]
+        axes.errorbar(
+            x,
+            [s["mean"] for s in strombom],
+            yerr=[s["sem"] for s in strombom],
+            color="tab:purple",
+            marker="s",
+            label="Strömbom",
+        )
+        axes.set_xticks(x, list(group["vision"]))
+        axes.set_xlabel("vision radius R")
+        axes.set_title(group["label"])
+        axes.set_ylim(0, 1)
+        axes.grid(alpha=0.3)
+    panels[0].set_ylabel(f"captured fraction ({results['episodes']:,} episodes)")
+    panels[0].legend(loc="lower right", fontsize=8)
+    figure.tight_layout()
+    save_figure(figure, path)
+
+
+def draw_suite(path: Path, scores: Path = SCORES) -> None:
+    """The score in every suite world, a panel per group with committed suite scores: each
+    seed, their median, Strömbom with the one rule, and (with GROUP-baselines.json) Strömbom
+    tuned per world and simple-dog."""
+    groups = [dogs for dogs in DOGS.values() if list(scores.glob(f"{dogs}-seed-*.json"))]
+    figure = Figure(figsize=(11, 4.2 * len(groups)), dpi=100)
+    panels = figure.subplots(len(groups), 1, squeeze=False)[:, 0]
+    for axes, dogs in zip(panels, groups, strict=True):
+        reports = seed_scores(dogs, scores)
+        worlds = [row["world"] for row in next(iter(reports.values()))["rows"]]
+        per_seed = {seed: {row["world"]: row for row in report["rows"]} for seed, report in reports.items()}
+        x = list(range(len(worlds)))
+        for i, world in enumerate(worlds):
+            means = [per_seed[seed][world]["controller"]["mean"] for seed in reports]
+            axes.scatter([i] * len(means), means, color="tab:blue", s=10, alpha=0.6)
+        medians = [statistics.median(per_seed[s][w]["controller"]["mean"] for s in reports) for w in worlds]
+        axes.plot(x, medians, "o", color="tab:blue", markersize=8, label=f"generalist, median of {len(reports)} seeds")
+        first = per_seed[next(iter(reports))]
+        axes.plot(
+            x, [first[w]["strombom"]["mean"] for w in worlds], "s", color="tab:purple", label="Strömbom, one rule"
+        )
+        baselines = baselines_of(dogs, scores)
+        if baselines is not None:
+            rows = {row["world"]: row for row in baselines["rows"]}
+            axes.plot(
+                x, [rows[w]["tuned"]["mean"] for w in worlds], "D", color="tab:red", label="Strömbom, tuned per world"
+            )
+            dog = [(i, rows[w]["controller"]["mean"]) for i, w in enumerate(worlds) if rows[w]["controller"]]
+            if dog:
+                axes.plot(*zip(*dog, strict=True), "x", color="tab:gray", label="simple-dog")
+        axes.set_xticks(x, worlds, rotation=30, ha="right", fontsize=8)
+        axes.set_title(dogs.replace("_", " "))
+        axes.set_ylim(0, 1)
+        axes.set_ylabel("captured fraction")
+        axes.grid(alpha=0.3)
+        axes.legend(loc="upper right", fontsize=7)
+    figure.tight_layout()
+    save_figure(figure, path)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The study's arguments."""
+    parser = study_parser("generalisation", __doc__)
+    parser.add_argument("--out", type=Path, default=RESULTS, help="where worlds.json and the figures go")
+    parser.add_argument("--future", type=Path, default=FUTURE, help="future.json (python -m evolution.study future)")
+    parser.add_argument("--episodes", type=int, default=10_000, help="episodes per measurement (default 10,000)")
+    parser.add_argument(
+        "--groups",
+        default=",".join(DOGS.values()),
+        help=f"the generalists measured, comma-separated (default {','.join(DOGS.values())})",
+    )
+    parser.add_argument("--check", action="store_true", help="measure and write nothing: say what a rerun would write")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Measure, write worlds.json and the figures, print the tables (with --check: only say what it would)."""
+    args = build_parser().parse_args(argv)
+    if not args.future.is_file():
+        raise RunError(f"--future: {args.future}: no such file (python -m evolution.study future)")
+    path = args.out / "worlds.json"
+    previous = json.loads(path.read_text(encoding="utf-8")) if path.exists() else {}
+    measure = Measurements(args.episodes, previous.get("measurements", {}), dry=args.check)
+    groups = args.groups.split(",")
+    unknown = [group for group in groups if group not in DOGS.values()]
+    if unknown:
+        raise RunError(f"--groups: {', '.join(unknown)}: not one of {', '.join(DOGS.values())}")
+    results = study(json.loads(args.future.read_text(encoding="utf-8")), measure, groups, args.out)
+    if args.check:
+        print(f"measurements: {len(measure.reused)} kept in worlds.json, {len(measure.to_make)} to make")
+        return 0
+    write_text_atomic(path, json.dumps(results, indent=1) + "\n")
+    draw_vision(results, args.out / "vision.png")
+    draw_suite(args.out / "suite.png", args.out / "suite")
+    print(pens_table(results) + "\n" + vision_table(results))
+    return 0

@@ -1,0 +1,67 @@
+"""The generalisation study's tables and figures (evolution/studies/generalisation.py), from
+hand-made results: medians and verdicts against each pen's specialist and against Strömbom
+at each vision radius; and the refusals of its command line."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from PIL import Image
+
+from evolution.runs.errors import RunError
+from evolution.studies import generalisation
+
+
+def results() -> dict:
+    pens = {
+        "corner": {"generalist": [0.80, 0.88, 0.90], "specialist": 0.90, "strombom": {"mean": 0.84, "sem": 0.01}},
+        "left": {"generalist": [0.50, 0.84, 0.86], "specialist": 0.88, "strombom": {"mean": 0.62, "sem": 0.01}},
+    }
+    vision = {
+        "10": {"generalist": [0.1, 0.3, 0.2], "without_memory": [0.05, 0.15], "strombom": {"mean": 0.25, "sem": 0.01}},
+        "whole field": {
+            "generalist": [0.9, 0.8, 0.7],
+            "without_memory": [0.9, 0.95],
+            "strombom": {"mean": 0.8, "sem": 0.01},
+        },
+    }
+    group = {"label": "one dog", "seeds": [0, 1, 2], "pens": pens, "vision": vision}
+    return {"episodes": 100, "groups": {"one_dog": group}}
+
+
+def test_the_pens_table_says_whether_the_median_is_within_003_of_the_specialist() -> None:
+    lines = generalisation.pens_table(results()).splitlines()
+    assert lines[2] == "| corner | one dog | 0.880 (0.800-0.900) | 0.900 | yes | 0.840 |"  # 0.02 below
+    assert lines[3] == "| left | one dog | 0.840 (0.500-0.860) | 0.880 | no (-0.040) | 0.620 |"
+
+
+def test_the_vision_table_sets_the_generalist_beside_the_dogs_without_memory_and_strombom() -> None:
+    lines = generalisation.vision_table(results()).splitlines()
+    assert lines[2] == "| 10 | one dog | 0.200 (0.100-0.300) | 0.100 (0.050-0.150) | 0.250 | no |"
+    assert lines[3] == "| whole field | one dog | 0.800 (0.700-0.900) | 0.925 (0.900-0.950) | 0.800 | yes |"
+
+
+def test_the_figures_are_drawn(tmp_path: Path) -> None:
+    generalisation.draw_vision(results(), tmp_path / "vision.png")
+    row = {"world": "a", "sheep": 20, "controller": {"mean": 0.5, "sem": 0.0}, "strombom": {"mean": 0.3, "sem": 0.0}}
+    (tmp_path / "one_dog-seed-0.json").write_text(json.dumps({"rows": [row]}), encoding="utf-8")
+    generalisation.draw_suite(tmp_path / "suite.png", tmp_path)
+    for name in ("vision.png", "suite.png"):
+        with Image.open(tmp_path / name) as image:
+            assert image.mode == "P" and image.width > 500  # the figures are kept in palette mode
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--groups", "two_dogs"], "--groups: two_dogs: not one of one_dog, three_dogs"),
+        (["--future", "{tmp}/absent.json"], "--future: {tmp}/absent.json: no such file"),
+        (["--out", "{tmp}", "--groups", "one_dog"], "{tmp}/general_one_dog: no seed-S/best.txt"),
+    ],
+)
+def test_bad_input_is_refused_in_one_line(argv: list[str], message: str, tmp_path: Path) -> None:
+    with pytest.raises(RunError) as error:
+        generalisation.main([word.format(tmp=tmp_path) for word in argv] + ["--check"])
+    assert str(error.value).startswith(message.format(tmp=tmp_path))
