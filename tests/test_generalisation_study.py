@@ -27,7 +27,8 @@ def results() -> dict:
             "strombom": {"mean": 0.8, "sem": 0.01},
         },
     }
-    group = {"label": "one dog", "seeds": [0, 1, 2], "pens": pens, "vision": vision}
+    specialists = {"a": {"pen": "corner", "specialist": [0.9, 0.7, 0.8, 0.6]}}
+    group = {"label": "one dog", "seeds": [0, 1, 2], "pens": pens, "vision": vision, "specialists": specialists}
     return {"episodes": 100, "groups": {"one_dog": group}}
 
 
@@ -43,10 +44,31 @@ def test_the_vision_table_sets_the_generalist_beside_the_dogs_without_memory_and
     assert lines[3] == "| whole field | one dog | 0.800 (0.700-0.900) | 0.925 (0.900-0.950) | 0.800 | yes |"
 
 
+def suite_scores(folder: Path, *means: float) -> None:
+    """A suite of worlds a and b, each seed's score in a given, 0.1 in b; Strömbom 0.3."""
+    for seed, mean in enumerate(means):
+        rows = [
+            {
+                "world": world,
+                "sheep": 20,
+                "controller": {"mean": value, "sem": 0.0},
+                "strombom": {"mean": 0.3, "sem": 0},
+            }
+            for world, value in (("a", mean), ("b", 0.1))
+        ]
+        (folder / f"one_dog-seed-{seed}.json").write_text(json.dumps({"rows": rows}), encoding="utf-8")
+
+
+def test_the_specialists_table_sets_each_pens_specialists_beside_the_generalists_median(tmp_path: Path) -> None:
+    suite_scores(tmp_path, 0.5, 0.2, 0.6)
+    lines = generalisation.specialists_table(results(), tmp_path).splitlines()
+    assert lines[2] == "| a | one dog | corner | 0.750 (0.600-0.900) | 0.500 | 0.300 |"
+    assert len(lines) == 3  # world b has no specialist
+
+
 def test_the_figures_are_drawn(tmp_path: Path) -> None:
     generalisation.draw_vision(results(), tmp_path / "vision.png")
-    row = {"world": "a", "sheep": 20, "controller": {"mean": 0.5, "sem": 0.0}, "strombom": {"mean": 0.3, "sem": 0.0}}
-    (tmp_path / "one_dog-seed-0.json").write_text(json.dumps({"rows": [row]}), encoding="utf-8")
+    suite_scores(tmp_path, 0.5)
     generalisation.draw_suite(tmp_path / "suite.png", tmp_path)
     for name in ("vision.png", "suite.png"):
         with Image.open(tmp_path / name) as image:

@@ -1,6 +1,7 @@
-"""The generalist beyond its suite (docs/results/generalisation.md): each seed's best in the
-four fixed pens of future.md beside each pen's specialist, and at every vision radius of
-future.md's curve, with its memory, beside the dogs evolved there without it.
+"""The generalist beside the specialists (docs/results/generalisation.md): each seed's best
+in the four fixed pens of future.md beside each pen's specialist, each pen's specialists in
+the suite worlds with their pen, and the generalist at every vision radius of future.md's
+curve, with its memory, beside the dogs evolved there without it.
 
     python -m evolution.study generalisation
     python -m evolution.study generalisation --check   # what a rerun would write, measuring nothing
@@ -9,7 +10,9 @@ Reads each generalist seed's best (docs/results/generalisation/general_GROUP/see
 every seed committed) and future.json (the specialists', the dogs evolved without memory and
 Strömbom's figures: `python -m evolution.study future`), and measures each best in each world
 as its generalist scenario's dogs see it (scenarios/general/GROUP.yaml: the pen frame, the
-memory), on --episodes (10,000) episodes of its run's final-measure stream. The measurements
+memory), and each specialist (seeds 0-3 of future.md's sweeps) in each suite world whose pen
+is its own as its scenario's dogs see it, on --episodes (10,000) episodes of its run's
+final-measure stream. The measurements
 of a previous worlds.json in --out are reused where they measure the same thing. Writes
 worlds.json, vision.png (the curve with memory beside future.md's without) and suite.png (the
 score in every suite world: each seed, their median, Strömbom with the one rule and tuned per
@@ -29,6 +32,7 @@ from matplotlib.figure import Figure
 
 from shepherd_pymunk.outputs.atomic import write_text_atomic
 from shepherd_pymunk.scenario.loading import load_scenario
+from shepherd_pymunk.scenario.schema import Scenario
 
 from ..gp.streams import FINAL_STREAM
 from ..runs.errors import RunError
@@ -37,6 +41,7 @@ from .command import study_parser
 from .experiments import REPOSITORY, SCENARIOS, dog_view
 from .future import DOGS, PENS, RADII, WHOLE_FIELD, Measurements, scenario_of, vision_file
 from .generalist import SCORES, baselines_of, seed_scores
+from .suite import suite_worlds
 
 RESULTS = REPOSITORY / "docs" / "results" / "generalisation"
 FUTURE = REPOSITORY / "docs" / "results" / "future" / "future.json"
@@ -59,6 +64,30 @@ def _generalist(programs: dict[int, str], template: str, dogs: str, measure: Mea
     view = dog_view(load_scenario(SCENARIOS / "general" / f"{dogs}.yaml"))
     world = scenario_of(template, dogs).with_overrides(**view)
     return [measure(world, text, seed, FINAL_STREAM)["mean"] for seed, text in programs.items()]
+
+
+def _pen(scenario: Scenario) -> tuple[float, float, str]:
+    return scenario.pen.x, scenario.pen.y, scenario.pen.entrance
+
+
+def specialists_on_suite(dogs: str, dogs_label: str, future: dict[str, Any], measure: Measurements) -> dict[str, Any]:
+    """Each suite world whose pen is one of future.md's fixed pens: that pen's specialists
+    (seeds 0-3), each as its own scenario's dogs see."""
+    pens = {_pen(scenario_of(template, dogs)): (label, template) for label, template in PENS.items()}
+    found = {}
+    for name, path in suite_worlds(SCENARIOS / "suite" / dogs).items():
+        world = load_scenario(path)
+        if _pen(world) not in pens:
+            continue
+        label, template = pens[_pen(world)]
+        evolved = future["pens"][f"{label} / {dogs_label}"]["evolved"]
+        seen = world.with_overrides(**dog_view(scenario_of(template, dogs)))
+        means = [
+            measure(seen, text, seed, FINAL_STREAM)["mean"]
+            for text, seed in zip(evolved["programs"], evolved["seeds"], strict=True)
+        ]
+        found[name] = {"pen": label, "specialist": means}
+    return found
 
 
 def study(
@@ -87,7 +116,14 @@ def study(
                 "without_memory": without["evolved"]["means"],
                 "strombom": without["strombom"],
             }
-        groups[dogs] = {"label": dogs_label, "seeds": list(programs), "pens": pens, "vision": vision}
+        print(f"  {dogs_label}: the specialists on the suite", flush=True)
+        groups[dogs] = {
+            "label": dogs_label,
+            "seeds": list(programs),
+            "pens": pens,
+            "vision": vision,
+            "specialists": specialists_on_suite(dogs, dogs_label, future, measure),
+        }
     return {"episodes": measure.episodes, "groups": groups, "measurements": measure.measured}
 
 
@@ -111,6 +147,26 @@ def pens_table(results: dict[str, Any]) -> str:
             lines.append(
                 f"| {label} | {group['label']} | {_spread(row['generalist'])} | {row['specialist']:.3f} | {near} | "
                 f"{strombom} |"
+            )
+    return "\n".join(lines) + "\n"
+
+
+def specialists_table(results: dict[str, Any], scores: Path = SCORES) -> str:
+    """Each pen's specialists in the suite worlds with their pen, beside the generalist's
+    median there (its committed suite scores) and Strömbom with the one rule."""
+    lines = [
+        "| world | dogs | specialist for its pen | specialists, seeds 0-3: median (range) | generalist median "
+        "| Strömbom |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    for dogs, group in results["groups"].items():
+        reports = seed_scores(dogs, scores)
+        for world, row in group["specialists"].items():
+            rows = [next(r for r in report["rows"] if r["world"] == world) for report in reports.values()]
+            median = statistics.median(r["controller"]["mean"] for r in rows)
+            lines.append(
+                f"| {world} | {group['label']} | {row['pen']} | {_spread(row['specialist'])} | {median:.3f} | "
+                f"{rows[0]['strombom']['mean']:.3f} |"
             )
     return "\n".join(lines) + "\n"
 
@@ -248,5 +304,5 @@ def main(argv: Sequence[str] | None = None) -> int:
     write_text_atomic(path, json.dumps(results, indent=1) + "\n")
     draw_vision(results, args.out / "vision.png")
     draw_suite(args.out / "suite.png", args.out / "suite")
-    print(pens_table(results) + "\n" + vision_table(results))
+    print("\n".join(table(results) for table in (pens_table, specialists_table, vision_table)))
     return 0
