@@ -69,6 +69,11 @@ def test_the_specialists_table_sets_each_pens_specialists_beside_the_generalists
 def test_the_figures_are_drawn(tmp_path: Path) -> None:
     generalisation.draw_vision(results(), tmp_path / "vision.png")
     suite_scores(tmp_path, 0.5)
+    baselines = [
+        {"world": "a", "controller": {"mean": 0.2, "sem": 0.0}, "tuned": {"mean": 0.6, "sem": 0.0}},
+        {"world": "b", "controller": None, "tuned": {"mean": 0.4, "sem": 0.0}},  # simple-dog skipped there
+    ]
+    (tmp_path / "one_dog-baselines.json").write_text(json.dumps({"rows": baselines}), encoding="utf-8")
     generalisation.draw_suite(tmp_path / "suite.png", tmp_path)
     for name in ("vision.png", "suite.png"):
         with Image.open(tmp_path / name) as image:
