@@ -199,9 +199,16 @@ def draw_vision(results: dict[str, Any], path: Path) -> None:
         rows = list(group["vision"].values())
         x = list(range(len(rows)))
         for i, row in enumerate(rows):
-            axes.scatter([i] * len(row["generalist"]), row["generalist"], color="tab:blue", s=10, alpha=0.6)
+            label = "generalist, each seed" if i == 0 else None
+            axes.scatter(
+                [i] * len(row["generalist"]), row["generalist"], color="tab:blue", s=10, alpha=0.6, label=label
+            )
         axes.plot(
-            x, [statistics.median(r["generalist"]) for r in rows], "o-", color="tab:blue", label="generalist, memory"
+            x,
+            [statistics.median(r["generalist"]) for r in rows],
+            "o-",
+            color="tab:blue",
+            label="generalist with memory, median",
         )
         axes.plot(
             x,
@@ -244,7 +251,8 @@ def draw_suite(path: Path, scores: Path = SCORES) -> None:
         x = list(range(len(worlds)))
         for i, world in enumerate(worlds):
             means = [per_seed[seed][world]["controller"]["mean"] for seed in reports]
-            axes.scatter([i] * len(means), means, color="tab:blue", s=10, alpha=0.6)
+            label = "generalist, each seed" if i == 0 else None
+            axes.scatter([i] * len(means), means, color="tab:blue", s=10, alpha=0.6, label=label)
         medians = [statistics.median(per_seed[s][w]["controller"]["mean"] for s in reports) for w in worlds]
         axes.plot(x, medians, "o", color="tab:blue", markersize=8, label=f"generalist, median of {len(reports)} seeds")
         first = per_seed[next(iter(reports))]
