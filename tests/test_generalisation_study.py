@@ -85,7 +85,7 @@ def test_the_figures_are_drawn(tmp_path: Path) -> None:
     [
         (["--groups", "two_dogs"], "--groups: two_dogs: not one of one_dog, three_dogs"),
         (["--future", "{tmp}/absent.json"], "--future: {tmp}/absent.json: no such file"),
-        (["--out", "{tmp}", "--groups", "one_dog"], "{tmp}/general_one_dog: no seed-S/best.txt"),
+        (["--out", "{tmp}", "--groups", "one_dog"], "{tmp}/suite: no one_dog-seed-S.json"),
     ],
 )
 def test_bad_input_is_refused_in_one_line(argv: list[str], message: str, tmp_path: Path) -> None:

@@ -2,8 +2,7 @@
 `python -m evolution.study NAME ...` of docs/results/*.md and docs/dogs/README.md names a
 study and parses, the paths it names exist, and each study whose inputs are committed runs
 in its dry mode (`--check`, the gallery's `--table`) on the committed data, which fails
-(RunError) when a rerun would drop a row or a sweep it reads is missing. A study that runs
-the computation itself (tune-strombom) runs small.
+(RunError) when a rerun would drop a row or a sweep it reads is missing.
 """
 
 from __future__ import annotations
@@ -23,7 +22,7 @@ REPOSITORY = Path(__file__).resolve().parent.parent
 PAGES = [*sorted((REPOSITORY / "docs" / "results").glob("*.md")), REPOSITORY / "docs" / "dogs" / "README.md"]
 PREFIX = "python -m evolution.study"
 #: How each study is run without its cost: the arguments added (a dry mode reads the committed
-#: data and says what it would write; tune-strombom's search runs on 2 episodes, one round).
+#: data and says what it would write).
 DRY = {
     "baselines": ["--check"],
     "parity": ["--check"],
@@ -36,7 +35,7 @@ DRY = {
     "prune": ["--check"],
     "gallery": ["--table"],
     "generalisation": ["--check"],
-    "tune-strombom": ["--episodes", "2", "--rounds", "1"],
+    "tune-strombom": ["--check"],
 }
 #: The studies whose inputs are not committed (run folders of their time), and the learning
 #: study's training: parsed, never run.

@@ -268,3 +268,26 @@ def test_the_seeds_table_gives_each_seed_the_median_and_strombom_per_world(tmp_p
     assert lines[2].endswith("| yes | 0.600 | 0.250 |")
     assert lines[3].endswith("| no | 0.200 | cannot run |")  # simple-dog skipped that world
     assert lines[4].endswith("| 1 of 2 worlds | 0.400 | |") and lines[5].endswith("| 0.300 | | 0.200 | |")
+
+
+def test_the_verdicts_table_gives_each_seeds_baseline_beside_its_suite_mean(tmp_path: Path) -> None:
+    from evolution.studies.generalist import verdicts_table
+
+    scores = tmp_path / "suite"
+    scores.mkdir()
+    for seed, (mean, beaten) in enumerate(((0.5, True), (0.2, False))):
+        run = tmp_path / "general_one_dog" / f"seed-{seed}"
+        run.mkdir(parents=True)
+        check = {"mean": 0.4, "difference": mean - 0.4, "difference_sem": 0.004, "beaten": beaten}
+        summary = {"best_fitness": {"mean": mean}, "baseline": check}
+        (run / "summary.json").write_text(json.dumps(summary), encoding="utf-8")
+        overall = {"controller": {"mean": mean - 0.1}, "strombom": {"mean": 0.25}}
+        (scores / f"one_dog-seed-{seed}.json").write_text(
+            json.dumps({"rows": [], "overall": overall}), encoding="utf-8"
+        )
+    lines = verdicts_table(("one_dog",), tmp_path, scores).splitlines()
+    assert lines[2] == "| one dog | 0 | 0.500 | 0.400 | +0.100 +- 0.004 | beats it | 0.400 | 0.250 |"
+    assert lines[3] == "| one dog | 1 | 0.200 | 0.400 | -0.200 +- 0.004 | failed: run another seed | 0.100 | 0.250 |"
+    (tmp_path / "general_one_dog" / "seed-1" / "summary.json").write_text(json.dumps({"best_fitness": {}}))
+    with pytest.raises(LookupError, match="no baseline"):
+        verdicts_table(("one_dog",), tmp_path, scores)

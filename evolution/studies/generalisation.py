@@ -42,6 +42,7 @@ from .experiments import REPOSITORY, SCENARIOS, dog_view
 from .future import DOGS, PENS, RADII, WHOLE_FIELD, Measurements, scenario_of, vision_file
 from .generalist import SCORES, baselines_of, seed_scores
 from .suite import suite_worlds
+from .sweep_table import MissingData
 
 RESULTS = REPOSITORY / "docs" / "results" / "generalisation"
 FUTURE = REPOSITORY / "docs" / "results" / "future" / "future.json"
@@ -242,7 +243,7 @@ def draw_suite(path: Path, scores: Path = SCORES) -> None:
     seed, their median, Strömbom with the one rule, and (with GROUP-baselines.json) Strömbom
     tuned per world and simple-dog."""
     groups = [dogs for dogs in DOGS.values() if list(scores.glob(f"{dogs}-seed-*.json"))]
-    figure = Figure(figsize=(11, 4.2 * len(groups)), dpi=100)
+    figure = Figure(figsize=(13, 4.2 * len(groups)), dpi=100)
     panels = figure.subplots(len(groups), 1, squeeze=False)[:, 0]
     for axes, dogs in zip(panels, groups, strict=True):
         reports = seed_scores(dogs, scores)
@@ -273,7 +274,7 @@ def draw_suite(path: Path, scores: Path = SCORES) -> None:
         axes.set_ylim(0, 1)
         axes.set_ylabel("captured fraction")
         axes.grid(alpha=0.3)
-        axes.legend(loc="upper right", fontsize=7)
+        axes.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=8)
     figure.tight_layout()
     save_figure(figure, path)
 
@@ -305,12 +306,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     unknown = [group for group in groups if group not in DOGS.values()]
     if unknown:
         raise RunError(f"--groups: {', '.join(unknown)}: not one of {', '.join(DOGS.values())}")
+    scores = args.out / "suite"
+    for group in groups:  # the specialists' table and the figure read the seeds' suite scores
+        try:
+            seed_scores(group, scores)
+        except MissingData as error:
+            raise RunError(str(error)) from None
     results = study(json.loads(args.future.read_text(encoding="utf-8")), measure, groups, args.out)
     if args.check:
         print(f"measurements: {len(measure.reused)} kept in worlds.json, {len(measure.to_make)} to make")
         return 0
     write_text_atomic(path, json.dumps(results, indent=1) + "\n")
     draw_vision(results, args.out / "vision.png")
-    draw_suite(args.out / "suite.png", args.out / "suite")
-    print("\n".join(table(results) for table in (pens_table, specialists_table, vision_table)))
+    draw_suite(args.out / "suite.png", scores)
+    print(pens_table(results) + "\n" + specialists_table(results, scores) + "\n" + vision_table(results))
     return 0

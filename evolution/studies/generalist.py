@@ -16,7 +16,8 @@ from typing import Any
 
 from .sweep_table import REPOSITORY, MissingData
 
-SCORES = REPOSITORY / "docs" / "results" / "generalisation" / "suite"
+RUNS = REPOSITORY / "docs" / "results" / "generalisation"
+SCORES = RUNS / "suite"
 _SEED_FILE = re.compile(r"(?P<group>.+)-seed-(?P<seed>\d+)\.json")
 
 
@@ -83,4 +84,32 @@ def seeds_table(group: str, folder: Path = SCORES) -> str:
         f"{min(strombom_means):.3f} | |"
     )
     lines.append(line + (f" {min(tuned_means):.3f} | |" if extra else ""))
+    return "\n".join(lines) + "\n"
+
+
+def verdicts_table(
+    groups: tuple[str, ...] = ("one_dog", "three_dogs"), runs: Path = RUNS, scores: Path = SCORES
+) -> str:
+    """Each committed seed's verdict on itself (summary.json `baseline`: its best beside
+    Strömbom on its own drawn worlds), beside its suite mean and Strömbom's (one rule)."""
+    lines = [
+        "| dogs | seed | best, own worlds | Strömbom there | difference | verdict | suite mean | Strömbom's |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for group in groups:
+        reports = seed_scores(group, scores)
+        for seed, report in reports.items():
+            path = runs / f"general_{group}" / f"seed-{seed}" / "summary.json"
+            if not path.is_file():
+                raise MissingData(f"{path}: no summary of seed {seed}")
+            summary = json.loads(path.read_text(encoding="utf-8"))
+            check = summary.get("baseline")
+            if check is None:
+                raise MissingData(f"{path}: no baseline (python -m evolution.study reanalyse RUN)")
+            verdict = "beats it" if check["beaten"] else "failed: run another seed"
+            lines.append(
+                f"| {group.replace('_', ' ')} | {seed} | {summary['best_fitness']['mean']:.3f} | {check['mean']:.3f} | "
+                f"{check['difference']:+.3f} +- {check['difference_sem']:.3f} | {verdict} | "
+                f"{report['overall']['controller']['mean']:.3f} | {report['overall']['strombom']['mean']:.3f} |"
+            )
     return "\n".join(lines) + "\n"

@@ -20,7 +20,18 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from . import baselines, bench_engines, bench_tables, coevolution, future, generalist, learning, obstacles, parity
+from . import (
+    baselines,
+    bench_engines,
+    bench_tables,
+    coevolution,
+    future,
+    generalisation,
+    generalist,
+    learning,
+    obstacles,
+    parity,
+)
 from .experiments import BY_NAME, PAPER_ONE_DOG, PAPER_THREE_DOGS
 from .future_targets import targets_table
 from .search_tables import SEARCH_TABLES
@@ -30,6 +41,7 @@ REPRODUCTION = REPOSITORY / "docs" / "reproduction" / "results.json"
 LEARNING = REPOSITORY / "docs" / "results" / "learning"
 CAPS = REPOSITORY / "docs" / "results" / "coevolution" / "caps" / "caps.json"
 FUTURE = REPOSITORY / "docs" / "results" / "future" / "future.json"
+GENERALISATION = generalisation.RESULTS / "worlds.json"
 #: How many standard errors of a difference make a seed "above" a baseline.
 MARGIN = 2.0
 #: The PPO recipe of the README's row (docs/results/learning.md).
@@ -429,6 +441,16 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
     "coevolution-calibration": ("docs/results/coevolution.md", coevolution_calibration),
     "pen-frame": ("docs/results/generalisation.md", pen_frame_check),
     "generalist-one-dog": ("docs/results/generalisation.md", lambda: generalist.seeds_table("one_dog")),
+    "generalist-three-dogs": ("docs/results/generalisation.md", lambda: generalist.seeds_table("three_dogs")),
+    "generalist-verdicts": ("docs/results/generalisation.md", generalist.verdicts_table),
+    **{
+        f"generalist-{part}": ("docs/results/generalisation.md", lambda table=table: table(read_json(GENERALISATION)))
+        for part, table in (
+            ("pens", generalisation.pens_table),
+            ("specialists", generalisation.specialists_table),
+            ("vision", generalisation.vision_table),
+        )
+    },
     **{
         f"coevolution-{part}-{group.replace('_', '-')}": ("docs/results/coevolution.md", table)
         for group in coevolution.GROUPS

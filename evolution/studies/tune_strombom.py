@@ -10,7 +10,8 @@ Prints each improvement and, at the end, the `strombom:` section to paste into a
 With --suite, tunes every world of a suite (Strömbom tuned per world, beside the one rule of
 the suite's files: `python -m evolution.evaluate --suite DIR --tuned tuned.json`) and writes
 each world's parameters to --out as it finishes it; a rerun keeps the worlds --out holds for
-the same --episodes and --rounds and tunes the rest.
+the same --episodes and --rounds and tunes the rest. With --check it measures and writes
+nothing: it says what a run would tune.
 """
 
 from __future__ import annotations
@@ -73,15 +74,23 @@ def coordinate_search(scenario: Scenario, episodes: int, rounds: int) -> tuple[d
     return best, best_score
 
 
-def tune_suite(folder: Path, out: Path, episodes: int, rounds: int) -> dict[str, Any]:
-    """Tune every world of the suite in `folder`, writing `out` after each; the tuned file's
-    contents (`worlds`: each world's `parameters`, `tuning_mean` and the one rule's `one_rule_mean`)."""
+def kept_worlds(folder: Path, out: Path, episodes: int, rounds: int) -> dict[str, Any]:
+    """The tuned file's contents so far: its worlds when `out` was tuned on the same suite with
+    the same episodes and rounds (a rerun keeps them), none otherwise."""
     settings = {"suite": folder.as_posix(), "episodes": episodes, "rounds": rounds}
     tuned: dict[str, Any] = {**settings, "worlds": {}}
     if out.is_file():
         previous = json.loads(out.read_text(encoding="utf-8"))
         if all(previous.get(key) == value for key, value in settings.items()):
             tuned["worlds"] = previous["worlds"]
+    return tuned
+
+
+def tune_suite(folder: Path, out: Path, episodes: int, rounds: int) -> dict[str, Any]:
+    """Tune every world of the suite in `folder` that `out` does not hold yet, writing `out`
+    after each; the tuned file's contents (`worlds`: each world's `parameters`, `tuning_mean`
+    and the one rule's `one_rule_mean`)."""
+    tuned = kept_worlds(folder, out, episodes, rounds)
     for name, path in suite_worlds(folder).items():
         if name in tuned["worlds"]:
             continue
@@ -102,11 +111,12 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--out", type=Path, metavar="FILE.json", help="with --suite: where each world's parameters go")
     parser.add_argument("--episodes", type=int, default=500, help="tuning episodes per candidate (default 500)")
     parser.add_argument("--rounds", type=int, default=3, help="rounds over every parameter at most (default 3)")
+    parser.add_argument("--check", action="store_true", help="measure and write nothing: say what a run would tune")
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Tune and print the result."""
+    """Tune and print the result (with --check: say what it would tune)."""
     args = build_parser().parse_args(argv)
     if args.episodes < 1 or args.rounds < 1:
         raise RunError(f"--episodes and --rounds must be >= 1 (got {args.episodes}, {args.rounds})")
@@ -115,12 +125,28 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.suite is not None:
         if args.out is None:
             raise RunError("--suite: name the file for the tuned parameters with --out FILE.json")
+        if args.check:
+            worlds = suite_worlds(args.suite)
+            kept = kept_worlds(args.suite, args.out, args.episodes, args.rounds)["worlds"]
+            print(
+                f"{args.out}: {sum(name in kept for name in worlds)} of {len(worlds)} worlds tuned; would tune "
+                f"{', '.join(name for name in worlds if name not in kept) or 'none'}"
+            )
+            return 0
         tuned = tune_suite(args.suite, args.out, args.episodes, args.rounds)
         print(f"wrote {args.out}: {len(tuned['worlds'])} worlds")
         return 0
     if args.out is not None:
         raise RunError("--out: only with --suite")
-    best, best_score = coordinate_search(load_scenario(args.scenario), args.episodes, args.rounds)
+    scenario = load_scenario(args.scenario)
+    if args.check:
+        candidates = sum(len(values) - 1 for values in GRID.values())
+        print(
+            f"would tune {scenario.name}: up to {args.rounds} rounds of {candidates} candidates, "
+            f"{args.episodes} episodes each"
+        )
+        return 0
+    best, best_score = coordinate_search(scenario, args.episodes, args.rounds)
     print(f"best {best_score:.4f} on {args.episodes} tuning episodes")
     print("strombom:\n" + "".join(f"  {key}: {value}\n" for key, value in best.items()))
     return 0
