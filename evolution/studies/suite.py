@@ -27,6 +27,7 @@ from typing import Any
 
 from shepherd_pymunk.controllers.kinds import ControllerError
 from shepherd_pymunk.controllers.loading import PAPER_SHEEP_NAME, load_controller, load_sheep
+from shepherd_pymunk.controllers.strombom import with_parameters
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.outputs.atomic import write_text_atomic
 from shepherd_pymunk.scenario.loading import load_scenario
@@ -126,8 +127,7 @@ def score_world(
         scores["controller"] = _measure(seen, spec, sheep, episodes, seed, engine)
         scores["strombom"] = _measure(world, BASELINE, sheep, episodes, seed, engine)
         if tuned is not None:
-            own = world.with_overrides(**{f"strombom.{key}": value for key, value in tuned.items()})
-            scores["tuned"] = _measure(own, BASELINE, sheep, episodes, seed, engine)
+            scores["tuned"] = _measure(with_parameters(world, tuned), BASELINE, sheep, episodes, seed, engine)
     except (ScenarioError, ControllerError) as error:
         skipped = str(error)
     seconds = time.perf_counter() - start

@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from shepherd_pymunk.controllers.loading import load_controller
-from shepherd_pymunk.controllers.strombom import tuned_parameters
+from shepherd_pymunk.controllers.strombom import tuned_parameters, with_parameters
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.outputs.atomic import write_text_atomic
 from shepherd_pymunk.scenario.loading import load_scenario
@@ -49,14 +49,15 @@ GRID: dict[str, list[float]] = {
 
 def score(scenario: Scenario, settings: dict[str, Any], episodes: int) -> float:
     """Mean captured fraction of strombom with `settings` over the tuning episodes."""
-    tuned = scenario.with_overrides(**{f"strombom.{key}": value for key, value in settings.items()})
+    tuned = with_parameters(scenario, settings)
     return run_episodes(tuned, load_controller("strombom", tuned), episodes, stream=TUNING_STREAM).mean
 
 
-def coordinate_search(scenario: Scenario, episodes: int, rounds: int) -> tuple[dict[str, Any], float]:
-    """The best settings found and their tuning mean, starting from the scenario's."""
+def coordinate_search(scenario: Scenario, episodes: int, rounds: int) -> tuple[dict[str, Any], float, float]:
+    """The best settings found, their tuning mean, and the tuning mean of the scenario's own
+    settings, where the search starts."""
     best = tuned_parameters(scenario)
-    best_score = score(scenario, best, episodes)
+    best_score = start = score(scenario, best, episodes)
     print(f"start {best_score:.4f} {best}")
     for round_ in range(rounds):
         improved = False
@@ -71,7 +72,7 @@ def coordinate_search(scenario: Scenario, episodes: int, rounds: int) -> tuple[d
                     print(f"round {round_}: {key} = {value} -> {mean:.4f}", flush=True)
         if not improved:
             break
-    return best, best_score
+    return best, best_score, start
 
 
 def kept_worlds(folder: Path, out: Path, episodes: int, rounds: int) -> dict[str, Any]:
@@ -95,9 +96,7 @@ def tune_suite(folder: Path, out: Path, episodes: int, rounds: int) -> dict[str,
         if name in tuned["worlds"]:
             continue
         print(f"{name}:", flush=True)
-        world = load_scenario(path)
-        one_rule = score(world, tuned_parameters(world), episodes)
-        best, best_score = coordinate_search(world, episodes, rounds)
+        best, best_score, one_rule = coordinate_search(load_scenario(path), episodes, rounds)
         tuned["worlds"][name] = {"parameters": best, "tuning_mean": best_score, "one_rule_mean": one_rule}
         write_text_atomic(out, json.dumps(tuned, indent=1) + "\n")
     return tuned
@@ -146,7 +145,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"{args.episodes} episodes each"
         )
         return 0
-    best, best_score = coordinate_search(scenario, args.episodes, args.rounds)
+    best, best_score, _ = coordinate_search(scenario, args.episodes, args.rounds)
     print(f"best {best_score:.4f} on {args.episodes} tuning episodes")
     print("strombom:\n" + "".join(f"  {key}: {value}\n" for key, value in best.items()))
     return 0

@@ -98,6 +98,11 @@ def tuned_parameters(scenario: Scenario) -> dict[str, float]:
     return {key: table[key] if value is None else value for key, value in chosen.items()}
 
 
+def with_parameters(scenario: Scenario, settings: dict[str, float]) -> Scenario:
+    """`scenario` with `settings` (names of the `strombom:` section) as its Strömbom parameters."""
+    return scenario.with_overrides(**{f"strombom.{key}": value for key, value in settings.items()})
+
+
 #: The decision `strombom_target` reports.
 IDLE, COLLECT, DRIVE, SEARCH = 0, 1, 2, 3
 MODES = ("idle", "collect", "drive", "search")
