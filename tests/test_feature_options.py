@@ -61,7 +61,7 @@ def test_the_rank_is_the_dogs_index(compiled: None) -> None:
 
 
 def test_the_relative_frame_gives_every_point_from_the_dog(compiled: None) -> None:
-    every = [*MULTI_DOG["features"], "path", "fence", "memory"]  # computed only when read
+    every = [*MULTI_DOG["features"], "path", "fence", "strombom", "memory"]  # computed only when read
     absolute = features(compiled, features=every)
     relative = features(compiled, features=every, feature_frame="relative")
     x, y = DOGS[0]

@@ -18,7 +18,6 @@ from test_strombom import R_A, target_of
 from evolution.cli import EXIT_USAGE, run_command
 from evolution.evaluate import main as evaluate_main
 from shepherd_pymunk.controllers.loading import load_controller, program_from_text, simple_dog_text
-from shepherd_pymunk.controllers.strombom import DRIVE
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.scenario import load_scenario
 from shepherd_pymunk.scenario.features import feature_index
@@ -32,6 +31,7 @@ from shepherd_pymunk.world.geometry import (
     inner_fences,
     world_constants,
 )
+from shepherd_pymunk.world.herding import DRIVE
 from shepherd_pymunk.world.rules import capture, dog_features, move
 
 INF = math.inf

@@ -20,7 +20,7 @@ from shepherd_pymunk.scenario.schema import PenPlacement
 from shepherd_pymunk.world.geometry import build_world, field_points, pen_axes
 from shepherd_pymunk.world.rules import dog_features, pen_frame_force
 
-FEATURES = ["position", "nearest_free_sheep", "centre_of_mass", "steering_point", "pen"]
+FEATURES = ["position", "nearest_free_sheep", "centre_of_mass", "steering_point", "strombom", "pen"]
 #: A program with a bias to one side: in the field's frame it means something else in every
 #: world; in the pen's frame the same in a world and its rotation.
 BIASED = "pair(sub(steer_x, dog_x), add(sub(steer_y, dog_y), 0.4))"
@@ -97,7 +97,7 @@ def test_pen_frame_features_keep_their_bounds_and_turn_back_to_the_field_s(pen: 
         value = seen[feature.name]
         assert low <= value <= high and not (value == 0.0 and math.copysign(1.0, value) < 0.0)  # never -0.0
     c = build_world(scenario).constants
-    for prefix in ("dog", "nfs", "com", "steer"):
+    for prefix in ("dog", "nfs", "com", "steer", "stb"):
         back = field_points(c, np.array([seen[f"{prefix}_x"], seen[f"{prefix}_y"]]))
         assert back == pytest.approx([absolute[f"{prefix}_x"], absolute[f"{prefix}_y"]], abs=1e-12)
 

@@ -458,8 +458,9 @@ def test_multi_dog_features(multi_dog: Scenario, world_of) -> None:
         "seen": 3.0,
     }
     read = dict(zip(names, out))
-    assert [read.pop(name) for name in ("mem_x", "mem_y", "mem_age")] == [pytest.approx(np.nan, nan_ok=True)] * 3
-    assert read == pytest.approx(expected, rel=1e-12)  # the memory reads NaN: the scenario does not read it
+    unread = ("mem_x", "mem_y", "mem_age", "stb_x", "stb_y")
+    assert [read.pop(name) for name in unread] == [pytest.approx(np.nan, nan_ok=True)] * len(unread)
+    assert read == pytest.approx(expected, rel=1e-12)  # memory and Strömbom's target read NaN: not read here
     out = features_of(c, 2, dogs, sheep, [True, False, True, True])
     assert [feature(out, 3, n) for n in ("dog_x", "other1_x", "other1_y", "other2_x", "other2_y")] == [
         15.0,
@@ -525,8 +526,22 @@ def test_feature_offsets_are_where_the_names_put_each_group(n_dogs: int) -> None
 
 @pytest.mark.parametrize("n_dogs", [1, 2, 3])
 def test_features_land_under_their_names(world_of, n_dogs: int) -> None:
-    c, _ = world_of(make_scenario(dogs={"count": n_dogs}, features=["position", "path", "fence", "memory"]))
+    features = ["position", "path", "fence", "strombom", "memory"]
+    c, _ = world_of(make_scenario(dogs={"count": n_dogs}, features=features))
     memory = np.array([[1.0 + d, 2.0 + d, 3.0 + d] for d in range(n_dogs)])  # each dog's own row
+    # Strömbom's target (docs/world.md#strombom), r_a = 20 / sqrt(3): G = (70, 50), N = 2, the
+    # furthest sheep 22.4 from G. One dog (cohesion 1.1): f_N = 20.2, it collects the first
+    # furthest, (60, 30), going 2 r_a beyond it away from G. Several dogs (cohesion 1.5): f_N =
+    # 27.5, they drive, 1.0 r_a sqrt(2) behind G away from the goal (12.5, 25 + 5): G is 57.5
+    # from the entrance's middle along its line, more than 0.3 * 25 / 2.
+    r_a = 20.0 / math.sqrt(3.0)
+    if n_dogs == 1:
+        away, length = (-10.0, -20.0), math.hypot(10.0, 20.0)
+        stb = (60.0 + 2.0 * r_a * away[0] / length, 30.0 + 2.0 * r_a * away[1] / length)
+    else:
+        away, length = (70.0 - 12.5, 50.0 - 30.0), math.hypot(57.5, 20.0)
+        behind = r_a * math.sqrt(2.0)
+        stb = (70.0 + behind * away[0] / length, 50.0 + behind * away[1] / length)
     dogs = points(*[(10.0 + 7 * d, 40.0 - 3 * d) for d in range(n_dogs)])
     sheep = points((60.0, 30.0), (80.0, 70.0))  # the first is the nearest to every dog
     # from the entrance midpoint (12.5, 25) to the nearest sheep: (47.5, 5); 10 further
@@ -560,6 +575,8 @@ def test_features_land_under_their_names(world_of, n_dogs: int) -> None:
             "mem_x": 1.0 + dog,
             "mem_y": 2.0 + dog,
             "mem_age": 3.0 + dog,
+            "stb_x": stb[0],
+            "stb_y": stb[1],
         }
         for i, other in enumerate([d for d in range(n_dogs) if d != dog], start=1):
             expected[f"other{i}_x"], expected[f"other{i}_y"] = dogs[other]

@@ -12,23 +12,20 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from shepherd_pymunk.controllers.loading import load_controller
-from shepherd_pymunk.controllers.strombom import (
-    COLLECT,
+from shepherd_pymunk.controllers.strombom import strombom_force
+from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.scenario.schema import ScenarioError
+from shepherd_pymunk.scenario.schema import Strombom as StrombomSection
+from shepherd_pymunk.scenario.strombom import (
     DETOUR_AUTO,
-    DRIVE,
-    IDLE,
     PARAMETERS,
     STROMBOM_TUNED,
     Parameter,
     sheep_spacing,
-    strombom_force,
-    strombom_target,
     tuned_parameters,
 )
-from shepherd_pymunk.engines.simulate import run_episodes
-from shepherd_pymunk.scenario.schema import ScenarioError
-from shepherd_pymunk.scenario.schema import Strombom as StrombomSection
 from shepherd_pymunk.world.geometry import world_constants
+from shepherd_pymunk.world.herding import COLLECT, DRIVE, IDLE, strombom_target
 
 ONE_DOG = make_scenario()
 # Two dogs with the one-dog parameters, to compare their targets with one dog's.

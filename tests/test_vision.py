@@ -14,11 +14,11 @@ from test_strombom import R_A, target_of
 
 from shepherd_pymunk.analysis.ranges import feature_ranges
 from shepherd_pymunk.controllers.loading import load_controller
-from shepherd_pymunk.controllers.strombom import DRIVE, IDLE, SEARCH
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.scenario import load_scenario
 from shepherd_pymunk.scenario.features import all_feature_names, enabled_features, feature_bounds, feature_index
 from shepherd_pymunk.world.geometry import build_world, world_constants
+from shepherd_pymunk.world.herding import DRIVE, IDLE, SEARCH
 from shepherd_pymunk.world.rules import dog_features
 
 EVERY_GROUP = ["position", "nearest_free_sheep", "centre_of_mass", "steering_point", "vision"]
@@ -198,8 +198,8 @@ def test_the_shipped_vision_scenarios_load() -> None:
 def test_a_recording_moves_each_dogs_vision_circle_with_it_and_colours_the_search(tmp_path) -> None:
     from test_recording import read_rrd, temporal
 
-    from shepherd_pymunk.controllers.strombom import MODES
     from shepherd_pymunk.pictures.recording import MODE_COLOURS, record_episodes
+    from shepherd_pymunk.world.herding import MODES
 
     assert len(MODE_COLOURS) == len(MODES)  # every mode strombom_target reports has its colour
     scenario = make_scenario(simulation={"steps": 30}, dogs={"count": 2, "vision": 15.0})

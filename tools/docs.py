@@ -553,7 +553,7 @@ def _default_text(key: str, prop: dict[str, Any]) -> str:
     if value is not None:
         return f"`{plain(value)}`"
     if key.startswith("strombom.") and key not in NONE_DEFAULTS:
-        from shepherd_pymunk.controllers.strombom import STROMBOM_TUNED
+        from shepherd_pymunk.scenario.strombom import STROMBOM_TUNED
 
         one, several = (STROMBOM_TUNED[dogs][key.split(".", 1)[1]] for dogs in ("one dog", "several dogs"))
         return f"{STROMBOM_NONE}: `{plain(one)}` for one, `{plain(several)}` for several"

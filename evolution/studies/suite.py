@@ -27,11 +27,11 @@ from typing import Any
 
 from shepherd_pymunk.controllers.kinds import ControllerError
 from shepherd_pymunk.controllers.loading import PAPER_SHEEP_NAME, load_controller, load_sheep
-from shepherd_pymunk.controllers.strombom import with_parameters
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.outputs.atomic import write_text_atomic
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
+from shepherd_pymunk.scenario.strombom import with_parameters
 
 from ..runs.baseline import BASELINE
 from ..runs.errors import RunError

@@ -23,11 +23,11 @@ from pathlib import Path
 from typing import Any
 
 from shepherd_pymunk.controllers.loading import load_controller
-from shepherd_pymunk.controllers.strombom import tuned_parameters, with_parameters
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.outputs.atomic import write_text_atomic
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario
+from shepherd_pymunk.scenario.strombom import tuned_parameters, with_parameters
 
 from ..gp.streams import TUNING_STREAM
 from ..runs.errors import RunError

@@ -65,13 +65,14 @@ from rerun.chunk import RrdReader
 from ..controllers.forces import sheep_program_forces, sheep_workspace
 from ..controllers.kinds import Controller
 from ..controllers.program import SheepProgram
-from ..controllers.strombom import MODES, Strombom, strombom_target
+from ..controllers.strombom import Strombom
 from ..engines.episodes import Trajectories
 from ..outputs.atomic import OutputError, atomic_output
 from ..scenario.features import feature_offsets
 from ..scenario.loading import dump_scenario
 from ..scenario.schema import Scenario
 from ..world.geometry import build_world, fence_segments, field_points
+from ..world.herding import MODES, strombom_target
 from ..world.rules import dog_features, forget, remember
 from .palette import (
     CAPTURED_SHEEP,

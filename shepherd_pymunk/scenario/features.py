@@ -169,6 +169,16 @@ FEATURE_TABLE: tuple[FeatureGroup, ...] = (
     ),
     FeatureGroup("fence", "fence", True, "scenario", "field", False, "the nearest point of any fence or obstacle"),
     FeatureGroup(
+        "strombom",
+        "stb",
+        True,
+        "scenario",
+        "steering",
+        False,
+        "the point Strömbom's heuristic, with the scenario's strombom: parameters, sends the dog to "
+        "(docs/world.md#strombom-target)",
+    ),
+    FeatureGroup(
         "pen",
         "pen",
         True,

@@ -2,7 +2,7 @@
 scenario loads (here, in plain Python), read each step by the compiled rules (`world.sight`).
 
 The world constants of a pen (`world.geometry.world_constants`) end in its *sight block*,
-from index `N_CONSTANTS` on:
+from index `SIGHT_AT` on:
 
 - the sight segments, SEGMENT_COLUMNS numbers each: every fence inside the field (the pen's
   sides that the field's fence does not provide, the scenario's `fences`, each obstacle's

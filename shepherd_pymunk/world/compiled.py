@@ -35,6 +35,8 @@ _COMPILED_SOURCES = (
     "world/rules.py",
     "controllers/program.py",
     "controllers/strombom.py",
+    "scenario/strombom.py",
+    "world/herding.py",
     "engines/kernel.py",
     "engines/batch.py",
 )

@@ -27,6 +27,7 @@ from ..scenario.features import (
 )
 from ..scenario.paths import build_sight
 from ..scenario.schema import PenPlacement, Scenario
+from ..scenario.strombom import PARAMETERS, strombom_parameters
 
 
 def _offset_name(group: str) -> str:
@@ -86,57 +87,64 @@ class Constant(IntEnum):
     STEERING_POINT_AT = 42
     PATH_AT = 43
     FENCE_AT = 44
-    PEN_AT = 45
-    RANK_AT = 46
-    VISION_AT = 47
-    MEMORY_AT = 48
+    STROMBOM_AT = 45
+    PEN_AT = 46
+    RANK_AT = 47
+    VISION_AT = 48
+    MEMORY_AT = 49
     # The sheep program's (docs/world.md#sheep-program): its force's cap, its frame, and its
     # layout, like the dogs' above.
-    SHEEP_MAX_FORCE = 49
-    SHEEP_RELATIVE_FRAME = 50
-    SHEEP_RELATIVE_FROM = 51
-    SHEEP_RELATIVE_TO = 52
-    SHEEP_POSITION_AT = 53
-    NEAREST_DOG_AT = 54
-    FLOCK_CENTRE_AT = 55
-    ENTRANCE_AT = 56
+    SHEEP_MAX_FORCE = 50
+    SHEEP_RELATIVE_FRAME = 51
+    SHEEP_RELATIVE_FROM = 52
+    SHEEP_RELATIVE_TO = 53
+    SHEEP_POSITION_AT = 54
+    NEAREST_DOG_AT = 55
+    FLOCK_CENTRE_AT = 56
+    ENTRANCE_AT = 57
     # The sight block after the constants (`scenario.paths`): how many sight segments and waypoints
     # it holds; whether the world has fences or obstacles of its own (then Strombom follows
     # the paths); whether it has obstacles (then spawning keeps clear of them).
-    SIGHT_SEGMENTS = 57
-    WAYPOINTS = 58
-    HAS_FENCES = 59
-    HAS_OBSTACLES = 60
-    PATH_MARGIN = 61
+    SIGHT_SEGMENTS = 58
+    WAYPOINTS = 59
+    HAS_FENCES = 60
+    HAS_OBSTACLES = 61
+    PATH_MARGIN = 62
     # Whether the dogs read the path or fence group: only then are the two computed.
-    SIGHT_FEATURES = 62
+    SIGHT_FEATURES = 63
     # `feature_frame: pen` (docs/world.md#pen-frame): whether it is on, and the pen's axes:
     # the axis (0: x, 1: y) and sign of the direction into the pen, and the sign of the side
     # axis (the other one).
-    PEN_FRAME = 63
-    IN_AXIS = 64
-    IN_SIGN = 65
-    SIDE_SIGN = 66
+    PEN_FRAME = 64
+    IN_AXIS = 65
+    IN_SIGN = 66
+    SIDE_SIGN = 67
     # Whether the dogs read the memory group (docs/world.md#memory): only then is it kept.
-    MEMORY = 67
+    MEMORY = 68
     # dogs.vision's range (docs/world.md#vision): an episode whose range is wider than a point
     # draws its radius (`rules.episode_constants`).
-    VISION_LOW = 68
-    VISION_HIGH = 69
+    VISION_LOW = 69
+    VISION_HIGH = 70
     # sheep.count's range (docs/world.md#flock-size): an episode whose range holds more than
     # one count draws its flock (`rules.episode_constants`); FLOCK is the episode's size, its
     # sheep rows 0 to FLOCK - 1 of the engines' arrays.
-    FLOCK = 70
-    FLOCK_LOW = 71
-    FLOCK_HIGH = 72
+    FLOCK = 71
+    FLOCK_LOW = 72
+    FLOCK_HIGH = 73
+    # Whether the dogs read the strombom group (docs/world.md#strombom-target): only then is
+    # Strömbom's target computed for them.
+    STROMBOM_FEATURE = 74
 
 
 #: The constants' names, in their order in the array.
 CONSTANTS = tuple(Constant.__members__)
 N_CONSTANTS = len(CONSTANTS)
+#: Where the scenario's Strömbom parameters start in a pen's constants (in the order of
+#: `scenario.strombom.PARAMETERS`), read by the strombom feature group.
+STROMBOM_PARAMETERS_AT = N_CONSTANTS
 #: Where the sight block starts in a pen's constants: its segments, then its waypoints, then
 #: the waypoints' path lengths to one another (`scenario.paths.Sight.block`).
-SIGHT_AT = N_CONSTANTS
+SIGHT_AT = STROMBOM_PARAMETERS_AT + len(PARAMETERS)
 
 # Columns of the inner-fence array (`inner_fences`): orientation (0: vertical x = at, 1:
 # horizontal y = at), the fence's coordinate, and the extent [low, high) along the fence.
@@ -159,7 +167,7 @@ END_REACH = 1e-9
 class World:
     """What the engines need to know of a scenario, in arrays."""
 
-    constants: np.ndarray  # float64 (N_CONSTANTS + its sight block,): those of the first pen
+    constants: np.ndarray  # float64 (N_CONSTANTS + Strömbom's parameters + its sight block,): the first pen's
     inner_fences: np.ndarray  # float64 (n, FENCE_COLUMNS): the fence rows of the first pen
     sheep: int  # the largest flock an episode meets (sheep.count's top)
     dogs: int
@@ -275,8 +283,9 @@ def world_constants(scenario: Scenario) -> np.ndarray:
     c[Constant.SIGHT_FEATURES] = bool({"path", "fence"} & set(scenario.features))
     c[Constant.PEN_FRAME] = scenario.feature_frame == "pen"
     c[Constant.MEMORY] = MEMORY in scenario.features
+    c[Constant.STROMBOM_FEATURE] = "strombom" in scenario.features
     c[[Constant.IN_AXIS, Constant.IN_SIGN, Constant.SIDE_SIGN]] = pen_axes(pen, f.width, f.height)
-    return np.concatenate([c, sight.block])
+    return np.concatenate([c, strombom_parameters(scenario), sight.block])
 
 
 def inner_fences(scenario: Scenario) -> np.ndarray:

@@ -25,8 +25,11 @@ from .geometry import (
     LOW,
     NORMAL_X,
     NORMAL_Y,
+    SIGHT_AT,
+    STROMBOM_PARAMETERS_AT,
     Constant,
 )
+from .herding import strombom_target
 from .rng import uniform
 from .sight import in_obstacle, nearest_fence, next_waypoint
 
@@ -142,10 +145,10 @@ def dog_features(
     the free sheep's centre of mass (or every sheep's, captured ones at the pen's corner,
     with `centre_of_mass_over: all`); the steering point, `steering_distance` beyond the
     nearest free sheep on the ray from the steering anchor (the pen entrance's midpoint, or
-    the pen's centre); the path and fence groups (`_sight_features`); the pen entrance's
-    midpoint and the unit vector into the pen; the
-    dog's rank, its index among the dogs; whether it sees a free
-    sheep and how many. With no free sheep, the nearest sheep and the free sheep's centre of
+    the pen's centre); the path and fence groups (`_sight_features`); Strömbom's target with
+    the scenario's parameters (`herding.strombom_target`; NaN unless the scenario reads it);
+    the pen entrance's midpoint and the unit vector into the pen; the dog's rank, its index
+    among the dogs; whether it sees a free sheep and how many. With no free sheep, the nearest sheep and the free sheep's centre of
     mass read (W, H). With `dogs.vision` R the sheep are those within R of the dog
     (docs/world.md#vision), and a dog that sees none reads its own position for both. With
     `feature_frame: relative` every point but the dog's own position is given relative to
@@ -200,6 +203,11 @@ def dog_features(
     at = int(c[Constant.STEERING_POINT_AT])
     out[at], out[at + 1] = nearest_x + scale * rx, nearest_y + scale * ry
     _sight_features(c, x, y, nearest_x, nearest_y, out)
+    at = int(c[Constant.STROMBOM_AT])
+    if c[Constant.STROMBOM_FEATURE]:
+        strombom_target(c, c[STROMBOM_PARAMETERS_AT:SIGHT_AT], dog, dogs, sheep, free, out[at : at + 2])
+    else:
+        out[at] = out[at + 1] = np.nan
     at = int(c[Constant.PEN_AT])  # the entrance, and the way in (0 - out: never -0.0)
     out[at], out[at + 1], out[at + 2], out[at + 3] = (
         c[Constant.ENTRANCE_X],
