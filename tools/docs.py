@@ -266,6 +266,8 @@ DESCRIPTIONS = {
     "gp.screen_share": "screening: the share of the programs, the fittest on the first starts, that meet the rest",
     "gp.max_size": "a size limit beside max_depth: mutants and crossover children with more nodes are "
     "discarded, initial trees with more drawn again (world:search-options)",
+    "gp.initial_programs": "a warm start: programs (as best.txt writes them) that take the places of "
+    "generation 0's first draws, and of a restart's (world:search-options)",
     "gp.readable": "also choose the readable dog, readable.txt: the smallest program within one standard "
     "error of the best on the validation episodes (needs validation episodes)",
     "parallel.backend": "`local` (this machine's threads) or `dask` (a Dask distributed cluster)",
@@ -295,6 +297,7 @@ NONE_DEFAULTS = {
     "strombom.spacing": "where clustering balances, d_s / sqrt(1 + F_a / F_r)",
     "strombom.detour": "on for a free-standing pen, off for one against a fence",
     "gp.max_size": "none: no size limit",
+    "gp.initial_programs": "none: every program drawn",
     "parallel.address": "none",
     "coevolution.dog": "none (required with `mode: sheep`)",
 }

@@ -34,7 +34,7 @@ from .fitness import (
     stop_curve_fitness,
     validation_fractions,
 )
-from .operators import Breeding, breed, initial_population
+from .operators import Breeding, breed, initial_population, seeded_trees
 from .primitives import Individual, Language, encode, language
 from .readable import SizeArchive
 from .streams import race_stream
@@ -166,12 +166,13 @@ class Evolution:
         self.settings = scenario.gp
         self.backend = backend
         self.language: Language = language(scenario)
+        self.seeded = seeded_trees(self.language, scenario)  # a program that is not one stops here
 
     def start(self) -> State:
         """Generation 0: the initial population, evaluated."""
         started = time.perf_counter()
         rng = random.Random(self.scenario.seed)
-        population = initial_population(self.language, self.settings, rng)
+        population = initial_population(self.language, self.settings, rng, self.seeded)
         logbook = tools.Logbook()
         logbook.header = COLUMNS
         state = State(0, population, rng.getstate(), logbook, tools.HallOfFame(self.settings.hall_of_fame))
@@ -195,7 +196,7 @@ class Evolution:
         rng = random.Random()
         rng.setstate(state.rng_state)
         if self.stalled(state):
-            state.population = initial_population(self.language, self.settings, rng)
+            state.population = initial_population(self.language, self.settings, rng, self.seeded)
             state.restarts = (*state.restarts, state.generation + 1)
             state.lineage_best, state.lineage_gain = -1.0, state.generation + 1
         else:

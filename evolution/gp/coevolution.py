@@ -30,14 +30,14 @@ from deap import tools
 
 from shepherd_pymunk.controllers.kinds import Controller
 from shepherd_pymunk.controllers.loading import load_controller
-from shepherd_pymunk.controllers.program import Program
+from shepherd_pymunk.controllers.program import Program, ProgramError
 from shepherd_pymunk.scenario.schema import Coevolution as Settings
 from shepherd_pymunk.scenario.schema import Scenario
 from shepherd_pymunk.world.rng import episode_seeds
 
 from .algorithm import generations
 from .fitness import Backend, fractions_of
-from .operators import Breeding, breed, initial_population
+from .operators import Breeding, breed, initial_population, seeded_trees
 from .primitives import Individual, Language, encode, language, tree_from_text
 from .streams import generation_stream
 
@@ -137,6 +137,9 @@ class Coevolution:
         self.fixed_dog: Controller | None = (
             load_controller(self.settings.dog, scenario) if self.settings.dog is not None else None
         )
+        if self.fixed_dog is not None and self.gp.initial_programs:
+            raise ProgramError("gp.initial_programs: the dogs do not evolve here (coevolution.dog is fixed)")
+        self.seeded = seeded_trees(self.languages["dog"], scenario)  # the dogs' warm start
 
     @property
     def one_sided(self) -> bool:
@@ -147,7 +150,7 @@ class Coevolution:
         """Generation 0: both initial populations (the sheep's only, with mode: sheep), evaluated."""
         started = time.perf_counter()
         rng = random.Random(self.scenario.seed)
-        dogs = [] if self.one_sided else initial_population(self.languages["dog"], self.gp, rng)
+        dogs = [] if self.one_sided else initial_population(self.languages["dog"], self.gp, rng, self.seeded)
         sheep = initial_population(self.languages["sheep"], self.gp, rng)
         logbook = tools.Logbook()
         logbook.header = COLUMNS

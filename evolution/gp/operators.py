@@ -19,13 +19,16 @@ depth 0, as DEAP's `height` does.
 
 from __future__ import annotations
 
+import copy
 import random
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from shepherd_pymunk.scenario.schema import GP
+from shepherd_pymunk.controllers.loading import program_from_text
+from shepherd_pymunk.controllers.program import ProgramError
+from shepherd_pymunk.scenario.schema import GP, Scenario
 
-from .primitives import Individual, Language, constant_node
+from .primitives import Individual, Language, constant_node, tree_from_text
 from .selection import selector
 
 
@@ -110,9 +113,33 @@ def _drawn_within(draw: Callable[[], Individual], max_size: int | None) -> Indiv
     return tree
 
 
-def initial_population(lang: Language, settings: GP, rng: random.Random) -> list[Individual]:
+def seeded_trees(lang: Language, scenario: Scenario) -> list[Individual]:
+    """`gp.initial_programs` as trees; ProgramError naming the entry for a text that is not a
+    program of the scenario (the controllers' parser says why), or is deeper than `max_depth`
+    or larger than `max_size`."""
+    settings, trees = scenario.gp, []
+    for index, text in enumerate(settings.initial_programs):
+        where = f"gp.initial_programs[{index}]"
+        try:
+            program_from_text(text, scenario)
+        except ProgramError as error:
+            raise ProgramError(f"{where}: {error}") from None
+        tree = tree_from_text(text, lang)
+        if tree.height > settings.max_depth:
+            raise ProgramError(f"{where}: depth {tree.height}, deeper than gp.max_depth ({settings.max_depth})")
+        if not within_size(len(tree), settings.max_size):
+            raise ProgramError(f"{where}: {len(tree)} nodes, more than gp.max_size ({settings.max_size})")
+        trees.append(tree)
+    return trees
+
+
+def initial_population(
+    lang: Language, settings: GP, rng: random.Random, seeded: Sequence[Individual] = ()
+) -> list[Individual]:
     """The paper's ramped half-and-half: the first half full trees of depth `ramp_depth`,
-    the rest grown up to `max_depth`; with `max_size`, a tree larger than it is drawn again."""
+    the rest grown up to `max_depth`; with `max_size`, a tree larger than it is drawn again.
+    The `seeded` trees (`seeded_trees`) then take the places of the first draws, so that the
+    draws, and the generator's state after them, are those of a population without them."""
     full = settings.population // 2
 
     def draw_full() -> Individual:
@@ -121,9 +148,11 @@ def initial_population(lang: Language, settings: GP, rng: random.Random) -> list
     def draw_grown() -> Individual:
         return grown_tree(lang, rng, settings.max_depth, settings.grow_leaf_probability)
 
-    return [_drawn_within(draw_full, settings.max_size) for _ in range(full)] + [
+    population = [_drawn_within(draw_full, settings.max_size) for _ in range(full)] + [
         _drawn_within(draw_grown, settings.max_size) for _ in range(settings.population - full)
     ]
+    population[: len(seeded)] = [copy.deepcopy(tree) for tree in seeded]
+    return population
 
 
 def mutate(individual: Individual, lang: Language, settings: GP, rng: random.Random) -> Individual:

@@ -415,6 +415,9 @@ class GP(_Strict):
     # A size limit beside max_depth: no program is born with more nodes than this (the root
     # pair included); None: no limit, as in the paper.
     max_size: Annotated[int, Field(ge=3, le=1_000_000)] | None = None
+    # A warm start: programs (as best.txt writes them) that take the places of the initial
+    # population's first draws, and of a restart's (docs/world.md#search-options).
+    initial_programs: list[Annotated[str, Field(min_length=1)]] = []
 
     @model_validator(mode="after")
     def _consistent(self) -> GP:
@@ -424,6 +427,8 @@ class GP(_Strict):
             raise ValueError("functions: must not repeat a function")
         if self.ramp_depth > self.max_depth:
             raise ValueError("ramp_depth: must be <= max_depth")
+        if len(self.initial_programs) > self.population:
+            raise ValueError(f"initial_programs: {len(self.initial_programs)} programs, more than the population")
         if self.elites >= self.population:
             raise ValueError("elites: must be < population")
         if self.tournament_size > self.population // self.islands:

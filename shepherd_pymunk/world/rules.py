@@ -138,8 +138,8 @@ def dog_features(
     memory: np.ndarray,
     out: np.ndarray,
 ) -> None:
-    """Fill `out` with every feature of dog `dog`, each group where the world constants
-    place it (`geometry.world_constants`, the layout of the feature table `scenario.features`).
+    """Fill `out` with every feature of dog `dog`, each group where the world constants place
+    it (`geometry.world_constants`, the layout of the feature table `scenario.features`).
 
     Own position; the other dogs in index order (at any distance); the nearest free sheep;
     the free sheep's centre of mass (or every sheep's, captured ones at the pen's corner,
@@ -148,12 +148,13 @@ def dog_features(
     the pen's centre); the path and fence groups (`_sight_features`); Strömbom's target with
     the scenario's parameters (`herding.strombom_target`; NaN unless the scenario reads it);
     the pen entrance's midpoint and the unit vector into the pen; the dog's rank, its index
-    among the dogs; whether it sees a free sheep and how many. With no free sheep, the nearest sheep and the free sheep's centre of
-    mass read (W, H). With `dogs.vision` R the sheep are those within R of the dog
-    (docs/world.md#vision), and a dog that sees none reads its own position for both. With
-    `feature_frame: relative` every point but the dog's own position is given relative to
-    the dog (point - own position). The memory group reads the dog's row of `memory`
-    (`remember`; NaN unless the scenario reads it, as no program can then).
+    among the dogs; whether it sees a free sheep and how many. With no free sheep, the
+    nearest sheep and the free sheep's centre of mass read (W, H). With `dogs.vision` R the
+    sheep are those within R of the dog (docs/world.md#vision), and a dog that sees none
+    reads its own position for both. With `feature_frame: relative` every point but the
+    dog's own position is given relative to the dog (point - own position). The memory group
+    reads the dog's row of `memory` (`remember`; NaN unless the scenario reads it, as no
+    program can then).
     """
     x, y = dogs[dog, 0], dogs[dog, 1]
     at = int(c[Constant.POSITION_AT])

@@ -1,0 +1,80 @@
+"""A warm start (`gp.initial_programs`, docs/world.md#search-options): the programs take the
+places of the initial population's first draws, everything else drawn as without them; a
+run starts from them and a restart does too; every bad entry is refused in one line, exit
+status 2, before anything is written."""
+
+from __future__ import annotations
+
+import random
+from pathlib import Path
+
+import pytest
+from helpers import TINY, make_scenario, write_scenario
+from test_coevolution import COEVOLVING, ONE_SIDED
+from test_inputs import command_status
+
+from evolution import LocalBackend, run
+from evolution.gp.algorithm import Evolution
+from evolution.gp.coevolution import Coevolution
+from evolution.gp.operators import initial_population, seeded_trees
+from evolution.gp.primitives import language
+from shepherd_pymunk.controllers.program import ProgramError
+
+FOLLOWER = "pair(sub(nfs_x, dog_x), sub(nfs_y, dog_y))"
+STILL = "pair(0.0, 0.0)"
+GP = {"population": 12, "generations": 2, "max_depth": 6, "ramp_depth": 3}
+
+
+def test_the_programs_take_the_first_places_and_the_draws_stay_what_they_were() -> None:
+    scenario = make_scenario(gp={**GP, "initial_programs": [FOLLOWER, STILL]})
+    lang = language(scenario)
+    plain_rng, seeded_rng = random.Random(5), random.Random(5)
+    plain = initial_population(lang, scenario.gp, plain_rng)
+    seeded = initial_population(lang, scenario.gp, seeded_rng, seeded_trees(lang, scenario))
+    assert [str(tree) for tree in seeded[:2]] == [FOLLOWER, STILL]
+    assert [str(tree) for tree in seeded[2:]] == [str(tree) for tree in plain[2:]]
+    assert seeded_rng.getstate() == plain_rng.getstate()
+
+
+@pytest.mark.usefixtures("compiled")
+def test_a_run_starts_from_them_and_a_restart_too(monkeypatch: pytest.MonkeyPatch) -> None:
+    scenario = make_scenario(simulation={"steps": 200}, gp={**GP, "initial_programs": [FOLLOWER]})
+    evolution = Evolution(scenario, LocalBackend(scenario))
+    state = evolution.start()
+    assert str(state.population[0]) == FOLLOWER
+    assert FOLLOWER not in [str(tree) for tree in state.population[1:]]  # drawn, not copied
+    monkeypatch.setattr(Evolution, "stalled", lambda self, state: True)
+    evolution.advance(state)
+    assert state.restarts == (1,) and str(state.population[0]) == FOLLOWER
+    state.population[0][1] = state.population[1][1]  # the run's trees are its own copies
+    assert str(evolution.seeded[0]) == FOLLOWER
+
+
+@pytest.mark.parametrize(
+    ("programs", "message"),
+    [
+        (["pair(sub(nope_x, dog_x), 0.0)"], "gp.initial_programs[0]: unknown name 'nope_x'"),
+        ([STILL, "pair(com_x, 0.0)"], "gp.initial_programs[1]: unknown name 'com_x'"),  # not read here
+        (["add(dog_x, 1.0)"], "gp.initial_programs[0]: the root must be 'pair(force_x, force_y)'"),
+        (["pair(" + "neg(" * 6 + "dog_x" + ")" * 6 + ", 0.0)"], "gp.initial_programs[0]: depth 7, deeper than"),
+        ([""], "gp.initial_programs.0: String should have at least 1 character"),
+        ([STILL] * 13, "gp.initial_programs: 13 programs, more than the population"),
+    ],
+)
+def test_a_bad_program_is_refused_in_one_line_and_nothing_is_written(
+    programs: list[str], message: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = write_scenario(tmp_path, {"name": "seeded", "gp": {**GP, "initial_programs": programs}})
+    status, error = command_status(run.main, [str(path), "--out", str(tmp_path / "out"), "--quiet"], capsys)
+    assert status == 2 and message in error, error
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.usefixtures("compiled")
+def test_coevolving_dogs_start_from_them_and_a_fixed_dog_refuses_them() -> None:
+    coevolving = make_scenario(**{**COEVOLVING, "gp": {**TINY["gp"], "initial_programs": [FOLLOWER]}})
+    state = Coevolution(coevolving, LocalBackend(coevolving)).start()
+    assert str(state.dogs[0]) == FOLLOWER
+    fixed = make_scenario(**{**ONE_SIDED, "gp": {**TINY["gp"], "initial_programs": [FOLLOWER]}})
+    with pytest.raises(ProgramError, match=r"^gp.initial_programs: the dogs do not evolve here"):
+        Coevolution(fixed, LocalBackend(fixed))
