@@ -268,6 +268,14 @@ def test_the_seeds_table_gives_each_seed_the_median_and_strombom_per_world(tmp_p
     assert lines[2].endswith("| yes | 0.600 | 0.250 |")
     assert lines[3].endswith("| no | 0.200 | cannot run |")  # simple-dog skipped that world
     assert lines[4].endswith("| 1 of 2 worlds | 0.400 | |") and lines[5].endswith("| 0.300 | | 0.200 | |")
+    other = tmp_path / "attempt"  # an attempt's seeds beside the baselines kept with the shipped ones
+    other.mkdir()
+    (other / "one_dog-seed-0.json").write_text(json.dumps(report([0.9, 0.8])), encoding="utf-8")
+    assert (
+        seeds_table("one_dog", other, tmp_path).splitlines()[2]
+        == "| a | 20 | 0.900 | 0.900 | 0.300 | yes | 0.600 | 0.250 |"
+    )
+    assert "Strömbom tuned" not in seeds_table("one_dog", other)
 
 
 def test_the_verdicts_table_gives_each_seeds_baseline_beside_its_suite_mean(tmp_path: Path) -> None:

@@ -18,6 +18,8 @@ from .sweep_table import REPOSITORY, MissingData
 
 RUNS = REPOSITORY / "docs" / "results" / "generalisation"
 SCORES = RUNS / "suite"
+#: The pilot of the generalist that reads Strömbom's target and starts from a dog following it.
+SEEDED = RUNS / "attempts" / "seeded_strombom"
 _SEED_FILE = re.compile(r"(?P<group>.+)-seed-(?P<seed>\d+)\.json")
 
 
@@ -40,13 +42,14 @@ def baselines_of(group: str, folder: Path = SCORES) -> dict[str, Any] | None:
     return json.loads(path.read_text(encoding="utf-8")) if path.is_file() else None
 
 
-def seeds_table(group: str, folder: Path = SCORES) -> str:
-    """The markdown table of `group`'s seeds on its suite (see the module docstring)."""
+def seeds_table(group: str, folder: Path = SCORES, baselines_folder: Path | None = None) -> str:
+    """The markdown table of `group`'s seeds on its suite (see the module docstring), the
+    baselines' columns from `baselines_folder` (default: `folder`)."""
     reports = seed_scores(group, folder)
     seeds = list(reports)
     worlds = [row["world"] for row in next(iter(reports.values()))["rows"]]
     rows = {seed: {row["world"]: row for row in report["rows"]} for seed, report in reports.items()}
-    baselines = baselines_of(group, folder)
+    baselines = baselines_of(group, folder if baselines_folder is None else baselines_folder)
     extra = {} if baselines is None else {row["world"]: row for row in baselines["rows"]}
     header = ["world", "sheep", *(f"seed {seed}" for seed in seeds), "median", "Strömbom", "median above"]
     header += ["Strömbom tuned", "simple-dog"] if extra else []

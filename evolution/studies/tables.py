@@ -443,6 +443,14 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
     "generalist-one-dog": ("docs/results/generalisation.md", lambda: generalist.seeds_table("one_dog")),
     "generalist-three-dogs": ("docs/results/generalisation.md", lambda: generalist.seeds_table("three_dogs")),
     "generalist-verdicts": ("docs/results/generalisation.md", generalist.verdicts_table),
+    "generalist-seeded-three-dogs": (
+        "docs/results/generalisation.md",
+        lambda: generalist.seeds_table("three_dogs", generalist.SEEDED / "suite", generalist.SCORES),
+    ),
+    "generalist-seeded-verdicts": (
+        "docs/results/generalisation.md",
+        lambda: generalist.verdicts_table(("three_dogs",), generalist.SEEDED, generalist.SEEDED / "suite"),
+    ),
     **{
         f"generalist-{part}": ("docs/results/generalisation.md", lambda table=table: table(read_json(GENERALISATION)))
         for part, table in (
