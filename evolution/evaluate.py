@@ -23,7 +23,7 @@ from .cli import (
     checked_seed,
     run_command,
 )
-from .studies import suite
+from .studies import suite, suite_cache
 
 DEFAULT_EPISODES = 10_000
 
@@ -56,6 +56,12 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="FILE.json",
         help="with --suite: Strömbom tuned for each world too, with the parameters of FILE.json "
         "(python -m evolution.study tune-strombom --suite)",
+    )
+    parser.add_argument(
+        "--no-cache",
+        action="store_true",
+        help="with --suite: measure the built-in controllers (Strömbom) again instead of reading the scores "
+        "kept from an earlier run, and keep none",
     )
     parser.add_argument(
         "--out",
@@ -106,6 +112,7 @@ def evaluate_suite(args: argparse.Namespace, episodes: int) -> int:
         seed=seed,
         engine=args.engine,
         tuned_path=args.tuned,
+        use_cache=not args.no_cache,
     )
     request = {
         "suite": str(args.suite),
@@ -124,6 +131,9 @@ def evaluate_suite(args: argparse.Namespace, episodes: int) -> int:
     else:
         print(f"{args.controller} on the suite {args.suite}: {episodes} episode(s) a world")
         print(suite.table(scores))
+        kept = sum(len(score.cached) for score in scores)
+        if kept:
+            print(f"{kept} score(s) of built-in controllers read from {suite_cache.FOLDER} (--no-cache: measure again)")
         print(f"wrote {written[0]} and {written[1]}")
     return 0
 
@@ -137,6 +147,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     for option in ("view", "tuned", "out"):
         if getattr(args, option) is not None:
             raise UserError(f"--{option}: only with --suite")
+    if args.no_cache:
+        raise UserError("--no-cache: only with --suite")
     if args.scenario is None:
         raise UserError("SCENARIO: give a scenario file, or --suite DIR")
     return evaluate_scenario(args, episodes)

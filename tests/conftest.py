@@ -13,11 +13,20 @@ import numpy as np
 import pytest
 from helpers import SCENARIOS, TINY, write_scenario
 
+from evolution.studies import suite_cache
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario
 from shepherd_pymunk.world.geometry import fence_rows, world_constants
+
+
+@pytest.fixture(autouse=True)
+def kept_suite_scores(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """Each test keeps the suite command's scores in a folder of its own, not the user's cache."""
+    folder = tmp_path / "kept-suite-scores"
+    monkeypatch.setattr(suite_cache, "FOLDER", folder)
+    return folder
 
 
 @pytest.fixture(scope="session")

@@ -67,7 +67,10 @@ def test_the_specialists_table_sets_each_pens_specialists_beside_the_generalists
 
 
 def test_the_figures_are_drawn(tmp_path: Path) -> None:
-    generalisation.draw_vision(results(), tmp_path / "vision.png")
+    run = tmp_path / "memory" / "10" / "one_dog" / "seed-0" / "summary.json"  # a dedicated run with memory at R = 10
+    run.parent.mkdir(parents=True)
+    run.write_text(json.dumps({"best_fitness": {"mean": 0.4}, "baseline": {"mean": 0.3, "beaten": True}}))
+    generalisation.draw_vision(results(), tmp_path / "vision.png", tmp_path / "memory")
     suite_scores(tmp_path, 0.5)
     baselines = [
         {"world": "a", "controller": {"mean": 0.2, "sem": 0.0}, "tuned": {"mean": 0.6, "sem": 0.0}},

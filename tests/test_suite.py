@@ -14,7 +14,7 @@ from helpers import write_scenario
 from test_inputs import command_status
 
 from evolution import evaluate
-from evolution.studies import tune_strombom
+from evolution.studies import suite_cache, tune_strombom
 from evolution.studies.suite import suite_worlds
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.engines.simulate import run_episodes
@@ -56,6 +56,57 @@ def test_each_world_scores_what_evaluate_gives_it_alone_with_strombom_on_the_sam
         for spec, key in (("simple-dog", "controller"), ("strombom", "strombom")):
             alone = run_episodes(scenario, load_controller(spec, scenario), EPISODES, seed=5)
             assert rows[world][key] == {"mean": alone.mean, "sem": alone.sem}
+
+
+def test_a_second_run_reads_the_built_ins_scores_from_the_cache_and_they_are_what_a_fresh_run_measures(
+    small_suite: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    first = suite_run(small_suite, tmp_path, capsys, "--seed", "3")
+    again = suite_run(small_suite, tmp_path, capsys, "--seed", "3")
+    fresh = suite_run(small_suite, tmp_path, capsys, "--seed", "3", "--no-cache")
+    for run, cached in ((first, []), (again, ["controller", "strombom"]), (fresh, [])):
+        ran = [row for row in run["rows"] if row["skipped"] is None]
+        assert [row["cached"] for row in ran] == [cached] * len(ran)
+    assert [row["cached"] for row in again["rows"] if row["skipped"]] == [[]]  # simple-dog cannot run there
+    for who in ("controller", "strombom"):
+        assert [row[who] for row in again["rows"]] == [row[who] for row in first["rows"]]
+        assert [row[who] for row in fresh["rows"]] == [row[who] for row in first["rows"]]
+
+
+def test_a_changed_world_seed_or_episode_count_is_measured_again(
+    small_suite: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    suite_run(small_suite, tmp_path, capsys)
+    write_scenario(small_suite, {"name": "corner", **SMALL, "forces": {"F_d": 4.0}})
+    rows = {row["world"]: row["cached"] for row in suite_run(small_suite, tmp_path, capsys)["rows"]}
+    assert rows == {"corner": [], "drawn": [], "moved/left": ["controller", "strombom"]}
+    other_seed = suite_run(small_suite, tmp_path, capsys, "--seed", "9")
+    assert all(row["cached"] == [] for row in other_seed["rows"])
+    out = tmp_path / "fewer.json"
+    argv = ["--suite", str(small_suite), "--controller", "strombom", "--episodes", "5", "--out", str(out)]
+    assert evaluate.main(argv) == 0
+    rows = json.loads(out.read_text(encoding="utf-8"))["rows"]
+    assert all(row["cached"] == ["strombom"] for row in rows)  # measured at 5 episodes once, as the controller
+    assert all(row["controller"] == row["strombom"] for row in rows)
+
+
+def test_a_program_is_always_measured_and_an_unreadable_kept_score_is_measured_again(
+    small_suite: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    program = tmp_path / "chase.txt"
+    program.write_text("pair(sub(nfs_x, dog_x), sub(nfs_y, dog_y))\n", encoding="utf-8")
+    out = tmp_path / "program.json"
+    argv = ["--suite", str(small_suite), "--controller", str(program), "--episodes", "4", "--out", str(out)]
+    assert evaluate.main(argv) == 0
+    for kept in suite_cache.FOLDER.glob("*.json"):
+        kept.write_text("{not json", encoding="utf-8")
+    assert evaluate.main(argv) == 0
+    rows = json.loads(out.read_text(encoding="utf-8"))["rows"]
+    assert all(row["skipped"] is None for row in rows)
+    assert all(row["cached"] == [] for row in rows)  # the program always, Strömbom's broken files
+    assert evaluate.main(argv) == 0
+    assert "read from" in capsys.readouterr().out
+    assert all(row["cached"] == ["strombom"] for row in json.loads(out.read_text(encoding="utf-8"))["rows"])
 
 
 def test_a_world_the_controller_cannot_run_is_skipped_with_the_reason_and_left_out_of_the_mean(
@@ -192,6 +243,7 @@ def test_a_tuned_suite_resumes_with_the_worlds_it_has_and_starts_again_for_other
         (["{tmp}/world.yaml", "--view", "{tmp}/world.yaml"], "--view: only with --suite"),
         (["{tmp}/world.yaml", "--out", "{tmp}/o.json"], "--out: only with --suite"),
         (["{tmp}/world.yaml", "--tuned", "{tmp}/t.json"], "--tuned: only with --suite"),
+        (["{tmp}/world.yaml", "--no-cache"], "--no-cache: only with --suite"),
         (["--suite", "{tmp}/two", "--tuned", "{tmp}/absent.json"], "--tuned: {tmp}/absent.json: not a tuned file"),
         (["--suite", "{tmp}/two", "--tuned", "{tmp}/world.yaml"], "--tuned: {tmp}/world.yaml: not a tuned file"),
         (["--suite", "{tmp}/two", "--tuned", "{tmp}/partial.json"], "--tuned: {tmp}/partial.json: no parameters for b"),

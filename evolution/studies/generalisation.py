@@ -37,6 +37,7 @@ from shepherd_pymunk.scenario.schema import Scenario
 from ..gp.streams import FINAL_STREAM
 from ..runs.errors import RunError
 from ..runs.figures import save_figure
+from . import vision_memory
 from .command import study_parser
 from .experiments import REPOSITORY, SCENARIOS, dog_view
 from .future import DOGS, PENS, RADII, WHOLE_FIELD, Measurements, scenario_of, vision_file
@@ -190,13 +191,13 @@ def vision_table(results: dict[str, Any]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def draw_vision(results: dict[str, Any], path: Path) -> None:
+def draw_vision(results: dict[str, Any], path: Path, dedicated: Path = vision_memory.RUNS) -> None:
     """Captured fraction against vision radius, a panel per group: the generalist's seeds
-    (with memory) and their median, the median of the dogs evolved at R without memory, and
-    Strömbom's local version."""
+    (with memory) and their median, the medians of the dogs evolved at R with memory
+    (`dedicated`, where run) and without it, and Strömbom's local version."""
     figure = Figure(figsize=(10, 4), dpi=110)
     panels = figure.subplots(1, len(results["groups"]), sharey=True, squeeze=False)[0]
-    for axes, group in zip(panels, results["groups"].values(), strict=True):
+    for axes, (dogs, group) in zip(panels, results["groups"].items(), strict=True):
         rows = list(group["vision"].values())
         x = list(range(len(rows)))
         for i, row in enumerate(rows):
@@ -218,6 +219,11 @@ def draw_vision(results: dict[str, Any], path: Path) -> None:
             color="tab:green",
             label="evolved at R, no memory",
         )
+        with_memory = vision_memory.medians(dogs, dedicated)
+        radii = [int(r) if r.isdigit() else None for r in group["vision"]]
+        points = [(i, with_memory[r]) for i, r in enumerate(radii) if r in with_memory]
+        if points:
+            axes.plot(*zip(*points, strict=True), "v-", color="tab:orange", label="evolved at R with memory, median")
         strombom = [r["strombom"] for r in rows]
         axes.errorbar(
             x,

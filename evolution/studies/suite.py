@@ -10,7 +10,9 @@ another scenario (its features, feature frame and steering settings: the scenari
 was evolved on), so that a program means in every world what it meant there. A world the
 controller cannot run (a program reading what the world does not give, simple-dog with pen
 placements) is a skipped row with the reason, not an error; a world file that is not a valid
-scenario is an error naming it.
+scenario is an error naming it. The built-in controllers' scores (Strömbom's in every world)
+are kept between runs, keyed by everything they depend on (suite_cache.py), so that a second
+program on the same suite costs about half of the first.
 """
 
 from __future__ import annotations
@@ -36,6 +38,7 @@ from shepherd_pymunk.scenario.schema import Scenario, ScenarioError
 from ..runs.baseline import BASELINE
 from ..runs.errors import RunError
 from ..runs.versions import versions
+from . import suite_cache
 from .experiments import dog_view
 
 
@@ -62,6 +65,7 @@ class WorldScore:
     skipped: str | None
     seconds: float
     tuned: Estimate | None = None  # Strömbom tuned for this world, with a tuned file
+    cached: tuple[str, ...] = ()  # the measures read from the cache (controller, strombom, tuned)
 
 
 def suite_worlds(folder: Path) -> dict[str, Path]:
@@ -93,11 +97,20 @@ def tuned_parameters_of(path: Path, worlds: Sequence[str]) -> dict[str, dict[str
 
 
 def _measure(
-    scenario: Scenario, spec: str, sheep: str, episodes: int, seed: int | None, engine: str | None
-) -> Estimate:
-    flock = None if sheep == PAPER_SHEEP_NAME else load_sheep(sheep, scenario)
-    result = run_episodes(scenario, load_controller(spec, scenario), episodes, seed=seed, engine=engine, sheep=flock)
-    return Estimate(result.mean, result.sem)
+    scenario: Scenario, spec: str, sheep: str, episodes: int, seed: int | None, engine: str | None, use_cache: bool
+) -> tuple[Estimate, bool]:
+    """`spec`'s score in `scenario` and whether it was read from the cache (suite_cache.py)."""
+
+    def measure() -> tuple[float, float]:
+        flock = None if sheep == PAPER_SHEEP_NAME else load_sheep(sheep, scenario)
+        controller = load_controller(spec, scenario)
+        result = run_episodes(scenario, controller, episodes, seed=seed, engine=engine, sheep=flock)
+        return result.mean, result.sem
+
+    if not suite_cache.cacheable(spec, sheep):
+        return Estimate(*measure()), False
+    score = suite_cache.measured(scenario, spec, episodes, seed, engine, measure, use=use_cache)
+    return Estimate(score.mean, score.sem), score.cached
 
 
 def score_world(
@@ -111,9 +124,11 @@ def score_world(
     seed: int | None = None,
     engine: str | None = None,
     tuned: dict[str, Any] | None = None,
+    use_cache: bool = True,
 ) -> WorldScore:
     """The controller `spec` and Strömbom in one world, on the same episodes; with `tuned`
-    (parameters of the `strombom:` section), Strömbom with them too."""
+    (parameters of the `strombom:` section), Strömbom with them too; the built-ins' scores
+    kept between runs unless not `use_cache` (suite_cache.py)."""
     world = load_scenario(path)  # a broken world file is the user's error, not a skip
     too_many = world.too_many_values(episodes, False)
     if too_many:
@@ -121,13 +136,16 @@ def score_world(
     low, high = world.sheep.count_range
     counts = {"dogs": world.dogs.count, "sheep": low if low == high else f"{low}-{high}"}
     scores: dict[str, Estimate | None] = {"controller": None, "strombom": None, "tuned": None}
+    cached: list[str] = []
     skipped, start = None, time.perf_counter()
     try:
         seen = world if view is None else world.with_overrides(**view)
-        scores["controller"] = _measure(seen, spec, sheep, episodes, seed, engine)
-        scores["strombom"] = _measure(world, BASELINE, sheep, episodes, seed, engine)
+        measures = [("controller", seen, spec), ("strombom", world, BASELINE)]
         if tuned is not None:
-            scores["tuned"] = _measure(with_parameters(world, tuned), BASELINE, sheep, episodes, seed, engine)
+            measures.append(("tuned", with_parameters(world, tuned), BASELINE))
+        for who, scenario, controller in measures:
+            scores[who], kept = _measure(scenario, controller, sheep, episodes, seed, engine, use_cache)
+            cached += [who] if kept else []
     except (ScenarioError, ControllerError) as error:
         skipped = str(error)
     seconds = time.perf_counter() - start
@@ -140,6 +158,7 @@ def score_world(
         skipped,
         seconds,
         scores["tuned"],
+        tuple(cached),
     )
 
 
@@ -153,9 +172,10 @@ def score_suite(
     seed: int | None = None,
     engine: str | None = None,
     tuned_path: Path | None = None,
+    use_cache: bool = True,
 ) -> list[WorldScore]:
     """Every world of the suite in `folder`, in name order; with `tuned_path`, beside Strömbom
-    tuned per world too."""
+    tuned per world too; the built-ins' scores kept between runs unless not `use_cache`."""
     worlds = suite_worlds(folder)
     tuned = None if tuned_path is None else tuned_parameters_of(tuned_path, list(worlds))
     view = None if view_path is None else dog_view(load_scenario(view_path))
@@ -170,6 +190,7 @@ def score_suite(
             seed=seed,
             engine=engine,
             tuned=None if tuned is None else tuned[name],
+            use_cache=use_cache,
         )
         for name, path in worlds.items()
     ]

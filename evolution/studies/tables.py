@@ -31,6 +31,7 @@ from . import (
     learning,
     obstacles,
     parity,
+    vision_memory,
 )
 from .experiments import BY_NAME, PAPER_ONE_DOG, PAPER_THREE_DOGS
 from .future_targets import targets_table
@@ -443,6 +444,10 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
     "generalist-one-dog": ("docs/results/generalisation.md", lambda: generalist.seeds_table("one_dog")),
     "generalist-three-dogs": ("docs/results/generalisation.md", lambda: generalist.seeds_table("three_dogs")),
     "generalist-verdicts": ("docs/results/generalisation.md", generalist.verdicts_table),
+    "generalist-vision-memory": (
+        "docs/results/generalisation.md",
+        lambda: vision_memory.curve_table(read_json(FUTURE)),
+    ),
     **{
         f"generalist-{part}": ("docs/results/generalisation.md", lambda table=table: table(read_json(GENERALISATION)))
         for part, table in (

@@ -40,16 +40,21 @@ _COMPILED_SOURCES = (
 )
 
 
+def cache_base() -> Path:
+    """The folder this package keeps its caches in: SHEPHERD_CACHE_DIR, else NUMBA_CACHE_DIR,
+    else $XDG_CACHE_HOME/shepherd-gp (~/.cache/shepherd-gp)."""
+    return Path(
+        os.environ.get("SHEPHERD_CACHE_DIR")
+        or os.environ.get("NUMBA_CACHE_DIR")
+        or Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "shepherd-gp"
+    )
+
+
 def _cache_dir() -> str:
     digest = hashlib.sha256()
     for name in _COMPILED_SOURCES:
         digest.update((_PACKAGE / name).read_bytes())
-    base = (
-        os.environ.get("SHEPHERD_CACHE_DIR")
-        or os.environ.get("NUMBA_CACHE_DIR")
-        or str(Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "shepherd-gp")
-    )
-    return str(Path(base) / f"numba-{digest.hexdigest()[:16]}")
+    return str(cache_base() / f"numba-{digest.hexdigest()[:16]}")
 
 
 _CACHE_DIR = _cache_dir()

@@ -1,0 +1,86 @@
+"""The vision curve with memory (docs/results/generalisation.md): dogs evolved at each vision
+radius of future.md's curve with the memory group, beside the dogs evolved there without it
+(future.md) and Strömbom's local version on each run's own final episodes.
+
+Each radius R has a folder docs/results/generalisation/vision_memory/R/GROUP/ holding the
+resolved scenario its runs used (scenario.yaml: future.md's R world and search, the memory
+group added), cpu.txt and seed-S/{best.txt, summary.json, logbook.csv}; a run's
+`summary.json` gives its best re-measured on 10,000 fresh episodes and `baseline`, Strömbom
+on those very episodes. The whole field has no memory row: a dog that sees every sheep always
+sees the flock's centre, so the row is future.md's shipped-search dogs.
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from .future import DOGS, RADII, WHOLE_FIELD
+from .sweep_table import REPOSITORY, MissingData
+
+RUNS = REPOSITORY / "docs" / "results" / "generalisation" / "vision_memory"
+#: The level three dogs should keep at R = 30 (issue 37).
+THREE_DOGS_AT_30 = 0.80
+
+
+def summaries(radius: int, group: str, folder: Path = RUNS) -> dict[int, dict[str, Any]]:
+    """Each committed seed's summary.json at `radius` for `group`, by seed; MissingData if none."""
+    found = {}
+    for path in sorted((folder / str(radius) / group).glob("seed-*/summary.json")):
+        found[int(path.parent.name.removeprefix("seed-"))] = json.loads(path.read_text(encoding="utf-8"))
+    if not found:
+        raise MissingData(f"{folder / str(radius) / group}: no seed-S/summary.json (run the R = {radius} searches)")
+    for seed, summary in found.items():
+        if summary.get("baseline") is None:
+            raise MissingData(f"{folder / str(radius) / group}/seed-{seed}: no baseline in summary.json")
+    return dict(sorted(found.items()))
+
+
+def _spread(values: Sequence[float]) -> str:
+    return f"{statistics.median(values):.3f} ({min(values):.3f}-{max(values):.3f})"
+
+
+def curve_table(future: dict[str, Any], folder: Path = RUNS) -> str:
+    """Per radius and group: the memory runs' bests (median, range), how many beat Strömbom's
+    local version on their own episodes, Strömbom's mean there, the dogs evolved without
+    memory (future.json), and whether the median is at least Strömbom's."""
+    lines = [
+        "| vision R | dogs | evolved with memory: median (range) | seeds above Strömbom | Strömbom (local), "
+        "same episodes | evolved without memory: median (range) | median at least Strömbom |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for label, group in DOGS.items():
+        for radius in RADII:
+            runs = summaries(radius, group, folder)
+            means = [summary["best_fitness"]["mean"] for summary in runs.values()]
+            strombom = [summary["baseline"]["mean"] for summary in runs.values()]
+            beaten = sum(summary["baseline"]["beaten"] for summary in runs.values())
+            without = future["vision"][f"{radius} / {label}"]["evolved"]["means"]
+            verdict = "yes" if statistics.median(means) >= statistics.median(strombom) else "no"
+            lines.append(
+                f"| {radius} | {label} | {_spread(means)} | {beaten} of {len(runs)} | {_spread(strombom)} | "
+                f"{_spread(without)} | {verdict} |"
+            )
+        whole = future["vision"][f"{WHOLE_FIELD} / {label}"]
+        evolved, strombom_mean = whole["evolved"]["means"], whole["strombom"]["mean"]
+        verdict = "yes" if statistics.median(evolved) >= strombom_mean else "no"
+        lines.append(
+            f"| {WHOLE_FIELD} | {label} | (sees the flock: no memory needed) | | {strombom_mean:.3f} | "
+            f"{_spread(evolved)} | {verdict} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def medians(group: str, folder: Path = RUNS) -> dict[int, float]:
+    """The median best of `group`'s memory runs at each radius that has runs, by radius."""
+    found = {}
+    for radius in RADII:
+        try:
+            runs = summaries(radius, group, folder)
+        except MissingData:
+            continue
+        found[radius] = statistics.median(summary["best_fitness"]["mean"] for summary in runs.values())
+    return found
