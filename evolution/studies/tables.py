@@ -31,6 +31,7 @@ from . import (
     learning,
     obstacles,
     parity,
+    vision_memory,
 )
 from .experiments import BY_NAME, PAPER_ONE_DOG, PAPER_THREE_DOGS
 from .future_targets import targets_table
@@ -450,6 +451,10 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
     "generalist-seeded-verdicts": (
         "docs/results/generalisation.md",
         lambda: generalist.verdicts_table(("three_dogs",), generalist.SEEDED, generalist.SEEDED / "suite"),
+    ),
+    "generalist-vision-memory": (
+        "docs/results/generalisation.md",
+        lambda: vision_memory.curve_table(read_json(FUTURE)),
     ),
     **{
         f"generalist-{part}": ("docs/results/generalisation.md", lambda table=table: table(read_json(GENERALISATION)))
