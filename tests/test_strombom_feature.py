@@ -1,4 +1,4 @@
-"""The `strombom` feature group (docs/world.md#strombom-target): each dog reads the target
+"""The `strombom` feature group (docs/world.md#strombom-feature): each dog reads the target
 Strömbom's heuristic would send it to, computed by the heuristic's own rule with the
 scenario's `strombom:` parameters, in the scenario's feature frame; and a program that
 steers to it with Strömbom's gain herds as the heuristic does, in both engines."""

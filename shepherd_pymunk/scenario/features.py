@@ -176,7 +176,7 @@ FEATURE_TABLE: tuple[FeatureGroup, ...] = (
         "steering",
         False,
         "the point Strömbom's heuristic, with the scenario's strombom: parameters, sends the dog to "
-        "(docs/world.md#strombom-target)",
+        "(docs/world.md#strombom-feature)",
     ),
     FeatureGroup(
         "pen",

@@ -131,7 +131,7 @@ class Constant(IntEnum):
     FLOCK = 71
     FLOCK_LOW = 72
     FLOCK_HIGH = 73
-    # Whether the dogs read the strombom group (docs/world.md#strombom-target): only then is
+    # Whether the dogs read the strombom group (docs/world.md#strombom-feature): only then is
     # Strömbom's target computed for them.
     STROMBOM_FEATURE = 74
 
