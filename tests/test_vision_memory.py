@@ -40,11 +40,11 @@ def test_the_curve_gives_each_radius_medians_ranges_and_the_seeds_above_strombom
     lines = vision_memory.curve_table(future(), tmp_path).splitlines()
     assert len(lines) == 2 + 2 * (len(RADII) + 1)
     assert lines[2] == (
-        "| 10 | one dog | 0.600 (0.400-0.900) | 2 of 3 | 0.510 (0.500-0.520) | 0.200 (0.100-0.300) | yes |"
+        "| 10 | one dog | 0.600 (0.400-0.900) | 2 of 3 | 0.510 (0.500-0.520) | yes | 0.200 (0.100-0.300) | 0.500 | no |"
     )
     # the whole field: no memory runs, future.md's dogs against Strömbom (median 0.8 < 0.85)
     assert lines[2 + len(RADII)] == (
-        "| whole field | one dog | (sees the flock: no memory needed) | | 0.850 | 0.800 (0.700-0.900) | no |"
+        "| whole field | one dog | (sees the flock: no memory needed) | | | | 0.800 (0.700-0.900) | 0.850 | no |"
     )
 
 
@@ -55,7 +55,7 @@ def test_a_median_below_strombom_is_no(tmp_path: Path) -> None:
     assert (
         vision_memory.curve_table(future(), tmp_path)
         .splitlines()[2]
-        .endswith("| 0 of 2 | 0.525 (0.520-0.530) | 0.200 (0.100-0.300) | no |")
+        .endswith("| 0 of 2 | 0.525 (0.520-0.530) | no | 0.200 (0.100-0.300) | 0.500 | no |")
     )
 
 

@@ -45,33 +45,37 @@ def _spread(values: Sequence[float]) -> str:
 
 def curve_table(future: dict[str, Any], folder: Path = RUNS) -> str:
     """Per radius and group: the memory runs' bests (median, range), how many beat Strömbom's
-    local version on their own episodes, Strömbom's mean there, the dogs evolved without
-    memory (future.json), and whether the median is at least Strömbom's."""
+    local version on their own episodes, Strömbom's mean there, and whether their median is
+    at least Strömbom's; beside them the dogs evolved without memory and Strömbom on their
+    episodes (future.json), with the same verdict."""
     lines = [
-        "| vision R | dogs | evolved with memory: median (range) | seeds above Strömbom | Strömbom (local), "
-        "same episodes | evolved without memory: median (range) | median at least Strömbom |",
-        "| --- | --- | --- | --- | --- | --- | --- |",
+        "| vision R | dogs | with memory: median (range) | seeds above Strömbom | Strömbom (local), same "
+        "episodes | at least Strömbom | without memory (future.md): median (range) | Strömbom there "
+        "| at least Strömbom |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for label, group in DOGS.items():
-        for radius in RADII:
+        for radius in (*RADII, WHOLE_FIELD):
+            without = future["vision"][f"{radius} / {label}"]
+            evolved, strombom_there = without["evolved"]["means"], without["strombom"]["mean"]
+            beside = f"{_spread(evolved)} | {strombom_there:.3f} | {_verdict(evolved, [strombom_there])}"
+            if radius == WHOLE_FIELD:
+                lines.append(f"| {radius} | {label} | (sees the flock: no memory needed) | | | | {beside} |")
+                continue
             runs = summaries(radius, group, folder)
             means = [summary["best_fitness"]["mean"] for summary in runs.values()]
             strombom = [summary["baseline"]["mean"] for summary in runs.values()]
             beaten = sum(summary["baseline"]["beaten"] for summary in runs.values())
-            without = future["vision"][f"{radius} / {label}"]["evolved"]["means"]
-            verdict = "yes" if statistics.median(means) >= statistics.median(strombom) else "no"
             lines.append(
                 f"| {radius} | {label} | {_spread(means)} | {beaten} of {len(runs)} | {_spread(strombom)} | "
-                f"{_spread(without)} | {verdict} |"
+                f"{_verdict(means, strombom)} | {beside} |"
             )
-        whole = future["vision"][f"{WHOLE_FIELD} / {label}"]
-        evolved, strombom_mean = whole["evolved"]["means"], whole["strombom"]["mean"]
-        verdict = "yes" if statistics.median(evolved) >= strombom_mean else "no"
-        lines.append(
-            f"| {WHOLE_FIELD} | {label} | (sees the flock: no memory needed) | | {strombom_mean:.3f} | "
-            f"{_spread(evolved)} | {verdict} |"
-        )
     return "\n".join(lines) + "\n"
+
+
+def _verdict(means: Sequence[float], strombom: Sequence[float]) -> str:
+    """Whether the median of `means` is at least the median of Strömbom's."""
+    return "yes" if statistics.median(means) >= statistics.median(strombom) else "no"
 
 
 def medians(group: str, folder: Path = RUNS) -> dict[int, float]:
