@@ -32,6 +32,20 @@ def results() -> dict:
     return {"episodes": 100, "groups": {"one_dog": group}}
 
 
+def with_seeded() -> dict:
+    """results() and a generalist started from Strömbom: the same dogs, no specialists."""
+    both = results()
+    plain = both["groups"]["one_dog"]
+    both["groups"]["one_dog_seeded"] = {
+        "label": "one dog, started from Strömbom",
+        "dogs": "one_dog",
+        "seeds": [0, 1],
+        "pens": plain["pens"],
+        "vision": plain["vision"],
+    }
+    return both
+
+
 def test_the_pens_table_says_whether_the_median_is_within_003_of_the_specialist() -> None:
     lines = generalisation.pens_table(results()).splitlines()
     assert lines[2] == "| corner | one dog | 0.880 (0.800-0.900) | 0.900 | yes | 0.840 |"  # 0.02 below
@@ -61,23 +75,26 @@ def suite_scores(folder: Path, *means: float) -> None:
 
 def test_the_specialists_table_sets_each_pens_specialists_beside_the_generalists_median(tmp_path: Path) -> None:
     suite_scores(tmp_path, 0.5, 0.2, 0.6)
-    lines = generalisation.specialists_table(results(), tmp_path).splitlines()
+    lines = generalisation.specialists_table(with_seeded(), tmp_path).splitlines()
     assert lines[2] == "| a | one dog | corner | 0.750 (0.600-0.900) | 0.500 | 0.300 |"
-    assert len(lines) == 3  # world b has no specialist
+    assert len(lines) == 3  # world b has no specialist; the generalist started from Strömbom has none
 
 
 def test_the_figures_are_drawn(tmp_path: Path) -> None:
     run = tmp_path / "memory" / "10" / "one_dog" / "seed-0" / "summary.json"  # a dedicated run with memory at R = 10
     run.parent.mkdir(parents=True)
     run.write_text(json.dumps({"best_fitness": {"mean": 0.4}, "baseline": {"mean": 0.3, "beaten": True}}))
-    generalisation.draw_vision(results(), tmp_path / "vision.png", tmp_path / "memory")
+    generalisation.draw_vision(with_seeded(), tmp_path / "vision.png", tmp_path / "memory")  # one panel
     suite_scores(tmp_path, 0.5)
     baselines = [
         {"world": "a", "controller": {"mean": 0.2, "sem": 0.0}, "tuned": {"mean": 0.6, "sem": 0.0}},
         {"world": "b", "controller": None, "tuned": {"mean": 0.4, "sem": 0.0}},  # simple-dog skipped there
     ]
     (tmp_path / "one_dog-baselines.json").write_text(json.dumps({"rows": baselines}), encoding="utf-8")
-    generalisation.draw_suite(tmp_path / "suite.png", tmp_path)
+    seeded = tmp_path / "seeded"
+    seeded.mkdir()
+    suite_scores(seeded, 0.7, 0.9)
+    generalisation.draw_suite(tmp_path / "suite.png", tmp_path, seeded)
     for name in ("vision.png", "suite.png"):
         with Image.open(tmp_path / name) as image:
             assert image.mode == "P" and image.width > 500  # the figures are kept in palette mode

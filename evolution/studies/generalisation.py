@@ -7,16 +7,17 @@ curve, with its memory, beside the dogs evolved there without it.
     python -m evolution.study generalisation --check   # what a rerun would write, measuring nothing
 
 Reads each generalist seed's best (docs/results/generalisation/general_GROUP/seed-S/best.txt,
-every seed committed) and future.json (the specialists', the dogs evolved without memory and
-Strömbom's figures: `python -m evolution.study future`), and measures each best in each world
-as its generalist scenario's dogs see it (scenarios/general/GROUP.yaml: the pen frame, the
-memory), and each specialist (seeds 0-3 of future.md's sweeps) in each suite world whose pen
-is its own as its scenario's dogs see it, on --episodes (10,000) episodes of its run's
-final-measure stream. The measurements
-of a previous worlds.json in --out are reused where they measure the same thing. Writes
-worlds.json, vision.png (the curve with memory beside future.md's without) and suite.png (the
-score in every suite world: each seed, their median, Strömbom with the one rule and tuned per
-world, simple-dog: docs/results/generalisation/suite/), and prints the tables.
+every seed committed; those of the generalists started from Strömbom in seeded/) and
+future.json (the specialists', the dogs evolved without memory and Strömbom's figures:
+`python -m evolution.study future`), and measures each best in each world as its generalist
+scenario's dogs see it (scenarios/general/NAME.yaml: the pen frame, the memory), and each
+specialist (seeds 0-3 of future.md's sweeps) in each suite world whose pen is its own as its
+scenario's dogs see it, on --episodes (10,000) episodes of its run's final-measure stream.
+The measurements of a previous worlds.json in --out are reused where they measure the same
+thing. Writes worlds.json, vision.png (the curve with memory beside future.md's without) and
+suite.png (the score in every suite world: each seed, their median, the median of those
+started from Strömbom, Strömbom with the one rule and tuned per world, simple-dog:
+docs/results/generalisation/suite/ and seeded/suite/), and prints the tables.
 """
 
 from __future__ import annotations
@@ -41,7 +42,7 @@ from . import vision_memory
 from .command import study_parser
 from .experiments import REPOSITORY, SCENARIOS, dog_view
 from .future import DOGS, PENS, RADII, WHOLE_FIELD, Measurements, scenario_of, vision_file
-from .generalist import SCORES, baselines_of, seed_scores
+from .generalist import SCORES, SEEDED, baselines_of, seed_scores
 from .suite import suite_worlds
 from .sweep_table import MissingData
 
@@ -49,6 +50,16 @@ RESULTS = REPOSITORY / "docs" / "results" / "generalisation"
 FUTURE = REPOSITORY / "docs" / "results" / "future" / "future.json"
 #: How close to each pen's specialist the generalist's median should come (issue 37).
 SPECIALIST_MARGIN = 0.03
+#: The figures' colour of the generalists started from Strömbom.
+SEEDED_COLOUR = "tab:brown"
+#: Each generalist, by its scenario's name in scenarios/general/: the dogs it is (a DOGS
+#: value), its label, and the folder of its seeds' runs relative to the study's --out.
+GENERALISTS = {
+    "one_dog": ("one_dog", "one dog", "."),
+    "three_dogs": ("three_dogs", "three dogs", "."),
+    "one_dog_seeded": ("one_dog", "one dog, started from Strömbom", SEEDED.name),
+    "three_dogs_seeded": ("three_dogs", "three dogs, started from Strömbom", SEEDED.name),
+}
 
 
 def bests(group: str, folder: Path = RESULTS) -> dict[int, str]:
@@ -61,10 +72,10 @@ def bests(group: str, folder: Path = RESULTS) -> dict[int, str]:
     return dict(sorted(found.items()))
 
 
-def _generalist(programs: dict[int, str], template: str, dogs: str, measure: Measurements) -> list[float]:
-    """Each seed's best in the world `template` for `dogs`, as its generalist's dogs see it."""
-    view = dog_view(load_scenario(SCENARIOS / "general" / f"{dogs}.yaml"))
-    world = scenario_of(template, dogs).with_overrides(**view)
+def _generalist(programs: dict[int, str], template: str, name: str, measure: Measurements) -> list[float]:
+    """Each seed's best in the world `template` for generalist `name`'s dogs, as they see it."""
+    view = dog_view(load_scenario(SCENARIOS / "general" / f"{name}.yaml"))
+    world = scenario_of(template, GENERALISTS[name][0]).with_overrides(**view)
     return [measure(world, text, seed, FINAL_STREAM)["mean"] for seed, text in programs.items()]
 
 
@@ -95,37 +106,35 @@ def specialists_on_suite(dogs: str, dogs_label: str, future: dict[str, Any], mea
 def study(
     future: dict[str, Any], measure: Measurements, groups_asked: Sequence[str], folder: Path = RESULTS
 ) -> dict[str, Any]:
-    """Every number of the study, for each group of `groups_asked` (one_dog, three_dogs)."""
+    """Every number of the study, for each generalist of `groups_asked` (GENERALISTS' names);
+    each pen's specialists on the suite for the plain generalists alone (the same for both)."""
     groups: dict[str, Any] = {}
-    for dogs_label, dogs in DOGS.items():
-        if dogs not in groups_asked:
-            continue
-        programs = bests(dogs, folder)
+    for name in (name for name in GENERALISTS if name in groups_asked):
+        dogs, generalist_label, runs = GENERALISTS[name]
+        dogs_label = next(label for label, value in DOGS.items() if value == dogs)
+        programs = bests(dogs, folder / runs)
         pens, vision = {}, {}
         for label, template in PENS.items():
-            print(f"  {dogs_label}: pen {label}", flush=True)
+            print(f"  {generalist_label}: pen {label}", flush=True)
             specialist = future["pens"][f"{label} / {dogs_label}"]
             pens[label] = {
-                "generalist": _generalist(programs, template, dogs, measure),
+                "generalist": _generalist(programs, template, name, measure),
                 "specialist": specialist["evolved"]["median"],
                 "strombom": specialist["strombom"],
             }
         for radius in (*RADII, WHOLE_FIELD):
-            print(f"  {dogs_label}: vision {radius}", flush=True)
+            print(f"  {generalist_label}: vision {radius}", flush=True)
             without = future["vision"][f"{radius} / {dogs_label}"]
             vision[str(radius)] = {
-                "generalist": _generalist(programs, vision_file(radius), dogs, measure),
+                "generalist": _generalist(programs, vision_file(radius), name, measure),
                 "without_memory": without["evolved"]["means"],
                 "strombom": without["strombom"],
             }
-        print(f"  {dogs_label}: the specialists on the suite", flush=True)
-        groups[dogs] = {
-            "label": dogs_label,
-            "seeds": list(programs),
-            "pens": pens,
-            "vision": vision,
-            "specialists": specialists_on_suite(dogs, dogs_label, future, measure),
-        }
+        groups[name] = {"label": generalist_label, "dogs": dogs, "seeds": list(programs)}
+        groups[name] |= {"pens": pens, "vision": vision}
+        if name == dogs:
+            print(f"  {dogs_label}: the specialists on the suite", flush=True)
+            groups[name]["specialists"] = specialists_on_suite(dogs, dogs_label, future, measure)
     return {"episodes": measure.episodes, "groups": groups, "measurements": measure.measured}
 
 
@@ -162,6 +171,8 @@ def specialists_table(results: dict[str, Any], scores: Path = SCORES) -> str:
         "| --- | --- | --- | --- | --- | --- |",
     ]
     for dogs, group in results["groups"].items():
+        if "specialists" not in group:  # a generalist started from Strömbom: its plain one's rows
+            continue
         reports = seed_scores(dogs, scores)
         for world, row in group["specialists"].items():
             rows = [next(r for r in report["rows"] if r["world"] == world) for report in reports.values()]
@@ -192,12 +203,15 @@ def vision_table(results: dict[str, Any]) -> str:
 
 
 def draw_vision(results: dict[str, Any], path: Path, dedicated: Path = vision_memory.RUNS) -> None:
-    """Captured fraction against vision radius, a panel per group: the generalist's seeds
-    (with memory) and their median, the medians of the dogs evolved at R with memory
-    (`dedicated`, where run) and without it, and Strömbom's local version."""
+    """Captured fraction against vision radius, a panel per group of dogs: the generalist's
+    seeds (with memory) and their median, the median of the generalist started from Strömbom
+    (where measured), the medians of the dogs evolved at R with memory (`dedicated`, where
+    run) and without it, and Strömbom's local version."""
+    plain = {name: group for name, group in results["groups"].items() if group.get("dogs", name) == name}
+    seeded = {group["dogs"]: group for name, group in results["groups"].items() if name not in plain}
     figure = Figure(figsize=(10, 4), dpi=110)
-    panels = figure.subplots(1, len(results["groups"]), sharey=True, squeeze=False)[0]
-    for axes, (dogs, group) in zip(panels, results["groups"].items(), strict=True):
+    panels = figure.subplots(1, len(plain), sharey=True, squeeze=False)[0]
+    for axes, (dogs, group) in zip(panels, plain.items(), strict=True):
         rows = list(group["vision"].values())
         x = list(range(len(rows)))
         for i, row in enumerate(rows):
@@ -219,6 +233,9 @@ def draw_vision(results: dict[str, Any], path: Path, dedicated: Path = vision_me
             color="tab:green",
             label="evolved at R, no memory",
         )
+        if dogs in seeded:
+            started = [statistics.median(r["generalist"]) for r in seeded[dogs]["vision"].values()]
+            axes.plot(x, started, "D-", color=SEEDED_COLOUR, label="generalist started from Strömbom, median")
         with_memory = vision_memory.medians(dogs, dedicated)
         radii = [int(r) if r.isdigit() else None for r in group["vision"]]
         points = [(i, with_memory[r]) for i, r in enumerate(radii) if r in with_memory]
@@ -244,10 +261,11 @@ def draw_vision(results: dict[str, Any], path: Path, dedicated: Path = vision_me
     save_figure(figure, path)
 
 
-def draw_suite(path: Path, scores: Path = SCORES) -> None:
+def draw_suite(path: Path, scores: Path = SCORES, seeded: Path = SEEDED / "suite") -> None:
     """The score in every suite world, a panel per group with committed suite scores: each
-    seed, their median, Strömbom with the one rule, and (with GROUP-baselines.json) Strömbom
-    tuned per world and simple-dog."""
+    seed, their median, the median of the seeds started from Strömbom (where `seeded` has
+    them), Strömbom with the one rule, and (with GROUP-baselines.json) Strömbom tuned per
+    world and simple-dog."""
     groups = [dogs for dogs in DOGS.values() if list(scores.glob(f"{dogs}-seed-*.json"))]
     figure = Figure(figsize=(13, 4.2 * len(groups)), dpi=100)
     panels = figure.subplots(len(groups), 1, squeeze=False)[:, 0]
@@ -262,6 +280,17 @@ def draw_suite(path: Path, scores: Path = SCORES) -> None:
             axes.scatter([i] * len(means), means, color="tab:blue", s=10, alpha=0.6, label=label)
         medians = [statistics.median(per_seed[s][w]["controller"]["mean"] for s in reports) for w in worlds]
         axes.plot(x, medians, "o", color="tab:blue", markersize=8, label=f"generalist, median of {len(reports)} seeds")
+        if list(seeded.glob(f"{dogs}-seed-*.json")):
+            started = seed_scores(dogs, seeded)
+            by_seed = [{row["world"]: row["controller"]["mean"] for row in r["rows"]} for r in started.values()]
+            axes.plot(
+                x,
+                [statistics.median(means[w] for means in by_seed) for w in worlds],
+                "P",
+                color=SEEDED_COLOUR,
+                markersize=8,
+                label=f"started from Strömbom, median of {len(started)} seeds",
+            )
         first = per_seed[next(iter(reports))]
         axes.plot(
             x, [first[w]["strombom"]["mean"] for w in worlds], "s", color="tab:purple", label="Strömbom, one rule"
@@ -293,8 +322,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--episodes", type=int, default=10_000, help="episodes per measurement (default 10,000)")
     parser.add_argument(
         "--groups",
-        default=",".join(DOGS.values()),
-        help=f"the generalists measured, comma-separated (default {','.join(DOGS.values())})",
+        default=",".join(GENERALISTS),
+        help=f"the generalists measured, comma-separated (default {','.join(GENERALISTS)})",
     )
     parser.add_argument("--check", action="store_true", help="measure and write nothing: say what a rerun would write")
     return parser
@@ -309,13 +338,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     previous = json.loads(path.read_text(encoding="utf-8")) if path.exists() else {}
     measure = Measurements(args.episodes, previous.get("measurements", {}), dry=args.check)
     groups = args.groups.split(",")
-    unknown = [group for group in groups if group not in DOGS.values()]
+    unknown = [group for group in groups if group not in GENERALISTS]
     if unknown:
-        raise RunError(f"--groups: {', '.join(unknown)}: not one of {', '.join(DOGS.values())}")
+        raise RunError(f"--groups: {', '.join(unknown)}: not one of {', '.join(GENERALISTS)}")
     scores = args.out / "suite"
     for group in groups:  # the specialists' table and the figure read the seeds' suite scores
+        dogs, _, runs = GENERALISTS[group]
         try:
-            seed_scores(group, scores)
+            seed_scores(dogs, args.out / runs / "suite")
         except MissingData as error:
             raise RunError(str(error)) from None
     results = study(json.loads(args.future.read_text(encoding="utf-8")), measure, groups, args.out)
@@ -324,6 +354,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     write_text_atomic(path, json.dumps(results, indent=1) + "\n")
     draw_vision(results, args.out / "vision.png")
-    draw_suite(args.out / "suite.png", scores)
+    draw_suite(args.out / "suite.png", scores, args.out / SEEDED.name / "suite")
     print(pens_table(results) + "\n" + specialists_table(results, scores) + "\n" + vision_table(results))
     return 0

@@ -18,8 +18,9 @@ from .sweep_table import REPOSITORY, MissingData
 
 RUNS = REPOSITORY / "docs" / "results" / "generalisation"
 SCORES = RUNS / "suite"
-#: The pilot of the generalist that reads Strömbom's target and starts from a dog following it.
-SEEDED = RUNS / "attempts" / "seeded_strombom"
+#: The generalists started from Strömbom (scenarios/general/GROUP_seeded.yaml): their runs'
+#: general_GROUP/seed-S/ and suite/GROUP-seed-S.json, laid out as the generalists'.
+SEEDED = RUNS / "seeded"
 _SEED_FILE = re.compile(r"(?P<group>.+)-seed-(?P<seed>\d+)\.json")
 
 

@@ -444,13 +444,16 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
     "generalist-one-dog": ("docs/results/generalisation.md", lambda: generalist.seeds_table("one_dog")),
     "generalist-three-dogs": ("docs/results/generalisation.md", lambda: generalist.seeds_table("three_dogs")),
     "generalist-verdicts": ("docs/results/generalisation.md", generalist.verdicts_table),
-    "generalist-seeded-three-dogs": (
-        "docs/results/generalisation.md",
-        lambda: generalist.seeds_table("three_dogs", generalist.SEEDED / "suite", generalist.SCORES),
-    ),
+    **{
+        f"generalist-seeded-{group.replace('_', '-')}": (
+            "docs/results/generalisation.md",
+            lambda group=group: generalist.seeds_table(group, generalist.SEEDED / "suite", generalist.SCORES),
+        )
+        for group in ("one_dog", "three_dogs")
+    },
     "generalist-seeded-verdicts": (
         "docs/results/generalisation.md",
-        lambda: generalist.verdicts_table(("three_dogs",), generalist.SEEDED, generalist.SEEDED / "suite"),
+        lambda: generalist.verdicts_table(runs=generalist.SEEDED, scores=generalist.SEEDED / "suite"),
     ),
     "generalist-vision-memory": (
         "docs/results/generalisation.md",
