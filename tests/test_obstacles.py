@@ -5,6 +5,7 @@ that read them, and spawning clear of obstacles."""
 
 from __future__ import annotations
 
+import json
 import math
 import subprocess
 import sys
@@ -16,6 +17,7 @@ from helpers import NO_MEMORY, make_scenario, rng
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from evolution.studies import obstacles as obstacles_study
 from shepherd_pymunk import load_controller, load_scenario, run_episodes
 from shepherd_pymunk.scenario.features import all_feature_names
 from shepherd_pymunk.scenario.obstacles import inside_polygon, segments_meet
@@ -363,3 +365,26 @@ def test_the_environments_observe_the_path_and_fence_groups(engine: str) -> None
     observation, _ = env.reset(seed=3)
     assert observation.shape[-1] == len(scenario.feature_names()) == 14
     assert np.isfinite(observation).all() and env.observation_space.contains(observation)
+
+
+def test_the_study_table_gives_each_world_its_sweep_and_each_variant_s_beside_its_baselines(tmp_path: Path) -> None:
+    """The evolved column: median (range) of a committed sweep's seeds, how many are more than
+    two standard errors above Strömbom; a variant's sweep (VARIANTS) is a row of its own."""
+
+    def sweep(folder: Path, means: list[float]) -> None:
+        folder.mkdir(parents=True)
+        seeds = [{"seed": s, "status": "ok", "mean": m, "sem": 0.01} for s, m in enumerate(means)]
+        (folder / "sweep.json").write_text(json.dumps({"seeds": seeds}), encoding="utf-8")
+
+    sweep(tmp_path / "gate", [0.80, 0.60, 0.90])
+    sweep(tmp_path / "seeded" / "gate", [0.95, 0.97])
+    rows = [
+        {"world": world, "dogs": 3, "strombom": {"mean": 0.85, "sem": 0.01}, "simple-dog": {"mean": 0.2, "sem": 0.0}}
+        for world in ("gate", "rooms")
+    ]
+    lines = obstacles_study.results_table(rows, tmp_path).splitlines()[2:]
+    assert lines == [
+        "| gate | 3 | 0.800 (0.600-0.900), 3 | 1 of 3 | 0.850 +- 0.010 | 0.200 +- 0.000 |",  # 0.90: 3.5 SE above
+        "| gate, started from Strömbom | 3 | 0.960 (0.950-0.970), 2 | 2 of 2 | 0.850 +- 0.010 | 0.200 +- 0.000 |",
+        "| rooms | 3 | not evolved yet |  | 0.850 +- 0.010 | 0.200 +- 0.000 |",
+    ]

@@ -9,7 +9,9 @@ and simple-dog on EPISODES fresh episodes in the kernel (stream 0 of seed 0, as
 `python -m evolution.evaluate` measures them); Strömbom in both engines on PARITY_EPISODES
 episodes of seed 1. The table adds, where a sweep of the world is committed under
 docs/sweeps/obstacles/ (`python -m evolution.sweep scenarios/obstacles/WORLD.yaml --seeds 0-3`),
-its seeds' bests, each measured by its run on 10,000 fresh episodes.
+its seeds' bests, each measured by its run on 10,000 fresh episodes; and a row for each
+variant of the world's search with a sweep committed under docs/sweeps/obstacles/VARIANT/
+(scenarios/obstacles/VARIANT/WORLD.yaml, the same world: its baselines are the world's).
 """
 
 from __future__ import annotations
@@ -38,6 +40,8 @@ EPISODES = 10_000
 PARITY_EPISODES = 2_000
 #: The baselines measured in every world, in the table's order.
 BASELINES = ("strombom", "simple-dog")
+#: Variants of a world's search (a subfolder of WORLDS and of SWEEPS) -> what the table calls them.
+VARIANTS = {"seeded": "started from Strömbom"}
 
 
 def world_names() -> list[str]:
@@ -60,9 +64,9 @@ def measure_world(name: str, episodes: int, parity_episodes: int) -> dict[str, A
     return row
 
 
-def evolved(name: str) -> list[dict[str, Any]] | None:
+def evolved(name: str, sweeps: Path = SWEEPS) -> list[dict[str, Any]] | None:
     """The seeds' bests of the world's committed sweep (seed, mean, sem, size), or None."""
-    path = SWEEPS / name / "sweep.json"
+    path = sweeps / name / "sweep.json"
     if not path.is_file():
         return None
     seeds = json.loads(path.read_text(encoding="utf-8"))["seeds"]
@@ -131,31 +135,36 @@ def _estimate(measured: dict[str, float]) -> str:
     return f"{measured['mean']:.3f} +- {measured['sem']:.3f}"
 
 
-def results_table(rows: list[dict[str, Any]]) -> str:
+def results_table(rows: list[dict[str, Any]], sweeps: Path = SWEEPS) -> str:
     """Each world's evolved dogs (median and range of the seeds' bests, how many are more than
-    two standard errors above Strömbom), Strömbom's and simple-dog's captured fractions."""
+    two standard errors above Strömbom), Strömbom's and simple-dog's captured fractions; then
+    a row for each variant of its search that has a sweep (VARIANTS)."""
     lines = [
         "| world | dogs | evolved: median (range), seeds | above Strömbom | Strömbom (path) | simple-dog |",
         "| --- | --- | --- | --- | --- | --- |",
     ]
     for row in rows:
-        strombom = row["strombom"]
-        seeds = evolved(row["world"])
-        if seeds:
-            means = sorted(seed["mean"] for seed in seeds)
-            median = statistics.median(means)
-            above = sum(
-                seed["mean"] - strombom["mean"] > 2.0 * math.hypot(seed["sem"], strombom["sem"]) for seed in seeds
-            )
-            evolved_text = f"{median:.3f} ({means[0]:.3f}-{means[-1]:.3f}), {len(seeds)}"
-            above_text = f"{above} of {len(seeds)}"
-        else:
-            evolved_text, above_text = "not evolved yet", ""
-        lines.append(
-            f"| {row['world']} | {row['dogs']} | {evolved_text} | {above_text} | {_estimate(strombom)} | "
-            f"{_estimate(row['simple-dog'])} |"
-        )
+        lines.append(_result_line(row["world"], row, evolved(row["world"], sweeps)))
+        for folder, label in VARIANTS.items():
+            seeds = evolved(row["world"], sweeps / folder)
+            if seeds:
+                lines.append(_result_line(f"{row['world']}, {label}", row, seeds))
     return "\n".join(lines) + "\n"
+
+
+def _result_line(world: str, row: dict[str, Any], seeds: list[dict[str, Any]] | None) -> str:
+    """One line of results_table: `seeds` evolved in `row`'s world, beside its baselines."""
+    strombom = row["strombom"]
+    evolved_text, above_text = "not evolved yet", ""
+    if seeds:
+        means = sorted(seed["mean"] for seed in seeds)
+        above = sum(seed["mean"] - strombom["mean"] > 2.0 * math.hypot(seed["sem"], strombom["sem"]) for seed in seeds)
+        evolved_text = f"{statistics.median(means):.3f} ({means[0]:.3f}-{means[-1]:.3f}), {len(seeds)}"
+        above_text = f"{above} of {len(seeds)}"
+    return (
+        f"| {world} | {row['dogs']} | {evolved_text} | {above_text} | {_estimate(strombom)} | "
+        f"{_estimate(row['simple-dog'])} |"
+    )
 
 
 def parity_table(rows: list[dict[str, Any]]) -> str:
