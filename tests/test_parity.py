@@ -193,3 +193,15 @@ def test_missing_names_a_new_scenario_that_shares_a_kept_row_s_world() -> None:
     row = parity._with_its_world(kept, plan)
     assert row["scenarios"] == ["scenarios/one_dog.yaml", "scenarios/general/frame/paper_one_dog.yaml"]
     assert parity._with_its_world({**kept, "controller": "rand-dog"}, plan)["scenarios"] == ["scenarios/one_dog.yaml"]
+
+
+def test_missing_measures_again_a_best_program_that_is_no_longer_its_scenario_s_best() -> None:
+    """A sweep evolved again has another best: `--missing` drops the kept row of the old one
+    (and so measures the new), and keeps a baseline's row and a best program's that still is."""
+    kept = {"controller": "best program", "scenarios": ["scenarios/x.yaml"], "program": "pair(dog_x, dog_y)"}
+    same = parity.Cell(("scenarios/x.yaml",), "best program", "sweep.json seed 0", "pair(dog_x, dog_y)")
+    other = parity.Cell(("scenarios/x.yaml",), "best program", "sweep.json seed 1", "pair(dog_y, dog_x)")
+    assert parity._still_current(kept, [same])
+    assert not parity._still_current(kept, [other])
+    assert not parity._still_current(kept, [])  # the sweep is gone
+    assert parity._still_current({"controller": "strombom", "scenarios": ["scenarios/x.yaml"]}, [other])

@@ -186,6 +186,14 @@ def measure_cell(cell: Cell, episodes: int) -> dict[str, Any]:
     return row
 
 
+def _still_current(row: dict[str, Any], cells: list[Cell]) -> bool:
+    """Whether a kept row measures what the plan would: a best program's row only while its
+    scenario's best program is the one it ran (a sweep evolved again has another best)."""
+    if row["controller"] != "best program":
+        return True
+    return any(cell.program == row["program"] and list(cell.scenarios) == row["scenarios"] for cell in cells)
+
+
 def _with_its_world(row: dict[str, Any], cells: list[Cell]) -> dict[str, Any]:
     """A kept row whose world a new scenario shares (only what its dogs see differs) names
     that scenario too: the plan's cell of the same world and controller lists it."""
@@ -198,7 +206,8 @@ def _with_its_world(row: dict[str, Any], cells: list[Cell]) -> dict[str, Any]:
 def run_study(episodes: int, workers: int, kept: dict[str, Any] | None = None) -> dict[str, Any]:
     """Every cell of `plan`, measured by `workers` processes; the study's json data. With
     `kept` (the committed data, measured with as many episodes), only the cells of scenarios
-    it does not cover are measured, and its own are kept."""
+    it does not cover are measured, and its own are kept, but for a best program that is no
+    longer its scenario's best: that cell is measured again."""
     cells, skipped = plan()
     rows: list[dict[str, Any]] = []
     if kept is not None:
@@ -206,8 +215,9 @@ def run_study(episodes: int, workers: int, kept: dict[str, Any] | None = None) -
             raise RunError(
                 f"--missing: the json was measured on {kept['episodes']} episodes: give --episodes {kept['episodes']}"
             )
-        covered = {path for row in kept["cells"] for path in row["scenarios"]}
-        rows = [_with_its_world(row, cells) for row in kept["cells"]]
+        current = [row for row in kept["cells"] if _still_current(row, cells)]
+        covered = {path for row in current for path in row["scenarios"]}
+        rows = [_with_its_world(row, cells) for row in current]
         cells = [cell for cell in cells if not covered & set(cell.scenarios)]
     context = multiprocessing.get_context("spawn")  # no forked numba threads
     with context.Pool(workers, initializer=one_thread) as pool:
@@ -326,7 +336,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--missing",
         action="store_true",
-        help="measure only the cells of scenarios the json does not cover yet, keeping the others",
+        help="measure only the cells of scenarios the json does not cover and best programs that changed",
     )
     return parser
 
