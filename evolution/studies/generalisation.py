@@ -44,7 +44,7 @@ from .experiments import REPOSITORY, SCENARIOS, dog_view
 from .future import DOGS, PENS, RADII, WHOLE_FIELD, Measurements, scenario_of, vision_file
 from .generalist import SCORES, SEEDED, baselines_of, seed_scores
 from .suite import suite_worlds
-from .sweep_table import MissingData
+from .sweep_table import MissingData, spread
 
 RESULTS = REPOSITORY / "docs" / "results" / "generalisation"
 FUTURE = REPOSITORY / "docs" / "results" / "future" / "future.json"
@@ -138,10 +138,6 @@ def study(
     return {"episodes": measure.episodes, "groups": groups, "measurements": measure.measured}
 
 
-def _spread(values: Sequence[float]) -> str:
-    return f"{statistics.median(values):.3f} ({min(values):.3f}-{max(values):.3f})"
-
-
 def pens_table(results: dict[str, Any]) -> str:
     """The generalist in future.md's four fixed pens, beside each pen's specialist."""
     lines = [
@@ -156,7 +152,7 @@ def pens_table(results: dict[str, Any]) -> str:
             )
             strombom = f"{row['strombom']['mean']:.3f}"
             lines.append(
-                f"| {label} | {group['label']} | {_spread(row['generalist'])} | {row['specialist']:.3f} | {near} | "
+                f"| {label} | {group['label']} | {spread(row['generalist'])} | {row['specialist']:.3f} | {near} | "
                 f"{strombom} |"
             )
     return "\n".join(lines) + "\n"
@@ -178,7 +174,7 @@ def specialists_table(results: dict[str, Any], scores: Path = SCORES) -> str:
             rows = [next(r for r in report["rows"] if r["world"] == world) for report in reports.values()]
             median = statistics.median(r["controller"]["mean"] for r in rows)
             lines.append(
-                f"| {world} | {group['label']} | {row['pen']} | {_spread(row['specialist'])} | {median:.3f} | "
+                f"| {world} | {group['label']} | {row['pen']} | {spread(row['specialist'])} | {median:.3f} | "
                 f"{rows[0]['strombom']['mean']:.3f} |"
             )
     return "\n".join(lines) + "\n"
@@ -196,7 +192,7 @@ def vision_table(results: dict[str, Any]) -> str:
         for radius, row in group["vision"].items():
             median, strombom = statistics.median(row["generalist"]), row["strombom"]["mean"]
             lines.append(
-                f"| {radius} | {group['label']} | {_spread(row['generalist'])} | {_spread(row['without_memory'])} | "
+                f"| {radius} | {group['label']} | {spread(row['generalist'])} | {spread(row['without_memory'])} | "
                 f"{strombom:.3f} | {'yes' if median >= strombom else 'no'} |"
             )
     return "\n".join(lines) + "\n"
@@ -261,6 +257,12 @@ def draw_vision(results: dict[str, Any], path: Path, dedicated: Path = vision_me
     save_figure(figure, path)
 
 
+def _world_medians(reports: dict[int, dict[str, Any]], worlds: Sequence[str]) -> list[float]:
+    """The median over seeds of each world's captured fraction, from each seed's suite report."""
+    per_seed = [{row["world"]: row["controller"]["mean"] for row in report["rows"]} for report in reports.values()]
+    return [statistics.median(means[world] for means in per_seed) for world in worlds]
+
+
 def draw_suite(path: Path, scores: Path = SCORES, seeded: Path = SEEDED / "suite") -> None:
     """The score in every suite world, a panel per group with committed suite scores: each
     seed, their median, the median of the seeds started from Strömbom (where `seeded` has
@@ -278,14 +280,13 @@ def draw_suite(path: Path, scores: Path = SCORES, seeded: Path = SEEDED / "suite
             means = [per_seed[seed][world]["controller"]["mean"] for seed in reports]
             label = "generalist, each seed" if i == 0 else None
             axes.scatter([i] * len(means), means, color="tab:blue", s=10, alpha=0.6, label=label)
-        medians = [statistics.median(per_seed[s][w]["controller"]["mean"] for s in reports) for w in worlds]
+        medians = _world_medians(reports, worlds)
         axes.plot(x, medians, "o", color="tab:blue", markersize=8, label=f"generalist, median of {len(reports)} seeds")
         if list(seeded.glob(f"{dogs}-seed-*.json")):
             started = seed_scores(dogs, seeded)
-            by_seed = [{row["world"]: row["controller"]["mean"] for row in r["rows"]} for r in started.values()]
             axes.plot(
                 x,
-                [statistics.median(means[w] for means in by_seed) for w in worlds],
+                _world_medians(started, worlds),
                 "P",
                 color=SEEDED_COLOUR,
                 markersize=8,

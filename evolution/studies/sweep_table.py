@@ -196,3 +196,8 @@ def median_range(key: str) -> Cell:
 def each(cell: Cell) -> Cell:
     """A cell of each of the folder's runs, in one: `0.450, 0.889` over its seeds."""
     return lambda runs_: ", ".join(cell([run]) for run in runs_)
+
+
+def spread(values: Sequence[float]) -> str:
+    """The median and range of a sweep's values: `0.942 (0.852-0.993)`."""
+    return f"{statistics.median(values):.3f} ({min(values):.3f}-{max(values):.3f})"

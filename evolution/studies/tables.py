@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import json
 import math
-import statistics
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -36,7 +35,7 @@ from . import (
 from .experiments import BY_NAME, PAPER_ONE_DOG, PAPER_THREE_DOGS
 from .future_targets import targets_table
 from .search_tables import SEARCH_TABLES
-from .sweep_table import REPOSITORY, MissingData, read_json, runs
+from .sweep_table import REPOSITORY, MissingData, read_json, runs, spread
 
 REPRODUCTION = REPOSITORY / "docs" / "reproduction" / "results.json"
 LEARNING = REPOSITORY / "docs" / "results" / "learning"
@@ -83,11 +82,6 @@ def seeds_text(seeds: Sequence[int]) -> str:
     if ordered == list(range(ordered[0], ordered[-1] + 1)) and len(ordered) > 1:
         return f"{ordered[0]}-{ordered[-1]}"
     return ", ".join(str(seed) for seed in ordered)
-
-
-def spread(values: Sequence[float]) -> str:
-    """The median and range of a sweep's values: `0.942 (0.852-0.993)`."""
-    return f"{statistics.median(values):.3f} ({min(values):.3f}-{max(values):.3f})"
 
 
 def measured(mean: float, sem: float) -> str:

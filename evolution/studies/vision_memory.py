@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from .future import DOGS, RADII, WHOLE_FIELD
-from .sweep_table import REPOSITORY, MissingData
+from .sweep_table import REPOSITORY, MissingData, spread
 
 RUNS = REPOSITORY / "docs" / "results" / "generalisation" / "vision_memory"
 #: The level three dogs should keep at R = 30 (issue 37).
@@ -39,10 +39,6 @@ def summaries(radius: int, group: str, folder: Path = RUNS) -> dict[int, dict[st
     return dict(sorted(found.items()))
 
 
-def _spread(values: Sequence[float]) -> str:
-    return f"{statistics.median(values):.3f} ({min(values):.3f}-{max(values):.3f})"
-
-
 def curve_table(future: dict[str, Any], folder: Path = RUNS) -> str:
     """Per radius and group: the memory runs' bests (median, range), how many beat Strömbom's
     local version on their own episodes, Strömbom's mean there, and whether their median is
@@ -58,7 +54,7 @@ def curve_table(future: dict[str, Any], folder: Path = RUNS) -> str:
         for radius in (*RADII, WHOLE_FIELD):
             without = future["vision"][f"{radius} / {label}"]
             evolved, strombom_there = without["evolved"]["means"], without["strombom"]["mean"]
-            beside = f"{_spread(evolved)} | {strombom_there:.3f} | {_verdict(evolved, [strombom_there])}"
+            beside = f"{spread(evolved)} | {strombom_there:.3f} | {_verdict(evolved, [strombom_there])}"
             if radius == WHOLE_FIELD:
                 lines.append(f"| {radius} | {label} | (sees the flock: no memory needed) | | | | {beside} |")
                 continue
@@ -67,7 +63,7 @@ def curve_table(future: dict[str, Any], folder: Path = RUNS) -> str:
             strombom = [summary["baseline"]["mean"] for summary in runs.values()]
             beaten = sum(summary["baseline"]["beaten"] for summary in runs.values())
             lines.append(
-                f"| {radius} | {label} | {_spread(means)} | {beaten} of {len(runs)} | {_spread(strombom)} | "
+                f"| {radius} | {label} | {spread(means)} | {beaten} of {len(runs)} | {spread(strombom)} | "
                 f"{_verdict(means, strombom)} | {beside} |"
             )
     return "\n".join(lines) + "\n"
