@@ -333,7 +333,7 @@ def test_without_obstacles_spawning_draws_as_before() -> None:
 @pytest.mark.parametrize("path", OBSTACLE_WORLDS, ids=lambda path: path.stem)
 def test_every_shipped_obstacle_world_loads_and_runs(path: Path) -> None:
     scenario = load_scenario(path)
-    assert scenario.fences or scenario.obstacles
+    assert scenario.fences or scenario.obstacles or scenario.drawn_obstacles is not None
     assert {"path", "fence"} <= set(scenario.features)
     result = run_episodes(scenario, load_controller("strombom", scenario), 20, seed=1)
     assert 0.0 <= result.mean <= 1.0

@@ -22,7 +22,7 @@ from shepherd_pymunk.scenario import parse_scenario
 from shepherd_pymunk.scenario.features import feature_index
 from shepherd_pymunk.world.geometry import Constant, build_world, world_constants
 from shepherd_pymunk.world.rng import episode_seeds, uniform
-from shepherd_pymunk.world.rules import dog_features, draw_pen
+from shepherd_pymunk.world.rules import dog_features, draw_world
 
 # the paper's corner; the middle of the left fence, open right; the top-right corner, open left
 PLACED = [{"x": 0.0, "y": 0.0}, {"x": 0.0, "y": 37.5, "entrance": "right"}, {"x": 75.0, "y": 0.0, "entrance": "left"}]
@@ -62,11 +62,11 @@ def test_each_pen_has_its_own_constants_fences_and_regions() -> None:
 def test_the_pen_is_the_streams_first_draw_and_uniform() -> None:
     c = build_world(SCENARIO).constants
     seeds = episode_seeds(0, 3000)
-    drawn = [draw_pen(c, rng(int(seed))) for seed in seeds]
+    drawn = [draw_world(c, rng(int(seed))) for seed in seeds]
     assert drawn[:50] == [int(uniform(rng(int(seed)), 0.0, 3.0)) for seed in seeds[:50]]
     assert np.bincount(drawn).tolist() == pytest.approx([1000, 1000, 1000], abs=90)
     state = rng(5)
-    assert draw_pen(world_constants(make_scenario()), state) == 0 and state[0] == 5  # no draw without placements
+    assert draw_world(world_constants(make_scenario()), state) == 0 and state[0] == 5  # no draw without placements
 
 
 @pytest.mark.parametrize("scenario", [SCENARIO, make_scenario()], ids=["placements", "one pen"])
@@ -77,7 +77,7 @@ def test_an_episode_starts_with_its_pen_then_two_draws_a_dog_and_four_a_sheep(sc
     sheep, sheep_velocity = np.empty((world.sheep, 2)), np.empty((world.sheep, 2))
     dogs, dog_velocity = np.full((world.dogs, 2), np.nan), np.full((world.dogs, 2), np.nan)
     pen = start_episode(world.pen_constants, seed, rng_state, sheep, sheep_velocity, dogs, dog_velocity, free)
-    assert pen == draw_pen(world.constants, rng(int(seed)))
+    assert pen == draw_world(world.constants, rng(int(seed)))
     # SplitMix64 adds its constant once a draw: the pen's (with placements), then x, y of
     # each dog and x, y, vx, vy of each sheep.
     draws = (scenario.pen.placements is not None) + 2 * world.dogs + 4 * world.sheep
@@ -100,7 +100,7 @@ def test_each_episode_runs_in_the_pen_it_drew(engine: str) -> None:
     c = build_world(SCENARIO).constants
     seen = set()
     for e, seed in enumerate(episode_seeds(SCENARIO.seed, episodes)):
-        pen = draw_pen(c, rng(int(seed)))
+        pen = draw_world(c, rng(int(seed)))
         seen.add(pen)
         (x, y), _, (sx0, sx1, sy0, sy1) = EXPECTED[pen]
         dogs, sheep = tr.dogs[e, 0], tr.sheep[e, 0]
@@ -157,7 +157,7 @@ def test_the_environments_run_each_episode_in_the_pen_it_drew(engine: str, episo
     index = {name: i for i, name in enumerate(scenario.feature_names())}
     for e, seed in enumerate(episode_seeds(3, episodes)):
         observation, _ = env.reset(seed=3 if e == 0 else None)
-        _, (ex, ey), _ = EXPECTED[draw_pen(build_world(scenario).constants, rng(int(seed)))]
+        _, (ex, ey), _ = EXPECTED[draw_world(build_world(scenario).constants, rng(int(seed)))]
         dog = observation[0, [index["dog_x"], index["dog_y"]]]
         assert (observation[0, [index["pen_x"], index["pen_y"]]] + dog).tolist() == pytest.approx([ex, ey])
     captured, _ = play(env, ProgramPolicy(program, scenario), 3, episodes)  # the engine's episodes, draw for draw
@@ -165,7 +165,7 @@ def test_the_environments_run_each_episode_in_the_pen_it_drew(engine: str, episo
     vector = HerdingVectorEnv(3, scenario)
     vector.reset(seed=3)
     assert vector.batch.pen.tolist() == [
-        draw_pen(build_world(scenario).constants, rng(int(s))) for s in episode_seeds(3, 3)
+        draw_world(build_world(scenario).constants, rng(int(s))) for s in episode_seeds(3, 3)
     ]
 
 

@@ -154,6 +154,8 @@ SECTIONS = {
     "recording": "What evolution records ([run-directory.md](run-directory.md)).",
     "coevolution": "Sheep programs that evolve against the dogs ([Coevolution](world:coevolution)); "
     "left out, the dogs evolve against the paper's sheep.",
+    "drawn_obstacles": "Obstacles placed at random: a numbered set of layouts, one met per episode "
+    "([Drawn layouts](world:drawn-layouts)); left out, none.",
 }
 
 DESCRIPTIONS = {
@@ -209,6 +211,14 @@ DESCRIPTIONS = {
     "([Fences and obstacles](world:fences-and-obstacles))",
     "obstacles": "closed polygons, the last point joined to the first, that agents stay outside of "
     "([Fences and obstacles](world:fences-and-obstacles))",
+    "drawn_obstacles.layouts": "how many layouts, each built when the scenario loads (at most 1000)",
+    "drawn_obstacles.first_layout": "the number of the first layout (its stream's seed); another gives "
+    "layouts no dog met",
+    "drawn_obstacles.count": "obstacles in a layout, from 0 to 20, or [low, high]: drawn per layout",
+    "drawn_obstacles.size": "[low, high]: the range of each rectangle's width and height",
+    "drawn_obstacles.angle": "[low, high]: the range of the angle, in degrees, each rectangle is turned by",
+    "drawn_obstacles.gap": "the least distance from a drawn obstacle to every other, to the fences, the "
+    "field's fence, the pens, their entrance aprons and the spawn regions",
     "path_margin": "how far the paths' waypoints keep from the corners and ends of fences and obstacles "
     "([Paths](world:paths))",
     "pymunk.substeps": "physics substeps per step",

@@ -139,7 +139,7 @@ class EpisodeBatch(NamedTuple):
     double: np.ndarray
     single: np.ndarray
     all_dogs: np.ndarray
-    pen: np.ndarray  # int64 (n,): the placement each episode drew (0 without pen.placements)
+    pen: np.ndarray  # int64 (n,): the world each episode drew (`Scenario.placed`; 0 without draws)
     constants: np.ndarray  # (n, constants): each episode's: its pen's, its vision radius drawn
     sheep_kind: np.ndarray  # int64 (1,): the sheep controller's kind (controllers.kinds)
     sheep_code: np.ndarray  # its code and arguments (`engine_arrays`)

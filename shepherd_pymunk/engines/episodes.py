@@ -27,7 +27,8 @@ class Trajectories:
 
     Frame 0 is the start; frame t is the state after step t. `captured_at[e, s]` is the
     first frame at which sheep s of episode e is in the pen, or -1 if it never is.
-    `pens[e]` is the placement episode e drew (docs/world.md#placements); None: pen 0 for all.
+    `pens[e]` is the world episode e drew (`Scenario.placed`: its pen and drawn layout,
+    docs/world.md#placements); None: world 0 for all.
     `visions[e]` is the radius its dogs saw within (docs/world.md#vision; inf: the whole field).
     With `sheep.count: [low, high]` an episode's flock is its first rows (docs/world.md#flock-size):
     the rows past it are not its sheep, stay where they spawned and have `captured_at` ABSENT
@@ -71,7 +72,7 @@ class Trajectories:
         )
 
     def pen(self, episode: int) -> int:
-        """The placement `episode` drew: the index for `Scenario.placed`."""
+        """The world `episode` drew: the index for `Scenario.placed`."""
         return 0 if self.pens is None else int(self.pens[episode])
 
     def vision(self, episode: int) -> float | None:

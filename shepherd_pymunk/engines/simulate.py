@@ -12,7 +12,7 @@ from ..controllers.kinds import LEARNED_POLICY, Controller, ControllerBatch, Con
 from ..scenario.schema import Scenario
 from ..world.geometry import Constant, build_world, pen_constants
 from ..world.rng import episode_seeds
-from ..world.rules import draw_pen, episode_constants
+from ..world.rules import draw_world, episode_constants
 from .episodes import EpisodeResults
 from .kernel import run_kernel
 from .step import start_episode
@@ -65,17 +65,18 @@ def simulate(
     else:
         raise ValueError(f"unknown engine {engine!r}")
     if results.trajectories is not None and results.trajectories.pens is not None:
-        results.trajectories.pens[:] = drawn_pens(scenario, seeds)
+        results.trajectories.pens[:] = drawn_worlds(scenario, seeds)
     if results.trajectories is not None and results.trajectories.visions is not None:
         results.trajectories.visions[:] = drawn_visions(scenario, seeds)
     return results
 
 
-def drawn_pens(scenario: Scenario, seeds: np.ndarray) -> np.ndarray:
-    """The placement each episode started from `seeds` draws, int64: its stream's first
-    draw, as both engines make it (`rules.draw_pen`); all 0 without pen.placements."""
+def drawn_worlds(scenario: Scenario, seeds: np.ndarray) -> np.ndarray:
+    """The world each episode started from `seeds` draws (`Scenario.placed`), int64: its
+    stream's first draw, as both engines make it (`rules.draw_world`); all 0 without
+    pen.placements and drawn_obstacles."""
     first = pen_constants(scenario)[0]
-    return np.array([draw_pen(first, np.array([seed], dtype=np.uint64)) for seed in seeds], dtype=np.int64)
+    return np.array([draw_world(first, np.array([seed], dtype=np.uint64)) for seed in seeds], dtype=np.int64)
 
 
 def drawn_visions(scenario: Scenario, seeds: np.ndarray) -> np.ndarray:

@@ -23,7 +23,7 @@ import numpy as np
 from ..controllers.forces import sheep_controller_forces
 from ..world.compiled import rule
 from ..world.geometry import Constant
-from ..world.rules import accelerate, capture, draw_pen, move, sheep_forces, spawn
+from ..world.rules import accelerate, capture, draw_world, move, sheep_forces, spawn
 
 
 @rule
@@ -38,10 +38,10 @@ def start_episode(
     free: np.ndarray,
 ) -> int:
     """Start an episode from `seed`: its stream `rng_state` (uint64 (1,)) seeded, its pen drawn
-    (the stream's first draw, with pen.placements only: `rules.draw_pen`), its agents spawned
+    (the stream's first draw, with pen.placements only: `rules.draw_world`), its agents spawned
     in that pen's regions (`rules.spawn`) and every sheep free; the pen, a row of `pens`."""
     rng_state[0] = seed
-    pen = draw_pen(pens[0], rng_state)
+    pen = draw_world(pens[0], rng_state)
     spawn(pens[pen], rng_state, sheep, sheep_velocity, dogs, dog_velocity)
     free[:] = True
     return pen

@@ -187,13 +187,19 @@ def record_episodes(
                 _log_strombom(recording, prefix, placed, controller, one, 0)
             if isinstance(sheep_controller, SheepProgram):
                 _log_sheep_force(recording, prefix, placed, sheep_controller, one, 0)
-        views = [_field_view(prefix, f"episode {i}", scenario) for i, prefix in enumerate(prefixes)]
+        views = [_field_view(prefix, _episode_name(scenario, trajectories, i), scenario) for i, prefix in enumerate(prefixes)]
         recording.send_blueprint(
             _blueprint(
                 rrb.Tabs(*views, active_tab=0), [_captured_plot(scenario, prefixes), _text_view("scenario")], STEP
             )
         )
     return Path(path)
+
+
+def _episode_name(scenario: Scenario, trajectories: Trajectories, episode: int) -> str:
+    """The tab name of `episode`: its number, and the drawn layout it met."""
+    layout = scenario.layout_number(trajectories.pen(episode))
+    return f"episode {episode}" if layout is None else f"episode {episode} · layout {layout}"
 
 
 class EvolutionRecording:

@@ -129,7 +129,10 @@ class _Scene:
     def __init__(
         self, scenario: Scenario, trajectories: Trajectories, episode: int, size: tuple[int, int], title: str
     ) -> None:
-        # The episode alone, in the world it drew: its pen and its flock.
+        # The episode alone, in the world it drew: its pen, its drawn layout and its flock.
+        layout = scenario.layout_number(trajectories.pen(episode))
+        if layout is not None:
+            title = " · ".join(part for part in (title, f"layout {layout}") if part)
         scenario = scenario.drawn(trajectories.pen(episode), trajectories.flock(episode))
         self.trajectories, self.episode, self.title = trajectories.one(episode), 0, title
         self.sheep_count = scenario.sheep.count

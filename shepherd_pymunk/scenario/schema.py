@@ -17,6 +17,7 @@ from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationErr
 
 from .features import COEVOLUTION_SENSES, FEATURE_GROUPS, SHEEP_FEATURE_GROUPS, enabled_features
 from .language import FUNCTIONS, PAPER_FUNCTIONS
+from .layouts import DrawnObstacles, LayoutError, box_corners, layouts
 from .obstacles import (
     MAX_SEGMENTS,
     Fence,
@@ -583,6 +584,9 @@ class Scenario(_Strict):
     # the paths round them keep from their corners (docs/world.md#paths).
     fences: Annotated[list[Fence], Field(max_length=MAX_SEGMENTS)] = []
     obstacles: Annotated[list[Obstacle], Field(max_length=MAX_SEGMENTS)] = []
+    # Obstacles drawn at random: a numbered set of layouts, one chosen per episode
+    # (docs/world.md#drawn-layouts).
+    drawn_obstacles: DrawnObstacles | None = None
     path_margin: PositiveFloat = 2.0
 
     @model_validator(mode="after")
@@ -695,18 +699,72 @@ class Scenario(_Strict):
                     raise _KeyedValueError(
                         f"fences.{index}", f"meets obstacles.{other}: an obstacle's sides are fences"
                     )
-        if self.fences or self.obstacles:
-            for p in range(len(self.pens)):
-                placed = self.placed(p)
+        return self
+
+    @model_validator(mode="after")
+    def _drawn_layouts(self) -> Scenario:
+        """Every drawn layout can be drawn (docs/world.md#drawn-layouts), and in every world,
+        each pen with each layout, a path reaches the entrance from every part of sheep.spawn."""
+        drawn = self.drawn_obstacles
+        if drawn is not None:
+            sides = sum(len(obstacle.points) for obstacle in self.obstacles) + len(self.fences)
+            if sides + 4 * drawn.count_range[1] > MAX_SEGMENTS:
+                raise _KeyedValueError(
+                    "drawn_obstacles.count",
+                    f"fences and obstacle sides, drawn ones among them, must number at most {MAX_SEGMENTS}",
+                )
+            try:
+                self.layouts
+            except LayoutError as error:
+                raise _KeyedValueError("drawn_obstacles", str(error)) from None
+        if self.fences or self.obstacles or drawn is not None:
+            for world in range(self.world_count):
+                placed = self.placed(world)
                 point = unreachable_from(placed, build_sight(placed, placed.fences_inside()))
                 if point is not None:
-                    key = "pen" if placements is None else f"pen.placements.{p}"
                     raise _KeyedValueError(
-                        key,
+                        self._world_key(world),
                         f"no path reaches its entrance from ({point[0]:g}, {point[1]:g}) in sheep.spawn, "
                         "round the fences and obstacles",
                     )
         return self
+
+    def _world_key(self, world: int) -> str:
+        """The key that names world `world` in a message: its drawn layout, or its pen."""
+        if self.drawn_obstacles is not None:
+            return f"drawn_obstacles.layout {self.layout_number(world)}"
+        return "pen" if self.pen.placements is None else f"pen.placements.{world}"
+
+    @property
+    def layout_count(self) -> int:
+        """How many obstacle layouts an episode may meet (1 without drawn_obstacles)."""
+        return 1 if self.drawn_obstacles is None else self.drawn_obstacles.layouts
+
+    @property
+    def world_count(self) -> int:
+        """How many worlds an episode may meet: each pen with each drawn layout."""
+        return len(self.pens) * self.layout_count
+
+    @property
+    def draws_world(self) -> bool:
+        """Whether an episode's first draw chooses its world (docs/world.md#placements)."""
+        return self.pen.placements is not None or self.drawn_obstacles is not None
+
+    @property
+    def layouts(self) -> tuple[tuple[Obstacle, ...], ...]:
+        """Each drawn layout's obstacles, in order (none without drawn_obstacles), drawn
+        once per process (`layouts.layouts`)."""
+        drawn = self.drawn_obstacles
+        if drawn is None:
+            return ()
+        keep_clear = []
+        for pen in self.pens:
+            keep_clear += [box_corners(*pen_area(pen)), box_corners(*entrance_apron(pen))]
+            for region in (self.sheep_spawn_of(pen), self.dog_spawn_of(pen)):
+                keep_clear.append(box_corners(region.x.low, region.y.low, region.x.high, region.y.high))
+        fences = [fence.segment for fence in self.fences]
+        fixed = [obstacle.corners for obstacle in self.obstacles]
+        return layouts(drawn, self.field.width, self.field.height, keep_clear, fences, fixed)
 
     def own_fences(self) -> list[tuple[tuple[float, float], tuple[float, float]]]:
         """The `fences` that do not lie along the field's fence: one that does is part of that
@@ -755,16 +813,28 @@ class Scenario(_Strict):
         pen = self.pen
         return [pen] if pen.placements is None else [pen.placement(i) for i in range(len(pen.placements))]
 
-    def placed(self, index: int) -> Scenario:
-        """The scenario with placement `index` as its one pen (itself without placements)."""
-        if self.pen.placements is None:
+    def placed(self, world: int) -> Scenario:
+        """World `world` as a scenario of its own (itself without placements and drawn
+        obstacles): pen `world // layout_count` of the placements as its one pen, and drawn
+        layout `world % layout_count`'s obstacles after its own (docs/world.md#placements)."""
+        if not self.draws_world:
             return self
-        return self.model_copy(update={"pen": self.pen.placement(index)})
+        pen, layout = divmod(world, self.layout_count)
+        update: dict[str, Any] = {"pen": self.pen.placement(pen)}
+        if self.drawn_obstacles is not None:
+            update |= {"obstacles": [*self.obstacles, *self.layouts[layout]], "drawn_obstacles": None}
+        return self.model_copy(update=update)
 
-    def drawn(self, pen: int, flock: int) -> Scenario:
-        """The world of one episode's draws: placement `pen` as its one pen (`placed`) and a
-        flock of `flock` sheep (docs/world.md#flock-size), for drawing that episode."""
-        placed = self.placed(pen)
+    def layout_number(self, world: int) -> int | None:
+        """The number of the drawn layout world `world` holds (its stream's seed); None
+        without drawn_obstacles."""
+        drawn = self.drawn_obstacles
+        return None if drawn is None else drawn.number(world % self.layout_count)
+
+    def drawn(self, world: int, flock: int) -> Scenario:
+        """The world of one episode's draws: world `world` (`placed`: its pen and drawn
+        layout) and a flock of `flock` sheep (docs/world.md#flock-size), for drawing that episode."""
+        placed = self.placed(world)
         if placed.sheep.count == flock:
             return placed
         return placed.model_copy(update={"sheep": placed.sheep.model_copy(update={"count": flock})})

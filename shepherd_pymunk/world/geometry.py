@@ -232,12 +232,12 @@ def pen_axes(pen: PenPlacement, width: float, height: float) -> tuple[int, float
 
 
 def world_constants(scenario: Scenario) -> np.ndarray:
-    """Every number the rules read, packed in the order of CONSTANTS; with pen.placements,
-    those of the first placement (`pen_constants` gives each)."""
-    placements = scenario.pen.placements
+    """Every number the rules read, packed in the order of CONSTANTS; with pen.placements or
+    drawn_obstacles, those of the first world (`pen_constants` gives each)."""
+    worlds = scenario.world_count if scenario.draws_world else 0
     scenario = scenario.placed(0)
     c = np.zeros(N_CONSTANTS)
-    c[Constant.PLACEMENTS] = 0 if placements is None else len(placements)
+    c[Constant.PLACEMENTS] = worlds
     f, pen, forces, sim = scenario.field, scenario.pen, scenario.forces, scenario.simulation
     c[[Constant.WIDTH, Constant.HEIGHT, Constant.PEN_X, Constant.PEN_Y, Constant.PEN_SIZE]] = (
         f.width,
@@ -387,22 +387,22 @@ def _on_field_fence(point: tuple[float, float], width: float, height: float) -> 
 
 
 def pen_constants(scenario: Scenario) -> np.ndarray:
-    """The world constants of each pen an episode may meet, one row each (one row without
-    `pen.placements`): its pen, entrance, steering anchor and spawn regions."""
-    count = 1 if scenario.pen.placements is None else len(scenario.pen.placements)
+    """The world constants of each world an episode may meet (`Scenario.placed`: each pen of
+    `pen.placements` with each drawn layout), one row each: its pen, entrance, steering
+    anchor, spawn regions and sight block."""
+    count = scenario.world_count
     each = [world_constants(scenario.placed(i)) for i in range(count)]
     rows = np.zeros((count, max(len(row) for row in each)))  # sight blocks differ in length
     for row, constants in zip(rows, each, strict=True):
         row[: len(constants)] = constants
-    rows[:, Constant.PLACEMENTS] = 0 if scenario.pen.placements is None else count
+    rows[:, Constant.PLACEMENTS] = count if scenario.draws_world else 0
     return rows
 
 
 def pen_fences(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
-    """The fence rows of each pen an episode may meet (`fence_rows`), one after the other, and where
-    each pen's start (pen p's are rows starts[p] to starts[p + 1])."""
-    count = 1 if scenario.pen.placements is None else len(scenario.pen.placements)
-    each = [fence_rows(scenario.placed(i)) for i in range(count)]
+    """The fence rows of each world an episode may meet (`fence_rows`), one after the other, and where
+    each world's start (world w's are rows starts[w] to starts[w + 1])."""
+    each = [fence_rows(scenario.placed(i)) for i in range(scenario.world_count)]
     starts = np.cumsum([0, *(len(fences) for fences in each)]).astype(np.int64)
     return np.ascontiguousarray(np.concatenate(each)), starts
 

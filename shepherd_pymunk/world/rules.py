@@ -35,9 +35,10 @@ from .sight import in_obstacle, nearest_fence, next_waypoint
 
 
 @rule
-def draw_pen(c: np.ndarray, rng_state: np.ndarray) -> int:
-    """The pen of the episode (docs/world.md#placements): with pen.placements, placement
-    floor(P u) of the P, u the stream's first draw; without, pen 0 and no draw."""
+def draw_world(c: np.ndarray, rng_state: np.ndarray) -> int:
+    """The world of the episode (docs/world.md#placements): with pen.placements or
+    drawn_obstacles, world floor(W u) of the W (each pen with each drawn layout), u the
+    stream's first draw; without, world 0 and no draw."""
     count = int(c[Constant.PLACEMENTS])
     if count == 0:
         return 0

@@ -1,0 +1,226 @@
+"""Obstacle layouts drawn for a scenario (docs/world.md#drawn-layouts).
+
+`drawn_obstacles:` gives a scenario a numbered set of layouts, as procedurally generated
+benchmarks give a numbered set of levels (Procgen's `num_levels` and `start_level`): layout
+l is drawn from its own stream (l, LAYOUT_STREAM), so it is the same layout in every
+scenario with the same field, pens, spawn regions, fences and draw settings, and a set that
+starts at another `first_layout` holds layouts no dog was evolved with. Each episode's own
+stream chooses the layout it meets, as it chooses its pen among `pen.placements`; the paths
+round each layout are built once, when the scenario loads, like each pen's.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import math
+from collections.abc import Sequence
+from typing import Annotated, Any
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+from ..world.rng import episode_seeds, uniform
+from .obstacles import Obstacle, Segment, inside_polygon, segments_meet, sides
+
+#: The stream layout l is drawn from is (l, LAYOUT_STREAM): apart from every episode's.
+LAYOUT_STREAM = 2**42
+#: How many places one obstacle of a layout may be drawn at before the draw gives up.
+MAX_TRIES = 1_000
+#: The most layouts a scenario may hold (each is built when the scenario loads).
+MAX_LAYOUTS = 1_000
+#: The most obstacles a layout may hold.
+MAX_DRAWN = 20
+
+Corners = list[tuple[float, float]]
+PositiveFloat = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+
+
+class LayoutError(ValueError):
+    """A layout that the draw cannot complete; the message names the layout and obstacle."""
+
+
+class DrawnObstacles(BaseModel):
+    """Rectangles placed at random, `count` of them in each of `layouts` layouts."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
+
+    layouts: Annotated[int, Field(ge=1, le=MAX_LAYOUTS)] = 100
+    first_layout: Annotated[int, Field(ge=0, le=2**32)] = 0
+    # One count, or [low, high]: each layout's count is drawn in that range, both included.
+    count: int | tuple[int, int] = 4
+    # Each rectangle's width and height are drawn in [low, high) (field units) ...
+    size: tuple[PositiveFloat, PositiveFloat] = (6.0, 14.0)
+    # ... and it is turned by an angle drawn in [low, high) degrees.
+    angle: tuple[float, float] = (0.0, 0.0)
+    # The least distance from a drawn obstacle to any other, to a fence, to the field's fence,
+    # to a pen, its entrance's apron and the spawn regions.
+    gap: PositiveFloat = 6.0
+
+    @field_validator("count", mode="before")
+    @classmethod
+    def _count(cls, value: Any) -> Any:
+        def whole(v: Any) -> bool:
+            return isinstance(v, int) and not isinstance(v, bool) and 0 <= v <= MAX_DRAWN
+
+        if isinstance(value, (list, tuple)):
+            if len(value) != 2 or not all(whole(v) for v in value):
+                raise ValueError(f"a count or [low, high], each a whole number from 0 to {MAX_DRAWN} (got {value})")
+            if value[0] > value[1]:
+                raise ValueError(f"the range [{value[0]}, {value[1]}] is reversed")
+            return (value[0], value[1])
+        if not whole(value):
+            raise ValueError(f"must be a whole number from 0 to {MAX_DRAWN} (got {value!r})")
+        return value
+
+    @field_validator("size", "angle", mode="before")
+    @classmethod
+    def _pair(cls, value: Any) -> Any:
+        if not isinstance(value, (list, tuple)) or len(value) != 2:
+            raise ValueError(f"must be a pair [low, high] (got {value!r})")
+        return tuple(value)
+
+    @model_validator(mode="after")
+    def _ordered(self) -> DrawnObstacles:
+        for key in ("size", "angle"):
+            low, high = getattr(self, key)
+            if high < low:
+                raise ValueError(f"{key}: the range [{low:g}, {high:g}] is reversed")
+        return self
+
+    @property
+    def count_range(self) -> tuple[int, int]:
+        """The counts a layout's obstacles are drawn from, both included."""
+        return self.count if isinstance(self.count, tuple) else (self.count, self.count)
+
+    def number(self, index: int) -> int:
+        """The layout number of the scenario's `index`-th layout (its stream's seed)."""
+        return self.first_layout + index
+
+
+def rectangle(cx: float, cy: float, width: float, height: float, degrees: float) -> Corners:
+    """The corners of a width x height rectangle centred on (cx, cy), turned by `degrees`."""
+    turn = math.radians(degrees)
+    cos, sin = math.cos(turn), math.sin(turn)
+    halves = ((-width / 2, -height / 2), (width / 2, -height / 2), (width / 2, height / 2), (-width / 2, height / 2))
+    return [(cx + hx * cos - hy * sin, cy + hx * sin + hy * cos) for hx, hy in halves]
+
+
+def point_segment_distance(p: tuple[float, float], segment: Segment) -> float:
+    """The distance from `p` to the closed segment."""
+    (ax, ay), (bx, by) = segment
+    dx, dy = bx - ax, by - ay
+    t = max(0.0, min(1.0, ((p[0] - ax) * dx + (p[1] - ay) * dy) / (dx * dx + dy * dy)))
+    return math.dist(p, (ax + t * dx, ay + t * dy))
+
+
+def segment_distance(first: Segment, second: Segment) -> float:
+    """The distance between two closed segments (0 where they meet)."""
+    if segments_meet(first, second):
+        return 0.0
+    return min(
+        min(point_segment_distance(end, second) for end in first),
+        min(point_segment_distance(end, first) for end in second),
+    )
+
+
+def polygon_distance(corners: Sequence[tuple[float, float]], segments: Sequence[Segment], inside: Corners | None) -> float:
+    """The distance from the polygon `corners` to `segments`, the sides of a shape (`inside`:
+    its corners, when it is a closed polygon that could hold the first whole); 0 when they meet."""
+    own = sides(corners)
+    if inside is not None and (inside_polygon(inside, corners[0]) or inside_polygon(corners, inside[0])):
+        return 0.0
+    return min(segment_distance(a, b) for a in own for b in segments)
+
+
+def box_corners(x0: float, y0: float, x1: float, y1: float) -> Corners:
+    """The corners of the axis-aligned box [x0, x1] x [y0, y1]."""
+    return [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
+
+
+def draw_layout(
+    settings: DrawnObstacles,
+    number: int,
+    width: float,
+    height: float,
+    keep_clear: Sequence[Corners],
+    fences: Sequence[Segment],
+    fixed: Sequence[Corners],
+) -> list[Corners]:
+    """Layout `number` (docs/world.md#drawn-layouts): from its stream, its count, then each
+    obstacle drawn (width, height, angle, centre x, centre y) until it lies `settings.gap`
+    from the field's fence, every box of `keep_clear`, every fence, every obstacle of `fixed`
+    and every obstacle placed before it; one that finds no place in MAX_TRIES draws is left
+    out. Raises LayoutError when a layout that should hold obstacles finds a place for none."""
+    state = np.array([episode_seeds(number, 1, LAYOUT_STREAM)[0]], dtype=np.uint64)
+    low, high = settings.count_range
+    count = low if low == high else min(math.floor(uniform(state, low, high + 1.0)), high)
+    gap, size, angle = settings.gap, settings.size, settings.angle
+    placed: list[Corners] = []
+    for _ in range(count):
+        for _ in range(MAX_TRIES):
+            w, h = uniform(state, *size), uniform(state, *size)
+            degrees = uniform(state, *angle)
+            corners = rectangle(uniform(state, 0.0, width), uniform(state, 0.0, height), w, h, degrees)
+            if _clear(corners, width, height, gap, keep_clear, fences, [*fixed, *placed]):
+                placed.append(corners)
+                break
+        if not placed:
+            raise LayoutError(
+                f"layout {number}: no room for any obstacle in {MAX_TRIES:,} draws; "
+                "give smaller obstacles or a smaller gap, or keep less of the field clear"
+            )
+    return placed
+
+
+def _clear(
+    corners: Corners,
+    width: float,
+    height: float,
+    gap: float,
+    keep_clear: Sequence[Corners],
+    fences: Sequence[Segment],
+    obstacles: Sequence[Corners],
+) -> bool:
+    """Whether the rectangle `corners` keeps `gap` from everything it must."""
+    if not all(gap <= x <= width - gap and gap <= y <= height - gap for x, y in corners):
+        return False
+    for shape in (*keep_clear, *obstacles):
+        if polygon_distance(corners, sides(shape), shape) < gap:
+            return False
+    return not (fences and polygon_distance(corners, fences, None) < gap)
+
+
+@functools.lru_cache(maxsize=16)
+def _cached_layouts(key: str) -> tuple[tuple[Obstacle, ...], ...]:
+    """The layouts of `key` (the json of `layouts`' arguments), drawn once per process."""
+    data = json.loads(key)
+    settings = DrawnObstacles.model_validate(data["settings"], strict=False)
+    keep_clear = [[tuple(p) for p in box] for box in data["keep_clear"]]
+    fences = [(tuple(a), tuple(b)) for a, b in data["fences"]]
+    fixed = [[tuple(p) for p in polygon] for polygon in data["fixed"]]
+    drawn = []
+    for index in range(settings.layouts):
+        corners = draw_layout(settings, settings.number(index), data["width"], data["height"], keep_clear, fences, fixed)
+        drawn.append(tuple(Obstacle(points=[list(p) for p in polygon]) for polygon in corners))
+    return tuple(drawn)
+
+
+def layouts(
+    settings: DrawnObstacles,
+    width: float,
+    height: float,
+    keep_clear: Sequence[Corners],
+    fences: Sequence[Segment],
+    fixed: Sequence[Corners],
+) -> tuple[tuple[Obstacle, ...], ...]:
+    """Every layout of `settings`, in order, each a tuple of obstacles (`draw_layout`)."""
+    key = {
+        "settings": settings.model_dump(mode="json"),
+        "width": width,
+        "height": height,
+        "keep_clear": keep_clear,
+        "fences": fences,
+        "fixed": fixed,
+    }
+    return _cached_layouts(json.dumps(key))
