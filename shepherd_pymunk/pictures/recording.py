@@ -187,7 +187,8 @@ def record_episodes(
                 _log_strombom(recording, prefix, placed, controller, one, 0)
             if isinstance(sheep_controller, SheepProgram):
                 _log_sheep_force(recording, prefix, placed, sheep_controller, one, 0)
-        views = [_field_view(prefix, _episode_name(scenario, trajectories, i), scenario) for i, prefix in enumerate(prefixes)]
+        names = [_episode_name(scenario, trajectories, episode) for episode in range(len(prefixes))]
+        views = [_field_view(prefix, name, scenario) for prefix, name in zip(prefixes, names)]
         recording.send_blueprint(
             _blueprint(
                 rrb.Tabs(*views, active_tab=0), [_captured_plot(scenario, prefixes), _text_view("scenario")], STEP

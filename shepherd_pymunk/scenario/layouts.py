@@ -124,7 +124,9 @@ def segment_distance(first: Segment, second: Segment) -> float:
     )
 
 
-def polygon_distance(corners: Sequence[tuple[float, float]], segments: Sequence[Segment], inside: Corners | None) -> float:
+def polygon_distance(
+    corners: Sequence[tuple[float, float]], segments: Sequence[Segment], inside: Corners | None
+) -> float:
     """The distance from the polygon `corners` to `segments`, the sides of a shape (`inside`:
     its corners, when it is a closed polygon that could hold the first whole); 0 when they meet."""
     own = sides(corners)
@@ -165,11 +167,11 @@ def draw_layout(
             if _clear(corners, width, height, gap, keep_clear, fences, [*fixed, *placed]):
                 placed.append(corners)
                 break
-        if not placed:
-            raise LayoutError(
-                f"layout {number}: no room for any obstacle in {MAX_TRIES:,} draws; "
-                "give smaller obstacles or a smaller gap, or keep less of the field clear"
-            )
+    if count and not placed:
+        raise LayoutError(
+            f"layout {number}: no room for any obstacle in {MAX_TRIES:,} draws; "
+            "give smaller obstacles or a smaller gap, or keep less of the field clear"
+        )
     return placed
 
 
@@ -186,9 +188,18 @@ def _clear(
     if not all(gap <= x <= width - gap and gap <= y <= height - gap for x, y in corners):
         return False
     for shape in (*keep_clear, *obstacles):
-        if polygon_distance(corners, sides(shape), shape) < gap:
+        if _near(corners, shape, gap) and polygon_distance(corners, sides(shape), shape) < gap:
             return False
-    return not (fences and polygon_distance(corners, fences, None) < gap)
+    near = [fence for fence in fences if _near(corners, fence, gap)]
+    return not (near and polygon_distance(corners, near, None) < gap)
+
+
+def _near(first: Sequence[tuple[float, float]], second: Sequence[tuple[float, float]], gap: float) -> bool:
+    """Whether the boxes round two sets of points come closer than `gap` (if not, neither do the points)."""
+    xs, ys = [x for x, _ in first], [y for _, y in first]
+    other_xs, other_ys = [x for x, _ in second], [y for _, y in second]
+    apart_x = min(other_xs) - max(xs) >= gap or min(xs) - max(other_xs) >= gap
+    return not (apart_x or min(other_ys) - max(ys) >= gap or min(ys) - max(other_ys) >= gap)
 
 
 @functools.lru_cache(maxsize=16)
@@ -201,7 +212,8 @@ def _cached_layouts(key: str) -> tuple[tuple[Obstacle, ...], ...]:
     fixed = [[tuple(p) for p in polygon] for polygon in data["fixed"]]
     drawn = []
     for index in range(settings.layouts):
-        corners = draw_layout(settings, settings.number(index), data["width"], data["height"], keep_clear, fences, fixed)
+        number, width, height = settings.number(index), data["width"], data["height"]
+        corners = draw_layout(settings, number, width, height, keep_clear, fences, fixed)
         drawn.append(tuple(Obstacle(points=[list(p) for p in polygon]) for polygon in corners))
     return tuple(drawn)
 

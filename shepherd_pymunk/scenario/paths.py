@@ -25,7 +25,7 @@ from typing import Protocol
 
 import numpy as np
 
-from .obstacles import Obstacle, inside_polygon, segments_meet
+from .obstacles import Obstacle, inside_polygon
 
 
 class _Field(Protocol):
@@ -241,6 +241,36 @@ def _blocked_at(scenario: Scenario, segments: np.ndarray, point: tuple[float, fl
 
 def _clear(segments: np.ndarray, px: float, py: float, qx: float, qy: float) -> bool:
     """Whether the way from p to q meets none of `segments` (`world.sight.clear` in the
-    engines: the same test, compiled; tests/test_obstacles.py checks that they agree)."""
-    way = ((float(px), float(py)), (float(qx), float(qy)))
-    return not any(segments_meet(way, ((r[AX], r[AY]), (r[BX], r[BY]))) for r in segments)
+    engines: the same test, compiled; tests/test_obstacles.py checks that they agree).
+    `obstacles.segments_meet` over every segment at once: the same products, so the same signs."""
+    ax, ay, bx, by = segments[:, AX], segments[:, AY], segments[:, BX], segments[:, BY]
+    o1, o2 = _turns(px, py, qx, qy, ax, ay), _turns(px, py, qx, qy, bx, by)
+    o3, o4 = _turns(ax, ay, bx, by, px, py), _turns(ax, ay, bx, by, qx, qy)
+    meet = (o1 != o2) & (o3 != o4)
+    if meet.any():
+        return False
+    if not ((o1 == 0) | (o2 == 0) | (o3 == 0) | (o4 == 0)).any():
+        return True  # no three points in line: nothing more can meet
+    meet |= (o1 == 0) & _within(px, py, qx, qy, ax, ay)
+    meet |= (o2 == 0) & _within(px, py, qx, qy, bx, by)
+    meet |= (o3 == 0) & _within(ax, ay, bx, by, px, py)
+    meet |= (o4 == 0) & _within(ax, ay, bx, by, qx, qy)
+    return not meet.any()
+
+
+Coordinate = float | np.ndarray  # one point's, or one per segment
+
+
+def _turns(
+    ax: Coordinate, ay: Coordinate, bx: Coordinate, by: Coordinate, cx: Coordinate, cy: Coordinate
+) -> np.ndarray:
+    """`obstacles._orientation` elementwise: the sign of the turn a -> b -> c."""
+    return np.sign((bx - ax) * (cy - ay) - (by - ay) * (cx - ax))
+
+
+def _within(
+    ax: Coordinate, ay: Coordinate, bx: Coordinate, by: Coordinate, px: Coordinate, py: Coordinate
+) -> np.ndarray:
+    """`obstacles._on_segment` elementwise: whether p lies in the box of a and b."""
+    in_x = (np.minimum(ax, bx) <= px) & (px <= np.maximum(ax, bx))
+    return in_x & (np.minimum(ay, by) <= py) & (py <= np.maximum(ay, by))

@@ -714,7 +714,7 @@ class Scenario(_Strict):
                     f"fences and obstacle sides, drawn ones among them, must number at most {MAX_SEGMENTS}",
                 )
             try:
-                self.layouts
+                _ = self.layouts  # drawn here, so that a layout that cannot be drawn is refused
             except LayoutError as error:
                 raise _KeyedValueError("drawn_obstacles", str(error)) from None
         if self.fences or self.obstacles or drawn is not None:
