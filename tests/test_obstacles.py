@@ -339,12 +339,13 @@ def test_every_shipped_obstacle_world_loads_and_runs(path: Path) -> None:
     assert 0.0 <= result.mean <= 1.0
 
 
-def test_the_commands_take_an_obstacle_world(tmp_path: Path) -> None:
-    """evaluate, replay, render and explain run a world with fences and obstacles; the
-    recording holds its fences and each dog's path leg, the picture is written."""
+@pytest.mark.parametrize("name", ["posts_one_dog", "drawn_one_dog"])
+def test_the_commands_take_an_obstacle_world(tmp_path: Path, name: str) -> None:
+    """evaluate, replay, render and explain run a world with fences and obstacles, fixed or
+    drawn; the recording holds its fences and each dog's path leg, the picture is written."""
     from evolution import evaluate, explain, render, replay
 
-    world = str(REPOSITORY / "scenarios" / "obstacles" / "posts_one_dog.yaml")
+    world = str(REPOSITORY / "scenarios" / "obstacles" / f"{name}.yaml")
     program = tmp_path / "dog.txt"
     program.write_text("pair(waysteer_x, waysteer_y)\n", encoding="utf-8")
     assert evaluate.main([world, "--controller", "strombom", "--episodes", "3"]) == 0
@@ -380,11 +381,26 @@ def test_the_study_table_gives_each_world_its_sweep_and_each_variant_s_beside_it
     sweep(tmp_path / "seeded" / "gate", [0.95, 0.97])
     rows = [
         {"world": world, "dogs": 3, "strombom": {"mean": 0.85, "sem": 0.01}, "simple-dog": {"mean": 0.2, "sem": 0.0}}
-        for world in ("gate", "rooms")
+        for world in ("gate", "rooms", "unseen")
     ]
+    rows[2] |= {"evolved_in": "gate", "evolved": [{"seed": 0, "mean": 0.9, "sem": 0.01}]}  # a world of TESTS_OF
     lines = obstacles_study.results_table(rows, tmp_path).splitlines()[2:]
     assert lines == [
         "| gate | 3 | 0.800 (0.600-0.900), 3 | 1 of 3 | 0.850 +- 0.010 | 0.200 +- 0.000 |",  # 0.90: 3.5 SE above
         "| gate, started from Strömbom | 3 | 0.960 (0.950-0.970), 2 | 2 of 2 | 0.850 +- 0.010 | 0.200 +- 0.000 |",
         "| rooms | 3 | not evolved yet |  | 0.850 +- 0.010 | 0.200 +- 0.000 |",
+        "| unseen: the dogs of gate | 3 | 0.900 (0.900-0.900), 1 | 1 of 1 | 0.850 +- 0.010 | 0.200 +- 0.000 |",
     ]
+
+
+def test_a_world_of_unseen_layouts_measures_the_bests_of_the_sweep_it_tests(tmp_path: Path) -> None:
+    """Its row holds each seed's best of the tested world's sweep, measured in it."""
+    folder = tmp_path / "drawn_one_dog"
+    folder.mkdir()
+    seeds = [{"seed": 3, "status": "ok", "mean": 0.5, "sem": 0.01, "best_program": "pair(steer_x, steer_y)"}]
+    (folder / "sweep.json").write_text(json.dumps({"seeds": seeds}), encoding="utf-8")
+    row = obstacles_study.measure_world("drawn_unseen_one_dog", 40, 2, sweeps=tmp_path)
+    unseen = load_scenario(REPOSITORY / "scenarios" / "obstacles" / "drawn_unseen_one_dog.yaml")
+    expected = run_episodes(unseen, obstacles_study.program_from_text("pair(steer_x, steer_y)", unseen), 40, seed=0)
+    assert row["evolved_in"] == "drawn_one_dog"
+    assert row["evolved"] == [{"seed": 3, "mean": expected.mean, "sem": expected.sem}]

@@ -12,6 +12,8 @@ docs/sweeps/obstacles/ (`python -m evolution.sweep scenarios/obstacles/WORLD.yam
 its seeds' bests, each measured by its run on 10,000 fresh episodes; and a row for each
 variant of the world's search with a sweep committed under docs/sweeps/obstacles/VARIANT/
 (scenarios/obstacles/VARIANT/WORLD.yaml, the same world: its baselines are the world's).
+A world of TESTS_OF, the drawn layouts no dog was evolved with, has no sweep of its own: its
+row measures the bests of the sweep of the world it tests, on EPISODES fresh episodes there.
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from shepherd_pymunk.controllers.loading import load_controller
+from shepherd_pymunk.controllers.loading import load_controller, program_from_text
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.outputs.atomic import write_text_atomic
 from shepherd_pymunk.scenario.loading import load_scenario
@@ -42,6 +44,8 @@ PARITY_EPISODES = 2_000
 BASELINES = ("strombom", "simple-dog")
 #: Variants of a world's search (a subfolder of WORLDS and of SWEEPS) -> what the table calls them.
 VARIANTS = {"seeded": "started from Strömbom"}
+#: Worlds that test the dogs evolved in another -> that world: the unseen drawn layouts.
+TESTS_OF = {"drawn_unseen_one_dog": "drawn_one_dog", "drawn_unseen_three_dogs": "drawn_three_dogs"}
 
 
 def world_names() -> list[str]:
@@ -49,13 +53,21 @@ def world_names() -> list[str]:
     return sorted(path.stem for path in WORLDS.glob("*.yaml"))
 
 
-def measure_world(name: str, episodes: int, parity_episodes: int) -> dict[str, Any]:
-    """One world's row: each baseline in the kernel, and Strömbom in both engines."""
+def measure_world(name: str, episodes: int, parity_episodes: int, sweeps: Path = SWEEPS) -> dict[str, Any]:
+    """One world's row: each baseline in the kernel, and Strömbom in both engines; for a world
+    of TESTS_OF, the bests of the sweep it tests too (`evolved`)."""
     scenario = load_scenario(WORLDS / f"{name}.yaml")
     row: dict[str, Any] = {"world": name, "dogs": scenario.dogs.count, "episodes": episodes}
     for baseline in BASELINES:
         result = run_episodes(scenario, load_controller(baseline, scenario), episodes, seed=0)
         row[baseline] = {"mean": result.mean, "sem": result.sem}
+    tested = _sweep_seeds(TESTS_OF[name], sweeps) if name in TESTS_OF else None
+    if tested:
+        row["evolved_in"], row["evolved"] = TESTS_OF[name], []
+        for seed in tested:
+            program = program_from_text(seed["best_program"], scenario)
+            result = run_episodes(scenario, program, episodes, seed=0)
+            row["evolved"].append({"seed": seed["seed"], "mean": result.mean, "sem": result.sem})
     strombom = load_controller("strombom", scenario)
     row["parity"] = {"episodes": parity_episodes}
     for engine in ("kernel", "pymunk"):
@@ -66,15 +78,19 @@ def measure_world(name: str, episodes: int, parity_episodes: int) -> dict[str, A
 
 def evolved(name: str, sweeps: Path = SWEEPS) -> list[dict[str, Any]] | None:
     """The seeds' bests of the world's committed sweep (seed, mean, sem, size), or None."""
+    seeds = _sweep_seeds(name, sweeps)
+    if seeds is None:
+        return None
+    keys = ("seed", "mean", "sem")
+    return [{**{key: seed[key] for key in keys}, "size": seed.get("best_size")} for seed in seeds]
+
+
+def _sweep_seeds(name: str, sweeps: Path) -> list[dict[str, Any]] | None:
+    """The seeds that ran of the world's committed sweep, as sweep.json gives them, or None."""
     path = sweeps / name / "sweep.json"
     if not path.is_file():
         return None
-    seeds = json.loads(path.read_text(encoding="utf-8"))["seeds"]
-    return [
-        {"seed": seed["seed"], "mean": seed["mean"], "sem": seed["sem"], "size": seed.get("best_size")}
-        for seed in seeds
-        if seed.get("status") == "ok"
-    ]
+    return [seed for seed in json.loads(path.read_text(encoding="utf-8"))["seeds"] if seed.get("status") == "ok"]
 
 
 def load(path: Path = DATA) -> list[dict[str, Any]]:
@@ -144,6 +160,9 @@ def results_table(rows: list[dict[str, Any]], sweeps: Path = SWEEPS) -> str:
         "| --- | --- | --- | --- | --- | --- |",
     ]
     for row in rows:
+        if "evolved_in" in row:
+            lines.append(_result_line(f"{row['world']}: the dogs of {row['evolved_in']}", row, row["evolved"]))
+            continue
         lines.append(_result_line(row["world"], row, evolved(row["world"], sweeps)))
         for folder, label in VARIANTS.items():
             seeds = evolved(row["world"], sweeps / folder)
