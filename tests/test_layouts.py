@@ -169,9 +169,10 @@ def test_a_drawn_scenario_resolves_and_reloads() -> None:
 @pytest.mark.parametrize(
     ("draw", "message"),
     [
-        ({"count": 21}, "drawn_obstacles.count: must be a whole number from 0 to 20 (got 21)"),
+        ({"count": 21}, "drawn_obstacles.count: must be <= 20"),
         ({"count": [4, 2]}, "drawn_obstacles.count: the range [4, 2] is reversed"),
-        ({"count": 2.5}, "drawn_obstacles.count: must be a whole number from 0 to 20"),
+        ({"count": 2.5}, "drawn_obstacles.count: must be a valid integer (got 2.5)"),
+        ({"count": [1, 21]}, "drawn_obstacles.count: a count or [low, high], each a whole number from 0 to 20"),
         ({"size": [8.0, 4.0]}, "drawn_obstacles.size: the range [8, 4] is reversed"),
         ({"size": [0.0, 4.0]}, "drawn_obstacles.size.0: must be > 0"),
         ({"size": 5.0}, "drawn_obstacles.size: must be a pair [low, high] (got 5.0)"),

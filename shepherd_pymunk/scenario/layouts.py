@@ -21,6 +21,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from ..world.rng import episode_seeds, uniform
+from .counts import CheckedBounds, count_or_range
 from .obstacles import Obstacle, Segment, inside_polygon, segments_meet, sides
 
 #: The stream layout l is drawn from is (l, LAYOUT_STREAM): apart from every episode's.
@@ -29,8 +30,8 @@ LAYOUT_STREAM = 2**42
 MAX_TRIES = 1_000
 #: The most layouts a scenario may hold (each is built when the scenario loads).
 MAX_LAYOUTS = 1_000
-#: The most obstacles a layout may hold.
-MAX_DRAWN = 20
+#: The counts of obstacles a layout may hold.
+DRAWN_COUNTS = CheckedBounds(ge=0, le=20)
 
 Corners = list[tuple[float, float]]
 PositiveFloat = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
@@ -48,7 +49,7 @@ class DrawnObstacles(BaseModel):
     layouts: Annotated[int, Field(ge=1, le=MAX_LAYOUTS)] = 100
     first_layout: Annotated[int, Field(ge=0, le=2**32)] = 0
     # One count, or [low, high]: each layout's count is drawn in that range, both included.
-    count: int | tuple[int, int] = 4
+    count: Annotated[int | tuple[int, int], DRAWN_COUNTS] = 4
     # Each rectangle's width and height are drawn in [low, high) (field units) ...
     size: tuple[PositiveFloat, PositiveFloat] = (6.0, 14.0)
     # ... and it is turned by an angle drawn in [low, high) degrees.
@@ -60,18 +61,7 @@ class DrawnObstacles(BaseModel):
     @field_validator("count", mode="before")
     @classmethod
     def _count(cls, value: Any) -> Any:
-        def whole(v: Any) -> bool:
-            return isinstance(v, int) and not isinstance(v, bool) and 0 <= v <= MAX_DRAWN
-
-        if isinstance(value, (list, tuple)):
-            if len(value) != 2 or not all(whole(v) for v in value):
-                raise ValueError(f"a count or [low, high], each a whole number from 0 to {MAX_DRAWN} (got {value})")
-            if value[0] > value[1]:
-                raise ValueError(f"the range [{value[0]}, {value[1]}] is reversed")
-            return (value[0], value[1])
-        if not whole(value):
-            raise ValueError(f"must be a whole number from 0 to {MAX_DRAWN} (got {value!r})")
-        return value
+        return count_or_range(value, DRAWN_COUNTS)
 
     @field_validator("size", "angle", mode="before")
     @classmethod

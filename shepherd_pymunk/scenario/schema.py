@@ -10,11 +10,11 @@ from __future__ import annotations
 import math
 import re
 import reprlib
-from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from .counts import CheckedBounds, count_or_range
 from .features import COEVOLUTION_SENSES, FEATURE_GROUPS, SHEEP_FEATURE_GROUPS, enabled_features
 from .language import FUNCTIONS, PAPER_FUNCTIONS
 from .layouts import DrawnObstacles, LayoutError, box_corners, layouts
@@ -187,45 +187,24 @@ class Pen(PenPlacement):
 MAX_SHEEP = 10_000
 
 
-@dataclass(frozen=True)
-class CheckedBounds:
-    """The bounds of an integer key that its own validator checks (for a count and for each
-    end of a range alike), where `int_bounds` reads them; pydantic leaves it alone."""
-
-    ge: int
-    le: int
-
-
-def _flock_size(value: Any) -> bool:
-    """Whether `value` is a flock's size: a whole number from 1 to MAX_SHEEP."""
-    return isinstance(value, int) and not isinstance(value, bool) and 1 <= value <= MAX_SHEEP
+#: The flock sizes `sheep.count` takes.
+FLOCK_SIZES = CheckedBounds(ge=1, le=MAX_SHEEP)
 
 
 class Sheep(_Strict):
     """The flock: how many, how fast, where they start (default: the field's right half)."""
 
     # One count, or [low, high]: a flock size drawn per episode (docs/world.md#flock-size).
-    count: Annotated[int | tuple[int, int], CheckedBounds(ge=1, le=MAX_SHEEP)] = 20
+    count: Annotated[int | tuple[int, int], FLOCK_SIZES] = 20
     v_max: PositiveFloat = 1.0
     spawn: Region | None = None
 
     @field_validator("count", mode="before")
     @classmethod
     def _count_range(cls, value: Any) -> Any:
-        """One count, a whole number from 1 to MAX_SHEEP; or a list [low, high] as the range
-        it is, each such a number, low <= high. Checked here, so that an error names
-        `sheep.count` itself."""
-        if not isinstance(value, (list, tuple)):  # a tuple: a validated scenario dumped
-            if isinstance(value, bool) or not isinstance(value, int):
-                raise ValueError(f"must be a valid integer (got {value!r})")
-            if not 1 <= value <= MAX_SHEEP:
-                raise ValueError("must be >= 1" if value < 1 else f"must be <= {MAX_SHEEP}")
-            return value
-        if len(value) != 2 or not all(_flock_size(v) for v in value):
-            raise ValueError(f"a count or [low, high], each a whole number from 1 to {MAX_SHEEP} (got {value})")
-        if value[0] > value[1]:
-            raise ValueError(f"the range [{value[0]}, {value[1]}] is reversed")
-        return (value[0], value[1])
+        """One count, or a list [low, high] as the range it is: checked here, so that an
+        error names `sheep.count` itself."""
+        return count_or_range(value, FLOCK_SIZES)
 
     @property
     def count_range(self) -> tuple[int, int]:
