@@ -42,7 +42,7 @@ from shepherd_pymunk.engines.episodes import NEVER
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.scenario.loading import load_scenario
 from shepherd_pymunk.scenario.schema import Scenario
-from shepherd_pymunk.world.geometry import fence_rows
+from shepherd_pymunk.world.geometry import build_world
 
 REPOSITORY = Path(__file__).resolve().parent.parent
 ONE_DOG = REPOSITORY / "scenarios" / "one_dog.yaml"
@@ -329,8 +329,8 @@ def bench_obstacles(scenario: Scenario, repeats: int) -> None:
     runs = {world: partial(run_episodes, s, load_controller("rand-dog", s), seed=3) for world, s in worlds.items()}
     medians = interleaved_cpu_ms(runs, episodes, repeats)
     for world, ms in medians.items():
-        segments = len(fence_rows(worlds[world]))
-        print(f"  rand-dog {world:20s} {segments:3d} fence rows {ms:.3f} ms/episode  x{ms / medians['paper']:.2f}")
+        rows = np.diff(build_world(worlds[world]).pen_fence_starts).mean()  # over the worlds it draws
+        print(f"  rand-dog {world:20s} {rows:5.1f} fence rows {ms:.3f} ms/episode  x{ms / medians['paper']:.2f}")
     numba.set_num_threads(threads)
 
 

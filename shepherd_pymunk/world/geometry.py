@@ -168,7 +168,7 @@ class World:
     """What the engines need to know of a scenario, in arrays."""
 
     constants: np.ndarray  # float64 (N_CONSTANTS + Strömbom's parameters + its sight block,): the first pen's
-    inner_fences: np.ndarray  # float64 (n, FENCE_COLUMNS): the fence rows of the first pen
+    inner_fences: np.ndarray  # float64 (n, FENCE_COLUMNS): the fence rows of the first world
     sheep: int  # the largest flock an episode meets (sheep.count's top)
     dogs: int
     steps: int
@@ -343,8 +343,10 @@ def fence_rows(scenario: Scenario) -> np.ndarray:
     `inner_fences`' extent: for these the rule is the paper's, operation for operation. A
     segment from a to b has t = (b - a) / |b - a|, n = (-t_y, t_x), and the extent
     [t.a, t.b] reaching END_REACH past each end, or to infinity at an end on the field's
-    fence, so that nothing slips round it there.
+    fence, so that nothing slips round it there. With pen.placements or drawn_obstacles, the
+    first world's (`pen_fences` gives each).
     """
+    scenario = scenario.placed(0)
     lines = []
     for axis, at, low, high in inner_fences(scenario):
         normal, along = ((1.0, 0.0), (0.0, 1.0)) if axis == VERTICAL else ((0.0, 1.0), (1.0, 0.0))
