@@ -111,7 +111,13 @@ def test_each_pen_meets_each_layout_and_the_first_draw_chooses_uniformly() -> No
     for world in range(6):
         placed = scenario.placed(world)
         assert placed.pen == scenario.pens[world // 3]
-        assert placed.obstacles == list(scenario.layouts[world % 3]) and placed.drawn_obstacles is None
+        assert placed.obstacles == list(scenario.layouts[world]) and placed.drawn_obstacles is None
+        pen = placed.pen  # each pen's layouts keep clear of it alone
+        for obstacle in placed.obstacles:
+            assert (
+                polygon_distance(obstacle.corners, sides(box_corners(*pen_area(pen))), box_corners(*pen_area(pen)))
+                >= 6.0
+            )
     c = build_world(scenario).constants
     draws = np.bincount([draw_world(c, rng(int(s))) for s in episode_seeds(0, 6000)], minlength=6)
     assert draws.sum() == 6000 and (np.abs(draws - 1000) < 4 * math.sqrt(1000)).all()

@@ -3,7 +3,7 @@
 `drawn_obstacles:` gives a scenario a numbered set of layouts, as procedurally generated
 benchmarks give a numbered set of levels (Procgen's `num_levels` and `start_level`): layout
 l is drawn from its own stream (l, LAYOUT_STREAM), so it is the same layout in every
-scenario with the same field, pens, spawn regions, fences and draw settings, and a set that
+scenario with the same field, pen, spawn regions, fences and draw settings, and a set that
 starts at another `first_layout` holds layouts no dog was evolved with. Each episode's own
 stream chooses the layout it meets, as it chooses its pen among `pen.placements`; the paths
 round each layout are built once, when the scenario loads, like each pen's.

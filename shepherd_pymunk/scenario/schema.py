@@ -731,19 +731,21 @@ class Scenario(_Strict):
 
     @property
     def layouts(self) -> tuple[tuple[Obstacle, ...], ...]:
-        """Each drawn layout's obstacles, in order (none without drawn_obstacles), drawn
-        once per process (`layouts.layouts`)."""
+        """The drawn obstacles of each world, in the worlds' order (none without
+        drawn_obstacles): for each pen, its layouts, each clear of that pen, its apron and its
+        spawn regions; drawn once per process (`layouts.layouts`)."""
         drawn = self.drawn_obstacles
         if drawn is None:
             return ()
-        keep_clear = []
-        for pen in self.pens:
-            keep_clear += [box_corners(*pen_area(pen)), box_corners(*entrance_apron(pen))]
-            for region in (self.sheep_spawn_of(pen), self.dog_spawn_of(pen)):
-                keep_clear.append(box_corners(region.x.low, region.y.low, region.x.high, region.y.high))
         fences = [fence.segment for fence in self.fences]
         fixed = [obstacle.corners for obstacle in self.obstacles]
-        return layouts(drawn, self.field.width, self.field.height, keep_clear, fences, fixed)
+        each: list[tuple[Obstacle, ...]] = []
+        for pen in self.pens:
+            keep_clear = [box_corners(*pen_area(pen)), box_corners(*entrance_apron(pen))]
+            for region in (self.sheep_spawn_of(pen), self.dog_spawn_of(pen)):
+                keep_clear.append(box_corners(region.x.low, region.y.low, region.x.high, region.y.high))
+            each += layouts(drawn, self.field.width, self.field.height, keep_clear, fences, fixed)
+        return tuple(each)
 
     def own_fences(self) -> list[tuple[tuple[float, float], tuple[float, float]]]:
         """The `fences` that do not lie along the field's fence: one that does is part of that
@@ -794,14 +796,13 @@ class Scenario(_Strict):
 
     def placed(self, world: int) -> Scenario:
         """World `world` as a scenario of its own (itself without placements and drawn
-        obstacles): pen `world // layout_count` of the placements as its one pen, and drawn
-        layout `world % layout_count`'s obstacles after its own (docs/world.md#placements)."""
+        obstacles): pen `world // layout_count` of the placements as its one pen, and its
+        drawn layout's obstacles (`layouts[world]`) after its own (docs/world.md#placements)."""
         if not self.draws_world:
             return self
-        pen, layout = divmod(world, self.layout_count)
-        update: dict[str, Any] = {"pen": self.pen.placement(pen)}
+        update: dict[str, Any] = {"pen": self.pen.placement(world // self.layout_count)}
         if self.drawn_obstacles is not None:
-            update |= {"obstacles": [*self.obstacles, *self.layouts[layout]], "drawn_obstacles": None}
+            update |= {"obstacles": [*self.obstacles, *self.layouts[world]], "drawn_obstacles": None}
         return self.model_copy(update=update)
 
     def layout_number(self, world: int) -> int | None:
