@@ -142,6 +142,13 @@ class _Scene:
         FigureCanvasAgg(self.figure)
         font = max(6.0, min(size) / 55)
         self.heading = self.figure.text(0.5, 0.99, "", ha="center", va="top", fontsize=font)
+        # A long title (a program's path, a layout) is set smaller, so that its widest status fits.
+        frames, n = self.trajectories.frames - 1, self.sheep_count
+        self.heading.set_text(f"{title} · step {frames}/{frames}, captured {n}/{n}")
+        wide = self.heading.get_window_extent(self.figure.canvas.get_renderer()).width
+        if wide > 0.98 * size[0]:
+            font *= 0.98 * size[0] / wide
+            self.heading.set_fontsize(font)
         top = 1.0 - 2.2 * font / 72 * DPI / size[1]
         axes = self.figure.add_axes((0.0, 0.0, 1.0, top))
         draw_field(axes, scenario)
