@@ -97,3 +97,17 @@ def test_render_bad_input_is_one_line_and_exit_2(case: str, tmp_path: Path, caps
     error = capsys.readouterr().err
     assert error.startswith("error: ") and error.count("\n") == 1
     assert not out.exists()
+
+
+LONG_TITLE = "docs/results/obstacles/" + "a_long_program_name_" * 4 + "best.txt · world · seed 1 · layout 82"
+
+
+@pytest.mark.parametrize("title", ["short", LONG_TITLE])
+def test_the_heading_fits_the_picture_whatever_its_title(trajectories: Trajectories, title: str) -> None:
+    from shepherd_pymunk.pictures.render import _Scene
+
+    scene = _Scene(SCENARIO, trajectories, 0, (300, 300), title)
+    scene.show(trajectories.frames - 1, None)
+    extent = scene.heading.get_window_extent(scene.figure.canvas.get_renderer())
+    assert extent.x0 >= 0.0 and extent.x1 <= 300.0
+    assert scene.heading.get_text().startswith(title)
