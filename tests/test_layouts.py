@@ -233,3 +233,12 @@ def test_the_environments_run_each_episode_in_the_layout_it_drew(engine: str) ->
             env.step(env.action_space.sample())
             agents = np.concatenate([env._run.dogs, env._run.sheep])
             assert not any(inside_polygon(p, (float(x), float(y))) for p in polygons for x, y in agents)
+
+
+def test_the_pettingzoo_environment_passes_its_api_test_among_drawn_obstacles() -> None:
+    from pettingzoo.test import parallel_api_test
+
+    from shepherd_pymunk.learning.env import parallel_env
+
+    scenario = load_scenario(REPOSITORY / "scenarios" / "obstacles" / "drawn_three_dogs.yaml")
+    parallel_api_test(parallel_env(scenario.with_overrides(**{"simulation.steps": 30})), num_cycles=40)
