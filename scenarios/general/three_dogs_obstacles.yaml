@@ -1,5 +1,5 @@
 # The three-dog generalist started from Strömbom (three_dogs_seeded.yaml), evolved among drawn
-# obstacles as well (issue 37's last draw, docs/results/generalisation.md#among-drawn-obstacles):
+# obstacles as well (issue 37's last draw, docs/results/generalisation.md#among-drawn-obstacles-a-pilot-that-lost):
 # each of its ten pens has 20 layouts of up to two rectangles, 5 to 15 on a side and turned
 # at any angle, each clear of that pen, its apron and its spawn regions
 # (drawn_obstacles, docs/world.md#drawn-layouts). The strombom group it reads already follows
