@@ -429,3 +429,8 @@ def test_a_lone_dog_s_rank_normalises_to_zero() -> None:
 def test_bad_reward_arguments_raise_one_clear_error(arguments: dict, message: str) -> None:
     with pytest.raises(HerdingEnvError, match=message):
         HerdingEnv(ONE_DOG, **arguments)
+
+
+def test_the_pettingzoo_environment_passes_its_api_test_among_drawn_obstacles() -> None:
+    scenario = load_scenario(SCENARIOS / "obstacles" / "drawn_three_dogs.yaml")
+    parallel_api_test(parallel_env(scenario.with_overrides(**{"simulation.steps": 30})), num_cycles=40)

@@ -17,7 +17,7 @@ from hypothesis import strategies as st
 
 from shepherd_pymunk import load_controller, load_scenario, run_episodes
 from shepherd_pymunk.pictures.recording import _episode_name
-from shepherd_pymunk.scenario.layouts import LAYOUT_STREAM, box_corners, polygon_distance, rectangle
+from shepherd_pymunk.scenario.layouts import LAYOUT_STREAM, _Stream, box_corners, polygon_distance, rectangle
 from shepherd_pymunk.scenario.obstacles import inside_polygon, segments_meet, sides
 from shepherd_pymunk.scenario.schema import ScenarioError, entrance_apron, pen_area
 from shepherd_pymunk.world.geometry import Constant, build_world, fence_rows, world_constants
@@ -50,6 +50,14 @@ def test_a_layout_is_drawn_from_its_own_stream_in_the_documented_order() -> None
     (obstacle,) = scenario.layouts[0]
     assert [tuple(p) for p in obstacle.points] == corners
     assert scenario.layout_number(0) == 7 and scenario.layout_number(4) == 11
+
+
+@given(number=st.integers(0, 2**32), ends=st.lists(st.floats(-1e3, 1e3), min_size=2, max_size=2))
+def test_the_layout_stream_is_the_episodes_splitmix64(number: int, ends: list[float]) -> None:
+    """The scenario's room draws in plain Python what world.rng draws compiled."""
+    low, high = sorted(ends)
+    ours, compiled = _Stream(number), rng(int(episode_seeds(number, 1, LAYOUT_STREAM)[0]))
+    assert [ours.uniform(low, high) for _ in range(5)] == [uniform(compiled, low, high) for _ in range(5)]
 
 
 def test_a_turned_rectangle_has_the_sides_it_was_drawn_with() -> None:
@@ -233,12 +241,3 @@ def test_the_environments_run_each_episode_in_the_layout_it_drew(engine: str) ->
             env.step(env.action_space.sample())
             agents = np.concatenate([env._run.dogs, env._run.sheep])
             assert not any(inside_polygon(p, (float(x), float(y))) for p in polygons for x, y in agents)
-
-
-def test_the_pettingzoo_environment_passes_its_api_test_among_drawn_obstacles() -> None:
-    from pettingzoo.test import parallel_api_test
-
-    from shepherd_pymunk.learning.env import parallel_env
-
-    scenario = load_scenario(REPOSITORY / "scenarios" / "obstacles" / "drawn_three_dogs.yaml")
-    parallel_api_test(parallel_env(scenario.with_overrides(**{"simulation.steps": 30})), num_cycles=40)

@@ -20,12 +20,13 @@ from typing import Annotated, Any
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-from ..world.rng import episode_seeds, uniform
 from .counts import CheckedBounds, count_or_range
 from .obstacles import Obstacle, Segment, inside_polygon, segments_meet, sides
 
 #: The stream layout l is drawn from is (l, LAYOUT_STREAM): apart from every episode's.
 LAYOUT_STREAM = 2**42
+_MASK = 2**64 - 1
+_GOLDEN, _MIX1, _MIX2 = 0x9E3779B97F4A7C15, 0xBF58476D1CE4E5B9, 0x94D049BB133111EB
 #: How many places one obstacle of a layout may be drawn at before the draw gives up.
 MAX_TRIES = 1_000
 #: The most layouts a scenario may hold (each is built when the scenario loads).
@@ -144,16 +145,17 @@ def draw_layout(
     from the field's fence, every box of `keep_clear`, every fence, every obstacle of `fixed`
     and every obstacle placed before it; one that finds no place in MAX_TRIES draws is left
     out. Raises LayoutError when a layout that should hold obstacles finds a place for none."""
-    state = np.array([episode_seeds(number, 1, LAYOUT_STREAM)[0]], dtype=np.uint64)
+    state = _Stream(number)
+    uniform = state.uniform
     low, high = settings.count_range
-    count = low if low == high else min(math.floor(uniform(state, low, high + 1.0)), high)
+    count = low if low == high else min(math.floor(uniform(low, high + 1.0)), high)
     gap, size, angle = settings.gap, settings.size, settings.angle
     placed: list[Corners] = []
     for _ in range(count):
         for _ in range(MAX_TRIES):
-            w, h = uniform(state, *size), uniform(state, *size)
-            degrees = uniform(state, *angle)
-            corners = rectangle(uniform(state, 0.0, width), uniform(state, 0.0, height), w, h, degrees)
+            w, h = uniform(*size), uniform(*size)
+            degrees = uniform(*angle)
+            corners = rectangle(uniform(0.0, width), uniform(0.0, height), w, h, degrees)
             if _clear(corners, width, height, gap, keep_clear, fences, [*fixed, *placed]):
                 placed.append(corners)
                 break
@@ -163,6 +165,25 @@ def draw_layout(
             "give smaller obstacles or a smaller gap, or keep less of the field clear"
         )
     return placed
+
+
+class _Stream:
+    """The SplitMix64 stream of layout `number`, as `world.rng` draws an episode's (the
+    scenario's room computes it in plain Python: tests/test_layouts.py checks that they agree):
+    seeded with `episode_seeds(number, 1, LAYOUT_STREAM)[0]`."""
+
+    def __init__(self, number: int) -> None:
+        seeds = np.random.default_rng([number, LAYOUT_STREAM])
+        self.state = int(seeds.integers(0, np.iinfo(np.uint64).max, size=1, dtype=np.uint64, endpoint=True)[0])
+
+    def uniform(self, low: float, high: float) -> float:
+        """A draw from U[low, high): `world.rng.uniform`."""
+        self.state = (self.state + _GOLDEN) & _MASK
+        z = self.state
+        z = ((z ^ (z >> 30)) * _MIX1) & _MASK
+        z = ((z ^ (z >> 27)) * _MIX2) & _MASK
+        z ^= z >> 31
+        return low + (high - low) * (float(z >> 11) * (1.0 / 9007199254740992.0))
 
 
 def _clear(
