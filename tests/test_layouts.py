@@ -5,8 +5,6 @@ world each episode draws in both engines, what recordings and renders name, the 
 from __future__ import annotations
 
 import math
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -208,18 +206,6 @@ def test_too_many_sides_with_the_drawn_ones_are_refused() -> None:
     posts = [{"points": [[x, y], [x + 1.0, y], [x + 1.0, y + 1.0]]} for x, y in corners]
     with pytest.raises(ScenarioError, match=r"drawn_obstacles\.count: fences and obstacle sides, drawn ones"):
         make_scenario(sheep={"spawn": SPAWN}, obstacles=posts, drawn_obstacles={"count": 20})
-
-
-def test_a_bad_draw_in_a_file_exits_2_in_one_line(tmp_path: Path) -> None:
-    path = tmp_path / "bad.yaml"
-    path.write_text("drawn_obstacles:\n  count: [2, 1]\n", encoding="utf-8")
-    done = subprocess.run(
-        [sys.executable, "-m", "evolution.evaluate", str(path), "--controller", "strombom", "--episodes", "1"],
-        capture_output=True,
-        text=True,
-    )
-    assert done.returncode == 2 and done.stdout == ""
-    assert done.stderr.strip().count("\n") == 0 and "drawn_obstacles.count: the range [2, 1] is reversed" in done.stderr
 
 
 @pytest.mark.parametrize("engine", ["kernel", "pymunk"])

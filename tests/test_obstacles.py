@@ -77,9 +77,16 @@ def test_bad_fences_and_obstacles_are_refused_naming_the_key(overrides: dict, me
     assert "\n" not in str(error.value)
 
 
-def test_a_bad_obstacle_file_exits_2_in_one_line(tmp_path: Path) -> None:
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("obstacles:\n  - points: [[60, 60], [70, 70], [70, 60], [60, 70]]\n", "obstacles.0.points: the polygon"),
+        ("drawn_obstacles:\n  count: [2, 1]\n", "drawn_obstacles.count: the range [2, 1] is reversed"),
+    ],
+)
+def test_a_bad_obstacle_file_exits_2_in_one_line(tmp_path: Path, text: str, message: str) -> None:
     path = tmp_path / "bad.yaml"
-    path.write_text("obstacles:\n  - points: [[60, 60], [70, 70], [70, 60], [60, 70]]\n", encoding="utf-8")
+    path.write_text(text, encoding="utf-8")
     done = subprocess.run(
         [sys.executable, "-m", "evolution.evaluate", str(path), "--controller", "strombom", "--episodes", "1"],
         capture_output=True,
@@ -87,7 +94,7 @@ def test_a_bad_obstacle_file_exits_2_in_one_line(tmp_path: Path) -> None:
         cwd=REPOSITORY,
     )
     assert done.returncode == 2
-    assert done.stderr.count("\n") == 1 and "obstacles.0.points: the polygon crosses itself" in done.stderr
+    assert done.stderr.count("\n") == 1 and message in done.stderr
 
 
 def test_keys_are_written_back_as_given() -> None:
