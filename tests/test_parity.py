@@ -205,3 +205,13 @@ def test_missing_measures_again_a_best_program_that_is_no_longer_its_scenario_s_
     assert not parity._still_current(kept, [other])
     assert not parity._still_current(kept, [])  # the sweep is gone
     assert parity._still_current({"controller": "strombom", "scenarios": ["scenarios/x.yaml"]}, [other])
+
+
+def test_missing_measures_a_best_program_of_a_scenario_whose_baselines_are_kept() -> None:
+    """A sweep committed after its scenario's baselines were measured: its best's cell is new."""
+    baseline = {"controller": "strombom", "scenarios": ["scenarios/x.yaml", "scenarios/y.yaml"]}
+    best = parity.Cell(("scenarios/y.yaml",), "best program", "docs/sweeps/y/sweep.json seed 2", "pair(1.0, 0.0)")
+    assert not parity._measured(best, [baseline])
+    assert parity._measured(best, [{"controller": "best program", "scenarios": ["scenarios/y.yaml"]}])
+    assert parity._measured(parity.Cell(("scenarios/y.yaml",), "strombom", "baseline"), [baseline])
+    assert not parity._measured(parity.Cell(("scenarios/z.yaml",), "strombom", "baseline"), [baseline])

@@ -194,6 +194,12 @@ def _still_current(row: dict[str, Any], cells: list[Cell]) -> bool:
     return any(cell.program == row["program"] and list(cell.scenarios) == row["scenarios"] for cell in cells)
 
 
+def _measured(cell: Cell, rows: list[dict[str, Any]]) -> bool:
+    """Whether a kept row measures `cell`: the same controller in one of its scenarios (a
+    scenario whose baselines are kept may still lack its best program's cell)."""
+    return any(row["controller"] == cell.controller and set(cell.scenarios) & set(row["scenarios"]) for row in rows)
+
+
 def _with_its_world(row: dict[str, Any], cells: list[Cell]) -> dict[str, Any]:
     """A kept row whose world a new scenario shares (only what its dogs see differs) names
     that scenario too: the plan's cell of the same world and controller lists it."""
@@ -205,9 +211,9 @@ def _with_its_world(row: dict[str, Any], cells: list[Cell]) -> dict[str, Any]:
 
 def run_study(episodes: int, workers: int, kept: dict[str, Any] | None = None) -> dict[str, Any]:
     """Every cell of `plan`, measured by `workers` processes; the study's json data. With
-    `kept` (the committed data, measured with as many episodes), only the cells of scenarios
-    it does not cover are measured, and its own are kept, but for a best program that is no
-    longer its scenario's best: that cell is measured again."""
+    `kept` (the committed data, measured with as many episodes), only the cells it holds no
+    row for are measured (`_measured`), and its own are kept, but for a best program that is
+    no longer its scenario's best: that cell is measured again."""
     cells, skipped = plan()
     rows: list[dict[str, Any]] = []
     if kept is not None:
@@ -216,9 +222,8 @@ def run_study(episodes: int, workers: int, kept: dict[str, Any] | None = None) -
                 f"--missing: the json was measured on {kept['episodes']} episodes: give --episodes {kept['episodes']}"
             )
         current = [row for row in kept["cells"] if _still_current(row, cells)]
-        covered = {path for row in current for path in row["scenarios"]}
         rows = [_with_its_world(row, cells) for row in current]
-        cells = [cell for cell in cells if not covered & set(cell.scenarios)]
+        cells = [cell for cell in cells if not _measured(cell, current)]
     context = multiprocessing.get_context("spawn")  # no forked numba threads
     with context.Pool(workers, initializer=one_thread) as pool:
         rows += pool.starmap(measure_cell, [(cell, episodes) for cell in cells])
