@@ -10,7 +10,7 @@ import numpy as np
 
 from ..controllers.kinds import LEARNED_POLICY, Controller, ControllerBatch, ControllerError, PaperSheep
 from ..scenario.schema import Scenario
-from ..world.geometry import Constant, build_world, pen_constants
+from ..world.geometry import Constant, build_world, world_constants
 from ..world.rng import episode_seeds
 from ..world.rules import draw_world, episode_constants
 from .episodes import EpisodeResults
@@ -75,7 +75,7 @@ def drawn_worlds(scenario: Scenario, seeds: np.ndarray) -> np.ndarray:
     """The world each episode started from `seeds` draws (`Scenario.placed`), int64: its
     stream's first draw, as both engines make it (`rules.draw_world`); all 0 without
     pen.placements and drawn_obstacles."""
-    first = pen_constants(scenario)[0]
+    first = world_constants(scenario)  # the count of worlds is every world's
     return np.array([draw_world(first, np.array([seed], dtype=np.uint64)) for seed in seeds], dtype=np.int64)
 
 

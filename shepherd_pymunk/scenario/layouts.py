@@ -21,7 +21,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from .counts import CheckedBounds, count_or_range
-from .obstacles import Obstacle, Segment, inside_polygon, segments_meet, sides
+from .obstacles import Obstacle, Segment, inside_polygon, point_segment_distance, segments_meet, sides
 
 #: The stream layout l is drawn from is (l, LAYOUT_STREAM): apart from every episode's.
 LAYOUT_STREAM = 2**42
@@ -95,14 +95,6 @@ def rectangle(cx: float, cy: float, width: float, height: float, degrees: float)
     cos, sin = math.cos(turn), math.sin(turn)
     halves = ((-width / 2, -height / 2), (width / 2, -height / 2), (width / 2, height / 2), (-width / 2, height / 2))
     return [(cx + hx * cos - hy * sin, cy + hx * sin + hy * cos) for hx, hy in halves]
-
-
-def point_segment_distance(p: tuple[float, float], segment: Segment) -> float:
-    """The distance from `p` to the closed segment."""
-    (ax, ay), (bx, by) = segment
-    dx, dy = bx - ax, by - ay
-    t = max(0.0, min(1.0, ((p[0] - ax) * dx + (p[1] - ay) * dy) / (dx * dx + dy * dy)))
-    return math.dist(p, (ax + t * dx, ay + t * dy))
 
 
 def segment_distance(first: Segment, second: Segment) -> float:

@@ -9,6 +9,7 @@ not the engines' floating-point rules: they refuse what no rule could make sense
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Sequence
 from typing import Annotated
 
@@ -111,6 +112,14 @@ def segments_meet(first: Segment, second: Segment) -> bool:
         or (o3 == 0 and _on_segment(c, d, a))
         or (o4 == 0 and _on_segment(c, d, b))
     )
+
+
+def point_segment_distance(p: tuple[float, float], segment: Segment) -> float:
+    """The distance from `p` to the closed segment."""
+    (ax, ay), (bx, by) = segment
+    dx, dy = bx - ax, by - ay
+    t = max(0.0, min(1.0, ((p[0] - ax) * dx + (p[1] - ay) * dy) / (dx * dx + dy * dy)))
+    return math.dist(p, (ax + t * dx, ay + t * dy))
 
 
 def self_crossing(corners: Sequence[tuple[float, float]]) -> tuple[int, int] | None:

@@ -25,7 +25,7 @@ from typing import Protocol
 
 import numpy as np
 
-from .obstacles import Obstacle, inside_polygon
+from .obstacles import Obstacle, inside_polygon, point_segment_distance
 
 
 class _Field(Protocol):
@@ -145,15 +145,9 @@ def _directions_at(
             angles.append(towards_b)
         elif at_b:
             angles.append(towards_a)
-        elif _distance_to_segment(corner, a, b) <= tolerance:
+        elif point_segment_distance(corner, (a, b)) <= tolerance:
             angles += [towards_a, towards_b]
     return [angle % (2.0 * math.pi) for angle in angles]
-
-
-def _distance_to_segment(p: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    t = max(0.0, min(1.0, ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / (dx * dx + dy * dy)))
-    return math.dist(p, (a[0] + t * dx, a[1] + t * dy))
 
 
 def _open_ground(scenario: Scenario, point: tuple[float, float]) -> bool:

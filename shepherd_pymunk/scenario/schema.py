@@ -734,18 +734,19 @@ class Scenario(_Strict):
         """The drawn obstacles of each world, in the worlds' order (none without
         drawn_obstacles): for each pen, its layouts, each clear of that pen, its apron and its
         spawn regions; drawn once per process (`layouts.layouts`)."""
-        drawn = self.drawn_obstacles
-        if drawn is None:
+        if self.drawn_obstacles is None:
             return ()
+        return tuple(layout for pen in self.pens for layout in self._layouts_of(pen))
+
+    def _layouts_of(self, pen: Pen) -> tuple[tuple[Obstacle, ...], ...]:
+        """The drawn layouts of `pen`, each clear of it, its apron and its spawn regions."""
+        assert self.drawn_obstacles is not None
+        keep_clear = [box_corners(*pen_area(pen)), box_corners(*entrance_apron(pen))]
+        for region in (self.sheep_spawn_of(pen), self.dog_spawn_of(pen)):
+            keep_clear.append(box_corners(region.x.low, region.y.low, region.x.high, region.y.high))
         fences = [fence.segment for fence in self.fences]
         fixed = [obstacle.corners for obstacle in self.obstacles]
-        each: list[tuple[Obstacle, ...]] = []
-        for pen in self.pens:
-            keep_clear = [box_corners(*pen_area(pen)), box_corners(*entrance_apron(pen))]
-            for region in (self.sheep_spawn_of(pen), self.dog_spawn_of(pen)):
-                keep_clear.append(box_corners(region.x.low, region.y.low, region.x.high, region.y.high))
-            each += layouts(drawn, self.field.width, self.field.height, keep_clear, fences, fixed)
-        return tuple(each)
+        return layouts(self.drawn_obstacles, self.field.width, self.field.height, keep_clear, fences, fixed)
 
     def own_fences(self) -> list[tuple[tuple[float, float], tuple[float, float]]]:
         """The `fences` that do not lie along the field's fence: one that does is part of that
@@ -800,9 +801,11 @@ class Scenario(_Strict):
         drawn layout's obstacles (`layouts[world]`) after its own (docs/world.md#placements)."""
         if not self.draws_world:
             return self
-        update: dict[str, Any] = {"pen": self.pen.placement(world // self.layout_count)}
+        pen, layout = divmod(world, self.layout_count)
+        update: dict[str, Any] = {"pen": self.pen.placement(pen)}
         if self.drawn_obstacles is not None:
-            update |= {"obstacles": [*self.obstacles, *self.layouts[world]], "drawn_obstacles": None}
+            drawn = self._layouts_of(self.pens[pen])[layout]
+            update |= {"obstacles": [*self.obstacles, *drawn], "drawn_obstacles": None}
         return self.model_copy(update=update)
 
     def layout_number(self, world: int) -> int | None:
