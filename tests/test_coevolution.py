@@ -114,6 +114,26 @@ def test_the_opponents_are_the_champion_and_hall_of_fame_members() -> None:
     assert len(chosen) == min(3, len(hall) + (chosen[0] not in hall))
 
 
+def test_the_sheep_population_has_its_own_size_and_its_default_is_the_dogs() -> None:
+    """`coevolution.sheep_population` sizes the sheep side alone, and given as gp.population it
+    is the run left without it, generation by generation."""
+
+    def run_of(section: dict) -> Coevolution:
+        scenario = scenario_of({**COEVOLVING, "coevolution": {**COEVOLVING["coevolution"], **section}})
+        coevolution = Coevolution(scenario, LocalBackend(scenario))
+        states = [coevolution.start()]
+        for _ in range(2):
+            coevolution.advance(states[-1])
+        return states[-1]
+
+    small = run_of({"sheep_population": 5})
+    assert (len(small.dogs), len(small.sheep)) == (8, 5)
+    assert all(individual.fitness.valid for individual in small.sheep)
+    default, given = run_of({}), run_of({"sheep_population": 8})
+    assert untimed(default.logbook) == untimed(given.logbook)
+    assert default.champions == given.champions
+
+
 def test_a_run_writes_its_measures(tmp_path: Path) -> None:
     result = evolve(scenario_of(COEVOLVING), tmp_path / "run")
     folder = tmp_path / "run"
@@ -172,7 +192,10 @@ def test_a_dask_cluster_gives_the_local_coevolution() -> None:
         ({"mode": "sheep"}, "coevolution.dog: required with mode: sheep"),
         ({"sheep_opponents": 0}, "coevolution.sheep_opponents: must be >= 1"),
         ({"dog_opponents": 51}, "coevolution.dog_opponents: must be <= 50"),
-        ({"sheep_opponents": 3}, "coevolution.sheep_opponents: must be at most gp.population and episodes (2)"),
+        ({"sheep_opponents": 3}, "coevolution.sheep_opponents: must be at most the sheep's population and episodes"),
+        ({"dog_opponents": 3}, "coevolution.dog_opponents: must be at most gp.population and episodes (2)"),
+        ({"sheep_population": 1}, "coevolution.sheep_population: must be >= 2"),
+        ({"sheep_population": 2}, "sheep_population: must be above gp.elites (1) and at least gp.tournament_size (3)"),
         ({"mode": "sheep", "dog": "missing.txt", "dog_opponents": 1}, "missing.txt: cannot read program"),
         ({"mode": "both", "dog": "simple-dog"}, "coevolution.dog: only with mode: sheep"),
         ({"opponents": 2}, "coevolution.opponents: unknown key"),

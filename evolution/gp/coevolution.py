@@ -140,6 +140,8 @@ class Coevolution:
         if self.fixed_dog is not None and self.gp.initial_programs:
             raise ProgramError("gp.initial_programs: the dogs do not evolve here (coevolution.dog is fixed)")
         self.seeded = seeded_trees(self.languages["dog"], scenario)  # the dogs' warm start
+        # The sheep side is bred with the dogs' gp settings, but for its own population's size.
+        self.sheep_gp = self.gp.model_copy(update={"population": self.settings.sheep_population or self.gp.population})
 
     @property
     def one_sided(self) -> bool:
@@ -151,7 +153,7 @@ class Coevolution:
         started = time.perf_counter()
         rng = random.Random(self.scenario.seed)
         dogs = [] if self.one_sided else initial_population(self.languages["dog"], self.gp, rng, self.seeded)
-        sheep = initial_population(self.languages["sheep"], self.gp, rng)
+        sheep = initial_population(self.languages["sheep"], self.sheep_gp, rng)
         logbook = tools.Logbook()
         logbook.header = COLUMNS
         state = CoState(0, dogs, sheep, rng.getstate(), logbook, {side: [] for side in SIDES})

@@ -49,7 +49,12 @@ from .command import numbers, one_thread, study_parser
 from .experiments import REPOSITORY
 from .sweep_table import runs as sweep_runs
 
-GROUPS = ("one_dog", "three_dogs")
+#: Each group's coevolution scenario, under scenarios/coevolution/. The seeded three dogs play
+#: in the three-dog group's world (their scenario only adds the strombom features and the warm
+#: start), so the sheep evolved against fixed dogs there, part (a), are the three-dog group's.
+SCENARIOS = {"one_dog": "one_dog.yaml", "three_dogs": "three_dogs.yaml", "three_dogs_seeded": "seeded/three_dogs.yaml"}
+GROUPS = tuple(SCENARIOS)
+FIXED_GROUPS = ("one_dog", "three_dogs")
 STUDY = REPOSITORY / "docs" / "results" / "coevolution" / "study"
 DATA = REPOSITORY / "docs" / "results" / "data" / "coevolution.json"
 #: CPU seconds (user time, as /usr/bin/time measured each run's process): "coevolution", group ->
@@ -73,6 +78,7 @@ OTHER_CAPS = (0.005, 0.02)
 #: The sheep-only runs' budget: as the caps calibration's (sheep-caps), final episodes aside.
 FIXED_BUDGET = {
     "gp.population": 100,
+    "coevolution.sheep_population": 100,
     "gp.generations": 15,
     "gp.validation_episodes": 200,
     "coevolution.ciao_every": 5,
@@ -88,12 +94,13 @@ FIXED_DOGS = {
     },
     "three_dogs": {"shipped": "confirmation/three_dogs_size_100_generations_200", "strombom": "strombom"},
 }
+FIXED_DOGS["three_dogs_seeded"] = FIXED_DOGS["three_dogs"]
 PARTS = ("fixed", "cross")
 
 
 def scenario_path(group: str) -> Path:
     """The group's shipped coevolution scenario."""
-    return REPOSITORY / "scenarios" / "coevolution" / f"{group}.yaml"
+    return REPOSITORY / "scenarios" / "coevolution" / SCENARIOS[group]
 
 
 def run_folder(group: str, seed: int) -> Path:
@@ -233,7 +240,8 @@ def measure(
         for dog, dog_file in dogs(group).items()
         for sheep, sheep_file in flocks(group).items()
     ]
-    planned = [run for group in groups if "fixed" in parts for run in fixed_runs(group, seeds)]
+    fixed_groups = [group for group in groups if "fixed" in parts and group in FIXED_GROUPS]
+    planned = [run for group in fixed_groups for run in fixed_runs(group, seeds)]
     fixed_jobs = [(run, scratch, episodes) for run in planned]
     cross_jobs = [(cell, episodes) for cell in cells]
     if workers == 1:
@@ -246,7 +254,7 @@ def measure(
             fixed_rows, cross_rows = fixed.get(), crossed.get()
     measured: dict[str, Any] = {group: {} for group in groups}
     for group in groups:
-        if "fixed" in parts:
+        if "fixed" in parts and group in FIXED_GROUPS:
             measured[group]["fixed"] = [row for run, row in zip(planned, fixed_rows) if run.group == group]
         if "cross" in parts:
             measured[group]["cross"] = [row for cell, row in zip(cells, cross_rows) if cell.group == group]
@@ -260,7 +268,12 @@ def load(path: Path = DATA) -> dict[str, Any]:
 
 def uncovered(data: dict[str, Any]) -> list[str]:
     """Each `group part` the data lacks."""
-    return [f"{group} {part}" for group in GROUPS for part in PARTS if part not in data["groups"].get(group, {})]
+    return [
+        f"{group} {part}"
+        for group in GROUPS
+        for part in PARTS
+        if part not in data["groups"].get(group, {}) and (part == "cross" or group in FIXED_GROUPS)
+    ]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -466,9 +466,15 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
         for group in coevolution.GROUPS
         for part, table in (
             ("runs", lambda group=group: coevolution.game_table(group)),
-            ("fixed", lambda group=group: coevolution.fixed_table(read_json(coevolution.DATA), group)),
             ("cross", lambda group=group: coevolution.cross_table(read_json(coevolution.DATA), group)),
         )
+    },
+    **{
+        f"coevolution-fixed-{group.replace('_', '-')}": (
+            "docs/results/coevolution.md",
+            lambda group=group: coevolution.fixed_table(read_json(coevolution.DATA), group),
+        )
+        for group in coevolution.FIXED_GROUPS
     },
     "coevolution-targets": (
         "docs/results/coevolution.md",

@@ -495,6 +495,9 @@ class Coevolution(_Strict):
     sheep_opponents: Annotated[int, Field(ge=1, le=50)] = 2
     dog_opponents: Annotated[int, Field(ge=1, le=50)] = 2
     hall_of_fame: Annotated[int, Field(ge=1, le=1000)] = 10
+    # The sheep programs' population; None: gp.population, as many as the dogs'. Every sheep
+    # program plays the generation's episodes, so a smaller one makes a generation cheaper.
+    sheep_population: Annotated[int, Field(ge=2, le=100_000)] | None = None
     ciao_every: Annotated[int, Field(ge=1, le=100_000)] = 10
     ciao_episodes: Annotated[int, Field(ge=1, le=100_000)] = 200
 
@@ -620,12 +623,22 @@ class Scenario(_Strict):
                 if getattr(self.gp, key) != default:
                     shown = str(default).lower()  # as YAML writes it: 0, false
                     raise _KeyedValueError(f"gp.{key}", f"coevolution does not {what}: give {shown}")
-            for key in ("sheep_opponents", "dog_opponents"):
-                most = min(self.gp.population, self.episodes)
+            sheep_population = self.coevolution.sheep_population
+            if sheep_population is not None and sheep_population <= max(self.gp.elites, self.gp.tournament_size - 1):
+                raise _KeyedValueError(
+                    "coevolution.sheep_population",
+                    f"must be above gp.elites ({self.gp.elites}) and at least gp.tournament_size "
+                    f"({self.gp.tournament_size})",
+                )
+            for key, population, named in (
+                ("sheep_opponents", sheep_population or self.gp.population, "the sheep's population"),
+                ("dog_opponents", self.gp.population, "gp.population"),
+            ):
+                most = min(population, self.episodes)
                 if getattr(self.coevolution, key) > most:
                     raise _KeyedValueError(
                         f"coevolution.{key}",
-                        f"must be at most gp.population and episodes ({most}): each individual meets its "
+                        f"must be at most {named} and episodes ({most}): each individual meets its "
                         "opponents in turn on the generation's episodes",
                     )
         return self
