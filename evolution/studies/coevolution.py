@@ -52,9 +52,22 @@ from .sweep_table import runs as sweep_runs
 #: Each group's coevolution scenario, under scenarios/coevolution/. The seeded three dogs play
 #: in the three-dog group's world (their scenario only adds the strombom features and the warm
 #: start), so the sheep evolved against fixed dogs there, part (a), are the three-dog group's.
-SCENARIOS = {"one_dog": "one_dog.yaml", "three_dogs": "three_dogs.yaml", "three_dogs_seeded": "seeded/three_dogs.yaml"}
+#: The one-dog group of the first round (220 generations, 250 sheep programs) is kept as an
+#: attempt: its runs and their cross table are committed, and its flocks are sheep that the
+#: shipped one-dog runs never met.
+SCENARIOS = {
+    "one_dog": "one_dog.yaml",
+    "three_dogs": "three_dogs.yaml",
+    "three_dogs_seeded": "seeded/three_dogs.yaml",
+    "one_dog_220_generations": "attempts/one_dog_220_generations.yaml",
+}
 GROUPS = tuple(SCENARIOS)
 FIXED_GROUPS = ("one_dog", "three_dogs")
+#: Flocks of another group's runs that a group's dogs also meet in its cross table: sheep
+#: evolved in the same world against other dogs, which none of them met. Each is named
+#: "seed N, LABEL" after its group's label.
+OTHER_FLOCKS = {"one_dog": "one_dog_220_generations", "three_dogs_seeded": "three_dogs"}
+LABELS = {"one_dog_220_generations": "220 generations", "three_dogs": "not seeded"}
 STUDY = REPOSITORY / "docs" / "results" / "coevolution" / "study"
 DATA = REPOSITORY / "docs" / "results" / "data" / "coevolution.json"
 #: CPU seconds (user time, as /usr/bin/time measured each run's process): "coevolution", group ->
@@ -95,6 +108,7 @@ FIXED_DOGS = {
     "three_dogs": {"shipped": "confirmation/three_dogs_size_100_generations_200", "strombom": "strombom"},
 }
 FIXED_DOGS["three_dogs_seeded"] = FIXED_DOGS["three_dogs"]
+FIXED_DOGS["one_dog_220_generations"] = FIXED_DOGS["one_dog"]
 PARTS = ("fixed", "cross")
 
 
@@ -149,9 +163,19 @@ def dogs(group: str) -> dict[str, str]:
 
 
 def flocks(group: str) -> dict[str, str]:
-    """Every flock of the cross table: the paper's sheep, then each run's best sheep program."""
+    """Every flock of the cross table: the paper's sheep, each run's best sheep program, then
+    each run's of the group's OTHER_FLOCKS."""
     evolved = {f"seed {seed}": str(run_folder(group, seed) / "best_sheep.txt") for seed in coevolution_seeds(group)}
-    return {PAPER_SHEEP_NAME: PAPER_SHEEP_NAME} | evolved
+    other = OTHER_FLOCKS.get(group)
+    borrowed = (
+        {
+            f"seed {seed}, {LABELS[other]}": str(run_folder(other, seed) / "best_sheep.txt")
+            for seed in coevolution_seeds(other)
+        }
+        if other
+        else {}
+    )
+    return {PAPER_SHEEP_NAME: PAPER_SHEEP_NAME} | evolved | borrowed
 
 
 @dataclass(frozen=True)
@@ -378,23 +402,42 @@ def fixed_table(data: dict[str, Any], group: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _borrowed(flock: str) -> bool:
+    """Whether a flock is another group's (OTHER_FLOCKS: "seed N, LABEL")."""
+    return ", " in flock
+
+
 def never_met(rows: list[dict[str, Any]], dog: str) -> list[float]:
-    """A dog's captured fractions of the evolved flocks it never met: every run's flock but,
-    for a coevolved dog, its own run's."""
+    """A dog's captured fractions of its group's evolved flocks that it never met: every run's
+    flock but, for a coevolved dog, its own run's."""
     own = dog.removeprefix("coevolved, ") if dog.startswith("coevolved") else None
-    return [row["mean"] for row in rows if row["dog"] == dog and row["sheep"] not in (PAPER_SHEEP_NAME, own)]
+    return [
+        row["mean"]
+        for row in rows
+        if row["dog"] == dog and row["sheep"] not in (PAPER_SHEEP_NAME, own) and not _borrowed(row["sheep"])
+    ]
+
+
+def other_groups_flocks(rows: list[dict[str, Any]], dog: str) -> list[float]:
+    """A dog's captured fractions of the other group's flocks (OTHER_FLOCKS), none of them met."""
+    return [row["mean"] for row in rows if row["dog"] == dog and _borrowed(row["sheep"])]
 
 
 def cross_table(data: dict[str, Any], group: str) -> str:
-    """(b) and (c): every dog against every flock, and the median over flocks it never met."""
+    """(b) and (c): every dog against every flock, the median over its group's flocks it never
+    met, and with OTHER_FLOCKS the median over those."""
     rows = data["groups"][group]["cross"]
     flock_names = list(dict.fromkeys(row["sheep"] for row in rows))
     header = ["dog"] + [f"{name}'s sheep" if name == PAPER_SHEEP_NAME else f"sheep of {name}" for name in flock_names]
-    lines = ["| " + " | ".join([*header, "median, sheep never met"]) + " |", "| --- " * (len(header) + 1) + "|"]
+    medians = [("median, sheep never met", never_met)]
+    if any(_borrowed(name) for name in flock_names):
+        medians.append((f"median, the {LABELS[OTHER_FLOCKS[group]]} runs' sheep", other_groups_flocks))
+    header += [title for title, _ in medians]
+    lines = ["| " + " | ".join(header) + " |", "| --- " * len(header) + "|"]
     for dog in dict.fromkeys(row["dog"] for row in rows):
         cells = {row["sheep"]: row for row in rows if row["dog"] == dog}
-        median = statistics.median(never_met(rows, dog))
-        lines.append(f"| {dog} | " + " | ".join(_estimate(cells[name]) for name in flock_names) + f" | {median:.3f} |")
+        summaries = [f"{statistics.median(values(rows, dog)):.3f}" for _, values in medians]
+        lines.append(f"| {dog} | " + " | ".join([*(_estimate(cells[name]) for name in flock_names), *summaries]) + " |")
     return "\n".join(lines) + "\n"
 
 

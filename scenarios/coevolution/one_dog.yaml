@@ -10,16 +10,16 @@
 # - the pen is drawn per episode, so no fixed direction of escape pays;
 # - the sheep's added force is capped at 0.01 (sheep_program.max_force), a fiftieth of the
 #   default: at the default cap evolved sheep escape every dog from the first generation.
-# For the cost (docs/results/coevolution.md#cost): 150 generations, not the search's 220 (the
-# one-dog arms race levels off within its first tens), and 125 sheep programs beside the 250
-# dogs, so that a generation runs three quarters of the episodes.
+# For the cost (docs/results/coevolution.md#cost): 100 generations, not the search's 220 (the
+# one-dog arms race levels off within its first tens), and 100 sheep programs beside the 250
+# dogs, so that a generation runs 0.7 of the episodes.
 # The section is new as a whole, so each of its keys counts as changed:
 # changes: coevolution.mode, coevolution.dog, coevolution.sheep_opponents, coevolution.dog_opponents, coevolution.hall_of_fame, coevolution.sheep_population, coevolution.ciao_every, coevolution.ciao_episodes, gp.generations, sheep_program.max_force
 extends: ../future/placements/placements_one_dog.yaml
 name: coevolution_one_dog
 coevolution:
-  sheep_population: 125
+  sheep_population: 100
 gp:
-  generations: 150
+  generations: 100
 sheep_program:
   max_force: 0.01
