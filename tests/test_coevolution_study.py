@@ -5,6 +5,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
+
+from evolution.runs.errors import RunError
 from evolution.studies import coevolution
 
 
@@ -38,6 +41,33 @@ def test_the_cross_table_gives_each_dog_its_median_over_the_flocks_it_never_met(
     assert table[2].endswith("| 0.600 |") and table[3].endswith("| 0.300 |")
 
 
+BORROWED = [
+    *ROWS,
+    cell("coevolved, seed 0", "seed 0, not seeded", 0.2),  # another group's runs: never met
+    cell("coevolved, seed 0", "seed 1, not seeded", 0.4),
+    cell("strombom", "seed 0, not seeded", 0.6),
+    cell("strombom", "seed 1, not seeded", 0.8),
+]
+
+
+def test_another_groups_flocks_are_kept_apart_from_the_groups_own() -> None:
+    assert coevolution.never_met(BORROWED, "coevolved, seed 0") == [0.5, 0.7]
+    assert coevolution.other_groups_flocks(BORROWED, "coevolved, seed 0") == [0.2, 0.4]
+    table = coevolution.cross_table({"groups": {"three_dogs_seeded": {"cross": BORROWED}}}, "three_dogs_seeded")
+    lines = table.splitlines()
+    assert lines[0].endswith(
+        "| sheep of seed 0, not seeded | sheep of seed 1, not seeded | median, sheep never met "
+        "| median, the not seeded runs' sheep |"
+    )
+    assert lines[2].endswith("| 0.600 | 0.300 |") and lines[3].endswith("| 0.300 | 0.700 |")
+
+
+def test_a_group_that_shares_another_groups_world_has_no_fixed_part_of_its_own() -> None:
+    data = {"groups": {group: {"cross": []} for group in coevolution.GROUPS}}
+    missing = coevolution.uncovered(data)
+    assert missing == [f"{group} fixed" for group in coevolution.FIXED_GROUPS]
+
+
 def test_a_fixed_dog_loses_the_difference_between_the_paper_s_sheep_and_its_evolved_ones() -> None:
     row = {"dog": "strombom", "cap": 0.01, "seed": 2, "paper_sheep": {"mean": 0.8, "sem": 0.01}}
     row["evolved_sheep"] = {"mean": 0.55, "sem": 0.01}
@@ -53,3 +83,20 @@ def test_a_generation_is_contested_when_both_sides_best_lie_inside_the_bounds(tm
     (tmp_path / "logbook.csv").write_text("\n".join(lines) + "\n", encoding="utf-8")
     count, dogs, sheep = coevolution.contested(tmp_path)
     assert count == 2 and dogs[0] == 0.0 and sheep[-1] == 0.6  # generations 2 and 4; the bounds are open
+
+
+def test_gathering_copies_each_finished_runs_files_and_passes_over_its_log(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(coevolution, "STUDY", tmp_path / "study")
+    run = tmp_path / "runs" / "one_dog" / "seed-3"
+    run.mkdir(parents=True)
+    for name in coevolution.RUN_FILES:
+        (run / name).write_text(name, encoding="utf-8")
+    (run.parent / "seed-3.log").write_text("the run's output, beside it", encoding="utf-8")
+    coevolution.gather(tmp_path / "runs", ["one_dog"])
+    kept = tmp_path / "study" / "one_dog" / "seed-3"
+    assert sorted(path.name for path in kept.iterdir()) == sorted(coevolution.RUN_FILES)
+    (run / "ciao.png").unlink()
+    with pytest.raises(RunError, match=r"seed-3: not a finished coevolution run \(no ciao.png\)"):
+        coevolution.gather(tmp_path / "runs", ["one_dog"])

@@ -1,24 +1,27 @@
-"""The coevolution study (issue 38, docs/results/coevolution.md): the shipped coevolution
-scenarios' runs, sheep evolved against fixed dogs, and every dog against every evolved flock.
+"""The coevolution study (issue 38, docs/results/coevolution.md): the coevolution scenarios'
+runs, sheep evolved against fixed dogs, and every dog against every evolved flock.
 
-    python -m evolution.sweep scenarios/coevolution/one_dog.yaml --seeds 0-3 --out sweeps/coevolution/one_dog
-    python -m evolution.sweep scenarios/coevolution/three_dogs.yaml --seeds 0-3 --out sweeps/coevolution/three_dogs
+    python -m evolution.run scenarios/coevolution/one_dog.yaml --seed S --out sweeps/coevolution/one_dog/seed-S
+    python -m evolution.run scenarios/coevolution/three_dogs.yaml --seed S --out sweeps/coevolution/three_dogs/seed-S
+    python -m evolution.run scenarios/coevolution/seeded/three_dogs.yaml --seed S \
+        --out sweeps/coevolution/three_dogs_seeded/seed-S
     python -m evolution.study coevolution --runs sweeps/coevolution   # gather the runs, measure, write
     python -m evolution.study coevolution --check                     # is every part measured?
 
-`--runs DIR` copies each run's small files (RUN_FILES: its summary, logbook, best programs,
-CIAO and master-tournament tables and plots) from DIR/GROUP/seed-N into
-docs/results/coevolution/study/GROUP/seed-N, where the page's tables read them. Then, in the
-shipped coevolution world of each group (the pen drawn per episode, sheep that do not sense
-it, the cap of 0.01):
+A coevolution scenario is not swept: each seed is a run. `--runs DIR` copies each run's
+small files (RUN_FILES: its summary, logbook, best programs, CIAO and master-tournament
+tables and plots) from DIR/GROUP/seed-N into docs/results/coevolution/study/GROUP/seed-N,
+where the page's tables read them. Then, in the coevolution world of each group (the pen
+drawn per episode, sheep that do not sense it, the cap of 0.01):
 
 - **fixed** (the study's (a)): sheep programs evolve against each fixed dog (FIXED_DOGS: the
   shipped dogs and Strömbom), seeds 0-3 at the shipped cap and seed 0 at each of OTHER_CAPS,
   at a small budget (FIXED_BUDGET), the dog then measured by the run on 10,000 fresh episodes
   against the paper's sheep and against the run's best sheep program;
 - **cross** ((b) and (c)): every dog (each run's best, the fixed dogs) against every flock
-  (the paper's sheep, each run's best sheep program) on the same EPISODES episodes (stream 0
-  of seed SEED, as `python -m evolution.evaluate --seed 0` draws them).
+  (the paper's sheep, each run's best sheep program, and those of the group's OTHER_FLOCKS)
+  on the same EPISODES episodes (stream 0 of seed SEED, as `python -m evolution.evaluate
+  --seed 0` draws them).
 
 Cells and runs go to worker processes, one thread each; the results do not depend on how many.
 `--parts` and `--groups` measure some and keep the others of the committed json.
@@ -130,7 +133,7 @@ def coevolution_seeds(group: str) -> list[int]:
 def gather(runs: Path, groups: Sequence[str]) -> None:
     """Copy every run's RUN_FILES from runs/GROUP/seed-N of `groups`; RunError if one is unfinished."""
     for group in groups:
-        for source in sorted((runs / group).glob("seed-*")):
+        for source in sorted(path for path in (runs / group).glob("seed-*") if path.is_dir()):  # not seed-N.log
             missing = [name for name in RUN_FILES if not (source / name).is_file()]
             if missing:
                 raise RunError(f"{source}: not a finished coevolution run (no {', '.join(missing)})")
