@@ -52,12 +52,9 @@ from .command import numbers, one_thread, study_parser
 from .experiments import REPOSITORY
 from .sweep_table import runs as sweep_runs
 
-#: Each group's coevolution scenario, under scenarios/coevolution/. The seeded three dogs play
-#: in the three-dog group's world (their scenario only adds the strombom features and the warm
-#: start), so the sheep evolved against fixed dogs there, part (a), are the three-dog group's.
-#: The one-dog group of the first round (220 generations, 250 sheep programs) is kept as an
-#: attempt: its runs and their cross table are committed, and its flocks are sheep that the
-#: shipped one-dog runs never met.
+#: Each group's coevolution scenario, under scenarios/coevolution/. The one-dog group of the
+#: first round (220 generations, 250 sheep programs) is kept as an attempt: its runs and their
+#: cross table are committed, and its flocks are sheep that the shipped one-dog runs never met.
 SCENARIOS = {
     "one_dog": "one_dog.yaml",
     "three_dogs": "three_dogs.yaml",
@@ -65,7 +62,12 @@ SCENARIOS = {
     "one_dog_220_generations": "attempts/one_dog_220_generations.yaml",
 }
 GROUPS = tuple(SCENARIOS)
-FIXED_GROUPS = ("one_dog", "three_dogs")
+#: A group that plays in another's world: the seeded three dogs' scenario only adds the
+#: strombom features and the warm start, the first round's only a budget. Such a group has
+#: that group's fixed dogs and no part (a) of its own (the sheep evolved against fixed dogs
+#: are the world's).
+WORLD_OF = {"three_dogs_seeded": "three_dogs", "one_dog_220_generations": "one_dog"}
+FIXED_GROUPS = tuple(group for group in GROUPS if group not in WORLD_OF)
 #: Flocks of another group's runs that a group's dogs also meet in its cross table: sheep
 #: evolved in the same world against other dogs, which none of them met. Each is named
 #: "seed N, LABEL" after its group's label.
@@ -110,8 +112,7 @@ FIXED_DOGS = {
     },
     "three_dogs": {"shipped": "confirmation/three_dogs_size_100_generations_200", "strombom": "strombom"},
 }
-FIXED_DOGS["three_dogs_seeded"] = FIXED_DOGS["three_dogs"]
-FIXED_DOGS["one_dog_220_generations"] = FIXED_DOGS["one_dog"]
+FIXED_DOGS |= {group: FIXED_DOGS[world] for group, world in WORLD_OF.items()}
 PARTS = ("fixed", "cross")
 
 
@@ -149,7 +150,7 @@ def fixed_dog_file(group: str, name: str) -> str:
     source = FIXED_DOGS[group][name]
     if source == "strombom":
         return source
-    path = STUDY / "dogs" / f"{group}_{name.replace(' ', '_')}.txt"
+    path = STUDY / "dogs" / f"{WORLD_OF.get(group, group)}_{name.replace(' ', '_')}.txt"
     if not path.is_file():
         best = max(sweep_runs(source).values(), key=lambda row: row["mean"])
         path.parent.mkdir(parents=True, exist_ok=True)
