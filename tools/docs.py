@@ -292,8 +292,8 @@ DESCRIPTIONS = {
     "coevolution.dog_opponents": "dogs each sheep program meets a generation: the latest dog champion and "
     "hall-of-fame members; 1 with `mode: sheep`",
     "coevolution.hall_of_fame": "each side's hall of fame: its champions of this many latest generations",
-    "coevolution.sheep_population": "sheep programs in the sheep's population; each plays the generation's episodes, so fewer "
-    "make a generation cheaper",
+    "coevolution.sheep_population": "sheep programs in the sheep's population; each plays the generation's "
+    "episodes, so fewer make a generation cheaper",
     "coevolution.ciao_every": "the CIAO table and master tournament compare the champions of every this many "
     "generations (and the last)",
     "coevolution.ciao_episodes": "episodes of each cell of the CIAO table",

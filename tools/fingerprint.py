@@ -94,10 +94,11 @@ EVOLUTIONS = (
 
 
 def evolution_fingerprint(scenario_path: str, generations: int, population: int, out: Path) -> str:
-    """The hash of a short run's logbook and best program (its timings left out)."""
-    scenario = load_scenario(REPOSITORY / scenario_path).with_overrides(
-        **{"gp.generations": generations, "gp.population": population}
-    )
+    """The hash of a short run's logbook and best program (its timings left out). A coevolution
+    runs `population` programs a side, so that its line does not follow the scenario's budget."""
+    scenario = load_scenario(REPOSITORY / scenario_path)
+    sides = {"coevolution.sheep_population": population} if scenario.coevolution is not None else {}
+    scenario = scenario.with_overrides(**{"gp.generations": generations, "gp.population": population, **sides})
     result = evolve(scenario, out)
     if scenario.coevolution is not None:  # a CoRunResult: its best pair and its CIAO table
         digest = hashlib.sha256(f"{result.summary.best_dog} {result.summary.best_sheep}".encode())
