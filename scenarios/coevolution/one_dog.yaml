@@ -10,7 +10,7 @@
 # - the pen is drawn per episode, so no fixed direction of escape pays;
 # - the sheep's added force is capped at 0.01 (sheep_program.max_force), a fiftieth of the
 #   default: at the default cap evolved sheep escape every dog from the first generation.
-# For the cost (docs/results/coevolution.md#cost): 100 generations, not the search's 220 (the
+# For the cost (docs/results/coevolution.md#targets): 100 generations, not the search's 220 (the
 # one-dog arms race levels off within its first tens), and 100 sheep programs beside the 250
 # dogs, so that a generation runs 0.7 of the episodes.
 # The section is new as a whole, so each of its keys counts as changed:
