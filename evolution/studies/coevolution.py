@@ -1,24 +1,27 @@
-"""The coevolution study (issue 38, docs/results/coevolution.md): the shipped coevolution
-scenarios' runs, sheep evolved against fixed dogs, and every dog against every evolved flock.
+"""The coevolution study (issue 38, docs/results/coevolution.md): the coevolution scenarios'
+runs, sheep evolved against fixed dogs, and every dog against every evolved flock.
 
-    python -m evolution.sweep scenarios/coevolution/one_dog.yaml --seeds 0-3 --out sweeps/coevolution/one_dog
-    python -m evolution.sweep scenarios/coevolution/three_dogs.yaml --seeds 0-3 --out sweeps/coevolution/three_dogs
+    python -m evolution.run scenarios/coevolution/one_dog.yaml --seed S --out sweeps/coevolution/one_dog/seed-S
+    python -m evolution.run scenarios/coevolution/three_dogs.yaml --seed S --out sweeps/coevolution/three_dogs/seed-S
+    python -m evolution.run scenarios/coevolution/seeded/three_dogs.yaml --seed S \
+        --out sweeps/coevolution/three_dogs_seeded/seed-S
     python -m evolution.study coevolution --runs sweeps/coevolution   # gather the runs, measure, write
     python -m evolution.study coevolution --check                     # is every part measured?
 
-`--runs DIR` copies each run's small files (RUN_FILES: its summary, logbook, best programs,
-CIAO and master-tournament tables and plots) from DIR/GROUP/seed-N into
-docs/results/coevolution/study/GROUP/seed-N, where the page's tables read them. Then, in the
-shipped coevolution world of each group (the pen drawn per episode, sheep that do not sense
-it, the cap of 0.01):
+A coevolution scenario is not swept: each seed is a run. `--runs DIR` copies each run's
+small files (RUN_FILES: its summary, logbook, best programs, CIAO and master-tournament
+tables and plots) from DIR/GROUP/seed-N into docs/results/coevolution/study/GROUP/seed-N,
+where the page's tables read them. Then, in the coevolution world of each group (the pen
+drawn per episode, sheep that do not sense it, the cap of 0.01):
 
 - **fixed** (the study's (a)): sheep programs evolve against each fixed dog (FIXED_DOGS: the
   shipped dogs and Strömbom), seeds 0-3 at the shipped cap and seed 0 at each of OTHER_CAPS,
   at a small budget (FIXED_BUDGET), the dog then measured by the run on 10,000 fresh episodes
   against the paper's sheep and against the run's best sheep program;
 - **cross** ((b) and (c)): every dog (each run's best, the fixed dogs) against every flock
-  (the paper's sheep, each run's best sheep program) on the same EPISODES episodes (stream 0
-  of seed SEED, as `python -m evolution.evaluate --seed 0` draws them).
+  (the paper's sheep, each run's best sheep program, and those of the group's OTHER_FLOCKS)
+  on the same EPISODES episodes (stream 0 of seed SEED, as `python -m evolution.evaluate
+  --seed 0` draws them).
 
 Cells and runs go to worker processes, one thread each; the results do not depend on how many.
 `--parts` and `--groups` measure some and keep the others of the committed json.
@@ -49,7 +52,27 @@ from .command import numbers, one_thread, study_parser
 from .experiments import REPOSITORY
 from .sweep_table import runs as sweep_runs
 
-GROUPS = ("one_dog", "three_dogs")
+#: Each group's coevolution scenario, under scenarios/coevolution/. The one-dog group of the
+#: first round (220 generations, 250 sheep programs) is kept as an attempt: its runs and their
+#: cross table are committed, and its flocks are sheep that the shipped one-dog runs never met.
+SCENARIOS = {
+    "one_dog": "one_dog.yaml",
+    "three_dogs": "three_dogs.yaml",
+    "three_dogs_seeded": "seeded/three_dogs.yaml",
+    "one_dog_220_generations": "attempts/one_dog_220_generations.yaml",
+}
+GROUPS = tuple(SCENARIOS)
+#: A group that plays in another's world: the seeded three dogs' scenario only adds the
+#: strombom features and the warm start, the first round's only a budget. Such a group has
+#: that group's fixed dogs and no part (a) of its own (the sheep evolved against fixed dogs
+#: are the world's).
+WORLD_OF = {"three_dogs_seeded": "three_dogs", "one_dog_220_generations": "one_dog"}
+FIXED_GROUPS = tuple(group for group in GROUPS if group not in WORLD_OF)
+#: Flocks of another group's runs that a group's dogs also meet in its cross table: sheep
+#: evolved in the same world against other dogs, which none of them met. Each is named
+#: "seed N, LABEL" after its group's label.
+OTHER_FLOCKS = {"one_dog": "one_dog_220_generations", "three_dogs_seeded": "three_dogs"}
+LABELS = {"one_dog_220_generations": "220 generations", "three_dogs": "not seeded"}
 STUDY = REPOSITORY / "docs" / "results" / "coevolution" / "study"
 DATA = REPOSITORY / "docs" / "results" / "data" / "coevolution.json"
 #: CPU seconds (user time, as /usr/bin/time measured each run's process): "coevolution", group ->
@@ -73,6 +96,7 @@ OTHER_CAPS = (0.005, 0.02)
 #: The sheep-only runs' budget: as the caps calibration's (sheep-caps), final episodes aside.
 FIXED_BUDGET = {
     "gp.population": 100,
+    "coevolution.sheep_population": 100,
     "gp.generations": 15,
     "gp.validation_episodes": 200,
     "coevolution.ciao_every": 5,
@@ -88,12 +112,13 @@ FIXED_DOGS = {
     },
     "three_dogs": {"shipped": "confirmation/three_dogs_size_100_generations_200", "strombom": "strombom"},
 }
+FIXED_DOGS |= {group: FIXED_DOGS[world] for group, world in WORLD_OF.items()}
 PARTS = ("fixed", "cross")
 
 
 def scenario_path(group: str) -> Path:
     """The group's shipped coevolution scenario."""
-    return REPOSITORY / "scenarios" / "coevolution" / f"{group}.yaml"
+    return REPOSITORY / "scenarios" / "coevolution" / SCENARIOS[group]
 
 
 def run_folder(group: str, seed: int) -> Path:
@@ -109,7 +134,7 @@ def coevolution_seeds(group: str) -> list[int]:
 def gather(runs: Path, groups: Sequence[str]) -> None:
     """Copy every run's RUN_FILES from runs/GROUP/seed-N of `groups`; RunError if one is unfinished."""
     for group in groups:
-        for source in sorted((runs / group).glob("seed-*")):
+        for source in sorted(path for path in (runs / group).glob("seed-*") if path.is_dir()):  # not seed-N.log
             missing = [name for name in RUN_FILES if not (source / name).is_file()]
             if missing:
                 raise RunError(f"{source}: not a finished coevolution run (no {', '.join(missing)})")
@@ -125,7 +150,7 @@ def fixed_dog_file(group: str, name: str) -> str:
     source = FIXED_DOGS[group][name]
     if source == "strombom":
         return source
-    path = STUDY / "dogs" / f"{group}_{name.replace(' ', '_')}.txt"
+    path = STUDY / "dogs" / f"{WORLD_OF.get(group, group)}_{name.replace(' ', '_')}.txt"
     if not path.is_file():
         best = max(sweep_runs(source).values(), key=lambda row: row["mean"])
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -142,9 +167,19 @@ def dogs(group: str) -> dict[str, str]:
 
 
 def flocks(group: str) -> dict[str, str]:
-    """Every flock of the cross table: the paper's sheep, then each run's best sheep program."""
+    """Every flock of the cross table: the paper's sheep, each run's best sheep program, then
+    each run's of the group's OTHER_FLOCKS."""
     evolved = {f"seed {seed}": str(run_folder(group, seed) / "best_sheep.txt") for seed in coevolution_seeds(group)}
-    return {PAPER_SHEEP_NAME: PAPER_SHEEP_NAME} | evolved
+    other = OTHER_FLOCKS.get(group)
+    borrowed = (
+        {
+            f"seed {seed}, {LABELS[other]}": str(run_folder(other, seed) / "best_sheep.txt")
+            for seed in coevolution_seeds(other)
+        }
+        if other
+        else {}
+    )
+    return {PAPER_SHEEP_NAME: PAPER_SHEEP_NAME} | evolved | borrowed
 
 
 @dataclass(frozen=True)
@@ -233,7 +268,8 @@ def measure(
         for dog, dog_file in dogs(group).items()
         for sheep, sheep_file in flocks(group).items()
     ]
-    planned = [run for group in groups if "fixed" in parts for run in fixed_runs(group, seeds)]
+    fixed_groups = [group for group in groups if "fixed" in parts and group in FIXED_GROUPS]
+    planned = [run for group in fixed_groups for run in fixed_runs(group, seeds)]
     fixed_jobs = [(run, scratch, episodes) for run in planned]
     cross_jobs = [(cell, episodes) for cell in cells]
     if workers == 1:
@@ -246,7 +282,7 @@ def measure(
             fixed_rows, cross_rows = fixed.get(), crossed.get()
     measured: dict[str, Any] = {group: {} for group in groups}
     for group in groups:
-        if "fixed" in parts:
+        if "fixed" in parts and group in FIXED_GROUPS:
             measured[group]["fixed"] = [row for run, row in zip(planned, fixed_rows) if run.group == group]
         if "cross" in parts:
             measured[group]["cross"] = [row for cell, row in zip(cells, cross_rows) if cell.group == group]
@@ -260,7 +296,12 @@ def load(path: Path = DATA) -> dict[str, Any]:
 
 def uncovered(data: dict[str, Any]) -> list[str]:
     """Each `group part` the data lacks."""
-    return [f"{group} {part}" for group in GROUPS for part in PARTS if part not in data["groups"].get(group, {})]
+    return [
+        f"{group} {part}"
+        for group in GROUPS
+        for part in PARTS
+        if part not in data["groups"].get(group, {}) and (part == "cross" or group in FIXED_GROUPS)
+    ]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -365,23 +406,42 @@ def fixed_table(data: dict[str, Any], group: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _borrowed(flock: str) -> bool:
+    """Whether a flock is another group's (OTHER_FLOCKS: "seed N, LABEL")."""
+    return ", " in flock
+
+
 def never_met(rows: list[dict[str, Any]], dog: str) -> list[float]:
-    """A dog's captured fractions of the evolved flocks it never met: every run's flock but,
-    for a coevolved dog, its own run's."""
+    """A dog's captured fractions of its group's evolved flocks that it never met: every run's
+    flock but, for a coevolved dog, its own run's."""
     own = dog.removeprefix("coevolved, ") if dog.startswith("coevolved") else None
-    return [row["mean"] for row in rows if row["dog"] == dog and row["sheep"] not in (PAPER_SHEEP_NAME, own)]
+    return [
+        row["mean"]
+        for row in rows
+        if row["dog"] == dog and row["sheep"] not in (PAPER_SHEEP_NAME, own) and not _borrowed(row["sheep"])
+    ]
+
+
+def other_groups_flocks(rows: list[dict[str, Any]], dog: str) -> list[float]:
+    """A dog's captured fractions of the other group's flocks (OTHER_FLOCKS), none of them met."""
+    return [row["mean"] for row in rows if row["dog"] == dog and _borrowed(row["sheep"])]
 
 
 def cross_table(data: dict[str, Any], group: str) -> str:
-    """(b) and (c): every dog against every flock, and the median over flocks it never met."""
+    """(b) and (c): every dog against every flock, the median over its group's flocks it never
+    met, and with OTHER_FLOCKS the median over those."""
     rows = data["groups"][group]["cross"]
     flock_names = list(dict.fromkeys(row["sheep"] for row in rows))
     header = ["dog"] + [f"{name}'s sheep" if name == PAPER_SHEEP_NAME else f"sheep of {name}" for name in flock_names]
-    lines = ["| " + " | ".join([*header, "median, sheep never met"]) + " |", "| --- " * (len(header) + 1) + "|"]
+    medians = [("median, sheep never met", never_met)]
+    if any(_borrowed(name) for name in flock_names):
+        medians.append((f"median, the {LABELS[OTHER_FLOCKS[group]]} runs' sheep", other_groups_flocks))
+    header += [title for title, _ in medians]
+    lines = ["| " + " | ".join(header) + " |", "| --- " * len(header) + "|"]
     for dog in dict.fromkeys(row["dog"] for row in rows):
         cells = {row["sheep"]: row for row in rows if row["dog"] == dog}
-        median = statistics.median(never_met(rows, dog))
-        lines.append(f"| {dog} | " + " | ".join(_estimate(cells[name]) for name in flock_names) + f" | {median:.3f} |")
+        summaries = [f"{statistics.median(values(rows, dog)):.3f}" for _, values in medians]
+        lines.append(f"| {dog} | " + " | ".join([*(_estimate(cells[name]) for name in flock_names), *summaries]) + " |")
     return "\n".join(lines) + "\n"
 
 
