@@ -22,7 +22,13 @@ from shepherd_pymunk.controllers.forces import (
     sheep_workspace,
 )
 from shepherd_pymunk.controllers.kinds import PAPER_SHEEP, PROGRAM, SHEEP_PROGRAM, STROMBOM, PaperSheep
-from shepherd_pymunk.controllers.loading import load_controller, load_sheep, program_from_text, sheep_program_from_text
+from shepherd_pymunk.controllers.loading import (
+    load_controller,
+    load_sheep,
+    program_from_text,
+    sheep_from_text,
+    sheep_program_from_text,
+)
 from shepherd_pymunk.controllers.program import ProgramError, SheepProgram, evaluate, evaluate_lanes
 from shepherd_pymunk.engines.batch import EpisodeBatch, reset, step
 from shepherd_pymunk.engines.simulate import run_episodes, simulate
@@ -152,14 +158,20 @@ def test_one_step_moves_each_sheep_by_its_capped_force(engine: str, text: str, l
     np.testing.assert_allclose(evolved.sheep[:, 1] - paper.sheep[:, 1], expected, rtol=0, atol=1e-9)
 
 
-def test_the_stepped_batch_plays_the_kernels_episodes_with_a_sheep_program() -> None:
-    """step.world_step (what the stepped batch runs) and the kernel's written-out loop agree."""
+@pytest.mark.parametrize(
+    "flock_text",
+    [
+        "pair(qif(ndog_x, 0.0, 0.3, uniform_noise), sub(flock_y, mul(0.1, ndog_y)))",
+        "forces(F_a=0.15, F_r=0.04, d_s=25.0, F_d=3.0, d_d=20.0)",  # docs/world.md#sheep-coefficients
+    ],
+)
+def test_the_stepped_batch_plays_the_kernels_episodes_with_a_sheep_controller(flock_text: str) -> None:
+    """step.world_step (what the stepped batch runs) and the kernel's written-out loop agree,
+    with a sheep program and with sheep forces."""
     scenario = make_scenario(simulation={"steps": 120})
     world = build_world(scenario)
     dog = load_controller("simple-dog", scenario)
-    flock = sheep_program_from_text(
-        "pair(qif(ndog_x, 0.0, 0.3, uniform_noise), sub(flock_y, mul(0.1, ndog_y)))", scenario
-    )
+    flock = sheep_from_text(flock_text, scenario)
     n = 3
     seeds = episode_seeds(4, n)
     kernel = simulate(scenario, [dog], np.zeros(n, dtype=np.int64), seeds, "kernel", True, [flock])
@@ -248,7 +260,8 @@ def test_a_dog_program_with_a_sheep_terminal_is_refused() -> None:
 
 
 def test_a_missing_sheep_file_is_refused(tmp_path: Path) -> None:
-    with pytest.raises(ProgramError, match=r"cannot read program .*expected a sheep-program file or 'paper'"):
+    expected = r"cannot read program .*expected a sheep-program or sheep-forces file, or 'paper'"
+    with pytest.raises(ProgramError, match=expected):
         load_sheep(str(tmp_path / "none.txt"), make_scenario())
 
 

@@ -297,6 +297,10 @@ DESCRIPTIONS = {
     "coevolution.ciao_every": "the CIAO table and master tournament compare the champions of every this many "
     "generations (and the last)",
     "coevolution.ciao_episodes": "episodes of each cell of the CIAO table",
+    "coevolution.sheep_genome": "`program` (a sheep program, whose capped force the sheep add) or `forces` "
+    "(the five coefficients F_a, F_r, d_s, F_d, d_d of the sheep's own forces; world.md#sheep-coefficients)",
+    "coevolution.forces_spread": "with `sheep_genome: forces`, each coefficient lies within this fraction of "
+    "the scenario's either way",
 }
 
 # What a default of None (a key left out) means.

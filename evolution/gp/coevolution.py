@@ -12,7 +12,8 @@ generation's `scenario.episodes` starts, the same for all, its e-th against oppo
 (its opponents), so that it plays as many episodes as in a one-sided run (`episode_plan`);
 identical programs run once (`distinct`). A dog's fitness is its mean captured fraction; a
 sheep program's is one minus its. With `mode: sheep` the dog side is the one fixed dog,
-never bred.
+never bred. With `sheep_genome: forces` a sheep individual is five force coefficients
+(force_genomes.py) instead of a program, bred with the same settings.
 
 All the randomness comes from one `random.Random` seeded with the run's seed, whose state
 the CoState carries, so a run resumed from any checkpoint continues exactly as it would have.
@@ -31,12 +32,14 @@ from deap import tools
 from shepherd_pymunk.controllers.kinds import Controller
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.controllers.program import Program, ProgramError
+from shepherd_pymunk.controllers.sheep_forces import SheepForces, parse_sheep_forces
 from shepherd_pymunk.scenario.schema import Coevolution as Settings
 from shepherd_pymunk.scenario.schema import Scenario
 from shepherd_pymunk.world.rng import episode_seeds
 
 from .algorithm import generations
 from .fitness import Backend, fractions_of
+from .force_genomes import ForceGenome, breed_genomes, force_bounds, initial_genomes
 from .operators import Breeding, breed, initial_population, seeded_trees
 from .primitives import Individual, Language, encode, language, tree_from_text
 from .streams import generation_stream
@@ -59,7 +62,7 @@ class CoState:
 
     generation: int
     dogs: list[Individual]  # empty with mode: sheep
-    sheep: list[Individual]
+    sheep: list[Individual] | list[ForceGenome]  # trees, or with sheep_genome: forces genomes
     rng_state: tuple
     logbook: tools.Logbook
     champions: dict[str, list[str]]
@@ -97,12 +100,12 @@ def pairing_fractions(
     return fractions_of(scenario, frames).reshape(len(plan), n)
 
 
-def distinct(programs: Iterable[Program]) -> tuple[list[Program], np.ndarray]:
+def distinct(programs: Iterable[Program | SheepForces]) -> tuple[list[Program | SheepForces], np.ndarray]:
     """Each distinct program once (by text, in first-seen order), and for each program the
     row of its distinct one: identical programs on the same episodes score the same, so they
     run once (as in a one-sided run with shared episodes)."""
     rows: dict[str, int] = {}
-    kept: list[Program] = []
+    kept: list[Program | SheepForces] = []
     index = []
     for program in programs:
         if program.text not in rows:
@@ -142,6 +145,8 @@ class Coevolution:
         self.seeded = seeded_trees(self.languages["dog"], scenario)  # the dogs' warm start
         # The sheep side is bred with the dogs' gp settings, but for its own population's size.
         self.sheep_gp = self.gp.model_copy(update={"population": self.settings.sheep_population or self.gp.population})
+        # With sheep_genome: forces, each coefficient's range (force_genomes.force_bounds).
+        self.force_bounds = force_bounds(scenario) if self.settings.sheep_genome == "forces" else None
 
     @property
     def one_sided(self) -> bool:
@@ -153,7 +158,11 @@ class Coevolution:
         started = time.perf_counter()
         rng = random.Random(self.scenario.seed)
         dogs = [] if self.one_sided else initial_population(self.languages["dog"], self.gp, rng, self.seeded)
-        sheep = initial_population(self.languages["sheep"], self.sheep_gp, rng)
+        sheep: list = (
+            initial_population(self.languages["sheep"], self.sheep_gp, rng)
+            if self.force_bounds is None
+            else initial_genomes(self.sheep_gp.population, *self.force_bounds, rng)
+        )
         logbook = tools.Logbook()
         logbook.header = COLUMNS
         state = CoState(0, dogs, sheep, rng.getstate(), logbook, {side: [] for side in SIDES})
@@ -171,9 +180,14 @@ class Coevolution:
         state.generation += 1
         self._evaluate(state, rng, started)
 
-    def _bred(self, population: list[Individual], side: str, state: CoState, rng: random.Random) -> list[Individual]:
-        elites = [Individual(elite) for elite in tools.selBest(population, self.gp.elites)]
-        offspring, report = breed(population, len(population) - len(elites), self.languages[side], self.gp, rng)
+    def _bred(self, population: list, side: str, state: CoState, rng: random.Random) -> list:
+        count = len(population) - self.gp.elites
+        if side == "sheep" and self.force_bounds is not None:
+            elites: list = [ForceGenome(elite) for elite in tools.selBest(population, self.gp.elites)]
+            offspring, report = breed_genomes(population, count, *self.force_bounds, self.gp, rng)
+        else:
+            elites = [Individual(elite) for elite in tools.selBest(population, self.gp.elites)]
+            offspring, report = breed(population, count, self.languages[side], self.gp, rng)
         state.breeding[side].add(report)
         return elites + offspring
 
@@ -194,9 +208,18 @@ class Coevolution:
         return [champion, *rng.sample(others, min(wanted - 1, len(others)))]
 
     def programs(self, texts: Sequence[str], side: str) -> list[Controller]:
-        """The programs of `side` with these texts, encoded for the engines."""
+        """The programs (or, with sheep_genome: forces, the sheep forces) of `side` with these
+        texts, encoded for the engines."""
+        if side == "sheep" and self.force_bounds is not None:
+            return [parse_sheep_forces(text) for text in texts]
         lang = self.languages[side]
         return [encode(tree_from_text(text, lang), lang) for text in texts]
+
+    def _sheep_controller(self, individual: Individual | ForceGenome) -> Program | SheepForces:
+        """A sheep individual as the engines run it."""
+        if isinstance(individual, ForceGenome):
+            return individual.controller
+        return encode(individual, self.languages["sheep"])
 
     def _evaluate(self, state: CoState, rng: random.Random, started: float) -> None:
         """Measure both sides against their opponents on the generation's shared starts, set
@@ -211,7 +234,7 @@ class Coevolution:
             dog_opponents = self.programs(self.opponents(state, "dog", state.dogs, rng), "dog")
             dog_programs, dog_rows = distinct(encode(individual, self.languages["dog"]) for individual in state.dogs)
         sheep_opponents = self.programs(self.opponents(state, "sheep", state.sheep, rng), "sheep")
-        sheep_programs, sheep_rows = distinct(encode(individual, self.languages["sheep"]) for individual in state.sheep)
+        sheep_programs, sheep_rows = distinct(self._sheep_controller(individual) for individual in state.sheep)
         dogs = dog_programs + dog_opponents  # dog i < len(dog_programs) evolves; the rest are opponents
         flock = sheep_programs + sheep_opponents
         n_dogs, n_sheep = len(dog_programs), len(sheep_programs)

@@ -1,6 +1,7 @@
 """The controllers' steps (docs/world.md#step-order): every dog's force from its
 controller (steps 1 and 2), and the force a sheep program adds to every free sheep's (the
-end of step 3), each dispatched by the controller's kind, compiled like the world's rules."""
+end of step 3), each dispatched by the controller's kind, compiled like the world's rules;
+and the episode's constants that a sheep-forces controller sets (`flock_constants`)."""
 
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ import numpy as np
 from ..world.compiled import episode, rule
 from ..world.geometry import Constant
 from ..world.rules import dog_features, flock_centre, pen_frame_force, sheep_features
-from .kinds import SHEEP_PROGRAM, STROMBOM
+from .kinds import SHEEP_FORCES, SHEEP_PROGRAM, STROMBOM
 from .program import evaluate, evaluate_lanes
 from .strombom import strombom_force
 
@@ -157,6 +158,16 @@ def sheep_program_forces(
 
 
 @rule
+def flock_constants(kind: int, arguments: np.ndarray, c: np.ndarray) -> None:
+    """After `rules.episode_constants`: with sheep forces (docs/world.md#sheep-coefficients), the
+    episode's sheep coefficients are the controller's `arguments`, in the order of
+    `sheep_forces.FORCE_KEYS`; with any other sheep controller `c` stays as it is."""
+    if kind == SHEEP_FORCES:
+        c[Constant.F_A], c[Constant.F_R], c[Constant.D_S] = arguments[0], arguments[1], arguments[2]
+        c[Constant.F_D], c[Constant.D_D] = arguments[3], arguments[4]
+
+
+@rule
 def sheep_controller_forces(
     kind: int,
     c: np.ndarray,
@@ -170,6 +181,6 @@ def sheep_controller_forces(
     workspace: tuple,
 ) -> None:
     """The end of step 3 for a sheep controller of any kind (`kinds`): a sheep program's
-    `sheep_program_forces`; the paper's sheep add nothing."""
+    `sheep_program_forces`; the paper's sheep and sheep forces add nothing."""
     if kind == SHEEP_PROGRAM:
         sheep_program_forces(c, code, code_args, sheep, free, dogs, rng_state, out, workspace)

@@ -2,7 +2,9 @@
 
 The dogs' (`controllers.forces.controller_forces`): a program tree, or Strömbom's heuristic.
 The sheep's (`controllers.forces.sheep_controller_forces`): the paper's sheep, which add
-nothing to the paper's forces, or a sheep program (docs/world.md#sheep-program). A new kind
+nothing to the paper's forces, or a sheep program (docs/world.md#sheep-program); sheep
+forces (`sheep_forces`, docs/world.md#sheep-coefficients) add nothing either, but set the
+episode's force coefficients (`controllers.forces.flock_constants`). A new kind
 is a constant here, a class with `engine_arrays`, and a branch of its dispatch.
 
 One kind is not compiled: a learned policy (`LEARNED_POLICY`), whose network runs outside
@@ -19,16 +21,17 @@ from typing import ClassVar, NamedTuple, Protocol
 import numpy as np
 
 # Plain ints, which numba reads as compile-time constants.
-PROGRAM, STROMBOM, SHEEP_PROGRAM, PAPER_SHEEP, LEARNED_POLICY = 0, 1, 2, 3, 4
+PROGRAM, STROMBOM, SHEEP_PROGRAM, PAPER_SHEEP, LEARNED_POLICY, SHEEP_FORCES = 0, 1, 2, 3, 4, 5
 KIND_NAMES = {
     PROGRAM: "program",
     STROMBOM: "strombom",
     SHEEP_PROGRAM: "sheep program",
     PAPER_SHEEP: "paper sheep",
     LEARNED_POLICY: "learned policy",
+    SHEEP_FORCES: "sheep forces",
 }
 #: The kinds that drive the sheep rather than the dogs.
-SHEEP_KINDS = (SHEEP_PROGRAM, PAPER_SHEEP)
+SHEEP_KINDS = (SHEEP_PROGRAM, PAPER_SHEEP, SHEEP_FORCES)
 
 
 class ControllerError(ValueError):

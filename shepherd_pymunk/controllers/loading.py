@@ -20,8 +20,9 @@ from pathlib import Path
 from ..inputs.reading import PROGRAM, InputError, read_text
 from ..scenario.features import Agent, feature_index, sheep_feature_names, sheep_terminal_index
 from ..scenario.schema import Scenario
-from .kinds import Controller, PaperSheep
+from .kinds import Controller, ControllerError, PaperSheep
 from .program import NOISE, Program, ProgramError, SheepProgram, parse_program
+from .sheep_forces import is_sheep_forces_text, parse_sheep_forces
 from .strombom import Strombom
 
 BASELINES = ("simple-dog", "rand-dog", "strombom")
@@ -155,19 +156,26 @@ def _read_program_file(path: Path, expected: str) -> str:
         raise ProgramError(f"{error}; expected {expected}") from None
 
 
-def load_sheep(spec: str, scenario: Scenario) -> Controller:
-    """A sheep controller: `paper` (the paper's sheep) or a sheep-program file's path, whose
-    program may read what the scenario's sheep sense.
+def sheep_from_text(text: str, scenario: Scenario) -> Controller:
+    """Sheep forces (`forces(F_a=..., ...)`, docs/world.md#sheep-coefficients) or a sheep program
+    (`sheep_program_from_text`), as the text says; ControllerError if it is neither."""
+    return parse_sheep_forces(text) if is_sheep_forces_text(text) else sheep_program_from_text(text, scenario)
 
-    Raises ProgramError, naming the file, if the file is missing or its program malformed
-    (a dog's terminal among them, or a sense the scenario does not give)."""
+
+def load_sheep(spec: str, scenario: Scenario) -> Controller:
+    """A sheep controller: `paper` (the paper's sheep), or the path of a file holding a sheep
+    program, whose program may read what the scenario's sheep sense, or sheep forces.
+
+    Raises ControllerError, naming the file, if the file is missing or what it holds is
+    malformed (a dog's terminal in a program, a sense the scenario does not give, a force
+    coefficient out of its range)."""
     if spec == PAPER_SHEEP_NAME:
         return PaperSheep()
     path = Path(spec)
-    text = _read_program_file(path, f"a sheep-program file or {PAPER_SHEEP_NAME!r}")
+    text = _read_program_file(path, f"a sheep-program or sheep-forces file, or {PAPER_SHEEP_NAME!r}")
     try:
-        return sheep_program_from_text(text, scenario)
-    except ProgramError as error:
+        return sheep_from_text(text, scenario)
+    except ControllerError as error:
         raise ProgramError(f"{path}: {error}") from None
 
 

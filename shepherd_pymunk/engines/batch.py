@@ -25,7 +25,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import prange
 
-from ..controllers.forces import controller_forces, controls_workspace, sheep_workspace
+from ..controllers.forces import controller_forces, controls_workspace, flock_constants, sheep_workspace
 from ..controllers.kinds import Controller, PaperSheep
 from ..scenario.schema import Scenario
 from ..world.compiled import episode, kernel, rule
@@ -205,6 +205,7 @@ def _reset_one(pens, shaping, e, seed, batch):
     )
     episode_constants(pens[batch.pen[e]], batch.rng_state[e], batch.constants[e])
     c = batch.constants[e]
+    flock_constants(batch.sheep_kind[0], batch.sheep_code_args, c)
     n = int(c[Constant.FLOCK])  # the episode's flock: rows past it are not its sheep, never free
     batch.free[e, n:] = False
     batch.captured_at[e, :n] = NEVER

@@ -15,7 +15,14 @@ from typing import NamedTuple
 import numpy as np
 from numba import prange
 
-from ..controllers.forces import controls_workspace, dog_forces, sheep_program_forces, sheep_workspace, strombom_forces
+from ..controllers.forces import (
+    controls_workspace,
+    dog_forces,
+    flock_constants,
+    sheep_program_forces,
+    sheep_workspace,
+    strombom_forces,
+)
 from ..controllers.kinds import SHEEP_PROGRAM, STROMBOM, ControllerBatch, PaperSheep
 from ..world.compiled import episode, kernel
 from ..world.geometry import Constant, World
@@ -77,6 +84,7 @@ def _episode(
     pen = start_episode(pens, seed, rng_state, sheep, sheep_velocity, dogs, dog_velocity, free)
     c = np.empty(pens.shape[1])
     episode_constants(pens[pen], rng_state, c)
+    flock_constants(sheep_kind, sheep_code_args, c)
     # The episode's flock: the first n_sheep of those spawned; the rest stay where they spawned.
     n_sheep = int(c[Constant.FLOCK])
     spawned = sheep

@@ -26,7 +26,7 @@ import numpy as np
 import pymunk
 from pymunk.batch import BodyFields, Buffer, get_space_bodies, set_space_bodies
 
-from ..controllers.forces import controller_forces, controls_workspace, sheep_workspace
+from ..controllers.forces import controller_forces, controls_workspace, flock_constants, sheep_workspace
 from ..controllers.kinds import Controller, PaperSheep
 from ..scenario.schema import Scenario, ScenarioError
 from ..world.compiled import rule
@@ -226,8 +226,12 @@ class PymunkEpisode:
             velocities[:n_dogs],
             free,
         )
+        sheep_controller = sheep_controller or PaperSheep()
+        code, code_args = sheep_controller.engine_arrays()
+        self._sheep_controller = (sheep_controller.kind, code, code_args)
         self.c = np.empty(world.pen_constants.shape[1])
         episode_constants(world.pen_constants[pen], self.rng_state, self.c)
+        flock_constants(sheep_controller.kind, code_args, self.c)
         # The episode's flock: the first n_sheep of those spawned, the only ones with bodies;
         # the rest stay where they spawned, never free (the spawned_* views hold every row,
         # for the tracks and the environments' observations).
@@ -247,9 +251,6 @@ class PymunkEpisode:
         self._all_dogs = np.ones(n_dogs, dtype=np.bool_)
         self._sheep_force = np.empty((n_sheep, 2))
         self._workspace = forces_workspace(n_sheep)
-        sheep_controller = sheep_controller or PaperSheep()
-        code, code_args = sheep_controller.engine_arrays()
-        self._sheep_controller = (sheep_controller.kind, code, code_args)
         self._sheep_workspace = sheep_workspace(
             n_sheep, world.sheep_feature_count, sheep_controller.stack_size, len(code)
         )

@@ -500,6 +500,12 @@ class Coevolution(_Strict):
     sheep_population: Annotated[int, Field(ge=2, le=100_000)] | None = None
     ciao_every: Annotated[int, Field(ge=1, le=100_000)] = 10
     ciao_episodes: Annotated[int, Field(ge=1, le=100_000)] = 200
+    # What a sheep genome is (docs/world.md#sheep-coefficients): a sheep program, whose capped force
+    # every free sheep adds to the paper's; or `forces`, the five coefficients of the sheep's
+    # own forces (F_a, F_r, d_s, F_d, d_d), each within forces_spread of the scenario's
+    # (0.5: from half to one and a half times it).
+    sheep_genome: Literal["program", "forces"] = "program"
+    forces_spread: Annotated[float, Field(gt=0, lt=1)] = 0.5
 
     @model_validator(mode="after")
     def _fixed_dog(self) -> Coevolution:
