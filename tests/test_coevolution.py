@@ -91,6 +91,24 @@ def run_episodes_from(scenario: Scenario, dog, sheep, seed: np.uint64) -> int:
     return int(simulate(scenario, [dog], np.zeros(1, dtype=np.int64), np.array([seed]), sheep=[sheep]).captured[0])
 
 
+def test_with_paper_sheep_every_dog_also_meets_the_papers_sheep_last() -> None:
+    """With one sheep opponent (the champion of the generation before) and the paper's sheep,
+    a dog's two episodes are against the champion, then the paper's sheep."""
+    section = {**COEVOLVING["coevolution"], "sheep_opponents": 1, "paper_sheep": True}
+    scenario = scenario_of({**COEVOLVING, "coevolution": section})
+    coevolution = Coevolution(scenario, LocalBackend(scenario))
+    state = coevolution.start()
+    champion = coevolution.programs([state.champions["sheep"][0]], "sheep")[0]
+    coevolution.advance(state)
+    seeds = episode_seeds(scenario.seed, scenario.episodes, generation_stream(1))
+    for individual in state.dogs:
+        dog = coevolution.programs([str(individual)], "dog")[0]
+        captured = [
+            run_episodes_from(scenario, dog, sheep, seed) for sheep, seed in zip((champion, PaperSheep()), seeds)
+        ]
+        assert individual.fitness.values[0] == pytest.approx(np.mean(captured) / scenario.sheep.count, abs=1e-12)
+
+
 def test_sheep_score_one_minus_the_fixed_dogs_captures(tmp_path: Path) -> None:
     result = evolve(scenario_of(ONE_SIDED), tmp_path / "run")
     for row in result.logbook:
@@ -194,6 +212,11 @@ def test_a_dask_cluster_gives_the_local_coevolution() -> None:
         ({"dog_opponents": 51}, "coevolution.dog_opponents: must be <= 50"),
         ({"sheep_opponents": 3}, "coevolution.sheep_opponents: must be at most the sheep's population and episodes"),
         ({"dog_opponents": 3}, "coevolution.dog_opponents: must be at most gp.population and episodes (2)"),
+        (
+            {"paper_sheep": True},
+            "sheep_opponents: must be at most the sheep's population and episodes less the paper's sheep (1)",
+        ),
+        ({"paper_sheep": "yes please"}, "coevolution.paper_sheep: must be a valid boolean"),
         ({"sheep_population": 1}, "coevolution.sheep_population: must be >= 2"),
         ({"sheep_population": 2}, "sheep_population: must be above gp.elites (1) and at least gp.tournament_size (3)"),
         ({"mode": "sheep", "dog": "missing.txt", "dog_opponents": 1}, "missing.txt: cannot read program"),

@@ -3,8 +3,9 @@ against a sample of the other's champions, on shared episodes.
 
 Generation 0 is both initial populations; generation g > 0 is each side's elite clone(s) of
 generation g - 1 and offspring bred from it, as in the one-sided loop (algorithm.py). Each
-generation every dog meets `coevolution.sheep_opponents` sheep programs and every sheep
-program `coevolution.dog_opponents` dogs: the other side's champion of the previous
+generation every dog meets `coevolution.sheep_opponents` sheep programs (and, with
+`coevolution.paper_sheep`, the paper's sheep after them) and every sheep program
+`coevolution.dog_opponents` dogs: the other side's champion of the previous
 generation (its fittest) and the rest drawn, without replacement, from its hall of fame,
 the champions of the `coevolution.hall_of_fame` generations before (in generation 0, drawn
 from the other side's initial population). Every individual of both sides plays the
@@ -29,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from deap import tools
 
-from shepherd_pymunk.controllers.kinds import Controller
+from shepherd_pymunk.controllers.kinds import Controller, PaperSheep
 from shepherd_pymunk.controllers.loading import load_controller
 from shepherd_pymunk.controllers.program import Program, ProgramError
 from shepherd_pymunk.controllers.sheep_forces import SheepForces, parse_sheep_forces
@@ -234,6 +235,8 @@ class Coevolution:
             dog_opponents = self.programs(self.opponents(state, "dog", state.dogs, rng), "dog")
             dog_programs, dog_rows = distinct(encode(individual, self.languages["dog"]) for individual in state.dogs)
         sheep_opponents = self.programs(self.opponents(state, "sheep", state.sheep, rng), "sheep")
+        if self.settings.paper_sheep:  # the anchor: every dog meets the paper's sheep too, last
+            sheep_opponents.append(PaperSheep())
         sheep_programs, sheep_rows = distinct(self._sheep_controller(individual) for individual in state.sheep)
         dogs = dog_programs + dog_opponents  # dog i < len(dog_programs) evolves; the rest are opponents
         flock = sheep_programs + sheep_opponents

@@ -506,6 +506,9 @@ class Coevolution(_Strict):
     # (0.5: from half to one and a half times it).
     sheep_genome: Literal["program", "forces"] = "program"
     forces_spread: Annotated[float, Field(gt=0, lt=1)] = 0.5
+    # Every dog also meets the paper's sheep each generation, after its sheep opponents: an
+    # anchor, so that the dogs do not forget the flock the world began with.
+    paper_sheep: bool = False
 
     @model_validator(mode="after")
     def _fixed_dog(self) -> Coevolution:
@@ -636,15 +639,17 @@ class Scenario(_Strict):
                     f"must be above gp.elites ({self.gp.elites}) and at least gp.tournament_size "
                     f"({self.gp.tournament_size})",
                 )
-            for key, population, named in (
-                ("sheep_opponents", sheep_population or self.gp.population, "the sheep's population"),
-                ("dog_opponents", self.gp.population, "gp.population"),
+            anchored = self.coevolution.paper_sheep  # the paper's sheep take one of each dog's turns
+            for key, population, named, turns in (
+                ("sheep_opponents", sheep_population or self.gp.population, "the sheep's population", anchored),
+                ("dog_opponents", self.gp.population, "gp.population", False),
             ):
-                most = min(population, self.episodes)
+                most = min(population, self.episodes - turns)
                 if getattr(self.coevolution, key) > most:
+                    episodes = "episodes less the paper's sheep" if turns else "episodes"
                     raise _KeyedValueError(
                         f"coevolution.{key}",
-                        f"must be at most {named} and episodes ({most}): each individual meets its "
+                        f"must be at most {named} and {episodes} ({most}): each individual meets its "
                         "opponents in turn on the generation's episodes",
                     )
         return self
