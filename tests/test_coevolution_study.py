@@ -3,6 +3,7 @@ never met, the cross table's medians, what a fixed dog lost, and a run's contest
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -73,6 +74,39 @@ def test_a_fixed_dog_loses_the_difference_between_the_paper_s_sheep_and_its_evol
     row["evolved_sheep"] = {"mean": 0.55, "sem": 0.01}
     table = coevolution.fixed_table({"groups": {"one_dog": {"fixed": [row]}}}, "one_dog")
     assert table.splitlines()[2] == "| strombom | 0.01 | 2 | 0.800 +- 0.010 | 0.550 +- 0.010 | 0.250 |"
+
+
+def test_sheep_coefficients_vary_their_spread_where_sheep_programs_vary_their_cap() -> None:
+    runs = coevolution.fixed_runs("three_dogs_forces", [0, 1])
+    assert {run.dog for run in runs} == {"shipped", "strombom", "seeded coevolution"}
+    assert [(run.knob.key, run.value, run.seed) for run in runs if run.dog == "strombom"] == [
+        ("coevolution.forces_spread", 0.5, 0),
+        ("coevolution.forces_spread", 0.5, 1),
+        ("coevolution.forces_spread", 0.25, 0),
+        ("coevolution.forces_spread", 0.75, 0),
+    ]
+    assert [run.value for run in coevolution.fixed_runs("three_dogs", [2]) if run.dog == "shipped"] == [
+        0.01,
+        0.005,
+        0.02,
+    ]
+    row = {"dog": "strombom", "spread": 0.25, "seed": 0, "paper_sheep": {"mean": 0.9, "sem": 0.01}}
+    row["evolved_sheep"] = {"mean": 0.6, "sem": 0.01}
+    table = coevolution.fixed_table({"groups": {"three_dogs_forces": {"fixed": [row]}}}, "three_dogs_forces")
+    assert table.splitlines()[0].startswith("| dog | spread | seed |")
+
+
+def test_a_coevolution_groups_fixed_dog_is_its_run_best_on_the_papers_sheep() -> None:
+    path = Path(coevolution.fixed_dog_file("three_dogs_forces", "seeded coevolution"))
+    scores = {
+        seed: json.loads((coevolution.run_folder("three_dogs_seeded", seed) / "summary.json").read_text())[
+            "dog_vs_paper_sheep"
+        ][0]
+        for seed in coevolution.coevolution_seeds("three_dogs_seeded")
+    }
+    assert path == coevolution.run_folder("three_dogs_seeded", max(scores, key=scores.get)) / "best_dog.txt"
+    shipped = coevolution.fixed_dog_file("three_dogs_forces", "shipped")
+    assert shipped == coevolution.fixed_dog_file("three_dogs", "shipped")  # the same file, not a copy
 
 
 def test_a_generation_is_contested_when_both_sides_best_lie_inside_the_bounds(tmp_path: Path) -> None:

@@ -5,6 +5,8 @@ runs, sheep evolved against fixed dogs, and every dog against every evolved floc
     python -m evolution.run scenarios/coevolution/three_dogs.yaml --seed S --out sweeps/coevolution/three_dogs/seed-S
     python -m evolution.run scenarios/coevolution/seeded/three_dogs.yaml --seed S \
         --out sweeps/coevolution/three_dogs_seeded/seed-S
+    python -m evolution.run scenarios/coevolution/forces/three_dogs.yaml --seed S \
+        --out sweeps/coevolution/three_dogs_forces/seed-S
     python -m evolution.study coevolution --runs sweeps/coevolution   # gather the runs, measure, write
     python -m evolution.study coevolution --check                     # is every part measured?
 
@@ -14,10 +16,11 @@ tables and plots) from DIR/GROUP/seed-N into docs/results/coevolution/study/GROU
 where the page's tables read them. Then, in the coevolution world of each group (the pen
 drawn per episode, sheep that do not sense it, the cap of 0.01):
 
-- **fixed** (the study's (a)): sheep programs evolve against each fixed dog (FIXED_DOGS: the
-  shipped dogs and Strömbom), seeds 0-3 at the shipped cap and seed 0 at each of OTHER_CAPS,
-  at a small budget (FIXED_BUDGET), the dog then measured by the run on 10,000 fresh episodes
-  against the paper's sheep and against the run's best sheep program;
+- **fixed** (the study's (a)): sheep evolve against each fixed dog (FIXED_DOGS: the shipped
+  dogs and Strömbom), seeds 0-3 at the shipped setting of the group's sheep (KNOBS: the cap of
+  a sheep program, the spread of sheep coefficients) and seed 0 at each of its others, at a
+  small budget (FIXED_BUDGET), the dog then measured by the run on 10,000 fresh episodes
+  against the paper's sheep and against the run's best sheep;
 - **cross** ((b) and (c)): every dog (each run's best, the fixed dogs) against every flock
   (the paper's sheep, each run's best sheep program, and those of the group's OTHER_FLOCKS)
   on the same EPISODES episodes (stream 0 of seed SEED, as `python -m evolution.evaluate
@@ -60,6 +63,7 @@ SCENARIOS = {
     "three_dogs": "three_dogs.yaml",
     "three_dogs_seeded": "seeded/three_dogs.yaml",
     "one_dog_220_generations": "attempts/one_dog_220_generations.yaml",
+    "three_dogs_forces": "forces/three_dogs.yaml",
 }
 GROUPS = tuple(SCENARIOS)
 #: A group that plays in another's world: the seeded three dogs' scenario only adds the
@@ -68,11 +72,23 @@ GROUPS = tuple(SCENARIOS)
 #: are the world's).
 WORLD_OF = {"three_dogs_seeded": "three_dogs", "one_dog_220_generations": "one_dog"}
 FIXED_GROUPS = tuple(group for group in GROUPS if group not in WORLD_OF)
-#: Flocks of another group's runs that a group's dogs also meet in its cross table: sheep
-#: evolved in the same world against other dogs, which none of them met. Each is named
-#: "seed N, LABEL" after its group's label.
-OTHER_FLOCKS = {"one_dog": "one_dog_220_generations", "three_dogs_seeded": "three_dogs"}
-LABELS = {"one_dog_220_generations": "220 generations", "three_dogs": "not seeded"}
+#: A group whose sheep are another kind than its dogs' group's has a world, and a part (a), of
+#: its own, but that group's fixed dogs (and their files): the sheep coefficients' three dogs.
+DOGS_OF = WORLD_OF | {"three_dogs_forces": "three_dogs"}
+#: Flocks of another group's runs that a group's dogs also meet in its cross table, none of
+#: them met: sheep evolved in the same world against other dogs, or (three_dogs_forces) sheep
+#: programs evolved against the same seeded dogs. Each is named "seed N, LABEL" after its
+#: group's label.
+OTHER_FLOCKS = {
+    "one_dog": "one_dog_220_generations",
+    "three_dogs_seeded": "three_dogs",
+    "three_dogs_forces": "three_dogs_seeded",
+}
+LABELS = {
+    "one_dog_220_generations": "220 generations",
+    "three_dogs": "not seeded",
+    "three_dogs_seeded": "sheep-program",
+}
 STUDY = REPOSITORY / "docs" / "results" / "coevolution" / "study"
 DATA = REPOSITORY / "docs" / "results" / "data" / "coevolution.json"
 #: CPU seconds (user time, as /usr/bin/time measured each run's process): "coevolution", group ->
@@ -91,8 +107,24 @@ RUN_FILES = (
 )
 EPISODES = 10_000
 SEED = 0
-SHIPPED_CAP = 0.01
-OTHER_CAPS = (0.005, 0.02)
+
+
+@dataclass(frozen=True)
+class Knob:
+    """The setting of a kind of evolved sheep that part (a) varies: its scenario key, its
+    name in the tables and the data, its shipped value and the others tried on seed 0."""
+
+    key: str
+    label: str
+    shipped: float
+    others: tuple[float, ...]
+
+
+#: By `coevolution.sheep_genome`: a sheep program's cap; sheep coefficients' spread.
+KNOBS = {
+    "program": Knob("sheep_program.max_force", "cap", 0.01, (0.005, 0.02)),
+    "forces": Knob("coevolution.forces_spread", "spread", 0.5, (0.25, 0.75)),
+}
 #: The sheep-only runs' budget: as the caps calibration's (sheep-caps), final episodes aside.
 FIXED_BUDGET = {
     "gp.population": 100,
@@ -112,7 +144,13 @@ FIXED_DOGS = {
     },
     "three_dogs": {"shipped": "confirmation/three_dogs_size_100_generations_200", "strombom": "strombom"},
 }
-FIXED_DOGS |= {group: FIXED_DOGS[world] for group, world in WORLD_OF.items()}
+FIXED_DOGS |= {group: FIXED_DOGS[world] for group, world in DOGS_OF.items()}
+#: The sheep coefficients' dogs also meet the best dogs of the coevolution against sheep
+#: programs that started from the same seeded dogs (a fixed dog "coevolution:GROUP",
+#: `fixed_dog_file`): does coevolving against the coefficients add to that?
+FIXED_DOGS["three_dogs_forces"] = FIXED_DOGS["three_dogs"] | {"seeded coevolution": "coevolution:three_dogs_seeded"}
+#: A fixed dog that is a coevolution group's: its run whose best dog captures most of the paper's sheep.
+COEVOLVED_DOG = "coevolution:"
 PARTS = ("fixed", "cross")
 
 
@@ -144,13 +182,29 @@ def gather(runs: Path, groups: Sequence[str]) -> None:
                 shutil.copyfile(source / name, target / name)
 
 
+def knob(group: str) -> Knob:
+    """What part (a) of the group varies: the setting of its kind of evolved sheep."""
+    coevolution = load_scenario(scenario_path(group)).coevolution
+    assert coevolution is not None, "a coevolution scenario"
+    return KNOBS[coevolution.sheep_genome]
+
+
 def fixed_dog_file(group: str, name: str) -> str:
-    """The fixed dog `name` as `--controller` takes it: a baseline's name, or the committed
-    file of its sweep's best seed's program (written from the sweep if absent)."""
+    """The fixed dog `name` as `--controller` takes it: a baseline's name, the best dog of a
+    coevolution group's run (COEVOLVED_DOG), or the committed file of its sweep's best seed's
+    program (written from the sweep if absent)."""
     source = FIXED_DOGS[group][name]
     if source == "strombom":
         return source
-    path = STUDY / "dogs" / f"{WORLD_OF.get(group, group)}_{name.replace(' ', '_')}.txt"
+    if source.startswith(COEVOLVED_DOG):
+        other = source.removeprefix(COEVOLVED_DOG)
+
+        def on_paper_sheep(seed: int) -> float:
+            summary = json.loads((run_folder(other, seed) / "summary.json").read_text(encoding="utf-8"))
+            return summary["dog_vs_paper_sheep"][0]
+
+        return str(run_folder(other, max(coevolution_seeds(other), key=on_paper_sheep)) / "best_dog.txt")
+    path = STUDY / "dogs" / f"{DOGS_OF.get(group, group)}_{name.replace(' ', '_')}.txt"
     if not path.is_file():
         best = max(sweep_runs(source).values(), key=lambda row: row["mean"])
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -203,17 +257,18 @@ def measure_cell(cell: Cell, episodes: int) -> dict[str, Any]:
 
 @dataclass(frozen=True)
 class FixedRun:
-    """Sheep evolved against one fixed dog, at one cap and seed."""
+    """Sheep evolved against one fixed dog, at one setting of the group's `knob` and one seed."""
 
     group: str
     dog: str
     dog_file: str
-    cap: float
+    knob: Knob
+    value: float
     seed: int
 
     @property
     def name(self) -> str:
-        return f"{self.dog.replace(' ', '_')}-cap-{self.cap:g}-seed-{self.seed}"
+        return f"{self.dog.replace(' ', '_')}-{self.knob.label}-{self.value:g}-seed-{self.seed}"
 
 
 def evolve_fixed(run: FixedRun, scratch: Path, episodes: int) -> dict[str, Any]:
@@ -224,7 +279,9 @@ def evolve_fixed(run: FixedRun, scratch: Path, episodes: int) -> dict[str, Any]:
             "coevolution.mode": "sheep",
             "coevolution.dog": run.dog_file,
             "coevolution.dog_opponents": 1,
-            "sheep_program.max_force": run.cap,
+            "coevolution.paper_sheep": False,  # no dog evolves: no warm start, no anchor
+            "gp.initial_programs": [],
+            run.knob.key: run.value,
             **FIXED_BUDGET,
             "gp.final_episodes": episodes,
         },
@@ -239,7 +296,7 @@ def evolve_fixed(run: FixedRun, scratch: Path, episodes: int) -> dict[str, Any]:
     paper, evolved = summary.dog_vs_paper_sheep, summary.dog_vs_best_sheep
     return {
         "dog": run.dog,
-        "cap": run.cap,
+        run.knob.label: run.value,
         "seed": run.seed,
         "paper_sheep": {"mean": paper[0], "sem": paper[1]},
         "evolved_sheep": {"mean": evolved[0], "sem": evolved[1]},
@@ -248,12 +305,14 @@ def evolve_fixed(run: FixedRun, scratch: Path, episodes: int) -> dict[str, Any]:
 
 
 def fixed_runs(group: str, seeds: Sequence[int]) -> list[FixedRun]:
-    """The (a) runs of a group: every fixed dog, `seeds` at the shipped cap, seed 0 at the others."""
-    grid = [(SHIPPED_CAP, seed) for seed in seeds] + [(cap, seeds[0]) for cap in OTHER_CAPS]
+    """The (a) runs of a group: every fixed dog, `seeds` at the shipped setting of its knob,
+    the first seed at the others."""
+    setting = knob(group)
+    grid = [(setting.shipped, seed) for seed in seeds] + [(value, seeds[0]) for value in setting.others]
     return [
-        FixedRun(group, name, fixed_dog_file(group, name), cap, seed)
+        FixedRun(group, name, fixed_dog_file(group, name), setting, value, seed)
         for name in FIXED_DOGS[group]
-        for cap, seed in grid
+        for value, seed in grid
     ]
 
 
@@ -393,14 +452,15 @@ def game_table(group: str) -> str:
 
 def fixed_table(data: dict[str, Any], group: str) -> str:
     """(a): each fixed dog against the paper's sheep and against sheep evolved against it."""
+    label = knob(group).label
     lines = [
-        "| dog | cap | seed | against the paper's sheep | against the evolved sheep | lost |",
+        f"| dog | {label} | seed | against the paper's sheep | against the evolved sheep | lost |",
         "| --- | --- | --- | --- | --- | --- |",
     ]
     for row in data["groups"][group]["fixed"]:
         lost = row["paper_sheep"]["mean"] - row["evolved_sheep"]["mean"]
         lines.append(
-            f"| {row['dog']} | {row['cap']:g} | {row['seed']} | {_estimate(row['paper_sheep'])} | "
+            f"| {row['dog']} | {row[label]:g} | {row['seed']} | {_estimate(row['paper_sheep'])} | "
             f"{_estimate(row['evolved_sheep'])} | {lost:.3f} |"
         )
     return "\n".join(lines) + "\n"
