@@ -300,3 +300,26 @@ def test_a_sheep_programs_force_is_drawn_as_the_rule_computes_it(tmp_path: Path)
         assert not np.array(vectors[frame])[~free].any(), "a captured sheep has no force"
     paper = read_rrd(record_episodes(scenario, trajectories, tmp_path / "p.rrd", title="p"))
     assert "/episode/0/sheep/program_force" not in paper
+
+
+def test_a_recording_against_other_sheep_says_which(tmp_path: Path) -> None:
+    from shepherd_pymunk.controllers.sheep_forces import SheepForces
+
+    scenario = parse_scenario(NEAR_PEN)
+    sheep = SheepForces((0.05, 0.05, 20.0, 7.5, 15.0))
+    trajectories = run_episodes(
+        scenario, load_controller("simple-dog", scenario), 1, seed=1, trajectories=True, sheep=sheep
+    ).trajectories
+    chunks = read_rrd(record_episodes(scenario, trajectories, tmp_path / "f.rrd", title="f", sheep_controller=sheep))
+    text = "".join(
+        str(value) for batch in chunks["/scenario"] for value in batch.column("TextDocument:text").to_pylist()
+    )
+    assert "## Sheep coefficients" in text
+    for row in (
+        "| F_a | 0.05 | 0.1 | 0.50 |",
+        "| d_s | 20 | 20 | 1.00 |",
+        "| F_d | 7.5 | 5 | 1.50 |",
+        "| d_d | 15 | 30 | 0.50 |",
+    ):
+        assert row in text, row
+    assert "/episode/0/sheep/program_force" not in chunks  # no force added, none drawn

@@ -11,8 +11,9 @@ plus the captured counts of many unrecorded ones (the kernel's fast path, which 
 episode once every sheep is penned), for one scenario, controller and engine. Evolved programs
 are read from the reproduction's committed results, so the lines cover the paper's worlds, the
 shipped scenarios, Strömbom, three dogs and the pymunk engine, and some against a sheep
-program (docs/world.md#sheep-program); short evolution runs cover the GP library, hashing their
-logbooks (times left out) and best programs, and a coevolution run its best pair and CIAO table.
+program (docs/world.md#sheep-program) or sheep coefficients; short evolution runs cover the GP
+library, hashing their logbooks (times left out) and best programs, and coevolution runs their
+best pair and CIAO table.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ from evolution import evolve
 from shepherd_pymunk import load_controller, load_scenario, run_episodes
 from shepherd_pymunk.controllers.kinds import Controller
 from shepherd_pymunk.controllers.loading import sheep_program_from_text
+from shepherd_pymunk.controllers.sheep_forces import parse_sheep_forces
 
 REPOSITORY = Path(__file__).resolve().parent.parent
 REPRODUCTION = REPOSITORY / "docs" / "reproduction"
@@ -63,6 +65,13 @@ SHEEP_CONFIGURATIONS = (
     ("scenarios/three_dogs.yaml", "docs/reproduction/three_dogs_improved_best.txt", "kernel"),
     ("scenarios/paper/one_dog.yaml", "simple-dog", "pymunk"),
 )
+#: Sheep coefficients (docs/world.md#sheep-coefficients), every one of the five unlike the
+#: paper's, and the configurations run against them.
+SHEEP_FORCES = "forces(F_a=0.13, F_r=0.035, d_s=16.0, F_d=6.5, d_d=24.0)"
+SHEEP_FORCES_CONFIGURATIONS = (
+    ("scenarios/three_dogs.yaml", "docs/reproduction/three_dogs_improved_best.txt", "kernel"),
+    ("scenarios/paper/one_dog.yaml", "simple-dog", "pymunk"),
+)
 
 
 def fingerprint(
@@ -90,6 +99,7 @@ EVOLUTIONS = (
     ("scenarios/one_dog.yaml", 3, 40),
     ("scenarios/three_dogs.yaml", 2, 30),
     ("scenarios/coevolution/one_dog.yaml", 3, 20),
+    ("scenarios/coevolution/forces/three_dogs.yaml", 2, 20),
 )
 
 
@@ -126,6 +136,11 @@ def main() -> None:
         sheep = sheep_program_from_text(SHEEP_PROGRAM, load_scenario(REPOSITORY / scenario))
         digest = fingerprint(scenario, controller, engine, args.recorded, args.counted, sheep)
         print(digest, scenario, controller, engine, "against the SHEEP_PROGRAM")
+    for scenario, controller, engine in SHEEP_FORCES_CONFIGURATIONS:
+        digest = fingerprint(
+            scenario, controller, engine, args.recorded, args.counted, parse_sheep_forces(SHEEP_FORCES)
+        )
+        print(digest, scenario, controller, engine, "against the SHEEP_FORCES")
     with tempfile.TemporaryDirectory() as folder:
         for index, (scenario, generations, population) in enumerate(EVOLUTIONS):
             digest = evolution_fingerprint(scenario, generations, population, Path(folder) / str(index))

@@ -65,6 +65,7 @@ from rerun.chunk import RrdReader
 from ..controllers.forces import sheep_program_forces, sheep_workspace
 from ..controllers.kinds import Controller
 from ..controllers.program import SheepProgram
+from ..controllers.sheep_forces import FORCE_KEYS, SheepForces
 from ..controllers.strombom import Strombom
 from ..engines.episodes import Trajectories
 from ..outputs.atomic import OutputError, atomic_output
@@ -178,7 +179,7 @@ def record_episodes(
         f"(mean fraction {np.mean(np.divide(captured, flocks)):.3f})."
     )
     with _rrd_file(path) as recording:
-        _log_text(recording, "scenario", _describe(scenario, title, summary, program_text))
+        _log_text(recording, "scenario", _describe(scenario, title, summary, program_text, sheep_controller))
         for episode, prefix in enumerate(prefixes):
             # The episode alone, in the world it drew: its pen and its flock.
             placed, one = scenario.drawn(trajectories.pen(episode), flocks[episode]), trajectories.one(episode)
@@ -353,7 +354,9 @@ def write_rrd(path: str | Path, data: bytes) -> None:
             raise OutputError(f"{path}: the recording does not read back whole ({error})") from None
 
 
-def _describe(scenario: Scenario, title: str, summary: str, program_text: str | None) -> str:
+def _describe(
+    scenario: Scenario, title: str, summary: str, program_text: str | None, sheep: Controller | None = None
+) -> str:
     low, high = scenario.sheep.count_range
     flock = f"{low}" if low == high else f"{low} to {high} (drawn per episode)"
     parts = [
@@ -368,8 +371,21 @@ def _describe(scenario: Scenario, title: str, summary: str, program_text: str | 
     ]
     if program_text is not None:
         parts += ["", "## Program", "", "```", program_text, "```"]
+    if isinstance(sheep, SheepProgram):
+        parts += ["", "## Sheep program", "", "```", sheep.text, "```"]
+    if isinstance(sheep, SheepForces):
+        parts += ["", "## Sheep coefficients", "", _coefficients(scenario, sheep)]
     parts += ["", "## Scenario", "", "```yaml", dump_scenario(scenario).rstrip(), "```"]
     return "\n".join(parts)
+
+
+def _coefficients(scenario: Scenario, sheep: SheepForces) -> str:
+    """Each of the sheep's coefficients beside the scenario's, as a markdown table."""
+    rows = ["| coefficient | these sheep | the scenario's | ratio |", "| --- | --- | --- | --- |"]
+    for key, value, scenario_value in zip(FORCE_KEYS, sheep.values, SheepForces.of(scenario.forces).values):
+        ratio = f"{value / scenario_value:.2f}" if scenario_value else "-"
+        rows.append(f"| {key} | {value:.4g} | {scenario_value:g} | {ratio} |")
+    return "\n".join(rows)
 
 
 def _log_text(recording: rr.RecordingStream, entity: str, markdown: str) -> None:
