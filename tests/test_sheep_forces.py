@@ -200,6 +200,8 @@ def test_a_coevolution_of_sheep_forces_is_its_seeds_and_resumes_exactly(tmp_path
         ({"sheep_genome": "forces", "forces_spread": 0}, "coevolution.forces_spread: must be > 0"),
         ({"sheep_genome": "forces", "forces_spread": 1}, "coevolution.forces_spread: must be < 1"),
         ({"sheep_genome": "forces", "forces_spread": float("nan")}, "coevolution.forces_spread: "),
+        ({"sheep_immigrants": 1}, "coevolution.sheep_immigrants: must be < 1"),
+        ({"sheep_immigrants": -0.1}, "coevolution.sheep_immigrants: must be >= 0"),
     ],
 )
 def test_bad_sheep_genome_settings_are_one_line_and_exit_2(
@@ -214,3 +216,21 @@ def test_bad_sheep_genome_settings_are_one_line_and_exit_2(
 def test_a_sheep_forces_controller_refuses_a_wrong_count() -> None:
     with pytest.raises(ControllerError, match="sheep forces: 5 coefficients, got 4"):
         SheepForces((0.1, 0.05, 20.0, 5.0))
+
+
+@pytest.mark.parametrize("share", [0.0, 0.25])
+def test_immigrants_are_fresh_sheep_in_the_last_places(share: float) -> None:
+    """Bred from a population converged on one genome, the offspring keep most of its genes
+    (a blend of equal parents is the parent, a mutation moves a gene in five); the immigrants,
+    drawn uniform in the ranges, keep none, and come after the offspring."""
+    section = {**COEVOLVING_FORCES["coevolution"], "sheep_immigrants": share}
+    scenario = parse_scenario({**COEVOLVING_FORCES, "gp": {**TINY["gp"], "population": 41}, "coevolution": section})
+    coevolution = Coevolution(scenario, LocalBackend(scenario))
+    state = coevolution.start()
+    converged = [ForceGenome(state.sheep[0]) for _ in state.sheep]
+    for individual in converged:
+        individual.fitness.values = (0.5, 0.0)
+    bred = coevolution._bred(converged, "sheep", state, random.Random(3))
+    fresh = [all(value != kept for value, kept in zip(individual, converged[0])) for individual in bred]
+    immigrants = round(share * (41 - scenario.gp.elites))
+    assert len(bred) == 41 and fresh == [False] * (41 - immigrants) + [True] * immigrants

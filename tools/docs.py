@@ -298,7 +298,10 @@ DESCRIPTIONS = {
     "generations (and the last)",
     "coevolution.ciao_episodes": "episodes of each cell of the CIAO table",
     "coevolution.sheep_genome": "`program` (a sheep program, whose capped force the sheep add) or `forces` "
-    "(the five coefficients F_a, F_r, d_s, F_d, d_d of the sheep's own forces; world.md#sheep-coefficients)",
+    "(the five coefficients F_a, F_r, d_s, F_d, d_d of the sheep's own forces, "
+    "[Sheep coefficients](world:sheep-coefficients))",
+    "coevolution.sheep_immigrants": "this share of the sheep's offspring is drawn fresh each generation, as "
+    "generation 0's are (random immigrants)",
     "coevolution.paper_sheep": "every dog also meets the paper's sheep each generation, after its sheep "
     "opponents (an anchor against forgetting)",
     "coevolution.forces_spread": "with `sheep_genome: forces`, each coefficient lies within this fraction of "

@@ -182,15 +182,25 @@ class Coevolution:
         self._evaluate(state, rng, started)
 
     def _bred(self, population: list, side: str, state: CoState, rng: random.Random) -> list:
+        """The side's next population: its elites, offspring bred from it and, for the sheep,
+        `coevolution.sheep_immigrants` of the offspring's places drawn fresh, after them."""
         count = len(population) - self.gp.elites
+        immigrants = round(self.settings.sheep_immigrants * count) if side == "sheep" else 0
         if side == "sheep" and self.force_bounds is not None:
             elites: list = [ForceGenome(elite) for elite in tools.selBest(population, self.gp.elites)]
-            offspring, report = breed_genomes(population, count, *self.force_bounds, self.gp, rng)
+            offspring, report = breed_genomes(population, count - immigrants, *self.force_bounds, self.gp, rng)
         else:
             elites = [Individual(elite) for elite in tools.selBest(population, self.gp.elites)]
-            offspring, report = breed(population, count, self.languages[side], self.gp, rng)
+            offspring, report = breed(population, count - immigrants, self.languages[side], self.gp, rng)
         state.breeding[side].add(report)
-        return elites + offspring
+        return elites + offspring + (self._fresh_sheep(immigrants, rng) if immigrants else [])
+
+    def _fresh_sheep(self, count: int, rng: random.Random) -> list:
+        """`count` sheep drawn as generation 0's are: genomes uniform in their ranges, or trees
+        of the paper's ramped half-and-half."""
+        if self.force_bounds is not None:
+            return initial_genomes(count, *self.force_bounds, rng)
+        return initial_population(self.languages["sheep"], self.sheep_gp.model_copy(update={"population": count}), rng)
 
     def run(self, state: CoState | None = None, on_generation: Iterable[CoCallback] = ()) -> CoState:
         """Continue from `state` (or start) until `gp.generations` generations are evaluated,

@@ -509,6 +509,9 @@ class Coevolution(_Strict):
     # Every dog also meets the paper's sheep each generation, after its sheep opponents: an
     # anchor, so that the dogs do not forget the flock the world began with.
     paper_sheep: bool = False
+    # This share of the sheep's offspring is drawn fresh each generation, as generation 0's
+    # are (random immigrants): new escapes, once the sheep have converged on one the dogs beat.
+    sheep_immigrants: Annotated[float, Field(ge=0, lt=1)] = 0.0
 
     @model_validator(mode="after")
     def _fixed_dog(self) -> Coevolution:
