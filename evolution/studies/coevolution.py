@@ -66,6 +66,9 @@ SCENARIOS = {
     "three_dogs_forces": "forces/three_dogs.yaml",
 }
 GROUPS = tuple(SCENARIOS)
+#: Attempts whose runs alone are committed (their runs table; no part of the study): a
+#: scenario of a group's that the group's own replaced, each run kept as evidence.
+ATTEMPTS = {"three_dogs_forces_no_immigrants": "attempts/three_dogs_forces_no_immigrants.yaml"}
 #: A group that plays in another's world: the seeded three dogs' scenario only adds the
 #: strombom features and the warm start, the first round's only a budget. Such a group has
 #: that group's fixed dogs and no part (a) of its own (the sheep evolved against fixed dogs
@@ -155,8 +158,8 @@ PARTS = ("fixed", "cross")
 
 
 def scenario_path(group: str) -> Path:
-    """The group's shipped coevolution scenario."""
-    return REPOSITORY / "scenarios" / "coevolution" / SCENARIOS[group]
+    """The group's shipped coevolution scenario (or the attempt's)."""
+    return REPOSITORY / "scenarios" / "coevolution" / (SCENARIOS | ATTEMPTS)[group]
 
 
 def run_folder(group: str, seed: int) -> Path:
@@ -367,7 +370,9 @@ def build_parser() -> argparse.ArgumentParser:
     """The study's arguments."""
     parser = study_parser("coevolution", __doc__)
     parser.add_argument("--runs", type=Path, help="gather the runs of DIR/GROUP/seed-N first")
-    parser.add_argument("--groups", default=",".join(GROUPS), help="groups to measure (default: both)")
+    parser.add_argument(
+        "--groups", default=",".join(GROUPS), help="groups to measure, or attempts to gather (default: every group)"
+    )
     parser.add_argument("--parts", default=",".join(PARTS), help="parts to measure (default: fixed,cross)")
     parser.add_argument("--seeds", default="0,1,2,3", help="seeds of the fixed dogs' sheep runs (default 0-3)")
     parser.add_argument("--workers", type=int, default=2, help="worker processes (default 2; 1: in this process)")
@@ -390,7 +395,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("\n".join(f"{DATA.name}: no {item}" for item in missing) or f"{DATA.name}: every part is measured")
         return 1 if missing else 0
     groups, parts = args.groups.split(","), args.parts.split(",")
-    for option, given, allowed in (("--groups", groups, GROUPS), ("--parts", parts, PARTS)):
+    for option, given, allowed in (("--groups", groups, (*GROUPS, *ATTEMPTS)), ("--parts", parts, PARTS)):
         unknown = sorted(set(given) - set(allowed))
         if unknown:
             raise RunError(f"{option}: no such {option[2:-1]}: {', '.join(unknown)}; choose from {', '.join(allowed)}")
@@ -398,6 +403,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise RunError(f"--workers: {args.workers}: give at least 1")
     if args.runs is not None:
         gather(args.runs, groups)
+    groups = [group for group in groups if group in GROUPS]  # an attempt's runs are gathered, not measured
     absent = [group for group in groups if not coevolution_seeds(group)]
     if absent and "cross" in parts:
         raise RunError(f"{STUDY}: no runs of {', '.join(absent)}; give --runs DIR")

@@ -470,6 +470,13 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
         )
     },
     **{
+        f"coevolution-runs-{group.replace('_', '-')}": (
+            "docs/results/coevolution.md",
+            lambda group=group: coevolution.game_table(group),
+        )
+        for group in coevolution.ATTEMPTS
+    },
+    **{
         f"coevolution-fixed-{group.replace('_', '-')}": (
             "docs/results/coevolution.md",
             lambda group=group: coevolution.fixed_table(read_json(coevolution.DATA), group),

@@ -6,12 +6,16 @@
 # docs/world.md#sheep-coefficients), instead of a capped force added to the paper's. This is
 # issue 18's fallback: against sheep programs the seeded dogs win the game in most
 # generations. The sheep still know nothing of the pen (no force of theirs reads it), and the
-# pen is drawn per episode. Every dog also meets the paper's sheep each generation
-# (coevolution.paper_sheep), so that it keeps the flock the world began with while it adapts
-# to the evolved ones: chosen on seed 4's pilots, which the study does not report.
-# changes: coevolution.sheep_genome, coevolution.paper_sheep
+# pen is drawn per episode. Chosen on seeds 4 and 5, which the study does not report:
+# - every dog also meets the paper's sheep each generation (coevolution.paper_sheep), so that
+#   it keeps the flock the world began with while it adapts to the evolved ones;
+# - a tenth of the sheep's offspring are drawn fresh each generation
+#   (coevolution.sheep_immigrants), so that sheep converged on an escape the dogs have closed
+#   meet others.
+# changes: coevolution.sheep_genome, coevolution.paper_sheep, coevolution.sheep_immigrants
 extends: ../seeded/three_dogs.yaml
 name: coevolution_three_dogs_forces
 coevolution:
   sheep_genome: forces
   paper_sheep: true
+  sheep_immigrants: 0.1
