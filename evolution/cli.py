@@ -132,8 +132,8 @@ def add_controller_arguments(parser: argparse.ArgumentParser, *, scenario_option
         default=PAPER_SHEEP_NAME,
         metavar="PROGRAM",
         help=f"the sheep: a sheep-program file (e.g. runs/.../best_sheep.txt), whose capped force every free "
-        f"sheep adds to the paper's (docs/world.md#sheep-program), or {PAPER_SHEEP_NAME} "
-        f"(default: the paper's sheep)",
+        f"sheep adds to the paper's (docs/world.md#sheep-program), a sheep-coefficients file (forces(F_a=..., "
+        f"...), docs/world.md#sheep-coefficients), or {PAPER_SHEEP_NAME} (default: the paper's sheep)",
     )
     add_seed_argument(parser, "seed of the episodes' starts (default: the scenario's)")
     add_engine_argument(parser)
