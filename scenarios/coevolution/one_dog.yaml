@@ -14,7 +14,7 @@
 # one-dog arms race levels off within its first tens), and 100 sheep programs beside the 250
 # dogs, so that a generation runs 0.7 of the episodes.
 # The section is new as a whole, so each of its keys counts as changed:
-# changes: coevolution.mode, coevolution.dog, coevolution.sheep_opponents, coevolution.dog_opponents, coevolution.hall_of_fame, coevolution.sheep_population, coevolution.ciao_every, coevolution.ciao_episodes, gp.generations, sheep_program.max_force
+# changes: coevolution.mode, coevolution.dog, coevolution.sheep_opponents, coevolution.dog_opponents, coevolution.hall_of_fame, coevolution.sheep_population, coevolution.ciao_every, coevolution.ciao_episodes, coevolution.sheep_genome, coevolution.forces_spread, coevolution.paper_sheep, coevolution.sheep_immigrants, gp.generations, sheep_program.max_force
 extends: ../future/placements/placements_one_dog.yaml
 name: coevolution_one_dog
 coevolution:

@@ -8,7 +8,7 @@
 # pen stays the paper's; as issue 18 decided, the sheep do not sense it (senses left out: their
 # own position, the nearest dog and the flock's centre) and their force is capped at 0.01.
 # The section is new as a whole, so each of its keys counts as changed:
-# changes: coevolution.mode, coevolution.dog, coevolution.sheep_opponents, coevolution.dog_opponents, coevolution.hall_of_fame, coevolution.sheep_population, coevolution.ciao_every, coevolution.ciao_episodes, sheep_program.max_force
+# changes: coevolution.mode, coevolution.dog, coevolution.sheep_opponents, coevolution.dog_opponents, coevolution.hall_of_fame, coevolution.sheep_population, coevolution.ciao_every, coevolution.ciao_episodes, coevolution.sheep_genome, coevolution.forces_spread, coevolution.paper_sheep, coevolution.sheep_immigrants, sheep_program.max_force
 extends: ../search/one_dog_relative_features.yaml
 name: sheep_vs_shipped_dog
 coevolution:

@@ -6,7 +6,7 @@
 # their own position, the nearest dog and the flock's centre), the pen is drawn per episode,
 # and the sheep's added force is capped at 0.01.
 # The section is new as a whole, so each of its keys counts as changed:
-# changes: coevolution.mode, coevolution.dog, coevolution.sheep_opponents, coevolution.dog_opponents, coevolution.hall_of_fame, coevolution.sheep_population, coevolution.ciao_every, coevolution.ciao_episodes, sheep_program.max_force
+# changes: coevolution.mode, coevolution.dog, coevolution.sheep_opponents, coevolution.dog_opponents, coevolution.hall_of_fame, coevolution.sheep_population, coevolution.ciao_every, coevolution.ciao_episodes, coevolution.sheep_genome, coevolution.forces_spread, coevolution.paper_sheep, coevolution.sheep_immigrants, sheep_program.max_force
 extends: ../future/placements/placements_three_dogs.yaml
 name: coevolution_three_dogs
 coevolution: {}
