@@ -45,7 +45,7 @@ reach = st.floats(min_value=1e-6, max_value=1e6, allow_nan=False, allow_infinity
 def test_the_text_reads_back_as_the_same_sheep(values: tuple[float, ...]) -> None:
     sheep = SheepForces(values)
     assert parse_sheep_forces(sheep.text) == sheep
-    assert str(ForceGenome.from_text(sheep.text)) == sheep.text
+    assert str(ForceGenome(values)) == sheep.text
 
 
 @pytest.mark.parametrize(

@@ -18,7 +18,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from shepherd_pymunk.controllers.sheep_forces import FORCE_KEYS, SheepForces, parse_sheep_forces
+from shepherd_pymunk.controllers.sheep_forces import FORCE_KEYS, SheepForces
 from shepherd_pymunk.scenario.schema import GP, Scenario
 
 from .operators import Breeding
@@ -49,11 +49,6 @@ class ForceGenome(list):
     def controller(self) -> SheepForces:
         """The sheep these coefficients make, as the engines run them."""
         return SheepForces(tuple(self))
-
-    @classmethod
-    def from_text(cls, text: str) -> ForceGenome:
-        """The genome whose text (`str`) is `text`."""
-        return cls(parse_sheep_forces(text).values)
 
 
 def force_bounds(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:

@@ -59,9 +59,6 @@ class SheepForces:
         """The text form, which `parse_sheep_forces` reads back exactly."""
         return "forces(" + ", ".join(f"{key}={value!r}" for key, value in zip(FORCE_KEYS, self.values)) + ")"
 
-    def __str__(self) -> str:
-        return self.text
-
     def engine_arrays(self) -> tuple[np.ndarray, np.ndarray]:
         """No code; the arguments are the coefficients (`forces.flock_constants` reads them)."""
         return np.empty(0, dtype=np.int8), np.array(self.values, dtype=np.float64)
