@@ -47,6 +47,7 @@ from shepherd_pymunk.controllers.loading import PAPER_SHEEP_NAME, load_controlle
 from shepherd_pymunk.engines.simulate import run_episodes
 from shepherd_pymunk.outputs.atomic import write_text_atomic
 from shepherd_pymunk.scenario.loading import load_scenario
+from shepherd_pymunk.scenario.schema import Scenario
 
 from ..runs.errors import RunError
 from ..runs.runner import evolve
@@ -115,18 +116,22 @@ SEED = 0
 @dataclass(frozen=True)
 class Knob:
     """The setting of a kind of evolved sheep that part (a) varies: its scenario key, its
-    name in the tables and the data, its shipped value and the others tried on seed 0."""
+    name in the tables and the data, and the values tried on seed 0 beside the scenario's."""
 
     key: str
     label: str
-    shipped: float
     others: tuple[float, ...]
+
+    def shipped(self, scenario: Scenario) -> float:
+        """The setting's value in `scenario` (the group's shipped one)."""
+        section, name = self.key.split(".")
+        return float(getattr(getattr(scenario, section), name))
 
 
 #: By `coevolution.sheep_genome`: a sheep program's cap; sheep coefficients' spread.
 KNOBS = {
-    "program": Knob("sheep_program.max_force", "cap", 0.01, (0.005, 0.02)),
-    "forces": Knob("coevolution.forces_spread", "spread", 0.5, (0.25, 0.75)),
+    "program": Knob("sheep_program.max_force", "cap", (0.005, 0.02)),
+    "forces": Knob("coevolution.forces_spread", "spread", (0.25, 0.75)),
 }
 #: The sheep-only runs' budget: as the caps calibration's (sheep-caps), final episodes aside.
 FIXED_BUDGET = {
@@ -311,7 +316,8 @@ def fixed_runs(group: str, seeds: Sequence[int]) -> list[FixedRun]:
     """The (a) runs of a group: every fixed dog, `seeds` at the shipped setting of its knob,
     the first seed at the others."""
     setting = knob(group)
-    grid = [(setting.shipped, seed) for seed in seeds] + [(value, seeds[0]) for value in setting.others]
+    shipped = setting.shipped(load_scenario(scenario_path(group)))
+    grid = [(shipped, seed) for seed in seeds] + [(value, seeds[0]) for value in setting.others]
     return [
         FixedRun(group, name, fixed_dog_file(group, name), setting, value, seed)
         for name in FIXED_DOGS[group]
