@@ -9,7 +9,8 @@ import random
 from pathlib import Path
 
 import pytest
-from helpers import TINY, make_scenario, write_scenario
+import yaml
+from helpers import SCENARIOS, TINY, make_scenario, write_scenario
 from test_coevolution import COEVOLVING, ONE_SIDED
 from test_inputs import command_status
 
@@ -18,7 +19,10 @@ from evolution.gp.algorithm import Evolution
 from evolution.gp.coevolution import Coevolution
 from evolution.gp.operators import initial_population, seeded_trees
 from evolution.gp.primitives import language
+from shepherd_pymunk.controllers.loading import load_controller, program_from_text
 from shepherd_pymunk.controllers.program import ProgramError
+from shepherd_pymunk.engines.simulate import run_episodes
+from shepherd_pymunk.scenario.loading import load_scenario
 
 FOLLOWER = "pair(sub(nfs_x, dog_x), sub(nfs_y, dog_y))"
 STILL = "pair(0.0, 0.0)"
@@ -78,3 +82,24 @@ def test_coevolving_dogs_start_from_them_and_a_fixed_dog_refuses_them() -> None:
     fixed = make_scenario(**{**ONE_SIDED, "gp": {**TINY["gp"], "initial_programs": [FOLLOWER]}})
     with pytest.raises(ProgramError, match=r"^gp.initial_programs: the dogs do not evolve here"):
         Coevolution(fixed, LocalBackend(fixed))
+
+
+WARM_STARTS = sorted(
+    path
+    for path in SCENARIOS.rglob("*.yaml")
+    if (yaml.safe_load(path.read_text(encoding="utf-8")).get("gp") or {}).get("initial_programs")
+)
+
+
+@pytest.mark.usefixtures("compiled")
+@pytest.mark.parametrize("path", WARM_STARTS, ids=lambda p: str(p.relative_to(SCENARIOS)))
+def test_every_shipped_warm_start_herds_as_the_heuristic_it_follows(path: Path) -> None:
+    """Each shipped warm start steers at Strömbom's target (its file says so), so it must herd
+    about as Strömbom does. A program written in the wrong frame (an offset taken twice in a
+    relative frame) captures nothing, and a run started from it is not started from Strömbom."""
+    scenario = load_scenario(path)
+    episodes = 200
+    strombom = run_episodes(scenario, load_controller("strombom", scenario), episodes).mean
+    for text in scenario.gp.initial_programs:
+        warm = run_episodes(scenario, program_from_text(text, scenario), episodes).mean
+        assert warm >= 0.9 * strombom, (text, warm, strombom)
