@@ -50,6 +50,15 @@ CONFIGURATIONS = (
     ("scenarios/paper/one_dog.yaml", "simple-dog", "pymunk"),
     ("scenarios/paper/one_dog.yaml", "strombom", "pymunk"),
     ("scenarios/paper/three_dogs.yaml", "docs/reproduction/three_dogs_best.txt", "pymunk"),
+    # Fences and obstacles (docs/world.md#fences-and-obstacles): the fence rule at any angle,
+    # the path and fence features, Strömbom following the paths, and drawn layouts.
+    ("scenarios/obstacles/posts_one_dog.yaml", "docs/results/obstacles/posts_one_dog_best.txt", "kernel"),
+    ("scenarios/obstacles/posts_one_dog.yaml", "docs/results/obstacles/posts_one_dog_best.txt", "pymunk"),
+    ("scenarios/obstacles/corridor_one_dog.yaml", "docs/results/obstacles/corridor_one_dog_best.txt", "kernel"),
+    ("scenarios/obstacles/drawn_one_dog.yaml", "docs/results/obstacles/drawn_one_dog_best.txt", "kernel"),
+    ("scenarios/obstacles/rooms_one_dog.yaml", "strombom", "kernel"),
+    ("scenarios/obstacles/posts_three_dogs.yaml", "strombom", "kernel"),
+    ("scenarios/obstacles/gate_three_dogs.yaml", "strombom", "pymunk"),
 )
 
 
