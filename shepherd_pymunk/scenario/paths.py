@@ -236,8 +236,16 @@ def _blocked_at(scenario: Scenario, segments: np.ndarray, point: tuple[float, fl
 def _clear(segments: np.ndarray, px: float, py: float, qx: float, qy: float) -> bool:
     """Whether the way from p to q meets none of `segments` (`world.sight.clear` in the
     engines: the same test, compiled; tests/test_obstacles.py checks that they agree).
-    `obstacles.segments_meet` over every segment at once: the same products, so the same signs."""
+    `obstacles.segments_meet` over every segment at once: the same products, so the same signs,
+    for the segments whose box meets the way's (no other can meet it)."""
     ax, ay, bx, by = segments[:, AX], segments[:, AY], segments[:, BX], segments[:, BY]
+    boxes_meet = ~(
+        (max(px, qx) < np.minimum(ax, bx))
+        | (min(px, qx) > np.maximum(ax, bx))
+        | (max(py, qy) < np.minimum(ay, by))
+        | (min(py, qy) > np.maximum(ay, by))
+    )
+    ax, ay, bx, by = ax[boxes_meet], ay[boxes_meet], bx[boxes_meet], by[boxes_meet]
     o1, o2 = _turns(px, py, qx, qy, ax, ay), _turns(px, py, qx, qy, bx, by)
     o3, o4 = _turns(ax, ay, bx, by, px, py), _turns(ax, ay, bx, by, qx, qy)
     meet = (o1 != o2) & (o3 != o4)

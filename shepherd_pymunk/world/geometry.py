@@ -134,6 +134,11 @@ class Constant(IntEnum):
     # Whether the dogs read the strombom group (docs/world.md#strombom-feature): only then is
     # Strömbom's target computed for them.
     STROMBOM_FEATURE = 74
+    # The fence grid (`fence_grid`, docs/world.md#the-fence-grid): its cells across and down
+    # (0: none), and where its block starts in the array.
+    GRID_NX = 75
+    GRID_NY = 76
+    GRID_BLOCK = 77
 
 
 #: The constants' names, in their order in the array.
@@ -161,6 +166,11 @@ FENCE_COLUMNS = 11
 #: How far an end of a fence's extent reaches past its end point, relative to the field's
 #: size: a move through the end point, computed in floating point, still meets it.
 END_REACH = 1e-9
+#: The side of a fence grid's square cells (docs/world.md#the-fence-grid).
+GRID_CELL = 5.0
+#: How much farther than a fence's push or a step's move a fence grid's cell lists the rows:
+#: room for rounding, far above it.
+GRID_SPARE = 1e-3
 
 
 @dataclass(frozen=True)
@@ -285,7 +295,46 @@ def world_constants(scenario: Scenario) -> np.ndarray:
     c[Constant.MEMORY] = MEMORY in scenario.features
     c[Constant.STROMBOM_FEATURE] = "strombom" in scenario.features
     c[[Constant.IN_AXIS, Constant.IN_SIGN, Constant.SIDE_SIGN]] = pen_axes(pen, f.width, f.height)
-    return np.concatenate([c, strombom_parameters(scenario), sight.block])
+    grid = fence_grid(scenario, fence_rows(scenario))
+    if len(grid):
+        c[[Constant.GRID_NX, Constant.GRID_NY]] = _grid_shape(scenario)
+        c[Constant.GRID_BLOCK] = SIGHT_AT + len(sight.block)
+    return np.concatenate([c, strombom_parameters(scenario), sight.block, grid])
+
+
+def _grid_shape(scenario: Scenario) -> tuple[int, int]:
+    """The fence grid's cells across and down: enough to cover the field."""
+    return math.ceil(scenario.field.width / GRID_CELL), math.ceil(scenario.field.height / GRID_CELL)
+
+
+def fence_grid(scenario: Scenario, fences: np.ndarray) -> np.ndarray:
+    """The fence grid of a world whose fence rows are `fences` (docs/world.md#the-fence-grid):
+    for each cell of side GRID_CELL over the field, row by row, the fence rows whose box comes
+    within reach of it: the farther of the fences' push (d_f) and a step's move at the top
+    speed, GRID_SPARE more. The block is the cells' starts (cells + 1, counted from the block's start), then
+    the rows of every cell in index order. Empty for a world without fences or obstacles of its
+    own (its pen's sides are too few rows to gain from a grid): the rules then check every row."""
+    if not (scenario.own_fences() or scenario.obstacles) or not len(fences):
+        return np.zeros(0)
+    speed = max(scenario.sheep.v_max, scenario.dogs.v_max)
+    reach = max(scenario.forces.d_f, speed * scenario.simulation.dt) + GRID_SPARE
+    across, down = _grid_shape(scenario)
+    cells: list[list[int]] = [[] for _ in range(across * down)]
+    for j, row in enumerate(fences):
+        x0, x1, y0, y1 = row[BOX_X0] - reach, row[BOX_X1] + reach, row[BOX_Y0] - reach, row[BOX_Y1] + reach
+        columns = range(max(0, _cell_index(x0)), min(across - 1, _cell_index(x1)) + 1)
+        for k in range(max(0, _cell_index(y0)), min(down - 1, _cell_index(y1)) + 1):
+            for i in columns:
+                cells[k * across + i].append(j)
+    starts = np.cumsum([0, *(len(cell) for cell in cells)]) + len(cells) + 1
+    return np.concatenate([starts, [j for cell in cells for j in cell]]).astype(np.float64)
+
+
+def _cell_index(coordinate: float) -> int:
+    """The grid column (or row) of a coordinate, unclamped; very far for an infinite one."""
+    if math.isinf(coordinate):
+        return -(2**31) if coordinate < 0 else 2**31
+    return math.floor(coordinate / GRID_CELL)
 
 
 def inner_fences(scenario: Scenario) -> np.ndarray:

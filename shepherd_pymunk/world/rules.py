@@ -20,6 +20,7 @@ from .geometry import (
     BOX_X1,
     BOX_Y0,
     BOX_Y1,
+    GRID_CELL,
     HIGH,
     LINE,
     LOW,
@@ -423,8 +424,24 @@ def _dog_avoidance(c: np.ndarray, dogs: np.ndarray, padded: int, double: np.ndar
 
 
 @rule
-def _fence_avoidance(c: np.ndarray, fences: np.ndarray, padded: int, double: np.ndarray) -> None:
-    """Add to double[2], double[3] the push of the field's fences, then of the fence rows."""
+def _grid_rows(c: np.ndarray, fences: np.ndarray, x: float, y: float) -> tuple[int, int, bool]:
+    """The fence rows that can reach (x, y) within a step (docs/world.md#the-fence-grid):
+    (first, last, True) when c[first:last] lists them, those of the fence grid's cell holding
+    the point; (0, rows, False), every row, without a grid or for a point outside the field."""
+    across = int(c[Constant.GRID_NX])
+    if not (across and 0.0 <= x <= c[Constant.WIDTH] and 0.0 <= y <= c[Constant.HEIGHT]):
+        return 0, fences.shape[0], False
+    i = min(int(x * (1.0 / GRID_CELL)), across - 1)  # a product, cheaper than a quotient
+    k = min(int(y * (1.0 / GRID_CELL)), int(c[Constant.GRID_NY]) - 1)
+    block = int(c[Constant.GRID_BLOCK])
+    cell = block + k * across + i
+    return block + int(c[cell]), block + int(c[cell + 1]), True
+
+
+@rule
+def _fence_avoidance(c: np.ndarray, fences: np.ndarray, n_free: int, padded: int, double: np.ndarray) -> None:
+    """Add to double[2], double[3] the push of the field's fences, then of the fence rows
+    (those of each sheep's fence grid cell: the others are out of reach)."""
     xs, ys, fxs, fys = double[0], double[1], double[2], double[3]
     d_f, width, height = c[Constant.D_F], c[Constant.WIDTH], c[Constant.HEIGHT]
     slope = c[Constant.F_F] / d_f  # a multiplication in the loops: they compute every branch
@@ -436,10 +453,12 @@ def _fence_avoidance(c: np.ndarray, fences: np.ndarray, padded: int, double: np.
         fy = fy + slope * (d_f - y) if y < d_f else fy
         fy = fy - slope * (y - (height - d_f)) if y > height - d_f else fy
         fxs[i], fys[i] = fx, fy
-    for j in range(fences.shape[0]):
-        nx, ny, tx, ty = fences[j, NORMAL_X], fences[j, NORMAL_Y], fences[j, ALONG_X], fences[j, ALONG_Y]
-        at, low, high = fences[j, LINE], fences[j, LOW], fences[j, HIGH]
-        for i in range(padded):
+    for i in range(n_free):  # each sheep meets the rows of its grid cell, in index order
+        first, last, listed = _grid_rows(c, fences, xs[i], ys[i])
+        for k in range(first, last):
+            j = int(c[k]) if listed else k
+            nx, ny, tx, ty = fences[j, NORMAL_X], fences[j, NORMAL_Y], fences[j, ALONG_X], fences[j, ALONG_Y]
+            at, low, high = fences[j, LINE], fences[j, LOW], fences[j, HIGH]
             across = nx * xs[i] + ny * ys[i]
             along = tx * xs[i] + ty * ys[i]
             near = low <= along < high and at - d_f < across < at + d_f
@@ -474,7 +493,7 @@ def sheep_forces(
     for i in range(padded):
         double[2, i], double[3, i] = single[2, i], single[3, i]
     _dog_avoidance(c, dogs, padded, double)
-    _fence_avoidance(c, fences, padded, double)
+    _fence_avoidance(c, fences, n_free, padded, double)
     i = 0
     for s in range(out.shape[0]):
         if free[s]:
@@ -567,6 +586,8 @@ def move(
         old_x, old_y = positions[agent, 0], positions[agent, 1]
         x = old_x + velocities[agent, 0] * dt
         y = old_y + velocities[agent, 1] * dt
+        first, last, listed = _grid_rows(c, fences, old_x, old_y)
+        meets = not listed or _meets_any(c, fences, first, last, old_x, old_y, x, y)
         # A reset can carry the move across a fence already checked: leaving a free-standing pen
         # through a corner, the move crosses one side within its extent and the other just past
         # its end, and the first reset leaves the agent beyond the other's line. So the fences
@@ -574,7 +595,7 @@ def move(
         # nothing. A fence crossed in one pass is not crossed in the next, so without such a
         # corner the second pass draws nothing and every other pen keeps its episodes.
         crossed = False
-        for check in range(rows + 1):
+        for check in range(rows + 1 if meets else 0):  # a move that meets no fence's box skips them
             crossed = False
             for j in range(rows):
                 if check and fences[j, NORMAL_X] * x + fences[j, NORMAL_Y] * y == fences[j, LINE]:
@@ -597,6 +618,24 @@ def move(
             y = _outer_reset(y, height, jitter, rng_state)
             velocities[agent, 1] = 0.0
         positions[agent, 0], positions[agent, 1] = x, y
+
+
+@rule
+def _meets_any(
+    c: np.ndarray, fences: np.ndarray, first: int, last: int, old_x: float, old_y: float, x: float, y: float
+) -> bool:
+    """Whether the box of the move from (old_x, old_y) to (x, y) meets the box of a fence row
+    listed in c[first:last] (`_fence_reset`'s first test)."""
+    for k in range(first, last):
+        j = int(c[k])
+        if not (
+            max(old_x, x) < fences[j, BOX_X0]
+            or min(old_x, x) > fences[j, BOX_X1]
+            or max(old_y, y) < fences[j, BOX_Y0]
+            or min(old_y, y) > fences[j, BOX_Y1]
+        ):
+            return True
+    return False
 
 
 @rule

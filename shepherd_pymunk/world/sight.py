@@ -55,7 +55,15 @@ def clear(c: np.ndarray, px: float, py: float, qx: float, qy: float) -> bool:
     sight segment: `scenario.paths._clear`'s test)."""
     for j in range(int(c[Constant.SIGHT_SEGMENTS])):
         at = SIGHT_AT + j * SEGMENT_COLUMNS
-        if segments_cross(px, py, qx, qy, c[at + AX], c[at + AY], c[at + BX], c[at + BY]):
+        ax, ay, bx, by = c[at + AX], c[at + AY], c[at + BX], c[at + BY]
+        if (
+            max(px, qx) < min(ax, bx)
+            or min(px, qx) > max(ax, bx)
+            or max(py, qy) < min(ay, by)
+            or min(py, qy) > max(ay, by)
+        ):
+            continue  # their boxes are apart: the segments cannot meet (and the test costs less)
+        if segments_cross(px, py, qx, qy, ax, ay, bx, by):
             return False
     return True
 
@@ -68,15 +76,24 @@ def next_waypoint(c: np.ndarray, px: float, py: float) -> tuple[float, float]:
     ex, ey = c[Constant.ENTRANCE_X], c[Constant.ENTRANCE_Y]
     if clear(c, px, py, ex, ey):
         return ex, ey
-    best, bx, by = np.inf, ex, ey
-    at = _waypoints_at(c)
-    for k in range(int(c[Constant.WAYPOINTS])):
-        row = at + k * WAYPOINT_COLUMNS
-        wx, wy = c[row + WX], c[row + WY]
-        length = math.hypot(wx - px, wy - py) + c[row + TO_ENTRANCE]
-        if length < best and clear(c, px, py, wx, wy):
-            best, bx, by = length, wx, wy
-    return bx, by
+    # The waypoints in order of their path's length (the lower index first on a tie): the
+    # first in clear sight is the one, so that a step tests few of them for sight.
+    at, count = _waypoints_at(c), int(c[Constant.WAYPOINTS])
+    last, last_k = -np.inf, -1
+    for _ in range(count):
+        best, best_k = np.inf, -1
+        for k in range(count):
+            row = at + k * WAYPOINT_COLUMNS
+            length = math.hypot(c[row + WX] - px, c[row + WY] - py) + c[row + TO_ENTRANCE]
+            if (length > last or (length == last and k > last_k)) and length < best:
+                best, best_k = length, k
+        if best_k < 0:
+            break  # no waypoint left with a path
+        row = at + best_k * WAYPOINT_COLUMNS
+        if clear(c, px, py, c[row + WX], c[row + WY]):
+            return c[row + WX], c[row + WY]
+        last, last_k = best, best_k
+    return ex, ey
 
 
 @rule
