@@ -17,7 +17,8 @@ thread of each world of scenarios/future/ against the paper's, interleaved, with
 whose episodes all run their 500 steps, and strombom), sheep (CPU ms per episode on 1
 thread of the paper's sheep against a random depth-10 sheep program, interleaved, with
 rand-dog and simple-dog), obstacles (CPU ms per episode on 1 thread of each one-dog world of
-scenarios/obstacles/ against the paper's, interleaved, with rand-dog).
+scenarios/obstacles/ and of a world of ten fence segments with the path features, against the
+paper's, interleaved, with rand-dog).
 """
 
 from __future__ import annotations
@@ -314,6 +315,20 @@ def bench_worlds(scenario: Scenario, repeats: int) -> None:
     numba.set_num_threads(threads)
 
 
+#: Two of the posts' diamonds, added to the corridor's two fence segments: ten segments.
+TWO_POSTS = (
+    [[60.0, 32.0], [63.0, 35.0], [60.0, 38.0], [57.0, 35.0]],
+    [[65.0, 57.0], [68.0, 60.0], [65.0, 63.0], [62.0, 60.0]],
+)
+
+
+def ten_segments() -> Scenario:
+    """The world of issue 36's cost target: ten fence segments (the corridor's two fences and
+    two of the posts' diamonds) with the path and fence features (the corridor's)."""
+    corridor = load_scenario(REPOSITORY / "scenarios" / "obstacles" / "corridor_one_dog.yaml")
+    return corridor.with_overrides(name="ten_segments", obstacles=[{"points": points} for points in TWO_POSTS])
+
+
 def bench_obstacles(scenario: Scenario, repeats: int) -> None:
     """CPU ms per episode on one thread of the one-dog worlds of scenarios/obstacles/ against
     the paper's, the worlds taking turns in every repeat, with rand-dog (every episode runs
@@ -323,6 +338,7 @@ def bench_obstacles(scenario: Scenario, repeats: int) -> None:
     worlds = {"paper": load_scenario(REPOSITORY / "scenarios" / "paper" / "one_dog.yaml")}
     for path in sorted((REPOSITORY / "scenarios" / "obstacles").glob("*one_dog.yaml")):
         worlds[path.stem] = load_scenario(path)
+    worlds["ten_segments"] = ten_segments()
     threads = numba.config.NUMBA_NUM_THREADS
     numba.set_num_threads(1)
     print(f"obstacles: CPU ms per episode, 1 thread, {episodes} episodes a call, median of {repeats}, interleaved")

@@ -31,6 +31,8 @@ CONFIGURATIONS = (
     ("scenarios/paper/one_dog.yaml", "docs/reproduction/one_dog_best.txt"),
     ("scenarios/paper/one_dog.yaml", "strombom"),
     ("scenarios/paper/three_dogs.yaml", "docs/reproduction/three_dogs_best.txt"),
+    ("scenarios/obstacles/posts_one_dog.yaml", "docs/results/obstacles/posts_one_dog_best.txt"),
+    ("scenarios/obstacles/drawn_three_dogs.yaml", "strombom"),
 )
 
 _MEASURE = """
