@@ -453,18 +453,31 @@ def _fence_avoidance(c: np.ndarray, fences: np.ndarray, n_free: int, padded: int
         fy = fy + slope * (d_f - y) if y < d_f else fy
         fy = fy - slope * (y - (height - d_f)) if y > height - d_f else fy
         fxs[i], fys[i] = fx, fy
-    for i in range(n_free):  # each sheep meets the rows of its grid cell, in index order
+    if not c[Constant.GRID_NX]:  # every row, each across every lane at once (vectorised)
+        for j in range(fences.shape[0]):
+            for i in range(padded):
+                fxs[i], fys[i] = _row_push(fences, j, xs[i], ys[i], fxs[i], fys[i], d_f, slope)
+        return
+    for i in range(n_free):  # the rows of each sheep's grid cell, in index order
         first, last, listed = _grid_rows(c, fences, xs[i], ys[i])
         for k in range(first, last):
             j = int(c[k]) if listed else k
-            nx, ny, tx, ty = fences[j, NORMAL_X], fences[j, NORMAL_Y], fences[j, ALONG_X], fences[j, ALONG_Y]
-            at, low, high = fences[j, LINE], fences[j, LOW], fences[j, HIGH]
-            across = nx * xs[i] + ny * ys[i]
-            along = tx * xs[i] + ty * ys[i]
-            near = low <= along < high and at - d_f < across < at + d_f
-            push = slope * ((at - d_f if across < at else at + d_f) - across)
-            fxs[i] = fxs[i] + nx * push if near else fxs[i]
-            fys[i] = fys[i] + ny * push if near else fys[i]
+            fxs[i], fys[i] = _row_push(fences, j, xs[i], ys[i], fxs[i], fys[i], d_f, slope)
+
+
+@rule
+def _row_push(
+    fences: np.ndarray, j: int, x: float, y: float, fx: float, fy: float, d_f: float, slope: float
+) -> tuple[float, float]:
+    """(fx, fy) plus fence row `j`'s push on a sheep at (x, y): within its extent and d_f of its
+    line, slope (d_f - distance) away from the line, on the sheep's side."""
+    nx, ny, tx, ty = fences[j, NORMAL_X], fences[j, NORMAL_Y], fences[j, ALONG_X], fences[j, ALONG_Y]
+    at, low, high = fences[j, LINE], fences[j, LOW], fences[j, HIGH]
+    across = nx * x + ny * y
+    along = tx * x + ty * y
+    near = low <= along < high and at - d_f < across < at + d_f
+    push = slope * ((at - d_f if across < at else at + d_f) - across)
+    return (fx + nx * push if near else fx), (fy + ny * push if near else fy)
 
 
 @rule
