@@ -12,6 +12,7 @@ fences and its obstacles' sides in the one form the fence rule reads (docs/world
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from dataclasses import dataclass
 from enum import IntEnum
 
@@ -458,8 +459,29 @@ def pen_fences(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
     return np.ascontiguousarray(np.concatenate(each)), starts
 
 
+#: How many scenarios' worlds `build_world` keeps.
+KEPT_WORLDS = 8
+_kept: OrderedDict[str, World] = OrderedDict()
+
+
 def build_world(scenario: Scenario) -> World:
-    """The arrays both engines run on."""
+    """The arrays both engines run on, built once for each scenario (the last KEPT_WORLDS
+    are kept): a scenario of 100 drawn layouts takes about a second to build its paths, and
+    an evolution runs its episodes generation after generation. Read the arrays, never write
+    them: the next caller gets the same ones."""
+    key = scenario.model_dump_json()
+    if key in _kept:
+        _kept.move_to_end(key)
+        return _kept[key]
+    world = _built(scenario)
+    _kept[key] = world
+    if len(_kept) > KEPT_WORLDS:
+        _kept.popitem(last=False)
+    return world
+
+
+def _built(scenario: Scenario) -> World:
+    """The World of `scenario`, built."""
     fences, starts = pen_fences(scenario)
     return World(
         world_constants(scenario),
