@@ -18,7 +18,7 @@ from shepherd_pymunk.pictures.recording import _episode_name
 from shepherd_pymunk.scenario.layouts import LAYOUT_STREAM, _Stream, box_corners, polygon_distance, rectangle
 from shepherd_pymunk.scenario.obstacles import inside_polygon, segments_meet, sides
 from shepherd_pymunk.scenario.schema import ScenarioError, entrance_apron, pen_area
-from shepherd_pymunk.world.geometry import Constant, build_world, fence_rows, world_constants
+from shepherd_pymunk.world.geometry import KEPT_WORLDS, Constant, build_world, fence_rows, world_constants
 from shepherd_pymunk.world.rng import episode_seeds, uniform
 from shepherd_pymunk.world.rules import draw_world
 
@@ -227,3 +227,18 @@ def test_the_environments_run_each_episode_in_the_layout_it_drew(engine: str) ->
             env.step(env.action_space.sample())
             agents = np.concatenate([env._run.dogs, env._run.sheep])
             assert not any(inside_polygon(p, (float(x), float(y))) for p in polygons for x, y in agents)
+
+
+def test_a_scenario_s_world_is_built_once_and_kept_for_the_last_few() -> None:
+    """A scenario of drawn layouts builds its paths in about a second: an evolution's every
+    generation would pay it again. The same scenario gets the same arrays; another scenario
+    its own; the oldest of more than KEPT_WORLDS is built again."""
+    first = make_scenario(drawn_obstacles={"layouts": 3})
+    world = build_world(first)
+    assert build_world(make_scenario(drawn_obstacles={"layouts": 3})) is world
+    other = build_world(make_scenario(drawn_obstacles={"layouts": 3, "first_layout": 7}))
+    assert other is not world and not np.array_equal(other.pen_constants, world.pen_constants)
+    for seed in range(KEPT_WORLDS):
+        build_world(make_scenario(seed=seed + 1))
+    rebuilt = build_world(first)
+    assert rebuilt is not world and np.array_equal(rebuilt.pen_constants, world.pen_constants)
