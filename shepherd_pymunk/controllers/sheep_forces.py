@@ -23,8 +23,11 @@ from .kinds import SHEEP_FORCES, ControllerError
 
 #: The coefficients a sheep-forces controller sets, in the order of its arguments.
 FORCE_KEYS = ("F_a", "F_r", "d_s", "F_d", "d_d")
-#: Those that are reaches, which must be above 0 (the others may be 0, as in `forces:`).
-_REACHES = frozenset({"d_s", "d_d"})
+#: Those that must be above 0 (the reaches; the others may be 0): as the scenario's `forces:`
+#: says, read from its schema so that the rule lives there.
+_REACHES = frozenset(
+    key for key in FORCE_KEYS if any(getattr(bound, "gt", None) == 0 for bound in Forces.model_fields[key].metadata)
+)
 _NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|[-+]?inf|nan"
 _TEXT = re.compile(
     r"\s*forces\(\s*" + r"\s*,\s*".join(rf"{key}\s*=\s*(?P<{key}>{_NUMBER})" for key in FORCE_KEYS) + r"\s*\)\s*"
