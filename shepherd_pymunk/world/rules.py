@@ -539,13 +539,8 @@ def _fence_reset(
     """If the move from (old_x, old_y) to (x, y) crosses fence row `j`'s line n.p = line
     within its extent [low, high) of t.p, the across-coordinate n.p reset to the line
     -/+ U(0, jitter) on the side it came from; otherwise NaN (no crossing)."""
-    if (
-        max(old_x, x) < fences[j, BOX_X0]
-        or min(old_x, x) > fences[j, BOX_X1]
-        or max(old_y, y) < fences[j, BOX_Y0]
-        or min(old_y, y) > fences[j, BOX_Y1]
-    ):
-        return np.nan  # the move's box misses the fence's
+    if not _boxes_meet(fences, j, old_x, old_y, x, y):
+        return np.nan
     nx, ny, tx, ty = fences[j, NORMAL_X], fences[j, NORMAL_Y], fences[j, ALONG_X], fences[j, ALONG_Y]
     at = fences[j, LINE]
     old_across, new_across = nx * old_x + ny * old_y, nx * x + ny * y
@@ -638,17 +633,23 @@ def _meets_any(
     c: np.ndarray, fences: np.ndarray, first: int, last: int, old_x: float, old_y: float, x: float, y: float
 ) -> bool:
     """Whether the box of the move from (old_x, old_y) to (x, y) meets the box of a fence row
-    listed in c[first:last] (`_fence_reset`'s first test)."""
-    for k in range(first, last):
-        j = int(c[k])
-        if not (
-            max(old_x, x) < fences[j, BOX_X0]
-            or min(old_x, x) > fences[j, BOX_X1]
-            or max(old_y, y) < fences[j, BOX_Y0]
-            or min(old_y, y) > fences[j, BOX_Y1]
-        ):
+    listed in c[first:last] (`_boxes_meet`, `_fence_reset`'s first test)."""
+    for k in range(first, last):  # noqa: SIM110 - numba compiles the loop, not any() over a generator
+        if _boxes_meet(fences, int(c[k]), old_x, old_y, x, y):
             return True
     return False
+
+
+@rule
+def _boxes_meet(fences: np.ndarray, j: int, old_x: float, old_y: float, x: float, y: float) -> bool:
+    """Whether the box of the move from (old_x, old_y) to (x, y) meets fence row `j`'s box:
+    a move whose box misses it cannot cross the fence."""
+    return not (
+        max(old_x, x) < fences[j, BOX_X0]
+        or min(old_x, x) > fences[j, BOX_X1]
+        or max(old_y, y) < fences[j, BOX_Y0]
+        or min(old_y, y) > fences[j, BOX_Y1]
+    )
 
 
 @rule
