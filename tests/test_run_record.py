@@ -8,6 +8,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import os
 import pickle
 import shutil
 import subprocess
@@ -115,6 +116,36 @@ def test_kill_9_at_20_random_points_then_resume_gives_the_uninterrupted_runs_fil
 def test_a_coevolution_killed_at_random_points_gives_the_uninterrupted_runs_files(tmp_path: Path) -> None:
     killed, reference, _ = killed_and_resumed(tmp_path, COEVOLVING, 8)
     assert {"ciao.csv", "master.png", "best_sheep.txt"} <= {path.name for path in killed.iterdir()}
+    assert_same_outputs(killed, reference)
+
+
+@pytest.mark.parametrize("coevolving", [False, True], ids=["one-sided", "coevolution"])
+def test_a_run_killed_after_every_checkpoint_resumes_to_the_uninterrupted_runs_files(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, coevolving: bool
+) -> None:
+    """Each session killed as soon as its next generation's checkpoint is in place, before
+    that generation's logbook and halls of fame: the last session, with nothing left to
+    evolve, still writes every file an uninterrupted run leaves."""
+    data = COEVOLVING if coevolving else RECORDED
+    reference, killed = tmp_path / "reference", tmp_path / "killed"
+    evolve(make_scenario(**data), reference)
+    replace, saved = os.replace, [-1]
+
+    def dying_after_a_new_checkpoint(source: str, target: str) -> None:
+        replace(source, target)
+        if Path(target).name == "checkpoint.pkl":
+            generation = pickle.loads(Path(target).read_bytes()).state.generation
+            if generation > saved[0]:
+                saved[0] = generation
+                raise KeyboardInterrupt  # as a kill here: nothing after it is written
+
+    monkeypatch.setattr(os, "replace", dying_after_a_new_checkpoint)
+    for generation in range(data["gp"]["generations"]):
+        with pytest.raises(RunInterrupted):
+            evolve(make_scenario(**data), killed, resume=generation > 0)
+    monkeypatch.setattr(os, "replace", replace)
+    assert not (killed / "summary.json").exists()
+    evolve(make_scenario(**data), killed, resume=True)
     assert_same_outputs(killed, reference)
 
 

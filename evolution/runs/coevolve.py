@@ -35,7 +35,7 @@ from .measures import CIAO_CSV, ciao_table, quarter_means, recorded_generations,
 from .plain import from_plain
 from .progress import RunProgress
 from .recording import record_pair
-from .rundir import Checkpoint, finished_summary, save_run, write_logbook, write_summary
+from .rundir import Checkpoint, finished_summary, save_checkpoint, write_logbook, write_scenario, write_summary
 from .versions import versions
 
 BEST = {"dog": "best_dog.txt", "sheep": "best_sheep.txt"}
@@ -98,8 +98,14 @@ class CoRun:
         self.saved = -1 if self.state is None else self.state.generation
 
     def _save(self, state: CoState) -> None:
-        save_run(self.run, self.scenario, state)
+        save_checkpoint(self.run, self.scenario, state)
         self.saved = state.generation
+        self._write_generation(state)
+
+    def _write_generation(self, state: CoState) -> None:
+        """The files read from the record after each generation: scenario.yaml, the logbook,
+        both halls of fame."""
+        write_scenario(self.run, self.scenario)
         write_logbook(self.run, state, COLUMNS)
         for side in SIDES:
             size = self.coevolution.settings.hall_of_fame
@@ -146,7 +152,7 @@ class CoRun:
 
     def _finish(self, state: CoState) -> CoRunResult:
         """Measure the final pair, write best_dog.txt, best_sheep.txt, the CIAO table and the
-        master tournament, and summary.json."""
+        master tournament, the last generation's files again, and summary.json."""
         scenario, settings = self.scenario, self.coevolution.settings
         last = state.generation
         best_dog, best_sheep = (self._controllers(state, side, [last])[0] for side in SIDES)
@@ -187,6 +193,6 @@ class CoRun:
             seconds=state.seconds,
             versions=versions(),
         )
-        write_logbook(self.run, state, COLUMNS)
+        self._write_generation(state)
         write_summary(self.run, asdict(summary))
         return CoRunResult(self.run, summary, [dict(row) for row in state.logbook], table)

@@ -115,13 +115,14 @@ def differing_settings(scenario: Scenario, recorded: Scenario) -> list[str]:
     return differing + (["name"] if scenario.name != recorded.name else [])
 
 
-def save_run(run: Path, scenario: Scenario, state: State | CoState, bests: tuple[str, ...] = ()) -> None:
-    """Save the run after a generation: its checkpoint (atomically: a kill at any instant
-    leaves the old or the new file), then scenario.yaml if it is missing or says otherwise."""
+def save_checkpoint(run: Path, scenario: Scenario, state: State | CoState, bests: tuple[str, ...] = ()) -> None:
+    """Save the run's record after a generation, atomically (a kill at any instant leaves the
+    old or the new file). The files read from it (scenario.yaml, the logbook, the halls of
+    fame) come after, and every run writes them again at its end: a session killed between
+    the two leaves them to the next one, even when it has no generation left to evolve."""
     resolved = scenario.resolved()
     with atomic_output(run / CHECKPOINT) as temporary, open(temporary, "wb") as handle:
         pickle.dump(Checkpoint(resolved, state, bests), handle, protocol=pickle.HIGHEST_PROTOCOL)
-    write_scenario(run, scenario)
 
 
 def write_scenario(run: Path, scenario: Scenario) -> None:
@@ -132,7 +133,7 @@ def write_scenario(run: Path, scenario: Scenario) -> None:
 
 
 def load_checkpoint(run: Path, kind: type | None = State) -> Checkpoint:
-    """The checkpoint saved by save_run, of a `kind` (a State, or a CoState for coevolution;
+    """The checkpoint saved by save_checkpoint, of a `kind` (a State, or a CoState for coevolution;
     None: either); RunError if the file is unreadable or holds another kind. A checkpoint of
     an earlier version, the state alone, is read with scenario.yaml as its scenario."""
     try:

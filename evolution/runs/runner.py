@@ -56,12 +56,13 @@ from .rundir import (
     load_checkpoint,
     plot_fitness,
     read_scenario,
-    save_run,
+    save_checkpoint,
     write_best,
     write_best_simplified,
     write_hall_of_fame,
     write_logbook,
     write_readable,
+    write_scenario,
     write_summary,
 )
 from .versions import versions
@@ -323,10 +324,15 @@ class _Run:
         self.saved = -1 if self.state is None else self.state.generation
 
     def _save(self, state: State) -> None:
-        save_run(self.run, self.scenario, state, self.recording.bests_until(state.generation))
+        save_checkpoint(self.run, self.scenario, state, self.recording.bests_until(state.generation))
+        self.saved = state.generation
+        self._write_generation(state)
+
+    def _write_generation(self, state: State) -> None:
+        """The files read from the record after each generation: scenario.yaml, the logbook, the hall of fame."""
+        write_scenario(self.run, self.scenario)
         write_logbook(self.run, state)
         write_hall_of_fame(self.run, state)
-        self.saved = state.generation
 
     def finished(self) -> RunResult | None:
         """The run's result as its files hold it, if it is finished (nothing to evolve or
@@ -474,8 +480,7 @@ class _Run:
         if readable is not None:
             write_readable(self.run, readable.program)
         self.recording.finish(best, state)
-        write_hall_of_fame(self.run, state)
-        write_logbook(self.run, state)
+        self._write_generation(state)
         plot_fitness(self.run, state, f"{scenario.name}, seed {scenario.seed}")
         write_summary(self.run, summary.to_json())
         logbook = [dict(row) for row in state.logbook]
