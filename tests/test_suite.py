@@ -150,8 +150,8 @@ def test_the_csv_holds_the_json_rows_and_the_printed_table_every_world(
 def test_a_view_gives_the_program_the_features_it_was_evolved_with(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """A program reading the pen group: skipped in a world whose dogs do not read it, scored
-    there with --view of a scenario whose dogs do."""
+    """A program reading the pen group: refused in a suite whose dogs do not read it (it runs
+    in none of its worlds), scored there with --view of a scenario whose dogs do."""
     folder = tmp_path / "suite"
     folder.mkdir()
     write_scenario(folder, {"name": "plain", **SMALL})
@@ -160,8 +160,9 @@ def test_a_view_gives_the_program_the_features_it_was_evolved_with(
     view = write_scenario(tmp_path, {"name": "view", "features": ["position", "pen"]})
     out = tmp_path / "scores.json"
     argv = ["--suite", str(folder), "--controller", str(program), "--episodes", "4", "--out", str(out)]
-    assert evaluate.main(argv) == 0
-    assert "pen_x" in json.loads(out.read_text(encoding="utf-8"))["rows"][0]["skipped"]
+    status, error = command_status(evaluate.main, argv, capsys)
+    assert status == 2 and "runs in none of the 1 worlds" in error and "pen_x" in error and "--view" in error
+    assert not out.exists()
     assert evaluate.main([*argv, "--view", str(view)]) == 0
     assert json.loads(out.read_text(encoding="utf-8"))["rows"][0]["controller"] is not None
     capsys.readouterr()
@@ -267,6 +268,23 @@ def test_bad_suite_input_is_one_line_and_exit_status_2(
     status, error = command_status(evaluate.main, [*words, "--controller", "simple-dog", "--episodes", "2"], capsys)
     assert status == 2 and error.startswith("error: " + message.format(tmp=tmp_path)), error
     assert not {path.name for path in tmp_path.glob("*.json")} - {"partial.json"}, "nothing written"
+
+
+@pytest.mark.parametrize(
+    ("text", "reason"),
+    [("{\n", "unexpected character '{'"), ("pair(nosuch, 1.0)\n", "unknown name 'nosuch'"), ("", "empty")],
+)
+def test_a_controller_file_that_runs_in_no_world_is_one_line_and_exit_status_2(
+    text: str, reason: str, small_suite: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    program = tmp_path / "broken.txt"
+    program.write_text(text, encoding="utf-8")
+    out = tmp_path / "scores.json"
+    argv = ["--suite", str(small_suite), "--controller", str(program), "--episodes", "2", "--out", str(out)]
+    status, error = command_status(evaluate.main, argv, capsys)
+    assert status == 2 and error.startswith(f"error: --controller: {program} runs in none of the 3 worlds"), error
+    assert reason in error
+    assert not out.exists() and not out.with_suffix(".csv").exists()
 
 
 def test_the_shipped_suites_have_twelve_worlds_each_mixing_pens_flocks_vision_and_obstacles() -> None:

@@ -175,11 +175,13 @@ def score_suite(
     use_cache: bool = True,
 ) -> list[WorldScore]:
     """Every world of the suite in `folder`, in name order; with `tuned_path`, beside Strömbom
-    tuned per world too; the built-ins' scores kept between runs unless not `use_cache`."""
+    tuned per world too; the built-ins' scores kept between runs unless not `use_cache`.
+    RunError if the controller runs in none of them (a broken file, a program that needs a
+    view): a table of skipped rows would only hide that."""
     worlds = suite_worlds(folder)
     tuned = None if tuned_path is None else tuned_parameters_of(tuned_path, list(worlds))
     view = None if view_path is None else dog_view(load_scenario(view_path))
-    return [
+    scores = [
         score_world(
             name,
             path,
@@ -194,6 +196,14 @@ def score_suite(
         )
         for name, path in worlds.items()
     ]
+    if all(score.skipped is not None for score in scores):  # the controller's fault, not the worlds'
+        first = scores[0]
+        hint = "" if view_path is not None else "; does it need --view, the scenario it was evolved in?"
+        raise RunError(
+            f"--controller: {spec} runs in none of the {len(scores)} worlds of {folder} "
+            f"({first.world}: {first.skipped}){hint}"
+        )
+    return scores
 
 
 def overall(scores: Sequence[WorldScore]) -> dict[str, Any]:
