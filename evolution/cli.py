@@ -7,6 +7,7 @@ import argparse
 import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, NoReturn
 
 from shepherd_pymunk.controllers.kinds import Controller, ControllerError
@@ -26,6 +27,8 @@ from shepherd_pymunk.scenario.schema import (
     int_bounds,
 )
 
+from .gp.operators import seeded_trees
+from .gp.primitives import language
 from .runs.errors import RunError
 
 EXIT_USAGE = 2
@@ -114,6 +117,17 @@ def search_overrides(args: argparse.Namespace) -> dict[str, Any]:
         if value is not None:
             overrides[f"gp.{key}"] = checked_count(f"--{key} (gp.{key})", value, *int_bounds(GP, key))
     return overrides
+
+
+def checked_search(scenario: Scenario, source: str | Path) -> Scenario:
+    """`scenario`, once what only its search reads is checked too: every `gp.initial_programs`
+    entry is a program of it within the size limits (UserError naming `source` and the entry
+    otherwise), so that a run or a sweep refuses it before writing anything."""
+    try:
+        seeded_trees(language(scenario), scenario)
+    except ControllerError as error:
+        raise UserError(f"{source}: {error}") from None
+    return scenario
 
 
 def add_controller_arguments(parser: argparse.ArgumentParser, *, scenario_optional: bool = False) -> None:

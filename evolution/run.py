@@ -29,11 +29,12 @@ from .cli import (
     add_scenario_argument,
     add_search_arguments,
     add_seed_argument,
+    checked_search,
     checked_seed,
     run_command,
     search_overrides,
 )
-from .runs.rundir import read_scenario
+from .runs.rundir import SCENARIO, read_scenario
 from .runs.runner import RunInterrupted, evolve
 
 
@@ -87,7 +88,8 @@ def _request(args: argparse.Namespace) -> tuple[Scenario, Path | None, bool]:
         run = Path(args.out) if args.out else None
         base = load_scenario(scenario_file)
     overrides = _overrides(args)
-    return (base.with_overrides(**overrides) if overrides else base), run, bool(resume)
+    scenario = base.with_overrides(**overrides) if overrides else base
+    return checked_search(scenario, scenario_file or run / SCENARIO), run, bool(resume)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

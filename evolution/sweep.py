@@ -26,6 +26,7 @@ from .cli import (
     add_scenario_argument,
     add_search_arguments,
     checked_count,
+    checked_search,
     checked_seed,
     run_command,
     search_overrides,
@@ -79,7 +80,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     seeds = parse_seeds(args.seeds)
     overrides = search_overrides(args)
     scenario = load_scenario(args.scenario)
-    scenario = scenario.with_overrides(**overrides) if overrides else scenario
+    scenario = checked_search(scenario.with_overrides(**overrides) if overrides else scenario, args.scenario)
     out = Path(args.out) if args.out else Path("sweeps") / scenario.name
     try:
         outcome = run_sweep(scenario, seeds, out, workers=args.workers, dask=args.dask, resume=args.resume)

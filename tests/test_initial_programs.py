@@ -14,7 +14,7 @@ from helpers import SCENARIOS, TINY, make_scenario, write_scenario
 from test_coevolution import COEVOLVING, ONE_SIDED
 from test_inputs import command_status
 
-from evolution import LocalBackend, run
+from evolution import LocalBackend, run, sweep
 from evolution.gp.algorithm import Evolution
 from evolution.gp.coevolution import Coevolution
 from evolution.gp.operators import initial_population, seeded_trees
@@ -65,12 +65,14 @@ def test_a_run_starts_from_them_and_a_restart_too(monkeypatch: pytest.MonkeyPatc
         ([STILL] * 13, "gp.initial_programs: 13 programs, more than the population"),
     ],
 )
-def test_a_bad_program_is_refused_in_one_line_and_nothing_is_written(
-    programs: list[str], message: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+@pytest.mark.parametrize("command", ["run", "sweep"])
+def test_a_bad_program_is_refused_in_one_line_naming_the_file_and_nothing_is_written(
+    programs: list[str], message: str, command: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     path = write_scenario(tmp_path, {"name": "seeded", "gp": {**GP, "initial_programs": programs}})
-    status, error = command_status(run.main, [str(path), "--out", str(tmp_path / "out"), "--quiet"], capsys)
-    assert status == 2 and message in error, error
+    main, options = (run.main, ["--quiet"]) if command == "run" else (sweep.main, ["--seeds", "0-1"])
+    status, error = command_status(main, [str(path), *options, "--out", str(tmp_path / "out")], capsys)
+    assert status == 2 and error.startswith(f"error: {path}") and message in error, error
     assert not (tmp_path / "out").exists()
 
 
