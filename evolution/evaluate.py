@@ -48,7 +48,8 @@ def build_parser() -> argparse.ArgumentParser:
         type=Path,
         metavar="SCENARIO",
         help="with --suite: the controller sees each world as SCENARIO's dogs do (its features, feature frame "
-        "and steering settings; default: each world's own)",
+        "and steering settings, and the strombom: values that place the strombom group's target; default: "
+        "each world's own)",
     )
     parser.add_argument(
         "--tuned",

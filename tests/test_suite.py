@@ -167,6 +167,37 @@ def test_a_view_gives_the_program_the_features_it_was_evolved_with(
     capsys.readouterr()
 
 
+def test_a_view_gives_the_strombom_group_the_parameters_it_was_evolved_with(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A program steering at the strombom group's target, viewed as a scenario whose
+    `strombom:` section moves that target, scores what it scores in the world with that
+    section: the world's own Strömbom beside it stays the one rule."""
+    folder = tmp_path / "suite"
+    folder.mkdir()
+    world = write_scenario(folder, {"name": "plain", "simulation": {"steps": 1500}, "sheep": {"count": 10}})
+    program = tmp_path / "strombom_reader.txt"
+    program.write_text("pair(mul(sub(stb_x, dog_x), 0.05), mul(sub(stb_y, dog_y), 0.05))\n", encoding="utf-8")
+    moved = {"cohesion": 2.5, "drive_distance": 0.6}
+    features = ["position", "strombom"]
+    view = write_scenario(tmp_path, {"name": "view", "features": features, "strombom": moved})
+    out = tmp_path / "scores.json"
+    argv = ["--suite", str(folder), "--controller", str(program), "--episodes", str(EPISODES), "--out", str(out)]
+    assert evaluate.main([*argv, "--view", str(view)]) == 0
+    row = json.loads(out.read_text(encoding="utf-8"))["rows"][0]
+    seen = load_scenario(world).with_overrides(features=features, **{f"strombom.{k}": v for k, v in moved.items()})
+    unmoved = load_scenario(world).with_overrides(features=features)
+    alone = {
+        name: run_episodes(scenario, load_controller(str(program), scenario), EPISODES)
+        for name, scenario in (("seen", seen), ("unmoved", unmoved))
+    }
+    assert alone["seen"].mean != alone["unmoved"].mean  # the section moves the target here
+    assert row["controller"] == {"mean": alone["seen"].mean, "sem": alone["seen"].sem}
+    strombom = run_episodes(load_scenario(world), load_controller("strombom", load_scenario(world)), EPISODES)
+    assert row["strombom"]["mean"] == strombom.mean
+    capsys.readouterr()
+
+
 def test_strombom_tuned_per_world_runs_each_worlds_own_parameters_on_the_same_episodes(
     small_suite: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -163,8 +163,14 @@ VIEW_KEYS = ("features", "feature_frame", "steering_anchor", "centre_of_mass_ove
 
 
 def dog_view(scenario: Scenario) -> dict[str, Any]:
-    """What the dogs of `scenario` see, as overrides for another scenario."""
-    return {key: getattr(scenario, key) for key in VIEW_KEYS}
+    """What the dogs of `scenario` see, as overrides for another scenario: the VIEW_KEYS and,
+    for dogs that read the strombom group, the `strombom:` values the scenario sets, which
+    place that group's target (docs/world.md#strombom-feature)."""
+    view = {key: getattr(scenario, key) for key in VIEW_KEYS}
+    if "strombom" in scenario.features:
+        settings = scenario.strombom.model_dump(exclude_none=True)
+        view |= {f"strombom.{key}": value for key, value in settings.items()}
+    return view
 
 
 def variant_label(experiment: Experiment) -> str:
