@@ -21,6 +21,14 @@ SCORES = RUNS / "suite"
 #: The generalists started from Strömbom (scenarios/general/GROUP_seeded.yaml): their runs'
 #: general_GROUP/seed-S/ and suite/GROUP-seed-S.json, laid out as the generalists'.
 SEEDED = RUNS / "seeded"
+#: Later attempts at the targets the generalists miss, each laid out as SEEDED: its folder and
+#: the groups it ran (scenarios/general/GROUP_seeded_tuned.yaml, three_dogs_obstacles_paths.yaml,
+#: three_dogs_seeded_stop.yaml).
+ATTEMPTS = {
+    "tuned-start": (RUNS / "tuned_start", ("one_dog",)),
+    "obstacles-paths": (RUNS / "obstacles_paths", ("three_dogs",)),
+    "stop": (RUNS / "stop", ("three_dogs",)),
+}
 _SEED_FILE = re.compile(r"(?P<group>.+)-seed-(?P<seed>\d+)\.json")
 
 
@@ -116,4 +124,29 @@ def verdicts_table(
                 f"{check['difference']:+.3f} +- {check['difference_sem']:.3f} | {verdict} | "
                 f"{report['overall']['controller']['mean']:.3f} | {report['overall']['strombom']['mean']:.3f} |"
             )
+    return "\n".join(lines) + "\n"
+
+
+def stop_table(group: str = "three_dogs", stopped: Path = ATTEMPTS["stop"][0], full: Path = SEEDED) -> str:
+    """Each seed of the `group` generalist started from Strömbom with early stopping (the
+    `stop` attempt) beside the same seed run for every generation: where it stopped, its run's
+    seconds, its best on its own drawn worlds and its suite mean, each beside the full run's."""
+    lines = [
+        "| seed | generations run | seconds (one thread) | best, own worlds | full run's | suite mean | full run's |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    suites = {name: seed_scores(group, folder / "suite") for name, folder in (("stopped", stopped), ("full", full))}
+    for seed, report in suites["stopped"].items():
+        summaries = {}
+        for name, folder in (("stopped", stopped), ("full", full)):
+            path = folder / f"general_{group}" / f"seed-{seed}" / "summary.json"
+            if not path.is_file() or seed not in suites[name]:
+                raise MissingData(f"{path}: no summary or suite scores of seed {seed}")
+            summaries[name] = json.loads(path.read_text(encoding="utf-8"))
+        run, whole = summaries["stopped"], summaries["full"]
+        lines.append(
+            f"| {seed} | {run['generations']} of {whole['generations']} | {run['seconds']:,.0f} | "
+            f"{run['best_fitness']['mean']:.3f} | {whole['best_fitness']['mean']:.3f} | "
+            f"{report['overall']['controller']['mean']:.3f} | {suites['full'][seed]['overall']['controller']['mean']:.3f} |"
+        )
     return "\n".join(lines) + "\n"

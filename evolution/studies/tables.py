@@ -449,6 +449,22 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
         "docs/results/generalisation.md",
         lambda: generalist.verdicts_table(runs=generalist.SEEDED, scores=generalist.SEEDED / "suite"),
     ),
+    **{
+        f"generalist-{name}-{group.replace('_', '-')}": (
+            "docs/results/generalisation.md",
+            lambda folder=folder, group=group: generalist.seeds_table(group, folder / "suite", generalist.SCORES),
+        )
+        for name, (folder, groups) in generalist.ATTEMPTS.items()
+        for group in groups
+    },
+    **{
+        f"generalist-{name}-verdicts": (
+            "docs/results/generalisation.md",
+            lambda folder=folder, groups=groups: generalist.verdicts_table(groups, folder, folder / "suite"),
+        )
+        for name, (folder, groups) in generalist.ATTEMPTS.items()
+    },
+    "generalist-stop-cost": ("docs/results/generalisation.md", generalist.stop_table),
     "generalist-vision-memory": (
         "docs/results/generalisation.md",
         lambda: vision_memory.curve_table(read_json(FUTURE)),

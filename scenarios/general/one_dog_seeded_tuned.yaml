@@ -6,7 +6,9 @@
 #     python -m evolution.study tune-strombom scenarios/general/one_dog.yaml --episodes 500 --rounds 3
 # on tuning episodes that no report measures on (0.394 -> 0.603 there). They suit one dog
 # among flocks of 10 to 50: a wider flock before it collects, a closer drive, a softer pull.
-# changes: gp.initial_programs, strombom
+# The section lists every value the search gave, slow_speed and entrance_depth among them,
+# though those two are the one-dog values a scenario gets without them.
+# changes: gp.initial_programs, strombom.cohesion, strombom.collect_distance, strombom.damping, strombom.drive_distance, strombom.entrance_depth, strombom.funnel, strombom.gain, strombom.slow_radius, strombom.slow_speed
 extends: one_dog_seeded.yaml
 name: general_one_dog_seeded_tuned
 strombom:
