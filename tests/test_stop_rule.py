@@ -59,6 +59,9 @@ def test_the_rule_tried_on_a_finished_run_stops_where_a_run_with_it_stops(tmp_pa
     assert result.stdout.strip() == line and json.loads(out.read_text()) == [curve]
     again = run("--curves", out, "--min-delta", "0.01", "--after", "4")
     assert again.returncode == 0 and again.stdout.strip() == line
+    alone = stop_rule.measure_run(evolve(plain, tmp_path / "alone").run)  # a run folder of evolution.run
+    assert alone["curve"] == curve["curve"] and len(alone["cpu"]) == 14
+    assert all(later > earlier for earlier, later in zip(alone["cpu"], alone["cpu"][1:]))
 
 
 @pytest.mark.parametrize(

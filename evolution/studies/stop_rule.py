@@ -4,7 +4,8 @@
     python -m evolution.study stop-rule --curves curves.json --min-delta 0.005,0.01 --after 20,30
 
 Each RUN is a sweep's run folder (`DIR/seed-<N>/seed-<N>`: its scenario.yaml,
-generation_bests.txt and cpu_seconds.json). Every generation's best is measured as a run with
+generation_bests.txt and cpu_seconds.json) or a run folder of `evolution.run` (its checkpoint
+holds each generation's best, its logbook the seconds of each). Every generation's best is measured as a run with
 `gp.stop_after` measures it (`stop_curve_fitness`: the scenario's `gp.stop_episodes` starts of
 the stop stream), so the curves are the ones such a run computes. Since stopping changes
 nothing before the stop, the generation at which each rule (`gp.stop_min_delta`,
@@ -17,6 +18,8 @@ rule, and the median of those seconds over the runs. The curves are written atom
 from __future__ import annotations
 
 import argparse
+import csv
+import itertools
 import json
 import statistics
 from collections.abc import Sequence
@@ -29,19 +32,31 @@ from shepherd_pymunk.outputs.atomic import write_text_atomic
 from ..gp.algorithm import stop_generation
 from ..gp.fitness import LocalBackend, stop_curve_fitness
 from ..runs.errors import RunError
-from ..runs.rundir import read_scenario
+from ..runs.rundir import LOGBOOK_CSV, load_checkpoint, read_scenario
 from .command import numbers, study_parser
 from .sweeps import BESTS, CPU
 
 
-def measure_run(run: Path, workers: int | None = None) -> dict[str, Any]:
-    """One run's curve as the stop rule measures it, with its CPU seconds at each generation's end."""
-    scenario = read_scenario(run)
+def bests_and_clocks(run: Path) -> tuple[list[str], list[float]]:
+    """Each generation's best program and the run's seconds when that generation ended: a
+    sweep's run folder keeps them in generation_bests.txt and cpu_seconds.json (CPU seconds);
+    a run folder of `evolution.run` in its checkpoint and its logbook (the seconds of each
+    generation, added up: the run's own clock, which is its CPU time on one thread alone)."""
     try:
-        texts = (run / BESTS).read_text(encoding="utf-8").splitlines()
-        clocks = json.loads((run / CPU).read_text(encoding="utf-8"))["generations"]
+        if (run / BESTS).is_file():
+            texts = (run / BESTS).read_text(encoding="utf-8").splitlines()
+            return texts, [c for _, c in json.loads((run / CPU).read_text(encoding="utf-8"))["generations"]]
+        with open(run / LOGBOOK_CSV, encoding="utf-8", newline="") as handle:
+            seconds = [float(row["seconds"]) for row in csv.DictReader(handle)]
     except (OSError, ValueError, KeyError) as error:
-        raise RunError(f"{run}: not a sweep's run folder ({error})") from None
+        raise RunError(f"{run}: not a sweep's run folder nor a run's ({error})") from None
+    return list(load_checkpoint(run).bests), list(itertools.accumulate(seconds))
+
+
+def measure_run(run: Path, workers: int | None = None) -> dict[str, Any]:
+    """One run's curve as the stop rule measures it, with its seconds at each generation's end."""
+    scenario = read_scenario(run)
+    texts, clocks = bests_and_clocks(run)
     distinct = list(dict.fromkeys(texts))  # each program measured once, as a run does
     values = stop_curve_fitness(
         LocalBackend(scenario, workers), scenario, [program_from_text(t, scenario) for t in distinct]
@@ -51,7 +66,7 @@ def measure_run(run: Path, workers: int | None = None) -> dict[str, Any]:
         "run": str(run),
         "seed": scenario.seed,
         "curve": [value_of[t] for t in texts],
-        "cpu": [c for _, c in clocks],
+        "cpu": clocks,
     }
 
 
@@ -89,7 +104,7 @@ def grid(curves: Sequence[dict[str, Any]], min_deltas: Sequence[float], afters: 
 def build_parser() -> argparse.ArgumentParser:
     """The study's arguments."""
     parser = study_parser("stop-rule", __doc__)
-    parser.add_argument("runs", nargs="*", type=Path, help="a sweep's run folders, DIR/seed-<N>/seed-<N>")
+    parser.add_argument("runs", nargs="*", type=Path, help="run folders: a sweep's (DIR/seed-<N>/seed-<N>) or evolution.run's")
     parser.add_argument("--curves", type=Path, help="curves measured before (--out of an earlier call)")
     parser.add_argument("--out", type=Path, help="write the measured curves here (JSON)")
     parser.add_argument("--min-delta", default="0,0.005,0.01,0.015,0.02", help="the stop_min_delta values to try")
