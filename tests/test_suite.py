@@ -403,3 +403,20 @@ def test_the_stop_table_gives_each_stopped_seed_beside_the_same_seed_run_to_the_
     (tmp_path / "full" / "suite" / "three_dogs-seed-3.json").unlink()
     with pytest.raises(LookupError):
         stop_table("three_dogs", tmp_path / "stopped", tmp_path / "full")
+
+
+def test_the_curve_stops_table_says_where_the_rule_stops_each_full_run(tmp_path: Path) -> None:
+    from evolution.studies.generalist import curve_stops_table
+
+    rising = [0.5] + [0.6] * 40  # the last rise at generation 1: stopped 30 generations later
+    still_rising = [0.01 * g for g in range(41)]  # never stops
+    curves = [
+        {"seed": 4, "curve": rising, "cpu": [float(g + 1) for g in range(41)]},
+        {"seed": 5, "curve": still_rising, "cpu": [float(g + 1) for g in range(41)]},
+    ]
+    (tmp_path / "curves-one-dog.json").write_text(json.dumps(curves), encoding="utf-8")
+    lines = curve_stops_table("one_dog", tmp_path).splitlines()
+    assert lines[2] == "| 4 | 31 | 0.600 | 0.600 | 0.78 |"
+    assert lines[3] == "| 5 | never | 0.400 | 0.400 | 1.00 |"
+    with pytest.raises(LookupError, match="no curves"):
+        curve_stops_table("three_dogs", tmp_path)

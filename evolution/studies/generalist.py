@@ -14,6 +14,7 @@ import statistics
 from pathlib import Path
 from typing import Any
 
+from ..gp.algorithm import stop_generation
 from .sweep_table import REPOSITORY, MissingData
 
 RUNS = REPOSITORY / "docs" / "results" / "generalisation"
@@ -147,6 +148,36 @@ def stop_table(group: str = "three_dogs", stopped: Path = ATTEMPTS["stop"][0], f
         lines.append(
             f"| {seed} | {run['generations']} of {whole['generations']} | {run['seconds']:,.0f} | "
             f"{run['best_fitness']['mean']:.3f} | {whole['best_fitness']['mean']:.3f} | "
-            f"{report['overall']['controller']['mean']:.3f} | {suites['full'][seed]['overall']['controller']['mean']:.3f} |"
+            f"{report['overall']['controller']['mean']:.3f} | "
+            f"{suites['full'][seed]['overall']['controller']['mean']:.3f} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+#: The stop rule the `stop` attempt runs (scenarios/general/three_dogs_seeded_stop.yaml):
+#: gp.stop_min_delta and gp.stop_after.
+STOP_RULE = (0.01, 30)
+
+
+def curve_stops_table(group: str, folder: Path = ATTEMPTS["stop"][0]) -> str:
+    """Where STOP_RULE would stop each full run of the `group` generalist started from
+    Strömbom (their curves as `evolution.study stop-rule` measured them: folder/curves-GROUP.json),
+    the curve's highest point by then and over the whole run, and the share of the run's clock
+    spent by then."""
+    path = folder / f"curves-{group.replace('_', '-')}.json"
+    if not path.is_file():
+        raise MissingData(f"{path}: no curves (python -m evolution.study stop-rule RUN... --out {path.name})")
+    min_delta, after = STOP_RULE
+    lines = [
+        "| seed | stops after | curve then | curve's highest | share of the run's clock |",
+        "| --- | --- | --- | --- | --- |",
+    ]
+    for entry in json.loads(path.read_text(encoding="utf-8")):
+        curve, clock = entry["curve"], entry["cpu"]
+        stop = stop_generation(curve, after, min_delta)
+        last = len(curve) - 1 if stop is None else stop
+        lines.append(
+            f"| {entry['seed']} | {'never' if stop is None else stop} | {max(curve[: last + 1]):.3f} | "
+            f"{max(curve):.3f} | {clock[last] / clock[-1]:.2f} |"
         )
     return "\n".join(lines) + "\n"

@@ -104,7 +104,9 @@ def grid(curves: Sequence[dict[str, Any]], min_deltas: Sequence[float], afters: 
 def build_parser() -> argparse.ArgumentParser:
     """The study's arguments."""
     parser = study_parser("stop-rule", __doc__)
-    parser.add_argument("runs", nargs="*", type=Path, help="run folders: a sweep's (DIR/seed-<N>/seed-<N>) or evolution.run's")
+    parser.add_argument(
+        "runs", nargs="*", type=Path, help="run folders: a sweep's (DIR/seed-<N>/seed-<N>) or evolution.run's"
+    )
     parser.add_argument("--curves", type=Path, help="curves measured before (--out of an earlier call)")
     parser.add_argument("--out", type=Path, help="write the measured curves here (JSON)")
     parser.add_argument("--min-delta", default="0,0.005,0.01,0.015,0.02", help="the stop_min_delta values to try")

@@ -465,6 +465,13 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
         for name, (folder, groups) in generalist.ATTEMPTS.items()
     },
     "generalist-stop-cost": ("docs/results/generalisation.md", generalist.stop_table),
+    **{
+        f"generalist-stop-curves-{group.replace('_', '-')}": (
+            "docs/results/generalisation.md",
+            lambda group=group: generalist.curve_stops_table(group),
+        )
+        for group in ("one_dog", "three_dogs")
+    },
     "generalist-vision-memory": (
         "docs/results/generalisation.md",
         lambda: vision_memory.curve_table(read_json(FUTURE)),
