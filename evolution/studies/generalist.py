@@ -133,7 +133,7 @@ def stop_table(group: str = "three_dogs", stopped: Path = ATTEMPTS["stop"][0], f
     `stop` attempt) beside the same seed run for every generation: where it stopped, its run's
     seconds, its best on its own drawn worlds and its suite mean, each beside the full run's."""
     lines = [
-        "| seed | generations run | seconds (one thread) | best, own worlds | full run's | suite mean | full run's |",
+        "| seed | generations run | wall seconds | best, own worlds | full run's | suite mean | full run's |",
         "| --- | --- | --- | --- | --- | --- | --- |",
     ]
     suites = {name: seed_scores(group, folder / "suite") for name, folder in (("stopped", stopped), ("full", full))}
