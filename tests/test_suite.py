@@ -168,6 +168,37 @@ def test_a_view_gives_the_program_the_features_it_was_evolved_with(
     capsys.readouterr()
 
 
+def test_a_view_gives_the_strombom_group_the_parameters_it_was_evolved_with(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A program steering at the strombom group's target, viewed as a scenario whose
+    `strombom:` section moves that target, scores what it scores in the world with that
+    section: the world's own Strömbom beside it stays the one rule."""
+    folder = tmp_path / "suite"
+    folder.mkdir()
+    world = write_scenario(folder, {"name": "plain", "simulation": {"steps": 1500}, "sheep": {"count": 10}})
+    program = tmp_path / "strombom_reader.txt"
+    program.write_text("pair(mul(sub(stb_x, dog_x), 0.05), mul(sub(stb_y, dog_y), 0.05))\n", encoding="utf-8")
+    moved = {"cohesion": 2.5, "drive_distance": 0.6}
+    features = ["position", "strombom"]
+    view = write_scenario(tmp_path, {"name": "view", "features": features, "strombom": moved})
+    out = tmp_path / "scores.json"
+    argv = ["--suite", str(folder), "--controller", str(program), "--episodes", str(EPISODES), "--out", str(out)]
+    assert evaluate.main([*argv, "--view", str(view)]) == 0
+    row = json.loads(out.read_text(encoding="utf-8"))["rows"][0]
+    seen = load_scenario(world).with_overrides(features=features, **{f"strombom.{k}": v for k, v in moved.items()})
+    unmoved = load_scenario(world).with_overrides(features=features)
+    alone = {
+        name: run_episodes(scenario, load_controller(str(program), scenario), EPISODES)
+        for name, scenario in (("seen", seen), ("unmoved", unmoved))
+    }
+    assert alone["seen"].mean != alone["unmoved"].mean  # the section moves the target here
+    assert row["controller"] == {"mean": alone["seen"].mean, "sem": alone["seen"].sem}
+    strombom = run_episodes(load_scenario(world), load_controller("strombom", load_scenario(world)), EPISODES)
+    assert row["strombom"]["mean"] == strombom.mean
+    capsys.readouterr()
+
+
 def test_strombom_tuned_per_world_runs_each_worlds_own_parameters_on_the_same_episodes(
     small_suite: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -369,3 +400,41 @@ def test_the_verdicts_table_gives_each_seeds_baseline_beside_its_suite_mean(tmp_
     (tmp_path / "general_one_dog" / "seed-1" / "summary.json").write_text(json.dumps({"best_fitness": {}}))
     with pytest.raises(LookupError, match="no baseline"):
         verdicts_table(("one_dog",), tmp_path, scores)
+
+
+def test_the_stop_table_gives_each_stopped_seed_beside_the_same_seed_run_to_the_end(tmp_path: Path) -> None:
+    from evolution.studies.generalist import stop_table
+
+    for name, generations, seconds, fitness, suite_mean in (
+        ("stopped", 78, 1234.4, 0.945, 0.80),
+        ("full", 200, 0, 0.951, 0.85),
+    ):
+        run = tmp_path / name / "general_three_dogs" / "seed-3"
+        run.mkdir(parents=True)
+        summary = {"generations": generations, "seconds": seconds, "best_fitness": {"mean": fitness}}
+        (run / "summary.json").write_text(json.dumps(summary), encoding="utf-8")
+        (tmp_path / name / "suite").mkdir()
+        report = {"rows": [], "overall": {"controller": {"mean": suite_mean}}}
+        (tmp_path / name / "suite" / "three_dogs-seed-3.json").write_text(json.dumps(report), encoding="utf-8")
+    lines = stop_table("three_dogs", tmp_path / "stopped", tmp_path / "full").splitlines()
+    assert lines[2] == "| 3 | 78 of 200 | 1,234 | 0.945 | 0.951 | 0.800 | 0.850 |"
+    (tmp_path / "full" / "suite" / "three_dogs-seed-3.json").unlink()
+    with pytest.raises(LookupError):
+        stop_table("three_dogs", tmp_path / "stopped", tmp_path / "full")
+
+
+def test_the_curve_stops_table_says_where_the_rule_stops_each_full_run(tmp_path: Path) -> None:
+    from evolution.studies.generalist import curve_stops_table
+
+    rising = [0.5] + [0.6] * 40  # the last rise at generation 1: stopped 30 generations later
+    still_rising = [0.01 * g for g in range(41)]  # never stops
+    curves = [
+        {"seed": 4, "curve": rising, "cpu": [float(g + 1) for g in range(41)]},
+        {"seed": 5, "curve": still_rising, "cpu": [float(g + 1) for g in range(41)]},
+    ]
+    (tmp_path / "curves-one-dog.json").write_text(json.dumps(curves), encoding="utf-8")
+    lines = curve_stops_table("one_dog", tmp_path).splitlines()
+    assert lines[2] == "| 4 | 31 | 0.600 | 0.600 | 0.78 |"
+    assert lines[3] == "| 5 | never | 0.400 | 0.400 | 1.00 |"
+    with pytest.raises(LookupError, match="no curves"):
+        curve_stops_table("three_dogs", tmp_path)
