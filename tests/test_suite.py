@@ -402,25 +402,32 @@ def test_the_verdicts_table_gives_each_seeds_baseline_beside_its_suite_mean(tmp_
         verdicts_table(("one_dog",), tmp_path, scores)
 
 
-def test_the_stop_table_gives_each_stopped_seed_beside_the_same_seed_run_to_the_end(tmp_path: Path) -> None:
-    from evolution.studies.generalist import stop_table
+def test_the_beside_table_gives_each_seed_of_an_attempt_beside_the_same_seed_of_its_base_run(
+    tmp_path: Path,
+) -> None:
+    from evolution.studies.generalist import SIZE_COLUMNS, STOP_COLUMNS, beside_table
 
-    for name, generations, seconds, fitness, suite_mean in (
-        ("stopped", 78, 1234.4, 0.945, 0.80),
-        ("full", 200, 0, 0.951, 0.85),
+    for name, generations, seconds, size, fitness, suite_mean in (
+        ("stopped", 78, 1234.4, 52, 0.945, 0.80),
+        ("full", 200, 0, 29, 0.951, 0.85),
     ):
         run = tmp_path / name / "general_three_dogs" / "seed-3"
         run.mkdir(parents=True)
-        summary = {"generations": generations, "seconds": seconds, "best_fitness": {"mean": fitness}}
+        summary = {"generations": generations, "seconds": seconds, "best_size": size, "best_fitness": {"mean": fitness}}
         (run / "summary.json").write_text(json.dumps(summary), encoding="utf-8")
         (tmp_path / name / "suite").mkdir()
         report = {"rows": [], "overall": {"controller": {"mean": suite_mean}}}
         (tmp_path / name / "suite" / "three_dogs-seed-3.json").write_text(json.dumps(report), encoding="utf-8")
-    lines = stop_table("three_dogs", tmp_path / "stopped", tmp_path / "full").splitlines()
+    lines = beside_table("three_dogs", tmp_path / "stopped", STOP_COLUMNS, "full run's", tmp_path / "full").splitlines()
+    assert lines[0] == (
+        "| seed | generations run | wall seconds | best, own worlds | full run's | suite mean | full run's |"
+    )
     assert lines[2] == "| 3 | 78 of 200 | 1,234 | 0.945 | 0.951 | 0.800 | 0.850 |"
+    sizes = beside_table("three_dogs", tmp_path / "stopped", SIZE_COLUMNS, "at 30 nodes", tmp_path / "full")
+    assert sizes.splitlines()[2] == "| 3 | 52 | 29 | 0.945 | 0.951 | 0.800 | 0.850 |"
     (tmp_path / "full" / "suite" / "three_dogs-seed-3.json").unlink()
     with pytest.raises(LookupError):
-        stop_table("three_dogs", tmp_path / "stopped", tmp_path / "full")
+        beside_table("three_dogs", tmp_path / "stopped", STOP_COLUMNS, "full run's", tmp_path / "full")
 
 
 def test_the_curve_stops_table_says_where_the_rule_stops_each_full_run(tmp_path: Path) -> None:

@@ -42,7 +42,7 @@ from . import vision_memory
 from .command import study_parser
 from .experiments import REPOSITORY, SCENARIOS, dog_view
 from .future import DOGS, PENS, RADII, WHOLE_FIELD, Measurements, scenario_of, vision_file
-from .generalist import SCORES, SEEDED, baselines_of, seed_scores
+from .generalist import ATTEMPTS, SCORES, SEEDED, baselines_of, seed_scores
 from .suite import suite_worlds
 from .sweep_table import MissingData, spread
 
@@ -59,6 +59,7 @@ GENERALISTS = {
     "three_dogs": ("three_dogs", "three dogs", "."),
     "one_dog_seeded": ("one_dog", "one dog, started from Strömbom", SEEDED.name),
     "three_dogs_seeded": ("three_dogs", "three dogs, started from Strömbom", SEEDED.name),
+    "one_dog_seeded_size_60": ("one_dog", "one dog, started from Strömbom, 60 nodes", ATTEMPTS["size-60"][0].name),
 }
 
 
@@ -204,7 +205,9 @@ def draw_vision(results: dict[str, Any], path: Path, dedicated: Path = vision_me
     (where measured), the medians of the dogs evolved at R with memory (`dedicated`, where
     run) and without it, and Strömbom's local version."""
     plain = {name: group for name, group in results["groups"].items() if group.get("dogs", name) == name}
-    seeded = {group["dogs"]: group for name, group in results["groups"].items() if name not in plain}
+    seeded = {
+        name.removesuffix("_seeded"): group for name, group in results["groups"].items() if name.endswith("_seeded")
+    }
     figure = Figure(figsize=(10, 4), dpi=110)
     panels = figure.subplots(1, len(plain), sharey=True, squeeze=False)[0]
     for axes, (dogs, group) in zip(panels, plain.items(), strict=True):

@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import re
 import statistics
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -24,11 +25,13 @@ SCORES = RUNS / "suite"
 SEEDED = RUNS / "seeded"
 #: Later attempts at the targets the generalists miss, each laid out as SEEDED: its folder and
 #: the groups it ran (scenarios/general/GROUP_seeded_tuned.yaml, three_dogs_obstacles_paths.yaml,
-#: three_dogs_seeded_stop.yaml).
+#: three_dogs_seeded_stop.yaml, one_dog_seeded_size_60.yaml, one_dog_seeded_size_60_episodes_20.yaml).
 ATTEMPTS = {
     "tuned-start": (RUNS / "tuned_start", ("one_dog",)),
     "obstacles-paths": (RUNS / "obstacles_paths", ("three_dogs",)),
     "stop": (RUNS / "stop", ("three_dogs",)),
+    "size-60": (RUNS / "size_60", ("one_dog",)),
+    "size-60-episodes-20": (RUNS / "size_60_episodes_20", ("one_dog",)),
 }
 _SEED_FILE = re.compile(r"(?P<group>.+)-seed-(?P<seed>\d+)\.json")
 
@@ -128,28 +131,50 @@ def verdicts_table(
     return "\n".join(lines) + "\n"
 
 
-def stop_table(group: str = "three_dogs", stopped: Path = ATTEMPTS["stop"][0], full: Path = SEEDED) -> str:
-    """Each seed of the `group` generalist started from Strömbom with early stopping (the
-    `stop` attempt) beside the same seed run for every generation: where it stopped, its run's
-    seconds, its best on its own drawn worlds and its suite mean, each beside the full run's."""
-    lines = [
-        "| seed | generations run | wall seconds | best, own worlds | full run's | suite mean | full run's |",
-        "| --- | --- | --- | --- | --- | --- | --- |",
-    ]
-    suites = {name: seed_scores(group, folder / "suite") for name, folder in (("stopped", stopped), ("full", full))}
-    for seed, report in suites["stopped"].items():
+#: A column of beside_table: its header ("{base}" stands for the base run's name) and its cell,
+#: from the attempt's summary and the base run's.
+Column = tuple[str, Callable[[dict[str, Any], dict[str, Any]], str]]
+#: Where the `stop` attempt's runs stopped and what they cost.
+STOP_COLUMNS: tuple[Column, ...] = (
+    ("generations run", lambda run, base: f"{run['generations']} of {base['generations']}"),
+    ("wall seconds", lambda run, base: f"{run['seconds']:,.0f}"),
+)
+#: The sizes of an attempt's bests and of the base run's.
+SIZE_COLUMNS: tuple[Column, ...] = (
+    ("best's nodes", lambda run, base: str(run["best_size"])),
+    ("{base}", lambda run, base: str(base["best_size"])),
+)
+
+
+def beside_table(
+    group: str,
+    attempt: Path,
+    columns: tuple[Column, ...],
+    base_name: str,
+    base: Path = SEEDED,
+) -> str:
+    """Each seed of an attempt at the `group` generalist beside the same seed of the run it
+    changes (`base`, named `base_name` in the headers; by default the generalist started from
+    Strömbom): the attempt's own `columns`, then its best on its own drawn worlds and its suite
+    mean, each beside the base run's."""
+    header = ["seed", *(name.format(base=base_name) for name, _ in columns)]
+    header += ["best, own worlds", base_name, "suite mean", base_name]
+    lines = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
+    suites = {name: seed_scores(group, folder / "suite") for name, folder in (("attempt", attempt), ("base", base))}
+    for seed, report in suites["attempt"].items():
         summaries = {}
-        for name, folder in (("stopped", stopped), ("full", full)):
+        for name, folder in (("attempt", attempt), ("base", base)):
             path = folder / f"general_{group}" / f"seed-{seed}" / "summary.json"
             if not path.is_file() or seed not in suites[name]:
                 raise MissingData(f"{path}: no summary or suite scores of seed {seed}")
             summaries[name] = json.loads(path.read_text(encoding="utf-8"))
-        run, whole = summaries["stopped"], summaries["full"]
+        run, whole = summaries["attempt"], summaries["base"]
+        cells = [cell(run, whole) for _, cell in columns]
         lines.append(
-            f"| {seed} | {run['generations']} of {whole['generations']} | {run['seconds']:,.0f} | "
+            f"| {seed} | {' | '.join(cells)} | "
             f"{run['best_fitness']['mean']:.3f} | {whole['best_fitness']['mean']:.3f} | "
             f"{report['overall']['controller']['mean']:.3f} | "
-            f"{suites['full'][seed]['overall']['controller']['mean']:.3f} |"
+            f"{suites['base'][seed]['overall']['controller']['mean']:.3f} |"
         )
     return "\n".join(lines) + "\n"
 

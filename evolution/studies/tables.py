@@ -464,7 +464,28 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
         )
         for name, (folder, groups) in generalist.ATTEMPTS.items()
     },
-    "generalist-stop-cost": ("docs/results/generalisation.md", generalist.stop_table),
+    "generalist-stop-cost": (
+        "docs/results/generalisation.md",
+        lambda: generalist.beside_table(
+            "three_dogs", generalist.ATTEMPTS["stop"][0], generalist.STOP_COLUMNS, "full run's"
+        ),
+    ),
+    "generalist-size-60-beside-seeded": (
+        "docs/results/generalisation.md",
+        lambda: generalist.beside_table(
+            "one_dog", generalist.ATTEMPTS["size-60"][0], generalist.SIZE_COLUMNS, "at 30 nodes"
+        ),
+    ),
+    "generalist-size-60-episodes-20-beside-size-60": (
+        "docs/results/generalisation.md",
+        lambda: generalist.beside_table(
+            "one_dog",
+            generalist.ATTEMPTS["size-60-episodes-20"][0],
+            generalist.SIZE_COLUMNS,
+            "at 10 episodes",
+            generalist.ATTEMPTS["size-60"][0],
+        ),
+    ),
     **{
         f"generalist-stop-curves-{group.replace('_', '-')}": (
             "docs/results/generalisation.md",
