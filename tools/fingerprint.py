@@ -9,11 +9,11 @@ A refactor that claims bit-identical results runs this before and after and comp
 Each line hashes the positions, dog velocities and capture frames of a few recorded episodes,
 plus the captured counts of many unrecorded ones (the kernel's fast path, which stops an
 episode once every sheep is penned), for one scenario, controller and engine. Evolved programs
-are read from the reproduction's committed results, so the lines cover the paper's worlds, the
-shipped scenarios, Strömbom, three dogs and the pymunk engine, and some against a sheep
-program (docs/world.md#sheep-program) or sheep coefficients; short evolution runs cover the GP
-library, hashing their logbooks (times left out) and best programs, and coevolution runs their
-best pair and CIAO table.
+are read from the reproduction's committed results and tools/fingerprint_programs/, so the
+lines cover the paper's worlds, the shipped scenarios, Strömbom, three dogs and the pymunk
+engine, and some against a sheep program (docs/world.md#sheep-program) or sheep coefficients;
+short evolution runs cover the GP library, hashing their logbooks (times left out) and best
+programs, and coevolution runs their best pair and CIAO table.
 """
 
 from __future__ import annotations
@@ -52,8 +52,9 @@ CONFIGURATIONS = (
     ("scenarios/paper/three_dogs.yaml", "docs/reproduction/three_dogs_best.txt", "pymunk"),
     # Fences and obstacles (docs/world.md#fences-and-obstacles): the fence rule at any angle,
     # the path and fence features, Strömbom following the paths, and drawn layouts.
-    ("scenarios/obstacles/posts_one_dog.yaml", "docs/results/obstacles/posts_one_dog_best.txt", "kernel"),
-    ("scenarios/obstacles/posts_one_dog.yaml", "docs/results/obstacles/posts_one_dog_best.txt", "pymunk"),
+    # A fixed program, not the page's best (which a later sweep may replace): seed 0's of the posts sweep.
+    ("scenarios/obstacles/posts_one_dog.yaml", "tools/fingerprint_programs/posts_one_dog.txt", "kernel"),
+    ("scenarios/obstacles/posts_one_dog.yaml", "tools/fingerprint_programs/posts_one_dog.txt", "pymunk"),
     ("scenarios/obstacles/corridor_one_dog.yaml", "docs/results/obstacles/corridor_one_dog_best.txt", "kernel"),
     ("scenarios/obstacles/drawn_one_dog.yaml", "docs/results/obstacles/drawn_one_dog_best.txt", "kernel"),
     ("scenarios/obstacles/rooms_one_dog.yaml", "strombom", "kernel"),
