@@ -33,6 +33,9 @@ ATTEMPTS = {
     "size-60": (RUNS / "size_60", ("one_dog",)),
     "size-60-episodes-20": (RUNS / "size_60_episodes_20", ("one_dog",)),
 }
+#: Seeds run after an attempt was reported, of both the attempt and the run it changes, laid out
+#: as SEEDED in HELD_OUT/NAME: a check on seeds no choice was made on.
+HELD_OUT = RUNS / "held_out"
 _SEED_FILE = re.compile(r"(?P<group>.+)-seed-(?P<seed>\d+)\.json")
 
 

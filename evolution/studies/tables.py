@@ -476,6 +476,16 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
             "one_dog", generalist.ATTEMPTS["size-60"][0], generalist.SIZE_COLUMNS, "at 30 nodes"
         ),
     ),
+    "generalist-size-60-held-out": (
+        "docs/results/generalisation.md",
+        lambda: generalist.beside_table(
+            "one_dog",
+            generalist.HELD_OUT / "size_60",
+            generalist.SIZE_COLUMNS,
+            "at 30 nodes",
+            generalist.HELD_OUT / "seeded",
+        ),
+    ),
     "generalist-size-60-episodes-20-beside-size-60": (
         "docs/results/generalisation.md",
         lambda: generalist.beside_table(
