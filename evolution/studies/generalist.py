@@ -15,6 +15,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from shepherd_pymunk.scenario.loading import load_scenario
+
 from ..gp.algorithm import stop_generation
 from .sweep_table import REPOSITORY, MissingData
 
@@ -182,27 +184,26 @@ def beside_table(
     return "\n".join(lines) + "\n"
 
 
-#: The stop rule the `stop` attempt runs (scenarios/general/three_dogs_seeded_stop.yaml):
-#: gp.stop_min_delta and gp.stop_after.
-STOP_RULE = (0.01, 30)
+#: The scenario of the `stop` attempt, whose gp.stop_min_delta and gp.stop_after are the rule tried.
+STOP_SCENARIO = REPOSITORY / "scenarios" / "general" / "three_dogs_seeded_stop.yaml"
 
 
 def curve_stops_table(group: str, folder: Path = ATTEMPTS["stop"][0]) -> str:
-    """Where STOP_RULE would stop each full run of the `group` generalist started from
-    Strömbom (their curves as `evolution.study stop-rule` measured them: folder/curves-GROUP.json),
-    the curve's highest point by then and over the whole run, and the share of the run's clock
-    spent by then."""
+    """Where the `stop` attempt's rule (STOP_SCENARIO's) would stop each full run of the
+    `group` generalist started from Strömbom (their curves as `evolution.study stop-rule`
+    measured them: folder/curves-GROUP.json), the curve's highest point by then and over the
+    whole run, and the share of the run's clock spent by then."""
     path = folder / f"curves-{group.replace('_', '-')}.json"
     if not path.is_file():
         raise MissingData(f"{path}: no curves (python -m evolution.study stop-rule RUN... --out {path.name})")
-    min_delta, after = STOP_RULE
+    rule = load_scenario(STOP_SCENARIO).gp
     lines = [
         "| seed | stops after | curve then | curve's highest | share of the run's clock |",
         "| --- | --- | --- | --- | --- |",
     ]
     for entry in json.loads(path.read_text(encoding="utf-8")):
         curve, clock = entry["curve"], entry["cpu"]
-        stop = stop_generation(curve, after, min_delta)
+        stop = stop_generation(curve, rule.stop_after, rule.stop_min_delta)
         last = len(curve) - 1 if stop is None else stop
         lines.append(
             f"| {entry['seed']} | {'never' if stop is None else stop} | {max(curve[: last + 1]):.3f} | "
