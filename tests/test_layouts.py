@@ -45,7 +45,7 @@ def test_a_layout_is_drawn_from_its_own_stream_in_the_documented_order() -> None
         keep += [box_corners(70.0, 0.0, 100.0, 100.0), box_corners(0.0, 0.0, 25.0, 25.0)]  # the spawn regions
         if clear and all(polygon_distance(corners, sides(box), box) >= 3.0 for box in keep):
             break
-    (obstacle,) = scenario.layouts[0]
+    (obstacle,) = scenario.layouts[0].obstacles
     assert [tuple(p) for p in obstacle.points] == corners
     assert scenario.layout_number(0) == 7 and scenario.layout_number(4) == 11
 
@@ -86,7 +86,7 @@ def test_every_drawn_obstacle_keeps_its_gap(count: int, low: float, extra: float
     pen, region = scenario.pen, scenario.sheep_spawn
     keep = [box_corners(*pen_area(pen)), box_corners(*entrance_apron(pen))]
     keep.append(box_corners(region.x.low, region.y.low, region.x.high, region.y.high))
-    for layout in scenario.layouts:
+    for layout in (drawn.obstacles for drawn in scenario.layouts):
         assert len(layout) <= count
         corners = [obstacle.corners for obstacle in layout]
         for i, polygon in enumerate(corners):
@@ -117,7 +117,7 @@ def test_each_pen_meets_each_layout_and_the_first_draw_chooses_uniformly() -> No
     for world in range(6):
         placed = scenario.placed(world)
         assert placed.pen == scenario.pens[world // 3]
-        assert placed.obstacles == list(scenario.layouts[world]) and placed.drawn_obstacles is None
+        assert placed.obstacles == list(scenario.layouts[world].obstacles) and placed.drawn_obstacles is None
         pen = placed.pen  # each pen's layouts keep clear of it alone
         for obstacle in placed.obstacles:
             assert (
@@ -155,7 +155,7 @@ def test_each_world_has_the_constants_fences_and_paths_of_its_layout() -> None:
         assert row[Constant.PLACEMENTS] == 5 and own[Constant.PLACEMENTS] == 0  # the one draw is the scenario's
         assert np.array_equal(np.delete(row[: len(own)], Constant.PLACEMENTS), np.delete(own, Constant.PLACEMENTS))
         assert not row[len(own) :].any()  # padded to the longest sight block
-        sides_drawn = 4 * len(scenario.layouts[w])
+        sides_drawn = 4 * len(scenario.layouts[w].obstacles)
         assert row[Constant.SIGHT_SEGMENTS] == 1 + sides_drawn  # the pen's inner side, then the obstacles'
         fences = world.pen_fences[world.pen_fence_starts[w] : world.pen_fence_starts[w + 1]]
         assert np.array_equal(fences, fence_rows(placed)) and len(fences) == 1 + sides_drawn

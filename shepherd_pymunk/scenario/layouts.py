@@ -6,7 +6,8 @@ l is drawn from its own stream (l, LAYOUT_STREAM), so it is the same layout in e
 scenario with the same field, pen, spawn regions, fences and draw settings, and a set that
 starts at another `first_layout` holds layouts no dog was evolved with. Each episode's own
 stream chooses the layout it meets, as it chooses its pen among `pen.placements`; the paths
-round each layout are built once, when the scenario loads, like each pen's.
+round each layout are built once, when the scenario loads, like each pen's. A layout holds
+rectangles and, with `walls`, walls across the field with an opening in each (gates).
 """
 
 from __future__ import annotations
@@ -15,13 +16,14 @@ import functools
 import json
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Annotated, Any
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from .counts import CheckedBounds, count_or_range
-from .obstacles import Obstacle, Segment, inside_polygon, point_segment_distance, segments_meet, sides
+from .obstacles import Fence, Obstacle, Segment, inside_polygon, point_segment_distance, segments_meet, sides
 
 #: The stream layout l is drawn from is (l, LAYOUT_STREAM): apart from every episode's.
 LAYOUT_STREAM = 2**42
@@ -33,6 +35,8 @@ MAX_TRIES = 1_000
 MAX_LAYOUTS = 1_000
 #: The counts of obstacles a layout may hold.
 DRAWN_COUNTS = CheckedBounds(ge=0, le=20)
+#: The counts of walls a layout may hold.
+WALL_COUNTS = CheckedBounds(ge=0, le=4)
 
 Corners = list[tuple[float, float]]
 PositiveFloat = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
@@ -58,13 +62,23 @@ class DrawnObstacles(BaseModel):
     # The least distance from a drawn obstacle to any other, to a fence, to the field's fence,
     # to a pen, its entrance's apron and the spawn regions.
     gap: PositiveFloat = 6.0
+    # Walls across the field, each from the field's fence to the opposite side with one
+    # opening in it: how many a layout holds, or [low, high] ...
+    walls: Annotated[int | tuple[int, int], WALL_COUNTS] = 0
+    # ... and each opening's width, drawn in [low, high) (field units).
+    opening: tuple[PositiveFloat, PositiveFloat] = (15.0, 25.0)
 
     @field_validator("count", mode="before")
     @classmethod
     def _count(cls, value: Any) -> Any:
         return count_or_range(value, DRAWN_COUNTS)
 
-    @field_validator("size", "angle", mode="before")
+    @field_validator("walls", mode="before")
+    @classmethod
+    def _walls(cls, value: Any) -> Any:
+        return count_or_range(value, WALL_COUNTS)
+
+    @field_validator("size", "angle", "opening", mode="before")
     @classmethod
     def _pair(cls, value: Any) -> Any:
         if not isinstance(value, (list, tuple)) or len(value) != 2:
@@ -73,7 +87,7 @@ class DrawnObstacles(BaseModel):
 
     @model_validator(mode="after")
     def _ordered(self) -> DrawnObstacles:
-        for key in ("size", "angle"):
+        for key in ("size", "angle", "opening"):
             low, high = getattr(self, key)
             if high < low:
                 raise ValueError(f"{key}: the range [{low:g}, {high:g}] is reversed")
@@ -82,11 +96,30 @@ class DrawnObstacles(BaseModel):
     @property
     def count_range(self) -> tuple[int, int]:
         """The counts a layout's obstacles are drawn from, both included."""
-        return self.count if isinstance(self.count, tuple) else (self.count, self.count)
+        return _as_range(self.count)
+
+    @property
+    def wall_range(self) -> tuple[int, int]:
+        """The counts a layout's walls are drawn from, both included."""
+        return _as_range(self.walls)
 
     def number(self, index: int) -> int:
         """The layout number of the scenario's `index`-th layout (its stream's seed)."""
         return self.first_layout + index
+
+
+def _as_range(count: int | tuple[int, int]) -> tuple[int, int]:
+    """A count or a range of counts as a range."""
+    return count if isinstance(count, tuple) else (count, count)
+
+
+@dataclass(frozen=True)
+class Layout:
+    """One drawn layout: its rectangles, and the fences of its walls (two or one a wall: the
+    parts either side of its opening)."""
+
+    obstacles: tuple[Obstacle, ...]
+    fences: tuple[Fence, ...]
 
 
 def rectangle(cx: float, cy: float, width: float, height: float, degrees: float) -> Corners:
@@ -131,24 +164,33 @@ def draw_layout(
     keep_clear: Sequence[Corners],
     fences: Sequence[Segment],
     fixed: Sequence[Corners],
-) -> list[Corners]:
-    """Layout `number` (docs/world.md#drawn-layouts): from its stream, its count, then each
-    obstacle drawn (width, height, angle, centre x, centre y) until it lies `settings.gap`
-    from the field's fence, every box of `keep_clear`, every fence, every obstacle of `fixed`
-    and every obstacle placed before it; one that finds no place in MAX_TRIES draws is left
-    out. Raises LayoutError when a layout that should hold obstacles finds a place for none."""
+) -> tuple[list[Corners], list[Segment]]:
+    """Layout `number` (docs/world.md#drawn-layouts), its rectangles and its walls' fences:
+    from its stream, its count of rectangles, its count of walls, each wall (`_draw_wall`),
+    then each rectangle drawn (width, height, angle, centre x, centre y) until it lies
+    `settings.gap` from the field's fence, every box of `keep_clear`, every fence, every
+    obstacle of `fixed`, every wall and every rectangle placed before it. A wall or rectangle
+    that finds no place in MAX_TRIES draws is left out. Raises LayoutError when a layout that
+    should hold rectangles finds a place for none (`Scenario` refuses walls that never fit)."""
     state = _Stream(number)
     uniform = state.uniform
-    low, high = settings.count_range
-    count = low if low == high else min(math.floor(uniform(low, high + 1.0)), high)
+    count = state.count(settings.count_range)
+    walls = state.count(settings.wall_range)
     gap, size, angle = settings.gap, settings.size, settings.angle
+    walled: list[Segment] = []
+    for _ in range(walls):
+        for _ in range(MAX_TRIES):
+            parts = _draw_wall(uniform, settings, width, height)
+            if all(_segment_clear(part, gap, keep_clear, [*fences, *walled], fixed) for part in parts):
+                walled.extend(parts)
+                break
     placed: list[Corners] = []
     for _ in range(count):
         for _ in range(MAX_TRIES):
             w, h = uniform(*size), uniform(*size)
             degrees = uniform(*angle)
             corners = rectangle(uniform(0.0, width), uniform(0.0, height), w, h, degrees)
-            if _clear(corners, width, height, gap, keep_clear, fences, [*fixed, *placed]):
+            if _clear(corners, width, height, gap, keep_clear, [*fences, *walled], [*fixed, *placed]):
                 placed.append(corners)
                 break
     if count and not placed:
@@ -156,7 +198,40 @@ def draw_layout(
             f"layout {number}: no room for any obstacle in {MAX_TRIES:,} draws; "
             "give smaller obstacles or a smaller gap, or keep less of the field clear"
         )
-    return placed
+    return placed, walled
+
+
+def _draw_wall(
+    uniform: Any, settings: DrawnObstacles, width: float, height: float
+) -> list[Segment]:
+    """One try at a wall: u < 1/2 makes it run along y (at x = `at`), else along x; `at`
+    uniform in [gap, side - gap), the opening's width w in `opening`, its start uniform in
+    [0, L - w) along the wall's length L; the fences either side of the opening that have a
+    length."""
+    along_y = uniform(0.0, 1.0) < 0.5
+    at = uniform(settings.gap, (width if along_y else height) - settings.gap)
+    length = height if along_y else width
+    opening = uniform(*settings.opening)
+    start = uniform(0.0, length - opening)
+    spans = [(0.0, start), (start + opening, length)]
+    point = (lambda s: (at, s)) if along_y else (lambda s: (s, at))
+    return [(point(low), point(high)) for low, high in spans if high > low]
+
+
+def _segment_clear(
+    segment: Segment,
+    gap: float,
+    keep_clear: Sequence[Corners],
+    fences: Sequence[Segment],
+    obstacles: Sequence[Corners],
+) -> bool:
+    """Whether the wall's fence `segment` keeps `gap` from everything it must (the field's
+    fence aside, which it ends on)."""
+    ends = list(segment)
+    for shape in (*keep_clear, *obstacles):
+        if _near(ends, shape, gap) and polygon_distance(ends, sides(shape), shape) < gap:
+            return False
+    return all(segment_distance(segment, fence) >= gap for fence in fences if _near(ends, fence, gap))
 
 
 class _Stream:
@@ -167,6 +242,12 @@ class _Stream:
     def __init__(self, number: int) -> None:
         seeds = np.random.default_rng([number, LAYOUT_STREAM])
         self.state = int(seeds.integers(0, np.iinfo(np.uint64).max, size=1, dtype=np.uint64, endpoint=True)[0])
+
+    def count(self, bounds: tuple[int, int]) -> int:
+        """A count in `bounds`, both included: floor(u) for u uniform in [low, high + 1), as a
+        flock size is drawn; nothing is drawn for a single count."""
+        low, high = bounds
+        return low if low == high else min(math.floor(self.uniform(low, high + 1.0)), high)
 
     def uniform(self, low: float, high: float) -> float:
         """A draw from U[low, high): `world.rng.uniform`."""
@@ -206,7 +287,7 @@ def _near(first: Sequence[tuple[float, float]], second: Sequence[tuple[float, fl
 
 
 @functools.lru_cache(maxsize=16)
-def _cached_layouts(key: str) -> tuple[tuple[Obstacle, ...], ...]:
+def _cached_layouts(key: str) -> tuple[Layout, ...]:
     """The layouts of `key` (the json of `layouts`' arguments), drawn once per process."""
     data = json.loads(key)
     settings = DrawnObstacles.model_validate(data["settings"], strict=False)
@@ -216,8 +297,9 @@ def _cached_layouts(key: str) -> tuple[tuple[Obstacle, ...], ...]:
     drawn = []
     for index in range(settings.layouts):
         number, width, height = settings.number(index), data["width"], data["height"]
-        corners = draw_layout(settings, number, width, height, keep_clear, fences, fixed)
-        drawn.append(tuple(Obstacle(points=[list(p) for p in polygon]) for polygon in corners))
+        corners, walls = draw_layout(settings, number, width, height, keep_clear, fences, fixed)
+        obstacles = tuple(Obstacle(points=[list(p) for p in polygon]) for polygon in corners)
+        drawn.append(Layout(obstacles, tuple(Fence.model_validate({"from": list(a), "to": list(b)}) for a, b in walls)))
     return tuple(drawn)
 
 
@@ -228,8 +310,8 @@ def layouts(
     keep_clear: Sequence[Corners],
     fences: Sequence[Segment],
     fixed: Sequence[Corners],
-) -> tuple[tuple[Obstacle, ...], ...]:
-    """Every layout of `settings`, in order, each a tuple of obstacles (`draw_layout`)."""
+) -> tuple[Layout, ...]:
+    """Every layout of `settings`, in order (`draw_layout`)."""
     key = {
         "settings": settings.model_dump(mode="json"),
         "width": width,

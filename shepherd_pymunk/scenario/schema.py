@@ -17,7 +17,7 @@ from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationErr
 from .counts import CheckedBounds, count_or_range
 from .features import COEVOLUTION_SENSES, FEATURE_GROUPS, SHEEP_FEATURE_GROUPS, enabled_features
 from .language import FUNCTIONS, PAPER_FUNCTIONS
-from .layouts import DrawnObstacles, LayoutError, box_corners, layouts
+from .layouts import DrawnObstacles, Layout, LayoutError, box_corners, layouts
 from .obstacles import (
     MAX_SEGMENTS,
     Fence,
@@ -714,15 +714,28 @@ class Scenario(_Strict):
         drawn = self.drawn_obstacles
         if drawn is not None:
             sides = sum(len(obstacle.points) for obstacle in self.obstacles) + len(self.fences)
-            if sides + 4 * drawn.count_range[1] > MAX_SEGMENTS:
+            if sides + 4 * drawn.count_range[1] + 2 * drawn.wall_range[1] > MAX_SEGMENTS:
                 raise _KeyedValueError(
                     "drawn_obstacles.count",
                     f"fences and obstacle sides, drawn ones among them, must number at most {MAX_SEGMENTS}",
+                )
+            shorter = min(self.field.width, self.field.height)
+            if drawn.wall_range[1] and drawn.opening[1] >= shorter:
+                raise _KeyedValueError(
+                    "drawn_obstacles.opening", f"must be narrower than the field's shorter side ({shorter:g})"
                 )
             try:
                 _ = self.layouts  # drawn here, so that a layout that cannot be drawn is refused
             except LayoutError as error:
                 raise _KeyedValueError("drawn_obstacles", str(error)) from None
+            for p, pen in enumerate(self.pens):
+                if drawn.wall_range[1] and not any(layout.fences for layout in self._layouts_of(pen)):
+                    where = "the pen" if self.pen.placements is None else f"pen.placements.{p}"
+                    raise _KeyedValueError(
+                        "drawn_obstacles.walls",
+                        f"no layout of {where} has room for a wall clear of the pen, its entrance's apron "
+                        "and the spawn regions; give a smaller gap or smaller spawn regions",
+                    )
         if self.fences or self.obstacles or drawn is not None:
             for world in range(self.world_count):
                 placed = self.placed(world)
@@ -757,7 +770,7 @@ class Scenario(_Strict):
         return self.pen.placements is not None or self.drawn_obstacles is not None
 
     @property
-    def layouts(self) -> tuple[tuple[Obstacle, ...], ...]:
+    def layouts(self) -> tuple[Layout, ...]:
         """The drawn obstacles of each world, in the worlds' order (none without
         drawn_obstacles): for each pen, its layouts, each clear of that pen, its apron and its
         spawn regions; drawn once per process (`layouts.layouts`)."""
@@ -765,7 +778,7 @@ class Scenario(_Strict):
             return ()
         return tuple(layout for pen in self.pens for layout in self._layouts_of(pen))
 
-    def _layouts_of(self, pen: Pen) -> tuple[tuple[Obstacle, ...], ...]:
+    def _layouts_of(self, pen: Pen) -> tuple[Layout, ...]:
         """The drawn layouts of `pen`, each clear of it, its apron and its spawn regions."""
         assert self.drawn_obstacles is not None
         keep_clear = [box_corners(*pen_area(pen)), box_corners(*entrance_apron(pen))]
@@ -825,14 +838,18 @@ class Scenario(_Strict):
     def placed(self, world: int) -> Scenario:
         """World `world` as a scenario of its own (itself without placements and drawn
         obstacles): pen `world // layout_count` of the placements as its one pen, and its
-        drawn layout's obstacles (`layouts[world]`) after its own (docs/world.md#placements)."""
+        drawn layout's obstacles and walls (`layouts[world]`) after its own obstacles and fences (docs/world.md#placements)."""
         if not self.draws_world:
             return self
         pen, layout = divmod(world, self.layout_count)
         update: dict[str, Any] = {"pen": self.pen.placement(pen)}
         if self.drawn_obstacles is not None:
             drawn = self._layouts_of(self.pens[pen])[layout]
-            update |= {"obstacles": [*self.obstacles, *drawn], "drawn_obstacles": None}
+            update |= {
+                "obstacles": [*self.obstacles, *drawn.obstacles],
+                "fences": [*self.fences, *drawn.fences],
+                "drawn_obstacles": None,
+            }
         return self.model_copy(update=update)
 
     def layout_number(self, world: int) -> int | None:
