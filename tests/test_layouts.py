@@ -4,6 +4,7 @@ world each episode draws in both engines, what recordings and renders name, the 
 
 from __future__ import annotations
 
+import itertools
 import math
 from pathlib import Path
 
@@ -15,7 +16,14 @@ from hypothesis import strategies as st
 
 from shepherd_pymunk import load_controller, load_scenario, run_episodes
 from shepherd_pymunk.pictures.recording import _episode_name
-from shepherd_pymunk.scenario.layouts import LAYOUT_STREAM, _Stream, box_corners, polygon_distance, rectangle
+from shepherd_pymunk.scenario.layouts import (
+    LAYOUT_STREAM,
+    _Stream,
+    box_corners,
+    polygon_distance,
+    rectangle,
+    segment_distance,
+)
 from shepherd_pymunk.scenario.obstacles import inside_polygon, segments_meet, sides
 from shepherd_pymunk.scenario.schema import ScenarioError, entrance_apron, pen_area
 from shepherd_pymunk.world.geometry import KEPT_WORLDS, Constant, build_world, fence_rows, world_constants
@@ -96,6 +104,69 @@ def test_every_drawn_obstacle_keeps_its_gap(count: int, low: float, extra: float
                 assert not any(segments_meet(a, b) for a in sides(polygon) for b in sides(other))
 
 
+def test_a_wall_is_drawn_from_its_own_stream_in_the_documented_order() -> None:
+    """After the rectangles' count, the walls' count, then each wall's tries (orientation,
+    where it stands, its opening's width and start), before the rectangles."""
+    scenario = drawn(count=1, walls=[0, 2], opening=[10.0, 20.0], gap=3.0, size=[4.0, 8.0], first_layout=5)
+    layout = scenario.layouts[0]
+    state = rng(int(episode_seeds(5, 1, LAYOUT_STREAM)[0]))
+    walls = min(math.floor(uniform(state, 0.0, 3.0)), 2)
+    keep = [box_corners(*pen_area(scenario.pen)), box_corners(*entrance_apron(scenario.pen))]
+    keep += [box_corners(70.0, 0.0, 100.0, 100.0), box_corners(0.0, 0.0, 25.0, 25.0)]  # the spawn regions
+    expected: list[tuple[tuple[float, float], tuple[float, float]]] = []
+    for _ in range(walls):
+        while True:
+            along_y = uniform(state, 0.0, 1.0) < 0.5
+            at, width = uniform(state, 3.0, 97.0), uniform(state, 10.0, 20.0)
+            start = uniform(state, 0.0, 100.0 - width)
+            spans = [(0.0, start), (start + width, 100.0)]
+            parts = [((at, a), (at, b)) if along_y else ((a, at), (b, at)) for a, b in spans]
+            clear = all(polygon_distance(list(part), sides(box), box) >= 3.0 for part in parts for box in keep)
+            clear = clear and all(segment_distance(part, other) >= 3.0 for part in parts for other in expected)
+            if clear:
+                expected += parts
+                break
+    assert walls >= 1 and [fence.segment for fence in layout.fences] == expected
+    # the rectangle comes after, clear of the walls
+    (obstacle,) = layout.obstacles
+    assert all(polygon_distance(obstacle.corners, [fence], None) >= 3.0 for fence in expected)
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    walls=st.integers(1, 3),
+    low=st.floats(4.5, 30.0),
+    extra=st.floats(0.0, 20.0),
+    gap=st.floats(0.5, 6.0),
+    first=st.integers(0, 2**32),
+)
+def test_every_wall_spans_the_field_with_one_opening_and_keeps_its_gap(
+    walls: int, low: float, extra: float, gap: float, first: int
+) -> None:
+    scenario = drawn(count=[0, 3], walls=[1, walls], opening=[low, low + extra], gap=gap, first_layout=first)
+    pen, region = scenario.pen, scenario.sheep_spawn
+    keep = [box_corners(*pen_area(pen)), box_corners(*entrance_apron(pen))]
+    keep.append(box_corners(region.x.low, region.y.low, region.x.high, region.y.high))
+    for layout in scenario.layouts:
+        parts = [fence.segment for fence in layout.fences]
+        lines: dict[tuple[bool, float], list[tuple[float, float]]] = {}
+        for (x0, y0), (x1, y1) in parts:
+            along_y = x0 == x1
+            assert along_y or y0 == y1  # each part runs along an axis ...
+            lo, hi = sorted((y0, y1) if along_y else (x0, x1))
+            lines.setdefault((along_y, x0 if along_y else y0), []).append((lo, hi))
+            assert all(polygon_distance([(x0, y0), (x1, y1)], sides(box), box) >= gap for box in keep)
+        assert 1 <= len(lines) <= walls
+        for (_, at), spans in lines.items():  # ... and a wall's parts leave one opening, fence to fence
+            assert gap <= at <= 100.0 - gap
+            spans.sort()
+            ends = [0.0, *[end for span in spans for end in span], 100.0]
+            openings = [b - a for a, b in zip(ends[::2], ends[1::2]) if b > a]
+            assert len(openings) == 1 and low - 1e-9 <= openings[0] <= low + extra + 1e-9
+        for obstacle in layout.obstacles:
+            assert polygon_distance(obstacle.corners, parts, None) >= gap
+
+
 def test_the_distance_between_shapes() -> None:
     square = box_corners(0.0, 0.0, 2.0, 2.0)
     assert polygon_distance(box_corners(5.0, 0.0, 6.0, 2.0), sides(square), square) == 3.0
@@ -143,6 +214,22 @@ def test_each_episode_runs_among_the_obstacles_of_the_layout_it_drew(engine: str
         agents = np.concatenate([tracks.dogs[e], tracks.sheep[e]], axis=1).reshape(-1, 2)
         assert not any(inside_polygon(polygon, (float(x), float(y))) for polygon in polygons for x, y in agents)
     assert len(set(tracks.pens.tolist())) >= 2
+
+
+@pytest.mark.parametrize("engine", ["kernel", "pymunk"])
+def test_no_agent_passes_a_drawn_wall_but_through_its_opening(engine: str) -> None:
+    scenario = drawn(count=0, walls=1, opening=[15.0, 25.0]).with_overrides(**{"simulation.steps": 200})
+    episodes = 6 if engine == "kernel" else 2
+    results = run_episodes(scenario, load_controller("strombom", scenario), episodes, engine=engine, trajectories=True)
+    tracks = results.trajectories
+    for e in range(episodes):
+        walls = [fence.segment for fence in scenario.placed(tracks.pen(e)).fences]
+        assert walls  # every layout here holds its wall
+        agents = np.concatenate([tracks.dogs[e], tracks.sheep[e]], axis=1)  # (steps, agents, 2)
+        for before, after in itertools.pairwise(agents):
+            for a, b in zip(before, after):
+                move = ((float(a[0]), float(a[1])), (float(b[0]), float(b[1])))
+                assert not any(segments_meet(move, wall) for wall in walls)
 
 
 def test_each_world_has_the_constants_fences_and_paths_of_its_layout() -> None:
@@ -193,6 +280,13 @@ def test_a_drawn_scenario_resolves_and_reloads() -> None:
         ({"gap": -1.0}, "drawn_obstacles.gap: must be > 0"),
         ({"shape": "circle"}, "drawn_obstacles.shape: unknown key"),
         ({"size": [60.0, 70.0]}, "drawn_obstacles: layout 0: no room for any obstacle in 1,000 draws"),
+        ({"walls": 5}, "drawn_obstacles.walls: must be <= 4"),
+        ({"walls": [2, 1]}, "drawn_obstacles.walls: the range [2, 1] is reversed"),
+        ({"walls": 1, "opening": [20.0, 10.0]}, "drawn_obstacles.opening: the range [20, 10] is reversed"),
+        ({"walls": 1, "opening": [-1.0, 10.0]}, "drawn_obstacles.opening.0: must be > 0"),
+        ({"walls": 1, "opening": [3.0, 10.0]}, "drawn_obstacles.opening: must be wider than twice path_margin (4)"),
+        ({"walls": 1, "opening": [20.0, 100.0]}, "drawn_obstacles.opening: must be narrower than the field's shorter"),
+        ({"walls": 1, "gap": 40.0, "count": 0}, "drawn_obstacles.walls: no layout of the pen has room for a wall"),
     ],
 )
 def test_bad_draws_are_refused_in_one_line_naming_the_key(draw: dict, message: str) -> None:

@@ -219,6 +219,10 @@ DESCRIPTIONS = {
     "drawn_obstacles.angle": "[low, high]: the range of the angle, in degrees, each rectangle is turned by",
     "drawn_obstacles.gap": "the least distance from a drawn obstacle to every other, to the fences, the "
     "field's fence, the pens, their entrance aprons and the spawn regions",
+    "drawn_obstacles.walls": "walls across the field in a layout, from 0 to 4, or [low, high]: each from the "
+    "field's fence to the opposite side, along x or y, with one opening, drawn before the rectangles",
+    "drawn_obstacles.opening": "[low, high]: the range of each wall's opening, wider than twice "
+    "path_margin and narrower than the field",
     "path_margin": "how far the paths' waypoints keep from the corners and ends of fences and obstacles "
     "([Paths](world:paths))",
     "pymunk.substeps": "physics substeps per step",

@@ -201,9 +201,7 @@ def draw_layout(
     return placed, walled
 
 
-def _draw_wall(
-    uniform: Any, settings: DrawnObstacles, width: float, height: float
-) -> list[Segment]:
+def _draw_wall(uniform: Any, settings: DrawnObstacles, width: float, height: float) -> list[Segment]:
     """One try at a wall: u < 1/2 makes it run along y (at x = `at`), else along x; `at`
     uniform in [gap, side - gap), the opening's width w in `opening`, its start uniform in
     [0, L - w) along the wall's length L; the fences either side of the opening that have a

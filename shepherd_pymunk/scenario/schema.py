@@ -719,10 +719,15 @@ class Scenario(_Strict):
                     "drawn_obstacles.count",
                     f"fences and obstacle sides, drawn ones among them, must number at most {MAX_SEGMENTS}",
                 )
-            shorter = min(self.field.width, self.field.height)
+            shorter, passage = min(self.field.width, self.field.height), 2.0 * self.path_margin
             if drawn.wall_range[1] and drawn.opening[1] >= shorter:
                 raise _KeyedValueError(
                     "drawn_obstacles.opening", f"must be narrower than the field's shorter side ({shorter:g})"
+                )
+            if drawn.wall_range[1] and drawn.opening[0] <= passage:
+                raise _KeyedValueError(
+                    "drawn_obstacles.opening",
+                    f"must be wider than twice path_margin ({passage:g}), or no path goes through it",
                 )
             try:
                 _ = self.layouts  # drawn here, so that a layout that cannot be drawn is refused
@@ -837,8 +842,9 @@ class Scenario(_Strict):
 
     def placed(self, world: int) -> Scenario:
         """World `world` as a scenario of its own (itself without placements and drawn
-        obstacles): pen `world // layout_count` of the placements as its one pen, and its
-        drawn layout's obstacles and walls (`layouts[world]`) after its own obstacles and fences (docs/world.md#placements)."""
+        obstacles): pen `world // layout_count` of the placements as its one pen, and its drawn
+        layout's obstacles and walls (`layouts[world]`) after its own obstacles and fences
+        (docs/world.md#placements)."""
         if not self.draws_world:
             return self
         pen, layout = divmod(world, self.layout_count)
