@@ -42,6 +42,13 @@ def drawn(**draw: object) -> object:
 # --- the draw ---
 
 
+def kept_clear(scenario: object) -> list[list[tuple[float, float]]]:
+    """What every drawn obstacle and wall keeps `gap` from: the pen, its apron, the sheep's spawn region."""
+    pen, region = scenario.pen, scenario.sheep_spawn
+    keep = [box_corners(*pen_area(pen)), box_corners(*entrance_apron(pen))]
+    return [*keep, box_corners(region.x.low, region.y.low, region.x.high, region.y.high)]
+
+
 def test_a_layout_is_drawn_from_its_own_stream_in_the_documented_order() -> None:
     scenario = drawn(count=1, size=[4.0, 8.0], angle=[0.0, 90.0], gap=3.0, first_layout=7)
     state = rng(int(episode_seeds(7, 1, LAYOUT_STREAM)[0]))
@@ -91,9 +98,7 @@ def test_a_layout_depends_on_its_number_alone() -> None:
 )
 def test_every_drawn_obstacle_keeps_its_gap(count: int, low: float, extra: float, gap: float, first: int) -> None:
     scenario = drawn(count=count, size=[low, low + extra], angle=[0.0, 180.0], gap=gap, first_layout=first)
-    pen, region = scenario.pen, scenario.sheep_spawn
-    keep = [box_corners(*pen_area(pen)), box_corners(*entrance_apron(pen))]
-    keep.append(box_corners(region.x.low, region.y.low, region.x.high, region.y.high))
+    keep = kept_clear(scenario)
     for layout in (drawn.obstacles for drawn in scenario.layouts):
         assert len(layout) <= count
         corners = [obstacle.corners for obstacle in layout]
@@ -144,9 +149,7 @@ def test_every_wall_spans_the_field_with_one_opening_and_keeps_its_gap(
     walls: int, low: float, extra: float, gap: float, first: int
 ) -> None:
     scenario = drawn(count=[0, 3], walls=[1, walls], opening=[low, low + extra], gap=gap, first_layout=first)
-    pen, region = scenario.pen, scenario.sheep_spawn
-    keep = [box_corners(*pen_area(pen)), box_corners(*entrance_apron(pen))]
-    keep.append(box_corners(region.x.low, region.y.low, region.x.high, region.y.high))
+    keep = kept_clear(scenario)
     for layout in scenario.layouts:
         parts = [fence.segment for fence in layout.fences]
         lines: dict[tuple[bool, float], list[tuple[float, float]]] = {}
