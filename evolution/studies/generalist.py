@@ -27,13 +27,15 @@ SCORES = RUNS / "suite"
 SEEDED = RUNS / "seeded"
 #: Later attempts at the targets the generalists miss, each laid out as SEEDED: its folder and
 #: the groups it ran (scenarios/general/GROUP_seeded_tuned.yaml, three_dogs_obstacles_paths.yaml,
-#: three_dogs_seeded_stop.yaml, one_dog_seeded_size_60.yaml, one_dog_seeded_size_60_episodes_20.yaml).
+#: three_dogs_seeded_stop.yaml, one_dog_seeded_size_60.yaml, one_dog_seeded_size_60_episodes_20.yaml,
+#: three_dogs_walls.yaml).
 ATTEMPTS = {
     "tuned-start": (RUNS / "tuned_start", ("one_dog",)),
     "obstacles-paths": (RUNS / "obstacles_paths", ("three_dogs",)),
     "stop": (RUNS / "stop", ("three_dogs",)),
     "size-60": (RUNS / "size_60", ("one_dog",)),
     "size-60-episodes-20": (RUNS / "size_60_episodes_20", ("one_dog",)),
+    "walls": (RUNS / "walls", ("three_dogs",)),
 }
 #: Seeds run after an attempt was reported, of both the attempt and the run it changes, laid out
 #: as SEEDED in HELD_OUT/NAME: a check on seeds no choice was made on.
