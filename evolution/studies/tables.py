@@ -486,12 +486,6 @@ TABLES: dict[str, tuple[str, Callable[[], str]]] = {
             generalist.HELD_OUT / "seeded",
         ),
     ),
-    "generalist-walls-beside-seeded": (
-        "docs/results/generalisation.md",
-        lambda: generalist.beside_table(
-            "three_dogs", generalist.ATTEMPTS["walls"][0], (), "without obstacles"
-        ),
-    ),
     "generalist-size-60-episodes-20-beside-size-60": (
         "docs/results/generalisation.md",
         lambda: generalist.beside_table(
