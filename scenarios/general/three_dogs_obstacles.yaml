@@ -4,7 +4,7 @@
 # at any angle, each clear of that pen, its apron and its spawn regions
 # (drawn_obstacles, docs/world.md#drawn-layouts). The strombom group it reads already follows
 # the path round them (docs/world.md#strombom-feature). None of its layouts is a suite world.
-# changes: drawn_obstacles.angle, drawn_obstacles.count, drawn_obstacles.first_layout, drawn_obstacles.gap, drawn_obstacles.layouts, drawn_obstacles.size
+# changes: drawn_obstacles.angle, drawn_obstacles.count, drawn_obstacles.first_layout, drawn_obstacles.gap, drawn_obstacles.layouts, drawn_obstacles.opening, drawn_obstacles.size, drawn_obstacles.walls
 extends: three_dogs_seeded.yaml
 name: general_three_dogs_obstacles
 drawn_obstacles:

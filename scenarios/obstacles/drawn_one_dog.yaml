@@ -7,7 +7,7 @@
 # (features path and fence, docs/world.md#paths). Otherwise the shipped one-dog search
 # (scenarios/one_dog.yaml).
 # Layouts no dog here was evolved with: drawn_unseen_one_dog.yaml.
-# changes: drawn_obstacles.angle, drawn_obstacles.count, drawn_obstacles.first_layout, drawn_obstacles.gap, drawn_obstacles.layouts, drawn_obstacles.size, features, sheep.spawn.x
+# changes: drawn_obstacles.angle, drawn_obstacles.count, drawn_obstacles.first_layout, drawn_obstacles.gap, drawn_obstacles.layouts, drawn_obstacles.opening, drawn_obstacles.size, drawn_obstacles.walls, features, sheep.spawn.x
 extends: ../one_dog.yaml
 name: drawn_one_dog
 drawn_obstacles:

@@ -7,7 +7,7 @@
 # (features path and fence, docs/world.md#paths). Three dogs; otherwise the shipped three-dog
 # search (scenarios/three_dogs.yaml).
 # Layouts no dog here was evolved with: drawn_unseen_three_dogs.yaml.
-# changes: drawn_obstacles.angle, drawn_obstacles.count, drawn_obstacles.first_layout, drawn_obstacles.gap, drawn_obstacles.layouts, drawn_obstacles.size, features, sheep.spawn.x
+# changes: drawn_obstacles.angle, drawn_obstacles.count, drawn_obstacles.first_layout, drawn_obstacles.gap, drawn_obstacles.layouts, drawn_obstacles.opening, drawn_obstacles.size, drawn_obstacles.walls, features, sheep.spawn.x
 extends: ../three_dogs.yaml
 name: drawn_three_dogs
 drawn_obstacles:
