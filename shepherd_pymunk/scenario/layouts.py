@@ -181,7 +181,7 @@ def draw_layout(
     for _ in range(walls):
         for _ in range(MAX_TRIES):
             parts = _draw_wall(uniform, settings, width, height)
-            if all(_segment_clear(part, gap, keep_clear, [*fences, *walled], fixed) for part in parts):
+            if all(_keeps_gap(list(part), gap, keep_clear, [*fences, *walled], fixed) for part in parts):
                 walled.extend(parts)
                 break
     placed: list[Corners] = []
@@ -214,22 +214,6 @@ def _draw_wall(uniform: Any, settings: DrawnObstacles, width: float, height: flo
     spans = [(0.0, start), (start + opening, length)]
     point = (lambda s: (at, s)) if along_y else (lambda s: (s, at))
     return [(point(low), point(high)) for low, high in spans if high > low]
-
-
-def _segment_clear(
-    segment: Segment,
-    gap: float,
-    keep_clear: Sequence[Corners],
-    fences: Sequence[Segment],
-    obstacles: Sequence[Corners],
-) -> bool:
-    """Whether the wall's fence `segment` keeps `gap` from everything it must (the field's
-    fence aside, which it ends on)."""
-    ends = list(segment)
-    for shape in (*keep_clear, *obstacles):
-        if _near(ends, shape, gap) and polygon_distance(ends, sides(shape), shape) < gap:
-            return False
-    return all(segment_distance(segment, fence) >= gap for fence in fences if _near(ends, fence, gap))
 
 
 class _Stream:
@@ -266,9 +250,20 @@ def _clear(
     fences: Sequence[Segment],
     obstacles: Sequence[Corners],
 ) -> bool:
-    """Whether the rectangle `corners` keeps `gap` from everything it must."""
-    if not all(gap <= x <= width - gap and gap <= y <= height - gap for x, y in corners):
-        return False
+    """Whether the rectangle `corners` keeps `gap` from the field's fence and everything else it must."""
+    inside = all(gap <= x <= width - gap and gap <= y <= height - gap for x, y in corners)
+    return inside and _keeps_gap(corners, gap, keep_clear, fences, obstacles)
+
+
+def _keeps_gap(
+    corners: Corners,
+    gap: float,
+    keep_clear: Sequence[Corners],
+    fences: Sequence[Segment],
+    obstacles: Sequence[Corners],
+) -> bool:
+    """Whether the shape `corners` (a rectangle, or a wall's fence as its two ends) keeps `gap`
+    from every box of `keep_clear`, every fence and every obstacle; not from the field's fence."""
     for shape in (*keep_clear, *obstacles):
         if _near(corners, shape, gap) and polygon_distance(corners, sides(shape), shape) < gap:
             return False
